@@ -1,0 +1,1 @@
+#include "gr1x/frontend.hpp"

@@ -1,0 +1,126 @@
+// gr1x — the explicit game graph.
+//
+// Only states reachable from the initial states are enumerated. The graph has
+// three levels, each a CSR array filled once, in order, by build_game():
+//
+//   state ──(state_bundle)──▶ bundle ──▶ choices ──▶ successor states
+//
+// A *bundle* is the set of states that agree on every current-state variable
+// that ρe, ρs and the transition-mixed goals read: such states have the same
+// environment moves x' and the same system answers y', so they share their
+// choice nodes (../docs/engine-design.md §1). A *choice* is (bundle, x'); its
+// successors are the states (x', y') with ρs. Because a successor's valuation
+// is (x', y'), it does not depend on which state of the bundle moved.
+//
+// States are numbered in BFS order from the initial states (successors sit
+// near their predecessors), valuations are packed words, and the predecessor
+// index (state → choices that lead to it) is built once by counting sort. The
+// graph is immutable once built; engines keep their sets outside it.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gr1x/bitset.hpp"
+#include "gr1x/spec.hpp"
+
+namespace gr1x {
+
+using StateId = std::uint32_t;
+using BundleId = std::uint32_t;
+using ChoiceId = std::uint32_t;
+using EdgeId = std::uint32_t;  // index into GameGraph::successors
+
+// A liveness formula evaluated on the game. Goals over one step (all
+// unprimed, or all primed) are state sets: "infinitely often" does not care
+// whether it is checked before or after a step, so both are evaluated on the
+// state. Goals that mix current and next values label the edges.
+struct Goal {
+  enum class Kind : std::uint8_t { State, Edge };
+  Kind kind = Kind::State;
+  Bitset states;  // Kind::State: the states that satisfy the goal
+  Bitset edges;   // Kind::Edge: the edges (choice → successor) that satisfy it
+};
+
+struct GameGraph {
+  std::size_t num_vars = 0;
+  std::size_t num_inputs = 0;
+  std::size_t words_per_state = 1;  // valuation words per state
+
+  // Level 0: states.
+  std::vector<std::uint64_t> valuations;  // num_states × words_per_state
+  std::vector<BundleId> state_bundle;     // num_states
+
+  // Level 1: bundle → its choices [bundle_choices[b], bundle_choices[b+1]).
+  std::vector<ChoiceId> bundle_choices;   // num_bundles + 1
+  // bundle → its states, CSR over bundle_state_ids.
+  std::vector<std::uint32_t> bundle_states;  // num_bundles + 1
+  std::vector<StateId> bundle_state_ids;     // num_states
+
+  // Level 2: choice → successors [choice_edges[c], choice_edges[c+1]) in
+  // `successors`; choice_bundle[c] is its bundle.
+  std::vector<EdgeId> choice_edges;       // num_choices + 1
+  std::vector<StateId> successors;        // num_edges
+  std::vector<BundleId> choice_bundle;    // num_choices
+
+  // Predecessor index: state → the choices with an edge into it.
+  std::vector<std::uint32_t> pred_begin;  // num_states + 1
+  std::vector<ChoiceId> pred_choices;     // num_edges
+
+  // Initial states, grouped by the environment's initial input x (θe): group g
+  // lists the states (x, y) with θe(x) ∧ θs(x, y). A group may be empty (no y
+  // fits x). Robotics semantics uses the union; standard semantics needs one
+  // winning state per group.
+  std::vector<std::uint32_t> init_groups;  // num_groups + 1
+  std::vector<StateId> init_states;
+
+  std::vector<Goal> env_goals;  // Je_1..Je_m; at least one (`true` if the spec has none)
+  std::vector<Goal> sys_goals;  // Js_1..Js_n; at least one
+
+  std::size_t num_states() const { return state_bundle.size(); }
+  std::size_t num_bundles() const { return bundle_choices.empty() ? 0 : bundle_choices.size() - 1; }
+  std::size_t num_choices() const { return choice_bundle.size(); }
+  std::size_t num_edges() const { return successors.size(); }
+  std::size_t num_init_groups() const { return init_groups.empty() ? 0 : init_groups.size() - 1; }
+
+  Valuation valuation(StateId s) const {
+    return {valuations.data() + std::size_t(s) * words_per_state, words_per_state};
+  }
+  bool value(StateId s, VarId v) const { return value_of(valuation(s), v); }
+
+  // Goal test on an edge e = (choice → successors[e]).
+  bool goal_holds(const Goal& g, EdgeId e) const {
+    return g.kind == Goal::Kind::State ? g.states.test(successors[e]) : g.edges.test(e);
+  }
+
+  // Bytes held by the arrays above (capacity, not just size).
+  std::size_t memory_bytes() const;
+};
+
+// Progress reports for long runs: a phase name, work done so far, and a total
+// when known (0 otherwise). Called at most a few times per second.
+using ProgressFn = std::function<void(const char* phase, std::uint64_t done, std::uint64_t total)>;
+
+struct BuildOptions {
+  // Refuse (gr1x::Error, ErrorKind::Resource) before the graph's arrays would
+  // pass this many bytes. 0 = default_memory_budget().
+  std::size_t max_memory = 0;
+  ProgressFn progress;
+};
+
+struct BuildStats {
+  double seconds = 0;
+  std::size_t search_nodes = 0;     // branching points in the move searches
+  std::size_t bundle_support = 0;   // current-state variables that key a bundle
+};
+
+// Half of physical memory: leaves room for the engines' sets.
+std::size_t default_memory_budget();
+
+// Enumerates the reachable game. Throws gr1x::Error (Resource) with the counts
+// reached so far when the graph would pass the memory budget or 2^32 ids.
+GameGraph build_game(const Spec& spec, const BuildOptions& options = {}, BuildStats* stats = nullptr);
+
+}  // namespace gr1x

@@ -1,0 +1,72 @@
+// gr1x — engines that solve the GR(1) game on a GameGraph.
+//
+// Every engine computes the same winning region
+//   W = νZ. ∧_j μY. ∨_i νX. cpre((Js_j ∧ Z) ∨ Y ∨ (¬Je_i ∧ X))
+// by its own method; the verdict then follows from W and the initial-condition
+// semantics. Engines are listed by name in one registry (registry.cpp) and
+// are created through make_engine(); the CLI and the tests iterate over
+// engine_names().
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gr1x/game.hpp"
+
+namespace gr1x {
+
+enum class Semantics {
+  Standard,  // ∀x θe(x) → ∃y θs(x,y) ∧ (x,y) ∈ W   (slugs default, gr1c ALL_ENV_EXIST_SYS_INIT)
+  Robotics,  // ∀x,y θe(x) ∧ θs(x,y) → (x,y) ∈ W   (slugs --sysInitRoboticsSemantics, LTLMoP)
+};
+const char* to_string(Semantics s);
+
+struct SolveOptions {
+  unsigned threads = 0;  // 0 = all hardware threads (engines that run in parallel)
+  ProgressFn progress;
+};
+
+struct SolveStats {
+  double seconds = 0;
+  std::uint64_t outer_iterations = 0;  // νZ rounds
+  std::uint64_t inner_iterations = 0;  // μY / νX rounds, summed over goals
+  std::uint64_t edge_visits = 0;       // edges read by sweeps and worklists
+};
+
+struct Solution {
+  Bitset winning;  // W, over states
+  SolveStats stats;
+};
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual Solution solve(const GameGraph& game, const SolveOptions& options) = 0;
+};
+
+// Registry: one table in registry.cpp lists every engine (as oink's solvers.cpp).
+using EngineFactory = std::unique_ptr<Engine> (*)();
+struct EngineInfo {
+  const char* name;
+  const char* description;
+  EngineFactory make;
+};
+const std::vector<EngineInfo>& engines();
+std::vector<std::string> engine_names();
+// Throws gr1x::Error (Usage) naming the known engines when `name` is unknown.
+std::unique_ptr<Engine> make_engine(std::string_view name);
+
+struct Verdict {
+  bool realizable = false;
+  Semantics semantics = Semantics::Standard;
+  // Robotics: initial states outside W. Standard: for each losing init group
+  // (an x with no winning y), its first state — or none when the group is empty.
+  std::vector<std::uint32_t> losing_init_groups;
+  std::vector<StateId> losing_init_states;
+};
+Verdict decide(const GameGraph& game, const Bitset& winning, Semantics semantics);
+
+}  // namespace gr1x

@@ -1,0 +1,58 @@
+#include <algorithm>
+
+#include "engines.hpp"
+#include "gr1x/solver.hpp"
+
+namespace gr1x {
+
+const std::vector<EngineInfo>& engines() {
+  static const std::vector<EngineInfo> table = {
+      {"parallel", "counter-based predecessor sweeps on TBB, direction-optimizing (default)",
+       &engine_factories::make_parallel},
+      {"reference", "textbook nested fixpoint over explicit sets: small and obviously correct",
+       &engine_factories::make_reference},
+      {"sequential", "counter-based predecessor worklists, one thread", &engine_factories::make_sequential},
+  };
+  return table;
+}
+
+std::vector<std::string> engine_names() {
+  std::vector<std::string> names;
+  for (const auto& e : engines()) names.emplace_back(e.name);
+  return names;
+}
+
+std::unique_ptr<Engine> make_engine(std::string_view name) {
+  for (const auto& e : engines())
+    if (name == e.name) return e.make();
+  std::string known;
+  for (const auto& e : engines()) known += std::string(known.empty() ? "" : ", ") + e.name;
+  throw Error(ErrorKind::Usage, "unknown engine '" + std::string(name) + "' (known: " + known + ")");
+}
+
+const char* to_string(Semantics s) { return s == Semantics::Standard ? "standard" : "robotics"; }
+
+Verdict decide(const GameGraph& game, const Bitset& winning, Semantics semantics) {
+  Verdict v;
+  v.semantics = semantics;
+  for (std::uint32_t g = 0; g < game.num_init_groups(); ++g) {
+    const StateId* begin = game.init_states.data() + game.init_groups[g];
+    const StateId* end = game.init_states.data() + game.init_groups[g + 1];
+    if (semantics == Semantics::Robotics) {
+      bool group_lost = false;
+      for (const StateId* s = begin; s != end; ++s)
+        if (!winning.test(*s)) { v.losing_init_states.push_back(*s); group_lost = true; }
+      if (group_lost) v.losing_init_groups.push_back(g);
+    } else {
+      bool some_win = std::any_of(begin, end, [&](StateId s) { return winning.test(s); });
+      if (!some_win) {
+        v.losing_init_groups.push_back(g);
+        if (begin != end) v.losing_init_states.push_back(*begin);
+      }
+    }
+  }
+  v.realizable = v.losing_init_groups.empty();
+  return v;
+}
+
+}  // namespace gr1x

@@ -1,0 +1,232 @@
+#include "gr1x/spec.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <functional>
+
+namespace gr1x {
+
+std::size_t FormulaStore::KeyHash::operator()(const std::vector<std::uint32_t>& key) const noexcept {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (std::uint32_t w : key) { h ^= w; h *= 0xff51afd7ed558ccdull; h ^= h >> 32; }
+  return static_cast<std::size_t>(h);
+}
+
+FormulaStore::FormulaStore() {
+  nodes_.push_back({Op::False, false, 0, 0, 0});
+  nodes_.push_back({Op::True, false, 0, 0, 0});
+}
+
+FormulaId FormulaStore::make(Op op, std::span<const FormulaId> kids, VarId v, bool primed) {
+  std::vector<std::uint32_t> key;
+  key.reserve(2 + kids.size());
+  key.push_back(static_cast<std::uint32_t>(op) | (primed ? 0x100u : 0u));
+  if (op == Op::Var) key.push_back(v);
+  key.insert(key.end(), kids.begin(), kids.end());
+  auto it = index_.find(key);
+  if (it != index_.end()) return it->second;
+  const auto id = static_cast<FormulaId>(nodes_.size());
+  nodes_.push_back({op, primed, v, static_cast<std::uint32_t>(children_.size()),
+                    static_cast<std::uint32_t>(kids.size())});
+  children_.insert(children_.end(), kids.begin(), kids.end());
+  index_.emplace(std::move(key), id);
+  return id;
+}
+
+FormulaId FormulaStore::var(VarId v, bool primed) { return make(Op::Var, {}, v, primed); }
+
+FormulaId FormulaStore::negate(FormulaId f) {
+  const auto& n = nodes_[f];
+  if (n.op == Op::True) return kFalse;
+  if (n.op == Op::False) return kTrue;
+  if (n.op == Op::Not) return children_[n.first];
+  FormulaId k[1] = {f};
+  return make(Op::Not, k);
+}
+
+FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
+  const bool is_and = op == Op::And;
+  const FormulaId unit = is_and ? kTrue : kFalse;
+  const FormulaId zero = is_and ? kFalse : kTrue;
+  std::vector<FormulaId> flat;
+  flat.reserve(fs.size());
+  for (FormulaId f : fs) {
+    if (f == unit) continue;
+    if (f == zero) return zero;
+    if (nodes_[f].op == op) {
+      auto kids = children(f);
+      flat.insert(flat.end(), kids.begin(), kids.end());
+    } else {
+      flat.push_back(f);
+    }
+  }
+  std::sort(flat.begin(), flat.end());
+  flat.erase(std::unique(flat.begin(), flat.end()), flat.end());
+  // a & !a = false, a | !a = true
+  for (FormulaId f : flat) {
+    const auto& n = nodes_[f];
+    if (n.op == Op::Not && std::binary_search(flat.begin(), flat.end(), children_[n.first]))
+      return zero;
+  }
+  if (flat.empty()) return unit;
+  if (flat.size() == 1) return flat[0];
+  return make(op, flat);
+}
+
+FormulaId FormulaStore::conj(std::span<const FormulaId> fs) { return nary(Op::And, fs); }
+FormulaId FormulaStore::disj(std::span<const FormulaId> fs) { return nary(Op::Or, fs); }
+
+FormulaId FormulaStore::exclusive_or(FormulaId a, FormulaId b) {
+  if (a == kFalse) return b;
+  if (b == kFalse) return a;
+  if (a == kTrue) return negate(b);
+  if (b == kTrue) return negate(a);
+  if (a == b) return kFalse;
+  // Keep negations outside so that a ^ !b and !a ^ b share a node.
+  bool flip = false;
+  if (nodes_[a].op == Op::Not) { a = children_[nodes_[a].first]; flip = !flip; }
+  if (nodes_[b].op == Op::Not) { b = children_[nodes_[b].first]; flip = !flip; }
+  if (a == b) return flip ? kTrue : kFalse;
+  if (a > b) std::swap(a, b);
+  FormulaId k[2] = {a, b};
+  FormulaId x = make(Op::Xor, k);
+  return flip ? negate(x) : x;
+}
+
+std::int64_t Spec::find_var(std::string_view wanted) const {
+  for (std::size_t i = 0; i < inputs.size(); ++i) if (inputs[i] == wanted) return static_cast<std::int64_t>(i);
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+    if (outputs[i] == wanted) return static_cast<std::int64_t>(inputs.size() + i);
+  return -1;
+}
+
+VarId Spec::add_input(std::string n) {
+  if (!outputs.empty())
+    throw Error(ErrorKind::Internal, "Spec::add_input after outputs were added would renumber outputs");
+  inputs.push_back(std::move(n));
+  return static_cast<VarId>(inputs.size() - 1);
+}
+
+VarId Spec::add_output(std::string n) {
+  outputs.push_back(std::move(n));
+  return static_cast<VarId>(inputs.size() + outputs.size() - 1);
+}
+
+bool evaluate(const FormulaStore& store, FormulaId root, Valuation current, Valuation next) {
+  // Iterative post-order with a memo so that deep DAGs (long slugsin chains) do
+  // not overflow the stack.
+  std::vector<std::int8_t> memo(store.size(), -1);
+  std::vector<std::pair<FormulaId, bool>> stack{{root, false}};
+  while (!stack.empty()) {
+    auto [f, expanded] = stack.back();
+    if (memo[f] >= 0) { stack.pop_back(); continue; }
+    const auto& n = store.node(f);
+    if (n.op == Op::True || n.op == Op::False || n.op == Op::Var) {
+      bool v = n.op == Op::True ||
+               (n.op == Op::Var && value_of(n.primed ? next : current, n.var));
+      memo[f] = v;
+      stack.pop_back();
+      continue;
+    }
+    auto kids = store.children(f);
+    if (!expanded) {
+      stack.back().second = true;
+      for (FormulaId k : kids) if (memo[k] < 0) stack.push_back({k, false});
+      continue;
+    }
+    bool v = false;
+    switch (n.op) {
+      case Op::Not: v = !memo[kids[0]]; break;
+      case Op::And: v = std::all_of(kids.begin(), kids.end(), [&](FormulaId k) { return memo[k] == 1; }); break;
+      case Op::Or: v = std::any_of(kids.begin(), kids.end(), [&](FormulaId k) { return memo[k] == 1; }); break;
+      case Op::Xor: for (FormulaId k : kids) v ^= memo[k] == 1; break;
+      default: break;
+    }
+    memo[f] = v;
+    stack.pop_back();
+  }
+  return memo[root] == 1;
+}
+
+Support support(const FormulaStore& store, std::span<const FormulaId> roots) {
+  Support s;
+  std::vector<char> seen(store.size(), 0);
+  std::vector<FormulaId> stack(roots.begin(), roots.end());
+  while (!stack.empty()) {
+    FormulaId f = stack.back();
+    stack.pop_back();
+    if (seen[f]) continue;
+    seen[f] = 1;
+    const auto& n = store.node(f);
+    if (n.op == Op::Var) (n.primed ? s.next : s.current).push_back(n.var);
+    for (FormulaId k : store.children(f)) stack.push_back(k);
+  }
+  for (auto* v : {&s.current, &s.next}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  return s;
+}
+
+Support support(const FormulaStore& store, FormulaId f) {
+  FormulaId r[1] = {f};
+  return support(store, std::span<const FormulaId>(r));
+}
+
+std::string to_prefix(const Spec& spec, FormulaId root) {
+  const auto& store = spec.formulas;
+  std::string out;
+  std::function<void(FormulaId)> rec = [&](FormulaId f) {
+    const auto& n = store.node(f);
+    auto kids = store.children(f);
+    switch (n.op) {
+      case Op::False: out += "0"; return;
+      case Op::True: out += "1"; return;
+      case Op::Var: out += spec.var_name(n.var); if (n.primed) out += "'"; return;
+      case Op::Not: out += "! "; rec(kids[0]); return;
+      default: {
+        const char* sym = n.op == Op::And ? "& " : n.op == Op::Or ? "| " : "^ ";
+        // n-ary nodes become right-nested binary operators.
+        for (std::size_t i = 0; i + 1 < kids.size(); ++i) out += sym;
+        for (std::size_t i = 0; i < kids.size(); ++i) {
+          if (i) out += ' ';
+          rec(kids[i]);
+        }
+      }
+    }
+  };
+  rec(root);
+  return out;
+}
+
+std::string to_infix(const Spec& spec, FormulaId root) {
+  const auto& store = spec.formulas;
+  std::function<std::string(FormulaId)> rec = [&](FormulaId f) -> std::string {
+    const auto& n = store.node(f);
+    auto kids = store.children(f);
+    switch (n.op) {
+      case Op::False: return "false";
+      case Op::True: return "true";
+      case Op::Var: return n.primed ? "next(" + spec.var_name(n.var) + ")" : spec.var_name(n.var);
+      case Op::Not: {
+        const auto& k = store.node(kids[0]);
+        std::string inner = rec(kids[0]);
+        return (k.op == Op::Var || k.op == Op::Not) ? "!" + inner : "!(" + inner + ")";
+      }
+      default: {
+        const char* sym = n.op == Op::And ? " & " : n.op == Op::Or ? " | " : " ^ ";
+        std::string out;
+        for (std::size_t i = 0; i < kids.size(); ++i) {
+          if (i) out += sym;
+          const auto& k = store.node(kids[i]);
+          bool paren = k.op == Op::And || k.op == Op::Or || k.op == Op::Xor;
+          out += paren ? "(" + rec(kids[i]) + ")" : rec(kids[i]);
+        }
+        return out;
+      }
+    }
+  };
+  return rec(root);
+}
+
+}  // namespace gr1x

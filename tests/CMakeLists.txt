@@ -1,0 +1,21 @@
+# One test binary per library, mirroring the source layout; ctest runs each test case.
+include(GoogleTest)
+set(GR1X_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+# Shared test helpers (random specs, brute-force oracles, file and CLI helpers).
+file(GLOB GR1X_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(gr1x_test_support STATIC ${GR1X_TEST_SUPPORT})
+target_include_directories(gr1x_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(gr1x_test_support PUBLIC gr1x::exec gr1x::frontend gr1x::solver GTest::gtest)
+target_compile_definitions(gr1x_test_support PUBLIC GR1X_DATA_DIR="${GR1X_DATA_DIR}"
+                           GR1X_BINARY="$<TARGET_FILE:gr1x>")
+
+foreach(part solver frontend exec)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
+  if(sources)
+    add_executable(test_${part} ${sources})
+    target_link_libraries(test_${part} PRIVATE gr1x_test_support GTest::gtest_main
+                          nlohmann_json::nlohmann_json)
+    add_dependencies(test_${part} gr1x)
+    gtest_discover_tests(test_${part} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
+endforeach()

@@ -1,0 +1,50 @@
+#include "test_support.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace gr1x::test {
+
+std::string data_path(const std::string& relative) { return std::string(GR1X_DATA_DIR) + "/" + relative; }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+namespace {
+std::string temp_path() {
+  char buf[] = "/tmp/gr1x-test-XXXXXX";
+  int fd = mkstemp(buf);
+  if (fd < 0) throw std::runtime_error("mkstemp failed");
+  ::close(fd);
+  return buf;
+}
+}  // namespace
+
+CommandResult run_gr1x(const std::string& args, const std::string& stdin_text) {
+  const std::string in = temp_path(), out = temp_path(), err = temp_path();
+  { std::ofstream(in, std::ios::binary) << stdin_text; }
+  const std::string cmd = std::string("'") + GR1X_BINARY + "' " + args + " <'" + in + "' >'" + out +
+                          "' 2>'" + err + "'";
+  int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(out);
+  r.err = read_file(err);
+  std::remove(in.c_str());
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return r;
+}
+
+}  // namespace gr1x::test
