@@ -207,11 +207,15 @@ std::string to_infix(const Spec& spec, FormulaId root) {
     switch (n.op) {
       case Op::False: return "false";
       case Op::True: return "true";
-      case Op::Var: return n.primed ? "next(" + spec.var_name(n.var) + ")" : spec.var_name(n.var);
+      case Op::Var: {
+        std::string name = spec.var_name(n.var);
+        return n.primed ? std::string("next(").append(name).append(")") : name;
+      }
       case Op::Not: {
         const auto& k = store.node(kids[0]);
         std::string inner = rec(kids[0]);
-        return (k.op == Op::Var || k.op == Op::Not) ? "!" + inner : "!(" + inner + ")";
+        const bool bare = k.op == Op::Var || k.op == Op::Not;
+        return std::string(bare ? "!" : "!(").append(inner).append(bare ? "" : ")");
       }
       default: {
         const char* sym = n.op == Op::And ? " & " : n.op == Op::Or ? " | " : " ^ ";
@@ -220,7 +224,9 @@ std::string to_infix(const Spec& spec, FormulaId root) {
           if (i) out += sym;
           const auto& k = store.node(kids[i]);
           bool paren = k.op == Op::And || k.op == Op::Or || k.op == Op::Xor;
-          out += paren ? "(" + rec(kids[i]) + ")" : rec(kids[i]);
+          if (paren) out += '(';
+          out += rec(kids[i]);
+          if (paren) out += ')';
         }
         return out;
       }
