@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "gr1x/frontend.hpp"
+#include "gr1x/game.hpp"
+#include "gr1x/solver.hpp"
+
 namespace gr1x::cli {
 
 using Args = std::vector<std::string>;  // arguments after the subcommand name
@@ -14,6 +18,20 @@ int cmd_solve(const Args& args);        // cmd_solve.cpp
 int cmd_compile(const Args& args);      // cmd_compile.cpp
 int cmd_interactive(const Args& args);  // cmd_interactive.cpp
 int cmd_verify(const Args& args);       // cmd_verify.cpp
+
+// `gr1x solve --strategy OUT --counter-strategy OUT --format F`: cmd_solve
+// parses the options and, after solving, calls write_strategy_outputs()
+// (strategy_outputs.cpp), which extracts and writes what was asked for and
+// prints a line per file written to stderr. format "" = from the extension.
+struct StrategyOutputs {
+  std::string strategy_path;
+  std::string counter_strategy_path;
+  std::string format;
+  bool any() const { return !strategy_path.empty() || !counter_strategy_path.empty(); }
+};
+void write_strategy_outputs(const LoadedSpec& spec, const GameGraph& game, const Solution& solution,
+                            const Verdict& verdict, const std::string& engine_name,
+                            const StrategyOutputs& outputs);
 
 // One-paragraph help of each subcommand, printed by `gr1x help CMD` and
 // `gr1x CMD --help`.
