@@ -1,0 +1,268 @@
+// Tests of the benchmark family (bench/grid_spec): the layout, the reachable
+// game by brute force over tiny instances (independent of the enumerator),
+// the enumerator's counts against the closed forms, and the verdicts and
+// winning regions of every engine, one-hot against binary.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <deque>
+#include <set>
+#include <string>
+#include <unordered_set>
+
+#include "../../bench/grid_spec.cpp"  // the generator is compiled into gr1x_bench; tests build their own copy
+#include "gr1x/game.hpp"
+#include "gr1x/solver.hpp"
+
+namespace gr1x::bench {
+namespace {
+
+GridSpecOptions opts(std::size_t n, std::size_t m, RegionEncoding e, bool blocked = false, bool waits = true) {
+  GridSpecOptions o;
+  o.regions = n;
+  o.letters = m;
+  o.encoding = e;
+  o.blocked = blocked;
+  o.letter_waits_for_delivery = waits;
+  return o;
+}
+
+constexpr RegionEncoding kEncodings[] = {RegionEncoding::OneHot, RegionEncoding::Binary};
+
+TEST(GridLayout, GridIsConnectedSymmetricWithDistinctOffices) {
+  for (std::size_t n : {1u, 2u, 5u, 7u, 12u, 200u}) {
+    const GridLayout g = grid_layout(opts(n, n > 8 ? 8 : n - (n > 1 ? 1 : 0), RegionEncoding::OneHot));
+    ASSERT_EQ(g.neighbours.size(), n);
+    EXPECT_GE(g.rows * g.columns, n);
+    EXPECT_LT((g.rows - 1) * g.columns, n);
+    std::set<std::size_t> offices(g.offices.begin(), g.offices.end());
+    EXPECT_EQ(offices.size(), g.offices.size()) << "N=" << n;
+    if (n > 1) {
+      EXPECT_FALSE(offices.count(g.home));
+    }
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::size_t q : g.neighbours[r]) {
+        ASSERT_LT(q, n);
+        EXPECT_NE(q, r);
+        EXPECT_NE(std::find(g.neighbours[q].begin(), g.neighbours[q].end(), r), g.neighbours[q].end());
+      }
+    std::vector<bool> seen(n);
+    std::deque<std::size_t> todo{0};
+    seen[0] = true;
+    std::size_t count = 1;
+    while (!todo.empty()) {
+      const std::size_t r = todo.front();
+      todo.pop_front();
+      for (std::size_t q : g.neighbours[r])
+        if (!seen[q]) { seen[q] = true; ++count; todo.push_back(q); }
+    }
+    EXPECT_EQ(count, n);
+  }
+  const GridLayout g = grid_layout(opts(200, 8, RegionEncoding::OneHot));
+  EXPECT_EQ(g.columns, 15u);
+  EXPECT_EQ(g.rows, 14u);
+  EXPECT_THROW(grid_layout(opts(0, 1, RegionEncoding::OneHot)), Error);
+}
+
+TEST(GridSpec, VariablesAndNames) {
+  const Spec one = make_grid_spec(opts(200, 8, RegionEncoding::OneHot, true));
+  EXPECT_EQ(one.name, "grid-onehot-N200-M8-blocked");
+  EXPECT_EQ(one.num_inputs(), 9u);
+  EXPECT_EQ(one.num_outputs(), 208u);
+  EXPECT_EQ(one.sys_liveness.size(), 9u);
+  EXPECT_EQ(one.env_liveness.size(), 1u);
+  const Spec bin = make_grid_spec(opts(200, 8, RegionEncoding::Binary, false, false));
+  EXPECT_EQ(bin.name, "grid-binary-N200-M8-free");
+  EXPECT_EQ(bin.num_inputs(), 8u);
+  EXPECT_EQ(bin.num_outputs(), 16u);  // 8 region bits + 8 pending bits
+  EXPECT_TRUE(bin.env_safety.empty());
+  EXPECT_TRUE(bin.env_liveness.empty());
+  EXPECT_GE(bin.find_var("rbit7"), 0);
+  EXPECT_LT(bin.find_var("rbit8"), 0);
+}
+
+// The reachable game by brute force: every next valuation is tried.
+struct BruteForce {
+  std::size_t states = 0;
+  std::size_t edges = 0;        // state → successor pairs
+  bool sys_always_moves = true;  // every admissible x' has an answer y'
+};
+
+BruteForce brute_force(Spec spec) {
+  FormulaStore& f = spec.formulas;
+  const std::size_t nv = spec.num_vars(), ni = spec.num_inputs();
+  EXPECT_LE(nv, 12u);
+  const FormulaId init = f.conj(f.conj(spec.env_init), f.conj(spec.sys_init));
+  const FormulaId rho_e = f.conj(spec.env_safety), rho_s = f.conj(spec.sys_safety);
+  const std::uint64_t all = std::uint64_t{1} << nv, inputs = std::uint64_t{1} << ni;
+  auto holds = [&](FormulaId g, std::uint64_t cur, std::uint64_t nxt) {
+    return evaluate(f, g, {&cur, 1}, {&nxt, 1});
+  };
+  std::unordered_set<std::uint64_t> seen;
+  std::deque<std::uint64_t> todo;
+  for (std::uint64_t v = 0; v < all; ++v)
+    if (holds(init, v, 0) && seen.insert(v).second) todo.push_back(v);
+  BruteForce out;
+  while (!todo.empty()) {
+    const std::uint64_t v = todo.front();
+    todo.pop_front();
+    for (std::uint64_t x = 0; x < inputs; ++x) {
+      if (!holds(rho_e, v, x)) continue;
+      bool answered = false;
+      for (std::uint64_t y = 0; y < all >> ni; ++y) {
+        const std::uint64_t w = x | (y << ni);
+        if (!holds(rho_s, v, w)) continue;
+        answered = true;
+        ++out.edges;
+        if (seen.insert(w).second) todo.push_back(w);
+      }
+      if (!answered) out.sys_always_moves = false;
+    }
+  }
+  out.states = seen.size();
+  return out;
+}
+
+TEST(GridSpec, BruteForceReachableGameMatchesClosedForm) {
+  struct Case { std::size_t n, m; bool blocked, waits; };
+  for (const Case c : {Case{1, 1, false, true}, Case{2, 1, true, true}, Case{4, 2, false, true},
+                       Case{4, 2, true, false}, Case{5, 2, false, true}, Case{3, 3, true, true}}) {
+    std::size_t first_states = 0;
+    for (RegionEncoding e : kEncodings) {
+      if (e == RegionEncoding::OneHot && c.n + 2 * c.m + c.blocked > 12) continue;
+      const GridSpecOptions o = opts(c.n, c.m, e, c.blocked, c.waits);
+      SCOPED_TRACE(grid_spec_name(o));
+      const BruteForce bf = brute_force(make_grid_spec(o));
+      const GridCounts want = expected_counts(o);
+      EXPECT_EQ(bf.states, want.states);
+      EXPECT_TRUE(bf.sys_always_moves);
+      // Without bundling every state has its own choices. At region r, per
+      // letter: at its office (letter, pending) ∈ {(0,0), (1,0)}, 2 letter'
+      // values each; elsewhere {(0,0), (0,1), (1,1)} with 2 + 1 + 1 letter'
+      // values (free sensors: 3 × 2). `blocked` doubles the states; blocked'
+      // leaves one successor (stay), ¬blocked' deg + 1.
+      std::uint64_t per_state_edges = 0;
+      const GridLayout g = grid_layout(o);
+      for (std::size_t r = 0; r < o.regions; ++r) {
+        std::uint64_t moves = 1;  // Σ over the states at r (one blocked value) of their letter' choices
+        for (std::size_t i = 0; i < o.letters; ++i)
+          moves *= g.offices[i] == r ? 4 : (o.letter_waits_for_delivery ? 4 : 6);
+        const std::uint64_t succ = g.neighbours[r].size() + 1;
+        per_state_edges += o.blocked ? 2 * moves * (succ + 1) : moves * succ;
+      }
+      EXPECT_EQ(bf.edges, per_state_edges);
+      if (first_states == 0) first_states = bf.states;
+      EXPECT_EQ(bf.states, first_states);
+    }
+  }
+}
+
+// The enumerator and the engines land separately; until then these tests skip.
+bool not_implemented(const Error& e) { return e.message().find("not implemented") != std::string::npos; }
+
+TEST(GridSpec, EnumeratorCountsMatchClosedForm) {
+  struct Case { std::size_t n, m; bool blocked, waits; };
+  for (const Case c : {Case{1, 0, false, true}, Case{6, 2, false, true}, Case{12, 3, true, true},
+                       Case{30, 4, false, true}, Case{17, 3, true, false}, Case{64, 2, false, true}}) {
+    for (RegionEncoding e : kEncodings) {
+      const GridSpecOptions o = opts(c.n, c.m, e, c.blocked, c.waits);
+      SCOPED_TRACE(grid_spec_name(o));
+      GameGraph game;
+      try {
+        game = build_game(make_grid_spec(o));
+      } catch (const Error& err) {
+        if (not_implemented(err)) GTEST_SKIP() << err.what();
+        throw;
+      }
+      const GridCounts want = expected_counts(o);
+      EXPECT_EQ(game.num_states(), want.states);
+      EXPECT_EQ(game.num_bundles(), want.bundles);
+      EXPECT_EQ(game.num_choices(), want.choices);
+      EXPECT_EQ(game.num_edges(), want.edges);
+      EXPECT_EQ(game.num_init_groups(), 1u);
+      EXPECT_EQ(game.init_states.size(), 1u);
+      EXPECT_EQ(game.sys_goals.size(), c.m + 1);
+    }
+  }
+}
+
+struct Solved {
+  std::size_t states = 0, winning = 0;
+  bool standard = false, robotics = false;
+};
+
+Solved solve(const Spec& spec, const std::string& engine) {
+  const GameGraph game = build_game(spec);
+  SolveOptions so;
+  so.threads = 2;
+  const Solution sol = make_engine(engine)->solve(game, so);
+  EXPECT_EQ(sol.winning.size(), game.num_states());
+  return {game.num_states(), sol.winning.count(), decide(game, sol.winning, Semantics::Standard).realizable,
+          decide(game, sol.winning, Semantics::Robotics).realizable};
+}
+
+TEST(GridSpec, RealizableWithEveryEngineAndEncodingsAgree) {
+  struct Case { std::size_t n, m; bool blocked, waits; };
+  for (const Case c : {Case{4, 1, false, true}, Case{6, 2, true, true}, Case{9, 3, false, false},
+                       Case{12, 3, true, true}, Case{20, 2, true, false}}) {
+    for (const std::string& engine : engine_names()) {
+      SCOPED_TRACE(engine);
+      Solved first;
+      for (RegionEncoding e : kEncodings) {
+        const GridSpecOptions o = opts(c.n, c.m, e, c.blocked, c.waits);
+        SCOPED_TRACE(grid_spec_name(o));
+        Solved s;
+        try {
+          s = solve(make_grid_spec(o), engine);
+        } catch (const Error& err) {
+          if (not_implemented(err)) GTEST_SKIP() << err.what();
+          throw;
+        }
+        EXPECT_TRUE(s.standard);
+        EXPECT_TRUE(s.robotics);
+        EXPECT_EQ(s.states, expected_counts(o).states);
+        // Every reachable state can still tour the offices and home.
+        EXPECT_EQ(s.winning, s.states);
+        if (e == RegionEncoding::OneHot) {
+          first = s;
+        } else {
+          EXPECT_EQ(s.states, first.states);
+          EXPECT_EQ(s.winning, first.winning);
+          EXPECT_EQ(s.standard, first.standard);
+        }
+      }
+    }
+  }
+}
+
+// The family's assumption matters: without []<>(!blocked) the environment
+// blocks forever and wins; engines and encodings must agree on that too.
+TEST(GridSpec, UnrealizableWithoutTheReleaseAssumption) {
+  for (const std::string& engine : engine_names()) {
+    SCOPED_TRACE(engine);
+    std::size_t first_winning = 0;
+    for (RegionEncoding e : kEncodings) {
+      Spec spec = make_grid_spec(opts(6, 2, e, true));
+      spec.env_liveness.clear();
+      Solved s;
+      try {
+        s = solve(spec, engine);
+      } catch (const Error& err) {
+        if (not_implemented(err)) GTEST_SKIP() << err.what();
+        throw;
+      }
+      EXPECT_FALSE(s.standard);
+      EXPECT_FALSE(s.robotics);
+      EXPECT_LT(s.winning, s.states);
+      if (e == RegionEncoding::OneHot) {
+        first_winning = s.winning;
+      } else {
+        EXPECT_EQ(s.winning, first_winning);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gr1x::bench
