@@ -1,0 +1,226 @@
+// Explicit system strategies: extraction from SystemRanks, and stepping.
+#include "gr1x/strategy.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+#include "gr1x/error.hpp"
+
+namespace gr1x {
+
+std::vector<Strategy::NodeId> Strategy::initial_nodes() const {
+  std::vector<NodeId> out;
+  for (NodeId n = 0; n < num_nodes(); ++n)
+    if (is_initial(n)) out.push_back(n);
+  return out;
+}
+
+Strategy::NodeId Strategy::add_node(const std::vector<bool>& bits, std::uint32_t goal_counter, std::uint8_t node_flags,
+                                    std::uint32_t blocked) {
+  const auto n = static_cast<NodeId>(num_nodes());
+  const std::size_t base = valuations.size();
+  valuations.resize(base + words_per_node, 0);
+  for (std::size_t v = 0; v < bits.size(); ++v)
+    if (bits[v]) valuations[base + v / 64] |= std::uint64_t{1} << (v % 64);
+  goal.push_back(goal_counter);
+  flags.push_back(node_flags);
+  if (player == Player::Environment) blocked_goal.push_back(blocked);
+  return n;
+}
+
+namespace {
+
+std::string plural(std::size_t n, const char* word) {
+  return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+}
+
+}  // namespace
+
+void name_strategy_variables(Strategy& st, const GameGraph& game, const Spec* spec) {
+  if (spec && spec->num_vars() == game.num_vars && spec->num_inputs() == game.num_inputs) {
+    st.inputs = spec->inputs;
+    st.outputs = spec->outputs;
+    st.spec_name = spec->name;
+    return;
+  }
+  for (std::size_t v = 0; v < game.num_inputs; ++v) st.inputs.push_back("i" + std::to_string(v));
+  for (std::size_t v = game.num_inputs; v < game.num_vars; ++v)
+    st.outputs.push_back("o" + std::to_string(v - game.num_inputs));
+}
+
+namespace {
+
+bool all_edges_satisfy(const GameGraph& game, const Goal& g) {
+  return g.kind == Goal::Kind::State ? g.states.count() == game.num_states() : g.edges.count() == game.num_edges();
+}
+
+}  // namespace
+
+Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const std::string& engine,
+                          const StrategyOptions& options, ExtractStats* stats) {
+  const auto start = std::chrono::steady_clock::now();
+  const GameGraph& game = ranks.game();
+  const Bitset& winning = ranks.winning();
+  const std::size_t num_goals = ranks.num_goals();
+
+  Strategy st;
+  st.player = Player::System;
+  st.semantics = semantics;
+  st.engine = engine;
+  st.words_per_node = game.words_per_state;
+  name_strategy_variables(st, game, options.spec);
+
+  // (state, goal) → node, dense: the ranks already cost as much per goal.
+  std::vector<Strategy::NodeId> node_of(num_goals * game.num_states(), Strategy::kNoState);
+  auto node_for = [&](StateId s, std::uint32_t j, std::uint8_t flag) -> Strategy::NodeId {
+    Strategy::NodeId& slot = node_of[std::size_t(j) * game.num_states() + s];
+    if (slot != Strategy::kNoState) return slot;
+    if (options.max_nodes && st.num_nodes() >= options.max_nodes)
+      throw_resource_error("strategy has more than " + std::to_string(options.max_nodes) + " nodes");
+    slot = static_cast<Strategy::NodeId>(st.num_nodes());
+    Valuation v = game.valuation(s);
+    st.valuations.insert(st.valuations.end(), v.begin(), v.end());
+    st.goal.push_back(j);
+    st.flags.push_back(flag);
+    st.game_state.push_back(s);
+    return slot;
+  };
+
+  std::size_t winning_init = 0, losing_init = 0;
+  for (StateId s : game.init_states) {
+    if (winning.test(s)) {
+      node_for(s, 0, Strategy::kInitial);
+      ++winning_init;
+    } else {
+      ++losing_init;
+    }
+  }
+
+  std::size_t env_stuck = 0;
+  for (Strategy::NodeId n = 0; n < st.num_nodes(); ++n) {
+    const StateId s = st.game_state[n];
+    const std::uint32_t j = st.goal[n];
+    const BundleId b = game.state_bundle[s];
+    if (game.bundle_choices[b] == game.bundle_choices[b + 1]) ++env_stuck;
+    for (ChoiceId c = game.bundle_choices[b]; c < game.bundle_choices[b + 1]; ++c) {
+      const EdgeId e = ranks.best_move(s, j, c, options.seed);
+      const Strategy::NodeId m = node_for(game.successors[e], ranks.goal_after(j, e), 0);
+      st.succ.push_back(m);
+    }
+    st.succ_begin.push_back(static_cast<std::uint32_t>(st.succ.size()));
+  }
+
+  // Plain words for the degenerate cases.
+  if (game.num_init_groups() == 0) {
+    st.notes.push_back("the environment's initial condition is unsatisfiable: the specification holds vacuously "
+                       "and the strategy has no nodes");
+  } else if (game.init_states.empty()) {
+    st.notes.push_back("no initial state satisfies both initial conditions: the system cannot start, so the "
+                       "strategy has no nodes");
+  } else if (winning_init == 0) {
+    st.notes.push_back("no initial state is winning: the strategy has no nodes");
+  } else if (losing_init > 0) {
+    st.notes.push_back("the strategy starts from the " + plural(winning_init, "winning initial state") + "; " +
+                       plural(losing_init, "initial state") + " are losing");
+  }
+  if (env_stuck > 0)
+    st.notes.push_back("in " + plural(env_stuck, "strategy node") +
+                       " the environment has no legal next input: the system wins there by default and the "
+                       "node has no successors");
+  if (std::all_of(game.sys_goals.begin(), game.sys_goals.end(),
+                  [&](const Goal& g) { return all_edges_satisfy(game, g); }) &&
+      st.num_nodes() > 0)
+    st.notes.push_back("every system goal holds on every move: the strategy only has to respect the safety "
+                       "guarantees");
+
+  if (stats) {
+    stats->rank_seconds = ranks.seconds();
+    stats->extract_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return st;
+}
+
+Strategy extract_strategy(const GameGraph& game, const Bitset& winning, Semantics semantics, const std::string& engine,
+                          const StrategyOptions& options, ExtractStats* stats) {
+  SystemRanks ranks(game, winning);
+  return extract_strategy(ranks, semantics, engine, options, stats);
+}
+
+// ---------------------------------------------------------------------------
+// StrategyRunner
+
+StrategyRunner::StrategyRunner(const Strategy& strategy)
+    : strategy_(&strategy), input_words_((strategy.inputs.size() + 63) / 64) {
+  sorted_succ_ = strategy.succ;
+  for (Strategy::NodeId n = 0; n < strategy.num_nodes(); ++n) {
+    auto first = sorted_succ_.begin() + strategy.succ_begin[n], last = sorted_succ_.begin() + strategy.succ_begin[n + 1];
+    std::sort(first, last, [&](Strategy::NodeId a, Strategy::NodeId b) {
+      return input_key(strategy.valuation(a)) < input_key(strategy.valuation(b));
+    });
+  }
+}
+
+std::vector<std::uint64_t> StrategyRunner::input_key(Valuation v) const {
+  std::vector<std::uint64_t> key(v.begin(), v.begin() + input_words_);
+  const std::size_t rest = strategy_->inputs.size() % 64;
+  if (rest && !key.empty()) key.back() &= (std::uint64_t{1} << rest) - 1;
+  return key;
+}
+
+namespace {
+std::vector<std::uint64_t> pack(const std::vector<bool>& bits, std::size_t offset, std::size_t words) {
+  std::vector<std::uint64_t> out(words, 0);
+  for (std::size_t i = 0; i < bits.size(); ++i)
+    if (bits[i]) out[(offset + i) / 64] |= std::uint64_t{1} << ((offset + i) % 64);
+  return out;
+}
+}  // namespace
+
+bool StrategyRunner::start(const std::vector<bool>& inputs, const std::vector<bool>* outputs) {
+  const Strategy& st = *strategy_;
+  if (inputs.size() != st.inputs.size() || (outputs && outputs->size() != st.outputs.size()))
+    throw Error(ErrorKind::Usage, "strategy runner: wrong number of input or output values");
+  for (Strategy::NodeId n = 0; n < st.num_nodes(); ++n) {
+    if (!st.is_initial(n)) continue;
+    bool match = true;
+    for (std::size_t v = 0; v < inputs.size() && match; ++v) match = st.value(n, static_cast<VarId>(v)) == inputs[v];
+    if (outputs)
+      for (std::size_t v = 0; v < outputs->size() && match; ++v)
+        match = st.value(n, static_cast<VarId>(inputs.size() + v)) == (*outputs)[v];
+    if (match) {
+      current_ = n;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::optional<StrategyRunner::Step> StrategyRunner::next(const std::vector<bool>& inputs) {
+  const Strategy& st = *strategy_;
+  if (!current_) return std::nullopt;
+  if (inputs.size() != st.inputs.size())
+    throw Error(ErrorKind::Usage, "strategy runner: expected " + std::to_string(st.inputs.size()) + " input values");
+  const auto want = pack(inputs, 0, input_words_);
+  const Strategy::NodeId n = *current_;
+  auto first = sorted_succ_.begin() + st.succ_begin[n], last = sorted_succ_.begin() + st.succ_begin[n + 1];
+  auto it = std::lower_bound(first, last, want, [&](Strategy::NodeId a, const std::vector<std::uint64_t>& key) {
+    return input_key(st.valuation(a)) < key;
+  });
+  if (it == last || input_key(st.valuation(*it)) != want) return std::nullopt;
+  current_ = *it;
+  return Step{*it, outputs(), st.goal[*it]};
+}
+
+std::vector<bool> StrategyRunner::outputs() const {
+  std::vector<bool> out;
+  if (!current_) return out;
+  const Strategy& st = *strategy_;
+  for (std::size_t v = 0; v < st.outputs.size(); ++v)
+    out.push_back(st.value(*current_, static_cast<VarId>(st.inputs.size() + v)));
+  return out;
+}
+
+std::uint32_t StrategyRunner::goal() const { return current_ ? strategy_->goal[*current_] : 0; }
+
+}  // namespace gr1x
