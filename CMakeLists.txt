@@ -15,6 +15,11 @@ option(GR1X_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GR1X_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# GCC 12 reports -Wrestrict false positives inside std::string concatenation
+# (GCC bug 105651); the code it points at is the standard library's.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
   if(GR1X_NATIVE)

@@ -1,8 +1,559 @@
+// build_game(): enumerates the reachable game graph (layout in gr1x/game.hpp).
+//
+// BFS from the initial states. Each new state is mapped to its bundle (its
+// valuation masked to the current-state variables the transitions read); a
+// new bundle gets its environment moves x' and, per move, the system answers
+// (x', y') from the move searches of move_search.hpp. Successor valuations
+// are looked up in (or added to) an open-addressing table over the packed
+// valuations, so state ids come out in BFS order.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <unordered_map>
+
 #include "gr1x/game.hpp"
+#include "move_search.hpp"
+
 namespace gr1x {
-std::size_t GameGraph::memory_bytes() const { return 0; }
-std::size_t default_memory_budget() { return std::size_t(1) << 33; }
-GameGraph build_game(const Spec&, const BuildOptions&, BuildStats*) {
-  throw Error(ErrorKind::Internal, "build_game: not implemented yet");
+
+using detail::Word;
+using detail::MoveSearch;
+
+std::size_t GameGraph::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t n = bytes(valuations) + bytes(state_bundle) + bytes(bundle_choices) + bytes(bundle_states) +
+                  bytes(bundle_state_ids) + bytes(choice_edges) + bytes(successors) + bytes(choice_bundle) +
+                  bytes(pred_begin) + bytes(pred_choices) + bytes(init_groups) + bytes(init_states);
+  for (const auto* goals : {&env_goals, &sys_goals})
+    for (const Goal& g : *goals) n += (g.states.num_words() + g.edges.num_words()) * sizeof(Word);
+  return n;
 }
+
+std::size_t default_memory_budget() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return std::size_t{4} << 30;
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 2;
+}
+
+namespace {
+
+inline std::uint64_t mix(std::uint64_t x) {
+  x ^= x >> 33;
+  x *= 0xff51afd7ed558ccdull;
+  x ^= x >> 33;
+  x *= 0xc4ceb9fe1a85ec53ull;
+  x ^= x >> 33;
+  return x;
+}
+
+// Open addressing over ids whose keys (W words each) live in an external array.
+class KeyIndex {
+ public:
+  explicit KeyIndex(std::size_t words) : words_(words) { slots_.assign(1024, kEmpty); }
+
+  // Returns the id of `key`, adding it (appending to `keys`) when new.
+  std::pair<std::uint32_t, bool> find_or_add(const Word* key, std::vector<Word>& keys) {
+    if ((count_ + 1) * 2 > slots_.size()) grow(keys);
+    const std::size_t m = slots_.size() - 1;
+    for (std::size_t i = hash(key) & m;; i = (i + 1) & m) {
+      const std::uint32_t id = slots_[i];
+      if (id == kEmpty) {
+        const auto fresh = static_cast<std::uint32_t>(count_++);
+        slots_[i] = fresh;
+        keys.insert(keys.end(), key, key + words_);
+        return {fresh, true};
+      }
+      if (std::memcmp(keys.data() + std::size_t(id) * words_, key, words_ * sizeof(Word)) == 0)
+        return {id, false};
+    }
+  }
+  std::size_t bytes() const { return slots_.capacity() * sizeof(std::uint32_t); }
+
+ private:
+  static constexpr std::uint32_t kEmpty = UINT32_MAX;
+  std::uint64_t hash(const Word* key) const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (std::size_t w = 0; w < words_; ++w) h = mix(h ^ key[w]);
+    return h;
+  }
+  void grow(const std::vector<Word>& keys) {
+    std::vector<std::uint32_t> old(slots_.size() * 2, kEmpty);
+    old.swap(slots_);
+    const std::size_t m = slots_.size() - 1;
+    for (std::uint32_t id : old) {
+      if (id == kEmpty) continue;
+      std::size_t i = hash(keys.data() + std::size_t(id) * words_) & m;
+      while (slots_[i] != kEmpty) i = (i + 1) & m;
+      slots_[i] = id;
+    }
+  }
+  std::size_t words_;
+  std::size_t count_ = 0;
+  std::vector<std::uint32_t> slots_;
+};
+
+// One conjunct of ρe or ρs, with what is needed to skip or reuse its residual.
+struct Conjunct {
+  FormulaId formula;
+  std::vector<VarId> current;  // current-state support
+  // When the conjunct is `¬l ∨ …` for a current literal l, it is true (and
+  // skipped) in every bundle where l is false.
+  bool has_trigger = false;
+  VarId trigger_var = 0;
+  bool trigger_value = false;  // the value of trigger_var that activates the conjunct
+};
+
+class Enumerator {
+ public:
+  Enumerator(const Spec& spec, const BuildOptions& options)
+      : spec_(spec),
+        store_(spec.formulas),
+        V_(spec.num_vars()),
+        W_(std::max<std::size_t>(1, (spec.num_vars() + 63) / 64)),
+        budget_(options.max_memory ? options.max_memory : default_memory_budget()),
+        progress_(options.progress),
+        compiler_(residuals_, V_),
+        env_moves_(compiler_, V_),
+        sys_moves_(compiler_, V_),
+        states_(W_),
+        bundles_(W_) {
+    memo_stamp_.assign(store_.size(), 0);
+    memo_value_.assign(store_.size(), 0);
+    input_mask_.assign(W_, 0);
+    for (VarId v = 0; v < V_; ++v) {
+      (spec.is_input(v) ? input_slots_ : output_slots_).push_back(v);
+      if (spec.is_input(v)) input_mask_[v / 64] |= Word{1} << (v % 64);
+    }
+  }
+
+  GameGraph run(BuildStats* stats) {
+    const auto start = std::chrono::steady_clock::now();
+    last_report_ = start;
+    g_.num_vars = V_;
+    g_.num_inputs = spec_.num_inputs();
+    g_.words_per_state = W_;
+    validate();
+    classify_goals();
+    register_edge_goals();
+    prepare_transitions();
+    enumerate_initial_states();
+    explore();
+    finish_goals();
+    build_indexes();
+    if (stats) {
+      stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      stats->search_nodes = env_moves_.search_nodes() + sys_moves_.search_nodes();
+      std::size_t k = 0;
+      for (Word w : key_mask_) k += static_cast<std::size_t>(std::popcount(w));
+      stats->bundle_support = k;
+    }
+    return std::move(g_);
+  }
+
+ private:
+  // ---- partial evaluation
+
+  // Residual of f over slots: unprimed variables read from `current` (or, when
+  // current == nullptr, taken as slots themselves, for θ and goal formulas),
+  // primed ones become slots.
+  FormulaId residual(FormulaId f, const Word* current) {
+    ++epoch_;
+    if (epoch_ == 0) { std::fill(memo_stamp_.begin(), memo_stamp_.end(), 0); epoch_ = 1; }
+    return residual_rec(f, current);
+  }
+  FormulaId residual_rec(FormulaId f, const Word* current) {
+    if (memo_stamp_[f] == epoch_) return memo_value_[f];
+    const auto& n = store_.node(f);
+    FormulaId r = 0;
+    switch (n.op) {
+      case Op::False: r = FormulaStore::kFalse; break;
+      case Op::True: r = FormulaStore::kTrue; break;
+      case Op::Var:
+        if (n.primed || !current) r = residuals_.var(n.var);
+        else r = residuals_.constant((current[n.var / 64] >> (n.var % 64)) & 1u);
+        break;
+      case Op::Not: r = residuals_.negate(residual_rec(store_.children(f)[0], current)); break;
+      case Op::And:
+      case Op::Or: {
+        const bool is_and = n.op == Op::And;
+        const FormulaId absorbing = is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
+        std::vector<FormulaId> kids;
+        r = FormulaId(-1);
+        for (FormulaId k : store_.children(f)) {
+          FormulaId rk = residual_rec(k, current);
+          if (rk == absorbing) { r = absorbing; break; }
+          kids.push_back(rk);
+        }
+        if (r == FormulaId(-1)) r = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
+        break;
+      }
+      case Op::Xor: {
+        r = FormulaStore::kFalse;
+        for (FormulaId k : store_.children(f)) r = residuals_.exclusive_or(r, residual_rec(k, current));
+        break;
+      }
+    }
+    memo_stamp_[f] = epoch_;
+    memo_value_[f] = r;
+    return r;
+  }
+
+  // Residual of a conjunct in the bundle with key `key`, memoised on the
+  // conjunct's own current support when it fits one word.
+  FormulaId conjunct_residual(std::size_t index, const Conjunct& c, const Word* key) {
+    if (c.current.size() > 64) return residual(c.formula, key);
+    std::uint64_t bits = 0;
+    for (std::size_t i = 0; i < c.current.size(); ++i)
+      bits |= std::uint64_t((key[c.current[i] / 64] >> (c.current[i] % 64)) & 1u) << i;
+    const std::uint64_t memo_key = mix(bits ^ mix(index + 1));
+    auto [it, fresh] = residual_memo_.try_emplace(memo_key);
+    auto& bucket = it->second;
+    if (!fresh)
+      for (const auto& e : bucket)
+        if (e.index == index && e.bits == bits) return e.residual;
+    const FormulaId r = residual(c.formula, key);
+    bucket.push_back({index, bits, r});
+    return r;
+  }
+
+  // ---- setup
+
+  // What the parsers reject, checked again for specs built in code: the move
+  // searches rely on it (ρe decides only x', θe reads only x).
+  void validate() const {
+    auto fail = [&](const char* part, const char* what) {
+      throw Error(ErrorKind::Input, std::string(part) + " " + what);
+    };
+    for (FormulaId f : spec_.env_safety)
+      for (VarId v : support(store_, f).next)
+        if (!spec_.is_input(v)) fail("env safety", ("mentions the next value of output " + spec_.var_name(v)).c_str());
+    for (FormulaId f : spec_.env_init) {
+      const Support s = support(store_, f);
+      if (!s.next.empty()) fail("env init", "mentions a next value");
+      for (VarId v : s.current)
+        if (!spec_.is_input(v)) fail("env init", ("mentions output " + spec_.var_name(v)).c_str());
+    }
+    for (FormulaId f : spec_.sys_init)
+      if (!support(store_, f).next.empty()) fail("sys init", "mentions a next value");
+  }
+
+  void split_conjuncts(const std::vector<FormulaId>& part, std::vector<Conjunct>& out) {
+    std::vector<FormulaId> todo(part.rbegin(), part.rend());
+    while (!todo.empty()) {
+      FormulaId f = todo.back();
+      todo.pop_back();
+      if (store_.node(f).op == Op::And) {
+        auto kids = store_.children(f);
+        todo.insert(todo.end(), kids.rbegin(), kids.rend());
+        continue;
+      }
+      Conjunct c;
+      c.formula = f;
+      c.current = support(store_, f).current;
+      if (store_.node(f).op == Op::Or) {
+        for (FormulaId k : store_.children(f)) {
+          const auto& kn = store_.node(k);
+          const bool negated_var = kn.op == Op::Not && store_.node(store_.children(k)[0]).op == Op::Var;
+          const auto& vn = negated_var ? store_.node(store_.children(k)[0]) : kn;
+          if ((kn.op == Op::Var || negated_var) && !vn.primed) {
+            c.has_trigger = true;
+            c.trigger_var = vn.var;
+            c.trigger_value = negated_var;  // ¬v ∨ … is active only when v holds
+            break;
+          }
+        }
+      }
+      out.push_back(std::move(c));
+    }
+  }
+
+  void classify_goals() {
+    key_mask_.assign(W_, 0);
+    for (auto* part : {&spec_.env_liveness, &spec_.sys_liveness}) {
+      for (FormulaId f : *part) {
+        Support s = support(store_, f);
+        if (!s.current.empty() && !s.next.empty())
+          for (VarId v : s.current) key_mask_[v / 64] |= Word{1} << (v % 64);
+      }
+    }
+  }
+
+  void prepare_transitions() {
+    split_conjuncts(spec_.env_safety, env_conjuncts_);
+    split_conjuncts(spec_.sys_safety, sys_conjuncts_);
+    for (auto* list : {&env_conjuncts_, &sys_conjuncts_}) {
+      MoveSearch& moves = list == &env_conjuncts_ ? env_moves_ : sys_moves_;
+      for (const Conjunct& c : *list) {
+        for (VarId v : c.current) key_mask_[v / 64] |= Word{1} << (v % 64);
+        if (c.current.empty()) moves.add_static(compiler_.pieces(residual(c.formula, key_mask_.data())));
+      }
+    }
+    env_moves_.set_decision_slots(input_slots_);
+    sys_moves_.set_decision_slots(output_slots_);
+  }
+
+  // ---- states
+
+  StateId add_state(const Word* val) {
+    auto [id, fresh] = states_.find_or_add(val, g_.valuations);
+    if (fresh) {
+      if (id >= UINT32_MAX - 1)
+        throw_resource_error("the game has more than 2^32 states: " + counts());
+      if ((id & 4095) == 0) check_budget();
+    }
+    return id;
+  }
+
+  std::size_t estimated_bytes() const {
+    const std::size_t states = g_.valuations.size() / W_;
+    return g_.valuations.capacity() * sizeof(Word) + states_.bytes() + bundles_.bytes() +
+           bundle_keys_.capacity() * sizeof(Word) +
+           states * (4 /*state_bundle*/ + 4 /*pred_begin*/ + 4 /*bundle_state_ids*/) +
+           g_.successors.capacity() * (4 + 4 /*pred_choices*/) + g_.choice_edges.capacity() * 4 +
+           g_.choice_bundle.capacity() * 4 + g_.bundle_choices.capacity() * 8 + edge_labels_bytes();
+  }
+  std::size_t edge_labels_bytes() const {
+    std::size_t n = 0;
+    for (const auto& l : edge_labels_) n += l.capacity() * sizeof(Word);
+    return n;
+  }
+
+  std::string counts() const {
+    return std::to_string(g_.valuations.size() / W_) + " states, " + std::to_string(g_.choice_bundle.size()) +
+           " environment choices and " + std::to_string(g_.successors.size()) + " edges enumerated so far (" +
+           std::to_string(estimated_bytes() >> 20) + " MiB)";
+  }
+
+  void check_budget() {
+    if (estimated_bytes() > budget_)
+      throw_resource_error("the game graph would pass the memory budget of " + std::to_string(budget_ >> 20) +
+                           " MiB (--max-memory): " + counts());
+    if (progress_) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_report_ > std::chrono::milliseconds(250)) {
+        last_report_ = now;
+        progress_("enumerate", g_.state_bundle.size(), g_.valuations.size() / W_);
+      }
+    }
+  }
+
+  void enumerate_initial_states() {
+    detail::MoveSearch env_init(compiler_, V_), sys_init(compiler_, V_);
+    for (FormulaId f : spec_.env_init) env_init.add_static(compiler_.pieces(residual(f, nullptr)));
+    for (FormulaId f : spec_.sys_init) sys_init.add_static(compiler_.pieces(residual(f, nullptr)));
+    env_init.set_decision_slots(input_slots_);
+    sys_init.set_decision_slots(output_slots_);
+    g_.init_groups.push_back(0);
+    std::vector<Word> x(W_);
+    env_init.enumerate(nullptr, nullptr, [&](const Word* xv) {
+      std::copy(xv, xv + W_, x.begin());
+      sys_init.enumerate(input_mask_.data(), x.data(), [&](const Word* xy) {
+        g_.init_states.push_back(add_state(xy));
+        return true;
+      });
+      g_.init_groups.push_back(static_cast<std::uint32_t>(g_.init_states.size()));
+      return true;
+    });
+  }
+
+  // ---- transitions
+
+  void add_dynamic_conjuncts(MoveSearch& moves, const std::vector<Conjunct>& list, const Word* key) {
+    moves.reset_dynamic();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Conjunct& c = list[i];
+      if (c.current.empty()) continue;
+      if (c.has_trigger && (((key[c.trigger_var / 64] >> (c.trigger_var % 64)) & 1u) != c.trigger_value))
+        continue;
+      const FormulaId r = conjunct_residual(i + (&list == &sys_conjuncts_ ? env_conjuncts_.size() : 0), c, key);
+      if (r == FormulaStore::kTrue) continue;
+      moves.add_dynamic(compiler_.pieces(r));
+    }
+  }
+
+  BundleId make_bundle(const Word* key) {
+    const auto b = static_cast<BundleId>(g_.bundle_choices.size() - 1);
+    add_dynamic_conjuncts(env_moves_, env_conjuncts_, key);
+    add_dynamic_conjuncts(sys_moves_, sys_conjuncts_, key);
+    // Edge goals read the bundle's current values: compile their residuals once per bundle.
+    std::vector<const detail::Program*> edge_programs;
+    for (const EdgeGoal& eg : edge_goals_) edge_programs.push_back(&edge_program(residual(eg.formula, key)));
+
+    moves_.clear();
+    env_moves_.enumerate(nullptr, nullptr, [&](const Word* xv) {
+      moves_.insert(moves_.end(), xv, xv + W_);
+      return true;
+    });
+    for (std::size_t m = 0; m * W_ < moves_.size(); ++m) {
+      g_.choice_bundle.push_back(b);
+      const Word* xv = moves_.data() + m * W_;
+      sys_moves_.enumerate(input_mask_.data(), xv, [&](const Word* xy) {
+        const StateId t = add_state(xy);
+        const std::size_t e = g_.successors.size();
+        if (e >= UINT32_MAX) throw_resource_error("the game has more than 2^32 edges: " + counts());
+        g_.successors.push_back(t);
+        if ((e & 0xFFFFF) == 0xFFFFF) check_budget();
+        for (std::size_t k = 0; k < edge_goals_.size(); ++k) {
+          auto& bits = edge_labels_[k];
+          if (e / 64 >= bits.size()) bits.push_back(0);
+          if (edge_programs[k]->evaluate(xy)) bits[e / 64] |= Word{1} << (e % 64);
+        }
+        return true;
+      });
+      g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
+    }
+    g_.bundle_choices.push_back(static_cast<ChoiceId>(g_.choice_bundle.size()));
+    return b;
+  }
+
+  const detail::Program& edge_program(FormulaId r) {
+    auto it = programs_.find(r);
+    if (it == programs_.end()) it = programs_.emplace(r, detail::compile_program(residuals_, r)).first;
+    return it->second;
+  }
+
+  void explore() {
+    g_.bundle_choices.push_back(0);
+    g_.choice_edges.push_back(0);
+    std::vector<Word> key(W_);
+    for (StateId s = 0; std::size_t(s) * W_ < g_.valuations.size(); ++s) {
+      const Word* val = g_.valuations.data() + std::size_t(s) * W_;
+      for (std::size_t w = 0; w < W_; ++w) key[w] = val[w] & key_mask_[w];
+      auto [b, fresh] = bundles_.find_or_add(key.data(), bundle_keys_);
+      if (fresh) {
+        const BundleId made = make_bundle(key.data());
+        if (made != b) throw Error(ErrorKind::Internal, "bundle numbering out of step");
+      }
+      g_.state_bundle.push_back(b);
+      if ((s & 4095) == 0) check_budget();
+    }
+    check_budget();
+  }
+
+  // ---- goals
+
+  struct EdgeGoal {
+    FormulaId formula;
+    bool env;
+    std::size_t index;  // position in its liveness part
+  };
+
+  void finish_goals() {
+    const std::size_t n = g_.state_bundle.size();
+    for (int side = 0; side < 2; ++side) {
+      const auto& part = side == 0 ? spec_.env_liveness : spec_.sys_liveness;
+      auto& goals = side == 0 ? g_.env_goals : g_.sys_goals;
+      for (std::size_t i = 0; i < part.size(); ++i) {
+        Goal goal;
+        const FormulaId f = part[i];
+        const Support s = support(store_, f);
+        if (!s.current.empty() && !s.next.empty()) {
+          goal.kind = Goal::Kind::Edge;
+          goal.edges = Bitset(g_.successors.size());
+          const auto& bits = edge_labels_[edge_goal_index(side == 0, i)];
+          for (std::size_t w = 0; w < goal.edges.num_words() && w < bits.size(); ++w) goal.edges.word(w) = bits[w];
+        } else {
+          // One-step goals are state sets: unprimed ones read the state as
+          // current, primed ones as next; both are just the state's valuation.
+          goal.states = Bitset(n);
+          const detail::Program prog = detail::compile_program(residuals_, residual(f, nullptr));
+          for (StateId t = 0; t < n; ++t)
+            if (prog.evaluate(g_.valuations.data() + std::size_t(t) * W_)) goal.states.set(t);
+        }
+        goals.push_back(std::move(goal));
+      }
+      if (goals.empty()) {
+        Goal all;
+        all.states = Bitset(n, true);
+        goals.push_back(std::move(all));
+      }
+    }
+  }
+
+  std::size_t edge_goal_index(bool env, std::size_t index) const {
+    for (std::size_t k = 0; k < edge_goals_.size(); ++k)
+      if (edge_goals_[k].env == env && edge_goals_[k].index == index) return k;
+    throw Error(ErrorKind::Internal, "edge goal not registered");
+  }
+
+  void register_edge_goals() {
+    for (int side = 0; side < 2; ++side) {
+      const auto& part = side == 0 ? spec_.env_liveness : spec_.sys_liveness;
+      for (std::size_t i = 0; i < part.size(); ++i) {
+        const Support s = support(store_, part[i]);
+        if (!s.current.empty() && !s.next.empty()) edge_goals_.push_back({part[i], side == 0, i});
+      }
+    }
+    edge_labels_.resize(edge_goals_.size());
+  }
+
+  // ---- indexes
+
+  void build_indexes() {
+    const std::size_t n = g_.state_bundle.size();
+    const std::size_t nb = g_.num_bundles();
+    // bundle → states, by counting sort.
+    g_.bundle_states.assign(nb + 1, 0);
+    for (BundleId b : g_.state_bundle) ++g_.bundle_states[b + 1];
+    for (std::size_t b = 0; b < nb; ++b) g_.bundle_states[b + 1] += g_.bundle_states[b];
+    g_.bundle_state_ids.resize(n);
+    {
+      std::vector<std::uint32_t> fill(g_.bundle_states.begin(), g_.bundle_states.end() - 1);
+      for (StateId s = 0; s < n; ++s) g_.bundle_state_ids[fill[g_.state_bundle[s]]++] = s;
+    }
+    // state → predecessor choices, by counting sort.
+    g_.pred_begin.assign(n + 1, 0);
+    for (StateId t : g_.successors) ++g_.pred_begin[t + 1];
+    for (std::size_t s = 0; s < n; ++s) g_.pred_begin[s + 1] += g_.pred_begin[s];
+    g_.pred_choices.resize(g_.successors.size());
+    std::vector<std::uint32_t> fill(g_.pred_begin.begin(), g_.pred_begin.end() - 1);
+    for (ChoiceId c = 0; c < g_.num_choices(); ++c)
+      for (EdgeId e = g_.choice_edges[c]; e < g_.choice_edges[c + 1]; ++e) g_.pred_choices[fill[g_.successors[e]]++] = c;
+  }
+
+ private:
+
+  const Spec& spec_;
+  const FormulaStore& store_;
+  const std::size_t V_, W_;
+  const std::size_t budget_;
+  ProgressFn progress_;
+  std::chrono::steady_clock::time_point last_report_;
+
+  FormulaStore residuals_;
+  detail::PieceCompiler compiler_;
+  MoveSearch env_moves_, sys_moves_;
+  std::vector<Conjunct> env_conjuncts_, sys_conjuncts_;
+  std::vector<VarId> input_slots_, output_slots_;
+  std::vector<Word> input_mask_, key_mask_;
+
+  std::vector<std::uint32_t> memo_stamp_;
+  std::vector<FormulaId> memo_value_;
+  std::uint32_t epoch_ = 0;
+  struct MemoEntry {
+    std::size_t index;
+    std::uint64_t bits;
+    FormulaId residual;
+  };
+  std::unordered_map<std::uint64_t, std::vector<MemoEntry>> residual_memo_;
+  std::unordered_map<FormulaId, detail::Program> programs_;
+
+  std::vector<EdgeGoal> edge_goals_;
+  std::vector<std::vector<Word>> edge_labels_;
+
+  GameGraph g_;
+  KeyIndex states_, bundles_;
+  std::vector<Word> bundle_keys_;
+  std::vector<Word> moves_;
+};
+
+}  // namespace
+
+GameGraph build_game(const Spec& spec, const BuildOptions& options, BuildStats* stats) {
+  Enumerator e(spec, options);
+  return e.run(stats);
+}
+
 }  // namespace gr1x

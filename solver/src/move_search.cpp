@@ -1,0 +1,486 @@
+#include "move_search.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <unordered_map>
+
+#include "gr1x/error.hpp"
+
+namespace gr1x::detail {
+
+namespace {
+
+inline bool bit(const Word* w, std::uint32_t i) { return (w[i / 64] >> (i % 64)) & 1u; }
+inline void set_bit(Word* w, std::uint32_t i) { w[i / 64] |= Word{1} << (i % 64); }
+
+// Truth tables are used for residuals without a small CNF up to this support.
+constexpr std::size_t kTruthTableSlots = 10;
+// Distribution (Or over And) is abandoned past this many clauses: `a -> (¬b ∧ ¬c …)`
+// over a one-hot group of a few thousand members must still become binary clauses.
+constexpr std::size_t kCnfClauseLimit = 4096;
+
+}  // namespace
+
+// ---------------------------------------------------------------- Program
+
+Program compile_program(const FormulaStore& store, FormulaId root) {
+  Program p;
+  std::unordered_map<FormulaId, std::uint32_t> at;
+  std::vector<std::pair<FormulaId, bool>> stack{{root, false}};
+  while (!stack.empty()) {
+    auto [f, expanded] = stack.back();
+    if (at.count(f)) { stack.pop_back(); continue; }
+    const auto& n = store.node(f);
+    auto kids = store.children(f);
+    if (!expanded && !kids.empty()) {
+      stack.back().second = true;
+      for (FormulaId k : kids) if (!at.count(k)) stack.push_back({k, false});
+      continue;
+    }
+    stack.pop_back();
+    Program::Instr ins{n.op, 0, static_cast<std::uint32_t>(kids.size())};
+    if (n.op == Op::Var) ins.arg = n.var;
+    if (!kids.empty()) {
+      ins.arg = static_cast<std::uint32_t>(p.kids.size());
+      for (FormulaId k : kids) p.kids.push_back(at.at(k));
+    }
+    at.emplace(f, static_cast<std::uint32_t>(p.code.size()));
+    p.code.push_back(ins);
+  }
+  return p;
+}
+
+bool Program::evaluate(const Word* slots) const {
+  thread_local std::vector<std::uint8_t> v;
+  v.resize(code.size());
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    const Instr& in = code[i];
+    const std::uint32_t* k = kids.data() + (in.arity ? in.arg : 0);
+    std::uint8_t r = 0;
+    switch (in.op) {
+      case Op::False: r = 0; break;
+      case Op::True: r = 1; break;
+      case Op::Var: r = bit(slots, in.arg); break;
+      case Op::Not: r = !v[k[0]]; break;
+      case Op::And: r = 1; for (std::uint32_t j = 0; j < in.arity && r; ++j) r = v[k[j]]; break;
+      case Op::Or: r = 0; for (std::uint32_t j = 0; j < in.arity && !r; ++j) r = v[k[j]]; break;
+      case Op::Xor: r = 0; for (std::uint32_t j = 0; j < in.arity; ++j) r ^= v[k[j]]; break;
+    }
+    v[i] = r;
+  }
+  return v.back() != 0;
+}
+
+std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
+  thread_local std::vector<std::uint8_t> v;
+  v.resize(code.size());
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    const Instr& in = code[i];
+    const std::uint32_t* k = kids.data() + (in.arity ? in.arg : 0);
+    std::uint8_t r = 0;
+    switch (in.op) {
+      case Op::False: r = 0; break;
+      case Op::True: r = 1; break;
+      case Op::Var: r = bit(assigned, in.arg) ? bit(value, in.arg) : 2; break;
+      case Op::Not: r = v[k[0]] == 2 ? 2 : !v[k[0]]; break;
+      case Op::And:
+        r = 1;
+        for (std::uint32_t j = 0; j < in.arity; ++j) {
+          if (v[k[j]] == 0) { r = 0; break; }
+          if (v[k[j]] == 2) r = 2;
+        }
+        break;
+      case Op::Or:
+        r = 0;
+        for (std::uint32_t j = 0; j < in.arity; ++j) {
+          if (v[k[j]] == 1) { r = 1; break; }
+          if (v[k[j]] == 2) r = 2;
+        }
+        break;
+      case Op::Xor:
+        r = 0;
+        for (std::uint32_t j = 0; j < in.arity; ++j) {
+          if (v[k[j]] == 2) { r = 2; break; }
+          r ^= v[k[j]];
+        }
+        break;
+    }
+    v[i] = r;
+  }
+  return v.back();
+}
+
+// ---------------------------------------------------------- PieceCompiler
+
+PieceCompiler::PieceCompiler(FormulaStore& store, std::size_t num_slots)
+    : store_(store), num_slots_(num_slots), words_(std::max<std::size_t>(1, (num_slots + 63) / 64)) {}
+
+bool PieceCompiler::to_cnf(FormulaId f, bool negated, std::vector<std::vector<std::uint32_t>>& out,
+                           std::size_t limit) {
+  const auto& n = store_.node(f);
+  auto kids = store_.children(f);
+  const bool conjunctive = (n.op == Op::And) != negated;
+  switch (n.op) {
+    case Op::True:
+    case Op::False:
+      if ((n.op == Op::False) != negated) out.emplace_back();  // the empty clause
+      return true;
+    case Op::Var:
+      out.push_back({n.var * 2 + (negated ? 1u : 0u)});
+      return true;
+    case Op::Not:
+      return to_cnf(kids[0], !negated, out, limit);
+    case Op::Xor:
+      return false;
+    case Op::And:
+    case Op::Or:
+      break;
+  }
+  if (conjunctive) {
+    for (FormulaId k : kids) {
+      if (!to_cnf(k, negated, out, limit)) return false;
+      if (out.size() > limit) return false;
+    }
+    return true;
+  }
+  // Disjunction: the cross product of the children's clause sets.
+  std::vector<std::vector<std::uint32_t>> acc{{}};
+  for (FormulaId k : kids) {
+    std::vector<std::vector<std::uint32_t>> child;
+    if (!to_cnf(k, negated, child, limit)) return false;
+    std::vector<std::vector<std::uint32_t>> next;
+    for (const auto& a : acc)
+      for (const auto& c : child) {
+        auto m = a;
+        m.insert(m.end(), c.begin(), c.end());
+        next.push_back(std::move(m));
+        if (next.size() > limit) return false;
+      }
+    acc = std::move(next);
+  }
+  out.insert(out.end(), acc.begin(), acc.end());
+  return out.size() <= limit;
+}
+
+void PieceCompiler::add_clause(Pieces& p, std::vector<std::uint32_t> lits) {
+  std::sort(lits.begin(), lits.end());
+  lits.erase(std::unique(lits.begin(), lits.end()), lits.end());
+  for (std::size_t i = 0; i + 1 < lits.size(); ++i)
+    if ((lits[i] ^ 1u) == lits[i + 1]) return;  // l ∨ ¬l
+  if (lits.empty()) { p.unsatisfiable = true; return; }
+  if (lits.size() == 1) {
+    const std::uint32_t slot = lits[0] / 2;
+    const bool neg = lits[0] & 1u;
+    if (bit(neg ? p.unit_pos.data() : p.unit_neg.data(), slot)) p.unsatisfiable = true;
+    set_bit(neg ? p.unit_neg.data() : p.unit_pos.data(), slot);
+    return;
+  }
+  if (lits.size() == 2) { p.binary.emplace_back(lits[0], lits[1]); return; }
+  const std::size_t at = p.clause_masks.size();
+  p.clause_masks.resize(at + 2 * words_, 0);
+  for (std::uint32_t l : lits) set_bit(p.clause_masks.data() + at + ((l & 1u) ? words_ : 0), l / 2);
+}
+
+const Pieces& PieceCompiler::pieces(FormulaId residual) {
+  if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
+  if (index_[residual] >= 0) return pieces_[index_[residual]];
+  Pieces p;
+  p.unit_pos.assign(words_, 0);
+  p.unit_neg.assign(words_, 0);
+  std::vector<FormulaId> todo{residual};
+  while (!todo.empty() && !p.unsatisfiable) {
+    FormulaId f = todo.back();
+    todo.pop_back();
+    const auto& n = store_.node(f);
+    if (n.op == Op::True) continue;
+    if (n.op == Op::False) { p.unsatisfiable = true; break; }
+    if (n.op == Op::And) {  // conjuncts compile independently
+      for (FormulaId k : store_.children(f)) todo.push_back(k);
+      continue;
+    }
+    if (n.op == Op::Not && store_.node(store_.children(f)[0]).op == Op::Or) {
+      for (FormulaId k : store_.children(store_.children(f)[0])) todo.push_back(store_.negate(k));
+      continue;
+    }
+    std::vector<std::vector<std::uint32_t>> cnf;
+    if (to_cnf(f, false, cnf, kCnfClauseLimit)) {
+      for (auto& c : cnf) add_clause(p, std::move(c));
+      continue;
+    }
+    const Support sup = support(store_, f);
+    if (sup.current.size() <= kTruthTableSlots) {
+      // One blocking clause per falsifying assignment of the support.
+      const Program prog = compile_program(store_, f);
+      std::vector<Word> slots(words_, 0);
+      const std::size_t k = sup.current.size();
+      for (std::uint64_t a = 0; a < (std::uint64_t{1} << k); ++a) {
+        std::fill(slots.begin(), slots.end(), 0);
+        for (std::size_t i = 0; i < k; ++i)
+          if ((a >> i) & 1u) set_bit(slots.data(), sup.current[i]);
+        if (prog.evaluate(slots.data())) continue;
+        std::vector<std::uint32_t> clause;
+        for (std::size_t i = 0; i < k; ++i) clause.push_back(sup.current[i] * 2 + (((a >> i) & 1u) ? 1u : 0u));
+        add_clause(p, std::move(clause));
+      }
+      continue;
+    }
+    p.generals.push_back(static_cast<std::uint32_t>(generals_.size()));
+    generals_.push_back(compile_program(store_, f));
+  }
+  if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
+  index_[residual] = static_cast<std::int32_t>(pieces_.size());
+  pieces_.push_back(std::move(p));
+  return pieces_.back();
+}
+
+// ------------------------------------------------------------- MoveSearch
+
+MoveSearch::MoveSearch(PieceCompiler& compiler, std::size_t num_slots)
+    : compiler_(compiler), slots_(num_slots), words_(compiler.words()) {
+  imp_pos_.assign(2 * slots_ * words_, 0);
+  imp_neg_.assign(2 * slots_ * words_, 0);
+  has_imp_.assign((2 * slots_ + 63) / 64 + 1, 0);
+  imp_vars_.assign(words_, 0);
+  static_unit_pos_.assign(words_, 0);
+  static_unit_neg_.assign(words_, 0);
+  decision_.assign(words_, 0);
+  reset_dynamic();
+}
+
+void MoveSearch::add_static(const Pieces& p) {
+  if (p.unsatisfiable) static_unsat_ = true;
+  for (std::size_t w = 0; w < words_; ++w) {
+    static_unit_pos_[w] |= p.unit_pos[w];
+    static_unit_neg_[w] |= p.unit_neg[w];
+    if (static_unit_pos_[w] & static_unit_neg_[w]) static_unsat_ = true;
+  }
+  for (auto [a, b] : p.binary) {
+    // a ∨ b: when a is false b must hold, and vice versa.
+    for (auto [from, to] : {std::pair{a ^ 1u, b}, std::pair{b ^ 1u, a}}) {
+      Word* target = ((to & 1u) ? imp_neg_ : imp_pos_).data() + from * words_;
+      set_bit(target, to / 2);
+      set_bit(has_imp_.data(), from);
+    }
+    set_bit(imp_vars_.data(), a / 2);
+    set_bit(imp_vars_.data(), b / 2);
+  }
+  static_clauses_.insert(static_clauses_.end(), p.clause_masks.begin(), p.clause_masks.end());
+  static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
+}
+
+void MoveSearch::reset_dynamic() {
+  unit_pos_.assign(words_, 0);
+  unit_neg_.assign(words_, 0);
+  clauses_.clear();
+  generals_.clear();
+  general_support_.assign(words_, 0);
+  for (std::uint32_t g : static_generals_)
+    for (const auto& in : compiler_.general(g).code)
+      if (in.op == Op::Var) set_bit(general_support_.data(), in.arg);
+  dynamic_unsat_ = false;
+}
+
+void MoveSearch::add_dynamic(const Pieces& p) {
+  if (p.unsatisfiable) dynamic_unsat_ = true;
+  for (std::size_t w = 0; w < words_; ++w) {
+    unit_pos_[w] |= p.unit_pos[w];
+    unit_neg_[w] |= p.unit_neg[w];
+    if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
+  }
+  for (auto [a, b] : p.binary) {
+    const std::size_t at = clauses_.size();
+    clauses_.resize(at + 2 * words_, 0);
+    set_bit(clauses_.data() + at + ((a & 1u) ? words_ : 0), a / 2);
+    set_bit(clauses_.data() + at + ((b & 1u) ? words_ : 0), b / 2);
+  }
+  clauses_.insert(clauses_.end(), p.clause_masks.begin(), p.clause_masks.end());
+  for (std::uint32_t g : p.generals) {
+    generals_.push_back(g);
+    for (const auto& in : compiler_.general(g).code)
+      if (in.op == Op::Var) set_bit(general_support_.data(), in.arg);
+  }
+}
+
+void MoveSearch::set_decision_slots(std::span<const std::uint32_t> slots) {
+  std::fill(decision_.begin(), decision_.end(), 0);
+  for (std::uint32_t s : slots) set_bit(decision_.data(), s);
+}
+
+bool MoveSearch::assign(Word* assigned, Word* value, std::uint32_t lit,
+                        std::vector<std::uint32_t>& queue) const {
+  const std::uint32_t slot = lit / 2;
+  const bool v = !(lit & 1u);
+  if (bit(assigned, slot)) return bit(value, slot) == v;
+  set_bit(assigned, slot);
+  if (v) set_bit(value, slot);
+  if (bit(has_imp_.data(), lit)) queue.push_back(lit);
+  return true;
+}
+
+bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const {
+  const std::size_t W = words_;
+  for (;;) {
+    while (!queue.empty()) {
+      const std::uint32_t lit = queue.back();
+      queue.pop_back();
+      const Word* ft = imp_pos_.data() + lit * W;
+      const Word* ff = imp_neg_.data() + lit * W;
+      for (std::size_t w = 0; w < W; ++w) {
+        if ((ft[w] & assigned[w] & ~value[w]) | (ff[w] & assigned[w] & value[w])) {
+          queue.clear();
+          return false;
+        }
+        const Word nt = ft[w] & ~assigned[w], nf = ff[w] & ~assigned[w];
+        if (!(nt | nf)) continue;
+        assigned[w] |= nt | nf;
+        value[w] |= nt;
+        for (Word m = nt; m; m &= m - 1) {
+          const auto l = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2);
+          if (bit(has_imp_.data(), l)) queue.push_back(l);
+        }
+        for (Word m = nf; m; m &= m - 1) {
+          const auto l = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + 1);
+          if (bit(has_imp_.data(), l)) queue.push_back(l);
+        }
+      }
+    }
+    bool forced = false;
+    for (const std::vector<Word>* list : {&static_clauses_, &clauses_}) {
+      for (std::size_t at = 0; at < list->size(); at += 2 * W) {
+        const Word* pos = list->data() + at;
+        const Word* neg = pos + W;
+        bool satisfied = false;
+        int unassigned = 0;
+        std::uint32_t last = 0;
+        for (std::size_t w = 0; w < W && !satisfied; ++w) {
+          if ((pos[w] & assigned[w] & value[w]) | (neg[w] & assigned[w] & ~value[w])) satisfied = true;
+          const Word up = pos[w] & ~assigned[w], un = neg[w] & ~assigned[w];
+          if (up | un) {
+            unassigned += std::popcount(up) + std::popcount(un);
+            last = up ? static_cast<std::uint32_t>((w * 64 + std::countr_zero(up)) * 2)
+                      : static_cast<std::uint32_t>((w * 64 + std::countr_zero(un)) * 2 + 1);
+          }
+        }
+        if (satisfied) continue;
+        if (unassigned == 0) { queue.clear(); return false; }
+        if (unassigned == 1) {
+          assign(assigned, value, last, queue);
+          forced = true;
+        }
+      }
+    }
+    if (forced) continue;
+    for (const std::vector<std::uint32_t>* list : {&static_generals_, &generals_})
+      for (std::uint32_t g : *list)
+        if (compiler_.general(g).evaluate3(assigned, value) == 0) return false;
+    return true;
+  }
+}
+
+bool MoveSearch::emit(const Word* assigned, const Word* value) {
+  std::vector<std::uint32_t> free_slots;
+  for (std::size_t w = 0; w < words_; ++w)
+    for (Word m = decision_[w] & ~assigned[w]; m; m &= m - 1)
+      free_slots.push_back(static_cast<std::uint32_t>(w * 64 + std::countr_zero(m)));
+  if (free_slots.size() > 40)
+    throw_resource_error("a move leaves " + std::to_string(free_slots.size()) +
+                         " variables unconstrained: more than 2^40 successors from one state");
+  scratch_.assign(value, value + words_);
+  const std::uint64_t combos = std::uint64_t{1} << free_slots.size();
+  for (std::uint64_t m = 0; m < combos; ++m) {
+    for (std::size_t i = 0; i < free_slots.size(); ++i) {
+      const std::uint32_t s = free_slots[i];
+      const Word b = Word{1} << (s % 64);
+      if ((m >> i) & 1u) scratch_[s / 64] |= b; else scratch_[s / 64] &= ~b;
+    }
+    if (!(*on_solution_)(scratch_.data())) return false;
+  }
+  return true;
+}
+
+bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
+  ++nodes_;
+  if (!propagate(assigned, value, queue_)) return true;
+  const std::size_t W = words_;
+  // Branch on the shortest open clause: propagation then settles the rest.
+  std::uint32_t branch = UINT32_MAX;
+  int best = INT32_MAX;
+  for (const std::vector<Word>* list : {&static_clauses_, &clauses_}) {
+    for (std::size_t at = 0; at < list->size() && best > 2; at += 2 * W) {
+      const Word* pos = list->data() + at;
+      const Word* neg = pos + W;
+      bool satisfied = false;
+      int unassigned = 0;
+      std::uint32_t first = UINT32_MAX;
+      for (std::size_t w = 0; w < W && !satisfied; ++w) {
+        if ((pos[w] & assigned[w] & value[w]) | (neg[w] & assigned[w] & ~value[w])) satisfied = true;
+        const Word up = pos[w] & ~assigned[w], un = neg[w] & ~assigned[w];
+        unassigned += std::popcount(up) + std::popcount(un);
+        if (first == UINT32_MAX && (up | un))
+          first = up ? static_cast<std::uint32_t>((w * 64 + std::countr_zero(up)) * 2)
+                     : static_cast<std::uint32_t>((w * 64 + std::countr_zero(un)) * 2 + 1);
+      }
+      if (!satisfied && unassigned < best) { best = unassigned; branch = first; }
+    }
+  }
+  if (branch == UINT32_MAX) {
+    // Open general constraints next, then slots bound by implications.
+    bool open_general = false;
+    for (const std::vector<std::uint32_t>* list : {&static_generals_, &generals_})
+      for (std::uint32_t g : *list)
+        if (!open_general && compiler_.general(g).evaluate3(assigned, value) == 2) open_general = true;
+    for (std::size_t w = 0; w < W && branch == UINT32_MAX; ++w) {
+      Word m = imp_vars_[w] & ~assigned[w];
+      if (open_general) m |= general_support_[w] & ~assigned[w];
+      if (m) branch = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2);
+    }
+  }
+  if (branch == UINT32_MAX) return emit(assigned, value);
+
+  // Frames never move: enumerate() sized the stack for the deepest branch.
+  Word* a = stack_.data() + (depth + 1) * 2 * W;
+  Word* v = a + W;
+  for (std::uint32_t lit : {branch, branch ^ 1u}) {
+    std::copy(assigned, assigned + W, a);
+    std::copy(value, value + W, v);
+    assign(a, v, lit, queue_);
+    if (!search(a, v, depth + 1)) return false;
+  }
+  return true;
+}
+
+bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value,
+                           const std::function<bool(const Word*)>& on_solution) {
+  if (static_unsat_ || dynamic_unsat_) return true;
+  const std::size_t W = words_;
+  on_solution_ = &on_solution;
+  // Each branch assigns a new slot, so the depth is at most slots_ + 1.
+  stack_.assign((slots_ + 2) * 2 * W, 0);
+  Word* assigned = stack_.data();
+  Word* value = assigned + W;
+  queue_.clear();
+  for (std::size_t w = 0; w < W; ++w) {
+    assigned[w] = fixed_mask ? fixed_mask[w] : 0;
+    value[w] = fixed_mask ? (fixed_value[w] & fixed_mask[w]) : 0;
+  }
+  // Implications of the fixed values.
+  for (std::size_t w = 0; w < W; ++w)
+    for (Word m = assigned[w]; m; m &= m - 1) {
+      const auto s = static_cast<std::uint32_t>(w * 64 + std::countr_zero(m));
+      const std::uint32_t lit = s * 2 + (bit(value, s) ? 0u : 1u);
+      if (bit(has_imp_.data(), lit)) queue_.push_back(lit);
+    }
+  for (const auto* pair : {&static_unit_pos_, &unit_pos_})
+    for (std::size_t w = 0; w < W; ++w)
+      for (Word m = (*pair)[w]; m; m &= m - 1)
+        if (!assign(assigned, value, static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2), queue_))
+          return true;
+  for (const auto* pair : {&static_unit_neg_, &unit_neg_})
+    for (std::size_t w = 0; w < W; ++w)
+      for (Word m = (*pair)[w]; m; m &= m - 1)
+        if (!assign(assigned, value, static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + 1), queue_))
+          return true;
+  return search(assigned, value, 0);
+}
+
+}  // namespace gr1x::detail

@@ -1,0 +1,122 @@
+// Internal: enumerating the moves of one step (x' for ρe, y' for ρs, initial
+// valuations for θe/θs) without trying all 2^k assignments.
+//
+// Formulas are first partially evaluated on the known current-state values
+// (residuals live in their own hash-consed store, over "slots": slot v is the
+// next value of variable v). Each residual is compiled once into pieces:
+// unit literals, binary clauses (kept as per-literal implication masks when
+// they hold for every bundle), longer clauses as bit masks, and — for what
+// has no small CNF — general formulas checked by three-valued evaluation.
+// A DPLL-style search with word-parallel propagation then enumerates exactly
+// the solutions: a one-hot group costs one propagation per real successor.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "gr1x/spec.hpp"
+
+namespace gr1x::detail {
+
+using Word = std::uint64_t;
+
+// A formula compiled into a flat post-order program over slots.
+struct Program {
+  struct Instr {
+    Op op;
+    std::uint32_t arg;    // Var: slot; And/Or/Xor/Not: index of first child in `kids`
+    std::uint32_t arity;
+  };
+  std::vector<Instr> code;
+  std::vector<std::uint32_t> kids;  // child instruction indices
+  bool evaluate(const Word* slots) const;
+  // Three-valued: 0 false, 1 true, 2 unknown.
+  std::uint8_t evaluate3(const Word* assigned, const Word* value) const;
+};
+Program compile_program(const FormulaStore& store, FormulaId f);
+
+// The compiled form of one residual formula.
+struct Pieces {
+  bool unsatisfiable = false;
+  std::vector<Word> unit_pos, unit_neg;           // W words each
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;  // literal codes (slot*2 + negated)
+  std::vector<Word> clause_masks;                 // per clause: pos[W], neg[W]
+  std::vector<std::uint32_t> generals;            // indices into the compiler's programs
+};
+
+// Compiles residual formulas (over slots, in `store`) to Pieces, memoised by id.
+class PieceCompiler {
+ public:
+  PieceCompiler(FormulaStore& store, std::size_t num_slots);
+  const Pieces& pieces(FormulaId residual);
+  const Program& general(std::uint32_t i) const { return generals_[i]; }
+  std::size_t words() const { return words_; }
+
+ private:
+  bool to_cnf(FormulaId f, bool negated, std::vector<std::vector<std::uint32_t>>& out, std::size_t limit);
+  void add_clause(Pieces& p, std::vector<std::uint32_t> lits);
+
+  FormulaStore& store_;
+  std::size_t num_slots_, words_;
+  std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
+  std::vector<Pieces> pieces_;
+  std::vector<Program> generals_;
+};
+
+// A conjunction of pieces to enumerate the solutions of. Static pieces (those
+// that do not depend on the current state) are added once with
+// add_static(); per-bundle pieces with add_dynamic() after reset_dynamic().
+class MoveSearch {
+ public:
+  MoveSearch(PieceCompiler& compiler, std::size_t num_slots);
+
+  void add_static(const Pieces& p);
+  void reset_dynamic();
+  void add_dynamic(const Pieces& p);
+  void set_decision_slots(std::span<const std::uint32_t> slots);
+
+  // Enumerates every assignment of the decision slots that, together with the
+  // fixed slot values (`fixed_mask` / `fixed_value`, e.g. x' for the system's
+  // search), satisfies every piece. Calls on_solution(values) with all slots
+  // (undecided non-decision slots are 0). Returns false if a callback asked to
+  // stop by returning false.
+  bool enumerate(const Word* fixed_mask, const Word* fixed_value,
+                 const std::function<bool(const Word*)>& on_solution);
+
+  std::uint64_t search_nodes() const { return nodes_; }
+
+ private:
+  struct Frame;
+  bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const;
+  bool assign(Word* assigned, Word* value, std::uint32_t lit, std::vector<std::uint32_t>& queue) const;
+  bool search(Word* assigned, Word* value, std::size_t depth);
+  bool emit(const Word* assigned, const Word* value);
+
+  PieceCompiler& compiler_;
+  std::size_t slots_, words_;
+  // Static implications: literal → forced positive / negative slot masks.
+  std::vector<Word> imp_pos_, imp_neg_;  // (2*slots) × W
+  std::vector<Word> has_imp_;            // per literal code: bit set when it has implications
+  std::vector<Word> imp_vars_;           // slots that occur in an implication
+  std::vector<Word> static_unit_pos_, static_unit_neg_;
+  std::vector<Word> static_clauses_;
+  std::vector<std::uint32_t> static_generals_;
+  bool static_unsat_ = false;
+  // Dynamic part.
+  std::vector<Word> unit_pos_, unit_neg_;
+  std::vector<Word> clauses_;
+  std::vector<std::uint32_t> generals_;
+  std::vector<Word> general_support_;  // union of slots the generals read
+  bool dynamic_unsat_ = false;
+
+  std::vector<Word> decision_;
+  std::vector<Word> stack_;  // per-depth copies of assigned/value
+  std::vector<std::uint32_t> queue_;
+  const std::function<bool(const Word*)>* on_solution_ = nullptr;
+  std::vector<Word> scratch_;
+  std::uint64_t nodes_ = 0;
+};
+
+}  // namespace gr1x::detail

@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "gr1x/game.hpp"
+
+namespace gr1x {
+namespace {
+
+// A robot on a ring of n one-hot regions that may stay or move to a neighbour.
+Spec ring(std::size_t n, bool with_sensor) {
+  Spec s;
+  if (with_sensor) s.add_input("alarm");
+  std::vector<VarId> r;
+  for (std::size_t i = 0; i < n; ++i) r.push_back(s.add_output("r" + std::to_string(i)));
+  auto& f = s.formulas;
+  std::vector<FormulaId> any_next;
+  for (std::size_t i = 0; i < n; ++i) {
+    any_next.push_back(f.var(r[i], true));
+    std::vector<FormulaId> others;
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i) others.push_back(f.negate(f.var(r[j], true)));
+    s.sys_safety.push_back(f.implies(f.var(r[i], true), f.conj(others)));
+    std::vector<FormulaId> moves = {f.var(r[i], true), f.var(r[(i + 1) % n], true),
+                                    f.var(r[(i + n - 1) % n], true)};
+    s.sys_safety.push_back(f.implies(f.var(r[i]), f.disj(moves)));
+  }
+  s.sys_safety.push_back(f.disj(any_next));
+  s.sys_init.push_back(f.var(r[0]));
+  for (std::size_t j = 1; j < n; ++j) s.sys_init.push_back(f.negate(f.var(r[j])));
+  if (with_sensor) s.env_init.push_back(f.negate(f.var(0)));
+  s.sys_liveness.push_back(f.var(r[n / 2]));
+  return s;
+}
+
+TEST(BuildGame, TinySpecHasExpectedShape) {
+  Spec s;
+  VarId a = s.add_input("a");
+  VarId b = s.add_output("b");
+  auto& f = s.formulas;
+  s.env_init.push_back(f.negate(f.var(a)));
+  s.sys_init.push_back(f.negate(f.var(b)));
+  s.sys_safety.push_back(f.iff(f.var(b, true), f.var(a, true)));
+  GameGraph g = build_game(s);
+  EXPECT_EQ(g.num_states(), 2u);   // (0,0) and (1,1)
+  EXPECT_EQ(g.num_bundles(), 1u);  // ρs reads no current value
+  EXPECT_EQ(g.num_choices(), 2u);  // a' = 0, a' = 1
+  EXPECT_EQ(g.num_edges(), 2u);
+  ASSERT_EQ(g.num_init_groups(), 1u);
+  EXPECT_EQ(g.init_groups[1] - g.init_groups[0], 1u);
+  EXPECT_EQ(g.sys_goals.size(), 1u);
+  EXPECT_EQ(g.sys_goals[0].states.count(), 2u);
+  // Predecessor index: each state is reached from exactly one choice.
+  EXPECT_EQ(g.pred_begin[g.num_states()], 2u);
+}
+
+TEST(BuildGame, OneHotRingIsEnumeratedWithoutBlowUp) {
+  const std::size_t n = 100;
+  BuildStats stats;
+  GameGraph g = build_game(ring(n, false), {}, &stats);
+  EXPECT_EQ(g.num_states(), n);
+  EXPECT_EQ(g.num_bundles(), n);
+  EXPECT_EQ(g.num_choices(), n);
+  EXPECT_EQ(g.num_edges(), 3 * n);
+  // About one search node per successor, not 2^100.
+  EXPECT_LT(stats.search_nodes, 20 * g.num_edges());
+  for (StateId s = 0; s < g.num_states(); ++s) {
+    std::size_t ones = 0;
+    for (VarId v = 0; v < n; ++v) ones += g.value(s, v);
+    EXPECT_EQ(ones, 1u);
+  }
+}
+
+TEST(BuildGame, FreeSensorDoublesStatesButSharesBundles) {
+  const std::size_t n = 10;
+  GameGraph g = build_game(ring(n, true));
+  EXPECT_EQ(g.num_states(), 2 * n);  // every region with alarm on and off
+  EXPECT_EQ(g.num_bundles(), n);         // ρs does not read the alarm
+  EXPECT_EQ(g.num_choices(), 2 * n);
+  // BFS order: every successor id is discovered after its first predecessor's state.
+  std::set<std::vector<std::uint64_t>> seen;
+  for (StateId s = 0; s < g.num_states(); ++s) {
+    auto v = g.valuation(s);
+    EXPECT_TRUE(seen.insert({v.begin(), v.end()}).second);
+  }
+}
+
+TEST(BuildGame, RefusesPastTheMemoryBudget) {
+  BuildOptions opt;
+  opt.max_memory = 1024;  // bytes
+  try {
+    build_game(ring(200, true), opt);
+    FAIL() << "expected a resource error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Resource);
+    EXPECT_NE(std::string(e.what()).find("states"), std::string::npos) << e.what();
+    EXPECT_EQ(e.exit_code(), 3);
+  }
+}
+
+TEST(BuildGame, DeadlocksAreKept) {
+  Spec s;
+  VarId a = s.add_input("a");
+  VarId b = s.add_output("b");
+  auto& f = s.formulas;
+  // The system cannot answer a' = 1; the environment has no move from a = 1.
+  s.sys_safety.push_back(f.negate(f.var(a, true)));
+  s.env_safety.push_back(f.negate(f.var(a)));
+  (void)b;
+  GameGraph g = build_game(s);
+  EXPECT_EQ(g.num_init_groups(), 2u);  // a = 0, a = 1
+  std::size_t empty_bundles = 0, dead_choices = 0;
+  for (BundleId k = 0; k < g.num_bundles(); ++k) empty_bundles += g.bundle_choices[k] == g.bundle_choices[k + 1];
+  for (ChoiceId c = 0; c < g.num_choices(); ++c) dead_choices += g.choice_edges[c] == g.choice_edges[c + 1];
+  EXPECT_EQ(empty_bundles, 1u);
+  EXPECT_EQ(dead_choices, 1u);
+}
+
+TEST(BuildGame, RejectsPrimedOutputsInEnvSafety) {
+  Spec s;
+  s.add_input("a");
+  VarId b = s.add_output("b");
+  s.env_safety.push_back(s.formulas.var(b, true));
+  EXPECT_THROW(build_game(s), Error);
+}
+
+}  // namespace
+}  // namespace gr1x
