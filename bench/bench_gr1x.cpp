@@ -1,0 +1,335 @@
+// gr1x_bench — the Google Benchmark suite, on the grid mailbot family
+// (grid_spec.hpp), through the public API users call: make a Spec,
+// build_game(), make_engine(name)->solve(), decide().
+//
+// Families (benchmark names are parsed by plot.py; keep the shape):
+//   enumerate/<enc>/N:<n>/M:<m>                     build_game() alone
+//   solve/<engine>/threads:<t>/<enc>/N:<n>/M:<m>     one engine's solve() on a prebuilt game
+//   end_to_end/<engine>/threads:<t>/onehot/N:200/M:8 generate → build_game → solve → decide
+//   throughput/<engine>/threads:<t>/<enc>/N/M        solve() on the largest instance (edge visits/s)
+//   speedup/<engine>/<enc>/N/M                       1 and 2 threads alternated in every iteration:
+//                                                    counter `speedup` = Σ t1 / Σ t2, side by side
+// Counters: states, bundles, choices, edges (of the game), graph_MB,
+// edge_visits (per solve, SolveStats::edge_visits), edge_visits_per_s (rate
+// over wall time), iterations of the fixpoints.
+//
+// `reference` is run only on instances of at most kReferenceMaxStates states.
+// The large instance is kLarge unless GR1X_BENCH_LARGE=enc,N,M says otherwise
+// (e.g. GR1X_BENCH_LARGE=binary,400,10).
+//
+// Not here: a "global vs local resynthesis" family (mailbot with k letters
+// growing to k+1). The public API has no incremental re-solve yet, so there
+// is nothing local to measure against a global re-solve; a global re-solve
+// alone is end_to_end at M = k+1.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "gr1x/error.hpp"
+#include "gr1x/game.hpp"
+#include "gr1x/solver.hpp"
+#include "grid_spec.hpp"
+
+namespace {
+
+using gr1x::bench::GridSpecOptions;
+using gr1x::bench::RegionEncoding;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::uint64_t kReferenceMaxStates = 60'000;
+constexpr std::size_t kMaxGraphBytes = std::size_t{6} << 30;  // a shared machine: stay well inside RAM
+constexpr unsigned kThreads[] = {1, 2};
+
+GridSpecOptions grid(RegionEncoding e, std::size_t n, std::size_t m) {
+  GridSpecOptions o;
+  o.encoding = e;
+  o.regions = n;
+  o.letters = m;
+  return o;
+}
+
+std::string instance_name(const GridSpecOptions& o) {
+  std::string s = std::string(gr1x::bench::to_string(o.encoding)) + "/N:" + std::to_string(o.regions) +
+                  "/M:" + std::to_string(o.letters);
+  if (o.blocked) s += "/blocked";
+  if (!o.letter_waits_for_delivery) s += "/free";
+  return s;
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+gr1x::BuildOptions build_options() {
+  gr1x::BuildOptions b;
+  b.max_memory = kMaxGraphBytes;
+  return b;
+}
+
+// The game of the instance last asked for. Benchmarks of one instance are
+// registered together, and repetitions run back to back, so one cached game
+// is enough — and keeps at most one large graph in memory.
+struct CachedGame {
+  std::string name;
+  std::unique_ptr<gr1x::GameGraph> game;
+  bool realizable_checked = false;
+};
+CachedGame& cache() {
+  static CachedGame c;
+  return c;
+}
+
+const gr1x::GameGraph& game_for(const GridSpecOptions& o) {
+  CachedGame& c = cache();
+  const std::string name = gr1x::bench::grid_spec_name(o);
+  if (c.name != name || !c.game) {
+    c.game.reset();
+    c.name.clear();
+    c.realizable_checked = false;
+    c.game = std::make_unique<gr1x::GameGraph>(gr1x::build_game(gr1x::bench::make_grid_spec(o), build_options()));
+    c.name = name;
+  }
+  return *c.game;
+}
+
+void game_counters(benchmark::State& state, const gr1x::GameGraph& g) {
+  state.counters["states"] = static_cast<double>(g.num_states());
+  state.counters["bundles"] = static_cast<double>(g.num_bundles());
+  state.counters["choices"] = static_cast<double>(g.num_choices());
+  state.counters["edges"] = static_cast<double>(g.num_edges());
+  state.counters["graph_MB"] = static_cast<double>(g.memory_bytes()) / double(1 << 20);
+}
+
+// Runs f, turning a gr1x::Error (not implemented yet, over the memory budget)
+// into a skipped benchmark instead of an aborted run.
+template <class F>
+void guarded(benchmark::State& state, F&& f) {
+  try {
+    f();
+  } catch (const gr1x::Error& e) {
+    state.SkipWithError(e.what());
+  }
+}
+
+void bm_enumerate(benchmark::State& state, GridSpecOptions o) {
+  guarded(state, [&] {
+    const gr1x::Spec spec = gr1x::bench::make_grid_spec(o);
+    std::size_t states = 0;
+    for (auto _ : state) {
+      gr1x::GameGraph g = gr1x::build_game(spec, build_options());
+      states = g.num_states();
+      benchmark::DoNotOptimize(g.successors.data());
+      state.PauseTiming();
+      game_counters(state, g);
+      { gr1x::GameGraph drop = std::move(g); }  // free outside the timed region
+      state.ResumeTiming();
+    }
+    state.counters["states_per_s"] =
+        benchmark::Counter(static_cast<double>(states), benchmark::Counter::kIsIterationInvariantRate);
+  });
+}
+
+struct SolveTotals {
+  double engine_seconds = 0;
+  std::uint64_t edge_visits = 0, outer = 0, inner = 0;
+  void add(const gr1x::SolveStats& s) {
+    engine_seconds += s.seconds;
+    edge_visits += s.edge_visits;
+    outer += s.outer_iterations;
+    inner += s.inner_iterations;
+  }
+};
+
+void solve_counters(benchmark::State& state, const SolveTotals& t) {
+  using C = benchmark::Counter;
+  state.counters["edge_visits"] = C(static_cast<double>(t.edge_visits), C::kAvgIterations);
+  state.counters["edge_visits_per_s"] = C(static_cast<double>(t.edge_visits), C::kIsRate);
+  state.counters["engine_s"] = C(t.engine_seconds, C::kAvgIterations);
+  state.counters["outer_iterations"] = C(static_cast<double>(t.outer), C::kAvgIterations);
+  state.counters["inner_iterations"] = C(static_cast<double>(t.inner), C::kAvgIterations);
+}
+
+// A benchmark that reports a wrong answer is worse than none.
+bool check_realizable(benchmark::State& state, const gr1x::GameGraph& g, const gr1x::Solution& sol) {
+  const bool ok = gr1x::decide(g, sol.winning, gr1x::Semantics::Standard).realizable &&
+                  gr1x::decide(g, sol.winning, gr1x::Semantics::Robotics).realizable;
+  if (!ok) state.SkipWithError("the grid spec came out unrealizable: engine bug?");
+  return ok;
+}
+
+void bm_solve(benchmark::State& state, std::string engine_name, unsigned threads, GridSpecOptions o) {
+  guarded(state, [&] {
+    const gr1x::GameGraph& g = game_for(o);
+    auto engine = gr1x::make_engine(engine_name);
+    gr1x::SolveOptions so;
+    so.threads = threads;
+    if (!check_realizable(state, g, engine->solve(g, so))) return;
+    SolveTotals t;
+    for (auto _ : state) {
+      gr1x::Solution sol = engine->solve(g, so);
+      t.add(sol.stats);
+      benchmark::DoNotOptimize(sol.winning.data());
+    }
+    game_counters(state, g);
+    solve_counters(state, t);
+  });
+}
+
+void bm_end_to_end(benchmark::State& state, std::string engine_name, unsigned threads, GridSpecOptions o) {
+  guarded(state, [&] {
+    double gen = 0, build = 0, solve = 0, decide = 0;
+    bool realizable = true;
+    gr1x::SolveOptions so;
+    so.threads = threads;
+    for (auto _ : state) {
+      auto t0 = Clock::now();
+      const gr1x::Spec spec = gr1x::bench::make_grid_spec(o);
+      auto t1 = Clock::now();
+      gr1x::GameGraph g = gr1x::build_game(spec, build_options());
+      auto t2 = Clock::now();
+      gr1x::Solution sol = gr1x::make_engine(engine_name)->solve(g, so);
+      auto t3 = Clock::now();
+      realizable = realizable && gr1x::decide(g, sol.winning, gr1x::Semantics::Standard).realizable;
+      auto t4 = Clock::now();
+      gen += std::chrono::duration<double>(t1 - t0).count();
+      build += std::chrono::duration<double>(t2 - t1).count();
+      solve += std::chrono::duration<double>(t3 - t2).count();
+      decide += std::chrono::duration<double>(t4 - t3).count();
+      state.PauseTiming();
+      game_counters(state, g);
+      { gr1x::GameGraph drop = std::move(g); }
+      state.ResumeTiming();
+    }
+    if (!realizable) state.SkipWithError("the grid spec came out unrealizable: engine bug?");
+    using C = benchmark::Counter;
+    state.counters["generate_s"] = C(gen, C::kAvgIterations);
+    state.counters["enumerate_s"] = C(build, C::kAvgIterations);
+    state.counters["solve_s"] = C(solve, C::kAvgIterations);
+    state.counters["decide_s"] = C(decide, C::kAvgIterations);
+  });
+}
+
+// 1 and 2 threads alternated within every iteration, so that the ratio is
+// measured side by side under the same machine load.
+void bm_speedup(benchmark::State& state, std::string engine_name, GridSpecOptions o) {
+  guarded(state, [&] {
+    const gr1x::GameGraph& g = game_for(o);
+    auto engine = gr1x::make_engine(engine_name);
+    gr1x::SolveOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    if (!check_realizable(state, g, engine->solve(g, two))) return;
+    double s1 = 0, s2 = 0;
+    SolveTotals t2;
+    for (auto _ : state) {
+      auto t0 = Clock::now();
+      gr1x::Solution a = engine->solve(g, one);
+      s1 += seconds_since(t0);
+      benchmark::DoNotOptimize(a.winning.data());
+      t0 = Clock::now();
+      gr1x::Solution b = engine->solve(g, two);
+      s2 += seconds_since(t0);
+      t2.add(b.stats);
+      benchmark::DoNotOptimize(b.winning.data());
+    }
+    using C = benchmark::Counter;
+    game_counters(state, g);
+    state.counters["t1_s"] = C(s1, C::kAvgIterations);
+    state.counters["t2_s"] = C(s2, C::kAvgIterations);
+    state.counters["speedup"] = s2 > 0 ? s1 / s2 : 0;
+    state.counters["edge_visits_per_s_2t"] = s2 > 0 ? static_cast<double>(t2.edge_visits) / s2 : 0;
+  });
+}
+
+bool fits_reference(const GridSpecOptions& o) {
+  return gr1x::bench::expected_counts(o).states <= kReferenceMaxStates;
+}
+
+GridSpecOptions large_instance() {
+  GridSpecOptions o = grid(RegionEncoding::Binary, 400, 10);  // 23.6M states, 114M edges
+  if (const char* env = std::getenv("GR1X_BENCH_LARGE")) {
+    const std::string s(env);
+    const auto c1 = s.find(','), c2 = s.find(',', c1 + 1);
+    if (c1 != std::string::npos && c2 != std::string::npos) {
+      o.encoding = s.substr(0, c1) == "onehot" ? RegionEncoding::OneHot : RegionEncoding::Binary;
+      o.regions = std::stoul(s.substr(c1 + 1, c2 - c1 - 1));
+      o.letters = std::stoul(s.substr(c2 + 1));
+    }
+  }
+  return o;
+}
+
+void register_all() {
+  using benchmark::RegisterBenchmark;
+  const std::vector<std::size_t> sweep_n = {25, 50, 100, 200, 400};
+  constexpr std::size_t kSweepM = 8;
+  // Both encodings for enumeration; solving them is solving isomorphic
+  // graphs, so the solve sweep is one-hot only.
+  std::vector<GridSpecOptions> sweep, sweep_both;
+  for (std::size_t n : sweep_n) sweep.push_back(grid(RegionEncoding::OneHot, n, kSweepM));
+  for (RegionEncoding e : {RegionEncoding::OneHot, RegionEncoding::Binary})
+    for (std::size_t n : sweep_n) sweep_both.push_back(grid(e, n, kSweepM));
+  // Small instances, where the reference engine runs too (time vs N at M = 4).
+  std::vector<GridSpecOptions> small;
+  for (std::size_t n : {9, 16, 36, 64, 100}) small.push_back(grid(RegionEncoding::OneHot, n, 4));
+
+  for (const auto& o : sweep_both)
+    RegisterBenchmark(("enumerate/" + instance_name(o)).c_str(), bm_enumerate, o)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+  for (const auto* group : {&small, &sweep})
+    for (const auto& o : *group)
+      for (const auto& info : gr1x::engines()) {
+        const std::string engine = info.name;
+        if (engine == "reference" && !fits_reference(o)) continue;
+        for (unsigned t : kThreads) {
+          if (engine == "reference" && t != 1) continue;  // one thread by construction
+          RegisterBenchmark(("solve/" + engine + "/threads:" + std::to_string(t) + "/" + instance_name(o)).c_str(),
+                            bm_solve, engine, t, o)
+              ->Unit(benchmark::kMillisecond)->UseRealTime();
+        }
+      }
+
+  const GridSpecOptions target = grid(RegionEncoding::OneHot, 200, 8);
+  for (const auto& info : gr1x::engines()) {
+    const std::string engine = info.name;
+    if (engine == "reference") continue;
+    for (unsigned t : kThreads)
+      RegisterBenchmark(("end_to_end/" + engine + "/threads:" + std::to_string(t) + "/" + instance_name(target)).c_str(),
+                        bm_end_to_end, engine, t, target)
+          ->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
+
+  const GridSpecOptions large = large_instance();
+  for (const auto& info : gr1x::engines()) {
+    const std::string engine = info.name;
+    if (engine == "reference") continue;
+    for (unsigned t : kThreads)
+      RegisterBenchmark(("throughput/" + engine + "/threads:" + std::to_string(t) + "/" + instance_name(large)).c_str(),
+                        bm_solve, engine, t, large)
+          ->Unit(benchmark::kMillisecond)->UseRealTime();
+    RegisterBenchmark(("speedup/" + engine + "/" + instance_name(large)).c_str(), bm_speedup, engine, large)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("hardware_threads", std::to_string(std::thread::hardware_concurrency()));
+  std::string names;
+  for (const auto& e : gr1x::engine_names()) names += (names.empty() ? "" : ",") + e;
+  benchmark::AddCustomContext("engines", names);
+  benchmark::AddCustomContext("large_instance", gr1x::bench::grid_spec_name(large_instance()));
+  register_all();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
