@@ -1,0 +1,259 @@
+// Pure LTL missions (LTLMoP `parser: ltl`): a conjunction of GR(1) formulas.
+#include <cctype>
+
+#include "gr1x/structured_english.hpp"
+
+namespace gr1x {
+
+namespace {
+
+struct LtlToken {
+  std::string text;
+  std::size_t offset;  // in the whole text
+  SourceLocation where;
+};
+
+// A parsed LTL formula; temporal operators are checked and removed when the
+// top-level conjuncts become Sentences.
+struct Node {
+  enum class Op { Const, Prop, Not, And, Or, Implies, Iff, Always, Eventually, Next };
+  Op op = Op::Const;
+  bool value = true;
+  std::string name;
+  std::vector<Node> args;
+  SourceLocation where;
+  std::size_t begin = 0, end = 0;  // source offsets
+};
+
+class LtlParser {
+ public:
+  LtlParser(const std::string& text, int first_line, Mission& m, std::string file)
+      : text_(text), m_(m), file_(std::move(file)) {
+    tokenize(first_line);
+  }
+
+  std::vector<Sentence> run() {
+    std::vector<Sentence> out;
+    if (tok_.empty()) return out;
+    Node root = parse_iff();
+    if (pos_ != tok_.size()) fail(pos_, "unexpected '" + tok_[pos_].text + "'");
+    std::vector<const Node*> conjuncts;
+    flatten(root, conjuncts);
+    for (const Node* c : conjuncts) out.push_back(sentence(*c));
+    return out;
+  }
+
+ private:
+  [[noreturn]] void fail(std::size_t i, const std::string& message) const {
+    SourceLocation where = i < tok_.size() ? tok_[i].where : (tok_.empty() ? SourceLocation{file_, 0, 0} : tok_.back().where);
+    throw_input_error(where, message);
+  }
+  [[noreturn]] void fail(const Node& n, const std::string& message) const {
+    throw_input_error(n.where, message + " in \"" + source(n) + "\"");
+  }
+  std::string source(const Node& n) const { return text_.substr(n.begin, n.end - n.begin); }
+
+  void tokenize(int first_line) {
+    int line = first_line, col = 1;
+    for (std::size_t i = 0; i < text_.size();) {
+      const char c = text_[i];
+      auto here = [&] { return SourceLocation{file_, line, col}; };
+      if (c == '\n') { ++line, col = 1, ++i; continue; }
+      if (std::isspace(static_cast<unsigned char>(c))) { ++col, ++i; continue; }
+      if (c == '#') {
+        while (i < text_.size() && text_[i] != '\n') ++i;
+        continue;
+      }
+      std::size_t len = 0;
+      if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') {
+        while (i + len < text_.size() &&
+               (std::isalnum(static_cast<unsigned char>(text_[i + len])) || text_[i + len] == '_' || text_[i + len] == '.'))
+          ++len;
+      } else {
+        for (const char* op : {"<->", "->", "[]", "<>", "!", "&", "|", "(", ")"}) {
+          if (text_.compare(i, std::char_traits<char>::length(op), op) == 0) {
+            len = std::char_traits<char>::length(op);
+            break;
+          }
+        }
+        if (len == 0) throw_input_error(here(), std::string("unexpected character '") + c + "' in LTL");
+      }
+      tok_.push_back({text_.substr(i, len), i, here()});
+      i += len;
+      col += static_cast<int>(len);
+    }
+  }
+
+  bool is(const char* t) const { return pos_ < tok_.size() && tok_[pos_].text == t; }
+  Node make(Node::Op op, std::size_t first_token) const {
+    Node n;
+    n.op = op;
+    n.where = tok_[first_token].where;
+    n.begin = tok_[first_token].offset;
+    return n;
+  }
+  void finish(Node& n) const { n.end = tok_[pos_ - 1].offset + tok_[pos_ - 1].text.size(); }
+
+  Node binary(Node::Op op, Node lhs, Node rhs) const {
+    Node n;
+    n.op = op;
+    n.where = lhs.where;
+    n.begin = lhs.begin;
+    n.end = rhs.end;
+    n.args.push_back(std::move(lhs));
+    n.args.push_back(std::move(rhs));
+    return n;
+  }
+
+  Node parse_iff() {
+    Node lhs = parse_implies();
+    while (is("<->")) {
+      ++pos_;
+      lhs = binary(Node::Op::Iff, std::move(lhs), parse_implies());
+    }
+    return lhs;
+  }
+  Node parse_implies() {
+    Node lhs = parse_or();
+    if (!is("->")) return lhs;
+    ++pos_;
+    return binary(Node::Op::Implies, std::move(lhs), parse_implies());
+  }
+  Node parse_or() {
+    Node lhs = parse_and();
+    while (is("|")) {
+      ++pos_;
+      lhs = binary(Node::Op::Or, std::move(lhs), parse_and());
+    }
+    return lhs;
+  }
+  Node parse_and() {
+    Node lhs = parse_unary();
+    while (is("&")) {
+      ++pos_;
+      lhs = binary(Node::Op::And, std::move(lhs), parse_unary());
+    }
+    return lhs;
+  }
+  Node parse_unary() {
+    if (pos_ >= tok_.size()) fail(pos_, "unexpected end of the LTL formula");
+    const std::size_t first = pos_;
+    const std::string& t = tok_[pos_].text;
+    if (t == "!" || t == "[]" || t == "<>") {
+      ++pos_;
+      Node n = make(t == "!" ? Node::Op::Not : t == "[]" ? Node::Op::Always : Node::Op::Eventually, first);
+      n.args.push_back(parse_unary());
+      finish(n);
+      return n;
+    }
+    if (t == "(") {
+      ++pos_;
+      Node n = parse_iff();
+      if (!is(")")) fail(first, "unbalanced '('");
+      ++pos_;
+      n.begin = tok_[first].offset;
+      finish(n);
+      return n;
+    }
+    if (t == "next" || t == "X") {
+      ++pos_;
+      if (!is("(")) fail(pos_, "expected '(' after next");
+      Node n = make(Node::Op::Next, first);
+      n.args.push_back(parse_unary());
+      finish(n);
+      return n;
+    }
+    if (!std::isalnum(static_cast<unsigned char>(t[0])) && t[0] != '_') fail(pos_, "unexpected '" + t + "'");
+    ++pos_;
+    Node n = make(Node::Op::Prop, first);
+    finish(n);
+    std::string name = t;
+    if (name.starts_with("s.") || name.starts_with("e.")) name = name.substr(2);  // LTLMoP prefixes
+    const std::string l = [&] {
+      std::string x = name;
+      for (char& c : x) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      return x;
+    }();
+    if (l == "true" || l == "false") {
+      n.op = Node::Op::Const;
+      n.value = l == "true";
+      return n;
+    }
+    const Proposition* p = m_.find_prop(name);
+    if (!p) {
+      std::string best;
+      std::size_t best_distance = std::string::npos;
+      for (const auto& q : m_.propositions) {
+        const std::size_t d = edit_distance(name, q.name);
+        if (d < best_distance) best_distance = d, best = q.name;
+      }
+      std::string message = "unknown proposition '" + name + "'";
+      if (!best.empty() && best_distance <= 3) message += " (did you mean '" + best + "'?)";
+      fail(first, message);
+    }
+    n.name = p->name;
+    return n;
+  }
+
+  void flatten(const Node& n, std::vector<const Node*>& out) {
+    if (n.op == Node::Op::And) {
+      for (const auto& a : n.args) flatten(a, out);
+    } else {
+      out.push_back(&n);
+    }
+  }
+
+  Expr to_expr(const Node& n, bool next) const {
+    Expr e;
+    e.where = n.where;
+    switch (n.op) {
+      case Node::Op::Const: e.kind = n.value ? Expr::Kind::True : Expr::Kind::False; return e;
+      case Node::Op::Prop: e.kind = Expr::Kind::Prop, e.name = n.name, e.next = next; return e;
+      case Node::Op::Next:
+        if (next) fail(n, "next() inside next() is not GR(1)");
+        return to_expr(n.args[0], true);
+      case Node::Op::Always:
+      case Node::Op::Eventually:
+        fail(n, "a temporal operator nested inside a formula is not GR(1) (use [](…) or []<>(…) at the top)");
+      case Node::Op::Not: e.kind = Expr::Kind::Not; break;
+      case Node::Op::And: e.kind = Expr::Kind::And; break;
+      case Node::Op::Or: e.kind = Expr::Kind::Or; break;
+      case Node::Op::Implies: e.kind = Expr::Kind::Implies; break;
+      case Node::Op::Iff: e.kind = Expr::Kind::Iff; break;
+    }
+    for (const auto& a : n.args) e.args.push_back(to_expr(a, next));
+    return e;
+  }
+
+  Sentence sentence(const Node& n) const {
+    Sentence s;
+    s.kind = Sentence::Kind::Ltl;
+    s.where = n.where;
+    s.text = source(n);
+    if (n.op == Node::Op::Always && n.args[0].op == Node::Op::Eventually) {
+      s.ltl_part = Sentence::LtlPart::Liveness;
+      s.body = to_expr(n.args[0].args[0], false);
+    } else if (n.op == Node::Op::Always) {
+      s.ltl_part = Sentence::LtlPart::Safety;
+      s.body = to_expr(n.args[0], false);
+    } else {
+      s.ltl_part = Sentence::LtlPart::Init;
+      s.body = to_expr(n, false);
+    }
+    return s;
+  }
+
+  const std::string& text_;
+  Mission& m_;
+  std::string file_;
+  std::vector<LtlToken> tok_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+std::vector<Sentence> parse_ltl(const std::string& text, int first_line, Mission& mission) {
+  return LtlParser(text, first_line, mission, mission.file).run();
+}
+
+}  // namespace gr1x
