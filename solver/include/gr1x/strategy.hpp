@@ -125,6 +125,9 @@ struct Strategy {
   std::vector<StateId> game_state;
   // Plain-language remarks about degenerate cases (empty strategy, etc.).
   std::vector<std::string> notes;
+  // False when read from a format that does not mark initial nodes (slugs'
+  // formats): then any node whose state satisfies θe ∧ θs may start a play.
+  bool marks_initial = true;
 
   static constexpr std::uint8_t kInitial = 1;
   // Environment strategy: the system has no legal answer to the node's
