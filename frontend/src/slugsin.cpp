@@ -1,10 +1,539 @@
-// STUB: being written (helper: slugsin + CLI).
+// slugsin reader and writer (format: gr1x/slugsin.hpp).
 #include "gr1x/slugsin.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <sstream>
+#include <vector>
+
 namespace gr1x {
-Spec parse_slugsin(const std::string&, const std::string& file) {
-  throw Error(ErrorKind::Input, "slugsin reader not implemented yet", {file, 0, 0});
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Sections
+
+// Which variable occurrences a section's formulas may contain.
+enum Allowed : unsigned {
+  kCurrentInput = 1u,
+  kCurrentOutput = 2u,
+  kNextInput = 4u,
+  kNextOutput = 8u,
+  kAnything = 15u,
+};
+
+struct SectionInfo {
+  const char* header;
+  bool declares;  // [INPUT] / [OUTPUT]: one variable name per line
+  bool declares_inputs;
+  unsigned allowed;
+  std::vector<FormulaId> Spec::*part;
+  std::vector<Origin> Spec::*origin;
+};
+
+// In the order the writer emits them.
+const SectionInfo kSections[] = {
+    {"[INPUT]", true, true, 0, nullptr, nullptr},
+    {"[OUTPUT]", true, false, 0, nullptr, nullptr},
+    {"[ENV_INIT]", false, false, kCurrentInput, &Spec::env_init, &Spec::env_init_origin},
+    {"[SYS_INIT]", false, false, kCurrentInput | kCurrentOutput, &Spec::sys_init, &Spec::sys_init_origin},
+    {"[ENV_TRANS]", false, false, kCurrentInput | kCurrentOutput | kNextInput, &Spec::env_safety,
+     &Spec::env_safety_origin},
+    {"[SYS_TRANS]", false, false, kAnything, &Spec::sys_safety, &Spec::sys_safety_origin},
+    {"[ENV_LIVENESS]", false, false, kAnything, &Spec::env_liveness, &Spec::env_liveness_origin},
+    {"[SYS_LIVENESS]", false, false, kAnything, &Spec::sys_liveness, &Spec::sys_liveness_origin},
+};
+
+std::string section_list() {
+  std::string s;
+  for (const auto& sec : kSections) s += std::string(s.empty() ? "" : " ") + sec.header;
+  return s;
 }
-Spec read_slugsin_file(const std::string& path) { return parse_slugsin("", path); }
-void write_slugsin(std::ostream&, const Spec&) {}
-std::string to_slugsin(const Spec&) { return {}; }
+
+const SectionInfo* find_section(std::string_view header) {
+  for (const auto& sec : kSections)
+    if (header == sec.header) return &sec;
+  return nullptr;
+}
+
+// The section name without brackets, for messages.
+std::string bare(const SectionInfo& sec) {
+  std::string_view h = sec.header;
+  return std::string(h.substr(1, h.size() - 2));
+}
+
+// ---------------------------------------------------------------------------
+// Lines and tokens
+
+struct Token {
+  std::string_view text;
+  int column;  // 1-based
+};
+
+struct Line {
+  int number;             // 1-based
+  std::string_view text;  // without the line break
+  std::vector<Token> tokens;
+  int end_column;  // column just after the last character before any comment
+};
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+// Splits at whitespace; a token starting with `#` starts a comment.
+Line tokenize(int number, std::string_view text) {
+  Line line{number, text, {}, 1};
+  std::size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && is_space(text[i])) ++i;
+    if (i == text.size() || text[i] == '#') break;
+    const std::size_t start = i;
+    while (i < text.size() && !is_space(text[i])) ++i;
+    line.tokens.push_back({text.substr(start, i - start), static_cast<int>(start) + 1});
+    line.end_column = static_cast<int>(i) + 1;
+  }
+  return line;
+}
+
+std::vector<Line> split_lines(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte order mark
+  std::vector<Line> lines;
+  int number = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view content = text.substr(pos, end - pos);
+    if (!content.empty() && content.back() == '\r') content.remove_suffix(1);
+    lines.push_back(tokenize(++number, content));
+    pos = end + 1;
+  }
+  return lines;
+}
+
+std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+bool is_operator_token(std::string_view t) {
+  return t == "!" || t == "&" || t == "|" || t == "^" || t == "$" || t == "?" || t == "0" || t == "1";
+}
+
+// ---------------------------------------------------------------------------
+// Reading
+
+struct Declaration {
+  std::string_view name;
+  bool is_input;
+  int line;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& text, const std::string& file) : text_(text), file_(file) {}
+
+  Spec read() {
+    spec_.name = file_;
+    const std::vector<Line> lines = split_lines(text_);
+    std::vector<std::pair<const Line*, const SectionInfo*>> formula_lines;
+    const SectionInfo* current = nullptr;
+    bool any_section = false;
+    for (const Line& line : lines) {
+      if (line.tokens.empty()) continue;
+      const Token& first = line.tokens[0];
+      if (first.text.front() == '[') {
+        current = find_section(first.text);
+        if (!current)
+          fail(line, first, "unknown section " + quoted(first.text) + ": expected one of " + section_list());
+        expect_end(line, 1, "after the section header");
+        any_section = true;
+      } else if (!current) {
+        fail(line, first, "expected a section header (one of " + section_list() + ") before the first formula");
+      } else if (current->declares) {
+        declare(line, current->declares_inputs);
+      } else {
+        formula_lines.emplace_back(&line, current);
+      }
+    }
+    if (!any_section)
+      fail_at({file_, 1, 1}, "empty specification: expected a section header (one of " + section_list() + ")");
+
+    for (const auto& d : declarations_)
+      if (d.is_input) spec_.add_input(std::string(d.name));
+    for (const auto& d : declarations_)
+      if (!d.is_input) spec_.add_output(std::string(d.name));
+    for (VarId v = 0; v < spec_.num_vars(); ++v) var_ids_.emplace(spec_.var_name(v), v);
+
+    for (const auto& [line, section] : formula_lines) {
+      const FormulaId f = parse_formula(*line, *section);
+      (spec_.*(section->part)).push_back(f);
+      (spec_.*(section->origin)).push_back({{file_, line->number, line->tokens[0].column}, std::string(line->text)});
+    }
+    return std::move(spec_);
+  }
+
+ private:
+  [[noreturn]] void fail_at(const SourceLocation& where, const std::string& message) const {
+    throw_input_error(where, message);
+  }
+  [[noreturn]] void fail(const Line& line, int column, const std::string& message) const {
+    fail_at({file_, line.number, column}, message);
+  }
+  [[noreturn]] void fail(const Line& line, const Token& token, const std::string& message) const {
+    fail(line, token.column, message);
+  }
+
+  void expect_end(const Line& line, std::size_t used, const char* context) const {
+    if (used < line.tokens.size())
+      fail(line, line.tokens[used],
+           "unexpected " + quoted(line.tokens[used].text) + " " + context + ": expected the end of the line");
+  }
+
+  void declare(const Line& line, bool is_input) {
+    const Token& name = line.tokens[0];
+    if (!is_slugsin_variable_name(name.text))
+      fail(line, name,
+           "expected a variable name, found " + quoted(name.text) +
+               " (names may not contain ' nor be one of ! & | ^ $ ? 0 1)");
+    expect_end(line, 1, "after the variable name (one variable per line)");
+    const auto [it, inserted] = first_declared_.emplace(name.text, line.number);
+    if (!inserted)
+      fail(line, name,
+           "duplicate variable " + quoted(name.text) + ": already declared on line " + std::to_string(it->second));
+    declarations_.push_back({name.text, is_input, line.number});
+  }
+
+  // A `? i` or `$ N` argument: a decimal number.
+  std::optional<std::uint64_t> number(std::string_view t) const {
+    if (t.empty() || t.size() > 9) return std::nullopt;
+    std::uint64_t n = 0;
+    for (char c : t) {
+      if (c < '0' || c > '9') return std::nullopt;
+      n = n * 10 + static_cast<std::uint64_t>(c - '0');
+    }
+    return n;
+  }
+
+  FormulaId variable(const Line& line, const Token& token, const SectionInfo& section) {
+    std::string_view name = token.text;
+    const bool primed = name.back() == '\'';
+    if (primed) name.remove_suffix(1);
+    if (name.empty()) fail(line, token, "expected a variable name before the prime '");
+    if (name.back() == '\'') fail(line, token, "expected at most one prime after " + quoted(name.substr(0, name.find('\''))));
+    const auto it = var_ids_.find(name);
+    if (it == var_ids_.end())
+      fail(line, token,
+           "undeclared variable " + quoted(name) + ": expected an operator (! & | ^ $ ?), a constant (0 1) or a variable declared in [INPUT] or [OUTPUT]");
+    const VarId v = it->second;
+    const bool input = spec_.is_input(v);
+    const unsigned kind = primed ? (input ? kNextInput : kNextOutput) : (input ? kCurrentInput : kCurrentOutput);
+    if (!(section.allowed & kind)) {
+      const std::string what = (primed ? "the next value of " : "") + std::string(input ? "input " : "output ") + quoted(name);
+      std::string rule;
+      if (section.allowed == kCurrentInput)
+        rule = "ENV_INIT may only mention current inputs";
+      else if (!(section.allowed & (kNextInput | kNextOutput)))
+        rule = bare(section) + " may not mention next values (primed variables)";
+      else
+        rule = bare(section) + " may not mention the next value of an output";
+      fail(line, token, rule + ", found " + what);
+    }
+    return spec_.formulas.var(v, primed);
+  }
+
+  // An operator, or a `$` block, waiting for its operands. Fixed size, so
+  // that deep nesting costs no allocation per level.
+  struct Frame {
+    char op;               // '!', '&', '|', '^' or '$'
+    Token token;           // the operator, for messages
+    std::uint64_t needed;  // operands (or `$` elements) still to come
+    FormulaId first = 0;   // binary operators: the first operand, once read
+  };
+  // The elements of an open `$` block; blocks nest with their frames.
+  struct Scope {
+    Token token;
+    std::vector<FormulaId> elements;
+  };
+
+  FormulaId combine(char op, FormulaId first, FormulaId last) {
+    auto& s = spec_.formulas;
+    switch (op) {
+      case '!': return s.negate(last);
+      case '&': return s.conj(first, last);
+      case '|': return s.disj(first, last);
+      case '^': return s.exclusive_or(first, last);
+      default: return last;  // '$': the last element
+    }
+  }
+
+  // Parses one line with an explicit stack: prefix notation is read token by
+  // token, and each completed operand is handed to the innermost open
+  // operator.
+  FormulaId parse_formula(const Line& line, const SectionInfo& section) {
+    const auto& tokens = line.tokens;
+    std::vector<Frame> stack;
+    std::vector<Scope> scopes;
+    std::size_t i = 0;
+    auto argument = [&](const Token& op, const char* what) -> const Token& {
+      if (i >= tokens.size())
+        fail(line, line.end_column,
+             std::string("expected ") + what + " after " + quoted(op.text) + ", found the end of the line");
+      return tokens[i++];
+    };
+    while (true) {
+      if (i >= tokens.size()) {
+        // The line ended inside an operator (the stack is not empty here).
+        const Frame& top = stack.back();
+        std::string which;
+        if (top.op == '$') {
+          const std::size_t done = scopes.back().elements.size();
+          which = "element f" + std::to_string(done) + " of " + quoted("$ " + std::to_string(done + top.needed));
+        } else {
+          which = std::string(top.op == '!' ? "the operand" : top.needed == 2 ? "the first operand" : "the second operand") +
+                  " of " + quoted(top.token.text);
+        }
+        fail(line, line.end_column,
+             "expected " + which + " (column " + std::to_string(top.token.column) + "), found the end of the line");
+      }
+      const Token& tok = tokens[i++];
+      const std::string_view t = tok.text;
+      std::optional<FormulaId> value;
+      if (t == "!" || t == "&" || t == "|" || t == "^") {
+        stack.push_back({t[0], tok, t == "!" ? 1u : 2u});
+      } else if (t == "$") {
+        const Token& count = argument(tok, "the number of shared subformulas");
+        const auto n = number(count.text);
+        const std::size_t remaining = tokens.size() - i;
+        if (!n || *n == 0 || *n > remaining)
+          fail(line, count,
+               "expected the number of shared subformulas after '$' (at least 1, at most the " +
+                   std::to_string(remaining) + " tokens left on the line), found " + quoted(count.text));
+        stack.push_back({'$', tok, *n});
+        scopes.push_back({tok, {}});
+        scopes.back().elements.reserve(static_cast<std::size_t>(*n));
+      } else if (t == "?") {
+        const Token& index = argument(tok, "the index of a shared subformula");
+        if (scopes.empty()) fail(line, tok, "'?' outside a '$' block: expected '$ N' before it on the line");
+        const Scope& scope = scopes.back();
+        const auto n = number(index.text);
+        const std::size_t defined = scope.elements.size();
+        const std::string block = "the '$' block at column " + std::to_string(scope.token.column);
+        if (defined == 0)
+          fail(line, tok, "'?' before any shared subformula of " + block + " is complete");
+        if (!n || *n >= defined)
+          fail(line, index,
+               "expected the index of a completed shared subformula (0.." + std::to_string(defined - 1) + ") of " +
+                   block + ", found " + quoted(index.text));
+        value = scope.elements[static_cast<std::size_t>(*n)];
+      } else if (t == "1" || t == "0") {
+        value = spec_.formulas.constant(t == "1");
+      } else {
+        value = variable(line, tok, section);
+      }
+      // Hand the completed operand up through every operator it completes.
+      while (value) {
+        if (stack.empty()) {
+          expect_end(line, i, "after the end of the formula");
+          return *value;
+        }
+        Frame& top = stack.back();
+        if (top.op == '$') scopes.back().elements.push_back(*value);
+        if (--top.needed > 0) {
+          if (top.op != '$') top.first = *value;
+          break;
+        }
+        value = combine(top.op, top.first, *value);
+        if (top.op == '$') scopes.pop_back();
+        stack.pop_back();
+      }
+    }
+  }
+
+  const std::string& text_;
+  const std::string& file_;
+  Spec spec_;
+  std::vector<Declaration> declarations_;
+  std::map<std::string_view, int> first_declared_;  // name → line
+  std::map<std::string, VarId, std::less<>> var_ids_;
+};
+
+// ---------------------------------------------------------------------------
+// Writing
+
+// Renders formulas in prefix notation. Compound subformulas that occur more
+// than once in a formula's DAG become elements of one `$` block, referenced
+// with `? i`: plain tree rendering can be exponential in the DAG's size.
+// Scratch arrays are sized to the store once and reset after each formula, so
+// writing a spec costs time linear in its formulas' DAGs.
+class PrefixWriter {
+ public:
+  explicit PrefixWriter(const Spec& spec)
+      : spec_(spec), store_(spec.formulas), refs_(store_.size(), 0), slot_(store_.size(), kNoSlot) {}
+
+  std::string render(FormulaId root) {
+    count_references(root);
+    std::vector<FormulaId> shared = shared_in_postorder(root);
+    std::string out;
+    if (!shared.empty()) {
+      out += "$ " + std::to_string(shared.size() + 1);
+      for (std::size_t i = 0; i < shared.size(); ++i) slot_[shared[i]] = static_cast<std::uint32_t>(i);
+      for (FormulaId f : shared) emit(f, out);
+    }
+    emit(root, out);
+    for (FormulaId f : touched_) { refs_[f] = 0; slot_[f] = kNoSlot; }
+    touched_.clear();
+    return out;
+  }
+
+ private:
+  static constexpr std::uint32_t kNoSlot = ~std::uint32_t{0};
+
+  static bool is_compound(const FormulaNode& n) {
+    return n.op == Op::Not || n.op == Op::And || n.op == Op::Or || n.op == Op::Xor;
+  }
+
+  // refs_[f] = number of parent edges into f within root's DAG (root: 1).
+  void count_references(FormulaId root) {
+    std::vector<FormulaId> stack{root};
+    refs_[root] = 1;
+    touched_.push_back(root);
+    while (!stack.empty()) {
+      const FormulaId f = stack.back();
+      stack.pop_back();
+      for (FormulaId k : store_.children(f)) {
+        if (refs_[k]++ == 0) {
+          touched_.push_back(k);
+          stack.push_back(k);
+        }
+      }
+    }
+  }
+
+  // The shared compound nodes, children before parents.
+  std::vector<FormulaId> shared_in_postorder(FormulaId root) {
+    std::vector<FormulaId> order;
+    // slot_ marks visited nodes during the walk; real slots are assigned later.
+    std::vector<std::pair<FormulaId, std::size_t>> stack{{root, 0}};
+    slot_[root] = 0;
+    while (!stack.empty()) {
+      auto& [f, next_child] = stack.back();
+      const auto kids = store_.children(f);
+      if (next_child < kids.size()) {
+        const FormulaId k = kids[next_child++];
+        if (slot_[k] == kNoSlot) {
+          slot_[k] = 0;
+          stack.push_back({k, 0});
+        }
+        continue;
+      }
+      if (f != root && refs_[f] >= 2 && is_compound(store_.node(f))) order.push_back(f);
+      stack.pop_back();
+    }
+    for (FormulaId f : touched_) slot_[f] = kNoSlot;
+    return order;
+  }
+
+  // Appends f in prefix notation; shared nodes below f become `? i`.
+  void emit(FormulaId f, std::string& out) {
+    std::vector<FormulaId> stack{f};
+    bool top = true;
+    while (!stack.empty()) {
+      const FormulaId g = stack.back();
+      stack.pop_back();
+      if (!out.empty()) out += ' ';
+      if (!top && slot_[g] != kNoSlot) {
+        out += "? " + std::to_string(slot_[g]);
+        continue;
+      }
+      top = false;
+      const FormulaNode& n = store_.node(g);
+      const auto kids = store_.children(g);
+      switch (n.op) {
+        case Op::False: out += '0'; break;
+        case Op::True: out += '1'; break;
+        case Op::Var:
+          out += spec_.var_name(n.var);
+          if (n.primed) out += '\'';
+          break;
+        case Op::Not: out += '!'; break;
+        case Op::And:
+        case Op::Or:
+        case Op::Xor: {
+          // n-ary nodes become nested binary operators, as to_prefix writes them.
+          const char sym = n.op == Op::And ? '&' : n.op == Op::Or ? '|' : '^';
+          for (std::size_t i = 0; i + 1 < kids.size(); ++i) {
+            if (i) out += ' ';
+            out += sym;
+          }
+          break;
+        }
+      }
+      for (std::size_t i = kids.size(); i-- > 0;) stack.push_back(kids[i]);
+    }
+  }
+
+  const Spec& spec_;
+  const FormulaStore& store_;
+  std::vector<std::uint32_t> refs_;
+  std::vector<std::uint32_t> slot_;
+  std::vector<FormulaId> touched_;
+};
+
+}  // namespace
+
+bool is_slugsin_variable_name(std::string_view name) {
+  if (name.empty() || name.front() == '#' || name.front() == '[' || is_operator_token(name)) return false;
+  for (char c : name)
+    if (c == '\'' || c == '\n' || is_space(c)) return false;
+  return true;
+}
+
+Spec parse_slugsin(const std::string& text, const std::string& file) { return Reader(text, file).read(); }
+
+Spec read_slugsin_file(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw Error(ErrorKind::Input, "cannot open: " + std::string(std::strerror(errno)), {path, 0, 0});
+  std::string text;
+  char buffer[1 << 16];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
+  const bool failed = std::ferror(f) != 0;
+  const int saved_errno = errno;
+  std::fclose(f);
+  if (failed) throw Error(ErrorKind::Input, "cannot read: " + std::string(std::strerror(saved_errno)), {path, 0, 0});
+  return parse_slugsin(text, path);
+}
+
+void write_slugsin(std::ostream& out, const Spec& spec) {
+  for (VarId v = 0; v < spec.num_vars(); ++v)
+    if (!is_slugsin_variable_name(spec.var_name(v)))
+      throw Error(ErrorKind::Input, "variable name " + quoted(spec.var_name(v)) +
+                                        " cannot be written as slugsin (it must be one token without ', "
+                                        "and not one of ! & | ^ $ ? 0 1)");
+  if (!spec.name.empty()) {
+    std::string name = spec.name;
+    for (char& c : name)
+      if (c == '\n' || c == '\r') c = ' ';
+    out << "# " << name << " (written by gr1x)\n";
+  }
+  PrefixWriter writer(spec);
+  bool first = true;
+  for (const auto& sec : kSections) {
+    out << (first ? "" : "\n") << sec.header << '\n';
+    first = false;
+    if (sec.declares) {
+      for (const auto& name : sec.declares_inputs ? spec.inputs : spec.outputs) out << name << '\n';
+    } else {
+      for (FormulaId f : spec.*(sec.part)) out << writer.render(f) << '\n';
+    }
+  }
+}
+
+std::string to_slugsin(const Spec& spec) {
+  std::ostringstream out;
+  write_slugsin(out, spec);
+  return out.str();
+}
+
 }  // namespace gr1x
