@@ -1,11 +1,290 @@
-// STUB: being written.
+// gr1x solve FILE: load → build_game → engine → decide → report.
+#include <oneapi/tbb/info.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "gr1x/error.hpp"
 
 namespace gr1x::cli {
 
-const char* const kSolveHelp = "usage: gr1x solve (not implemented yet)\n";
+namespace {
 
-int cmd_solve(const Args&) { throw Error(ErrorKind::Usage, "gr1x solve is not implemented yet"); }
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+constexpr const char* kDefaultEngine = "parallel";
+constexpr std::size_t kListedLosing = 5;  // losing initial states/inputs shown by name
+
+const OptionSpec kSolveOptions[] = {
+    {"--semantics", OptionSpec::Value::Required},
+    {"--engine", OptionSpec::Value::Required},
+    {"--threads", OptionSpec::Value::Required},
+    {"--stats", OptionSpec::Value::Optional},
+    {"--max-memory", OptionSpec::Value::Required},
+    {"--strategy", OptionSpec::Value::Required},
+    {"--counter-strategy", OptionSpec::Value::Required},
+    {"--format", OptionSpec::Value::Required},
+};
+
+enum class StatsFormat { None, Text, Json };
+
+struct SolveConfig {
+  std::string path;
+  std::optional<Semantics> semantics;  // absent: the format's default
+  std::string engine = kDefaultEngine;
+  unsigned threads = 0;  // 0: all hardware threads
+  StatsFormat stats = StatsFormat::None;
+  std::size_t max_memory = 0;  // 0: default_memory_budget()
+  StrategyOutputs outputs;
+};
+
+// Validates every option before any work is done.
+SolveConfig parse_config(const Args& args) {
+  const ParsedArgs parsed = parse_args("solve", args, kSolveOptions);
+  expect_positional("solve", parsed, 1, "FILE");
+  SolveConfig c;
+  c.path = parsed.positional[0];
+  if (const auto* o = parsed.last("--semantics")) c.semantics = parse_semantics("--semantics", *o->value);
+  c.engine = parsed.value_or("--engine", kDefaultEngine);
+  const auto names = engine_names();
+  if (std::find(names.begin(), names.end(), c.engine) == names.end())
+    make_engine(c.engine);  // throws the registry's Usage error, which lists the known engines
+  if (const auto* o = parsed.last("--threads")) c.threads = parse_unsigned("--threads", *o->value, 1, 4096);
+  if (const auto* o = parsed.last("--stats"))
+    c.stats = !o->value || parse_choice("--stats", *o->value, {"text", "json"}) == 0 ? StatsFormat::Text
+                                                                                      : StatsFormat::Json;
+  if (const auto* o = parsed.last("--max-memory")) c.max_memory = parse_size("--max-memory", *o->value);
+  c.outputs.strategy_path = parsed.value_or("--strategy", "");
+  c.outputs.counter_strategy_path = parsed.value_or("--counter-strategy", "");
+  if (const auto* o = parsed.last("--format")) {
+    parse_choice("--format", *o->value, {"gr1x-json", "slugs-json", "aut", "dot"});
+    if (!c.outputs.any())
+      throw Error(ErrorKind::Usage, "--format needs --strategy OUT or --counter-strategy OUT (see 'gr1x solve --help')");
+    c.outputs.format = *o->value;
+  }
+  return c;
+}
+
+std::string valuation_text(const Spec& spec, const GameGraph& game, StateId s, std::size_t num_vars) {
+  if (num_vars == 0) return "(no inputs)";
+  std::string text;
+  for (VarId v = 0; v < num_vars; ++v)
+    text += (v ? " " : "") + spec.var_name(v) + "=" + (game.value(s, v) ? "1" : "0");
+  return text;
+}
+
+// The lines after the verdict for an unrealizable spec: how many initial
+// inputs (standard) or initial states (robotics) lose, and the first few.
+void print_losing(const Spec& spec, const GameGraph& game, const Verdict& verdict) {
+  std::vector<std::string> listed;
+  std::size_t losing = 0;
+  if (verdict.semantics == Semantics::Standard) {
+    losing = verdict.losing_init_groups.size();
+    std::printf("losing initial inputs: %zu of %zu (no initial output allowed by SYS_INIT wins for them)\n", losing,
+                game.num_init_groups());
+    for (std::size_t i = 0; i < losing && i < kListedLosing; ++i) {
+      const std::uint32_t g = verdict.losing_init_groups[i];
+      // All states of a group share the input x; an empty group has no state to show it.
+      listed.push_back(game.init_groups[g] == game.init_groups[g + 1]
+                           ? "(an input for which no output satisfies SYS_INIT)"
+                           : valuation_text(spec, game, game.init_states[game.init_groups[g]], spec.num_inputs()));
+    }
+  } else {
+    losing = verdict.losing_init_states.size();
+    std::printf("losing initial states: %zu of %zu\n", losing, game.init_states.size());
+    for (std::size_t i = 0; i < losing && i < kListedLosing; ++i)
+      listed.push_back(valuation_text(spec, game, verdict.losing_init_states[i], spec.num_vars()));
+  }
+  for (const auto& line : listed) std::printf("  %s\n", line.c_str());
+  if (losing > listed.size()) std::printf("  ... and %zu more\n", losing - listed.size());
+}
+
+struct RunFigures {
+  double parse = 0, enumerate = 0, solve = 0, strategy = 0, total = 0;
+  unsigned threads = 0;  // resolved
+  std::size_t budget = 0;
+};
+
+double per(std::size_t bytes, std::size_t count) {
+  return count ? static_cast<double>(bytes) / static_cast<double>(count) : 0.0;
+}
+
+void print_stats(StatsFormat format, const SolveConfig& config, const GameGraph& game, const Solution& solution,
+                 const Verdict& verdict, const RunFigures& run) {
+  const std::size_t bytes = game.memory_bytes();
+  const SolveStats& s = solution.stats;
+  if (format == StatsFormat::Json) {
+    const nlohmann::json j = {
+        {"file", config.path},
+        {"realizable", verdict.realizable},
+        {"semantics", to_string(verdict.semantics)},
+        {"engine", config.engine},
+        {"threads", run.threads},
+        {"states", game.num_states()},
+        {"bundles", game.num_bundles()},
+        {"choices", game.num_choices()},
+        {"edges", game.num_edges()},
+        {"initial_groups", game.num_init_groups()},
+        {"initial_states", game.init_states.size()},
+        {"winning_states", solution.winning.count()},
+        {"bytes", bytes},
+        {"bytes_per_state", per(bytes, game.num_states())},
+        {"bytes_per_edge", per(bytes, game.num_edges())},
+        {"memory_budget", run.budget},
+        {"seconds",
+         {{"parse", run.parse}, {"enumerate", run.enumerate}, {"solve", run.solve}, {"strategy", run.strategy},
+          {"total", run.total}}},
+        {"iterations", {{"outer", s.outer_iterations}, {"inner", s.inner_iterations}}},
+        {"edge_visits", s.edge_visits},
+    };
+    std::printf("%s\n", j.dump().c_str());
+    return;
+  }
+  std::printf("states: %zu\n", game.num_states());
+  std::printf("bundles: %zu\n", game.num_bundles());
+  std::printf("choices: %zu\n", game.num_choices());
+  std::printf("edges: %zu\n", game.num_edges());
+  std::printf("initial: %zu states in %zu groups\n", game.init_states.size(), game.num_init_groups());
+  std::printf("winning states: %zu\n", solution.winning.count());
+  std::printf("bytes: %zu (%s; %.1f per state, %.1f per edge; budget %s)\n", bytes, format_bytes(bytes).c_str(),
+              per(bytes, game.num_states()), per(bytes, game.num_edges()), format_bytes(run.budget).c_str());
+  std::printf("seconds: parse %.3f, enumerate %.3f, solve %.3f, strategy %.3f, total %.3f\n", run.parse,
+              run.enumerate, run.solve, run.strategy, run.total);
+  std::printf("fixpoint iterations: outer %llu, inner %llu\n",
+              static_cast<unsigned long long>(s.outer_iterations), static_cast<unsigned long long>(s.inner_iterations));
+  std::printf("edge visits: %llu\n", static_cast<unsigned long long>(s.edge_visits));
+  std::printf("engine: %s\n", config.engine.c_str());
+  std::printf("threads: %u\n", run.threads);
+}
+
+std::string solve_help() {
+  std::string engines_text;
+  for (const auto& e : engines()) {
+    char line[256];
+    std::snprintf(line, sizeof line, "      %-11s %s\n", e.name, e.description);
+    engines_text += line;
+  }
+  return std::string(
+             "usage: gr1x solve FILE [OPTIONS]\n"
+             "\n"
+             "Decides whether the GR(1) specification in FILE is realizable and, on request,\n"
+             "writes a strategy for the system or a counter-strategy for the environment.\n"
+             "FILE is slugsin (.slugsin, .slugs) or an LTLMoP mission (.spec, with its\n"
+             ".regions file).\n"
+             "\n"
+             "Output: the first line on stdout is exactly 'realizable' or 'unrealizable', the\n"
+             "second 'semantics: standard' or 'semantics: robotics'. For an unrealizable spec\n"
+             "the next lines say how many initial inputs (standard) or initial states\n"
+             "(robotics) lose, and list the first few as name=0/1 lists.\n"
+             "\n"
+             "options (each VALUE may also be given as --option=VALUE):\n"
+             "  --semantics standard|robotics\n"
+             "      which initial states the system must win from (default: standard for\n"
+             "      slugsin, robotics for .spec):\n"
+             "        standard  for every initial input allowed by ENV_INIT, some initial\n"
+             "                  output allowed by SYS_INIT is winning (slugs' default)\n"
+             "        robotics  every initial state allowed by ENV_INIT and SYS_INIT is\n"
+             "                  winning (slugs --sysInitRoboticsSemantics, LTLMoP)\n"
+             "  --engine NAME\n"
+             "      the solver (default: parallel); all compute the same winning region:\n") +
+         engines_text +
+         "  --threads N\n"
+         "      worker threads for engines that run in parallel, 1..4096 (default: all\n"
+         "      hardware threads); the others use one\n"
+         "  --max-memory SIZE\n"
+         "      refuse, with exit code 3 and the counts reached, a game graph that would\n"
+         "      take more than SIZE bytes; SIZE is a number with an optional K, M, G or T\n"
+         "      (powers of 1024), e.g. 512M or 4G (default: half of physical memory)\n"
+         "  --stats, --stats=text\n"
+         "      after the verdict, print the game's size (states, bundles, choices, edges,\n"
+         "      bytes, bytes per state and per edge), seconds per phase (parse,\n"
+         "      enumerate, solve, strategy, total), fixpoint iterations (outer, inner),\n"
+         "      edge visits, engine and threads\n"
+         "  --stats=json\n"
+         "      the same as one JSON object on one line\n"
+         "  --strategy OUT\n"
+         "      write the system's winning strategy to OUT\n"
+         "  --counter-strategy OUT\n"
+         "      write the environment's counter-strategy to OUT\n"
+         "  --format gr1x-json|slugs-json|aut|dot\n"
+         "      format of OUT (default: chosen from OUT's extension)\n"
+         "  -h, --help\n"
+         "      show this help\n"
+         "\n"
+         "While a phase runs longer than about a second, a progress line is shown on\n"
+         "stderr, only when stderr is a terminal.\n"
+         "\n"
+         "exit codes:\n"
+         "  10  realizable\n"
+         "  20  unrealizable (the SYNTCOMP convention)\n"
+         "  2   bad input or usage (spec errors name file:line:column)\n"
+         "  3   resource limit (--max-memory, or more than 2^32 states or edges)\n"
+         "  4   internal error\n";
+}
+
+}  // namespace
+
+// Built once at start-up: the engine list comes from the registry's table.
+const char* const kSolveHelp = [] {
+  static const std::string text = solve_help();
+  return text.c_str();
+}();
+
+int cmd_solve(const Args& args) {
+  const auto start = Clock::now();
+  const SolveConfig config = parse_config(args);
+  RunFigures run;
+  run.budget = config.max_memory ? config.max_memory : default_memory_budget();
+  run.threads = config.threads ? config.threads : static_cast<unsigned>(tbb::info::default_concurrency());
+  ProgressLine progress;
+
+  progress.begin("reading " + config.path);
+  auto phase_start = Clock::now();
+  const LoadedSpec loaded = load_spec_file(config.path);
+  run.parse = seconds_since(phase_start);
+  const Semantics semantics = config.semantics.value_or(loaded.default_semantics);
+
+  progress.begin("enumerating the game");
+  phase_start = Clock::now();
+  BuildOptions build_options;
+  build_options.max_memory = run.budget;
+  build_options.progress = progress.callback();
+  const GameGraph game = build_game(loaded.spec, build_options);
+  run.enumerate = seconds_since(phase_start);
+
+  progress.begin("solving (" + config.engine + " engine)");
+  phase_start = Clock::now();
+  const auto engine = make_engine(config.engine);
+  SolveOptions solve_options;
+  solve_options.threads = config.threads;
+  solve_options.progress = progress.callback();
+  const Solution solution = engine->solve(game, solve_options);
+  const Verdict verdict = decide(game, solution.winning, semantics);
+  run.solve = seconds_since(phase_start);
+  progress.end();
+
+  std::printf("%s\nsemantics: %s\n", verdict.realizable ? "realizable" : "unrealizable", to_string(semantics));
+  if (!verdict.realizable) print_losing(loaded.spec, game, verdict);
+  std::fflush(stdout);
+
+  if (config.outputs.any()) {
+    phase_start = Clock::now();
+    write_strategy_outputs(loaded, game, solution, verdict, config.engine, config.outputs);
+    run.strategy = seconds_since(phase_start);
+  }
+  run.total = seconds_since(start);
+  if (config.stats != StatsFormat::None) print_stats(config.stats, config, game, solution, verdict, run);
+  std::fflush(stdout);
+  return verdict.realizable ? 10 : 20;
+}
 
 }  // namespace gr1x::cli
