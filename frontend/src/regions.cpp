@@ -53,9 +53,8 @@ std::ptrdiff_t RegionMap::find(const std::string& name) const {
 
 bool RegionMap::are_adjacent(std::size_t a, std::size_t b) const {
   if (a == b) return true;
-  const auto key = std::minmax(a, b);
-  return std::find(adjacent.begin(), adjacent.end(), std::pair<std::size_t, std::size_t>(key)) !=
-         adjacent.end();
+  const std::pair<std::size_t, std::size_t> key{std::min(a, b), std::max(a, b)};
+  return std::find(adjacent.begin(), adjacent.end(), key) != adjacent.end();
 }
 
 RegionMap parse_regions(const std::string& text, const std::string& file) {
@@ -131,8 +130,8 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
       continue;
     }
     if (a == b) continue;
-    auto key = std::minmax(static_cast<std::size_t>(a), static_cast<std::size_t>(b));
-    if (!map.are_adjacent(key.first, key.second)) map.adjacent.push_back(key);
+    const auto i = static_cast<std::size_t>(std::min(a, b)), j = static_cast<std::size_t>(std::max(a, b));
+    if (!map.are_adjacent(i, j)) map.adjacent.push_back({i, j});
   }
   std::sort(map.adjacent.begin(), map.adjacent.end());
   return map;

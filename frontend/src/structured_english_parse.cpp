@@ -547,12 +547,23 @@ void SentenceParser::parse() {
 
   if (std::size_t i = find(0, w_.size(), {"is", "set", "on"}); i != std::string::npos) {
     Sentence s = make(Sentence::Kind::SetReset);
-    if (i != 1) fail(0, "expected 'p is set on S and reset on R' with a single proposition p");
-    const Proposition& p = prop_at(0);
-    if (p.kind == PropKind::Sensor || p.kind == PropKind::Region)
-      fail(0, "'" + p.name + "' is a " + to_string(p.kind) + "; only the robot's actions and custom "
-              "propositions can be set and reset");
-    s.prop = p.name;
+    if (i == 2 && w_[0] == "each") {
+      // `each G is set on …`: one memory per member (a memory group).
+      const GroupDecl& g = group_at(1);
+      if (g.usage_known && (g.usage == PropKind::Sensor || g.usage == PropKind::Region))
+        fail(1, "group '" + g.name + "' holds " + to_string(g.usage) +
+                    "s; only the robot's actions and custom propositions can be set and reset");
+      s.body.kind = Expr::Kind::Each;
+      s.body.name = g.name;
+      s.body.where = loc(0);
+    } else {
+      if (i != 1) fail(0, "expected 'p is set on S and reset on R' with a single proposition p");
+      const Proposition& p = prop_at(0);
+      if (p.kind == PropKind::Sensor || p.kind == PropKind::Region)
+        fail(0, "'" + p.name + "' is a " + to_string(p.kind) + "; only the robot's actions and custom "
+                "propositions can be set and reset");
+      s.prop = p.name;
+    }
     const std::size_t r = find(i + 3, w_.size(), {"and", "reset", "on"});
     if (r == std::string::npos) fail(i, "expected 'and reset on …'");
     s.condition = parse_expr(i + 3, r, Ctx{});
@@ -589,7 +600,6 @@ void SentenceParser::parse() {
     s.body = reqs[0].body;
     s.prop = "_after_each_" + std::to_string(m_.memory_props.size() + 1);
     m_.memory_props.push_back(s.prop);
-    m_.propositions.push_back({s.prop, PropKind::Custom});
     m_.sentences.push_back(std::move(s));
     return;
   }
@@ -601,7 +611,6 @@ void SentenceParser::parse() {
     s.body = reqs[0].body;
     s.prop = "_at_least_once_" + std::to_string(m_.memory_props.size() + 1);
     m_.memory_props.push_back(s.prop);
-    m_.propositions.push_back({s.prop, PropKind::Custom});
     m_.sentences.push_back(std::move(s));
     return;
   }

@@ -39,6 +39,9 @@ class Translator {
   void resolve_groups();
   void declare_variables();
   void add_region_constraints();
+  std::vector<std::string> iteration_groups(const Sentence& s) const;
+  void for_each_copy(const Sentence& s, const std::function<void(const Binding&)>& visit) const;
+  std::string memory_name(const Sentence& s, const Binding& b) const;
   void translate_sentence(const Sentence& s);
   void translate_copy(const Sentence& s, const Binding& b);
 
@@ -197,6 +200,13 @@ void Translator::declare_variables() {
   for (const auto& p : m_.propositions)
     if (p.kind == PropKind::Action || p.kind == PropKind::Custom) var_[p.name] = spec_.add_output(p.name);
   for (const auto& n : new_actions_) var_[n] = spec_.add_output(n);
+  for (const auto& s : m_.sentences) {
+    if (s.kind != Sentence::Kind::AfterEach && s.kind != Sentence::Kind::AtLeastOnce) continue;
+    for_each_copy(s, [&](const Binding& b) {
+      const std::string name = memory_name(s, b);
+      if (!var_.count(name)) var_[name] = spec_.add_output(name), kind_[name] = PropKind::Custom;
+    });
+  }
 }
 
 void Translator::add_region_constraints() {
@@ -320,7 +330,7 @@ void Translator::collect_names(const Expr& e, std::set<std::string>& out) const 
   for (const auto& a : e.args) collect_names(a, out);
 }
 
-void Translator::translate_sentence(const Sentence& s) {
+std::vector<std::string> Translator::iteration_groups(const Sentence& s) const {
   // Which groups the sentence is repeated over: every `each G`, and `any G`
   // when the sentence speaks of `the corresponding H`.
   std::set<std::string> each, any;
@@ -342,9 +352,14 @@ void Translator::translate_sentence(const Sentence& s) {
     for (const auto& g : any)
       if (!each.count(g)) over.push_back(g);
   }
+  return over;
+}
+
+void Translator::for_each_copy(const Sentence& s, const std::function<void(const Binding&)>& visit) const {
+  const std::vector<std::string> over = iteration_groups(s);
   Binding b;
   std::function<void(std::size_t)> expand = [&](std::size_t i) {
-    if (i == over.size()) return translate_copy(s, b);
+    if (i == over.size()) return visit(b);
     const auto n = groups_.at(over[i]).members.size();
     for (std::size_t k = 0; k < n; ++k) {
       b[over[i]] = k;
@@ -353,6 +368,16 @@ void Translator::translate_sentence(const Sentence& s) {
     b.erase(over[i]);
   };
   expand(0);
+}
+
+std::string Translator::memory_name(const Sentence& s, const Binding& b) const {
+  std::string name = s.prop;
+  for (const auto& [group, index] : b) name += "_" + groups_.at(group).members[index];
+  return name;
+}
+
+void Translator::translate_sentence(const Sentence& s) {
+  for_each_copy(s, [&](const Binding& b) { translate_copy(s, b); });
 }
 
 void Translator::translate_copy(const Sentence& s, const Binding& b) {
@@ -396,7 +421,15 @@ void Translator::translate_copy(const Sentence& s, const Binding& b) {
     }
     case Sentence::Kind::SetReset:
     case Sentence::Kind::Toggle: {
-      const FormulaId now = p(s.prop, false), next = p(s.prop, true);
+      std::string name = s.prop;
+      if (name.empty()) {  // `each G is set on …`
+        const Group& g = groups_.at(s.body.name);
+        if (g.kind == PropKind::Sensor || g.kind == PropKind::Region)
+          fail(s, "group '" + s.body.name + "' holds " + to_string(g.kind) +
+                      "s; only the robot's actions and custom propositions can be set and reset");
+        name = g.members[b.at(s.body.name)];
+      }
+      const FormulaId now = p(name, false), next = p(name, true);
       const FormulaId set = tr(s.condition, b, false, s);
       if (s.kind == Sentence::Kind::Toggle) {
         add(Part::SysSafety, f.implies(set, f.iff(next, f.negate(now))), origin);
@@ -412,7 +445,7 @@ void Translator::translate_copy(const Sentence& s, const Binding& b) {
     }
     case Sentence::Kind::AfterEach: {
       // The memory remembers C until the robot reaches the goal.
-      const FormulaId mem = p(s.prop, false), next = p(s.prop, true);
+      const FormulaId mem = p(memory_name(s, b), false), next = p(memory_name(s, b), true);
       const FormulaId c = tr(s.condition, b, false, s), goal = tr(s.body, b, false, s);
       add(Part::SysInit, f.negate(mem), origin);
       add(Part::SysSafety, f.iff(next, f.conj(f.disj(c, mem), f.negate(goal))), origin);
@@ -420,7 +453,7 @@ void Translator::translate_copy(const Sentence& s, const Binding& b) {
       return;
     }
     case Sentence::Kind::AtLeastOnce: {
-      const FormulaId mem = p(s.prop, false), next = p(s.prop, true);
+      const FormulaId mem = p(memory_name(s, b), false), next = p(memory_name(s, b), true);
       add(Part::SysInit, f.negate(mem), origin);
       add(Part::SysSafety, f.iff(next, f.disj(mem, tr(s.body, b, false, s))), origin);
       add(Part::SysLiveness, mem, origin);
