@@ -1,11 +1,61 @@
-// STUB: being written.
+// gr1x verify SPEC STRATEGY: the independent verifier (gr1x/verify.hpp).
+#include <cstdio>
+
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "gr1x/error.hpp"
+#include "gr1x/strategy_io.hpp"
+#include "gr1x/verify.hpp"
 
 namespace gr1x::cli {
 
-const char* const kVerifyHelp = "usage: gr1x verify (not implemented yet)\n";
+const char* const kVerifyHelp =
+    "usage: gr1x verify SPEC STRATEGY [--semantics standard|robotics]\n"
+    "\n"
+    "Checks that STRATEGY (gr1x-json, slugs-json or slugs/LTLMoP .aut, detected from\n"
+    "the contents) implements SPEC, without using the solver: it evaluates the\n"
+    "spec's formulas on the strategy's nodes and edges. For a system strategy:\n"
+    "initial coverage (robotics: every initial state; standard: every initial\n"
+    "input), exactly one successor per input the environment may give, every edge\n"
+    "satisfies the safety guarantees, and no cycle on which every assumption\n"
+    "recurs misses a guarantee. A counter-strategy (environment) is checked\n"
+    "dually. slugs' formats do not mark initial nodes: every node satisfying the\n"
+    "initial conditions counts as one.\n"
+    "\n"
+    "options:\n"
+    "  --semantics standard|robotics\n"
+    "      initial-condition semantics (default: the one recorded in a gr1x-json\n"
+    "      strategy, else the spec format's default: standard for slugsin,\n"
+    "      robotics for LTLMoP .spec)\n"
+    "  -h, --help\n"
+    "      show this help\n"
+    "\n"
+    "exit codes:\n"
+    "  0   valid\n"
+    "  1   invalid: the offending node and the reason are printed\n"
+    "  2   bad input or usage (unreadable or malformed files, variables that\n"
+    "      differ from the spec's)\n"
+    "  3   a condition reads too many variables to enumerate\n"
+    "  4   internal error\n";
 
-int cmd_verify(const Args&) { throw Error(ErrorKind::Usage, "gr1x verify is not implemented yet"); }
+int cmd_verify(const Args& args) {
+  static const OptionSpec kOptions[] = {{"--semantics", OptionSpec::Value::Required}};
+  const ParsedArgs parsed = parse_args("gr1x verify", args, kOptions);
+  expect_positional("gr1x verify", parsed, 2, "SPEC STRATEGY");
+  const LoadedSpec loaded = load_spec_file(parsed.positional[0]);
+  const Strategy st = read_strategy_file(parsed.positional[1], &loaded.spec);
+  Semantics semantics = st.marks_initial ? st.semantics : loaded.default_semantics;
+  if (const auto* o = parsed.last("--semantics")) semantics = parse_semantics("--semantics", *o->value);
+  const VerifyResult r = verify_strategy(loaded.spec, st, semantics);
+  const char* what = st.player == Player::System ? "strategy" : "counter-strategy";
+  if (r.valid) {
+    std::printf("valid: %s with %zu nodes and %zu edges implements %s (%s semantics)\n", what, r.nodes, r.edges,
+                parsed.positional[0].c_str(), to_string(semantics));
+    return 0;
+  }
+  if (r.node != VerifyResult::kNoNode) std::printf("invalid: node %u: %s\n", r.node, r.reason.c_str());
+  else std::printf("invalid: %s\n", r.reason.c_str());
+  return 1;
+}
 
 }  // namespace gr1x::cli
