@@ -1,0 +1,268 @@
+// `gr1x solve` end to end: usage errors, input errors, verdicts and exit
+// codes on shipped specs, --stats, --help.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "gr1x/solver.hpp"
+#include "test_support.hpp"
+
+namespace gr1x {
+namespace {
+
+using test::run_gr1x;
+
+constexpr int kRealizable = 10, kUnrealizable = 20, kBadInput = 2, kResource = 3;
+
+std::string slugs(const std::string& name) { return "'" + test::data_path("slugs/" + name + ".slugsin") + "'"; }
+
+std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+// A spec file in /tmp that is removed when the test ends.
+class TempSpec {
+ public:
+  explicit TempSpec(const std::string& text, const std::string& extension = ".slugsin") {
+    char name[] = "/tmp/gr1x-cli-solve-XXXXXX";
+    const int fd = mkstemp(name);
+    EXPECT_GE(fd, 0);
+    if (fd >= 0) close(fd);
+    std::remove(name);
+    path_ = std::string(name) + extension;
+    std::ofstream(path_) << text;
+  }
+  ~TempSpec() { std::remove(path_.c_str()); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// ---------------------------------------------------------------------------
+// Usage errors: exit code 2 and a message naming the problem.
+
+struct UsageCase {
+  const char* args;
+  const char* message;  // expected on stderr
+};
+
+class SolveUsageErrors : public testing::TestWithParam<UsageCase> {};
+
+TEST_P(SolveUsageErrors, ExitsTwoWithAMessage) {
+  const auto r = run_gr1x(std::string("solve ") + GetParam().args);
+  EXPECT_EQ(r.exit_code, kBadInput) << r.err;
+  EXPECT_TRUE(contains(r.err, GetParam().message)) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+const std::string kSmall = slugs("semantics_diference");
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, SolveUsageErrors,
+    testing::Values(UsageCase{"", "missing FILE"},
+                    UsageCase{"a.slugsin b.slugsin", "unexpected argument 'b.slugsin'"},
+                    UsageCase{"x.slugsin --frobnicate", "unknown option '--frobnicate'; known options: --semantics"},
+                    UsageCase{"x.slugsin --engine", "option --engine needs a value"},
+                    UsageCase{"x.slugsin --engine=", "option --engine needs a non-empty value"},
+                    UsageCase{"x.slugsin --engine fastest", "unknown engine 'fastest' (known: "},
+                    UsageCase{"x.slugsin --semantics optimistic", "--semantics expects one of standard, robotics, got 'optimistic'"},
+                    UsageCase{"x.slugsin --semantics=", "needs a non-empty value"},
+                    UsageCase{"x.slugsin --threads 0", "--threads expects a whole number from 1 to 4096, got '0'"},
+                    UsageCase{"x.slugsin --threads two", "--threads expects a whole number"},
+                    UsageCase{"x.slugsin --max-memory 4Q", "--max-memory expects a size such as 4096, 512M or 4G"},
+                    UsageCase{"x.slugsin --max-memory=-1G", "--max-memory expects a size"},
+                    UsageCase{"x.slugsin --max-memory 0", "--max-memory must be at least 1 byte"},
+                    UsageCase{"x.slugsin --stats=xml", "--stats expects one of text, json, got 'xml'"},
+                    UsageCase{"x.slugsin --format dot", "--format needs --strategy OUT or --counter-strategy OUT"},
+                    UsageCase{"x.slugsin --strategy s.txt --format pdf",
+                              "--format expects one of gr1x-json, slugs-json, aut, dot, got 'pdf'"}));
+
+TEST(SolveUsage, UnknownEngineListsTheRegisteredOnes) {
+  const auto r = run_gr1x("solve " + kSmall + " --engine nope");
+  EXPECT_EQ(r.exit_code, kBadInput);
+  for (const auto& name : engine_names()) EXPECT_TRUE(contains(r.err, name)) << r.err;
+}
+
+// ---------------------------------------------------------------------------
+// Input errors: exit code 2 with file:line:column.
+
+TEST(SolveInput, MissingFile) {
+  const auto r = run_gr1x("solve /nonexistent/spec.slugsin");
+  EXPECT_EQ(r.exit_code, kBadInput);
+  EXPECT_TRUE(contains(r.err, "/nonexistent/spec.slugsin")) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(SolveInput, UnknownExtension) {
+  const auto r = run_gr1x("solve spec.txt");
+  EXPECT_EQ(r.exit_code, kBadInput);
+  EXPECT_TRUE(contains(r.err, "expected a .slugsin or .spec file")) << r.err;
+}
+
+TEST(SolveInput, ParseErrorNamesFileLineColumn) {
+  const TempSpec spec("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_TRANS]\n| x' & y\n");
+  const auto r = run_gr1x("solve '" + spec.path() + "'");
+  EXPECT_EQ(r.exit_code, kBadInput) << r.err;
+  EXPECT_TRUE(contains(r.err, spec.path() + ":6:9: expected the second operand of '&'")) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(SolveInput, UndeclaredVariable) {
+  const TempSpec spec("[INPUT]\nx\n[ENV_INIT]\n! z\n");
+  const auto r = run_gr1x("solve '" + spec.path() + "'");
+  EXPECT_EQ(r.exit_code, kBadInput);
+  EXPECT_TRUE(contains(r.err, spec.path() + ":4:3: undeclared variable 'z'")) << r.err;
+}
+
+// ---------------------------------------------------------------------------
+// Verdicts and exit codes (../shared/specs/README.md).
+
+struct VerdictCase {
+  const char* spec;
+  const char* engine;  // "" = default
+  bool realizable_standard;
+  bool realizable_robotics;
+};
+
+class SolveVerdicts : public testing::TestWithParam<VerdictCase> {};
+
+TEST_P(SolveVerdicts, BothSemantics) {
+  const auto& c = GetParam();
+  const std::string engine = *c.engine ? std::string(" --engine ") + c.engine : "";
+  for (const char* semantics : {"standard", "robotics"}) {
+    SCOPED_TRACE(semantics);
+    const bool realizable = std::string(semantics) == "standard" ? c.realizable_standard : c.realizable_robotics;
+    const auto r = run_gr1x("solve " + slugs(c.spec) + " --semantics " + semantics + engine);
+    EXPECT_EQ(r.exit_code, realizable ? kRealizable : kUnrealizable) << r.err;
+    EXPECT_EQ(first_line(r.out), realizable ? "realizable" : "unrealizable") << r.out << r.err;
+    EXPECT_TRUE(contains(r.out, std::string("\nsemantics: ") + semantics + "\n")) << r.out;
+    EXPECT_EQ(contains(r.out, "losing initial"), !realizable) << r.out;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, SolveVerdicts,
+                         testing::Values(VerdictCase{"semantics_diference", "", true, false},
+                                         VerdictCase{"semantics_diference", "reference", true, false},
+                                         VerdictCase{"semantics_diference", "sequential", true, false},
+                                         VerdictCase{"semantics_diference", "parallel", true, false},
+                                         VerdictCase{"optimisticRecoveryTest", "", true, false},
+                                         VerdictCase{"unrealizable1", "", false, false},
+                                         VerdictCase{"unrealizable_waiter", "sequential", false, false},
+                                         VerdictCase{"water_reservoir", "", true, true},
+                                         VerdictCase{"single_robot_scenario", "reference", true, true}));
+
+TEST(SolveVerdict, SlugsinDefaultsToStandard) {
+  const auto r = run_gr1x("solve " + kSmall);
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+  EXPECT_EQ(r.out, "realizable\nsemantics: standard\n");
+}
+
+TEST(SolveVerdict, LtlmopSpecDefaultsToRobotics) {
+  const auto r = run_gr1x("solve '" + test::data_path("ltlmop/firefighting/firefighting.spec") + "'");
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+  EXPECT_EQ(first_line(r.out), "realizable");
+  EXPECT_TRUE(contains(r.out, "\nsemantics: robotics\n")) << r.out;
+}
+
+TEST(SolveVerdict, UnrealizableListsTheLosingInitialStates) {
+  // Robotics: both initial states with bit0=0 lose (bit0 must hold from the start).
+  auto r = run_gr1x("solve " + kSmall + " --semantics=robotics");
+  EXPECT_EQ(r.exit_code, kUnrealizable);
+  EXPECT_TRUE(contains(r.out, "losing initial states: 2 of 4\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  person=0 bit0=0\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  person=1 bit0=0\n")) << r.out;
+  // Standard: the losing initial inputs, by their input values.
+  r = run_gr1x("solve " + slugs("unrealizable1"));
+  EXPECT_EQ(r.exit_code, kUnrealizable);
+  EXPECT_TRUE(contains(r.out, "losing initial inputs: 1 of 1")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  a=0 b=0\n")) << r.out;
+}
+
+TEST(SolveVerdict, OptionsAfterDoubleDashAreFiles) {
+  const auto r = run_gr1x("solve --threads=1 -- " + kSmall);
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+}
+
+// ---------------------------------------------------------------------------
+// Limits, stats, progress, help.
+
+TEST(SolveLimits, MaxMemoryRefusesWithExitThree) {
+  const auto r = run_gr1x("solve " + slugs("water_reservoir") + " --max-memory 1K");
+  EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_TRUE(contains(r.err, "--max-memory")) << r.err;
+  // A generous budget in either option form is accepted.
+  EXPECT_EQ(run_gr1x("solve " + slugs("water_reservoir") + " --max-memory=512M").exit_code, kRealizable);
+  EXPECT_EQ(run_gr1x("solve " + slugs("water_reservoir") + " --max-memory 1.5GiB").exit_code, kRealizable);
+}
+
+TEST(SolveStats, TextFollowsTheVerdict) {
+  const auto r = run_gr1x("solve " + slugs("water_reservoir") + " --stats --engine sequential");
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+  EXPECT_EQ(first_line(r.out), "realizable");
+  for (const char* key : {"\nstates: ", "\nbundles: ", "\nchoices: ", "\nedges: ", "\nbytes: ", " per state, ",
+                          " per edge", "\nseconds: parse ", ", enumerate ", ", solve ", ", total ",
+                          "\nfixpoint iterations: outer ", "\nedge visits: ", "\nengine: sequential\n",
+                          "\nthreads: "})
+    EXPECT_TRUE(contains(r.out, key)) << key << " in\n" << r.out;
+  EXPECT_FALSE(contains(r.out, "\nstates: 0\n")) << r.out;
+}
+
+TEST(SolveStats, JsonIsOneObjectAfterTheVerdict) {
+  const auto r = run_gr1x("solve " + kSmall + " --semantics robotics --stats=json --threads 1");
+  EXPECT_EQ(r.exit_code, kUnrealizable) << r.err;
+  ASSERT_EQ(first_line(r.out), "unrealizable");
+  const std::size_t brace = r.out.find('{');
+  ASSERT_NE(brace, std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(brace));
+  EXPECT_EQ(j.at("realizable"), false);
+  EXPECT_EQ(j.at("semantics"), "robotics");
+  EXPECT_EQ(j.at("engine"), "parallel");
+  EXPECT_EQ(j.at("threads"), 1);
+  EXPECT_EQ(j.at("states"), 4);
+  EXPECT_EQ(j.at("initial_states"), 4);
+  EXPECT_EQ(j.at("winning_states"), 2);
+  EXPECT_GT(j.at("edges").get<long>(), 0);
+  EXPECT_GT(j.at("bytes").get<long>(), 0);
+  EXPECT_GT(j.at("bytes_per_state").get<double>(), 0);
+  for (const char* phase : {"parse", "enumerate", "solve", "total"})
+    EXPECT_GE(j.at("seconds").at(phase).get<double>(), 0) << phase;
+  EXPECT_GE(j.at("seconds").at("total").get<double>(), j.at("seconds").at("solve").get<double>());
+  EXPECT_GE(j.at("iterations").at("outer").get<long>(), 1);
+  EXPECT_TRUE(j.contains("edge_visits"));
+  EXPECT_TRUE(j.contains("bundles"));
+  EXPECT_TRUE(j.contains("choices"));
+}
+
+TEST(SolveProgress, NothingOnStderrWhenItIsNotATerminal) {
+  const auto r = run_gr1x("solve " + slugs("water_reservoir"));
+  EXPECT_EQ(r.exit_code, kRealizable);
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(SolveHelp, ListsEveryOptionEngineAndExitCode) {
+  const auto r = run_gr1x("solve --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* text :
+       {"usage: gr1x solve FILE", "--semantics standard|robotics", "--engine NAME", "--threads N", "--stats",
+        "--stats=json", "--max-memory SIZE", "half of physical memory", "--strategy OUT", "--counter-strategy OUT",
+        "--format gr1x-json|slugs-json|aut|dot", "default: parallel", "default: standard for", "robotics for .spec",
+        "  10  realizable", "  20  unrealizable", "  2   bad input or usage", "  3   resource limit",
+        "  4   internal error", "only when stderr is a terminal"})
+    EXPECT_TRUE(contains(r.out, text)) << text;
+  for (const auto& e : engines()) {
+    EXPECT_TRUE(contains(r.out, e.name)) << e.name;
+    EXPECT_TRUE(contains(r.out, e.description)) << e.description;
+  }
+  EXPECT_EQ(run_gr1x("help solve").out, r.out);
+}
+
+}  // namespace
+}  // namespace gr1x
