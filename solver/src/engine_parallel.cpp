@@ -1,4 +1,213 @@
+// Engine `parallel`: the counter-based fixpoint of fixpoint.hpp on oneTBB,
+// direction-optimizing as in fast BFS.
+//
+// Every attractor and νX round proceeds in levels. A level takes the states
+// that just entered Y (or left X), its frontier, and propagates them either
+//   * by push: over the frontier's predecessor entries, with atomic counters;
+//   * by pull: a full sweep over the choices not yet settled (blocked ranges
+//     of whole bitset words, so each task owns its words), re-testing their
+//     successors against Y (or recounting them against X);
+// and then, in a second phase, moves the states of the bundles it completed
+// into Y (or out of X), which becomes the next frontier. The two phases keep
+// the νX counters exact: a pull recount and a push never see the same
+// removal. Pull is chosen when the frontier's predecessor entries are a
+// large fraction of the edges still unsettled: sweeps stream through CSR at
+// several times the rate of scattered pushes (engine-design.md §4) and they
+// are what scales with threads. Tiny frontiers run the sequential worklist
+// instead, so that long chains do not pay a parallel level per state.
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+
 #include "engines.hpp"
-namespace gr1x::engine_factories {
-std::unique_ptr<Engine> make_parallel() { throw Error(ErrorKind::Internal, "engine parallel: not implemented yet"); }
-}  // namespace gr1x::engine_factories
+#include "fixpoint.hpp"
+
+namespace gr1x {
+namespace {
+
+using namespace fixpoint;
+
+// Below this many predecessor entries a frontier is cheaper on one thread.
+constexpr std::uint64_t kSerialEdges = 1u << 13;
+// ... and the single-threaded worklist hands over once it holds this many.
+constexpr std::size_t kSerialStack = 1u << 12;
+// Pull when frontier entries × this > unsettled edges. A push entry is a
+// random access plus an atomic; a pulled edge is a streamed read that often
+// stops early, so pushes cost several pulled edges each.
+constexpr std::uint64_t kPullFactor = 6;
+// Grain sizes in bitset words (64 choices or bundles each) and in states.
+constexpr std::size_t kWordGrain = 64;
+constexpr std::size_t kStateGrain = 1024;
+
+template <class Counter>
+class DirectionOptimizingKernel {
+ public:
+  DirectionOptimizingKernel(const GameGraph& game, SolveStats& stats) : ws_(game), stats_(stats) {}
+  ~DirectionOptimizingKernel() { stats_.edge_visits += edges_.load(); }
+
+  const Bitset& reached() const { return ws_.reached; }
+
+  void attractor_start(const SysTarget& target) {
+    const GameGraph& g = ws_.game;
+    ws_.reached.fill(false);
+    ws_.unsettled_edges = g.num_edges();
+    sweep_words(ws_.choice_good.num_words(),
+                [&](std::size_t w, Visits& v, auto&) { seed_choice_word(ws_, target, w, v); });
+    tbb::parallel_for(tbb::blocked_range<BundleId>(0, static_cast<BundleId>(g.num_bundles()), kWordGrain * 64),
+                      [&](const auto& r) {
+                        auto& found = collected_.local();
+                        for (BundleId b = r.begin(); b != r.end(); ++b)
+                          if (init_pending(ws_, b)) found.push_back(b);
+                      });
+    frontier_.clear();
+    expand_collected([&](BundleId b, auto& out) { enter_bundle<Atomic>(ws_, b, out); });
+    close_attractor();
+  }
+
+  void attractor_extend(std::span<const StateId> added) {
+    frontier_.clear();
+    for (StateId s : added)
+      if (Serial::claim(ws_.reached, s)) frontier_.push_back(s);
+    close_attractor();
+  }
+
+  void nu_x(const Goal& env_goal, const Bitset& candidates, std::vector<StateId>& added) {
+    begin_nu_x(ws_, candidates);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_out.num_words(), kWordGrain),
+                      [&](const auto& r) {
+                        for (std::size_t w = r.begin(); w != r.end(); ++w) init_out_word(ws_, w);
+                      });
+    auto recount = [&](std::size_t w, Visits& v, auto& dead) {
+      count_live_word<Atomic>(ws_, env_goal, w, v, [&](BundleId b) { dead.push_back(b); });
+    };
+    auto drop = [&](BundleId b, auto& out) { drop_bundle<Atomic>(ws_, b, out); };
+    sweep_words(ws_.choice_good.num_words(), recount);
+    frontier_.clear();
+    expand_collected(drop);
+    run_levels(
+        [&](Visits& v) { nu_x_worklist(ws_, env_goal, frontier_, v, kSerialStack); },
+        recount,
+        [&](StateId t, Visits& v, auto& dead) {
+          nu_x_push<Atomic>(ws_, env_goal, t, v, [&](BundleId b) { dead.push_back(b); });
+        },
+        drop);
+    ws_.remaining.for_each([&](std::size_t s) { added.push_back(static_cast<StateId>(s)); });
+  }
+
+ private:
+  void close_attractor() {
+    run_levels(
+        [&](Visits& v) { attractor_worklist(ws_, frontier_, v, kSerialStack); },
+        [&](std::size_t w, Visits& v, auto& ready) {
+          attractor_pull_word<Atomic>(ws_, w, v, [&](BundleId b) { ready.push_back(b); });
+        },
+        [&](StateId t, Visits& v, auto& ready) {
+          attractor_push<Atomic>(ws_, t, v, [&](BundleId b) { ready.push_back(b); });
+        },
+        [&](BundleId b, auto& out) { enter_bundle<Atomic>(ws_, b, out); });
+  }
+
+  // Propagates frontier_ until it is empty, one level at a time.
+  template <class SerialRun, class PullWord, class PushState, class Expand>
+  void run_levels(SerialRun&& serial, PullWord&& pull_word, PushState&& push_state, Expand&& expand) {
+    const GameGraph& g = ws_.game;
+    while (!frontier_.empty()) {
+      std::uint64_t entries = 0;
+      for (StateId s : frontier_) entries += in_degree(g, s);
+      if (entries < kSerialEdges && frontier_.size() <= kSerialStack) {
+        Visits v;
+        serial(v);  // leaves the unfinished stack in frontier_
+        account(v);
+        continue;
+      }
+      if (entries * kPullFactor > ws_.unsettled_edges) {
+        sweep_words(ws_.choice_good.num_words(), pull_word);
+      } else {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frontier_.size(), kStateGrain), [&](const auto& r) {
+          Visits v;
+          auto& found = collected_.local();
+          for (std::size_t k = r.begin(); k != r.end(); ++k) push_state(frontier_[k], v, found);
+          account(v);
+        });
+      }
+      frontier_.clear();
+      expand_collected(expand);
+    }
+  }
+
+  // Runs body(w, visits, collected bundles) over every word index in parallel.
+  template <class Body>
+  void sweep_words(std::size_t num_words, Body&& body) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_words, kWordGrain), [&](const auto& r) {
+      Visits v;
+      auto& found = collected_.local();
+      for (std::size_t w = r.begin(); w != r.end(); ++w) body(w, v, found);
+      account(v);
+    });
+  }
+
+  // Second phase of a level: the bundles the first phase completed hand
+  // their states to expand(b, out), which appends the ones that changed;
+  // they become frontier_.
+  template <class Expand>
+  void expand_collected(Expand&& expand) {
+    bundles_.clear();
+    for (auto& found : collected_) {
+      bundles_.insert(bundles_.end(), found.begin(), found.end());
+      found.clear();
+    }
+    if (bundles_.size() <= 64) {
+      for (BundleId b : bundles_) expand(b, frontier_);
+      return;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bundles_.size(), 64), [&](const auto& r) {
+      auto& out = states_.local();
+      for (std::size_t k = r.begin(); k != r.end(); ++k) expand(bundles_[k], out);
+    });
+    for (auto& out : states_) {
+      frontier_.insert(frontier_.end(), out.begin(), out.end());
+      out.clear();
+    }
+  }
+
+  void account(const Visits& v) {
+    edges_.fetch_add(v.edges, std::memory_order_relaxed);
+    std::atomic_ref<std::uint64_t>(ws_.unsettled_edges).fetch_sub(v.settled, std::memory_order_relaxed);
+  }
+
+  Workspace<Counter> ws_;
+  SolveStats& stats_;
+  std::atomic<std::uint64_t> edges_{0};
+  std::vector<StateId> frontier_;
+  std::vector<BundleId> bundles_;
+  tbb::enumerable_thread_specific<std::vector<BundleId>> collected_;
+  tbb::enumerable_thread_specific<std::vector<StateId>> states_;
+};
+
+class ParallelEngine final : public Engine {
+ public:
+  Solution solve(const GameGraph& game, const SolveOptions& options) override {
+    const auto start = std::chrono::steady_clock::now();
+    Solution out;
+    tbb::task_arena arena(options.threads ? static_cast<int>(options.threads) : tbb::task_arena::automatic);
+    arena.execute([&] {
+      with_counter_type(game, [&](auto counter) {
+        DirectionOptimizingKernel<decltype(counter)> kernel(game, out.stats);
+        out.winning = winning_region(game, kernel, out.stats);
+      });
+    });
+    out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+};
+
+}  // namespace
+
+namespace engine_factories {
+std::unique_ptr<Engine> make_parallel() { return std::make_unique<ParallelEngine>(); }
+}  // namespace engine_factories
+}  // namespace gr1x

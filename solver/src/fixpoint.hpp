@@ -1,0 +1,446 @@
+// Internal: the counter-based GR(1) fixpoint shared by the sequential and the
+// parallel engine.
+//
+// Both engines compute W = νZ. ∧_j μY. ∨_i νX. cpre((Js_j ∧ Z) ∨ Y ∨ (¬Je_i ∧ X))
+// with the same plan (winning_region() below):
+//   * νZ goal by goal: Z ← Z ∩ μY_j(Z), round-robin over j, until n goals in a
+//     row leave Z unchanged. Sound: the iterates decrease and stay above the
+//     gfp (monotonicity), and the final Z satisfies Z ⊆ μY_j(Z) for every j,
+//     so it is a post-fixpoint of the full operator, i.e. below the gfp.
+//   * μY_j as an attractor (Y ∪ cpre(Js_j ∧ Z ∨ Y), closed with per-bundle
+//     counters of not-yet-good choices), interleaved with the νX_i rounds:
+//     each round adds X_i(Y) \ Y and the attractor is closed again on top.
+//     Every such step stays below the lfp (each adds a subset of f(Y)), and we
+//     stop once no νX_i adds a state, i.e. f(Y) ⊆ Y: then Y is the lfp.
+//   * νX_i as the dual, removing states: per-choice counters of successors
+//     still in X through ¬Je_i edges; a choice at 0 (with no edge into the
+//     target or Y) makes its bundle bad and all its states leave X.
+// The engines differ only in how they drive these steps: the sequential one
+// with worklists, the parallel one with sweeps or frontiers (direction-
+// optimizing). The per-item steps are written once here, parameterised by a
+// synchronisation policy (Serial or Atomic).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "gr1x/game.hpp"
+#include "gr1x/solver.hpp"
+
+namespace gr1x::fixpoint {
+
+// ---------------------------------------------------------------------------
+// Synchronisation policies: the same step code runs single-threaded (plain
+// loads and stores) or inside a parallel sweep (relaxed atomics; the sweeps
+// are separated by the TBB join, which orders them).
+
+struct Serial {
+  static bool test(const Bitset& set, std::size_t i) { return set.test(i); }
+  // Sets bit i; true when this call changed it.
+  static bool claim(Bitset& set, std::size_t i) {
+    if (set.test(i)) return false;
+    set.set(i);
+    return true;
+  }
+  // Clears bit i; true when this call changed it.
+  static bool release(Bitset& set, std::size_t i) {
+    if (!set.test(i)) return false;
+    set.reset(i);
+    return true;
+  }
+  // Decrements and returns the new value.
+  template <class Counter>
+  static Counter decrement(Counter& c) { return --c; }
+};
+
+struct Atomic {
+  static bool test(const Bitset& set, std::size_t i) { return set.atomic_test(i); }
+  // The plain pre-check skips the read-modify-write (a locked instruction)
+  // in the common case that the bit is already set.
+  static bool claim(Bitset& set, std::size_t i) { return !set.atomic_test(i) && set.atomic_set(i); }
+  static bool release(Bitset& set, std::size_t i) {
+    std::atomic_ref<Bitset::Word> word(set.word(i / Bitset::kBits));
+    const Bitset::Word bit = Bitset::Word{1} << (i % Bitset::kBits);
+    return (word.load(std::memory_order_relaxed) & bit) &&
+           (word.fetch_and(~bit, std::memory_order_relaxed) & bit);
+  }
+  template <class Counter>
+  static Counter decrement(Counter& c) {
+    return static_cast<Counter>(std::atomic_ref<Counter>(c).fetch_sub(1, std::memory_order_relaxed) - 1);
+  }
+};
+
+// ---------------------------------------------------------------------------
+// Goals on edges.
+
+// The attractor target of system goal j: the edges on which Js_j holds and
+// whose successor is in Z.
+class SysTarget {
+ public:
+  SysTarget(const Goal& goal, const Bitset& z) : goal_(goal), z_(z) {
+    if (goal.kind == Goal::Kind::State) goal_in_z_ = goal.states & z;
+  }
+  bool holds(EdgeId e, StateId t) const {
+    return goal_.kind == Goal::Kind::State ? goal_in_z_.test(t) : goal_.edges.test(e) && z_.test(t);
+  }
+
+ private:
+  const Goal& goal_;
+  const Bitset& z_;
+  Bitset goal_in_z_;  // State goals: Js_j ∩ Z, so that an edge costs one test
+};
+
+// ¬Je_i on edge e (into t): the edges along which the system may wait in X.
+inline bool violates(const Goal& env_goal, EdgeId e, StateId t) {
+  return env_goal.kind == Goal::Kind::State ? !env_goal.states.test(t) : !env_goal.edges.test(e);
+}
+
+// True when the goal holds on every edge: then ¬Je_i is empty, νX_i is just
+// cpre(target ∨ Y), which the attractor already contains, and the round is
+// skipped.
+bool holds_on_every_edge(const GameGraph& game, const Goal& goal);
+
+// The edge behind each entry of game.pred_choices (aligned with it): needed
+// only when an env goal labels edges, because then a state leaving X lowers
+// a choice's counter only if that particular edge violates Je_i.
+std::vector<EdgeId> predecessor_edges(const GameGraph& game);
+
+// The largest counter value the engines need: choices per bundle (attractor)
+// and successors per choice (νX).
+std::size_t max_degree(const GameGraph& game);
+
+// Calls f with a value of the narrowest unsigned type that holds every
+// counter: narrow counters keep the per-choice array small and in cache.
+template <class F>
+decltype(auto) with_counter_type(const GameGraph& game, F&& f) {
+  const std::size_t d = max_degree(game);
+  if (d <= std::numeric_limits<std::uint8_t>::max()) return f(std::uint8_t{});
+  if (d <= std::numeric_limits<std::uint16_t>::max()) return f(std::uint16_t{});
+  return f(std::uint32_t{});
+}
+
+// ---------------------------------------------------------------------------
+// The engines' sets, outside the immutable graph.
+
+template <class Counter>
+struct Workspace {
+  explicit Workspace(const GameGraph& g)
+      : game(g),
+        reached(g.num_states()),
+        choice_good(g.num_choices()),
+        bundle_pending(g.num_bundles()),
+        remaining(g.num_states()),
+        bundle_out(g.num_bundles()),
+        choice_live(g.num_choices()) {
+    for (const Goal& goal : g.env_goals)
+      if (goal.kind == Goal::Kind::Edge) { pred_edges = predecessor_edges(g); break; }
+  }
+
+  const GameGraph& game;
+
+  // μY_j (the attractor of the current sys goal, grown by the νX rounds).
+  Bitset reached;                       // Y
+  Bitset choice_good;                   // choices with an edge into the target or Y
+  std::vector<Counter> bundle_pending;  // per bundle: choices not yet good
+  std::uint64_t unsettled_edges = 0;    // edges of choices not yet good
+
+  // νX_i (reset per round).
+  Bitset remaining;                     // X \ Y
+  Bitset bundle_out;                    // bundles whose states are not (or no longer) in X
+  std::vector<Counter> choice_live;     // per choice: successors in X through ¬Je_i edges
+
+  std::vector<EdgeId> pred_edges;       // empty unless some env goal labels edges
+};
+
+// Work done by a step: edges (or predecessor entries) read, and the out-degree
+// of choices that became good (the parallel engine's estimate of what a full
+// sweep still has to read).
+struct Visits {
+  std::uint64_t edges = 0;
+  std::uint64_t settled = 0;
+  Visits& operator+=(const Visits& o) {
+    edges += o.edges;
+    settled += o.settled;
+    return *this;
+  }
+};
+
+inline std::uint32_t out_degree(const GameGraph& g, ChoiceId c) { return g.choice_edges[c + 1] - g.choice_edges[c]; }
+inline std::uint32_t in_degree(const GameGraph& g, StateId s) { return g.pred_begin[s + 1] - g.pred_begin[s]; }
+
+// Choices of word w that exist (the last word is partial).
+inline Bitset::Word valid_bits(std::size_t num_bits, std::size_t w) {
+  const std::size_t end = (w + 1) * Bitset::kBits;
+  return end <= num_bits ? ~Bitset::Word{0} : (Bitset::Word{1} << (num_bits % Bitset::kBits)) - 1;
+}
+
+// Set bits of `set` in [begin, end).
+inline std::size_t count_in_range(const Bitset& set, std::size_t begin, std::size_t end) {
+  std::size_t n = 0;
+  while (begin < end && begin % Bitset::kBits) n += set.test(begin++);
+  for (; begin + Bitset::kBits <= end; begin += Bitset::kBits)
+    n += static_cast<std::size_t>(std::popcount(set.word(begin / Bitset::kBits)));
+  while (begin < end) n += set.test(begin++);
+  return n;
+}
+
+// Calls f(bit index) for every set bit of `bits`, which is word w.
+template <class F>
+inline void for_each_bit(Bitset::Word bits, std::size_t w, F&& f) {
+  while (bits) {
+    f(w * Bitset::kBits + static_cast<std::size_t>(std::countr_zero(bits)), bits & (~bits + 1));
+    bits &= bits - 1;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Attractor steps.
+
+// Seeds word w of choice_good: a choice is good when one of its edges is in
+// the target. Each call owns its word, so a parallel sweep needs no atomics.
+template <class Counter>
+void seed_choice_word(Workspace<Counter>& ws, const SysTarget& target, std::size_t w, Visits& v) {
+  const GameGraph& g = ws.game;
+  Bitset::Word good = 0;
+  for_each_bit(valid_bits(g.num_choices(), w), w, [&](std::size_t c, Bitset::Word bit) {
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
+      ++v.edges;
+      if (target.holds(e, g.successors[e])) {
+        good |= bit;
+        v.settled += out_degree(g, static_cast<ChoiceId>(c));
+        break;
+      }
+    }
+  });
+  ws.choice_good.word(w) = good;
+}
+
+// After seeding: bundle b's count of choices not yet good. True when it is 0
+// (a bundle without choices is good at once: the environment is stuck).
+template <class Counter>
+bool init_pending(Workspace<Counter>& ws, BundleId b) {
+  const GameGraph& g = ws.game;
+  const std::size_t total = g.bundle_choices[b + 1] - g.bundle_choices[b];
+  const std::size_t good = count_in_range(ws.choice_good, g.bundle_choices[b], g.bundle_choices[b + 1]);
+  ws.bundle_pending[b] = static_cast<Counter>(total - good);
+  return total == good;
+}
+
+// Bundle b became good: its states enter Y; the new ones go to `frontier`.
+template <class Sync, class Counter>
+void enter_bundle(Workspace<Counter>& ws, BundleId b, std::vector<StateId>& frontier) {
+  const GameGraph& g = ws.game;
+  for (std::uint32_t k = g.bundle_states[b]; k < g.bundle_states[b + 1]; ++k) {
+    const StateId s = g.bundle_state_ids[k];
+    if (Sync::claim(ws.reached, s)) frontier.push_back(s);
+  }
+}
+
+// State t entered Y: every choice with an edge into t is good; a bundle whose
+// last pending choice that was is handed to ready(b).
+template <class Sync, class Counter, class Ready>
+void attractor_push(Workspace<Counter>& ws, StateId t, Visits& v, Ready&& ready) {
+  const GameGraph& g = ws.game;
+  for (std::uint32_t k = g.pred_begin[t]; k < g.pred_begin[t + 1]; ++k) {
+    ++v.edges;
+    const ChoiceId c = g.pred_choices[k];
+    if (!Sync::claim(ws.choice_good, c)) continue;
+    v.settled += out_degree(g, c);
+    const BundleId b = g.choice_bundle[c];
+    if (Sync::decrement(ws.bundle_pending[b]) == 0) ready(b);
+  }
+}
+
+// Pull form of attractor_push over word w of choice_good: a choice not yet
+// good becomes good when a successor is in Y. Reads Y, which no one writes
+// during a pull sweep; owns word w.
+template <class Sync, class Counter, class Ready>
+void attractor_pull_word(Workspace<Counter>& ws, std::size_t w, Visits& v, Ready&& ready) {
+  const GameGraph& g = ws.game;
+  const Bitset::Word good = ws.choice_good.word(w);
+  Bitset::Word gained = 0;
+  for_each_bit(~good & valid_bits(g.num_choices(), w), w, [&](std::size_t c, Bitset::Word bit) {
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
+      ++v.edges;
+      if (ws.reached.test(g.successors[e])) {
+        gained |= bit;
+        v.settled += out_degree(g, static_cast<ChoiceId>(c));
+        const BundleId b = g.choice_bundle[c];
+        if (Sync::decrement(ws.bundle_pending[b]) == 0) ready(b);
+        break;
+      }
+    }
+  });
+  ws.choice_good.word(w) = good | gained;
+}
+
+// Runs the attractor's worklist single-threaded until it is empty or holds
+// more than max_stack states (then the parallel engine takes over with the
+// stack as its frontier: every state on it is in Y and not yet pushed).
+template <class Counter>
+void attractor_worklist(Workspace<Counter>& ws, std::vector<StateId>& stack, Visits& v,
+                        std::size_t max_stack = std::numeric_limits<std::size_t>::max()) {
+  while (!stack.empty() && stack.size() <= max_stack) {
+    const StateId t = stack.back();
+    stack.pop_back();
+    attractor_push<Serial>(ws, t, v, [&](BundleId b) { enter_bundle<Serial>(ws, b, stack); });
+  }
+}
+
+// ---------------------------------------------------------------------------
+// νX steps. Invariant: for every choice c that is not good and whose bundle is
+// not out, choice_live[c] counts its ¬Je_i edges into `remaining` plus into
+// the states that left `remaining` and are still waiting to be pushed.
+
+// Starts a νX round on candidates (an upper bound of the result, see
+// winning_region): X = candidates \ Y.
+template <class Counter>
+void begin_nu_x(Workspace<Counter>& ws, const Bitset& candidates) {
+  ws.remaining = candidates;
+  ws.remaining.subtract(ws.reached);
+}
+
+// Word w of bundle_out: a bundle is out of the round when it is in Y already
+// (all choices good) or has no state in X. Its counters are then never read.
+template <class Counter>
+void init_out_word(Workspace<Counter>& ws, std::size_t w) {
+  const GameGraph& g = ws.game;
+  Bitset::Word out = 0;
+  for_each_bit(valid_bits(g.num_bundles(), w), w, [&](std::size_t b, Bitset::Word bit) {
+    bool any = false;
+    if (ws.bundle_pending[b] != 0)
+      for (std::uint32_t k = g.bundle_states[b]; k < g.bundle_states[b + 1] && !any; ++k)
+        any = ws.remaining.test(g.bundle_state_ids[k]);
+    if (!any) out |= bit;
+  });
+  ws.bundle_out.word(w) = out;
+}
+
+// Counts, for the choices of word w that are not good and whose bundle is
+// not out, the successors in X through ¬Je_i edges. A choice at 0 puts its
+// bundle out; dead(b) gets each bundle put out by this call. The same sweep
+// starts a round and, later, replaces a frontier push (pull): it reads X,
+// which is not written during a sweep.
+template <class Sync, class Counter, class Dead>
+void count_live_word(Workspace<Counter>& ws, const Goal& env_goal, std::size_t w, Visits& v, Dead&& dead) {
+  const GameGraph& g = ws.game;
+  for_each_bit(~ws.choice_good.word(w) & valid_bits(g.num_choices(), w), w, [&](std::size_t c, Bitset::Word) {
+    const BundleId b = g.choice_bundle[c];
+    if (Sync::test(ws.bundle_out, b)) return;
+    Counter live = 0;
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
+      ++v.edges;
+      const StateId t = g.successors[e];
+      if (ws.remaining.test(t) && violates(env_goal, e, t)) ++live;
+    }
+    ws.choice_live[c] = live;
+    if (live == 0 && Sync::claim(ws.bundle_out, b)) dead(b);
+  });
+}
+
+// Bundle b lost a choice: its states leave X; the ones still in X go to
+// `frontier`.
+template <class Sync, class Counter>
+void drop_bundle(Workspace<Counter>& ws, BundleId b, std::vector<StateId>& frontier) {
+  const GameGraph& g = ws.game;
+  for (std::uint32_t k = g.bundle_states[b]; k < g.bundle_states[b + 1]; ++k) {
+    const StateId s = g.bundle_state_ids[k];
+    if (Sync::release(ws.remaining, s)) frontier.push_back(s);
+  }
+}
+
+// State t left X: choices with a ¬Je_i edge into it lose a live successor.
+template <class Sync, class Counter, class Dead>
+void nu_x_push(Workspace<Counter>& ws, const Goal& env_goal, StateId t, Visits& v, Dead&& dead) {
+  const GameGraph& g = ws.game;
+  const bool state_goal = env_goal.kind == Goal::Kind::State;
+  // Edges into a state that satisfies a state goal Je_i were never counted.
+  if (state_goal && env_goal.states.test(t)) return;
+  for (std::uint32_t k = g.pred_begin[t]; k < g.pred_begin[t + 1]; ++k) {
+    ++v.edges;
+    const ChoiceId c = g.pred_choices[k];
+    if (ws.choice_good.test(c)) continue;  // not written during νX
+    const BundleId b = g.choice_bundle[c];
+    if (Sync::test(ws.bundle_out, b)) continue;
+    if (!state_goal && env_goal.edges.test(ws.pred_edges[k])) continue;
+    if (Sync::decrement(ws.choice_live[c]) == 0 && Sync::claim(ws.bundle_out, b)) dead(b);
+  }
+}
+
+// Single-threaded νX worklist; same contract as attractor_worklist.
+template <class Counter>
+void nu_x_worklist(Workspace<Counter>& ws, const Goal& env_goal, std::vector<StateId>& stack, Visits& v,
+                   std::size_t max_stack = std::numeric_limits<std::size_t>::max()) {
+  while (!stack.empty() && stack.size() <= max_stack) {
+    const StateId t = stack.back();
+    stack.pop_back();
+    nu_x_push<Serial>(ws, env_goal, t, v, [&](BundleId b) { drop_bundle<Serial>(ws, b, stack); });
+  }
+}
+
+// ---------------------------------------------------------------------------
+// The driver. A Kernel provides
+//   const Bitset& reached() const;                          // Y
+//   void attractor_start(const SysTarget&);                 // Y := attractor of the target
+//   void attractor_extend(std::span<const StateId> added);  // Y ∪= added, closed again
+//   void nu_x(const Goal& env_goal, const Bitset& candidates, std::vector<StateId>& added);
+//                                   // added := X_i(Y) \ Y with X searched below candidates
+// and adds the edges it reads to stats.edge_visits.
+template <class Kernel>
+Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats) {
+  const std::size_t num_sys = game.sys_goals.size();
+  Bitset z(game.num_states(), true);
+  if (num_sys == 0) return z;  // not produced by build_game; no goal to reach means every state wins
+
+  // Env goals whose νX round can add anything (see holds_on_every_edge).
+  std::vector<std::size_t> waiting;
+  for (std::size_t i = 0; i < game.env_goals.size(); ++i)
+    if (!holds_on_every_edge(game, game.env_goals[i])) waiting.push_back(i);
+
+  // Warm start of νX: bound[j] ⊇ μY_j(Z) for the current Z. It starts as all
+  // states; after a complete μY_j it is μY_j(Z_then). Sound because Z only
+  // shrinks and μY_j is monotone in Z, so μY_j(Z_now) ⊆ μY_j(Z_then); and
+  // each X_i(Y) computed with Y ⊆ μY_j(Z) lies within f(μY_j(Z)) = μY_j(Z).
+  // A gfp iteration may start from any upper bound of its result.
+  std::vector<Bitset> bound(num_sys, z);
+  std::vector<StateId> added;
+
+  std::size_t unchanged = 0;  // sys goals in a row that left Z as it was
+  for (std::size_t j = 0; unchanged < num_sys && z.any(); j = (j + 1) % num_sys) {
+    if (j == 0) ++stats.outer_iterations;
+    const SysTarget target(game.sys_goals[j], z);
+    kernel.attractor_start(target);
+    ++stats.inner_iterations;
+
+    // Round-robin over the env goals until all of them in a row add nothing.
+    bool complete = true;
+    std::size_t idle = 0;
+    for (std::size_t k = 0; idle < waiting.size(); k = (k + 1) % waiting.size()) {
+      // Z ∩ μY_j = Z already: the rest of μY_j cannot change Z. Stopping
+      // leaves Y below μY_j, so it must not become bound[j].
+      if (z.is_subset_of(kernel.reached())) { complete = false; break; }
+      added.clear();
+      kernel.nu_x(game.env_goals[waiting[k]], bound[j], added);
+      ++stats.inner_iterations;
+      if (added.empty()) { ++idle; continue; }
+      idle = 0;  // Y grew: every νX_i, this one included, may now add more
+      kernel.attractor_extend(added);
+      ++stats.inner_iterations;
+    }
+    if (complete) bound[j] = kernel.reached();
+
+    if (z.is_subset_of(kernel.reached())) {
+      ++unchanged;
+    } else {
+      z &= kernel.reached();
+      unchanged = 0;
+    }
+  }
+  return z;
+}
+
+}  // namespace gr1x::fixpoint

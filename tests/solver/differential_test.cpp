@@ -1,0 +1,143 @@
+// Differential tests: on thousands of seeded random specs every engine
+// computes the same winning region as `reference`, on the brute-force graph
+// and (once the enumerator exists) on build_game's graph.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <sstream>
+
+#include "brute_force_game.hpp"
+#include "gr1x/solver.hpp"
+#include "random_spec.hpp"
+
+namespace gr1x {
+namespace {
+
+std::string describe(const Spec& spec) {
+  std::ostringstream out;
+  out << spec.name << ": " << spec.num_inputs() << " inputs, " << spec.num_outputs() << " outputs\n";
+  auto part = [&](const char* name, const std::vector<FormulaId>& fs) {
+    for (FormulaId f : fs) out << "  " << name << ' ' << to_infix(spec, f) << '\n';
+  };
+  part("env_init", spec.env_init);
+  part("sys_init", spec.sys_init);
+  part("env_safety", spec.env_safety);
+  part("sys_safety", spec.sys_safety);
+  part("env_liveness", spec.env_liveness);
+  part("sys_liveness", spec.sys_liveness);
+  return out.str();
+}
+
+struct Tally {
+  int realizable = 0, unrealizable = 0;
+  int w_empty = 0, w_full = 0, w_partial = 0;
+  int edge_goals = 0, multi_env_goals = 0;
+  void add(const GameGraph& g, const Bitset& w) {
+    (decide(g, w, Semantics::Standard).realizable ? realizable : unrealizable)++;
+    const std::size_t n = w.count();
+    (n == 0 ? w_empty : n == g.num_states() ? w_full : w_partial)++;
+    for (const auto* side : {&g.env_goals, &g.sys_goals})
+      for (const Goal& goal : *side) edge_goals += goal.kind == Goal::Kind::Edge;
+    multi_env_goals += g.env_goals.size() > 1;
+  }
+};
+
+// Solves g with every engine but the reference (the parallel one with 1 and
+// 2 threads) and compares against `expected`.
+void expect_engines_agree(const GameGraph& g, const Bitset& expected, const Spec& spec) {
+  for (const EngineInfo& info : engines()) {
+    if (std::string_view(info.name) == "reference") continue;
+    for (unsigned threads : {1u, 2u}) {
+      if (threads == 2 && std::string_view(info.name) != "parallel") continue;
+      SolveOptions options;
+      options.threads = threads;
+      const Bitset w = info.make()->solve(g, options).winning;
+      ASSERT_EQ(w, expected) << "engine " << info.name << " (" << threads << " threads) on\n" << describe(spec)
+                             << "W = " << ::testing::PrintToString(w.to_vector()) << "\nreference = "
+                             << ::testing::PrintToString(expected.to_vector());
+    }
+  }
+}
+
+TEST(Differential, EnginesMatchReferenceOnRandomSpecs) {
+  constexpr std::uint64_t kSpecs = 3000;
+  const auto reference = make_engine("reference");
+  Tally tally;
+  for (std::uint64_t seed = 0; seed < kSpecs; ++seed) {
+    const Spec spec = test::random_spec(seed);
+    const GameGraph g = test::brute_force_game(spec);
+    ASSERT_EQ(test::game_invariant_violation(g), "") << describe(spec);
+    const Bitset w = reference->solve(g, {}).winning;
+    tally.add(g, w);
+    expect_engines_agree(g, w, spec);
+    if (HasFatalFailure()) return;
+  }
+  // The generator must exercise both verdicts and every shape of W, or the
+  // comparison proves little.
+  EXPECT_GT(tally.realizable, int(kSpecs / 10));
+  EXPECT_GT(tally.unrealizable, int(kSpecs / 10));
+  EXPECT_GT(tally.w_empty, int(kSpecs / 20));
+  EXPECT_GT(tally.w_full, int(kSpecs / 20));
+  EXPECT_GT(tally.w_partial, int(kSpecs / 10));
+  EXPECT_GT(tally.edge_goals, int(kSpecs / 10));
+  EXPECT_GT(tally.multi_env_goals, int(kSpecs / 10));
+}
+
+// Fewer, larger specs (up to 11 variables): longer fixpoint chains and
+// graphs in which the parallel engine runs real sweeps.
+TEST(Differential, EnginesMatchReferenceOnLargerSpecs) {
+  test::RandomSpecOptions options;
+  options.max_vars = 11;
+  options.max_inputs = 5;
+  const auto reference = make_engine("reference");
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    const Spec spec = test::random_spec(1'000'000 + seed, options);
+    const GameGraph g = test::brute_force_game(spec);
+    const Bitset w = reference->solve(g, {}).winning;
+    expect_engines_agree(g, w, spec);
+    if (HasFatalFailure()) return;
+  }
+}
+
+TEST(Differential, RandomSpecsAreReproducible) {
+  const Spec a = test::random_spec(42), b = test::random_spec(42);
+  EXPECT_EQ(describe(a), describe(b));
+  EXPECT_NE(describe(a), describe(test::random_spec(43)));
+}
+
+// build_game's graph against the brute-force one: the same reachable
+// valuations, the same W state by state, the same verdicts.
+TEST(Differential, BuildGameMatchesBruteForce) {
+  try {
+    build_game(test::random_spec(0));
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::Internal && std::string(e.what()).find("not implemented") != std::string::npos)
+      GTEST_SKIP() << "build_game is not implemented yet";
+    throw;
+  }
+  constexpr std::uint64_t kSpecs = 1500;
+  const auto engine = make_engine("sequential");
+  for (std::uint64_t seed = 0; seed < kSpecs; ++seed) {
+    const Spec spec = test::random_spec(seed);
+    const GameGraph expected = test::brute_force_game(spec);
+    const GameGraph actual = build_game(spec);
+    ASSERT_EQ(test::game_invariant_violation(actual), "") << describe(spec);
+    ASSERT_EQ(actual.num_states(), expected.num_states()) << describe(spec);
+    std::map<std::uint64_t, StateId> by_valuation;
+    for (StateId s = 0; s < expected.num_states(); ++s) by_valuation[expected.valuations[s]] = s;
+    const Bitset w_expected = engine->solve(expected, {}).winning;
+    const Bitset w_actual = engine->solve(actual, {}).winning;
+    for (StateId s = 0; s < actual.num_states(); ++s) {
+      auto it = by_valuation.find(actual.valuations[s * actual.words_per_state]);
+      ASSERT_NE(it, by_valuation.end()) << "state " << s << " is not reachable by brute force in\n" << describe(spec);
+      ASSERT_EQ(w_actual.test(s), w_expected.test(it->second))
+          << "W differs at valuation " << actual.valuations[s * actual.words_per_state] << " in\n" << describe(spec);
+    }
+    for (Semantics sem : {Semantics::Standard, Semantics::Robotics})
+      ASSERT_EQ(decide(actual, w_actual, sem).realizable, decide(expected, w_expected, sem).realizable)
+          << to_string(sem) << " verdict in\n" << describe(spec);
+  }
+}
+
+}  // namespace
+}  // namespace gr1x

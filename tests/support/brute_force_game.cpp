@@ -1,0 +1,239 @@
+#include "brute_force_game.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <stdexcept>
+
+namespace gr1x::test {
+
+namespace {
+
+bool all_hold(const Spec& spec, const std::vector<FormulaId>& part, std::uint64_t current, std::uint64_t next) {
+  for (FormulaId f : part)
+    if (!evaluate(spec.formulas, f, {&current, 1}, {&next, 1})) return false;
+  return true;
+}
+
+Goal liveness_goal(const Spec& spec, const GameGraph& game, FormulaId f) {
+  const Support sup = support(spec.formulas, f);
+  Goal goal;
+  if (!sup.current.empty() && !sup.next.empty()) {
+    goal.kind = Goal::Kind::Edge;
+    goal.edges = Bitset(game.num_edges());
+    for (ChoiceId c = 0; c < game.num_choices(); ++c) {
+      const std::uint64_t from = game.valuations[game.bundle_state_ids[game.bundle_states[game.choice_bundle[c]]]];
+      for (EdgeId e = game.choice_edges[c]; e < game.choice_edges[c + 1]; ++e) {
+        const std::uint64_t to = game.valuations[game.successors[e]];
+        goal.edges.assign(e, evaluate(spec.formulas, f, {&from, 1}, {&to, 1}));
+      }
+    }
+    return goal;
+  }
+  // One side only: read the state's valuation on both sides, whichever the
+  // formula looks at.
+  goal.kind = Goal::Kind::State;
+  goal.states = Bitset(game.num_states());
+  for (StateId s = 0; s < game.num_states(); ++s) {
+    const std::uint64_t v = game.valuations[s];
+    goal.states.assign(s, evaluate(spec.formulas, f, {&v, 1}, {&v, 1}));
+  }
+  return goal;
+}
+
+std::vector<Goal> liveness_goals(const Spec& spec, const GameGraph& game, const std::vector<FormulaId>& part) {
+  std::vector<Goal> goals;
+  for (FormulaId f : part) goals.push_back(liveness_goal(spec, game, f));
+  if (goals.empty()) {
+    Goal always;
+    always.states = Bitset(game.num_states(), true);
+    goals.push_back(std::move(always));
+  }
+  return goals;
+}
+
+}  // namespace
+
+GameGraph brute_force_game(const Spec& spec) {
+  const std::size_t nv = spec.num_vars(), ni = spec.num_inputs();
+  if (nv > kMaxBruteForceVars) throw std::invalid_argument("brute_force_game: too many variables");
+  const std::uint64_t num_x = std::uint64_t{1} << ni, num_y = std::uint64_t{1} << (nv - ni);
+
+  GameGraph g;
+  g.num_vars = nv;
+  g.num_inputs = ni;
+  g.words_per_state = 1;
+
+  std::vector<std::int64_t> id_of(std::size_t{1} << nv, -1);
+  std::deque<StateId> queue;
+  auto state_of = [&](std::uint64_t valuation) {
+    std::int64_t& id = id_of[valuation];
+    if (id < 0) {
+      id = static_cast<std::int64_t>(g.valuations.size());
+      g.valuations.push_back(valuation);
+      queue.push_back(static_cast<StateId>(id));
+    }
+    return static_cast<StateId>(id);
+  };
+
+  g.init_groups.push_back(0);
+  for (std::uint64_t x = 0; x < num_x; ++x) {
+    if (!all_hold(spec, spec.env_init, x, x)) continue;
+    for (std::uint64_t y = 0; y < num_y; ++y) {
+      const std::uint64_t v = x | (y << ni);
+      if (all_hold(spec, spec.sys_init, v, v)) g.init_states.push_back(state_of(v));
+    }
+    g.init_groups.push_back(static_cast<std::uint32_t>(g.init_states.size()));
+  }
+
+  // BFS: ids are handed out in queue order, so states are expanded in id
+  // order and each state's choices and edges come out contiguous.
+  g.bundle_choices.push_back(0);
+  g.choice_edges.push_back(0);
+  while (!queue.empty()) {
+    const StateId s = queue.front();
+    queue.pop_front();
+    const std::uint64_t current = g.valuations[s];
+    g.state_bundle.push_back(s);
+    for (std::uint64_t x = 0; x < num_x; ++x) {
+      if (!all_hold(spec, spec.env_safety, current, x)) continue;
+      for (std::uint64_t y = 0; y < num_y; ++y) {
+        const std::uint64_t next = x | (y << ni);
+        if (all_hold(spec, spec.sys_safety, current, next)) g.successors.push_back(state_of(next));
+      }
+      g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
+    }
+    g.bundle_choices.push_back(static_cast<ChoiceId>(g.choice_edges.size() - 1));
+  }
+  index_game(g);
+  g.env_goals = liveness_goals(spec, g, spec.env_liveness);
+  g.sys_goals = liveness_goals(spec, g, spec.sys_liveness);
+  return g;
+}
+
+void index_game(GameGraph& g) {
+  const std::size_t num_states = g.state_bundle.size(), num_bundles = g.num_bundles();
+  g.bundle_states.assign(num_bundles + 1, 0);
+  for (BundleId b : g.state_bundle) ++g.bundle_states[b + 1];
+  for (std::size_t b = 0; b < num_bundles; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
+  g.bundle_state_ids.assign(num_states, 0);
+  {
+    std::vector<std::uint32_t> cursor(g.bundle_states.begin(), g.bundle_states.end() - 1);
+    for (StateId s = 0; s < num_states; ++s) g.bundle_state_ids[cursor[g.state_bundle[s]]++] = s;
+  }
+  g.choice_bundle.assign(g.bundle_choices.back(), 0);
+  for (BundleId b = 0; b < num_bundles; ++b)
+    for (ChoiceId c = g.bundle_choices[b]; c < g.bundle_choices[b + 1]; ++c) g.choice_bundle[c] = b;
+
+  g.pred_begin.assign(num_states + 1, 0);
+  for (StateId t : g.successors) ++g.pred_begin[t + 1];
+  for (std::size_t s = 0; s < num_states; ++s) g.pred_begin[s + 1] += g.pred_begin[s];
+  g.pred_choices.assign(g.successors.size(), 0);
+  std::vector<std::uint32_t> cursor(g.pred_begin.begin(), g.pred_begin.end() - 1);
+  for (ChoiceId c = 0; c < g.num_choices(); ++c)
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) g.pred_choices[cursor[g.successors[e]]++] = c;
+}
+
+GameGraph make_game(const std::vector<BundleId>& state_bundle,
+                    const std::vector<std::vector<std::vector<StateId>>>& moves,
+                    const std::vector<StateId>& initial) {
+  GameGraph g;
+  g.num_vars = 32;
+  g.num_inputs = 0;
+  g.words_per_state = 1;
+  g.state_bundle = state_bundle;
+  for (StateId s = 0; s < state_bundle.size(); ++s) g.valuations.push_back(s);
+  g.bundle_choices.push_back(0);
+  g.choice_edges.push_back(0);
+  for (const auto& choices : moves) {
+    for (const auto& succ : choices) {
+      g.successors.insert(g.successors.end(), succ.begin(), succ.end());
+      g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
+    }
+    g.bundle_choices.push_back(static_cast<ChoiceId>(g.choice_edges.size() - 1));
+  }
+  index_game(g);
+  g.init_groups = {0, static_cast<std::uint32_t>(initial.size())};
+  g.init_states = initial;
+  Goal always;
+  always.states = Bitset(g.num_states(), true);
+  g.env_goals = {always};
+  g.sys_goals = {always};
+  return g;
+}
+
+GameGraph make_game(const std::vector<std::vector<std::vector<StateId>>>& moves, const std::vector<StateId>& initial) {
+  std::vector<BundleId> state_bundle(moves.size());
+  for (BundleId s = 0; s < moves.size(); ++s) state_bundle[s] = s;
+  return make_game(state_bundle, moves, initial);
+}
+
+Goal state_goal(const GameGraph& game, const std::vector<StateId>& states) {
+  Goal goal;
+  goal.states = Bitset(game.num_states());
+  for (StateId s : states) goal.states.set(s);
+  return goal;
+}
+
+Goal edge_goal(const GameGraph& game, const std::vector<std::pair<ChoiceId, StateId>>& edges) {
+  Goal goal;
+  goal.kind = Goal::Kind::Edge;
+  goal.edges = Bitset(game.num_edges());
+  for (auto [c, t] : edges) {
+    bool found = false;
+    for (EdgeId e = game.choice_edges[c]; e < game.choice_edges[c + 1]; ++e)
+      if (game.successors[e] == t) { goal.edges.set(e); found = true; }
+    if (!found) throw std::invalid_argument("edge_goal: no such edge");
+  }
+  return goal;
+}
+
+std::string game_invariant_violation(const GameGraph& g) {
+  const std::size_t ns = g.num_states(), nb = g.num_bundles(), nc = g.num_choices(), ne = g.num_edges();
+  auto csr_ok = [](const auto& offsets, std::size_t rows, std::size_t total) {
+    if (offsets.size() != rows + 1 || offsets.front() != 0 || offsets.back() != total) return false;
+    return std::is_sorted(offsets.begin(), offsets.end());
+  };
+  if (g.words_per_state == 0 || g.valuations.size() != ns * g.words_per_state) return "valuations size";
+  if (g.num_inputs > g.num_vars || g.words_per_state * 64 < g.num_vars) return "num_vars/num_inputs";
+  if (g.bundle_choices.empty() || !csr_ok(g.bundle_choices, nb, nc)) return "bundle_choices is not a CSR over choices";
+  if (!csr_ok(g.bundle_states, nb, ns) || g.bundle_state_ids.size() != ns) return "bundle_states is not a CSR over states";
+  if (!csr_ok(g.choice_edges, nc, ne)) return "choice_edges is not a CSR over edges";
+  if (!csr_ok(g.pred_begin, ns, ne) || g.pred_choices.size() != ne) return "pred_begin is not a CSR over edges";
+  for (StateId s = 0; s < ns; ++s)
+    if (g.state_bundle[s] >= nb) return "state_bundle out of range at state " + std::to_string(s);
+  for (BundleId b = 0; b < nb; ++b) {
+    for (std::uint32_t k = g.bundle_states[b]; k < g.bundle_states[b + 1]; ++k) {
+      const StateId s = g.bundle_state_ids[k];
+      if (s >= ns || g.state_bundle[s] != b) return "bundle_state_ids disagrees with state_bundle at bundle " + std::to_string(b);
+    }
+    for (ChoiceId c = g.bundle_choices[b]; c < g.bundle_choices[b + 1]; ++c)
+      if (g.choice_bundle[c] != b) return "choice_bundle disagrees with bundle_choices at choice " + std::to_string(c);
+  }
+  for (StateId t : g.successors)
+    if (t >= ns) return "successor out of range";
+  // The predecessor index lists exactly the (choice, successor) pairs.
+  std::vector<std::pair<StateId, ChoiceId>> forward, backward;
+  for (ChoiceId c = 0; c < nc; ++c)
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) forward.emplace_back(g.successors[e], c);
+  for (StateId t = 0; t < ns; ++t)
+    for (std::uint32_t k = g.pred_begin[t]; k < g.pred_begin[t + 1]; ++k) {
+      if (g.pred_choices[k] >= nc) return "pred_choices out of range";
+      backward.emplace_back(t, g.pred_choices[k]);
+    }
+  std::sort(forward.begin(), forward.end());
+  std::sort(backward.begin(), backward.end());
+  if (forward != backward) return "predecessor index does not match the successors";
+  if (std::adjacent_find(forward.begin(), forward.end()) != forward.end()) return "a choice lists a successor twice";
+  if (g.init_groups.empty() || !csr_ok(g.init_groups, g.num_init_groups(), g.init_states.size())) return "init_groups";
+  for (StateId s : g.init_states)
+    if (s >= ns) return "init state out of range";
+  if (g.env_goals.empty() || g.sys_goals.empty()) return "a side has no goal";
+  for (const auto* side : {&g.env_goals, &g.sys_goals})
+    for (const Goal& goal : *side) {
+      if (goal.kind == Goal::Kind::State && goal.states.size() != ns) return "State goal of the wrong size";
+      if (goal.kind == Goal::Kind::Edge && goal.edges.size() != ne) return "Edge goal of the wrong size";
+    }
+  return {};
+}
+
+}  // namespace gr1x::test

@@ -1,0 +1,119 @@
+#include "random_spec.hpp"
+
+#include <algorithm>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace gr1x::test {
+
+namespace {
+
+struct Literal {
+  VarId var;
+  bool primed;
+};
+
+class Generator {
+ public:
+  Generator(std::uint64_t seed, Spec& spec) : rng_(seed), spec_(spec) {}
+
+  std::size_t below(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_); }
+  bool chance(double p) { return std::bernoulli_distribution(p)(rng_); }
+
+  FormulaId literal(const std::vector<Literal>& pool) {
+    const Literal l = pool[below(pool.size())];
+    const FormulaId v = spec_.formulas.var(l.var, l.primed);
+    return chance(0.5) ? spec_.formulas.negate(v) : v;
+  }
+
+  // A disjunction of 1..3 literals, one of them from `must` when it is not empty.
+  FormulaId clause(const std::vector<Literal>& pool, const std::vector<Literal>& must) {
+    std::vector<FormulaId> lits;
+    const std::size_t width = 1 + below(3);
+    if (!must.empty()) lits.push_back(literal(must));
+    while (lits.size() < width) lits.push_back(literal(pool));
+    return spec_.formulas.disj(lits);
+  }
+
+  FormulaId formula(const std::vector<Literal>& pool, int depth) {
+    if (depth == 0 || chance(0.4)) return literal(pool);
+    FormulaStore& f = spec_.formulas;
+    const std::size_t op = below(20);
+    if (op < 3) return f.negate(formula(pool, depth - 1));
+    if (op < 5) return f.exclusive_or(formula(pool, depth - 1), formula(pool, depth - 1));
+    std::vector<FormulaId> kids;
+    const std::size_t arity = 2 + below(2);
+    for (std::size_t k = 0; k < arity; ++k) kids.push_back(formula(pool, depth - 1));
+    return op < 12 ? f.conj(kids) : f.disj(kids);
+  }
+
+  // A liveness line: mostly over the current state, sometimes over the next
+  // one only, sometimes mixing both (an Edge goal).
+  FormulaId liveness(const std::vector<Literal>& current, const std::vector<Literal>& next) {
+    const std::size_t kind = below(10);
+    if (kind < 6) return formula(current, 2);
+    if (kind < 8) return formula(next, 2);
+    FormulaStore& f = spec_.formulas;
+    return f.disj(literal(current), literal(next));  // mixed
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  Spec& spec_;
+};
+
+}  // namespace
+
+Spec random_spec(std::uint64_t seed, const RandomSpecOptions& options) {
+  Spec spec;
+  spec.name = "random-" + std::to_string(seed);
+  Generator gen(seed, spec);
+  const std::size_t max_vars = std::max<std::size_t>(options.max_vars, 2);
+  const std::size_t nv = 2 + gen.below(max_vars - 1);
+  const std::size_t ni = gen.below(std::min(options.max_inputs, nv - 1) + 1);
+  for (std::size_t i = 0; i < ni; ++i) spec.add_input("x" + std::to_string(i));
+  for (std::size_t i = ni; i < nv; ++i) spec.add_output("y" + std::to_string(i - ni));
+
+  std::vector<Literal> x, y, x_next, y_next;
+  for (VarId v = 0; v < nv; ++v) {
+    (v < ni ? x : y).push_back({v, false});
+    (v < ni ? x_next : y_next).push_back({v, true});
+  }
+  auto join = [](std::initializer_list<const std::vector<Literal>*> parts) {
+    std::vector<Literal> out;
+    for (const auto* p : parts) out.insert(out.end(), p->begin(), p->end());
+    return out;
+  };
+  const std::vector<Literal> state = join({&x, &y}), next = join({&x_next, &y_next});
+  const std::vector<Literal> env_step = join({&x, &y, &x_next}), sys_step = join({&x, &y, &x_next, &y_next});
+  FormulaStore& f = spec.formulas;
+  const std::vector<Literal> none;
+
+  if (!x.empty() && gen.chance(0.4)) spec.env_init.push_back(gen.clause(x, none));
+  if (gen.chance(0.5)) spec.sys_init.push_back(gen.clause(state, none));
+  if (gen.chance(0.03)) spec.sys_init.push_back(f.constant(false));
+
+  // ρe: clauses that constrain x' (with no inputs, they can only be about
+  // the current state, which makes the environment stuck in some states).
+  for (std::size_t k = gen.below(3); k > 0; --k)
+    spec.env_safety.push_back(x.empty() ? gen.clause(state, none) : gen.clause(env_step, x_next));
+  if (gen.chance(0.03)) spec.env_safety.push_back(f.constant(false));
+
+  // ρs: mostly clauses about y'; now and then one the system cannot
+  // influence (no y'), which leaves it stuck after some inputs; rarely a
+  // formula of larger shape.
+  for (std::size_t k = gen.below(5); k > 0; --k) {
+    const std::size_t kind = gen.below(10);
+    if (kind < 7) spec.sys_safety.push_back(gen.clause(sys_step, y_next));
+    else if (kind < 8) spec.sys_safety.push_back(gen.clause(env_step, none));
+    else spec.sys_safety.push_back(gen.formula(sys_step, 2));
+  }
+  if (gen.chance(0.03)) spec.sys_safety.push_back(f.conj(f.var(VarId(ni), true), f.negate(f.var(VarId(ni), true))));
+
+  for (std::size_t k = gen.below(3); k > 0; --k) spec.env_liveness.push_back(gen.liveness(state, next));
+  for (std::size_t k = gen.below(4); k > 0; --k) spec.sys_liveness.push_back(gen.liveness(state, next));
+  return spec;
+}
+
+}  // namespace gr1x::test
