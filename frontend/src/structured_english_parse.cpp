@@ -88,6 +88,7 @@ class SentenceParser {
     bool next = false;     // tense of bare atoms
     bool operand = false;  // inside `you are sensing …`: stop before a new subject
     bool sensing = false;  // inside `sensing …`: group usage hint
+    bool region = false;   // after `in`, `visit`, `go to`: a place is expected
   };
 
   [[noreturn]] void fail(std::size_t at, const std::string& message) const {
@@ -121,7 +122,8 @@ class SentenceParser {
   }
 
   std::vector<std::string> name_list(std::size_t b, std::size_t e) const;
-  const Proposition& prop_at(std::size_t i);
+  // The proposition named at token i; `region`: a place is expected there.
+  const Proposition& prop_at(std::size_t i, bool region = false);
   const GroupDecl& group_at(std::size_t i);
 
   Expr parse_expr(std::size_t b, std::size_t e, Ctx ctx);
@@ -170,7 +172,7 @@ std::vector<std::string> SentenceParser::name_list(std::size_t b, std::size_t e)
   return out;
 }
 
-const Proposition& SentenceParser::prop_at(std::size_t i) {
+const Proposition& SentenceParser::prop_at(std::size_t i, bool region) {
   if (i >= tok_.size()) fail(i, "expected a proposition");
   const std::string& name = tok_[i].text;
   if (const Proposition* p = m_.find_prop(name)) return *p;
@@ -188,9 +190,17 @@ const Proposition& SentenceParser::prop_at(std::size_t i) {
     const std::size_t d = edit_distance(w_[i], lower(candidate));
     if (d < best_distance) best_distance = d, best = candidate;
   };
-  for (const auto& p : m_.propositions) consider(p.name);
-  for (const auto& g : m_.groups) consider(g.name);
-  std::string message = "unknown proposition '" + name + "'";
+  std::string message;
+  if (region) {
+    for (const auto& r : m_.regions.regions) consider(r);
+    message = m_.regions.file.empty()
+                  ? "region '" + name + "' is unknown: the spec names no RegionFile"
+                  : "region '" + name + "' is not in the map " + m_.regions.file;
+  } else {
+    for (const auto& p : m_.propositions) consider(p.name);
+    for (const auto& g : m_.groups) consider(g.name);
+    message = "unknown proposition '" + name + "'";
+  }
   if (!best.empty() && best_distance <= std::max<std::size_t>(2, name.size() / 2))
     message += " (did you mean '" + best + "'?)";
   fail(i, message);
@@ -273,6 +283,7 @@ bool SentenceParser::parse_verb_phrase(Ctx& ctx, bool& negated) {
   const std::string& v = word(pos_);
   auto verb = [&](const std::string& x) {
     if (x == "sensing" || x == "sense" || x == "sensed") ctx.sensing = true;
+    ctx.region = x == "in";
     return x == "sensing" || x == "activating" || x == "in" || x == "sense" || x == "activate";
   };
   if (v == "are" || v == "is" || v == "were" || v == "was") {
@@ -366,7 +377,7 @@ Expr SentenceParser::parse_atom(Ctx ctx) {
     Expr p;
     p.kind = Expr::Kind::Prop;
     p.where = loc(pos_);
-    p.name = prop_at(pos_).name;
+    p.name = prop_at(pos_, ctx.region).name;
     ++pos_;
     out.args.push_back(std::move(p));
     return out;
@@ -375,7 +386,7 @@ Expr SentenceParser::parse_atom(Ctx ctx) {
   if (w == "and" || w == "or" || w == "then" || w == "if")
     fail(pos_, "expected a proposition before '" + tok_[pos_].text + "'");
   out.kind = Expr::Kind::Prop;
-  out.name = prop_at(pos_).name;
+  out.name = prop_at(pos_, ctx.region).name;
   ++pos_;
   return out;
 }
@@ -421,9 +432,9 @@ Requirement SentenceParser::parse_requirement(std::size_t b, std::size_t e, cons
   ctx.next = true;
   std::size_t body = b;
   if (at(b, {"visit"})) {
-    r.kind = Requirement::Kind::Liveness, body = b + 1;
+    r.kind = Requirement::Kind::Liveness, body = b + 1, ctx.region = true;
   } else if (at(b, {"go", "to"})) {
-    r.kind = Requirement::Kind::Liveness, body = b + 2;
+    r.kind = Requirement::Kind::Liveness, body = b + 2, ctx.region = true;
   } else if (at(b, {"infinitely", "often"})) {
     r.kind = Requirement::Kind::Liveness, body = b + 2;
     if (word(body) == "do") ++body;
@@ -508,7 +519,7 @@ void SentenceParser::parse_init(bool robot) {
   if (robot && word(i) == "in") {
     ++i;
     if (word(i) == "the") ++i;
-    const Proposition& p = prop_at(i);
+    const Proposition& p = prop_at(i, true);
     if (p.kind != PropKind::Region) fail(i, "'" + p.name + "' is a " + to_string(p.kind) + ", not a region");
     s.region = p.name;
     ++i;
@@ -631,6 +642,11 @@ void SentenceParser::parse() {
   if (w_[0] == "if" && then == std::string::npos) fail(0, "expected 'then' after 'If …'");
   Sentence s = make(Sentence::Kind::Rule);
   std::size_t rb = 0, re = w_.size();
+  if (forms.empty() && !kRequirementVerbs.count(w_[0]) && !m_.find_prop(tok_[0].text) &&
+      !is_subject(w_, 0) && w_[0] != "not" && w_[0] != "(" && w_[0] != "any" && w_[0] != "all" &&
+      w_[0] != "each" && w_[0] != "true" && w_[0] != "false" && w_[0] != "start" && w_[0] != "end")
+    fail(0, "the sentence matches no form (expected e.g. 'If … then …', 'Visit …', 'Do …', 'Always …', "
+            "'Group … is …', '… is set on … and reset on …')");
   if (then != std::string::npos) {
     s.link = Sentence::Link::If;
     s.condition = parse_expr(1, then, Ctx{});
