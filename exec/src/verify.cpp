@@ -364,6 +364,7 @@ class Verifier {
 
   void check_initial_environment() const {
     std::vector<NodeId> cand = initial_candidates();
+    if (semantics_ == Semantics::Standard && some_input_without_initial_output()) return;  // env wins at once
     if (cand.empty()) invalid(VerifyResult::kNoNode, "the counter-strategy has no initial node");
     if (semantics_ == Semantics::Robotics) return;  // one losing initial state suffices
     // Standard: some initial input whose every initial output is covered.
@@ -384,6 +385,23 @@ class Verifier {
     }
     invalid(VerifyResult::kNoNode,
             "standard semantics: for every initial input some initial output is not covered by the counter-strategy");
+  }
+
+  // Standard semantics: an x with θe for which no y satisfies θs loses for
+  // the system before the first move.
+  bool some_input_without_initial_output() const {
+    const FormulaId both[2] = {theta_e_, theta_};
+    const std::vector<VarId> s = support(local_.formulas, std::span<const FormulaId>(both, 2)).current;
+    std::vector<VarId> ins;
+    for (VarId v : s)
+      if (spec_.is_input(v)) ins.push_back(v);
+    std::set<std::vector<std::uint64_t>> allowed, answered;
+    enumerate(s, std::vector<std::uint64_t>(words_, 0), [&](Valuation a) {
+      if (eval(theta_e_, a, a)) allowed.insert(key_of(a, ins));
+      if (eval(theta_, a, a)) answered.insert(key_of(a, ins));
+      return true;
+    }, "the initial condition");
+    return allowed.size() > answered.size();
   }
 
   void check_moves_environment(NodeId n) {

@@ -299,9 +299,14 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
     st.succ_begin.push_back(static_cast<std::uint32_t>(st.succ.size()));
   }
 
-  if (winning.count() == game.num_states() || st.num_nodes() == 0)
+  const bool empty_group = std::any_of(game.init_groups.begin(), game.init_groups.end() - (game.init_groups.empty() ? 0 : 1),
+                                       [&](const std::uint32_t& begin) { return (&begin)[1] == begin; });
+  if (semantics == Semantics::Standard && empty_group)
+    st.notes.push_back("some initial input leaves the system no initial output allowed by its initial condition: "
+                       "the environment wins before the first move");
+  else if (winning.count() == game.num_states() || st.num_nodes() == 0)
     st.notes.push_back("the environment has no winning initial state: the counter-strategy has no nodes");
-  if (semantics == Semantics::Standard && losing_groups)
+  if (semantics == Semantics::Standard && losing_groups && st.num_nodes() > 0)
     st.notes.push_back("the environment wins by choosing one of " + std::to_string(losing_groups) +
                        " losing initial inputs; every initial output is covered");
   if (unknown_deadlock_input)
