@@ -75,13 +75,11 @@ ParsedArgs parse_args(std::string_view command, const Args& args, std::span<cons
   return parsed;
 }
 
-void expect_positional(std::string_view command, const ParsedArgs& parsed, std::size_t count,
-                       std::string_view what) {
+void expect_positional(std::string_view command, const ParsedArgs& parsed, std::size_t count, std::string_view what) {
   const std::string usage = " (usage: gr1x " + std::string(command) + " " + std::string(what) +
                             " [OPTIONS]; see 'gr1x " + std::string(command) + " --help')";
   if (parsed.positional.size() < count) usage_error("missing " + std::string(what) + usage);
-  if (parsed.positional.size() > count)
-    usage_error("unexpected argument " + quoted(parsed.positional[count]) + usage);
+  if (parsed.positional.size() > count) usage_error("unexpected argument " + quoted(parsed.positional[count]) + usage);
 }
 
 std::size_t parse_size(std::string_view option, std::string_view text) {
@@ -126,7 +124,10 @@ unsigned parse_unsigned(std::string_view option, std::string_view text, unsigned
   std::uint64_t n = 0;
   bool ok = !text.empty() && text.size() <= 10;
   for (char c : text) {
-    if (c < '0' || c > '9') { ok = false; break; }
+    if (c < '0' || c > '9') {
+      ok = false;
+      break;
+    }
     n = n * 10 + static_cast<std::uint64_t>(c - '0');
   }
   if (!ok || n < min || n > max)

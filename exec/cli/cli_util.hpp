@@ -24,7 +24,7 @@ namespace gr1x::cli {
 // One option a subcommand accepts, spelled with its dashes ("--engine").
 struct OptionSpec {
   enum class Value {
-    None,      // a flag: `--stats`; `--stats=x` is an error
+    None,  // a flag: `--stats`; `--stats=x` is an error
     Required,  // `--engine NAME` or `--engine=NAME`
     Optional,  // `--stats` or `--stats=json` (only the `=` form takes a value)
   };
@@ -33,12 +33,12 @@ struct OptionSpec {
 };
 
 struct ParsedOption {
-  std::string name;                  // as in the OptionSpec
+  std::string name;  // as in the OptionSpec
   std::optional<std::string> value;  // absent for flags and bare optional-value options
 };
 
 struct ParsedArgs {
-  std::vector<ParsedOption> options;    // in command-line order
+  std::vector<ParsedOption> options;  // in command-line order
   std::vector<std::string> positional;  // everything else (all of it after `--`)
 
   // The last occurrence of an option (a repeated option overrides), or null.
@@ -54,8 +54,7 @@ ParsedArgs parse_args(std::string_view command, const Args& args, std::span<cons
 
 // Exactly `count` positional arguments, else a Usage error that names them
 // (`what`, e.g. "FILE").
-void expect_positional(std::string_view command, const ParsedArgs& parsed, std::size_t count,
-                       std::string_view what);
+void expect_positional(std::string_view command, const ParsedArgs& parsed, std::size_t count, std::string_view what);
 
 // A size in bytes: a positive number, optionally with a fraction, followed by
 // an optional K, M, G or T (powers of 1024; case-insensitive; a trailing B or

@@ -17,9 +17,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 constexpr const char* kDefaultEngine = "parallel";
 constexpr std::size_t kListedLosing = 5;  // losing initial states/inputs shown by name
@@ -60,15 +58,16 @@ SolveConfig parse_config(const Args& args) {
     make_engine(c.engine);  // throws the registry's Usage error, which lists the known engines
   if (const auto* o = parsed.last("--threads")) c.threads = parse_unsigned("--threads", *o->value, 1, 4096);
   if (const auto* o = parsed.last("--stats"))
-    c.stats = !o->value || parse_choice("--stats", *o->value, {"text", "json"}) == 0 ? StatsFormat::Text
-                                                                                      : StatsFormat::Json;
+    c.stats =
+        !o->value || parse_choice("--stats", *o->value, {"text", "json"}) == 0 ? StatsFormat::Text : StatsFormat::Json;
   if (const auto* o = parsed.last("--max-memory")) c.max_memory = parse_size("--max-memory", *o->value);
   c.outputs.strategy_path = parsed.value_or("--strategy", "");
   c.outputs.counter_strategy_path = parsed.value_or("--counter-strategy", "");
   if (const auto* o = parsed.last("--format")) {
     parse_choice("--format", *o->value, {"gr1x-json", "slugs-json", "aut", "dot"});
     if (!c.outputs.any())
-      throw Error(ErrorKind::Usage, "--format needs --strategy OUT or --counter-strategy OUT (see 'gr1x solve --help')");
+      throw Error(ErrorKind::Usage,
+                  "--format needs --strategy OUT or --counter-strategy OUT (see 'gr1x solve --help')");
     c.outputs.format = *o->value;
   }
   return c;
@@ -77,8 +76,7 @@ SolveConfig parse_config(const Args& args) {
 std::string valuation_text(const Spec& spec, const GameGraph& game, StateId s, std::size_t num_vars) {
   if (num_vars == 0) return "(no inputs)";
   std::string text;
-  for (VarId v = 0; v < num_vars; ++v)
-    text += (v ? " " : "") + spec.var_name(v) + "=" + (game.value(s, v) ? "1" : "0");
+  for (VarId v = 0; v < num_vars; ++v) text += (v ? " " : "") + spec.var_name(v) + "=" + (game.value(s, v) ? "1" : "0");
   return text;
 }
 
@@ -141,7 +139,10 @@ void print_stats(StatsFormat format, const SolveConfig& config, const GameGraph&
         {"bytes_per_edge", per(bytes, game.num_edges())},
         {"memory_budget", run.budget},
         {"seconds",
-         {{"parse", run.parse}, {"enumerate", run.enumerate}, {"solve", run.solve}, {"strategy", run.strategy},
+         {{"parse", run.parse},
+          {"enumerate", run.enumerate},
+          {"solve", run.solve},
+          {"strategy", run.strategy},
           {"total", run.total}}},
         {"iterations", {{"outer", s.outer_iterations}, {"inner", s.inner_iterations}}},
         {"edge_visits", s.edge_visits},
@@ -157,10 +158,10 @@ void print_stats(StatsFormat format, const SolveConfig& config, const GameGraph&
   std::printf("winning states: %zu\n", solution.winning.count());
   std::printf("bytes: %zu (%s; %.1f per state, %.1f per edge; budget %s)\n", bytes, format_bytes(bytes).c_str(),
               per(bytes, game.num_states()), per(bytes, game.num_edges()), format_bytes(run.budget).c_str());
-  std::printf("seconds: parse %.3f, enumerate %.3f, solve %.3f, strategy %.3f, total %.3f\n", run.parse,
-              run.enumerate, run.solve, run.strategy, run.total);
-  std::printf("fixpoint iterations: outer %llu, inner %llu\n",
-              static_cast<unsigned long long>(s.outer_iterations), static_cast<unsigned long long>(s.inner_iterations));
+  std::printf("seconds: parse %.3f, enumerate %.3f, solve %.3f, strategy %.3f, total %.3f\n", run.parse, run.enumerate,
+              run.solve, run.strategy, run.total);
+  std::printf("fixpoint iterations: outer %llu, inner %llu\n", static_cast<unsigned long long>(s.outer_iterations),
+              static_cast<unsigned long long>(s.inner_iterations));
   std::printf("edge visits: %llu\n", static_cast<unsigned long long>(s.edge_visits));
   std::printf("engine: %s\n", config.engine.c_str());
   std::printf("threads: %u\n", run.threads);

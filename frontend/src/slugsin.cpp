@@ -75,7 +75,7 @@ struct Token {
 };
 
 struct Line {
-  int number;             // 1-based
+  int number;  // 1-based
   std::string_view text;  // without the line break
   std::vector<Token> tokens;
   int end_column;  // column just after the last character before any comment
@@ -126,7 +126,6 @@ bool is_operator_token(std::string_view t) {
 struct Declaration {
   std::string_view name;
   bool is_input;
-  int line;
 };
 
 class Reader {
@@ -201,7 +200,7 @@ class Reader {
     if (!inserted)
       fail(line, name,
            "duplicate variable " + quoted(name.text) + ": already declared on line " + std::to_string(it->second));
-    declarations_.push_back({name.text, is_input, line.number});
+    declarations_.push_back({name.text, is_input});
   }
 
   // A `? i` or `$ N` argument: a decimal number.
@@ -220,19 +219,22 @@ class Reader {
     const bool primed = name.back() == '\'';
     if (primed) name.remove_suffix(1);
     if (name.empty()) fail(line, token, "expected a variable name before the prime '");
-    if (name.back() == '\'') fail(line, token, "expected at most one prime after " + quoted(name.substr(0, name.find('\''))));
+    if (name.back() == '\'')
+      fail(line, token, "expected at most one prime after " + quoted(name.substr(0, name.find('\''))));
     const auto it = var_ids_.find(name);
     if (it == var_ids_.end())
       fail(line, token,
-           "undeclared variable " + quoted(name) + ": expected an operator (! & | ^ $ ?), a constant (0 1) or a variable declared in [INPUT] or [OUTPUT]");
+           "undeclared variable " + quoted(name) +
+               ": expected an operator (! & | ^ $ ?), a constant (0 1) or a variable declared in [INPUT] or [OUTPUT]");
     const VarId v = it->second;
     const bool input = spec_.is_input(v);
     const unsigned kind = primed ? (input ? kNextInput : kNextOutput) : (input ? kCurrentInput : kCurrentOutput);
     if (!(section.allowed & kind)) {
-      const std::string what = (primed ? "the next value of " : "") + std::string(input ? "input " : "output ") + quoted(name);
+      const std::string what =
+          (primed ? "the next value of " : "") + std::string(input ? "input " : "output ") + quoted(name);
       std::string rule;
       if (section.allowed == kCurrentInput)
-        rule = "ENV_INIT may only mention current inputs";
+        rule = bare(section) + " may only mention current inputs";
       else if (!(section.allowed & (kNextInput | kNextOutput)))
         rule = bare(section) + " may not mention next values (primed variables)";
       else
@@ -245,10 +247,10 @@ class Reader {
   // An operator, or a `$` block, waiting for its operands. Fixed size, so
   // that deep nesting costs no allocation per level.
   struct Frame {
-    char op;               // '!', '&', '|', '^' or '$'
-    Token token;           // the operator, for messages
+    char op;  // '!', '&', '|', '^' or '$'
+    Token token;  // the operator, for messages
     std::uint64_t needed;  // operands (or `$` elements) still to come
-    FormulaId first = 0;   // binary operators: the first operand, once read
+    FormulaId first = 0;  // binary operators: the first operand, once read
   };
   // The elements of an open `$` block; blocks nest with their frames.
   struct Scope {
@@ -290,7 +292,9 @@ class Reader {
           const std::size_t done = scopes.back().elements.size();
           which = "element f" + std::to_string(done) + " of " + quoted("$ " + std::to_string(done + top.needed));
         } else {
-          which = std::string(top.op == '!' ? "the operand" : top.needed == 2 ? "the first operand" : "the second operand") +
+          which = std::string(top.op == '!'     ? "the operand"
+                              : top.needed == 2 ? "the first operand"
+                                                : "the second operand") +
                   " of " + quoted(top.token.text);
         }
         fail(line, line.end_column,
@@ -319,8 +323,7 @@ class Reader {
         const auto n = number(index.text);
         const std::size_t defined = scope.elements.size();
         const std::string block = "the '$' block at column " + std::to_string(scope.token.column);
-        if (defined == 0)
-          fail(line, tok, "'?' before any shared subformula of " + block + " is complete");
+        if (defined == 0) fail(line, tok, "'?' before any shared subformula of " + block + " is complete");
         if (!n || *n >= defined)
           fail(line, index,
                "expected the index of a completed shared subformula (0.." + std::to_string(defined - 1) + ") of " +
@@ -381,7 +384,10 @@ class PrefixWriter {
       for (FormulaId f : shared) emit(f, out);
     }
     emit(root, out);
-    for (FormulaId f : touched_) { refs_[f] = 0; slot_[f] = kNoSlot; }
+    for (FormulaId f : touched_) {
+      refs_[f] = 0;
+      slot_[f] = kNoSlot;
+    }
     touched_.clear();
     return out;
   }

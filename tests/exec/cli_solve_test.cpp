@@ -66,13 +66,13 @@ const std::string kSmall = slugs("semantics_diference");
 
 INSTANTIATE_TEST_SUITE_P(
     Cli, SolveUsageErrors,
-    testing::Values(UsageCase{"", "missing FILE"},
-                    UsageCase{"a.slugsin b.slugsin", "unexpected argument 'b.slugsin'"},
+    testing::Values(UsageCase{"", "missing FILE"}, UsageCase{"a.slugsin b.slugsin", "unexpected argument 'b.slugsin'"},
                     UsageCase{"x.slugsin --frobnicate", "unknown option '--frobnicate'; known options: --semantics"},
                     UsageCase{"x.slugsin --engine", "option --engine needs a value"},
                     UsageCase{"x.slugsin --engine=", "option --engine needs a non-empty value"},
                     UsageCase{"x.slugsin --engine fastest", "unknown engine 'fastest' (known: "},
-                    UsageCase{"x.slugsin --semantics optimistic", "--semantics expects one of standard, robotics, got 'optimistic'"},
+                    UsageCase{"x.slugsin --semantics optimistic",
+                              "--semantics expects one of standard, robotics, got 'optimistic'"},
                     UsageCase{"x.slugsin --semantics=", "needs a non-empty value"},
                     UsageCase{"x.slugsin --threads 0", "--threads expects a whole number from 1 to 4096, got '0'"},
                     UsageCase{"x.slugsin --threads two", "--threads expects a whole number"},
@@ -209,8 +209,7 @@ TEST(SolveStats, TextFollowsTheVerdict) {
   EXPECT_EQ(first_line(r.out), "realizable");
   for (const char* key : {"\nstates: ", "\nbundles: ", "\nchoices: ", "\nedges: ", "\nbytes: ", " per state, ",
                           " per edge", "\nseconds: parse ", ", enumerate ", ", solve ", ", total ",
-                          "\nfixpoint iterations: outer ", "\nedge visits: ", "\nengine: sequential\n",
-                          "\nthreads: "})
+                          "\nfixpoint iterations: outer ", "\nedge visits: ", "\nengine: sequential\n", "\nthreads: "})
     EXPECT_TRUE(contains(r.out, key)) << key << " in\n" << r.out;
   EXPECT_FALSE(contains(r.out, "\nstates: 0\n")) << r.out;
 }
@@ -250,12 +249,26 @@ TEST(SolveProgress, NothingOnStderrWhenItIsNotATerminal) {
 TEST(SolveHelp, ListsEveryOptionEngineAndExitCode) {
   const auto r = run_gr1x("solve --help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* text :
-       {"usage: gr1x solve FILE", "--semantics standard|robotics", "--engine NAME", "--threads N", "--stats",
-        "--stats=json", "--max-memory SIZE", "half of physical memory", "--strategy OUT", "--counter-strategy OUT",
-        "--format gr1x-json|slugs-json|aut|dot", "default: parallel", "default: standard for", "robotics for .spec",
-        "  10  realizable", "  20  unrealizable", "  2   bad input or usage", "  3   resource limit",
-        "  4   internal error", "only when stderr is a terminal"})
+  for (const char* text : {"usage: gr1x solve FILE",
+                           "--semantics standard|robotics",
+                           "--engine NAME",
+                           "--threads N",
+                           "--stats",
+                           "--stats=json",
+                           "--max-memory SIZE",
+                           "half of physical memory",
+                           "--strategy OUT",
+                           "--counter-strategy OUT",
+                           "--format gr1x-json|slugs-json|aut|dot",
+                           "default: parallel",
+                           "default: standard for",
+                           "robotics for .spec",
+                           "  10  realizable",
+                           "  20  unrealizable",
+                           "  2   bad input or usage",
+                           "  3   resource limit",
+                           "  4   internal error",
+                           "only when stderr is a terminal"})
     EXPECT_TRUE(contains(r.out, text)) << text;
   for (const auto& e : engines()) {
     EXPECT_TRUE(contains(r.out, e.name)) << e.name;

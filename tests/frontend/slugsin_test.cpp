@@ -1,5 +1,7 @@
 // The slugsin reader and writer: shipped specs, round trips, `$`/`?`
 // semantics, and one test per reader error (with its line:column).
+#include "gr1x/slugsin.hpp"
+
 #include <gtest/gtest.h>
 #include <pthread.h>
 
@@ -8,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "gr1x/slugsin.hpp"
 #include "test_support.hpp"
 
 namespace gr1x {
@@ -32,7 +33,7 @@ Valuations random_valuations(std::size_t num_vars, std::mt19937_64& rng) {
 }
 
 using Part = std::vector<FormulaId> Spec::*;
-const Part kParts[] = {&Spec::env_init, &Spec::sys_init, &Spec::env_safety,
+const Part kParts[] = {&Spec::env_init,   &Spec::sys_init,     &Spec::env_safety,
                        &Spec::sys_safety, &Spec::env_liveness, &Spec::sys_liveness};
 
 // Same variables in the same order, and every formula of every part agrees
@@ -386,9 +387,7 @@ TEST(SlugsinErrors, InvalidVariableName) {
   expect_error("[OUTPUT]\ny'\n", 2, 1, "expected a variable name, found 'y''");
 }
 
-TEST(SlugsinErrors, TwoNamesOnOneDeclarationLine) {
-  expect_error("[INPUT]\nx y\n", 2, 3, "one variable per line");
-}
+TEST(SlugsinErrors, TwoNamesOnOneDeclarationLine) { expect_error("[INPUT]\nx y\n", 2, 3, "one variable per line"); }
 
 TEST(SlugsinErrors, PrimedOutputInEnvTrans) {
   expect_error(std::string(kTwoVars) + "[ENV_TRANS]\n| x' y'\n", 6, 6,
