@@ -19,6 +19,10 @@ const char* to_string(PropKind kind) {
   return "?";
 }
 
+std::string with_article(PropKind kind) {
+  return std::string(kind == PropKind::Action ? "an " : "a ") + to_string(kind);
+}
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -474,8 +478,8 @@ void SentenceParser::parse_declaration_pass() {
         const Proposition& p = prop_at(i);
         const PropKind k = p.kind == PropKind::Custom ? PropKind::Action : p.kind;
         if (kind && *kind != k)
-          fail(i, "group '" + g.name + "' mixes kinds: '" + first + "' is a " + to_string(*kind) +
-                      ", '" + p.name + "' is a " + to_string(p.kind));
+          fail(i, "group '" + g.name + "' mixes kinds: '" + first + "' is " + with_article(*kind) +
+                      ", '" + p.name + "' is " + with_article(p.kind));
         if (!kind) kind = k, first = p.name;
       }
       for (std::size_t i = 0; i < g.members.size(); ++i) g.members[i] = m_.find_prop(g.members[i])->name;
@@ -520,7 +524,7 @@ void SentenceParser::parse_init(bool robot) {
     ++i;
     if (word(i) == "the") ++i;
     const Proposition& p = prop_at(i, true);
-    if (p.kind != PropKind::Region) fail(i, "'" + p.name + "' is a " + to_string(p.kind) + ", not a region");
+    if (p.kind != PropKind::Region) fail(i, "'" + p.name + "' is " + with_article(p.kind) + ", not a region");
     s.region = p.name;
     ++i;
     if (i == w_.size()) {
@@ -571,7 +575,7 @@ void SentenceParser::parse() {
       if (i != 1) fail(0, "expected 'p is set on S and reset on R' with a single proposition p");
       const Proposition& p = prop_at(0);
       if (p.kind == PropKind::Sensor || p.kind == PropKind::Region)
-        fail(0, "'" + p.name + "' is a " + to_string(p.kind) + "; only the robot's actions and custom "
+        fail(0, "'" + p.name + "' is " + with_article(p.kind) + "; only the robot's actions and custom "
                 "propositions can be set and reset");
       s.prop = p.name;
     }
@@ -587,7 +591,7 @@ void SentenceParser::parse() {
     if (i != 1) fail(0, "expected 'p is toggled on T' with a single proposition p");
     const Proposition& p = prop_at(0);
     if (p.kind == PropKind::Sensor || p.kind == PropKind::Region)
-      fail(0, "'" + p.name + "' is a " + to_string(p.kind) + "; only the robot's actions and custom "
+      fail(0, "'" + p.name + "' is " + with_article(p.kind) + "; only the robot's actions and custom "
               "propositions can be toggled");
     s.prop = p.name;
     s.condition = parse_expr(i + 3, w_.size(), Ctx{});

@@ -155,9 +155,9 @@ void Translator::resolve_groups() {
       PropKind k = kind_.at(name);
       if (k == PropKind::Custom) k = PropKind::Action;
       if (kind && *kind != k)
-        throw_input_error(d.where, "group '" + d.name + "' mixes kinds: '" + first + "' is a " +
-                                       to_string(*kind) + ", '" + name + "' is a " +
-                                       to_string(kind_.at(name)) + " in \"" + d.text + "\"");
+        throw_input_error(d.where, "group '" + d.name + "' mixes kinds: '" + first + "' is " +
+                                       with_article(*kind) + ", '" + name + "' is " +
+                                       with_article(kind_.at(name)) + " in \"" + d.text + "\"");
       if (!kind) kind = k, first = name;
     }
     g.kind = kind ? *kind : (d.usage_known ? d.usage : PropKind::Action);
@@ -177,9 +177,11 @@ void Translator::resolve_groups() {
     if (c.from.empty()) continue;
     const auto a = groups_.at(c.from).members.size(), b = groups_.at(c.to).members.size();
     if (a != b)
-      throw_input_error(c.where, "groups " + c.from + " (" + std::to_string(a) + " members) and " + c.to +
-                                     " (" + std::to_string(b) + " members) correspond but have "
-                                     "different sizes in \"" + c.text + "\"");
+    {
+      auto members = [](std::size_t k) { return std::to_string(k) + (k == 1 ? " member" : " members"); };
+      throw_input_error(c.where, "groups " + c.from + " (" + members(a) + ") and " + c.to + " (" + members(b) +
+                                     ") correspond but have different sizes in \"" + c.text + "\"");
+    }
   }
 }
 

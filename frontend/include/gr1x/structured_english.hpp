@@ -36,6 +36,7 @@ namespace gr1x {
 
 enum class PropKind { Sensor, Action, Custom, Region };
 const char* to_string(PropKind kind);
+std::string with_article(PropKind kind);  // "a sensor", "an action", …
 
 // ---------------------------------------------------------------- regions
 
