@@ -24,6 +24,11 @@ const OptionSpec* find_spec(std::span<const OptionSpec> specs, std::string_view 
   return nullptr;
 }
 
+// "gr1x solve" from "solve" or "gr1x solve".
+std::string command_line_name(std::string_view command) {
+  return command.starts_with("gr1x ") ? std::string(command) : "gr1x " + std::string(command);
+}
+
 std::string known_options(std::span<const OptionSpec> specs) {
   std::string s;
   for (const auto& o : specs) s += std::string(s.empty() ? "" : ", ") + o.name;
@@ -45,7 +50,7 @@ std::string ParsedArgs::value_or(std::string_view name, std::string fallback) co
 
 ParsedArgs parse_args(std::string_view command, const Args& args, std::span<const OptionSpec> specs) {
   ParsedArgs parsed;
-  const std::string see_help = " (see 'gr1x " + std::string(command) + " --help')";
+  const std::string see_help = " (see '" + command_line_name(command) + " --help')";
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     if (arg == "--") {
@@ -76,8 +81,9 @@ ParsedArgs parse_args(std::string_view command, const Args& args, std::span<cons
 }
 
 void expect_positional(std::string_view command, const ParsedArgs& parsed, std::size_t count, std::string_view what) {
-  const std::string usage = " (usage: gr1x " + std::string(command) + " " + std::string(what) +
-                            " [OPTIONS]; see 'gr1x " + std::string(command) + " --help')";
+  const std::string name = command_line_name(command);
+  const std::string usage =
+      " (usage: " + name + " " + std::string(what) + " [OPTIONS]; see '" + name + " --help')";
   if (parsed.positional.size() < count) usage_error("missing " + std::string(what) + usage);
   if (parsed.positional.size() > count) usage_error("unexpected argument " + quoted(parsed.positional[count]) + usage);
 }

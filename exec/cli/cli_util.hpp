@@ -49,7 +49,8 @@ struct ParsedArgs {
 };
 
 // Parses a subcommand's arguments. Unknown options, missing values and values
-// given to flags are Usage errors that name the command ("gr1x solve").
+// given to flags are Usage errors that name the command; `command` is the
+// subcommand ("solve" or "gr1x solve").
 ParsedArgs parse_args(std::string_view command, const Args& args, std::span<const OptionSpec> specs);
 
 // Exactly `count` positional arguments, else a Usage error that names them
