@@ -39,6 +39,7 @@ std::string grid_spec_name(const GridSpecOptions& o) {
                      "-M" + std::to_string(o.letters);
   if (o.blocked) name += "-blocked";
   if (!o.letter_waits_for_delivery) name += "-free";
+  if (o.encoding == RegionEncoding::OneHot && o.one_hot_style == OneHotStyle::Ltlmop) name += "-ltlmop";
   return name;
 }
 
@@ -47,7 +48,8 @@ namespace {
 // Builds the region encoding: at(r) over current or next values.
 class Regions {
  public:
-  Regions(Spec& spec, const GridSpecOptions& o) : f_(spec.formulas), n_(o.regions), enc_(o.encoding) {
+  Regions(Spec& spec, const GridSpecOptions& o)
+      : f_(spec.formulas), n_(o.regions), enc_(o.encoding), ltlmop_(o.one_hot_style == OneHotStyle::Ltlmop) {
     if (enc_ == RegionEncoding::OneHot) {
       for (std::size_t r = 0; r < n_; ++r) first_ = std::min(first_, spec.add_output("r" + std::to_string(r)));
       bits_ = n_;
@@ -72,12 +74,29 @@ class Regions {
     }
     return memo = f_.conj(lits);
   }
+  // Where the robot may be next, coming from r (one-hot clauses: the bits;
+  // LTLMoP style: the only'(q) terms; binary: the codes).
+  FormulaId may_go(const std::vector<std::size_t>& to) {
+    std::vector<FormulaId> terms;
+    for (std::size_t q : to) terms.push_back(enc_ == RegionEncoding::OneHot && !ltlmop_ ? weak_at(q, true) : at(q, true));
+    return f_.disj(terms);
+  }
   // The region bit for r alone (one-hot), or at(r) (binary).
   FormulaId weak_at(std::size_t r, bool primed) {
     return enc_ == RegionEncoding::OneHot ? f_.var(bit(r), primed) : at(r, primed);
   }
   // The next region is a valid region (one-hot: exactly one bit; binary: code' < N).
   FormulaId valid_next() {
+    if (enc_ == RegionEncoding::OneHot && !ltlmop_) {
+      // at least one, and pairwise at most one
+      std::vector<FormulaId> clauses, some;
+      for (std::size_t q = 0; q < n_; ++q) some.push_back(weak_at(q, true));
+      clauses.push_back(f_.disj(some));
+      for (std::size_t p = 0; p < n_; ++p)
+        for (std::size_t q = p + 1; q < n_; ++q)
+          clauses.push_back(f_.disj(f_.negate(some[p]), f_.negate(some[q])));
+      return f_.conj(clauses);
+    }
     if (enc_ == RegionEncoding::OneHot) {
       std::vector<FormulaId> only;
       for (std::size_t r = 0; r < n_; ++r) only.push_back(at(r, true));
@@ -104,6 +123,7 @@ class Regions {
   FormulaStore& f_;
   std::size_t n_;
   RegionEncoding enc_;
+  bool ltlmop_;
   std::size_t bits_ = 0;
   VarId first_ = ~VarId{0};
   std::vector<FormulaId> at_[2];
@@ -137,9 +157,9 @@ Spec make_grid_spec(const GridSpecOptions& o) {
 
   // ρs: topology, valid region, pending bits, blocking.
   for (std::size_t r = 0; r < o.regions; ++r) {
-    std::vector<FormulaId> to{regions.at(r, true)};
-    for (std::size_t q : g.neighbours[r]) to.push_back(regions.at(q, true));
-    spec.sys_safety.push_back(f.implies(regions.weak_at(r, false), f.disj(to)));
+    std::vector<std::size_t> to{r};
+    to.insert(to.end(), g.neighbours[r].begin(), g.neighbours[r].end());
+    spec.sys_safety.push_back(f.implies(regions.weak_at(r, false), regions.may_go(to)));
   }
   if (FormulaId v = regions.valid_next(); !f.is_true(v)) spec.sys_safety.push_back(v);
   for (std::size_t i = 0; i < m; ++i) {

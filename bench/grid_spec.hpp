@@ -15,9 +15,14 @@
 //   ρe   pending_i → ¬letter_i'          (option `letter_waits_for_delivery`,
 //                                         default on; see "Sensors" below)
 //   ρs   adjacency: at(r) → ∨_{q ∈ adj(r) ∪ {r}} at'(q)
-//        one-hot: exactly one region bit next (`∨_q only'(q)`, the mutual
-//                 exclusion LTLMoP emits; adjacency is written with the
-//                 same only'(q) = r'_q ∧ ∧_{p≠q} ¬r'_p terms)
+//        one-hot: exactly one region bit next, in one of two styles:
+//                 Clauses (default): at(r) is r_r, adjacency is the clause
+//                   r_r → ∨_q r'_q, the mutual exclusion is (∨_q r'_q) ∧
+//                   ∧_{p<q} (¬r'_p ∨ ¬r'_q) — the usual CNF of one-hot;
+//                 Ltlmop: what LTLMoP emits without bit encoding: the
+//                   adjacency targets and the mutual exclusion `∨_q only'(q)`
+//                   are written with only'(q) = r'_q ∧ ∧_{p≠q} ¬r'_p.
+//                 Both give the same game.
 //        binary:  unused codes forbidden: code' < N
 //        pending_i' ↔ (pending_i ∨ letter_i') ∧ ¬at'(office_i)
 //        (option) blocked' ∧ at(r) → at'(r): the robot stays while blocked
@@ -67,6 +72,7 @@
 namespace gr1x::bench {
 
 enum class RegionEncoding { OneHot, Binary };
+enum class OneHotStyle { Clauses, Ltlmop };  // see above
 const char* to_string(RegionEncoding e);  // "onehot" / "binary"
 
 struct GridSpecOptions {
@@ -76,6 +82,7 @@ struct GridSpecOptions {
   bool blocked = false;      // add the `blocked` input, its assumption and the stay rule
   bool letter_waits_for_delivery = true;  // ρe: pending_i → ¬letter_i'
   std::size_t columns = 0;   // 0: ⌈√N⌉
+  OneHotStyle one_hot_style = OneHotStyle::Clauses;  // one-hot only
 };
 
 // The grid the spec describes.
@@ -91,7 +98,7 @@ GridLayout grid_layout(const GridSpecOptions& options);
 // The specification; its name is grid_spec_name(options).
 Spec make_grid_spec(const GridSpecOptions& options);
 
-// E.g. "grid-onehot-N200-M8", with "-blocked" / "-free" suffixes.
+// E.g. "grid-onehot-N200-M8", with "-blocked", "-free", "-ltlmop" suffixes.
 std::string grid_spec_name(const GridSpecOptions& options);
 
 struct GridCounts {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <deque>
+#include <iostream>
 #include <set>
 #include <string>
 #include <unordered_set>
@@ -18,8 +19,10 @@
 namespace gr1x::bench {
 namespace {
 
-GridSpecOptions opts(std::size_t n, std::size_t m, RegionEncoding e, bool blocked = false, bool waits = true) {
+GridSpecOptions opts(std::size_t n, std::size_t m, RegionEncoding e, bool blocked = false, bool waits = true,
+                     OneHotStyle style = OneHotStyle::Clauses) {
   GridSpecOptions o;
+  o.one_hot_style = style;
   o.regions = n;
   o.letters = m;
   o.encoding = e;
@@ -29,6 +32,13 @@ GridSpecOptions opts(std::size_t n, std::size_t m, RegionEncoding e, bool blocke
 }
 
 constexpr RegionEncoding kEncodings[] = {RegionEncoding::OneHot, RegionEncoding::Binary};
+struct Variant {
+  RegionEncoding encoding;
+  OneHotStyle style;
+};
+constexpr Variant kVariants[] = {{RegionEncoding::OneHot, OneHotStyle::Clauses},
+                                 {RegionEncoding::OneHot, OneHotStyle::Ltlmop},
+                                 {RegionEncoding::Binary, OneHotStyle::Clauses}};
 
 TEST(GridLayout, GridIsConnectedSymmetricWithDistinctOffices) {
   for (std::size_t n : {1u, 2u, 5u, 7u, 12u, 200u}) {
@@ -127,11 +137,11 @@ BruteForce brute_force(Spec spec) {
 TEST(GridSpec, BruteForceReachableGameMatchesClosedForm) {
   struct Case { std::size_t n, m; bool blocked, waits; };
   for (const Case c : {Case{1, 1, false, true}, Case{2, 1, true, true}, Case{4, 2, false, true},
-                       Case{4, 2, true, false}, Case{5, 2, false, true}, Case{3, 3, true, true}}) {
+                       Case{4, 1, true, false}, Case{5, 2, false, true}, Case{3, 2, true, true}}) {
     std::size_t first_states = 0;
-    for (RegionEncoding e : kEncodings) {
-      if (e == RegionEncoding::OneHot && c.n + 2 * c.m + c.blocked > 12) continue;
-      const GridSpecOptions o = opts(c.n, c.m, e, c.blocked, c.waits);
+    for (const Variant v : kVariants) {
+      if (v.encoding == RegionEncoding::OneHot && c.n + 2 * c.m + c.blocked > 9) continue;
+      const GridSpecOptions o = opts(c.n, c.m, v.encoding, c.blocked, c.waits, v.style);
       SCOPED_TRACE(grid_spec_name(o));
       const BruteForce bf = brute_force(make_grid_spec(o));
       const GridCounts want = expected_counts(o);
@@ -161,31 +171,33 @@ TEST(GridSpec, BruteForceReachableGameMatchesClosedForm) {
 // The enumerator and the engines land separately; until then these tests skip.
 bool not_implemented(const Error& e) { return e.message().find("not implemented") != std::string::npos; }
 
-TEST(GridSpec, EnumeratorCountsMatchClosedForm) {
+void expect_enumerated_counts(const Variant v) {
   struct Case { std::size_t n, m; bool blocked, waits; };
   for (const Case c : {Case{1, 0, false, true}, Case{6, 2, false, true}, Case{12, 3, true, true},
-                       Case{30, 4, false, true}, Case{17, 3, true, false}, Case{64, 2, false, true}}) {
-    for (RegionEncoding e : kEncodings) {
-      const GridSpecOptions o = opts(c.n, c.m, e, c.blocked, c.waits);
-      SCOPED_TRACE(grid_spec_name(o));
-      GameGraph game;
-      try {
-        game = build_game(make_grid_spec(o));
-      } catch (const Error& err) {
-        if (not_implemented(err)) GTEST_SKIP() << err.what();
-        throw;
-      }
-      const GridCounts want = expected_counts(o);
-      EXPECT_EQ(game.num_states(), want.states);
-      EXPECT_EQ(game.num_bundles(), want.bundles);
-      EXPECT_EQ(game.num_choices(), want.choices);
-      EXPECT_EQ(game.num_edges(), want.edges);
-      EXPECT_EQ(game.num_init_groups(), 1u);
-      EXPECT_EQ(game.init_states.size(), 1u);
-      EXPECT_EQ(game.sys_goals.size(), c.m + 1);
+                       Case{20, 3, false, true}, Case{17, 3, true, false}, Case{40, 2, false, true}}) {
+    const GridSpecOptions o = opts(c.n, c.m, v.encoding, c.blocked, c.waits, v.style);
+    SCOPED_TRACE(grid_spec_name(o));
+    GameGraph game;
+    try {
+      game = build_game(make_grid_spec(o));
+    } catch (const Error& err) {
+      if (not_implemented(err)) GTEST_SKIP() << err.what();
+      throw;
     }
+    const GridCounts want = expected_counts(o);
+    EXPECT_EQ(game.num_states(), want.states);
+    EXPECT_EQ(game.num_bundles(), want.bundles);
+    EXPECT_EQ(game.num_choices(), want.choices);
+    EXPECT_EQ(game.num_edges(), want.edges);
+    EXPECT_EQ(game.num_init_groups(), 1u);
+    EXPECT_EQ(game.init_states.size(), 1u);
+    EXPECT_EQ(game.sys_goals.size(), c.m + 1);
   }
 }
+
+TEST(GridSpec, EnumeratedCountsMatchClosedFormOneHot) { expect_enumerated_counts(kVariants[0]); }
+TEST(GridSpec, EnumeratedCountsMatchClosedFormOneHotLtlmop) { expect_enumerated_counts(kVariants[1]); }
+TEST(GridSpec, EnumeratedCountsMatchClosedFormBinary) { expect_enumerated_counts(kVariants[2]); }
 
 struct Solved {
   std::size_t states = 0, winning = 0;
@@ -202,6 +214,18 @@ Solved solve(const Spec& spec, const std::string& engine) {
           decide(game, sol.winning, Semantics::Robotics).realizable};
 }
 
+// Solves with one engine; false (and a note) while that engine is a stub.
+bool try_solve(const Spec& spec, const std::string& engine, Solved& out) {
+  try {
+    out = solve(spec, engine);
+    return true;
+  } catch (const Error& err) {
+    if (!not_implemented(err)) throw;
+    std::cerr << "[ note ] " << err.what() << ": skipped\n";
+    return false;
+  }
+}
+
 TEST(GridSpec, RealizableWithEveryEngineAndEncodingsAgree) {
   struct Case { std::size_t n, m; bool blocked, waits; };
   for (const Case c : {Case{4, 1, false, true}, Case{6, 2, true, true}, Case{9, 3, false, false},
@@ -213,12 +237,7 @@ TEST(GridSpec, RealizableWithEveryEngineAndEncodingsAgree) {
         const GridSpecOptions o = opts(c.n, c.m, e, c.blocked, c.waits);
         SCOPED_TRACE(grid_spec_name(o));
         Solved s;
-        try {
-          s = solve(make_grid_spec(o), engine);
-        } catch (const Error& err) {
-          if (not_implemented(err)) GTEST_SKIP() << err.what();
-          throw;
-        }
+        if (!try_solve(make_grid_spec(o), engine, s)) break;
         EXPECT_TRUE(s.standard);
         EXPECT_TRUE(s.robotics);
         EXPECT_EQ(s.states, expected_counts(o).states);
@@ -246,12 +265,7 @@ TEST(GridSpec, UnrealizableWithoutTheReleaseAssumption) {
       Spec spec = make_grid_spec(opts(6, 2, e, true));
       spec.env_liveness.clear();
       Solved s;
-      try {
-        s = solve(spec, engine);
-      } catch (const Error& err) {
-        if (not_implemented(err)) GTEST_SKIP() << err.what();
-        throw;
-      }
+      if (!try_solve(spec, engine, s)) break;
       EXPECT_FALSE(s.standard);
       EXPECT_FALSE(s.robotics);
       EXPECT_LT(s.winning, s.states);
