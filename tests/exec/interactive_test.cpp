@@ -1,0 +1,58 @@
+// slugs' interactive machine protocol over streams.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "gr1x/interactive.hpp"
+#include "gr1x/slugsin.hpp"
+#include "test_support.hpp"
+
+namespace gr1x {
+namespace {
+
+std::string session(const std::string& spec_name, const std::string& commands) {
+  const Spec spec = read_slugsin_file(test::data_path(spec_name));
+  const GameGraph game = build_game(spec);
+  const Solution sol = make_engine("sequential")->solve(game, SolveOptions{1, {}});
+  const SystemRanks ranks(game, sol.winning);
+  const bool realizable = decide(game, sol.winning, Semantics::Standard).realizable;
+  std::istringstream in(commands);
+  std::ostringstream out, diag;
+  serve_interactive(in, out, diag, spec, ranks, realizable);
+  return out.str();
+}
+
+TEST(Interactive, AnswersLikeSlugs) {
+  const std::string out = session("slugs/semantics_diference.slugsin",
+                                  "XPRINTINPUTS\nXPRINTOUTPUTS\nXGETNOFLIVENESSPROPERTIES\nXGETINIT\nXMAKETRANS\n1\n"
+                                  "XMAKETRANSRANDOM\n0\nQUIT\n");
+  EXPECT_EQ(out, "> \nperson\n\n> \nbit0\n\n> \n2\n1\n> \n01,0\n> \n11,0\n> \n01,0\n> ");
+}
+
+TEST(Interactive, BitsWithoutNewlineAreReadLikeSlugs) {
+  // LTLMoP-style clients send "XMAKETRANSRANDOM\n" + bits without a newline.
+  const std::string out = session("slugs/semantics_diference.slugsin", "XGETINIT\nXMAKETRANS\n1");
+  EXPECT_EQ(out, "> \n01,0\n> \n11,0\n> ");
+}
+
+TEST(Interactive, MalformedCommandsGetAnErrorLineAndTheSessionGoesOn) {
+  const std::string out = session("slugs/semantics_diference.slugsin",
+                                  "XMAKETRANS\n1\nbogus\nXGETINIT\nXMAKETRANS\nz\nXSTRATEGYTRANSITION\n0\nXMAKETRANS\n");
+  EXPECT_NE(out.find("> \nERROR\n"), std::string::npos) << out;  // no position yet
+  EXPECT_NE(out.find("Error: Did not understand command 'BOGUS'"), std::string::npos) << out;
+  EXPECT_NE(out.find("01,0"), std::string::npos);
+  // Input ends in the middle of commands: the session ends, no hang.
+  EXPECT_EQ(out.substr(out.size() - 2), "> ") << out;
+}
+
+TEST(Interactive, CompleteInitAndStrategyTransition) {
+  const std::string out = session("slugs/semantics_diference.slugsin",
+                                  "XCOMPLETEINIT\n1.\nXSTRATEGYTRANSITION\n01\n1.\n0 0\n");
+  // person forced to 1 by the caller; bit0 is free for ρs (which reads the
+  // current bit0) but forced to 1 by the winning region: 'S'. The move meets
+  // assumption 0 (person), so the assumption counter advances.
+  EXPECT_EQ(out, "> \nAS\n> \nAS\n1\n0\n> ");
+}
+
+}  // namespace
+}  // namespace gr1x

@@ -1,0 +1,131 @@
+// The verifier rejects hand-broken strategies with the right reason.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "gr1x/slugsin.hpp"
+#include "gr1x/strategy.hpp"
+#include "gr1x/strategy_io.hpp"
+#include "gr1x/verify.hpp"
+#include "test_support.hpp"
+
+namespace gr1x {
+namespace {
+
+struct Fixture {
+  Spec spec;
+  Strategy st;
+};
+
+Fixture solved(const char* name, Semantics sem = Semantics::Standard) {
+  Fixture f;
+  f.spec = read_slugsin_file(test::data_path(name));
+  const GameGraph game = build_game(f.spec);
+  const Solution sol = make_engine("reference")->solve(game, SolveOptions{1, {}});
+  StrategyOptions opt;
+  opt.spec = &f.spec;
+  f.st = extract_strategy(game, sol.winning, sem, "reference", opt);
+  return f;
+}
+
+// Rebuilds the CSR with node n's successor k replaced (or removed when m is npos).
+void set_successor(Strategy& st, Strategy::NodeId n, std::size_t k, std::optional<Strategy::NodeId> m) {
+  std::vector<Strategy::NodeId> succ;
+  std::vector<std::uint32_t> begin{0};
+  for (Strategy::NodeId v = 0; v < st.num_nodes(); ++v) {
+    auto s = st.successors(v);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (v == n && i == k) {
+        if (m) succ.push_back(*m);
+      } else {
+        succ.push_back(s[i]);
+      }
+    }
+    begin.push_back(static_cast<std::uint32_t>(succ.size()));
+  }
+  st.succ = succ;
+  st.succ_begin = begin;
+}
+
+TEST(Verify, AcceptsExtractedStrategy) {
+  const Fixture f = solved("slugs/firefighting.slugsin");
+  const VerifyResult r = verify_strategy(f.spec, f.st, Semantics::Standard);
+  EXPECT_TRUE(r.valid) << r.reason;
+  EXPECT_EQ(r.nodes, f.st.num_nodes());
+}
+
+TEST(Verify, RejectsAMissingInput) {
+  Fixture f = solved("slugs/firefighting.slugsin");
+  Strategy::NodeId n = 0;
+  while (f.st.successors(n).size() < 2) ++n;
+  set_successor(f.st, n, 0, std::nullopt);
+  const VerifyResult r = verify_strategy(f.spec, f.st, Semantics::Standard);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.node, n);
+  EXPECT_NE(r.reason.find("no successor for the admissible input"), std::string::npos) << r.reason;
+}
+
+TEST(Verify, RejectsAnIllegalEdge) {
+  // simple_safety_example forbids some output changes: find an edge to a node
+  // with the same input but outputs that ρs rules out.
+  Fixture f = solved("slugs/firefighting.slugsin");
+  bool broken = false;
+  for (Strategy::NodeId n = 0; n < f.st.num_nodes() && !broken; ++n)
+    for (std::size_t k = 0; k < f.st.successors(n).size() && !broken; ++k)
+      for (Strategy::NodeId m = 0; m < f.st.num_nodes() && !broken; ++m) {
+        Strategy copy = f.st;
+        set_successor(copy, n, k, m);
+        const VerifyResult r = verify_strategy(f.spec, copy, Semantics::Standard);
+        if (!r.valid && r.reason.find("violates the safety guarantee") != std::string::npos) {
+          EXPECT_EQ(r.node, n);
+          broken = true;
+        }
+      }
+  EXPECT_TRUE(broken);
+}
+
+TEST(Verify, RejectsAGoalNeverVisited) {
+  // One state, stay forever: ρs allows everything, the goal wants y.
+  const Spec spec = parse_slugsin("[OUTPUT]\ny\n[SYS_LIVENESS]\ny\n", "t");
+  Strategy st;
+  st.inputs = {};
+  st.outputs = {"y"};
+  st.add_node({false}, 0, Strategy::kInitial);
+  st.succ = {0};
+  st.succ_begin = {0, 1};
+  const VerifyResult r = verify_strategy(spec, st, Semantics::Standard);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.reason.find("never system goal 0"), std::string::npos) << r.reason;
+  // Robotics also needs the initial state y=1.
+  st.succ = {0};
+  st.add_node({true}, 0, 0);
+  st.succ_begin = {0, 1, 2};
+  st.succ = {1, 1};
+  const VerifyResult r2 = verify_strategy(spec, st, Semantics::Robotics);
+  EXPECT_FALSE(r2.valid);
+  EXPECT_NE(r2.reason.find("robotics semantics"), std::string::npos) << r2.reason;
+  st.flags[1] = Strategy::kInitial;
+  EXPECT_TRUE(verify_strategy(spec, st, Semantics::Robotics).valid);
+}
+
+TEST(Verify, CliExitCodes) {
+  const std::string spec = test::data_path("slugs/firefighting.slugsin");
+  const std::string out = "/tmp/gr1x-verify-test.aut";
+  auto solve = test::run_gr1x("solve '" + spec + "' --strategy " + out);
+  ASSERT_EQ(solve.exit_code, 10) << solve.err;
+  auto ok = test::run_gr1x("verify '" + spec + "' " + out);
+  EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+  EXPECT_NE(ok.out.find("valid"), std::string::npos);
+  // Drop the successors of state 0: now an input is missing.
+  std::string text = test::read_file(out);
+  const auto pos = text.find("With successors : ");
+  text.erase(pos + 18, text.find('\n', pos) - pos - 18);
+  { std::ofstream(out) << text; }
+  auto bad = test::run_gr1x("verify '" + spec + "' " + out);
+  EXPECT_EQ(bad.exit_code, 1) << bad.out << bad.err;
+  EXPECT_NE(bad.out.find("invalid: node 0"), std::string::npos) << bad.out;
+  std::remove(out.c_str());
+}
+
+}  // namespace
+}  // namespace gr1x
