@@ -58,6 +58,7 @@ std::string instance_name(const GridSpecOptions& o) {
                   "/M:" + std::to_string(o.letters);
   if (o.blocked) s += "/blocked";
   if (!o.letter_waits_for_delivery) s += "/free";
+  if (o.encoding == RegionEncoding::OneHot && o.one_hot_style == gr1x::bench::OneHotStyle::Ltlmop) s += "/ltlmop";
   return s;
 }
 
@@ -278,6 +279,14 @@ void register_all() {
   std::vector<GridSpecOptions> small;
   for (std::size_t n : {9, 16, 36, 64, 100}) small.push_back(grid(RegionEncoding::OneHot, n, 4));
 
+  // The LTLMoP style of one-hot (adjacency and mutual exclusion over
+  // only'(q) terms, no small CNF): smaller, it is much slower to enumerate.
+  for (std::size_t n : {25, 50, 100}) {
+    GridSpecOptions o = grid(RegionEncoding::OneHot, n, 4);
+    o.one_hot_style = gr1x::bench::OneHotStyle::Ltlmop;
+    sweep_both.push_back(o);
+    sweep_both.push_back(grid(RegionEncoding::OneHot, n, 4));
+  }
   for (const auto& o : sweep_both)
     RegisterBenchmark(("enumerate/" + instance_name(o)).c_str(), bm_enumerate, o)
         ->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -35,7 +35,7 @@ def parse_name(run_name):
             info[{"threads": "threads", "N": "N", "M": "M"}[m.group(1)]] = int(m.group(2))
         elif p in ("onehot", "binary"):
             info["encoding"] = p
-        elif p in ("blocked", "free"):
+        elif p in ("blocked", "free", "ltlmop"):
             info["flags"].append(p)
         elif info["engine"] is None and info["family"] != "enumerate":
             info["engine"] = p
@@ -82,7 +82,7 @@ def series(rows, family, key, extra=lambda r: True):
 
 
 def plot_enumerate(rows, out):
-    s = series(rows, "enumerate", lambda r: f"{r['encoding']} M={r['M']}")
+    s = series(rows, "enumerate", lambda r: " ".join([r["encoding"]] + r["flags"]) + f" M={r['M']}")
     if not s:
         return None
     fig, ax = plt.subplots(figsize=(7, 4.5))

@@ -76,14 +76,16 @@ TEST(GridLayout, GridIsConnectedSymmetricWithDistinctOffices) {
 }
 
 TEST(GridSpec, VariablesAndNames) {
-  const Spec one = make_grid_spec(opts(200, 8, RegionEncoding::OneHot, true));
-  EXPECT_EQ(one.name, "grid-onehot-N200-M8-blocked");
+  const Spec one = make_grid_spec(opts(50, 8, RegionEncoding::OneHot, true));
+  EXPECT_EQ(one.name, "grid-onehot-N50-M8-blocked");
   EXPECT_EQ(one.num_inputs(), 9u);
-  EXPECT_EQ(one.num_outputs(), 208u);
+  EXPECT_EQ(one.num_outputs(), 58u);
   EXPECT_EQ(one.sys_liveness.size(), 9u);
   EXPECT_EQ(one.env_liveness.size(), 1u);
   const Spec bin = make_grid_spec(opts(200, 8, RegionEncoding::Binary, false, false));
   EXPECT_EQ(bin.name, "grid-binary-N200-M8-free");
+  EXPECT_EQ(grid_spec_name(opts(9, 1, RegionEncoding::OneHot, false, true, OneHotStyle::Ltlmop)),
+            "grid-onehot-N9-M1-ltlmop");
   EXPECT_EQ(bin.num_inputs(), 8u);
   EXPECT_EQ(bin.num_outputs(), 16u);  // 8 region bits + 8 pending bits
   EXPECT_TRUE(bin.env_safety.empty());
@@ -134,10 +136,11 @@ BruteForce brute_force(Spec spec) {
   return out;
 }
 
-TEST(GridSpec, BruteForceReachableGameMatchesClosedForm) {
-  struct Case { std::size_t n, m; bool blocked, waits; };
-  for (const Case c : {Case{1, 1, false, true}, Case{2, 1, true, true}, Case{4, 2, false, true},
-                       Case{4, 1, true, false}, Case{5, 2, false, true}, Case{3, 2, true, true}}) {
+struct Case { std::size_t n, m; bool blocked, waits; };
+
+// One case, every variant: the closed forms hold and the variants agree.
+void expect_brute_force(const Case c) {
+  {
     std::size_t first_states = 0;
     for (const Variant v : kVariants) {
       if (v.encoding == RegionEncoding::OneHot && c.n + 2 * c.m + c.blocked > 9) continue;
@@ -168,11 +171,20 @@ TEST(GridSpec, BruteForceReachableGameMatchesClosedForm) {
   }
 }
 
+TEST(GridSpec, BruteForceTinyGrids) {
+  expect_brute_force({1, 1, false, true});
+  expect_brute_force({2, 1, true, true});
+  expect_brute_force({3, 2, false, true});
+}
+TEST(GridSpec, BruteForceFourRegions) { expect_brute_force({4, 2, false, true}); }
+TEST(GridSpec, BruteForceBlockedFreeSensors) { expect_brute_force({4, 1, true, false}); }
+TEST(GridSpec, BruteForceUnusedBinaryCodes) { expect_brute_force({5, 2, false, true}); }
+TEST(GridSpec, BruteForceBlocked) { expect_brute_force({3, 2, true, true}); }
+
 // The enumerator and the engines land separately; until then these tests skip.
 bool not_implemented(const Error& e) { return e.message().find("not implemented") != std::string::npos; }
 
 void expect_enumerated_counts(const Variant v) {
-  struct Case { std::size_t n, m; bool blocked, waits; };
   for (const Case c : {Case{1, 0, false, true}, Case{6, 2, false, true}, Case{12, 3, true, true},
                        Case{20, 3, false, true}, Case{17, 3, true, false}, Case{40, 2, false, true}}) {
     const GridSpecOptions o = opts(c.n, c.m, v.encoding, c.blocked, c.waits, v.style);
@@ -226,34 +238,40 @@ bool try_solve(const Spec& spec, const std::string& engine, Solved& out) {
   }
 }
 
-TEST(GridSpec, RealizableWithEveryEngineAndEncodingsAgree) {
-  struct Case { std::size_t n, m; bool blocked, waits; };
-  for (const Case c : {Case{4, 1, false, true}, Case{6, 2, true, true}, Case{9, 3, false, false},
-                       Case{12, 3, true, true}, Case{20, 2, true, false}}) {
-    for (const std::string& engine : engine_names()) {
-      SCOPED_TRACE(engine);
-      Solved first;
-      for (RegionEncoding e : kEncodings) {
-        const GridSpecOptions o = opts(c.n, c.m, e, c.blocked, c.waits);
-        SCOPED_TRACE(grid_spec_name(o));
-        Solved s;
-        if (!try_solve(make_grid_spec(o), engine, s)) break;
-        EXPECT_TRUE(s.standard);
-        EXPECT_TRUE(s.robotics);
-        EXPECT_EQ(s.states, expected_counts(o).states);
-        // Every reachable state can still tour the offices and home.
-        EXPECT_EQ(s.winning, s.states);
-        if (e == RegionEncoding::OneHot) {
-          first = s;
-        } else {
-          EXPECT_EQ(s.states, first.states);
-          EXPECT_EQ(s.winning, first.winning);
-          EXPECT_EQ(s.standard, first.standard);
-        }
+// Every engine: realizable in both modes, everything reachable winning, and
+// the one-hot and binary encodings agree.
+void expect_realizable(const Case c) {
+  for (const std::string& engine : engine_names()) {
+    SCOPED_TRACE(engine);
+    Solved first;
+    for (RegionEncoding e : kEncodings) {
+      const GridSpecOptions o = opts(c.n, c.m, e, c.blocked, c.waits);
+      SCOPED_TRACE(grid_spec_name(o));
+      Solved s;
+      if (!try_solve(make_grid_spec(o), engine, s)) break;
+      EXPECT_TRUE(s.standard);
+      EXPECT_TRUE(s.robotics);
+      EXPECT_EQ(s.states, expected_counts(o).states);
+      // Every reachable state can still tour the offices and home.
+      EXPECT_EQ(s.winning, s.states);
+      if (e == RegionEncoding::OneHot) {
+        first = s;
+      } else {
+        EXPECT_EQ(s.states, first.states);
+        EXPECT_EQ(s.winning, first.winning);
+        EXPECT_EQ(s.standard, first.standard);
       }
     }
   }
 }
+
+TEST(GridSpec, RealizableSmall) {
+  expect_realizable({4, 1, false, true});
+  expect_realizable({6, 2, true, true});
+}
+TEST(GridSpec, RealizableFreeSensors) { expect_realizable({9, 3, false, false}); }
+TEST(GridSpec, RealizableBlocked) { expect_realizable({12, 3, true, true}); }
+TEST(GridSpec, RealizableBlockedFreeSensors) { expect_realizable({20, 2, true, false}); }
 
 // The family's assumption matters: without []<>(!blocked) the environment
 // blocks forever and wins; engines and encodings must agree on that too.
