@@ -31,10 +31,12 @@ namespace {
 
 using namespace fixpoint;
 
-// Below this many predecessor entries a frontier is cheaper on one thread.
-constexpr std::uint64_t kSerialEdges = 1u << 13;
+// Below this many predecessor entries a frontier is cheaper on one thread: a
+// parallel level costs a few microseconds of fork/join, a worklist entry
+// some 20 ns.
+constexpr std::uint64_t kSerialEdges = 1024;
 // ... and the single-threaded worklist hands over once it holds this many.
-constexpr std::size_t kSerialStack = 1u << 12;
+constexpr std::size_t kSerialStack = 256;
 // Pull when frontier entries × this > unsettled edges. A push entry is a
 // random access plus an atomic; a pulled edge is a streamed read that often
 // stops early, so pushes cost several pulled edges each.
@@ -64,7 +66,7 @@ class DirectionOptimizingKernel {
                           if (init_pending(ws_, b)) found.push_back(b);
                       });
     frontier_.clear();
-    expand_collected([&](BundleId b, auto& out) { enter_bundle<Atomic>(ws_, b, out); });
+    expand_collected(enter_);
     close_attractor();
   }
 
@@ -84,17 +86,16 @@ class DirectionOptimizingKernel {
     auto recount = [&](std::size_t w, Visits& v, auto& dead) {
       count_live_word<Atomic>(ws_, env_goal, w, v, [&](BundleId b) { dead.push_back(b); });
     };
-    auto drop = [&](BundleId b, auto& out) { drop_bundle<Atomic>(ws_, b, out); };
     sweep_words(ws_.choice_good.num_words(), recount);
     frontier_.clear();
-    expand_collected(drop);
+    expand_collected(drop_);
     run_levels(
         [&](Visits& v) { nu_x_worklist(ws_, env_goal, frontier_, v, kSerialStack); },
         recount,
         [&](StateId t, Visits& v, auto& dead) {
           nu_x_push<Atomic>(ws_, env_goal, t, v, [&](BundleId b) { dead.push_back(b); });
         },
-        drop);
+        drop_);
     ws_.remaining.for_each([&](std::size_t s) { added.push_back(static_cast<StateId>(s)); });
   }
 
@@ -108,7 +109,7 @@ class DirectionOptimizingKernel {
         [&](StateId t, Visits& v, auto& ready) {
           attractor_push<Atomic>(ws_, t, v, [&](BundleId b) { ready.push_back(b); });
         },
-        [&](BundleId b, auto& out) { enter_bundle<Atomic>(ws_, b, out); });
+        enter_);
   }
 
   // Propagates frontier_ until it is empty, one level at a time.
@@ -151,8 +152,8 @@ class DirectionOptimizingKernel {
   }
 
   // Second phase of a level: the bundles the first phase completed hand
-  // their states to expand(b, out), which appends the ones that changed;
-  // they become frontier_.
+  // their states to expand(sync, b, out), which appends the ones that
+  // changed; they become frontier_. Few bundles: one thread, plain stores.
   template <class Expand>
   void expand_collected(Expand&& expand) {
     bundles_.clear();
@@ -161,12 +162,12 @@ class DirectionOptimizingKernel {
       found.clear();
     }
     if (bundles_.size() <= 64) {
-      for (BundleId b : bundles_) expand(b, frontier_);
+      for (BundleId b : bundles_) expand(Serial{}, b, frontier_);
       return;
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bundles_.size(), 64), [&](const auto& r) {
       auto& out = states_.local();
-      for (std::size_t k = r.begin(); k != r.end(); ++k) expand(bundles_[k], out);
+      for (std::size_t k = r.begin(); k != r.end(); ++k) expand(Atomic{}, bundles_[k], out);
     });
     for (auto& out : states_) {
       frontier_.insert(frontier_.end(), out.begin(), out.end());
@@ -181,6 +182,19 @@ class DirectionOptimizingKernel {
 
   Workspace<Counter> ws_;
   SolveStats& stats_;
+  // The second-phase steps, for expand_collected.
+  struct Enter {
+    Workspace<Counter>* ws;
+    template <class Sync>
+    void operator()(Sync, BundleId b, std::vector<StateId>& out) const { enter_bundle<Sync>(*ws, b, out); }
+  };
+  struct Drop {
+    Workspace<Counter>* ws;
+    template <class Sync>
+    void operator()(Sync, BundleId b, std::vector<StateId>& out) const { drop_bundle<Sync>(*ws, b, out); }
+  };
+  const Enter enter_{&ws_};
+  const Drop drop_{&ws_};
   std::atomic<std::uint64_t> edges_{0};
   std::vector<StateId> frontier_;
   std::vector<BundleId> bundles_;

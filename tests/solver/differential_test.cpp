@@ -45,6 +45,7 @@ struct Tally {
 // Solves g with every engine but the reference (the parallel one with 1 and
 // 2 threads) and compares against `expected`.
 void expect_engines_agree(const GameGraph& g, const Bitset& expected, const Spec& spec) {
+  ASSERT_EQ(expected.size(), g.num_states());
   for (const EngineInfo& info : engines()) {
     if (std::string_view(info.name) == "reference") continue;
     for (unsigned threads : {1u, 2u}) {
@@ -95,6 +96,27 @@ TEST(Differential, EnginesMatchReferenceOnLargerSpecs) {
     const GameGraph g = test::brute_force_game(spec);
     const Bitset w = reference->solve(g, {}).winning;
     expect_engines_agree(g, w, spec);
+    if (HasFatalFailure()) return;
+  }
+}
+
+// Random graphs of thousands of states: frontiers large enough that the
+// parallel engine runs its push and its pull levels (measured: both occur
+// dozens of times over these six), not only its single-threaded worklist.
+TEST(Differential, EnginesMatchReferenceOnRandomGraphs) {
+  const auto reference = make_engine("reference");
+  const Spec no_spec;
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    test::RandomGameOptions options;
+    options.states = 3000 + 500 * static_cast<std::uint32_t>(seed);
+    options.window = seed % 2 ? 0 : 1000;
+    const GameGraph g = test::random_game(seed, options);
+    ASSERT_EQ(test::game_invariant_violation(g), "");
+    const Bitset w = reference->solve(g, {}).winning;
+    const std::size_t n = w.count();
+    EXPECT_GT(n, 0u) << "seed " << seed;
+    EXPECT_LT(n, g.num_states()) << "seed " << seed;
+    expect_engines_agree(g, w, no_spec);
     if (HasFatalFailure()) return;
   }
 }

@@ -15,10 +15,12 @@ using test::state_goal;
 using States = std::vector<std::uint32_t>;
 
 // W of every engine (the parallel one with 1 and 2 threads), as state lists
-// for readable failures; all must equal `expected`.
-void expect_winning(const GameGraph& game, const States& expected) {
+// for readable failures; all must equal `expected`. The reference engine is
+// left out on long chains, where its cost is (chain length) × (edges).
+void expect_winning(const GameGraph& game, const States& expected, bool with_reference = true) {
   ASSERT_EQ(test::game_invariant_violation(game), "");
   for (const EngineInfo& info : engines()) {
+    if (!with_reference && std::string_view(info.name) == "reference") continue;
     for (unsigned threads : {1u, 2u}) {
       SolveOptions options;
       options.threads = threads;
@@ -189,7 +191,7 @@ TEST(Engines, LargeLadder) {
   g.sys_goals = {state_goal(g, {2 * kRungs, 2 * kRungs + 1})};
   States expected;
   for (StateId s = 0; s < trap; ++s) expected.push_back(s);
-  expect_winning(g, expected);
+  expect_winning(g, expected, /*with_reference=*/false);
 }
 
 TEST(Engines, ReportStats) {

@@ -8,11 +8,56 @@ namespace gr1x::test {
 
 namespace {
 
-bool all_hold(const Spec& spec, const std::vector<FormulaId>& part, std::uint64_t current, std::uint64_t next) {
-  for (FormulaId f : part)
-    if (!evaluate(spec.formulas, f, {&current, 1}, {&next, 1})) return false;
-  return true;
-}
+// A formula tabulated over its support with gr1x::evaluate: the enumeration
+// asks each conjunct about up to 2^(2·vars) pairs, but a conjunct usually
+// reads a handful of variables.
+class TruthTable {
+ public:
+  TruthTable(const FormulaStore& store, FormulaId f) : store_(store), formula_(f) {
+    const Support sup = support(store, f);
+    current_ = sup.current;
+    next_ = sup.next;
+    const std::size_t k = current_.size() + next_.size();
+    if (k > kMaxTabulated) return;
+    table_.resize(std::size_t{1} << k);
+    for (std::uint64_t key = 0; key < table_.size(); ++key) {
+      std::uint64_t cur = 0, nxt = 0;
+      for (std::size_t i = 0; i < current_.size(); ++i) cur |= ((key >> i) & 1u) << current_[i];
+      for (std::size_t i = 0; i < next_.size(); ++i) nxt |= ((key >> (current_.size() + i)) & 1u) << next_[i];
+      table_[key] = evaluate(store, f, {&cur, 1}, {&nxt, 1});
+    }
+  }
+  bool operator()(std::uint64_t current, std::uint64_t next) const {
+    if (table_.empty()) return evaluate(store_, formula_, {&current, 1}, {&next, 1});
+    std::uint64_t key = 0;
+    for (std::size_t i = 0; i < current_.size(); ++i) key |= ((current >> current_[i]) & 1u) << i;
+    for (std::size_t i = 0; i < next_.size(); ++i) key |= ((next >> next_[i]) & 1u) << (current_.size() + i);
+    return table_[key];
+  }
+
+ private:
+  static constexpr std::size_t kMaxTabulated = 16;
+  const FormulaStore& store_;
+  FormulaId formula_;
+  std::vector<VarId> current_, next_;
+  std::vector<std::uint8_t> table_;
+};
+
+// A conjunction of formulas (one spec part).
+class Part {
+ public:
+  Part(const Spec& spec, const std::vector<FormulaId>& formulas) {
+    for (FormulaId f : formulas) tables_.emplace_back(spec.formulas, f);
+  }
+  bool operator()(std::uint64_t current, std::uint64_t next) const {
+    for (const TruthTable& t : tables_)
+      if (!t(current, next)) return false;
+    return true;
+  }
+
+ private:
+  std::vector<TruthTable> tables_;
+};
 
 Goal liveness_goal(const Spec& spec, const GameGraph& game, FormulaId f) {
   const Support sup = support(spec.formulas, f);
@@ -20,11 +65,12 @@ Goal liveness_goal(const Spec& spec, const GameGraph& game, FormulaId f) {
   if (!sup.current.empty() && !sup.next.empty()) {
     goal.kind = Goal::Kind::Edge;
     goal.edges = Bitset(game.num_edges());
+    const TruthTable holds(spec.formulas, f);
     for (ChoiceId c = 0; c < game.num_choices(); ++c) {
       const std::uint64_t from = game.valuations[game.bundle_state_ids[game.bundle_states[game.choice_bundle[c]]]];
       for (EdgeId e = game.choice_edges[c]; e < game.choice_edges[c + 1]; ++e) {
         const std::uint64_t to = game.valuations[game.successors[e]];
-        goal.edges.assign(e, evaluate(spec.formulas, f, {&from, 1}, {&to, 1}));
+        goal.edges.assign(e, holds(from, to));
       }
     }
     return goal;
@@ -63,6 +109,8 @@ GameGraph brute_force_game(const Spec& spec) {
   g.num_inputs = ni;
   g.words_per_state = 1;
 
+  const Part env_init(spec, spec.env_init), sys_init(spec, spec.sys_init);
+  const Part env_safety(spec, spec.env_safety), sys_safety(spec, spec.sys_safety);
   std::vector<std::int64_t> id_of(std::size_t{1} << nv, -1);
   std::deque<StateId> queue;
   auto state_of = [&](std::uint64_t valuation) {
@@ -77,10 +125,10 @@ GameGraph brute_force_game(const Spec& spec) {
 
   g.init_groups.push_back(0);
   for (std::uint64_t x = 0; x < num_x; ++x) {
-    if (!all_hold(spec, spec.env_init, x, x)) continue;
+    if (!env_init(x, x)) continue;
     for (std::uint64_t y = 0; y < num_y; ++y) {
       const std::uint64_t v = x | (y << ni);
-      if (all_hold(spec, spec.sys_init, v, v)) g.init_states.push_back(state_of(v));
+      if (sys_init(v, v)) g.init_states.push_back(state_of(v));
     }
     g.init_groups.push_back(static_cast<std::uint32_t>(g.init_states.size()));
   }
@@ -95,10 +143,10 @@ GameGraph brute_force_game(const Spec& spec) {
     const std::uint64_t current = g.valuations[s];
     g.state_bundle.push_back(s);
     for (std::uint64_t x = 0; x < num_x; ++x) {
-      if (!all_hold(spec, spec.env_safety, current, x)) continue;
+      if (!env_safety(current, x)) continue;
       for (std::uint64_t y = 0; y < num_y; ++y) {
         const std::uint64_t next = x | (y << ni);
-        if (all_hold(spec, spec.sys_safety, current, next)) g.successors.push_back(state_of(next));
+        if (sys_safety(current, next)) g.successors.push_back(state_of(next));
       }
       g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
     }

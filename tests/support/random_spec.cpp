@@ -1,5 +1,7 @@
 #include "random_spec.hpp"
 
+#include "brute_force_game.hpp"
+
 #include <algorithm>
 #include <random>
 #include <string>
@@ -114,6 +116,62 @@ Spec random_spec(std::uint64_t seed, const RandomSpecOptions& options) {
   for (std::size_t k = gen.below(3); k > 0; --k) spec.env_liveness.push_back(gen.liveness(state, next));
   for (std::size_t k = gen.below(4); k > 0; --k) spec.sys_liveness.push_back(gen.liveness(state, next));
   return spec;
+}
+
+GameGraph random_game(std::uint64_t seed, const RandomGameOptions& options) {
+  std::mt19937_64 rng(seed);
+  auto below = [&](std::uint64_t n) { return std::uniform_int_distribution<std::uint64_t>(0, n - 1)(rng); };
+  auto chance = [&](double p) { return std::bernoulli_distribution(p)(rng); };
+  const std::uint32_t n = std::max<std::uint32_t>(options.states, 1);
+
+  std::vector<BundleId> state_bundle(n);
+  std::vector<std::vector<std::vector<StateId>>> moves;
+  for (StateId s = 0; s < n;) {
+    const auto size = static_cast<StateId>(std::min<std::uint64_t>(1 + below(options.max_states_per_bundle), n - s));
+    const auto b = static_cast<BundleId>(moves.size());
+    for (StateId k = 0; k < size; ++k) state_bundle[s + k] = b;
+    auto& choices = moves.emplace_back();
+    // Bundles where the environment has the say (several inputs, one answer
+    // each) mixed with bundles where the system has (few inputs, several
+    // answers): uniform degrees give W almost empty or almost full.
+    const bool env_heavy = chance(options.env_heavy);
+    const std::uint64_t num_choices =
+        chance(0.003) ? 0 : env_heavy ? 2 + below(std::max(options.max_choices, 2u) - 1) : 1 + below(2);
+    for (std::uint64_t c = 0; c < num_choices; ++c) {
+      auto& succ = choices.emplace_back();
+      const std::uint64_t num_succ = chance(0.003) ? 0 : env_heavy ? 1 : 1 + below(options.max_successors);
+      for (std::uint64_t k = 0; k < num_succ; ++k) {
+        StateId t;
+        if (options.window == 0 || chance(0.02)) {
+          t = static_cast<StateId>(below(n));
+        } else {
+          const std::int64_t lo = std::max<std::int64_t>(0, std::int64_t(s) - options.window);
+          const std::int64_t hi = std::min<std::int64_t>(n - 1, std::int64_t(s) + options.window);
+          t = static_cast<StateId>(lo + std::int64_t(below(std::uint64_t(hi - lo + 1))));
+        }
+        if (std::find(succ.begin(), succ.end(), t) == succ.end()) succ.push_back(t);
+      }
+    }
+    s += size;
+  }
+  GameGraph g = make_game(state_bundle, moves);
+  auto random_goal = [&](double density) {
+    Goal goal;
+    if (chance(0.3)) {
+      goal.kind = Goal::Kind::Edge;
+      goal.edges = Bitset(g.num_edges());
+      for (EdgeId e = 0; e < g.num_edges(); ++e) goal.edges.assign(e, chance(density));
+    } else {
+      goal.states = Bitset(g.num_states());
+      for (StateId t = 0; t < g.num_states(); ++t) goal.states.assign(t, chance(density));
+    }
+    return goal;
+  };
+  g.sys_goals.clear();
+  g.env_goals.clear();
+  for (std::uint64_t k = 1 + below(2); k > 0; --k) g.sys_goals.push_back(random_goal(0.05));
+  for (std::uint64_t k = 1 + below(2); k > 0; --k) g.env_goals.push_back(random_goal(0.6));
+  return g;
 }
 
 }  // namespace gr1x::test

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "gr1x/game.hpp"
 #include "gr1x/spec.hpp"
 
 namespace gr1x::test {
@@ -19,5 +20,26 @@ struct RandomSpecOptions {
 // conjunctions of short clauses, dense enough that both verdicts are common;
 // now and then a part is unsatisfiable, so that env and sys deadlocks occur.
 Spec random_spec(std::uint64_t seed, const RandomSpecOptions& options = {});
+
+struct RandomGameOptions {
+  std::uint32_t states = 20000;
+  std::uint32_t max_states_per_bundle = 3;
+  std::uint32_t max_choices = 3;     // per bundle
+  std::uint32_t max_successors = 4;  // per choice
+  double env_heavy = 0.35;           // bundles with ≥ 2 choices of one successor each
+  // Successors are drawn within this distance of the bundle's first state
+  // (0 = anywhere): small windows give long attractor chains and the
+  // locality of a BFS-numbered graph.
+  std::uint32_t window = 0;
+};
+
+// A random game graph built directly (no spec), with every array filled as
+// game.hpp documents: bundles of 1..max_states_per_bundle consecutive states;
+// a fraction env_heavy of them with 2..max_choices choices of one successor,
+// the others with 1..2 choices of 1..max_successors distinct successors;
+// rarely a bundle without choices (environment deadlock) or a choice without
+// successors (system deadlock); 1..2 sys goals and 1..2 env goals, State or Edge kind, the sys
+// goals sparse and the env goals dense. Initial state 0.
+GameGraph random_game(std::uint64_t seed, const RandomGameOptions& options = {});
 
 }  // namespace gr1x::test
