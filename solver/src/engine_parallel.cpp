@@ -41,6 +41,9 @@ constexpr std::size_t kSerialStack = 256;
 // random access plus an atomic; a pulled edge is a streamed read that often
 // stops early, so pushes cost several pulled edges each.
 constexpr std::uint64_t kPullFactor = 6;
+// The second phase sweeps all state words when the states it moves are more
+// than 1/kSweepStates of all states.
+constexpr std::uint64_t kSweepStates = 16;
 // Grain sizes in bitset words (64 choices or bundles each) and in states.
 constexpr std::size_t kWordGrain = 64;
 constexpr std::size_t kStateGrain = 1024;
@@ -165,10 +168,22 @@ class DirectionOptimizingKernel {
       for (BundleId b : bundles_) expand(Serial{}, b, frontier_);
       return;
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bundles_.size(), 64), [&](const auto& r) {
-      auto& out = states_.local();
-      for (std::size_t k = r.begin(); k != r.end(); ++k) expand(Atomic{}, bundles_[k], out);
-    });
+    const GameGraph& g = ws_.game;
+    std::uint64_t moved = 0;
+    for (BundleId b : bundles_) moved += g.bundle_states[b + 1] - g.bundle_states[b];
+    if (moved * kSweepStates > g.num_states()) {
+      // Many states: stream over all state words (no atomics, sequential
+      // reads of state_bundle) rather than scatter locked updates.
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
+        auto& out = states_.local();
+        for (std::size_t w = r.begin(); w != r.end(); ++w) expand.sweep(w, out);
+      });
+    } else {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bundles_.size(), 64), [&](const auto& r) {
+        auto& out = states_.local();
+        for (std::size_t k = r.begin(); k != r.end(); ++k) expand(Atomic{}, bundles_[k], out);
+      });
+    }
     for (auto& out : states_) {
       frontier_.insert(frontier_.end(), out.begin(), out.end());
       out.clear();
@@ -183,15 +198,19 @@ class DirectionOptimizingKernel {
   Workspace<Counter> ws_;
   SolveStats& stats_;
   // The second-phase steps, for expand_collected.
+  // Each moves states into Y (Enter) or out of X (Drop), by bundle or, for
+  // large levels, by a sweep over the words of the state set.
   struct Enter {
     Workspace<Counter>* ws;
     template <class Sync>
     void operator()(Sync, BundleId b, std::vector<StateId>& out) const { enter_bundle<Sync>(*ws, b, out); }
+    void sweep(std::size_t w, std::vector<StateId>& out) const { enter_good_word(*ws, w, out); }
   };
   struct Drop {
     Workspace<Counter>* ws;
     template <class Sync>
     void operator()(Sync, BundleId b, std::vector<StateId>& out) const { drop_bundle<Sync>(*ws, b, out); }
+    void sweep(std::size_t w, std::vector<StateId>& out) const { drop_out_word(*ws, w, out); }
   };
   const Enter enter_{&ws_};
   const Drop drop_{&ws_};

@@ -240,6 +240,25 @@ void enter_bundle(Workspace<Counter>& ws, BundleId b, std::vector<StateId>& fron
   }
 }
 
+// Sweep form of enter_bundle over word w of Y, for levels that complete many
+// bundles: states of every good bundle (pending 0) join Y. Equivalent,
+// because the good bundles' states are all in Y already except those of the
+// bundles just completed. Owns word w; reads the counters, which no one
+// writes in the second phase.
+template <class Counter>
+void enter_good_word(Workspace<Counter>& ws, std::size_t w, std::vector<StateId>& frontier) {
+  const GameGraph& g = ws.game;
+  const Bitset::Word outside = ~ws.reached.word(w) & valid_bits(g.num_states(), w);
+  Bitset::Word joined = 0;
+  for_each_bit(outside, w, [&](std::size_t s, Bitset::Word bit) {
+    if (ws.bundle_pending[g.state_bundle[s]] == 0) {
+      joined |= bit;
+      frontier.push_back(static_cast<StateId>(s));
+    }
+  });
+  ws.reached.word(w) |= joined;
+}
+
 // State t entered Y: every choice with an edge into t is good; a bundle whose
 // last pending choice that was is handed to ready(b).
 template <class Sync, class Counter, class Ready>
@@ -351,6 +370,22 @@ void drop_bundle(Workspace<Counter>& ws, BundleId b, std::vector<StateId>& front
     const StateId s = g.bundle_state_ids[k];
     if (Sync::release(ws.remaining, s)) frontier.push_back(s);
   }
+}
+
+// Sweep form of drop_bundle over word w of X: states of every bundle that is
+// out leave X (the bundles out before this level have none left in X). Owns
+// word w; reads bundle_out, which no one writes in the second phase.
+template <class Counter>
+void drop_out_word(Workspace<Counter>& ws, std::size_t w, std::vector<StateId>& frontier) {
+  const GameGraph& g = ws.game;
+  Bitset::Word kept = ws.remaining.word(w);
+  for_each_bit(kept, w, [&](std::size_t s, Bitset::Word bit) {
+    if (ws.bundle_out.test(g.state_bundle[s])) {
+      kept &= ~bit;
+      frontier.push_back(static_cast<StateId>(s));
+    }
+  });
+  ws.remaining.word(w) = kept;
 }
 
 // State t left X: choices with a ¬Je_i edge into it lose a live successor.
