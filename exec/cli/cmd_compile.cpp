@@ -100,7 +100,8 @@ int cmd_compile(const Args& args) {
   if (file.empty()) throw Error(ErrorKind::Usage, "compile needs a .spec file (see gr1x compile --help)");
 
   const Mission mission = load_mission(file);
-  const Spec spec = translate(mission, apply_overrides(mission, overrides), options);
+  const GroupContents groups = apply_overrides(mission, overrides);
+  const Spec spec = translate(mission, groups, options);
   for (const auto& note : mission.regions.notes) std::fprintf(stderr, "gr1x compile: note: %s\n", note.c_str());
 
   if (!output.empty()) {
@@ -122,10 +123,7 @@ int cmd_compile(const Args& args) {
   };
   out << "inputs:  " << names(spec.inputs) << "\n";
   out << "outputs: " << names(spec.outputs) << "\n";
-  for (const auto& g : mission.groups) {
-    const auto contents = apply_overrides(mission, overrides);
-    out << "group " << g.name << " = {" << names(contents.of(g.name)) << "}\n";
-  }
+  for (const auto& g : mission.groups) out << "group " << g.name << " = {" << names(groups.of(g.name)) << "}\n";
   print_part(out, spec, "env init", "", spec.env_init, spec.env_init_origin);
   print_part(out, spec, "sys init", "", spec.sys_init, spec.sys_init_origin);
   print_part(out, spec, "env safety", "[](", spec.env_safety, spec.env_safety_origin);

@@ -283,18 +283,23 @@ bool SentenceParser::parse_verb_phrase(Ctx& ctx, bool& negated) {
   if (!is_subject(w_, pos_)) return false;
   const std::size_t start = pos_;
   pos_ += w_[pos_] == "the" ? 2 : 1;
+  const std::size_t window_end = end_;
+  auto word_in = [&](std::size_t i) -> const std::string& {
+    static const std::string none;
+    return i < window_end ? w_[i] : none;
+  };
   negated = false;
-  const std::string& v = word(pos_);
+  const std::string& v = word_in(pos_);
   auto verb = [&](const std::string& x) {
-    if (x == "sensing" || x == "sense" || x == "sensed") ctx.sensing = true;
+    ctx.sensing = x == "sensing" || x == "sense";
     ctx.region = x == "in";
     return x == "sensing" || x == "activating" || x == "in" || x == "sense" || x == "activate";
   };
   if (v == "are" || v == "is" || v == "were" || v == "was") {
     ctx.next = v == "are" || v == "is";
     ++pos_;
-    if (word(pos_) == "not") negated = true, ++pos_;
-    if (!verb(word(pos_))) fail(pos_, "expected 'sensing', 'activating' or 'in' after '" + tok_[pos_ - 1].text + "'");
+    if (word_in(pos_) == "not") negated = true, ++pos_;
+    if (!verb(word_in(pos_))) fail(pos_, "expected 'sensing', 'activating' or 'in' after '" + tok_[pos_ - 1].text + "'");
     ++pos_;
   } else if (v == "sensed" || v == "activated") {
     ctx.next = false;
@@ -303,10 +308,10 @@ bool SentenceParser::parse_verb_phrase(Ctx& ctx, bool& negated) {
   } else if (v == "did") {
     ctx.next = false;
     ++pos_;
-    if (word(pos_) == "not") negated = true, ++pos_;
-    if (word(pos_) != "sense" && word(pos_) != "activate")
+    if (word_in(pos_) == "not") negated = true, ++pos_;
+    if (word_in(pos_) != "sense" && word_in(pos_) != "activate")
       fail(pos_, "expected 'sense' or 'activate' after 'did'");
-    ctx.sensing = word(pos_) == "sense";
+    ctx.sensing = word_in(pos_) == "sense";
     ++pos_;
   } else if (v == "sense" || v == "activate") {
     ctx.next = true;
@@ -315,7 +320,7 @@ bool SentenceParser::parse_verb_phrase(Ctx& ctx, bool& negated) {
   } else {
     fail(start, "expected 'you are sensing|activating|in …' or 'you were …'");
   }
-  if (word(pos_) == "the" && word(pos_ + 1) != "corresponding") ++pos_;  // `in the kitchen`
+  if (word_in(pos_) == "the" && word_in(pos_ + 1) != "corresponding") ++pos_;  // `in the kitchen`
   ctx.operand = true;
   return true;
 }
@@ -355,8 +360,13 @@ Expr SentenceParser::parse_atom(Ctx ctx) {
     ++pos_;
     return out;
   }
+  // Each construct below must end inside the expression's window.
+  auto need = [&](std::size_t count, const char* what) {
+    if (pos_ + count > end_) fail(pos_, std::string("expected ") + what + " after '" + tok_[pos_].text + "'");
+  };
   if (w == "any" || w == "all" || w == "each") {
     out.kind = w == "any" ? Expr::Kind::Any : w == "all" ? Expr::Kind::All : Expr::Kind::Each;
+    need(2, "a group name");
     ++pos_;
     const GroupDecl& g = group_at(pos_);
     out.name = g.name;
@@ -370,6 +380,7 @@ Expr SentenceParser::parse_atom(Ctx ctx) {
   }
   if (w == "the" && word(pos_ + 1) == "corresponding") {
     out.kind = Expr::Kind::Corresponding;
+    need(3, "a group name");
     pos_ += 2;
     out.name = group_at(pos_).name;
     ++pos_;
@@ -377,6 +388,7 @@ Expr SentenceParser::parse_atom(Ctx ctx) {
   }
   if ((w == "start" || w == "end") && word(pos_ + 1) == "of") {
     out.kind = w == "start" ? Expr::Kind::StartOf : Expr::Kind::EndOf;
+    need(3, "a proposition");
     pos_ += 2;
     Expr p;
     p.kind = Expr::Kind::Prop;
@@ -550,7 +562,7 @@ void SentenceParser::parse() {
   for (std::size_t i = 0; i + 1 < w_.size(); ++i)
     if ((w_[i] == "correspond" || w_[i] == "corresponds") && w_[i + 1] == "to") return;
   for (std::size_t i = 0; i < w_.size(); ++i)
-    if (w_[i] == "between" || w_[i] == "within" || w_[i] == "near")
+    if ((w_[i] == "between" || w_[i] == "within" || w_[i] == "near") && !m_.find_prop(tok_[i].text))
       fail(i, "the geometric locative '" + tok_[i].text +
                   "' is not supported (it needs region geometry)");
 

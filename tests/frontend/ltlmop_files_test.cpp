@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
+
+#include <unistd.h>
 
 #include "gr1x/game.hpp"
 #include "gr1x/slugsin.hpp"
@@ -109,7 +112,7 @@ TEST(SpecFile, MapThatDoesNotMatchTheRegionMapping) {
 }
 
 TEST(SpecFile, LtlParserOption) {
-  const std::string dir = std::filesystem::temp_directory_path() / "gr1x-ltlmop-files";
+  const std::string dir = std::filesystem::temp_directory_path() / ("gr1x-ltlmop-files-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/l.regions") << "Regions:\nr1\trect\nr2\trect\nTransitions:\nr1\tr2\n";
   std::ofstream(dir + "/l.spec") << "===== SETTINGS =====\n\nCompileOptions:\nparser: ltl\n\nRegionFile:\nl.regions\n\n"
@@ -165,17 +168,21 @@ TEST(ShippedMissions, AllLoadAndTranslateWithOrigins) {
   }
 }
 
-class Verdict : public ::testing::TestWithParam<const char*> {};
+class Verdict : public ::testing::TestWithParam<std::tuple<const char*, std::string>> {};
 
-TEST_P(Verdict, ShippedMissionsGetTheLtlmopVerdict) {
-  for (const auto& path : shipped_specs()) {
-    SCOPED_TRACE(path);
-    const Mission m = load_mission(path);
-    EXPECT_EQ(realizable(translate(m, m.initial_groups()), GetParam()), expected_realizable(path));
-  }
+TEST_P(Verdict, ShippedMissionGetsTheLtlmopVerdict) {
+  const auto& [engine, path] = GetParam();
+  const Mission m = load_mission(path);
+  EXPECT_EQ(realizable(translate(m, m.initial_groups()), engine), expected_realizable(path));
 }
 
-TEST_P(Verdict, BitEncodingGivesTheSameVerdicts) {
+INSTANTIATE_TEST_SUITE_P(Engines, Verdict,
+                         ::testing::Combine(::testing::Values("reference", "sequential"),
+                                            ::testing::ValuesIn(shipped_specs())));
+
+class EngineVerdict : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EngineVerdict, BitEncodingGivesTheSameVerdicts) {
   for (const char* rel : {"firefighting/firefighting.spec", "unsynth/unsynth_simple.spec", "hotel/hotel.spec"}) {
     SCOPED_TRACE(rel);
     const Mission m = load_mission(data(rel));
@@ -185,7 +192,7 @@ TEST_P(Verdict, BitEncodingGivesTheSameVerdicts) {
   }
 }
 
-TEST_P(Verdict, MailbotWithALetterStaysRealizable) {
+TEST_P(EngineVerdict, MailbotWithALetterStaysRealizable) {
   const Mission m = load_mission(data("mailbot/mailbot.spec"));
   GroupOverrides o;
   o.groups["Letters"] = {"l1"};
@@ -193,7 +200,7 @@ TEST_P(Verdict, MailbotWithALetterStaysRealizable) {
   EXPECT_TRUE(realizable(translate(m, apply_overrides(m, o)), GetParam()));
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, Verdict, ::testing::Values("reference", "sequential"));
+INSTANTIATE_TEST_SUITE_P(Engines, EngineVerdict, ::testing::Values("reference", "sequential"));
 
 // ------------------------------------------------------------------ the paper's Examples 2 and 3
 
@@ -288,6 +295,9 @@ TEST(CompileCommand, PrintsFormulasUnderTheirSentences) {
             std::string::npos) << r.out;
   EXPECT_NE(r.out.find("[]<>(r1 | !l1)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("group Letters = {l1}"), std::string::npos) << r.out;
+}
+
+TEST(CompileCommand, EmptyGroupsAndDirectCorrespondence) {
   const auto empty = test::run_gr1x("compile '" + data("mailbot/mailbot.spec") + "'");
   EXPECT_NE(empty.out.find("== sys liveness (3) =="), std::string::npos) << empty.out;
   const auto corr = test::run_gr1x("compile '" + data("mailbot/mailbot.spec") + "' --correspond Letters:l1=r4");
@@ -295,7 +305,8 @@ TEST(CompileCommand, PrintsFormulasUnderTheirSentences) {
 }
 
 TEST(CompileCommand, WritesSlugsinWithEitherEncoding) {
-  const std::string out = std::filesystem::temp_directory_path() / "gr1x-compile-test.slugsin";
+  const std::string out =
+      std::filesystem::temp_directory_path() / ("gr1x-compile-test-" + std::to_string(::getpid()) + ".slugsin");
   const auto r = test::run_gr1x("compile '" + data("firefighting/firefighting.spec") + "' -o '" + out +
                                 "' --region-encoding bits");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -309,6 +320,9 @@ TEST(CompileCommand, WritesSlugsinWithEitherEncoding) {
   EXPECT_EQ(onehot.outputs.front(), "kitchen");
   EXPECT_TRUE(realizable(onehot, "reference"));
   std::filesystem::remove(out);
+}
+
+TEST(CompileCommand, UsageErrorsExitWithTwo) {
   EXPECT_EQ(test::run_gr1x("compile").exit_code, 2);
   EXPECT_EQ(test::run_gr1x("compile x.spec --group Letters").exit_code, 2);
 }
