@@ -65,11 +65,18 @@ class KeyIndex {
         keys.insert(keys.end(), key, key + words_);
         return {fresh, true};
       }
-      if (std::memcmp(keys.data() + std::size_t(id) * words_, key, words_ * sizeof(Word)) == 0)
-        return {id, false};
+      const Word* stored = keys.data() + std::size_t(id) * words_;
+      std::size_t w = 0;
+      while (w < words_ && stored[w] == key[w]) ++w;
+      if (w == words_) return {id, false};
     }
   }
   std::size_t bytes() const { return slots_.capacity() * sizeof(std::uint32_t); }
+  void clear() {
+    if (count_ == 0) return;
+    if (slots_.size() > 4096) slots_.assign(1024, kEmpty); else std::fill(slots_.begin(), slots_.end(), kEmpty);
+    count_ = 0;
+  }
 
  private:
   static constexpr std::uint32_t kEmpty = UINT32_MAX;
@@ -116,9 +123,11 @@ class Enumerator {
         progress_(options.progress),
         compiler_(residuals_, V_),
         env_moves_(compiler_, V_),
-        sys_moves_(compiler_, V_),
+        sys_core_(compiler_, V_),
+        sys_dep_(compiler_, V_),
         states_(W_),
-        bundles_(W_) {
+        bundles_(W_),
+        dep_memo_(W_) {
     memo_stamp_.assign(store_.size(), 0);
     memo_value_.assign(store_.size(), 0);
     input_mask_.assign(W_, 0);
@@ -144,7 +153,7 @@ class Enumerator {
     build_indexes();
     if (stats) {
       stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      stats->search_nodes = env_moves_.search_nodes() + sys_moves_.search_nodes();
+      stats->search_nodes = env_moves_.search_nodes() + sys_core_.search_nodes() + sys_dep_.search_nodes();
       std::size_t k = 0;
       for (Word w : key_mask_) k += static_cast<std::size_t>(std::popcount(w));
       stats->bundle_support = k;
@@ -284,14 +293,15 @@ class Enumerator {
     split_conjuncts(spec_.env_safety, env_conjuncts_);
     split_conjuncts(spec_.sys_safety, sys_conjuncts_);
     for (auto* list : {&env_conjuncts_, &sys_conjuncts_}) {
-      MoveSearch& moves = list == &env_conjuncts_ ? env_moves_ : sys_moves_;
       for (const Conjunct& c : *list) {
         for (VarId v : c.current) key_mask_[v / 64] |= Word{1} << (v % 64);
-        if (c.current.empty()) moves.add_static(compiler_.pieces(residual(c.formula, key_mask_.data())));
+        if (!c.current.empty()) continue;
+        const FormulaId r = residual(c.formula, key_mask_.data());
+        if (list == &env_conjuncts_) env_moves_.add_static(compiler_.pieces(r));
+        else (reads_input(r) ? sys_dep_ : sys_core_).add_static(compiler_.pieces(r));
       }
     }
     env_moves_.set_decision_slots(input_slots_);
-    sys_moves_.set_decision_slots(output_slots_);
   }
 
   // ---- states
@@ -360,8 +370,20 @@ class Enumerator {
 
   // ---- transitions
 
-  void add_dynamic_conjuncts(MoveSearch& moves, const std::vector<Conjunct>& list, const Word* key) {
-    moves.reset_dynamic();
+  bool reads_input(FormulaId r) {
+    if (r >= reads_input_.size()) reads_input_.resize(residuals_.size() + 1024, -1);
+    if (reads_input_[r] < 0) {
+      const Support s = support(residuals_, r);
+      reads_input_[r] = std::any_of(s.current.begin(), s.current.end(), [&](VarId v) { return spec_.is_input(v); });
+    }
+    return reads_input_[r] == 1;
+  }
+
+  // Adds the bundle's residuals of `list` to `moves`, or for the system's
+  // conjuncts to sys_core_ / sys_dep_ by whether they read x'.
+  void add_dynamic_conjuncts(MoveSearch* moves, const std::vector<Conjunct>& list, const Word* key) {
+    if (moves) moves->reset_dynamic();
+    else { sys_core_.reset_dynamic(); sys_dep_.reset_dynamic(); }
     for (std::size_t i = 0; i < list.size(); ++i) {
       const Conjunct& c = list[i];
       if (c.current.empty()) continue;
@@ -369,14 +391,15 @@ class Enumerator {
         continue;
       const FormulaId r = conjunct_residual(i + (&list == &sys_conjuncts_ ? env_conjuncts_.size() : 0), c, key);
       if (r == FormulaStore::kTrue) continue;
-      moves.add_dynamic(compiler_.pieces(r));
+      MoveSearch& target = moves ? *moves : (reads_input(r) ? sys_dep_ : sys_core_);
+      target.add_dynamic(compiler_.pieces(r));
     }
   }
 
   BundleId make_bundle(const Word* key) {
     const auto b = static_cast<BundleId>(g_.bundle_choices.size() - 1);
-    add_dynamic_conjuncts(env_moves_, env_conjuncts_, key);
-    add_dynamic_conjuncts(sys_moves_, sys_conjuncts_, key);
+    add_dynamic_conjuncts(&env_moves_, env_conjuncts_, key);
+    add_dynamic_conjuncts(nullptr, sys_conjuncts_, key);
     // Edge goals read the bundle's current values: compile their residuals once per bundle.
     std::vector<const detail::Program*> edge_programs;
     for (const EdgeGoal& eg : edge_goals_) edge_programs.push_back(&edge_program(residual(eg.formula, key)));
@@ -386,22 +409,71 @@ class Enumerator {
       moves_.insert(moves_.end(), xv, xv + W_);
       return true;
     });
+    // Phase 1: the core, over the output slots the x'-free pieces mention.
+    std::vector<Word> core_mask(W_), dep_mask(W_), fixed(W_), start(W_);
+    sys_core_.constrained_slots(core_mask.data());
+    for (std::size_t w = 0; w < W_; ++w) {
+      core_mask[w] &= ~input_mask_[w];
+      dep_mask[w] = ~input_mask_[w] & ~core_mask[w];
+      fixed[w] = input_mask_[w] | core_mask[w];
+    }
+    if (V_ % 64) dep_mask[W_ - 1] &= (Word{1} << (V_ % 64)) - 1;
+    sys_core_.set_decision_mask(core_mask.data());
+    sys_dep_.set_decision_mask(dep_mask.data());
+    core_.clear();
+    if (!moves_.empty())
+      sys_core_.enumerate(nullptr, nullptr, [&](const Word* y) {
+        core_.insert(core_.end(), y, y + W_);
+        return true;
+      });
+    // Phase-2 results depend only on the fixed slots the x'-reading pieces
+    // mention: memoise them per bundle (in the grid family most neighbouring
+    // regions read alike).
+    std::vector<Word> dep_reads(W_);
+    sys_dep_.constrained_slots(dep_reads.data());
+    for (std::size_t w = 0; w < W_; ++w) dep_reads[w] &= fixed[w];
+    dep_memo_.clear();
+    dep_memo_keys_.clear();
+    dep_memo_ext_.clear();
+    std::vector<Word> memo_key(W_);
+    auto emit_edge = [&](const Word* xy) {
+      const StateId t = add_state(xy);
+      const std::size_t e = g_.successors.size();
+      if (e >= UINT32_MAX) throw_resource_error("the game has more than 2^32 edges: " + counts());
+      g_.successors.push_back(t);
+      if ((e & 0xFFFFF) == 0xFFFFF) check_budget();
+      for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi) {
+        auto& bits = edge_labels_[gi];
+        if (e / 64 >= bits.size()) bits.push_back(0);
+        if (edge_programs[gi]->evaluate(xy)) bits[e / 64] |= Word{1} << (e % 64);
+      }
+    };
+    std::vector<Word> full(W_);
     for (std::size_t m = 0; m * W_ < moves_.size(); ++m) {
       g_.choice_bundle.push_back(b);
       const Word* xv = moves_.data() + m * W_;
-      sys_moves_.enumerate(input_mask_.data(), xv, [&](const Word* xy) {
-        const StateId t = add_state(xy);
-        const std::size_t e = g_.successors.size();
-        if (e >= UINT32_MAX) throw_resource_error("the game has more than 2^32 edges: " + counts());
-        g_.successors.push_back(t);
-        if ((e & 0xFFFFF) == 0xFFFFF) check_budget();
-        for (std::size_t k = 0; k < edge_goals_.size(); ++k) {
-          auto& bits = edge_labels_[k];
-          if (e / 64 >= bits.size()) bits.push_back(0);
-          if (edge_programs[k]->evaluate(xy)) bits[e / 64] |= Word{1} << (e % 64);
+      for (std::size_t k = 0; k * W_ < core_.size(); ++k) {
+        // Phase 2: x' and the core solution fixed, the x'-reading pieces decide the rest.
+        for (std::size_t w = 0; w < W_; ++w) {
+          start[w] = (xv[w] & input_mask_[w]) | (core_[k * W_ + w] & core_mask[w]);
+          memo_key[w] = start[w] & dep_reads[w];
         }
-        return true;
-      });
+        auto [entry, fresh] = dep_memo_.find_or_add(memo_key.data(), dep_memo_keys_);
+        if (fresh) {
+          const std::size_t begin = dep_memo_ext_.size();
+          sys_dep_.enumerate(fixed.data(), start.data(), [&](const Word* xy) {
+            for (std::size_t w = 0; w < W_; ++w) dep_memo_ext_.push_back(xy[w] & dep_mask[w]);
+            return true;
+          });
+          dep_memo_range_.resize(entry + 1);
+          dep_memo_range_[entry] = {begin, dep_memo_ext_.size()};
+        }
+        const auto [begin, end] = dep_memo_range_[entry];
+        for (std::size_t at = begin; at < end; at += W_) {
+          for (std::size_t w = 0; w < W_; ++w) full[w] = start[w] | dep_memo_ext_[at + w];
+          emit_edge(full.data());
+        }
+      }
       g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
     }
     g_.bundle_choices.push_back(static_cast<ChoiceId>(g_.choice_bundle.size()));
@@ -524,7 +596,12 @@ class Enumerator {
 
   FormulaStore residuals_;
   detail::PieceCompiler compiler_;
-  MoveSearch env_moves_, sys_moves_;
+  // The system's answers are found in two phases: the pieces that do not read
+  // x' (the region constraints, typically) are solved once per bundle (the
+  // core), and per environment move only the pieces that read x' are
+  // propagated on top of each core solution.
+  MoveSearch env_moves_, sys_core_, sys_dep_;
+  std::vector<std::int8_t> reads_input_;  // residual id → 1 if it mentions an x' slot, -1 unknown
   std::vector<Conjunct> env_conjuncts_, sys_conjuncts_;
   std::vector<VarId> input_slots_, output_slots_;
   std::vector<Word> input_mask_, key_mask_;
@@ -546,7 +623,10 @@ class Enumerator {
   GameGraph g_;
   KeyIndex states_, bundles_;
   std::vector<Word> bundle_keys_;
-  std::vector<Word> moves_;
+  std::vector<Word> moves_, core_;
+  KeyIndex dep_memo_;
+  std::vector<Word> dep_memo_keys_, dep_memo_ext_;
+  std::vector<std::pair<std::size_t, std::size_t>> dep_memo_range_;
 };
 
 }  // namespace

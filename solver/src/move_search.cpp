@@ -162,6 +162,50 @@ bool PieceCompiler::to_cnf(FormulaId f, bool negated, std::vector<std::vector<st
   return out.size() <= limit;
 }
 
+std::size_t PieceCompiler::literal_count(FormulaId f) const {
+  std::size_t n = 0;
+  std::vector<FormulaId> todo{f};
+  while (!todo.empty() && n < kCnfClauseLimit) {
+    FormulaId g = todo.back();
+    todo.pop_back();
+    if (store_.node(g).op == Op::Var) ++n;
+    for (FormulaId k : store_.children(g)) todo.push_back(k);
+  }
+  return n;
+}
+
+// A disjunction whose children are literals or conjunctions of literals.
+bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
+  if (store_.node(f).op != Op::Or) return false;
+  auto literal = [&](FormulaId g, std::uint32_t& lit) {
+    const auto& n = store_.node(g);
+    if (n.op == Op::Var) { lit = n.var * 2; return true; }
+    if (n.op == Op::Not && store_.node(store_.children(g)[0]).op == Op::Var) {
+      lit = store_.node(store_.children(g)[0]).var * 2 + 1;
+      return true;
+    }
+    return false;
+  };
+  std::vector<Word> cubes;
+  bool has_cube = false;
+  for (FormulaId k : store_.children(f)) {
+    const std::size_t at = cubes.size();
+    cubes.resize(at + 2 * words_, 0);
+    std::uint32_t lit = 0;
+    auto add = [&](std::uint32_t l) { set_bit(cubes.data() + at + ((l & 1u) ? words_ : 0), l / 2); };
+    if (literal(k, lit)) { add(lit); continue; }
+    if (store_.node(k).op != Op::And) return false;
+    for (FormulaId c : store_.children(k)) {
+      if (!literal(c, lit)) return false;
+      add(lit);
+    }
+    has_cube = true;
+  }
+  if (!has_cube) return false;  // a plain clause: to_cnf handles it
+  p.dnfs.push_back(std::move(cubes));
+  return true;
+}
+
 void PieceCompiler::add_clause(Pieces& p, std::vector<std::uint32_t> lits) {
   std::sort(lits.begin(), lits.end());
   lits.erase(std::unique(lits.begin(), lits.end()), lits.end());
@@ -176,9 +220,8 @@ void PieceCompiler::add_clause(Pieces& p, std::vector<std::uint32_t> lits) {
     return;
   }
   if (lits.size() == 2) { p.binary.emplace_back(lits[0], lits[1]); return; }
-  const std::size_t at = p.clause_masks.size();
-  p.clause_masks.resize(at + 2 * words_, 0);
-  for (std::uint32_t l : lits) set_bit(p.clause_masks.data() + at + ((l & 1u) ? words_ : 0), l / 2);
+  p.clauses.push_back(static_cast<std::uint32_t>(lits.size()));
+  p.clauses.insert(p.clauses.end(), lits.begin(), lits.end());
 }
 
 const Pieces& PieceCompiler::pieces(FormulaId residual) {
@@ -202,11 +245,15 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
       for (FormulaId k : store_.children(store_.children(f)[0])) todo.push_back(store_.negate(k));
       continue;
     }
+    // A CNF no bigger than the formula itself propagates best (binary clauses
+    // become implication masks); a disjunction of cubes whose CNF would blow
+    // up is kept as cubes.
     std::vector<std::vector<std::uint32_t>> cnf;
-    if (to_cnf(f, false, cnf, kCnfClauseLimit)) {
+    if (to_cnf(f, false, cnf, std::min(kCnfClauseLimit, 2 * literal_count(f) + 8))) {
       for (auto& c : cnf) add_clause(p, std::move(c));
       continue;
     }
+    if (to_dnf(f, p)) continue;
     const Support sup = support(store_, f);
     if (sup.current.size() <= kTruthTableSlots) {
       // One blocking clause per falsifying assignment of the support.
@@ -235,16 +282,41 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
 
 // ------------------------------------------------------------- MoveSearch
 
+namespace {
+void mark_slots(const Pieces& p, Word* out);
+}  // namespace
+
 MoveSearch::MoveSearch(PieceCompiler& compiler, std::size_t num_slots)
     : compiler_(compiler), slots_(num_slots), words_(compiler.words()) {
   imp_pos_.assign(2 * slots_ * words_, 0);
   imp_neg_.assign(2 * slots_ * words_, 0);
   has_imp_.assign((2 * slots_ + 63) / 64 + 1, 0);
   imp_vars_.assign(words_, 0);
+  imp_from_pos_.assign(words_, 0);
+  imp_from_neg_.assign(words_, 0);
   static_unit_pos_.assign(words_, 0);
   static_unit_neg_.assign(words_, 0);
+  static_slots_.assign(words_, 0);
   decision_.assign(words_, 0);
   reset_dynamic();
+}
+
+namespace {
+void mark_slots(const Pieces& p, Word* out) {
+  const std::size_t W = p.unit_pos.size();
+  for (std::size_t w = 0; w < W; ++w) out[w] |= p.unit_pos[w] | p.unit_neg[w];
+  for (auto [a, b] : p.binary) { set_bit(out, a / 2); set_bit(out, b / 2); }
+  for (std::size_t i = 0; i < p.clauses.size(); i += 1 + p.clauses[i])
+    for (std::uint32_t j = 1; j <= p.clauses[i]; ++j) set_bit(out, p.clauses[i + j] / 2);
+  for (const auto& d : p.dnfs)
+    for (std::size_t i = 0; i < d.size(); ++i) out[i % W] |= d[i];
+}
+}  // namespace
+
+void MoveSearch::set_decision_mask(const Word* mask) { std::copy(mask, mask + words_, decision_.begin()); }
+
+void MoveSearch::constrained_slots(Word* out) const {
+  for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | dynamic_slots_[w] | general_support_[w];
 }
 
 void MoveSearch::add_static(const Pieces& p) {
@@ -260,12 +332,18 @@ void MoveSearch::add_static(const Pieces& p) {
       Word* target = ((to & 1u) ? imp_neg_ : imp_pos_).data() + from * words_;
       set_bit(target, to / 2);
       set_bit(has_imp_.data(), from);
+      set_bit(((from & 1u) ? imp_from_neg_ : imp_from_pos_).data(), from / 2);
     }
     set_bit(imp_vars_.data(), a / 2);
     set_bit(imp_vars_.data(), b / 2);
   }
-  static_clauses_.insert(static_clauses_.end(), p.clause_masks.begin(), p.clause_masks.end());
+  static_clauses_.insert(static_clauses_.end(), p.clauses.begin(), p.clauses.end());
+  mark_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
+  for (const auto& d : p.dnfs) {
+    static_dnfs_.push_back({static_dnf_words_.size(), d.size() / (2 * words_)});
+    static_dnf_words_.insert(static_dnf_words_.end(), d.begin(), d.end());
+  }
 }
 
 void MoveSearch::reset_dynamic() {
@@ -273,6 +351,9 @@ void MoveSearch::reset_dynamic() {
   unit_neg_.assign(words_, 0);
   clauses_.clear();
   generals_.clear();
+  dnfs_.clear();
+  dnf_words_.clear();
+  dynamic_slots_.assign(words_, 0);
   general_support_.assign(words_, 0);
   for (std::uint32_t g : static_generals_)
     for (const auto& in : compiler_.general(g).code)
@@ -287,13 +368,13 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     unit_neg_[w] |= p.unit_neg[w];
     if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
   }
-  for (auto [a, b] : p.binary) {
-    const std::size_t at = clauses_.size();
-    clauses_.resize(at + 2 * words_, 0);
-    set_bit(clauses_.data() + at + ((a & 1u) ? words_ : 0), a / 2);
-    set_bit(clauses_.data() + at + ((b & 1u) ? words_ : 0), b / 2);
+  for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
+  clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
+  mark_slots(p, dynamic_slots_.data());
+  for (const auto& d : p.dnfs) {
+    dnfs_.push_back({dnf_words_.size(), d.size() / (2 * words_)});
+    dnf_words_.insert(dnf_words_.end(), d.begin(), d.end());
   }
-  clauses_.insert(clauses_.end(), p.clause_masks.begin(), p.clause_masks.end());
   for (std::uint32_t g : p.generals) {
     generals_.push_back(g);
     for (const auto& in : compiler_.general(g).code)
@@ -315,6 +396,33 @@ bool MoveSearch::assign(Word* assigned, Word* value, std::uint32_t lit,
   if (v) set_bit(value, slot);
   if (bit(has_imp_.data(), lit)) queue.push_back(lit);
   return true;
+}
+
+MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
+                                             const Word* value, std::size_t& alive_cube) const {
+  const std::size_t W = words_;
+  // 0 dead, 1 satisfied, 2 alive but open
+  auto cube_state = [&](std::size_t k) {
+    const Word* pos = words + d.offset + k * 2 * W;
+    const Word* neg = pos + W;
+    bool all_true = true;
+    for (std::size_t w = 0; w < W; ++w) {
+      if ((pos[w] & assigned[w] & ~value[w]) | (neg[w] & assigned[w] & value[w])) return 0;
+      if ((pos[w] | neg[w]) & ~assigned[w]) all_true = false;
+    }
+    return all_true ? 1 : 2;
+  };
+  if (cube_state(d.watch) == 1) return DnfStatus::Satisfied;
+  std::size_t alive = 0;
+  for (std::size_t k = 0; k < d.cubes; ++k) {
+    const int st = cube_state(k);
+    if (st == 1) { d.watch = k; return DnfStatus::Satisfied; }
+    if (st == 2 && alive++ == 0) alive_cube = k;
+    // Two open cubes: nothing to propagate. (A satisfied cube further on is
+    // found once its slots are all assigned, so stopping here stays exact.)
+    if (alive >= 2) return DnfStatus::Open;
+  }
+  return alive == 0 ? DnfStatus::Conflict : DnfStatus::Forced;
 }
 
 bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const {
@@ -345,21 +453,17 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
       }
     }
     bool forced = false;
-    for (const std::vector<Word>* list : {&static_clauses_, &clauses_}) {
-      for (std::size_t at = 0; at < list->size(); at += 2 * W) {
-        const Word* pos = list->data() + at;
-        const Word* neg = pos + W;
+    for (const std::vector<std::uint32_t>* list : {&static_clauses_, &clauses_}) {
+      const std::uint32_t* c = list->data();
+      const std::uint32_t* end = c + list->size();
+      for (; c < end; c += 1 + c[0]) {
         bool satisfied = false;
         int unassigned = 0;
         std::uint32_t last = 0;
-        for (std::size_t w = 0; w < W && !satisfied; ++w) {
-          if ((pos[w] & assigned[w] & value[w]) | (neg[w] & assigned[w] & ~value[w])) satisfied = true;
-          const Word up = pos[w] & ~assigned[w], un = neg[w] & ~assigned[w];
-          if (up | un) {
-            unassigned += std::popcount(up) + std::popcount(un);
-            last = up ? static_cast<std::uint32_t>((w * 64 + std::countr_zero(up)) * 2)
-                      : static_cast<std::uint32_t>((w * 64 + std::countr_zero(un)) * 2 + 1);
-          }
+        for (std::uint32_t j = 1; j <= c[0]; ++j) {
+          const std::uint32_t lit = c[j], slot = lit / 2;
+          if (!bit(assigned, slot)) { ++unassigned; last = lit; continue; }
+          if (bit(value, slot) != bool(lit & 1u)) { satisfied = true; break; }
         }
         if (satisfied) continue;
         if (unassigned == 0) { queue.clear(); return false; }
@@ -367,6 +471,24 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
           assign(assigned, value, last, queue);
           forced = true;
         }
+      }
+    }
+    if (forced) continue;
+    for (int which = 0; which < 2 && !forced; ++which) {
+      const auto& list = which ? static_dnfs_ : dnfs_;
+      const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
+      for (const Dnf& d : list) {
+        std::size_t cube = 0;
+        const DnfStatus st = dnf_status(d, words, assigned, value, cube);
+        if (st == DnfStatus::Conflict) { queue.clear(); return false; }
+        if (st != DnfStatus::Forced) continue;
+        const Word* pos = words + d.offset + cube * 2 * W;
+        for (int sign = 0; sign < 2; ++sign)
+          for (std::size_t w = 0; w < W; ++w)
+            for (Word m = (sign ? pos + W : pos)[w] & ~assigned[w]; m; m &= m - 1)
+              assign(assigned, value, static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + sign), queue);
+        d.watch = cube;
+        forced = true;
       }
     }
     if (forced) continue;
@@ -405,22 +527,46 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   // Branch on the shortest open clause: propagation then settles the rest.
   std::uint32_t branch = UINT32_MAX;
   int best = INT32_MAX;
-  for (const std::vector<Word>* list : {&static_clauses_, &clauses_}) {
-    for (std::size_t at = 0; at < list->size() && best > 2; at += 2 * W) {
-      const Word* pos = list->data() + at;
-      const Word* neg = pos + W;
+  for (const std::vector<std::uint32_t>* list : {&static_clauses_, &clauses_}) {
+    const std::uint32_t* c = list->data();
+    const std::uint32_t* end = c + list->size();
+    for (; c < end && best > 2; c += 1 + c[0]) {
       bool satisfied = false;
       int unassigned = 0;
       std::uint32_t first = UINT32_MAX;
-      for (std::size_t w = 0; w < W && !satisfied; ++w) {
-        if ((pos[w] & assigned[w] & value[w]) | (neg[w] & assigned[w] & ~value[w])) satisfied = true;
-        const Word up = pos[w] & ~assigned[w], un = neg[w] & ~assigned[w];
-        unassigned += std::popcount(up) + std::popcount(un);
-        if (first == UINT32_MAX && (up | un))
-          first = up ? static_cast<std::uint32_t>((w * 64 + std::countr_zero(up)) * 2)
-                     : static_cast<std::uint32_t>((w * 64 + std::countr_zero(un)) * 2 + 1);
+      for (std::uint32_t j = 1; j <= c[0]; ++j) {
+        const std::uint32_t lit = c[j], slot = lit / 2;
+        if (!bit(assigned, slot)) {
+          ++unassigned;
+          if (first == UINT32_MAX) first = lit;
+          continue;
+        }
+        if (bit(value, slot) != bool(lit & 1u)) { satisfied = true; break; }
       }
       if (!satisfied && unassigned < best) { best = unassigned; branch = first; }
+    }
+  }
+  if (best > 2) {
+    // An open disjunction of cubes: branch on a literal of its first live cube
+    // (a positive one kills the other one-hot cubes at once). Per-bundle ones
+    // (adjacency) are smaller than the static ones, so look at them first.
+    for (int which = 0; which < 2; ++which) {
+      const auto& list = which ? static_dnfs_ : dnfs_;
+      const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
+      bool chosen = false;
+      for (const Dnf& d : list) {
+        std::size_t cube = 0;
+        if (dnf_status(d, words, assigned, value, cube) != DnfStatus::Open) continue;
+        const Word* pos = words + d.offset + cube * 2 * W;
+        for (int sign = 0; sign < 2 && !chosen; ++sign)
+          for (std::size_t w = 0; w < W && !chosen; ++w)
+            if (const Word m = (sign ? pos + W : pos)[w] & ~assigned[w]) {
+              branch = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + sign);
+              chosen = true;
+            }
+        if (chosen) break;
+      }
+      if (chosen) break;
     }
   }
   if (branch == UINT32_MAX) {
@@ -455,7 +601,7 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value,
   const std::size_t W = words_;
   on_solution_ = &on_solution;
   // Each branch assigns a new slot, so the depth is at most slots_ + 1.
-  stack_.assign((slots_ + 2) * 2 * W, 0);
+  if (stack_.size() < (slots_ + 2) * 2 * W) stack_.resize((slots_ + 2) * 2 * W);
   Word* assigned = stack_.data();
   Word* value = assigned + W;
   queue_.clear();
@@ -463,13 +609,13 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value,
     assigned[w] = fixed_mask ? fixed_mask[w] : 0;
     value[w] = fixed_mask ? (fixed_value[w] & fixed_mask[w]) : 0;
   }
-  // Implications of the fixed values.
-  for (std::size_t w = 0; w < W; ++w)
-    for (Word m = assigned[w]; m; m &= m - 1) {
-      const auto s = static_cast<std::uint32_t>(w * 64 + std::countr_zero(m));
-      const std::uint32_t lit = s * 2 + (bit(value, s) ? 0u : 1u);
-      if (bit(has_imp_.data(), lit)) queue_.push_back(lit);
-    }
+  // Implications of the fixed values (only slots that have any are visited).
+  for (std::size_t w = 0; w < W; ++w) {
+    for (Word m = assigned[w] & value[w] & imp_from_pos_[w]; m; m &= m - 1)
+      queue_.push_back(static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2));
+    for (Word m = assigned[w] & ~value[w] & imp_from_neg_[w]; m; m &= m - 1)
+      queue_.push_back(static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + 1));
+  }
   for (const auto* pair : {&static_unit_pos_, &unit_pos_})
     for (std::size_t w = 0; w < W; ++w)
       for (Word m = (*pair)[w]; m; m &= m - 1)

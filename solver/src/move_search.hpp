@@ -5,8 +5,10 @@
 // (residuals live in their own hash-consed store, over "slots": slot v is the
 // next value of variable v). Each residual is compiled once into pieces:
 // unit literals, binary clauses (kept as per-literal implication masks when
-// they hold for every bundle), longer clauses as bit masks, and — for what
-// has no small CNF — general formulas checked by three-valued evaluation.
+// they hold for every bundle), longer clauses as bit masks, disjunctions of
+// cubes (LTLMoP's `∨_q (r_q ∧ ∧_{p≠q} ¬r_p)` region constraints) as cube
+// masks, and — for what has none of these forms — general formulas checked
+// by three-valued evaluation.
 // A DPLL-style search with word-parallel propagation then enumerates exactly
 // the solutions: a one-hot group costs one propagation per real successor.
 #pragma once
@@ -42,7 +44,8 @@ struct Pieces {
   bool unsatisfiable = false;
   std::vector<Word> unit_pos, unit_neg;           // W words each
   std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;  // literal codes (slot*2 + negated)
-  std::vector<Word> clause_masks;                 // per clause: pos[W], neg[W]
+  std::vector<std::uint32_t> clauses;             // per clause: length, then its literal codes
+  std::vector<std::vector<Word>> dnfs;            // per DNF: per cube pos[W], neg[W]
   std::vector<std::uint32_t> generals;            // indices into the compiler's programs
 };
 
@@ -56,6 +59,8 @@ class PieceCompiler {
 
  private:
   bool to_cnf(FormulaId f, bool negated, std::vector<std::vector<std::uint32_t>>& out, std::size_t limit);
+  bool to_dnf(FormulaId f, Pieces& p);
+  std::size_t literal_count(FormulaId f) const;  // occurrences, capped
   void add_clause(Pieces& p, std::vector<std::uint32_t> lits);
 
   FormulaStore& store_;
@@ -76,6 +81,9 @@ class MoveSearch {
   void reset_dynamic();
   void add_dynamic(const Pieces& p);
   void set_decision_slots(std::span<const std::uint32_t> slots);
+  void set_decision_mask(const Word* mask);
+  // Slots that some static or dynamic piece mentions.
+  void constrained_slots(Word* out) const;
 
   // Enumerates every assignment of the decision slots that, together with the
   // fixed slot values (`fixed_mask` / `fixed_value`, e.g. x' for the system's
@@ -88,7 +96,14 @@ class MoveSearch {
   std::uint64_t search_nodes() const { return nodes_; }
 
  private:
-  struct Frame;
+  struct Dnf {
+    std::size_t offset;  // into static_dnf_words_ or dnf_words_
+    std::size_t cubes;
+    mutable std::size_t watch = 0;  // a cube that was satisfied last time: checked first
+  };
+  enum class DnfStatus { Conflict, Satisfied, Open, Forced };
+  DnfStatus dnf_status(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
+                       std::size_t& alive_cube) const;
   bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const;
   bool assign(Word* assigned, Word* value, std::uint32_t lit, std::vector<std::uint32_t>& queue) const;
   bool search(Word* assigned, Word* value, std::size_t depth);
@@ -100,15 +115,21 @@ class MoveSearch {
   std::vector<Word> imp_pos_, imp_neg_;  // (2*slots) × W
   std::vector<Word> has_imp_;            // per literal code: bit set when it has implications
   std::vector<Word> imp_vars_;           // slots that occur in an implication
+  std::vector<Word> imp_from_pos_, imp_from_neg_;  // slots whose literal (true / false) implies something
   std::vector<Word> static_unit_pos_, static_unit_neg_;
-  std::vector<Word> static_clauses_;
+  std::vector<std::uint32_t> static_clauses_;  // [length, literals…]*
   std::vector<std::uint32_t> static_generals_;
+  std::vector<Dnf> static_dnfs_;
+  std::vector<Word> static_dnf_words_;
   bool static_unsat_ = false;
   // Dynamic part.
   std::vector<Word> unit_pos_, unit_neg_;
-  std::vector<Word> clauses_;
+  std::vector<std::uint32_t> clauses_;
   std::vector<std::uint32_t> generals_;
+  std::vector<Dnf> dnfs_;
+  std::vector<Word> dnf_words_;
   std::vector<Word> general_support_;  // union of slots the generals read
+  std::vector<Word> static_slots_, dynamic_slots_;  // slots the pieces mention
   bool dynamic_unsat_ = false;
 
   std::vector<Word> decision_;
