@@ -791,6 +791,18 @@ void GroupContents::set_partner(const std::string& group, const std::string& mem
   }
 }
 
+std::string default_member_name(const std::string& group, const GroupContents& contents) {
+  std::string stem = lower(group);
+  if (stem.size() > 1 && stem.back() == 's') stem.pop_back();
+  for (std::size_t n = 1;; ++n) {
+    const std::string name = stem + std::to_string(n);
+    const bool taken = std::any_of(contents.members.begin(), contents.members.end(), [&](const auto& g) {
+      return std::any_of(g.second.begin(), g.second.end(), [&](const std::string& m) { return lower(m) == name; });
+    });
+    if (!taken) return name;
+  }
+}
+
 GroupContents apply_overrides(const Mission& mission, const GroupOverrides& overrides) {
   GroupContents g = mission.initial_groups();
   auto resolve = [&](const std::string& name) {

@@ -50,8 +50,7 @@ class Translator {
   FormulaId exactly_one_region(bool primed);
   FormulaId stay();
   FormulaId tr(const Expr& e, const Binding& b, bool drop_next, const Sentence& s);
-  const std::string& partner(const std::string& target, const Binding& b, const Expr& at,
-                             const Sentence& s);
+  const std::string& partner(const std::string& target, const Binding& b, const Sentence& s);
   bool sensors_only(const Expr& e) const;
   void collect_names(const Expr& e, std::set<std::string>& out) const;
   void add(Part part, FormulaId f, const Origin& origin);
@@ -233,8 +232,7 @@ void Translator::add_region_constraints() {
   }
 }
 
-const std::string& Translator::partner(const std::string& target, const Binding& b, const Expr& at,
-                                       const Sentence& s) {
+const std::string& Translator::partner(const std::string& target, const Binding& b, const Sentence& s) {
   // Breadth-first through the correspondences: chains (G1 ~ G2 ~ G3) pair
   // members by position all along.
   for (const auto& [bound, index] : b) {
@@ -264,7 +262,6 @@ const std::string& Translator::partner(const std::string& target, const Binding&
         if (y == member && std::find(t.begin(), t.end(), x) != t.end()) return x;
       }
   }
-  (void)at;
   fail(s, "'the corresponding " + target + "' needs 'any G' or 'each G' in the same sentence, for a group G "
           "corresponding to " + target);
 }
@@ -298,7 +295,7 @@ FormulaId Translator::tr(const Expr& e, const Binding& b, bool drop_next, const 
       auto m = members(e.name);
       return m.size() == 1 ? m[0] : f.conj(m);
     }
-    case Expr::Kind::Corresponding: return atom(partner(e.name, b, e, s), primed);
+    case Expr::Kind::Corresponding: return atom(partner(e.name, b, s), primed);
     case Expr::Kind::StartOf:
     case Expr::Kind::EndOf: {
       const FormulaId now = atom(e.args[0].name, false), next = atom(e.args[0].name, !drop_next);

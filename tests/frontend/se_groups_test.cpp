@@ -172,6 +172,18 @@ TEST_F(Groups, AddAndRemoveFromGroupAreActions) {
   expect(safety(3), {imp(n("l1"), n("_remove_from_letters"))});
 }
 
+TEST_F(Groups, UserDecidesWhenToResynthesize) {
+  load("resynthesize if and only if you are not activating a and you are activating b\n");
+  expect(safety(1), {spec_.formulas.iff(spec_.formulas.conj(no(n("a")), n("b")), n("resynthesize"))});
+}
+
+TEST_F(Groups, DefaultMemberNames) {
+  GroupContents g;
+  g.add_to_group("Letters", "letter1");
+  EXPECT_EQ(default_member_name("Letters", g), "letter2");
+  EXPECT_EQ(default_member_name("Parcel", g), "parcel1");
+}
+
 TEST_F(Groups, NewMembersTakeTheGroupsKind) {
   GroupOverrides o;
   o.groups["Letters"] = {"letter1"};

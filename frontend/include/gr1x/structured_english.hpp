@@ -177,6 +177,11 @@ struct GroupContents {
                    const std::string& partner_group, const std::string& partner);
 };
 
+// The default name of a new member of `group` (paper's naming scheme
+// `<group singular><n>`, lower case: `letter1`, `letter2`, …), the first
+// that no group of `contents` holds yet.
+std::string default_member_name(const std::string& group, const GroupContents& contents);
+
 struct Mission {
   std::string name;  // the file name
   std::string file;  // the path, for messages
