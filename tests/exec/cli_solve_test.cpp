@@ -155,7 +155,7 @@ INSTANTIATE_TEST_SUITE_P(Cli, SolveVerdicts,
                                          VerdictCase{"optimisticRecoveryTest", "", true, false},
                                          VerdictCase{"unrealizable1", "", false, false},
                                          VerdictCase{"unrealizable_waiter", "sequential", false, false},
-                                         VerdictCase{"water_reservoir", "", true, true},
+                                         VerdictCase{"firefighting", "", true, true},
                                          VerdictCase{"single_robot_scenario", "reference", true, true}));
 
 TEST(SolveVerdict, SlugsinDefaultsToStandard) {
@@ -194,17 +194,17 @@ TEST(SolveVerdict, OptionsAfterDoubleDashAreFiles) {
 // Limits, stats, progress, help.
 
 TEST(SolveLimits, MaxMemoryRefusesWithExitThree) {
-  const auto r = run_gr1x("solve " + slugs("water_reservoir") + " --max-memory 1K");
+  const auto r = run_gr1x("solve " + slugs("firefighting") + " --max-memory 1K");  // needs about 4 KiB
   EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_TRUE(contains(r.err, "--max-memory")) << r.err;
   // A generous budget in either option form is accepted.
-  EXPECT_EQ(run_gr1x("solve " + slugs("water_reservoir") + " --max-memory=512M").exit_code, kRealizable);
-  EXPECT_EQ(run_gr1x("solve " + slugs("water_reservoir") + " --max-memory 1.5GiB").exit_code, kRealizable);
+  EXPECT_EQ(run_gr1x("solve " + slugs("firefighting") + " --max-memory=512M").exit_code, kRealizable);
+  EXPECT_EQ(run_gr1x("solve " + slugs("firefighting") + " --max-memory 1.5GiB").exit_code, kRealizable);
 }
 
 TEST(SolveStats, TextFollowsTheVerdict) {
-  const auto r = run_gr1x("solve " + slugs("water_reservoir") + " --stats --engine sequential");
+  const auto r = run_gr1x("solve " + slugs("firefighting") + " --stats --engine sequential");
   EXPECT_EQ(r.exit_code, kRealizable) << r.err;
   EXPECT_EQ(first_line(r.out), "realizable");
   for (const char* key : {"\nstates: ", "\nbundles: ", "\nchoices: ", "\nedges: ", "\nbytes: ", " per state, ",
@@ -241,7 +241,7 @@ TEST(SolveStats, JsonIsOneObjectAfterTheVerdict) {
 }
 
 TEST(SolveProgress, NothingOnStderrWhenItIsNotATerminal) {
-  const auto r = run_gr1x("solve " + slugs("water_reservoir"));
+  const auto r = run_gr1x("solve " + slugs("firefighting"));
   EXPECT_EQ(r.exit_code, kRealizable);
   EXPECT_EQ(r.err, "");
 }
