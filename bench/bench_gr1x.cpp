@@ -14,8 +14,8 @@
 // over wall time), iterations of the fixpoints.
 //
 // `reference` is run only on instances of at most kReferenceMaxStates states.
-// The large instance is kLarge unless GR1X_BENCH_LARGE=enc,N,M says otherwise
-// (e.g. GR1X_BENCH_LARGE=binary,400,10).
+// The large instance is one-hot N=400 M=8 unless GR1X_BENCH_LARGE=enc,N,M
+// says otherwise (e.g. GR1X_BENCH_LARGE=onehot,200,10).
 //
 // Not here: a "global vs local resynthesis" family (mailbot with k letters
 // growing to k+1). The public API has no incremental re-solve yet, so there
@@ -252,7 +252,9 @@ bool fits_reference(const GridSpecOptions& o) {
 }
 
 GridSpecOptions large_instance() {
-  GridSpecOptions o = grid(RegionEncoding::Binary, 400, 10);  // 23.6M states, 114M edges
+  // 2.6M states, 12M edges, ~0.3 GB: memory would allow 10-20× more, but
+  // enumeration (~10 µs/state today) makes a bigger default too slow to run.
+  GridSpecOptions o = grid(RegionEncoding::OneHot, 400, 8);
   if (const char* env = std::getenv("GR1X_BENCH_LARGE")) {
     const std::string s(env);
     const auto c1 = s.find(','), c2 = s.find(',', c1 + 1);
@@ -267,31 +269,30 @@ GridSpecOptions large_instance() {
 
 void register_all() {
   using benchmark::RegisterBenchmark;
-  const std::vector<std::size_t> sweep_n = {25, 50, 100, 200, 400};
-  constexpr std::size_t kSweepM = 8;
-  // Both encodings for enumeration; solving them is solving isomorphic
-  // graphs, so the solve sweep is one-hot only.
-  std::vector<GridSpecOptions> sweep, sweep_both;
-  for (std::size_t n : sweep_n) sweep.push_back(grid(RegionEncoding::OneHot, n, kSweepM));
-  for (RegionEncoding e : {RegionEncoding::OneHot, RegionEncoding::Binary})
-    for (std::size_t n : sweep_n) sweep_both.push_back(grid(e, n, kSweepM));
-  // Small instances, where the reference engine runs too (time vs N at M = 4).
-  std::vector<GridSpecOptions> small;
-  for (std::size_t n : {9, 16, 36, 64, 100}) small.push_back(grid(RegionEncoding::OneHot, n, 4));
-
-  // The LTLMoP style of one-hot (adjacency and mutual exclusion over
-  // only'(q) terms, no small CNF): smaller, it is much slower to enumerate.
-  for (std::size_t n : {25, 50, 100}) {
-    GridSpecOptions o = grid(RegionEncoding::OneHot, n, 4);
-    o.one_hot_style = gr1x::bench::OneHotStyle::Ltlmop;
-    sweep_both.push_back(o);
-    sweep_both.push_back(grid(RegionEncoding::OneHot, n, 4));
+  // Time vs N at M = 8 (the target's M), one-hot; at M = 4 for every
+  // encoding and style (binary and the LTLMoP one-hot style are far slower to
+  // enumerate). Solving isomorphic graphs again is pointless, so the solve
+  // sweeps are one-hot (clause style) only.
+  std::vector<GridSpecOptions> sweep8, sweep4, sweep4_all;
+  for (std::size_t n : {25, 50, 100, 200}) sweep8.push_back(grid(RegionEncoding::OneHot, n, 8));
+  for (std::size_t n : {25, 50, 100, 200, 400}) {
+    sweep4.push_back(grid(RegionEncoding::OneHot, n, 4));
+    sweep4_all.push_back(grid(RegionEncoding::OneHot, n, 4));
+    GridSpecOptions l = grid(RegionEncoding::OneHot, n, 4);
+    l.one_hot_style = gr1x::bench::OneHotStyle::Ltlmop;
+    sweep4_all.push_back(l);
+    sweep4_all.push_back(grid(RegionEncoding::Binary, n, 4));
   }
-  for (const auto& o : sweep_both)
-    RegisterBenchmark(("enumerate/" + instance_name(o)).c_str(), bm_enumerate, o)
-        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  // Small instances, where the reference engine runs too.
+  std::vector<GridSpecOptions> small;
+  for (std::size_t n : {9, 16, 36}) small.push_back(grid(RegionEncoding::OneHot, n, 4));
 
-  for (const auto* group : {&small, &sweep})
+  for (const auto* group : {&sweep8, &sweep4_all})
+    for (const auto& o : *group)
+      RegisterBenchmark(("enumerate/" + instance_name(o)).c_str(), bm_enumerate, o)
+          ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+  for (const auto* group : {&small, &sweep4, &sweep8})
     for (const auto& o : *group)
       for (const auto& info : gr1x::engines()) {
         const std::string engine = info.name;
