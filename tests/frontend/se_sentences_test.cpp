@@ -98,6 +98,13 @@ class Sentences : public ::testing::Test {
   Translated t_;
 };
 
+TEST_F(Sentences, EquivalenceCheckSeesDifferences) {
+  load("Visit r1\n");
+  EXPECT_FALSE(equivalent(spec(), v("a"), n("a")));
+  EXPECT_FALSE(equivalent(spec(), imp(v("a"), v("b")), imp(v("b"), v("a"))));
+  EXPECT_TRUE(equivalent(spec(), imp(v("a"), v("b")), either(no(v("a")), v("b"))));
+}
+
 TEST_F(Sentences, VariablesAndRegionConstraints) {
   load("Visit r1\n");
   EXPECT_EQ(spec().inputs, (std::vector<std::string>{"s", "t"}));
