@@ -190,6 +190,20 @@ TEST(SolveVerdict, OptionsAfterDoubleDashAreFiles) {
   EXPECT_EQ(r.exit_code, kRealizable) << r.err;
 }
 
+TEST(SolveVerdict, StrategyOptionsAreHandedToTheWriterAfterTheVerdict) {
+  const TempSpec strategy("", ".json"), counter("", ".txt");
+  auto r = run_gr1x("solve " + slugs("firefighting") + " --strategy '" + strategy.path() + "' --stats=json");
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+  EXPECT_EQ(first_line(r.out), "realizable");
+  EXPECT_TRUE(contains(r.err, strategy.path())) << r.err;
+  EXPECT_TRUE(nlohmann::json::accept(test::read_file(strategy.path())));
+  EXPECT_GE(nlohmann::json::parse(r.out.substr(r.out.find('{'))).at("seconds").at("strategy").get<double>(), 0);
+  // The format option is parsed here and passed on.
+  r = run_gr1x("solve " + slugs("unrealizable1") + " --counter-strategy=" + counter.path() + " --format aut");
+  EXPECT_EQ(r.exit_code, kUnrealizable) << r.err;
+  EXPECT_TRUE(contains(test::read_file(counter.path()), "State 0")) << test::read_file(counter.path());
+}
+
 // ---------------------------------------------------------------------------
 // Limits, stats, progress, help.
 
