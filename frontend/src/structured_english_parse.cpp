@@ -522,7 +522,9 @@ void SentenceParser::parse_declaration_pass() {
     for (std::size_t k = 0; k < left.size(); ++k) {
       while (w_[li] == "," || w_[li] == "and") ++li;
       while (w_[ri] == "," || w_[ri] == "and") ++ri;
-      d.pairs.push_back({prop_at(li).name, prop_at(ri).name});
+      std::string a = prop_at(li).name;  // copied before the next lookup may grow the list
+      std::string x = prop_at(ri).name;
+      d.pairs.push_back({std::move(a), std::move(x)});
       ++li, ++ri;
     }
   }
