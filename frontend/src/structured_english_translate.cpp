@@ -471,7 +471,9 @@ void Translator::translate_copy(const Sentence& s, const Binding& b) {
           add(all_inputs(sup.current) && !sup.current.empty() ? Part::EnvInit : Part::SysInit, x, origin);
           return;
         case Sentence::LtlPart::Safety: {
-          const bool env = all_inputs(sup.next) && (!sup.next.empty() || all_inputs(sup.current));
+          // An assumption constrains the next sensor values (or only sensors).
+          const bool env = all_inputs(sup.next) &&
+                           (!sup.next.empty() || (!sup.current.empty() && all_inputs(sup.current)));
           add(env ? Part::EnvSafety : Part::SysSafety, x, origin);
           return;
         }
