@@ -6,11 +6,14 @@
 // (x', y') from the move searches of move_search.hpp. Successor valuations
 // are looked up in (or added to) an open-addressing table over the packed
 // valuations, so state ids come out in BFS order.
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <unordered_map>
 
 #include "gr1x/game.hpp"
@@ -48,57 +51,93 @@ inline std::uint64_t mix(std::uint64_t x) {
   return x;
 }
 
-// Open addressing over ids whose keys (W words each) live in an external array.
+// Open addressing with the keys stored in the slots (one cache line per probe
+// instead of two), a hash tag to skip most key compares, and huge pages for
+// the table (engine-design.md §4: random access gains 1.7–2.4×). New keys are
+// also appended to `keys`, which is where ids index them.
 class KeyIndex {
  public:
-  explicit KeyIndex(std::size_t words) : words_(words) { slots_.assign(1024, kEmpty); }
+  explicit KeyIndex(std::size_t words) : words_(words), stride_(words + 1) { allocate(1024); }
+  ~KeyIndex() { std::free(table_); }
+  KeyIndex(const KeyIndex&) = delete;
+  KeyIndex& operator=(const KeyIndex&) = delete;
 
   // Returns the id of `key`, adding it (appending to `keys`) when new.
   std::pair<std::uint32_t, bool> find_or_add(const Word* key, std::vector<Word>& keys) {
-    if ((count_ + 1) * 2 > slots_.size()) grow(keys);
-    const std::size_t m = slots_.size() - 1;
-    for (std::size_t i = hash(key) & m;; i = (i + 1) & m) {
-      const std::uint32_t id = slots_[i];
-      if (id == kEmpty) {
+    if ((count_ + 1) * 2 > capacity_) grow();
+    const std::uint64_t h = hash(key);
+    const Word tag = (h >> 32) << 32;
+    const std::size_t m = capacity_ - 1;
+    for (std::size_t i = h & m;; i = (i + 1) & m) {
+      Word* slot = table_ + i * stride_;
+      if (slot[0] == kEmpty) {
         const auto fresh = static_cast<std::uint32_t>(count_++);
-        slots_[i] = fresh;
+        slot[0] = tag | fresh;
+        std::copy(key, key + words_, slot + 1);
         keys.insert(keys.end(), key, key + words_);
         return {fresh, true};
       }
-      const Word* stored = keys.data() + std::size_t(id) * words_;
+      if ((slot[0] & ~Word{0xffffffff}) != tag) continue;
       std::size_t w = 0;
-      while (w < words_ && stored[w] == key[w]) ++w;
-      if (w == words_) return {id, false};
+      while (w < words_ && slot[1 + w] == key[w]) ++w;
+      if (w == words_) return {static_cast<std::uint32_t>(slot[0]), false};
     }
   }
-  std::size_t bytes() const { return slots_.capacity() * sizeof(std::uint32_t); }
+  std::size_t bytes() const { return capacity_ * stride_ * sizeof(Word); }
   void clear() {
     if (count_ == 0) return;
-    if (slots_.size() > 4096) slots_.assign(1024, kEmpty); else std::fill(slots_.begin(), slots_.end(), kEmpty);
+    if (capacity_ > 4096) allocate(1024);
+    else std::fill(table_, table_ + capacity_ * stride_, kEmpty);
     count_ = 0;
   }
 
  private:
-  static constexpr std::uint32_t kEmpty = UINT32_MAX;
+  // An id is < 2^32 - 1, so an all-ones word never is a used slot.
+  static constexpr Word kEmpty = ~Word{0};
   std::uint64_t hash(const Word* key) const {
     std::uint64_t h = 0x9e3779b97f4a7c15ull;
     for (std::size_t w = 0; w < words_; ++w) h = mix(h ^ key[w]);
     return h;
   }
-  void grow(const std::vector<Word>& keys) {
-    std::vector<std::uint32_t> old(slots_.size() * 2, kEmpty);
-    old.swap(slots_);
-    const std::size_t m = slots_.size() - 1;
-    for (std::uint32_t id : old) {
-      if (id == kEmpty) continue;
-      std::size_t i = hash(keys.data() + std::size_t(id) * words_) & m;
-      while (slots_[i] != kEmpty) i = (i + 1) & m;
-      slots_[i] = id;
+  void allocate(std::size_t capacity) {
+    std::free(table_);
+    capacity_ = capacity;
+    const std::size_t bytes_needed = capacity_ * stride_ * sizeof(Word);
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    if (bytes_needed >= kHuge) {
+      table_ = static_cast<Word*>(std::aligned_alloc(kHuge, (bytes_needed + kHuge - 1) / kHuge * kHuge));
+      if (table_) madvise(table_, bytes_needed, MADV_HUGEPAGE);
+    } else {
+      table_ = static_cast<Word*>(std::malloc(bytes_needed));
     }
+    if (!table_) throw std::bad_alloc();
+    std::fill(table_, table_ + capacity_ * stride_, kEmpty);
   }
-  std::size_t words_;
-  std::size_t count_ = 0;
-  std::vector<std::uint32_t> slots_;
+  void grow() {
+    Word* old = table_;
+    const std::size_t old_capacity = capacity_;
+    table_ = nullptr;
+    capacity_ = 0;
+    try {
+      allocate(old_capacity * 2);
+    } catch (...) {
+      table_ = old;
+      capacity_ = old_capacity;
+      throw;
+    }
+    const std::size_t m = capacity_ - 1;
+    for (std::size_t j = 0; j < old_capacity; ++j) {
+      const Word* from = old + j * stride_;
+      if (from[0] == kEmpty) continue;
+      std::size_t i = hash(from + 1) & m;
+      while (table_[i * stride_] != kEmpty) i = (i + 1) & m;
+      std::copy(from, from + stride_, table_ + i * stride_);
+    }
+    std::free(old);
+  }
+  std::size_t words_, stride_;
+  std::size_t count_ = 0, capacity_ = 0;
+  Word* table_ = nullptr;
 };
 
 // One conjunct of ρe or ρs, with what is needed to skip or reuse its residual.
@@ -293,9 +332,13 @@ class Enumerator {
     split_conjuncts(spec_.env_safety, env_conjuncts_);
     split_conjuncts(spec_.sys_safety, sys_conjuncts_);
     for (auto* list : {&env_conjuncts_, &sys_conjuncts_}) {
-      for (const Conjunct& c : *list) {
+      for (std::size_t i = 0; i < list->size(); ++i) {
+        const Conjunct& c = (*list)[i];
         for (VarId v : c.current) key_mask_[v / 64] |= Word{1} << (v % 64);
-        if (!c.current.empty()) continue;
+        if (!c.current.empty()) {
+          (list == &env_conjuncts_ ? env_dynamic_ : sys_dynamic_).push_back(i);
+          continue;
+        }
         const FormulaId r = residual(c.formula, key_mask_.data());
         if (list == &env_conjuncts_) env_moves_.add_static(compiler_.pieces(r));
         else (reads_input(r) ? sys_dep_ : sys_core_).add_static(compiler_.pieces(r));
@@ -384,9 +427,9 @@ class Enumerator {
   void add_dynamic_conjuncts(MoveSearch* moves, const std::vector<Conjunct>& list, const Word* key) {
     if (moves) moves->reset_dynamic();
     else { sys_core_.reset_dynamic(); sys_dep_.reset_dynamic(); }
-    for (std::size_t i = 0; i < list.size(); ++i) {
+    const auto& dynamic = &list == &env_conjuncts_ ? env_dynamic_ : sys_dynamic_;
+    for (std::size_t i : dynamic) {
       const Conjunct& c = list[i];
-      if (c.current.empty()) continue;
       if (c.has_trigger && (((key[c.trigger_var / 64] >> (c.trigger_var % 64)) & 1u) != c.trigger_value))
         continue;
       const FormulaId r = conjunct_residual(i + (&list == &sys_conjuncts_ ? env_conjuncts_.size() : 0), c, key);
@@ -603,6 +646,7 @@ class Enumerator {
   MoveSearch env_moves_, sys_core_, sys_dep_;
   std::vector<std::int8_t> reads_input_;  // residual id → 1 if it mentions an x' slot, -1 unknown
   std::vector<Conjunct> env_conjuncts_, sys_conjuncts_;
+  std::vector<std::size_t> env_dynamic_, sys_dynamic_;  // conjuncts that read the current state
   std::vector<VarId> input_slots_, output_slots_;
   std::vector<Word> input_mask_, key_mask_;
 
