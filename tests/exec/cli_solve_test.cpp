@@ -156,7 +156,10 @@ INSTANTIATE_TEST_SUITE_P(Cli, SolveVerdicts,
                                          VerdictCase{"unrealizable1", "", false, false},
                                          VerdictCase{"unrealizable_waiter", "sequential", false, false},
                                          VerdictCase{"firefighting", "", true, true},
-                                         VerdictCase{"single_robot_scenario", "reference", true, true}));
+                                         VerdictCase{"single_robot_scenario", "reference", true, true}),
+                         [](const testing::TestParamInfo<VerdictCase>& p) {
+                           return std::string(p.param.spec) + "_" + (*p.param.engine ? p.param.engine : "default");
+                         });
 
 TEST(SolveVerdict, SlugsinDefaultsToStandard) {
   const auto r = run_gr1x("solve " + kSmall);
