@@ -67,6 +67,19 @@ def load(path):
     return data.get("context", {}), rows
 
 
+_COLORS = {}
+
+
+def color(key):
+    """One colour per engine × threads (or per series key) across all figures."""
+    if key not in _COLORS:
+        _COLORS[key] = plt.get_cmap("tab10")(len(_COLORS) % 10)
+    return _COLORS[key]
+
+
+MARKERS = {4: "s", 8: "o", 9: "^", 10: "D"}
+
+
 def label(r):
     return f"{r['engine']} ×{r['threads']}" if r.get("threads") else r["engine"]
 
@@ -88,7 +101,7 @@ def plot_enumerate(rows, out):
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for k, rs in sorted(s.items()):
         ax.errorbar([r["N"] for r in rs], [r["seconds"] for r in rs], yerr=[r["stddev"] for r in rs],
-                    marker="o", capsize=3, label=k)
+                    marker=MARKERS.get(rs[0]["M"], "o"), capsize=3, label=k)
     ax.set(xscale="log", yscale="log", xlabel="regions N", ylabel="build_game time (s, median)",
            title="Enumeration time vs N")
     ax.grid(True, which="both", alpha=0.3)
@@ -107,7 +120,7 @@ def plot_solve(rows, out):
             if mm != m:
                 continue
             ax.errorbar([r["N"] for r in rs], [r["seconds"] for r in rs], yerr=[r["stddev"] for r in rs],
-                        marker="o", capsize=3, label=lab,
+                        marker="o", capsize=3, label=lab, color=color(lab),
                         linestyle="--" if rs[0]["threads"] == 1 else "-")
         enc = next(r["encoding"] for (mm, _), rr in s.items() if mm == m for r in rr)
         ax.set(xscale="log", yscale="log", xlabel="regions N", ylabel="solve time (s, median)",
@@ -130,9 +143,11 @@ def plot_speedup(rows, out):
             by_n[r["N"]][r["threads"]] = r["seconds"]
         ns = sorted(n for n, t in by_n.items() if 1 in t and 2 in t)
         if ns:
-            ax.plot(ns, [by_n[n][1] / by_n[n][2] for n in ns], marker="o", label=f"{eng}, M={m} (medians)")
+            ax.plot(ns, [by_n[n][1] / by_n[n][2] for n in ns], marker=MARKERS.get(m, "o"), color=color(eng),
+                    linestyle="-" if m == 8 else "--", label=f"{eng}, M={m} (ratio of medians)")
     for r in side:
-        ax.scatter([r["N"]], [r["counters"].get("speedup", 0)], marker="*", s=160, zorder=5,
+        ax.scatter([r["N"]], [r["counters"].get("speedup", 0)], marker="*", s=200, zorder=5,
+                   color=color(r["engine"]), edgecolors="black",
                    label=f"{r['engine']}, {r['encoding']} M={r['M']} (side by side)")
     ax.axhline(TARGET_SPEEDUP, color="red", linestyle=":", label=f"target {TARGET_SPEEDUP}×")
     ax.axhline(1.0, color="gray", linewidth=0.8)
@@ -147,20 +162,22 @@ def plot_throughput(rows, out):
     rs = [r for r in rows if r["family"] in ("throughput", "solve") and "edge_visits_per_s" in r["counters"]]
     if not rs:
         return None
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(10, 4.5))
     s = series(rs, "solve", lambda r: (label(r), r["M"]), lambda r: r["engine"] != "reference")
     for (lab, m), rr in sorted(s.items()):
-        ax.plot([r["N"] for r in rr], [r["counters"]["edge_visits_per_s"] / 1e6 for r in rr], marker="o",
-                label=f"{lab}, M={m}", linestyle="--" if rr[0]["threads"] == 1 else "-")
+        ax.plot([r["N"] for r in rr], [r["counters"]["edge_visits_per_s"] / 1e6 for r in rr],
+                marker=MARKERS.get(m, "o"), color=color(lab), label=f"{lab}, M={m}",
+                linestyle="--" if rr[0]["threads"] == 1 else "-")
     for r in rs:
         if r["family"] == "throughput":
-            ax.scatter([r["N"]], [r["counters"]["edge_visits_per_s"] / 1e6], marker="*", s=160, zorder=5,
+            ax.scatter([r["N"]], [r["counters"]["edge_visits_per_s"] / 1e6], marker="*", s=200, zorder=5,
+                       color=color(label(r)), edgecolors="black",
                        label=f"{label(r)} large ({r['encoding']} M={r['M']}, {r['counters'].get('edges', 0)/1e6:.0f}M edges)")
     ax.axhline(TARGET_VISITS / 1e6, color="red", linestyle=":", label="target 150 M/s (2 threads)")
     ax.set(xscale="log", xlabel="regions N", ylabel="edge visits / s (millions)",
            title="Fixpoint throughput (SolveStats::edge_visits / wall time)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return save(fig, out, "throughput.png")
 
 
@@ -183,7 +200,8 @@ def plot_end_to_end(rows, out):
     ax.set_xticks(list(xs), [label(r) for r in rs])
     r0 = rs[0]
     ax.set(ylabel="seconds (median)", title=f"End to end, {r0['encoding']} N={r0['N']} M={r0['M']}")
-    ax.legend()
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_ylim(0, max(r["seconds"] for r in rs) * 1.25)
     return save(fig, out, "end_to_end.png")
 
 
