@@ -151,6 +151,9 @@ struct Conjunct {
   bool trigger_value = false;  // the value of trigger_var that activates the conjunct
 };
 
+// Conjuncts reading at most this many current variables have their residuals memoised.
+constexpr std::size_t kMemoSupport = 12;
+
 class Enumerator {
  public:
   Enumerator(const Spec& spec, const BuildOptions& options)
@@ -249,9 +252,11 @@ class Enumerator {
   }
 
   // Residual of a conjunct in the bundle with key `key`, memoised on the
-  // conjunct's own current support when it fits one word.
+  // conjunct's own current support when that has few values: with a wide
+  // support (a 20-bit counter's carry) nearly every bundle projects
+  // differently and the memo would only grow.
   FormulaId conjunct_residual(std::size_t index, const Conjunct& c, const Word* key) {
-    if (c.current.size() > 64) return residual(c.formula, key);
+    if (c.current.size() > kMemoSupport) return residual(c.formula, key);
     std::uint64_t bits = 0;
     for (std::size_t i = 0; i < c.current.size(); ++i)
       bits |= std::uint64_t((key[c.current[i] / 64] >> (c.current[i] % 64)) & 1u) << i;
