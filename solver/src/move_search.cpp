@@ -14,7 +14,7 @@ inline bool bit(const Word* w, std::uint32_t i) { return (w[i / 64] >> (i % 64))
 inline void set_bit(Word* w, std::uint32_t i) { w[i / 64] |= Word{1} << (i % 64); }
 
 // Truth tables are used for residuals without a small CNF up to this support.
-constexpr std::size_t kTruthTableSlots = 10;
+constexpr std::size_t kTruthTableSlots = 6;
 // Distribution (Or over And) is abandoned past this many clauses: `a -> (¬b ∧ ¬c …)`
 // over a one-hot group of a few thousand members must still become binary clauses.
 constexpr std::size_t kCnfClauseLimit = 4096;
@@ -117,8 +117,11 @@ PieceCompiler::PieceCompiler(FormulaStore& store, std::size_t num_slots)
 
 bool PieceCompiler::to_cnf(FormulaId f, bool negated, std::vector<std::vector<std::uint32_t>>& out,
                            std::size_t limit) {
-  const auto& n = store_.node(f);
-  auto kids = store_.children(f);
+  // Copies: the Xor case adds nodes, which may move the store's arrays.
+  const FormulaNode n = store_.node(f);
+  const auto span = store_.children(f);
+  const std::vector<FormulaId> kids_copy(span.begin(), span.end());
+  const std::span<const FormulaId> kids(kids_copy);
   const bool conjunctive = (n.op == Op::And) != negated;
   switch (n.op) {
     case Op::True:
@@ -130,8 +133,26 @@ bool PieceCompiler::to_cnf(FormulaId f, bool negated, std::vector<std::vector<st
       return true;
     case Op::Not:
       return to_cnf(kids[0], !negated, out, limit);
-    case Op::Xor:
-      return false;
+    case Op::Xor: {
+      // a ⊕ b = (a ∨ b) ∧ (¬a ∨ ¬b); ¬(a ⊕ b) = (a ∨ ¬b) ∧ (¬a ∨ b). Longer
+      // chains fold as a ⊕ (b ⊕ …).
+      const FormulaId a = kids[0];
+      const FormulaId b = kids.size() == 2 ? kids[1] : store_.exclusive_or(kids.subspan(1)[0], kids.subspan(1)[1]);
+      if (kids.size() > 3) return false;
+      for (bool na : {false, true}) {
+        const bool nb = na != negated;  // xor: (a,b) then (¬a,¬b); xnor: (a,¬b) then (¬a,b)
+        std::vector<std::vector<std::uint32_t>> ca, cb;
+        if (!to_cnf(a, na, ca, limit) || !to_cnf(b, nb, cb, limit)) return false;
+        for (const auto& x : ca)
+          for (const auto& y : cb) {
+            auto m = x;
+            m.insert(m.end(), y.begin(), y.end());
+            out.push_back(std::move(m));
+            if (out.size() > limit) return false;
+          }
+      }
+      return true;
+    }
     case Op::And:
     case Op::Or:
       break;
@@ -234,7 +255,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   while (!todo.empty() && !p.unsatisfiable) {
     FormulaId f = todo.back();
     todo.pop_back();
-    const auto& n = store_.node(f);
+    const FormulaNode n = store_.node(f);  // a copy: compiling may grow the store
     if (n.op == Op::True) continue;
     if (n.op == Op::False) { p.unsatisfiable = true; break; }
     if (n.op == Op::And) {  // conjuncts compile independently
@@ -242,7 +263,9 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
       continue;
     }
     if (n.op == Op::Not && store_.node(store_.children(f)[0]).op == Op::Or) {
-      for (FormulaId k : store_.children(store_.children(f)[0])) todo.push_back(store_.negate(k));
+      const auto span = store_.children(store_.children(f)[0]);
+      const std::vector<FormulaId> kids(span.begin(), span.end());  // negate() may grow the store
+      for (FormulaId k : kids) todo.push_back(store_.negate(k));
       continue;
     }
     // A CNF no bigger than the formula itself propagates best (binary clauses
