@@ -65,7 +65,22 @@ class KeyIndex {
   // Returns the id of `key`, adding it (appending to `keys`) when new.
   std::pair<std::uint32_t, bool> find_or_add(const Word* key, std::vector<Word>& keys) {
     if ((count_ + 1) * 2 > capacity_) grow();
-    const std::uint64_t h = hash(key);
+    return find_or_add_hashed(key, hash(key), keys);
+  }
+
+  // Batched use: reserve room for `extra` new keys, hash them, prefetch their
+  // slots a few keys ahead, then look them up: the misses overlap.
+  void reserve(std::size_t extra) {
+    while ((count_ + extra) * 2 > capacity_) grow();
+  }
+  std::uint64_t hash(const Word* key) const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (std::size_t w = 0; w < words_; ++w) h = mix(h ^ key[w]);
+    return h;
+  }
+  void prefetch(std::uint64_t h) const { __builtin_prefetch(table_ + (h & (capacity_ - 1)) * stride_); }
+  // Requires room (reserve) for one more key.
+  std::pair<std::uint32_t, bool> find_or_add_hashed(const Word* key, std::uint64_t h, std::vector<Word>& keys) {
     const Word tag = (h >> 32) << 32;
     const std::size_t m = capacity_ - 1;
     for (std::size_t i = h & m;; i = (i + 1) & m) {
@@ -94,11 +109,6 @@ class KeyIndex {
  private:
   // An id is < 2^32 - 1, so an all-ones word never is a used slot.
   static constexpr Word kEmpty = ~Word{0};
-  std::uint64_t hash(const Word* key) const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ull;
-    for (std::size_t w = 0; w < words_; ++w) h = mix(h ^ key[w]);
-    return h;
-  }
   void allocate(std::size_t capacity) {
     std::free(table_);
     capacity_ = capacity;
@@ -484,17 +494,15 @@ class Enumerator {
     dep_memo_keys_.clear();
     dep_memo_ext_.clear();
     std::vector<Word> memo_key(W_);
+    // Successor valuations are collected for the whole bundle and looked up
+    // in one batch (see KeyIndex::reserve).
+    batch_.clear();
+    batch_ends_.clear();
     auto emit_edge = [&](const Word* xy) {
-      const StateId t = add_state(xy);
-      const std::size_t e = g_.successors.size();
-      if (e >= UINT32_MAX) throw_resource_error("the game has more than 2^32 edges: " + counts());
-      g_.successors.push_back(t);
-      if ((e & 0xFFFFF) == 0xFFFFF) check_budget();
-      for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi) {
-        auto& bits = edge_labels_[gi];
-        if (e / 64 >= bits.size()) bits.push_back(0);
-        if (edge_programs[gi]->evaluate(xy)) bits[e / 64] |= Word{1} << (e % 64);
-      }
+      batch_.insert(batch_.end(), xy, xy + W_);
+      if ((batch_.size() & 0xFFFF) == 0 && batch_.size() * sizeof(Word) > budget_ / 4)
+        throw_resource_error("one bundle has more than " + std::to_string(batch_.size() / W_) +
+                             " successors, past the memory budget (--max-memory): " + counts());
     };
     std::vector<Word> full(W_);
     for (std::size_t m = 0; m * W_ < moves_.size(); ++m) {
@@ -522,10 +530,38 @@ class Enumerator {
           emit_edge(full.data());
         }
       }
-      g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
+      batch_ends_.push_back(batch_.size() / W_);
     }
+    lookup_batch(edge_programs);
     g_.bundle_choices.push_back(static_cast<ChoiceId>(g_.choice_bundle.size()));
     return b;
+  }
+
+  // Adds the bundle's successors (batch_, split by batch_ends_) as edges.
+  void lookup_batch(const std::vector<const detail::Program*>& edge_programs) {
+    const std::size_t n = batch_.size() / W_;
+    const std::size_t base = g_.successors.size();
+    if (base + n >= UINT32_MAX) throw_resource_error("the game has more than 2^32 edges: " + counts());
+    states_.reserve(n);
+    hashes_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) hashes_[i] = states_.hash(batch_.data() + i * W_);
+    constexpr std::size_t kAhead = 8;
+    for (std::size_t i = 0; i < std::min(n, kAhead); ++i) states_.prefetch(hashes_[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i + kAhead < n) states_.prefetch(hashes_[i + kAhead]);
+      const Word* xy = batch_.data() + i * W_;
+      auto [t, fresh] = states_.find_or_add_hashed(xy, hashes_[i], g_.valuations);
+      if (fresh && t >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
+      g_.successors.push_back(t);
+      const std::size_t e = base + i;
+      for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi) {
+        auto& bits = edge_labels_[gi];
+        if (e / 64 >= bits.size()) bits.push_back(0);
+        if (edge_programs[gi]->evaluate(xy)) bits[e / 64] |= Word{1} << (e % 64);
+      }
+    }
+    for (std::size_t end : batch_ends_) g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
+    if ((base >> 16) != ((base + n) >> 16)) check_budget();
   }
 
   const detail::Program& edge_program(FormulaId r) {
@@ -673,6 +709,9 @@ class Enumerator {
   KeyIndex states_, bundles_;
   std::vector<Word> bundle_keys_;
   std::vector<Word> moves_, core_;
+  std::vector<Word> batch_;               // a bundle's successor valuations
+  std::vector<std::size_t> batch_ends_;   // per choice: end of its successors in batch_ (in valuations)
+  std::vector<std::uint64_t> hashes_;
   KeyIndex dep_memo_;
   std::vector<Word> dep_memo_keys_, dep_memo_ext_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_memo_range_;
