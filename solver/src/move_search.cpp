@@ -410,6 +410,31 @@ void MoveSearch::set_decision_slots(std::span<const std::uint32_t> slots) {
   for (std::uint32_t s : slots) set_bit(decision_.data(), s);
 }
 
+namespace {
+struct ClauseStatus {
+  bool satisfied = false;
+  int unassigned = 0;
+  std::uint32_t open_literal = 0;  // an unassigned literal, when there is one
+};
+// `c` points at a clause [length, literals…].
+inline ClauseStatus clause_status(const std::uint32_t* c, const Word* assigned, const Word* value) {
+  ClauseStatus st;
+  for (std::uint32_t j = 1; j <= c[0]; ++j) {
+    const std::uint32_t lit = c[j], slot = lit / 2;
+    if (!bit(assigned, slot)) {
+      ++st.unassigned;
+      st.open_literal = lit;
+      continue;
+    }
+    if (bit(value, slot) != bool(lit & 1u)) {
+      st.satisfied = true;
+      return st;
+    }
+  }
+  return st;
+}
+}  // namespace
+
 bool MoveSearch::assign(Word* assigned, Word* value, std::uint32_t lit,
                         std::vector<std::uint32_t>& queue) const {
   const std::uint32_t slot = lit / 2;
@@ -480,18 +505,11 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
       const std::uint32_t* c = list->data();
       const std::uint32_t* end = c + list->size();
       for (; c < end; c += 1 + c[0]) {
-        bool satisfied = false;
-        int unassigned = 0;
-        std::uint32_t last = 0;
-        for (std::uint32_t j = 1; j <= c[0]; ++j) {
-          const std::uint32_t lit = c[j], slot = lit / 2;
-          if (!bit(assigned, slot)) { ++unassigned; last = lit; continue; }
-          if (bit(value, slot) != bool(lit & 1u)) { satisfied = true; break; }
-        }
-        if (satisfied) continue;
-        if (unassigned == 0) { queue.clear(); return false; }
-        if (unassigned == 1) {
-          assign(assigned, value, last, queue);
+        const ClauseStatus st = clause_status(c, assigned, value);
+        if (st.satisfied) continue;
+        if (st.unassigned == 0) { queue.clear(); return false; }
+        if (st.unassigned == 1) {
+          assign(assigned, value, st.open_literal, queue);
           forced = true;
         }
       }
@@ -554,19 +572,8 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
     const std::uint32_t* c = list->data();
     const std::uint32_t* end = c + list->size();
     for (; c < end && best > 2; c += 1 + c[0]) {
-      bool satisfied = false;
-      int unassigned = 0;
-      std::uint32_t first = UINT32_MAX;
-      for (std::uint32_t j = 1; j <= c[0]; ++j) {
-        const std::uint32_t lit = c[j], slot = lit / 2;
-        if (!bit(assigned, slot)) {
-          ++unassigned;
-          if (first == UINT32_MAX) first = lit;
-          continue;
-        }
-        if (bit(value, slot) != bool(lit & 1u)) { satisfied = true; break; }
-      }
-      if (!satisfied && unassigned < best) { best = unassigned; branch = first; }
+      const ClauseStatus st = clause_status(c, assigned, value);
+      if (!st.satisfied && st.unassigned < best) { best = st.unassigned; branch = st.open_literal; }
     }
   }
   if (best > 2) {
