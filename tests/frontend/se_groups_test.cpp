@@ -11,28 +11,14 @@
 namespace gr1x {
 namespace {
 
+using test::equivalent;
+
 // Regions r1..r4 around a hall; everything adjacent to the hall.
 RegionMap star_map() {
   return parse_regions(
       "Regions: # Name, Type, …\nhall\trect\nr1\trect\nr2\trect\nr3\trect\nr4\trect\n"
       "Transitions: # …\nhall\tr1\nhall\tr2\nhall\tr3\nhall\tr4\n",
       "star.regions");
-}
-
-bool equivalent(const Spec& spec, FormulaId f, FormulaId g) {
-  const FormulaId both[2] = {f, g};
-  const Support sup = support(spec.formulas, both);
-  const std::size_t k = sup.current.size() + sup.next.size();
-  EXPECT_LE(k, 20u);
-  const std::size_t words = (spec.num_vars() + 63) / 64;
-  for (std::uint64_t bits = 0; bits < (std::uint64_t{1} << k); ++bits) {
-    std::vector<std::uint64_t> cur(words), nxt(words);
-    std::size_t i = 0;
-    for (VarId v : sup.current) cur[v / 64] |= ((bits >> i++) & 1u) << (v % 64);
-    for (VarId v : sup.next) nxt[v / 64] |= ((bits >> i++) & 1u) << (v % 64);
-    if (evaluate(spec.formulas, f, cur, nxt) != evaluate(spec.formulas, g, cur, nxt)) return false;
-  }
-  return true;
 }
 
 class Groups : public ::testing::Test {

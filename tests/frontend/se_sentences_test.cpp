@@ -3,10 +3,14 @@
 // evaluation on every valuation of their support).
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include "gr1x/structured_english.hpp"
 
 namespace gr1x {
 namespace {
+
+using test::equivalent;
 
 // r1 - r2 - r3 in a line; r3 also touches the boundary; `rock` is an obstacle.
 RegionMap line_map() {
@@ -38,22 +42,6 @@ std::vector<FormulaId> from_line(const std::vector<FormulaId>& part, const std::
   for (std::size_t i = 0; i < part.size(); ++i)
     if (origins.at(i).where.line == line) out.push_back(part[i]);
   return out;
-}
-
-bool equivalent(const Spec& spec, FormulaId f, FormulaId g) {
-  const FormulaId both[2] = {f, g};
-  const Support sup = support(spec.formulas, both);
-  const std::size_t k = sup.current.size() + sup.next.size();
-  EXPECT_LE(k, 20u);
-  const std::size_t words = (spec.num_vars() + 63) / 64;
-  for (std::uint64_t bits = 0; bits < (std::uint64_t{1} << k); ++bits) {
-    std::vector<std::uint64_t> cur(words), nxt(words);
-    std::size_t i = 0;
-    for (VarId v : sup.current) cur[v / 64] |= ((bits >> i++) & 1u) << (v % 64);
-    for (VarId v : sup.next) nxt[v / 64] |= ((bits >> i++) & 1u) << (v % 64);
-    if (evaluate(spec.formulas, f, cur, nxt) != evaluate(spec.formulas, g, cur, nxt)) return false;
-  }
-  return true;
 }
 
 // Expects `part` (from `line`) to be exactly `expected`, in order, up to equivalence.

@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -45,6 +47,22 @@ CommandResult run_gr1x(const std::string& args, const std::string& stdin_text) {
   std::remove(out.c_str());
   std::remove(err.c_str());
   return r;
+}
+
+bool equivalent(const Spec& spec, FormulaId f, FormulaId g) {
+  const FormulaId both[2] = {f, g};
+  const Support sup = support(spec.formulas, both);
+  const std::size_t k = sup.current.size() + sup.next.size();
+  EXPECT_LE(k, 20u);
+  const std::size_t words = (spec.num_vars() + 63) / 64;
+  for (std::uint64_t bits = 0; bits < (std::uint64_t{1} << k); ++bits) {
+    std::vector<std::uint64_t> cur(words), nxt(words);
+    std::size_t i = 0;
+    for (VarId v : sup.current) cur[v / 64] |= ((bits >> i++) & 1u) << (v % 64);
+    for (VarId v : sup.next) nxt[v / 64] |= ((bits >> i++) & 1u) << (v % 64);
+    if (evaluate(spec.formulas, f, cur, nxt) != evaluate(spec.formulas, g, cur, nxt)) return false;
+  }
+  return true;
 }
 
 }  // namespace gr1x::test
