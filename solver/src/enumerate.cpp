@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <new>
@@ -160,6 +161,16 @@ struct Conjunct {
   VarId trigger_var = 0;
   bool trigger_value = false;  // the value of trigger_var that activates the conjunct
 };
+
+std::string format_bytes(std::size_t bytes) {
+  const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+  double v = static_cast<double>(bytes);
+  int u = 0;
+  while (v >= 1024 && u < 4) { v /= 1024; ++u; }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.1f %s", v, units[u]);
+  return buf;
+}
 
 // Conjuncts reading at most this many current variables have their residuals memoised.
 constexpr std::size_t kMemoSupport = 12;
@@ -391,13 +402,13 @@ class Enumerator {
   std::string counts() const {
     return std::to_string(g_.valuations.size() / W_) + " states, " + std::to_string(g_.choice_bundle.size()) +
            " environment choices and " + std::to_string(g_.successors.size()) + " edges enumerated so far (" +
-           std::to_string(estimated_bytes() >> 20) + " MiB)";
+           format_bytes(estimated_bytes()) + ")";
   }
 
   void check_budget() {
     if (estimated_bytes() > budget_)
-      throw_resource_error("the game graph would pass the memory budget of " + std::to_string(budget_ >> 20) +
-                           " MiB (--max-memory): " + counts());
+      throw_resource_error("the game graph would pass the memory budget of " + format_bytes(budget_) +
+                           " (--max-memory): " + counts());
     if (progress_) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_report_ > std::chrono::milliseconds(250)) {
