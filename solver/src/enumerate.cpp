@@ -52,58 +52,67 @@ inline std::uint64_t mix(std::uint64_t x) {
   return x;
 }
 
-// Open addressing with the keys stored in the slots (one cache line per probe
-// instead of two), a hash tag to skip most key compares, and huge pages for
-// the table (engine-design.md §4: random access gains 1.7–2.4×). New keys are
-// also appended to `keys`, which is where ids index them.
+// Open addressing over ids: a slot holds a 32-bit hash tag and the id, and
+// the keys themselves stay in the caller's array (`keys`, W words per id,
+// appended to as ids are handed out). Eight bytes a slot keep the table at a
+// fifth of the size of one that holds the keys inline (the grid's 4-word
+// states): less to zero, to fault in and to miss in cache; the tag makes a
+// key compare almost always a hit. Big tables sit on huge pages.
 class KeyIndex {
  public:
-  explicit KeyIndex(std::size_t words) : words_(words), stride_(words + 1) { allocate(1024); }
-  ~KeyIndex() { std::free(table_); }
-  KeyIndex(const KeyIndex&) = delete;
-  KeyIndex& operator=(const KeyIndex&) = delete;
+  explicit KeyIndex(std::size_t words) : words_(words) { allocate(1024); }
 
   // Returns the id of `key`, adding it (appending to `keys`) when new.
-  std::pair<std::uint32_t, bool> find_or_add(const Word* key, std::vector<Word>& keys) {
-    if ((count_ + 1) * 2 > capacity_) grow();
+  template <class Keys>
+  std::pair<std::uint32_t, bool> find_or_add(const Word* key, Keys& keys) {
+    reserve(1, keys);
     return find_or_add_hashed(key, hash(key), keys);
   }
 
-  // Batched use: reserve room for `extra` new keys, hash them, prefetch their
-  // slots a few keys ahead, then look them up: the misses overlap.
-  void reserve(std::size_t extra) {
-    while ((count_ + extra) * 2 > capacity_) grow();
+  // Batched use: reserve room for `extra` new keys, hash them, prefetch
+  // their slots and then their keys a few lookups ahead, then look them up:
+  // the misses overlap.
+  template <class Keys>
+  void reserve(std::size_t extra, const Keys& keys) {
+    while ((count_ + extra) * 2 > table_.size()) grow(keys.data());
   }
   std::uint64_t hash(const Word* key) const {
     std::uint64_t h = 0x9e3779b97f4a7c15ull;
     for (std::size_t w = 0; w < words_; ++w) h = mix(h ^ key[w]);
     return h;
   }
-  void prefetch(std::uint64_t h) const { __builtin_prefetch(table_ + (h & (capacity_ - 1)) * stride_); }
+  void prefetch_slot(std::uint64_t h) const { __builtin_prefetch(table_.data() + (h & mask_)); }
+  // Once the slot is cached: the key its id names, when the tag matches.
+  void prefetch_key(std::uint64_t h, const Word* keys) const {
+    const Word slot = table_[h & mask_];
+    if (slot != kEmpty && (slot >> 32) == (h >> 32))
+      __builtin_prefetch(keys + (slot & 0xffffffffu) * words_);
+  }
   // Requires room (reserve) for one more key.
-  std::pair<std::uint32_t, bool> find_or_add_hashed(const Word* key, std::uint64_t h, std::vector<Word>& keys) {
+  template <class Keys>
+  std::pair<std::uint32_t, bool> find_or_add_hashed(const Word* key, std::uint64_t h, Keys& keys) {
     const Word tag = (h >> 32) << 32;
-    const std::size_t m = capacity_ - 1;
-    for (std::size_t i = h & m;; i = (i + 1) & m) {
-      Word* slot = table_ + i * stride_;
-      if (slot[0] == kEmpty) {
+    for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
+      const Word slot = table_[i];
+      if (slot == kEmpty) {
         const auto fresh = static_cast<std::uint32_t>(count_++);
-        slot[0] = tag | fresh;
-        std::copy(key, key + words_, slot + 1);
+        table_[i] = tag | fresh;
         keys.insert(keys.end(), key, key + words_);
         return {fresh, true};
       }
-      if ((slot[0] & ~Word{0xffffffff}) != tag) continue;
+      if ((slot & ~Word{0xffffffff}) != tag) continue;
+      const auto id = static_cast<std::uint32_t>(slot);
+      const Word* k = keys.data() + std::size_t(id) * words_;
       std::size_t w = 0;
-      while (w < words_ && slot[1 + w] == key[w]) ++w;
-      if (w == words_) return {static_cast<std::uint32_t>(slot[0]), false};
+      while (w < words_ && k[w] == key[w]) ++w;
+      if (w == words_) return {id, false};
     }
   }
-  std::size_t bytes() const { return capacity_ * stride_ * sizeof(Word); }
+  std::size_t bytes() const { return table_.capacity() * sizeof(Word); }
   void clear() {
     if (count_ == 0) return;
-    if (capacity_ > 4096) allocate(1024);
-    else std::fill(table_, table_ + capacity_ * stride_, kEmpty);
+    if (table_.size() > 4096) allocate(1024);
+    else std::fill(table_.begin(), table_.end(), kEmpty);
     count_ = 0;
   }
 
@@ -111,44 +120,26 @@ class KeyIndex {
   // An id is < 2^32 - 1, so an all-ones word never is a used slot.
   static constexpr Word kEmpty = ~Word{0};
   void allocate(std::size_t capacity) {
-    std::free(table_);
-    capacity_ = capacity;
-    const std::size_t bytes_needed = capacity_ * stride_ * sizeof(Word);
-    constexpr std::size_t kHuge = std::size_t{2} << 20;
-    if (bytes_needed >= kHuge) {
-      table_ = static_cast<Word*>(std::aligned_alloc(kHuge, (bytes_needed + kHuge - 1) / kHuge * kHuge));
-      if (table_) madvise(table_, bytes_needed, MADV_HUGEPAGE);
-    } else {
-      table_ = static_cast<Word*>(std::malloc(bytes_needed));
-    }
-    if (!table_) throw std::bad_alloc();
-    std::fill(table_, table_ + capacity_ * stride_, kEmpty);
+    table_ = LargeArray<Word>();  // free the old table before taking the new one
+    table_.assign(capacity, kEmpty);
+    mask_ = capacity - 1;
   }
-  void grow() {
-    Word* old = table_;
-    const std::size_t old_capacity = capacity_;
-    table_ = nullptr;
-    capacity_ = 0;
-    try {
-      allocate(old_capacity * 2);
-    } catch (...) {
-      table_ = old;
-      capacity_ = old_capacity;
-      throw;
+  // Rehashes from the keys, in id order: a sequential read.
+  void grow(const Word* keys) {
+    LargeArray<Word> bigger(table_.size() * 2, kEmpty);
+    const std::size_t m = bigger.size() - 1;
+    for (std::size_t id = 0; id < count_; ++id) {
+      const std::uint64_t h = hash(keys + id * words_);
+      std::size_t i = h & m;
+      while (bigger[i] != kEmpty) i = (i + 1) & m;
+      bigger[i] = ((h >> 32) << 32) | id;
     }
-    const std::size_t m = capacity_ - 1;
-    for (std::size_t j = 0; j < old_capacity; ++j) {
-      const Word* from = old + j * stride_;
-      if (from[0] == kEmpty) continue;
-      std::size_t i = hash(from + 1) & m;
-      while (table_[i * stride_] != kEmpty) i = (i + 1) & m;
-      std::copy(from, from + stride_, table_ + i * stride_);
-    }
-    std::free(old);
+    table_ = std::move(bigger);
+    mask_ = m;
   }
-  std::size_t words_, stride_;
-  std::size_t count_ = 0, capacity_ = 0;
-  Word* table_ = nullptr;
+  std::size_t words_;
+  std::size_t count_ = 0, mask_ = 0;
+  LargeArray<Word> table_;
 };
 
 // One conjunct of ρe or ρs, with what is needed to skip or reuse its residual.
@@ -160,6 +151,11 @@ struct Conjunct {
   bool has_trigger = false;
   VarId trigger_var = 0;
   bool trigger_value = false;  // the value of trigger_var that activates the conjunct
+  // Whether the conjunct mentions some x' at all. For ρs this, not whether a
+  // bundle's residual still does, decides the phase (see make_bundle): then
+  // the phase-1 pieces, and the memos keyed by them, do not vary with the
+  // current values the x'-reading conjuncts read (the grid's pending bits).
+  bool reads_next_input = false;
 };
 
 std::string format_bytes(std::size_t bytes) {
@@ -174,6 +170,12 @@ std::string format_bytes(std::size_t bytes) {
 
 // Conjuncts reading at most this many current variables have their residuals memoised.
 constexpr std::size_t kMemoSupport = 12;
+
+struct SolutionMemo {
+  std::unordered_map<FormulaId, std::uint32_t> index;  // conjunction of the dynamic residuals → values
+  std::vector<std::vector<Word>> values;               // its solutions, W words each
+  std::size_t bytes = 0;
+};
 
 class Enumerator {
  public:
@@ -190,7 +192,10 @@ class Enumerator {
         sys_dep_(compiler_, V_),
         states_(W_),
         bundles_(W_),
-        dep_memo_(W_) {
+        contexts_index_(W_ + 1),
+        dep_memo_(W_ + 1) {
+    dep_key_.assign(W_ + 1, 0);
+    context_key_.assign(W_ + 1, 0);
     memo_stamp_.assign(store_.size(), 0);
     memo_value_.assign(store_.size(), 0);
     input_mask_.assign(W_, 0);
@@ -217,6 +222,7 @@ class Enumerator {
     if (stats) {
       stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       stats->search_nodes = env_moves_.search_nodes() + sys_core_.search_nodes() + sys_dep_.search_nodes();
+      if (std::getenv("GR1X_DEBUG_NODES")) std::fprintf(stderr, "env %zu core %zu dep %zu ctx %zu depmemo %zu envsets %zu coresets %zu\n", (size_t)env_moves_.search_nodes(), (size_t)sys_core_.search_nodes(), (size_t)sys_dep_.search_nodes(), contexts_.size(), dep_ranges_.size(), env_memo_.values.size(), core_memo_.values.size());
       std::size_t k = 0;
       for (Word w : key_mask_) k += static_cast<std::size_t>(std::popcount(w));
       stats->bundle_support = k;
@@ -325,7 +331,9 @@ class Enumerator {
       }
       Conjunct c;
       c.formula = f;
-      c.current = support(store_, f).current;
+      const Support sup = support(store_, f);
+      c.current = sup.current;
+      c.reads_next_input = std::any_of(sup.next.begin(), sup.next.end(), [&](VarId v) { return spec_.is_input(v); });
       if (store_.node(f).op == Op::Or) {
         for (FormulaId k : store_.children(f)) {
           const auto& kn = store_.node(k);
@@ -448,98 +456,208 @@ class Enumerator {
     return reads_input_[r] == 1;
   }
 
-  // Adds the bundle's residuals of `list` to `moves`, or for the system's
-  // conjuncts to sys_core_ / sys_dep_ by whether they read x'.
-  void add_dynamic_conjuncts(MoveSearch* moves, const std::vector<Conjunct>& list, const Word* key) {
-    if (moves) moves->reset_dynamic();
-    else { sys_core_.reset_dynamic(); sys_dep_.reset_dynamic(); }
-    const auto& dynamic = &list == &env_conjuncts_ ? env_dynamic_ : sys_dynamic_;
-    for (std::size_t i : dynamic) {
+  // The bundle's residuals of the dynamic conjuncts of `list`: for ρe all
+  // into env_list_, for ρs into core_list_ or dep_list_ by whether they read x'.
+  void collect_residuals(const std::vector<Conjunct>& list, const Word* key) {
+    const bool env = &list == &env_conjuncts_;
+    for (std::size_t i : env ? env_dynamic_ : sys_dynamic_) {
       const Conjunct& c = list[i];
       if (c.has_trigger && (((key[c.trigger_var / 64] >> (c.trigger_var % 64)) & 1u) != c.trigger_value))
         continue;
-      const FormulaId r = conjunct_residual(i + (&list == &sys_conjuncts_ ? env_conjuncts_.size() : 0), c, key);
+      const FormulaId r = conjunct_residual(i + (env ? 0 : env_conjuncts_.size()), c, key);
       if (r == FormulaStore::kTrue) continue;
-      MoveSearch& target = moves ? *moves : (reads_input(r) ? sys_dep_ : sys_core_);
-      target.add_dynamic(compiler_.pieces(r));
+      (env ? env_list_ : c.reads_next_input ? dep_list_ : core_list_).push_back(r);
+    }
+  }
+
+  // Loads the search `moves` with the dynamic pieces of `list` unless it
+  // holds them already (`loaded` is the conjunction it holds).
+  void load(MoveSearch& moves, FormulaId& loaded, FormulaId id, const std::vector<FormulaId>& list) {
+    if (loaded == id) return;
+    moves.reset_dynamic();
+    for (FormulaId r : list) moves.add_dynamic(compiler_.pieces(r));
+    loaded = id;
+  }
+
+  // The solutions of a search whose dynamic pieces are the conjunction `id`
+  // of `list`, memoised by id: bundles whose residuals agree (the grid's
+  // regions with the same pending letters) share one search.
+  const std::vector<Word>& solutions(MoveSearch& moves, FormulaId& loaded, FormulaId id,
+                                     const std::vector<FormulaId>& list, SolutionMemo& memo) {
+    auto [it, fresh] = memo.index.try_emplace(id, static_cast<std::uint32_t>(memo.values.size()));
+    if (!fresh) return memo.values[it->second];
+    load(moves, loaded, id, list);
+    std::vector<Word> out;
+    moves.enumerate(nullptr, nullptr, [&](const Word* v) {
+      out.insert(out.end(), v, v + W_);
+      if ((out.size() & 0xFFFF) == 0 && out.size() * sizeof(Word) > budget_ / 4)
+        throw_resource_error("one state has more than " + std::to_string(out.size() / W_) +
+                             " moves, past the memory budget (--max-memory): " + counts());
+      return true;
+    });
+    memo.bytes += out.size() * sizeof(Word);
+    memo.values.push_back(std::move(out));
+    return memo.values.back();
+  }
+
+  // What the system's two phases need for a pair (core pieces, x'-reading pieces).
+  struct DepContext {
+    std::vector<Word> core_mask;  // output slots the core decides
+    std::vector<Word> dep_mask;   // output slots phase 2 decides
+    std::vector<Word> fixed;      // inputs and core slots: fixed in phase 2
+    std::vector<Word> reads;      // fixed slots the x'-reading pieces mention
+  };
+
+  // The output slots the core decides: those its pieces mention.
+  const Word* core_mask(FormulaId core_id) {
+    auto [it, fresh] = core_masks_index_.try_emplace(core_id, core_masks_.size());
+    if (fresh) {
+      core_masks_.resize(core_masks_.size() + W_);
+      Word* m = core_masks_.data() + it->second;
+      sys_core_.static_slots(m);
+      for (FormulaId r : core_list_) compiler_.mention(compiler_.pieces(r), m);
+      for (std::size_t w = 0; w < W_; ++w) m[w] &= ~input_mask_[w];
+    }
+    return core_masks_.data() + it->second;
+  }
+
+  // Contexts are keyed by the x'-reading pieces and the core's slots, not by
+  // the core's pieces: regions with different adjacency share them.
+  std::uint32_t dep_context(FormulaId core_id, FormulaId dep_id) {
+    const Word* mask = core_mask(core_id);
+    context_key_[0] = dep_id;
+    std::copy(mask, mask + W_, context_key_.begin() + 1);
+    const auto [id, fresh] = contexts_index_.find_or_add(context_key_.data(), context_keys_);
+    if (!fresh) return id;
+    load(sys_dep_, loaded_dep_, dep_id, dep_list_);
+    DepContext c;
+    c.core_mask.assign(mask, mask + W_);
+    c.dep_mask.assign(W_, 0);
+    c.fixed.assign(W_, 0);
+    c.reads.assign(W_, 0);
+    sys_dep_.constrained_slots(c.reads.data());
+    for (std::size_t w = 0; w < W_; ++w) {
+      c.dep_mask[w] = ~input_mask_[w] & ~c.core_mask[w];
+      c.fixed[w] = input_mask_[w] | c.core_mask[w];
+      c.reads[w] &= c.fixed[w];
+    }
+    if (V_ % 64) c.dep_mask[W_ - 1] &= (Word{1} << (V_ % 64)) - 1;
+    contexts_.push_back(std::move(c));
+    return id;
+  }
+
+  // Phase 2 of the system's search: the x'-reading pieces' completions
+  // (restricted to dep_mask) of `start` (x' and a core solution), memoised on
+  // (context, the fixed slots those pieces read). Returns a range in dep_ext_.
+  std::pair<std::size_t, std::size_t> completions(std::uint32_t ctx, FormulaId dep_id, const Word* start) {
+    const DepContext& c = contexts_[ctx];
+    dep_key_[0] = ctx;
+    for (std::size_t w = 0; w < W_; ++w) dep_key_[1 + w] = start[w] & c.reads[w];
+    auto [entry, fresh] = dep_memo_.find_or_add(dep_key_.data(), dep_memo_keys_);
+    if (!fresh) return dep_ranges_[entry];
+    load(sys_dep_, loaded_dep_, dep_id, dep_list_);
+    sys_dep_.set_decision_mask(c.dep_mask.data());
+    const std::size_t begin = dep_ext_.size();
+    sys_dep_.enumerate(c.fixed.data(), start, [&](const Word* xy) {
+      for (std::size_t w = 0; w < W_; ++w) dep_ext_.push_back(xy[w] & c.dep_mask[w]);
+      return true;
+    });
+    dep_ranges_.push_back({begin, dep_ext_.size()});
+    return dep_ranges_.back();
+  }
+
+  // The memos are caches: past this many bytes they are dropped and refilled.
+  static constexpr std::size_t kMemoBytes = std::size_t{64} << 20;
+  void trim_memos() {
+    if (env_memo_.bytes + core_memo_.bytes > kMemoBytes) {
+      env_memo_ = {};
+      core_memo_ = {};
+    }
+    if ((dep_ext_.size() + dep_memo_keys_.size()) * sizeof(Word) > kMemoBytes) {
+      dep_memo_.clear();
+      dep_memo_keys_.clear();
+      dep_ext_.clear();
+      dep_ranges_.clear();
     }
   }
 
   BundleId make_bundle(const Word* key) {
     const auto b = static_cast<BundleId>(g_.bundle_choices.size() - 1);
-    add_dynamic_conjuncts(&env_moves_, env_conjuncts_, key);
-    add_dynamic_conjuncts(nullptr, sys_conjuncts_, key);
+    trim_memos();
+    env_list_.clear();
+    core_list_.clear();
+    dep_list_.clear();
+    collect_residuals(env_conjuncts_, key);
+    collect_residuals(sys_conjuncts_, key);
+    const FormulaId env_id = residuals_.conj(env_list_);
+    const FormulaId core_id = residuals_.conj(core_list_);
+    const FormulaId dep_id = residuals_.conj(dep_list_);
     // Edge goals read the bundle's current values: compile their residuals once per bundle.
     std::vector<const detail::Program*> edge_programs;
     for (const EdgeGoal& eg : edge_goals_) edge_programs.push_back(&edge_program(residual(eg.formula, key)));
 
-    moves_.clear();
-    env_moves_.enumerate(nullptr, nullptr, [&](const Word* xv) {
-      moves_.insert(moves_.end(), xv, xv + W_);
-      return true;
-    });
-    // Phase 1: the core, over the output slots the x'-free pieces mention.
-    std::vector<Word> core_mask(W_), dep_mask(W_), fixed(W_), start(W_);
-    sys_core_.constrained_slots(core_mask.data());
-    for (std::size_t w = 0; w < W_; ++w) {
-      core_mask[w] &= ~input_mask_[w];
-      dep_mask[w] = ~input_mask_[w] & ~core_mask[w];
-      fixed[w] = input_mask_[w] | core_mask[w];
-    }
-    if (V_ % 64) dep_mask[W_ - 1] &= (Word{1} << (V_ % 64)) - 1;
-    sys_core_.set_decision_mask(core_mask.data());
-    sys_dep_.set_decision_mask(dep_mask.data());
+    // Copies: the memos may be dropped by a later bundle, and `solutions`
+    // may reallocate memo.values.
+    moves_ = solutions(env_moves_, loaded_env_, env_id, env_list_, env_memo_);
     core_.clear();
-    if (!moves_.empty())
-      sys_core_.enumerate(nullptr, nullptr, [&](const Word* y) {
-        core_.insert(core_.end(), y, y + W_);
-        return true;
-      });
-    // Phase-2 results depend only on the fixed slots the x'-reading pieces
-    // mention: memoise them per bundle (in the grid family most neighbouring
-    // regions read alike).
-    std::vector<Word> dep_reads(W_);
-    sys_dep_.constrained_slots(dep_reads.data());
-    for (std::size_t w = 0; w < W_; ++w) dep_reads[w] &= fixed[w];
-    dep_memo_.clear();
-    dep_memo_keys_.clear();
-    dep_memo_ext_.clear();
-    std::vector<Word> memo_key(W_);
+    if (!moves_.empty()) {
+      sys_core_.set_decision_mask(core_mask(core_id));
+      core_ = solutions(sys_core_, loaded_core_, core_id, core_list_, core_memo_);
+    }
+    const std::uint32_t ctx = dep_context(core_id, dep_id);
+    const DepContext& c = contexts_[ctx];
+    const std::size_t num_core = core_.size() / W_;
+    for (std::size_t k = 0; k < num_core; ++k)
+      for (std::size_t w = 0; w < W_; ++w) core_[k * W_ + w] &= c.core_mask[w];
+
+    // Core solutions that phase 2 cannot tell apart (they agree on the slots
+    // it reads) share their completions: look those up once per pattern.
+    pattern_of_.assign(num_core, 0);
+    patterns_.clear();
+    for (std::size_t k = 0; k < num_core; ++k) {
+      std::size_t p = 0;
+      for (; p < patterns_.size(); ++p) {
+        const Word* a = core_.data() + patterns_[p] * W_;
+        const Word* bk = core_.data() + k * W_;
+        std::size_t w = 0;
+        while (w < W_ && (a[w] & c.reads[w]) == (bk[w] & c.reads[w])) ++w;
+        if (w == W_) break;
+      }
+      if (p == patterns_.size()) patterns_.push_back(k);
+      pattern_of_[k] = static_cast<std::uint32_t>(p);
+    }
+
     // Successor valuations are collected for the whole bundle and looked up
     // in one batch (see KeyIndex::reserve).
     batch_.clear();
     batch_ends_.clear();
-    auto emit_edge = [&](const Word* xy) {
-      batch_.insert(batch_.end(), xy, xy + W_);
-      if ((batch_.size() & 0xFFFF) == 0 && batch_.size() * sizeof(Word) > budget_ / 4)
-        throw_resource_error("one bundle has more than " + std::to_string(batch_.size() / W_) +
-                             " successors, past the memory budget (--max-memory): " + counts());
-    };
-    std::vector<Word> full(W_);
-    for (std::size_t m = 0; m * W_ < moves_.size(); ++m) {
+    std::vector<Word> start(W_);
+    ranges_.resize(patterns_.size());
+    const std::size_t num_moves = moves_.size() / W_;
+    for (std::size_t m = 0; m < num_moves; ++m) {
       g_.choice_bundle.push_back(b);
       const Word* xv = moves_.data() + m * W_;
-      for (std::size_t k = 0; k * W_ < core_.size(); ++k) {
-        // Phase 2: x' and the core solution fixed, the x'-reading pieces decide the rest.
-        for (std::size_t w = 0; w < W_; ++w) {
-          start[w] = (xv[w] & input_mask_[w]) | (core_[k * W_ + w] & core_mask[w]);
-          memo_key[w] = start[w] & dep_reads[w];
-        }
-        auto [entry, fresh] = dep_memo_.find_or_add(memo_key.data(), dep_memo_keys_);
-        if (fresh) {
-          const std::size_t begin = dep_memo_ext_.size();
-          sys_dep_.enumerate(fixed.data(), start.data(), [&](const Word* xy) {
-            for (std::size_t w = 0; w < W_; ++w) dep_memo_ext_.push_back(xy[w] & dep_mask[w]);
-            return true;
-          });
-          dep_memo_range_.resize(entry + 1);
-          dep_memo_range_[entry] = {begin, dep_memo_ext_.size()};
-        }
-        const auto [begin, end] = dep_memo_range_[entry];
-        for (std::size_t at = begin; at < end; at += W_) {
-          for (std::size_t w = 0; w < W_; ++w) full[w] = start[w] | dep_memo_ext_[at + w];
-          emit_edge(full.data());
-        }
+      std::size_t count = 0;
+      for (std::size_t p = 0; p < patterns_.size(); ++p) {
+        const Word* core = core_.data() + patterns_[p] * W_;
+        for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & input_mask_[w]) | core[w];
+        ranges_[p] = completions(ctx, dep_id, start.data());
+      }
+      for (std::size_t k = 0; k < num_core; ++k) {
+        const auto [begin, end] = ranges_[pattern_of_[k]];
+        count += (end - begin) / W_;
+      }
+      std::size_t at = batch_.size();
+      if ((at + count * W_) * sizeof(Word) > budget_ / 4)
+        throw_resource_error("one state has more than " + std::to_string((at / W_) + count) +
+                             " successors, past the memory budget (--max-memory): " + counts());
+      batch_.resize(at + count * W_);
+      Word* out = batch_.data() + at;
+      for (std::size_t k = 0; k < num_core; ++k) {
+        const Word* core = core_.data() + k * W_;
+        const auto [begin, end] = ranges_[pattern_of_[k]];
+        for (std::size_t e = begin; e < end; e += W_, out += W_)
+          for (std::size_t w = 0; w < W_; ++w) out[w] = (xv[w] & input_mask_[w]) | core[w] | dep_ext_[e + w];
       }
       batch_ends_.push_back(batch_.size() / W_);
     }
@@ -553,13 +671,15 @@ class Enumerator {
     const std::size_t n = batch_.size() / W_;
     const std::size_t base = g_.successors.size();
     if (base + n >= UINT32_MAX) throw_resource_error("the game has more than 2^32 edges: " + counts());
-    states_.reserve(n);
+    states_.reserve(n, g_.valuations);
     hashes_.resize(n);
     for (std::size_t i = 0; i < n; ++i) hashes_[i] = states_.hash(batch_.data() + i * W_);
-    constexpr std::size_t kAhead = 8;
-    for (std::size_t i = 0; i < std::min(n, kAhead); ++i) states_.prefetch(hashes_[i]);
+    // Two stages ahead: the slot, then the key it names.
+    constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8;
+    for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes_[i]);
     for (std::size_t i = 0; i < n; ++i) {
-      if (i + kAhead < n) states_.prefetch(hashes_[i + kAhead]);
+      if (i + kSlotAhead < n) states_.prefetch_slot(hashes_[i + kSlotAhead]);
+      if (i + kKeyAhead < n) states_.prefetch_key(hashes_[i + kKeyAhead], g_.valuations.data());
       const Word* xy = batch_.data() + i * W_;
       auto [t, fresh] = states_.find_or_add_hashed(xy, hashes_[i], g_.valuations);
       if (fresh && t >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
@@ -723,9 +843,20 @@ class Enumerator {
   std::vector<Word> batch_;               // a bundle's successor valuations
   std::vector<std::size_t> batch_ends_;   // per choice: end of its successors in batch_ (in valuations)
   std::vector<std::uint64_t> hashes_;
+  // Memoised searches (see solutions(), dep_context(), completions()).
+  std::vector<FormulaId> env_list_, core_list_, dep_list_;
+  FormulaId loaded_env_ = FormulaId(-1), loaded_core_ = FormulaId(-1), loaded_dep_ = FormulaId(-1);
+  SolutionMemo env_memo_, core_memo_;
+  std::unordered_map<FormulaId, std::size_t> core_masks_index_;  // core conjunction → offset in core_masks_
+  std::vector<Word> core_masks_;
+  KeyIndex contexts_index_;  // [dep conjunction, core mask] → context
+  std::vector<Word> context_key_, context_keys_;
+  std::vector<DepContext> contexts_;
   KeyIndex dep_memo_;
-  std::vector<Word> dep_memo_keys_, dep_memo_ext_;
-  std::vector<std::pair<std::size_t, std::size_t>> dep_memo_range_;
+  std::vector<Word> dep_key_, dep_memo_keys_, dep_ext_;
+  std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_, ranges_;
+  std::vector<std::size_t> patterns_;       // per distinct pattern: a core solution that has it
+  std::vector<std::uint32_t> pattern_of_;   // core solution → its pattern
 };
 
 }  // namespace

@@ -336,6 +336,20 @@ void mark_slots(const Pieces& p, Word* out) {
 }
 }  // namespace
 
+void PieceCompiler::mention(const Pieces& p, Word* out) const {
+  mark_slots(p, out);
+  for (std::uint32_t g : p.generals)
+    for (const auto& in : generals_[g].code)
+      if (in.op == Op::Var) set_bit(out, in.arg);
+}
+
+void MoveSearch::static_slots(Word* out) const {
+  for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w];
+  for (std::uint32_t g : static_generals_)
+    for (const auto& in : compiler_.general(g).code)
+      if (in.op == Op::Var) set_bit(out, in.arg);
+}
+
 void MoveSearch::set_decision_mask(const Word* mask) { std::copy(mask, mask + words_, decision_.begin()); }
 
 void MoveSearch::constrained_slots(Word* out) const {

@@ -55,6 +55,8 @@ class PieceCompiler {
   PieceCompiler(FormulaStore& store, std::size_t num_slots);
   const Pieces& pieces(FormulaId residual);
   const Program& general(std::uint32_t i) const { return generals_[i]; }
+  // Sets in `out` the slots that `p` mentions.
+  void mention(const Pieces& p, Word* out) const;
   std::size_t words() const { return words_; }
 
  private:
@@ -84,6 +86,9 @@ class MoveSearch {
   void set_decision_mask(const Word* mask);
   // Slots that some static or dynamic piece mentions.
   void constrained_slots(Word* out) const;
+  // Slots that some static piece mentions: constrained_slots() after
+  // add_dynamic(p…) is this plus PieceCompiler::mention(p) for each p.
+  void static_slots(Word* out) const;
 
   // Enumerates every assignment of the decision slots that, together with the
   // fixed slot values (`fixed_mask` / `fixed_value`, e.g. x' for the system's

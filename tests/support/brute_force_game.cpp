@@ -188,7 +188,7 @@ GameGraph make_game(const std::vector<BundleId>& state_bundle,
   g.num_vars = 32;
   g.num_inputs = 0;
   g.words_per_state = 1;
-  g.state_bundle = state_bundle;
+  g.state_bundle.assign(state_bundle.begin(), state_bundle.end());
   for (StateId s = 0; s < state_bundle.size(); ++s) g.valuations.push_back(s);
   g.bundle_choices.push_back(0);
   g.choice_edges.push_back(0);

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "gr1x/large_array.hpp"
+
 namespace gr1x {
 
 class Bitset {
@@ -94,7 +96,7 @@ class Bitset {
     if (size_ % kBits && !words_.empty()) words_.back() &= (Word{1} << (size_ % kBits)) - 1;
   }
   std::size_t size_ = 0;
-  std::vector<Word> words_;
+  LargeArray<Word> words_;
 };
 
 }  // namespace gr1x

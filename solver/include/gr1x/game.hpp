@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "gr1x/bitset.hpp"
+#include "gr1x/large_array.hpp"
 #include "gr1x/spec.hpp"
 
 namespace gr1x {
@@ -50,24 +51,24 @@ struct GameGraph {
   std::size_t words_per_state = 1;  // valuation words per state
 
   // Level 0: states.
-  std::vector<std::uint64_t> valuations;  // num_states × words_per_state
-  std::vector<BundleId> state_bundle;     // num_states
+  LargeArray<std::uint64_t> valuations;  // num_states × words_per_state
+  LargeArray<BundleId> state_bundle;     // num_states
 
   // Level 1: bundle → its choices [bundle_choices[b], bundle_choices[b+1]).
   std::vector<ChoiceId> bundle_choices;   // num_bundles + 1
   // bundle → its states, CSR over bundle_state_ids.
   std::vector<std::uint32_t> bundle_states;  // num_bundles + 1
-  std::vector<StateId> bundle_state_ids;     // num_states
+  LargeArray<StateId> bundle_state_ids;     // num_states
 
   // Level 2: choice → successors [choice_edges[c], choice_edges[c+1]) in
   // `successors`; choice_bundle[c] is its bundle.
-  std::vector<EdgeId> choice_edges;       // num_choices + 1
-  std::vector<StateId> successors;        // num_edges
-  std::vector<BundleId> choice_bundle;    // num_choices
+  LargeArray<EdgeId> choice_edges;       // num_choices + 1
+  LargeArray<StateId> successors;        // num_edges
+  LargeArray<BundleId> choice_bundle;    // num_choices
 
   // Predecessor index: state → the choices with an edge into it.
-  std::vector<std::uint32_t> pred_begin;  // num_states + 1
-  std::vector<ChoiceId> pred_choices;     // num_edges
+  LargeArray<std::uint32_t> pred_begin;  // num_states + 1
+  LargeArray<ChoiceId> pred_choices;     // num_edges
 
   // Initial states, grouped by the environment's initial input x (θe): group g
   // lists the states (x, y) with θe(x) ∧ θs(x, y). A group may be empty (no y
