@@ -74,7 +74,7 @@ class KeyIndex {
   // the misses overlap.
   template <class Keys>
   void reserve(std::size_t extra, const Keys& keys) {
-    while ((count_ + extra) * 2 > table_.size()) grow(keys.data());
+    while ((count_ + extra) * 4 > table_.size() * 3) grow(keys.data());
   }
   std::uint64_t hash(const Word* key) const {
     std::uint64_t h = 0x9e3779b97f4a7c15ull;
@@ -746,8 +746,20 @@ class Enumerator {
           // current, primed ones as next; both are just the state's valuation.
           goal.states = Bitset(n);
           const detail::Program prog = detail::compile_program(residuals_, residual(f, nullptr));
-          for (StateId t = 0; t < n; ++t)
-            if (prog.evaluate(g_.valuations.data() + std::size_t(t) * W_)) goal.states.set(t);
+          // A goal over bundle-key variables only (the grid's pending bits and
+          // region) is one evaluation per bundle.
+          bool on_key = true;
+          for (const auto* vars : {&s.current, &s.next})
+            for (VarId v : *vars) on_key = on_key && ((key_mask_[v / 64] >> (v % 64)) & 1u);
+          if (on_key) {
+            std::vector<char> holds(g_.num_bundles());
+            for (std::size_t b = 0; b < holds.size(); ++b) holds[b] = prog.evaluate(bundle_keys_.data() + b * W_);
+            for (StateId t = 0; t < n; ++t)
+              if (holds[g_.state_bundle[t]]) goal.states.set(t);
+          } else {
+            for (StateId t = 0; t < n; ++t)
+              if (prog.evaluate(g_.valuations.data() + std::size_t(t) * W_)) goal.states.set(t);
+          }
         }
         goals.push_back(std::move(goal));
       }

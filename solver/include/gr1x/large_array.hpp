@@ -1,54 +1,161 @@
-// Storage for the graph's big arrays (and the engines' bit sets).
+// Storage for the graph's big arrays and the engines' bit sets.
 //
-// On these machines a page fault is expensive (a virtual machine: each 4 KiB
-// fault costs microseconds) and random access over hundreds of megabytes
-// misses the TLB: engine-design.md §4 measures 1.7–2.4× from huge pages on
-// random access, and enumeration spent a quarter of its time in page faults
-// of its growing arrays. So allocations of at least 2 MiB are aligned to
-// 2 MiB and advised as huge pages (transparent huge pages in `madvise` mode,
-// Debian's default); smaller ones come from malloc as usual.
+// Measured here (a virtual machine): memory a process touches for the first
+// time costs about 1.5 ms per MiB (the host backs it lazily, and the guest
+// zeroes it), several times the cost of writing it. Growing a std::vector by
+// doubling touches the old buffers and the new ones: about twice the final
+// size. So a LargeArray
+//   * grows big buffers with mremap, which moves the pages already written
+//     instead of copying them into fresh memory: the memory touched is the
+//     final size;
+//   * keeps big buffers 2 MiB-aligned and advised as huge pages (transparent
+//     huge pages in `madvise` mode, Debian's default): 512× fewer faults, and
+//     engine-design.md §4 measures 1.7–2.4× on random access from the TLB;
+//   * keeps small ones in malloc.
+// The interface is the subset of std::vector that the graph needs, for
+// trivially copyable element types.
 #pragma once
-
-#include <cstddef>
-#include <cstdlib>
-#include <new>
-#include <vector>
 
 #include <sys/mman.h>
 
+#include <algorithm>
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
+#include <initializer_list>
+#include <iterator>
+#include <new>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
 namespace gr1x {
 
-template <class T>
-struct HugePageAllocator {
-  using value_type = T;
+namespace detail {
+// Byte buffers: malloc below kHugePage, page-aligned huge-page mappings above.
+struct LargeBuffer {
   static constexpr std::size_t kHugePage = std::size_t{2} << 20;
-
-  HugePageAllocator() noexcept = default;
-  template <class U>
-  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
-
-  T* allocate(std::size_t n) {
-    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
-    const std::size_t bytes = n * sizeof(T);
-    void* p = nullptr;
-    if (bytes >= kHugePage) {
-      const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-      p = std::aligned_alloc(kHugePage, rounded);
-      if (p) madvise(p, rounded, MADV_HUGEPAGE);
-    } else {
-      p = std::malloc(bytes ? bytes : 1);
-    }
-    if (!p) throw std::bad_alloc();
-    return static_cast<T*>(p);
-  }
-  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
-
-  template <class U>
-  bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+  static void* allocate(std::size_t bytes, std::size_t& capacity_bytes);
+  // Grows (or shrinks) p from `used` valid bytes to room for `bytes`;
+  // the first `used` bytes are kept.
+  static void* reallocate(void* p, std::size_t capacity_bytes, std::size_t used, std::size_t bytes,
+                          std::size_t& new_capacity_bytes);
+  static void release(void* p, std::size_t capacity_bytes) noexcept;
 };
+}  // namespace detail
 
-// A std::vector whose big buffers sit on huge pages.
 template <class T>
-using LargeArray = std::vector<T, HugePageAllocator<T>>;
+class LargeArray {
+  static_assert(std::is_trivially_copyable_v<T>, "LargeArray holds trivially copyable values");
+
+ public:
+  using value_type = T;
+  using size_type = std::size_t;
+  using iterator = T*;
+  using const_iterator = const T*;
+  using reference = T&;
+  using const_reference = const T&;
+
+  LargeArray() noexcept = default;
+  explicit LargeArray(std::size_t n) { assign(n, T{}); }
+  LargeArray(std::size_t n, const T& value) { assign(n, value); }
+  LargeArray(std::initializer_list<T> values) { insert(end(), values.begin(), values.end()); }
+  template <class It, class = typename std::iterator_traits<It>::iterator_category>
+  LargeArray(It first, It last) { insert(end(), first, last); }
+  LargeArray(const LargeArray& o) { insert(end(), o.begin(), o.end()); }
+  LargeArray(LargeArray&& o) noexcept
+      : data_(std::exchange(o.data_, nullptr)), size_(std::exchange(o.size_, 0)), cap_(std::exchange(o.cap_, 0)) {}
+  LargeArray& operator=(const LargeArray& o) {
+    if (this != &o) {
+      clear();
+      insert(end(), o.begin(), o.end());
+    }
+    return *this;
+  }
+  LargeArray& operator=(LargeArray&& o) noexcept {
+    if (this != &o) {
+      detail::LargeBuffer::release(data_, cap_ * sizeof(T));
+      data_ = std::exchange(o.data_, nullptr);
+      size_ = std::exchange(o.size_, 0);
+      cap_ = std::exchange(o.cap_, 0);
+    }
+    return *this;
+  }
+  ~LargeArray() { detail::LargeBuffer::release(data_, cap_ * sizeof(T)); }
+
+  T* data() noexcept { return data_; }
+  const T* data() const noexcept { return data_; }
+  std::size_t size() const noexcept { return size_; }
+  std::size_t capacity() const noexcept { return cap_; }
+  bool empty() const noexcept { return size_ == 0; }
+  T& operator[](std::size_t i) noexcept { return data_[i]; }
+  const T& operator[](std::size_t i) const noexcept { return data_[i]; }
+  T& front() noexcept { return data_[0]; }
+  const T& front() const noexcept { return data_[0]; }
+  T& back() noexcept { return data_[size_ - 1]; }
+  const T& back() const noexcept { return data_[size_ - 1]; }
+  T* begin() noexcept { return data_; }
+  T* end() noexcept { return data_ + size_; }
+  const T* begin() const noexcept { return data_; }
+  const T* end() const noexcept { return data_ + size_; }
+
+  void reserve(std::size_t n) {
+    if (n > cap_) reallocate(n);
+  }
+  void clear() noexcept { size_ = 0; }
+  void push_back(const T& v) {
+    if (size_ == cap_) grow_for(size_ + 1);
+    data_[size_++] = v;
+  }
+  void pop_back() noexcept { --size_; }
+  void resize(std::size_t n) { resize(n, T{}); }
+  void resize(std::size_t n, const T& value) {
+    if (n > cap_) grow_for(n);
+    if (n > size_) std::fill(data_ + size_, data_ + n, value);
+    size_ = n;
+  }
+  void assign(std::size_t n, const T& value) {
+    clear();
+    resize(n, value);
+  }
+  template <class It>
+  void assign(It first, It last) {
+    clear();
+    insert(end(), first, last);
+  }
+  // Appends [first, last); only at the end.
+  template <class It>
+  T* insert(const T* at, It first, It last) {
+    const std::size_t offset = static_cast<std::size_t>(at - data_);
+    const auto n = static_cast<std::size_t>(std::distance(first, last));
+    if (offset != size_) throw std::logic_error("LargeArray::insert: only at the end");
+    if (size_ + n > cap_) grow_for(size_ + n);
+    std::copy(first, last, data_ + size_);
+    size_ += n;
+    return data_ + offset;
+  }
+  void swap(LargeArray& o) noexcept {
+    std::swap(data_, o.data_);
+    std::swap(size_, o.size_);
+    std::swap(cap_, o.cap_);
+  }
+
+  friend bool operator==(const LargeArray& a, const LargeArray& b) {
+    return a.size_ == b.size_ && std::equal(a.begin(), a.end(), b.begin());
+  }
+
+ private:
+  void grow_for(std::size_t n) { reallocate(std::max({n, cap_ * 2, std::size_t{16}})); }
+  void reallocate(std::size_t n) {
+    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+    std::size_t bytes = 0;
+    data_ = static_cast<T*>(detail::LargeBuffer::reallocate(data_, cap_ * sizeof(T), size_ * sizeof(T),
+                                                            n * sizeof(T), bytes));
+    cap_ = bytes / sizeof(T);
+  }
+
+  T* data_ = nullptr;
+  std::size_t size_ = 0, cap_ = 0;
+};
 
 }  // namespace gr1x
