@@ -22,6 +22,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+static const bool kTrace = std::getenv("GR1X_TRACE") != nullptr;
 
 #include "engines.hpp"
 #include "fixpoint.hpp"
@@ -40,13 +43,14 @@ constexpr std::size_t kSerialStack = 256;
 // Pull when frontier entries × this > unsettled edges. A push entry is a
 // random access plus an atomic; a pulled edge is a streamed read that often
 // stops early, so pushes cost several pulled edges each.
-constexpr std::uint64_t kPullFactor = 6;
+static const std::uint64_t kPullFactor = std::getenv("GR1X_PF") ? std::strtoull(std::getenv("GR1X_PF"), nullptr, 10) : 6;
 // The second phase sweeps all state words when the states it moves are more
 // than 1/kSweepStates of all states.
 constexpr std::uint64_t kSweepStates = 16;
 // Grain sizes in bitset words (64 choices or bundles each) and in states.
 constexpr std::size_t kWordGrain = 64;
 constexpr std::size_t kStateGrain = 1024;
+constexpr std::size_t kBundleWordGrain = 8;
 
 template <class Counter>
 class DirectionOptimizingKernel {
@@ -58,22 +62,36 @@ class DirectionOptimizingKernel {
 
   void attractor_start(const SysTarget& target) {
     const GameGraph& g = ws_.game;
+    if (kTrace) std::fprintf(stderr, "attractor_start edges so far %llu\n", (unsigned long long)edges_.load());
+    target_ = &target;
+    exact_ = false;
     ws_.reached.fill(false);
+    ws_.choice_good.fill(false);
     ws_.unsettled_edges = g.num_edges();
-    sweep_words(ws_.choice_good.num_words(),
-                [&](std::size_t w, Visits& v, auto&) { seed_choice_word(ws_, target, w, v); });
-    tbb::parallel_for(tbb::blocked_range<BundleId>(0, static_cast<BundleId>(g.num_bundles()), kWordGrain * 64),
+    // Every choice is pending; a bundle without choices is good at once.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kWordGrain),
                       [&](const auto& r) {
                         auto& found = collected_.local();
-                        for (BundleId b = r.begin(); b != r.end(); ++b)
-                          if (init_pending(ws_, b)) found.push_back(b);
+                        for (std::size_t w = r.begin(); w != r.end(); ++w) {
+                          Bitset::Word open = 0;
+                          for_each_bit(valid_bits(g.num_bundles(), w), w, [&](std::size_t b, Bitset::Word bit) {
+                            const std::size_t n = g.bundle_choices[b + 1] - g.bundle_choices[b];
+                            ws_.bundle_pending[b] = static_cast<Counter>(n);
+                            if (n) open |= bit;
+                            else found.push_back(static_cast<BundleId>(b));
+                          });
+                          ws_.bundle_open.word(w) = open;
+                        }
                       });
     frontier_.clear();
     expand_collected(enter_);
-    close_attractor();
+    frontier_.clear();  // bundle sweeps need no frontier
+    if (tbb::this_task_arena::max_concurrency() > 1) bundle_sweeps<Atomic>();
+    else bundle_sweeps<Serial>();
   }
 
   void attractor_extend(std::span<const StateId> added) {
+    if (!exact_) materialize();
     frontier_.clear();
     for (StateId s : added)
       if (Serial::claim(ws_.reached, s)) frontier_.push_back(s);
@@ -81,6 +99,7 @@ class DirectionOptimizingKernel {
   }
 
   void nu_x(const Goal& env_goal, const Bitset& candidates, std::vector<StateId>& added) {
+    if (!exact_) materialize();
     begin_nu_x(ws_, candidates);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_out.num_words(), kWordGrain),
                       [&](const auto& r) {
@@ -103,6 +122,44 @@ class DirectionOptimizingKernel {
   }
 
  private:
+  // Bundle sweeps (fixpoint.hpp) until Y is closed, or until they make too
+  // little progress per sweep: then pushes and pulls take over.
+  template <class Sync>
+  void bundle_sweeps() {
+    const Hits<Sync> hit(ws_.reached, *target_);
+    for (bool reverse = false;; reverse = !reverse) {
+      std::atomic<std::uint64_t> stuck{0}, entered{0}, edges{0};
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kBundleWordGrain),
+                        [&](const auto& r) {
+                          Visits v;
+                          if (reverse)
+                            for (std::size_t w = r.end(); w-- > r.begin();) bundle_pull_word<Sync>(ws_, w, true, hit, v);
+                          else
+                            for (std::size_t w = r.begin(); w != r.end(); ++w) bundle_pull_word<Sync>(ws_, w, false, hit, v);
+                          account(v);
+                          stuck.fetch_add(v.stuck, std::memory_order_relaxed);
+                          entered.fetch_add(v.entered, std::memory_order_relaxed);
+                          edges.fetch_add(v.edges, std::memory_order_relaxed);
+                        });
+      if (kTrace) std::fprintf(stderr, "bundle sweep %s edges=%llu stuck=%llu entered=%llu unsettled=%llu\n", reverse ? "rev" : "fwd", (unsigned long long)edges.load(), (unsigned long long)stuck.load(), (unsigned long long)entered.load(), (unsigned long long)ws_.unsettled_edges);
+      if (entered.load() == 0 || stuck.load() == 0) return;  // closed
+    }
+  }
+
+  // Marks every good choice that the bundle sweeps left unmarked (one pull
+  // over them, against the target and Y), then closes Y by levels: after
+  // this, choice_good is exact, as pushes and νX need.
+  void materialize() {
+    const Hits<Serial> hit(ws_.reached, *target_);  // Y is not written during the pull
+    sweep_words(ws_.choice_good.num_words(), [&](std::size_t w, Visits& v, auto& ready) {
+      attractor_pull_word<Atomic>(ws_, w, v, [&](BundleId b) { ready.push_back(b); }, hit);
+    });
+    frontier_.clear();
+    expand_collected(enter_);
+    close_attractor();
+    exact_ = true;
+  }
+
   void close_attractor() {
     run_levels(
         [&](Visits& v) { attractor_worklist(ws_, frontier_, v, kSerialStack); },
@@ -128,7 +185,10 @@ class DirectionOptimizingKernel {
         account(v);
         continue;
       }
-      if (entries * kPullFactor > ws_.unsettled_edges) {
+      const std::uint64_t before = edges_.load();
+      const bool pull = entries * kPullFactor > ws_.unsettled_edges;
+      if (kTrace) std::fprintf(stderr, "level %s frontier=%zu entries=%llu unsettled=%llu", pull ? "PULL" : "push", frontier_.size(), (unsigned long long)entries, (unsigned long long)ws_.unsettled_edges);
+      if (pull) {
         sweep_words(ws_.choice_good.num_words(), pull_word);
       } else {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frontier_.size(), kStateGrain), [&](const auto& r) {
@@ -138,6 +198,7 @@ class DirectionOptimizingKernel {
           account(v);
         });
       }
+      if (kTrace) std::fprintf(stderr, " visited=%llu\n", (unsigned long long)(edges_.load() - before));
       frontier_.clear();
       expand_collected(expand);
     }
@@ -212,6 +273,8 @@ class DirectionOptimizingKernel {
     void operator()(Sync, BundleId b, std::vector<StateId>& out) const { drop_bundle<Sync>(*ws, b, out); }
     void sweep(std::size_t w, std::vector<StateId>& out) const { drop_out_word(*ws, w, out); }
   };
+  const SysTarget* target_ = nullptr;  // of the current attractor (the driver keeps it alive)
+  bool exact_ = true;                   // choice_good holds every good choice
   const Enter enter_{&ws_};
   const Drop drop_{&ws_};
   std::atomic<std::uint64_t> edges_{0};

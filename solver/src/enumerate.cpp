@@ -14,8 +14,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <new>
+#include <thread>
 #include <unordered_map>
+
+#include <tbb/concurrent_queue.h>
+#include <tbb/info.h>
 
 #include "gr1x/game.hpp"
 #include "move_search.hpp"
@@ -52,6 +57,12 @@ inline std::uint64_t mix(std::uint64_t x) {
   return x;
 }
 
+inline std::uint64_t hash_key(const Word* key, std::size_t words) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (std::size_t w = 0; w < words; ++w) h = mix(h ^ key[w]);
+  return h;
+}
+
 // Open addressing over ids: a slot holds a 32-bit hash tag and the id, and
 // the keys themselves stay in the caller's array (`keys`, W words per id,
 // appended to as ids are handed out). Eight bytes a slot keep the table at a
@@ -76,11 +87,7 @@ class KeyIndex {
   void reserve(std::size_t extra, const Keys& keys) {
     while ((count_ + extra) * 4 > table_.size() * 3) grow(keys.data());
   }
-  std::uint64_t hash(const Word* key) const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ull;
-    for (std::size_t w = 0; w < words_; ++w) h = mix(h ^ key[w]);
-    return h;
-  }
+  std::uint64_t hash(const Word* key) const { return hash_key(key, words_); }
   void prefetch_slot(std::uint64_t h) const { __builtin_prefetch(table_.data() + (h & mask_)); }
   // Once the slot is cached: the key its id names, when the tag matches.
   void prefetch_key(std::uint64_t h, const Word* keys) const {
@@ -171,6 +178,24 @@ std::string format_bytes(std::size_t bytes) {
 // Conjuncts reading at most this many current variables have their residuals memoised.
 constexpr std::size_t kMemoSupport = 12;
 
+// A bundle for the producer to expand.
+constexpr BundleId kNoBundle = ~BundleId{0};  // tells the producer to stop
+struct Task {
+  BundleId bundle = kNoBundle;
+  std::vector<Word> key;
+};
+
+// What the producer computes for one bundle: its successor valuations, per
+// choice (x') the end of its successors, their hashes for the state table,
+// and the edge-goal labels of its edges.
+struct BundleMoves {
+  std::vector<Word> batch;
+  std::vector<std::uint32_t> ends;
+  std::vector<std::uint64_t> hashes;
+  std::vector<Word> edge_labels;  // per edge goal, ⌈edges/64⌉ words
+  std::exception_ptr error;       // the producer failed on this bundle
+};
+
 struct SolutionMemo {
   std::unordered_map<FormulaId, std::uint32_t> index;  // conjunction of the dynamic residuals → values
   std::vector<std::vector<Word>> values;               // its solutions, W words each
@@ -196,6 +221,8 @@ class Enumerator {
         dep_memo_(W_ + 1) {
     dep_key_.assign(W_ + 1, 0);
     context_key_.assign(W_ + 1, 0);
+    key_.assign(W_, 0);
+    threads_ = options.threads ? options.threads : static_cast<unsigned>(tbb::info::default_concurrency());
     memo_stamp_.assign(store_.size(), 0);
     memo_value_.assign(store_.size(), 0);
     input_mask_.assign(W_, 0);
@@ -215,14 +242,25 @@ class Enumerator {
     classify_goals();
     register_edge_goals();
     prepare_transitions();
+    g_.bundle_choices.push_back(0);
+    g_.choice_edges.push_back(0);
     enumerate_initial_states();
-    explore();
+    [[maybe_unused]] auto t_a = std::chrono::steady_clock::now();
+    explore(threads_);
+    [[maybe_unused]] auto t_b = std::chrono::steady_clock::now();
     finish_goals();
+    [[maybe_unused]] auto t_c = std::chrono::steady_clock::now();
     build_indexes();
+    [[maybe_unused]] auto t_d = std::chrono::steady_clock::now();
+#ifdef GR1X_ENUM_DEBUG
+    if (std::getenv("GR1X_DEBUG_PHASES")) std::fprintf(stderr, "init %.3f explore %.3f goals %.3f indexes %.3f\n", std::chrono::duration<double>(t_a-start).count(), std::chrono::duration<double>(t_b-t_a).count(), std::chrono::duration<double>(t_c-t_b).count(), std::chrono::duration<double>(t_d-t_c).count());
+#endif
     if (stats) {
       stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       stats->search_nodes = env_moves_.search_nodes() + sys_core_.search_nodes() + sys_dep_.search_nodes();
+#ifdef GR1X_ENUM_DEBUG
       if (std::getenv("GR1X_DEBUG_NODES")) std::fprintf(stderr, "env %zu core %zu dep %zu ctx %zu depmemo %zu envsets %zu coresets %zu\n", (size_t)env_moves_.search_nodes(), (size_t)sys_core_.search_nodes(), (size_t)sys_dep_.search_nodes(), contexts_.size(), dep_ranges_.size(), env_memo_.values.size(), core_memo_.values.size());
+#endif
       std::size_t k = 0;
       for (Word w : key_mask_) k += static_cast<std::size_t>(std::popcount(w));
       stats->bundle_support = k;
@@ -383,14 +421,21 @@ class Enumerator {
 
   // ---- states
 
-  StateId add_state(const Word* val) {
-    auto [id, fresh] = states_.find_or_add(val, g_.valuations);
-    if (fresh) {
-      if (id >= UINT32_MAX - 1)
-        throw_resource_error("the game has more than 2^32 states: " + counts());
-      if ((id & 4095) == 0) check_budget();
-    }
+  // Looks a valuation up, adding it as a new state (and its bundle, when new:
+  // a task for the producer) when it is not known yet.
+  StateId intern(const Word* val, std::uint64_t h) {
+    auto [id, fresh] = states_.find_or_add_hashed(val, h, g_.valuations);
+    if (fresh) on_new_state(id);
     return id;
+  }
+  void on_new_state(StateId id) {
+    if (id >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
+    const Word* val = g_.valuations.data() + std::size_t(id) * W_;
+    for (std::size_t w = 0; w < W_; ++w) key_[w] = val[w] & key_mask_[w];
+    const auto [b, fresh] = bundles_.find_or_add(key_.data(), bundle_keys_);
+    g_.state_bundle.push_back(b);
+    if (fresh && tasks_) tasks_->push(Task{b, key_});
+    if ((id & 4095) == 0) check_budget();
   }
 
   std::size_t estimated_bytes() const {
@@ -421,7 +466,7 @@ class Enumerator {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_report_ > std::chrono::milliseconds(250)) {
         last_report_ = now;
-        progress_("enumerate", g_.state_bundle.size(), g_.valuations.size() / W_);
+        progress_("enumerate", g_.num_bundles(), bundle_keys_.size() / W_);
       }
     }
   }
@@ -437,7 +482,8 @@ class Enumerator {
     env_init.enumerate(nullptr, nullptr, [&](const Word* xv) {
       std::copy(xv, xv + W_, x.begin());
       sys_init.enumerate(input_mask_.data(), x.data(), [&](const Word* xy) {
-        g_.init_states.push_back(add_state(xy));
+        states_.reserve(1, g_.valuations);
+        g_.init_states.push_back(intern(xy, hash_key(xy, W_)));
         return true;
       });
       g_.init_groups.push_back(static_cast<std::uint32_t>(g_.init_states.size()));
@@ -492,7 +538,7 @@ class Enumerator {
       out.insert(out.end(), v, v + W_);
       if ((out.size() & 0xFFFF) == 0 && out.size() * sizeof(Word) > budget_ / 4)
         throw_resource_error("one state has more than " + std::to_string(out.size() / W_) +
-                             " moves, past the memory budget (--max-memory): " + counts());
+                             " moves, past the memory budget of " + format_bytes(budget_) + " (--max-memory)");
       return true;
     });
     memo.bytes += out.size() * sizeof(Word);
@@ -581,8 +627,10 @@ class Enumerator {
     }
   }
 
-  BundleId make_bundle(const Word* key) {
-    const auto b = static_cast<BundleId>(g_.bundle_choices.size() - 1);
+  // ---- the producer: a bundle's moves, from its key alone. It owns the
+  // searches, the residual store and the memos; it reads nothing of the graph.
+
+  void produce(const Word* key, BundleMoves& out) {
     trim_memos();
     env_list_.clear();
     core_list_.clear();
@@ -629,13 +677,13 @@ class Enumerator {
 
     // Successor valuations are collected for the whole bundle and looked up
     // in one batch (see KeyIndex::reserve).
-    batch_.clear();
-    batch_ends_.clear();
+    std::vector<Word>& batch = out.batch;
+    batch.clear();
+    out.ends.clear();
     std::vector<Word> start(W_);
     ranges_.resize(patterns_.size());
     const std::size_t num_moves = moves_.size() / W_;
     for (std::size_t m = 0; m < num_moves; ++m) {
-      g_.choice_bundle.push_back(b);
       const Word* xv = moves_.data() + m * W_;
       std::size_t count = 0;
       for (std::size_t p = 0; p < patterns_.size(); ++p) {
@@ -647,51 +695,62 @@ class Enumerator {
         const auto [begin, end] = ranges_[pattern_of_[k]];
         count += (end - begin) / W_;
       }
-      std::size_t at = batch_.size();
+      std::size_t at = batch.size();
       if ((at + count * W_) * sizeof(Word) > budget_ / 4)
         throw_resource_error("one state has more than " + std::to_string((at / W_) + count) +
-                             " successors, past the memory budget (--max-memory): " + counts());
-      batch_.resize(at + count * W_);
-      Word* out = batch_.data() + at;
+                             " successors, past the memory budget of " + format_bytes(budget_) +
+                             " (--max-memory)");
+      batch.resize(at + count * W_);
+      Word* dst = batch.data() + at;
       for (std::size_t k = 0; k < num_core; ++k) {
         const Word* core = core_.data() + k * W_;
         const auto [begin, end] = ranges_[pattern_of_[k]];
-        for (std::size_t e = begin; e < end; e += W_, out += W_)
-          for (std::size_t w = 0; w < W_; ++w) out[w] = (xv[w] & input_mask_[w]) | core[w] | dep_ext_[e + w];
+        for (std::size_t e = begin; e < end; e += W_, dst += W_)
+          for (std::size_t w = 0; w < W_; ++w) dst[w] = (xv[w] & input_mask_[w]) | core[w] | dep_ext_[e + w];
       }
-      batch_ends_.push_back(batch_.size() / W_);
+      out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
     }
-    lookup_batch(edge_programs);
-    g_.bundle_choices.push_back(static_cast<ChoiceId>(g_.choice_bundle.size()));
-    return b;
+    const std::size_t n = batch.size() / W_;
+    out.hashes.resize(n);
+    for (std::size_t i = 0; i < n; ++i) out.hashes[i] = hash_key(batch.data() + i * W_, W_);
+    const std::size_t label_words = (n + 63) / 64;
+    out.edge_labels.assign(edge_goals_.size() * label_words, 0);
+    for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi)
+      for (std::size_t i = 0; i < n; ++i)
+        if (edge_programs[gi]->evaluate(batch.data() + i * W_))
+          out.edge_labels[gi * label_words + i / 64] |= Word{1} << (i % 64);
   }
 
-  // Adds the bundle's successors (batch_, split by batch_ends_) as edges.
-  void lookup_batch(const std::vector<const detail::Program*>& edge_programs) {
-    const std::size_t n = batch_.size() / W_;
+  // ---- the consumer: adds a bundle's moves to the graph, numbering new
+  // states (and bundles) in the order it meets them.
+
+  void consume(BundleId b, const BundleMoves& moves) {
+    const std::size_t n = moves.batch.size() / W_;
     const std::size_t base = g_.successors.size();
     if (base + n >= UINT32_MAX) throw_resource_error("the game has more than 2^32 edges: " + counts());
     states_.reserve(n, g_.valuations);
-    hashes_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) hashes_[i] = states_.hash(batch_.data() + i * W_);
     // Two stages ahead: the slot, then the key it names.
     constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8;
-    for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes_[i]);
+    const std::uint64_t* hashes = moves.hashes.data();
+    for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
     for (std::size_t i = 0; i < n; ++i) {
-      if (i + kSlotAhead < n) states_.prefetch_slot(hashes_[i + kSlotAhead]);
-      if (i + kKeyAhead < n) states_.prefetch_key(hashes_[i + kKeyAhead], g_.valuations.data());
-      const Word* xy = batch_.data() + i * W_;
-      auto [t, fresh] = states_.find_or_add_hashed(xy, hashes_[i], g_.valuations);
-      if (fresh && t >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
-      g_.successors.push_back(t);
-      const std::size_t e = base + i;
-      for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi) {
-        auto& bits = edge_labels_[gi];
-        if (e / 64 >= bits.size()) bits.push_back(0);
-        if (edge_programs[gi]->evaluate(xy)) bits[e / 64] |= Word{1} << (e % 64);
-      }
+      if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
+      if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
+      g_.successors.push_back(intern(moves.batch.data() + i * W_, hashes[i]));
     }
-    for (std::size_t end : batch_ends_) g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
+    const std::size_t label_words = (n + 63) / 64;
+    for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi) {
+      auto& bits = edge_labels_[gi];
+      bits.resize((base + n + 63) / 64, 0);
+      for (std::size_t i = 0; i < n; ++i)
+        if ((moves.edge_labels[gi * label_words + i / 64] >> (i % 64)) & 1u)
+          bits[(base + i) / 64] |= Word{1} << ((base + i) % 64);
+    }
+    for (std::uint32_t end : moves.ends) {
+      g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
+      g_.choice_bundle.push_back(b);
+    }
+    g_.bundle_choices.push_back(static_cast<ChoiceId>(g_.choice_bundle.size()));
     if ((base >> 16) != ((base + n) >> 16)) check_budget();
   }
 
@@ -701,22 +760,82 @@ class Enumerator {
     return it->second;
   }
 
-  void explore() {
-    g_.bundle_choices.push_back(0);
-    g_.choice_edges.push_back(0);
-    std::vector<Word> key(W_);
-    for (StateId s = 0; std::size_t(s) * W_ < g_.valuations.size(); ++s) {
-      const Word* val = g_.valuations.data() + std::size_t(s) * W_;
-      for (std::size_t w = 0; w < W_; ++w) key[w] = val[w] & key_mask_[w];
-      auto [b, fresh] = bundles_.find_or_add(key.data(), bundle_keys_);
-      if (fresh) {
-        const BundleId made = make_bundle(key.data());
-        if (made != b) throw Error(ErrorKind::Internal, "bundle numbering out of step");
+  // Bundles are expanded in the order they were found. With two or more
+  // threads, one thread produces the bundles' moves while this one consumes
+  // them; the producer runs the same code in the same order, so the graph is
+  // the same for every thread count.
+  void explore(unsigned threads) {
+    if (threads <= 1) {
+      BundleMoves moves;
+      for (BundleId b = 0; std::size_t(b) * W_ < bundle_keys_.size(); ++b) {
+        std::copy(bundle_keys_.begin() + std::ptrdiff_t(b) * W_, bundle_keys_.begin() + std::ptrdiff_t(b + 1) * W_,
+                  key_.begin());
+        produce(key_.data(), moves);
+        consume(b, moves);
       }
-      g_.state_bundle.push_back(b);
-      if ((s & 4095) == 0) check_budget();
+      check_budget();
+      return;
     }
+    explore_pipelined();
     check_budget();
+  }
+
+  void explore_pipelined() {
+    tbb::concurrent_bounded_queue<Task> tasks;
+    tbb::concurrent_bounded_queue<BundleMoves*> done, spare;
+    // Bounds the moves in flight (and their memory).
+    constexpr std::size_t kInFlight = 64;
+    done.set_capacity(kInFlight);
+    std::vector<BundleMoves> pool(kInFlight + 1);
+    for (auto& m : pool) spare.push(&m);
+    for (BundleId b = 0; std::size_t(b) * W_ < bundle_keys_.size(); ++b)
+      tasks.push(Task{b, std::vector<Word>(bundle_keys_.begin() + std::ptrdiff_t(b) * W_,
+                                           bundle_keys_.begin() + std::ptrdiff_t(b + 1) * W_)});
+    tasks_ = &tasks;
+    std::thread producer([&] {
+      try {
+        for (;;) {
+          Task t;
+          tasks.pop(t);
+          if (t.bundle == kNoBundle) return;
+          BundleMoves* m = nullptr;
+          spare.pop(m);
+          m->error = nullptr;
+          try {
+            produce(t.key.data(), *m);
+          } catch (...) {
+            m->error = std::current_exception();
+            done.push(m);
+            return;
+          }
+          done.push(m);
+        }
+      } catch (const tbb::user_abort&) {
+        // The consumer stopped (an error of its own).
+      }
+    });
+    auto stop = [&] {
+      tasks.abort();
+      done.abort();
+      spare.abort();
+      producer.join();
+      tasks_ = nullptr;
+    };
+    try {
+      for (BundleId b = 0; std::size_t(b) * W_ < bundle_keys_.size(); ++b) {
+        BundleMoves* m = nullptr;
+        done.pop(m);
+        if (m->error) std::rethrow_exception(m->error);
+        consume(b, *m);
+        spare.push(m);
+      }
+      tasks.push(Task{kNoBundle, {}});
+      producer.join();
+      tasks_ = nullptr;
+    } catch (...) {
+      stop();
+      throw;
+    }
   }
 
   // ---- goals
@@ -852,9 +971,10 @@ class Enumerator {
   KeyIndex states_, bundles_;
   std::vector<Word> bundle_keys_;
   std::vector<Word> moves_, core_;
-  std::vector<Word> batch_;               // a bundle's successor valuations
-  std::vector<std::size_t> batch_ends_;   // per choice: end of its successors in batch_ (in valuations)
-  std::vector<std::uint64_t> hashes_;
+  std::vector<Word> key_;  // scratch: a bundle key
+  unsigned threads_;
+  // Set while the pipeline runs: new bundles go to the producer.
+  tbb::concurrent_bounded_queue<Task>* tasks_ = nullptr;
   // Memoised searches (see solutions(), dep_context(), completions()).
   std::vector<FormulaId> env_list_, core_list_, dep_list_;
   FormulaId loaded_env_ = FormulaId(-1), loaded_core_ = FormulaId(-1), loaded_dep_ = FormulaId(-1);

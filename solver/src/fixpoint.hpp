@@ -21,7 +21,9 @@
 // synchronisation policy (Serial or Atomic).
 #pragma once
 
+#include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -55,6 +57,9 @@ struct Serial {
   // Decrements and returns the new value.
   template <class Counter>
   static Counter decrement(Counter& c) { return --c; }
+  // Word w of `set`, and set |= bits at word w.
+  static Bitset::Word load(const Bitset& set, std::size_t w) { return set.word(w); }
+  static void merge(Bitset& set, std::size_t w, Bitset::Word bits) { set.word(w) |= bits; }
 };
 
 struct Atomic {
@@ -72,6 +77,12 @@ struct Atomic {
   static Counter decrement(Counter& c) {
     return static_cast<Counter>(std::atomic_ref<Counter>(c).fetch_sub(1, std::memory_order_relaxed) - 1);
   }
+  static Bitset::Word load(const Bitset& set, std::size_t w) {
+    return std::atomic_ref<const Bitset::Word>(set.data()[w]).load(std::memory_order_relaxed);
+  }
+  static void merge(Bitset& set, std::size_t w, Bitset::Word bits) {
+    std::atomic_ref<Bitset::Word>(set.word(w)).fetch_or(bits, std::memory_order_relaxed);
+  }
 };
 
 // ---------------------------------------------------------------------------
@@ -87,6 +98,9 @@ class SysTarget {
   bool holds(EdgeId e, StateId t) const {
     return goal_.kind == Goal::Kind::State ? goal_in_z_.test(t) : goal_.edges.test(e) && z_.test(t);
   }
+  // State goals: the target states Js_j ∩ Z (then holds(e, t) is a test of
+  // t alone); nullptr for edge goals.
+  const Bitset* states() const { return goal_.kind == Goal::Kind::State ? &goal_in_z_ : nullptr; }
 
  private:
   const Goal& goal_;
@@ -133,6 +147,7 @@ struct Workspace {
         reached(g.num_states()),
         choice_good(g.num_choices()),
         bundle_pending(g.num_bundles()),
+        bundle_open(g.num_bundles()),
         remaining(g.num_states()),
         bundle_out(g.num_bundles()),
         choice_live(g.num_choices()) {
@@ -146,6 +161,7 @@ struct Workspace {
   Bitset reached;                       // Y
   Bitset choice_good;                   // choices with an edge into the target or Y
   std::vector<Counter> bundle_pending;  // per bundle: choices not yet good
+  Bitset bundle_open;                   // bundle sweeps: bundles with a choice not yet good
   std::uint64_t unsettled_edges = 0;    // edges of choices not yet good
 
   // νX_i (reset per round).
@@ -162,9 +178,15 @@ struct Workspace {
 struct Visits {
   std::uint64_t edges = 0;
   std::uint64_t settled = 0;
+  // Bundle sweeps only: bundles found with a choice that is still bad, and
+  // states that entered Y.
+  std::uint64_t stuck = 0;
+  std::uint64_t entered = 0;
   Visits& operator+=(const Visits& o) {
     edges += o.edges;
     settled += o.settled;
+    stuck += o.stuck;
+    entered += o.entered;
     return *this;
   }
 };
@@ -277,15 +299,17 @@ void attractor_push(Workspace<Counter>& ws, StateId t, Visits& v, Ready&& ready)
 // Pull form of attractor_push over word w of choice_good: a choice not yet
 // good becomes good when a successor is in Y. Reads Y, which no one writes
 // during a pull sweep; owns word w.
-template <class Sync, class Counter, class Ready>
-void attractor_pull_word(Workspace<Counter>& ws, std::size_t w, Visits& v, Ready&& ready) {
+// hit(e, t) says whether edge e into t makes its choice good (by default:
+// t in Y).
+template <class Sync, class Counter, class Ready, class Hit>
+void attractor_pull_word(Workspace<Counter>& ws, std::size_t w, Visits& v, Ready&& ready, const Hit& hit) {
   const GameGraph& g = ws.game;
   const Bitset::Word good = ws.choice_good.word(w);
   Bitset::Word gained = 0;
   for_each_bit(~good & valid_bits(g.num_choices(), w), w, [&](std::size_t c, Bitset::Word bit) {
     for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
       ++v.edges;
-      if (ws.reached.test(g.successors[e])) {
+      if (hit(e, g.successors[e])) {
         gained |= bit;
         v.settled += out_degree(g, static_cast<ChoiceId>(c));
         const BundleId b = g.choice_bundle[c];
@@ -295,6 +319,114 @@ void attractor_pull_word(Workspace<Counter>& ws, std::size_t w, Visits& v, Ready
     }
   });
   ws.choice_good.word(w) = good | gained;
+}
+template <class Sync, class Counter, class Ready>
+void attractor_pull_word(Workspace<Counter>& ws, std::size_t w, Visits& v, Ready&& ready) {
+  attractor_pull_word<Sync>(ws, w, v, ready, [&](EdgeId, StateId t) { return ws.reached.test(t); });
+}
+
+// ---------------------------------------------------------------------------
+// Bundle sweeps: the attractor without seeding and without a frontier.
+//
+// A bundle enters Y when each of its choices has an edge into the target or
+// Y. A bundle sweep visits every open bundle and tests its choices that are
+// not known good in order, stopping at the first one that is still bad: the
+// bundle cannot complete before that choice is good, so the choices after it
+// are not read (and the next sweep starts from it). A bundle that completes
+// puts its states into Y at once, so that later bundles of the same sweep see
+// them (Gauss-Seidel order; sweeps alternate direction). Every state so added
+// is in the attractor, whatever the order; a sweep that completes no bundle
+// left Y unchanged while every open bundle kept a bad choice, so Y is closed.
+//
+// The sweeps keep choice_good ⊆ {good choices} and bundle_pending = number of
+// choices of the bundle outside choice_good, but unlike seeding and pushes
+// they do not mark every good choice. Before a push (or a νX round) may rely
+// on choice_good, one pull over all unmarked choices (attractor_pull_word
+// with Hits) marks the rest.
+
+// Edge e into t leads to the target or into Y. For state goals the two sets
+// are tested in one go. Y is read with Sync's loads: in a parallel bundle
+// sweep other tasks add states to it meanwhile.
+template <class Sync>
+class Hits {
+ public:
+  Hits(const Bitset& reached, const SysTarget& target)
+      : reached_(reached), target_(target), states_(target.states()) {}
+  bool operator()(EdgeId e, StateId t) const {
+    if (states_) return ((Sync::load(reached_, t / Bitset::kBits) | states_->word(t / Bitset::kBits)) >> (t % Bitset::kBits)) & 1u;
+    return Sync::test(reached_, t) || target_.holds(e, t);
+  }
+
+ private:
+  const Bitset& reached_;
+  const SysTarget& target_;
+  const Bitset* states_;
+};
+
+// Tests the choices of open bundle b that are not known good, in order, up
+// to the first bad one; true when none is left (the bundle is good). The
+// caller owns b (its counter); choice_good words may be shared with bundles
+// of other tasks, hence Sync's load and merge.
+template <class Sync, class Counter, class Hit>
+bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& hit, Visits& v) {
+  const GameGraph& g = ws.game;
+  std::size_t c = g.bundle_choices[b];
+  const std::size_t end = g.bundle_choices[b + 1];
+  Counter pending = ws.bundle_pending[b];
+  while (c < end) {
+    const std::size_t w = c / Bitset::kBits;
+    const std::size_t word_end = std::min(end, (w + 1) * Bitset::kBits);
+    const std::size_t lo = c % Bitset::kBits, n = word_end - c;
+    const Bitset::Word range = (n == Bitset::kBits ? ~Bitset::Word{0} : ((Bitset::Word{1} << n) - 1)) << lo;
+    Bitset::Word todo = ~Sync::load(ws.choice_good, w) & range;
+    Bitset::Word gained = 0;
+    bool bad = false;
+    while (todo) {
+      const Bitset::Word bit = todo & (~todo + 1);
+      const ChoiceId ch = static_cast<ChoiceId>(w * Bitset::kBits + static_cast<std::size_t>(std::countr_zero(todo)));
+      bool good = false;
+      for (EdgeId e = g.choice_edges[ch]; e < g.choice_edges[ch + 1] && !good; ++e) {
+        ++v.edges;
+        good = hit(e, g.successors[e]);
+      }
+      if (!good) { bad = true; break; }
+      gained |= bit;
+      --pending;
+      v.settled += out_degree(g, ch);
+      todo &= todo - 1;
+    }
+    if (gained) Sync::merge(ws.choice_good, w, gained);
+    if (bad) {
+      ws.bundle_pending[b] = pending;
+      ++v.stuck;
+      return false;
+    }
+    c = word_end;
+  }
+  ws.bundle_pending[b] = pending;
+  return true;
+}
+
+// One bundle sweep over word w of bundle_open (owned by the caller), in
+// increasing or decreasing order; completed bundles leave it and their states
+// enter Y (counted in v.entered).
+template <class Sync, class Counter, class Hit>
+void bundle_pull_word(Workspace<Counter>& ws, std::size_t w, bool reverse, const Hit& hit, Visits& v) {
+  const GameGraph& g = ws.game;
+  Bitset::Word open = ws.bundle_open.word(w);
+  Bitset::Word todo = open;
+  while (todo) {
+    const unsigned k = reverse ? static_cast<unsigned>(Bitset::kBits - 1 - std::countl_zero(todo))
+                               : static_cast<unsigned>(std::countr_zero(todo));
+    const Bitset::Word bit = Bitset::Word{1} << k;
+    todo &= ~bit;
+    const BundleId b = static_cast<BundleId>(w * Bitset::kBits + k);
+    if (!bundle_pull<Sync>(ws, b, hit, v)) continue;
+    open &= ~bit;
+    for (std::uint32_t i = g.bundle_states[b]; i < g.bundle_states[b + 1]; ++i)
+      v.entered += Sync::claim(ws.reached, g.bundle_state_ids[i]);
+  }
+  ws.bundle_open.word(w) = open;
 }
 
 // Runs the attractor's worklist single-threaded until it is empty or holds

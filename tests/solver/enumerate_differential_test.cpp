@@ -75,5 +75,17 @@ TEST(EnumerateDifferential, SameGameAsBruteForceOnRandomSpecs) {
   EXPECT_GT(nonempty, 150u);  // the corpus exercises real games, not only deadlocks
 }
 
+// With two threads one thread expands bundles while the other numbers
+// states: the graph must come out the same, id for id.
+TEST(EnumerateDifferential, SameGraphOnOneAndTwoThreads) {
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    const Spec spec = test::random_spec(seed);
+    BuildOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    ASSERT_EQ(test::graph_difference(build_game(spec, one), build_game(spec, two)), "") << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace gr1x

@@ -13,6 +13,7 @@
 #include <unordered_set>
 
 #include "../../bench/grid_spec.cpp"  // the generator is compiled into gr1x_bench; tests build their own copy
+#include "brute_force_game.hpp"
 #include "gr1x/game.hpp"
 #include "gr1x/solver.hpp"
 
@@ -293,6 +294,20 @@ TEST(GridSpec, UnrealizableWithoutTheReleaseAssumption) {
         EXPECT_EQ(s.winning, first_winning);
       }
     }
+  }
+}
+
+// The pipelined build (two threads) against the single-threaded one, id for
+// id, on grids big enough to keep its queue of bundles in flight (64) full.
+TEST(GridSpec, SameGraphOnOneAndTwoThreads) {
+  for (const auto& o : {opts(64, 4, RegionEncoding::OneHot, true), opts(50, 3, RegionEncoding::Binary, false, false)}) {
+    const Spec spec = make_grid_spec(o);
+    BuildOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const GameGraph a = build_game(spec, one), b = build_game(spec, two);
+    EXPECT_GT(a.num_bundles(), 300u);  // several times the bundles in flight
+    EXPECT_EQ(test::graph_difference(a, b), "") << spec.name;
   }
 }
 

@@ -1,5 +1,7 @@
 #include "brute_force_game.hpp"
 
+#include <tuple>
+
 #include <algorithm>
 #include <deque>
 #include <stdexcept>
@@ -179,6 +181,30 @@ void index_game(GameGraph& g) {
   std::vector<std::uint32_t> cursor(g.pred_begin.begin(), g.pred_begin.end() - 1);
   for (ChoiceId c = 0; c < g.num_choices(); ++c)
     for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) g.pred_choices[cursor[g.successors[e]]++] = c;
+}
+
+std::string graph_difference(const GameGraph& a, const GameGraph& b) {
+  if (a.num_vars != b.num_vars || a.num_inputs != b.num_inputs || a.words_per_state != b.words_per_state)
+    return "variables";
+  if (!(a.valuations == b.valuations)) return "valuations";
+  if (!(a.state_bundle == b.state_bundle)) return "state_bundle";
+  if (a.bundle_choices != b.bundle_choices) return "bundle_choices";
+  if (a.bundle_states != b.bundle_states) return "bundle_states";
+  if (!(a.bundle_state_ids == b.bundle_state_ids)) return "bundle_state_ids";
+  if (!(a.choice_edges == b.choice_edges)) return "choice_edges";
+  if (!(a.successors == b.successors)) return "successors";
+  if (!(a.choice_bundle == b.choice_bundle)) return "choice_bundle";
+  if (!(a.pred_begin == b.pred_begin)) return "pred_begin";
+  if (!(a.pred_choices == b.pred_choices)) return "pred_choices";
+  if (a.init_groups != b.init_groups || a.init_states != b.init_states) return "initial states";
+  for (const auto& [x, y, name] : {std::tuple{&a.env_goals, &b.env_goals, "env goals"},
+                                   std::tuple{&a.sys_goals, &b.sys_goals, "sys goals"}}) {
+    if (x->size() != y->size()) return name;
+    for (std::size_t i = 0; i < x->size(); ++i)
+      if ((*x)[i].kind != (*y)[i].kind || !((*x)[i].states == (*y)[i].states) || !((*x)[i].edges == (*y)[i].edges))
+        return name;
+  }
+  return "";
 }
 
 GameGraph make_game(const std::vector<BundleId>& state_bundle,

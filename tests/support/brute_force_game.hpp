@@ -48,6 +48,10 @@ void index_game(GameGraph& game);
 
 // Empty when every array of the graph has the size and the structure that
 // game.hpp documents; otherwise a description of the first violation.
+// The first array in which two graphs differ ("" when they are identical,
+// id for id): for checking that a build does not depend on the thread count.
+std::string graph_difference(const GameGraph& a, const GameGraph& b);
+
 std::string game_invariant_violation(const GameGraph& game);
 
 }  // namespace gr1x::test

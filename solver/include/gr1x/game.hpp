@@ -108,6 +108,10 @@ struct BuildOptions {
   // Refuse (gr1x::Error, ErrorKind::Resource) before the graph's arrays would
   // pass this many bytes. 0 = default_memory_budget().
   std::size_t max_memory = 0;
+  // 0 = all hardware threads. With two or more, one thread expands bundles
+  // (the move searches) while another adds their edges to the graph; the
+  // graph is the same for every thread count.
+  unsigned threads = 0;
   ProgressFn progress;
 };
 
