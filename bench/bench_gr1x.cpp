@@ -3,7 +3,7 @@
 // build_game(), make_engine(name)->solve(), decide().
 //
 // Families (benchmark names are parsed by plot.py; keep the shape):
-//   enumerate/<enc>/N:<n>/M:<m>                     build_game() alone
+//   enumerate/threads:<t>/<enc>/N:<n>/M:<m>          build_game() alone (BuildOptions::threads)
 //   solve/<engine>/threads:<t>/<enc>/N:<n>/M:<m>     one engine's solve() on a prebuilt game
 //   end_to_end/<engine>/threads:<t>/onehot/N:200/M:8 generate → build_game → solve → decide
 //   throughput/<engine>/threads:<t>/<enc>/N/M        solve() on the largest instance (edge visits/s)
@@ -66,9 +66,10 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-gr1x::BuildOptions build_options() {
+gr1x::BuildOptions build_options(unsigned threads = 0) {
   gr1x::BuildOptions b;
   b.max_memory = kMaxGraphBytes;
+  b.threads = threads;
   return b;
 }
 
@@ -117,12 +118,12 @@ void guarded(benchmark::State& state, F&& f) {
   }
 }
 
-void bm_enumerate(benchmark::State& state, GridSpecOptions o) {
+void bm_enumerate(benchmark::State& state, unsigned threads, GridSpecOptions o) {
   guarded(state, [&] {
     const gr1x::Spec spec = gr1x::bench::make_grid_spec(o);
     std::size_t states = 0;
     for (auto _ : state) {
-      gr1x::GameGraph g = gr1x::build_game(spec, build_options());
+      gr1x::GameGraph g = gr1x::build_game(spec, build_options(threads));
       states = g.num_states();
       benchmark::DoNotOptimize(g.successors.data());
       state.PauseTiming();
@@ -191,7 +192,7 @@ void bm_end_to_end(benchmark::State& state, std::string engine_name, unsigned th
       auto t0 = Clock::now();
       const gr1x::Spec spec = gr1x::bench::make_grid_spec(o);
       auto t1 = Clock::now();
-      gr1x::GameGraph g = gr1x::build_game(spec, build_options());
+      gr1x::GameGraph g = gr1x::build_game(spec, build_options(threads));
       auto t2 = Clock::now();
       gr1x::Solution sol = gr1x::make_engine(engine_name)->solve(g, so);
       auto t3 = Clock::now();
@@ -289,8 +290,10 @@ void register_all() {
 
   for (const auto* group : {&sweep8, &sweep4_all})
     for (const auto& o : *group)
-      RegisterBenchmark(("enumerate/" + instance_name(o)).c_str(), bm_enumerate, o)
-          ->Unit(benchmark::kMillisecond)->UseRealTime();
+      for (unsigned t : kThreads)
+        RegisterBenchmark(("enumerate/threads:" + std::to_string(t) + "/" + instance_name(o)).c_str(), bm_enumerate,
+                          t, o)
+            ->Unit(benchmark::kMillisecond)->UseRealTime();
 
   for (const auto* group : {&small, &sweep4, &sweep8})
     for (const auto& o : *group)

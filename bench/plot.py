@@ -95,7 +95,8 @@ def series(rows, family, key, extra=lambda r: True):
 
 
 def plot_enumerate(rows, out):
-    s = series(rows, "enumerate", lambda r: " ".join([r["encoding"]] + r["flags"]) + f" M={r['M']}")
+    s = series(rows, "enumerate", lambda r: " ".join([r["encoding"]] + r["flags"]) + f" M={r['M']}"
+               + (f" ×{r['threads']}" if r.get("threads") else ""))
     if not s:
         return None
     fig, ax = plt.subplots(figsize=(7, 4.5))

@@ -199,8 +199,10 @@ std::string solve_help() {
              "      the solver (default: parallel); all compute the same winning region:\n") +
          engines_text +
          "  --threads N\n"
-         "      worker threads for engines that run in parallel, 1..4096 (default: all\n"
-         "      hardware threads); the others use one\n"
+         "      worker threads, 1..4096 (default: all hardware threads): for the engines\n"
+         "      that run in parallel (the others use one), and for enumerating the game\n"
+         "      (with 2 or more, one thread searches moves while another numbers states;\n"
+         "      the game is the same for every N)\n"
          "  --max-memory SIZE\n"
          "      refuse, with exit code 3 and the counts reached, a game graph that would\n"
          "      take more than SIZE bytes; SIZE is a number with an optional K, M, G or T\n"
@@ -258,6 +260,7 @@ int cmd_solve(const Args& args) {
   phase_start = Clock::now();
   BuildOptions build_options;
   build_options.max_memory = run.budget;
+  build_options.threads = config.threads;
   build_options.progress = progress.callback();
   const GameGraph game = build_game(loaded.spec, build_options);
   run.enumerate = seconds_since(phase_start);
