@@ -86,7 +86,7 @@ class DirectionOptimizingKernel {
     frontier_.clear();
     expand_collected(enter_);
     frontier_.clear();  // bundle sweeps need no frontier
-    if (tbb::this_task_arena::max_concurrency() > 1) bundle_sweeps<Atomic>();
+    if (tbb::this_task_arena::max_concurrency() > 1 || std::getenv("GR1X_ATOMIC")) bundle_sweeps<Atomic>();
     else bundle_sweeps<Serial>();
   }
 

@@ -192,12 +192,13 @@ struct BundleMoves {
   std::vector<Word> batch;
   std::vector<std::uint32_t> ends;
   std::vector<std::uint64_t> hashes;
+  std::vector<std::uint64_t> bundle_hashes;  // of each successor's bundle key, should it be new
   std::vector<Word> edge_labels;  // per edge goal, ⌈edges/64⌉ words
   std::exception_ptr error;       // the producer failed on this bundle
 };
 
 struct SolutionMemo {
-  std::unordered_map<FormulaId, std::uint32_t> index;  // conjunction of the dynamic residuals → values
+  std::unordered_map<FormulaId, std::uint32_t> index;  // id of the list of dynamic residuals → values
   std::vector<std::vector<Word>> values;               // its solutions, W words each
   std::size_t bytes = 0;
 };
@@ -222,6 +223,7 @@ class Enumerator {
     dep_key_.assign(W_ + 1, 0);
     context_key_.assign(W_ + 1, 0);
     key_.assign(W_, 0);
+    key_scratch_.assign(W_, 0);
     threads_ = options.threads ? options.threads : static_cast<unsigned>(tbb::info::default_concurrency());
     memo_stamp_.assign(store_.size(), 0);
     memo_value_.assign(store_.size(), 0);
@@ -423,16 +425,18 @@ class Enumerator {
 
   // Looks a valuation up, adding it as a new state (and its bundle, when new:
   // a task for the producer) when it is not known yet.
-  StateId intern(const Word* val, std::uint64_t h) {
+  // h: the valuation's hash; bh: its bundle key's.
+  StateId intern(const Word* val, std::uint64_t h, std::uint64_t bh) {
     auto [id, fresh] = states_.find_or_add_hashed(val, h, g_.valuations);
-    if (fresh) on_new_state(id);
+    if (fresh) on_new_state(id, bh);
     return id;
   }
-  void on_new_state(StateId id) {
+  void on_new_state(StateId id, std::uint64_t bh) {
     if (id >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
     const Word* val = g_.valuations.data() + std::size_t(id) * W_;
     for (std::size_t w = 0; w < W_; ++w) key_[w] = val[w] & key_mask_[w];
-    const auto [b, fresh] = bundles_.find_or_add(key_.data(), bundle_keys_);
+    bundles_.reserve(1, bundle_keys_);
+    const auto [b, fresh] = bundles_.find_or_add_hashed(key_.data(), bh, bundle_keys_);
     g_.state_bundle.push_back(b);
     if (fresh && tasks_) tasks_->push(Task{b, key_});
     if ((id & 4095) == 0) check_budget();
@@ -483,7 +487,8 @@ class Enumerator {
       std::copy(xv, xv + W_, x.begin());
       sys_init.enumerate(input_mask_.data(), x.data(), [&](const Word* xy) {
         states_.reserve(1, g_.valuations);
-        g_.init_states.push_back(intern(xy, hash_key(xy, W_)));
+        for (std::size_t w = 0; w < W_; ++w) key_[w] = xy[w] & key_mask_[w];
+        g_.init_states.push_back(intern(xy, hash_key(xy, W_), hash_key(key_.data(), W_)));
         return true;
       });
       g_.init_groups.push_back(static_cast<std::uint32_t>(g_.init_states.size()));
@@ -516,8 +521,24 @@ class Enumerator {
     }
   }
 
+  // A dense id per distinct list of residuals (in conjunct order): what the
+  // memos below are keyed by.
+  struct ListHash {
+    std::size_t operator()(const std::vector<FormulaId>& list) const noexcept {
+      std::uint64_t h = list.size();
+      for (FormulaId r : list) h = mix(h ^ r);
+      return static_cast<std::size_t>(h);
+    }
+  };
+  std::unordered_map<std::vector<FormulaId>, FormulaId, ListHash> list_ids_;
+  FormulaId list_id(const std::vector<FormulaId>& list) {
+    auto it = list_ids_.find(list);
+    if (it == list_ids_.end()) it = list_ids_.emplace(list, static_cast<FormulaId>(list_ids_.size())).first;
+    return it->second;
+  }
+
   // Loads the search `moves` with the dynamic pieces of `list` unless it
-  // holds them already (`loaded` is the conjunction it holds).
+  // holds them already (`loaded` is the id of the list it holds).
   void load(MoveSearch& moves, FormulaId& loaded, FormulaId id, const std::vector<FormulaId>& list) {
     if (loaded == id) return;
     moves.reset_dynamic();
@@ -525,8 +546,8 @@ class Enumerator {
     loaded = id;
   }
 
-  // The solutions of a search whose dynamic pieces are the conjunction `id`
-  // of `list`, memoised by id: bundles whose residuals agree (the grid's
+  // The solutions of a search whose dynamic pieces are `list` (with id `id`),
+  // memoised by id: bundles whose residuals agree (the grid's
   // regions with the same pending letters) share one search.
   const std::vector<Word>& solutions(MoveSearch& moves, FormulaId& loaded, FormulaId id,
                                      const std::vector<FormulaId>& list, SolutionMemo& memo) {
@@ -637,9 +658,9 @@ class Enumerator {
     dep_list_.clear();
     collect_residuals(env_conjuncts_, key);
     collect_residuals(sys_conjuncts_, key);
-    const FormulaId env_id = residuals_.conj(env_list_);
-    const FormulaId core_id = residuals_.conj(core_list_);
-    const FormulaId dep_id = residuals_.conj(dep_list_);
+    const FormulaId env_id = list_id(env_list_);
+    const FormulaId core_id = list_id(core_list_);
+    const FormulaId dep_id = list_id(dep_list_);
     // Edge goals read the bundle's current values: compile their residuals once per bundle.
     std::vector<const detail::Program*> edge_programs;
     for (const EdgeGoal& eg : edge_goals_) edge_programs.push_back(&edge_program(residual(eg.formula, key)));
@@ -712,7 +733,13 @@ class Enumerator {
     }
     const std::size_t n = batch.size() / W_;
     out.hashes.resize(n);
-    for (std::size_t i = 0; i < n; ++i) out.hashes[i] = hash_key(batch.data() + i * W_, W_);
+    out.bundle_hashes.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Word* v = batch.data() + i * W_;
+      out.hashes[i] = hash_key(v, W_);
+      for (std::size_t w = 0; w < W_; ++w) key_scratch_[w] = v[w] & key_mask_[w];
+      out.bundle_hashes[i] = hash_key(key_scratch_.data(), W_);
+    }
     const std::size_t label_words = (n + 63) / 64;
     out.edge_labels.assign(edge_goals_.size() * label_words, 0);
     for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi)
@@ -736,7 +763,7 @@ class Enumerator {
     for (std::size_t i = 0; i < n; ++i) {
       if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
       if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
-      g_.successors.push_back(intern(moves.batch.data() + i * W_, hashes[i]));
+      g_.successors.push_back(intern(moves.batch.data() + i * W_, hashes[i], moves.bundle_hashes[i]));
     }
     const std::size_t label_words = (n + 63) / 64;
     for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi) {
@@ -971,7 +998,8 @@ class Enumerator {
   KeyIndex states_, bundles_;
   std::vector<Word> bundle_keys_;
   std::vector<Word> moves_, core_;
-  std::vector<Word> key_;  // scratch: a bundle key
+  std::vector<Word> key_;          // the consumer's scratch bundle key
+  std::vector<Word> key_scratch_;  // the producer's
   unsigned threads_;
   // Set while the pipeline runs: new bundles go to the producer.
   tbb::concurrent_bounded_queue<Task>* tasks_ = nullptr;
@@ -979,9 +1007,9 @@ class Enumerator {
   std::vector<FormulaId> env_list_, core_list_, dep_list_;
   FormulaId loaded_env_ = FormulaId(-1), loaded_core_ = FormulaId(-1), loaded_dep_ = FormulaId(-1);
   SolutionMemo env_memo_, core_memo_;
-  std::unordered_map<FormulaId, std::size_t> core_masks_index_;  // core conjunction → offset in core_masks_
+  std::unordered_map<FormulaId, std::size_t> core_masks_index_;  // core list id → offset in core_masks_
   std::vector<Word> core_masks_;
-  KeyIndex contexts_index_;  // [dep conjunction, core mask] → context
+  KeyIndex contexts_index_;  // [dep list id, core mask] → context
   std::vector<Word> context_key_, context_keys_;
   std::vector<DepContext> contexts_;
   KeyIndex dep_memo_;
