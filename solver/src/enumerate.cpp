@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -178,11 +179,10 @@ std::string format_bytes(std::size_t bytes) {
 // Conjuncts reading at most this many current variables have their residuals memoised.
 constexpr std::size_t kMemoSupport = 12;
 
-// A bundle for the producer to expand.
-constexpr BundleId kNoBundle = ~BundleId{0};  // tells the producer to stop
-struct Task {
-  BundleId bundle = kNoBundle;
-  std::vector<Word> key;
+// Bundles for the producer to expand: their keys, W words each, in order.
+// An empty batch tells the producer to stop.
+struct TaskBatch {
+  std::vector<Word> keys;
 };
 
 // What the producer computes for one bundle: its successor valuations, per
@@ -438,7 +438,7 @@ class Enumerator {
     bundles_.reserve(1, bundle_keys_);
     const auto [b, fresh] = bundles_.find_or_add_hashed(key_.data(), bh, bundle_keys_);
     g_.state_bundle.push_back(b);
-    if (fresh && tasks_) tasks_->push(Task{b, key_});
+    if (fresh && pending_tasks_) pending_tasks_->keys.insert(pending_tasks_->keys.end(), key_.begin(), key_.end());
     if ((id & 4095) == 0) check_budget();
   }
 
@@ -531,9 +531,19 @@ class Enumerator {
     }
   };
   std::unordered_map<std::vector<FormulaId>, FormulaId, ListHash> list_ids_;
+  std::size_t list_bytes_ = 0;
+  // See trim_memos().
+  bool shared_memos_ = true;
+  static constexpr FormulaId kUnshared = FormulaId(-2);  // the id of every list when memos are per bundle
+  std::size_t bundles_produced_ = 0, memo_lookups_ = 0, memo_hits_ = 0;
+  std::vector<Word> unshared_solutions_;
   FormulaId list_id(const std::vector<FormulaId>& list) {
+    if (!shared_memos_) return kUnshared;
     auto it = list_ids_.find(list);
-    if (it == list_ids_.end()) it = list_ids_.emplace(list, static_cast<FormulaId>(list_ids_.size())).first;
+    if (it == list_ids_.end()) {
+      it = list_ids_.emplace(list, static_cast<FormulaId>(list_ids_.size())).first;
+      list_bytes_ += 64 + list.size() * sizeof(FormulaId);  // node, vector and its buffer, roughly
+    }
     return it->second;
   }
 
@@ -551,10 +561,19 @@ class Enumerator {
   // regions with the same pending letters) share one search.
   const std::vector<Word>& solutions(MoveSearch& moves, FormulaId& loaded, FormulaId id,
                                      const std::vector<FormulaId>& list, SolutionMemo& memo) {
-    auto [it, fresh] = memo.index.try_emplace(id, static_cast<std::uint32_t>(memo.values.size()));
-    if (!fresh) return memo.values[it->second];
+    // The system's core decides (see trim_memos): ρe is often the same everywhere.
+    const bool counted = &memo == &core_memo_;
+    memo_lookups_ += counted;
+    if (shared_memos_) {
+      auto [it, fresh] = memo.index.try_emplace(id, static_cast<std::uint32_t>(memo.values.size()));
+      if (!fresh) {
+        memo_hits_ += counted;
+        return memo.values[it->second];
+      }
+    }
     load(moves, loaded, id, list);
-    std::vector<Word> out;
+    std::vector<Word>& out = unshared_solutions_;
+    out.clear();
     moves.enumerate(nullptr, nullptr, [&](const Word* v) {
       out.insert(out.end(), v, v + W_);
       if ((out.size() & 0xFFFF) == 0 && out.size() * sizeof(Word) > budget_ / 4)
@@ -562,8 +581,9 @@ class Enumerator {
                              " moves, past the memory budget of " + format_bytes(budget_) + " (--max-memory)");
       return true;
     });
+    if (!shared_memos_) return out;
     memo.bytes += out.size() * sizeof(Word);
-    memo.values.push_back(std::move(out));
+    memo.values.push_back(out);
     return memo.values.back();
   }
 
@@ -577,6 +597,7 @@ class Enumerator {
 
   // The output slots the core decides: those its pieces mention.
   const Word* core_mask(FormulaId core_id) {
+    if (!shared_memos_) core_masks_index_.clear(), core_masks_.clear();
     auto [it, fresh] = core_masks_index_.try_emplace(core_id, core_masks_.size());
     if (fresh) {
       core_masks_.resize(core_masks_.size() + W_);
@@ -597,7 +618,9 @@ class Enumerator {
     const auto [id, fresh] = contexts_index_.find_or_add(context_key_.data(), context_keys_);
     if (!fresh) return id;
     load(sys_dep_, loaded_dep_, dep_id, dep_list_);
-    DepContext c;
+    // Cleared contexts keep their buffers: no allocation per bundle.
+    if (id == contexts_.size()) contexts_.emplace_back();
+    DepContext& c = contexts_[id];
     c.core_mask.assign(mask, mask + W_);
     c.dep_mask.assign(W_, 0);
     c.fixed.assign(W_, 0);
@@ -609,7 +632,6 @@ class Enumerator {
       c.reads[w] &= c.fixed[w];
     }
     if (V_ % 64) c.dep_mask[W_ - 1] &= (Word{1} << (V_ % 64)) - 1;
-    contexts_.push_back(std::move(c));
     return id;
   }
 
@@ -633,19 +655,52 @@ class Enumerator {
     return dep_ranges_.back();
   }
 
-  // The memos are caches: past this many bytes they are dropped and refilled.
+  // The memos are caches: past about this many bytes they are all dropped
+  // and refilled (a 20-bit counter has a million bundles that share nothing).
+  // They go together because they are keyed by list ids, which restart.
   static constexpr std::size_t kMemoBytes = std::size_t{64} << 20;
+  std::size_t memo_bytes() const {
+    return env_memo_.bytes + core_memo_.bytes + list_bytes_ +
+           (dep_ext_.size() + dep_memo_keys_.size() + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
+           context_keys_.size() * 4 * sizeof(Word);
+  }
+  void clear_memos() {
+    list_ids_.clear();
+    list_bytes_ = 0;
+    env_memo_ = {};
+    core_memo_ = {};
+    core_masks_index_.clear();
+    core_masks_.clear();
+    contexts_index_.clear();
+    context_keys_.clear();
+    dep_memo_.clear();
+    dep_memo_keys_.clear();
+    dep_ext_.clear();
+    dep_ranges_.clear();
+    loaded_env_ = loaded_core_ = loaded_dep_ = FormulaId(-1);
+  }
+  // Memos shared across bundles pay when bundles read alike (the grid: 256
+  // distinct searches for 50,176 bundles) and only cost when they do not (a
+  // counter: every bundle its own). So after kProbeBundles bundles, a build
+  // whose bundles found their system core memoised less than 1 time in 8
+  // keeps its memos per bundle from then on. Either way the graph is the same.
+  static constexpr std::size_t kProbeBundles = 2048;
   void trim_memos() {
-    if (env_memo_.bytes + core_memo_.bytes > kMemoBytes) {
-      env_memo_ = {};
-      core_memo_ = {};
+    if (shared_memos_ && ++bundles_produced_ == kProbeBundles && memo_hits_ * 8 < memo_lookups_) {
+      shared_memos_ = false;
+      clear_memos();
     }
-    if ((dep_ext_.size() + dep_memo_keys_.size()) * sizeof(Word) > kMemoBytes) {
+    if (!shared_memos_) {
+      contexts_index_.clear();
+      context_keys_.clear();
       dep_memo_.clear();
       dep_memo_keys_.clear();
       dep_ext_.clear();
       dep_ranges_.clear();
+      loaded_env_ = loaded_core_ = loaded_dep_ = FormulaId(-1);
+      return;
     }
+    if (memo_bytes() > kMemoBytes) clear_memos();
   }
 
   // ---- the producer: a bundle's moves, from its key alone. It owns the
@@ -792,48 +847,87 @@ class Enumerator {
   // them; the producer runs the same code in the same order, so the graph is
   // the same for every thread count.
   void explore(unsigned threads) {
-    if (threads <= 1) {
-      BundleMoves moves;
-      for (BundleId b = 0; std::size_t(b) * W_ < bundle_keys_.size(); ++b) {
-        std::copy(bundle_keys_.begin() + std::ptrdiff_t(b) * W_, bundle_keys_.begin() + std::ptrdiff_t(b + 1) * W_,
-                  key_.begin());
-        produce(key_.data(), moves);
-        consume(b, moves);
-      }
-      check_budget();
-      return;
+    BundleId b = threads > 1 ? explore_pipelined() : 0;
+    BundleMoves moves;
+    std::vector<Word> key(W_);
+    for (; std::size_t(b) * W_ < bundle_keys_.size(); ++b) {
+      std::copy(bundle_keys_.begin() + std::ptrdiff_t(b) * W_, bundle_keys_.begin() + std::ptrdiff_t(b + 1) * W_,
+                key.begin());
+      produce(key.data(), moves);
+      consume(b, moves);
     }
-    explore_pipelined();
     check_budget();
   }
 
-  void explore_pipelined() {
-    tbb::concurrent_bounded_queue<Task> tasks;
-    tbb::concurrent_bounded_queue<BundleMoves*> done, spare;
-    // Bounds the moves in flight (and their memory).
-    constexpr std::size_t kInFlight = 64;
-    done.set_capacity(kInFlight);
-    std::vector<BundleMoves> pool(kInFlight + 1);
-    for (auto& m : pool) spare.push(&m);
-    for (BundleId b = 0; std::size_t(b) * W_ < bundle_keys_.size(); ++b)
-      tasks.push(Task{b, std::vector<Word>(bundle_keys_.begin() + std::ptrdiff_t(b) * W_,
-                                           bundle_keys_.begin() + std::ptrdiff_t(b + 1) * W_)});
-    tasks_ = &tasks;
+  // The queues carry batches, not single bundles: a 20-bit counter has a
+  // million bundles of one edge each, and a hand-off per bundle would cost
+  // more than the bundle.
+  struct MovesBatch {
+    std::vector<BundleMoves> moves;
+    std::size_t count = 0;
+    std::exception_ptr error;  // the producer failed on moves[count]
+  };
+  static constexpr std::size_t kBatchBundles = 256;
+  static constexpr std::size_t kBatchEdges = std::size_t{1} << 14;
+  static constexpr std::size_t kBatchesInFlight = 4;
+
+  // Returns the first bundle it did not expand: all of them, unless the
+  // graph turned out to be a chain of narrow BFS levels (a counter), where
+  // every bundle would wait for a hand-off between the threads; then the
+  // rest is left to the single-threaded loop.
+  static constexpr std::size_t kWindowBatches = 256, kMinBundlesPerBatch = 4;
+  BundleId explore_pipelined() {
+    tbb::concurrent_bounded_queue<TaskBatch> tasks;
+    tbb::concurrent_bounded_queue<MovesBatch*> done, spare;
+    std::vector<MovesBatch> pool(kBatchesInFlight);
+    for (auto& m : pool) {
+      m.moves.resize(kBatchBundles);
+      spare.push(&m);
+    }
+    TaskBatch pending;
+    pending.keys = bundle_keys_;
+    pending_tasks_ = &pending;
     std::thread producer([&] {
       try {
+        std::vector<Word> keys;  // bundles received, not yet produced
+        std::size_t next = 0;
         for (;;) {
-          Task t;
-          tasks.pop(t);
-          if (t.bundle == kNoBundle) return;
-          BundleMoves* m = nullptr;
+          if (next * W_ == keys.size()) {
+            keys.clear();
+            next = 0;
+            TaskBatch t;
+            tasks.pop(t);  // blocks: nothing else to do
+            if (t.keys.empty()) return;
+            keys = std::move(t.keys);
+          }
+          MovesBatch* m = nullptr;
           spare.pop(m);
+          m->count = 0;
           m->error = nullptr;
-          try {
-            produce(t.key.data(), *m);
-          } catch (...) {
-            m->error = std::current_exception();
-            done.push(m);
-            return;
+          std::size_t edges = 0;
+          while (m->count < kBatchBundles && edges < kBatchEdges) {
+            if (next * W_ == keys.size()) {
+              // Take what else has arrived, without waiting for it.
+              TaskBatch t;
+              if (!tasks.try_pop(t)) break;
+              if (t.keys.empty()) {
+                tasks.push(std::move(t));  // seen again once this batch is out
+                break;
+              }
+              keys.erase(keys.begin(), keys.begin() + std::ptrdiff_t(next * W_));
+              next = 0;
+              keys.insert(keys.end(), t.keys.begin(), t.keys.end());
+            }
+            try {
+              produce(keys.data() + next * W_, m->moves[m->count]);
+            } catch (...) {
+              m->error = std::current_exception();
+              done.push(m);
+              return;
+            }
+            edges += m->moves[m->count].batch.size() / W_;
+            ++m->count;
+            ++next;
           }
           done.push(m);
         }
@@ -841,26 +935,60 @@ class Enumerator {
         // The consumer stopped (an error of its own).
       }
     });
-    auto stop = [&] {
+    auto flush = [&] {
+      if (pending.keys.empty()) return;
+      tasks.push(std::move(pending));
+      pending.keys.clear();
+    };
+    try {
+      BundleId b = 0;
+      std::size_t window_batches = 0, window_bundles = 0;
+      auto take = [&](MovesBatch* m) {
+        for (std::size_t i = 0; i < m->count; ++i) consume(b++, m->moves[i]);
+        if (m->error) std::rethrow_exception(m->error);
+        window_bundles += m->count;
+        spare.push(m);
+      };
+      while (std::size_t(b) * W_ < bundle_keys_.size()) {
+        flush();
+        MovesBatch* m = nullptr;
+        done.pop(m);
+        take(m);
+        if (++window_batches == kWindowBatches) {
+          if (window_bundles < kMinBundlesPerBatch * kWindowBatches) break;
+          window_batches = window_bundles = 0;
+        }
+      }
+      // Stop the producer; what it still sends is consumed in order.
+      pending_tasks_ = nullptr;
+      tasks.push(TaskBatch{});
+      std::atomic<bool> finished{false};
+      std::thread waiter([&] {
+        producer.join();
+        finished = true;
+      });
+      try {
+        for (;;) {
+          MovesBatch* m = nullptr;
+          if (done.try_pop(m)) take(m);
+          else if (finished) break;
+          else std::this_thread::yield();
+        }
+      } catch (...) {
+        spare.abort();
+        waiter.join();
+        throw;
+      }
+      waiter.join();
+      MovesBatch* m = nullptr;
+      while (done.try_pop(m)) take(m);
+      return b;
+    } catch (...) {
+      pending_tasks_ = nullptr;
       tasks.abort();
       done.abort();
       spare.abort();
-      producer.join();
-      tasks_ = nullptr;
-    };
-    try {
-      for (BundleId b = 0; std::size_t(b) * W_ < bundle_keys_.size(); ++b) {
-        BundleMoves* m = nullptr;
-        done.pop(m);
-        if (m->error) std::rethrow_exception(m->error);
-        consume(b, *m);
-        spare.push(m);
-      }
-      tasks.push(Task{kNoBundle, {}});
-      producer.join();
-      tasks_ = nullptr;
-    } catch (...) {
-      stop();
+      if (producer.joinable()) producer.join();
       throw;
     }
   }
@@ -1001,8 +1129,9 @@ class Enumerator {
   std::vector<Word> key_;          // the consumer's scratch bundle key
   std::vector<Word> key_scratch_;  // the producer's
   unsigned threads_;
-  // Set while the pipeline runs: new bundles go to the producer.
-  tbb::concurrent_bounded_queue<Task>* tasks_ = nullptr;
+  // Set while the pipeline runs: the consumer's new bundles, sent to the
+  // producer in batches.
+  TaskBatch* pending_tasks_ = nullptr;
   // Memoised searches (see solutions(), dep_context(), completions()).
   std::vector<FormulaId> env_list_, core_list_, dep_list_;
   FormulaId loaded_env_ = FormulaId(-1), loaded_core_ = FormulaId(-1), loaded_dep_ = FormulaId(-1);

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "brute_force_game.hpp"
 #include "gr1x/game.hpp"
 
 namespace gr1x {
@@ -122,6 +123,53 @@ TEST(BuildGame, RejectsPrimedOutputsInEnvSafety) {
   VarId b = s.add_output("b");
   s.env_safety.push_back(s.formulas.var(b, true));
   EXPECT_THROW(build_game(s), Error);
+}
+
+// A k-bit binary counter: each state is its own bundle and the BFS levels
+// hold one bundle each, the case where the two-thread build hands the rest
+// to one thread.
+Spec counter(std::size_t k) {
+  Spec s;
+  std::vector<VarId> bits;
+  for (std::size_t i = 0; i < k; ++i) bits.push_back(s.add_output("b" + std::to_string(i)));
+  auto& f = s.formulas;
+  FormulaId carry = FormulaStore::kTrue;
+  for (VarId b : bits) {
+    s.sys_init.push_back(f.negate(f.var(b)));
+    s.sys_safety.push_back(f.iff(f.var(b, true), f.exclusive_or(f.var(b), carry)));
+    carry = f.conj(carry, f.var(b));
+  }
+  return s;
+}
+
+TEST(BuildGame, ChainIsTheSameOnOneAndTwoThreads) {
+  BuildOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const GameGraph a = build_game(counter(12), one), b = build_game(counter(12), two);
+  EXPECT_EQ(a.num_states(), 4096u);
+  EXPECT_EQ(a.num_bundles(), 4096u);
+  EXPECT_EQ(test::graph_difference(a, b), "");
+}
+
+// A bundle whose successors alone pass the budget: the producer thread
+// fails, and the error reaches the caller as on one thread.
+TEST(BuildGame, ProducerErrorsReachTheCaller) {
+  Spec s;
+  for (int i = 0; i < 18; ++i)  // one initial state, 2^18 free successors
+    s.sys_init.push_back(s.formulas.negate(s.formulas.var(s.add_output("y" + std::to_string(i)))));
+  for (unsigned threads : {1u, 2u}) {
+    BuildOptions opt;
+    opt.max_memory = std::size_t{1} << 20;
+    opt.threads = threads;
+    try {
+      build_game(s, opt);
+      FAIL() << "expected a resource error on " << threads << " threads";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Resource) << e.what();
+      EXPECT_NE(std::string(e.what()).find("successors, past the memory budget"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
