@@ -6,31 +6,63 @@
 
 namespace gr1x {
 
-std::size_t FormulaStore::KeyHash::operator()(const std::vector<std::uint32_t>& key) const noexcept {
-  std::uint64_t h = 0x9e3779b97f4a7c15ull;
-  for (std::uint32_t w : key) { h ^= w; h *= 0xff51afd7ed558ccdull; h ^= h >> 32; }
-  return static_cast<std::size_t>(h);
-}
+namespace {
+constexpr FormulaId kNoNode = ~FormulaId{0};
+}  // namespace
 
 FormulaStore::FormulaStore() {
   nodes_.push_back({Op::False, false, 0, 0, 0});
   nodes_.push_back({Op::True, false, 0, 0, 0});
+  index_.assign(1024, kNoNode);
+}
+
+std::uint64_t FormulaStore::hash(Op op, std::span<const FormulaId> kids, VarId v, bool primed) const {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull ^ (static_cast<std::uint64_t>(op) << 1) ^ (primed ? 1u : 0u);
+  auto step = [&](std::uint64_t w) {
+    h ^= w;
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 32;
+  };
+  if (op == Op::Var) step(v);
+  for (FormulaId k : kids) step(k);
+  return h;
+}
+
+void FormulaStore::grow_index() {
+  std::vector<FormulaId> bigger(index_.size() * 2, kNoNode);
+  const std::size_t mask = bigger.size() - 1;
+  for (FormulaId id = 2; id < nodes_.size(); ++id) {
+    const FormulaNode& n = nodes_[id];
+    std::size_t i = hash(n.op, {children_.data() + n.first, n.arity}, n.var, n.primed) & mask;
+    while (bigger[i] != kNoNode) i = (i + 1) & mask;
+    bigger[i] = id;
+  }
+  index_ = std::move(bigger);
 }
 
 FormulaId FormulaStore::make(Op op, std::span<const FormulaId> kids, VarId v, bool primed) {
-  std::vector<std::uint32_t> key;
-  key.reserve(2 + kids.size());
-  key.push_back(static_cast<std::uint32_t>(op) | (primed ? 0x100u : 0u));
-  if (op == Op::Var) key.push_back(v);
-  key.insert(key.end(), kids.begin(), kids.end());
-  auto it = index_.find(key);
-  if (it != index_.end()) return it->second;
-  const auto id = static_cast<FormulaId>(nodes_.size());
-  nodes_.push_back({op, primed, v, static_cast<std::uint32_t>(children_.size()),
-                    static_cast<std::uint32_t>(kids.size())});
-  children_.insert(children_.end(), kids.begin(), kids.end());
-  index_.emplace(std::move(key), id);
-  return id;
+  if ((nodes_.size() + 1) * 2 > index_.size()) grow_index();
+  const std::size_t mask = index_.size() - 1;
+  for (std::size_t i = hash(op, kids, v, primed) & mask;; i = (i + 1) & mask) {
+    const FormulaId id = index_[i];
+    if (id == kNoNode) {
+      const auto fresh = static_cast<FormulaId>(nodes_.size());
+      nodes_.push_back({op, primed, op == Op::Var ? v : 0, static_cast<std::uint32_t>(children_.size()),
+                        static_cast<std::uint32_t>(kids.size())});
+      if (!kids.empty() && kids.data() >= children_.data() && kids.data() < children_.data() + children_.size()) {
+        const std::vector<FormulaId> copy(kids.begin(), kids.end());  // insert may reallocate under kids
+        children_.insert(children_.end(), copy.begin(), copy.end());
+      } else {
+        children_.insert(children_.end(), kids.begin(), kids.end());
+      }
+      index_[i] = fresh;
+      return fresh;
+    }
+    const FormulaNode& n = nodes_[id];
+    if (n.op == op && n.primed == primed && (op != Op::Var || n.var == v) && n.arity == kids.size() &&
+        std::equal(kids.begin(), kids.end(), children_.begin() + n.first))
+      return id;
+  }
 }
 
 FormulaId FormulaStore::var(VarId v, bool primed) { return make(Op::Var, {}, v, primed); }

@@ -69,8 +69,11 @@ class FormulaStore {
 
   std::vector<FormulaNode> nodes_;
   std::vector<FormulaId> children_;
-  struct KeyHash { std::size_t operator()(const std::vector<std::uint32_t>& key) const noexcept; };
-  std::unordered_map<std::vector<std::uint32_t>, FormulaId, KeyHash> index_;
+  // Hash-consing index: open addressing over node ids, compared against the
+  // nodes themselves (no key is allocated per lookup).
+  std::uint64_t hash(Op op, std::span<const FormulaId> kids, VarId v, bool primed) const;
+  void grow_index();
+  std::vector<FormulaId> index_;  // power of two; kNoNode = empty
 };
 
 // Where a section entry came from (for error messages and `gr1x compile`).
