@@ -1,8 +1,18 @@
-// Engine `parallel`: the counter-based fixpoint of fixpoint.hpp on oneTBB,
-// direction-optimizing as in fast BFS.
+// Engine `parallel`: the counter-based fixpoint of fixpoint.hpp on oneTBB.
 //
-// Every attractor and νX round proceeds in levels. A level takes the states
-// that just entered Y (or left X), its frontier, and propagates them either
+// An attractor starts with bundle sweeps (fixpoint.hpp): parallel sweeps over
+// the open bundles, each testing a bundle's choices up to the first one that
+// is still bad, with Y kept in one byte per state so that a completed bundle
+// enters Y with plain stores and later bundles see it in the same sweep. No
+// seeding pass, no frontier, no atomic read-modify-write, and each choice is
+// read about once until it becomes good; on the grid benchmarks this reads a
+// fifth of the edges that levels did. They stop when Y is closed, or when a
+// sweep reads many edges for the states it adds (long chains, where a sweep
+// per step would be quadratic); then the attractor goes on in levels.
+//
+// Levels (the rest of an attractor, its extensions, and every νX round),
+// direction-optimizing as in fast BFS. A level takes the states that just
+// entered Y (or left X), its frontier, and propagates them either
 //   * by push: over the frontier's predecessor entries, with atomic counters;
 //   * by pull: a full sweep over the choices not yet settled (blocked ranges
 //     of whole bitset words, so each task owns its words), re-testing their
@@ -22,9 +32,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
-static const bool kTrace = std::getenv("GR1X_TRACE") != nullptr;
 
 #include "engines.hpp"
 #include "fixpoint.hpp"
@@ -43,51 +50,58 @@ constexpr std::size_t kSerialStack = 256;
 // Pull when frontier entries × this > unsettled edges. A push entry is a
 // random access plus an atomic; a pulled edge is a streamed read that often
 // stops early, so pushes cost several pulled edges each.
-static const std::uint64_t kPullFactor = std::getenv("GR1X_PF") ? std::strtoull(std::getenv("GR1X_PF"), nullptr, 10) : 6;
+constexpr std::uint64_t kPullFactor = 6;
 // The second phase sweeps all state words when the states it moves are more
 // than 1/kSweepStates of all states.
 constexpr std::uint64_t kSweepStates = 16;
 // Grain sizes in bitset words (64 choices or bundles each) and in states.
 constexpr std::size_t kWordGrain = 64;
 constexpr std::size_t kStateGrain = 1024;
+// Bundle sweeps: bundle words per task. Their work is uneven (the open
+// bundles cluster where Y is growing), so tasks are small.
 constexpr std::size_t kBundleWordGrain = 8;
+// Bundle sweeps give way to levels when a sweep reads more than this many
+// edges per predecessor entry of the states it added (estimated from the
+// mean in-degree): a push level would read only those entries.
+constexpr std::uint64_t kSweepFactor = 6;
 
 template <class Counter>
 class DirectionOptimizingKernel {
  public:
-  DirectionOptimizingKernel(const GameGraph& game, SolveStats& stats) : ws_(game), stats_(stats) {}
+  DirectionOptimizingKernel(const GameGraph& game, SolveStats& stats) : ws_(game), stats_(stats) {
+    ws_.marks.resize(game.num_states());
+  }
   ~DirectionOptimizingKernel() { stats_.edge_visits += edges_.load(); }
 
   const Bitset& reached() const { return ws_.reached; }
 
   void attractor_start(const SysTarget& target) {
     const GameGraph& g = ws_.game;
-    if (kTrace) std::fprintf(stderr, "attractor_start edges so far %llu\n", (unsigned long long)edges_.load());
     target_ = &target;
     exact_ = false;
-    ws_.reached.fill(false);
-    ws_.choice_good.fill(false);
     ws_.unsettled_edges = g.num_edges();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
+      for (std::size_t w = r.begin(); w != r.end(); ++w) init_marks_word(ws_, target, w);
+    });
     // Every choice is pending; a bundle without choices is good at once.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kWordGrain),
                       [&](const auto& r) {
-                        auto& found = collected_.local();
                         for (std::size_t w = r.begin(); w != r.end(); ++w) {
                           Bitset::Word open = 0;
                           for_each_bit(valid_bits(g.num_bundles(), w), w, [&](std::size_t b, Bitset::Word bit) {
                             const std::size_t n = g.bundle_choices[b + 1] - g.bundle_choices[b];
                             ws_.bundle_pending[b] = static_cast<Counter>(n);
                             if (n) open |= bit;
-                            else found.push_back(static_cast<BundleId>(b));
+                            else enter_marks(ws_, static_cast<BundleId>(b));
                           });
                           ws_.bundle_open.word(w) = open;
                         }
                       });
-    frontier_.clear();
-    expand_collected(enter_);
-    frontier_.clear();  // bundle sweeps need no frontier
-    if (tbb::this_task_arena::max_concurrency() > 1 || std::getenv("GR1X_ATOMIC")) bundle_sweeps<Atomic>();
-    else bundle_sweeps<Serial>();
+    const bool closed = bundle_sweeps();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
+      for (std::size_t w = r.begin(); w != r.end(); ++w) reached_from_marks_word(ws_, w);
+    });
+    if (!closed) materialize();
   }
 
   void attractor_extend(std::span<const StateId> added) {
@@ -122,27 +136,28 @@ class DirectionOptimizingKernel {
   }
 
  private:
-  // Bundle sweeps (fixpoint.hpp) until Y is closed, or until they make too
-  // little progress per sweep: then pushes and pulls take over.
-  template <class Sync>
-  void bundle_sweeps() {
-    const Hits<Sync> hit(ws_.reached, *target_);
+  // Bundle sweeps (fixpoint.hpp) until Y is closed (true), or until a sweep
+  // makes too little progress for what it reads (false: then pushes and
+  // pulls take over).
+  bool bundle_sweeps() {
+    const GameGraph& g = ws_.game;
+    const MarkHits<Counter> hit(ws_, *target_);
     for (bool reverse = false;; reverse = !reverse) {
       std::atomic<std::uint64_t> stuck{0}, entered{0}, edges{0};
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kBundleWordGrain),
                         [&](const auto& r) {
                           Visits v;
                           if (reverse)
-                            for (std::size_t w = r.end(); w-- > r.begin();) bundle_pull_word<Sync>(ws_, w, true, hit, v);
+                            for (std::size_t w = r.end(); w-- > r.begin();) bundle_pull_word(ws_, w, true, hit, v);
                           else
-                            for (std::size_t w = r.begin(); w != r.end(); ++w) bundle_pull_word<Sync>(ws_, w, false, hit, v);
+                            for (std::size_t w = r.begin(); w != r.end(); ++w) bundle_pull_word(ws_, w, false, hit, v);
                           account(v);
                           stuck.fetch_add(v.stuck, std::memory_order_relaxed);
                           entered.fetch_add(v.entered, std::memory_order_relaxed);
                           edges.fetch_add(v.edges, std::memory_order_relaxed);
                         });
-      if (kTrace) std::fprintf(stderr, "bundle sweep %s edges=%llu stuck=%llu entered=%llu unsettled=%llu\n", reverse ? "rev" : "fwd", (unsigned long long)edges.load(), (unsigned long long)stuck.load(), (unsigned long long)entered.load(), (unsigned long long)ws_.unsettled_edges);
-      if (entered.load() == 0 || stuck.load() == 0) return;  // closed
+      if (entered.load() == 0 || stuck.load() == 0) return true;
+      if (edges.load() * g.num_states() > kSweepFactor * entered.load() * g.num_edges()) return false;
     }
   }
 
@@ -150,7 +165,11 @@ class DirectionOptimizingKernel {
   // over them, against the target and Y), then closes Y by levels: after
   // this, choice_good is exact, as pushes and νX need.
   void materialize() {
-    const Hits<Serial> hit(ws_.reached, *target_);  // Y is not written during the pull
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.choice_good.num_words(), kWordGrain),
+                      [&](const auto& r) {
+                        for (std::size_t w = r.begin(); w != r.end(); ++w) good_prefix_word(ws_, w);
+                      });
+    const Hits hit(ws_.reached, *target_);  // Y is not written during the pull
     sweep_words(ws_.choice_good.num_words(), [&](std::size_t w, Visits& v, auto& ready) {
       attractor_pull_word<Atomic>(ws_, w, v, [&](BundleId b) { ready.push_back(b); }, hit);
     });
@@ -185,10 +204,7 @@ class DirectionOptimizingKernel {
         account(v);
         continue;
       }
-      const std::uint64_t before = edges_.load();
-      const bool pull = entries * kPullFactor > ws_.unsettled_edges;
-      if (kTrace) std::fprintf(stderr, "level %s frontier=%zu entries=%llu unsettled=%llu", pull ? "PULL" : "push", frontier_.size(), (unsigned long long)entries, (unsigned long long)ws_.unsettled_edges);
-      if (pull) {
+      if (entries * kPullFactor > ws_.unsettled_edges) {
         sweep_words(ws_.choice_good.num_words(), pull_word);
       } else {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frontier_.size(), kStateGrain), [&](const auto& r) {
@@ -198,7 +214,6 @@ class DirectionOptimizingKernel {
           account(v);
         });
       }
-      if (kTrace) std::fprintf(stderr, " visited=%llu\n", (unsigned long long)(edges_.load() - before));
       frontier_.clear();
       expand_collected(expand);
     }

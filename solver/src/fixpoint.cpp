@@ -1,10 +1,29 @@
 #include "fixpoint.hpp"
 
 #include <algorithm>
+#include <bit>
 
 namespace gr1x::fixpoint {
 
 bool holds_on_every_edge(const GameGraph& game, const Goal& goal) {
+  // Word by word: O(states / 64) for `true`, the usual case.
+  if (goal.kind == Goal::Kind::State && goal.states.size() == game.num_states()) {
+    // A state goal holds on every edge when every state that has a
+    // predecessor satisfies it.
+    for (std::size_t w = 0; w < goal.states.num_words(); ++w) {
+      Bitset::Word missing = ~goal.states.word(w) & valid_bits(game.num_states(), w);
+      for (; missing; missing &= missing - 1) {
+        const std::size_t s = w * Bitset::kBits + static_cast<std::size_t>(std::countr_zero(missing));
+        if (in_degree(game, static_cast<StateId>(s)) > 0) return false;
+      }
+    }
+    return true;
+  }
+  if (goal.kind == Goal::Kind::Edge && goal.edges.size() == game.num_edges()) {
+    for (std::size_t w = 0; w < goal.edges.num_words(); ++w)
+      if (~goal.edges.word(w) & valid_bits(game.num_edges(), w)) return false;
+    return true;
+  }
   for (EdgeId e = 0; e < game.num_edges(); ++e)
     if (!game.goal_holds(goal, e)) return false;
   return true;

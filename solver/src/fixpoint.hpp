@@ -16,8 +16,8 @@
 //     still in X through ¬Je_i edges; a choice at 0 (with no edge into the
 //     target or Y) makes its bundle bad and all its states leave X.
 // The engines differ only in how they drive these steps: the sequential one
-// with worklists, the parallel one with sweeps or frontiers (direction-
-// optimizing). The per-item steps are written once here, parameterised by a
+// with worklists, the parallel one with bundle sweeps (below) and then, where
+// those stall, sweeps or frontiers (direction-optimizing). The per-item steps are written once here, parameterised by a
 // synchronisation policy (Serial or Atomic).
 #pragma once
 
@@ -57,9 +57,6 @@ struct Serial {
   // Decrements and returns the new value.
   template <class Counter>
   static Counter decrement(Counter& c) { return --c; }
-  // Word w of `set`, and set |= bits at word w.
-  static Bitset::Word load(const Bitset& set, std::size_t w) { return set.word(w); }
-  static void merge(Bitset& set, std::size_t w, Bitset::Word bits) { set.word(w) |= bits; }
 };
 
 struct Atomic {
@@ -76,12 +73,6 @@ struct Atomic {
   template <class Counter>
   static Counter decrement(Counter& c) {
     return static_cast<Counter>(std::atomic_ref<Counter>(c).fetch_sub(1, std::memory_order_relaxed) - 1);
-  }
-  static Bitset::Word load(const Bitset& set, std::size_t w) {
-    return std::atomic_ref<const Bitset::Word>(set.data()[w]).load(std::memory_order_relaxed);
-  }
-  static void merge(Bitset& set, std::size_t w, Bitset::Word bits) {
-    std::atomic_ref<Bitset::Word>(set.word(w)).fetch_or(bits, std::memory_order_relaxed);
   }
 };
 
@@ -140,6 +131,10 @@ decltype(auto) with_counter_type(const GameGraph& game, F&& f) {
 // ---------------------------------------------------------------------------
 // The engines' sets, outside the immutable graph.
 
+// Per-state marks of the bundle sweeps.
+constexpr std::uint8_t kMarkTarget = 1;  // in Js_j ∩ Z (state goals)
+constexpr std::uint8_t kMarkInY = 2;     // in Y
+
 template <class Counter>
 struct Workspace {
   explicit Workspace(const GameGraph& g)
@@ -147,10 +142,7 @@ struct Workspace {
         reached(g.num_states()),
         choice_good(g.num_choices()),
         bundle_pending(g.num_bundles()),
-        bundle_open(g.num_bundles()),
-        remaining(g.num_states()),
-        bundle_out(g.num_bundles()),
-        choice_live(g.num_choices()) {
+        bundle_open(g.num_bundles()) {
     for (const Goal& goal : g.env_goals)
       if (goal.kind == Goal::Kind::Edge) { pred_edges = predecessor_edges(g); break; }
   }
@@ -162,9 +154,12 @@ struct Workspace {
   Bitset choice_good;                   // choices with an edge into the target or Y
   std::vector<Counter> bundle_pending;  // per bundle: choices not yet good
   Bitset bundle_open;                   // bundle sweeps: bundles with a choice not yet good
+  LargeArray<std::uint8_t> marks;       // bundle sweeps (sized by the engine that runs them):
+                                        // per state, kMarkTarget | kMarkInY
   std::uint64_t unsettled_edges = 0;    // edges of choices not yet good
 
-  // νX_i (reset per round).
+  // νX_i (reset per round; sized by the first round: fresh memory is slow
+  // to touch, and specs without env goals never need these).
   Bitset remaining;                     // X \ Y
   Bitset bundle_out;                    // bundles whose states are not (or no longer) in X
   std::vector<Counter> choice_live;     // per choice: successors in X through ¬Je_i edges
@@ -326,35 +321,59 @@ void attractor_pull_word(Workspace<Counter>& ws, std::size_t w, Visits& v, Ready
 }
 
 // ---------------------------------------------------------------------------
-// Bundle sweeps: the attractor without seeding and without a frontier.
+// Bundle sweeps: the attractor without seeding, frontier or atomic
+// read-modify-writes.
 //
 // A bundle enters Y when each of its choices has an edge into the target or
-// Y. A bundle sweep visits every open bundle and tests its choices that are
-// not known good in order, stopping at the first one that is still bad: the
-// bundle cannot complete before that choice is good, so the choices after it
-// are not read (and the next sweep starts from it). A bundle that completes
-// puts its states into Y at once, so that later bundles of the same sweep see
-// them (Gauss-Seidel order; sweeps alternate direction). Every state so added
-// is in the attractor, whatever the order; a sweep that completes no bundle
-// left Y unchanged while every open bundle kept a bad choice, so Y is closed.
+// Y. A bundle sweep visits every open bundle (bundle_open) and tests its
+// choices in order from the first one not known good, stopping at the first
+// one that is still bad: the bundle cannot complete before that choice is
+// good, so the choices after it are not read, and the next sweep starts from
+// it. So the choices known good are a prefix of the bundle's, and
+// bundle_pending (the rest) says where the next test starts.
 //
-// The sweeps keep choice_good ⊆ {good choices} and bundle_pending = number of
-// choices of the bundle outside choice_good, but unlike seeding and pushes
-// they do not mark every good choice. Before a push (or a νX round) may rely
-// on choice_good, one pull over all unmarked choices (attractor_pull_word
-// with Hits) marks the rest.
+// During the sweeps Y lives in `marks`, one byte per state, which also marks
+// the target states of a state goal, so that an edge costs one byte load. A
+// bundle that completes puts its states into Y at once with relaxed byte
+// stores, plain moves with no locked read-modify-write (each state has one
+// bundle, so one writer), and later bundles of the same sweep see them
+// (Gauss-Seidel order; the sweeps alternate direction). Every state so added is in the attractor, whatever the order,
+// because Y only grows. A sweep that adds no state left Y unchanged while
+// every open bundle kept a bad choice, so then Y is closed; the result is
+// the attractor exactly, as with levels.
+//
+// Afterwards `reached` is filled from the marks (reached_from_marks_word).
+// Pushes and νX need choice_good to hold every good choice: good_prefix_word
+// marks the prefixes, and one pull over the remaining choices, against the
+// target and Y (attractor_pull_word with Hits), marks the rest.
 
-// Edge e into t leads to the target or into Y. For state goals the two sets
-// are tested in one go. Y is read with Sync's loads: in a parallel bundle
-// sweep other tasks add states to it meanwhile.
-template <class Sync>
+// Edge e into t leads to the target or into Y, during bundle sweeps: one
+// byte load for state goals. Other tasks add states to Y meanwhile, hence
+// the atomic loads (plain moves on x86).
+template <class Counter>
+class MarkHits {
+ public:
+  MarkHits(const Workspace<Counter>& ws, const SysTarget& target) : marks_(ws.marks.data()), target_(target) {
+    edge_goal_ = target.states() == nullptr;
+  }
+  bool operator()(EdgeId e, StateId t) const {
+    const std::uint8_t m = std::atomic_ref<const std::uint8_t>(marks_[t]).load(std::memory_order_relaxed);
+    return edge_goal_ ? (m != 0 || target_.holds(e, t)) : m != 0;
+  }
+
+ private:
+  const std::uint8_t* marks_;
+  const SysTarget& target_;
+  bool edge_goal_;
+};
+
+// Edge e into t leads to the target or into `reached` (Y).
 class Hits {
  public:
-  Hits(const Bitset& reached, const SysTarget& target)
-      : reached_(reached), target_(target), states_(target.states()) {}
+  Hits(const Bitset& reached, const SysTarget& target) : reached_(reached), target_(target), states_(target.states()) {}
   bool operator()(EdgeId e, StateId t) const {
-    if (states_) return ((Sync::load(reached_, t / Bitset::kBits) | states_->word(t / Bitset::kBits)) >> (t % Bitset::kBits)) & 1u;
-    return Sync::test(reached_, t) || target_.holds(e, t);
+    if (states_) return ((reached_.word(t / Bitset::kBits) | states_->word(t / Bitset::kBits)) >> (t % Bitset::kBits)) & 1u;
+    return reached_.test(t) || target_.holds(e, t);
   }
 
  private:
@@ -363,70 +382,90 @@ class Hits {
   const Bitset* states_;
 };
 
-// Tests the choices of open bundle b that are not known good, in order, up
-// to the first bad one; true when none is left (the bundle is good). The
-// caller owns b (its counter); choice_good words may be shared with bundles
-// of other tasks, hence Sync's load and merge.
-template <class Sync, class Counter, class Hit>
+// Tests the choices of open bundle b from the first one not known good, in
+// order, up to the first bad one; true when none is left (the bundle is
+// good). The caller owns b.
+template <class Counter, class Hit>
 bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& hit, Visits& v) {
   const GameGraph& g = ws.game;
-  std::size_t c = g.bundle_choices[b];
-  const std::size_t end = g.bundle_choices[b + 1];
-  Counter pending = ws.bundle_pending[b];
-  while (c < end) {
-    const std::size_t w = c / Bitset::kBits;
-    const std::size_t word_end = std::min(end, (w + 1) * Bitset::kBits);
-    const std::size_t lo = c % Bitset::kBits, n = word_end - c;
-    const Bitset::Word range = (n == Bitset::kBits ? ~Bitset::Word{0} : ((Bitset::Word{1} << n) - 1)) << lo;
-    Bitset::Word todo = ~Sync::load(ws.choice_good, w) & range;
-    Bitset::Word gained = 0;
-    bool bad = false;
-    while (todo) {
-      const Bitset::Word bit = todo & (~todo + 1);
-      const ChoiceId ch = static_cast<ChoiceId>(w * Bitset::kBits + static_cast<std::size_t>(std::countr_zero(todo)));
-      bool good = false;
-      for (EdgeId e = g.choice_edges[ch]; e < g.choice_edges[ch + 1] && !good; ++e) {
-        ++v.edges;
-        good = hit(e, g.successors[e]);
-      }
-      if (!good) { bad = true; break; }
-      gained |= bit;
-      --pending;
-      v.settled += out_degree(g, ch);
-      todo &= todo - 1;
+  const ChoiceId end = g.bundle_choices[b + 1];
+  ChoiceId c = end - ws.bundle_pending[b];
+  for (; c < end; ++c) {
+    bool good = false;
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1] && !good; ++e) {
+      ++v.edges;
+      good = hit(e, g.successors[e]);
     }
-    if (gained) Sync::merge(ws.choice_good, w, gained);
-    if (bad) {
-      ws.bundle_pending[b] = pending;
-      ++v.stuck;
-      return false;
-    }
-    c = word_end;
+    if (!good) break;
+    v.settled += out_degree(g, c);
   }
-  ws.bundle_pending[b] = pending;
-  return true;
+  ws.bundle_pending[b] = static_cast<Counter>(end - c);
+  if (c < end) ++v.stuck;
+  return c == end;
 }
 
-// One bundle sweep over word w of bundle_open (owned by the caller), in
-// increasing or decreasing order; completed bundles leave it and their states
-// enter Y (counted in v.entered).
-template <class Sync, class Counter, class Hit>
+// Bundle b is good: its states enter Y (marks). Each state has one bundle, so
+// one writer; the stores are atomic because other tasks read the marks.
+template <class Counter>
+void enter_marks(Workspace<Counter>& ws, BundleId b) {
+  const GameGraph& g = ws.game;
+  for (std::uint32_t i = g.bundle_states[b]; i < g.bundle_states[b + 1]; ++i) {
+    std::atomic_ref<std::uint8_t> m(ws.marks[g.bundle_state_ids[i]]);
+    m.store(static_cast<std::uint8_t>(m.load(std::memory_order_relaxed) | kMarkInY), std::memory_order_relaxed);
+  }
+}
+
+// Word w of the marks before bundle sweeps: the target states of a state goal
+// (none for an edge goal), none in Y.
+template <class Counter>
+void init_marks_word(Workspace<Counter>& ws, const SysTarget& target, std::size_t w) {
+  const std::size_t begin = w * Bitset::kBits, end = std::min(ws.game.num_states(), begin + Bitset::kBits);
+  const Bitset* states = target.states();
+  const Bitset::Word bits = states ? states->word(w) : 0;
+  for (std::size_t s = begin; s < end; ++s) ws.marks[s] = static_cast<std::uint8_t>((bits >> (s - begin)) & kMarkTarget);
+}
+
+// One bundle sweep over word w of bundle_open, which the caller owns, in
+// increasing or decreasing order. A bundle that completes leaves
+// bundle_open and its states enter Y at once; v.entered counts them.
+template <class Counter, class Hit>
 void bundle_pull_word(Workspace<Counter>& ws, std::size_t w, bool reverse, const Hit& hit, Visits& v) {
   const GameGraph& g = ws.game;
   Bitset::Word open = ws.bundle_open.word(w);
   Bitset::Word todo = open;
   while (todo) {
-    const unsigned k = reverse ? static_cast<unsigned>(Bitset::kBits - 1 - std::countl_zero(todo))
+    const unsigned k = reverse ? static_cast<unsigned>(Bitset::kBits - 1 - static_cast<unsigned>(std::countl_zero(todo)))
                                : static_cast<unsigned>(std::countr_zero(todo));
     const Bitset::Word bit = Bitset::Word{1} << k;
     todo &= ~bit;
     const BundleId b = static_cast<BundleId>(w * Bitset::kBits + k);
-    if (!bundle_pull<Sync>(ws, b, hit, v)) continue;
+    if (!bundle_pull(ws, b, hit, v)) continue;
     open &= ~bit;
-    for (std::uint32_t i = g.bundle_states[b]; i < g.bundle_states[b + 1]; ++i)
-      v.entered += Sync::claim(ws.reached, g.bundle_state_ids[i]);
+    enter_marks(ws, b);
+    v.entered += g.bundle_states[b + 1] - g.bundle_states[b];
   }
   ws.bundle_open.word(w) = open;
+}
+
+// After bundle sweeps: word w of Y from the marks.
+template <class Counter>
+void reached_from_marks_word(Workspace<Counter>& ws, std::size_t w) {
+  const std::size_t begin = w * Bitset::kBits, end = std::min(ws.game.num_states(), begin + Bitset::kBits);
+  Bitset::Word in = 0;
+  for (std::size_t s = begin; s < end; ++s) in |= Bitset::Word{(ws.marks[s] & kMarkInY) != 0} << (s - begin);
+  ws.reached.word(w) = in;
+}
+
+// After bundle sweeps: word w of choice_good from the prefixes known good.
+template <class Counter>
+void good_prefix_word(Workspace<Counter>& ws, std::size_t w) {
+  const GameGraph& g = ws.game;
+  Bitset::Word good = 0;
+  for_each_bit(valid_bits(g.num_choices(), w), w, [&](std::size_t c, Bitset::Word bit) {
+    const BundleId b = g.choice_bundle[c];
+    if (c < g.bundle_choices[b + 1] - ws.bundle_pending[b]) good |= bit;
+  });
+  ws.choice_good.word(w) = good;
 }
 
 // Runs the attractor's worklist single-threaded until it is empty or holds
@@ -451,6 +490,10 @@ void attractor_worklist(Workspace<Counter>& ws, std::vector<StateId>& stack, Vis
 // winning_region): X = candidates \ Y.
 template <class Counter>
 void begin_nu_x(Workspace<Counter>& ws, const Bitset& candidates) {
+  if (ws.choice_live.size() != ws.game.num_choices()) {
+    ws.choice_live.resize(ws.game.num_choices());
+    ws.bundle_out = Bitset(ws.game.num_bundles());
+  }
   ws.remaining = candidates;
   ws.remaining.subtract(ws.reached);
 }
@@ -573,7 +616,8 @@ Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats) 
   // shrinks and μY_j is monotone in Z, so μY_j(Z_now) ⊆ μY_j(Z_then); and
   // each X_i(Y) computed with Y ⊆ μY_j(Z) lies within f(μY_j(Z)) = μY_j(Z).
   // A gfp iteration may start from any upper bound of its result.
-  std::vector<Bitset> bound(num_sys, z);
+  // (Only kept when some νX round can run.)
+  std::vector<Bitset> bound(waiting.empty() ? 0 : num_sys, z);
   std::vector<StateId> added;
 
   std::size_t unchanged = 0;  // sys goals in a row that left Z as it was
@@ -598,7 +642,7 @@ Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats) 
       kernel.attractor_extend(added);
       ++stats.inner_iterations;
     }
-    if (complete) bound[j] = kernel.reached();
+    if (complete && !waiting.empty()) bound[j] = kernel.reached();
 
     if (z.is_subset_of(kernel.reached())) {
       ++unchanged;
