@@ -117,6 +117,13 @@ class KeyIndex {
     }
   }
   std::size_t bytes() const { return table_.capacity() * sizeof(Word); }
+  // Gives up the table (the index is empty afterwards), for its memory.
+  LargeArray<Word> release() {
+    count_ = 0;
+    LargeArray<Word> out = std::move(table_);
+    allocate(1024);
+    return out;
+  }
   void clear() {
     if (count_ == 0) return;
     if (table_.size() > 4096) allocate(1024);
@@ -1076,14 +1083,20 @@ class Enumerator {
       std::vector<std::uint32_t> fill(g_.bundle_states.begin(), g_.bundle_states.end() - 1);
       for (StateId s = 0; s < n; ++s) g_.bundle_state_ids[fill[g_.state_bundle[s]]++] = s;
     }
-    // state → predecessor choices, by counting sort.
+    // state → predecessor choices, by counting sort, on the state table's
+    // memory (no longer needed, and already written once).
     g_.pred_begin.assign(n + 1, 0);
     for (StateId t : g_.successors) ++g_.pred_begin[t + 1];
     for (std::size_t s = 0; s < n; ++s) g_.pred_begin[s + 1] += g_.pred_begin[s];
+    g_.pred_choices = states_.release().recycle_as<ChoiceId>();
     g_.pred_choices.resize(g_.successors.size());
-    std::vector<std::uint32_t> fill(g_.pred_begin.begin(), g_.pred_begin.end() - 1);
+    // pred_begin[t] serves as t's cursor, which leaves it at t+1's start;
+    // shifting back restores it.
     for (ChoiceId c = 0; c < g_.num_choices(); ++c)
-      for (EdgeId e = g_.choice_edges[c]; e < g_.choice_edges[c + 1]; ++e) g_.pred_choices[fill[g_.successors[e]]++] = c;
+      for (EdgeId e = g_.choice_edges[c]; e < g_.choice_edges[c + 1]; ++e)
+        g_.pred_choices[g_.pred_begin[g_.successors[e]]++] = c;
+    for (std::size_t s = n; s > 0; --s) g_.pred_begin[s] = g_.pred_begin[s - 1];
+    g_.pred_begin[0] = 0;
   }
 
  private:

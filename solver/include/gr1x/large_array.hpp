@@ -134,6 +134,19 @@ class LargeArray {
     size_ += n;
     return data_ + offset;
   }
+  // An empty array of U on this array's buffer, which this array gives up:
+  // memory already written is not written for the first time again (see
+  // above) when a temporary array's buffer goes on to hold a result.
+  template <class U>
+  LargeArray<U> recycle_as() && {
+    LargeArray<U> out;
+    out.data_ = reinterpret_cast<U*>(data_);
+    out.cap_ = cap_ * sizeof(T) / sizeof(U);
+    data_ = nullptr;
+    size_ = cap_ = 0;
+    return out;
+  }
+
   void swap(LargeArray& o) noexcept {
     std::swap(data_, o.data_);
     std::swap(size_, o.size_);
@@ -153,6 +166,9 @@ class LargeArray {
                                                             n * sizeof(T), bytes));
     cap_ = bytes / sizeof(T);
   }
+
+  template <class>
+  friend class LargeArray;
 
   T* data_ = nullptr;
   std::size_t size_ = 0, cap_ = 0;
