@@ -477,7 +477,7 @@ class Enumerator {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_report_ > std::chrono::milliseconds(250)) {
         last_report_ = now;
-        progress_("enumerate", g_.num_bundles(), bundle_keys_.size() / W_);
+        progress_("bundles expanded", g_.num_bundles(), bundle_keys_.size() / W_);
       }
     }
   }
