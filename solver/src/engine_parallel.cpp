@@ -30,6 +30,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 
@@ -57,8 +58,9 @@ constexpr std::uint64_t kSweepStates = 16;
 // Grain sizes in bitset words (64 choices or bundles each) and in states.
 constexpr std::size_t kWordGrain = 64;
 constexpr std::size_t kStateGrain = 1024;
-// Bundle sweeps: bundle words per task. Their work is uneven (the open
-// bundles cluster where Y is growing), so tasks are small.
+// Bundle sweeps: bundle words per chunk. Small, because the threads take
+// chunks in sweep order and each should see what the others completed just
+// before it.
 constexpr std::size_t kBundleWordGrain = 8;
 // Bundle sweeps give way to levels when a sweep reads more than this many
 // edges per predecessor entry of the states it added (estimated from the
@@ -69,7 +71,7 @@ template <class Counter>
 class DirectionOptimizingKernel {
  public:
   DirectionOptimizingKernel(const GameGraph& game, SolveStats& stats) : ws_(game), stats_(stats) {
-    ws_.marks.resize(game.num_states());
+    marks_.resize(game.num_states());
   }
   ~DirectionOptimizingKernel() { stats_.edge_visits += edges_.load(); }
 
@@ -81,7 +83,7 @@ class DirectionOptimizingKernel {
     exact_ = false;
     ws_.unsettled_edges = g.num_edges();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
-      for (std::size_t w = r.begin(); w != r.end(); ++w) init_marks_word(ws_, target, w);
+      for (std::size_t w = r.begin(); w != r.end(); ++w) init_marks_word(g, marks_.data(), target, w);
     });
     // Every choice is pending; a bundle without choices is good at once.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kWordGrain),
@@ -92,14 +94,14 @@ class DirectionOptimizingKernel {
                             const std::size_t n = g.bundle_choices[b + 1] - g.bundle_choices[b];
                             ws_.bundle_pending[b] = static_cast<Counter>(n);
                             if (n) open |= bit;
-                            else enter_marks(ws_, static_cast<BundleId>(b));
+                            else enter_marks(g, marks_.data(), static_cast<BundleId>(b));
                           });
                           ws_.bundle_open.word(w) = open;
                         }
                       });
     const bool closed = bundle_sweeps();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
-      for (std::size_t w = r.begin(); w != r.end(); ++w) reached_from_marks_word(ws_, w);
+      for (std::size_t w = r.begin(); w != r.end(); ++w) reached_from_marks_word(g, marks_.data(), ws_.reached, w);
     });
     if (!closed) materialize();
   }
@@ -141,21 +143,34 @@ class DirectionOptimizingKernel {
   // pulls take over).
   bool bundle_sweeps() {
     const GameGraph& g = ws_.game;
-    const MarkHits<Counter> hit(ws_, *target_);
+    std::uint8_t* marks = marks_.data();
+    const MarkHits hit(marks, *target_);
+    const std::size_t words = ws_.bundle_open.num_words();
+    const std::size_t chunks = (words + kBundleWordGrain - 1) / kBundleWordGrain;
+    const auto workers = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
     for (bool reverse = false;; reverse = !reverse) {
       std::atomic<std::uint64_t> stuck{0}, entered{0}, edges{0};
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kBundleWordGrain),
-                        [&](const auto& r) {
-                          Visits v;
-                          if (reverse)
-                            for (std::size_t w = r.end(); w-- > r.begin();) bundle_pull_word(ws_, w, true, hit, v);
-                          else
-                            for (std::size_t w = r.begin(); w != r.end(); ++w) bundle_pull_word(ws_, w, false, hit, v);
-                          account(v);
-                          stuck.fetch_add(v.stuck, std::memory_order_relaxed);
-                          entered.fetch_add(v.entered, std::memory_order_relaxed);
-                          edges.fetch_add(v.edges, std::memory_order_relaxed);
-                        });
+      // The threads take chunks of words in sweep order from one counter,
+      // so that they work side by side along the sweep and each sees what
+      // the others completed just before (blocked ranges would start a
+      // thread in the middle, where little is complete yet).
+      std::atomic<std::size_t> next{0};
+      tbb::parallel_for(std::size_t{0}, std::min(workers, chunks), [&](std::size_t) {
+        Visits v;
+        for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
+          const std::size_t chunk = reverse ? chunks - 1 - i : i;
+          const std::size_t begin = chunk * kBundleWordGrain, end = std::min(words, begin + kBundleWordGrain);
+          auto good = [&](BundleId b) { enter_marks(g, marks, b); };
+          if (reverse)
+            for (std::size_t w = end; w-- > begin;) bundle_pull_word(ws_, w, true, marks, hit, v, good);
+          else
+            for (std::size_t w = begin; w != end; ++w) bundle_pull_word(ws_, w, false, marks, hit, v, good);
+        }
+        account(v);
+        stuck.fetch_add(v.stuck, std::memory_order_relaxed);
+        entered.fetch_add(v.entered, std::memory_order_relaxed);
+        edges.fetch_add(v.edges, std::memory_order_relaxed);
+      });
       if (entered.load() == 0 || stuck.load() == 0) return true;
       if (edges.load() * g.num_states() > kSweepFactor * entered.load() * g.num_edges()) return false;
     }
@@ -288,6 +303,8 @@ class DirectionOptimizingKernel {
     void operator()(Sync, BundleId b, std::vector<StateId>& out) const { drop_bundle<Sync>(*ws, b, out); }
     void sweep(std::size_t w, std::vector<StateId>& out) const { drop_out_word(*ws, w, out); }
   };
+  // Bundle sweeps: Y and the target states (fixpoint.hpp).
+  LargeArray<std::uint8_t> marks_;
   const SysTarget* target_ = nullptr;  // of the current attractor (the driver keeps it alive)
   bool exact_ = true;                   // choice_good holds every good choice
   const Enter enter_{&ws_};

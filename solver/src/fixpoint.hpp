@@ -131,10 +131,6 @@ decltype(auto) with_counter_type(const GameGraph& game, F&& f) {
 // ---------------------------------------------------------------------------
 // The engines' sets, outside the immutable graph.
 
-// Per-state marks of the bundle sweeps.
-constexpr std::uint8_t kMarkTarget = 1;  // in Js_j ∩ Z (state goals)
-constexpr std::uint8_t kMarkInY = 2;     // in Y
-
 template <class Counter>
 struct Workspace {
   explicit Workspace(const GameGraph& g)
@@ -154,8 +150,6 @@ struct Workspace {
   Bitset choice_good;                   // choices with an edge into the target or Y
   std::vector<Counter> bundle_pending;  // per bundle: choices not yet good
   Bitset bundle_open;                   // bundle sweeps: bundles with a choice not yet good
-  LargeArray<std::uint8_t> marks;       // bundle sweeps (sized by the engine that runs them):
-                                        // per state, kMarkTarget | kMarkInY
   std::uint64_t unsettled_edges = 0;    // edges of choices not yet good
 
   // νX_i (reset per round; sized by the first round: fresh memory is slow
@@ -347,15 +341,17 @@ void attractor_pull_word(Workspace<Counter>& ws, std::size_t w, Visits& v, Ready
 // marks the prefixes, and one pull over the remaining choices, against the
 // target and Y (attractor_pull_word with Hits), marks the rest.
 
+// Per-state marks of the bundle sweeps.
+constexpr std::uint8_t kMarkTarget = 1;  // in Js_j ∩ Z (state goals)
+constexpr std::uint8_t kMarkInY = 2;     // in Y
+
 // Edge e into t leads to the target or into Y, during bundle sweeps: one
-// byte load for state goals. Other tasks add states to Y meanwhile, hence
-// the atomic loads (plain moves on x86).
-template <class Counter>
+// byte load for state goals. Other tasks may add states to the marks
+// meanwhile, hence the atomic loads (plain moves on x86).
 class MarkHits {
  public:
-  MarkHits(const Workspace<Counter>& ws, const SysTarget& target) : marks_(ws.marks.data()), target_(target) {
-    edge_goal_ = target.states() == nullptr;
-  }
+  MarkHits(const std::uint8_t* marks, const SysTarget& target)
+      : marks_(marks), target_(target), edge_goal_(target.states() == nullptr) {}
   bool operator()(EdgeId e, StateId t) const {
     const std::uint8_t m = std::atomic_ref<const std::uint8_t>(marks_[t]).load(std::memory_order_relaxed);
     return edge_goal_ ? (m != 0 || target_.holds(e, t)) : m != 0;
@@ -404,36 +400,49 @@ bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& hit, Visits& v) 
   return c == end;
 }
 
-// Bundle b is good: its states enter Y (marks). Each state has one bundle, so
-// one writer; the stores are atomic because other tasks read the marks.
-template <class Counter>
-void enter_marks(Workspace<Counter>& ws, BundleId b) {
-  const GameGraph& g = ws.game;
+// Bundle b is good: its states enter Y in `marks`. Each state has one bundle,
+// so one writer; the stores are atomic because other tasks may read them.
+inline void enter_marks(const GameGraph& g, std::uint8_t* marks, BundleId b) {
   for (std::uint32_t i = g.bundle_states[b]; i < g.bundle_states[b + 1]; ++i) {
-    std::atomic_ref<std::uint8_t> m(ws.marks[g.bundle_state_ids[i]]);
+    std::atomic_ref<std::uint8_t> m(marks[g.bundle_state_ids[i]]);
     m.store(static_cast<std::uint8_t>(m.load(std::memory_order_relaxed) | kMarkInY), std::memory_order_relaxed);
   }
 }
 
-// Word w of the marks before bundle sweeps: the target states of a state goal
-// (none for an edge goal), none in Y.
-template <class Counter>
-void init_marks_word(Workspace<Counter>& ws, const SysTarget& target, std::size_t w) {
-  const std::size_t begin = w * Bitset::kBits, end = std::min(ws.game.num_states(), begin + Bitset::kBits);
-  const Bitset* states = target.states();
-  const Bitset::Word bits = states ? states->word(w) : 0;
-  for (std::size_t s = begin; s < end; ++s) ws.marks[s] = static_cast<std::uint8_t>((bits >> (s - begin)) & kMarkTarget);
+// Word w (64 states) of the marks before bundle sweeps: the target states of
+// a state goal (none for an edge goal), none in Y.
+inline void init_marks_word(const GameGraph& g, std::uint8_t* marks, const SysTarget& target, std::size_t w) {
+  const std::size_t begin = w * Bitset::kBits, end = std::min(g.num_states(), begin + Bitset::kBits);
+  const Bitset::Word bits = target.states() ? target.states()->word(w) : 0;
+  for (std::size_t s = begin; s < end; ++s) marks[s] = static_cast<std::uint8_t>((bits >> (s - begin)) & kMarkTarget);
 }
 
 // One bundle sweep over word w of bundle_open, which the caller owns, in
-// increasing or decreasing order. A bundle that completes leaves
-// bundle_open and its states enter Y at once; v.entered counts them.
-template <class Counter, class Hit>
-void bundle_pull_word(Workspace<Counter>& ws, std::size_t w, bool reverse, const Hit& hit, Visits& v) {
+// increasing or decreasing order, testing edges with hit (which reads
+// `marks`). A bundle that completes leaves bundle_open and goes to good(b),
+// which puts its states into Y at once; v.entered counts them.
+template <class Counter, class Hit, class Good>
+void bundle_pull_word(Workspace<Counter>& ws, std::size_t w, bool reverse, const std::uint8_t* marks, const Hit& hit,
+                      Visits& v, Good&& good) {
   const GameGraph& g = ws.game;
   Bitset::Word open = ws.bundle_open.word(w);
-  Bitset::Word todo = open;
-  while (todo) {
+  // The first test of each open bundle reads a choice, its edges and their
+  // successors' marks, all at random once most bundles are closed: they are
+  // prefetched in stages so that the word's cache misses overlap.
+  ChoiceId first[Bitset::kBits];
+  for (Bitset::Word t = open; t; t &= t - 1) {
+    const unsigned k = static_cast<unsigned>(std::countr_zero(t));
+    const BundleId b = static_cast<BundleId>(w * Bitset::kBits + k);
+    first[k] = g.bundle_choices[b + 1] - ws.bundle_pending[b];
+    __builtin_prefetch(&g.choice_edges[first[k]]);
+  }
+  for (Bitset::Word t = open; t; t &= t - 1)
+    __builtin_prefetch(&g.successors[g.choice_edges[first[std::countr_zero(t)]]]);
+  for (Bitset::Word t = open; t; t &= t - 1) {
+    const ChoiceId c = first[std::countr_zero(t)];
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) __builtin_prefetch(&marks[g.successors[e]]);
+  }
+  for (Bitset::Word todo = open; todo;) {
     const unsigned k = reverse ? static_cast<unsigned>(Bitset::kBits - 1 - static_cast<unsigned>(std::countl_zero(todo)))
                                : static_cast<unsigned>(std::countr_zero(todo));
     const Bitset::Word bit = Bitset::Word{1} << k;
@@ -441,19 +450,18 @@ void bundle_pull_word(Workspace<Counter>& ws, std::size_t w, bool reverse, const
     const BundleId b = static_cast<BundleId>(w * Bitset::kBits + k);
     if (!bundle_pull(ws, b, hit, v)) continue;
     open &= ~bit;
-    enter_marks(ws, b);
+    good(b);
     v.entered += g.bundle_states[b + 1] - g.bundle_states[b];
   }
   ws.bundle_open.word(w) = open;
 }
 
-// After bundle sweeps: word w of Y from the marks.
-template <class Counter>
-void reached_from_marks_word(Workspace<Counter>& ws, std::size_t w) {
-  const std::size_t begin = w * Bitset::kBits, end = std::min(ws.game.num_states(), begin + Bitset::kBits);
+// After bundle sweeps: word w of `reached` (Y) from the marks.
+inline void reached_from_marks_word(const GameGraph& g, const std::uint8_t* marks, Bitset& reached, std::size_t w) {
+  const std::size_t begin = w * Bitset::kBits, end = std::min(g.num_states(), begin + Bitset::kBits);
   Bitset::Word in = 0;
-  for (std::size_t s = begin; s < end; ++s) in |= Bitset::Word{(ws.marks[s] & kMarkInY) != 0} << (s - begin);
-  ws.reached.word(w) = in;
+  for (std::size_t s = begin; s < end; ++s) in |= Bitset::Word{(marks[s] & kMarkInY) != 0} << (s - begin);
+  reached.word(w) = in;
 }
 
 // After bundle sweeps: word w of choice_good from the prefixes known good.
