@@ -26,9 +26,14 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <vector>
+
+#if defined(__BMI2__)
+#include <immintrin.h>
+#endif
 
 #include "gr1x/game.hpp"
 #include "gr1x/solver.hpp"
@@ -414,6 +419,16 @@ inline void enter_marks(const GameGraph& g, std::uint8_t* marks, BundleId b) {
 inline void init_marks_word(const GameGraph& g, std::uint8_t* marks, const SysTarget& target, std::size_t w) {
   const std::size_t begin = w * Bitset::kBits, end = std::min(g.num_states(), begin + Bitset::kBits);
   const Bitset::Word bits = target.states() ? target.states()->word(w) : 0;
+#if defined(__BMI2__)
+  if (end - begin == Bitset::kBits) {  // 8 bits to 8 bytes at a time
+    static_assert(kMarkTarget == 1);
+    for (std::size_t j = 0; j < 8; ++j) {
+      const std::uint64_t bytes = _pdep_u64(bits >> (8 * j), 0x0101010101010101ull);
+      std::memcpy(marks + begin + 8 * j, &bytes, 8);
+    }
+    return;
+  }
+#endif
   for (std::size_t s = begin; s < end; ++s) marks[s] = static_cast<std::uint8_t>((bits >> (s - begin)) & kMarkTarget);
 }
 
@@ -434,10 +449,10 @@ void bundle_pull_word(Workspace<Counter>& ws, std::size_t w, bool reverse, const
     const unsigned k = static_cast<unsigned>(std::countr_zero(t));
     const BundleId b = static_cast<BundleId>(w * Bitset::kBits + k);
     first[k] = g.bundle_choices[b + 1] - ws.bundle_pending[b];
-    __builtin_prefetch(&g.choice_edges[first[k]]);
+    __builtin_prefetch(g.choice_edges.data() + first[k]);
   }
   for (Bitset::Word t = open; t; t &= t - 1)
-    __builtin_prefetch(&g.successors[g.choice_edges[first[std::countr_zero(t)]]]);
+    __builtin_prefetch(g.successors.data() + g.choice_edges[first[std::countr_zero(t)]]);
   for (Bitset::Word t = open; t; t &= t - 1) {
     const ChoiceId c = first[std::countr_zero(t)];
     for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) __builtin_prefetch(&marks[g.successors[e]]);
@@ -448,6 +463,21 @@ void bundle_pull_word(Workspace<Counter>& ws, std::size_t w, bool reverse, const
     const Bitset::Word bit = Bitset::Word{1} << k;
     todo &= ~bit;
     const BundleId b = static_cast<BundleId>(w * Bitset::kBits + k);
+    if (todo) {
+      // The next bundle's lists (its successors, choices and states), which
+      // the hardware prefetcher misses in reverse sweeps: short ascending
+      // runs, descending overall.
+      const unsigned n = reverse ? static_cast<unsigned>(Bitset::kBits - 1 - static_cast<unsigned>(std::countl_zero(todo)))
+                                 : static_cast<unsigned>(std::countr_zero(todo));
+      const BundleId nb = static_cast<BundleId>(w * Bitset::kBits + n);
+      const StateId* lo = g.successors.data() + g.choice_edges[first[n]];
+      const StateId* hi = g.successors.data() + g.choice_edges[g.bundle_choices[nb + 1]];
+      constexpr std::ptrdiff_t kLine = 64 / sizeof(StateId);
+      for (int line = 0; hi - lo > 0 && line < 16; lo += std::min(kLine, hi - lo), ++line) __builtin_prefetch(lo);
+      __builtin_prefetch(g.choice_edges.data() + g.bundle_choices[nb + 1]);
+      __builtin_prefetch(g.bundle_state_ids.data() + g.bundle_states[nb]);
+      __builtin_prefetch(g.bundle_state_ids.data() + g.bundle_states[nb + 1]);
+    }
     if (!bundle_pull(ws, b, hit, v)) continue;
     open &= ~bit;
     good(b);
@@ -460,6 +490,18 @@ void bundle_pull_word(Workspace<Counter>& ws, std::size_t w, bool reverse, const
 inline void reached_from_marks_word(const GameGraph& g, const std::uint8_t* marks, Bitset& reached, std::size_t w) {
   const std::size_t begin = w * Bitset::kBits, end = std::min(g.num_states(), begin + Bitset::kBits);
   Bitset::Word in = 0;
+#if defined(__BMI2__)
+  if (end - begin == Bitset::kBits) {  // 8 bytes to 8 bits at a time
+    static_assert(kMarkInY == 2);
+    for (std::size_t j = 0; j < 8; ++j) {
+      std::uint64_t bytes;
+      std::memcpy(&bytes, marks + begin + 8 * j, 8);
+      in |= _pext_u64(bytes, 0x0202020202020202ull) << (8 * j);
+    }
+    reached.word(w) = in;
+    return;
+  }
+#endif
   for (std::size_t s = begin; s < end; ++s) in |= Bitset::Word{(marks[s] & kMarkInY) != 0} << (s - begin);
   reached.word(w) = in;
 }
