@@ -6,9 +6,11 @@
 // enters Y with plain stores and later bundles see it in the same sweep. No
 // seeding pass, no frontier, no atomic read-modify-write, and each choice is
 // read about once until it becomes good; on the grid benchmarks this reads a
-// fifth of the edges that levels did. They stop when Y is closed, or when a
-// sweep reads many edges for the states it adds (long chains, where a sweep
-// per step would be quadratic); then the attractor goes on in levels.
+// sixth of the edges that levels did, in two or three sweeps per attractor
+// (threads take chunks in sweep order; sweeps alternate direction). They
+// stop when Y is closed, or when a sweep reads many edges for the states it
+// adds (long chains, where a sweep per step would be quadratic); then the
+// attractor goes on in levels.
 //
 // Levels (the rest of an attractor, its extensions, and every νX round),
 // direction-optimizing as in fast BFS. A level takes the states that just
