@@ -186,6 +186,8 @@ std::string format_bytes(std::size_t bytes) {
 // Conjuncts reading at most this many current variables have their residuals memoised.
 constexpr std::size_t kMemoSupport = 12;
 
+constexpr BundleId kNoBundle = ~BundleId{0};
+
 // Bundles for the producer to expand: their keys, W words each, in order.
 // An empty batch tells the producer to stop.
 struct TaskBatch {
@@ -853,16 +855,24 @@ class Enumerator {
   // threads, one thread produces the bundles' moves while this one consumes
   // them; the producer runs the same code in the same order, so the graph is
   // the same for every thread count.
+  // The first kSerialBundles bundles are expanded on this thread alone: a
+  // small game is done before a second thread would have started.
+  static constexpr BundleId kSerialBundles = 1024;
   void explore(unsigned threads) {
-    BundleId b = threads > 1 ? explore_pipelined() : 0;
     BundleMoves moves;
     std::vector<Word> key(W_);
-    for (; std::size_t(b) * W_ < bundle_keys_.size(); ++b) {
-      std::copy(bundle_keys_.begin() + std::ptrdiff_t(b) * W_, bundle_keys_.begin() + std::ptrdiff_t(b + 1) * W_,
-                key.begin());
-      produce(key.data(), moves);
-      consume(b, moves);
-    }
+    auto serial = [&](BundleId b, BundleId stop) {
+      for (; b < stop && std::size_t(b) * W_ < bundle_keys_.size(); ++b) {
+        std::copy(bundle_keys_.begin() + std::ptrdiff_t(b) * W_, bundle_keys_.begin() + std::ptrdiff_t(b + 1) * W_,
+                  key.begin());
+        produce(key.data(), moves);
+        consume(b, moves);
+      }
+      return b;
+    };
+    BundleId b = serial(0, threads > 1 ? kSerialBundles : kNoBundle);
+    if (threads > 1 && std::size_t(b) * W_ < bundle_keys_.size()) b = explore_pipelined(b);
+    serial(b, kNoBundle);
     check_budget();
   }
 
@@ -883,7 +893,7 @@ class Enumerator {
   // every bundle would wait for a hand-off between the threads; then the
   // rest is left to the single-threaded loop.
   static constexpr std::size_t kWindowBatches = 256, kMinBundlesPerBatch = 4;
-  BundleId explore_pipelined() {
+  BundleId explore_pipelined(BundleId first) {
     tbb::concurrent_bounded_queue<TaskBatch> tasks;
     tbb::concurrent_bounded_queue<MovesBatch*> done, spare;
     std::vector<MovesBatch> pool(kBatchesInFlight);
@@ -892,7 +902,7 @@ class Enumerator {
       spare.push(&m);
     }
     TaskBatch pending;
-    pending.keys = bundle_keys_;
+    pending.keys.assign(bundle_keys_.begin() + std::ptrdiff_t(first) * W_, bundle_keys_.end());
     pending_tasks_ = &pending;
     std::thread producer([&] {
       try {
@@ -948,7 +958,7 @@ class Enumerator {
       pending.keys.clear();
     };
     try {
-      BundleId b = 0;
+      BundleId b = first;
       std::size_t window_batches = 0, window_bundles = 0;
       auto take = [&](MovesBatch* m) {
         for (std::size_t i = 0; i < m->count; ++i) consume(b++, m->moves[i]);

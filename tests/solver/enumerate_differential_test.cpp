@@ -75,8 +75,9 @@ TEST(EnumerateDifferential, SameGameAsBruteForceOnRandomSpecs) {
   EXPECT_GT(nonempty, 150u);  // the corpus exercises real games, not only deadlocks
 }
 
-// With two threads one thread expands bundles while the other numbers
-// states: the graph must come out the same, id for id.
+// The same build on one and two threads, id for id. These games are small
+// enough to stay on one thread (the first 1,024 bundles always do); the
+// grids of grid_spec_test and the counter of enumerate_test go past that.
 TEST(EnumerateDifferential, SameGraphOnOneAndTwoThreads) {
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
     const Spec spec = test::random_spec(seed);

@@ -152,8 +152,10 @@ TEST(BuildGame, ChainIsTheSameOnOneAndTwoThreads) {
   EXPECT_EQ(test::graph_difference(a, b), "");
 }
 
-// A bundle whose successors alone pass the budget: the producer thread
-// fails, and the error reaches the caller as on one thread.
+// A bundle whose successors alone pass the budget: the move search fails,
+// with a resource error on either thread count. (Here it is the first
+// bundle, which is always expanded on the calling thread; the hand-back of
+// an error from the producer thread is not reached by this test.)
 TEST(BuildGame, ProducerErrorsReachTheCaller) {
   Spec s;
   for (int i = 0; i < 18; ++i)  // one initial state, 2^18 free successors

@@ -298,15 +298,16 @@ TEST(GridSpec, UnrealizableWithoutTheReleaseAssumption) {
 }
 
 // The pipelined build (two threads) against the single-threaded one, id for
-// id, on grids big enough to keep its queue of bundles in flight (64) full.
+// id, on grids big enough to keep its batches of bundles in flight full.
 TEST(GridSpec, SameGraphOnOneAndTwoThreads) {
-  for (const auto& o : {opts(64, 4, RegionEncoding::OneHot, true), opts(50, 3, RegionEncoding::Binary, false, false)}) {
+  for (const auto& o : {opts(200, 4, RegionEncoding::OneHot, true), opts(200, 4, RegionEncoding::Binary, false, false)}) {
     const Spec spec = make_grid_spec(o);
     BuildOptions one, two;
     one.threads = 1;
     two.threads = 2;
     const GameGraph a = build_game(spec, one), b = build_game(spec, two);
-    EXPECT_GT(a.num_bundles(), 300u);  // several times the bundles in flight
+    // Past the first 1,024 bundles, built on one thread, by several times the bundles in flight.
+    EXPECT_GT(a.num_bundles(), 3000u);
     EXPECT_EQ(test::graph_difference(a, b), "") << spec.name;
   }
 }
