@@ -919,6 +919,7 @@ class Enumerator {
           }
           MovesBatch* m = nullptr;
           spare.pop(m);
+          if (!m) return;  // the consumer failed and stops the pipeline
           m->count = 0;
           m->error = nullptr;
           std::size_t edges = 0;
@@ -992,7 +993,7 @@ class Enumerator {
           else std::this_thread::yield();
         }
       } catch (...) {
-        spare.abort();
+        spare.push(nullptr);  // in case the producer waits for a batch
         waiter.join();
         throw;
       }
@@ -1001,11 +1002,15 @@ class Enumerator {
       while (done.try_pop(m)) take(m);
       return b;
     } catch (...) {
+      // Wake the producer wherever it waits (a TBB queue's abort() only
+      // reaches operations already waiting): the stop batch, and a null
+      // batch to fill. Both queues are unbounded, so neither push blocks.
       pending_tasks_ = nullptr;
-      tasks.abort();
-      done.abort();
-      spare.abort();
-      if (producer.joinable()) producer.join();
+      if (producer.joinable()) {
+        tasks.push(TaskBatch{});
+        spare.push(nullptr);
+        producer.join();
+      }
       throw;
     }
   }

@@ -312,5 +312,21 @@ TEST(GridSpec, SameGraphOnOneAndTwoThreads) {
   }
 }
 
+// A budget that runs out half-way, while the producer thread is busy: the
+// consumer's error stops the pipeline and reaches the caller.
+TEST(GridSpec, BudgetErrorStopsThePipeline) {
+  const Spec spec = make_grid_spec(opts(200, 4, RegionEncoding::OneHot, true));
+  const std::size_t full = build_game(spec).memory_bytes();
+  BuildOptions two;
+  two.threads = 2;
+  two.max_memory = full / 2;
+  try {
+    build_game(spec, two);
+    FAIL() << "expected a resource error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Resource) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace gr1x::bench
