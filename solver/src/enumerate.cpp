@@ -256,22 +256,12 @@ class Enumerator {
     g_.bundle_choices.push_back(0);
     g_.choice_edges.push_back(0);
     enumerate_initial_states();
-    [[maybe_unused]] auto t_a = std::chrono::steady_clock::now();
     explore(threads_);
-    [[maybe_unused]] auto t_b = std::chrono::steady_clock::now();
     finish_goals();
-    [[maybe_unused]] auto t_c = std::chrono::steady_clock::now();
     build_indexes();
-    [[maybe_unused]] auto t_d = std::chrono::steady_clock::now();
-#ifdef GR1X_ENUM_DEBUG
-    if (std::getenv("GR1X_DEBUG_PHASES")) std::fprintf(stderr, "init %.3f explore %.3f goals %.3f indexes %.3f\n", std::chrono::duration<double>(t_a-start).count(), std::chrono::duration<double>(t_b-t_a).count(), std::chrono::duration<double>(t_c-t_b).count(), std::chrono::duration<double>(t_d-t_c).count());
-#endif
     if (stats) {
       stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       stats->search_nodes = env_moves_.search_nodes() + sys_core_.search_nodes() + sys_dep_.search_nodes();
-#ifdef GR1X_ENUM_DEBUG
-      if (std::getenv("GR1X_DEBUG_NODES")) std::fprintf(stderr, "env %zu core %zu dep %zu ctx %zu depmemo %zu envsets %zu coresets %zu\n", (size_t)env_moves_.search_nodes(), (size_t)sys_core_.search_nodes(), (size_t)sys_dep_.search_nodes(), contexts_.size(), dep_ranges_.size(), env_memo_.values.size(), core_memo_.values.size());
-#endif
       std::size_t k = 0;
       for (Word w : key_mask_) k += static_cast<std::size_t>(std::popcount(w));
       stats->bundle_support = k;
@@ -673,13 +663,8 @@ class Enumerator {
            (dep_ext_.size() + dep_memo_keys_.size() + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
            context_keys_.size() * 4 * sizeof(Word);
   }
-  void clear_memos() {
-    list_ids_.clear();
-    list_bytes_ = 0;
-    env_memo_ = {};
-    core_memo_ = {};
-    core_masks_index_.clear();
-    core_masks_.clear();
+  // What per-bundle memos drop at every bundle.
+  void clear_phase2_memos() {
     contexts_index_.clear();
     context_keys_.clear();
     dep_memo_.clear();
@@ -687,6 +672,15 @@ class Enumerator {
     dep_ext_.clear();
     dep_ranges_.clear();
     loaded_env_ = loaded_core_ = loaded_dep_ = FormulaId(-1);
+  }
+  void clear_memos() {
+    list_ids_.clear();
+    list_bytes_ = 0;
+    env_memo_ = {};
+    core_memo_ = {};
+    core_masks_index_.clear();
+    core_masks_.clear();
+    clear_phase2_memos();
   }
   // Memos shared across bundles pay when bundles read alike (the grid: 256
   // distinct searches for 50,176 bundles) and only cost when they do not (a
@@ -700,13 +694,7 @@ class Enumerator {
       clear_memos();
     }
     if (!shared_memos_) {
-      contexts_index_.clear();
-      context_keys_.clear();
-      dep_memo_.clear();
-      dep_memo_keys_.clear();
-      dep_ext_.clear();
-      dep_ranges_.clear();
-      loaded_env_ = loaded_core_ = loaded_dep_ = FormulaId(-1);
+      clear_phase2_memos();
       return;
     }
     if (memo_bytes() > kMemoBytes) clear_memos();
