@@ -5,7 +5,9 @@
 // Families (benchmark names are parsed by plot.py; keep the shape):
 //   enumerate/threads:<t>/<enc>/N:<n>/M:<m>          build_game() alone (BuildOptions::threads)
 //   solve/<engine>/threads:<t>/<enc>/N:<n>/M:<m>     one engine's solve() on a prebuilt game
-//   end_to_end/<engine>/threads:<t>/onehot/N:200/M:8 generate → build_game → solve → decide
+//   end_to_end/<engine>/threads:<t>/onehot/N:200/M:8[/merged] generate → build_game → solve → decide
+//   (…/merged: BuildOptions::merge_unread_variables, as `gr1x solve` builds without -o;
+//   enumerate/… has the same suffix at M = 8)
 //   throughput/<engine>/threads:<t>/<enc>/N/M        solve() on the largest instance (edge visits/s)
 //   speedup/<engine>/<enc>/N/M                       1 and 2 threads alternated in every iteration:
 //                                                    counter `speedup` = Σ t1 / Σ t2, side by side
@@ -66,10 +68,16 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-gr1x::BuildOptions build_options(unsigned threads = 0) {
+// States as `gr1x solve` builds them without strategy outputs: merged, one
+// per class of valuations that agree on what is read (game.hpp).
+enum class States { Full, Merged };
+std::string suffix(States s) { return s == States::Merged ? "/merged" : ""; }
+
+gr1x::BuildOptions build_options(unsigned threads = 0, States states = States::Full) {
   gr1x::BuildOptions b;
   b.max_memory = kMaxGraphBytes;
   b.threads = threads;
+  b.merge_unread_variables = states == States::Merged;
   return b;
 }
 
@@ -118,12 +126,12 @@ void guarded(benchmark::State& state, F&& f) {
   }
 }
 
-void bm_enumerate(benchmark::State& state, unsigned threads, GridSpecOptions o) {
+void bm_enumerate(benchmark::State& state, unsigned threads, GridSpecOptions o, States states_kind) {
   guarded(state, [&] {
     const gr1x::Spec spec = gr1x::bench::make_grid_spec(o);
     std::size_t states = 0;
     for (auto _ : state) {
-      gr1x::GameGraph g = gr1x::build_game(spec, build_options(threads));
+      gr1x::GameGraph g = gr1x::build_game(spec, build_options(threads, states_kind));
       states = g.num_states();
       benchmark::DoNotOptimize(g.successors.data());
       state.PauseTiming();
@@ -182,7 +190,8 @@ void bm_solve(benchmark::State& state, std::string engine_name, unsigned threads
   });
 }
 
-void bm_end_to_end(benchmark::State& state, std::string engine_name, unsigned threads, GridSpecOptions o) {
+void bm_end_to_end(benchmark::State& state, std::string engine_name, unsigned threads, GridSpecOptions o,
+                   States states) {
   guarded(state, [&] {
     double gen = 0, build = 0, solve = 0, decide = 0;
     bool realizable = true;
@@ -192,7 +201,7 @@ void bm_end_to_end(benchmark::State& state, std::string engine_name, unsigned th
       auto t0 = Clock::now();
       const gr1x::Spec spec = gr1x::bench::make_grid_spec(o);
       auto t1 = Clock::now();
-      gr1x::GameGraph g = gr1x::build_game(spec, build_options(threads));
+      gr1x::GameGraph g = gr1x::build_game(spec, build_options(threads, states));
       auto t2 = Clock::now();
       gr1x::Solution sol = gr1x::make_engine(engine_name)->solve(g, so);
       auto t3 = Clock::now();
@@ -290,10 +299,13 @@ void register_all() {
 
   for (const auto* group : {&sweep8, &sweep4_all})
     for (const auto& o : *group)
-      for (unsigned t : kThreads)
-        RegisterBenchmark(("enumerate/threads:" + std::to_string(t) + "/" + instance_name(o)).c_str(), bm_enumerate,
-                          t, o)
-            ->Unit(benchmark::kMillisecond)->UseRealTime();
+      for (States st : {States::Full, States::Merged}) {
+        if (st == States::Merged && group != &sweep8) continue;
+        for (unsigned t : kThreads)
+          RegisterBenchmark(("enumerate/threads:" + std::to_string(t) + "/" + instance_name(o) + suffix(st)).c_str(),
+                            bm_enumerate, t, o, st)
+              ->Unit(benchmark::kMillisecond)->UseRealTime();
+      }
 
   for (const auto* group : {&small, &sweep4, &sweep8})
     for (const auto& o : *group)
@@ -312,10 +324,12 @@ void register_all() {
   for (const auto& info : gr1x::engines()) {
     const std::string engine = info.name;
     if (engine == "reference") continue;
-    for (unsigned t : kThreads)
-      RegisterBenchmark(("end_to_end/" + engine + "/threads:" + std::to_string(t) + "/" + instance_name(target)).c_str(),
-                        bm_end_to_end, engine, t, target)
-          ->Unit(benchmark::kMillisecond)->UseRealTime();
+    for (States st : {States::Full, States::Merged})
+      for (unsigned t : kThreads)
+        RegisterBenchmark(
+            ("end_to_end/" + engine + "/threads:" + std::to_string(t) + "/" + instance_name(target) + suffix(st)).c_str(),
+            bm_end_to_end, engine, t, target, st)
+            ->Unit(benchmark::kMillisecond)->UseRealTime();
   }
 
   const GridSpecOptions large = large_instance();

@@ -31,6 +31,7 @@ const OptionSpec kSolveOptions[] = {
     {"--strategy", OptionSpec::Value::Required},
     {"--counter-strategy", OptionSpec::Value::Required},
     {"--format", OptionSpec::Value::Required},
+    {"--full-states", OptionSpec::Value::None},
 };
 
 enum class StatsFormat { None, Text, Json };
@@ -42,6 +43,7 @@ struct SolveConfig {
   unsigned threads = 0;  // 0: all hardware threads
   StatsFormat stats = StatsFormat::None;
   std::size_t max_memory = 0;  // 0: default_memory_budget()
+  bool full_states = false;    // never merge unread variables
   StrategyOutputs outputs;
 };
 
@@ -61,6 +63,7 @@ SolveConfig parse_config(const Args& args) {
     c.stats =
         !o->value || parse_choice("--stats", *o->value, {"text", "json"}) == 0 ? StatsFormat::Text : StatsFormat::Json;
   if (const auto* o = parsed.last("--max-memory")) c.max_memory = parse_size("--max-memory", *o->value);
+  c.full_states = parsed.has("--full-states");
   c.outputs.strategy_path = parsed.value_or("--strategy", "");
   c.outputs.counter_strategy_path = parsed.value_or("--counter-strategy", "");
   if (const auto* o = parsed.last("--format")) {
@@ -73,10 +76,20 @@ SolveConfig parse_config(const Args& args) {
   return c;
 }
 
-std::string valuation_text(const Spec& spec, const GameGraph& game, StateId s, std::size_t num_vars) {
+// name=0/1 per variable; `*` for a variable the (merged) state does not keep.
+std::string valuation_text(const Spec& spec, const GameGraph& game, Valuation val, std::size_t num_vars) {
   if (num_vars == 0) return "(no inputs)";
   std::string text;
-  for (VarId v = 0; v < num_vars; ++v) text += (v ? " " : "") + spec.var_name(v) + "=" + (game.value(s, v) ? "1" : "0");
+  for (VarId v = 0; v < num_vars; ++v)
+    text += (v ? " " : "") + spec.var_name(v) + "=" + (!game.keeps(v) ? "*" : value_of(val, v) ? "1" : "0");
+  return text;
+}
+
+// The variables that merged states drop, by name.
+std::string dropped_variables(const Spec& spec, const GameGraph& game) {
+  std::string text;
+  for (VarId v = 0; v < spec.num_vars(); ++v)
+    if (!game.keeps(v)) text += (text.empty() ? "" : ", ") + spec.var_name(v);
   return text;
 }
 
@@ -91,16 +104,25 @@ void print_losing(const Spec& spec, const GameGraph& game, const Verdict& verdic
                 game.num_init_groups());
     for (std::size_t i = 0; i < losing && i < kListedLosing; ++i) {
       const std::uint32_t g = verdict.losing_init_groups[i];
-      // All states of a group share the input x; an empty group has no state to show it.
-      listed.push_back(game.init_groups[g] == game.init_groups[g + 1]
-                           ? "(an input for which no output satisfies SYS_INIT)"
-                           : valuation_text(spec, game, game.init_states[game.init_groups[g]], spec.num_inputs()));
+      std::string text;
+      const Valuation x = game.init_input(g);
+      for (VarId v = 0; v < spec.num_inputs(); ++v)
+        text += (v ? " " : "") + spec.var_name(v) + "=" + (value_of(x, v) ? "1" : "0");
+      if (spec.num_inputs() == 0) text = "(no inputs)";
+      if (game.init_groups[g] == game.init_groups[g + 1]) text += " (no output satisfies SYS_INIT)";
+      listed.push_back(text);
     }
   } else {
     losing = verdict.losing_init_states.size();
-    std::printf("losing initial states: %zu of %zu\n", losing, game.init_states.size());
+    Bitset initial(game.num_states());
+    for (StateId s : game.init_states) initial.set(s);
+    std::printf("losing initial states: %zu of %zu", losing, initial.count());
+    if (game.merges_unread_variables)
+      std::printf(" (states that differ only in %s, which nothing reads, count once)",
+                  dropped_variables(spec, game).c_str());
+    std::printf("\n");
     for (std::size_t i = 0; i < losing && i < kListedLosing; ++i)
-      listed.push_back(valuation_text(spec, game, verdict.losing_init_states[i], spec.num_vars()));
+      listed.push_back(valuation_text(spec, game, game.valuation(verdict.losing_init_states[i]), spec.num_vars()));
   }
   for (const auto& line : listed) std::printf("  %s\n", line.c_str());
   if (losing > listed.size()) std::printf("  ... and %zu more\n", losing - listed.size());
@@ -112,12 +134,19 @@ struct RunFigures {
   std::size_t budget = 0;
 };
 
+std::vector<std::string> merged_names(const Spec& spec, const GameGraph& game) {
+  std::vector<std::string> names;
+  for (VarId v = 0; v < spec.num_vars(); ++v)
+    if (!game.keeps(v)) names.push_back(spec.var_name(v));
+  return names;
+}
+
 double per(std::size_t bytes, std::size_t count) {
   return count ? static_cast<double>(bytes) / static_cast<double>(count) : 0.0;
 }
 
-void print_stats(StatsFormat format, const SolveConfig& config, const GameGraph& game, const Solution& solution,
-                 const Verdict& verdict, const RunFigures& run) {
+void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec, const GameGraph& game,
+                 const Solution& solution, const Verdict& verdict, const RunFigures& run) {
   const std::size_t bytes = game.memory_bytes();
   const SolveStats& s = solution.stats;
   if (format == StatsFormat::Json) {
@@ -128,6 +157,7 @@ void print_stats(StatsFormat format, const SolveConfig& config, const GameGraph&
         {"engine", config.engine},
         {"threads", run.threads},
         {"states", game.num_states()},
+        {"merged_variables", merged_names(spec, game)},
         {"bundles", game.num_bundles()},
         {"choices", game.num_choices()},
         {"edges", game.num_edges()},
@@ -150,7 +180,10 @@ void print_stats(StatsFormat format, const SolveConfig& config, const GameGraph&
     std::printf("%s\n", j.dump().c_str());
     return;
   }
-  std::printf("states: %zu\n", game.num_states());
+  std::printf("states: %zu", game.num_states());
+  if (game.merges_unread_variables)
+    std::printf(" (merged: states that differ only in %s count once)", dropped_variables(spec, game).c_str());
+  std::printf("\n");
   std::printf("bundles: %zu\n", game.num_bundles());
   std::printf("choices: %zu\n", game.num_choices());
   std::printf("edges: %zu\n", game.num_edges());
@@ -187,6 +220,12 @@ std::string solve_help() {
              "the next lines say how many initial inputs (standard) or initial states\n"
              "(robotics) lose, and list the first few as name=0/1 lists.\n"
              "\n"
+             "Unless a strategy is asked for, states that differ only in variables whose\n"
+             "current value nothing reads (not ENV_TRANS, SYS_TRANS, nor a liveness goal;\n"
+             "a sensor read only as next value) are solved as one: they win or lose\n"
+             "together, so the verdict is the same. --stats counts them once and names\n"
+             "those variables; a losing state shows them as name=*.\n"
+             "\n"
              "options (each VALUE may also be given as --option=VALUE):\n"
              "  --semantics standard|robotics\n"
              "      which initial states the system must win from (default: standard for\n"
@@ -207,6 +246,8 @@ std::string solve_help() {
          "      refuse, with exit code 3 and the counts reached, a game graph that would\n"
          "      take more than SIZE bytes; SIZE is a number with an optional K, M, G or T\n"
          "      (powers of 1024), e.g. 512M or 4G (default: half of physical memory)\n"
+         "  --full-states\n"
+         "      keep every valuation as its own state (no merging; as with --strategy)\n"
          "  --stats, --stats=text\n"
          "      after the verdict, print the game's size (states, bundles, choices, edges,\n"
          "      bytes, bytes per state and per edge), seconds per phase (parse,\n"
@@ -261,6 +302,8 @@ int cmd_solve(const Args& args) {
   BuildOptions build_options;
   build_options.max_memory = run.budget;
   build_options.threads = config.threads;
+  // A strategy names every variable's value; a verdict needs only the classes.
+  build_options.merge_unread_variables = !config.full_states && !config.outputs.any();
   build_options.progress = progress.callback();
   const GameGraph game = build_game(loaded.spec, build_options);
   run.enumerate = seconds_since(phase_start);
@@ -286,7 +329,7 @@ int cmd_solve(const Args& args) {
     run.strategy = seconds_since(phase_start);
   }
   run.total = seconds_since(start);
-  if (config.stats != StatsFormat::None) print_stats(config.stats, config, game, solution, verdict, run);
+  if (config.stats != StatsFormat::None) print_stats(config.stats, config, loaded.spec, game, solution, verdict, run);
   std::fflush(stdout);
   return verdict.realizable ? 10 : 20;
 }

@@ -19,6 +19,7 @@
 #include <new>
 #include <thread>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <tbb/concurrent_queue.h>
 #include <tbb/info.h>
@@ -35,10 +36,18 @@ std::size_t GameGraph::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t n = bytes(valuations) + bytes(state_bundle) + bytes(bundle_choices) + bytes(bundle_states) +
                   bytes(bundle_state_ids) + bytes(choice_edges) + bytes(successors) + bytes(choice_bundle) +
-                  bytes(pred_begin) + bytes(pred_choices) + bytes(init_groups) + bytes(init_states);
+                  bytes(pred_begin) + bytes(pred_choices) + bytes(init_groups) + bytes(init_states) +
+                  bytes(init_inputs) + bytes(state_variables);
   for (const auto* goals : {&env_goals, &sys_goals})
     for (const Goal& g : *goals) n += (g.states.num_words() + g.edges.num_words()) * sizeof(Word);
   return n;
+}
+
+void require_full_valuations(const GameGraph& game, const char* what) {
+  if (game.merges_unread_variables)
+    throw Error(ErrorKind::Internal, std::string(what) +
+                                         " needs a game built with every variable's value "
+                                         "(BuildOptions::merge_unread_variables off)");
 }
 
 std::size_t default_memory_budget() {
@@ -233,6 +242,7 @@ class Enumerator {
     context_key_.assign(W_ + 1, 0);
     key_.assign(W_, 0);
     key_scratch_.assign(W_, 0);
+    merge_ = options.merge_unread_variables;
     threads_ = options.threads ? options.threads : static_cast<unsigned>(tbb::info::default_concurrency());
     memo_stamp_.assign(store_.size(), 0);
     memo_value_.assign(store_.size(), 0);
@@ -253,6 +263,7 @@ class Enumerator {
     classify_goals();
     register_edge_goals();
     prepare_transitions();
+    choose_state_variables();
     g_.bundle_choices.push_back(0);
     g_.choice_edges.push_back(0);
     enumerate_initial_states();
@@ -422,6 +433,35 @@ class Enumerator {
 
   // ---- states
 
+  // What a state keeps of a valuation: everything, or (merging) the bundle
+  // key plus every variable a goal reads. Two valuations that agree there
+  // have the same bundle, hence the same successors, and the same goal
+  // values, on states and (the key holds an edge goal's current variables) on
+  // edges: they are bisimilar.
+  void choose_state_variables() {
+    state_mask_.assign(W_, 0);
+    for (VarId v = 0; v < V_; ++v)
+      if (!merge_ || ((key_mask_[v / 64] >> (v % 64)) & 1u)) state_mask_[v / 64] |= Word{1} << (v % 64);
+    if (merge_)
+      for (const auto* part : {&spec_.env_liveness, &spec_.sys_liveness})
+        for (FormulaId f : *part) {
+          const Support s = support(store_, f);
+          for (const auto* vars : {&s.current, &s.next})
+            for (VarId v : *vars) state_mask_[v / 64] |= Word{1} << (v % 64);
+        }
+    std::size_t kept = 0;
+    for (Word w : state_mask_) kept += static_cast<std::size_t>(std::popcount(w));
+    masking_ = kept < V_;
+    // The answers to one choice share x': they can only collide when an output is dropped.
+    dedupe_ = false;
+    for (VarId v : output_slots_) dedupe_ = dedupe_ || !((state_mask_[v / 64] >> (v % 64)) & 1u);
+    g_.state_variables = state_mask_;
+    g_.merges_unread_variables = masking_;
+  }
+  void mask_state(Word* val) const {
+    for (std::size_t w = 0; w < W_; ++w) val[w] &= state_mask_[w];
+  }
+
   // Looks a valuation up, adding it as a new state (and its bundle, when new:
   // a task for the producer) when it is not known yet.
   // h: the valuation's hash; bh: its bundle key's.
@@ -481,13 +521,19 @@ class Enumerator {
     env_init.set_decision_slots(input_slots_);
     sys_init.set_decision_slots(output_slots_);
     g_.init_groups.push_back(0);
-    std::vector<Word> x(W_);
+    std::vector<Word> x(W_), state(W_);
     env_init.enumerate(nullptr, nullptr, [&](const Word* xv) {
-      std::copy(xv, xv + W_, x.begin());
+      for (std::size_t w = 0; w < W_; ++w) x[w] = xv[w] & input_mask_[w];
+      g_.init_inputs.insert(g_.init_inputs.end(), x.begin(), x.end());
+      std::unordered_set<StateId> in_group;
       sys_init.enumerate(input_mask_.data(), x.data(), [&](const Word* xy) {
         states_.reserve(1, g_.valuations);
-        for (std::size_t w = 0; w < W_; ++w) key_[w] = xy[w] & key_mask_[w];
-        g_.init_states.push_back(intern(xy, hash_key(xy, W_), hash_key(key_.data(), W_)));
+        std::copy(xy, xy + W_, state.begin());
+        mask_state(state.data());
+        for (std::size_t w = 0; w < W_; ++w) key_[w] = state[w] & key_mask_[w];
+        const StateId s = intern(state.data(), hash_key(state.data(), W_), hash_key(key_.data(), W_));
+        // Merged outputs can make two answers one state: list it once.
+        if (!dedupe_ || in_group.insert(s).second) g_.init_states.push_back(s);
         return true;
       });
       g_.init_groups.push_back(static_cast<std::uint32_t>(g_.init_states.size()));
@@ -783,7 +829,19 @@ class Enumerator {
       }
       out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
     }
-    const std::size_t n = batch.size() / W_;
+    std::size_t n = batch.size() / W_;
+    // Edge labels from the full valuations; merged states keep every
+    // variable an edge goal reads, so merging never joins two labels.
+    std::size_t label_words = (n + 63) / 64;
+    out.edge_labels.assign(edge_goals_.size() * label_words, 0);
+    for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi)
+      for (std::size_t i = 0; i < n; ++i)
+        if (edge_programs[gi]->evaluate(batch.data() + i * W_))
+          out.edge_labels[gi * label_words + i / 64] |= Word{1} << (i % 64);
+    if (masking_) {
+      for (std::size_t i = 0; i < n; ++i) mask_state(batch.data() + i * W_);
+      if (dedupe_) n = drop_repeated_successors(out);
+    }
     out.hashes.resize(n);
     out.bundle_hashes.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -792,12 +850,46 @@ class Enumerator {
       for (std::size_t w = 0; w < W_; ++w) key_scratch_[w] = v[w] & key_mask_[w];
       out.bundle_hashes[i] = hash_key(key_scratch_.data(), W_);
     }
-    const std::size_t label_words = (n + 63) / 64;
-    out.edge_labels.assign(edge_goals_.size() * label_words, 0);
-    for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi)
-      for (std::size_t i = 0; i < n; ++i)
-        if (edge_programs[gi]->evaluate(batch.data() + i * W_))
-          out.edge_labels[gi * label_words + i / 64] |= Word{1} << (i % 64);
+  }
+
+  // Merged answers to one choice can be the same state: keeps the first of
+  // each (their edge labels agree), compacting valuations, ends and labels.
+  // Returns the new number of successors.
+  std::size_t drop_repeated_successors(BundleMoves& out) {
+    std::vector<Word>& batch = out.batch;
+    const std::size_t n = batch.size() / W_, label_words = (n + 63) / 64;
+    const std::size_t goals = edge_goals_.size();
+    std::vector<Word> labels(out.edge_labels.size(), 0);
+    std::size_t kept = 0, begin = 0;
+    for (std::uint32_t& end : out.ends) {
+      const std::size_t first_kept = kept;
+      seen_.clear();
+      for (std::size_t i = begin; i < end; ++i) {
+        const Word* v = batch.data() + i * W_;
+        if (!seen_.insert(hash_key(v, W_)).second) {
+          bool repeated = false;
+          for (std::size_t j = first_kept; j < kept && !repeated; ++j)
+            repeated = std::equal(v, v + W_, batch.data() + j * W_);
+          if (repeated) continue;
+        }
+        if (kept != i) std::copy(v, v + W_, batch.data() + kept * W_);
+        for (std::size_t gi = 0; gi < goals; ++gi)
+          if ((out.edge_labels[gi * label_words + i / 64] >> (i % 64)) & 1u)
+            labels[gi * label_words + kept / 64] |= Word{1} << (kept % 64);
+        ++kept;
+      }
+      begin = end;
+      end = static_cast<std::uint32_t>(kept);
+    }
+    batch.resize(kept * W_);
+    // consume() reads the labels at ⌈kept/64⌉ words per goal.
+    const std::size_t kept_words = (kept + 63) / 64;
+    out.edge_labels.assign(goals * kept_words, 0);
+    for (std::size_t gi = 0; gi < goals; ++gi)
+      std::copy(labels.begin() + std::ptrdiff_t(gi * label_words),
+                labels.begin() + std::ptrdiff_t(gi * label_words + kept_words),
+                out.edge_labels.begin() + std::ptrdiff_t(gi * kept_words));
+    return kept;
   }
 
   // ---- the consumer: adds a bundle's moves to the graph, numbering new
@@ -1123,6 +1215,11 @@ class Enumerator {
   std::vector<std::size_t> env_dynamic_, sys_dynamic_;  // conjuncts that read the current state
   std::vector<VarId> input_slots_, output_slots_;
   std::vector<Word> input_mask_, key_mask_;
+  bool merge_ = false;
+  std::vector<Word> state_mask_;  // the variables a state keeps (choose_state_variables)
+  bool masking_ = false;          // some variable is dropped
+  bool dedupe_ = false;           // some output is dropped: answers to one choice can merge
+  std::unordered_set<std::uint64_t> seen_;
 
   std::vector<std::uint32_t> memo_stamp_;
   std::vector<FormulaId> memo_value_;

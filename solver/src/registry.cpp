@@ -35,13 +35,19 @@ const char* to_string(Semantics s) { return s == Semantics::Standard ? "standard
 Verdict decide(const GameGraph& game, const Bitset& winning, Semantics semantics) {
   Verdict v;
   v.semantics = semantics;
+  // Merged states (BuildOptions::merge_unread_variables) can start several groups: list each once.
+  Bitset listed(game.num_states());
   for (std::uint32_t g = 0; g < game.num_init_groups(); ++g) {
     const StateId* begin = game.init_states.data() + game.init_groups[g];
     const StateId* end = game.init_states.data() + game.init_groups[g + 1];
     if (semantics == Semantics::Robotics) {
       bool group_lost = false;
       for (const StateId* s = begin; s != end; ++s)
-        if (!winning.test(*s)) { v.losing_init_states.push_back(*s); group_lost = true; }
+        if (!winning.test(*s)) {
+          if (!listed.test(*s)) v.losing_init_states.push_back(*s);
+          listed.set(*s);
+          group_lost = true;
+        }
       if (group_lost) v.losing_init_groups.push_back(g);
     } else {
       bool some_win = std::any_of(begin, end, [&](StateId s) { return winning.test(s); });

@@ -200,6 +200,7 @@ std::uint64_t mix(std::uint64_t x) {
 
 Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, Semantics semantics,
                                   const std::string& engine, const StrategyOptions& options, ExtractStats* stats) {
+  require_full_valuations(game, "counter-strategy extraction");
   if (winning.size() != game.num_states())
     throw Error(ErrorKind::Internal, "counter-strategy extraction: winning set does not match the game");
   const auto t0 = std::chrono::steady_clock::now();

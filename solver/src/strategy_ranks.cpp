@@ -219,6 +219,7 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer
 }  // namespace
 
 SystemRanks::SystemRanks(const GameGraph& game, const Bitset& winning) : game_(&game), winning_(&winning) {
+  require_full_valuations(game, "strategy extraction");
   if (winning.size() != game.num_states())
     throw Error(ErrorKind::Internal, "strategy extraction: winning set does not match the game");
   const auto start = std::chrono::steady_clock::now();

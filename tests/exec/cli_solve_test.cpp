@@ -188,6 +188,42 @@ TEST(SolveVerdict, UnrealizableListsTheLosingInitialStates) {
   EXPECT_TRUE(contains(r.out, "  a=0 b=0\n")) << r.out;
 }
 
+// The sensor s is read only as s': states that differ only in s are merged,
+// unless a strategy is asked for or --full-states says not to.
+const char* const kUnreadSensor =
+    "[INPUT]\ns\n[OUTPUT]\ny\n[SYS_TRANS]\n! ^ y' s'\n[SYS_LIVENESS]\ny\n";
+
+TEST(SolveVerdict, StatesThatDifferOnlyInUnreadVariablesAreMerged) {
+  const TempSpec spec(kUnreadSensor);
+  auto r = run_gr1x("solve " + spec.path() + " --semantics=robotics --stats");
+  EXPECT_EQ(r.exit_code, kUnrealizable) << r.err;
+  EXPECT_TRUE(contains(r.out, "losing initial states: 2 of 2 (states that differ only in s, which nothing reads, count once)\n"))
+      << r.out;
+  EXPECT_TRUE(contains(r.out, "  s=* y=0\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "states: 2 (merged: states that differ only in s count once)\n")) << r.out;
+
+  r = run_gr1x("solve " + spec.path() + " --semantics=robotics --full-states --stats=json");
+  EXPECT_EQ(r.exit_code, kUnrealizable) << r.err;
+  EXPECT_TRUE(contains(r.out, "losing initial states: 4 of 4\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  s=1 y=0\n")) << r.out;
+  const auto stats = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(stats.at("states").get<int>(), 4);
+  EXPECT_TRUE(stats.at("merged_variables").empty());
+
+  // Standard semantics lists the initial inputs whole, merged or not.
+  r = run_gr1x("solve " + spec.path() + " --stats=json");
+  EXPECT_EQ(r.exit_code, kUnrealizable) << r.err;
+  EXPECT_TRUE(contains(r.out, "losing initial inputs: 2 of 2")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  s=0\n  s=1\n")) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out.substr(r.out.find('{'))).at("merged_variables"), nlohmann::json::array({"s"}));
+
+  // A strategy needs every value: no merging.
+  const TempSpec counter("", ".json");
+  r = run_gr1x("solve " + spec.path() + " --counter-strategy '" + counter.path() + "' --stats=json");
+  EXPECT_EQ(r.exit_code, kUnrealizable) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out.substr(r.out.find('{'))).at("states").get<int>(), 4);
+}
+
 TEST(SolveVerdict, OptionsAfterDoubleDashAreFiles) {
   const auto r = run_gr1x("solve --threads=1 -- " + kSmall);
   EXPECT_EQ(r.exit_code, kRealizable) << r.err;

@@ -45,15 +45,21 @@ class Corpus : public testing::TestWithParam<Known> {};
 TEST_P(Corpus, KnownVerdictWithEveryEngine) {
   const Known& k = GetParam();
   const Spec spec = read_slugsin_file(test::data_path(std::string("slugs/") + k.name + ".slugsin"));
-  const GameGraph game = build_game(spec);
-  Bitset reference_w;
-  for (const EngineInfo& info : engines()) {
-    SCOPED_TRACE(info.name);
-    const Solution sol = info.make()->solve(game, {});
-    if (reference_w.size() == 0) reference_w = sol.winning;
-    EXPECT_TRUE(sol.winning == reference_w) << "winning regions differ";
-    EXPECT_EQ(decide(game, sol.winning, Semantics::Standard).realizable, k.standard);
-    EXPECT_EQ(decide(game, sol.winning, Semantics::Robotics).realizable, k.robotics);
+  // On valuations, and on classes of them (BuildOptions::merge_unread_variables).
+  for (bool merge : {false, true}) {
+    SCOPED_TRACE(merge ? "merged" : "full");
+    BuildOptions options;
+    options.merge_unread_variables = merge;
+    const GameGraph game = build_game(spec, options);
+    Bitset reference_w;
+    for (const EngineInfo& info : engines()) {
+      SCOPED_TRACE(info.name);
+      const Solution sol = info.make()->solve(game, {});
+      if (reference_w.size() == 0) reference_w = sol.winning;
+      EXPECT_TRUE(sol.winning == reference_w) << "winning regions differ";
+      EXPECT_EQ(decide(game, sol.winning, Semantics::Standard).realizable, k.standard);
+      EXPECT_EQ(decide(game, sol.winning, Semantics::Robotics).realizable, k.robotics);
+    }
   }
 }
 

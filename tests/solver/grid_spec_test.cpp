@@ -328,5 +328,28 @@ TEST(GridSpec, BudgetErrorStopsThePipeline) {
   }
 }
 
+// BuildOptions::merge_unread_variables: letters are read only as next
+// values, so a state is its bundle.
+TEST(GridSpec, MergedStatesAreTheBundles) {
+  for (bool blocked : {false, true}) {
+    const GridSpecOptions o = opts(25, 4, RegionEncoding::OneHot, blocked);
+    const Spec spec = make_grid_spec(o);
+    BuildOptions full_options, merged_options;
+    merged_options.merge_unread_variables = true;
+    const GameGraph full = build_game(spec, full_options);
+    const GameGraph merged = build_game(spec, merged_options);
+    const GridCounts expected = expected_counts(o);
+    EXPECT_EQ(full.num_states(), expected.states);
+    EXPECT_EQ(merged.num_states(), expected.bundles * (blocked ? 2 : 1)) << "blocked is read by a goal";
+    EXPECT_EQ(merged.num_bundles(), expected.bundles);
+    EXPECT_EQ(merged.num_choices(), full.num_choices());
+    EXPECT_EQ(merged.num_edges(), full.num_edges());
+    for (VarId v = 0; v < spec.num_vars(); ++v)
+      EXPECT_EQ(merged.keeps(v), !spec.is_input(v) || spec.var_name(v) == "blocked") << spec.var_name(v);
+    const auto engine = make_engine("parallel");
+    EXPECT_TRUE(decide(merged, engine->solve(merged, {}).winning, Semantics::Standard).realizable);
+  }
+}
+
 }  // namespace
 }  // namespace gr1x::bench

@@ -12,6 +12,14 @@
 // successors are the states (x', y') with ρs. Because a successor's valuation
 // is (x', y'), it does not depend on which state of the bundle moved.
 //
+// With BuildOptions::merge_unread_variables a state is a class of valuations
+// instead: those that agree on every variable whose current value something
+// reads (ρe, ρs, a goal) and on every variable a goal reads at all. They have
+// the same goals and the same successors, so they win or lose together, and
+// the game on the classes has the same verdict and winning region (lifted) as
+// the game on valuations. The grid's letter sensors are read only as next
+// values: 1.29 M valuations are 50 k classes (engine-design.md §2).
+//
 // States are numbered in BFS order from the initial states (successors sit
 // near their predecessors), valuations are packed words, and the predecessor
 // index (state → choices that lead to it) is built once by counting sort. The
@@ -49,6 +57,11 @@ struct GameGraph {
   std::size_t num_vars = 0;
   std::size_t num_inputs = 0;
   std::size_t words_per_state = 1;  // valuation words per state
+  // The variables a state's valuation keeps, words_per_state words. Without
+  // merge_unread_variables that is every variable; with it, the others are 0
+  // in `valuations`, and a state stands for every value they can take.
+  std::vector<std::uint64_t> state_variables;
+  bool merges_unread_variables = false;
 
   // Level 0: states.
   LargeArray<std::uint64_t> valuations;  // num_states × words_per_state
@@ -76,6 +89,7 @@ struct GameGraph {
   // winning state per group.
   std::vector<std::uint32_t> init_groups;  // num_groups + 1
   std::vector<StateId> init_states;
+  std::vector<std::uint64_t> init_inputs;  // group g's x: words_per_state words from g × words_per_state
 
   std::vector<Goal> env_goals;  // Je_1..Je_m; at least one (`true` if the spec has none)
   std::vector<Goal> sys_goals;  // Js_1..Js_n; at least one
@@ -90,6 +104,10 @@ struct GameGraph {
     return {valuations.data() + std::size_t(s) * words_per_state, words_per_state};
   }
   bool value(StateId s, VarId v) const { return value_of(valuation(s), v); }
+  bool keeps(VarId v) const { return (state_variables[v / 64] >> (v % 64)) & 1u; }
+  Valuation init_input(std::uint32_t group) const {
+    return {init_inputs.data() + std::size_t(group) * words_per_state, words_per_state};
+  }
 
   // Goal test on an edge e = (choice → successors[e]).
   bool goal_holds(const Goal& g, EdgeId e) const {
@@ -112,8 +130,16 @@ struct BuildOptions {
   // (the move searches) while another adds their edges to the graph; the
   // graph is the same for every thread count.
   unsigned threads = 0;
+  // Make states classes of valuations that agree on what is read (see the
+  // top of this file). Enough for verdicts and winning regions; strategies,
+  // which must name every variable's value, need it off.
+  bool merge_unread_variables = false;
   ProgressFn progress;
 };
+
+// Throws gr1x::Error (Internal) when `game` merges unread variables: `what`
+// needs full valuations.
+void require_full_valuations(const GameGraph& game, const char* what);
 
 struct BuildStats {
   double seconds = 0;

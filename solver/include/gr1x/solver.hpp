@@ -62,7 +62,7 @@ std::unique_ptr<Engine> make_engine(std::string_view name);
 struct Verdict {
   bool realizable = false;
   Semantics semantics = Semantics::Standard;
-  // Robotics: initial states outside W. Standard: for each losing init group
+  // Robotics: initial states outside W, each once. Standard: for each losing init group
   // (an x with no winning y), its first state — or none when the group is empty.
   std::vector<std::uint32_t> losing_init_groups;
   std::vector<StateId> losing_init_states;
