@@ -196,6 +196,8 @@ std::string format_bytes(std::size_t bytes) {
 constexpr std::size_t kMemoSupport = 12;
 
 constexpr BundleId kNoBundle = ~BundleId{0};
+constexpr std::uint32_t kNoList = ~std::uint32_t{0};
+constexpr std::uint32_t kFreshList = std::uint32_t{1} << 31;
 
 // Bundles for the producer to expand: their keys, W words each, in order.
 // An empty batch tells the producer to stop.
@@ -209,6 +211,10 @@ struct TaskBatch {
 struct BundleMoves {
   std::vector<Word> batch;
   std::vector<std::uint32_t> ends;
+  // Per choice: kNoList (its successors are in `batch`), a shared list's id
+  // with kFreshList set (in `batch`, and to be remembered under that id), or
+  // an id alone (the successors of an earlier choice; none in `batch`).
+  std::vector<std::uint32_t> lists;
   std::vector<std::uint64_t> hashes;
   std::vector<std::uint64_t> bundle_hashes;  // of each successor's bundle key, should it be new
   std::vector<Word> edge_labels;  // per edge goal, ⌈edges/64⌉ words
@@ -457,6 +463,8 @@ class Enumerator {
     for (VarId v : output_slots_) dedupe_ = dedupe_ || !((state_mask_[v / 64] >> (v % 64)) & 1u);
     g_.state_variables = state_mask_;
     g_.merges_unread_variables = masking_;
+    // Edge labels depend on the full x', y': lists of states cannot stand for them.
+    share_lists_ = edge_goals_.empty();
   }
   void mask_state(Word* val) const {
     for (std::size_t w = 0; w < W_; ++w) val[w] &= state_mask_[w];
@@ -487,7 +495,8 @@ class Enumerator {
            bundle_keys_.capacity() * sizeof(Word) +
            states * (4 /*state_bundle*/ + 4 /*pred_begin*/ + 4 /*bundle_state_ids*/) +
            g_.successors.capacity() * (4 + 4 /*pred_choices*/) + g_.choice_edges.capacity() * 4 +
-           g_.choice_bundle.capacity() * 4 + g_.bundle_choices.capacity() * 8 + edge_labels_bytes();
+           g_.choice_bundle.capacity() * 4 + g_.bundle_choices.capacity() * 8 + edge_labels_bytes() +
+           (list_states_.capacity() + list_begin_.capacity()) * 4;
   }
   std::size_t edge_labels_bytes() const {
     std::size_t n = 0;
@@ -683,12 +692,16 @@ class Enumerator {
   // Phase 2 of the system's search: the x'-reading pieces' completions
   // (restricted to dep_mask) of `start` (x' and a core solution), memoised on
   // (context, the fixed slots those pieces read). Returns a range in dep_ext_.
+  // Also sets completion_value_: the id of the completions' masked values (see share_lists_).
   std::pair<std::size_t, std::size_t> completions(std::uint32_t ctx, FormulaId dep_id, const Word* start) {
     const DepContext& c = contexts_[ctx];
     dep_key_[0] = ctx;
     for (std::size_t w = 0; w < W_; ++w) dep_key_[1 + w] = start[w] & c.reads[w];
     auto [entry, fresh] = dep_memo_.find_or_add(dep_key_.data(), dep_memo_keys_);
-    if (!fresh) return dep_ranges_[entry];
+    if (!fresh) {
+      completion_value_ = dep_values_[entry];
+      return dep_ranges_[entry];
+    }
     load(sys_dep_, loaded_dep_, dep_id, dep_list_);
     sys_dep_.set_decision_mask(c.dep_mask.data());
     const std::size_t begin = dep_ext_.size();
@@ -697,7 +710,97 @@ class Enumerator {
       return true;
     });
     dep_ranges_.push_back({begin, dep_ext_.size()});
+    completion_value_ = 0;
+    if (share_lists_) {
+      std::vector<Word> masked(dep_ext_.begin() + std::ptrdiff_t(begin), dep_ext_.end());
+      for (std::size_t i = 0; i < masked.size(); ++i) masked[i] &= state_mask_[i % W_];
+      completion_value_ = intern_value(std::move(masked));
+    }
+    dep_values_.push_back(completion_value_);
     return dep_ranges_.back();
+  }
+
+  // ---- shared successor lists
+  //
+  // A choice's successors, as states, are a function of the bundle's core
+  // solutions and their patterns (its shape), of x' and of the completions'
+  // values, all masked to the state's variables. Merged states make many
+  // choices alike: the grid's (region, pending) bundles with input x' give
+  // the successors of (region, pending ∪ x'), 51 k lists for 1.29 M choices.
+  // The producer names each list by those parts, without building it, and
+  // sends a known list as its id alone; the consumer copies its states.
+  // Lists pay only when they repeat: after kProbeChoices choices with fewer
+  // than 1 in 4 repeated, sharing stops. The graph is the same either way.
+  static constexpr std::size_t kProbeChoices = std::size_t{1} << 16;
+  bool share_lists_ = true;
+  std::size_t choices_produced_ = 0, list_hits_ = 0;
+  std::uint32_t completion_value_ = 0;
+  std::vector<std::uint32_t> dep_values_;  // per completion memo entry
+  struct WordsHash {
+    std::size_t operator()(const std::vector<Word>& v) const noexcept {
+      return static_cast<std::size_t>(hash_key(v.data(), v.size()) ^ v.size());
+    }
+  };
+  std::unordered_map<std::vector<Word>, std::uint32_t, WordsHash> values_, shapes_;
+  std::size_t value_bytes_ = 0;
+  KeyIndex list_parts_{3};                 // chained list keys, see list_for()
+  std::vector<Word> list_part_keys_;
+  std::vector<std::uint32_t> list_of_part_;  // prefix id → list id, or kNoList
+  std::uint32_t lists_made_ = 0;
+  std::vector<Word> list_key_;
+
+  std::uint32_t intern_value(std::vector<Word>&& v) {
+    value_bytes_ += 64 + v.size() * sizeof(Word);
+    return values_.try_emplace(std::move(v), static_cast<std::uint32_t>(values_.size())).first->second;
+  }
+  std::uint32_t shape_id(std::size_t num_core) {
+    std::vector<Word> key;
+    key.reserve(num_core * (W_ + 1));
+    for (std::size_t k = 0; k < num_core; ++k) {
+      key.push_back(pattern_of_[k]);
+      for (std::size_t w = 0; w < W_; ++w) key.push_back(core_[k * W_ + w] & state_mask_[w]);
+    }
+    value_bytes_ += 64 + key.size() * sizeof(Word);
+    return shapes_.try_emplace(std::move(key), static_cast<std::uint32_t>(shapes_.size())).first->second;
+  }
+  // The list id of (shape, masked x', a completion value per pattern), and
+  // whether it is new. Parts are chained: [shape, x'] then one pattern at a
+  // time, each step a fixed-width key.
+  std::pair<std::uint32_t, bool> list_for(std::uint32_t shape, const Word* xv, const std::uint32_t* values,
+                                          std::size_t num_values) {
+    Word x_part = 0;  // the masked x' itself when it fits one word, else a value id
+    bool small_x = true;
+    for (std::size_t w = 1; w < W_; ++w) small_x = small_x && (xv[w] & input_mask_[w] & state_mask_[w]) == 0;
+    small_x = small_x && ((xv[0] & input_mask_[0] & state_mask_[0]) >> 63) == 0;
+    if (small_x) {
+      x_part = xv[0] & input_mask_[0] & state_mask_[0];
+    } else {
+      std::vector<Word> x(W_);
+      for (std::size_t w = 0; w < W_; ++w) x[w] = xv[w] & input_mask_[w] & state_mask_[w];
+      x_part = Word{1} << 63 | intern_value(std::move(x));
+    }
+    list_key_.assign({Word{shape}, x_part, 0});
+    std::uint32_t prefix = 0;
+    for (std::size_t p = 0; p <= num_values; ++p) {
+      if (p > 0) list_key_.assign({Word{1} << 32 | prefix, Word{values[p - 1]}, 0});
+      list_parts_.reserve(1, list_part_keys_);
+      prefix = list_parts_.find_or_add_hashed(list_key_.data(), hash_key(list_key_.data(), 3), list_part_keys_).first;
+      if (prefix >= list_of_part_.size()) list_of_part_.resize(prefix + 1, kNoList);
+    }
+    std::uint32_t& list = list_of_part_[prefix];
+    if (list != kNoList) return {list, false};
+    list = lists_made_++;
+    return {list, true};
+  }
+  void stop_sharing_lists() {
+    share_lists_ = false;
+    value_bytes_ = 0;
+    values_ = {};
+    shapes_ = {};
+    list_parts_.clear();
+    list_part_keys_ = {};
+    list_of_part_ = {};
+    dep_values_.assign(dep_values_.size(), 0);
   }
 
   // The memos are caches: past about this many bytes they are all dropped
@@ -717,6 +820,7 @@ class Enumerator {
     dep_memo_keys_.clear();
     dep_ext_.clear();
     dep_ranges_.clear();
+    dep_values_.clear();
     loaded_env_ = loaded_core_ = loaded_dep_ = FormulaId(-1);
   }
   void clear_memos() {
@@ -799,6 +903,10 @@ class Enumerator {
     std::vector<Word>& batch = out.batch;
     batch.clear();
     out.ends.clear();
+    out.lists.clear();
+    const bool share = share_lists_;
+    const std::uint32_t shape = share ? shape_id(num_core) : 0;
+    values_of_pattern_.resize(patterns_.size());
     std::vector<Word> start(W_);
     ranges_.resize(patterns_.size());
     const std::size_t num_moves = moves_.size() / W_;
@@ -809,6 +917,18 @@ class Enumerator {
         const Word* core = core_.data() + patterns_[p] * W_;
         for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & input_mask_[w]) | core[w];
         ranges_[p] = completions(ctx, dep_id, start.data());
+        values_of_pattern_[p] = completion_value_;
+      }
+      if (share) {
+        const auto [list, fresh] = list_for(shape, xv, values_of_pattern_.data(), patterns_.size());
+        ++choices_produced_;
+        if (!fresh) {
+          ++list_hits_;
+          out.lists.push_back(list);
+          out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
+          continue;
+        }
+        out.lists.push_back(list | kFreshList);
       }
       for (std::size_t k = 0; k < num_core; ++k) {
         const auto [begin, end] = ranges_[pattern_of_[k]];
@@ -829,6 +949,10 @@ class Enumerator {
       }
       out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
     }
+    // The producer's tables count against no budget the consumer checks: keep them small.
+    if (share && ((choices_produced_ >= kProbeChoices && list_hits_ * 4 < choices_produced_) ||
+                  value_bytes_ + list_part_keys_.capacity() * sizeof(Word) + list_parts_.bytes() > budget_ / 16))
+      stop_sharing_lists();
     std::size_t n = batch.size() / W_;
     // Edge labels from the full valuations; merged states keep every
     // variable an edge goal reads, so merging never joins two labels.
@@ -898,16 +1022,50 @@ class Enumerator {
   void consume(BundleId b, const BundleMoves& moves) {
     const std::size_t n = moves.batch.size() / W_;
     const std::size_t base = g_.successors.size();
-    if (base + n >= UINT32_MAX) throw_resource_error("the game has more than 2^32 edges: " + counts());
+    auto too_many_edges = [&] { throw_resource_error("the game has more than 2^32 edges: " + counts()); };
+    if (base + n >= UINT32_MAX) too_many_edges();
     states_.reserve(n, g_.valuations);
     // Two stages ahead: the slot, then the key it names.
     constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8;
     const std::uint64_t* hashes = moves.hashes.data();
     for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
+    interned_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
       if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
-      g_.successors.push_back(intern(moves.batch.data() + i * W_, hashes[i], moves.bundle_hashes[i]));
+      interned_[i] = intern(moves.batch.data() + i * W_, hashes[i], moves.bundle_hashes[i]);
+    }
+    if (moves.lists.empty()) {
+      g_.successors.insert(g_.successors.end(), interned_.begin(), interned_.end());
+      for (std::uint32_t end : moves.ends) {
+        g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
+        g_.choice_bundle.push_back(b);
+      }
+    } else {
+      std::size_t at = 0;
+      for (std::size_t m = 0; m < moves.ends.size(); ++m) {
+        const std::uint32_t list = moves.lists[m];
+        const std::size_t end = moves.ends[m];
+        if (list == kNoList || (list & kFreshList)) {
+          g_.successors.insert(g_.successors.end(), interned_.begin() + std::ptrdiff_t(at),
+                               interned_.begin() + std::ptrdiff_t(end));
+          if (list & kFreshList) {
+            if ((list & ~kFreshList) + 1 != list_begin_.size())
+              throw Error(ErrorKind::Internal, "enumerator: shared successor lists out of order");
+            list_states_.insert(list_states_.end(), interned_.begin() + std::ptrdiff_t(at),
+                                interned_.begin() + std::ptrdiff_t(end));
+            list_begin_.push_back(static_cast<std::uint32_t>(list_states_.size()));
+          }
+          at = end;
+        } else {
+          // A list seen earlier, maybe earlier in this bundle.
+          if (g_.successors.size() + (list_begin_[list + 1] - list_begin_[list]) + n >= UINT32_MAX) too_many_edges();
+          g_.successors.insert(g_.successors.end(), list_states_.begin() + list_begin_[list],
+                               list_states_.begin() + list_begin_[list + 1]);
+        }
+        g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
+        g_.choice_bundle.push_back(b);
+      }
     }
     const std::size_t label_words = (n + 63) / 64;
     for (std::size_t gi = 0; gi < edge_goals_.size(); ++gi) {
@@ -917,12 +1075,8 @@ class Enumerator {
         if ((moves.edge_labels[gi * label_words + i / 64] >> (i % 64)) & 1u)
           bits[(base + i) / 64] |= Word{1} << ((base + i) % 64);
     }
-    for (std::uint32_t end : moves.ends) {
-      g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
-      g_.choice_bundle.push_back(b);
-    }
     g_.bundle_choices.push_back(static_cast<ChoiceId>(g_.choice_bundle.size()));
-    if ((base >> 16) != ((base + n) >> 16)) check_budget();
+    if ((base >> 16) != (g_.successors.size() >> 16)) check_budget();
   }
 
   const detail::Program& edge_program(FormulaId r) {
@@ -1259,6 +1413,11 @@ class Enumerator {
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_, ranges_;
   std::vector<std::size_t> patterns_;       // per distinct pattern: a core solution that has it
   std::vector<std::uint32_t> pattern_of_;   // core solution → its pattern
+  std::vector<std::uint32_t> values_of_pattern_;  // per pattern: its completions' value id
+  // The consumer's copy of the shared lists: list id → its states.
+  std::vector<std::uint32_t> list_begin_{0};
+  std::vector<StateId> list_states_;
+  std::vector<StateId> interned_;  // the consumer's scratch: a bundle's batch, as states
 };
 
 }  // namespace

@@ -344,11 +344,28 @@ TEST(GridSpec, MergedStatesAreTheBundles) {
     EXPECT_EQ(merged.num_bundles(), expected.bundles);
     EXPECT_EQ(merged.num_choices(), full.num_choices());
     EXPECT_EQ(merged.num_edges(), full.num_edges());
+    EXPECT_EQ(test::quotient_difference(full, merged), "");
     for (VarId v = 0; v < spec.num_vars(); ++v)
       EXPECT_EQ(merged.keeps(v), !spec.is_input(v) || spec.var_name(v) == "blocked") << spec.var_name(v);
     const auto engine = make_engine("parallel");
     EXPECT_TRUE(decide(merged, engine->solve(merged, {}).winning, Semantics::Standard).realizable);
   }
+}
+
+// Past the enumerator's probes: 656 k choices. The merged build shares
+// successor lists throughout (a list per (region, pending ∪ x')); the full
+// build stops sharing after its probe. Both must still describe one game.
+TEST(GridSpec, MergedIsTheQuotientOnALargeGrid) {
+  const Spec spec = make_grid_spec(opts(100, 8, RegionEncoding::OneHot));
+  BuildOptions full_options, merged_options;
+  full_options.threads = merged_options.threads = 2;
+  merged_options.merge_unread_variables = true;
+  const GameGraph full = build_game(spec, full_options);
+  const GameGraph merged = build_game(spec, merged_options);
+  ASSERT_GT(full.num_choices(), std::size_t{1} << 17);
+  EXPECT_EQ(test::quotient_difference(full, merged), "");
+  merged_options.threads = 1;
+  EXPECT_EQ(test::graph_difference(merged, build_game(spec, merged_options)), "");
 }
 
 }  // namespace

@@ -92,6 +92,7 @@ TEST(MergeUnread, SameVerdictsAndLiftedWinningRegionOnRandomSpecs) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     ASSERT_FALSE(full.merges_unread_variables);
     ASSERT_EQ(test::game_invariant_violation(merged), "");
+    ASSERT_EQ(test::quotient_difference(full, merged), "");
     merged_specs += merged.merges_unread_variables;
     fewer_states += merged.num_states() < full.num_states();
     fewer_edges += merged.num_edges() < full.num_edges();

@@ -3,6 +3,7 @@
 #include <tuple>
 
 #include <algorithm>
+#include <map>
 #include <deque>
 #include <stdexcept>
 
@@ -196,13 +197,96 @@ std::string graph_difference(const GameGraph& a, const GameGraph& b) {
   if (!(a.choice_bundle == b.choice_bundle)) return "choice_bundle";
   if (!(a.pred_begin == b.pred_begin)) return "pred_begin";
   if (!(a.pred_choices == b.pred_choices)) return "pred_choices";
-  if (a.init_groups != b.init_groups || a.init_states != b.init_states) return "initial states";
+  if (a.init_groups != b.init_groups || a.init_states != b.init_states || a.init_inputs != b.init_inputs)
+    return "initial states";
+  if (a.state_variables != b.state_variables || a.merges_unread_variables != b.merges_unread_variables)
+    return "state variables";
   for (const auto& [x, y, name] : {std::tuple{&a.env_goals, &b.env_goals, "env goals"},
                                    std::tuple{&a.sys_goals, &b.sys_goals, "sys goals"}}) {
     if (x->size() != y->size()) return name;
     for (std::size_t i = 0; i < x->size(); ++i)
       if ((*x)[i].kind != (*y)[i].kind || !((*x)[i].states == (*y)[i].states) || !((*x)[i].edges == (*y)[i].edges))
         return name;
+  }
+  return "";
+}
+
+std::string quotient_difference(const GameGraph& full, const GameGraph& merged) {
+  const std::size_t W = merged.words_per_state;
+  if (full.words_per_state != W || merged.state_variables.size() != W) return "variables";
+  std::map<std::vector<std::uint64_t>, StateId> by_valuation;
+  for (StateId c = 0; c < merged.num_states(); ++c) {
+    const Valuation v = merged.valuation(c);
+    if (!by_valuation.emplace(std::vector<std::uint64_t>(v.begin(), v.end()), c).second)
+      return "merged states " + std::to_string(by_valuation[{v.begin(), v.end()}]) + " and " + std::to_string(c) +
+             " have one valuation";
+  }
+  constexpr StateId kNone = ~StateId{0};
+  std::vector<StateId> class_of(full.num_states(), kNone);
+  std::vector<char> covered(merged.num_states(), 0);
+  for (StateId s = 0; s < full.num_states(); ++s) {
+    std::vector<std::uint64_t> v(full.valuation(s).begin(), full.valuation(s).end());
+    for (std::size_t w = 0; w < W; ++w) v[w] &= merged.state_variables[w];
+    const auto it = by_valuation.find(v);
+    if (it == by_valuation.end()) return "full state " + std::to_string(s) + " has no merged state";
+    class_of[s] = it->second;
+    covered[it->second] = 1;
+  }
+  for (StateId c = 0; c < merged.num_states(); ++c)
+    if (!covered[c]) return "merged state " + std::to_string(c) + " stands for no full state";
+  if (full.env_goals.size() != merged.env_goals.size() || full.sys_goals.size() != merged.sys_goals.size())
+    return "goal counts";
+  std::vector<char> bundle_done(full.num_bundles(), 0);
+  for (StateId s = 0; s < full.num_states(); ++s) {
+    const StateId c = class_of[s];
+    const std::string at = " at full state " + std::to_string(s) + " (merged " + std::to_string(c) + ")";
+    for (const auto& [f, m] : {std::pair{&full.env_goals, &merged.env_goals}, std::pair{&full.sys_goals, &merged.sys_goals}})
+      for (std::size_t i = 0; i < f->size(); ++i) {
+        if ((*f)[i].kind != (*m)[i].kind) return "goal kinds";
+        if ((*f)[i].kind == Goal::Kind::State && (*f)[i].states.test(s) != (*m)[i].states.test(c))
+          return "state goal " + std::to_string(i) + at;
+      }
+    const BundleId fb = full.state_bundle[s], mb = merged.state_bundle[c];
+    if (bundle_done[fb]) continue;
+    bundle_done[fb] = 1;
+    const std::size_t n = full.bundle_choices[fb + 1] - full.bundle_choices[fb];
+    if (merged.bundle_choices[mb + 1] - merged.bundle_choices[mb] != n) return "choice count" + at;
+    for (std::size_t i = 0; i < n; ++i) {
+      const ChoiceId fc = full.bundle_choices[fb] + ChoiceId(i), mc = merged.bundle_choices[mb] + ChoiceId(i);
+      // The full list mapped to classes, each class once (the first edge to it).
+      std::vector<StateId> expected;
+      std::vector<EdgeId> first_edge;
+      for (EdgeId e = full.choice_edges[fc]; e < full.choice_edges[fc + 1]; ++e) {
+        const StateId t = class_of[full.successors[e]];
+        if (std::find(expected.begin(), expected.end(), t) != expected.end()) continue;
+        expected.push_back(t);
+        first_edge.push_back(e);
+      }
+      std::vector<StateId> actual(merged.successors.begin() + merged.choice_edges[mc],
+                                  merged.successors.begin() + merged.choice_edges[mc + 1]);
+      if (actual != expected) return "successors of choice " + std::to_string(i) + at;
+      for (const auto& [f, m] :
+           {std::pair{&full.env_goals, &merged.env_goals}, std::pair{&full.sys_goals, &merged.sys_goals}})
+        for (std::size_t g = 0; g < f->size(); ++g)
+          if ((*f)[g].kind == Goal::Kind::Edge)
+            for (std::size_t k = 0; k < first_edge.size(); ++k)
+              if ((*f)[g].edges.test(first_edge[k]) != (*m)[g].edges.test(merged.choice_edges[mc] + EdgeId(k)))
+                return "edge goal " + std::to_string(g) + " of choice " + std::to_string(i) + at;
+    }
+  }
+  if (full.init_groups.size() != merged.init_groups.size() || full.init_inputs != merged.init_inputs)
+    return "initial groups";
+  for (std::size_t g = 0; g + 1 < full.init_groups.size(); ++g) {
+    std::vector<StateId> expected;
+    for (std::uint32_t k = full.init_groups[g]; k < full.init_groups[g + 1]; ++k) {
+      const StateId t = class_of[full.init_states[k]];
+      if (std::find(expected.begin(), expected.end(), t) == expected.end()) expected.push_back(t);
+    }
+    std::vector<StateId> actual(merged.init_states.begin() + merged.init_groups[g],
+                                merged.init_states.begin() + merged.init_groups[g + 1]);
+    std::sort(expected.begin(), expected.end());
+    std::sort(actual.begin(), actual.end());
+    if (actual != expected) return "initial group " + std::to_string(g);
   }
   return "";
 }

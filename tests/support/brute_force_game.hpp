@@ -54,4 +54,11 @@ std::string graph_difference(const GameGraph& a, const GameGraph& b);
 
 std::string game_invariant_violation(const GameGraph& game);
 
+// Empty when `merged` (BuildOptions::merge_unread_variables) is the quotient
+// of `full`: every full state has its class; a full bundle's choices, in
+// order, lead to the classes of their successors (each once, in the order of
+// first appearance) with the same edge labels; goals and initial groups
+// agree. Otherwise the first difference.
+std::string quotient_difference(const GameGraph& full, const GameGraph& merged);
+
 }  // namespace gr1x::test
