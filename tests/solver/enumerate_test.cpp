@@ -174,5 +174,38 @@ TEST(BuildGame, ProducerErrorsReachTheCaller) {
   }
 }
 
+// The same error from the producer thread, past the first bundles that run
+// on the calling thread: the initial state leads to the 2^11 values of y,
+// each its own bundle (ρs reads y) that then stays put, and only the last
+// of them, all ones, lets 2^19 values of z follow: 4 MiB of successors.
+TEST(BuildGame, ProducerThreadErrorsReachTheCaller) {
+  Spec s;
+  FormulaStore& f = s.formulas;
+  std::vector<FormulaId> y;
+  for (int i = 0; i < 11; ++i) y.push_back(f.var(s.add_output("y" + std::to_string(i))));
+  const FormulaId all_ones = f.conj(y);
+  for (int i = 0; i < 19; ++i) {
+    const VarId z = s.add_output("z" + std::to_string(i));
+    s.sys_init.push_back(f.negate(f.var(z)));
+    s.sys_safety.push_back(f.implies(f.var(z, true), all_ones));
+  }
+  const FormulaId some_one = f.disj(y);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    s.sys_init.push_back(f.negate(y[i]));
+    // From all zeros y may become anything; after that it stays.
+    s.sys_safety.push_back(f.implies(some_one, f.iff(f.var(VarId(i), true), y[i])));
+  }
+  BuildOptions opt;
+  opt.max_memory = std::size_t{8} << 20;
+  opt.threads = 2;
+  try {
+    const GameGraph g = build_game(s, opt);
+    FAIL() << "expected a resource error; the game has " << g.num_states() << " states";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Resource) << e.what();
+    EXPECT_NE(std::string(e.what()).find("successors, past the memory budget"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace gr1x
