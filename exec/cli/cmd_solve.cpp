@@ -93,6 +93,13 @@ std::string dropped_variables(const Spec& spec, const GameGraph& game) {
   return text;
 }
 
+// A merged state can start several initial groups: count it once.
+std::size_t distinct_initial_states(const GameGraph& game) {
+  Bitset initial(game.num_states());
+  for (StateId s : game.init_states) initial.set(s);
+  return initial.count();
+}
+
 // The lines after the verdict for an unrealizable spec: how many initial
 // inputs (standard) or initial states (robotics) lose, and the first few.
 void print_losing(const Spec& spec, const GameGraph& game, const Verdict& verdict) {
@@ -114,9 +121,7 @@ void print_losing(const Spec& spec, const GameGraph& game, const Verdict& verdic
     }
   } else {
     losing = verdict.losing_init_states.size();
-    Bitset initial(game.num_states());
-    for (StateId s : game.init_states) initial.set(s);
-    std::printf("losing initial states: %zu of %zu", losing, initial.count());
+    std::printf("losing initial states: %zu of %zu", losing, distinct_initial_states(game));
     if (game.merges_unread_variables)
       std::printf(" (states that differ only in %s, which nothing reads, count once)",
                   dropped_variables(spec, game).c_str());
@@ -162,7 +167,7 @@ void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec
         {"choices", game.num_choices()},
         {"edges", game.num_edges()},
         {"initial_groups", game.num_init_groups()},
-        {"initial_states", game.init_states.size()},
+        {"initial_states", distinct_initial_states(game)},
         {"winning_states", solution.winning.count()},
         {"bytes", bytes},
         {"bytes_per_state", per(bytes, game.num_states())},
@@ -187,7 +192,7 @@ void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec
   std::printf("bundles: %zu\n", game.num_bundles());
   std::printf("choices: %zu\n", game.num_choices());
   std::printf("edges: %zu\n", game.num_edges());
-  std::printf("initial: %zu states in %zu groups\n", game.init_states.size(), game.num_init_groups());
+  std::printf("initial: %zu states in %zu groups\n", distinct_initial_states(game), game.num_init_groups());
   std::printf("winning states: %zu\n", solution.winning.count());
   std::printf("bytes: %zu (%s; %.1f per state, %.1f per edge; budget %s)\n", bytes, format_bytes(bytes).c_str(),
               per(bytes, game.num_states()), per(bytes, game.num_edges()), format_bytes(run.budget).c_str());
