@@ -35,7 +35,7 @@ def parse_name(run_name):
             info[{"threads": "threads", "N": "N", "M": "M"}[m.group(1)]] = int(m.group(2))
         elif p in ("onehot", "binary"):
             info["encoding"] = p
-        elif p in ("blocked", "free", "ltlmop"):
+        elif p in ("blocked", "free", "ltlmop", "merged"):
             info["flags"].append(p)
         elif info["engine"] is None and info["family"] != "enumerate":
             info["engine"] = p
@@ -81,7 +81,8 @@ MARKERS = {4: "s", 8: "o", 9: "^", 10: "D"}
 
 
 def label(r):
-    return f"{r['engine']} ×{r['threads']}" if r.get("threads") else r["engine"]
+    name = f"{r['engine']} ×{r['threads']}" if r.get("threads") else r["engine"]
+    return " ".join([name] + r.get("flags", []))
 
 
 def series(rows, family, key, extra=lambda r: True):
@@ -201,8 +202,8 @@ def plot_end_to_end(rows, out):
     ax.set_xticks(list(xs), [label(r) for r in rs])
     r0 = rs[0]
     ax.set(ylabel="seconds (median)", title=f"End to end, {r0['encoding']} N={r0['N']} M={r0['M']}")
-    ax.legend(loc="upper left", fontsize=8)
-    ax.set_ylim(0, max(r["seconds"] for r in rs) * 1.25)
+    ax.legend(loc="upper center", fontsize=8, ncol=5)  # above the bars: the limit leaves room
+    ax.set_ylim(0, max(r["seconds"] for r in rs) * 1.35)
     return save(fig, out, "end_to_end.png")
 
 
