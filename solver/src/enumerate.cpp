@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -67,10 +68,13 @@ inline std::uint64_t mix(std::uint64_t x) {
   return x;
 }
 
+// One multiply per word, then a full mix: the tables use both the low bits
+// (slot) and the high ones (tag). Keys are hashed millions of times (states,
+// memo keys), so the chain of multiplies is what a lookup waits for.
 inline std::uint64_t hash_key(const Word* key, std::size_t words) {
-  std::uint64_t h = 0x9e3779b97f4a7c15ull;
-  for (std::size_t w = 0; w < words; ++w) h = mix(h ^ key[w]);
-  return h;
+  std::uint64_t h = 0x9e3779b97f4a7c15ull ^ words;
+  for (std::size_t w = 0; w < words; ++w) h = (h ^ key[w]) * 0xbf58476d1ce4e5b9ull + (h >> 29);
+  return mix(h);
 }
 
 // Open addressing over ids: a slot holds a 32-bit hash tag and the id, and
@@ -435,6 +439,8 @@ class Enumerator {
       }
     }
     env_moves_.set_decision_slots(input_slots_);
+    index_dynamic(env_conjuncts_, env_dynamic_, env_index_);
+    index_dynamic(sys_conjuncts_, sys_dynamic_, sys_index_);
   }
 
   // ---- states
@@ -563,9 +569,39 @@ class Enumerator {
 
   // The bundle's residuals of the dynamic conjuncts of `list`: for ρe all
   // into env_list_, for ρs into core_list_ or dep_list_ by whether they read x'.
+  // Conjuncts triggered by a current variable being 1 are found from the
+  // key's set bits: one-hot regions make 199 of 200 region conjuncts idle.
+  struct DynamicIndex {
+    std::vector<std::size_t> always;              // checked in every bundle
+    std::vector<Word> one_mask;                   // trigger variables of the others
+    std::vector<std::vector<std::size_t>> on_one;  // variable → conjuncts it triggers at 1
+  };
+  DynamicIndex env_index_, sys_index_;
+  std::vector<std::size_t> active_;
+  void index_dynamic(const std::vector<Conjunct>& list, const std::vector<std::size_t>& dynamic, DynamicIndex& out) {
+    out.one_mask.assign(W_, 0);
+    out.on_one.assign(V_, {});
+    for (std::size_t i : dynamic) {
+      const Conjunct& c = list[i];
+      if (c.has_trigger && c.trigger_value) {
+        out.on_one[c.trigger_var].push_back(i);
+        out.one_mask[c.trigger_var / 64] |= Word{1} << (c.trigger_var % 64);
+      } else {
+        out.always.push_back(i);
+      }
+    }
+  }
   void collect_residuals(const std::vector<Conjunct>& list, const Word* key) {
     const bool env = &list == &env_conjuncts_;
-    for (std::size_t i : env ? env_dynamic_ : sys_dynamic_) {
+    const DynamicIndex& index = env ? env_index_ : sys_index_;
+    active_.assign(index.always.begin(), index.always.end());
+    for (std::size_t w = 0; w < W_; ++w)
+      for (Word bits = key[w] & index.one_mask[w]; bits; bits &= bits - 1) {
+        const auto& on = index.on_one[w * 64 + static_cast<std::size_t>(std::countr_zero(bits))];
+        active_.insert(active_.end(), on.begin(), on.end());
+      }
+    std::sort(active_.begin(), active_.end());  // conjunct order: the lists key the memos
+    for (std::size_t i : active_) {
       const Conjunct& c = list[i];
       if (c.has_trigger && (((key[c.trigger_var / 64] >> (c.trigger_var % 64)) & 1u) != c.trigger_value))
         continue;
@@ -779,21 +815,37 @@ class Enumerator {
       for (std::size_t w = 0; w < W_; ++w) x[w] = xv[w] & input_mask_[w] & state_mask_[w];
       x_part = Word{1} << 63 | intern_value(std::move(x));
     }
-    list_key_.assign({Word{shape}, x_part, 0});
+    // The first part repeats for a bundle's choices when x' is masked away.
     std::uint32_t prefix = 0;
-    for (std::size_t p = 0; p <= num_values; ++p) {
-      if (p > 0) list_key_.assign({Word{1} << 32 | prefix, Word{values[p - 1]}, 0});
-      list_parts_.reserve(1, list_part_keys_);
-      prefix = list_parts_.find_or_add_hashed(list_key_.data(), hash_key(list_key_.data(), 3), list_part_keys_).first;
-      if (prefix >= list_of_part_.size()) list_of_part_.resize(prefix + 1, kNoList);
+    if (first_part_valid_ && first_part_shape_ == shape && first_part_x_ == x_part) {
+      prefix = first_part_;
+    } else {
+      prefix = list_part(Word{shape}, x_part);
+      first_part_valid_ = true;
+      first_part_shape_ = shape;
+      first_part_x_ = x_part;
+      first_part_ = prefix;
     }
+    for (std::size_t p = 0; p < num_values; ++p) prefix = list_part(Word{1} << 32 | prefix, Word{values[p]});
     std::uint32_t& list = list_of_part_[prefix];
     if (list != kNoList) return {list, false};
     list = lists_made_++;
     return {list, true};
   }
+  std::uint32_t list_part(Word a, Word b) {
+    list_key_.assign({a, b, 0});
+    list_parts_.reserve(1, list_part_keys_);
+    const std::uint32_t id =
+        list_parts_.find_or_add_hashed(list_key_.data(), hash_key(list_key_.data(), 3), list_part_keys_).first;
+    if (id >= list_of_part_.size()) list_of_part_.resize(id + 1, kNoList);
+    return id;
+  }
+  bool first_part_valid_ = false;
+  std::uint32_t first_part_shape_ = 0, first_part_ = 0;
+  Word first_part_x_ = 0;
   void stop_sharing_lists() {
     share_lists_ = false;
+    first_part_valid_ = false;
     value_bytes_ = 0;
     values_ = {};
     shapes_ = {};
