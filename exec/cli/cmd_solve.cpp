@@ -86,10 +86,15 @@ std::string valuation_text(const Spec& spec, const GameGraph& game, Valuation va
 }
 
 // The variables that merged states drop, by name.
+std::vector<std::string> merged_names(const Spec& spec, const GameGraph& game) {
+  std::vector<std::string> names;
+  for (VarId v = 0; v < spec.num_vars(); ++v)
+    if (!game.keeps(v)) names.push_back(spec.var_name(v));
+  return names;
+}
 std::string dropped_variables(const Spec& spec, const GameGraph& game) {
   std::string text;
-  for (VarId v = 0; v < spec.num_vars(); ++v)
-    if (!game.keeps(v)) text += (text.empty() ? "" : ", ") + spec.var_name(v);
+  for (const std::string& name : merged_names(spec, game)) text += (text.empty() ? "" : ", ") + name;
   return text;
 }
 
@@ -138,13 +143,6 @@ struct RunFigures {
   unsigned threads = 0;  // resolved
   std::size_t budget = 0;
 };
-
-std::vector<std::string> merged_names(const Spec& spec, const GameGraph& game) {
-  std::vector<std::string> names;
-  for (VarId v = 0; v < spec.num_vars(); ++v)
-    if (!game.keeps(v)) names.push_back(spec.var_name(v));
-  return names;
-}
 
 double per(std::size_t bytes, std::size_t count) {
   return count ? static_cast<double>(bytes) / static_cast<double>(count) : 0.0;
