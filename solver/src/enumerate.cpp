@@ -800,7 +800,7 @@ class Enumerator {
     return shapes_.try_emplace(std::move(key), static_cast<std::uint32_t>(shapes_.size())).first->second;
   }
   // The list id of (shape, masked x', a completion value per pattern), and
-  // whether it is new. Parts are chained: [shape, x'] then one pattern at a
+  // whether it is new (kNoList when no more ids are left). Parts are chained: [shape, x'] then one pattern at a
   // time, each step a fixed-width key.
   std::pair<std::uint32_t, bool> list_for(std::uint32_t shape, const Word* xv, const std::uint32_t* values,
                                           std::size_t num_values) {
@@ -829,6 +829,8 @@ class Enumerator {
     for (std::size_t p = 0; p < num_values; ++p) prefix = list_part(Word{1} << 32 | prefix, Word{values[p]});
     std::uint32_t& list = list_of_part_[prefix];
     if (list != kNoList) return {list, false};
+    // Ids leave bit 31 to kFreshList; past that, new lists are not shared (kNoList | kFreshList == kNoList).
+    if (lists_made_ >= kFreshList - 1) return {kNoList, true};
     list = lists_made_++;
     return {list, true};
   }

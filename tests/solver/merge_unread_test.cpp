@@ -24,8 +24,10 @@ FormulaId drop_current(FormulaStore& f, FormulaId id, const std::vector<int>& dr
   if (auto it = memo.find(id); it != memo.end()) return it->second;
   const FormulaNode n = f.node(id);
   FormulaId r = id;
+  // A copy: making nodes may move the store's child lists.
+  const std::vector<FormulaId> children(f.children(id).begin(), f.children(id).end());
   std::vector<FormulaId> kids;
-  for (FormulaId k : f.children(id)) kids.push_back(drop_current(f, k, dropped, memo));
+  for (FormulaId k : children) kids.push_back(drop_current(f, k, dropped, memo));
   switch (n.op) {
     case Op::False:
     case Op::True: break;
