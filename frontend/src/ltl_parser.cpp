@@ -23,7 +23,14 @@ struct Node {
   std::vector<Node> args;
   SourceLocation where;
   std::size_t begin = 0, end = 0;  // source offsets
+  std::uint32_t depth = 1;         // nodes on the longest path to a leaf
 };
+
+// Parsing, the Node tree and everything after it recurse on nesting: past
+// this many levels (parentheses, operators, chains of -> or <->) a formula is
+// refused, instead of running out of stack. `&` and `|` chains are n-ary and
+// do not count.
+constexpr int kMaxNesting = 1000;
 
 class LtlParser {
  public:
@@ -102,8 +109,40 @@ class LtlParser {
     n.end = rhs.end;
     n.args.push_back(std::move(lhs));
     n.args.push_back(std::move(rhs));
+    set_depth(n);
     return n;
   }
+  // A chain `a op b op c …` as one node with every operand.
+  Node chain(Node::Op op, std::vector<Node> operands) const {
+    if (operands.size() == 1) return std::move(operands[0]);
+    Node n;
+    n.op = op;
+    n.where = operands.front().where;
+    n.begin = operands.front().begin;
+    n.end = operands.back().end;
+    n.args = std::move(operands);
+    set_depth(n);
+    return n;
+  }
+  void set_depth(Node& n) const {
+    std::uint32_t d = 0;
+    for (const Node& a : n.args) d = std::max(d, a.depth);
+    n.depth = d + 1;
+    if (n.depth > kMaxNesting)
+      throw_input_error(n.where, "formula nested more than " + std::to_string(kMaxNesting) + " levels deep");
+  }
+  // Counts the parser's own recursion (parentheses add none to the tree).
+  struct Nesting {
+    LtlParser& p;
+    explicit Nesting(LtlParser& parser) : p(parser) {
+      if (++p.nesting_ > kMaxNesting)
+        p.fail(p.pos_, "formula nested more than " + std::to_string(kMaxNesting) + " levels deep");
+    }
+    ~Nesting() { --p.nesting_; }
+    Nesting(const Nesting&) = delete;
+    Nesting& operator=(const Nesting&) = delete;
+  };
+  int nesting_ = 0;
 
   Node parse_iff() {
     Node lhs = parse_implies();
@@ -117,25 +156,29 @@ class LtlParser {
     Node lhs = parse_or();
     if (!is("->")) return lhs;
     ++pos_;
+    const Nesting level(*this);  // `a -> b -> …` nests to the right
     return binary(Node::Op::Implies, std::move(lhs), parse_implies());
   }
   Node parse_or() {
-    Node lhs = parse_and();
+    std::vector<Node> operands;
+    operands.push_back(parse_and());
     while (is("|")) {
       ++pos_;
-      lhs = binary(Node::Op::Or, std::move(lhs), parse_and());
+      operands.push_back(parse_and());
     }
-    return lhs;
+    return chain(Node::Op::Or, std::move(operands));
   }
   Node parse_and() {
-    Node lhs = parse_unary();
+    std::vector<Node> operands;
+    operands.push_back(parse_unary());
     while (is("&")) {
       ++pos_;
-      lhs = binary(Node::Op::And, std::move(lhs), parse_unary());
+      operands.push_back(parse_unary());
     }
-    return lhs;
+    return chain(Node::Op::And, std::move(operands));
   }
   Node parse_unary() {
+    const Nesting level(*this);
     if (pos_ >= tok_.size()) fail(pos_, "unexpected end of the LTL formula");
     const std::size_t first = pos_;
     const std::string& t = tok_[pos_].text;
@@ -143,6 +186,7 @@ class LtlParser {
       ++pos_;
       Node n = make(t == "!" ? Node::Op::Not : t == "[]" ? Node::Op::Always : Node::Op::Eventually, first);
       n.args.push_back(parse_unary());
+      set_depth(n);
       finish(n);
       return n;
     }
@@ -160,6 +204,7 @@ class LtlParser {
       if (!is("(")) fail(pos_, "expected '(' after next");
       Node n = make(Node::Op::Next, first);
       n.args.push_back(parse_unary());
+      set_depth(n);
       finish(n);
       return n;
     }

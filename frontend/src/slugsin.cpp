@@ -166,6 +166,10 @@ class Reader {
 
     for (const auto& [line, section] : formula_lines) {
       const FormulaId f = parse_formula(*line, *section);
+      if (spec_.formulas.depth(f) > FormulaStore::kMaxDepth)
+        fail(*line, line->tokens[0],
+             "formula nested " + std::to_string(spec_.formulas.depth(f)) + " levels deep; gr1x accepts at most " +
+                 std::to_string(FormulaStore::kMaxDepth));
       (spec_.*(section->part)).push_back(f);
       (spec_.*(section->origin)).push_back({{file_, line->number, line->tokens[0].column}, std::string(line->text)});
     }
@@ -258,13 +262,65 @@ class Reader {
     std::vector<FormulaId> elements;
   };
 
+  // Chains of `&` (or `|`), which writers emit as `& & & … a b c d` for long
+  // conjunctions, are collected into one operand list and made one n-ary
+  // node when something else takes them: building each binary step would
+  // flatten, sort and hash every prefix of the chain again, quadratic in its
+  // length (a 20,000-clause one-hot constraint took seconds). Operands
+  // travelling up the stack are store ids, or kPending | i for lists_[i].
+  static constexpr FormulaId kPending = FormulaId{1} << 31;
+  struct PendingList {
+    char op;
+    std::vector<FormulaId> operands;
+  };
+  std::vector<PendingList> lists_;
+  std::vector<std::size_t> free_lists_;
+
+  FormulaId materialize(FormulaId v) {
+    if (!(v & kPending)) return v;
+    const std::size_t i = v & ~kPending;
+    PendingList& l = lists_[i];
+    const FormulaId f = l.op == '&' ? spec_.formulas.conj(l.operands) : spec_.formulas.disj(l.operands);
+    l.operands.clear();
+    free_lists_.push_back(i);
+    return f;
+  }
+  // `first op last` for op & or |, as a pending list.
+  FormulaId chain(char op, FormulaId first, FormulaId last) {
+    std::size_t i;
+    if ((first & kPending) && lists_[first & ~kPending].op == op) {
+      i = first & ~kPending;
+    } else {
+      const FormulaId a = materialize(first);
+      if (!free_lists_.empty()) {
+        i = free_lists_.back();
+        free_lists_.pop_back();
+      } else {
+        i = lists_.size();
+        lists_.emplace_back();
+      }
+      lists_[i].op = op;
+      lists_[i].operands.push_back(a);
+    }
+    if ((last & kPending) && lists_[last & ~kPending].op == op) {
+      PendingList& tail = lists_[last & ~kPending];
+      lists_[i].operands.insert(lists_[i].operands.end(), tail.operands.begin(), tail.operands.end());
+      tail.operands.clear();
+      free_lists_.push_back(last & ~kPending);
+    } else {
+      const FormulaId b = materialize(last);
+      lists_[i].operands.push_back(b);
+    }
+    return kPending | static_cast<FormulaId>(i);
+  }
+
   FormulaId combine(char op, FormulaId first, FormulaId last) {
     auto& s = spec_.formulas;
     switch (op) {
-      case '!': return s.negate(last);
-      case '&': return s.conj(first, last);
-      case '|': return s.disj(first, last);
-      case '^': return s.exclusive_or(first, last);
+      case '!': return s.negate(materialize(last));
+      case '&':
+      case '|': return chain(op, first, last);
+      case '^': return s.exclusive_or(materialize(first), materialize(last));
       default: return last;  // '$': the last element
     }
   }
@@ -338,9 +394,11 @@ class Reader {
       while (value) {
         if (stack.empty()) {
           expect_end(line, i, "after the end of the formula");
-          return *value;
+          return materialize(*value);
         }
         Frame& top = stack.back();
+        // Shared elements are referenced by `?`: they must be store ids.
+        if (top.op == '$') *value = materialize(*value);
         if (top.op == '$') scopes.back().elements.push_back(*value);
         if (--top.needed > 0) {
           if (top.op != '$') top.first = *value;

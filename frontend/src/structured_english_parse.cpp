@@ -130,6 +130,25 @@ class SentenceParser {
   const Proposition& prop_at(std::size_t i, bool region = false);
   const GroupDecl& group_at(std::size_t i);
 
+  // The parser, the Expr tree and the translation recurse on nesting
+  // (parentheses, `not`, verb phrases): past this many levels a sentence is
+  // refused instead of running out of stack. `and`/`or` chains are n-ary.
+  static constexpr int kMaxNesting = 1000;
+  int nesting_ = 0;
+  struct Nesting {
+    SentenceParser& p;
+    explicit Nesting(SentenceParser& parser) : p(parser) {
+      if (++p.nesting_ > kMaxNesting) {
+        SourceLocation loc = p.where_;
+        if (p.pos_ < p.tok_.size()) loc.column = p.tok_[p.pos_].column;
+        throw_input_error(loc, "condition nested more than " + std::to_string(kMaxNesting) + " levels deep");
+      }
+    }
+    ~Nesting() { --p.nesting_; }
+    Nesting(const Nesting&) = delete;
+    Nesting& operator=(const Nesting&) = delete;
+  };
+
   Expr parse_expr(std::size_t b, std::size_t e, Ctx ctx);
   Expr parse_or(Ctx ctx);
   Expr parse_and(Ctx ctx);
@@ -266,6 +285,7 @@ Expr SentenceParser::parse_and(Ctx ctx) {
 }
 
 Expr SentenceParser::parse_unary(Ctx ctx) {
+  const Nesting level(*this);
   if (pos_ < end_ && w_[pos_] == "not") {
     Expr out;
     out.kind = Expr::Kind::Not;

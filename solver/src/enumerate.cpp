@@ -366,6 +366,14 @@ class Enumerator {
     auto fail = [&](const char* part, const char* what) {
       throw Error(ErrorKind::Input, std::string(part) + " " + what);
     };
+    // First, as the checks below (and the searches) recurse on formulas.
+    for (const auto* part : {&spec_.env_init, &spec_.sys_init, &spec_.env_safety, &spec_.sys_safety,
+                             &spec_.env_liveness, &spec_.sys_liveness})
+      for (FormulaId f : *part)
+        if (store_.depth(f) > FormulaStore::kMaxDepth)
+          throw Error(ErrorKind::Input, "a formula is nested " + std::to_string(store_.depth(f)) +
+                                            " levels deep; gr1x accepts at most " +
+                                            std::to_string(FormulaStore::kMaxDepth));
     for (FormulaId f : spec_.env_safety)
       for (VarId v : support(store_, f).next)
         if (!spec_.is_input(v)) fail("env safety", ("mentions the next value of output " + spec_.var_name(v)).c_str());

@@ -13,6 +13,7 @@ constexpr FormulaId kNoNode = ~FormulaId{0};
 FormulaStore::FormulaStore() {
   nodes_.push_back({Op::False, false, 0, 0, 0});
   nodes_.push_back({Op::True, false, 0, 0, 0});
+  depth_.assign(2, 1);
   index_.assign(1024, kNoNode);
 }
 
@@ -47,6 +48,9 @@ FormulaId FormulaStore::make(Op op, std::span<const FormulaId> kids, VarId v, bo
     const FormulaId id = index_[i];
     if (id == kNoNode) {
       const auto fresh = static_cast<FormulaId>(nodes_.size());
+      std::uint32_t d = 0;
+      for (FormulaId k : kids) d = std::max(d, depth_[k]);
+      depth_.push_back(d + 1);
       nodes_.push_back({op, primed, op == Op::Var ? v : 0, static_cast<std::uint32_t>(children_.size()),
                         static_cast<std::uint32_t>(kids.size())});
       if (!kids.empty() && kids.data() >= children_.data() && kids.data() < children_.data() + children_.size()) {

@@ -3,7 +3,9 @@
 // location. (Run under ASan+UBSan in CI.)
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
+#include <string>
 
 #include "gr1x/structured_english.hpp"
 
@@ -70,6 +72,56 @@ TEST(SeRobustness, RandomLtlTranslatesOrFailsCleanly) {
       EXPECT_EQ(e.kind(), ErrorKind::Input) << line;
     }
   }
+}
+
+// Deep nesting is refused with a location, not a stack overflow; long
+// `and`/`or`/`&`/`|` chains are n-ary and go through whole.
+void expect_too_deep(const std::function<void()>& f, const char* what) {
+  try {
+    f();
+    ADD_FAILURE() << what << ": no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input) << what;
+    EXPECT_NE(std::string(e.what()).find("nested more than 1000 levels deep"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where().line, 4) << what;
+    EXPECT_LT(std::string(e.what()).size(), 300u) << "the message quotes the whole sentence";
+  }
+}
+
+TEST(SeRobustness, DeepNestingIsRefusedAndLongChainsPass) {
+  auto se = [](const std::string& condition) {
+    const std::string text = "Group G is s, t\nGroup H is a, b\nG correspond to H\nIf you are sensing " + condition +
+                             " then do a\n";
+    const Mission m = mission_from_text(text, {"s", "t"}, {"a", "b"}, {"m"}, map(), "deep.spec");
+    return translate(m, m.initial_groups());
+  };
+  auto ltl = [](const std::string& formula) {
+    SpecSettings s;
+    s.sensors = {{"s", true}};
+    s.actions = {{"a", true}};
+    s.compile_options["parser"] = "ltl";
+    s.spec_first_line = 4;
+    s.spec_lines = {formula};
+    Mission m = parse_mission(s, map(), "deep.spec");
+    return translate(m, m.initial_groups());
+  };
+  auto repeat = [](const std::string& x, int n) {
+    std::string out;
+    for (int i = 0; i < n; ++i) out += x;
+    return out;
+  };
+  constexpr int kDeep = 20000;
+  expect_too_deep([&] { se(repeat("(", kDeep) + "s" + repeat(")", kDeep)); }, "SE parentheses");
+  expect_too_deep([&] { se(repeat("not ", kDeep) + "s"); }, "SE not");
+  expect_too_deep([&] { ltl("[](" + repeat("(", kDeep) + "s" + repeat(")", kDeep) + ")"); }, "LTL parentheses");
+  expect_too_deep([&] { ltl("[](" + repeat("!", kDeep) + "s)"); }, "LTL !");
+  expect_too_deep([&] { ltl("[](" + repeat("s -> ", kDeep) + "s)"); }, "LTL ->");
+  expect_too_deep([&] { ltl("[](" + repeat("s <-> ", kDeep) + "s)"); }, "LTL <->");
+  // Within the limit, and long chains.
+  EXPECT_NO_THROW(se(repeat("(", 900) + "s" + repeat(")", 900)));
+  EXPECT_NO_THROW(se("s" + repeat(" and s", kDeep)));
+  EXPECT_NO_THROW(ltl("[]<>(s" + repeat(" | a", kDeep) + ")"));
+  EXPECT_NO_THROW(ltl("[](s" + repeat(" & s", kDeep) + ")"));
 }
 
 TEST(SeRobustness, GarbageFilesFailCleanly) {

@@ -322,25 +322,71 @@ void run_with_small_stack(void (*body)()) {
 }
 
 TEST(SlugsinFormat, DeepNestingDoesNotOverflowTheStack) {
-  // 512 KiB of stack against 20,000 nested operators: under 27 bytes a level.
+  // 512 KiB of stack against the deepest formula accepted (10,000 levels):
+  // the reader, evaluate() and the writer are iterative.
   run_with_small_stack([] {
-    constexpr int kDepth = 20000;
+    constexpr int kDepth = static_cast<int>(FormulaStore::kMaxDepth) - 1;  // operators, then a leaf
     std::string line;
     for (int i = 0; i < kDepth; ++i) line += i % 2 ? "| y " : "& x ";
     line += "y'";
     const Spec spec = parse_slugsin(std::string(kTwoVars) + "[SYS_TRANS]\n" + line + "\n");
     ASSERT_EQ(spec.sys_safety.size(), 1u);
+    EXPECT_EQ(spec.formulas.depth(spec.sys_safety[0]), FormulaStore::kMaxDepth);
     const std::uint64_t cur[1] = {0b11}, nxt[1] = {0};
     EXPECT_TRUE(evaluate(spec.formulas, spec.sys_safety[0], cur, nxt));
     // The writer is iterative too.
     const Spec again = parse_slugsin(to_slugsin(spec));
     EXPECT_TRUE(evaluate(again.formulas, again.sys_safety[0], cur, nxt));
 
+    // 20,000 negations cancel out as they are read: depth 1.
     std::string nots;
-    for (int i = 0; i < kDepth; ++i) nots += "! ";
+    for (int i = 0; i < 20000; ++i) nots += "! ";
     Spec negated = parse_slugsin(std::string(kTwoVars) + "[SYS_INIT]\n" + nots + "x\n");
     EXPECT_EQ(negated.sys_init[0], negated.formulas.var(0));  // an even number of negations
   });
+}
+
+// `& & & … x0 x1 … xN` (how writers put long conjunctions) and its mirror
+// `& x0 & x1 … xN` are one n-ary node each, built once: building every
+// binary step would leave N intermediate nodes in the store (and take time
+// quadratic in N to flatten them).
+TEST(SlugsinFormat, LongChainsAreOneNodeWithoutIntermediateSteps) {
+  constexpr int kVars = 2000;
+  std::string decl = "[OUTPUT]\n", left, right, mixed;
+  for (int i = 0; i < kVars; ++i) decl += "v" + std::to_string(i) + "\n";
+  for (int i = 1; i < kVars; ++i) left += "& ";
+  for (int i = 0; i < kVars; ++i) left += "v" + std::to_string(i) + " ";
+  for (int i = 0; i + 1 < kVars; ++i) right += "| v" + std::to_string(i) + " ";
+  right += "v" + std::to_string(kVars - 1);
+  // A disjunction inside a conjunction chain stays its own operand.
+  mixed = "& & | v0 v1 v2 ! & v3 v4";
+  const Spec spec = parse_slugsin(decl + "[SYS_INIT]\n" + left + "\n" + right + "\n" + mixed + "\n");
+  ASSERT_EQ(spec.sys_init.size(), 3u);
+  const std::size_t nodes = spec.formulas.size();
+  // Variables, two chain nodes and the few nodes of the mixed line; building
+  // each binary step would have added some 4,000 more.
+  EXPECT_LT(nodes, std::size_t{kVars} + 20);
+  // The same formulas built directly, in a copy of the store (hash-consing
+  // gives the same ids).
+  Spec copy = spec;
+  FormulaStore& f = copy.formulas;
+  std::vector<FormulaId> vars;
+  for (int i = 0; i < kVars; ++i) vars.push_back(f.var(VarId(i)));
+  EXPECT_EQ(spec.sys_init[0], f.conj(vars));
+  EXPECT_EQ(spec.sys_init[1], f.disj(vars));
+  const FormulaId parts[] = {f.disj(vars[0], vars[1]), vars[2], f.negate(f.conj(vars[3], vars[4]))};
+  EXPECT_EQ(spec.sys_init[2], f.conj(parts));
+  EXPECT_EQ(f.size(), nodes);
+}
+
+// One level deeper is refused where the formula starts, before anything
+// that recurses on formulas (the enumerator, the verifier) sees it.
+TEST(SlugsinErrors, FormulaNestedTooDeep) {
+  std::string line = "# deep\n  ";
+  for (std::uint32_t i = 0; i < FormulaStore::kMaxDepth; ++i) line += i % 2 ? "| y " : "& x ";
+  line += "y'";
+  expect_error(std::string(kTwoVars) + "[SYS_TRANS]\n" + line + "\n", 7, 3,
+               "formula nested 10001 levels deep; gr1x accepts at most 10000");
 }
 
 TEST(SlugsinFormat, RandomTokenSoupNeverCrashes) {

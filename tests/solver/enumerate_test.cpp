@@ -4,6 +4,7 @@
 
 #include "brute_force_game.hpp"
 #include "gr1x/game.hpp"
+#include "gr1x/solver.hpp"
 
 namespace gr1x {
 namespace {
@@ -204,6 +205,38 @@ TEST(BuildGame, ProducerThreadErrorsReachTheCaller) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Resource) << e.what();
     EXPECT_NE(std::string(e.what()).find("successors, past the memory budget"), std::string::npos) << e.what();
+  }
+}
+
+// Formula walkers recurse on depth: the deepest formula the front ends
+// accept (FormulaStore::kMaxDepth) is enumerated and solved by every engine,
+// and one level more is refused with a message, not a stack overflow.
+TEST(BuildGame, DeepestAcceptedFormulaIsSolvedAndDeeperIsRefused) {
+  Spec s;
+  FormulaStore& f = s.formulas;
+  const FormulaId x = f.var(s.add_input("x")), y = f.var(s.add_output("y"));
+  FormulaId chain = f.var(1, true);
+  for (std::uint32_t d = 1; d < FormulaStore::kMaxDepth; ++d) chain = d % 2 ? f.conj(x, chain) : f.disj(y, chain);
+  ASSERT_EQ(f.depth(chain), FormulaStore::kMaxDepth);
+  s.sys_safety.push_back(chain);
+  s.sys_liveness.push_back(y);
+  const GameGraph g = build_game(s);
+  Bitset first;
+  for (const EngineInfo& info : engines()) {
+    const Bitset w = info.make()->solve(g, {}).winning;
+    if (first.size() == 0) first = w;
+    EXPECT_EQ(w, first) << info.name;
+  }
+  // One level deeper: the other operator than the chain's top, so that it does not flatten.
+  s.sys_safety.push_back(f.node(chain).op == Op::And ? f.disj(y, chain) : f.conj(x, chain));
+  ASSERT_EQ(f.depth(s.sys_safety.back()), FormulaStore::kMaxDepth + 1);
+  try {
+    build_game(s);
+    FAIL() << "expected an input error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_NE(std::string(e.what()).find("nested 10001 levels deep; gr1x accepts at most 10000"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -57,6 +57,11 @@ class FormulaStore {
     return {children_.data() + n.first, n.arity};
   }
   std::size_t size() const { return nodes_.size(); }
+  // Nodes on the longest path from f to a leaf (a variable or constant: 1).
+  // The formula walkers recurse on it: front ends refuse formulas deeper
+  // than kMaxDepth, which every walker handles on an 8 MiB stack.
+  std::uint32_t depth(FormulaId f) const { return depth_[f]; }
+  static constexpr std::uint32_t kMaxDepth = 10000;
   bool is_true(FormulaId f) const { return f == kTrue; }
   bool is_false(FormulaId f) const { return f == kFalse; }
 
@@ -68,6 +73,7 @@ class FormulaStore {
   FormulaId nary(Op op, std::span<const FormulaId> fs);
 
   std::vector<FormulaNode> nodes_;
+  std::vector<std::uint32_t> depth_;  // per node, see depth()
   std::vector<FormulaId> children_;
   // Hash-consing index: open addressing over node ids, compared against the
   // nodes themselves (no key is allocated per lookup).
