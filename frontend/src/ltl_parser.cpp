@@ -30,7 +30,7 @@ struct Node {
 // this many levels (parentheses, operators, chains of -> or <->) a formula is
 // refused, instead of running out of stack. `&` and `|` chains are n-ary and
 // do not count.
-constexpr int kMaxNesting = 1000;
+constexpr int kMaxNesting = 200;  // 1,000 overflowed 8 MiB under AddressSanitizer
 
 class LtlParser {
  public:

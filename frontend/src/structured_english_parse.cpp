@@ -133,7 +133,7 @@ class SentenceParser {
   // The parser, the Expr tree and the translation recurse on nesting
   // (parentheses, `not`, verb phrases): past this many levels a sentence is
   // refused instead of running out of stack. `and`/`or` chains are n-ary.
-  static constexpr int kMaxNesting = 1000;
+  static constexpr int kMaxNesting = 200;  // as the LTL parser's
   int nesting_ = 0;
   struct Nesting {
     SentenceParser& p;

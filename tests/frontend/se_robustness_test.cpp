@@ -82,7 +82,7 @@ void expect_too_deep(const std::function<void()>& f, const char* what) {
     ADD_FAILURE() << what << ": no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Input) << what;
-    EXPECT_NE(std::string(e.what()).find("nested more than 1000 levels deep"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nested more than 200 levels deep"), std::string::npos) << e.what();
     EXPECT_EQ(e.where().line, 4) << what;
     EXPECT_LT(std::string(e.what()).size(), 300u) << "the message quotes the whole sentence";
   }
@@ -118,7 +118,8 @@ TEST(SeRobustness, DeepNestingIsRefusedAndLongChainsPass) {
   expect_too_deep([&] { ltl("[](" + repeat("s -> ", kDeep) + "s)"); }, "LTL ->");
   expect_too_deep([&] { ltl("[](" + repeat("s <-> ", kDeep) + "s)"); }, "LTL <->");
   // Within the limit, and long chains.
-  EXPECT_NO_THROW(se(repeat("(", 900) + "s" + repeat(")", 900)));
+  EXPECT_NO_THROW(se(repeat("(", 150) + "s" + repeat(")", 150)));
+  EXPECT_NO_THROW(ltl("[](" + repeat("(", 150) + "s" + repeat(")", 150) + ")"));
   EXPECT_NO_THROW(se("s" + repeat(" and s", kDeep)));
   EXPECT_NO_THROW(ltl("[]<>(s" + repeat(" | a", kDeep) + ")"));
   EXPECT_NO_THROW(ltl("[](s" + repeat(" & s", kDeep) + ")"));

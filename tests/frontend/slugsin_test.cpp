@@ -322,8 +322,9 @@ void run_with_small_stack(void (*body)()) {
 }
 
 TEST(SlugsinFormat, DeepNestingDoesNotOverflowTheStack) {
-  // 512 KiB of stack against the deepest formula accepted (10,000 levels):
-  // the reader, evaluate() and the writer are iterative.
+  // 512 KiB of stack against 20,000 levels: the reader, evaluate() and the
+  // writer are iterative (the reader then refuses formulas deeper than
+  // FormulaStore::kMaxDepth, for the walkers that are not).
   run_with_small_stack([] {
     constexpr int kDepth = static_cast<int>(FormulaStore::kMaxDepth) - 1;  // operators, then a leaf
     std::string line;
@@ -337,6 +338,11 @@ TEST(SlugsinFormat, DeepNestingDoesNotOverflowTheStack) {
     // The writer is iterative too.
     const Spec again = parse_slugsin(to_slugsin(spec));
     EXPECT_TRUE(evaluate(again.formulas, again.sys_safety[0], cur, nxt));
+
+    // 20,000 levels are read, and then refused, on the small stack.
+    std::string deep;
+    for (int i = 0; i < 20000; ++i) deep += i % 2 ? "| y " : "& x ";
+    EXPECT_THROW(parse_slugsin(std::string(kTwoVars) + "[SYS_TRANS]\n" + deep + "y'\n"), Error);
 
     // 20,000 negations cancel out as they are read: depth 1.
     std::string nots;
@@ -386,7 +392,7 @@ TEST(SlugsinErrors, FormulaNestedTooDeep) {
   for (std::uint32_t i = 0; i < FormulaStore::kMaxDepth; ++i) line += i % 2 ? "| y " : "& x ";
   line += "y'";
   expect_error(std::string(kTwoVars) + "[SYS_TRANS]\n" + line + "\n", 7, 3,
-               "formula nested 10001 levels deep; gr1x accepts at most 10000");
+               "formula nested 2001 levels deep; gr1x accepts at most 2000");
 }
 
 TEST(SlugsinFormat, RandomTokenSoupNeverCrashes) {

@@ -235,7 +235,7 @@ TEST(BuildGame, DeepestAcceptedFormulaIsSolvedAndDeeperIsRefused) {
     FAIL() << "expected an input error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Input);
-    EXPECT_NE(std::string(e.what()).find("nested 10001 levels deep; gr1x accepts at most 10000"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("nested 2001 levels deep; gr1x accepts at most 2000"), std::string::npos)
         << e.what();
   }
 }

@@ -58,10 +58,11 @@ class FormulaStore {
   }
   std::size_t size() const { return nodes_.size(); }
   // Nodes on the longest path from f to a leaf (a variable or constant: 1).
-  // The formula walkers recurse on it: front ends refuse formulas deeper
-  // than kMaxDepth, which every walker handles on an 8 MiB stack.
+  // The formula walkers recurse on it: front ends and build_game refuse
+  // formulas deeper than kMaxDepth, which every walker handles on an 8 MiB
+  // stack even under AddressSanitizer (10,000 levels overflowed there).
   std::uint32_t depth(FormulaId f) const { return depth_[f]; }
-  static constexpr std::uint32_t kMaxDepth = 10000;
+  static constexpr std::uint32_t kMaxDepth = 2000;
   bool is_true(FormulaId f) const { return f == kTrue; }
   bool is_false(FormulaId f) const { return f == kFalse; }
 
