@@ -5,3 +5,14 @@ if(GR1X_BENCH_SOURCES)
   target_link_libraries(gr1x_bench PRIVATE gr1x::exec gr1x::frontend gr1x::solver benchmark::benchmark)
   set_target_properties(gr1x_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
+
+# The benchmark family as slugsin files, for gr1x solve and other tools.
+add_executable(gr1x_gridgen tools/gridgen.cpp grid_spec.cpp)
+target_include_directories(gr1x_gridgen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gr1x_gridgen PRIVATE gr1x::frontend gr1x::solver)
+set_target_properties(gr1x_gridgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(GR1X_BUILD_TESTS)
+  # The file it writes solves through the CLI with the family's verdict.
+  add_test(NAME Gridgen.WritesASpecThatGr1xSolves
+           COMMAND sh -c "'$<TARGET_FILE:gr1x_gridgen>' 25 3 --blocked > gridgen-25-3.slugsin && '$<TARGET_FILE:gr1x>' solve gridgen-25-3.slugsin --stats; test $? -eq 10")
+endif()
