@@ -5,7 +5,10 @@
 // new bundle gets its environment moves x' and, per move, the system answers
 // (x', y') from the move searches of move_search.hpp. Successor valuations
 // are looked up in (or added to) an open-addressing table over the packed
-// valuations, so state ids come out in BFS order.
+// valuations, so state ids come out in BFS order. Merging unread variables
+// masks every valuation to the variables a state keeps
+// (choose_state_variables); choices whose successor lists repeat get them by
+// id instead (shared successor lists, below).
 #include <sys/mman.h>
 #include <unistd.h>
 
