@@ -167,9 +167,7 @@ class Reader {
     for (const auto& [line, section] : formula_lines) {
       const FormulaId f = parse_formula(*line, *section);
       if (spec_.formulas.depth(f) > FormulaStore::kMaxDepth)
-        fail(*line, line->tokens[0],
-             "formula nested " + std::to_string(spec_.formulas.depth(f)) + " levels deep; gr1x accepts at most " +
-                 std::to_string(FormulaStore::kMaxDepth));
+        fail(*line, line->tokens[0], spec_.formulas.depth_error(f));
       (spec_.*(section->part)).push_back(f);
       (spec_.*(section->origin)).push_back({{file_, line->number, line->tokens[0].column}, std::string(line->text)});
     }

@@ -373,10 +373,7 @@ class Enumerator {
     for (const auto* part : {&spec_.env_init, &spec_.sys_init, &spec_.env_safety, &spec_.sys_safety,
                              &spec_.env_liveness, &spec_.sys_liveness})
       for (FormulaId f : *part)
-        if (store_.depth(f) > FormulaStore::kMaxDepth)
-          throw Error(ErrorKind::Input, "a formula is nested " + std::to_string(store_.depth(f)) +
-                                            " levels deep; gr1x accepts at most " +
-                                            std::to_string(FormulaStore::kMaxDepth));
+        if (store_.depth(f) > FormulaStore::kMaxDepth) throw Error(ErrorKind::Input, "a " + store_.depth_error(f));
     for (FormulaId f : spec_.env_safety)
       for (VarId v : support(store_, f).next)
         if (!spec_.is_input(v)) fail("env safety", ("mentions the next value of output " + spec_.var_name(v)).c_str());
@@ -1094,19 +1091,24 @@ class Enumerator {
     constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8;
     const std::uint64_t* hashes = moves.hashes.data();
     for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
-    interned_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
-      if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
-      interned_[i] = intern(moves.batch.data() + i * W_, hashes[i], moves.bundle_hashes[i]);
-    }
+    // Straight into the graph when no list is shared; else into interned_,
+    // from which the choices take their ranges.
+    auto intern_batch = [&](auto&& append) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
+        if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
+        append(intern(moves.batch.data() + i * W_, hashes[i], moves.bundle_hashes[i]));
+      }
+    };
     if (moves.lists.empty()) {
-      g_.successors.insert(g_.successors.end(), interned_.begin(), interned_.end());
+      intern_batch([&](StateId t) { g_.successors.push_back(t); });
       for (std::uint32_t end : moves.ends) {
         g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
         g_.choice_bundle.push_back(b);
       }
     } else {
+      interned_.clear();
+      intern_batch([&](StateId t) { interned_.push_back(t); });
       std::size_t at = 0;
       for (std::size_t m = 0; m < moves.ends.size(); ++m) {
         const std::uint32_t list = moves.lists[m];

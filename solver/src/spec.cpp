@@ -69,6 +69,11 @@ FormulaId FormulaStore::make(Op op, std::span<const FormulaId> kids, VarId v, bo
   }
 }
 
+std::string FormulaStore::depth_error(FormulaId f) const {
+  return "formula nested " + std::to_string(depth_[f]) + " levels deep; gr1x accepts at most " +
+         std::to_string(kMaxDepth);
+}
+
 FormulaId FormulaStore::var(VarId v, bool primed) { return make(Op::Var, {}, v, primed); }
 
 FormulaId FormulaStore::negate(FormulaId f) {

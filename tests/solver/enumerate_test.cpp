@@ -157,21 +157,27 @@ TEST(BuildGame, ChainIsTheSameOnOneAndTwoThreads) {
 // with a resource error on either thread count. (Here it is the first
 // bundle, which is always expanded on the calling thread; the hand-back of
 // an error from the producer thread is not reached by this test.)
+// build_game refuses `s`: one state has more successors than the budget allows.
+void expect_successor_budget_error(const Spec& s, std::size_t max_memory, unsigned threads) {
+  BuildOptions opt;
+  opt.max_memory = max_memory;
+  opt.threads = threads;
+  try {
+    const GameGraph g = build_game(s, opt);
+    FAIL() << "expected a resource error; the game has " << g.num_states() << " states";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Resource) << e.what();
+    EXPECT_NE(std::string(e.what()).find("successors, past the memory budget"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BuildGame, ProducerErrorsReachTheCaller) {
   Spec s;
   for (int i = 0; i < 18; ++i)  // one initial state, 2^18 free successors
     s.sys_init.push_back(s.formulas.negate(s.formulas.var(s.add_output("y" + std::to_string(i)))));
   for (unsigned threads : {1u, 2u}) {
-    BuildOptions opt;
-    opt.max_memory = std::size_t{1} << 20;
-    opt.threads = threads;
-    try {
-      build_game(s, opt);
-      FAIL() << "expected a resource error on " << threads << " threads";
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::Resource) << e.what();
-      EXPECT_NE(std::string(e.what()).find("successors, past the memory budget"), std::string::npos) << e.what();
-    }
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    expect_successor_budget_error(s, std::size_t{1} << 20, threads);
   }
 }
 
@@ -196,16 +202,7 @@ TEST(BuildGame, ProducerThreadErrorsReachTheCaller) {
     // From all zeros y may become anything; after that it stays.
     s.sys_safety.push_back(f.implies(some_one, f.iff(f.var(VarId(i), true), y[i])));
   }
-  BuildOptions opt;
-  opt.max_memory = std::size_t{8} << 20;
-  opt.threads = 2;
-  try {
-    const GameGraph g = build_game(s, opt);
-    FAIL() << "expected a resource error; the game has " << g.num_states() << " states";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Resource) << e.what();
-    EXPECT_NE(std::string(e.what()).find("successors, past the memory budget"), std::string::npos) << e.what();
-  }
+  expect_successor_budget_error(s, std::size_t{8} << 20, 2);
 }
 
 // Formula walkers recurse on depth: the deepest formula the front ends

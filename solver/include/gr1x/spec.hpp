@@ -63,6 +63,8 @@ class FormulaStore {
   // stack even under AddressSanitizer (10,000 levels overflowed there).
   std::uint32_t depth(FormulaId f) const { return depth_[f]; }
   static constexpr std::uint32_t kMaxDepth = 2000;
+  // "formula nested N levels deep; gr1x accepts at most kMaxDepth", for f.
+  std::string depth_error(FormulaId f) const;
   bool is_true(FormulaId f) const { return f == kTrue; }
   bool is_false(FormulaId f) const { return f == kFalse; }
 
