@@ -35,6 +35,7 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(ir)
 add_subdirectory(solver)
 add_subdirectory(frontend)
 add_subdirectory(exec)

@@ -1,11 +1,11 @@
 // gr1x_bench — the Google Benchmark suite, on the grid mailbot family
 // (grid_spec.hpp), through the public API users call: make a Spec,
-// build_game(), make_engine(name)->solve(), decide().
+// build_game(), make_engine(name)->solve(), decide(); end to end through solve_spec().
 //
 // Families (benchmark names are parsed by plot.py; keep the shape):
 //   enumerate/threads:<t>/<enc>/N:<n>/M:<m>          build_game() alone (BuildOptions::threads)
 //   solve/<engine>/threads:<t>/<enc>/N:<n>/M:<m>     one engine's solve() on a prebuilt game
-//   end_to_end/<engine>/threads:<t>/onehot/N:200/M:8[/merged] generate → build_game → solve → decide
+//   end_to_end/<engine>/threads:<t>/onehot/N:200/M:8[/merged] generate → solve_spec (build, solve, decide)
 //   (…/merged: BuildOptions::merge_unread_variables, as `gr1x solve` builds without -o;
 //   enumerate/… has the same suffix at M = 8)
 //   throughput/<engine>/threads:<t>/<enc>/N/M        solve() on the largest instance (edge visits/s)
@@ -34,6 +34,7 @@
 
 #include "gr1x/error.hpp"
 #include "gr1x/game.hpp"
+#include "gr1x/pipeline.hpp"
 #include "gr1x/solver.hpp"
 #include "grid_spec.hpp"
 
@@ -193,35 +194,33 @@ void bm_solve(benchmark::State& state, std::string engine_name, unsigned threads
 void bm_end_to_end(benchmark::State& state, std::string engine_name, unsigned threads, GridSpecOptions o,
                    States states) {
   guarded(state, [&] {
-    double gen = 0, build = 0, solve = 0, decide = 0;
+    double gen = 0, build = 0, solve = 0;
     bool realizable = true;
-    gr1x::SolveOptions so;
-    so.threads = threads;
+    gr1x::SolveRequest request;
+    request.engine = engine_name;
+    request.threads = threads;
+    request.max_memory = kMaxGraphBytes;
+    request.merge_unread_variables = states == States::Merged;
     for (auto _ : state) {
       auto t0 = Clock::now();
       const gr1x::Spec spec = gr1x::bench::make_grid_spec(o);
       auto t1 = Clock::now();
-      gr1x::GameGraph g = gr1x::build_game(spec, build_options(threads, states));
-      auto t2 = Clock::now();
-      gr1x::Solution sol = gr1x::make_engine(engine_name)->solve(g, so);
-      auto t3 = Clock::now();
-      realizable = realizable && gr1x::decide(g, sol.winning, gr1x::Semantics::Standard).realizable;
-      auto t4 = Clock::now();
+      // The pipeline `gr1x solve` runs: build_game, the engine, decide().
+      gr1x::SolveResult r = gr1x::solve_spec(spec, request);
       gen += std::chrono::duration<double>(t1 - t0).count();
-      build += std::chrono::duration<double>(t2 - t1).count();
-      solve += std::chrono::duration<double>(t3 - t2).count();
-      decide += std::chrono::duration<double>(t4 - t3).count();
+      build += r.seconds.enumerate;
+      solve += r.seconds.solve;
+      realizable = realizable && r.verdict.realizable;
       state.PauseTiming();
-      game_counters(state, g);
-      { gr1x::GameGraph drop = std::move(g); }
+      game_counters(state, r.game);
+      { gr1x::SolveResult drop = std::move(r); }
       state.ResumeTiming();
     }
     if (!realizable) state.SkipWithError("the grid spec came out unrealizable: engine bug?");
     using C = benchmark::Counter;
     state.counters["generate_s"] = C(gen, C::kAvgIterations);
     state.counters["enumerate_s"] = C(build, C::kAvgIterations);
-    state.counters["solve_s"] = C(solve, C::kAvgIterations);
-    state.counters["decide_s"] = C(decide, C::kAvgIterations);
+    state.counters["solve_s"] = C(solve, C::kAvgIterations);  // the engine and decide()
   });
 }
 

@@ -188,8 +188,7 @@ def plot_end_to_end(rows, out):
     if not rs:
         return None
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    phases = [("generate_s", "generate"), ("enumerate_s", "build_game"), ("solve_s", "solve"),
-              ("decide_s", "decide")]
+    phases = [("generate_s", "generate"), ("enumerate_s", "build_game"), ("solve_s", "solve + decide")]
     bottom = [0.0] * len(rs)
     xs = range(len(rs))
     for key, name in phases:

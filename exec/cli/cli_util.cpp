@@ -157,22 +157,6 @@ Semantics parse_semantics(std::string_view option, std::string_view text) {
   return parse_choice(option, text, {"standard", "robotics"}) == 0 ? Semantics::Standard : Semantics::Robotics;
 }
 
-std::string format_bytes(std::size_t bytes) {
-  static const char* const units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
-  double value = static_cast<double>(bytes);
-  std::size_t unit = 0;
-  while (value >= 1024 && unit + 1 < std::size(units)) {
-    value /= 1024;
-    ++unit;
-  }
-  char buf[32];
-  if (unit == 0)
-    std::snprintf(buf, sizeof buf, "%zu B", bytes);
-  else
-    std::snprintf(buf, sizeof buf, "%.1f %s", value, units[unit]);
-  return buf;
-}
-
 // ---------------------------------------------------------------------------
 // ProgressLine
 

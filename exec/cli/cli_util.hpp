@@ -72,9 +72,6 @@ std::size_t parse_choice(std::string_view option, std::string_view text,
 // "standard" or "robotics".
 Semantics parse_semantics(std::string_view option, std::string_view text);
 
-// "1.5 GiB", "512 MiB", "300 B": for messages and help.
-std::string format_bytes(std::size_t bytes);
-
 // A single updating status line on stderr while a long phase runs.
 //
 // Only when stderr is a terminal: a background thread redraws

@@ -124,12 +124,10 @@ int cmd_compile(const Args& args) {
   out << "inputs:  " << names(spec.inputs) << "\n";
   out << "outputs: " << names(spec.outputs) << "\n";
   for (const auto& g : mission.groups) out << "group " << g.name << " = {" << names(groups.of(g.name)) << "}\n";
-  print_part(out, spec, "env init", "", spec.env_init, spec.env_init_origin);
-  print_part(out, spec, "sys init", "", spec.sys_init, spec.sys_init_origin);
-  print_part(out, spec, "env safety", "[](", spec.env_safety, spec.env_safety_origin);
-  print_part(out, spec, "sys safety", "[](", spec.sys_safety, spec.sys_safety_origin);
-  print_part(out, spec, "env liveness", "[]<>(", spec.env_liveness, spec.env_liveness_origin);
-  print_part(out, spec, "sys liveness", "[]<>(", spec.sys_liveness, spec.sys_liveness_origin);
+  for (SpecPart part : kSpecParts) {
+    const char* wrap = part == SpecPart::EnvInit || part == SpecPart::SysInit ? "" : is_liveness(part) ? "[]<>(" : "[](";
+    print_part(out, spec, to_string(part), wrap, spec.part(part), spec.origins(part));
+  }
   std::fputs(out.str().c_str(), stdout);
   return 0;
 }

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/interactive.hpp"
+#include "gr1x/pipeline.hpp"
 #include "gr1x/strategy.hpp"
 
 namespace gr1x::cli {
@@ -53,10 +54,13 @@ int cmd_interactive(const Args& args) {
   if (const auto* o = parsed.last("--semantics")) semantics = parse_semantics("--semantics", *o->value);
   InteractiveOptions options;
   if (const auto* o = parsed.last("--seed")) options.seed = parse_unsigned("--seed", *o->value, 0, 4294967295u);
-  auto engine = make_engine(parsed.value_or("--engine", "parallel"));
-  const GameGraph game = build_game(loaded.spec);
-  const Solution solution = engine->solve(game, SolveOptions{});
-  const Verdict verdict = decide(game, solution.winning, semantics);
+  SolveRequest request;
+  request.semantics = semantics;
+  request.engine = parsed.value_or("--engine", kDefaultEngine);
+  const SolveResult result = solve_spec(loaded.spec, request);
+  const GameGraph& game = result.game;
+  const Solution& solution = result.solution;
+  const Verdict& verdict = result.verdict;
   std::fprintf(stderr, "RESULT: Specification is %s.\n", verdict.realizable ? "realizable" : "unrealizable");
   const SystemRanks ranks(game, solution.winning);
   std::ios::sync_with_stdio(false);

@@ -1,6 +1,4 @@
 // gr1x solve FILE: load → build_game → engine → decide → report.
-#include <oneapi/tbb/info.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +8,7 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "gr1x/error.hpp"
+#include "gr1x/pipeline.hpp"
 
 namespace gr1x::cli {
 
@@ -19,7 +18,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-constexpr const char* kDefaultEngine = "parallel";
 constexpr std::size_t kListedLosing = 5;  // losing initial states/inputs shown by name
 
 const OptionSpec kSolveOptions[] = {
@@ -55,9 +53,7 @@ SolveConfig parse_config(const Args& args) {
   c.path = parsed.positional[0];
   if (const auto* o = parsed.last("--semantics")) c.semantics = parse_semantics("--semantics", *o->value);
   c.engine = parsed.value_or("--engine", kDefaultEngine);
-  const auto names = engine_names();
-  if (std::find(names.begin(), names.end(), c.engine) == names.end())
-    make_engine(c.engine);  // throws the registry's Usage error, which lists the known engines
+  engine_info(c.engine);  // an unknown name is a Usage error that lists the known engines
   if (const auto* o = parsed.last("--threads")) c.threads = parse_unsigned("--threads", *o->value, 1, 4096);
   if (const auto* o = parsed.last("--stats"))
     c.stats =
@@ -289,50 +285,44 @@ const char* const kSolveHelp = [] {
 int cmd_solve(const Args& args) {
   const auto start = Clock::now();
   const SolveConfig config = parse_config(args);
-  RunFigures run;
-  run.budget = config.max_memory ? config.max_memory : default_memory_budget();
-  run.threads = config.threads ? config.threads : static_cast<unsigned>(tbb::info::default_concurrency());
   ProgressLine progress;
 
   progress.begin("reading " + config.path);
-  auto phase_start = Clock::now();
+  const auto parse_start = Clock::now();
   const LoadedSpec loaded = load_spec_file(config.path);
-  run.parse = seconds_since(phase_start);
-  const Semantics semantics = config.semantics.value_or(loaded.default_semantics);
+  RunFigures run;
+  run.parse = seconds_since(parse_start);
 
-  progress.begin("enumerating the game");
-  phase_start = Clock::now();
-  BuildOptions build_options;
-  build_options.max_memory = run.budget;
-  build_options.threads = config.threads;
+  SolveRequest request;
+  request.semantics = config.semantics.value_or(loaded.default_semantics);
+  request.engine = config.engine;
+  request.threads = config.threads;
+  request.max_memory = config.max_memory;
   // A strategy names every variable's value; a verdict needs only the classes.
-  build_options.merge_unread_variables = !config.full_states && !config.outputs.any();
-  build_options.progress = progress.callback();
-  const GameGraph game = build_game(loaded.spec, build_options);
-  run.enumerate = seconds_since(phase_start);
-
-  progress.begin("solving (" + config.engine + " engine)");
-  phase_start = Clock::now();
-  const auto engine = make_engine(config.engine);
-  SolveOptions solve_options;
-  solve_options.threads = config.threads;
-  solve_options.progress = progress.callback();
-  const Solution solution = engine->solve(game, solve_options);
-  const Verdict verdict = decide(game, solution.winning, semantics);
-  run.solve = seconds_since(phase_start);
+  request.merge_unread_variables = !config.full_states && !config.outputs.any();
+  request.progress = progress.callback();
+  request.phase_started = [&](const std::string& phase) { progress.begin(phase); };
+  const SolveResult result = solve_spec(loaded.spec, request);
   progress.end();
+  run.enumerate = result.seconds.enumerate;
+  run.solve = result.seconds.solve;
+  run.threads = result.threads;
+  run.budget = result.memory_budget;
+  const GameGraph& game = result.game;
+  const Verdict& verdict = result.verdict;
 
-  std::printf("%s\nsemantics: %s\n", verdict.realizable ? "realizable" : "unrealizable", to_string(semantics));
+  std::printf("%s\nsemantics: %s\n", verdict.realizable ? "realizable" : "unrealizable", to_string(verdict.semantics));
   if (!verdict.realizable) print_losing(loaded.spec, game, verdict);
   std::fflush(stdout);
 
   if (config.outputs.any()) {
-    phase_start = Clock::now();
-    write_strategy_outputs(loaded, game, solution, verdict, config.engine, config.outputs);
-    run.strategy = seconds_since(phase_start);
+    const auto strategy_start = Clock::now();
+    write_strategy_outputs(loaded, game, result.solution, verdict, result.engine, config.outputs);
+    run.strategy = seconds_since(strategy_start);
   }
   run.total = seconds_since(start);
-  if (config.stats != StatsFormat::None) print_stats(config.stats, config, loaded.spec, game, solution, verdict, run);
+  if (config.stats != StatsFormat::None)
+    print_stats(config.stats, config, loaded.spec, game, result.solution, verdict, run);
   std::fflush(stdout);
   return verdict.realizable ? 10 : 20;
 }

@@ -34,7 +34,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 
 #include "engines.hpp"
 #include "fixpoint.hpp"
@@ -320,17 +319,13 @@ class DirectionOptimizingKernel {
 
 class ParallelEngine final : public Engine {
  public:
-  Solution solve(const GameGraph& game, const SolveOptions& options) override {
-    const auto start = std::chrono::steady_clock::now();
+  // Runs inside the arena that Engine::solve sets up with options.threads.
+  Solution compute(const GameGraph& game, const SolveOptions& options) override {
     Solution out;
-    tbb::task_arena arena(options.threads ? static_cast<int>(options.threads) : tbb::task_arena::automatic);
-    arena.execute([&] {
-      with_counter_type(game, [&](auto counter) {
-        DirectionOptimizingKernel<decltype(counter)> kernel(game, out.stats);
-        out.winning = winning_region(game, kernel, out.stats);
-      });
+    with_counter_type(game, [&](auto counter) {
+      DirectionOptimizingKernel<decltype(counter)> kernel(game, out.stats);
+      out.winning = winning_region(game, kernel, out.stats, options.progress);
     });
-    out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
   }
 };

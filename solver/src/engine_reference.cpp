@@ -4,9 +4,8 @@
 // state, its bundle's choices and their edges. No counters, no warm starts,
 // no shortcuts: it is the oracle the other engines are tested against, so it
 // must stay small enough to check by reading.
-#include <chrono>
-
 #include "engines.hpp"
+#include "progress.hpp"
 
 namespace gr1x {
 namespace {
@@ -33,11 +32,13 @@ Bitset cpre(const GameGraph& game, GoodEdge&& good, SolveStats& stats) {
   return out;
 }
 
-Bitset winning_region(const GameGraph& game, SolveStats& stats) {
+Bitset winning_region(const GameGraph& game, SolveStats& stats, const ProgressFn& progress) {
   const std::size_t n = game.num_states();
   Bitset z(n, true);
+  detail::ThrottledProgress report(progress);
   while (true) {
     ++stats.outer_iterations;
+    report("nu-Z rounds; states out of Z", n - z.count(), n);
     Bitset z_next(n, true);
     for (const Goal& sys_goal : game.sys_goals) {
       Bitset y(n, false);
@@ -69,11 +70,9 @@ Bitset winning_region(const GameGraph& game, SolveStats& stats) {
 
 class ReferenceEngine final : public Engine {
  public:
-  Solution solve(const GameGraph& game, const SolveOptions&) override {
-    const auto start = std::chrono::steady_clock::now();
+  Solution compute(const GameGraph& game, const SolveOptions& options) override {
     Solution out;
-    out.winning = winning_region(game, out.stats);
-    out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.winning = winning_region(game, out.stats, options.progress);
     return out;
   }
 };

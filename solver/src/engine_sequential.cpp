@@ -2,7 +2,6 @@
 // single-threaded worklists. Each attractor and each νX round costs O(edges):
 // one sweep to seed the counters, then every predecessor entry is read at
 // most once by the worklist.
-#include <chrono>
 
 #include "engines.hpp"
 #include "fixpoint.hpp"
@@ -65,14 +64,12 @@ class WorklistKernel {
 
 class SequentialEngine final : public Engine {
  public:
-  Solution solve(const GameGraph& game, const SolveOptions&) override {
-    const auto start = std::chrono::steady_clock::now();
+  Solution compute(const GameGraph& game, const SolveOptions& options) override {
     Solution out;
     with_counter_type(game, [&](auto counter) {
       WorklistKernel<decltype(counter)> kernel(game, out.stats);
-      out.winning = winning_region(game, kernel, out.stats);
+      out.winning = winning_region(game, kernel, out.stats, options.progress);
     });
-    out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
   }
 };

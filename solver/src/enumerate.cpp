@@ -26,7 +26,6 @@
 #include <unordered_set>
 
 #include <tbb/concurrent_queue.h>
-#include <tbb/info.h>
 
 #include "gr1x/game.hpp"
 #include "move_search.hpp"
@@ -189,16 +188,6 @@ struct Conjunct {
   bool reads_next_input = false;
 };
 
-std::string format_bytes(std::size_t bytes) {
-  const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
-  double v = static_cast<double>(bytes);
-  int u = 0;
-  while (v >= 1024 && u < 4) { v /= 1024; ++u; }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.1f %s", v, units[u]);
-  return buf;
-}
-
 // Conjuncts reading at most this many current variables have their residuals memoised.
 constexpr std::size_t kMemoSupport = 12;
 
@@ -256,7 +245,7 @@ class Enumerator {
     key_.assign(W_, 0);
     key_scratch_.assign(W_, 0);
     merge_ = options.merge_unread_variables;
-    threads_ = options.threads ? options.threads : static_cast<unsigned>(tbb::info::default_concurrency());
+    threads_ = resolve_threads(options.threads);
     memo_stamp_.assign(store_.size(), 0);
     memo_value_.assign(store_.size(), 0);
     input_mask_.assign(W_, 0);
@@ -370,9 +359,8 @@ class Enumerator {
       throw Error(ErrorKind::Input, std::string(part) + " " + what);
     };
     // First, as the checks below (and the searches) recurse on formulas.
-    for (const auto* part : {&spec_.env_init, &spec_.sys_init, &spec_.env_safety, &spec_.sys_safety,
-                             &spec_.env_liveness, &spec_.sys_liveness})
-      for (FormulaId f : *part)
+    for (SpecPart part : kSpecParts)
+      for (FormulaId f : spec_.part(part))
         if (store_.depth(f) > FormulaStore::kMaxDepth) throw Error(ErrorKind::Input, "a " + store_.depth_error(f));
     for (FormulaId f : spec_.env_safety)
       for (VarId v : support(store_, f).next)

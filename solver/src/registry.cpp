@@ -1,4 +1,8 @@
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
+#include <chrono>
 
 #include "engines.hpp"
 #include "gr1x/solver.hpp"
@@ -22,15 +26,33 @@ std::vector<std::string> engine_names() {
   return names;
 }
 
-std::unique_ptr<Engine> make_engine(std::string_view name) {
+const EngineInfo* find_engine(std::string_view name) {
   for (const auto& e : engines())
-    if (name == e.name) return e.make();
+    if (name == e.name) return &e;
+  return nullptr;
+}
+
+const EngineInfo& engine_info(std::string_view name) {
+  if (const EngineInfo* e = find_engine(name)) return *e;
   std::string known;
   for (const auto& e : engines()) known += std::string(known.empty() ? "" : ", ") + e.name;
   throw Error(ErrorKind::Usage, "unknown engine '" + std::string(name) + "' (known: " + known + ")");
 }
 
-const char* to_string(Semantics s) { return s == Semantics::Standard ? "standard" : "robotics"; }
+std::unique_ptr<Engine> make_engine(std::string_view name) { return engine_info(name).make(); }
+
+unsigned resolve_threads(unsigned requested) {
+  return requested ? requested : static_cast<unsigned>(tbb::info::default_concurrency());
+}
+
+Solution Engine::solve(const GameGraph& game, const SolveOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  Solution out;
+  tbb::task_arena arena(static_cast<int>(resolve_threads(options.threads)));
+  arena.execute([&] { out = compute(game, options); });
+  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
 
 Verdict decide(const GameGraph& game, const Bitset& winning, Semantics semantics) {
   Verdict v;

@@ -10,7 +10,7 @@
 
 #include "gr1x/ltlmop.hpp"
 #include "gr1x/slugsin.hpp"
-#include "gr1x/solver.hpp"
+#include "gr1x/semantics.hpp"
 #include "gr1x/spec.hpp"
 
 namespace gr1x {

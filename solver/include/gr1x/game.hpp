@@ -122,6 +122,11 @@ struct GameGraph {
 // when known (0 otherwise). Called at most a few times per second.
 using ProgressFn = std::function<void(const char* phase, std::uint64_t done, std::uint64_t total)>;
 
+// The thread count a request for `requested` threads means: `requested`
+// itself, or with 0 every hardware thread TBB may use. Every option that
+// takes a thread count goes through this one function.
+unsigned resolve_threads(unsigned requested);
+
 struct BuildOptions {
   // Refuse (gr1x::Error, ErrorKind::Resource) before the graph's arrays would
   // pass this many bytes. 0 = default_memory_budget().

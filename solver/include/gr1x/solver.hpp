@@ -15,17 +15,14 @@
 #include <vector>
 
 #include "gr1x/game.hpp"
+#include "gr1x/semantics.hpp"
 
 namespace gr1x {
 
-enum class Semantics {
-  Standard,  // ∀x θe(x) → ∃y θs(x,y) ∧ (x,y) ∈ W   (slugs default, gr1c ALL_ENV_EXIST_SYS_INIT)
-  Robotics,  // ∀x,y θe(x) ∧ θs(x,y) → (x,y) ∈ W   (slugs --sysInitRoboticsSemantics, LTLMoP)
-};
-const char* to_string(Semantics s);
-
 struct SolveOptions {
   unsigned threads = 0;  // 0 = all hardware threads (engines that run in parallel)
+  // Called from the fixpoint driver at most a few times a second on long
+  // solves: ("νZ round", states removed from Z so far, states).
   ProgressFn progress;
 };
 
@@ -44,7 +41,14 @@ struct Solution {
 class Engine {
  public:
   virtual ~Engine() = default;
-  virtual Solution solve(const GameGraph& game, const SolveOptions& options) = 0;
+  // W of `game`. Runs compute() inside a TBB arena of options.threads
+  // threads (resolved by resolve_threads) and records the seconds it took,
+  // so that every engine is timed and confined alike.
+  Solution solve(const GameGraph& game, const SolveOptions& options);
+
+ protected:
+  // The engine's own method; stats.seconds is filled in by solve().
+  virtual Solution compute(const GameGraph& game, const SolveOptions& options) = 0;
 };
 
 // Registry: one table in registry.cpp lists every engine (as oink's solvers.cpp).
@@ -56,7 +60,12 @@ struct EngineInfo {
 };
 const std::vector<EngineInfo>& engines();
 std::vector<std::string> engine_names();
-// Throws gr1x::Error (Usage) naming the known engines when `name` is unknown.
+// The registered engine called `name`, or nullptr.
+const EngineInfo* find_engine(std::string_view name);
+// find_engine, but throws gr1x::Error (Usage) naming the known engines when
+// `name` is unknown.
+const EngineInfo& engine_info(std::string_view name);
+// engine_info(name).make().
 std::unique_ptr<Engine> make_engine(std::string_view name);
 
 struct Verdict {

@@ -1,5 +1,8 @@
 #include "gr1x/error.hpp"
 
+#include <cstdio>
+#include <iterator>
+
 namespace gr1x {
 
 std::string SourceLocation::str() const {
@@ -41,6 +44,22 @@ void throw_input_error(const SourceLocation& where, const std::string& message) 
 
 void throw_resource_error(const std::string& message) {
   throw Error(ErrorKind::Resource, message);
+}
+
+std::string format_bytes(std::size_t bytes) {
+  static const char* const units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+  double value = static_cast<double>(bytes);
+  std::size_t unit = 0;
+  while (value >= 1024 && unit + 1 < std::size(units)) {
+    value /= 1024;
+    ++unit;
+  }
+  char buf[32];
+  if (unit == 0)
+    std::snprintf(buf, sizeof buf, "%zu B", bytes);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f %s", value, units[unit]);
+  return buf;
 }
 
 }  // namespace gr1x

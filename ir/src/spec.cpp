@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <functional>
+#include <utility>
 
 namespace gr1x {
 
@@ -132,6 +133,60 @@ FormulaId FormulaStore::exclusive_or(FormulaId a, FormulaId b) {
   FormulaId k[2] = {a, b};
   FormulaId x = make(Op::Xor, k);
   return flip ? negate(x) : x;
+}
+
+const char* to_string(SpecPart part) {
+  switch (part) {
+    case SpecPart::EnvInit: return "env init";
+    case SpecPart::SysInit: return "sys init";
+    case SpecPart::EnvSafety: return "env safety";
+    case SpecPart::SysSafety: return "sys safety";
+    case SpecPart::EnvLiveness: return "env liveness";
+    case SpecPart::SysLiveness: return "sys liveness";
+  }
+  return "?";
+}
+
+const char* slugsin_section(SpecPart part) {
+  switch (part) {
+    case SpecPart::EnvInit: return "[ENV_INIT]";
+    case SpecPart::SysInit: return "[SYS_INIT]";
+    case SpecPart::EnvSafety: return "[ENV_TRANS]";
+    case SpecPart::SysSafety: return "[SYS_TRANS]";
+    case SpecPart::EnvLiveness: return "[ENV_LIVENESS]";
+    case SpecPart::SysLiveness: return "[SYS_LIVENESS]";
+  }
+  return "?";
+}
+
+const std::vector<FormulaId>& Spec::part(SpecPart p) const {
+  switch (p) {
+    case SpecPart::EnvInit: return env_init;
+    case SpecPart::SysInit: return sys_init;
+    case SpecPart::EnvSafety: return env_safety;
+    case SpecPart::SysSafety: return sys_safety;
+    case SpecPart::EnvLiveness: return env_liveness;
+    case SpecPart::SysLiveness: break;
+  }
+  return sys_liveness;
+}
+std::vector<FormulaId>& Spec::part(SpecPart p) {
+  return const_cast<std::vector<FormulaId>&>(std::as_const(*this).part(p));
+}
+
+const std::vector<Origin>& Spec::origins(SpecPart p) const {
+  switch (p) {
+    case SpecPart::EnvInit: return env_init_origin;
+    case SpecPart::SysInit: return sys_init_origin;
+    case SpecPart::EnvSafety: return env_safety_origin;
+    case SpecPart::SysSafety: return sys_safety_origin;
+    case SpecPart::EnvLiveness: return env_liveness_origin;
+    case SpecPart::SysLiveness: break;
+  }
+  return sys_liveness_origin;
+}
+std::vector<Origin>& Spec::origins(SpecPart p) {
+  return const_cast<std::vector<Origin>&>(std::as_const(*this).origins(p));
 }
 
 std::int64_t Spec::find_var(std::string_view wanted) const {

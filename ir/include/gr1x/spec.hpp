@@ -91,6 +91,21 @@ struct Origin {
   std::string text;  // the source line or sentence
 };
 
+// The six parts of a GR(1) specification, in the order slugsin lists them.
+// Code that treats every part alike loops over kSpecParts and uses
+// Spec::part() / Spec::origins(), instead of naming the six fields.
+enum class SpecPart : std::uint8_t { EnvInit, SysInit, EnvSafety, SysSafety, EnvLiveness, SysLiveness };
+inline constexpr SpecPart kSpecParts[] = {SpecPart::EnvInit,   SpecPart::SysInit,     SpecPart::EnvSafety,
+                                          SpecPart::SysSafety, SpecPart::EnvLiveness, SpecPart::SysLiveness};
+// "env init", "sys init", "env safety", "sys safety", "env liveness", "sys liveness".
+const char* to_string(SpecPart part);
+// The slugsin section header: "[ENV_INIT]", …, "[SYS_LIVENESS]".
+const char* slugsin_section(SpecPart part);
+inline bool is_liveness(SpecPart p) { return p == SpecPart::EnvLiveness || p == SpecPart::SysLiveness; }
+inline bool is_environment(SpecPart p) {
+  return p == SpecPart::EnvInit || p == SpecPart::EnvSafety || p == SpecPart::EnvLiveness;
+}
+
 // The six parts of a GR(1) specification. Each part is a list of formulas:
 // init and safety parts are conjoined, each liveness entry is one goal. An
 // empty init or safety part is `true`; an empty liveness part means one goal
@@ -111,6 +126,11 @@ struct Spec {
   // Optional, parallel to the part vectors when non-empty.
   std::vector<Origin> env_init_origin, sys_init_origin, env_safety_origin,
       sys_safety_origin, env_liveness_origin, sys_liveness_origin;
+
+  std::vector<FormulaId>& part(SpecPart p);
+  const std::vector<FormulaId>& part(SpecPart p) const;
+  std::vector<Origin>& origins(SpecPart p);
+  const std::vector<Origin>& origins(SpecPart p) const;
 
   std::size_t num_inputs() const { return inputs.size(); }
   std::size_t num_outputs() const { return outputs.size(); }

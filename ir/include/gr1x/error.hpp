@@ -47,4 +47,7 @@ class Error : public std::runtime_error {
 [[noreturn]] void throw_input_error(const SourceLocation& where, const std::string& message);
 [[noreturn]] void throw_resource_error(const std::string& message);
 
+// "1.5 GiB", "512 MiB", "300 B": sizes in messages and help texts.
+std::string format_bytes(std::size_t bytes);
+
 }  // namespace gr1x

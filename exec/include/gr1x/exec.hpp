@@ -1,3 +1,0 @@
-// gr1x executor library: stepping strategies, the open-world loop, simulation.
-#pragma once
-#include "gr1x/solver.hpp"

@@ -1,1 +1,0 @@
-#include "gr1x/exec.hpp"
