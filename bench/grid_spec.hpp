@@ -37,7 +37,7 @@
 // offices are distinct and spread over the grid whenever M < N. Regions are
 // numbered row-major; the last row may be partial (N need not be rows×cols).
 //
-// Sensors. engine-design.md §1: every input that ρe leaves free doubles the
+// Sensors. docs/design.md §1: every input that ρe leaves free doubles the
 // environment's choices. With `letter_waits_for_delivery` (the default) a
 // new letter for office i is only sensed while none is pending for it — the
 // mailroom hands the robot one letter per office at a time — which is the

@@ -24,7 +24,7 @@
 // the νX counters exact: a pull recount and a push never see the same
 // removal. Pull is chosen when the frontier's predecessor entries are a
 // large fraction of the edges still unsettled: sweeps stream through CSR at
-// several times the rate of scattered pushes (engine-design.md §4) and they
+// several times the rate of scattered pushes (docs/design.md §10) and they
 // are what scales with threads. Tiny frontiers run the sequential worklist
 // instead, so that long chains do not pay a parallel level per state.
 #include <tbb/blocked_range.h>

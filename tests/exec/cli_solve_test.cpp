@@ -122,7 +122,7 @@ TEST(SolveInput, UndeclaredVariable) {
 }
 
 // ---------------------------------------------------------------------------
-// Verdicts and exit codes (../shared/specs/README.md).
+// Verdicts and exit codes (docs/semantics.md §7, docs/formats.md "Exit codes").
 
 struct VerdictCase {
   const char* spec;

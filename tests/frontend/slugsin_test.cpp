@@ -94,8 +94,7 @@ struct Shipped {
   std::size_t inputs, outputs;
 };
 
-// Bit counts from ../shared/specs/README.md (twoDimensionalCost_simple1..4:
-// "2–3" outputs there; per file here).
+// Bit counts per file, as listed in docs/semantics.md §7.
 const Shipped kShipped[] = {
     {"firefighting", 2, 7},
     {"networks", 3, 16},

@@ -1,5 +1,5 @@
 // Every shipped slugs example gives the verdict slugs gives
-// (../shared/specs/README.md), in both initial-condition modes, with every
+// (docs/semantics.md §7), in both initial-condition modes, with every
 // registered engine; and all engines agree on the whole winning region.
 #include <gtest/gtest.h>
 

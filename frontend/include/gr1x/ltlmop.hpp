@@ -1,5 +1,5 @@
 // LTLMoP missions: .spec files (Structured English or LTL) with their .regions maps.
-// Language: ../docs/structured-english.md. The two-step API (parse a Mission
+// Language: docs/structured-english.md. The two-step API (parse a Mission
 // once, translate it for any group contents) is in gr1x/structured_english.hpp;
 // this header keeps the one-call entry point used by load_spec_file().
 #pragma once

@@ -1,5 +1,5 @@
 // slugsin — the input format of the slugs GR(1) synthesizer.
-// Format: ../docs/gr1-semantics.md ("slugsin, the interchange format").
+// Format: docs/formats.md ("slugsin").
 //
 // Reading. Sections [INPUT] [OUTPUT] [ENV_INIT] [SYS_INIT] [ENV_TRANS]
 // [SYS_TRANS] [ENV_LIVENESS] [SYS_LIVENESS] may come in any order and may be

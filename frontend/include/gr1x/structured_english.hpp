@@ -1,5 +1,5 @@
 // Structured English with open-world abstractions (and LTLMoP's pure LTL)
-// translated to the GR(1) IR. Language: ../docs/structured-english.md.
+// translated to the GR(1) IR. Language: docs/structured-english.md.
 //
 // Two steps, so that the executor and local re-solving can re-translate
 // cheaply whenever groups grow, without touching any file:

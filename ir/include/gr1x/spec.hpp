@@ -6,7 +6,7 @@
 // environment input, otherwise a system output. Formulas live in one
 // hash-consed DAG (FormulaStore), so shared subformulas are stored once; a
 // variable occurrence is either the current value (x, y) or the next (x', y').
-// Semantics: ../docs/gr1-semantics.md (Piterman, Pnueli, Sa'ar 2006).
+// Semantics: docs/semantics.md (Piterman, Pnueli, Sa'ar 2006).
 #pragma once
 
 #include <cstdint>

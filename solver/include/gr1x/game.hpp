@@ -8,7 +8,7 @@
 // A *bundle* is the set of states that agree on every current-state variable
 // that ρe, ρs and the transition-mixed goals read: such states have the same
 // environment moves x' and the same system answers y', so they share their
-// choice nodes (../docs/engine-design.md §1). A *choice* is (bundle, x'); its
+// choice nodes (docs/design.md §1). A *choice* is (bundle, x'); its
 // successors are the states (x', y') with ρs. Because a successor's valuation
 // is (x', y'), it does not depend on which state of the bundle moved.
 //
@@ -18,7 +18,7 @@
 // the same goals and the same successors, so they win or lose together, and
 // the game on the classes has the same verdict and winning region (lifted) as
 // the game on valuations. The grid's letter sensors are read only as next
-// values: 1.29 M valuations are 50 k classes (engine-design.md §2).
+// values: 1.29 M valuations are 50 k classes (docs/design.md §3).
 //
 // States are numbered in BFS order from the initial states (successors sit
 // near their predecessors), valuations are packed words, and the predecessor

@@ -10,7 +10,7 @@
 //     final size;
 //   * keeps big buffers 2 MiB-aligned and advised as huge pages (transparent
 //     huge pages in `madvise` mode, Debian's default): 512× fewer faults, and
-//     engine-design.md §4 measures 1.7–2.4× on random access from the TLB;
+//     1.7–2.4× faster random access, fewer TLB misses (docs/design.md §10);
 //   * keeps small ones in malloc.
 // The interface is the subset of std::vector that the graph needs, for
 // trivially copyable element types.

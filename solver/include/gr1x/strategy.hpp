@@ -10,7 +10,7 @@
 //                   "waiting" rank) stays put while avoiding the assumption
 //                   Je_i the system waits on. The interactive protocol and
 //                   the executor step on these directly, without
-//                   materializing a Mealy machine (engine-design.md §3).
+//                   materializing a Mealy machine (docs/design.md §8).
 //   Strategy        an explicit Mealy machine (nodes = (state, goal counter),
 //                   one successor per admissible next input), as written to
 //                   files. extract_strategy() builds it from SystemRanks;
@@ -18,7 +18,7 @@
 //                   winning strategy from the dual fixpoint.
 //   StrategyRunner  steps a Strategy: current node, next(inputs) → outputs.
 //
-// Semantics of goals and counters: ../docs/gr1-semantics.md ("Strategy").
+// Semantics of goals and counters: docs/semantics.md §5.
 // A goal is tested on the edge a move takes (GameGraph::goal_holds), so the
 // counter of a node says which goal the system pursues *from* that node; it
 // moves on when the edge into the node satisfied the previous goal, skipping
