@@ -15,18 +15,21 @@ std::string SourceLocation::str() const {
 }
 
 namespace {
-std::string format(ErrorKind kind, const std::string& message, const SourceLocation& where) {
-  if (kind == ErrorKind::Input && (!where.file.empty() || where.line > 0))
-    return where.str() + ": " + message;
+std::string format(const std::string& message, const SourceLocation& where) {
+  if (!where.file.empty() || where.line > 0) return where.str() + ": " + message;
   return message;
+}
+SourceLocation printable_location(SourceLocation where) {
+  where.file = printable(where.file);
+  return where;
 }
 }  // namespace
 
 Error::Error(ErrorKind kind, std::string message, SourceLocation where)
-    : std::runtime_error(format(kind, message, where)),
+    : std::runtime_error(format(printable(message), printable_location(where))),
       kind_(kind),
-      where_(std::move(where)),
-      message_(std::move(message)) {}
+      where_(printable_location(std::move(where))),
+      message_(printable(message)) {}
 
 int Error::exit_code() const {
   switch (kind_) {
@@ -60,6 +63,62 @@ std::string format_bytes(std::size_t bytes) {
   else
     std::snprintf(buf, sizeof buf, "%.1f %s", value, units[unit]);
   return buf;
+}
+
+std::size_t utf8_sequence_length(std::string_view text, std::size_t at) {
+  if (at >= text.size()) return 0;
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  const unsigned char b0 = byte(at);
+  if (b0 < 0x80) return 1;
+  std::size_t length;
+  unsigned char low = 0x80, high = 0xBF;  // the allowed range of the second byte
+  if (b0 >= 0xC2 && b0 <= 0xDF) {
+    length = 2;
+  } else if (b0 >= 0xE0 && b0 <= 0xEF) {
+    length = 3;
+    if (b0 == 0xE0) low = 0xA0;   // overlong
+    if (b0 == 0xED) high = 0x9F;  // surrogates
+  } else if (b0 >= 0xF0 && b0 <= 0xF4) {
+    length = 4;
+    if (b0 == 0xF0) low = 0x90;   // overlong
+    if (b0 == 0xF4) high = 0x8F;  // past U+10FFFF
+  } else {
+    return 0;
+  }
+  if (at + length > text.size()) return 0;
+  if (byte(at + 1) < low || byte(at + 1) > high) return 0;
+  for (std::size_t k = 2; k < length; ++k)
+    if (byte(at + k) < 0x80 || byte(at + k) > 0xBF) return 0;
+  return length;
+}
+
+bool is_utf8(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_sequence_length(text, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::size_t n = utf8_sequence_length(text, i);
+    if (n == 0 || (n == 1 && ((c < 0x20 && c != '\t' && c != '\n') || c == 0x7F))) {
+      static const char* const hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+      ++i;
+    } else {
+      out.append(text.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
 }
 
 }  // namespace gr1x

@@ -3,11 +3,15 @@
 // Every failure that a user can cause (a malformed spec, an unknown option, a
 // spec too large for the memory budget) is reported as gr1x::Error. Spec
 // errors carry file:line:column; the CLI prints what() and exits with
-// exit_code().
+// exit_code(). Messages quote input text, which may hold any bytes: the
+// constructor passes message and file name through printable(), so a NUL or
+// a stray byte can neither cut the message short nor garble a terminal.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace gr1x {
 
@@ -49,5 +53,16 @@ class Error : public std::runtime_error {
 
 // "1.5 GiB", "512 MiB", "300 B": sizes in messages and help texts.
 std::string format_bytes(std::size_t bytes);
+
+// Length of the well-formed UTF-8 sequence that starts at text[at] (1 to 4),
+// or 0 when the bytes there are not one (a stray continuation byte, an
+// overlong form, a surrogate, past U+10FFFF, or cut short).
+std::size_t utf8_sequence_length(std::string_view text, std::size_t at);
+// Whether the whole text is well-formed UTF-8.
+bool is_utf8(std::string_view text);
+// The text as it may appear in a message: well-formed UTF-8 is kept, and
+// every other byte, like every control character but tab and newline
+// (NUL included), becomes an escape `\xHH` (lower-case hex).
+std::string printable(std::string_view text);
 
 }  // namespace gr1x
