@@ -1,22 +1,29 @@
-// Pure LTL missions (LTLMoP `parser: ltl`): a conjunction of GR(1) formulas.
+// Pure LTL missions (LTLMoP `parser: ltl`): a conjunction of GR(1) formulas,
+// one per line or joined by `&`, with LTLMoP's `--` line between the
+// assumptions and the guarantees and its macros (gr1x/structured_english.hpp).
 #include <cctype>
 
 #include "gr1x/structured_english.hpp"
+#include "sentence_forms.hpp"
+#include "text.hpp"
 
 namespace gr1x {
 
 namespace {
 
 struct LtlToken {
-  std::string text;
+  std::string text;    // "--" for the separator line
   std::size_t offset;  // in the whole text
   SourceLocation where;
 };
 
+bool is_separator(const LtlToken& t) { return t.text == "--"; }
+
 // A parsed LTL formula; temporal operators are checked and removed when the
 // top-level conjuncts become Sentences.
 struct Node {
-  enum class Op { Const, Prop, Not, And, Or, Implies, Iff, Always, Eventually, Next };
+  enum class Op { Const, Prop, Not, And, Or, Implies, Iff, Always, Eventually, Next,
+                  Stay, TargetStays, Follow };  // LTLMoP's macros
   Op op = Op::Const;
   bool value = true;
   std::string name;
@@ -40,13 +47,37 @@ class LtlParser {
   }
 
   std::vector<Sentence> run() {
+    // Conjuncts are joined by `&` or by starting a new line; the separator
+    // line splits them into assumptions and guarantees.
+    struct Root {
+      Node node;
+      bool below_separator;
+    };
+    std::vector<Root> roots;
+    bool separator = false;
+    while (pos_ < tok_.size()) {
+      if (is_separator(tok_[pos_])) {
+        if (separator)
+          fail(pos_, "a second separator line: LTLMoP's LTL has one '--' line, between the assumptions above "
+                     "and the guarantees below");
+        separator = true;
+        ++pos_;
+        continue;
+      }
+      roots.push_back({parse_iff(), separator});
+      if (pos_ < tok_.size() && !is_separator(tok_[pos_]) && tok_[pos_].where.line == tok_[pos_ - 1].where.line)
+        fail(pos_, "unexpected '" + tok_[pos_].text + "'");
+    }
     std::vector<Sentence> out;
-    if (tok_.empty()) return out;
-    Node root = parse_iff();
-    if (pos_ != tok_.size()) fail(pos_, "unexpected '" + tok_[pos_].text + "'");
-    std::vector<const Node*> conjuncts;
-    flatten(root, conjuncts);
-    for (const Node* c : conjuncts) out.push_back(sentence(*c));
+    for (const Root& r : roots) {
+      std::vector<const Node*> conjuncts;
+      flatten(r.node, conjuncts);
+      for (const Node* c : conjuncts) {
+        out.push_back(sentence(*c));
+        if (separator)
+          out.back().ltl_side = r.below_separator ? Sentence::LtlSide::Guarantee : Sentence::LtlSide::Assumption;
+      }
+    }
     return out;
   }
 
@@ -60,12 +91,29 @@ class LtlParser {
   }
   std::string source(const Node& n) const { return text_.substr(n.begin, n.end - n.begin); }
 
+  // A line of dashes (and blanks, and perhaps a comment) from i.
+  bool separator_line(std::size_t i) const {
+    bool dash = false;
+    for (; i < text_.size() && text_[i] != '\n' && text_[i] != '#'; ++i) {
+      if (text_[i] == '-') dash = true;
+      else if (text_[i] != ' ' && text_[i] != '\t' && text_[i] != '\r') return false;
+    }
+    return dash;
+  }
+
   void tokenize(int first_line) {
     int line = first_line, col = 1;
+    bool line_start = true;
     for (std::size_t i = 0; i < text_.size();) {
       const char c = text_[i];
       auto here = [&] { return SourceLocation{file_, line, col}; };
-      if (c == '\n') { ++line, col = 1, ++i; continue; }
+      if (c == '\n') { ++line, col = 1, ++i, line_start = true; continue; }
+      if (line_start && c == '-' && separator_line(i)) {
+        tok_.push_back({"--", i, here()});
+        while (i < text_.size() && text_[i] != '\n' && text_[i] != '#') ++i, ++col;
+        continue;
+      }
+      line_start = line_start && (c == ' ' || c == '\t' || c == '\r');
       if (std::isspace(static_cast<unsigned char>(c))) { ++col, ++i; continue; }
       if (c == '#') {
         while (i < text_.size() && text_[i] != '\n') ++i;
@@ -83,7 +131,8 @@ class LtlParser {
             break;
           }
         }
-        if (len == 0) throw_input_error(here(), std::string("unexpected character '") + c + "' in LTL");
+        if (len == 0)
+          throw_input_error(here(), "unexpected character " + text::describe_character(text_, i) + " in LTL");
       }
       tok_.push_back({text_.substr(i, len), i, here()});
       i += len;
@@ -180,6 +229,7 @@ class LtlParser {
   Node parse_unary() {
     const Nesting level(*this);
     if (pos_ >= tok_.size()) fail(pos_, "unexpected end of the LTL formula");
+    if (is_separator(tok_[pos_])) fail(pos_, "expected a formula before the separator line");
     const std::size_t first = pos_;
     const std::string& t = tok_[pos_].text;
     if (t == "!" || t == "[]" || t == "<>") {
@@ -214,17 +264,29 @@ class LtlParser {
     finish(n);
     std::string name = t;
     if (name.starts_with("s.") || name.starts_with("e.")) name = name.substr(2);  // LTLMoP prefixes
-    const std::string l = [&] {
-      std::string x = name;
-      for (char& c : x) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      return x;
-    }();
+    const std::string l = text::lower(name);
     if (l == "true" || l == "false") {
       n.op = Node::Op::Const;
       n.value = l == "true";
       return n;
     }
+    if (name == "STAY_THERE") {
+      n.op = Node::Op::Stay;
+      return n;
+    }
+    if (name == "TARGET_IS_STATIONARY" || name == "FOLLOW_SENSOR_CONSTRAINTS") {
+      n.op = name == "TARGET_IS_STATIONARY" ? Node::Op::TargetStays : Node::Op::Follow;
+      declare_target_sensors(first);
+      return n;
+    }
     const Proposition* p = m_.find_prop(name);
+    if (!p && l == "resynthesize") {  // an action even when the spec does not declare it
+      m_.propositions.push_back({"resynthesize", PropKind::Action, tok_[first].where});
+      p = &m_.propositions.back();
+    }
+    if (!p && l.size() > 3 && l.starts_with("bit") && l.find_first_not_of("0123456789", 3) == std::string::npos)
+      fail(first, "'" + name + "' is one of LTLMoP's region bits; gr1x names the regions themselves: write the "
+                  "region's name");
     if (!p) {
       std::string best;
       std::size_t best_distance = std::string::npos;
@@ -240,6 +302,25 @@ class LtlParser {
     return n;
   }
 
+  // The macros about a followed target read its region from sensors
+  // sbit0… (bit0 most significant), declared here when the spec has not.
+  void declare_target_sensors(std::size_t at) {
+    const std::size_t regions = m_.regions.regions.size();
+    if (regions == 0) fail(at, "'" + tok_[at].text + "' needs a region map (RegionFile)");
+    std::size_t bits = 1;
+    while ((std::size_t{1} << bits) < regions) ++bits;
+    for (std::size_t i = 0; i < bits; ++i) {
+      const std::string name = "sbit" + std::to_string(i);
+      if (const Proposition* p = m_.find_prop(name)) {
+        if (p->kind != PropKind::Sensor)
+          fail(at, "'" + tok_[at].text + "' reads the target's region from sensor '" + name + "', but '" + p->name +
+                       "' is " + with_article(p->kind));
+        continue;
+      }
+      m_.propositions.push_back({name, PropKind::Sensor, tok_[at].where});
+    }
+  }
+
   void flatten(const Node& n, std::vector<const Node*>& out) {
     if (n.op == Node::Op::And) {
       for (const auto& a : n.args) flatten(a, out);
@@ -248,15 +329,23 @@ class LtlParser {
     }
   }
 
-  Expr to_expr(const Node& n, bool next) const {
+  Expr to_expr(const Node& n, bool next, bool liveness) const {
     Expr e;
     e.where = n.where;
     switch (n.op) {
+      case Node::Op::Stay:
+      case Node::Op::TargetStays:
+        if (liveness) fail(n, "'" + source(n) + "' speaks of the next step: use it inside [](…), not in a goal");
+        e.kind = n.op == Node::Op::Stay ? Expr::Kind::Stay : Expr::Kind::TargetStays;
+        return e;
+      case Node::Op::Follow:
+        fail(n, "FOLLOW_SENSOR_CONSTRAINTS stands for whole conjuncts (how the target moves): write it on a line "
+                "of its own");
       case Node::Op::Const: e.kind = n.value ? Expr::Kind::True : Expr::Kind::False; return e;
       case Node::Op::Prop: e.kind = Expr::Kind::Prop, e.name = n.name, e.next = next; return e;
       case Node::Op::Next:
         if (next) fail(n, "next() inside next() is not GR(1)");
-        return to_expr(n.args[0], true);
+        return to_expr(n.args[0], true, liveness);
       case Node::Op::Always:
       case Node::Op::Eventually:
         fail(n, "a temporal operator nested inside a formula is not GR(1) (use [](…) or []<>(…) at the top)");
@@ -266,24 +355,25 @@ class LtlParser {
       case Node::Op::Implies: e.kind = Expr::Kind::Implies; break;
       case Node::Op::Iff: e.kind = Expr::Kind::Iff; break;
     }
-    for (const auto& a : n.args) e.args.push_back(to_expr(a, next));
+    for (const auto& a : n.args) e.args.push_back(to_expr(a, next, liveness));
     return e;
   }
 
   Sentence sentence(const Node& n) const {
     Sentence s;
-    s.kind = Sentence::Kind::Ltl;
+    s.form = n.op == Node::Op::Follow ? &follow_target_form() : &ltl_conjunct_form();
     s.where = n.where;
     s.text = source(n);
+    if (n.op == Node::Op::Follow) return s;
     if (n.op == Node::Op::Always && n.args[0].op == Node::Op::Eventually) {
       s.ltl_part = Sentence::LtlPart::Liveness;
-      s.body = to_expr(n.args[0].args[0], false);
+      s.body = to_expr(n.args[0].args[0], false, true);
     } else if (n.op == Node::Op::Always) {
       s.ltl_part = Sentence::LtlPart::Safety;
-      s.body = to_expr(n.args[0], false);
+      s.body = to_expr(n.args[0], false, false);
     } else {
       s.ltl_part = Sentence::LtlPart::Init;
-      s.body = to_expr(n, false);
+      s.body = to_expr(n, false, false);
     }
     return s;
   }

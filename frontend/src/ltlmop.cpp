@@ -3,24 +3,19 @@
 #include "gr1x/ltlmop.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "gr1x/structured_english.hpp"
+#include "input_file.hpp"
+#include "text.hpp"
 
 namespace gr1x {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+using text::trim;
 
 std::string strip_comment(const std::string& s) { return trim(s.substr(0, s.find('#'))); }
 
@@ -45,16 +40,19 @@ bool section_banner(const std::string& line) {
   return t.size() > 2 && t.front() == '=' && t.back() == '=';
 }
 
-std::pair<std::string, bool> name_and_flag(const std::string& line, const std::string& file,
-                                           int number) {
-  const auto comma = line.find(',');
-  if (comma == std::string::npos) return {trim(line), true};
+// `name, 1` / `name, 0` (sensors, actions) or `name` (customs), from the
+// raw line `raw` (number `number`).
+DeclaredProp declared_prop(const std::string& raw, const std::string& file, int number, bool flagged) {
+  const std::string line = strip_comment(raw);
+  const int column = static_cast<int>(raw.find_first_not_of(" \t")) + 1;
+  const auto comma = flagged ? line.find(',') : std::string::npos;
+  if (comma == std::string::npos) return {line, true, number, column};
   const std::string name = trim(line.substr(0, comma));
   const std::string flag = trim(line.substr(comma + 1));
   if (flag != "0" && flag != "1")
-    throw_input_error({file, number, static_cast<int>(comma) + 2},
-                      "expected 'name, 1' (enabled) or 'name, 0' (disabled), got '" + trim(line) + "'");
-  return {name, flag == "1"};
+    throw_input_error({file, number, column + static_cast<int>(comma) + 1},
+                      "expected 'name, 1' (enabled) or 'name, 0' (disabled), got '" + line + "'");
+  return {name, flag == "1", number, column};
 }
 
 // LTLMoP decomposes the map; `RegionMapping` names the decomposed pieces of
@@ -128,11 +126,11 @@ SpecSettings parse_spec_settings(const std::string& text, const std::string& fil
     const std::string line = strip_comment(raw);
     if (line.empty() || key.empty()) continue;
     if (key == "Sensors") {
-      s.sensors.push_back(name_and_flag(line, file, number));
+      s.sensors.push_back(declared_prop(raw, file, number, true));
     } else if (key == "Actions") {
-      s.actions.push_back(name_and_flag(line, file, number));
+      s.actions.push_back(declared_prop(raw, file, number, true));
     } else if (key == "Customs") {
-      s.customs.push_back(line);
+      s.customs.push_back(declared_prop(raw, file, number, false));
     } else if (key == "RegionFile") {
       s.region_file = line;
       s.region_file_line = number;
@@ -158,21 +156,13 @@ SpecSettings parse_spec_settings(const std::string& text, const std::string& fil
 }
 
 Mission load_mission(const std::string& spec_path) {
-  std::ifstream in(spec_path, std::ios::binary);
-  if (!in) throw_input_error({spec_path, 0, 0}, "cannot read '" + spec_path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const SpecSettings settings = parse_spec_settings(ss.str(), spec_path);
+  const SpecSettings settings = parse_spec_settings(read_input_file(spec_path, "spec file"), spec_path);
   RegionMap regions;
   if (!settings.region_file.empty()) {
     const auto dir = std::filesystem::path(spec_path).parent_path();
     const std::string region_path = (dir / settings.region_file).lexically_normal().string();
-    std::ifstream probe(region_path);
-    if (!probe)
-      throw_input_error({spec_path, settings.region_file_line, 1},
-                        "cannot read region file '" + region_path +
-                                               "' (RegionFile: " + settings.region_file + ")");
-    regions = read_regions_file(region_path);
+    const std::string text = read_input_file(region_path, "region file", {spec_path, settings.region_file_line, 1});
+    regions = parse_regions(text, region_path);
   }
   apply_region_mapping(regions, settings.region_mapping);
   return parse_mission(settings, regions, spec_path);

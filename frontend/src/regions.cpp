@@ -1,28 +1,46 @@
 // LTLMoP .regions files: the named places, obstacles and adjacency.
 #include <algorithm>
 #include <cctype>
-#include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "gr1x/structured_english.hpp"
+#include "gr1x/mission.hpp"
+#include "gr1x/regions.hpp"
+#include "input_file.hpp"
+#include "text.hpp"
 
 namespace gr1x {
 
 namespace {
+
+using text::trim;
 
 struct Line {
   int number;
   std::string text;
 };
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
+// The JSON list is the text of `lines`, one after another: the place in the
+// file of a byte offset into it.
+SourceLocation json_location(const std::string& file, const std::vector<Line>& lines, std::size_t offset) {
+  for (const auto& l : lines) {
+    if (offset <= l.text.size()) return {file, l.number, static_cast<int>(offset) + 1};
+    offset -= l.text.size() + 1;  // and its line break
+  }
+  return {file, lines.back().number, static_cast<int>(lines.back().text.size()) + 1};
+}
+
+// nlohmann's message without its own "[json.exception…] … at line L, column
+// C:" prefix, whose position counts from the list, not from the file.
+std::string json_message(const std::string& what) {
+  const auto column = what.find(" column ");
+  if (column != std::string::npos)
+    if (const auto colon = what.find(": ", column); colon != std::string::npos) return what.substr(colon + 2);
+  if (const auto bracket = what.find("] "); bracket != std::string::npos) return what.substr(bracket + 2);
+  return what;
 }
 
 // A section header is `Name:` optionally followed by a `#` comment.
@@ -82,7 +100,7 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
 
   RegionMap map;
   map.file = file;
-  std::vector<std::string> all;  // every region of the file, boundary included
+  std::vector<Line> all;  // every region of the file, boundary included: its line and name
   const auto& region_lines = sections["Regions"];
   if (!region_lines.empty() && trim(region_lines[0].text).starts_with("[")) {
     std::string json_text;
@@ -90,9 +108,12 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
     nlohmann::json list;
     try {
       list = nlohmann::json::parse(json_text);
+    } catch (const nlohmann::json::parse_error& e) {
+      // e.byte: 1-based, the byte last read.
+      throw_input_error(json_location(file, region_lines, e.byte > 0 ? e.byte - 1 : 0),
+                        "malformed JSON region list: " + json_message(e.what()));
     } catch (const nlohmann::json::exception& e) {
-      throw_input_error({file, region_lines[0].number, 1},
-                        std::string("malformed JSON region list: ") + e.what());
+      throw_input_error({file, region_lines[0].number, 1}, "malformed JSON region list: " + json_message(e.what()));
     }
     if (!list.is_array())
       throw_input_error({file, region_lines[0].number, 1}, "the JSON region list is not a list");
@@ -100,20 +121,38 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
       if (!r.is_object() || !r.contains("name") || !r["name"].is_string())
         throw_input_error({file, region_lines[0].number, 1},
                           "a region of the JSON list has no \"name\" string");
-      all.push_back(r["name"].get<std::string>());
+      const std::string name = r["name"].get<std::string>();
+      // The line that names it, for messages about the name.
+      int named_on = region_lines[0].number;
+      const std::string quoted = nlohmann::json(name).dump();
+      for (const auto& l : region_lines)
+        if (l.text.find(quoted) != std::string::npos) {
+          named_on = l.number;
+          break;
+        }
+      all.push_back({named_on, name});
     }
   } else {
     for (const auto& l : region_lines) {
       auto fields = split_tabs(l.text);
       if (fields.empty() || fields[0].empty())
         throw_input_error({file, l.number, 1}, "expected a region line: name<TAB>type<TAB>…");
-      all.push_back(fields[0]);
+      all.push_back({l.number, fields[0]});
     }
   }
   std::set<std::string> not_places = {"boundary"};
   for (const auto& l : sections["Obstacles"]) not_places.insert(trim(l.text));
-  for (const auto& name : all) {
+  std::map<std::string, const Line*> seen;  // lower-case name → first place of that name
+  for (const auto& place : all) {
+    const std::string& name = place.text;
     if (not_places.count(name) || map.find(name) >= 0) continue;
+    const SourceLocation where{file, place.number, 1};
+    if (const std::string why = proposition_name_error(name); !why.empty())
+      throw_input_error(where, "region '" + name + "' cannot name a place: " + why);
+    const auto [it, fresh] = seen.emplace(text::lower(name), &place);
+    if (!fresh)
+      throw_input_error(where, "region '" + name + "' has the name of region '" + it->second->text + "' (line " +
+                                   std::to_string(it->second->number) + "): names are case-insensitive");
     map.regions.push_back(name);
   }
   for (const auto& l : sections["Transitions"]) {
@@ -138,11 +177,7 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
 }
 
 RegionMap read_regions_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error({path, 0, 0}, "cannot read region file '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_regions(ss.str(), path);
+  return parse_regions(read_input_file(path, "region file"), path);
 }
 
 }  // namespace gr1x

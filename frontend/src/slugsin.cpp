@@ -1,9 +1,9 @@
 // slugsin reader and writer (format: gr1x/slugsin.hpp).
 #include "gr1x/slugsin.hpp"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
+#include "input_file.hpp"
+
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -26,43 +26,44 @@ enum Allowed : unsigned {
   kAnything = 15u,
 };
 
-struct SectionInfo {
-  const char* header;
-  bool declares;  // [INPUT] / [OUTPUT]: one variable name per line
-  bool declares_inputs;
-  unsigned allowed;
-  std::vector<FormulaId> Spec::*part;
-  std::vector<Origin> Spec::*origin;
-};
+// The formula sections are the six parts of the spec (ir's SpecPart, in
+// kSpecParts order); [INPUT] and [OUTPUT] declare the variables.
+constexpr const char* kInputHeader = "[INPUT]";
+constexpr const char* kOutputHeader = "[OUTPUT]";
 
-// In the order the writer emits them.
-const SectionInfo kSections[] = {
-    {"[INPUT]", true, true, 0, nullptr, nullptr},
-    {"[OUTPUT]", true, false, 0, nullptr, nullptr},
-    {"[ENV_INIT]", false, false, kCurrentInput, &Spec::env_init, &Spec::env_init_origin},
-    {"[SYS_INIT]", false, false, kCurrentInput | kCurrentOutput, &Spec::sys_init, &Spec::sys_init_origin},
-    {"[ENV_TRANS]", false, false, kCurrentInput | kCurrentOutput | kNextInput, &Spec::env_safety,
-     &Spec::env_safety_origin},
-    {"[SYS_TRANS]", false, false, kAnything, &Spec::sys_safety, &Spec::sys_safety_origin},
-    {"[ENV_LIVENESS]", false, false, kAnything, &Spec::env_liveness, &Spec::env_liveness_origin},
-    {"[SYS_LIVENESS]", false, false, kAnything, &Spec::sys_liveness, &Spec::sys_liveness_origin},
-};
+// What a section's formulas may mention.
+unsigned allowed(SpecPart part) {
+  switch (part) {
+    case SpecPart::EnvInit: return kCurrentInput;
+    case SpecPart::SysInit: return kCurrentInput | kCurrentOutput;
+    case SpecPart::EnvSafety: return kCurrentInput | kCurrentOutput | kNextInput;
+    default: return kAnything;
+  }
+}
 
 std::string section_list() {
-  std::string s;
-  for (const auto& sec : kSections) s += std::string(s.empty() ? "" : " ") + sec.header;
+  std::string s = std::string(kInputHeader) + " " + kOutputHeader;
+  for (SpecPart part : kSpecParts) s += std::string(" ") + slugsin_section(part);
   return s;
 }
 
-const SectionInfo* find_section(std::string_view header) {
-  for (const auto& sec : kSections)
-    if (header == sec.header) return &sec;
-  return nullptr;
+// A section header: [INPUT], [OUTPUT] or one of the parts.
+struct Section {
+  enum class Kind { Inputs, Outputs, Part } kind;
+  SpecPart part = SpecPart::EnvInit;
+};
+
+std::optional<Section> find_section(std::string_view header) {
+  if (header == kInputHeader) return Section{Section::Kind::Inputs};
+  if (header == kOutputHeader) return Section{Section::Kind::Outputs};
+  for (SpecPart part : kSpecParts)
+    if (header == slugsin_section(part)) return Section{Section::Kind::Part, part};
+  return std::nullopt;
 }
 
 // The section name without brackets, for messages.
-std::string bare(const SectionInfo& sec) {
-  std::string_view h = sec.header;
+std::string bare(SpecPart part) {
+  std::string_view h = slugsin_section(part);
   return std::string(h.substr(1, h.size() - 2));
 }
 
@@ -130,13 +131,14 @@ struct Declaration {
 
 class Reader {
  public:
-  Reader(const std::string& text, const std::string& file) : text_(text), file_(file) {}
+  Reader(const std::string& text, const std::string& file, SlugsinParseStats* stats)
+      : text_(text), file_(file), stats_(stats) {}
 
   Spec read() {
     spec_.name = file_;
     const std::vector<Line> lines = split_lines(text_);
-    std::vector<std::pair<const Line*, const SectionInfo*>> formula_lines;
-    const SectionInfo* current = nullptr;
+    std::vector<std::pair<const Line*, SpecPart>> formula_lines;
+    std::optional<Section> current;
     bool any_section = false;
     for (const Line& line : lines) {
       if (line.tokens.empty()) continue;
@@ -149,10 +151,10 @@ class Reader {
         any_section = true;
       } else if (!current) {
         fail(line, first, "expected a section header (one of " + section_list() + ") before the first formula");
-      } else if (current->declares) {
-        declare(line, current->declares_inputs);
+      } else if (current->kind != Section::Kind::Part) {
+        declare(line, current->kind == Section::Kind::Inputs);
       } else {
-        formula_lines.emplace_back(&line, current);
+        formula_lines.emplace_back(&line, current->part);
       }
     }
     if (!any_section)
@@ -164,13 +166,14 @@ class Reader {
       if (!d.is_input) spec_.add_output(std::string(d.name));
     for (VarId v = 0; v < spec_.num_vars(); ++v) var_ids_.emplace(spec_.var_name(v), v);
 
-    for (const auto& [line, section] : formula_lines) {
-      const FormulaId f = parse_formula(*line, *section);
+    for (const auto& [line, part] : formula_lines) {
+      const FormulaId f = parse_formula(*line, part);
       if (spec_.formulas.depth(f) > FormulaStore::kMaxDepth)
         fail(*line, line->tokens[0], spec_.formulas.depth_error(f));
-      (spec_.*(section->part)).push_back(f);
-      (spec_.*(section->origin)).push_back({{file_, line->number, line->tokens[0].column}, std::string(line->text)});
+      spec_.part(part).push_back(f);
+      spec_.origins(part).push_back({{file_, line->number, line->tokens[0].column}, std::string(line->text)});
     }
+    if (stats_) stats_->tokens = tokens_, stats_->operand_moves = moves_;
     return std::move(spec_);
   }
 
@@ -193,10 +196,12 @@ class Reader {
 
   void declare(const Line& line, bool is_input) {
     const Token& name = line.tokens[0];
+    if (!is_utf8(name.text))
+      fail(line, name, "variable name " + quoted(name.text) + " is not valid UTF-8 (gr1x reads names as UTF-8)");
     if (!is_slugsin_variable_name(name.text))
       fail(line, name,
            "expected a variable name, found " + quoted(name.text) +
-               " (names may not contain ' nor be one of ! & | ^ $ ? 0 1)");
+               " (names may not contain ' or control characters, nor be one of ! & | ^ $ ? 0 1)");
     expect_end(line, 1, "after the variable name (one variable per line)");
     const auto [it, inserted] = first_declared_.emplace(name.text, line.number);
     if (!inserted)
@@ -216,7 +221,7 @@ class Reader {
     return n;
   }
 
-  FormulaId variable(const Line& line, const Token& token, const SectionInfo& section) {
+  FormulaId variable(const Line& line, const Token& token, SpecPart section) {
     std::string_view name = token.text;
     const bool primed = name.back() == '\'';
     if (primed) name.remove_suffix(1);
@@ -231,13 +236,13 @@ class Reader {
     const VarId v = it->second;
     const bool input = spec_.is_input(v);
     const unsigned kind = primed ? (input ? kNextInput : kNextOutput) : (input ? kCurrentInput : kCurrentOutput);
-    if (!(section.allowed & kind)) {
+    if (!(allowed(section) & kind)) {
       const std::string what =
           (primed ? "the next value of " : "") + std::string(input ? "input " : "output ") + quoted(name);
       std::string rule;
-      if (section.allowed == kCurrentInput)
+      if (allowed(section) == kCurrentInput)
         rule = bare(section) + " may only mention current inputs";
-      else if (!(section.allowed & (kNextInput | kNextOutput)))
+      else if (!(allowed(section) & (kNextInput | kNextOutput)))
         rule = bare(section) + " may not mention next values (primed variables)";
       else
         rule = bare(section) + " may not mention the next value of an output";
@@ -260,12 +265,16 @@ class Reader {
     std::vector<FormulaId> elements;
   };
 
-  // Chains of `&` (or `|`), which writers emit as `& & & … a b c d` for long
-  // conjunctions, are collected into one operand list and made one n-ary
-  // node when something else takes them: building each binary step would
-  // flatten, sort and hash every prefix of the chain again, quadratic in its
-  // length (a 20,000-clause one-hot constraint took seconds). Operands
-  // travelling up the stack are store ids, or kPending | i for lists_[i].
+  // Chains of `&` (or `|`), which writers emit as `& & & … a b c d` (left
+  // deep) or `& a & b & c d` (right deep) for long conjunctions, are
+  // collected into one operand list and made one n-ary node when something
+  // else takes them: building each binary step would flatten, sort and hash
+  // every prefix of the chain again, quadratic in its length (a 20,000-clause
+  // one-hot constraint took seconds). Operands travelling up the stack are
+  // store ids, or kPending | i for lists_[i]. When two lists meet, the
+  // shorter joins the longer, so an operand moves O(log n) times at most and
+  // a chain of either shape costs linear time (the n-ary node sorts its
+  // operands, so their order in the list does not matter).
   static constexpr FormulaId kPending = FormulaId{1} << 31;
   struct PendingList {
     char op;
@@ -283,31 +292,49 @@ class Reader {
     free_lists_.push_back(i);
     return f;
   }
+  // The pending list of `op` that v is, if it is one.
+  std::optional<std::size_t> list_of(char op, FormulaId v) const {
+    if ((v & kPending) && lists_[v & ~kPending].op == op) return v & ~kPending;
+    return std::nullopt;
+  }
+  std::size_t new_list(char op) {
+    std::size_t i;
+    if (!free_lists_.empty()) {
+      i = free_lists_.back();
+      free_lists_.pop_back();
+    } else {
+      i = lists_.size();
+      lists_.emplace_back();
+    }
+    lists_[i].op = op;
+    return i;
+  }
   // `first op last` for op & or |, as a pending list.
   FormulaId chain(char op, FormulaId first, FormulaId last) {
+    const auto a = list_of(op, first), b = list_of(op, last);
     std::size_t i;
-    if ((first & kPending) && lists_[first & ~kPending].op == op) {
-      i = first & ~kPending;
+    if (a && b) {
+      // The shorter list joins the longer.
+      const bool a_longer = lists_[*a].operands.size() >= lists_[*b].operands.size();
+      i = a_longer ? *a : *b;
+      const std::size_t other = a_longer ? *b : *a;
+      auto& into = lists_[i].operands;
+      auto& from = lists_[other].operands;
+      into.insert(into.end(), from.begin(), from.end());
+      moves_ += from.size();
+      from.clear();
+      free_lists_.push_back(other);
+    } else if (a || b) {
+      i = a ? *a : *b;
+      const FormulaId operand = materialize(a ? last : first);
+      lists_[i].operands.push_back(operand);
+      ++moves_;
     } else {
-      const FormulaId a = materialize(first);
-      if (!free_lists_.empty()) {
-        i = free_lists_.back();
-        free_lists_.pop_back();
-      } else {
-        i = lists_.size();
-        lists_.emplace_back();
-      }
-      lists_[i].op = op;
-      lists_[i].operands.push_back(a);
-    }
-    if ((last & kPending) && lists_[last & ~kPending].op == op) {
-      PendingList& tail = lists_[last & ~kPending];
-      lists_[i].operands.insert(lists_[i].operands.end(), tail.operands.begin(), tail.operands.end());
-      tail.operands.clear();
-      free_lists_.push_back(last & ~kPending);
-    } else {
-      const FormulaId b = materialize(last);
-      lists_[i].operands.push_back(b);
+      const FormulaId x = materialize(first), y = materialize(last);
+      i = new_list(op);
+      lists_[i].operands.push_back(x);
+      lists_[i].operands.push_back(y);
+      moves_ += 2;
     }
     return kPending | static_cast<FormulaId>(i);
   }
@@ -326,8 +353,9 @@ class Reader {
   // Parses one line with an explicit stack: prefix notation is read token by
   // token, and each completed operand is handed to the innermost open
   // operator.
-  FormulaId parse_formula(const Line& line, const SectionInfo& section) {
+  FormulaId parse_formula(const Line& line, SpecPart section) {
     const auto& tokens = line.tokens;
+    tokens_ += tokens.size();
     std::vector<Frame> stack;
     std::vector<Scope> scopes;
     std::size_t i = 0;
@@ -411,6 +439,8 @@ class Reader {
 
   const std::string& text_;
   const std::string& file_;
+  SlugsinParseStats* stats_;
+  std::size_t tokens_ = 0, moves_ = 0;  // for stats_
   Spec spec_;
   std::vector<Declaration> declarations_;
   std::map<std::string_view, int> first_declared_;  // name → line
@@ -547,32 +577,44 @@ class PrefixWriter {
 bool is_slugsin_variable_name(std::string_view name) {
   if (name.empty() || name.front() == '#' || name.front() == '[' || is_operator_token(name)) return false;
   for (char c : name)
-    if (c == '\'' || c == '\n' || is_space(c)) return false;
-  return true;
+    if (c == '\'' || static_cast<unsigned char>(c) < 0x20 || c == 0x7F || c == ' ') return false;
+  return is_utf8(name);
 }
 
-Spec parse_slugsin(const std::string& text, const std::string& file) { return Reader(text, file).read(); }
-
-Spec read_slugsin_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw Error(ErrorKind::Input, "cannot open: " + std::string(std::strerror(errno)), {path, 0, 0});
-  std::string text;
-  char buffer[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
-  const bool failed = std::ferror(f) != 0;
-  const int saved_errno = errno;
-  std::fclose(f);
-  if (failed) throw Error(ErrorKind::Input, "cannot read: " + std::string(std::strerror(saved_errno)), {path, 0, 0});
-  return parse_slugsin(text, path);
+Spec parse_slugsin(const std::string& text, const std::string& file, SlugsinParseStats* stats) {
+  return Reader(text, file, stats).read();
 }
+
+Spec read_slugsin_file(const std::string& path) { return parse_slugsin(read_input_file(path, "slugsin file"), path); }
+
+namespace {
+
+// Where a variable is first used, for an error about its name: the origin
+// of the first formula that mentions it, or the spec's file.
+SourceLocation first_use(const Spec& spec, VarId v) {
+  for (SpecPart part : kSpecParts) {
+    const auto& formulas = spec.part(part);
+    const auto& origins = spec.origins(part);
+    for (std::size_t i = 0; i < formulas.size() && i < origins.size(); ++i) {
+      const Support s = support(spec.formulas, formulas[i]);
+      if (std::binary_search(s.current.begin(), s.current.end(), v) ||
+          std::binary_search(s.next.begin(), s.next.end(), v))
+        return origins[i].where;
+    }
+  }
+  return {spec.name.empty() ? std::string("<spec>") : spec.name, 0, 0};
+}
+
+}  // namespace
 
 void write_slugsin(std::ostream& out, const Spec& spec) {
   for (VarId v = 0; v < spec.num_vars(); ++v)
     if (!is_slugsin_variable_name(spec.var_name(v)))
-      throw Error(ErrorKind::Input, "variable name " + quoted(spec.var_name(v)) +
-                                        " cannot be written as slugsin (it must be one token without ', "
-                                        "and not one of ! & | ^ $ ? 0 1)");
+      throw Error(ErrorKind::Input,
+                  "variable name " + quoted(spec.var_name(v)) +
+                      " cannot be written as slugsin (it must be one UTF-8 token without ' or control "
+                      "characters, and not one of ! & | ^ $ ? 0 1)",
+                  first_use(spec, v));
   if (!spec.name.empty()) {
     std::string name = spec.name;
     for (char& c : name)
@@ -580,15 +622,13 @@ void write_slugsin(std::ostream& out, const Spec& spec) {
     out << "# " << name << " (written by gr1x)\n";
   }
   PrefixWriter writer(spec);
-  bool first = true;
-  for (const auto& sec : kSections) {
-    out << (first ? "" : "\n") << sec.header << '\n';
-    first = false;
-    if (sec.declares) {
-      for (const auto& name : sec.declares_inputs ? spec.inputs : spec.outputs) out << name << '\n';
-    } else {
-      for (FormulaId f : spec.*(sec.part)) out << writer.render(f) << '\n';
-    }
+  out << kInputHeader << '\n';
+  for (const auto& name : spec.inputs) out << name << '\n';
+  out << '\n' << kOutputHeader << '\n';
+  for (const auto& name : spec.outputs) out << name << '\n';
+  for (SpecPart part : kSpecParts) {
+    out << '\n' << slugsin_section(part) << '\n';
+    for (FormulaId f : spec.part(part)) out << writer.render(f) << '\n';
   }
 }
 

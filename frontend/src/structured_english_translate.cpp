@@ -1,89 +1,42 @@
-// Mission + group contents → GR(1) Spec.
+// Mission + group contents → GR(1) Spec: the translator's core. What each
+// sentence form contributes is written next to its parser, in the form's
+// entry of sentence_forms.cpp.
 #include <algorithm>
-#include <cctype>
 #include <deque>
-#include <functional>
 #include <optional>
-#include <set>
 
-#include "gr1x/structured_english.hpp"
+#include "sentence_forms.hpp"
+#include "text.hpp"
+#include "translator.hpp"
 
 namespace gr1x {
 
-namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-enum class Part { EnvInit, SysInit, EnvSafety, SysSafety, EnvLiveness, SysLiveness };
-
-// Which group members a copy of an `each` / `the corresponding` sentence
-// stands for: group name → member index.
-using Binding = std::map<std::string, std::size_t>;
-
-class Translator {
- public:
-  Translator(const Mission& m, const GroupContents& g, const TranslateOptions& o)
-      : m_(m), contents_(g), options_(o) {}
-
-  Spec run();
-
- private:
-  struct Group {
-    std::vector<std::string> members;  // declared spellings
-    PropKind kind;
-  };
-
-  void resolve_groups();
-  void declare_variables();
-  void add_region_constraints();
-  std::vector<std::string> iteration_groups(const Sentence& s) const;
-  void for_each_copy(const Sentence& s, const std::function<void(const Binding&)>& visit) const;
-  std::string memory_name(const Sentence& s, const Binding& b) const;
-  void translate_sentence(const Sentence& s);
-  void translate_copy(const Sentence& s, const Binding& b);
-
-  FormulaId atom(const std::string& name, bool primed);
-  FormulaId region(std::size_t k, bool primed);
-  FormulaId exactly_one_region(bool primed);
-  FormulaId stay();
-  FormulaId tr(const Expr& e, const Binding& b, bool drop_next, const Sentence& s);
-  const std::string& partner(const std::string& target, const Binding& b, const Sentence& s);
-  bool sensors_only(const Expr& e) const;
-  void collect_names(const Expr& e, std::set<std::string>& out) const;
-  void add(Part part, FormulaId f, const Origin& origin);
-  [[noreturn]] void fail(const Sentence& s, const std::string& message) const {
-    throw_input_error(s.where, message + " in \"" + s.text + "\"");
-  }
-
-  const Mission& m_;
-  const GroupContents& contents_;
-  TranslateOptions options_;
-  Spec spec_;
-  std::map<std::string, Group> groups_;
-  std::map<std::string, PropKind> kind_;   // every proposition, declared spelling
-  std::map<std::string, std::string> canonical_;  // lower-case → declared spelling
-  std::vector<std::string> new_sensors_, new_actions_;
-  std::map<std::string, VarId> var_;
-  std::map<std::string, std::size_t> region_index_;
-  std::size_t region_bits_ = 0;
-  VarId first_region_var_ = 0;
-  std::set<std::pair<int, FormulaId>> seen_;
-};
+using text::lower;
 
 FormulaId Translator::region(std::size_t k, bool primed) {
   auto& f = spec_.formulas;
   if (options_.region_encoding == RegionEncoding::OneHot)
     return f.var(first_region_var_ + static_cast<VarId>(k), primed);
-  std::vector<FormulaId> bits;
-  for (std::size_t i = 0; i < region_bits_; ++i) {
-    const bool one = (k >> (region_bits_ - 1 - i)) & 1u;
-    const FormulaId v = f.var(first_region_var_ + static_cast<VarId>(i), primed);
-    bits.push_back(one ? v : f.negate(v));
+  std::vector<VarId> bits;
+  for (std::size_t i = 0; i < region_bits_; ++i) bits.push_back(first_region_var_ + static_cast<VarId>(i));
+  return region_code(bits, k, primed);
+}
+
+FormulaId Translator::region_code(const std::vector<VarId>& bits, std::size_t k, bool primed) {
+  auto& f = spec_.formulas;
+  std::vector<FormulaId> code;
+  for (std::size_t i = 0; i < bits.size(); ++i) {
+    const bool one = (k >> (bits.size() - 1 - i)) & 1u;
+    const FormulaId v = f.var(bits[i], primed);
+    code.push_back(one ? v : f.negate(v));
   }
-  return f.conj(bits);
+  return f.conj(code);
+}
+
+bool Translator::is_region_variable(VarId v) const {
+  const std::size_t n =
+      options_.region_encoding == RegionEncoding::OneHot ? m_.regions.regions.size() : region_bits_;
+  return v >= first_region_var_ && v < first_region_var_ + n;
 }
 
 FormulaId Translator::atom(const std::string& name, bool primed) {
@@ -115,21 +68,31 @@ FormulaId Translator::stay() {
   return f.conj(same);
 }
 
-void Translator::add(Part part, FormulaId f, const Origin& origin) {
-  if (spec_.formulas.is_true(f)) return;
-  if (!seen_.insert({static_cast<int>(part), f}).second) return;
-  std::vector<FormulaId>* list = nullptr;
-  std::vector<Origin>* origins = nullptr;
-  switch (part) {
-    case Part::EnvInit: list = &spec_.env_init, origins = &spec_.env_init_origin; break;
-    case Part::SysInit: list = &spec_.sys_init, origins = &spec_.sys_init_origin; break;
-    case Part::EnvSafety: list = &spec_.env_safety, origins = &spec_.env_safety_origin; break;
-    case Part::SysSafety: list = &spec_.sys_safety, origins = &spec_.sys_safety_origin; break;
-    case Part::EnvLiveness: list = &spec_.env_liveness, origins = &spec_.env_liveness_origin; break;
-    case Part::SysLiveness: list = &spec_.sys_liveness, origins = &spec_.sys_liveness_origin; break;
+std::vector<VarId> Translator::target_bits(const Sentence& s) {
+  std::size_t bits = 1;
+  while ((std::size_t{1} << bits) < m_.regions.regions.size()) ++bits;
+  std::vector<VarId> out;
+  for (std::size_t i = 0; i < bits; ++i) {
+    const std::string name = "sbit" + std::to_string(i);
+    auto it = canonical_.find(name);
+    if (it == canonical_.end() || kind_.at(it->second) != PropKind::Sensor)
+      fail(s, "the target's region sensor '" + name + "' is not declared");
+    out.push_back(var_.at(it->second));
   }
-  list->push_back(f);
-  origins->push_back(origin);
+  return out;
+}
+
+void Translator::add(SpecPart part, FormulaId f, const Origin& origin) {
+  if (spec_.formulas.is_true(f)) return;
+  if (!seen_.insert({part, f}).second) return;
+  spec_.part(part).push_back(f);
+  spec_.origins(part).push_back(origin);
+}
+
+void Translator::declare_output(const std::string& name) {
+  if (var_.count(name)) return;
+  var_[name] = spec_.add_output(name);
+  kind_[name] = PropKind::Custom;
 }
 
 void Translator::resolve_groups() {
@@ -145,6 +108,9 @@ void Translator::resolve_groups() {
     for (const auto& raw : contents_.of(d.name)) {
       auto it = canonical_.find(lower(raw));
       if (it == canonical_.end()) {
+        if (const std::string why = proposition_name_error(raw); !why.empty())
+          throw_input_error(d.where, "group '" + d.name + "' cannot hold '" + raw +
+                                         "': it is not a proposition name (" + why + ")");
         unknown.push_back(raw);
         g.members.push_back(raw);
         continue;
@@ -175,8 +141,7 @@ void Translator::resolve_groups() {
   for (const auto& c : m_.correspondences) {
     if (c.from.empty()) continue;
     const auto a = groups_.at(c.from).members.size(), b = groups_.at(c.to).members.size();
-    if (a != b)
-    {
+    if (a != b) {
       auto members = [](std::size_t k) { return std::to_string(k) + (k == 1 ? " member" : " members"); };
       throw_input_error(c.where, "groups " + c.from + " (" + members(a) + ") and " + c.to + " (" + members(b) +
                                      ") correspond but have different sizes in \"" + c.text + "\"");
@@ -201,13 +166,8 @@ void Translator::declare_variables() {
   for (const auto& p : m_.propositions)
     if (p.kind == PropKind::Action || p.kind == PropKind::Custom) var_[p.name] = spec_.add_output(p.name);
   for (const auto& n : new_actions_) var_[n] = spec_.add_output(n);
-  for (const auto& s : m_.sentences) {
-    if (s.kind != Sentence::Kind::AfterEach && s.kind != Sentence::Kind::AtLeastOnce) continue;
-    for_each_copy(s, [&](const Binding& b) {
-      const std::string name = memory_name(s, b);
-      if (!var_.count(name)) var_[name] = spec_.add_output(name), kind_[name] = PropKind::Custom;
-    });
-  }
+  for (const auto& s : m_.sentences)
+    if (s.form->declare) for_each_copy(s, [&](const Binding& b) { s.form->declare(*this, s, b); });
 }
 
 void Translator::add_region_constraints() {
@@ -221,13 +181,13 @@ void Translator::add_region_constraints() {
     return o;
   };
   const Origin one = origin("region map: the robot is in exactly one region");
-  add(Part::SysInit, exactly_one_region(false), one);
-  add(Part::SysSafety, exactly_one_region(true), one);
+  add(SpecPart::SysInit, exactly_one_region(false), one);
+  add(SpecPart::SysSafety, exactly_one_region(true), one);
   for (std::size_t k = 0; k < map.regions.size(); ++k) {
     std::vector<FormulaId> to;
     for (std::size_t j = 0; j < map.regions.size(); ++j)
       if (map.are_adjacent(k, j)) to.push_back(region(j, true));
-    add(Part::SysSafety, f.implies(region(k, false), f.disj(to)),
+    add(SpecPart::SysSafety, f.implies(region(k, false), f.disj(to)),
         origin("region map: from " + map.regions[k] + " the robot moves only to adjacent regions"));
   }
 }
@@ -301,6 +261,12 @@ FormulaId Translator::tr(const Expr& e, const Binding& b, bool drop_next, const 
       const FormulaId now = atom(e.args[0].name, false), next = atom(e.args[0].name, !drop_next);
       return e.kind == Expr::Kind::StartOf ? f.conj(f.negate(now), next) : f.conj(now, f.negate(next));
     }
+    case Expr::Kind::Stay: return stay();
+    case Expr::Kind::TargetStays: {
+      std::vector<FormulaId> same;
+      for (VarId v : target_bits(s)) same.push_back(f.iff(f.var(v, true), f.var(v, false)));
+      return f.conj(same);
+    }
   }
   return f.constant(true);
 }
@@ -314,6 +280,8 @@ bool Translator::sensors_only(const Expr& e) const {
       case Expr::Kind::All:
       case Expr::Kind::Each:
       case Expr::Kind::Corresponding: any_atom = true, only &= groups_.at(x.name).kind == PropKind::Sensor; break;
+      case Expr::Kind::Stay: any_atom = true, only = false; break;
+      case Expr::Kind::TargetStays: any_atom = true; break;
       default: break;
     }
     for (const auto& a : x.args) rec(a);
@@ -343,6 +311,7 @@ std::vector<std::string> Translator::iteration_groups(const Sentence& s) const {
   scan(s.condition);
   scan(s.body);
   scan(s.reset);
+  scan(s.start);
   for (const auto& r : s.requirements) scan(r.body);
   std::vector<std::string> over(each.begin(), each.end());
   if (corresponding) {
@@ -375,165 +344,15 @@ std::string Translator::memory_name(const Sentence& s, const Binding& b) const {
   return name;
 }
 
-void Translator::translate_sentence(const Sentence& s) {
-  for_each_copy(s, [&](const Binding& b) { translate_copy(s, b); });
-}
-
-void Translator::translate_copy(const Sentence& s, const Binding& b) {
-  auto& f = spec_.formulas;
-  const Origin origin{s.where, s.text};
-  auto p = [&](const std::string& name, bool primed) { return atom(name, primed); };
-  auto check_env_safety = [&](FormulaId x) {
-    for (VarId v : support(f, x).next)
-      if (!spec_.is_input(v))
-        fail(s, "this environment assumption depends on the robot's next move ('" + spec_.var_name(v) +
-                    "'); use past tense (you were in …, you activated …) for robot propositions");
-  };
-  switch (s.kind) {
-    case Sentence::Kind::EnvInit: {
-      FormulaId x = tr(s.body, b, true, s);
-      std::vector<FormulaId> all;
-      if (s.init_with != Sentence::InitWith::Formula)
-        for (VarId v = 0; v < spec_.num_inputs(); ++v)
-          all.push_back(s.init_with == Sentence::InitWith::True ? f.var(v) : f.negate(f.var(v)));
-      if (!all.empty()) x = f.conj(all);
-      for (VarId v : support(f, x).current)
-        if (!spec_.is_input(v)) fail(s, "the environment's initial condition names robot proposition '" +
-                                            spec_.var_name(v) + "'");
-      for (FormulaId part : all.empty() ? std::vector<FormulaId>{x} : all) add(Part::EnvInit, part, origin);
-      return;
-    }
-    case Sentence::Kind::SysInit: {
-      if (!s.region.empty()) add(Part::SysInit, p(s.region, false), origin);
-      add(Part::SysInit, tr(s.body, b, true, s), origin);
-      if (s.init_with != Sentence::InitWith::Formula) {
-        std::set<std::string> named;
-        collect_names(s.body, named);
-        for (VarId v = static_cast<VarId>(spec_.num_inputs()); v < spec_.num_vars(); ++v) {
-          const std::string& name = spec_.var_name(v);
-          if (region_index_.count(name) || named.count(name)) continue;
-          if (options_.region_encoding == RegionEncoding::Bits && v < first_region_var_ + region_bits_) continue;
-          add(Part::SysInit, s.init_with == Sentence::InitWith::True ? f.var(v) : f.negate(f.var(v)), origin);
-        }
-      }
-      return;
-    }
-    case Sentence::Kind::SetReset:
-    case Sentence::Kind::Toggle: {
-      std::string name = s.prop;
-      if (name.empty()) {  // `each G is set on …`
-        const Group& g = groups_.at(s.body.name);
-        if (g.kind == PropKind::Sensor || g.kind == PropKind::Region)
-          fail(s, "group '" + s.body.name + "' holds " + to_string(g.kind) +
-                      "s; only the robot's actions and custom propositions can be set and reset");
-        name = g.members[b.at(s.body.name)];
-      }
-      const FormulaId now = p(name, false), next = p(name, true);
-      const FormulaId set = tr(s.condition, b, false, s);
-      if (s.kind == Sentence::Kind::Toggle) {
-        add(Part::SysSafety, f.implies(set, f.iff(next, f.negate(now))), origin);
-        add(Part::SysSafety, f.implies(f.negate(set), f.iff(next, now)), origin);
-        return;
-      }
-      const FormulaId reset = tr(s.reset, b, false, s);
-      add(Part::SysSafety, f.implies(f.conj(set, f.negate(reset)), next), origin);
-      add(Part::SysSafety, f.implies(f.conj(now, f.negate(reset)), next), origin);
-      add(Part::SysSafety, f.implies(reset, f.negate(next)), origin);
-      add(Part::SysSafety, f.implies(f.conj(f.negate(now), f.negate(set)), f.negate(next)), origin);
-      return;
-    }
-    case Sentence::Kind::AfterEach: {
-      // The memory remembers C until the robot reaches the goal.
-      const FormulaId mem = p(memory_name(s, b), false), next = p(memory_name(s, b), true);
-      const FormulaId c = tr(s.condition, b, false, s), goal = tr(s.body, b, false, s);
-      add(Part::SysInit, f.negate(mem), origin);
-      add(Part::SysSafety, f.iff(next, f.conj(f.disj(c, mem), f.negate(goal))), origin);
-      add(Part::SysLiveness, f.negate(mem), origin);
-      return;
-    }
-    case Sentence::Kind::AtLeastOnce: {
-      const FormulaId mem = p(memory_name(s, b), false), next = p(memory_name(s, b), true);
-      add(Part::SysInit, f.negate(mem), origin);
-      add(Part::SysSafety, f.iff(next, f.disj(mem, tr(s.body, b, false, s))), origin);
-      add(Part::SysLiveness, mem, origin);
-      return;
-    }
-    case Sentence::Kind::Ltl: {
-      const bool liveness = s.ltl_part == Sentence::LtlPart::Liveness;
-      const FormulaId x = tr(s.body, b, liveness, s);
-      const Support sup = support(f, x);
-      auto all_inputs = [&](const std::vector<VarId>& vs) {
-        return std::all_of(vs.begin(), vs.end(), [&](VarId v) { return spec_.is_input(v); });
-      };
-      switch (s.ltl_part) {
-        case Sentence::LtlPart::Init:
-          if (!sup.next.empty()) fail(s, "an initial condition cannot use next()");
-          add(all_inputs(sup.current) && !sup.current.empty() ? Part::EnvInit : Part::SysInit, x, origin);
-          return;
-        case Sentence::LtlPart::Safety: {
-          // An assumption constrains the next sensor values (or only sensors).
-          const bool env = all_inputs(sup.next) &&
-                           (!sup.next.empty() || (!sup.current.empty() && all_inputs(sup.current)));
-          add(env ? Part::EnvSafety : Part::SysSafety, x, origin);
-          return;
-        }
-        case Sentence::LtlPart::Liveness:
-          add(all_inputs(sup.current) && !sup.current.empty() ? Part::EnvLiveness : Part::SysLiveness, x, origin);
-          return;
-      }
-      return;
-    }
-    case Sentence::Kind::Rule: break;
-  }
-  for (const auto& r : s.requirements) {
-    const bool liveness = r.kind == Requirement::Kind::Liveness;
-    FormulaId body = f.constant(true);
-    bool env = false;
-    switch (r.kind) {
-      case Requirement::Kind::Safety:
-      case Requirement::Kind::Liveness:
-        body = tr(r.body, b, liveness, s);
-        env = sensors_only(r.body);
-        break;
-      case Requirement::Kind::Stay: body = stay(); break;
-      case Requirement::Kind::StayAtGoal: body = f.implies(tr(r.body, b, true, s), stay()); break;
-      case Requirement::Kind::AddToGroup:
-      case Requirement::Kind::RemoveFromGroup: {
-        const bool add_member = r.kind == Requirement::Kind::AddToGroup;
-        for (const auto& a : m_.group_actions)
-          if (a.group == r.group && a.add == add_member) body = p(a.output, true);
-        break;
-      }
-    }
-    FormulaId x = body;
-    if (s.link != Sentence::Link::None) {
-      const FormulaId c = tr(s.condition, b, liveness, s);
-      switch (s.link) {
-        case Sentence::Link::If: x = f.implies(c, body); break;
-        case Sentence::Link::Unless: x = f.implies(f.negate(c), body); break;
-        case Sentence::Link::Iff: x = f.iff(c, body); break;
-        case Sentence::Link::None: break;
-      }
-    }
-    if (liveness) {
-      add(env ? Part::EnvLiveness : Part::SysLiveness, x, origin);
-    } else {
-      if (env) check_env_safety(x);
-      add(env ? Part::EnvSafety : Part::SysSafety, x, origin);
-    }
-  }
-}
-
 Spec Translator::run() {
   spec_.name = m_.name;
   resolve_groups();
   declare_variables();
   add_region_constraints();
-  for (const auto& s : m_.sentences) translate_sentence(s);
+  for (const auto& s : m_.sentences)
+    for_each_copy(s, [&](const Binding& b) { s.form->translate(*this, s, b); });
   return std::move(spec_);
 }
-
-}  // namespace
 
 Spec translate(const Mission& mission, const GroupContents& groups, const TranslateOptions& options) {
   return Translator(mission, groups, options).run();

@@ -61,9 +61,10 @@ TEST(SpecFile, SettingsSections) {
   ss << in.rdbuf();
   const SpecSettings s = parse_spec_settings(ss.str(), "firefighting.spec");
   EXPECT_EQ(s.sensors.size(), 3u);
-  EXPECT_EQ(s.sensors[0], (std::pair<std::string, bool>{"fire", false}));
-  EXPECT_EQ(s.actions[3], (std::pair<std::string, bool>{"extinguish", false}));
-  EXPECT_EQ(s.customs, (std::vector<std::string>{"carrying_item"}));
+  // Each with the line and column it is declared at, for messages.
+  EXPECT_EQ(s.sensors[0], (DeclaredProp{"fire", false, 32, 1}));
+  EXPECT_EQ(s.actions[3], (DeclaredProp{"extinguish", false, 11, 1}));
+  EXPECT_EQ(s.customs, (std::vector<DeclaredProp>{{"carrying_item", true, 26, 1}}));
   EXPECT_EQ(s.region_file, "floorplan.regions");
   EXPECT_EQ(s.compile_options.at("parser"), "structured");
   EXPECT_EQ(s.compile_options.at("use_region_bit_encoding"), "True");

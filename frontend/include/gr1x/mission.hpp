@@ -1,36 +1,22 @@
-// Structured English with open-world abstractions (and LTLMoP's pure LTL)
-// translated to the GR(1) IR. Language: ../docs/structured-english.md.
+// The mission model: what a parsed .spec says, before any formula is built.
 //
-// Two steps, so that the executor and local re-solving can re-translate
-// cheaply whenever groups grow, without touching any file:
-//
-//   Mission m = load_mission("mission.spec");        // parse once
-//   GroupContents g = m.initial_groups();             // as the spec declares
-//   g.add_to_group("Letters", "l1");                  // the open world grows
-//   g.add_to_group("Offices", "r1");
-//   Spec spec = translate(m, g);                      // cheap, repeatable
-//
-// Every formula of the Spec carries its Origin (sentence text and
-// file:line:column) in the *_origin vectors; region constraints carry the
-// region file as origin.
-//
-// Region encoding: one output per region, named as the region, with "exactly
-// one region" in sys init and sys safety and adjacency (symmetric, staying
-// allowed) over next values; with no start region every region is allowed
-// initially. RegionEncoding::Bits gives LTLMoP's encoding instead (outputs
-// bit0..bitN-1, bit0 most significant, region k = binary code of k in map
-// order) for slugsin export.
+// A Mission holds the propositions, the region map, the declared groups and
+// correspondences, and one Sentence per line of the specification (an AST;
+// gr1x/structured_english.hpp parses and translates it). GroupContents is
+// the part that changes at run time: which members each group has right now.
+// The executor keeps one Mission and one GroupContents, grows the groups
+// (add_to_group, set_partner, default_member_name) and translates again.
 #pragma once
 
 #include <cstddef>
 #include <map>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "gr1x/error.hpp"
-#include "gr1x/ltlmop.hpp"
-#include "gr1x/spec.hpp"
+#include "gr1x/regions.hpp"
 
 namespace gr1x {
 
@@ -38,27 +24,19 @@ enum class PropKind { Sensor, Action, Custom, Region };
 const char* to_string(PropKind kind);
 std::string with_article(PropKind kind);  // "a sensor", "an action", …
 
-// ---------------------------------------------------------------- regions
+// ---------------------------------------------------------------- names
 
-// The places of a .regions file: `boundary` and Obstacles removed.
-struct RegionMap {
-  std::string file;
-  std::vector<std::string> regions;  // in file order
-  // Adjacent pairs (i < j), from Transitions; staying is always allowed.
-  std::vector<std::pair<std::size_t, std::size_t>> adjacent;
-  std::vector<std::string> notes;  // approximations made (printed by compile)
+// What a proposition (sensor, action, custom, region or group member) may be
+// called: an identifier — an ASCII letter or `_`, then ASCII letters, digits
+// and `_` — because that is what a sentence's words are made of; and not
+// one of the words the sentences are built from (and, or, not, if, then,
+// unless, iff, true, false, any, all, each, you, robot), whatever its case.
+// Such a name is also a slugsin token and a JSON string as it is.
+// Returns "" for a good name, otherwise why it is not one ("it contains a
+// space", "'and' is a word of the sentences").
+std::string proposition_name_error(std::string_view name);
 
-  std::ptrdiff_t find(const std::string& name) const;  // exact name, or -1
-  bool are_adjacent(std::size_t a, std::size_t b) const;
-};
-
-// Reads both region formats (one tab-separated line per region, or a JSON
-// list of objects with "name"), Obstacles and Transitions. Throws
-// gr1x::Error (Input) for an unreadable or malformed file.
-RegionMap parse_regions(const std::string& text, const std::string& file);
-RegionMap read_regions_file(const std::string& path);
-
-// ---------------------------------------------------------------- the mission AST
+// ---------------------------------------------------------------- sentences
 
 // A condition or requirement expression. Atoms carry their tense: `next`
 // means the present tense of the sentence (the next step); liveness
@@ -71,6 +49,8 @@ struct Expr {
     Any, All, Each,  // name = group (declared spelling)
     Corresponding,   // `the corresponding G`, name = G
     StartOf, EndOf,  // args[0] is a Prop
+    Stay,            // the robot's region does not change (LTL's STAY_THERE)
+    TargetStays,     // the followed target's region bits do not change (TARGET_IS_STATIONARY)
   };
   Kind kind = Kind::True;
   bool next = false;
@@ -93,41 +73,48 @@ struct Requirement {
   Expr body;          // Safety, Liveness, StayAtGoal
   std::string group;  // Add/RemoveFromGroup: declared group name
   bool split_all = false;  // Liveness `visit all G`: one goal per member
+  SourceLocation where;    // its first word
 };
 
+// One form of sentence (`If C then R`, `p is set on S and reset on R`, …).
+// The forms, with how each is recognized, parsed and translated, are one
+// table in the front end (frontend/src/sentence_forms.cpp).
+struct SentenceForm;
+
 struct Sentence {
-  enum class Kind {
-    EnvInit,     // body; init_with
-    SysInit,     // body (may be True), start region in `region`; init_with
-    Rule,        // [if condition then | unless | iff] requirements
-    SetReset,    // prop is set on condition and reset on reset
-    Toggle,      // prop is toggled on condition
-    AfterEach,   // after each time condition, visit body (memory prop `prop`)
-    AtLeastOnce, // visit body at least once (memory prop `prop`)
-    Ltl,         // pure LTL conjunct: body in part `ltl_part`
-  };
-  enum class Link { None, If, Unless, Iff };
   enum class InitWith { Formula, False, True };
   enum class LtlPart { Init, Safety, Liveness };
+  // Which side a pure-LTL conjunct belongs to: above LTLMoP's separator line
+  // (`--`) the assumptions, below it the guarantees; without one, the
+  // propositions it names decide.
+  enum class LtlSide { Inferred, Assumption, Guarantee };
 
-  Kind kind = Kind::Rule;
+  const SentenceForm* form = nullptr;  // never null in a parsed Mission
   SourceLocation where;
   std::string text;  // the sentence as written
 
-  Link link = Link::None;
-  Expr condition;
-  std::vector<Requirement> requirements;
-  Expr body;
-  Expr reset;
-  std::string prop;    // SetReset/Toggle/memory: the robot proposition
-  std::string region;  // SysInit: start region, or empty
+  // What the form read. Unused fields keep their defaults.
+  Expr condition;  // rules: C; set/reset: S; toggle: T; after each time: C
+  std::vector<Requirement> requirements;  // rules
+  Expr body;       // init: φ; set/reset, toggle: the proposition (Prop, or Each G);
+                   // after each / at least once: the goal; LTL: the formula
+  Expr reset;      // set/reset: R
+  Expr start;      // robot init: where it starts (`starts in …`); True if not said
+  std::string prop;  // after each / at least once: the memory proposition
   InitWith init_with = InitWith::Formula;
   LtlPart ltl_part = LtlPart::Init;
+  LtlSide ltl_side = LtlSide::Inferred;
 };
+
+// The name of a sentence's form, e.g. "If C then R" ("?" without a form).
+const char* form_name(const Sentence& sentence);
+
+// ---------------------------------------------------------------- propositions and groups
 
 struct Proposition {
   std::string name;  // declared spelling
   PropKind kind;
+  SourceLocation where;  // its declaration (a .spec line, or the region file)
 };
 
 struct GroupDecl {
@@ -149,7 +136,8 @@ struct CorrespondenceDecl {
   std::string text;
 };
 
-// The open-world actions a mission uses, for the executor.
+// The open-world actions a mission uses, for the executor: one per group
+// and direction, whichever sentence forms use them.
 struct GroupAction {
   std::string output;  // e.g. `_add_to_letters`
   std::string group;   // declared group name
@@ -182,6 +170,8 @@ struct GroupContents {
 // that no group of `contents` holds yet.
 std::string default_member_name(const std::string& group, const GroupContents& contents);
 
+// ---------------------------------------------------------------- the mission
+
 struct Mission {
   std::string name;  // the file name
   std::string file;  // the path, for messages
@@ -203,65 +193,5 @@ struct Mission {
   // Declared proposition, case-insensitively; nullptr if none.
   const Proposition* find_prop(const std::string& name) const;
 };
-
-// Everything a .spec says besides the sentences (its SETTINGS section).
-struct SpecSettings {
-  std::vector<std::pair<std::string, bool>> sensors, actions;  // name, enabled
-  std::vector<std::string> customs;
-  std::string region_file;  // as written (relative to the .spec)
-  int region_file_line = 0;
-  std::map<std::string, std::string> compile_options;
-  std::map<std::string, std::vector<std::string>> region_mapping;
-  std::vector<std::string> spec_lines;  // the Spec text, one entry per line
-  int spec_first_line = 0;              // file line of spec_lines[0]
-};
-
-// Parses the sections of a .spec file (no sentence parsing).
-SpecSettings parse_spec_settings(const std::string& text, const std::string& file);
-
-// Parses the Structured English (or, with settings.compile_options parser:
-// ltl, the LTL) of a mission. `regions` supplies the region names. Throws
-// gr1x::Error (Input) at file:line:column, quoting the sentence.
-Mission parse_mission(const SpecSettings& settings, const RegionMap& regions,
-                      const std::string& file);
-
-// Parses pure LTL (LTLMoP `parser: ltl`): a conjunction of GR(1) formulas
-// `φ` (init), `[](φ)` (safety, `next(p)` for next values) and `[]<>(φ)`
-// (liveness) with `!`, `&`, `|`, `->`, `<->`, over the mission's
-// propositions; one Sentence (Kind::Ltl) per top-level conjunct. `text`
-// starts at file line `first_line`.
-std::vector<Sentence> parse_ltl(const std::string& text, int first_line, Mission& mission);
-
-// Reads a .spec and its region file (RegionFile, relative to the .spec).
-Mission load_mission(const std::string& spec_path);
-
-// Convenience for tests and tools: a mission from Structured English text
-// with the given propositions and region map (no files involved).
-Mission mission_from_text(const std::string& spec_text, const std::vector<std::string>& sensors,
-                          const std::vector<std::string>& actions,
-                          const std::vector<std::string>& customs, const RegionMap& regions,
-                          const std::string& file = "<spec>");
-
-// ---------------------------------------------------------------- translation
-
-enum class RegionEncoding { OneHot, Bits };
-
-struct TranslateOptions {
-  RegionEncoding region_encoding = RegionEncoding::OneHot;
-};
-
-// Translates the mission with the given group contents. Group members that
-// name no proposition become new sensors (groups of sensor kind) or new
-// actions. Throws gr1x::Error (Input) for a group mixing kinds,
-// correspondences between groups of different sizes, a missing partner.
-Spec translate(const Mission& mission, const GroupContents& groups,
-               const TranslateOptions& options = {});
-
-// Applies `--group` / `--correspond` overrides to the mission's groups.
-// Throws gr1x::Error (Usage) for an unknown group.
-GroupContents apply_overrides(const Mission& mission, const GroupOverrides& overrides);
-
-// Levenshtein distance, for "did you mean" suggestions.
-std::size_t edit_distance(const std::string& a, const std::string& b);
 
 }  // namespace gr1x

@@ -21,6 +21,7 @@
 // variables in the same order, equivalent formulas part by part).
 #pragma once
 
+#include <cstddef>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -29,21 +30,33 @@
 
 namespace gr1x {
 
+// What one parse did, for tests that pin the reader's cost: linear in the
+// tokens, whatever the shape of the formulas.
+struct SlugsinParseStats {
+  std::size_t tokens = 0;         // tokens of the formula lines
+  std::size_t operand_moves = 0;  // operands put into or moved between & / | lists
+};
+
 // Parses slugsin text. `file` names the input in error messages and becomes
 // Spec::name. Fills the *_origin vectors (line and text of every formula).
-// Throws gr1x::Error (Input) with file:line:column and what was expected.
-Spec parse_slugsin(const std::string& text, const std::string& file = "<input>");
-// Reads and parses a file; an unreadable file is an Input error.
+// Throws gr1x::Error (Input) with file:line:column and what was expected,
+// also for a declared name that is not a variable name (see
+// is_slugsin_variable_name). `stats`, when given, receives the parse's counts.
+Spec parse_slugsin(const std::string& text, const std::string& file = "<input>",
+                   SlugsinParseStats* stats = nullptr);
+// Reads and parses a file: a regular file of at most 256 MiB, or an Input error.
 Spec read_slugsin_file(const std::string& path);
 
 // Writes the spec as slugsin. Throws gr1x::Error (Input) when a variable name
-// cannot be written as a slugsin token (see is_slugsin_variable_name).
+// cannot be written as a slugsin token (see is_slugsin_variable_name), at the
+// first formula that uses it.
 void write_slugsin(std::ostream& out, const Spec& spec);
 std::string to_slugsin(const Spec& spec);
 
-// Whether `name` can be declared in slugsin: non-empty, no whitespace, no
-// `'`, not starting with `#` or `[`, and not one of the operator or constant
-// tokens `! & | ^ $ ? 0 1`.
+// What a slugsin variable may be called: well-formed UTF-8, one token — no
+// space, `'` or control character (tab, line break and NUL included) —, not
+// starting with `#` or `[`, and not one of the operator or constant tokens
+// `! & | ^ $ ? 0 1`. Such a name is also a JSON string as it is.
 bool is_slugsin_variable_name(std::string_view name);
 
 }  // namespace gr1x
