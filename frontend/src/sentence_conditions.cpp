@@ -77,7 +77,11 @@ bool SentenceParser::is_subject(std::size_t i) const {
 
 SourceLocation SentenceParser::loc(std::size_t i) const {
   SourceLocation l = where_;
-  if (i < tok_.size()) l.column = tok_[i].column;
+  if (i < tok_.size()) {
+    l.column = tok_[i].column;
+  } else if (!tok_.empty()) {  // past the last word: just after it
+    l.column = tok_.back().column + static_cast<int>(tok_.back().text.size());
+  }
   return l;
 }
 
