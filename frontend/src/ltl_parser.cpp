@@ -272,10 +272,12 @@ class LtlParser {
     }
     if (name == "STAY_THERE") {
       n.op = Node::Op::Stay;
+      n.name = name;
       return n;
     }
     if (name == "TARGET_IS_STATIONARY" || name == "FOLLOW_SENSOR_CONSTRAINTS") {
       n.op = name == "TARGET_IS_STATIONARY" ? Node::Op::TargetStays : Node::Op::Follow;
+      n.name = name;
       declare_target_sensors(first);
       return n;
     }
@@ -335,7 +337,7 @@ class LtlParser {
     switch (n.op) {
       case Node::Op::Stay:
       case Node::Op::TargetStays:
-        if (liveness) fail(n, "'" + source(n) + "' speaks of the next step: use it inside [](…), not in a goal");
+        if (liveness) fail(n, n.name + " speaks of the next step: use it inside [](…), not in a goal");
         e.kind = n.op == Node::Op::Stay ? Expr::Kind::Stay : Expr::Kind::TargetStays;
         return e;
       case Node::Op::Follow:
