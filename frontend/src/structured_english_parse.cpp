@@ -47,7 +47,7 @@ void collect_propositions(Mission& m, const SpecSettings& settings, const Region
     const Proposition& first = *it->second;
     const Proposition& at = p.where.line > 0 ? p : first;
     const Proposition& other = &at == &p ? first : p;
-    throw_input_error(at.where, "proposition '" + p.name + "' is declared twice, as " + described(other) +
+    throw_input_error(at.where, "proposition '" + at.name + "' is declared twice, as " + described(other) +
                                     " and as " + with_article(at.kind) +
                                     " (names are case-insensitive; regions count as propositions)");
   }
