@@ -365,7 +365,7 @@ class LtlParser {
     Sentence s;
     s.form = n.op == Node::Op::Follow ? &follow_target_form() : &ltl_conjunct_form();
     s.where = n.where;
-    s.text = source(n);
+    s.text = printable(source(n));  // a conjunct over several lines may hold comments
     if (n.op == Node::Op::Follow) return s;
     if (n.op == Node::Op::Always && n.args[0].op == Node::Op::Eventually) {
       s.ltl_part = Sentence::LtlPart::Liveness;

@@ -100,8 +100,10 @@ TEST(Readers, SlugsinNamesMustBeUtf8) {
   for (const char* name : {"\xc0\xaf", "\xed\xa0\x80", "caf\xc3", "x\x01y"})
     EXPECT_FALSE(is_slugsin_variable_name(name)) << printable(name);
   EXPECT_TRUE(is_slugsin_variable_name("caf\xc3\xa9"));
-  const Spec spec = parse_slugsin("[INPUT]\ncaf\xc3\xa9\n[ENV_INIT]\ncaf\xc3\xa9\n");
+  const Spec spec = parse_slugsin("[INPUT]\ncaf\xc3\xa9\n[ENV_INIT]\ncaf\xc3\xa9 # \xfe\n");
   EXPECT_EQ(spec.inputs, (std::vector<std::string>{"caf\xc3\xa9"}));
+  // A comment may hold any bytes; the origin that quotes the line is UTF-8.
+  EXPECT_EQ(spec.env_init_origin.at(0).text, "caf\xc3\xa9 # \\xfe");
 }
 
 TEST(Readers, PropositionNamesAreIdentifiersAndNotWordsOfTheSentences) {
