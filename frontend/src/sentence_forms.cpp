@@ -45,8 +45,22 @@ const std::vector<SentenceForm>& sentence_forms() {
   return forms;
 }
 
-const SentenceForm& ltl_conjunct_form() { return sentence_forms()[sentence_forms().size() - 2]; }
-const SentenceForm& follow_target_form() { return sentence_forms().back(); }
+namespace {
+const SentenceForm& form_translated_by(void (*translate)(Translator&, const Sentence&, const Binding&)) {
+  for (const auto& f : sentence_forms())
+    if (f.translate == translate) return f;
+  throw Error(ErrorKind::Internal, "a sentence form is missing from the table");
+}
+}  // namespace
+
+const SentenceForm& ltl_conjunct_form() {
+  static const SentenceForm& form = form_translated_by(translate_ltl);
+  return form;
+}
+const SentenceForm& follow_target_form() {
+  static const SentenceForm& form = form_translated_by(translate_follow_target);
+  return form;
+}
 
 const char* form_name(const Sentence& sentence) { return sentence.form ? sentence.form->pattern : "?"; }
 

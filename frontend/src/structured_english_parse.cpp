@@ -19,18 +19,16 @@ namespace {
 // regions count as propositions).
 void collect_propositions(Mission& m, const SpecSettings& settings, const RegionMap& regions,
                           const std::string& file) {
-  const auto declared = [&](const DeclaredProp& d) {
-    return SourceLocation{file, d.line, d.line > 0 ? (d.column > 0 ? d.column : 1) : 0};
+  const auto declare = [&](const DeclaredProp& d, PropKind kind) {
+    const SourceLocation where{file, d.line, d.line > 0 ? (d.column > 0 ? d.column : 1) : 0};
+    if (const std::string why = proposition_name_error(d.name); !why.empty())
+      throw_input_error(where, "'" + d.name + "' cannot name " + with_article(kind) + ": " + why);
+    if (d.enabled) m.propositions.push_back({d.name, kind, where});
+    else m.disabled.push_back(d.name);
   };
-  for (const auto& d : settings.sensors) {
-    if (d.enabled) m.propositions.push_back({d.name, PropKind::Sensor, declared(d)});
-    else m.disabled.push_back(d.name);
-  }
-  for (const auto& d : settings.actions) {
-    if (d.enabled) m.propositions.push_back({d.name, PropKind::Action, declared(d)});
-    else m.disabled.push_back(d.name);
-  }
-  for (const auto& d : settings.customs) m.propositions.push_back({d.name, PropKind::Custom, declared(d)});
+  for (const auto& d : settings.sensors) declare(d, PropKind::Sensor);
+  for (const auto& d : settings.actions) declare(d, PropKind::Action);
+  for (const auto& d : settings.customs) declare(d, PropKind::Custom);
   for (const auto& r : regions.regions) m.propositions.push_back({r, PropKind::Region, {regions.file, 0, 0}});
 
   auto described = [](const Proposition& p) {
@@ -51,9 +49,6 @@ void collect_propositions(Mission& m, const SpecSettings& settings, const Region
                                     " and as " + with_article(at.kind) +
                                     " (names are case-insensitive; regions count as propositions)");
   }
-  for (const auto& name : m.disabled)
-    if (const std::string why = proposition_name_error(name); !why.empty())
-      throw_input_error({file, 0, 0}, "'" + name + "' cannot name a proposition: " + why);
 }
 
 }  // namespace
