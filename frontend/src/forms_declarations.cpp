@@ -8,7 +8,7 @@
 
 namespace gr1x {
 
-bool match_group(const SentenceParser& p, const SentenceForm&) { return p.word(0) == "group"; }
+bool match_group(const SentenceParser& p, const SentenceForm& self) { return starts_with_first_word(p, self); }
 
 void parse_group(SentenceParser& p, const SentenceForm& self) {
   Mission& m = p.mission();

@@ -53,8 +53,8 @@ void check_places(SentenceParser& p, const Expr& e) {
 
 }  // namespace
 
-bool match_env_init(const SentenceParser& p, const SentenceForm&) {
-  return (p.word(0) == "env" || p.word(0) == "environment") && starts(p, 1);
+bool match_env_init(const SentenceParser& p, const SentenceForm& self) {
+  return starts_with_first_word(p, self) && starts(p, 1);
 }
 
 void parse_env_init(SentenceParser& p, const SentenceForm& self) {
@@ -80,9 +80,9 @@ void translate_env_init(Translator& t, const Sentence& s, const Binding& b) {
   for (FormulaId part : all.empty() ? std::vector<FormulaId>{x} : all) t.add(SpecPart::EnvInit, part, origin);
 }
 
-bool match_robot_init(const SentenceParser& p, const SentenceForm&) {
-  return ((p.word(0) == "robot" || p.word(0) == "you") && starts(p, 1)) ||
-         (p.at(0, {"the", "robot"}) && starts(p, 2));
+bool match_robot_init(const SentenceParser& p, const SentenceForm& self) {
+  if (!starts_with_first_word(p, self)) return false;
+  return p.word(0) == "the" ? p.word(1) == "robot" && starts(p, 2) : starts(p, 1);
 }
 
 void parse_robot_init(SentenceParser& p, const SentenceForm& self) {

@@ -93,7 +93,9 @@ void translate_toggle(Translator& t, const Sentence& s, const Binding& b) {
   t.add(SpecPart::SysSafety, f.implies(f.negate(flip), f.iff(next, now)), origin);
 }
 
-bool match_after_each(const SentenceParser& p, const SentenceForm&) { return p.at(0, {"after", "each", "time"}); }
+bool match_after_each(const SentenceParser& p, const SentenceForm& self) {
+  return starts_with_first_word(p, self) && p.at(1, {"each", "time"});
+}
 
 void parse_after_each(SentenceParser& p, const SentenceForm& self) {
   Sentence s = p.make(self);

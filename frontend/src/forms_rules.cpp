@@ -2,7 +2,6 @@
 // condition — `If C then R`, `R if and only if C` (or `iff`), `R unless C`.
 // Which part of the Spec a requirement lands in follows from what it names:
 // only sensors → the environment's; anything of the robot's → the system's.
-#include <algorithm>
 
 #include "sentence_forms.hpp"
 #include "sentence_parser.hpp"
@@ -100,7 +99,7 @@ void translate_rule(Translator& t, const Sentence& s, const Binding& b, Link lin
 
 }  // namespace
 
-bool match_if_then(const SentenceParser& p, const SentenceForm&) { return p.word(0) == "if"; }
+bool match_if_then(const SentenceParser& p, const SentenceForm& self) { return starts_with_first_word(p, self); }
 void parse_if_then(SentenceParser& p, const SentenceForm& self) { parse_rule(p, self, Link::If); }
 void translate_if_then(Translator& t, const Sentence& s, const Binding& b) { translate_rule(t, s, b, Link::If); }
 
@@ -115,9 +114,7 @@ void parse_unless(SentenceParser& p, const SentenceForm& self) { parse_rule(p, s
 void translate_unless(Translator& t, const Sentence& s, const Binding& b) { translate_rule(t, s, b, Link::Unless); }
 
 bool match_requirement(const SentenceParser& p, const SentenceForm& self) {
-  const auto& words = self.first_words;
-  return std::find(words.begin(), words.end(), p.word(0)) != words.end() || p.is_subject(0) ||
-         p.mission().find_prop(p.token(0)) != nullptr;
+  return starts_with_first_word(p, self) || p.is_subject(0) || p.mission().find_prop(p.token(0)) != nullptr;
 }
 void parse_requirement_sentence(SentenceParser& p, const SentenceForm& self) { parse_rule(p, self, Link::None); }
 void translate_requirement(Translator& t, const Sentence& s, const Binding& b) {

@@ -2,6 +2,8 @@
 // its form. The forms' functions are in forms_*.cpp, one file per family.
 #include "sentence_forms.hpp"
 
+#include <algorithm>
+
 #include "sentence_parser.hpp"
 
 namespace gr1x {
@@ -33,7 +35,8 @@ const std::vector<SentenceForm>& sentence_forms() {
       F{"… unless …",                        false, true,  {},
         match_unless, parse_unless, nullptr, translate_unless},
       // A requirement on its own: `Visit R`, `Do a`, `Always not R`, … It
-      // starts with a requirement's word, a proposition or a condition's.
+      // starts with a requirement's word, a condition's, a proposition or
+      // the robot (`you are not in r1` is a requirement too).
       F{"Visit … / Do … / Always … (a requirement)", false, false,
         {"visit", "go", "do", "always", "infinitely", "stay", "add", "remove", "resynthesize",
          "not", "(", "any", "all", "each", "true", "false", "start", "end"},
@@ -60,6 +63,11 @@ const SentenceForm& ltl_conjunct_form() {
 const SentenceForm& follow_target_form() {
   static const SentenceForm& form = form_translated_by(translate_follow_target);
   return form;
+}
+
+bool starts_with_first_word(const SentenceParser& p, const SentenceForm& form) {
+  const auto& words = form.first_words;
+  return std::find(words.begin(), words.end(), p.word(0)) != words.end();
 }
 
 const char* form_name(const Sentence& sentence) { return sentence.form ? sentence.form->pattern : "?"; }

@@ -25,8 +25,8 @@ struct SentenceForm {
   bool declaration = false;
   // If / iff / unless: a sentence that matches two such forms is ambiguous.
   bool conflicts = false;
-  // The words the form may start with; {} when its matcher looks elsewhere.
-  // The plain requirement form (`Visit R`, `Do a`) uses them as its matcher.
+  // The words the form starts with, which its matcher checks first; {}
+  // when the matcher looks elsewhere (`… is set on …`).
   std::vector<std::string> first_words;
   // Whether the sentence has this form; nullptr: never recognized from
   // Structured English (LTL conjuncts come from parse_ltl).
@@ -38,6 +38,9 @@ struct SentenceForm {
   // Adds the formulas of one copy of the sentence (nullptr: declarations).
   void (*translate)(Translator& t, const Sentence& s, const Binding& b) = nullptr;
 };
+
+// Whether the sentence's first word is one of the form's first_words.
+bool starts_with_first_word(const SentenceParser& p, const SentenceForm& form);
 
 // Every form, in the order they are tried: the first that matches a
 // sentence is its form.
