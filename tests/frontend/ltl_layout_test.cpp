@@ -135,6 +135,14 @@ TEST_F(LtlLayout, SeparatorVariants) {
   expect(SpecPart::SysLiveness, {v("r3")});
 }
 
+TEST_F(LtlLayout, ResynthesizeIsTheRobotsActionHereToo) {
+  load("--\n[](next(s) -> next(s.resynthesize))\n");
+  const auto id = spec_.find_var("resynthesize");
+  ASSERT_GE(id, 0);
+  EXPECT_FALSE(spec_.is_input(static_cast<VarId>(id)));
+  expect(SpecPart::SysSafety, {imp(n("s"), n("resynthesize"))});
+}
+
 TEST(LtlLayoutErrors, SeparatorAndSides) {
   EXPECT_TRUE(contains(error_of("s\n--\n[]<>(a)\n--\n[]<>(r1)\n"), "ltl.spec:13:1: a second separator line"));
   EXPECT_TRUE(contains(error_of("s &\n--\na\n"), "ltl.spec:11:1: expected a formula before the separator line"));
