@@ -1,16 +1,19 @@
-// slugsin reader and writer (format: gr1x/slugsin.hpp).
+// The slugsin reader (format: gr1x/slugsin.hpp); the writer is slugsin_write.cpp.
 #include "gr1x/slugsin.hpp"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
+#include "input_file.hpp"
+#include "slugsin_format.hpp"
+
+#include <algorithm>
 #include <map>
 #include <optional>
-#include <ostream>
-#include <sstream>
 #include <vector>
 
 namespace gr1x {
+
+using slugsin::kInputHeader;
+using slugsin::kOutputHeader;
+using slugsin::quoted;
 
 namespace {
 
@@ -26,43 +29,42 @@ enum Allowed : unsigned {
   kAnything = 15u,
 };
 
-struct SectionInfo {
-  const char* header;
-  bool declares;  // [INPUT] / [OUTPUT]: one variable name per line
-  bool declares_inputs;
-  unsigned allowed;
-  std::vector<FormulaId> Spec::*part;
-  std::vector<Origin> Spec::*origin;
-};
+// The formula sections are the six parts of the spec (ir's SpecPart, in
+// kSpecParts order); [INPUT] and [OUTPUT] declare the variables.
 
-// In the order the writer emits them.
-const SectionInfo kSections[] = {
-    {"[INPUT]", true, true, 0, nullptr, nullptr},
-    {"[OUTPUT]", true, false, 0, nullptr, nullptr},
-    {"[ENV_INIT]", false, false, kCurrentInput, &Spec::env_init, &Spec::env_init_origin},
-    {"[SYS_INIT]", false, false, kCurrentInput | kCurrentOutput, &Spec::sys_init, &Spec::sys_init_origin},
-    {"[ENV_TRANS]", false, false, kCurrentInput | kCurrentOutput | kNextInput, &Spec::env_safety,
-     &Spec::env_safety_origin},
-    {"[SYS_TRANS]", false, false, kAnything, &Spec::sys_safety, &Spec::sys_safety_origin},
-    {"[ENV_LIVENESS]", false, false, kAnything, &Spec::env_liveness, &Spec::env_liveness_origin},
-    {"[SYS_LIVENESS]", false, false, kAnything, &Spec::sys_liveness, &Spec::sys_liveness_origin},
-};
+// What a section's formulas may mention.
+unsigned allowed(SpecPart part) {
+  switch (part) {
+    case SpecPart::EnvInit: return kCurrentInput;
+    case SpecPart::SysInit: return kCurrentInput | kCurrentOutput;
+    case SpecPart::EnvSafety: return kCurrentInput | kCurrentOutput | kNextInput;
+    default: return kAnything;
+  }
+}
 
 std::string section_list() {
-  std::string s;
-  for (const auto& sec : kSections) s += std::string(s.empty() ? "" : " ") + sec.header;
+  std::string s = std::string(kInputHeader) + " " + kOutputHeader;
+  for (SpecPart part : kSpecParts) s += std::string(" ") + slugsin_section(part);
   return s;
 }
 
-const SectionInfo* find_section(std::string_view header) {
-  for (const auto& sec : kSections)
-    if (header == sec.header) return &sec;
-  return nullptr;
+// A section header: [INPUT], [OUTPUT] or one of the parts.
+struct Section {
+  enum class Kind { Inputs, Outputs, Part } kind;
+  SpecPart part = SpecPart::EnvInit;
+};
+
+std::optional<Section> find_section(std::string_view header) {
+  if (header == kInputHeader) return Section{Section::Kind::Inputs};
+  if (header == kOutputHeader) return Section{Section::Kind::Outputs};
+  for (SpecPart part : kSpecParts)
+    if (header == slugsin_section(part)) return Section{Section::Kind::Part, part};
+  return std::nullopt;
 }
 
 // The section name without brackets, for messages.
-std::string bare(const SectionInfo& sec) {
-  std::string_view h = sec.header;
+std::string bare(SpecPart part) {
+  std::string_view h = slugsin_section(part);
   return std::string(h.substr(1, h.size() - 2));
 }
 
@@ -114,8 +116,6 @@ std::vector<Line> split_lines(std::string_view text) {
   return lines;
 }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
-
 bool is_operator_token(std::string_view t) {
   return t == "!" || t == "&" || t == "|" || t == "^" || t == "$" || t == "?" || t == "0" || t == "1";
 }
@@ -130,13 +130,14 @@ struct Declaration {
 
 class Reader {
  public:
-  Reader(const std::string& text, const std::string& file) : text_(text), file_(file) {}
+  Reader(const std::string& text, const std::string& file, SlugsinParseStats* stats)
+      : text_(text), file_(file), stats_(stats) {}
 
   Spec read() {
     spec_.name = file_;
     const std::vector<Line> lines = split_lines(text_);
-    std::vector<std::pair<const Line*, const SectionInfo*>> formula_lines;
-    const SectionInfo* current = nullptr;
+    std::vector<std::pair<const Line*, SpecPart>> formula_lines;
+    std::optional<Section> current;
     bool any_section = false;
     for (const Line& line : lines) {
       if (line.tokens.empty()) continue;
@@ -149,10 +150,10 @@ class Reader {
         any_section = true;
       } else if (!current) {
         fail(line, first, "expected a section header (one of " + section_list() + ") before the first formula");
-      } else if (current->declares) {
-        declare(line, current->declares_inputs);
+      } else if (current->kind != Section::Kind::Part) {
+        declare(line, current->kind == Section::Kind::Inputs);
       } else {
-        formula_lines.emplace_back(&line, current);
+        formula_lines.emplace_back(&line, current->part);
       }
     }
     if (!any_section)
@@ -164,13 +165,15 @@ class Reader {
       if (!d.is_input) spec_.add_output(std::string(d.name));
     for (VarId v = 0; v < spec_.num_vars(); ++v) var_ids_.emplace(spec_.var_name(v), v);
 
-    for (const auto& [line, section] : formula_lines) {
-      const FormulaId f = parse_formula(*line, *section);
+    for (const auto& [line, part] : formula_lines) {
+      const FormulaId f = parse_formula(*line, part);
       if (spec_.formulas.depth(f) > FormulaStore::kMaxDepth)
         fail(*line, line->tokens[0], spec_.formulas.depth_error(f));
-      (spec_.*(section->part)).push_back(f);
-      (spec_.*(section->origin)).push_back({{file_, line->number, line->tokens[0].column}, std::string(line->text)});
+      spec_.part(part).push_back(f);
+      // The line as written, comments too: printable, as it may hold any bytes.
+      spec_.origins(part).push_back({{file_, line->number, line->tokens[0].column}, printable(line->text)});
     }
+    if (stats_) stats_->tokens = tokens_, stats_->operand_moves = moves_;
     return std::move(spec_);
   }
 
@@ -193,10 +196,12 @@ class Reader {
 
   void declare(const Line& line, bool is_input) {
     const Token& name = line.tokens[0];
+    if (!is_utf8(name.text))
+      fail(line, name, "variable name " + quoted(name.text) + " is not valid UTF-8 (gr1x reads names as UTF-8)");
     if (!is_slugsin_variable_name(name.text))
       fail(line, name,
            "expected a variable name, found " + quoted(name.text) +
-               " (names may not contain ' nor be one of ! & | ^ $ ? 0 1)");
+               " (names may not contain ' or control characters, nor be one of ! & | ^ $ ? 0 1)");
     expect_end(line, 1, "after the variable name (one variable per line)");
     const auto [it, inserted] = first_declared_.emplace(name.text, line.number);
     if (!inserted)
@@ -216,7 +221,7 @@ class Reader {
     return n;
   }
 
-  FormulaId variable(const Line& line, const Token& token, const SectionInfo& section) {
+  FormulaId variable(const Line& line, const Token& token, SpecPart section) {
     std::string_view name = token.text;
     const bool primed = name.back() == '\'';
     if (primed) name.remove_suffix(1);
@@ -231,13 +236,13 @@ class Reader {
     const VarId v = it->second;
     const bool input = spec_.is_input(v);
     const unsigned kind = primed ? (input ? kNextInput : kNextOutput) : (input ? kCurrentInput : kCurrentOutput);
-    if (!(section.allowed & kind)) {
+    if (!(allowed(section) & kind)) {
       const std::string what =
           (primed ? "the next value of " : "") + std::string(input ? "input " : "output ") + quoted(name);
       std::string rule;
-      if (section.allowed == kCurrentInput)
+      if (allowed(section) == kCurrentInput)
         rule = bare(section) + " may only mention current inputs";
-      else if (!(section.allowed & (kNextInput | kNextOutput)))
+      else if (!(allowed(section) & (kNextInput | kNextOutput)))
         rule = bare(section) + " may not mention next values (primed variables)";
       else
         rule = bare(section) + " may not mention the next value of an output";
@@ -260,12 +265,16 @@ class Reader {
     std::vector<FormulaId> elements;
   };
 
-  // Chains of `&` (or `|`), which writers emit as `& & & … a b c d` for long
-  // conjunctions, are collected into one operand list and made one n-ary
-  // node when something else takes them: building each binary step would
-  // flatten, sort and hash every prefix of the chain again, quadratic in its
-  // length (a 20,000-clause one-hot constraint took seconds). Operands
-  // travelling up the stack are store ids, or kPending | i for lists_[i].
+  // Chains of `&` (or `|`), which writers emit as `& & & … a b c d` (left
+  // deep) or `& a & b & c d` (right deep) for long conjunctions, are
+  // collected into one operand list and made one n-ary node when something
+  // else takes them: building each binary step would flatten, sort and hash
+  // every prefix of the chain again, quadratic in its length (a 20,000-clause
+  // one-hot constraint took seconds). Operands travelling up the stack are
+  // store ids, or kPending | i for lists_[i]. When two lists meet, the
+  // shorter joins the longer, so an operand moves O(log n) times at most and
+  // a chain of either shape costs linear time (the n-ary node sorts its
+  // operands, so their order in the list does not matter).
   static constexpr FormulaId kPending = FormulaId{1} << 31;
   struct PendingList {
     char op;
@@ -283,31 +292,49 @@ class Reader {
     free_lists_.push_back(i);
     return f;
   }
+  // The pending list of `op` that v is, if it is one.
+  std::optional<std::size_t> list_of(char op, FormulaId v) const {
+    if ((v & kPending) && lists_[v & ~kPending].op == op) return v & ~kPending;
+    return std::nullopt;
+  }
+  std::size_t new_list(char op) {
+    std::size_t i;
+    if (!free_lists_.empty()) {
+      i = free_lists_.back();
+      free_lists_.pop_back();
+    } else {
+      i = lists_.size();
+      lists_.emplace_back();
+    }
+    lists_[i].op = op;
+    return i;
+  }
   // `first op last` for op & or |, as a pending list.
   FormulaId chain(char op, FormulaId first, FormulaId last) {
+    const auto a = list_of(op, first), b = list_of(op, last);
     std::size_t i;
-    if ((first & kPending) && lists_[first & ~kPending].op == op) {
-      i = first & ~kPending;
+    if (a && b) {
+      // The shorter list joins the longer.
+      const bool a_longer = lists_[*a].operands.size() >= lists_[*b].operands.size();
+      i = a_longer ? *a : *b;
+      const std::size_t other = a_longer ? *b : *a;
+      auto& into = lists_[i].operands;
+      auto& from = lists_[other].operands;
+      into.insert(into.end(), from.begin(), from.end());
+      moves_ += from.size();
+      from.clear();
+      free_lists_.push_back(other);
+    } else if (a || b) {
+      i = a ? *a : *b;
+      const FormulaId operand = materialize(a ? last : first);
+      lists_[i].operands.push_back(operand);
+      ++moves_;
     } else {
-      const FormulaId a = materialize(first);
-      if (!free_lists_.empty()) {
-        i = free_lists_.back();
-        free_lists_.pop_back();
-      } else {
-        i = lists_.size();
-        lists_.emplace_back();
-      }
-      lists_[i].op = op;
-      lists_[i].operands.push_back(a);
-    }
-    if ((last & kPending) && lists_[last & ~kPending].op == op) {
-      PendingList& tail = lists_[last & ~kPending];
-      lists_[i].operands.insert(lists_[i].operands.end(), tail.operands.begin(), tail.operands.end());
-      tail.operands.clear();
-      free_lists_.push_back(last & ~kPending);
-    } else {
-      const FormulaId b = materialize(last);
-      lists_[i].operands.push_back(b);
+      const FormulaId x = materialize(first), y = materialize(last);
+      i = new_list(op);
+      lists_[i].operands.push_back(x);
+      lists_[i].operands.push_back(y);
+      moves_ += 2;
     }
     return kPending | static_cast<FormulaId>(i);
   }
@@ -326,8 +353,9 @@ class Reader {
   // Parses one line with an explicit stack: prefix notation is read token by
   // token, and each completed operand is handed to the innermost open
   // operator.
-  FormulaId parse_formula(const Line& line, const SectionInfo& section) {
+  FormulaId parse_formula(const Line& line, SpecPart section) {
     const auto& tokens = line.tokens;
+    tokens_ += tokens.size();
     std::vector<Frame> stack;
     std::vector<Scope> scopes;
     std::size_t i = 0;
@@ -411,135 +439,12 @@ class Reader {
 
   const std::string& text_;
   const std::string& file_;
+  SlugsinParseStats* stats_;
+  std::size_t tokens_ = 0, moves_ = 0;  // for stats_
   Spec spec_;
   std::vector<Declaration> declarations_;
   std::map<std::string_view, int> first_declared_;  // name → line
   std::map<std::string, VarId, std::less<>> var_ids_;
-};
-
-// ---------------------------------------------------------------------------
-// Writing
-
-// Renders formulas in prefix notation. Compound subformulas that occur more
-// than once in a formula's DAG become elements of one `$` block, referenced
-// with `? i`: plain tree rendering can be exponential in the DAG's size.
-// Scratch arrays are sized to the store once and reset after each formula, so
-// writing a spec costs time linear in its formulas' DAGs.
-class PrefixWriter {
- public:
-  explicit PrefixWriter(const Spec& spec)
-      : spec_(spec), store_(spec.formulas), refs_(store_.size(), 0), slot_(store_.size(), kNoSlot) {}
-
-  std::string render(FormulaId root) {
-    count_references(root);
-    std::vector<FormulaId> shared = shared_in_postorder(root);
-    std::string out;
-    if (!shared.empty()) {
-      out += "$ " + std::to_string(shared.size() + 1);
-      for (std::size_t i = 0; i < shared.size(); ++i) slot_[shared[i]] = static_cast<std::uint32_t>(i);
-      for (FormulaId f : shared) emit(f, out);
-    }
-    emit(root, out);
-    for (FormulaId f : touched_) {
-      refs_[f] = 0;
-      slot_[f] = kNoSlot;
-    }
-    touched_.clear();
-    return out;
-  }
-
- private:
-  static constexpr std::uint32_t kNoSlot = ~std::uint32_t{0};
-
-  static bool is_compound(const FormulaNode& n) {
-    return n.op == Op::Not || n.op == Op::And || n.op == Op::Or || n.op == Op::Xor;
-  }
-
-  // refs_[f] = number of parent edges into f within root's DAG (root: 1).
-  void count_references(FormulaId root) {
-    std::vector<FormulaId> stack{root};
-    refs_[root] = 1;
-    touched_.push_back(root);
-    while (!stack.empty()) {
-      const FormulaId f = stack.back();
-      stack.pop_back();
-      for (FormulaId k : store_.children(f)) {
-        if (refs_[k]++ == 0) {
-          touched_.push_back(k);
-          stack.push_back(k);
-        }
-      }
-    }
-  }
-
-  // The shared compound nodes, children before parents.
-  std::vector<FormulaId> shared_in_postorder(FormulaId root) {
-    std::vector<FormulaId> order;
-    // slot_ marks visited nodes during the walk; real slots are assigned later.
-    std::vector<std::pair<FormulaId, std::size_t>> stack{{root, 0}};
-    slot_[root] = 0;
-    while (!stack.empty()) {
-      auto& [f, next_child] = stack.back();
-      const auto kids = store_.children(f);
-      if (next_child < kids.size()) {
-        const FormulaId k = kids[next_child++];
-        if (slot_[k] == kNoSlot) {
-          slot_[k] = 0;
-          stack.push_back({k, 0});
-        }
-        continue;
-      }
-      if (f != root && refs_[f] >= 2 && is_compound(store_.node(f))) order.push_back(f);
-      stack.pop_back();
-    }
-    for (FormulaId f : touched_) slot_[f] = kNoSlot;
-    return order;
-  }
-
-  // Appends f in prefix notation; shared nodes below f become `? i`.
-  void emit(FormulaId f, std::string& out) {
-    std::vector<FormulaId> stack{f};
-    bool top = true;
-    while (!stack.empty()) {
-      const FormulaId g = stack.back();
-      stack.pop_back();
-      if (!out.empty()) out += ' ';
-      if (!top && slot_[g] != kNoSlot) {
-        out += "? " + std::to_string(slot_[g]);
-        continue;
-      }
-      top = false;
-      const FormulaNode& n = store_.node(g);
-      const auto kids = store_.children(g);
-      switch (n.op) {
-        case Op::False: out += '0'; break;
-        case Op::True: out += '1'; break;
-        case Op::Var:
-          out += spec_.var_name(n.var);
-          if (n.primed) out += '\'';
-          break;
-        case Op::Not: out += '!'; break;
-        case Op::And:
-        case Op::Or:
-        case Op::Xor: {
-          // n-ary nodes become nested binary operators, as to_prefix writes them.
-          const char sym = n.op == Op::And ? '&' : n.op == Op::Or ? '|' : '^';
-          for (std::size_t i = 0; i + 1 < kids.size(); ++i) {
-            if (i) out += ' ';
-            out += sym;
-          }
-          break;
-        }
-      }
-      for (std::size_t i = kids.size(); i-- > 0;) stack.push_back(kids[i]);
-    }
-  }
-
-  const Spec& spec_;
-  const FormulaStore& store_;
-  std::vector<std::uint32_t> refs_;
-  std::vector<std::uint32_t> slot_;
-  std::vector<FormulaId> touched_;
 };
 
 }  // namespace
@@ -547,55 +452,14 @@ class PrefixWriter {
 bool is_slugsin_variable_name(std::string_view name) {
   if (name.empty() || name.front() == '#' || name.front() == '[' || is_operator_token(name)) return false;
   for (char c : name)
-    if (c == '\'' || c == '\n' || is_space(c)) return false;
-  return true;
+    if (c == '\'' || static_cast<unsigned char>(c) < 0x20 || c == 0x7F || c == ' ') return false;
+  return is_utf8(name);
 }
 
-Spec parse_slugsin(const std::string& text, const std::string& file) { return Reader(text, file).read(); }
-
-Spec read_slugsin_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw Error(ErrorKind::Input, "cannot open: " + std::string(std::strerror(errno)), {path, 0, 0});
-  std::string text;
-  char buffer[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
-  const bool failed = std::ferror(f) != 0;
-  const int saved_errno = errno;
-  std::fclose(f);
-  if (failed) throw Error(ErrorKind::Input, "cannot read: " + std::string(std::strerror(saved_errno)), {path, 0, 0});
-  return parse_slugsin(text, path);
+Spec parse_slugsin(const std::string& text, const std::string& file, SlugsinParseStats* stats) {
+  return Reader(text, file, stats).read();
 }
 
-void write_slugsin(std::ostream& out, const Spec& spec) {
-  for (VarId v = 0; v < spec.num_vars(); ++v)
-    if (!is_slugsin_variable_name(spec.var_name(v)))
-      throw Error(ErrorKind::Input, "variable name " + quoted(spec.var_name(v)) +
-                                        " cannot be written as slugsin (it must be one token without ', "
-                                        "and not one of ! & | ^ $ ? 0 1)");
-  if (!spec.name.empty()) {
-    std::string name = spec.name;
-    for (char& c : name)
-      if (c == '\n' || c == '\r') c = ' ';
-    out << "# " << name << " (written by gr1x)\n";
-  }
-  PrefixWriter writer(spec);
-  bool first = true;
-  for (const auto& sec : kSections) {
-    out << (first ? "" : "\n") << sec.header << '\n';
-    first = false;
-    if (sec.declares) {
-      for (const auto& name : sec.declares_inputs ? spec.inputs : spec.outputs) out << name << '\n';
-    } else {
-      for (FormulaId f : spec.*(sec.part)) out << writer.render(f) << '\n';
-    }
-  }
-}
-
-std::string to_slugsin(const Spec& spec) {
-  std::ostringstream out;
-  write_slugsin(out, spec);
-  return out.str();
-}
+Spec read_slugsin_file(const std::string& path) { return parse_slugsin(read_input_file(path, "slugsin file"), path); }
 
 }  // namespace gr1x
