@@ -1,4 +1,3 @@
-#include <tbb/info.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -40,10 +39,6 @@ const EngineInfo& engine_info(std::string_view name) {
 }
 
 std::unique_ptr<Engine> make_engine(std::string_view name) { return engine_info(name).make(); }
-
-unsigned resolve_threads(unsigned requested) {
-  return requested ? requested : static_cast<unsigned>(tbb::info::default_concurrency());
-}
 
 Solution Engine::solve(const GameGraph& game, const SolveOptions& options) {
   const auto start = std::chrono::steady_clock::now();

@@ -1,0 +1,154 @@
+// GraphBuilder: the consumer that numbers states and bundles and appends
+// the CSR levels (see enumerate_builder.hpp). Runs on the calling thread.
+#include "enumerate_builder.hpp"
+
+#include <algorithm>
+
+namespace gr1x::enumeration {
+
+GraphBuilder::GraphBuilder(const EnumerationContext& ctx, const ProgressFn& progress)
+    : ctx_(ctx), W_(ctx.words), progress_(progress), states_(ctx.words), bundles_(ctx.words) {
+  g_.num_vars = ctx.num_vars;
+  g_.num_inputs = ctx.spec.num_inputs();
+  g_.words_per_state = W_;
+  g_.state_variables = ctx.state_mask;
+  g_.merges_unread_variables = ctx.masking;
+  g_.bundle_choices.push_back(0);
+  g_.choice_edges.push_back(0);
+  g_.init_groups.push_back(0);
+  key_.assign(W_, 0);
+  state_.assign(W_, 0);
+  edge_labels_.resize(ctx.edge_goals.size());
+}
+
+void GraphBuilder::begin_initial_group(const Word* x) {
+  g_.init_inputs.insert(g_.init_inputs.end(), x, x + W_);
+  in_group_.clear();
+}
+
+void GraphBuilder::add_initial_state(const Word* xy) {
+  states_.reserve(1, g_.valuations);
+  std::copy(xy, xy + W_, state_.begin());
+  ctx_.mask_state(state_.data());
+  for (std::size_t w = 0; w < W_; ++w) key_[w] = state_[w] & ctx_.key_mask[w];
+  const StateId s = intern(state_.data(), hash_key(state_.data(), W_), hash_key(key_.data(), W_));
+  // Merged outputs can make two answers one state: list it once.
+  if (!ctx_.dedupe || in_group_.insert(s).second) g_.init_states.push_back(s);
+}
+
+void GraphBuilder::end_initial_group() { g_.init_groups.push_back(static_cast<std::uint32_t>(g_.init_states.size())); }
+
+// Looks a valuation up, adding it as a new state (and its bundle, when new)
+// when it is not known yet. h: the valuation's hash; bh: its bundle key's.
+StateId GraphBuilder::intern(const Word* val, std::uint64_t h, std::uint64_t bh) {
+  auto [id, fresh] = states_.find_or_add_hashed(val, h, g_.valuations);
+  if (fresh) on_new_state(id, bh);
+  return id;
+}
+
+void GraphBuilder::on_new_state(StateId id, std::uint64_t bh) {
+  if (id >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
+  const Word* val = g_.valuations.data() + std::size_t(id) * W_;
+  for (std::size_t w = 0; w < W_; ++w) key_[w] = val[w] & ctx_.key_mask[w];
+  bundles_.reserve(1, bundle_keys_);
+  const auto [b, fresh] = bundles_.find_or_add_hashed(key_.data(), bh, bundle_keys_);
+  g_.state_bundle.push_back(b);
+  if (fresh && new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
+  if ((id & 4095) == 0) check_budget();
+}
+
+void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
+  const std::size_t n = moves.batch.size() / W_;
+  const std::size_t base = g_.successors.size();
+  auto too_many_edges = [&] { throw_resource_error("the game has more than 2^32 edges: " + counts()); };
+  if (base + n >= UINT32_MAX) too_many_edges();
+  states_.reserve(n, g_.valuations);
+  // Two stages ahead: the slot, then the key it names.
+  constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8;
+  const std::uint64_t* hashes = moves.hashes.data();
+  for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
+  // Straight into the graph when no list is shared; else into interned_,
+  // from which the choices take their ranges.
+  auto intern_batch = [&](auto&& append) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
+      if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
+      append(intern(moves.batch.data() + i * W_, hashes[i], moves.bundle_hashes[i]));
+    }
+  };
+  if (moves.lists.empty()) {
+    intern_batch([&](StateId t) { g_.successors.push_back(t); });
+    for (std::uint32_t end : moves.ends) {
+      g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
+      g_.choice_bundle.push_back(b);
+    }
+  } else {
+    interned_.clear();
+    intern_batch([&](StateId t) { interned_.push_back(t); });
+    std::size_t at = 0;
+    for (std::size_t m = 0; m < moves.ends.size(); ++m) {
+      const std::uint32_t list = moves.lists[m];
+      const std::size_t end = moves.ends[m];
+      if (list == kNoList || (list & kFreshList)) {
+        g_.successors.insert(g_.successors.end(), interned_.begin() + std::ptrdiff_t(at),
+                             interned_.begin() + std::ptrdiff_t(end));
+        if (list & kFreshList) {
+          if ((list & ~kFreshList) + 1 != list_begin_.size())
+            throw Error(ErrorKind::Internal, "enumerator: shared successor lists out of order");
+          list_states_.insert(list_states_.end(), interned_.begin() + std::ptrdiff_t(at),
+                              interned_.begin() + std::ptrdiff_t(end));
+          list_begin_.push_back(static_cast<std::uint32_t>(list_states_.size()));
+        }
+        at = end;
+      } else {
+        // A list seen earlier, maybe earlier in this bundle.
+        if (g_.successors.size() + (list_begin_[list + 1] - list_begin_[list]) + n >= UINT32_MAX) too_many_edges();
+        g_.successors.insert(g_.successors.end(), list_states_.begin() + list_begin_[list],
+                             list_states_.begin() + list_begin_[list + 1]);
+      }
+      g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
+      g_.choice_bundle.push_back(b);
+    }
+  }
+  const std::size_t label_words = (n + 63) / 64;
+  for (std::size_t gi = 0; gi < edge_labels_.size(); ++gi) {
+    auto& bits = edge_labels_[gi];
+    bits.resize((base + n + 63) / 64, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if ((moves.edge_labels[gi * label_words + i / 64] >> (i % 64)) & 1u)
+        bits[(base + i) / 64] |= Word{1} << ((base + i) % 64);
+  }
+  g_.bundle_choices.push_back(static_cast<ChoiceId>(g_.choice_bundle.size()));
+  if ((base >> 16) != (g_.successors.size() >> 16)) check_budget();
+}
+
+std::size_t GraphBuilder::estimated_bytes() const {
+  const std::size_t states = g_.valuations.size() / W_;
+  std::size_t labels = 0;
+  for (const auto& l : edge_labels_) labels += l.capacity() * sizeof(Word);
+  return g_.valuations.capacity() * sizeof(Word) + states_.bytes() + bundles_.bytes() +
+         bundle_keys_.capacity() * sizeof(Word) +
+         states * (4 /*state_bundle*/ + 4 /*pred_begin*/ + 4 /*bundle_state_ids*/) +
+         g_.successors.capacity() * (4 + 4 /*pred_choices*/) + g_.choice_edges.capacity() * 4 +
+         g_.choice_bundle.capacity() * 4 + g_.bundle_choices.capacity() * 8 + labels +
+         (list_states_.capacity() + list_begin_.capacity()) * 4;
+}
+
+std::string GraphBuilder::counts() const {
+  return std::to_string(g_.valuations.size() / W_) + " states, " + std::to_string(g_.choice_bundle.size()) +
+         " environment choices and " + std::to_string(g_.successors.size()) + " edges enumerated so far (" +
+         format_bytes(estimated_bytes()) + ")";
+}
+
+void GraphBuilder::check_budget() {
+  if (estimated_bytes() > ctx_.budget)
+    throw_resource_error("the game graph would pass the memory budget of " + format_bytes(ctx_.budget) +
+                         " (--max-memory): " + counts());
+  if (progress_.enabled()) progress_("bundles expanded", g_.num_bundles(), bundles_found());
+}
+
+BuiltGraph GraphBuilder::finish() && {
+  return {std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release()};
+}
+
+}  // namespace gr1x::enumeration

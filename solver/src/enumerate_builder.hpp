@@ -1,0 +1,86 @@
+// The consumer: builds the GameGraph from the producer's BundleMoves. It
+// numbers states (by their masked valuations) and bundles (by their keys) in
+// the order it meets them, appends each bundle's choices and edges to the
+// CSR levels, keeps its copy of the shared successor lists, and watches the
+// memory budget.
+//
+// Thread: a GraphBuilder is used by the calling thread alone, the consumer
+// of the two-thread pipeline (enumerate_pipeline.cpp). Besides the
+// read-only EnumerationContext it shares nothing: new bundle keys leave it
+// through the sink the pipeline sets (forward_new_bundles), and moves arrive
+// as BundleMoves.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "enumerate_context.hpp"
+#include "enumerate_key_index.hpp"
+#include "enumerate_moves.hpp"
+#include "progress.hpp"
+
+namespace gr1x::enumeration {
+
+// The graph once the last bundle is in, without goals and indexes yet
+// (enumerate_goals.cpp and enumerate_indexes.cpp add those), and what those
+// steps need of the build.
+struct BuiltGraph {
+  GameGraph graph;
+  std::vector<Word> bundle_keys;               // W words per bundle, in bundle order
+  std::vector<std::vector<Word>> edge_labels;  // per edge goal, a bit per edge
+  LargeArray<Word> state_table;                // the state table's memory, free for reuse
+};
+
+class GraphBuilder {
+ public:
+  GraphBuilder(const EnumerationContext& ctx, const ProgressFn& progress);
+  GraphBuilder(const GraphBuilder&) = delete;
+  GraphBuilder& operator=(const GraphBuilder&) = delete;
+
+  // Initial states, group after group (see GameGraph::init_groups): the
+  // group of input x (W words), then each valuation (x, y) of the group.
+  void begin_initial_group(const Word* x);
+  void add_initial_state(const Word* xy);
+  void end_initial_group();
+
+  // Adds the choices and edges of bundle `b`, which must be the next bundle
+  // (num_bundles() so far); its successors may be new states and bundles.
+  void add_bundle(BundleId b, const BundleMoves& moves);
+
+  // Bundles found so far (expanded or not), and the key of one of them.
+  std::size_t bundles_found() const { return bundle_keys_.size() / W_; }
+  const Word* bundle_key(BundleId b) const { return bundle_keys_.data() + std::size_t(b) * W_; }
+  // While `sink` is set, the key of every new bundle is appended to it too.
+  void forward_new_bundles(std::vector<Word>* sink) { new_bundles_ = sink; }
+
+  // Throws gr1x::Error (Resource) when the graph would pass the budget;
+  // reports progress.
+  void check_budget();
+
+  BuiltGraph finish() &&;
+
+ private:
+  StateId intern(const Word* val, std::uint64_t h, std::uint64_t bh);
+  void on_new_state(StateId id, std::uint64_t bh);
+  std::size_t estimated_bytes() const;
+  std::string counts() const;
+
+  const EnumerationContext& ctx_;
+  const std::size_t W_;
+  detail::ThrottledProgress progress_;
+  GameGraph g_;
+  KeyIndex states_, bundles_;  // over g_.valuations and bundle_keys_
+  std::vector<Word> bundle_keys_;
+  std::vector<Word>* new_bundles_ = nullptr;
+  std::vector<Word> key_, state_;  // scratch
+  std::unordered_set<StateId> in_group_;  // the initial group's states, when answers can merge
+  // The consumer's copy of the shared lists: list id → its states.
+  std::vector<std::uint32_t> list_begin_{0};
+  std::vector<StateId> list_states_;
+  std::vector<StateId> interned_;  // a bundle's batch, as states
+  std::vector<std::vector<Word>> edge_labels_;
+};
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,118 @@
+// What every part of the enumerator reads and none writes: the spec, its
+// transition conjuncts, the edge goals and the variable masks (which
+// variables key a bundle, which a state keeps).
+//
+// Built once on the calling thread, before any bundle is expanded, and only
+// read afterwards, through a const reference, by both threads of the
+// pipeline (the Producer and the GraphBuilder).
+//
+// The enumerator's parts, in the order build_game() (enumerate.cpp) uses them:
+//   enumerate_context      this file: the spec's shape, read-only
+//   enumerate_partial_eval residuals of formulas on a bundle's current values
+//   enumerate_memos        the move searches and the memos over them
+//   enumerate_shared_lists names of repeated successor lists
+//   enumerate_producer     a bundle's moves from its key alone    (producer thread)
+//   enumerate_moves        BundleMoves: what the producer hands the consumer
+//   enumerate_builder      numbers states and bundles, appends CSR levels (consumer)
+//   enumerate_pipeline     one producer and one consumer, on one or two threads
+//   enumerate_goals        goal sets and edge labels, after the last bundle
+//   enumerate_indexes      bundle → states and the predecessor index, by counting sort
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gr1x/game.hpp"
+#include "move_search.hpp"
+
+namespace gr1x::enumeration {
+
+using detail::Word;
+
+inline bool has_var(const std::vector<Word>& mask, VarId v) { return (mask[v / 64] >> (v % 64)) & 1u; }
+inline void add_var(std::vector<Word>& mask, VarId v) { mask[v / 64] |= Word{1} << (v % 64); }
+
+// One conjunct of ρe or ρs, with what is needed to skip or reuse its residual.
+struct Conjunct {
+  FormulaId formula;
+  std::vector<VarId> current;  // current-state support
+  // When the conjunct is `¬l ∨ …` for a current literal l, it is true (and
+  // skipped) in every bundle where l is false.
+  bool has_trigger = false;
+  VarId trigger_var = 0;
+  bool trigger_value = false;  // the value of trigger_var that activates the conjunct
+  // Whether the conjunct mentions some x' at all. For ρs this, not whether a
+  // bundle's residual still does, decides the phase (see Producer): then
+  // the phase-1 pieces, and the memos keyed by them, do not vary with the
+  // current values the x'-reading conjuncts read (the grid's pending bits).
+  bool reads_next_input = false;
+};
+
+// The conjuncts of ρe or ρs that read the current state, by what activates
+// them. Conjuncts triggered by a current variable being 1 are found from a
+// bundle key's set bits: one-hot regions make 199 of 200 region conjuncts idle.
+struct DynamicIndex {
+  std::vector<std::size_t> always;               // checked in every bundle
+  std::vector<Word> one_mask;                    // trigger variables of the others
+  std::vector<std::vector<std::size_t>> on_one;  // variable → conjuncts it triggers at 1
+};
+
+// A liveness formula that mixes current and next values: it labels edges,
+// and the producer evaluates it on every successor.
+struct EdgeGoal {
+  FormulaId formula;
+  bool env;
+  std::size_t index;  // position in its liveness part
+};
+
+struct EnumerationContext {
+  // Checks what the move searches rely on (gr1x::Error, Input, otherwise)
+  // and derives everything below from `spec`.
+  EnumerationContext(const Spec& spec, const BuildOptions& options);
+  EnumerationContext(const EnumerationContext&) = delete;
+  EnumerationContext& operator=(const EnumerationContext&) = delete;
+
+  const Spec& spec;
+  const FormulaStore& store;  // spec.formulas
+  const std::size_t num_vars;
+  const std::size_t words;    // W: words of a packed valuation (at least 1)
+  const std::size_t budget;   // bytes (BuildOptions::max_memory or the default)
+
+  std::vector<VarId> input_slots, output_slots;
+  std::vector<Word> input_mask;
+  // Current-state variables that key a bundle: those ρe, ρs and the edge goals read.
+  std::vector<Word> key_mask;
+  // The variables a state keeps: all of them, or (merging unread variables)
+  // the bundle key and every variable a goal reads. Two valuations that agree
+  // there have the same bundle, hence the same successors, and the same goal
+  // values, on states and (the key holds an edge goal's current variables)
+  // on edges: they are bisimilar.
+  std::vector<Word> state_mask;
+  bool masking = false;  // some variable is dropped from the states
+  bool dedupe = false;   // some output is dropped: answers to one choice can merge
+
+  std::vector<Conjunct> env_conjuncts, sys_conjuncts;
+  std::vector<std::size_t> env_dynamic, sys_dynamic;  // conjuncts that read the current state
+  DynamicIndex env_index, sys_index;
+  std::vector<EdgeGoal> edge_goals;
+
+  void mask_state(Word* valuation) const {
+    for (std::size_t w = 0; w < words; ++w) valuation[w] &= state_mask[w];
+  }
+  // The position of liveness formula `index` of its part in edge_goals.
+  std::size_t edge_goal_index(bool env, std::size_t index) const;
+  // Current-state variables that key a bundle (BuildStats::bundle_support).
+  std::size_t bundle_support() const;
+
+ private:
+  void validate() const;
+  void classify_goals();
+  void register_edge_goals();
+  void split_conjuncts(const std::vector<FormulaId>& part, std::vector<Conjunct>& out) const;
+  void prepare_transitions();
+  void index_dynamic(const std::vector<Conjunct>& list, const std::vector<std::size_t>& dynamic,
+                     DynamicIndex& out) const;
+  void choose_state_variables(bool merge);
+};
+
+}  // namespace gr1x::enumeration

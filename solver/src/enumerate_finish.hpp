@@ -1,0 +1,22 @@
+// After the last bundle: the goals (enumerate_goals.cpp) and the indexes
+// (enumerate_indexes.cpp) of a BuiltGraph. Calling thread; the pipeline has
+// stopped.
+#pragma once
+
+#include "enumerate_builder.hpp"
+#include "enumerate_context.hpp"
+#include "enumerate_partial_eval.hpp"
+
+namespace gr1x::enumeration {
+
+// Fills graph.env_goals and graph.sys_goals: state goals evaluated on the
+// states (once per bundle when they read only the bundle key), edge goals
+// from the producer's labels; `true` for a part without goals.
+void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph& built);
+
+// Fills graph.bundle_states / bundle_state_ids and the predecessor index
+// (pred_begin / pred_choices), by counting sort; the predecessor lists take
+// the memory of the state table.
+void build_indexes(BuiltGraph& built);
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,131 @@
+// The enumerator's hash tables: KeyIndex numbers fixed-width keys of packed
+// words (states, bundle keys, memo keys) in the order they are first seen.
+//
+// A KeyIndex is not thread-safe and needs none: each one is a member of the
+// object of the one thread that uses it (the GraphBuilder's state and bundle
+// tables on the consumer, the Producer's memo tables on the producer).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <utility>
+
+#include "gr1x/large_array.hpp"
+#include "move_search.hpp"
+
+namespace gr1x::enumeration {
+
+using detail::Word;
+
+inline std::uint64_t mix(std::uint64_t x) {
+  x ^= x >> 33;
+  x *= 0xff51afd7ed558ccdull;
+  x ^= x >> 33;
+  x *= 0xc4ceb9fe1a85ec53ull;
+  x ^= x >> 33;
+  return x;
+}
+
+// One multiply per word, then a full mix: the tables use both the low bits
+// (slot) and the high ones (tag). Keys are hashed millions of times (states,
+// memo keys), so the chain of multiplies is what a lookup waits for.
+inline std::uint64_t hash_key(const Word* key, std::size_t words) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull ^ words;
+  for (std::size_t w = 0; w < words; ++w) h = (h ^ key[w]) * 0xbf58476d1ce4e5b9ull + (h >> 29);
+  return mix(h);
+}
+
+// Open addressing over ids: a slot holds a 32-bit hash tag and the id, and
+// the keys themselves stay in the caller's array (`keys`, W words per id,
+// appended to as ids are handed out). Eight bytes a slot keep the table at a
+// fifth of the size of one that holds the keys inline (the grid's 4-word
+// states): less to zero, to fault in and to miss in cache; the tag makes a
+// key compare almost always a hit. Big tables sit on huge pages.
+class KeyIndex {
+ public:
+  explicit KeyIndex(std::size_t words) : words_(words) { allocate(1024); }
+
+  // Returns the id of `key`, adding it (appending to `keys`) when new.
+  template <class Keys>
+  std::pair<std::uint32_t, bool> find_or_add(const Word* key, Keys& keys) {
+    reserve(1, keys);
+    return find_or_add_hashed(key, hash(key), keys);
+  }
+
+  // Batched use: reserve room for `extra` new keys, hash them, prefetch
+  // their slots and then their keys a few lookups ahead, then look them up:
+  // the misses overlap.
+  template <class Keys>
+  void reserve(std::size_t extra, const Keys& keys) {
+    while ((count_ + extra) * 4 > table_.size() * 3) grow(keys.data());
+  }
+  std::uint64_t hash(const Word* key) const { return hash_key(key, words_); }
+  void prefetch_slot(std::uint64_t h) const { __builtin_prefetch(table_.data() + (h & mask_)); }
+  // Once the slot is cached: the key its id names, when the tag matches.
+  void prefetch_key(std::uint64_t h, const Word* keys) const {
+    const Word slot = table_[h & mask_];
+    if (slot != kEmpty && (slot >> 32) == (h >> 32))
+      __builtin_prefetch(keys + (slot & 0xffffffffu) * words_);
+  }
+  // Requires room (reserve) for one more key.
+  template <class Keys>
+  std::pair<std::uint32_t, bool> find_or_add_hashed(const Word* key, std::uint64_t h, Keys& keys) {
+    const Word tag = (h >> 32) << 32;
+    for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
+      const Word slot = table_[i];
+      if (slot == kEmpty) {
+        const auto fresh = static_cast<std::uint32_t>(count_++);
+        table_[i] = tag | fresh;
+        keys.insert(keys.end(), key, key + words_);
+        return {fresh, true};
+      }
+      if ((slot & ~Word{0xffffffff}) != tag) continue;
+      const auto id = static_cast<std::uint32_t>(slot);
+      const Word* k = keys.data() + std::size_t(id) * words_;
+      std::size_t w = 0;
+      while (w < words_ && k[w] == key[w]) ++w;
+      if (w == words_) return {id, false};
+    }
+  }
+  std::size_t bytes() const { return table_.capacity() * sizeof(Word); }
+  // Gives up the table (the index is empty afterwards), for its memory.
+  LargeArray<Word> release() {
+    count_ = 0;
+    LargeArray<Word> out = std::move(table_);
+    allocate(1024);
+    return out;
+  }
+  void clear() {
+    if (count_ == 0) return;
+    if (table_.size() > 4096) allocate(1024);
+    else std::fill(table_.begin(), table_.end(), kEmpty);
+    count_ = 0;
+  }
+
+ private:
+  // An id is < 2^32 - 1, so an all-ones word never is a used slot.
+  static constexpr Word kEmpty = ~Word{0};
+  void allocate(std::size_t capacity) {
+    table_ = LargeArray<Word>();  // free the old table before taking the new one
+    table_.assign(capacity, kEmpty);
+    mask_ = capacity - 1;
+  }
+  // Rehashes from the keys, in id order: a sequential read.
+  void grow(const Word* keys) {
+    LargeArray<Word> bigger(table_.size() * 2, kEmpty);
+    const std::size_t m = bigger.size() - 1;
+    for (std::size_t id = 0; id < count_; ++id) {
+      const std::uint64_t h = hash(keys + id * words_);
+      std::size_t i = h & m;
+      while (bigger[i] != kEmpty) i = (i + 1) & m;
+      bigger[i] = ((h >> 32) << 32) | id;
+    }
+    table_ = std::move(bigger);
+    mask_ = m;
+  }
+  std::size_t words_;
+  std::size_t count_ = 0, mask_ = 0;
+  LargeArray<Word> table_;
+};
+
+}  // namespace gr1x::enumeration

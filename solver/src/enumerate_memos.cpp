@@ -1,0 +1,228 @@
+// TransitionMemos: the move searches of a bundle and their memos (see
+// enumerate_memos.hpp). Runs on whichever thread holds the Producer.
+#include "enumerate_memos.hpp"
+
+#include <string>
+
+#include "enumerate_shared_lists.hpp"
+
+namespace gr1x::enumeration {
+
+namespace {
+constexpr FormulaId kUnshared = FormulaId(-2);  // the id of every list when memos are per bundle
+
+// The memos are caches: past about this many bytes they are all dropped
+// and refilled (a 20-bit counter has a million bundles that share nothing).
+// They go together because they are keyed by list ids, which restart.
+constexpr std::size_t kMemoBytes = std::size_t{64} << 20;
+
+// Memos shared across bundles pay when bundles read alike (the grid: 256
+// distinct searches for 50,176 bundles) and only cost when they do not (a
+// counter: every bundle its own). So after kProbeBundles bundles, a build
+// whose bundles found their system core memoised less than 1 time in 8
+// keeps its memos per bundle from then on. Either way the graph is the same.
+constexpr std::size_t kProbeBundles = 2048;
+}  // namespace
+
+std::size_t TransitionMemos::ListHash::operator()(const std::vector<FormulaId>& list) const noexcept {
+  std::uint64_t h = list.size();
+  for (FormulaId r : list) h = mix(h ^ r);
+  return static_cast<std::size_t>(h);
+}
+
+TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
+    : ctx_(ctx),
+      W_(ctx.words),
+      eval_(eval),
+      env_moves_(eval.compiler(), ctx.num_vars),
+      sys_core_(eval.compiler(), ctx.num_vars),
+      sys_dep_(eval.compiler(), ctx.num_vars),
+      contexts_index_(ctx.words + 1),
+      dep_memo_(ctx.words + 1) {
+  dep_key_.assign(W_ + 1, 0);
+  context_key_.assign(W_ + 1, 0);
+  detail::PieceCompiler& compiler = eval.compiler();
+  // A static conjunct reads no current value: any key gives its residual.
+  for (const Conjunct& c : ctx.env_conjuncts)
+    if (c.current.empty()) env_moves_.add_static(compiler.pieces(eval.residual(c.formula, ctx.key_mask.data())));
+  for (const Conjunct& c : ctx.sys_conjuncts)
+    if (c.current.empty()) {
+      const FormulaId r = eval.residual(c.formula, ctx.key_mask.data());
+      (eval.reads_input(r) ? sys_dep_ : sys_core_).add_static(compiler.pieces(r));
+    }
+  env_moves_.set_decision_slots(ctx.input_slots);
+}
+
+void TransitionMemos::start_bundle(const BundleResiduals& r) {
+  trim();
+  lists_ = &r;
+  env_id_ = list_id(r.env);
+  core_id_ = list_id(r.core);
+  dep_id_ = list_id(r.dep);
+}
+
+FormulaId TransitionMemos::list_id(const std::vector<FormulaId>& list) {
+  if (!shared_memos_) return kUnshared;
+  auto it = list_ids_.find(list);
+  if (it == list_ids_.end()) {
+    it = list_ids_.emplace(list, static_cast<FormulaId>(list_ids_.size())).first;
+    list_bytes_ += 64 + list.size() * sizeof(FormulaId);  // node, vector and its buffer, roughly
+  }
+  return it->second;
+}
+
+// Loads the search `moves` with the dynamic pieces of `list` unless it
+// holds them already (`loaded` is the id of the list it holds).
+void TransitionMemos::load(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id,
+                           const std::vector<FormulaId>& list) {
+  if (loaded == id) return;
+  moves.reset_dynamic();
+  for (FormulaId r : list) moves.add_dynamic(eval_.compiler().pieces(r));
+  loaded = id;
+}
+
+// The solutions of a search whose dynamic pieces are `list` (with id `id`),
+// memoised by id.
+const std::vector<Word>& TransitionMemos::solutions(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id,
+                                                    const std::vector<FormulaId>& list, SolutionMemo& memo) {
+  // The system's core decides (see trim()): ρe is often the same everywhere.
+  const bool counted = &memo == &core_memo_;
+  memo_lookups_ += counted;
+  if (shared_memos_) {
+    auto [it, fresh] = memo.index.try_emplace(id, static_cast<std::uint32_t>(memo.values.size()));
+    if (!fresh) {
+      memo_hits_ += counted;
+      return memo.values[it->second];
+    }
+  }
+  load(moves, loaded, id, list);
+  std::vector<Word>& out = unshared_solutions_;
+  out.clear();
+  moves.enumerate(nullptr, nullptr, [&](const Word* v) {
+    out.insert(out.end(), v, v + W_);
+    if ((out.size() & 0xFFFF) == 0 && out.size() * sizeof(Word) > ctx_.budget / 4)
+      throw_resource_error("one state has more than " + std::to_string(out.size() / W_) +
+                           " moves, past the memory budget of " + format_bytes(ctx_.budget) + " (--max-memory)");
+    return true;
+  });
+  if (!shared_memos_) return out;
+  memo.bytes += out.size() * sizeof(Word);
+  memo.values.push_back(out);
+  return memo.values.back();
+}
+
+const std::vector<Word>& TransitionMemos::env_moves() {
+  return solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+}
+
+const std::vector<Word>& TransitionMemos::core_solutions() {
+  sys_core_.set_decision_mask(core_mask());
+  return solutions(sys_core_, loaded_core_, core_id_, lists_->core, core_memo_);
+}
+
+// The output slots the core decides: those its pieces mention.
+const Word* TransitionMemos::core_mask() {
+  if (!shared_memos_) core_masks_index_.clear(), core_masks_.clear();
+  auto [it, fresh] = core_masks_index_.try_emplace(core_id_, core_masks_.size());
+  if (fresh) {
+    core_masks_.resize(core_masks_.size() + W_);
+    Word* m = core_masks_.data() + it->second;
+    sys_core_.static_slots(m);
+    for (FormulaId r : lists_->core) eval_.compiler().mention(eval_.compiler().pieces(r), m);
+    for (std::size_t w = 0; w < W_; ++w) m[w] &= ~ctx_.input_mask[w];
+  }
+  return core_masks_.data() + it->second;
+}
+
+// Contexts are keyed by the x'-reading pieces and the core's slots, not by
+// the core's pieces: regions with different adjacency share them.
+const DepContext& TransitionMemos::dep_context() {
+  const Word* mask = core_mask();
+  context_key_[0] = dep_id_;
+  std::copy(mask, mask + W_, context_key_.begin() + 1);
+  const auto [id, fresh] = contexts_index_.find_or_add(context_key_.data(), context_keys_);
+  context_ = id;
+  if (!fresh) return contexts_[id];
+  load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
+  // Cleared contexts keep their buffers: no allocation per bundle.
+  if (id == contexts_.size()) contexts_.emplace_back();
+  DepContext& c = contexts_[id];
+  c.core_mask.assign(mask, mask + W_);
+  c.dep_mask.assign(W_, 0);
+  c.fixed.assign(W_, 0);
+  c.reads.assign(W_, 0);
+  sys_dep_.constrained_slots(c.reads.data());
+  for (std::size_t w = 0; w < W_; ++w) {
+    c.dep_mask[w] = ~ctx_.input_mask[w] & ~c.core_mask[w];
+    c.fixed[w] = ctx_.input_mask[w] | c.core_mask[w];
+    c.reads[w] &= c.fixed[w];
+  }
+  if (ctx_.num_vars % 64) c.dep_mask[W_ - 1] &= (Word{1} << (ctx_.num_vars % 64)) - 1;
+  return c;
+}
+
+Completions TransitionMemos::completions(const Word* start, SharedLists* lists) {
+  const DepContext& c = contexts_[context_];
+  dep_key_[0] = context_;
+  for (std::size_t w = 0; w < W_; ++w) dep_key_[1 + w] = start[w] & c.reads[w];
+  auto [entry, fresh] = dep_memo_.find_or_add(dep_key_.data(), dep_memo_keys_);
+  if (!fresh) return {dep_ranges_[entry].first, dep_ranges_[entry].second, dep_values_[entry]};
+  load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
+  sys_dep_.set_decision_mask(c.dep_mask.data());
+  const std::size_t begin = dep_ext_.size();
+  sys_dep_.enumerate(c.fixed.data(), start, [&](const Word* xy) {
+    for (std::size_t w = 0; w < W_; ++w) dep_ext_.push_back(xy[w] & c.dep_mask[w]);
+    return true;
+  });
+  dep_ranges_.push_back({begin, dep_ext_.size()});
+  std::uint32_t value = 0;
+  if (lists) {
+    std::vector<Word> masked(dep_ext_.begin() + std::ptrdiff_t(begin), dep_ext_.end());
+    for (std::size_t i = 0; i < masked.size(); ++i) masked[i] &= ctx_.state_mask[i % W_];
+    value = lists->intern_value(std::move(masked));
+  }
+  dep_values_.push_back(value);
+  return {begin, dep_ext_.size(), value};
+}
+
+std::size_t TransitionMemos::memo_bytes() const {
+  return env_memo_.bytes + core_memo_.bytes + list_bytes_ +
+         (dep_ext_.size() + dep_memo_keys_.size() + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
+         context_keys_.size() * 4 * sizeof(Word);
+}
+
+// What per-bundle memos drop at every bundle.
+void TransitionMemos::clear_phase2_memos() {
+  contexts_index_.clear();
+  context_keys_.clear();
+  dep_memo_.clear();
+  dep_memo_keys_.clear();
+  dep_ext_.clear();
+  dep_ranges_.clear();
+  dep_values_.clear();
+  loaded_env_ = loaded_core_ = loaded_dep_ = FormulaId(-1);
+}
+
+void TransitionMemos::clear_memos() {
+  list_ids_.clear();
+  list_bytes_ = 0;
+  env_memo_ = {};
+  core_memo_ = {};
+  core_masks_index_.clear();
+  core_masks_.clear();
+  clear_phase2_memos();
+}
+
+void TransitionMemos::trim() {
+  if (shared_memos_ && ++bundles_produced_ == kProbeBundles && memo_hits_ * 8 < memo_lookups_) {
+    shared_memos_ = false;
+    clear_memos();
+  }
+  if (!shared_memos_) {
+    clear_phase2_memos();
+    return;
+  }
+  if (memo_bytes() > kMemoBytes) clear_memos();
+}
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,122 @@
+// The move searches of one step and the memos over them: the environment's
+// moves x' (ρe), and the system's answers y' (ρs) in two phases, the core
+// (pieces that do not read x', typically the region constraints) solved once
+// per bundle and the x'-reading pieces propagated per move on top of each
+// core solution. Bundles whose residuals agree (the grid's regions with the
+// same pending letters) share one search; the memos are caches, dropped when
+// they grow past a bound or stop paying, and the graph is the same either way.
+//
+// Owned by the Producer: one thread at a time.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "enumerate_context.hpp"
+#include "enumerate_key_index.hpp"
+#include "enumerate_partial_eval.hpp"
+#include "move_search.hpp"
+
+namespace gr1x::enumeration {
+
+class SharedLists;
+
+// What the system's second phase needs for a pair (core pieces, x'-reading pieces).
+struct DepContext {
+  std::vector<Word> core_mask;  // output slots the core decides
+  std::vector<Word> dep_mask;   // output slots phase 2 decides
+  std::vector<Word> fixed;      // inputs and core slots: fixed in phase 2
+  std::vector<Word> reads;      // fixed slots the x'-reading pieces mention
+};
+
+// Phase 2's completions of one start (x' and a core solution): words
+// [begin, end) of TransitionMemos::completion_words(), restricted to the
+// context's dep_mask, and the id of their values masked to what a state
+// keeps (0 when no lists are shared; see SharedLists).
+struct Completions {
+  std::size_t begin = 0, end = 0;
+  std::uint32_t value = 0;
+};
+
+class TransitionMemos {
+ public:
+  // Adds the static conjuncts' pieces (those that read no current value) to the searches.
+  TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval);
+  TransitionMemos(const TransitionMemos&) = delete;
+  TransitionMemos& operator=(const TransitionMemos&) = delete;
+
+  // Starts a bundle whose dynamic residuals are `r` (which must stay put
+  // until the next call): drops memos that grew too large or do not pay,
+  // then names the three lists.
+  void start_bundle(const BundleResiduals& r);
+  // The bundle's environment moves, W words each.
+  const std::vector<Word>& env_moves();
+  // The solutions of the system's core, over the output slots it decides.
+  const std::vector<Word>& core_solutions();
+  // The bundle's phase-2 context (call once per bundle, after the above).
+  const DepContext& dep_context();
+  // Phase 2 from `start` (x' and a core solution, masked to the core's
+  // slots), memoised on (context, the fixed slots phase 2 reads). With
+  // `lists`, the completions' masked values are named there.
+  Completions completions(const Word* start, SharedLists* lists);
+  const Word* completion_words() const { return dep_ext_.data(); }
+  // When lists stop being shared: completions memoised so far name no value.
+  void forget_completion_values() { dep_values_.assign(dep_values_.size(), 0); }
+
+  std::uint64_t search_nodes() const {
+    return env_moves_.search_nodes() + sys_core_.search_nodes() + sys_dep_.search_nodes();
+  }
+
+ private:
+  struct SolutionMemo {
+    std::unordered_map<FormulaId, std::uint32_t> index;  // id of the list of dynamic residuals → values
+    std::vector<std::vector<Word>> values;               // its solutions, W words each
+    std::size_t bytes = 0;
+  };
+  struct ListHash {
+    std::size_t operator()(const std::vector<FormulaId>& list) const noexcept;
+  };
+
+  FormulaId list_id(const std::vector<FormulaId>& list);
+  void load(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id, const std::vector<FormulaId>& list);
+  const std::vector<Word>& solutions(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id,
+                                     const std::vector<FormulaId>& list, SolutionMemo& memo);
+  const Word* core_mask();
+  std::size_t memo_bytes() const;
+  void clear_phase2_memos();
+  void clear_memos();
+  void trim();
+
+  const EnumerationContext& ctx_;
+  const std::size_t W_;
+  PartialEvaluator& eval_;
+  detail::MoveSearch env_moves_, sys_core_, sys_dep_;
+
+  // The bundle being expanded.
+  const BundleResiduals* lists_ = nullptr;
+  FormulaId env_id_ = 0, core_id_ = 0, dep_id_ = 0;
+  std::uint32_t context_ = 0;
+
+  // A dense id per distinct list of residuals: what the memos are keyed by.
+  std::unordered_map<std::vector<FormulaId>, FormulaId, ListHash> list_ids_;
+  std::size_t list_bytes_ = 0;
+  bool shared_memos_ = true;  // see trim()
+  std::size_t bundles_produced_ = 0, memo_lookups_ = 0, memo_hits_ = 0;
+  std::vector<Word> unshared_solutions_;
+  // The id of the list each search holds the dynamic pieces of (see load()).
+  FormulaId loaded_env_ = FormulaId(-1), loaded_core_ = FormulaId(-1), loaded_dep_ = FormulaId(-1);
+  SolutionMemo env_memo_, core_memo_;
+  std::unordered_map<FormulaId, std::size_t> core_masks_index_;  // core list id → offset in core_masks_
+  std::vector<Word> core_masks_;
+  KeyIndex contexts_index_;  // [dep list id, core mask] → context
+  std::vector<Word> context_key_, context_keys_;
+  std::vector<DepContext> contexts_;
+  KeyIndex dep_memo_;  // [context, fixed slots read] → completion memo entry
+  std::vector<Word> dep_key_, dep_memo_keys_, dep_ext_;
+  std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry
+  std::vector<std::uint32_t> dep_values_;                        // per completion memo entry
+};
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,135 @@
+// PartialEvaluator: residuals of formulas on known current values (see
+// enumerate_partial_eval.hpp). Runs on whichever thread holds the Producer.
+#include "enumerate_partial_eval.hpp"
+
+#include <algorithm>
+#include <bit>
+
+#include "enumerate_key_index.hpp"
+
+namespace gr1x::enumeration {
+
+namespace {
+// Conjuncts reading at most this many current variables have their residuals memoised.
+constexpr std::size_t kMemoSupport = 12;
+}  // namespace
+
+PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx)
+    : ctx_(ctx), compiler_(residuals_, ctx.num_vars) {
+  memo_stamp_.assign(ctx.store.size(), 0);
+  memo_value_.assign(ctx.store.size(), 0);
+}
+
+FormulaId PartialEvaluator::residual(FormulaId f, const Word* current) {
+  ++epoch_;
+  if (epoch_ == 0) {
+    std::fill(memo_stamp_.begin(), memo_stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  return residual_rec(f, current);
+}
+
+FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
+  if (memo_stamp_[f] == epoch_) return memo_value_[f];
+  const FormulaStore& store = ctx_.store;
+  const auto& n = store.node(f);
+  FormulaId r = 0;
+  switch (n.op) {
+    case Op::False: r = FormulaStore::kFalse; break;
+    case Op::True: r = FormulaStore::kTrue; break;
+    case Op::Var:
+      if (n.primed || !current) r = residuals_.var(n.var);
+      else r = residuals_.constant((current[n.var / 64] >> (n.var % 64)) & 1u);
+      break;
+    case Op::Not: r = residuals_.negate(residual_rec(store.children(f)[0], current)); break;
+    case Op::And:
+    case Op::Or: {
+      const bool is_and = n.op == Op::And;
+      const FormulaId absorbing = is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
+      std::vector<FormulaId> kids;
+      r = FormulaId(-1);
+      for (FormulaId k : store.children(f)) {
+        FormulaId rk = residual_rec(k, current);
+        if (rk == absorbing) {
+          r = absorbing;
+          break;
+        }
+        kids.push_back(rk);
+      }
+      if (r == FormulaId(-1)) r = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
+      break;
+    }
+    case Op::Xor: {
+      r = FormulaStore::kFalse;
+      for (FormulaId k : store.children(f)) r = residuals_.exclusive_or(r, residual_rec(k, current));
+      break;
+    }
+  }
+  memo_stamp_[f] = epoch_;
+  memo_value_[f] = r;
+  return r;
+}
+
+// Residual of a conjunct in the bundle with key `key`, memoised on the
+// conjunct's own current support when that has few values: with a wide
+// support (a 20-bit counter's carry) nearly every bundle projects
+// differently and the memo would only grow.
+FormulaId PartialEvaluator::conjunct_residual(std::size_t index, const Conjunct& c, const Word* key) {
+  if (c.current.size() > kMemoSupport) return residual(c.formula, key);
+  std::uint64_t bits = 0;
+  for (std::size_t i = 0; i < c.current.size(); ++i)
+    bits |= std::uint64_t((key[c.current[i] / 64] >> (c.current[i] % 64)) & 1u) << i;
+  const std::uint64_t memo_key = mix(bits ^ mix(index + 1));
+  auto [it, fresh] = residual_memo_.try_emplace(memo_key);
+  auto& bucket = it->second;
+  if (!fresh)
+    for (const auto& e : bucket)
+      if (e.index == index && e.bits == bits) return e.residual;
+  const FormulaId r = residual(c.formula, key);
+  bucket.push_back({index, bits, r});
+  return r;
+}
+
+void PartialEvaluator::collect(const Word* key, BundleResiduals& out) {
+  out.env.clear();
+  out.core.clear();
+  out.dep.clear();
+  collect(ctx_.env_conjuncts, ctx_.env_index, true, key, out);
+  collect(ctx_.sys_conjuncts, ctx_.sys_index, false, key, out);
+}
+
+void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicIndex& index, bool env,
+                               const Word* key, BundleResiduals& out) {
+  active_.assign(index.always.begin(), index.always.end());
+  for (std::size_t w = 0; w < ctx_.words; ++w)
+    for (Word bits = key[w] & index.one_mask[w]; bits; bits &= bits - 1) {
+      const auto& on = index.on_one[w * 64 + static_cast<std::size_t>(std::countr_zero(bits))];
+      active_.insert(active_.end(), on.begin(), on.end());
+    }
+  std::sort(active_.begin(), active_.end());  // conjunct order: the lists key the memos
+  for (std::size_t i : active_) {
+    const Conjunct& c = list[i];
+    if (c.has_trigger && (((key[c.trigger_var / 64] >> (c.trigger_var % 64)) & 1u) != c.trigger_value)) continue;
+    // Memo keys number ρe's conjuncts first, then ρs's.
+    const FormulaId r = conjunct_residual(i + (env ? 0 : ctx_.env_conjuncts.size()), c, key);
+    if (r == FormulaStore::kTrue) continue;
+    (env ? out.env : c.reads_next_input ? out.dep : out.core).push_back(r);
+  }
+}
+
+bool PartialEvaluator::reads_input(FormulaId r) {
+  if (r >= reads_input_.size()) reads_input_.resize(residuals_.size() + 1024, -1);
+  if (reads_input_[r] < 0) {
+    const Support s = support(residuals_, r);
+    reads_input_[r] = std::any_of(s.current.begin(), s.current.end(), [&](VarId v) { return ctx_.spec.is_input(v); });
+  }
+  return reads_input_[r] == 1;
+}
+
+const detail::Program& PartialEvaluator::program(FormulaId r) {
+  auto it = programs_.find(r);
+  if (it == programs_.end()) it = programs_.emplace(r, detail::compile_program(residuals_, r)).first;
+  return it->second;
+}
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,191 @@
+// Producer: a bundle's moves from its key alone (see enumerate_producer.hpp).
+// Runs on whichever thread holds the Producer: never on two at once.
+#include "enumerate_producer.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace gr1x::enumeration {
+
+Producer::Producer(const EnumerationContext& ctx)
+    : ctx_(ctx), W_(ctx.words), eval_(ctx), memos_(ctx, eval_), lists_(ctx) {
+  start_.assign(W_, 0);
+  key_scratch_.assign(W_, 0);
+}
+
+void Producer::produce(const Word* key, BundleMoves& out) {
+  search(key);
+  successors(out);
+  // The tables of the shared lists are judged once the bundle is done.
+  if (lists_.should_stop()) {
+    lists_.stop();
+    memos_.forget_completion_values();
+  }
+  label_edges(out);
+  finish(out);
+}
+
+// The bundle's searches: the environment's moves, the system's core
+// solutions, and the patterns by which phase 2 tells those apart.
+void Producer::search(const Word* key) {
+  eval_.collect(key, residuals_);
+  memos_.start_bundle(residuals_);
+  // Edge goals read the bundle's current values: compile their residuals once per bundle.
+  edge_programs_.clear();
+  for (const EdgeGoal& eg : ctx_.edge_goals) edge_programs_.push_back(&eval_.program(eval_.residual(eg.formula, key)));
+
+  // Copies: the memos may be dropped by a later bundle, and a search may
+  // reallocate the memo's values.
+  moves_ = memos_.env_moves();
+  core_.clear();
+  if (!moves_.empty()) core_ = memos_.core_solutions();
+  const DepContext& c = memos_.dep_context();
+  const std::size_t num_core = core_.size() / W_;
+  for (std::size_t k = 0; k < num_core; ++k)
+    for (std::size_t w = 0; w < W_; ++w) core_[k * W_ + w] &= c.core_mask[w];
+
+  // Core solutions that phase 2 cannot tell apart (they agree on the slots
+  // it reads) share their completions: look those up once per pattern.
+  pattern_of_.assign(num_core, 0);
+  patterns_.clear();
+  for (std::size_t k = 0; k < num_core; ++k) {
+    std::size_t p = 0;
+    for (; p < patterns_.size(); ++p) {
+      const Word* a = core_.data() + patterns_[p] * W_;
+      const Word* bk = core_.data() + k * W_;
+      std::size_t w = 0;
+      while (w < W_ && (a[w] & c.reads[w]) == (bk[w] & c.reads[w])) ++w;
+      if (w == W_) break;
+    }
+    if (p == patterns_.size()) patterns_.push_back(k);
+    pattern_of_[k] = static_cast<std::uint32_t>(p);
+  }
+}
+
+// Per environment move, its successors: a shared list's id when one is
+// known, else every (x', core solution, completion) combined.
+void Producer::successors(BundleMoves& out) {
+  const Word* input = ctx_.input_mask.data();
+  std::vector<Word>& batch = out.batch;
+  batch.clear();
+  out.ends.clear();
+  out.lists.clear();
+  const std::size_t num_core = core_.size() / W_;
+  SharedLists* lists = lists_.active() ? &lists_ : nullptr;
+  const std::uint32_t shape = lists ? lists->shape_id(core_.data(), pattern_of_.data(), num_core) : 0;
+  values_of_pattern_.resize(patterns_.size());
+  ranges_.resize(patterns_.size());
+  const std::size_t num_moves = moves_.size() / W_;
+  for (std::size_t m = 0; m < num_moves; ++m) {
+    const Word* xv = moves_.data() + m * W_;
+    for (std::size_t p = 0; p < patterns_.size(); ++p) {
+      const Word* core = core_.data() + patterns_[p] * W_;
+      for (std::size_t w = 0; w < W_; ++w) start_[w] = (xv[w] & input[w]) | core[w];
+      const Completions done = memos_.completions(start_.data(), lists);
+      ranges_[p] = {done.begin, done.end};
+      values_of_pattern_[p] = done.value;
+    }
+    if (lists) {
+      const auto [list, fresh] = lists->list_for(shape, xv, values_of_pattern_.data(), patterns_.size());
+      if (!fresh) {
+        out.lists.push_back(list);
+        out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
+        continue;
+      }
+      out.lists.push_back(list | kFreshList);
+    }
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < num_core; ++k) {
+      const auto [begin, end] = ranges_[pattern_of_[k]];
+      count += (end - begin) / W_;
+    }
+    const std::size_t at = batch.size();
+    if ((at + count * W_) * sizeof(Word) > ctx_.budget / 4)
+      throw_resource_error("one state has more than " + std::to_string((at / W_) + count) +
+                           " successors, past the memory budget of " + format_bytes(ctx_.budget) +
+                           " (--max-memory)");
+    batch.resize(at + count * W_);
+    Word* dst = batch.data() + at;
+    const Word* ext = memos_.completion_words();
+    for (std::size_t k = 0; k < num_core; ++k) {
+      const Word* core = core_.data() + k * W_;
+      const auto [begin, end] = ranges_[pattern_of_[k]];
+      for (std::size_t e = begin; e < end; e += W_, dst += W_)
+        for (std::size_t w = 0; w < W_; ++w) dst[w] = (xv[w] & input[w]) | core[w] | ext[e + w];
+    }
+    out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
+  }
+}
+
+// Edge labels from the full valuations; merged states keep every variable
+// an edge goal reads, so merging never joins two labels.
+void Producer::label_edges(BundleMoves& out) const {
+  const std::size_t n = out.batch.size() / W_;
+  const std::size_t label_words = (n + 63) / 64;
+  out.edge_labels.assign(edge_programs_.size() * label_words, 0);
+  for (std::size_t gi = 0; gi < edge_programs_.size(); ++gi)
+    for (std::size_t i = 0; i < n; ++i)
+      if (edge_programs_[gi]->evaluate(out.batch.data() + i * W_))
+        out.edge_labels[gi * label_words + i / 64] |= Word{1} << (i % 64);
+}
+
+// Masks the successors to what a state keeps, drops the repeats that makes,
+// and hashes them (and their bundle keys) for the consumer's tables.
+void Producer::finish(BundleMoves& out) {
+  std::vector<Word>& batch = out.batch;
+  std::size_t n = batch.size() / W_;
+  if (ctx_.masking) {
+    for (std::size_t i = 0; i < n; ++i) ctx_.mask_state(batch.data() + i * W_);
+    if (ctx_.dedupe) n = drop_repeated_successors(out);
+  }
+  out.hashes.resize(n);
+  out.bundle_hashes.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Word* v = batch.data() + i * W_;
+    out.hashes[i] = hash_key(v, W_);
+    for (std::size_t w = 0; w < W_; ++w) key_scratch_[w] = v[w] & ctx_.key_mask[w];
+    out.bundle_hashes[i] = hash_key(key_scratch_.data(), W_);
+  }
+}
+
+// Merged answers to one choice can be the same state: keeps the first of
+// each (their edge labels agree), compacting valuations, ends and labels.
+// Returns the new number of successors.
+std::size_t Producer::drop_repeated_successors(BundleMoves& out) {
+  std::vector<Word>& batch = out.batch;
+  const std::size_t n = batch.size() / W_, label_words = (n + 63) / 64;
+  const std::size_t goals = ctx_.edge_goals.size();
+  std::vector<Word> labels(out.edge_labels.size(), 0);
+  std::size_t kept = 0, begin = 0;
+  for (std::uint32_t& end : out.ends) {
+    const std::size_t first_kept = kept;
+    seen_.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const Word* v = batch.data() + i * W_;
+      if (!seen_.insert(hash_key(v, W_)).second) {
+        bool repeated = false;
+        for (std::size_t j = first_kept; j < kept && !repeated; ++j)
+          repeated = std::equal(v, v + W_, batch.data() + j * W_);
+        if (repeated) continue;
+      }
+      if (kept != i) std::copy(v, v + W_, batch.data() + kept * W_);
+      for (std::size_t gi = 0; gi < goals; ++gi)
+        if ((out.edge_labels[gi * label_words + i / 64] >> (i % 64)) & 1u)
+          labels[gi * label_words + kept / 64] |= Word{1} << (kept % 64);
+      ++kept;
+    }
+    begin = end;
+    end = static_cast<std::uint32_t>(kept);
+  }
+  batch.resize(kept * W_);
+  // The consumer reads the labels at ⌈kept/64⌉ words per goal.
+  const std::size_t kept_words = (kept + 63) / 64;
+  out.edge_labels.assign(goals * kept_words, 0);
+  for (std::size_t gi = 0; gi < goals; ++gi)
+    std::copy(labels.begin() + std::ptrdiff_t(gi * label_words),
+              labels.begin() + std::ptrdiff_t(gi * label_words + kept_words),
+              out.edge_labels.begin() + std::ptrdiff_t(gi * kept_words));
+  return kept;
+}
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,68 @@
+// The producer: a bundle's moves from its key alone. For each environment
+// move x' (a choice) it finds the system's answers, the successor
+// valuations (x', y'), and fills a BundleMoves (enumerate_moves.hpp) for the
+// consumer. It reads nothing of the graph being built.
+//
+// Thread: a Producer is used by one thread at a time, and owns everything
+// that thread touches besides the read-only EnumerationContext: the calling
+// thread in the pipeline's serial phases and before and after it (initial
+// states and goals borrow its PartialEvaluator), the producer thread while
+// the two-thread pipeline runs (enumerate_pipeline.cpp).
+#pragma once
+
+#include <cstdint>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include "enumerate_context.hpp"
+#include "enumerate_memos.hpp"
+#include "enumerate_moves.hpp"
+#include "enumerate_partial_eval.hpp"
+#include "enumerate_shared_lists.hpp"
+
+namespace gr1x::enumeration {
+
+class Producer {
+ public:
+  explicit Producer(const EnumerationContext& ctx);
+  Producer(const Producer&) = delete;
+  Producer& operator=(const Producer&) = delete;
+
+  // The moves of the bundle with key `key` (W words), into `out`. Bundles
+  // must come in the order they were found: shared list ids and memos
+  // follow that order, which makes the graph the same for every thread count.
+  void produce(const Word* key, BundleMoves& out);
+
+  // For the phases outside the pipeline (initial states, goals), on the
+  // thread that holds the producer.
+  PartialEvaluator& evaluator() { return eval_; }
+  // Branching points of the move searches so far (BuildStats::search_nodes).
+  std::uint64_t search_nodes() const { return memos_.search_nodes(); }
+
+ private:
+  void search(const Word* key);
+  void successors(BundleMoves& out);
+  void label_edges(BundleMoves& out) const;
+  void finish(BundleMoves& out);
+  std::size_t drop_repeated_successors(BundleMoves& out);
+
+  const EnumerationContext& ctx_;
+  const std::size_t W_;
+  PartialEvaluator eval_;
+  TransitionMemos memos_;  // holds references into eval_: declared after it
+  SharedLists lists_;
+
+  // The bundle being expanded (search() fills these for successors()).
+  BundleResiduals residuals_;
+  std::vector<const detail::Program*> edge_programs_;  // per edge goal, on this bundle's current values
+  std::vector<Word> moves_, core_;                     // x' solutions; core solutions masked to the core's slots
+  std::vector<std::size_t> patterns_;             // per distinct pattern: a core solution that has it
+  std::vector<std::uint32_t> pattern_of_;         // core solution → its pattern
+  std::vector<std::uint32_t> values_of_pattern_;  // per pattern: its completions' value id
+  std::vector<std::pair<std::size_t, std::size_t>> ranges_;  // per pattern: its completions
+  std::vector<Word> start_, key_scratch_;
+  std::unordered_set<std::uint64_t> seen_;  // drop_repeated_successors()'s scratch
+};
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,78 @@
+// Shared successor lists: the producer names a choice's list of successor
+// states without building it, so that a list seen before travels to the
+// consumer as an id alone (BundleMoves::lists).
+//
+// A choice's successors, as states, are a function of the bundle's core
+// solutions and their patterns (its shape), of x' and of the completions'
+// values, all masked to the state's variables. Merged states make many
+// choices alike: the grid's (region, pending) bundles with input x' give
+// the successors of (region, pending ∪ x'), 51 k lists for 1.29 M choices.
+// Lists pay only when they repeat: after kProbeChoices choices with fewer
+// than 1 in 4 repeated, sharing stops. The graph is the same either way.
+// Edge labels depend on the full x', y': with edge goals lists are never shared.
+//
+// Owned by the Producer: one thread at a time. The consumer keeps its own
+// copy of each list's states (GraphBuilder), filled in the same order.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "enumerate_context.hpp"
+#include "enumerate_key_index.hpp"
+
+namespace gr1x::enumeration {
+
+class SharedLists {
+ public:
+  explicit SharedLists(const EnumerationContext& ctx);
+  SharedLists(const SharedLists&) = delete;
+  SharedLists& operator=(const SharedLists&) = delete;
+
+  bool active() const { return active_; }
+
+  // A dense id per distinct vector of words (the completions' masked values).
+  std::uint32_t intern_value(std::vector<Word>&& v);
+  // The id of a bundle's shape: its core solutions (W words each, masked to
+  // the core's slots) with the pattern of each.
+  std::uint32_t shape_id(const Word* core, const std::uint32_t* pattern_of, std::size_t num_core);
+  // The list id of (shape, masked x', a completion value per pattern), and
+  // whether it is new (kNoList when no more ids are left). Counts the
+  // choices and the repeats for should_stop().
+  std::pair<std::uint32_t, bool> list_for(std::uint32_t shape, const Word* xv, const std::uint32_t* values,
+                                          std::size_t num_values);
+  // After a bundle: whether sharing stopped paying, or its tables grew past
+  // their share of the budget (the producer's tables count against no
+  // budget the consumer checks: keep them small).
+  bool should_stop() const;
+  // Stops sharing for the rest of the build and frees the tables.
+  void stop();
+
+ private:
+  std::uint32_t list_part(Word a, Word b);
+  struct WordsHash {
+    std::size_t operator()(const std::vector<Word>& v) const noexcept {
+      return static_cast<std::size_t>(hash_key(v.data(), v.size()) ^ v.size());
+    }
+  };
+
+  const EnumerationContext& ctx_;
+  const std::size_t W_;
+  bool active_;
+  std::size_t choices_produced_ = 0, list_hits_ = 0;
+  std::unordered_map<std::vector<Word>, std::uint32_t, WordsHash> values_, shapes_;
+  std::size_t value_bytes_ = 0;
+  KeyIndex list_parts_{3};  // chained list keys, see list_for()
+  std::vector<Word> list_part_keys_;
+  std::vector<std::uint32_t> list_of_part_;  // prefix id → list id, or kNoList
+  std::uint32_t lists_made_ = 0;
+  std::vector<Word> list_key_;
+  // The first part repeats for a bundle's choices when x' is masked away.
+  bool first_part_valid_ = false;
+  std::uint32_t first_part_shape_ = 0, first_part_ = 0;
+  Word first_part_x_ = 0;
+};
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,40 @@
+// GameGraph's methods and the options' defaults (gr1x/game.hpp); the graph
+// itself is built by build_game() (enumerate.cpp).
+#include <tbb/info.h>
+#include <unistd.h>
+
+#include <string>
+
+#include "gr1x/game.hpp"
+
+namespace gr1x {
+
+std::size_t GameGraph::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t n = bytes(valuations) + bytes(state_bundle) + bytes(bundle_choices) + bytes(bundle_states) +
+                  bytes(bundle_state_ids) + bytes(choice_edges) + bytes(successors) + bytes(choice_bundle) +
+                  bytes(pred_begin) + bytes(pred_choices) + bytes(init_groups) + bytes(init_states) +
+                  bytes(init_inputs) + bytes(state_variables);
+  for (const auto* goals : {&env_goals, &sys_goals})
+    for (const Goal& g : *goals) n += (g.states.num_words() + g.edges.num_words()) * sizeof(std::uint64_t);
+  return n;
+}
+
+void require_full_valuations(const GameGraph& game, const char* what) {
+  if (game.merges_unread_variables)
+    throw Error(ErrorKind::Internal, std::string(what) +
+                                         " needs a game built with every variable's value "
+                                         "(BuildOptions::merge_unread_variables off)");
+}
+
+std::size_t default_memory_budget() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return std::size_t{4} << 30;
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 2;
+}
+
+unsigned resolve_threads(unsigned requested) {
+  return requested ? requested : static_cast<unsigned>(tbb::info::default_concurrency());
+}
+
+}  // namespace gr1x
