@@ -324,7 +324,8 @@ class ParallelEngine final : public Engine {
     Solution out;
     with_counter_type(game, [&](auto counter) {
       DirectionOptimizingKernel<decltype(counter)> kernel(game, out.stats);
-      out.winning = winning_region(game, kernel, out.stats, options.progress);
+      out.winning = winning_region(game, kernel, out.stats,
+                                   detail::ThrottledProgress(options.progress, options.progress_interval));
     });
     return out;
   }

@@ -32,10 +32,9 @@ Bitset cpre(const GameGraph& game, GoodEdge&& good, SolveStats& stats) {
   return out;
 }
 
-Bitset winning_region(const GameGraph& game, SolveStats& stats, const ProgressFn& progress) {
+Bitset winning_region(const GameGraph& game, SolveStats& stats, detail::ThrottledProgress report) {
   const std::size_t n = game.num_states();
   Bitset z(n, true);
-  detail::ThrottledProgress report(progress);
   while (true) {
     ++stats.outer_iterations;
     report("nu-Z rounds; states out of Z", n - z.count(), n);
@@ -72,7 +71,7 @@ class ReferenceEngine final : public Engine {
  public:
   Solution compute(const GameGraph& game, const SolveOptions& options) override {
     Solution out;
-    out.winning = winning_region(game, out.stats, options.progress);
+    out.winning = winning_region(game, out.stats, detail::ThrottledProgress(options.progress, options.progress_interval));
     return out;
   }
 };

@@ -68,7 +68,8 @@ class SequentialEngine final : public Engine {
     Solution out;
     with_counter_type(game, [&](auto counter) {
       WorklistKernel<decltype(counter)> kernel(game, out.stats);
-      out.winning = winning_region(game, kernel, out.stats, options.progress);
+      out.winning = winning_region(game, kernel, out.stats,
+                                   detail::ThrottledProgress(options.progress, options.progress_interval));
     });
     return out;
   }

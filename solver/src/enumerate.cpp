@@ -57,7 +57,7 @@ GameGraph build_game(const Spec& spec, const BuildOptions& options, BuildStats* 
   Producer producer(ctx);
   BuiltGraph built;
   {
-    GraphBuilder builder(ctx, options.progress);
+    GraphBuilder builder(ctx, detail::ThrottledProgress(options.progress, options.progress_interval));
     add_initial_states(ctx, producer.evaluator(), builder);
     expand_bundles(ctx, producer, builder, resolve_threads(options.threads));
     built = std::move(builder).finish();

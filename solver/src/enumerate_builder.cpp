@@ -3,11 +3,12 @@
 #include "enumerate_builder.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace gr1x::enumeration {
 
-GraphBuilder::GraphBuilder(const EnumerationContext& ctx, const ProgressFn& progress)
-    : ctx_(ctx), W_(ctx.words), progress_(progress), states_(ctx.words), bundles_(ctx.words) {
+GraphBuilder::GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgress progress)
+    : ctx_(ctx), W_(ctx.words), progress_(std::move(progress)), states_(ctx.words), bundles_(ctx.words) {
   g_.num_vars = ctx.num_vars;
   g_.num_inputs = ctx.spec.num_inputs();
   g_.words_per_state = W_;

@@ -35,7 +35,7 @@ struct BuiltGraph {
 
 class GraphBuilder {
  public:
-  GraphBuilder(const EnumerationContext& ctx, const ProgressFn& progress);
+  GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgress progress);
   GraphBuilder(const GraphBuilder&) = delete;
   GraphBuilder& operator=(const GraphBuilder&) = delete;
 

@@ -652,10 +652,10 @@ void nu_x_worklist(Workspace<Counter>& ws, const Goal& env_goal, std::vector<Sta
 //                                   // added := X_i(Y) \ Y with X searched below candidates
 // and adds the edges it reads to stats.edge_visits.
 template <class Kernel>
-Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats, const ProgressFn& progress = {}) {
+Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats,
+                      detail::ThrottledProgress report = detail::ThrottledProgress()) {
   const std::size_t num_sys = game.sys_goals.size();
   Bitset z(game.num_states(), true);
-  detail::ThrottledProgress report(progress);
   if (num_sys == 0) return z;  // not produced by build_game; no goal to reach means every state wins
 
   // Env goals whose νX round can add anything (see holds_on_every_edge).

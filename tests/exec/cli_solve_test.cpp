@@ -236,7 +236,10 @@ TEST(SolveVerdict, StrategyOptionsAreHandedToTheWriterAfterTheVerdict) {
   EXPECT_EQ(first_line(r.out), "realizable");
   EXPECT_TRUE(contains(r.err, strategy.path())) << r.err;
   EXPECT_TRUE(nlohmann::json::accept(test::read_file(strategy.path())));
-  EXPECT_GE(nlohmann::json::parse(r.out.substr(r.out.find('{'))).at("seconds").at("strategy").get<double>(), 0);
+  // The writing is timed, as a phase of its own within the total.
+  const auto seconds = nlohmann::json::parse(r.out.substr(r.out.find('{'))).at("seconds");
+  EXPECT_GT(seconds.at("strategy").get<double>(), 0);
+  EXPECT_LE(seconds.at("strategy").get<double>(), seconds.at("total").get<double>());
   // The format option is parsed here and passed on.
   r = run_gr1x("solve " + slugs("unrealizable1") + " --counter-strategy=" + counter.path() + " --format aut");
   EXPECT_EQ(r.exit_code, kUnrealizable) << r.err;
@@ -284,9 +287,14 @@ TEST(SolveStats, JsonIsOneObjectAfterTheVerdict) {
   EXPECT_GT(j.at("edges").get<long>(), 0);
   EXPECT_GT(j.at("bytes").get<long>(), 0);
   EXPECT_GT(j.at("bytes_per_state").get<double>(), 0);
-  for (const char* phase : {"parse", "enumerate", "solve", "total"})
-    EXPECT_GE(j.at("seconds").at(phase).get<double>(), 0) << phase;
-  EXPECT_GE(j.at("seconds").at("total").get<double>(), j.at("seconds").at("solve").get<double>());
+  // The phases ran one after the other within the total; no strategy was asked for.
+  double phases = 0;
+  for (const char* phase : {"parse", "enumerate", "solve"}) {
+    EXPECT_GT(j.at("seconds").at(phase).get<double>(), 0) << phase;
+    phases += j.at("seconds").at(phase).get<double>();
+  }
+  EXPECT_EQ(j.at("seconds").at("strategy").get<double>(), 0);
+  EXPECT_LE(phases, j.at("seconds").at("total").get<double>() * (1 + 1e-9));
   EXPECT_GE(j.at("iterations").at("outer").get<long>(), 1);
   EXPECT_TRUE(j.contains("edge_visits"));
   EXPECT_TRUE(j.contains("bundles"));

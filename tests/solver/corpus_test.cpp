@@ -1,6 +1,7 @@
-// Every shipped slugs example gives the verdict slugs gives
-// (../shared/specs/README.md), in both initial-condition modes, with every
-// registered engine; and all engines agree on the whole winning region.
+// Every shipped slugs example gives the verdict slugs gives (kCorpus
+// below), in both initial-condition modes, with every
+// registered engine; and every engine's winning region is the reference
+// engine's.
 #include <gtest/gtest.h>
 
 #include "gr1x/slugsin.hpp"
@@ -51,12 +52,12 @@ TEST_P(Corpus, KnownVerdictWithEveryEngine) {
     BuildOptions options;
     options.merge_unread_variables = merge;
     const GameGraph game = build_game(spec, options);
-    Bitset reference_w;
+    const Bitset reference = make_engine("reference")->solve(game, {}).winning;
+    ASSERT_EQ(reference.size(), game.num_states());
     for (const EngineInfo& info : engines()) {
       SCOPED_TRACE(info.name);
       const Solution sol = info.make()->solve(game, {});
-      if (reference_w.size() == 0) reference_w = sol.winning;
-      EXPECT_TRUE(sol.winning == reference_w) << "winning regions differ";
+      EXPECT_TRUE(sol.winning == reference) << "W differs from the reference engine's";
       EXPECT_EQ(decide(game, sol.winning, Semantics::Standard).realizable, k.standard);
       EXPECT_EQ(decide(game, sol.winning, Semantics::Robotics).realizable, k.robotics);
     }

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <string>
 
 #include "brute_force_game.hpp"
 #include "gr1x/solver.hpp"
@@ -194,15 +196,75 @@ TEST(Engines, LargeLadder) {
   expect_winning(g, expected, /*with_reference=*/false);
 }
 
+// Engine::solve times the engine: within the wall time of the call.
 TEST(Engines, ReportStats) {
   GameGraph g = make_game({{{1}}, {{0}}});
   g.sys_goals = {state_goal(g, {1})};
   for (const EngineInfo& info : engines()) {
-    const Solution sol = info.make()->solve(g, {});
-    EXPECT_GE(sol.stats.outer_iterations, 1u) << info.name;
+    const auto engine = info.make();
+    const auto start = std::chrono::steady_clock::now();
+    const Solution sol = engine->solve(g, {});
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // W is every state at once: the first νZ round changes nothing.
+    EXPECT_EQ(sol.stats.outer_iterations, 1u) << info.name;
     EXPECT_GE(sol.stats.inner_iterations, 1u) << info.name;
     EXPECT_GE(sol.stats.edge_visits, 2u) << info.name;
-    EXPECT_GE(sol.stats.seconds, 0.0) << info.name;
+    EXPECT_GT(sol.stats.seconds, 0.0) << info.name;
+    EXPECT_LE(sol.stats.seconds, wall) << info.name;
+  }
+}
+
+// A chain of goal states 0 → 1 → … → k-1 that ends in a sink k off the goal:
+// each νZ round removes one more state from the end, so W is empty after k
+// rounds.
+GameGraph shrinking_chain(StateId k) {
+  std::vector<std::vector<std::vector<StateId>>> moves(k + 1);
+  for (StateId s = 0; s < k; ++s) moves[s] = {{s + 1}};
+  moves[k] = {{k}};
+  GameGraph g = make_game(moves);
+  States goal(k);
+  for (StateId s = 0; s < k; ++s) goal[s] = s;
+  g.sys_goals = {state_goal(g, goal)};
+  return g;
+}
+
+// Every engine reports through SolveOptions::progress: with the interval at
+// 0, on every νZ round (the drivers report once a round, or once per system
+// goal within it), with Z only shrinking and the last report the final W.
+TEST(Engines, ReportProgressEveryRound) {
+  constexpr StateId kChain = 12;
+  const GameGraph g = shrinking_chain(kChain);
+  for (const EngineInfo& info : engines()) {
+    SCOPED_TRACE(info.name);
+    std::size_t calls = 0;
+    std::uint64_t last_done = 0;
+    SolveOptions options;
+    options.progress_interval = std::chrono::milliseconds(0);
+    options.progress = [&](const char* phase, std::uint64_t done, std::uint64_t total) {
+      ++calls;
+      EXPECT_NE(std::string(phase).find("nu-Z"), std::string::npos) << phase;
+      EXPECT_EQ(total, g.num_states());
+      EXPECT_GE(done, last_done);  // states out of Z: Z only shrinks
+      last_done = done;
+    };
+    const Solution sol = info.make()->solve(g, options);
+    EXPECT_EQ(sol.winning.count(), 0u);
+    EXPECT_GE(sol.stats.outer_iterations, std::uint64_t{kChain}) << "the chain needs a round per state";
+    EXPECT_GE(calls, sol.stats.outer_iterations);
+    EXPECT_EQ(last_done, g.num_states());
+  }
+}
+
+// The same solves with an interval longer than any of them: no report.
+TEST(Engines, ProgressWaitsForItsInterval) {
+  const GameGraph g = shrinking_chain(12);
+  for (const EngineInfo& info : engines()) {
+    std::size_t calls = 0;
+    SolveOptions options;
+    options.progress_interval = std::chrono::hours(1);
+    options.progress = [&](const char*, std::uint64_t, std::uint64_t) { ++calls; };
+    EXPECT_EQ(info.make()->solve(g, options).winning.count(), 0u) << info.name;
+    EXPECT_EQ(calls, 0u) << info.name;
   }
 }
 

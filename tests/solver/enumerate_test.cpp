@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <set>
+#include <string>
 
 #include "brute_force_game.hpp"
 #include "gr1x/game.hpp"
@@ -84,6 +86,39 @@ TEST(BuildGame, FreeSensorDoublesStatesButSharesBundles) {
   for (StateId s = 0; s < g.num_states(); ++s) {
     auto v = g.valuation(s);
     EXPECT_TRUE(seen.insert({v.begin(), v.end()}).second);
+  }
+}
+
+// build_game reports through BuildOptions::progress: with the interval at 0,
+// at every budget check, the last one after the last bundle.
+TEST(BuildGame, ReportsProgress) {
+  const Spec s = ring(300, true);
+  for (unsigned threads : {1u, 2u}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    std::size_t calls = 0;
+    std::uint64_t last_done = 0, last_total = 0;
+    BuildOptions options;
+    options.threads = threads;
+    options.progress_interval = std::chrono::milliseconds(0);
+    options.progress = [&](const char* phase, std::uint64_t done, std::uint64_t total) {
+      ++calls;
+      EXPECT_STREQ(phase, "bundles expanded");
+      EXPECT_LE(done, total);
+      EXPECT_GE(done, last_done);
+      EXPECT_GE(total, last_total);
+      last_done = done;
+      last_total = total;
+    };
+    const GameGraph g = build_game(s, options);
+    EXPECT_EQ(g.num_bundles(), 300u);
+    EXPECT_GE(calls, 1u);
+    EXPECT_EQ(last_done, g.num_bundles());
+    EXPECT_EQ(last_total, g.num_bundles());
+    // An interval longer than the build: no report.
+    calls = 0;
+    options.progress_interval = std::chrono::hours(1);
+    build_game(s, options);
+    EXPECT_EQ(calls, 0u);
   }
 }
 

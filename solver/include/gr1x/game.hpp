@@ -26,6 +26,7 @@
 // graph is immutable once built; engines keep their sets outside it.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -119,8 +120,11 @@ struct GameGraph {
 };
 
 // Progress reports for long runs: a phase name, work done so far, and a total
-// when known (0 otherwise). Called at most a few times per second.
+// when known (0 otherwise). Called at most once per progress interval (the
+// options' progress_interval, kProgressInterval unless set): a short run
+// reports nothing.
 using ProgressFn = std::function<void(const char* phase, std::uint64_t done, std::uint64_t total)>;
+inline constexpr std::chrono::milliseconds kProgressInterval{250};
 
 // The thread count a request for `requested` threads means: `requested`
 // itself, or with 0 every hardware thread TBB may use. Every option that
@@ -139,7 +143,10 @@ struct BuildOptions {
   // top of this file). Enough for verdicts and winning regions; strategies,
   // which must name every variable's value, need it off.
   bool merge_unread_variables = false;
+  // Called with ("bundles expanded", bundles expanded, bundles found).
   ProgressFn progress;
+  // At most one progress call per interval; 0 reports at every check (tests).
+  std::chrono::milliseconds progress_interval = kProgressInterval;
 };
 
 // Throws gr1x::Error (Internal) when `game` merges unread variables: `what`

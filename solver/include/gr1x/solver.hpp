@@ -21,9 +21,12 @@ namespace gr1x {
 
 struct SolveOptions {
   unsigned threads = 0;  // 0 = all hardware threads (engines that run in parallel)
-  // Called from the fixpoint driver at most a few times a second on long
-  // solves: ("νZ round", states removed from Z so far, states).
+  // Called from the fixpoint driver once per νZ round at most, and at most
+  // once per progress_interval: ("nu-Z rounds; states out of Z", states
+  // removed from Z so far, states). Every registered engine reports.
   ProgressFn progress;
+  // 0 reports every round (tests); see kProgressInterval.
+  std::chrono::milliseconds progress_interval = kProgressInterval;
 };
 
 struct SolveStats {
