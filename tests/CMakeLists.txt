@@ -9,13 +9,18 @@ target_link_libraries(gr1x_test_support PUBLIC gr1x::exec gr1x::frontend gr1x::s
 target_compile_definitions(gr1x_test_support PUBLIC GR1X_DATA_DIR="${GR1X_DATA_DIR}"
                            GR1X_BINARY="$<TARGET_FILE:gr1x>")
 
-foreach(part solver frontend exec)
+# The IR is tested on its own: test_ir links gr1x::ir and nothing above it.
+foreach(part ir solver frontend exec)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
   if(sources)
     add_executable(test_${part} ${sources})
-    target_link_libraries(test_${part} PRIVATE gr1x_test_support GTest::gtest_main
-                          nlohmann_json::nlohmann_json)
-    add_dependencies(test_${part} gr1x)
+    if(part STREQUAL "ir")
+      target_link_libraries(test_${part} PRIVATE gr1x::ir GTest::gtest_main)
+    else()
+      target_link_libraries(test_${part} PRIVATE gr1x_test_support GTest::gtest_main
+                            nlohmann_json::nlohmann_json)
+      add_dependencies(test_${part} gr1x)
+    endif()
     gtest_discover_tests(test_${part} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endif()
 endforeach()
