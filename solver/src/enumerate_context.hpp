@@ -8,6 +8,7 @@
 //
 // The enumerator's parts, in the order build_game() (enumerate.cpp) uses them:
 //   enumerate_context      this file: the spec's shape, read-only
+//   enumerate_key_index    KeyIndex: the hash tables of states, bundles and memo keys
 //   enumerate_partial_eval residuals of formulas on a bundle's current values
 //   enumerate_memos        the move searches and the memos over them
 //   enumerate_shared_lists names of repeated successor lists
@@ -15,8 +16,9 @@
 //   enumerate_moves        BundleMoves: what the producer hands the consumer
 //   enumerate_builder      numbers states and bundles, appends CSR levels (consumer)
 //   enumerate_pipeline     one producer and one consumer, on one or two threads
-//   enumerate_goals        goal sets and edge labels, after the last bundle
-//   enumerate_indexes      bundle → states and the predecessor index, by counting sort
+//   enumerate_finish       after the last bundle (calling thread):
+//     enumerate_goals        goal sets, and edge goals from the producer's labels
+//     enumerate_indexes      bundle → states and the predecessor index, by counting sort
 #pragma once
 
 #include <cstdint>
