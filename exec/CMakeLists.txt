@@ -4,7 +4,9 @@ add_library(gr1x_exec STATIC ${GR1X_EXEC_SOURCES})
 add_library(gr1x::exec ALIAS gr1x_exec)
 target_include_directories(gr1x_exec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(gr1x_exec PUBLIC gr1x::solver gr1x::frontend PRIVATE nlohmann_json::nlohmann_json)
+# The public headers name only solver and IR types. The front end is linked
+# privately, for the sources that load missions (the executor's re-solving).
+target_link_libraries(gr1x_exec PUBLIC gr1x::solver PRIVATE gr1x::frontend nlohmann_json::nlohmann_json)
 
 file(GLOB GR1X_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(gr1x ${GR1X_CLI_SOURCES})

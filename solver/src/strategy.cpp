@@ -1,4 +1,4 @@
-// Explicit system strategies: extraction from SystemRanks, and stepping.
+// Explicit system strategies: extraction from SystemRanks.
 #include "gr1x/strategy.hpp"
 
 #include <algorithm>
@@ -146,81 +146,5 @@ Strategy extract_strategy(const GameGraph& game, const Bitset& winning, Semantic
   SystemRanks ranks(game, winning);
   return extract_strategy(ranks, semantics, engine, options, stats);
 }
-
-// ---------------------------------------------------------------------------
-// StrategyRunner
-
-StrategyRunner::StrategyRunner(const Strategy& strategy)
-    : strategy_(&strategy), input_words_((strategy.inputs.size() + 63) / 64) {
-  sorted_succ_ = strategy.succ;
-  for (Strategy::NodeId n = 0; n < strategy.num_nodes(); ++n) {
-    auto first = sorted_succ_.begin() + strategy.succ_begin[n], last = sorted_succ_.begin() + strategy.succ_begin[n + 1];
-    std::sort(first, last, [&](Strategy::NodeId a, Strategy::NodeId b) {
-      return input_key(strategy.valuation(a)) < input_key(strategy.valuation(b));
-    });
-  }
-}
-
-std::vector<std::uint64_t> StrategyRunner::input_key(Valuation v) const {
-  std::vector<std::uint64_t> key(v.begin(), v.begin() + input_words_);
-  const std::size_t rest = strategy_->inputs.size() % 64;
-  if (rest && !key.empty()) key.back() &= (std::uint64_t{1} << rest) - 1;
-  return key;
-}
-
-namespace {
-std::vector<std::uint64_t> pack(const std::vector<bool>& bits, std::size_t offset, std::size_t words) {
-  std::vector<std::uint64_t> out(words, 0);
-  for (std::size_t i = 0; i < bits.size(); ++i)
-    if (bits[i]) out[(offset + i) / 64] |= std::uint64_t{1} << ((offset + i) % 64);
-  return out;
-}
-}  // namespace
-
-bool StrategyRunner::start(const std::vector<bool>& inputs, const std::vector<bool>* outputs) {
-  const Strategy& st = *strategy_;
-  if (inputs.size() != st.inputs.size() || (outputs && outputs->size() != st.outputs.size()))
-    throw Error(ErrorKind::Usage, "strategy runner: wrong number of input or output values");
-  for (Strategy::NodeId n = 0; n < st.num_nodes(); ++n) {
-    if (!st.is_initial(n)) continue;
-    bool match = true;
-    for (std::size_t v = 0; v < inputs.size() && match; ++v) match = st.value(n, static_cast<VarId>(v)) == inputs[v];
-    if (outputs)
-      for (std::size_t v = 0; v < outputs->size() && match; ++v)
-        match = st.value(n, static_cast<VarId>(inputs.size() + v)) == (*outputs)[v];
-    if (match) {
-      current_ = n;
-      return true;
-    }
-  }
-  return false;
-}
-
-std::optional<StrategyRunner::Step> StrategyRunner::next(const std::vector<bool>& inputs) {
-  const Strategy& st = *strategy_;
-  if (!current_) return std::nullopt;
-  if (inputs.size() != st.inputs.size())
-    throw Error(ErrorKind::Usage, "strategy runner: expected " + std::to_string(st.inputs.size()) + " input values");
-  const auto want = pack(inputs, 0, input_words_);
-  const Strategy::NodeId n = *current_;
-  auto first = sorted_succ_.begin() + st.succ_begin[n], last = sorted_succ_.begin() + st.succ_begin[n + 1];
-  auto it = std::lower_bound(first, last, want, [&](Strategy::NodeId a, const std::vector<std::uint64_t>& key) {
-    return input_key(st.valuation(a)) < key;
-  });
-  if (it == last || input_key(st.valuation(*it)) != want) return std::nullopt;
-  current_ = *it;
-  return Step{*it, outputs(), st.goal[*it]};
-}
-
-std::vector<bool> StrategyRunner::outputs() const {
-  std::vector<bool> out;
-  if (!current_) return out;
-  const Strategy& st = *strategy_;
-  for (std::size_t v = 0; v < st.outputs.size(); ++v)
-    out.push_back(st.value(*current_, static_cast<VarId>(st.inputs.size() + v)));
-  return out;
-}
-
-std::uint32_t StrategyRunner::goal() const { return current_ ? strategy_->goal[*current_] : 0; }
 
 }  // namespace gr1x

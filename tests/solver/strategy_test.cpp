@@ -142,31 +142,6 @@ TEST(Strategy, SameSeedSameStrategy) {
   EXPECT_EQ(a.goal, b.goal);
 }
 
-TEST(StrategyRunner, StepsTheMealyMachine) {
-  const Spec spec = read_slugsin_file(test::data_path("slugs/water_reservoir.slugsin"));
-  bool realizable = false;
-  const Strategy st = solve_and_extract(spec, Semantics::Standard, "sequential", &realizable);
-  ASSERT_TRUE(realizable);
-  StrategyRunner run(st);
-  const Strategy::NodeId init = st.initial_nodes().at(0);
-  std::vector<bool> inputs;
-  for (VarId v = 0; v < spec.num_inputs(); ++v) inputs.push_back(st.value(init, v));
-  ASSERT_TRUE(run.start(inputs));
-  // Follow 50 steps, always answering with the inputs of the first successor.
-  for (int k = 0; k < 50; ++k) {
-    const Strategy::NodeId n = *run.current();
-    if (st.successors(n).empty()) break;
-    const Strategy::NodeId m = st.successors(n).back();
-    std::vector<bool> in;
-    for (VarId v = 0; v < spec.num_inputs(); ++v) in.push_back(st.value(m, v));
-    const auto step = run.next(in);
-    ASSERT_TRUE(step);
-    EXPECT_EQ(step->node, m);
-    EXPECT_EQ(step->goal, st.goal[m]);
-    ASSERT_EQ(step->outputs.size(), spec.num_outputs());
-  }
-}
-
 class CorpusStrategies : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(CorpusStrategies, EveryEngineBothSemanticsVerifies) {

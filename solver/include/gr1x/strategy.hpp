@@ -16,7 +16,6 @@
 //                   files. extract_strategy() builds it from SystemRanks;
 //                   extract_counter_strategy() builds the environment's
 //                   winning strategy from the dual fixpoint.
-//   StrategyRunner  steps a Strategy: current node, next(inputs) → outputs.
 //
 // Semantics of goals and counters: ../docs/gr1-semantics.md ("Strategy").
 // A goal is tested on the edge a move takes (GameGraph::goal_holds), so the
@@ -89,7 +88,6 @@ class SystemRanks {
   const Bitset* winning_;
   std::vector<std::vector<std::uint32_t>> rank_;      // [goal][state]
   std::vector<std::vector<std::uint32_t>> waits_on_;  // [goal][rank]
-  std::vector<EdgeId> edge_source_choice_;            // only when needed: edge → choice
   double seconds_ = 0;
 };
 
@@ -190,39 +188,5 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
 // Fills st.inputs/outputs/spec_name from the spec (when it matches the
 // game's variable counts), else with the names i0.., o0...
 void name_strategy_variables(Strategy& st, const GameGraph& game, const Spec* spec);
-
-// Steps a system strategy: the executor's view of a Strategy. Inputs and
-// outputs are one bool per variable, in declaration order.
-class StrategyRunner {
- public:
-  explicit StrategyRunner(const Strategy& strategy);
-
-  // Moves to the first initial node whose inputs match (and whose outputs
-  // match too, when `outputs` is given). Returns false when there is none.
-  bool start(const std::vector<bool>& inputs, const std::vector<bool>* outputs = nullptr);
-  // Moves to node n directly.
-  void reset(Strategy::NodeId n) { current_ = n; }
-
-  struct Step {
-    Strategy::NodeId node;
-    std::vector<bool> outputs;
-    std::uint32_t goal;
-  };
-  // The strategy's reaction to the next inputs; nullopt (and no move) when
-  // the inputs are not admissible from the current node or no node is set.
-  std::optional<Step> next(const std::vector<bool>& inputs);
-
-  std::optional<Strategy::NodeId> current() const { return current_; }
-  std::vector<bool> outputs() const;
-  std::uint32_t goal() const;
-
- private:
-  std::vector<std::uint64_t> input_key(Valuation v) const;
-  const Strategy* strategy_;
-  std::optional<Strategy::NodeId> current_;
-  // Successors of each node sorted by their input bits, for binary search.
-  std::vector<Strategy::NodeId> sorted_succ_;
-  std::size_t input_words_;
-};
 
 }  // namespace gr1x
