@@ -4,6 +4,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/slugsin.hpp"
@@ -57,47 +58,48 @@ void print_part(std::ostream& out, const Spec& spec, const char* title, const ch
   }
 }
 
+const OptionSpec kCompileOptions[] = {
+    {"--group", OptionSpec::Value::Required},
+    {"--correspond", OptionSpec::Value::Required},
+    {"-o", OptionSpec::Value::Required},
+    {"--output", OptionSpec::Value::Required},
+    {"--region-encoding", OptionSpec::Value::Required},
+};
+
 }  // namespace
 
 int cmd_compile(const Args& args) {
-  std::string file, output;
+  const ParsedArgs parsed = parse_args("compile", args, kCompileOptions);
+  if (parsed.positional.empty()) throw Error(ErrorKind::Usage, "compile needs a .spec file (see gr1x compile --help)");
+  if (parsed.positional.size() > 1)
+    throw Error(ErrorKind::Usage, "compile takes one spec file (got '" + parsed.positional[0] + "' and '" +
+                                      parsed.positional[1] + "')");
+  const std::string& file = parsed.positional[0];
+  std::string output;
   GroupOverrides overrides;
   TranslateOptions options;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw Error(ErrorKind::Usage, a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--group") {
-      const std::string& v = value();
+  // In command-line order: a later --group G=... replaces an earlier one.
+  for (const ParsedOption& o : parsed.options) {
+    const std::string& v = *o.value;
+    if (o.name == "--group") {
       const auto eq = v.find('=');
       if (eq == std::string::npos || eq == 0)
         throw Error(ErrorKind::Usage, "--group expects G=a,b (got '" + v + "')");
       overrides.groups[v.substr(0, eq)] = split(v.substr(eq + 1), ',');
-    } else if (a == "--correspond") {
-      const std::string& v = value();
+    } else if (o.name == "--correspond") {
       const auto colon = v.find(':'), eq = v.find('=');
       if (colon == std::string::npos || eq == std::string::npos || colon == 0 || eq < colon + 2 ||
           eq + 1 >= v.size())
         throw Error(ErrorKind::Usage, "--correspond expects G:a=x (got '" + v + "')");
       overrides.correspondences[v.substr(0, colon)][v.substr(colon + 1, eq - colon - 1)] = v.substr(eq + 1);
-    } else if (a == "-o" || a == "--output") {
-      output = value();
-    } else if (a == "--region-encoding") {
-      const std::string& v = value();
+    } else if (o.name == "-o" || o.name == "--output") {
+      output = v;
+    } else if (o.name == "--region-encoding") {
       if (v == "onehot") options.region_encoding = RegionEncoding::OneHot;
       else if (v == "bits") options.region_encoding = RegionEncoding::Bits;
       else throw Error(ErrorKind::Usage, "--region-encoding expects onehot or bits (got '" + v + "')");
-    } else if (!a.empty() && a[0] == '-') {
-      throw Error(ErrorKind::Usage, "unknown option '" + a + "' (see gr1x compile --help)");
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      throw Error(ErrorKind::Usage, "compile takes one spec file (got '" + file + "' and '" + a + "')");
     }
   }
-  if (file.empty()) throw Error(ErrorKind::Usage, "compile needs a .spec file (see gr1x compile --help)");
 
   const Mission mission = load_mission(file);
   const GroupContents groups = apply_overrides(mission, overrides);
