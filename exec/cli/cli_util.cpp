@@ -144,6 +144,10 @@ unsigned parse_unsigned(std::string_view option, std::string_view text, unsigned
 
 std::size_t parse_choice(std::string_view option, std::string_view text,
                          std::initializer_list<std::string_view> choices) {
+  return parse_choice(option, text, std::span<const std::string_view>(choices.begin(), choices.size()));
+}
+
+std::size_t parse_choice(std::string_view option, std::string_view text, std::span<const std::string_view> choices) {
   std::size_t index = 0;
   std::string list;
   for (std::string_view c : choices) {

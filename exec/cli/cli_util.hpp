@@ -66,6 +66,7 @@ std::size_t parse_size(std::string_view option, std::string_view text);
 unsigned parse_unsigned(std::string_view option, std::string_view text, unsigned min, unsigned max);
 
 // One of `choices`, returned as its index.
+std::size_t parse_choice(std::string_view option, std::string_view text, std::span<const std::string_view> choices);
 std::size_t parse_choice(std::string_view option, std::string_view text,
                          std::initializer_list<std::string_view> choices);
 

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/pipeline.hpp"
+#include "gr1x/strategy_io.hpp"
 
 namespace gr1x::cli {
 
@@ -62,13 +63,20 @@ SolveConfig parse_config(const Args& args) {
   c.full_states = parsed.has("--full-states");
   c.outputs.strategy_path = parsed.value_or("--strategy", "");
   c.outputs.counter_strategy_path = parsed.value_or("--counter-strategy", "");
+  std::optional<StrategyFormat> format;
   if (const auto* o = parsed.last("--format")) {
-    parse_choice("--format", *o->value, {"gr1x-json", "slugs-json", "aut", "dot"});
+    std::vector<std::string_view> names;
+    for (const auto& f : strategy_formats()) names.emplace_back(f.name);
+    format = strategy_formats()[parse_choice("--format", *o->value, names)].format;
     if (!c.outputs.any())
       throw Error(ErrorKind::Usage,
                   "--format needs --strategy OUT or --counter-strategy OUT (see 'gr1x solve --help')");
-    c.outputs.format = *o->value;
   }
+  // Resolved now, so that a file name with no known extension fails before the work.
+  auto format_for = [&](const std::string& path) { return format ? *format : strategy_format_for_path(path); };
+  if (!c.outputs.strategy_path.empty()) c.outputs.strategy_format = format_for(c.outputs.strategy_path);
+  if (!c.outputs.counter_strategy_path.empty())
+    c.outputs.counter_strategy_format = format_for(c.outputs.counter_strategy_path);
   return c;
 }
 
@@ -206,6 +214,14 @@ std::string solve_help() {
     std::snprintf(line, sizeof line, "      %-11s %s\n", e.name, e.description);
     engines_text += line;
   }
+  std::string formats_text;
+  for (const auto& f : strategy_formats()) {
+    std::string extensions;
+    for (const char* ext : f.extensions) extensions += (extensions.empty() ? "" : " ") + std::string(ext);
+    char line[256];
+    std::snprintf(line, sizeof line, "        %-11s %-12s %s\n", f.name, extensions.c_str(), f.description);
+    formats_text += line;
+  }
   return std::string(
              "usage: gr1x solve FILE [OPTIONS]\n"
              "\n"
@@ -258,8 +274,8 @@ std::string solve_help() {
          "      write the system's winning strategy to OUT\n"
          "  --counter-strategy OUT\n"
          "      write the environment's counter-strategy to OUT\n"
-         "  --format gr1x-json|slugs-json|aut|dot\n"
-         "      format of OUT (default: chosen from OUT's extension)\n"
+         "  --format " + strategy_format_names("|") + "\n" +
+         "      format of OUT (default: chosen from OUT's extension, as listed):\n" + formats_text +
          "  -h, --help\n"
          "      show this help\n"
          "\n"

@@ -1,5 +1,7 @@
 // gr1x verify SPEC STRATEGY: the independent verifier (gr1x/verify.hpp).
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -9,34 +11,56 @@
 
 namespace gr1x::cli {
 
-const char* const kVerifyHelp =
-    "usage: gr1x verify SPEC STRATEGY [--semantics standard|robotics]\n"
-    "\n"
-    "Checks that STRATEGY (gr1x-json, slugs-json or slugs/LTLMoP .aut, detected from\n"
-    "the contents) implements SPEC, without using the solver: it evaluates the\n"
-    "spec's formulas on the strategy's nodes and edges. For a system strategy:\n"
-    "initial coverage (robotics: every initial state; standard: every initial\n"
-    "input), exactly one successor per input the environment may give, every edge\n"
-    "satisfies the safety guarantees, and no cycle on which every assumption\n"
-    "recurs misses a guarantee. A counter-strategy (environment) is checked\n"
-    "dually. slugs' formats do not mark initial nodes: every node satisfying the\n"
-    "initial conditions counts as one.\n"
-    "\n"
-    "options:\n"
-    "  --semantics standard|robotics\n"
-    "      initial-condition semantics (default: the one recorded in a gr1x-json\n"
-    "      strategy, else the spec format's default: standard for slugsin,\n"
-    "      robotics for LTLMoP .spec)\n"
-    "  -h, --help\n"
-    "      show this help\n"
-    "\n"
-    "exit codes:\n"
-    "  0   valid\n"
-    "  1   invalid: the offending node and the reason are printed\n"
-    "  2   bad input or usage (unreadable or malformed files, variables that\n"
-    "      differ from the spec's)\n"
-    "  3   a condition reads too many variables to enumerate\n"
-    "  4   internal error\n";
+namespace {
+
+// "gr1x-json, slugs-json or aut": the readable rows of the format table.
+std::string readable_formats() {
+  std::vector<std::string> names;
+  for (const auto& f : strategy_formats())
+    if (f.read) names.emplace_back(f.name);
+  std::string text;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    text += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + names[k];
+  return text;
+}
+
+std::string verify_help() {
+  return "usage: gr1x verify SPEC STRATEGY [--semantics standard|robotics]\n"
+         "\n"
+         "Checks that STRATEGY (" + readable_formats() + ", detected from the contents)\n"
+         "implements SPEC, without using the solver: it evaluates the\n"
+         "spec's formulas on the strategy's nodes and edges. For a system strategy:\n"
+         "initial coverage (robotics: every initial state; standard: every initial\n"
+         "input), exactly one successor per input the environment may give, every edge\n"
+         "satisfies the safety guarantees, and no cycle on which every assumption\n"
+         "recurs misses a guarantee. A counter-strategy (environment) is checked\n"
+         "dually. slugs' formats do not mark initial nodes: every node satisfying the\n"
+         "initial conditions counts as one.\n"
+         "\n"
+         "options:\n"
+         "  --semantics standard|robotics\n"
+         "      initial-condition semantics (default: the one recorded in a gr1x-json\n"
+         "      strategy, else the spec format's default: standard for slugsin,\n"
+         "      robotics for LTLMoP .spec)\n"
+         "  -h, --help\n"
+         "      show this help\n"
+         "\n"
+         "exit codes:\n"
+         "  0   valid\n"
+         "  1   invalid: the offending node and the reason are printed\n"
+         "  2   bad input or usage (unreadable or malformed files, variables that\n"
+         "      differ from the spec's)\n"
+         "  3   a condition reads too many variables to enumerate\n"
+         "  4   internal error\n";
+}
+
+}  // namespace
+
+// Built once at start-up from the format table.
+const char* const kVerifyHelp = [] {
+  static const std::string text = verify_help();
+  return text.c_str();
+}();
 
 int cmd_verify(const Args& args) {
   static const OptionSpec kOptions[] = {{"--semantics", OptionSpec::Value::Required}};

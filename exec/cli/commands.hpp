@@ -9,6 +9,7 @@
 #include "gr1x/frontend.hpp"
 #include "gr1x/game.hpp"
 #include "gr1x/solver.hpp"
+#include "gr1x/strategy_io.hpp"
 
 namespace gr1x::cli {
 
@@ -20,13 +21,15 @@ int cmd_interactive(const Args& args);  // cmd_interactive.cpp
 int cmd_verify(const Args& args);       // cmd_verify.cpp
 
 // `gr1x solve --strategy OUT --counter-strategy OUT --format F`: cmd_solve
-// parses the options and, after solving, calls write_strategy_outputs()
-// (strategy_outputs.cpp), which extracts and writes what was asked for and
-// prints a line per file written to stderr. format "" = from the extension.
+// parses the options (each file's format: F, else from its extension) and,
+// after solving, calls write_strategy_outputs() (strategy_outputs.cpp), which
+// extracts and writes what was asked for and prints a line per file written
+// to stderr.
 struct StrategyOutputs {
   std::string strategy_path;
   std::string counter_strategy_path;
-  std::string format;
+  StrategyFormat strategy_format = StrategyFormat::Gr1xJson;
+  StrategyFormat counter_strategy_format = StrategyFormat::Gr1xJson;
   bool any() const { return !strategy_path.empty() || !counter_strategy_path.empty(); }
 };
 void write_strategy_outputs(const LoadedSpec& spec, const GameGraph& game, const Solution& solution,

@@ -21,13 +21,10 @@ void report(const char* what, const std::string& path, const Strategy& st, Strat
 
 void write_strategy_outputs(const LoadedSpec& spec, const GameGraph& game, const Solution& solution,
                             const Verdict& verdict, const std::string& engine_name, const StrategyOutputs& outputs) {
-  auto format_for = [&](const std::string& path) {
-    return outputs.format.empty() ? strategy_format_for_path(path) : parse_strategy_format(outputs.format);
-  };
   StrategyOptions options;
   options.spec = &spec.spec;
   if (!outputs.strategy_path.empty()) {
-    const StrategyFormat format = format_for(outputs.strategy_path);
+    const StrategyFormat format = outputs.strategy_format;
     if (!verdict.realizable) {
       std::fprintf(stderr,
                    "gr1x solve: no strategy written to %s: the specification is unrealizable (%s semantics); "
@@ -41,7 +38,7 @@ void write_strategy_outputs(const LoadedSpec& spec, const GameGraph& game, const
     }
   }
   if (!outputs.counter_strategy_path.empty()) {
-    const StrategyFormat format = format_for(outputs.counter_strategy_path);
+    const StrategyFormat format = outputs.counter_strategy_format;
     if (verdict.realizable) {
       std::fprintf(stderr,
                    "gr1x solve: no counter-strategy written to %s: the specification is realizable (%s semantics)\n",

@@ -1,6 +1,8 @@
 // Strategy formats: slugs' exact layout, round trips, malformed input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "gr1x/slugsin.hpp"
 #include "gr1x/strategy.hpp"
 #include "gr1x/strategy_io.hpp"
@@ -96,6 +98,39 @@ TEST(StrategyIo, MalformedInputIsAnInputError) {
     }
   }
   EXPECT_THROW(parse_strategy(strategy_to_string(tiny(), StrategyFormat::Aut), "x", nullptr), Error);
+}
+
+TEST(StrategyIo, TheTableNamesEachFormatOnceAndDetectsWhatItWrites) {
+  const Spec spec = tiny_spec();
+  std::vector<std::string> names;
+  for (const auto& f : strategy_formats()) {
+    SCOPED_TRACE(f.name);
+    names.emplace_back(f.name);
+    EXPECT_EQ(parse_strategy_format(f.name), f.format);
+    EXPECT_STREQ(to_string(f.format), f.name);
+    EXPECT_EQ(find_strategy_format(f.name), &f);
+    EXPECT_EQ(&format_info(f.format), &f);
+    ASSERT_FALSE(f.extensions.empty());
+    for (const char* ext : f.extensions) EXPECT_EQ(strategy_format_for_path(std::string("dir/x") + ext), f.format);
+    EXPECT_NE(std::string(f.description), "");
+    EXPECT_EQ(f.read == nullptr, f.detect == nullptr);  // what can be read can be recognised
+    if (!f.read) continue;
+    // The first detector that claims the writer's text is this format's.
+    const std::string text = strategy_to_string(tiny(), f.format);
+    const StrategyFormatInfo* claimed = nullptr;
+    for (const auto& g : strategy_formats())
+      if (g.detect && g.detect(text)) {
+        claimed = &g;
+        break;
+      }
+    EXPECT_EQ(claimed, &f);
+    const Strategy back = f.read(text, StrategyReadOptions{"x", &spec});
+    EXPECT_EQ(back.num_nodes(), 2u);
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
+  EXPECT_EQ(strategy_format_names("|"), "gr1x-json|slugs-json|aut|dot");
+  EXPECT_EQ(find_strategy_format("xml"), nullptr);
 }
 
 TEST(StrategyIo, FormatFromPath) {

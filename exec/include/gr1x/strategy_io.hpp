@@ -1,6 +1,10 @@
 // gr1x — reading and writing explicit strategies (gr1x/strategy.hpp).
 //
-// Formats:
+// The formats are one table, strategy_formats(): its name (for --format), the
+// file extensions that choose it, its reader, writer and detector, and a line
+// for help texts. The CLI validates --format, picks the default from a file
+// name and writes its help from this table; adding a format is one entry.
+//
 //   gr1x-json   gr1x's own: player, semantics, engine, inputs and outputs
 //               named apart, and per node whether it is initial, the goal it
 //               pursues (and for counter-strategies the blocked system goal
@@ -17,7 +21,9 @@
 // inputs end, nor which nodes are initial: their readers take the spec.
 #pragma once
 
+#include <cstddef>
 #include <iosfwd>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -28,11 +34,43 @@ namespace gr1x {
 
 enum class StrategyFormat { Gr1xJson, SlugsJson, Aut, Dot };
 
+// What a reader needs besides the text.
+struct StrategyReadOptions {
+  std::string file = "<input>";  // named in every error
+  // Names the inputs for slugs' formats (required for them) and is checked
+  // against the strategy's variables when given.
+  const Spec* spec = nullptr;
+};
+
+// One row of the format table.
+struct StrategyFormatInfo {
+  StrategyFormat format;
+  const char* name;                         // "gr1x-json": the --format value
+  std::span<const char* const> extensions;  // ".json": a file name ending so defaults to it
+  // Parses the whole text; null for write-only formats. Malformed text is an
+  // Error (Input) naming the file and, where known, line:column.
+  Strategy (*read)(std::string_view text, const StrategyReadOptions& options);
+  void (*write)(std::ostream& out, const Strategy& strategy);
+  // True when `text` is in this format; readers are tried in table order.
+  // Null for write-only formats.
+  bool (*detect)(std::string_view text);
+  const char* description;  // one line, for help texts
+};
+
+// Every format, in the order the detectors are tried.
+std::span<const StrategyFormatInfo> strategy_formats();
+const StrategyFormatInfo& format_info(StrategyFormat format);
+// The row named `name`, or null.
+const StrategyFormatInfo* find_strategy_format(std::string_view name);
+// The names joined by `separator`: "gr1x-json|slugs-json|aut|dot".
+std::string strategy_format_names(std::string_view separator);
+
 const char* to_string(StrategyFormat f);
 // "gr1x-json", "slugs-json", "aut", "dot"; throws Error (Usage) otherwise.
 StrategyFormat parse_strategy_format(std::string_view name);
-// From the file name: *.slugs.json → slugs-json, *.json → gr1x-json,
-// *.aut → aut, *.dot / *.gv → dot; throws Error (Usage) otherwise.
+// From the file name, by the longest extension in the table that ends it
+// (*.slugs.json → slugs-json, *.json → gr1x-json, *.aut → aut, *.dot / *.gv
+// → dot); throws Error (Usage) otherwise.
 StrategyFormat strategy_format_for_path(const std::string& path);
 
 void write_strategy(std::ostream& out, const Strategy& strategy, StrategyFormat format);
@@ -40,10 +78,8 @@ std::string strategy_to_string(const Strategy& strategy, StrategyFormat format);
 // Writes to a file; an unwritable file is an Error (Input).
 void write_strategy_file(const std::string& path, const Strategy& strategy, StrategyFormat format);
 
-// Parses a strategy in gr1x-json, slugs-json or aut (detected from the text).
-// `spec` names the inputs for slugs' formats (required for them) and is
-// checked against the strategy's variables when given. Malformed text is an
-// Error (Input) with file:line and what was expected.
+// Parses a strategy in any readable format, detected from the text.
+Strategy parse_strategy(std::string_view text, const StrategyReadOptions& options);
 Strategy parse_strategy(std::string_view text, const std::string& file = "<input>", const Spec* spec = nullptr);
 Strategy read_strategy_file(const std::string& path, const Spec* spec = nullptr);
 

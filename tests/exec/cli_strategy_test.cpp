@@ -1,0 +1,93 @@
+// `gr1x solve --strategy/--counter-strategy/--format` and `gr1x verify` end
+// to end: the format table in the help and the options, files left behind
+// (or not) on failure, malformed and oversized strategy files, and the
+// memory budget.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "gr1x/strategy_io.hpp"
+#include "test_support.hpp"
+
+namespace gr1x {
+namespace {
+
+using test::run_gr1x;
+
+constexpr int kRealizable = 10, kBadInput = 2;
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+std::string quoted(const std::string& path) { return "'" + path + "'"; }
+std::string slugs(const std::string& name) { return quoted(test::data_path("slugs/" + name + ".slugsin")); }
+
+// A fresh directory under /tmp, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    char name[] = "/tmp/gr1x-cli-strategy-XXXXXX";
+    path_ = mkdtemp(name) ? name : "";
+    EXPECT_FALSE(path_.empty());
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(file(name), std::ios::binary) << text;
+    return file(name);
+  }
+  std::size_t entries() const {
+    return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(path_), {}));
+  }
+
+ private:
+  std::string path_;
+};
+
+// ---------------------------------------------------------------------------
+// The format table in the CLI
+
+TEST(StrategyCli, HelpListsEveryFormatWithItsExtensionsAndDescription) {
+  const auto r = run_gr1x("solve --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.out, "--format " + strategy_format_names("|") + "\n")) << r.out;
+  for (const auto& f : strategy_formats()) {
+    EXPECT_TRUE(contains(r.out, f.name)) << f.name;
+    EXPECT_TRUE(contains(r.out, f.description)) << f.description;
+    for (const char* ext : f.extensions) EXPECT_TRUE(contains(r.out, ext)) << ext;
+  }
+  const auto v = run_gr1x("verify --help");
+  EXPECT_TRUE(contains(v.out, "Checks that STRATEGY (gr1x-json, slugs-json or aut, detected")) << v.out;
+}
+
+TEST(StrategyCli, EveryFormatIsWrittenUnderItsExtensionAndReadBack) {
+  const TempDir dir;
+  for (const auto& f : strategy_formats()) {
+    SCOPED_TRACE(f.name);
+    const std::string out = dir.file(std::string("s") + f.extensions[0]);
+    const auto r = run_gr1x("solve " + slugs("firefighting") + " --strategy " + quoted(out));
+    EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+    EXPECT_TRUE(contains(r.err, std::string("(") + f.name + ")")) << r.err;
+    if (!f.read) continue;
+    const auto v = run_gr1x("verify " + slugs("firefighting") + " " + quoted(out));
+    EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  }
+}
+
+TEST(StrategyCli, AnUnknownExtensionIsRefusedBeforeSolving) {
+  const TempDir dir;
+  const auto r = run_gr1x("solve " + slugs("firefighting") + " --strategy " + quoted(dir.file("s.txt")));
+  EXPECT_EQ(r.exit_code, kBadInput);
+  EXPECT_EQ(r.out, "");  // no verdict: the work was not done
+  EXPECT_TRUE(contains(r.err, "cannot tell the strategy format from")) << r.err;
+  EXPECT_TRUE(contains(r.err, ".json, .slugs.json, .aut, .dot, .gv, or --format")) << r.err;
+  EXPECT_EQ(dir.entries(), 0u);
+}
+
+}  // namespace
+}  // namespace gr1x
