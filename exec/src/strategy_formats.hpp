@@ -49,10 +49,50 @@ int column_of(std::string_view text, std::size_t offset);
 // The text without leading blanks (spaces, tabs, newlines).
 std::string_view skip_blanks(std::string_view text);
 
+// The largest id, goal or rank a strategy file may hold (0xffffffff is
+// Strategy::kNoState).
+constexpr std::uint64_t kMaxNumber = 0xfffffffeu;
+// "NAME is too large: 4294967295 (at most 4294967294)".
+std::string too_large(const std::string& what, std::string_view number, std::uint64_t limit);
+
 // Fills st.inputs/outputs/spec_name from the spec after checking that the
 // file's variable list `vars` (inputs first) is the spec's.
 void split_variables(Strategy& st, const std::vector<std::string>& vars, const StrategyReadOptions& options);
-// Builds the CSR from per-node successor lists, checking every id.
-void finish(Strategy& st, const std::vector<std::vector<Strategy::NodeId>>& trans, const std::string& file);
+
+// Collects a reader's nodes in the order the file gives them (ids in any
+// order), under the memory budget, and lays them out by id at the end.
+// Before the first node the reader sets st.player, the variables and
+// st.words_per_node. `what` names a node in messages ("node", "state").
+class NodeAssembler {
+ public:
+  NodeAssembler(Strategy& st, const StrategyReadOptions& options, std::string_view text, const char* what);
+
+  // Starts node `id` (`line`: where, 0 = unknown). An id given twice, or too
+  // large for a file of this size to hold every smaller id, is an Error.
+  void begin(std::uint64_t id, std::uint32_t goal, std::uint8_t flags = 0, std::uint32_t blocked = 0, int line = 0);
+  void set_flag(std::uint8_t flag);  // of the current node
+  void set_value(VarId v);           // variable v of the current node is 1
+  void add_successor(std::uint64_t id);
+  // Checks that the ids are 0..n-1 and every successor exists; lays out the
+  // nodes and the successor CSR by id.
+  void finish();
+  std::size_t nodes() const { return ids_.size(); }
+
+ private:
+  void check_budget();
+  std::string at(std::size_t slot) const;  // "state 5 (line 7)"
+
+  Strategy& st_;
+  const StrategyReadOptions& options_;
+  const char* what_;
+  std::size_t text_bytes_;
+  std::size_t budget_;
+  std::uint64_t id_limit_;             // ids must be below: each node takes more than 8 bytes of text
+  std::vector<std::uint32_t> ids_;     // slot (file order) -> id
+  std::vector<int> lines_;             // slot -> line
+  std::vector<std::uint64_t> defined_;  // bit per id
+  std::size_t max_id_ = 0;
+};
+
 
 }  // namespace gr1x::detail

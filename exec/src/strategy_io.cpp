@@ -3,12 +3,21 @@
 // strategy_json.cpp and strategy_text.cpp (strategy_formats.hpp).
 #include "gr1x/strategy_io.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
+#include <new>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "gr1x/error.hpp"
+#include "gr1x/game.hpp"
 #include "strategy_formats.hpp"
 
 namespace gr1x {
@@ -104,11 +113,22 @@ void write_strategy_file(const std::string& path, const Strategy& strategy, Stra
 }
 
 Strategy parse_strategy(std::string_view text, const StrategyReadOptions& options) {
-  for (const auto& f : kFormats)
-    if (f.detect && f.detect(text)) return f.read(text, options);
   const std::string_view rest = detail::skip_blanks(text);
-  if (rest.empty()) return detail::read_aut(text, options);  // no nodes
-  detail::fail(options.file, detail::line_of(text, text.size() - rest.size()),
+  if (rest.empty())
+    detail::fail(options.file, 0,
+                 std::string(text.empty() ? "empty file" : "blank file") +
+                     ": expected a strategy (JSON, or slugs' text format 'State 0 with rank ...')");
+  try {
+    for (const auto& f : kFormats)
+      if (f.detect && f.detect(text)) return f.read(text, options);
+  } catch (const std::bad_alloc&) {
+    throw Error(ErrorKind::Resource, "reading strategy file '" + options.file + "': out of memory (" +
+                                         format_bytes(text.size()) + " of text; try a smaller --max-memory)");
+  } catch (const std::length_error&) {
+    throw Error(ErrorKind::Resource, "reading strategy file '" + options.file + "': too large for this machine");
+  }
+  const std::size_t offset = text.size() - rest.size();
+  detail::fail(options.file, detail::line_of(text, offset), detail::column_of(text, offset),
                "not a strategy: expected JSON ('{') or slugs' text format ('State 0 with rank ...')");
 }
 
@@ -119,12 +139,65 @@ Strategy parse_strategy(std::string_view text, const std::string& file, const Sp
   return parse_strategy(text, options);
 }
 
+namespace {
+
+std::string system_error(const std::string& what, const std::string& path) {
+  return what + " '" + path + "': " + std::strerror(errno);
+}
+
+// The whole of a regular file, refusing anything else before reading, and
+// files past `cap` bytes.
+std::string read_regular_file(const std::string& path, std::size_t cap) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw Error(ErrorKind::Input, system_error("cannot read strategy file", path));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) throw Error(ErrorKind::Input, system_error("cannot read strategy file", path));
+  if (S_ISDIR(info.st_mode))
+    throw Error(ErrorKind::Input, "'" + path + "' is a directory, not a strategy file");
+  if (!S_ISREG(info.st_mode))
+    throw Error(ErrorKind::Input,
+                "'" + path + "' is not a regular file (a device, pipe or socket): strategies are read from files");
+  // `at_least`: the file grew while it was read, past what fstat said.
+  auto too_big = [&](std::size_t bytes, bool at_least) {
+    return Error(ErrorKind::Resource, "strategy file '" + path + "' is " + (at_least ? "more than " : "") +
+                                          format_bytes(bytes) + ", past the memory budget of " + format_bytes(cap) +
+                                          " (--max-memory)");
+  };
+  if (static_cast<std::uint64_t>(info.st_size) > cap) throw too_big(static_cast<std::size_t>(info.st_size), false);
+  std::string text;
+  text.reserve(static_cast<std::size_t>(info.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Error(ErrorKind::Input, system_error("cannot read strategy file", path));
+    }
+    if (n == 0) break;
+    if (text.size() + static_cast<std::size_t>(n) > cap) throw too_big(cap, true);
+    text.append(buffer, static_cast<std::size_t>(n));
+  }
+  return text;
+}
+
+}  // namespace
+
+Strategy read_strategy_file(const std::string& path, const StrategyReadOptions& options) {
+  StrategyReadOptions with_path = options;
+  with_path.file = path;
+  const std::size_t budget = options.max_memory ? options.max_memory : default_memory_budget();
+  return parse_strategy(read_regular_file(path, budget), with_path);
+}
+
 Strategy read_strategy_file(const std::string& path, const Spec* spec) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Input, "cannot read strategy file '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_strategy(ss.str(), path, spec);
+  StrategyReadOptions options;
+  options.spec = spec;
+  return read_strategy_file(path, options);
 }
 
 // ---------------------------------------------------------------------------
@@ -189,15 +262,124 @@ void split_variables(Strategy& st, const std::vector<std::string>& vars, const S
   st.spec_name = spec->name;
 }
 
-void finish(Strategy& st, const std::vector<std::vector<Strategy::NodeId>>& trans, const std::string& file) {
-  for (Strategy::NodeId n = 0; n < trans.size(); ++n) {
-    for (Strategy::NodeId m : trans[n]) {
-      if (m >= trans.size())
-        fail(file, 0, "node " + std::to_string(n) + " has successor " + std::to_string(m) + ", which does not exist");
-      st.succ.push_back(m);
-    }
-    st.succ_begin.push_back(static_cast<std::uint32_t>(st.succ.size()));
+std::string too_large(const std::string& what, std::string_view number, std::uint64_t limit) {
+  const std::string shown = number.size() > 40 ? std::string(number.substr(0, 40)) + "..." : std::string(number);
+  return what + " is too large: " + shown + " (at most " + std::to_string(limit) + ")";
+}
+
+NodeAssembler::NodeAssembler(Strategy& st, const StrategyReadOptions& options, std::string_view text,
+                             const char* what)
+    : st_(st), options_(options), what_(what), text_bytes_(text.size()),
+      budget_(options.max_memory ? options.max_memory : default_memory_budget()),
+      // Each node takes more than 8 bytes of text in every format, so a file
+      // of B bytes holds fewer than B / 8 + 1 nodes.
+      id_limit_(text.size() / 8 + 1) {
+  st_.succ_begin.assign(1, 0);
+}
+
+std::string NodeAssembler::at(std::size_t slot) const {
+  std::string s = std::string(what_) + " " + std::to_string(ids_[slot]);
+  if (lines_[slot] > 0) s += " (line " + std::to_string(lines_[slot]) + ")";
+  return s;
+}
+
+void NodeAssembler::begin(std::uint64_t id, std::uint32_t goal, std::uint8_t flags, std::uint32_t blocked, int line) {
+  if (id >= id_limit_)
+    fail(options_.file, line,
+         std::string(what_) + " number " + std::to_string(id) + " is too large: a file of " +
+             std::to_string(text_bytes_) + " bytes holds at most " + std::to_string(id_limit_) +
+             " nodes, numbered from 0");
+  if (id / 64 >= defined_.size()) defined_.resize(id / 64 + 1, 0);
+  std::uint64_t& word = defined_[id / 64];
+  const std::uint64_t bit = std::uint64_t{1} << (id % 64);
+  if (word & bit) fail(options_.file, line, std::string(what_) + " " + std::to_string(id) + " is defined twice");
+  word |= bit;
+  if (!ids_.empty()) st_.succ_begin.push_back(static_cast<std::uint32_t>(st_.succ.size()));
+  ids_.push_back(static_cast<std::uint32_t>(id));
+  lines_.push_back(line);
+  max_id_ = std::max<std::size_t>(max_id_, id);
+  st_.valuations.resize(st_.valuations.size() + st_.words_per_node, 0);
+  st_.goal.push_back(goal);
+  st_.flags.push_back(flags);
+  if (st_.player == Player::Environment) st_.blocked_goal.push_back(blocked);
+  check_budget();
+}
+
+void NodeAssembler::set_flag(std::uint8_t flag) { st_.flags.back() |= flag; }
+
+void NodeAssembler::set_value(VarId v) {
+  st_.valuations[(ids_.size() - 1) * st_.words_per_node + v / 64] |= std::uint64_t{1} << (v % 64);
+}
+
+void NodeAssembler::add_successor(std::uint64_t id) {
+  if (id > kMaxNumber)
+    fail(options_.file, lines_.empty() ? 0 : lines_.back(), too_large("a successor id", std::to_string(id), kMaxNumber));
+  const std::size_t capacity = st_.succ.capacity();
+  st_.succ.push_back(static_cast<Strategy::NodeId>(id));
+  if (st_.succ.capacity() != capacity) check_budget();
+}
+
+void NodeAssembler::check_budget() {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  const std::size_t used = text_bytes_ + bytes(st_.valuations) + bytes(st_.goal) + bytes(st_.blocked_goal) +
+                           bytes(st_.flags) + bytes(st_.succ_begin) + bytes(st_.succ) + bytes(ids_) + bytes(lines_) +
+                           bytes(defined_);
+  if (used > budget_)
+    throw Error(ErrorKind::Resource, "reading strategy file '" + options_.file +
+                                         "': the strategy would pass the memory budget of " + format_bytes(budget_) +
+                                         " (--max-memory): " + std::to_string(ids_.size()) + " nodes and " +
+                                         std::to_string(st_.succ.size()) + " edges read so far (" +
+                                         format_bytes(used) + " with the text)");
+}
+
+void NodeAssembler::finish() {
+  const std::size_t n = ids_.size();
+  if (n == 0) return;
+  st_.succ_begin.push_back(static_cast<std::uint32_t>(st_.succ.size()));
+  if (max_id_ + 1 != n) {  // some id below max_id_ is missing
+    std::size_t k = 0;
+    while ((defined_[k / 64] >> (k % 64)) & 1u) ++k;
+    fail(options_.file, 0,
+         std::string(what_) + " " + std::to_string(k) + " is referenced or skipped but never defined (" + what_ +
+             "s are numbered 0.." + std::to_string(max_id_) + ")");
   }
+  bool in_order = true;
+  for (std::size_t slot = 0; slot < n; ++slot) {
+    in_order &= ids_[slot] == slot;
+    for (std::uint32_t k = st_.succ_begin[slot]; k < st_.succ_begin[slot + 1]; ++k)
+      if (st_.succ[k] >= n)
+        fail(options_.file, lines_[slot],
+             at(slot) + " has successor " + std::to_string(st_.succ[k]) + ", which does not exist");
+  }
+  if (in_order) return;
+  // Lay the nodes out by id.
+  const std::size_t w = st_.words_per_node;
+  const bool env = st_.player == Player::Environment;
+  std::vector<std::uint32_t> slot_of(n);
+  for (std::size_t slot = 0; slot < n; ++slot) slot_of[ids_[slot]] = static_cast<std::uint32_t>(slot);
+  Strategy out;
+  out.valuations.resize(n * w);
+  out.goal.resize(n);
+  out.flags.resize(n);
+  if (env) out.blocked_goal.resize(n);
+  out.succ_begin.assign(1, 0);
+  out.succ.reserve(st_.succ.size());
+  for (std::size_t id = 0; id < n; ++id) {
+    const std::uint32_t slot = slot_of[id];
+    std::copy_n(st_.valuations.begin() + static_cast<std::ptrdiff_t>(slot * w), w,
+                out.valuations.begin() + static_cast<std::ptrdiff_t>(id * w));
+    out.goal[id] = st_.goal[slot];
+    out.flags[id] = st_.flags[slot];
+    if (env) out.blocked_goal[id] = st_.blocked_goal[slot];
+    out.succ.insert(out.succ.end(), st_.succ.begin() + st_.succ_begin[slot], st_.succ.begin() + st_.succ_begin[slot + 1]);
+    out.succ_begin.push_back(static_cast<std::uint32_t>(out.succ.size()));
+  }
+  st_.valuations.swap(out.valuations);
+  st_.goal.swap(out.goal);
+  st_.flags.swap(out.flags);
+  st_.blocked_goal.swap(out.blocked_goal);
+  st_.succ.swap(out.succ);
+  st_.succ_begin.swap(out.succ_begin);
 }
 
 }  // namespace detail

@@ -1,5 +1,6 @@
 // The JSON strategy formats: gr1x-json (gr1x's own) and slugs-json (slugs
 // --jsonOutput, byte for byte).
+#include <algorithm>
 #include <charconv>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -39,33 +40,132 @@ class FormatKeyScan : public nlohmann::json_sax<nlohmann::json> {
   int depth_ = 0;
 };
 
-nlohmann::json parse_document(std::string_view text, const std::string& file) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    fail(file, line_of(text, e.byte ? e.byte - 1 : 0), std::string("malformed JSON: ") + e.what());
+// Checks the syntax only (no document is built), so that every JSON error,
+// number overflow included, is reported with its line and column.
+class SyntaxCheck : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::size_t error_offset = 0;
+  std::string error;
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool key(string_t&) override { return true; }
+  bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) override {
+    error = plain(e.what());
+    // `position` counts the bytes read; a number's error is its whole token.
+    const bool number = e.id == 406;
+    error_offset = number && position >= token.size() ? position - token.size() : position ? position - 1 : 0;
+    if (number) error = "number out of range: " + (token.size() > 40 ? token.substr(0, 40) + "..." : token);
+    return false;
   }
-  if (!doc.is_object()) fail(file, 1, "expected a JSON object");
-  return doc;
+  // nlohmann's message without its "[json.exception...] " and "parse error at line L, column C: " prefixes.
+  static std::string plain(std::string message) {
+    if (message.starts_with("[json.exception.")) message.erase(0, message.find("] ") + 2);
+    if (message.starts_with("parse error at line ")) message.erase(0, message.find(": ") + 2);
+    if (message.starts_with("syntax error while parsing value - ")) message.erase(0, 35);
+    // The bytes read are not quoted: they may be anything, and line:column says where.
+    if (const std::size_t last = message.find("; last read: "); last != std::string::npos) message.erase(last);
+    return message;
+  }
+};
+
+void check_syntax(std::string_view text, const std::string& file) {
+  SyntaxCheck check;
+  if (nlohmann::json::sax_parse(text.begin(), text.end(), &check)) return;
+  fail(file, line_of(text, check.error_offset), column_of(text, check.error_offset), "malformed JSON: " + check.error);
 }
 
-std::uint32_t as_u32(const nlohmann::json& j, const std::string& file, int line, const char* what) {
-  if (!j.is_number_unsigned() || j.get<std::uint64_t>() > 0xfffffffeu)
-    fail(file, line, std::string("expected a non-negative integer for ") + what);
-  return j.get<std::uint32_t>();
+// A node id, goal or rank.
+std::uint32_t as_u32(const nlohmann::json& j, const std::string& file, const std::string& what) {
+  if (j.is_number_unsigned()) {
+    const std::uint64_t v = j.get<std::uint64_t>();
+    if (v > kMaxNumber) fail(file, 0, too_large(what, std::to_string(v), kMaxNumber));
+    return static_cast<std::uint32_t>(v);
+  }
+  if (j.is_number_integer()) fail(file, 0, what + " must not be negative, found " + j.dump());
+  if (j.is_number_float() && j.get<double>() > static_cast<double>(kMaxNumber))
+    fail(file, 0, too_large(what, j.dump(), kMaxNumber));
+  fail(file, 0, "expected a non-negative integer for " + what + ", found " + j.dump());
 }
 
-std::vector<bool> as_bits(const nlohmann::json& j, std::size_t count, const std::string& file, int line) {
-  if (!j.is_array()) fail(file, line, "expected \"state\" to be an array of 0/1");
+std::vector<std::string> as_names(const nlohmann::json& j, const std::string& file, const std::string& what) {
+  if (!j.is_array()) fail(file, 0, "expected " + what + " to be an array of names");
+  std::vector<std::string> names;
+  for (const auto& name : j) {
+    if (!name.is_string()) fail(file, 0, "expected " + what + " to be an array of names, found " + name.dump());
+    names.push_back(name.get<std::string>());
+  }
+  return names;
+}
+
+const nlohmann::json& member(const nlohmann::json& object, const char* key, const std::string& file,
+                             const std::string& where) {
+  const auto it = object.find(key);
+  if (it == object.end()) fail(file, 0, where + " has no \"" + key + "\"");
+  return *it;
+}
+
+void add_bits(NodeAssembler& nodes, const nlohmann::json& j, std::size_t count, const std::string& file,
+              const std::string& where) {
+  if (!j.is_array()) fail(file, 0, where + ": expected \"state\" to be an array of 0/1");
   if (j.size() != count)
-    fail(file, line, "\"state\" has " + std::to_string(j.size()) + " values, expected " + std::to_string(count));
-  std::vector<bool> bits;
+    fail(file, 0,
+         where + ": \"state\" has " + std::to_string(j.size()) + " values, expected " + std::to_string(count));
+  VarId v = 0;
   for (const auto& b : j) {
-    if (!b.is_number_unsigned() || b.get<std::uint64_t>() > 1) fail(file, line, "\"state\" values must be 0 or 1");
-    bits.push_back(b.get<std::uint64_t>() == 1);
+    if (!b.is_number_unsigned() || b.get<std::uint64_t>() > 1)
+      fail(file, 0, where + ": \"state\" values must be 0 or 1, found " + b.dump());
+    if (b.get<std::uint64_t>() == 1) nodes.set_value(v);
+    ++v;
   }
-  return bits;
+}
+
+void add_successors(NodeAssembler& nodes, const nlohmann::json& j, const std::string& file, const std::string& where) {
+  if (!j.is_array()) fail(file, 0, where + ": expected \"trans\" to be an array of node ids");
+  for (const auto& id : j) nodes.add_successor(as_u32(id, file, where + ": a successor id"));
+}
+
+// Parses `text` (syntax already checked), handing every element of the
+// top-level "nodes" value to `on_node(key, node)` as soon as it is complete
+// and dropping it from the document, so that the document never holds more
+// than one node. `key` is the node's key when "nodes" is an object, "" when
+// it is an array. Every other top-level member goes to `on_member(key,
+// value)` when complete, and stays in the returned document.
+template <class OnMember, class OnNode>
+nlohmann::json parse_streaming(std::string_view text, OnMember&& on_member, OnNode&& on_node) {
+  using Event = nlohmann::json::parse_event_t;
+  std::string top_key, node_key;
+  bool in_nodes = false;
+  auto callback = [&](int depth, Event event, nlohmann::json& parsed) -> bool {
+    const bool complete = event == Event::object_end || event == Event::array_end || event == Event::value;
+    if (depth == 1) {
+      if (event == Event::key) {
+        top_key = parsed.get<std::string>();
+        in_nodes = top_key == "nodes";
+      } else if (complete && !in_nodes) {
+        on_member(top_key, parsed);
+      }
+      return true;
+    }
+    if (!in_nodes || depth != 2) return true;
+    if (event == Event::key) {
+      node_key = parsed.get<std::string>();
+      return true;
+    }
+    if (!complete) return true;
+    on_node(node_key, parsed);
+    node_key.clear();
+    return false;
+  };
+  return nlohmann::json::parse(text.begin(), text.end(), callback);
 }
 
 void check_against_spec(const Strategy& st, const StrategyReadOptions& options) {
@@ -122,40 +222,82 @@ void write_gr1x_json(std::ostream& out, const Strategy& st) {
 
 Strategy read_gr1x_json(std::string_view text, const StrategyReadOptions& options) {
   const std::string& file = options.file;
-  const nlohmann::json doc = parse_document(text, file);
+  check_syntax(text, file);
   Strategy st;
-  std::vector<std::vector<NodeId>> trans;
-  try {
-    if (doc.at("format") != "gr1x-strategy") fail(file, 1, "unknown \"format\" (expected \"gr1x-strategy\")");
-    const bool env = doc.value("player", "system") == "environment";
-    st.player = env ? Player::Environment : Player::System;
-    st.semantics = doc.value("semantics", "standard") == "robotics" ? Semantics::Robotics : Semantics::Standard;
-    st.engine = doc.value("engine", "");
-    st.spec_name = doc.value("spec", "");
-    st.inputs = doc.at("inputs").get<std::vector<std::string>>();
-    st.outputs = doc.at("outputs").get<std::vector<std::string>>();
-    if (doc.contains("notes")) st.notes = doc["notes"].get<std::vector<std::string>>();
-    st.words_per_node = std::max<std::size_t>(1, (st.num_vars() + 63) / 64);
-    const auto& nodes = doc.at("nodes");
-    if (!nodes.is_array()) fail(file, 1, "expected \"nodes\" to be an array");
-    for (std::size_t k = 0; k < nodes.size(); ++k) {
-      const auto& nd = nodes[k];
-      if (!nd.is_object()) fail(file, 0, "node " + std::to_string(k) + " is not an object");
-      if (as_u32(nd.at("id"), file, 0, "\"id\"") != k)
-        fail(file, 0, "node " + std::to_string(k) + " has id " + nd.at("id").dump() + " (ids must be 0, 1, ...)");
-      std::uint8_t flags = nd.value("initial", false) ? Strategy::kInitial : 0;
-      if (env && nd.value("deadlock", false)) flags |= Strategy::kDeadlock;
-      st.add_node(as_bits(nd.at("state"), st.num_vars(), file, 0), as_u32(nd.at("goal"), file, 0, "\"goal\""), flags,
-                  env ? as_u32(nd.value("blocked", nlohmann::json(0u)), file, 0, "\"blocked\"") : 0);
-      std::vector<NodeId> t;
-      for (const auto& id : nd.at("trans")) t.push_back(as_u32(id, file, 0, "a successor id"));
-      trans.push_back(std::move(t));
+  NodeAssembler nodes(st, options, text, "node");
+  // The nodes are read as they come once "player", "inputs" and "outputs"
+  // are known (gr1x writes them first); earlier ones wait in `early`.
+  bool has_player = false, has_inputs = false, has_outputs = false;
+  auto header = [&] { return has_player && has_inputs && has_outputs; };
+  std::vector<nlohmann::json> early;
+  auto on_member = [&](const std::string& key, const nlohmann::json& value) {
+    if (key == "format" && value != "gr1x-strategy")
+      fail(file, 1, "unknown \"format\" " + value.dump() + " (expected \"gr1x-strategy\")");
+    if (key == "player") {
+      if (value != "system" && value != "environment")
+        fail(file, 0, "\"player\" must be \"system\" or \"environment\", found " + value.dump());
+      st.player = value == "environment" ? Player::Environment : Player::System;
+      has_player = true;
+    } else if (key == "inputs") {
+      st.inputs = as_names(value, file, "\"inputs\"");
+      has_inputs = true;
+    } else if (key == "outputs") {
+      st.outputs = as_names(value, file, "\"outputs\"");
+      has_outputs = true;
     }
+    st.words_per_node = std::max<std::size_t>(1, (st.num_vars() + 63) / 64);
+  };
+  auto add_node = [&](const nlohmann::json& nd) {
+    const std::size_t k = nodes.nodes();
+    const std::string where = "node " + std::to_string(k);
+    if (!nd.is_object()) fail(file, 0, where + " is not an object");
+    const std::uint32_t id = as_u32(member(nd, "id", file, where), file, where + ": \"id\"");
+    if (id != k) fail(file, 0, where + " has id " + std::to_string(id) + " (ids must be 0, 1, ...)");
+    const bool env = st.player == Player::Environment;
+    auto flag = [&](const char* key) {
+      const auto it = nd.find(key);
+      if (it == nd.end()) return false;
+      if (!it->is_boolean()) fail(file, 0, where + ": expected \"" + key + "\" to be true or false");
+      return it->get<bool>();
+    };
+    std::uint8_t flags = flag("initial") ? Strategy::kInitial : 0;
+    if (env && flag("deadlock")) flags |= Strategy::kDeadlock;
+    const std::uint32_t goal = as_u32(member(nd, "goal", file, where), file, where + ": \"goal\"");
+    const auto blocked = nd.find("blocked");
+    nodes.begin(id, goal, flags, env && blocked != nd.end() ? as_u32(*blocked, file, where + ": \"blocked\"") : 0);
+    add_bits(nodes, member(nd, "state", file, where), st.num_vars(), file, where);
+    add_successors(nodes, member(nd, "trans", file, where), file, where);
+  };
+  try {
+    bool nodes_is_array = true;
+    const nlohmann::json doc = parse_streaming(text, on_member, [&](const std::string& key, nlohmann::json& nd) {
+      if (!key.empty()) nodes_is_array = false;
+      else if (header()) add_node(nd);
+      else early.push_back(std::move(nd));
+    });
+    if (!doc.is_object()) fail(file, 1, "expected a JSON object");
+    if (!doc.contains("nodes")) fail(file, 0, "the strategy has no \"nodes\"");
+    if (!nodes_is_array || !doc["nodes"].is_array()) fail(file, 0, "expected \"nodes\" to be an array");
+    if (!has_inputs || !has_outputs) fail(file, 0, "the strategy has no \"inputs\" or no \"outputs\"");
+    for (const auto& nd : early) add_node(nd);
+    auto text_field = [&](const char* key, const char* fallback) {
+      const auto it = doc.find(key);
+      if (it == doc.end()) return std::string(fallback);
+      if (!it->is_string()) fail(file, 0, std::string("expected \"") + key + "\" to be a string");
+      return it->get<std::string>();
+    };
+    const std::string semantics = text_field("semantics", "standard");
+    if (semantics != "standard" && semantics != "robotics")
+      fail(file, 0, "\"semantics\" must be \"standard\" or \"robotics\", found \"" + semantics + "\"");
+    st.semantics = semantics == "robotics" ? Semantics::Robotics : Semantics::Standard;
+    st.engine = text_field("engine", "");
+    st.spec_name = text_field("spec", "");
+    if (doc.contains("notes")) st.notes = as_names(doc["notes"], file, "\"notes\"");
   } catch (const nlohmann::json::exception& e) {
-    fail(file, 0, std::string("unexpected strategy JSON: ") + e.what());
+    fail(file, 0, "unexpected strategy JSON: " + SyntaxCheck::plain(e.what()));
   }
+  nodes.finish();
   check_against_spec(st, options);
-  finish(st, trans, file);
   return st;
 }
 
@@ -189,37 +331,49 @@ void write_slugs_json(std::ostream& out, const Strategy& st) {
 
 Strategy read_slugs_json(std::string_view text, const StrategyReadOptions& options) {
   const std::string& file = options.file;
-  const nlohmann::json doc = parse_document(text, file);
+  check_syntax(text, file);
   Strategy st;
-  std::vector<std::vector<NodeId>> trans;
-  try {
-    const auto vars = doc.at("variables").get<std::vector<std::string>>();
-    split_variables(st, vars, options);
+  NodeAssembler nodes(st, options, text, "node");
+  // The nodes are read as they come once "variables" is known (slugs writes
+  // it first); earlier ones wait in `early`.
+  bool header = false;
+  std::vector<std::pair<std::string, nlohmann::json>> early;
+  auto on_member = [&](const std::string& key, const nlohmann::json& value) {
+    if (key != "variables") return;
+    split_variables(st, as_names(value, file, "\"variables\""), options);
     st.marks_initial = false;
     st.words_per_node = std::max<std::size_t>(1, (st.num_vars() + 63) / 64);
-    const auto& nodes = doc.at("nodes");
-    if (!nodes.is_object()) fail(file, 1, "expected \"nodes\" to be an object");
-    std::vector<const nlohmann::json*> by_id(nodes.size(), nullptr);
-    for (auto it = nodes.begin(); it != nodes.end(); ++it) {
-      std::uint32_t id = 0;
-      const std::string& key = it.key();
-      auto [p, ec] = std::from_chars(key.data(), key.data() + key.size(), id);
-      if (ec != std::errc() || p != key.data() + key.size() || id >= by_id.size() || by_id[id])
-        fail(file, 0, "node key \"" + key + "\" is not one of 0.." + std::to_string(by_id.size() - 1) + " exactly once");
-      by_id[id] = &it.value();
-    }
-    for (std::size_t k = 0; k < by_id.size(); ++k) {
-      const auto& nd = *by_id[k];
-      st.add_node(as_bits(nd.at("state"), st.num_vars(), file, 0), as_u32(nd.at("rank"), file, 0, "\"rank\""));
-      std::vector<NodeId> t;
-      for (const auto& id : nd.at("trans")) t.push_back(as_u32(id, file, 0, "a successor id"));
-      trans.push_back(std::move(t));
-    }
+    header = true;
+  };
+  auto add_node = [&](const std::string& key, const nlohmann::json& nd) {
+    const std::string where = "node \"" + key + "\"";
+    std::uint64_t id = 0;
+    const auto [p, ec] = std::from_chars(key.data(), key.data() + key.size(), id);
+    if (key.empty() || p != key.data() + key.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
+      fail(file, 0, where + ": node keys are node numbers \"0\", \"1\", ...");
+    if (ec == std::errc::result_out_of_range || id > kMaxNumber) fail(file, 0, too_large("node key", key, kMaxNumber));
+    if (!nd.is_object()) fail(file, 0, where + " is not an object");
+    nodes.begin(id, as_u32(member(nd, "rank", file, where), file, where + ": \"rank\""));
+    add_bits(nodes, member(nd, "state", file, where), st.num_vars(), file, where);
+    add_successors(nodes, member(nd, "trans", file, where), file, where);
+  };
+  try {
+    bool nodes_is_object = true;
+    const nlohmann::json doc = parse_streaming(text, on_member, [&](const std::string& key, nlohmann::json& nd) {
+      if (key.empty()) nodes_is_object = false;
+      else if (header) add_node(key, nd);
+      else early.emplace_back(key, std::move(nd));
+    });
+    if (!doc.is_object()) fail(file, 1, "expected a JSON object");
+    if (!doc.contains("nodes")) fail(file, 0, "the strategy has no \"nodes\"");
+    if (!nodes_is_object || !doc["nodes"].is_object()) fail(file, 0, "expected \"nodes\" to be an object");
+    if (!header) fail(file, 0, "the strategy has no \"variables\"");
+    for (const auto& [key, nd] : early) add_node(key, nd);
   } catch (const nlohmann::json::exception& e) {
-    fail(file, 0, std::string("unexpected strategy JSON: ") + e.what());
+    fail(file, 0, "unexpected strategy JSON: " + SyntaxCheck::plain(e.what()));
   }
+  nodes.finish();
   check_against_spec(st, options);
-  finish(st, trans, file);
   return st;
 }
 

@@ -1,4 +1,5 @@
 // slugs' explicit text format (aut, also LTLMoP's .aut) and Graphviz (dot).
+#include <algorithm>
 #include <charconv>
 #include <ostream>
 
@@ -71,31 +72,46 @@ void write_aut(std::ostream& out, const Strategy& st) {
 
 
 // "State N with rank R -> <a:0, b:1>" then "\tWith successors : 1, 2"
-// (or "\tWith no successors." for a counter-strategy deadlock).
+// (or "\tWith no successors." for a counter-strategy deadlock, whose state
+// lists the inputs only). The names must be the spec's, in its order.
 Strategy read_aut(std::string_view text, const StrategyReadOptions& options) {
   const std::string& file = options.file;
   const Spec* spec = options.spec;
+  if (!spec)
+    fail(file, 0, "this strategy format does not say which variables are inputs: the spec is needed to read it");
   Strategy st;
-  struct Raw {
-    std::uint32_t goal = 0, blocked = 0;
-    std::vector<std::pair<std::string, bool>> vars;
-    std::vector<NodeId> trans;
-    bool deadlock = false;
-    bool defined = false;
-  };
-  std::vector<Raw> raw;
-  bool env = false, first_state = true;
+  st.inputs = spec->inputs;
+  st.outputs = spec->outputs;
+  st.spec_name = spec->name;
+  st.marks_initial = false;
+  st.words_per_node = std::max<std::size_t>(1, (st.num_vars() + 63) / 64);
+  NodeAssembler nodes(st, options, text, "state");
+  bool first_state = true;
   std::size_t pos = 0;
   int line_no = 0;
-  Raw* pending = nullptr;
-  auto parse_uint = [&](std::string_view s, const char* what) {
-    std::uint32_t v = 0;
+  // The state whose successor line comes next: its id, line and how many
+  // variables it listed (a deadlock lists the inputs only).
+  bool pending = false;
+  std::uint64_t pending_id = 0;
+  int pending_line = 0;
+  std::size_t pending_vars = 0;
+  auto parse_number = [&](std::string_view s, const char* what) -> std::uint64_t {
     while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
     while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || ec != std::errc() || p != s.data() + s.size() || v > 0x7fffffffu)
-      fail(file, line_no, std::string("expected ") + what + ", found '" + std::string(s) + "'");
+    std::uint64_t v = 0;
+    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    const bool digits = !s.empty() && p == s.data() + s.size();
+    if (digits && (ec == std::errc::result_out_of_range || (ec == std::errc() && v > kMaxNumber)))
+      fail(file, line_no, too_large(std::string(what).substr(2), s, kMaxNumber));  // "a rank" → "rank"
+    if (!digits || ec != std::errc()) fail(file, line_no, std::string("expected ") + what + ", found '" + std::string(s) + "'");
     return v;
+  };
+  auto check_listed = [&] {
+    const std::size_t expect = st.flags.back() & Strategy::kDeadlock ? st.inputs.size() : st.num_vars();
+    if (pending_vars != expect)
+      fail(file, pending_line,
+           "state " + std::to_string(pending_id) + " lists " + std::to_string(pending_vars) + " variables, expected " +
+               std::to_string(expect));
   };
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
@@ -107,43 +123,52 @@ Strategy read_aut(std::string_view text, const StrategyReadOptions& options) {
     std::string_view trimmed = line;
     while (!trimmed.empty() && (trimmed.front() == ' ' || trimmed.front() == '\t')) trimmed.remove_prefix(1);
     if (trimmed.empty()) continue;
-    if (trimmed.rfind("State ", 0) == 0) {
+    if (trimmed.starts_with("State ")) {
       if (pending) fail(file, line_no, "expected 'With successors : ...' before the next state");
       const std::size_t with = trimmed.find(" with rank ");
       const std::size_t arrow = trimmed.find(" -> <");
       if (with == std::string_view::npos || arrow == std::string_view::npos || arrow < with || trimmed.back() != '>')
         fail(file, line_no, "expected 'State N with rank R -> <name:0, ...>'");
-      const std::uint32_t id = parse_uint(trimmed.substr(6, with - 6), "a state number");
-      if (id > 50'000'000) fail(file, line_no, "state number too large");
-      if (id >= raw.size()) raw.resize(id + 1);
-      if (raw[id].defined) fail(file, line_no, "state " + std::to_string(id) + " is defined twice");
-      Raw& r = raw[id];
-      r.defined = true;
+      const std::uint64_t id = parse_number(trimmed.substr(6, with - 6), "a state number");
       std::string_view rank = trimmed.substr(with + 11, arrow - with - 11);
       const bool pair = !rank.empty() && rank.front() == '(';
-      if (first_state) env = pair;
-      else if (pair != env) fail(file, line_no, "mixed strategy and counter-strategy ranks");
+      if (first_state) st.player = pair ? Player::Environment : Player::System;
+      else if (pair != (st.player == Player::Environment))
+        fail(file, line_no, "mixed strategy and counter-strategy ranks");
       first_state = false;
+      std::uint64_t goal = 0, blocked = 0;
       if (pair) {
         const std::size_t comma = rank.find(',');
         if (rank.back() != ')' || comma == std::string_view::npos) fail(file, line_no, "expected a rank '(i,j)'");
-        r.goal = parse_uint(rank.substr(1, comma - 1), "a rank");
-        r.blocked = parse_uint(rank.substr(comma + 1, rank.size() - comma - 2), "a rank");
+        goal = parse_number(rank.substr(1, comma - 1), "a rank");
+        blocked = parse_number(rank.substr(comma + 1, rank.size() - comma - 2), "a rank");
       } else {
-        r.goal = parse_uint(rank, "a rank");
+        goal = parse_number(rank, "a rank");
       }
+      nodes.begin(id, static_cast<std::uint32_t>(goal), 0, static_cast<std::uint32_t>(blocked), line_no);
       std::string_view body = trimmed.substr(arrow + 5, trimmed.size() - arrow - 6);
-      while (!body.empty()) {
-        std::size_t comma = body.find(", ");
-        std::string_view item = body.substr(0, comma);
+      std::size_t v = 0;
+      for (; !body.empty(); ++v) {
+        const std::size_t comma = body.find(", ");
+        const std::string_view item = body.substr(0, comma);
         body = comma == std::string_view::npos ? std::string_view{} : body.substr(comma + 2);
         const std::size_t colon = item.rfind(':');
         if (colon == std::string_view::npos || colon + 2 != item.size() || (item.back() != '0' && item.back() != '1'))
           fail(file, line_no, "expected 'name:0' or 'name:1', found '" + std::string(item) + "'");
-        r.vars.emplace_back(std::string(item.substr(0, colon)), item.back() == '1');
+        const std::string_view name = item.substr(0, colon);
+        if (v >= st.num_vars())
+          fail(file, line_no, "state " + std::to_string(id) + " lists more than the spec's " +
+                                  std::to_string(st.num_vars()) + " variables");
+        if (name != spec->var_name(static_cast<VarId>(v)))
+          fail(file, line_no, "state " + std::to_string(id) + " names variable " + std::to_string(v) + " '" +
+                                  std::string(name) + "', the spec has '" + spec->var_name(static_cast<VarId>(v)) + "'");
+        if (item.back() == '1') nodes.set_value(static_cast<VarId>(v));
       }
-      pending = &r;
-    } else if (trimmed.rfind("With successors", 0) == 0) {
+      pending = true;
+      pending_id = id;
+      pending_line = line_no;
+      pending_vars = v;
+    } else if (trimmed.starts_with("With successors")) {
       if (!pending) fail(file, line_no, "'With successors' without a state");
       std::string_view rest = trimmed.substr(15);
       while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
@@ -151,62 +176,24 @@ Strategy read_aut(std::string_view text, const StrategyReadOptions& options) {
       rest.remove_prefix(1);
       while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
       while (!rest.empty()) {
-        std::size_t comma = rest.find(',');
-        pending->trans.push_back(parse_uint(rest.substr(0, comma), "a successor number"));
+        const std::size_t comma = rest.find(',');
+        nodes.add_successor(parse_number(rest.substr(0, comma), "a successor number"));
         rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
       }
-      pending = nullptr;
-    } else if (trimmed.rfind("With no successors", 0) == 0) {
+      check_listed();
+      pending = false;
+    } else if (trimmed.starts_with("With no successors")) {
       if (!pending) fail(file, line_no, "'With no successors' without a state");
-      pending->deadlock = true;
-      pending = nullptr;
+      nodes.set_flag(Strategy::kDeadlock);
+      check_listed();
+      pending = false;
     } else {
       fail(file, line_no, "expected 'State N with rank R -> <...>' or 'With successors : ...'");
     }
   }
   if (pending) fail(file, line_no, "the last state has no 'With successors' line");
-  if (raw.empty()) {
-    if (!spec) fail(file, 0, "empty strategy: the spec is needed to name its variables");
-    st.inputs = spec->inputs;
-    st.outputs = spec->outputs;
-    st.marks_initial = false;
-    return st;
-  }
-  for (std::size_t id = 0; id < raw.size(); ++id)
-    if (!raw[id].defined) fail(file, 0, "state " + std::to_string(id) + " is referenced or skipped but never defined");
-  // Variable names from the first complete node.
-  std::vector<std::string> vars;
-  for (const Raw& r : raw)
-    if (!r.deadlock) {
-      for (const auto& [name, value] : r.vars) vars.push_back(name);
-      break;
-    }
-  st.player = env ? Player::Environment : Player::System;
-  if (vars.empty() && spec)  // only deadlock nodes: take the names from the spec
-    for (VarId v = 0; v < spec->num_vars(); ++v) vars.push_back(spec->var_name(v));
-  split_variables(st, vars, options);
-  st.marks_initial = false;
-  st.words_per_node = std::max<std::size_t>(1, (st.num_vars() + 63) / 64);
-  std::vector<std::vector<NodeId>> trans;
-  for (std::size_t id = 0; id < raw.size(); ++id) {
-    const Raw& r = raw[id];
-    const std::size_t expect = r.deadlock ? st.inputs.size() : st.num_vars();
-    if (r.vars.size() != expect)
-      fail(file, 0, "state " + std::to_string(id) + " lists " + std::to_string(r.vars.size()) + " variables, expected " +
-                        std::to_string(expect));
-    std::vector<bool> bits(st.num_vars(), false);
-    for (std::size_t v = 0; v < r.vars.size(); ++v) {
-      if (r.vars[v].first != vars[v])
-        fail(file, 0, "state " + std::to_string(id) + " names variable " + std::to_string(v) + " '" + r.vars[v].first +
-                          "', expected '" + vars[v] + "'");
-      bits[v] = r.vars[v].second;
-    }
-    st.add_node(bits, r.goal, r.deadlock ? Strategy::kDeadlock : 0, r.blocked);
-    trans.push_back(r.trans);
-  }
-  finish(st, trans, file);
+  nodes.finish();
   return st;
 }
-
 
 }  // namespace gr1x::detail

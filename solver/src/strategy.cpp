@@ -16,6 +16,15 @@ std::vector<Strategy::NodeId> Strategy::initial_nodes() const {
   return out;
 }
 
+std::size_t Strategy::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t n = bytes(valuations) + bytes(goal) + bytes(blocked_goal) + bytes(flags) + bytes(succ_begin) +
+                  bytes(succ) + bytes(game_state);
+  for (const auto* names : {&inputs, &outputs, &notes})
+    for (const std::string& s : *names) n += sizeof(s) + s.capacity();
+  return n;
+}
+
 Strategy::NodeId Strategy::add_node(const std::vector<bool>& bits, std::uint32_t goal_counter, std::uint8_t node_flags,
                                     std::uint32_t blocked) {
   const auto n = static_cast<NodeId>(num_nodes());

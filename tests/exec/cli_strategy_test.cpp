@@ -89,5 +89,46 @@ TEST(StrategyCli, AnUnknownExtensionIsRefusedBeforeSolving) {
   EXPECT_EQ(dir.entries(), 0u);
 }
 
+// ---------------------------------------------------------------------------
+// gr1x verify on files that are not strategies: exit 2 (never 4, never a hang)
+
+struct BadStrategyFile {
+  const char* name;
+  std::string text;
+  const char* message;
+};
+
+TEST(VerifyCli, MalformedStrategyFilesExitTwoNamingTheFile) {
+  const TempDir dir;
+  const BadStrategyFile cases[] = {
+      {"version.json", "{\"version\": 1e999}", "version.json:1:13: malformed JSON: number out of range: 1e999"},
+      {"digits.json", "{\"format\": \"gr1x-strategy\", \"version\": " + std::string(400, '7') + "}",
+       "digits.json:1:40: malformed JSON: number out of range: 7777"},
+      {"id.json",
+       "{\"format\": \"gr1x-strategy\", \"inputs\": [], \"outputs\": [], \"nodes\": [{\"id\": 4294967295}]}",
+       "\"id\" is too large: 4294967295 (at most 4294967294)"},
+      {"empty.aut", "", "empty.aut: empty file: expected a strategy"},
+      {"blank.aut", "  \n\t \n", "blank.aut: blank file: expected a strategy"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto r = run_gr1x("verify " + slugs("firefighting") + " " + quoted(dir.write(c.name, c.text)));
+    EXPECT_EQ(r.exit_code, kBadInput) << r.out << r.err;
+    EXPECT_TRUE(contains(r.err, c.message)) << r.err;
+    EXPECT_EQ(r.out, "");  // no "invalid": nothing was verified
+  }
+}
+
+TEST(VerifyCli, DirectoriesAndDevicesAreRefusedAtOnce) {
+  const TempDir dir;
+  auto r = run_gr1x("verify " + slugs("firefighting") + " " + quoted(dir.file("")));
+  EXPECT_EQ(r.exit_code, kBadInput) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "is a directory, not a strategy file")) << r.err;
+  // /dev/zero never ends: it must be refused, not read (this used to hang).
+  r = run_gr1x("verify " + slugs("firefighting") + " /dev/zero");
+  EXPECT_EQ(r.exit_code, kBadInput) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "'/dev/zero' is not a regular file")) << r.err;
+}
+
 }  // namespace
 }  // namespace gr1x

@@ -40,6 +40,9 @@ struct StrategyReadOptions {
   // Names the inputs for slugs' formats (required for them) and is checked
   // against the strategy's variables when given.
   const Spec* spec = nullptr;
+  // Refuse (Error, Resource) a strategy whose text and arrays would pass
+  // this many bytes; 0 = default_memory_budget().
+  std::size_t max_memory = 0;
 };
 
 // One row of the format table.
@@ -78,9 +81,17 @@ std::string strategy_to_string(const Strategy& strategy, StrategyFormat format);
 // Writes to a file; an unwritable file is an Error (Input).
 void write_strategy_file(const std::string& path, const Strategy& strategy, StrategyFormat format);
 
-// Parses a strategy in any readable format, detected from the text.
+// Parses a strategy in any readable format, detected from the text. Text
+// that is empty or blank, or in no readable format, is an Error (Input);
+// so is anything malformed, with file:line:column where known (numbers too
+// large for their field name the limit). Never lets a library exception
+// (JSON, allocation) escape: past the budget is an Error (Resource) with
+// the counts read so far.
 Strategy parse_strategy(std::string_view text, const StrategyReadOptions& options);
 Strategy parse_strategy(std::string_view text, const std::string& file = "<input>", const Spec* spec = nullptr);
+// Reads a regular file, refusing directories, devices and pipes (Input) and
+// files larger than the budget (Resource) before reading them.
+Strategy read_strategy_file(const std::string& path, const StrategyReadOptions& options);
 Strategy read_strategy_file(const std::string& path, const Spec* spec = nullptr);
 
 }  // namespace gr1x

@@ -143,6 +143,8 @@ struct Strategy {
     return {succ.data() + succ_begin[n], succ_begin[n + 1] - succ_begin[n]};
   }
   std::vector<NodeId> initial_nodes() const;
+  // Bytes held by the arrays (capacity, not just size), for memory budgets.
+  std::size_t memory_bytes() const;
 
   // Appends a node (valuation bits given as a bool per variable) and returns
   // its id; successors are added with add_successor() in node order.
