@@ -1,11 +1,11 @@
 // gr1x compile: an LTLMoP mission → GR(1) formulas (printed) or slugsin.
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "gr1x/atomic_file.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/slugsin.hpp"
 #include "gr1x/structured_english.hpp"
@@ -107,11 +107,7 @@ int cmd_compile(const Args& args) {
   for (const auto& note : mission.regions.notes) std::fprintf(stderr, "gr1x compile: note: %s\n", note.c_str());
 
   if (!output.empty()) {
-    std::ofstream out(output, std::ios::binary);
-    if (!out) throw Error(ErrorKind::Usage, "cannot write '" + output + "'");
-    write_slugsin(out, spec);
-    out.close();
-    if (!out) throw Error(ErrorKind::Usage, "cannot write '" + output + "'");
+    write_file_atomically(output, [&](std::ostream& out) { write_slugsin(out, spec); });
     std::fprintf(stderr, "gr1x compile: wrote %s (%zu inputs, %zu outputs)\n", output.c_str(),
                  spec.num_inputs(), spec.num_outputs());
     return 0;

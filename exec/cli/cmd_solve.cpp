@@ -184,7 +184,8 @@ void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec
         {"iterations", {{"outer", s.outer_iterations}, {"inner", s.inner_iterations}}},
         {"edge_visits", s.edge_visits},
     };
-    std::printf("%s\n", j.dump().c_str());
+    // A name or path that is not UTF-8 is shown with U+FFFD, never an exception.
+    std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return;
   }
   std::printf("states: %zu", game.num_states());
@@ -308,6 +309,12 @@ int cmd_solve(const Args& args) {
   const LoadedSpec loaded = load_spec_file(config.path);
   RunFigures run;
   run.parse = seconds_since(parse_start);
+  // A name the strategy's format cannot hold is refused before the work.
+  const StrategyOutputs& outputs = config.outputs;
+  if (!outputs.strategy_path.empty())
+    check_names_writable(loaded.spec.inputs, loaded.spec.outputs, outputs.strategy_format);
+  if (!outputs.counter_strategy_path.empty())
+    check_names_writable(loaded.spec.inputs, loaded.spec.outputs, outputs.counter_strategy_format);
 
   SolveRequest request;
   request.semantics = config.semantics.value_or(loaded.default_semantics);

@@ -30,6 +30,10 @@ void write_dot(std::ostream& out, const Strategy& st);
 
 // --- shared by the writers ---------------------------------------------------
 
+bool is_utf8(std::string_view s);
+// Bytes outside printable ASCII (and the backslash) as \xNN, for messages.
+std::string escaped(std::string_view s);
+
 // The first `count` values of node n, ", "-separated; `named` as name:0/1.
 void write_bits(std::ostream& out, const Strategy& st, Strategy::NodeId n, std::size_t count, bool named);
 // Node ids, ", "-separated.

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "gr1x/atomic_file.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/game.hpp"
 #include "strategy_formats.hpp"
@@ -32,12 +33,12 @@ constexpr const char* kDotExtensions[] = {".dot", ".gv"};
 // Detection order matters: gr1x-json before slugs-json (both are JSON objects).
 const StrategyFormatInfo kFormats[] = {
     {StrategyFormat::Gr1xJson, "gr1x-json", kGr1xJsonExtensions, &detail::read_gr1x_json, &detail::write_gr1x_json,
-     &detail::is_gr1x_json, "gr1x's own: player, initial nodes, goals"},
+     &detail::is_gr1x_json, true, "gr1x's own: player, initial nodes, goals"},
     {StrategyFormat::SlugsJson, "slugs-json", kSlugsJsonExtensions, &detail::read_slugs_json,
-     &detail::write_slugs_json, &detail::is_json_object, "slugs --jsonOutput, byte for byte"},
-    {StrategyFormat::Aut, "aut", kAutExtensions, &detail::read_aut, &detail::write_aut, &detail::is_aut,
+     &detail::write_slugs_json, &detail::is_json_object, true, "slugs --jsonOutput, byte for byte"},
+    {StrategyFormat::Aut, "aut", kAutExtensions, &detail::read_aut, &detail::write_aut, &detail::is_aut, false,
      "slugs' text format, also LTLMoP's .aut"},
-    {StrategyFormat::Dot, "dot", kDotExtensions, nullptr, &detail::write_dot, nullptr,
+    {StrategyFormat::Dot, "dot", kDotExtensions, nullptr, &detail::write_dot, nullptr, false,
      "Graphviz, for small strategies (write only)"},
 };
 
@@ -94,7 +95,18 @@ StrategyFormat strategy_format_for_path(const std::string& path) {
   return best->format;
 }
 
+void check_names_writable(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs,
+                          StrategyFormat format) {
+  if (!format_info(format).utf8_names) return;
+  for (const auto* names : {&inputs, &outputs})
+    for (const std::string& name : *names)
+      if (!detail::is_utf8(name))
+        throw Error(ErrorKind::Input, "variable '" + detail::escaped(name) + "' is not valid UTF-8: " +
+                                          to_string(format) + " holds UTF-8 names only (aut holds any bytes)");
+}
+
 void write_strategy(std::ostream& out, const Strategy& strategy, StrategyFormat format) {
+  check_names_writable(strategy.inputs, strategy.outputs, format);
   format_info(format).write(out, strategy);
 }
 
@@ -105,11 +117,8 @@ std::string strategy_to_string(const Strategy& strategy, StrategyFormat format) 
 }
 
 void write_strategy_file(const std::string& path, const Strategy& strategy, StrategyFormat format) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw Error(ErrorKind::Input, "cannot write strategy file '" + path + "'");
-  write_strategy(out, strategy, format);
-  out.flush();
-  if (!out) throw Error(ErrorKind::Input, "writing strategy file '" + path + "' failed");
+  check_names_writable(strategy.inputs, strategy.outputs, format);
+  write_file_atomically(path, [&](std::ostream& out) { format_info(format).write(out, strategy); });
 }
 
 Strategy parse_strategy(std::string_view text, const StrategyReadOptions& options) {
@@ -204,6 +213,46 @@ Strategy read_strategy_file(const std::string& path, const Spec* spec) {
 // Shared by the writers and readers
 
 namespace detail {
+
+bool is_utf8(std::string_view s) {
+  std::size_t k = 0;
+  while (k < s.size()) {
+    const auto c = static_cast<unsigned char>(s[k]);
+    std::size_t extra = 0;
+    std::uint32_t code = 0, min = 0;
+    if (c < 0x80) { ++k; continue; }
+    if ((c & 0xe0) == 0xc0) { extra = 1; code = c & 0x1fu; min = 0x80; }
+    else if ((c & 0xf0) == 0xe0) { extra = 2; code = c & 0x0fu; min = 0x800; }
+    else if ((c & 0xf8) == 0xf0) { extra = 3; code = c & 0x07u; min = 0x10000; }
+    else return false;
+    if (k + extra >= s.size()) return false;
+    for (std::size_t i = 1; i <= extra; ++i) {
+      const auto d = static_cast<unsigned char>(s[k + i]);
+      if ((d & 0xc0) != 0x80) return false;
+      code = (code << 6) | (d & 0x3fu);
+    }
+    // Overlong forms, UTF-16 surrogates and code points past U+10FFFF are not UTF-8.
+    if (code < min || (code >= 0xd800 && code <= 0xdfff) || code > 0x10ffff) return false;
+    k += extra + 1;
+  }
+  return true;
+}
+
+std::string escaped(std::string_view s) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += ch;
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
 
 const std::string& var_name(const Strategy& st, std::size_t v) {
   return v < st.inputs.size() ? st.inputs[v] : st.outputs[v - st.inputs.size()];

@@ -13,7 +13,11 @@ namespace {
 
 using NodeId = Strategy::NodeId;
 
-std::string json_string(const std::string& s) { return nlohmann::json(s).dump(); }
+// Names are checked before writing (check_names_writable); other text that
+// is not UTF-8 (a spec's file name) gets U+FFFD rather than an exception.
+std::string json_string(const std::string& s) {
+  return nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 // Notes whether the top-level object has a "format" key; stops there.
 class FormatKeyScan : public nlohmann::json_sax<nlohmann::json> {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "gr1x/strategy_io.hpp"
@@ -87,6 +88,44 @@ TEST(StrategyCli, AnUnknownExtensionIsRefusedBeforeSolving) {
   EXPECT_TRUE(contains(r.err, "cannot tell the strategy format from")) << r.err;
   EXPECT_TRUE(contains(r.err, ".json, .slugs.json, .aut, .dot, .gv, or --format")) << r.err;
   EXPECT_EQ(dir.entries(), 0u);
+}
+
+// ---------------------------------------------------------------------------
+// Names and paths that are not UTF-8
+
+TEST(StrategyCli, ANameThatIsNotUtf8) {
+  const TempDir dir;
+  const std::string spec = quoted(dir.write("odd.slugsin", "[OUTPUT]\n\xfe\n"));
+  // --stats=json shows it with U+FFFD (it used to exit 4 after "realizable").
+  auto r = run_gr1x("solve " + spec + " --stats=json");
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+  const std::string json = r.out.substr(r.out.find('{'));
+  EXPECT_TRUE(nlohmann::json::accept(json)) << json;
+  EXPECT_EQ(nlohmann::json::parse(json).at("merged_variables"), nlohmann::json::array({"\xef\xbf\xbd"}));
+  // A JSON strategy cannot hold it: refused before the work, no file left
+  // (it used to leave a truncated 200-byte file).
+  r = run_gr1x("solve " + spec + " --strategy " + quoted(dir.file("s.json")));
+  EXPECT_EQ(r.exit_code, kBadInput) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(contains(r.err, "variable '\\xfe' is not valid UTF-8")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
+  // aut holds any bytes, and reads back.
+  r = run_gr1x("solve " + spec + " --strategy " + quoted(dir.file("s.aut")));
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+  EXPECT_EQ(run_gr1x("verify " + spec + " " + quoted(dir.file("s.aut"))).exit_code, 0);
+}
+
+TEST(StrategyCli, ASpecPathThatIsNotUtf8) {
+  const TempDir dir;
+  const std::string spec = dir.file("\xfe.slugsin");
+  std::filesystem::copy_file(test::data_path("slugs/firefighting.slugsin"), spec);
+  auto r = run_gr1x("solve " + quoted(spec) + " --stats=json --strategy " + quoted(dir.file("s.json")));
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+  const auto stats = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(stats.at("file"), dir.file("\xef\xbf\xbd.slugsin"));
+  const auto strategy = nlohmann::json::parse(test::read_file(dir.file("s.json")));
+  EXPECT_EQ(strategy.at("spec"), dir.file("\xef\xbf\xbd.slugsin"));
+  EXPECT_EQ(run_gr1x("verify " + quoted(spec) + " " + quoted(dir.file("s.json"))).exit_code, 0);
 }
 
 // ---------------------------------------------------------------------------

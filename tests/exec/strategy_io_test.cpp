@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 #include <fstream>
 
 #include "gr1x/slugsin.hpp"
@@ -296,6 +298,54 @@ TEST(StrategyIo, TheMemoryBudgetBoundsTheFileAndTheNodes) {
   // A generous budget reads it.
   EXPECT_EQ(read_error(file.path(), message, 16 << 20), ErrorKind::Internal) << message;
   EXPECT_EQ(message, "accepted");
+}
+
+TEST(StrategyIo, JsonFormatsRefuseNamesThatAreNotUtf8BeforeWritingAByte) {
+  for (const char* bad : {"\xfe", "a\xc0\xaf", "\xed\xa0\x80", "\xe6\x97", "\xf4\x90\x80\x80"}) {
+    Strategy st = tiny();
+    st.outputs = {bad};
+    for (StrategyFormat f : {StrategyFormat::Gr1xJson, StrategyFormat::SlugsJson}) {
+      std::ostringstream out;
+      try {
+        write_strategy(out, st, f);
+        ADD_FAILURE() << "written: " << out.str();
+      } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Input);
+        EXPECT_NE(std::string(e.what()).find("is not valid UTF-8"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find(bad), std::string::npos) << "raw bytes in the message";
+      }
+      EXPECT_EQ(out.str(), "");
+    }
+    // The text formats hold any bytes.
+    EXPECT_NE(strategy_to_string(st, StrategyFormat::Aut).find(bad), std::string::npos);
+    EXPECT_NO_THROW(check_names_writable(st.inputs, st.outputs, StrategyFormat::Dot));
+  }
+  // Valid UTF-8 of every length is written and read back.
+  Strategy st = tiny();
+  st.inputs = {"caf\xc3\xa9"};
+  st.outputs = {"\xe6\x97\xa5\xf0\x9f\xa4\x96"};
+  Spec spec;
+  spec.add_input(st.inputs[0]);
+  spec.add_output(st.outputs[0]);
+  for (StrategyFormat f : {StrategyFormat::Gr1xJson, StrategyFormat::SlugsJson})
+    EXPECT_EQ(parse_strategy(strategy_to_string(st, f), "x", &spec).outputs, st.outputs);
+  // Other text that is not UTF-8 (a spec's file name) is written with U+FFFD.
+  st.spec_name = "\xfe.slugsin";
+  EXPECT_NE(strategy_to_string(st, StrategyFormat::Gr1xJson).find("\"spec\": \"\xef\xbf\xbd.slugsin\""),
+            std::string::npos);
+}
+
+TEST(StrategyIo, AStrategyFileThatCannotBeWrittenLeavesNothing) {
+  char dir[] = "/tmp/gr1x-strategy-io-dir-XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  Strategy st = tiny();
+  st.outputs = {"\xfe"};
+  const std::string path = std::string(dir) + "/s.json";
+  EXPECT_THROW(write_strategy_file(path, st, StrategyFormat::Gr1xJson), Error);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  write_strategy_file(path, tiny(), StrategyFormat::Gr1xJson);
+  EXPECT_EQ(parse_strategy(test::read_file(path), path, nullptr).num_nodes(), 2u);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(StrategyIo, TheTableNamesEachFormatOnceAndDetectsWhatItWrites) {

@@ -26,6 +26,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "gr1x/spec.hpp"
 #include "gr1x/strategy.hpp"
@@ -57,6 +58,7 @@ struct StrategyFormatInfo {
   // True when `text` is in this format; readers are tried in table order.
   // Null for write-only formats.
   bool (*detect)(std::string_view text);
+  bool utf8_names;          // variable names must be valid UTF-8 (JSON strings)
   const char* description;  // one line, for help texts
 };
 
@@ -76,9 +78,18 @@ StrategyFormat parse_strategy_format(std::string_view name);
 // → dot); throws Error (Usage) otherwise.
 StrategyFormat strategy_format_for_path(const std::string& path);
 
+// Throws Error (Input) naming the first variable whose name `format` cannot
+// hold: the JSON formats hold valid UTF-8 only. The writers check this
+// before writing a byte; callers may check a spec's names before the work.
+void check_names_writable(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs,
+                          StrategyFormat format);
+
+// The writers check the names first (above); other text (the spec's name,
+// the engine, notes) that is not UTF-8 is written with U+FFFD in JSON.
 void write_strategy(std::ostream& out, const Strategy& strategy, StrategyFormat format);
 std::string strategy_to_string(const Strategy& strategy, StrategyFormat format);
-// Writes to a file; an unwritable file is an Error (Input).
+// Writes a file atomically (gr1x/atomic_file.hpp): on any failure nothing is
+// left behind. An unwritable file is an Error (Input).
 void write_strategy_file(const std::string& path, const Strategy& strategy, StrategyFormat format);
 
 // Parses a strategy in any readable format, detected from the text. Text
