@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <unordered_map>
 
 #include "gr1x/error.hpp"
 
@@ -81,12 +82,56 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
   name_strategy_variables(st, game, options.spec);
 
   // (state, goal) → node, dense: the ranks already cost as much per goal.
+  const std::size_t fixed_bytes = game.memory_bytes() + ranks.memory_bytes();
+  if (options.max_memory && fixed_bytes + num_goals * game.num_states() * sizeof(Strategy::NodeId) > options.max_memory)
+    throw_resource_error("the strategy's node table (" + std::to_string(num_goals) + " goals × " +
+                         std::to_string(game.num_states()) + " states) would pass the memory budget of " +
+                         format_bytes(options.max_memory) + " (--max-memory)");
   std::vector<Strategy::NodeId> node_of(num_goals * game.num_states(), Strategy::kNoState);
+
+  // The move candidates of wide choices, once per (goal, choice): without
+  // them every node of a bundle would scan the bundle's every edge, and a
+  // bundle shared by many states (outputs nothing constrains) would cost
+  // states × edges. Narrow choices are scanned per node, which costs as much
+  // as the lookup.
+  constexpr std::size_t kWideChoice = 16;
+  std::unordered_map<std::uint64_t, SystemRanks::MoveCandidates> candidates;
+  std::uint64_t edges_scanned = 0;
+  auto move = [&](StateId s, std::uint32_t j, ChoiceId c) {
+    const std::size_t width = game.choice_edges[c + 1] - game.choice_edges[c];
+    if (width < kWideChoice) {
+      edges_scanned += width;
+      return ranks.best_move(s, j, c, options.seed);
+    }
+    auto [it, added] = candidates.try_emplace(std::uint64_t(j) * game.num_choices() + c);
+    if (added) {
+      it->second = ranks.move_candidates(j, c, options.seed);
+      edges_scanned += width;
+    }
+    return ranks.best_move(s, j, c, it->second);
+  };
+  auto bytes_in_use = [&] {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return fixed_bytes + bytes(node_of) + candidates.size() * (sizeof(SystemRanks::MoveCandidates) + 32) +
+           bytes(st.valuations) + bytes(st.goal) + bytes(st.flags) + bytes(st.game_state) + bytes(st.succ) +
+           bytes(st.succ_begin);
+  };
+  auto check_budget = [&] {
+    if (!options.max_memory) return;
+    const std::size_t used = bytes_in_use();
+    if (used > options.max_memory)
+      throw_resource_error("the strategy would pass the memory budget of " + format_bytes(options.max_memory) +
+                           " (--max-memory): " + std::to_string(st.num_nodes()) + " nodes and " +
+                           std::to_string(st.num_edges()) + " edges extracted so far (" + format_bytes(used) +
+                           " with the game and the ranks)");
+  };
+
   auto node_for = [&](StateId s, std::uint32_t j, std::uint8_t flag) -> Strategy::NodeId {
     Strategy::NodeId& slot = node_of[std::size_t(j) * game.num_states() + s];
     if (slot != Strategy::kNoState) return slot;
     if (options.max_nodes && st.num_nodes() >= options.max_nodes)
       throw_resource_error("strategy has more than " + std::to_string(options.max_nodes) + " nodes");
+    if ((st.num_nodes() & 1023) == 0) check_budget();
     slot = static_cast<Strategy::NodeId>(st.num_nodes());
     Valuation v = game.valuation(s);
     st.valuations.insert(st.valuations.end(), v.begin(), v.end());
@@ -113,7 +158,7 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
     const BundleId b = game.state_bundle[s];
     if (game.bundle_choices[b] == game.bundle_choices[b + 1]) ++env_stuck;
     for (ChoiceId c = game.bundle_choices[b]; c < game.bundle_choices[b + 1]; ++c) {
-      const EdgeId e = ranks.best_move(s, j, c, options.seed);
+      const EdgeId e = move(s, j, c);
       const Strategy::NodeId m = node_for(game.successors[e], ranks.goal_after(j, e), 0);
       st.succ.push_back(m);
     }
@@ -143,7 +188,9 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
     st.notes.push_back("every system goal holds on every move: the strategy only has to respect the safety "
                        "guarantees");
 
+  check_budget();
   if (stats) {
+    stats->edges_scanned = edges_scanned;
     stats->rank_seconds = ranks.seconds();
     stats->extract_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
@@ -152,7 +199,7 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
 
 Strategy extract_strategy(const GameGraph& game, const Bitset& winning, Semantics semantics, const std::string& engine,
                           const StrategyOptions& options, ExtractStats* stats) {
-  SystemRanks ranks(game, winning);
+  SystemRanks ranks(game, winning, options.max_memory);
   return extract_strategy(ranks, semantics, engine, options, stats);
 }
 

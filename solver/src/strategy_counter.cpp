@@ -12,9 +12,11 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <unordered_map>
 
 #include "gr1x/error.hpp"
 #include "gr1x/strategy.hpp"
+#include "fixpoint.hpp"
 
 namespace gr1x {
 
@@ -30,7 +32,12 @@ struct EnvBlocks {
 
 class EnvSolver {
  public:
-  EnvSolver(const GameGraph& game, const Bitset& winning) : g_(game), w_(winning) {}
+  EnvSolver(const GameGraph& game, const Bitset& winning) : g_(game), w_(winning) {
+    auto labels_edges = [](const Goal& goal) { return goal.kind == Goal::Kind::Edge; };
+    if (std::any_of(game.sys_goals.begin(), game.sys_goals.end(), labels_edges) ||
+        std::any_of(game.env_goals.begin(), game.env_goals.end(), labels_edges))
+      pred_edges_ = fixpoint::predecessor_edges(game);
+  }
 
   EnvBlocks run() {
     EnvBlocks out;
@@ -131,13 +138,8 @@ class EnvSolver {
         for (std::uint32_t k = g_.pred_begin[t]; k < g_.pred_begin[t + 1]; ++k) {
           const ChoiceId c = g_.pred_choices[k];
           if (bad_[c] == 0 || bad_[c] >= kNever) continue;
-          // Only edges pending on t count down; find this one to test its labels.
-          bool pending = false;
-          for (EdgeId e = g_.choice_edges[c]; e < g_.choice_edges[c + 1]; ++e)
-            if (g_.successors[e] == t) {
-              pending = block[t] == kNone && !g_.goal_holds(js, e) && !g_.goal_holds(je, e);
-              break;
-            }
+          // Only edges pending on t count down: test the labels of this one.
+          const bool pending = block[t] == kNone && !holds(js, k, t) && !holds(je, k, t);
           if (pending && --bad_[c] == 0) enter_bundle(g_.choice_bundle[c], r, next);
         }
       frontier.swap(next);
@@ -145,9 +147,17 @@ class EnvSolver {
   }
 
  private:
+  // The goal on the edge behind predecessor entry k (an edge into t): a
+  // state goal is read on t, an edge goal on the edge itself, found in O(1)
+  // (a scan of the choice's edges per entry was quadratic in its width).
+  bool holds(const Goal& goal, std::uint32_t k, StateId t) const {
+    return goal.kind == Goal::Kind::State ? goal.states.test(t) : goal.edges.test(pred_edges_[k]);
+  }
+
   static constexpr std::uint32_t kNever = 1u << 30;  // an edge that can never become good
   const GameGraph& g_;
   const Bitset& w_;
+  std::vector<EdgeId> pred_edges_;  // aligned with g_.pred_choices; only with edge goals
   std::vector<std::uint32_t> bad_;
 };
 
@@ -196,6 +206,122 @@ std::uint64_t mix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// The environment's input at a node (state s driving towards assumption
+// i): a choice of s's bundle all of whose answers make progress — into an
+// earlier block, onto Je_i, or to a lower x-rank in s's block without Js —
+// with the lowest worst-case cost, then the seeded tie-break. That depends
+// on s only through (its block, i) and its own x-rank, so a wide bundle is
+// summarised once per (bundle, i, block): each choice's least x-rank it
+// needs and its key, sorted by the x-rank needed, with prefix minima; a node
+// then binary-searches its x-rank. Without this, every node of a bundle
+// shared by many states scanned all of the bundle's edges.
+class EnvInputChooser {
+ public:
+  static constexpr ChoiceId kNoChoice = 0xffffffffu;
+
+  EnvInputChooser(const GameGraph& game, const EnvBlocks& blocks, std::uint64_t seed)
+      : g_(game), blocks_(blocks), seed_(seed), groups_(game.env_goals.size()) {}
+
+  ChoiceId choose(StateId s, std::uint32_t i) {
+    const std::uint32_t b = blocks_.block[s], rs = blocks_.xrank[i][s];
+    const BundleId bundle = g_.state_bundle[s];
+    const ChoiceId first = g_.bundle_choices[bundle], last = g_.bundle_choices[bundle + 1];
+    const std::size_t width = g_.choice_edges[last] - g_.choice_edges[first];
+    if (width < kWideBundle) {
+      edges_scanned_ += width;
+      ChoiceId best = kNoChoice;
+      Summary best_summary;
+      for (ChoiceId c = first; c < last; ++c) {
+        const Summary sc = summarize(c, i, b);
+        if (!sc.never && sc.needs <= rs && (best == kNoChoice || sc.key < best_summary.key)) {
+          best = c;
+          best_summary = sc;
+        }
+      }
+      return best;
+    }
+    auto [it, added] = groups_[i].try_emplace((std::uint64_t(bundle) << 32) | b);
+    Group& group = it->second;
+    if (added) {
+      edges_scanned_ += width;
+      std::vector<std::pair<Summary, ChoiceId>> usable;
+      for (ChoiceId c = first; c < last; ++c) {
+        const Summary sc = summarize(c, i, b);
+        if (!sc.never) usable.emplace_back(sc, c);
+      }
+      std::sort(usable.begin(), usable.end(), [](const auto& x, const auto& y) { return x.first.needs < y.first.needs; });
+      for (std::size_t k = 0; k < usable.size(); ++k) {
+        const bool better = k == 0 || usable[k].first.key < group.best_key.back();
+        group.needs.push_back(usable[k].first.needs);
+        group.best.push_back(better ? usable[k].second : group.best.back());
+        group.best_key.push_back(better ? usable[k].first.key : group.best_key.back());
+      }
+      bytes_ += group.needs.capacity() * 4 + group.best.capacity() * 4 + group.best_key.capacity() * 16 + 64;
+    }
+    // The last choice that needs at most rs.
+    const auto end = std::upper_bound(group.needs.begin(), group.needs.end(), rs);
+    if (end == group.needs.begin()) return kNoChoice;
+    return group.best[static_cast<std::size_t>(end - group.needs.begin()) - 1];
+  }
+
+  std::uint64_t edges_scanned() const { return edges_scanned_; }
+  std::size_t memory_bytes() const { return bytes_; }
+
+ private:
+  static constexpr std::size_t kWideBundle = 64;
+
+  struct Key {
+    std::uint64_t cost = ~0ull, tie = ~0ull;  // 0 for a choice without answers, else worst answer + 1
+    bool operator<(const Key& o) const { return cost != o.cost ? cost < o.cost : tie < o.tie; }
+  };
+  struct Summary {
+    bool never = false;        // some answer makes no progress whatever the x-rank
+    std::uint32_t needs = 0;   // usable from states of x-rank >= needs
+    Key key;
+  };
+  struct Group {
+    std::vector<std::uint32_t> needs;  // ascending
+    std::vector<ChoiceId> best;        // best[k]: the best of the first k+1 choices
+    std::vector<Key> best_key;
+  };
+
+  // Each answer: into an earlier block (cost 0), onto Je_i inside the block
+  // without Js (cost 1), or to x-rank x inside the block without Js (cost
+  // 2 + x, usable only from x-ranks above x).
+  Summary summarize(ChoiceId c, std::uint32_t i, std::uint32_t b) const {
+    const Goal& js = g_.sys_goals[blocks_.block_goal[b]];
+    const Goal& je = g_.env_goals[i];
+    const std::vector<std::uint32_t>& xrank = blocks_.xrank[i];
+    Summary out;
+    std::uint64_t worst = 0;
+    for (EdgeId e = g_.choice_edges[c]; e < g_.choice_edges[c + 1]; ++e) {
+      const StateId t = g_.successors[e];
+      const std::uint32_t bt = blocks_.block[t];
+      if (bt != kNone && bt < b) continue;  // cost 0
+      if (bt != b || g_.goal_holds(js, e) || (!g_.goal_holds(je, e) && xrank[t] == kNone)) {
+        out.never = true;
+        return out;
+      }
+      if (g_.goal_holds(je, e)) {
+        worst = std::max<std::uint64_t>(worst, 1);
+      } else {
+        worst = std::max<std::uint64_t>(worst, 2 + std::uint64_t(xrank[t]));
+        out.needs = std::max(out.needs, xrank[t] + 1);
+      }
+    }
+    out.key.cost = g_.choice_edges[c] == g_.choice_edges[c + 1] ? 0 : worst + 1;
+    out.key.tie = seed_ ? mix(seed_ ^ c) : c;
+    return out;
+  }
+
+  const GameGraph& g_;
+  const EnvBlocks& blocks_;
+  std::uint64_t seed_;
+  std::vector<std::unordered_map<std::uint64_t, Group>> groups_;  // [i][(bundle, block)]
+  std::uint64_t edges_scanned_ = 0;
+  std::size_t bytes_ = 0;
+};
+
 }  // namespace
 
 Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, Semantics semantics,
@@ -204,6 +330,20 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
   if (winning.size() != game.num_states())
     throw Error(ErrorKind::Internal, "counter-strategy extraction: winning set does not match the game");
   const auto t0 = std::chrono::steady_clock::now();
+  // The dual fixpoint's ranks (two per assumption and state), its scratch,
+  // the predecessor edges when goals label edges, and the node table.
+  const std::size_t states = game.num_states(), m = game.env_goals.size();
+  auto labels_edges = [](const Goal& goal) { return goal.kind == Goal::Kind::Edge; };
+  const bool edge_goals = std::any_of(game.sys_goals.begin(), game.sys_goals.end(), labels_edges) ||
+                          std::any_of(game.env_goals.begin(), game.env_goals.end(), labels_edges);
+  const std::size_t fixed_bytes = game.memory_bytes() + 3 * m * states * sizeof(std::uint32_t) + 6 * states +
+                                  game.num_choices() * sizeof(std::uint32_t) + game.num_bundles() +
+                                  (edge_goals ? 3 * game.num_edges() * sizeof(EdgeId) : 0);
+  if (options.max_memory && fixed_bytes > options.max_memory)
+    throw_resource_error("the counter-strategy's dual fixpoint (" + std::to_string(m) + " assumptions × " +
+                         std::to_string(states) + " states, " + format_bytes(fixed_bytes - game.memory_bytes()) +
+                         ") and the game (" + format_bytes(game.memory_bytes()) +
+                         ") would pass the memory budget of " + format_bytes(options.max_memory) + " (--max-memory)");
   EnvSolver solver(game, winning);
   const EnvBlocks blocks = solver.run();
   const auto t1 = std::chrono::steady_clock::now();
@@ -214,14 +354,27 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
   st.engine = engine;
   st.words_per_node = game.words_per_state;
   name_strategy_variables(st, game, options.spec);
-  const std::size_t m = game.env_goals.size();
 
   std::vector<Strategy::NodeId> node_of(m * game.num_states(), Strategy::kNoState);
+  EnvInputChooser chooser(game, blocks, options.seed);
+  auto check_budget = [&] {
+    if (!options.max_memory) return;
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    const std::size_t used = fixed_bytes + bytes(node_of) + chooser.memory_bytes() + bytes(st.valuations) +
+                             bytes(st.goal) + bytes(st.blocked_goal) + bytes(st.flags) + bytes(st.game_state) +
+                             bytes(st.succ) + bytes(st.succ_begin);
+    if (used > options.max_memory)
+      throw_resource_error("the counter-strategy would pass the memory budget of " +
+                           format_bytes(options.max_memory) + " (--max-memory): " + std::to_string(st.num_nodes()) +
+                           " nodes and " + std::to_string(st.num_edges()) + " edges extracted so far (" +
+                           format_bytes(used) + " with the game and the fixpoint)");
+  };
   auto node_for = [&](StateId s, std::uint32_t i, std::uint8_t flag) {
     Strategy::NodeId& slot = node_of[std::size_t(i) * game.num_states() + s];
     if (slot != Strategy::kNoState) return slot;
     if (options.max_nodes && st.num_nodes() >= options.max_nodes)
       throw_resource_error("counter-strategy has more than " + std::to_string(options.max_nodes) + " nodes");
+    if ((st.num_nodes() & 1023) == 0) check_budget();
     slot = static_cast<Strategy::NodeId>(st.num_nodes());
     Valuation v = game.valuation(s);
     st.valuations.insert(st.valuations.end(), v.begin(), v.end());
@@ -244,9 +397,7 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
       if (!winning.test(*s)) node_for(*s, 0, Strategy::kInitial);
   }
 
-  std::vector<std::pair<Strategy::NodeId, StateId>> deadlocks;  // (deadlock node, state it is reached from)
   bool unknown_deadlock_input = false;
-  std::vector<std::uint32_t> succ_pending;
   for (Strategy::NodeId n = 0; n < st.num_nodes(); ++n) {
     if (st.is_deadlock(n)) {
       st.succ_begin.push_back(static_cast<std::uint32_t>(st.succ.size()));
@@ -254,36 +405,8 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
     }
     const StateId s = st.game_state[n];
     const std::uint32_t i = st.goal[n];
-    const std::uint32_t b = blocks.block[s];
-    const Goal& js = game.sys_goals[blocks.block_goal[b]];
-    const Goal& je = game.env_goals[i];
-    const std::uint32_t rs = blocks.xrank[i][s];
-    // Pick the environment's input: a choice all of whose answers land in
-    // the target of attractor i at a lower rank; cost = worst answer.
-    ChoiceId best = 0;
-    std::uint64_t best_key[2] = {~0ull, ~0ull};
-    const BundleId bundle = game.state_bundle[s];
-    for (ChoiceId c = game.bundle_choices[bundle]; c < game.bundle_choices[bundle + 1]; ++c) {
-      std::uint64_t worst = 0;
-      bool ok = true;
-      for (EdgeId e = game.choice_edges[c]; e < game.choice_edges[c + 1] && ok; ++e) {
-        const StateId t = game.successors[e];
-        std::uint64_t cost;
-        if (blocks.block[t] != kNone && blocks.block[t] < b) cost = 0;
-        else if (blocks.block[t] == b && !game.goal_holds(js, e) && game.goal_holds(je, e)) cost = 1;
-        else if (blocks.block[t] == b && !game.goal_holds(js, e) && blocks.xrank[i][t] < rs) cost = 2 + blocks.xrank[i][t];
-        else ok = false;
-        if (ok) worst = std::max(worst, cost);
-      }
-      if (!ok) continue;
-      const std::uint64_t key[2] = {game.choice_edges[c] == game.choice_edges[c + 1] ? 0 : worst + 1,
-                                    options.seed ? mix(options.seed ^ c) : c};
-      if (std::lexicographical_compare(key, key + 2, best_key, best_key + 2)) {
-        std::copy(key, key + 2, best_key);
-        best = c;
-      }
-    }
-    if (best_key[0] == ~0ull)
+    const ChoiceId best = chooser.choose(s, i);
+    if (best == EnvInputChooser::kNoChoice)
       throw Error(ErrorKind::Internal, "counter-strategy extraction: no good input from state " + std::to_string(s));
     if (game.choice_edges[best] == game.choice_edges[best + 1]) {
       // The system has no legal answer: a successor-less deadlock node.
@@ -313,7 +436,9 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
   if (unknown_deadlock_input)
     st.notes.push_back("some deadlock nodes could not recover the input that traps the system; their inputs are "
                        "written as 0");
+  check_budget();
   if (stats) {
+    stats->edges_scanned = chooser.edges_scanned();
     stats->rank_seconds = std::chrono::duration<double>(t1 - t0).count();
     stats->extract_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }

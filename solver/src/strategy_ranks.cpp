@@ -21,6 +21,7 @@
 
 #include "gr1x/error.hpp"
 #include "gr1x/strategy.hpp"
+#include "fixpoint.hpp"
 
 namespace gr1x {
 
@@ -33,8 +34,11 @@ bool trivially_true(const GameGraph& game, const Goal& g) {
 // Working state of one goal's rank computation.
 class RankBuilder {
  public:
-  RankBuilder(const GameGraph& game, const Bitset& winning, std::uint32_t goal)
-      : game_(game), winning_(winning), goal_(game.sys_goals[goal]), goal_index_(goal),
+  // `pred_edges`: the edge behind each entry of game.pred_choices, when a
+  // goal labels edges (else null).
+  RankBuilder(const GameGraph& game, const Bitset& winning, std::uint32_t goal,
+              const std::vector<EdgeId>* pred_edges)
+      : game_(game), winning_(winning), goal_(game.sys_goals[goal]), goal_index_(goal), pred_edges_(pred_edges),
         rank_(game.num_states(), SystemRanks::kUnranked),
         choice_good_(game.num_choices(), 0),
         bundle_pending_(game.num_bundles(), 0) {}
@@ -176,9 +180,8 @@ class RankBuilder {
         if (!need_edges) {
           counted = !(goal_.states.test(t) && winning_.test(t)) && !je.states.test(t);
         } else {
-          counted = false;
-          for (EdgeId e = game_.choice_edges[c]; e < game_.choice_edges[c + 1]; ++e)
-            if (game_.successors[e] == t) { counted = !reaches_goal(e) && !game_.goal_holds(je, e); break; }
+          const EdgeId e = (*pred_edges_)[k];  // the edge c → t
+          counted = !reaches_goal(e) && !game_.goal_holds(je, e);
         }
         if (counted && --support_[c] == 0) {
           bundle_dead_[b] = 1;
@@ -196,6 +199,7 @@ class RankBuilder {
   const Bitset& winning_;
   const Goal& goal_;
   std::uint32_t goal_index_;
+  const std::vector<EdgeId>* pred_edges_;
   std::vector<std::uint32_t> rank_;
   std::vector<std::uint32_t> waits_;
   std::vector<std::uint8_t> choice_good_;
@@ -218,15 +222,42 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer
 
 }  // namespace
 
-SystemRanks::SystemRanks(const GameGraph& game, const Bitset& winning) : game_(&game), winning_(&winning) {
+SystemRanks::SystemRanks(const GameGraph& game, const Bitset& winning, std::size_t max_memory)
+    : game_(&game), winning_(&winning) {
   require_full_valuations(game, "strategy extraction");
   if (winning.size() != game.num_states())
     throw Error(ErrorKind::Internal, "strategy extraction: winning set does not match the game");
+  auto labels_edges = [](const Goal& goal) { return goal.kind == Goal::Kind::Edge; };
+  const bool edge_goals = std::any_of(game.sys_goals.begin(), game.sys_goals.end(), labels_edges) ||
+                          std::any_of(game.env_goals.begin(), game.env_goals.end(), labels_edges);
+  // The ranks; while one goal is ranked its counters and scratch; with edge
+  // goals the predecessor edges (and, while they are sorted, twice that).
+  const std::size_t goals = game.sys_goals.size(), states = game.num_states();
+  const std::size_t need = goals * states * sizeof(std::uint32_t) + states * (2 * sizeof(std::uint32_t) + 1) +
+                           game.num_choices() * (sizeof(std::uint32_t) + 1) + game.num_bundles() * 9 +
+                           (edge_goals ? 3 * game.num_edges() * sizeof(EdgeId) : 0);
+  if (max_memory && game.memory_bytes() + need > max_memory)
+    throw_resource_error("the strategy's ranks (" + std::to_string(goals) + " goals × " + std::to_string(states) +
+                         " states, " + format_bytes(need) + ") and the game (" + format_bytes(game.memory_bytes()) +
+                         ") would pass the memory budget of " + format_bytes(max_memory) + " (--max-memory)");
   const auto start = std::chrono::steady_clock::now();
   rank_.resize(game.sys_goals.size());
   waits_on_.resize(game.sys_goals.size());
-  for (std::uint32_t j = 0; j < game.sys_goals.size(); ++j) RankBuilder(game, winning, j).run(rank_[j], waits_on_[j]);
+  // Where a goal labels edges, a state leaving X_i lowers a choice's counter
+  // only through its particular edge: find each in O(1) (a scan of the
+  // choice's edges per predecessor was quadratic in the choice's width).
+  std::vector<EdgeId> pred_edges;
+  if (edge_goals) pred_edges = fixpoint::predecessor_edges(game);
+  for (std::uint32_t j = 0; j < game.sys_goals.size(); ++j)
+    RankBuilder(game, winning, j, pred_edges.empty() ? nullptr : &pred_edges).run(rank_[j], waits_on_[j]);
   seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::size_t SystemRanks::memory_bytes() const {
+  std::size_t n = 0;
+  for (const auto& r : rank_) n += r.capacity() * sizeof(std::uint32_t);
+  for (const auto& w : waits_on_) n += w.capacity() * sizeof(std::uint32_t);
+  return n;
 }
 
 std::uint32_t SystemRanks::move_class(StateId s, std::uint32_t goal, EdgeId e) const {
@@ -243,28 +274,90 @@ std::uint32_t SystemRanks::move_class(StateId s, std::uint32_t goal, EdgeId e) c
   return kBadMove;
 }
 
-EdgeId SystemRanks::best_move(StateId s, std::uint32_t goal, ChoiceId c, std::uint64_t seed) const {
+SystemRanks::MoveCandidates SystemRanks::move_candidates(std::uint32_t goal, ChoiceId c, std::uint64_t seed) const {
   const GameGraph& g = *game_;
-  EdgeId best = 0;
-  bool found = false;
-  std::uint64_t best_key[4] = {};
+  const Goal& js = g.sys_goals[goal];
+  const std::vector<std::uint32_t>& rank = rank_[goal];
+  MoveCandidates m;
+  // Keys compare (rank, tie-break, edge): the edge makes equal hashes pick
+  // the first edge, as one scan keeping the first minimum does.
+  std::uint64_t reach_key[2] = {~0ull, ~0ull};
+  std::uint64_t lowest_key = ~0ull;
+  auto tie_break = [&](EdgeId e) { return seed ? mix(seed ^ (std::uint64_t(e) << 1)) : e; };
   for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
-    const std::uint32_t cls = move_class(s, goal, e);
-    if (cls == kBadMove) continue;
     const StateId t = g.successors[e];
-    // Reaching the goal: prefer the successor closest to the next goal.
-    const std::uint32_t sub = cls == 0 ? rank_[goal_after(goal, e)][t] : cls == 1 ? rank_[goal][t] : 0;
-    const std::uint64_t key[4] = {cls, sub, t == s ? 1u : 0u, seed ? mix(seed ^ (std::uint64_t(e) << 1)) : e};
-    if (!found || std::lexicographical_compare(key, key + 4, best_key, best_key + 4)) {
-      std::copy(key, key + 4, best_key);
-      best = e;
-      found = true;
+    if (!winning_->test(t)) continue;
+    if (g.goal_holds(js, e)) {
+      const std::uint32_t r = rank_[goal_after(goal, e)][t];
+      const std::uint64_t h = tie_break(e);
+      // Keep the two smallest (r, h).
+      if (r < m.reach_rank[0] || (r == m.reach_rank[0] && h < reach_key[0])) {
+        m.reach[1] = m.reach[0];
+        m.reach_rank[1] = m.reach_rank[0];
+        reach_key[1] = reach_key[0];
+        m.reach[0] = e;
+        m.reach_rank[0] = r;
+        reach_key[0] = h;
+      } else if (r < m.reach_rank[1] || (r == m.reach_rank[1] && h < reach_key[1])) {
+        m.reach[1] = e;
+        m.reach_rank[1] = r;
+        reach_key[1] = h;
+      }
+    } else {
+      const std::uint32_t r = rank[t];
+      const std::uint64_t h = tie_break(e);
+      if (r < m.lowest_rank || (r == m.lowest_rank && h < lowest_key)) {
+        m.lowest = e;
+        m.lowest_rank = r;
+        lowest_key = h;
+      }
     }
   }
-  if (!found)
-    throw Error(ErrorKind::Internal, "strategy extraction: no good move from state " + std::to_string(s) +
-                                         " for goal " + std::to_string(goal));
-  return best;
+  if (m.reach[0] != MoveCandidates::kNone || m.lowest == MoveCandidates::kNone) return m;
+  const std::uint32_t w = waits_on_[goal][m.lowest_rank];
+  if (w == kNoWait) return m;
+  // Waiting moves: at the lowest rank, avoiding Je_w; the two best by tie-break.
+  std::uint64_t wait_key[2] = {~0ull, ~0ull};
+  for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
+    const StateId t = g.successors[e];
+    if (!winning_->test(t) || g.goal_holds(js, e) || rank[t] != m.lowest_rank || g.goal_holds(g.env_goals[w], e))
+      continue;
+    const std::uint64_t h = tie_break(e);
+    if (h < wait_key[0]) {
+      m.wait[1] = m.wait[0];
+      wait_key[1] = wait_key[0];
+      m.wait[0] = e;
+      wait_key[0] = h;
+    } else if (h < wait_key[1]) {
+      m.wait[1] = e;
+      wait_key[1] = h;
+    }
+  }
+  return m;
+}
+
+// The order best_move() picks by is (class, rank, self-loop last,
+// tie-break). Within one choice at most one edge leads back to s (the
+// successors are distinct states), so the second candidate is enough.
+EdgeId SystemRanks::best_move(StateId s, std::uint32_t goal, ChoiceId c, const MoveCandidates& m) const {
+  const GameGraph& g = *game_;
+  auto prefer_no_loop = [&](EdgeId first, EdgeId second, bool second_ties) {
+    return g.successors[first] == s && second != MoveCandidates::kNone && second_ties ? second : first;
+  };
+  if (m.reach[0] != MoveCandidates::kNone)  // class 0: reaches the goal
+    return prefer_no_loop(m.reach[0], m.reach[1], m.reach_rank[1] == m.reach_rank[0]);
+  const std::uint32_t r = rank_[goal][s];
+  if (m.lowest != MoveCandidates::kNone) {
+    if (m.lowest_rank < r) return m.lowest;  // class 1: lowers the rank (so never a self-loop)
+    if (m.lowest_rank == r && m.wait[0] != MoveCandidates::kNone)  // class 2: waits at rank r
+      return prefer_no_loop(m.wait[0], m.wait[1], true);
+  }
+  throw Error(ErrorKind::Internal, "strategy extraction: no good move from state " + std::to_string(s) + " for goal " +
+                                       std::to_string(goal) + " (choice " + std::to_string(c) + ")");
+}
+
+EdgeId SystemRanks::best_move(StateId s, std::uint32_t goal, ChoiceId c, std::uint64_t seed) const {
+  return best_move(s, goal, c, move_candidates(goal, c, seed));
 }
 
 void SystemRanks::good_moves(StateId s, std::uint32_t goal, ChoiceId c, std::vector<EdgeId>& out) const {

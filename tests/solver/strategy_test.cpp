@@ -2,6 +2,7 @@
 // spec / random spec with every engine, checked by the independent verifier.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 
 #include "gr1x/frontend.hpp"
@@ -140,6 +141,145 @@ TEST(Strategy, SameSeedSameStrategy) {
   EXPECT_EQ(a.valuations, b.valuations);
   EXPECT_EQ(a.succ, b.succ);
   EXPECT_EQ(a.goal, b.goal);
+}
+
+// best_move() as it is defined: the least (class, rank, self-loop, tie-break)
+// over the good edges, by a plain scan. The library finds it through
+// move_candidates(), once per choice.
+EdgeId defined_best_move(const SystemRanks& ranks, StateId s, std::uint32_t goal, ChoiceId c, std::uint64_t seed,
+                         bool* found) {
+  auto mix = [](std::uint64_t x) {  // splitmix64, as the library's tie-break
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+  };
+  const GameGraph& g = ranks.game();
+  EdgeId best = 0;
+  *found = false;
+  std::array<std::uint64_t, 4> best_key{};
+  for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
+    const std::uint32_t cls = ranks.move_class(s, goal, e);
+    if (cls == SystemRanks::kBadMove) continue;
+    const StateId t = g.successors[e];
+    const std::uint32_t sub = cls == 0 ? ranks.rank(ranks.goal_after(goal, e), t) : cls == 1 ? ranks.rank(goal, t) : 0;
+    const std::array<std::uint64_t, 4> key = {cls, sub, t == s ? 1u : 0u, seed ? mix(seed ^ (std::uint64_t(e) << 1)) : e};
+    if (!*found || key < best_key) {
+      best_key = key;
+      best = e;
+      *found = true;
+    }
+  }
+  return best;
+}
+
+TEST(SystemRanks, BestMoveIsTheLeastGoodMoveForEveryStateGoalAndChoice) {
+  std::size_t checked = 0, waiting = 0;
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    const Spec spec = test::random_spec(seed);
+    const GameGraph game = build_game(spec);
+    const Solution sol = make_engine("reference")->solve(game, SolveOptions{1, {}});
+    const SystemRanks ranks(game, sol.winning);
+    for (StateId s = 0; s < game.num_states(); ++s) {
+      if (!sol.winning.test(s)) continue;
+      const BundleId b = game.state_bundle[s];
+      for (std::uint32_t j = 0; j < ranks.num_goals(); ++j)
+        for (ChoiceId c = game.bundle_choices[b]; c < game.bundle_choices[b + 1]; ++c)
+          for (std::uint64_t tie_seed : {std::uint64_t{0}, seed + 1}) {
+            bool found = false;
+            const EdgeId expected = defined_best_move(ranks, s, j, c, tie_seed, &found);
+            if (!found) {
+              EXPECT_THROW(ranks.best_move(s, j, c, tie_seed), Error);
+              continue;
+            }
+            ASSERT_EQ(ranks.best_move(s, j, c, tie_seed), expected)
+                << "spec seed " << seed << " state " << s << " goal " << j << " choice " << c;
+            waiting += ranks.move_class(s, j, expected) == 2;
+            ++checked;
+          }
+    }
+  }
+  EXPECT_GT(checked, 10000u);
+  EXPECT_GT(waiting, 100u);  // the waiting class is exercised too
+}
+
+// 3 inputs and `outputs` outputs that nothing constrains: one bundle whose
+// 8 choices have 2^outputs edges each, shared by every state.
+Spec unconstrained_outputs(int outputs, bool realizable) {
+  std::string text = "[INPUT]\ni0\ni1\ni2\n[OUTPUT]\n";
+  for (int k = 0; k < outputs; ++k) text += "o" + std::to_string(k) + "\n";
+  if (!realizable) text += "[SYS_LIVENESS]\n& i0 ! i0\n";  // a goal that never holds
+  return parse(text);
+}
+
+TEST(Strategy, ExtractionScansEachWideChoiceOncePerGoal) {
+  // 8,192 nodes, each with 8 successors, from choices of 1,024 edges: a
+  // scan per node would look at 8,192 × 8 × 1,024 = 67 M edges.
+  const Spec spec = unconstrained_outputs(10, true);
+  const GameGraph game = build_game(spec);
+  const Solution sol = make_engine("sequential")->solve(game, SolveOptions{1, {}});
+  ExtractStats stats;
+  const Strategy st = extract_strategy(game, sol.winning, Semantics::Standard, "", {}, &stats);
+  ASSERT_EQ(st.num_nodes(), 8192u);
+  ASSERT_EQ(st.num_edges(), 8u * 8192u);
+  EXPECT_GT(stats.edges_scanned, 0u);
+  EXPECT_LE(stats.edges_scanned, game.sys_goals.size() * game.num_edges() + 16 * st.num_edges());
+  EXPECT_TRUE(verify_strategy(spec, st, Semantics::Standard).valid);
+}
+
+TEST(Strategy, CounterStrategyExtractionScansEachWideBundleOncePerBlock) {
+  // 10 free inputs: one bundle of 1,024 choices × 8 edges, shared by the
+  // 8,192 states; a scan per node would look at 67 M edges.
+  std::string text = "[INPUT]\n";
+  for (int k = 0; k < 10; ++k) text += "i" + std::to_string(k) + "\n";
+  text += "[OUTPUT]\no0\no1\no2\n[SYS_LIVENESS]\n& i0 ! i0\n";
+  const Spec spec = parse(text);
+  const GameGraph game = build_game(spec);
+  const Solution sol = make_engine("sequential")->solve(game, SolveOptions{1, {}});
+  ExtractStats stats;
+  const Strategy st = extract_counter_strategy(game, sol.winning, Semantics::Standard, "", {}, &stats);
+  ASSERT_EQ(st.num_nodes(), 8192u);
+  EXPECT_GT(stats.edges_scanned, 0u);
+  EXPECT_LE(stats.edges_scanned, game.env_goals.size() * game.sys_goals.size() * game.num_edges() +
+                                     64 * st.num_nodes());
+  EXPECT_TRUE(verify_strategy(spec, st, Semantics::Standard).valid);
+}
+
+TEST(Strategy, AStrategyPastTheBudgetIsRefusedWithTheCountsReached) {
+  const Spec spec = unconstrained_outputs(10, true);
+  const GameGraph game = build_game(spec);
+  const Solution sol = make_engine("sequential")->solve(game, SolveOptions{1, {}});
+  StrategyOptions options;
+  // Room for the game, the ranks and the node table, not for 8,192 nodes.
+  options.max_memory = game.memory_bytes() + 3 * game.num_states() * 4 + 64 * 1024;
+  try {
+    extract_strategy(game, sol.winning, Semantics::Standard, "", options);
+    ADD_FAILURE() << "extracted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Resource);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the strategy would pass the memory budget of"), std::string::npos) << what;
+    EXPECT_NE(what.find("nodes and"), std::string::npos) << what;
+    EXPECT_NE(what.find("edges extracted so far"), std::string::npos) << what;
+  }
+  // The ranks alone past the budget: refused before they are computed.
+  options.max_memory = game.memory_bytes() + 16;
+  EXPECT_THROW(SystemRanks(game, sol.winning, options.max_memory), Error);
+  // The counter-strategy too.
+  const Spec unrealizable = unconstrained_outputs(6, false);
+  const GameGraph lost = build_game(unrealizable);
+  const Solution none = make_engine("sequential")->solve(lost, SolveOptions{1, {}});
+  options.max_memory = lost.memory_bytes() + 16;
+  try {
+    extract_counter_strategy(lost, none.winning, Semantics::Standard, "", options);
+    ADD_FAILURE() << "extracted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Resource) << e.what();
+  }
+  // A generous budget extracts both.
+  options.max_memory = 256 << 20;
+  EXPECT_EQ(extract_strategy(game, sol.winning, Semantics::Standard, "", options).num_nodes(), 8192u);
+  EXPECT_GT(extract_counter_strategy(lost, none.winning, Semantics::Standard, "", options).num_nodes(), 0u);
 }
 
 class CorpusStrategies : public ::testing::TestWithParam<std::string> {};

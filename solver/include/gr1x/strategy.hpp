@@ -46,7 +46,11 @@ class SystemRanks {
   // `winning` must be the winning region of `game` (from any engine); when it
   // is not a fixpoint of the GR(1) operator — some state of W cannot be
   // ranked for some goal — throws gr1x::Error (Internal) naming the state.
-  SystemRanks(const GameGraph& game, const Bitset& winning);
+  // With max_memory, refuses (Resource) before the game and the ranks would
+  // pass that many bytes.
+  SystemRanks(const GameGraph& game, const Bitset& winning, std::size_t max_memory = 0);
+  // Bytes the ranks hold.
+  std::size_t memory_bytes() const;
 
   const GameGraph& game() const { return *game_; }
   const Bitset& winning() const { return *winning_; }
@@ -69,8 +73,25 @@ class SystemRanks {
   // The move the strategy makes from (s, goal) for choice c (an admissible
   // next input of s's bundle): the best class, then the lowest successor rank,
   // then no self-loop, then a seeded hash. Throws Internal when no successor
-  // of c is good (cannot happen for a correct W).
+  // of c is good (cannot happen for a correct W). Scans c's edges.
   EdgeId best_move(StateId s, std::uint32_t goal, ChoiceId c, std::uint64_t seed = 0) const;
+
+  // best_move() in two steps, for callers that step many states of one
+  // bundle: a state's best move depends on the state only through its rank
+  // and the no-self-loop tie-break, so the candidates of (goal, choice) are
+  // found once, by one scan of the choice's edges, and the pick for each
+  // state is then O(1). best_move(s, j, c, seed) is exactly
+  // best_move(s, j, c, move_candidates(j, c, seed)).
+  struct MoveCandidates {
+    static constexpr EdgeId kNone = 0xffffffffu;
+    EdgeId reach[2] = {kNone, kNone};  // the two best edges reaching Js_j inside W, by (rank after, tie-break)
+    std::uint32_t reach_rank[2] = {kUnranked, kUnranked};
+    EdgeId lowest = kNone;  // else: the best other edge into W, by (rank, tie-break)
+    std::uint32_t lowest_rank = kUnranked;
+    EdgeId wait[2] = {kNone, kNone};  // the two best at lowest_rank avoiding the Je_i that rank waits on
+  };
+  MoveCandidates move_candidates(std::uint32_t goal, ChoiceId c, std::uint64_t seed = 0) const;
+  EdgeId best_move(StateId s, std::uint32_t goal, ChoiceId c, const MoveCandidates& candidates) const;
   // All good moves of (s, goal) for choice c (for random stepping).
   void good_moves(StateId s, std::uint32_t goal, ChoiceId c, std::vector<EdgeId>& out) const;
   // The goal counter after taking edge e while pursuing `goal`.
@@ -155,6 +176,10 @@ struct Strategy {
 struct StrategyOptions {
   std::uint64_t seed = 0;     // tie-break among equally good moves; same seed, same strategy
   std::size_t max_nodes = 0;  // refuse (Resource) beyond this many nodes; 0 = no limit
+  // Refuse (Resource), with the counts reached, before the game, the ranks
+  // (or the dual fixpoint) and the strategy together would pass this many
+  // bytes; 0 = no limit.
+  std::size_t max_memory = 0;
   // Variable names and spec name for the strategy; without a spec the
   // variables are called i0.. (inputs) and o0.. (outputs).
   const Spec* spec = nullptr;
@@ -163,6 +188,10 @@ struct StrategyOptions {
 struct ExtractStats {
   double rank_seconds = 0;     // SystemRanks / dual fixpoint
   double extract_seconds = 0;  // building the Mealy machine
+  // Game edges looked at while choosing the strategy's moves. Each choice's
+  // edges are scanned once per goal (or, for narrow choices, once per node):
+  // about goals × game edges + nodes × a small constant, not nodes × edges.
+  std::uint64_t edges_scanned = 0;
 };
 
 // The system's winning strategy, reachable part only: its initial nodes are
