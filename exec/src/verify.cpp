@@ -17,6 +17,134 @@ namespace {
 using NodeId = Strategy::NodeId;
 constexpr std::size_t kMaxEnumerated = 24;
 
+// Counts the assignments of a few variables that satisfy a formula, the
+// others fixed, by splitting on the variables one at a time with a
+// three-valued evaluation (false, true, not yet known): a subtree whose
+// value is known is counted without enumerating it. Counting the legal
+// answers of a node by enumerating all 2^k next outputs made a 4,097-node
+// counter-strategy over a 12-bit counter take tens of seconds; splitting
+// meets a wrong bit at once. Still at most 2^(k+1) evaluations.
+class ModelCounter {
+ public:
+  explicit ModelCounter(const FormulaStore& store) : store_(store), stamp_(store.size(), 0), value_(store.size()) {}
+
+  // Assignments of `vars` (primed copies when `primed`, else current
+  // values) that satisfy f, with every other variable read from cur and
+  // next; stops early once `enough` are found. On return the words hold
+  // the last assignment tried (the first model when stopped at enough = 1).
+  std::uint64_t count(FormulaId f, std::vector<std::uint64_t>& cur, std::vector<std::uint64_t>& next,
+                      const std::vector<VarId>& vars, bool primed, std::uint64_t enough = ~0ull) {
+    f_ = f;
+    cur_ = &cur;
+    next_ = &next;
+    vars_ = &vars;
+    primed_ = primed;
+    enough_ = enough;
+    unknown_.assign(std::max(cur.size(), next.size()), 0);
+    for (VarId v : vars) unknown_[v / 64] |= std::uint64_t{1} << (v % 64);
+    evaluations_ = 0;
+    return split(0);
+  }
+  std::uint64_t evaluations() const { return evaluations_; }  // made by the last count()
+
+ private:
+  static constexpr std::uint8_t kFalse = 0, kTrue = 1, kUnknown = 2;
+
+  std::uint64_t split(std::size_t k) {
+    const std::uint8_t v = evaluate3();
+    if (v == kFalse) return 0;
+    if (v == kTrue) return std::uint64_t{1} << (vars_->size() - k);
+    const VarId var = (*vars_)[k];  // some variable is still unknown, so k < vars_.size()
+    std::vector<std::uint64_t>& words = primed_ ? *next_ : *cur_;
+    const std::uint64_t bit = std::uint64_t{1} << (var % 64);
+    unknown_[var / 64] &= ~bit;
+    words[var / 64] &= ~bit;
+    std::uint64_t n = split(k + 1);
+    if (n < enough_) {
+      words[var / 64] |= bit;
+      n += split(k + 1);
+      if (n < enough_) words[var / 64] &= ~bit;
+    }
+    if (n < enough_) unknown_[var / 64] |= bit;
+    return n;
+  }
+
+  std::uint8_t evaluate3() {
+    ++evaluations_;
+    if (++epoch_ == 0) {  // wrapped: forget every stamp
+      std::fill(stamp_.begin(), stamp_.end(), 0);
+      epoch_ = 1;
+    }
+    return rec(f_);
+  }
+
+  std::uint8_t rec(FormulaId f) {
+    if (stamp_[f] == epoch_) return value_[f];
+    const FormulaNode& n = store_.node(f);
+    std::uint8_t v = kUnknown;
+    switch (n.op) {
+      case Op::False: v = kFalse; break;
+      case Op::True: v = kTrue; break;
+      case Op::Var: {
+        const bool unknown = n.primed == primed_ && ((unknown_[n.var / 64] >> (n.var % 64)) & 1u);
+        v = unknown ? kUnknown : value_of(n.primed ? Valuation(*next_) : Valuation(*cur_), n.var) ? kTrue : kFalse;
+        break;
+      }
+      case Op::Not: {
+        const std::uint8_t c = rec(store_.children(f)[0]);
+        v = c == kUnknown ? kUnknown : c == kTrue ? kFalse : kTrue;
+        break;
+      }
+      case Op::And:
+      case Op::Or: {
+        const std::uint8_t absorbing = n.op == Op::And ? kFalse : kTrue;
+        bool unknown = false;
+        v = n.op == Op::And ? kTrue : kFalse;
+        for (FormulaId c : store_.children(f)) {
+          const std::uint8_t x = rec(c);
+          if (x == absorbing) {
+            v = absorbing;
+            unknown = false;
+            break;
+          }
+          unknown |= x == kUnknown;
+        }
+        if (unknown) v = kUnknown;
+        break;
+      }
+      case Op::Xor: {
+        std::uint8_t parity = kFalse;
+        for (FormulaId c : store_.children(f)) {
+          const std::uint8_t x = rec(c);
+          if (x == kUnknown) {
+            parity = kUnknown;
+            break;
+          }
+          parity ^= x;
+        }
+        v = parity;
+        break;
+      }
+    }
+    stamp_[f] = epoch_;
+    value_[f] = v;
+    return v;
+  }
+
+  const FormulaStore& store_;
+  std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint8_t> value_;
+  std::uint32_t epoch_ = 0;
+  FormulaId f_ = 0;
+  std::vector<std::uint64_t>* cur_ = nullptr;
+  std::vector<std::uint64_t>* next_ = nullptr;
+  const std::vector<VarId>* vars_ = nullptr;
+  bool primed_ = false;
+  std::uint64_t enough_ = ~0ull;
+  std::vector<std::uint64_t> unknown_;  // the variables of vars_ not yet split on
+  std::uint64_t evaluations_ = 0;
+};
+
 class Verifier {
  public:
   Verifier(const Spec& spec, const Strategy& st, Semantics semantics)
@@ -30,6 +158,7 @@ class Verifier {
     sys_goals_ = spec.sys_liveness;
     if (env_goals_.empty()) env_goals_.push_back(FormulaStore::kTrue);
     if (sys_goals_.empty()) sys_goals_.push_back(FormulaStore::kTrue);
+    counter_.emplace(local_.formulas);  // after the conjunctions above: it sizes its memo by the store
   }
 
   VerifyResult run() {
@@ -53,6 +182,7 @@ class Verifier {
       r.node = bad.node;
       r.reason = bad.reason;
     }
+    r.evaluations = evaluations_;
     return r;
   }
 
@@ -63,7 +193,10 @@ class Verifier {
   };
   [[noreturn]] void invalid(std::uint32_t node, std::string reason) const { throw Invalid{node, std::move(reason)}; }
 
-  bool eval(FormulaId f, Valuation cur, Valuation next) const { return evaluate(local_.formulas, f, cur, next); }
+  bool eval(FormulaId f, Valuation cur, Valuation next) const {
+    ++evaluations_;
+    return evaluate(local_.formulas, f, cur, next);
+  }
   Valuation val(NodeId n) const { return st_.valuation(n); }
 
   std::string bits_of(Valuation v, std::size_t first, std::size_t count) const {
@@ -127,6 +260,21 @@ class Verifier {
       }
       if (!f(Valuation(base))) return;
     }
+  }
+
+  // Models of f over `vars` (see ModelCounter), with the enumeration limit
+  // enumerate() has.
+  std::uint64_t count_models(FormulaId f, Valuation cur, Valuation next, const std::vector<VarId>& vars, bool primed,
+                             const char* what, std::uint64_t enough = ~0ull,
+                             std::vector<std::uint64_t>* model = nullptr) const {
+    if (vars.size() > kMaxEnumerated)
+      throw_resource_error(std::string(what) + " reads " + std::to_string(vars.size()) +
+                           " variables; the verifier enumerates at most " + std::to_string(kMaxEnumerated));
+    std::vector<std::uint64_t> c(cur.begin(), cur.end()), n(next.begin(), next.end());
+    const std::uint64_t found = counter_->count(f, c, n, vars, primed, enough);
+    evaluations_ += counter_->evaluations();
+    if (model) *model = primed ? n : c;
+    return found;
   }
 
   std::vector<std::uint64_t> key_of(Valuation v, const std::vector<VarId>& vars) const {
@@ -238,12 +386,9 @@ class Verifier {
     // Every admissible x' must be answered: count them over ρe's support.
     const std::vector<VarId>& p = rho_e_next_inputs();
     const std::size_t free = spec_.num_inputs() - p.size();
-    std::size_t admissible = 0;
     std::vector<std::uint64_t> base(cur.begin(), cur.end());
-    enumerate(p, base, [&](Valuation next) {
-      admissible += eval(rho_e_, cur, next);
-      return true;
-    }, "the environment safety assumption (next inputs)");
+    const std::uint64_t admissible =
+        count_models(rho_e_, cur, base, p, true, "the environment safety assumption (next inputs)");
     if (free < 64 && seen.size() == admissible * (std::size_t{1} << free)) return;
     // Name an unanswered input.
     std::string missing;
@@ -372,15 +517,23 @@ class Verifier {
     for (VarId v = static_cast<VarId>(spec_.num_inputs()); v < spec_.num_vars(); ++v) outs.push_back(v);
     std::map<std::vector<std::uint64_t>, std::vector<NodeId>> by_input;
     for (NodeId n : cand) by_input[key_of(val(n), input_vars())].push_back(n);
+    // The candidates satisfy θ, so their outputs cover every θ-allowed one
+    // exactly when there are as many; θ never reads next values (front
+    // ends refuse them in initial conditions; otherwise enumerate).
+    const bool current_only = support(local_.formulas, theta_).next.empty();
     for (const auto& [key, nodes] : by_input) {
       std::vector<std::uint64_t> base(val(nodes.front()).begin(), val(nodes.front()).end());
       std::set<std::vector<std::uint64_t>> covered;
       for (NodeId n : nodes) covered.insert(key_of(val(n), outs));
       bool all = true;
-      enumerate(outs, base, [&](Valuation full) {
-        if (eval(theta_, full, full) && !covered.count(key_of(full, outs))) all = false;
-        return all;
-      }, "the system's initial outputs");
+      if (current_only) {
+        all = count_models(theta_, base, base, outs, false, "the system's initial outputs") == covered.size();
+      } else {
+        enumerate(outs, base, [&](Valuation full) {
+          if (eval(theta_, full, full) && !covered.count(key_of(full, outs))) all = false;
+          return all;
+        }, "the system's initial outputs");
+      }
       if (all) return;
     }
     invalid(VerifyResult::kNoNode,
@@ -425,12 +578,10 @@ class Verifier {
                        failing(spec_.env_safety, cur, next));
       if (st_.is_deadlock(m)) {
         if (succ.size() != 1) invalid(n, "a deadlock successor must be the only one");
-        std::vector<std::uint64_t> base(next.begin(), next.end());
-        enumerate(rho_s_next_outputs(), base, [&](Valuation full) {
-          if (eval(rho_s_, cur, full))
-            invalid(n, "deadlock node " + std::to_string(m) + ": the system can answer (" + state_of(full) + ")");
-          return true;
-        }, "the system safety guarantee (next outputs)");
+        std::vector<std::uint64_t> answer;
+        if (count_models(rho_s_, cur, next, rho_s_next_outputs(), true, "the system safety guarantee (next outputs)", 1,
+                         &answer) > 0)
+          invalid(n, "deadlock node " + std::to_string(m) + ": the system can answer (" + state_of(answer) + ")");
         return;
       }
       if (!eval(rho_s_, cur, next))
@@ -443,12 +594,8 @@ class Verifier {
       invalid(n, "two successors for the same system answer");
     const std::vector<VarId>& q = rho_s_next_outputs();
     const std::size_t free = spec_.num_outputs() - q.size();
-    std::size_t legal = 0;
-    std::vector<std::uint64_t> base(val(succ[0]).begin(), val(succ[0]).end());
-    enumerate(q, base, [&](Valuation next) {
-      legal += eval(rho_s_, cur, next);
-      return true;
-    }, "the system safety guarantee (next outputs)");
+    const std::uint64_t legal =
+        count_models(rho_s_, cur, val(succ[0]), q, true, "the system safety guarantee (next outputs)");
     if (!(free < 64 && answers.size() == legal * (std::size_t{1} << free)))
       invalid(n, "some legal system answer to the chosen input has no successor (" + std::to_string(answers.size()) +
                      " successors, " + std::to_string(legal) + "×2^" + std::to_string(free) + " answers)");
@@ -486,6 +633,8 @@ class Verifier {
   FormulaId theta_e_ = 0, theta_ = 0, rho_e_ = 0, rho_s_ = 0;
   std::vector<FormulaId> env_goals_, sys_goals_;
   std::optional<std::vector<VarId>> rho_e_inputs_, rho_s_outputs_;
+  mutable std::optional<ModelCounter> counter_;
+  mutable std::uint64_t evaluations_ = 0;
 };
 
 }  // namespace

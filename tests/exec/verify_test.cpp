@@ -108,6 +108,79 @@ TEST(Verify, RejectsAGoalNeverVisited) {
   EXPECT_TRUE(verify_strategy(spec, st, Semantics::Robotics).valid);
 }
 
+// A k-bit counter the system must advance every step (c' = c + 1) and a
+// goal that never holds: the environment wins with a counter-strategy of
+// 2^k + 1 nodes, each answered by exactly one of the 2^k next outputs.
+Spec counter_spec(int bits) {
+  std::string text = "[INPUT]\nx\n[OUTPUT]\n";
+  for (int k = 0; k < bits; ++k) text += "c" + std::to_string(k) + "\n";
+  text += "[SYS_INIT]\n";
+  for (int k = 0; k < bits; ++k) text += "! c" + std::to_string(k) + "\n";
+  text += "[SYS_TRANS]\n";
+  for (int k = 0; k < bits; ++k) {
+    std::string carry = "1";  // c0 & ... & c(k-1)
+    if (k > 0) {
+      carry.clear();
+      for (int j = 1; j < k; ++j) carry += "& ";
+      for (int j = 0; j < k; ++j) carry += "c" + std::to_string(j) + " ";
+    }
+    text += "! ^ c" + std::to_string(k) + "' ^ c" + std::to_string(k) + " " + carry + "\n";
+  }
+  text += "[SYS_LIVENESS]\n& x ! x\n";
+  return parse_slugsin(text, "counter.slugsin");
+}
+
+TEST(Verify, CountsTheLegalAnswersWithoutEnumeratingEveryNextOutput) {
+  const Spec spec = counter_spec(12);
+  const GameGraph game = build_game(spec);
+  const Solution sol = make_engine("sequential")->solve(game, SolveOptions{1, {}});
+  StrategyOptions opt;
+  opt.spec = &spec;
+  const Strategy st = extract_counter_strategy(game, sol.winning, Semantics::Standard, "", opt);
+  ASSERT_EQ(st.num_nodes(), 4097u);
+  const VerifyResult r = verify_strategy(spec, st, Semantics::Standard);
+  EXPECT_TRUE(r.valid) << r.reason;
+  // Enumerating the 2^12 next outputs per node took 16.8 M evaluations
+  // (49 s in the report); splitting on them finds the one legal answer.
+  EXPECT_LE(r.evaluations, 64 * (r.nodes + r.edges)) << r.evaluations;
+}
+
+TEST(Verify, RejectsACounterStrategyThatMissesALegalAnswer) {
+  // The environment wins (the goal never holds); every node must answer all
+  // four (x', y') the system may choose.
+  const Spec spec = parse_slugsin("[INPUT]\na\n[OUTPUT]\nx\ny\n[SYS_LIVENESS]\n& a ! a\n", "t.slugsin");
+  const GameGraph game = build_game(spec);
+  const Solution sol = make_engine("reference")->solve(game, SolveOptions{1, {}});
+  StrategyOptions opt;
+  opt.spec = &spec;
+  Strategy st = extract_counter_strategy(game, sol.winning, Semantics::Robotics, "", opt);
+  ASSERT_TRUE(verify_strategy(spec, st, Semantics::Robotics).valid);
+  ASSERT_EQ(st.successors(0).size(), 4u);
+  set_successor(st, 0, 3, std::nullopt);
+  const VerifyResult r = verify_strategy(spec, st, Semantics::Robotics);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.node, 0u);
+  EXPECT_NE(r.reason.find("some legal system answer to the chosen input has no successor (3 successors, 1×2^2"),
+            std::string::npos)
+      << r.reason;
+}
+
+TEST(Verify, RejectsADeadlockTheSystemCanAnswer) {
+  // The system may never answer a' = 1: the environment wins by a deadlock.
+  const Spec trapped = parse_slugsin("[INPUT]\na\n[OUTPUT]\nx\n[SYS_TRANS]\n! a'\n", "t.slugsin");
+  const GameGraph game = build_game(trapped);
+  const Solution sol = make_engine("reference")->solve(game, SolveOptions{1, {}});
+  StrategyOptions opt;
+  opt.spec = &trapped;
+  const Strategy st = extract_counter_strategy(game, sol.winning, Semantics::Robotics, "", opt);
+  ASSERT_TRUE(verify_strategy(trapped, st, Semantics::Robotics).valid);
+  // Against a spec where x' = 1 answers a' = 1, the deadlock is a lie.
+  const Spec answerable = parse_slugsin("[INPUT]\na\n[OUTPUT]\nx\n[SYS_TRANS]\n| ! a' x'\n", "t.slugsin");
+  const VerifyResult r = verify_strategy(answerable, st, Semantics::Robotics);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.reason.find(": the system can answer (a=1, x=1)"), std::string::npos) << r.reason;
+}
+
 TEST(Verify, CliExitCodes) {
   const std::string spec = test::data_path("slugs/firefighting.slugsin");
   const std::string out = "/tmp/gr1x-verify-test.aut";

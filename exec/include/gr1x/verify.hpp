@@ -37,6 +37,10 @@ struct VerifyResult {
   std::string reason;            // empty when valid
   std::size_t nodes = 0, edges = 0;
   double seconds = 0;
+  // Formula evaluations made (two- and three-valued): about a constant per
+  // edge and per node, not 2^k per node for the k next values a safety
+  // condition reads.
+  std::uint64_t evaluations = 0;
 };
 
 // Throws gr1x::Error (Input) when the strategy's variables do not match the
