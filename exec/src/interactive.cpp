@@ -28,11 +28,22 @@ class Session {
       out_ << "> " << std::flush;
       std::string line;
       do {
-        if (!std::getline(in_, line)) return;
+        if (!next_line(line)) return;
         trim(line);
       } while (line.empty());
-      std::string cmd = line;
+      // The arguments of a command may follow it on its line ("XMAKETRANS
+      // 01"): the command is the first word, and the rest of the line is
+      // read before the stream, as if it came on the next line.
+      const std::size_t blank = line.find_first_of(" \t");
+      std::string cmd = line.substr(0, blank);
       for (char& c : cmd) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      if (blank != std::string::npos && takes_arguments(cmd)) {
+        pending_ = line.substr(blank);
+        pending_pos_ = 0;
+      } else {
+        cmd = line;  // a command without arguments is the whole line
+        for (char& c : cmd) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      }
       if (cmd == "QUIT" || cmd == "EXIT") return;
       if (cmd == "XPRINTINPUTS") print_names(0, spec_.num_inputs());
       else if (cmd == "XPRINTOUTPUTS") print_names(spec_.num_inputs(), spec_.num_vars());
@@ -55,25 +66,56 @@ class Session {
     s = s.substr(a, b - a);
   }
 
+  static bool takes_arguments(const std::string& cmd) {
+    return cmd == "XMAKETRANS" || cmd == "XMAKETRANSRANDOM" || cmd == "XCOMPLETEINIT" || cmd == "XSTRATEGYTRANSITION";
+  }
+
+  // The input, with what is left of a command's line first.
+  static constexpr int kEof = std::char_traits<char>::eof();
+  int peek() {
+    if (pending_pos_ < pending_.size()) return static_cast<unsigned char>(pending_[pending_pos_]);
+    return in_.peek();
+  }
+  int get() {
+    if (pending_pos_ < pending_.size()) return static_cast<unsigned char>(pending_[pending_pos_++]);
+    return in_.get();
+  }
+  bool next_line(std::string& line) {
+    if (pending_pos_ < pending_.size()) {
+      line = pending_.substr(pending_pos_);
+      pending_.clear();
+      pending_pos_ = 0;
+      return true;
+    }
+    return static_cast<bool>(std::getline(in_, line));
+  }
+
   // The next `count` non-blank characters, as slugs' `cin >> c` reads them.
   bool read_chars(std::size_t count, std::string& chars) {
     chars.clear();
     while (chars.size() < count) {
-      const int c = in_.get();
-      if (c == std::char_traits<char>::eof()) return false;
+      const int c = get();
+      if (c == kEof) return false;
       if (!std::isspace(c)) chars += static_cast<char>(c);
     }
     return true;
   }
-  bool read_uint(std::uint64_t& v) {
-    std::string digits;
+  // A decimal number, as `cin >> n` reads it; false when there is none or
+  // it is past 2^64 - 1 (with `too_large` set).
+  bool read_uint(std::uint64_t& v, bool& too_large) {
     int c;
-    while ((c = in_.peek()) != std::char_traits<char>::eof() && std::isspace(c)) in_.get();
-    while ((c = in_.peek()) != std::char_traits<char>::eof() && std::isdigit(c) && digits.size() < 18)
-      digits += static_cast<char>(in_.get());
-    if (digits.empty()) return false;
-    v = std::stoull(digits);
-    return true;
+    while ((c = peek()) != kEof && std::isspace(c)) get();
+    bool digits = false;
+    v = 0;
+    too_large = false;
+    while ((c = peek()) != kEof && std::isdigit(c)) {
+      get();
+      digits = true;
+      const auto d = static_cast<std::uint64_t>(c - '0');
+      if (v > (~0ull - d) / 10) too_large = true;
+      else v = v * 10 + d;
+    }
+    return digits && !too_large;
   }
 
   void print_names(std::size_t from, std::size_t to) {
@@ -278,8 +320,10 @@ class Session {
     const std::size_t nv = spec_.num_vars(), ni = spec_.num_inputs();
     std::string pre, forced;
     std::uint64_t i = 0, j = 0;
-    if (!read_chars(nv, pre) || !read_chars(nv, forced) || !read_uint(i) || !read_uint(j)) {
-      diag_ << "Error: Illegal XSTRATEGYTRANSITION string given.\n";
+    bool too_large = false;
+    if (!read_chars(nv, pre) || !read_chars(nv, forced) || !read_uint(i, too_large) || !read_uint(j, too_large)) {
+      if (too_large) diag_ << "Error: XSTRATEGYTRANSITION counter too large (at most 18446744073709551615).\n";
+      else diag_ << "Error: Illegal XSTRATEGYTRANSITION string given.\n";
       out_ << "ERROR" << std::endl;
       return;
     }
@@ -385,6 +429,8 @@ class Session {
   std::uint32_t goal_ = 0;
   std::vector<EdgeId> moves_;
   std::map<Bits, StateId> index_;
+  std::string pending_;  // the rest of the last command's line, read before in_
+  std::size_t pending_pos_ = 0;
 };
 
 }  // namespace

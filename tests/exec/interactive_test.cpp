@@ -35,6 +35,37 @@ TEST(Interactive, BitsWithoutNewlineAreReadLikeSlugs) {
   EXPECT_EQ(out, "> \n01,0\n> \n11,0\n> ");
 }
 
+TEST(Interactive, BitsMayFollowTheCommandOnItsLine) {
+  // `help interactive` says the bits may follow after whitespace; they were refused.
+  const std::string out = session("slugs/semantics_diference.slugsin",
+                                  "XGETINIT\nXMAKETRANS 1\nxmaketrans\t0\nXMAKETRANSRANDOM   1\nXCOMPLETEINIT 1.\n"
+                                  "XSTRATEGYTRANSITION 01 1. 0 0\n");
+  EXPECT_EQ(out, "> \n01,0\n> \n11,0\n> \n01,0\n> \n11,0\n> \nAS\n> \nAS\n1\n0\n> ");
+  // Split over the line and the next one, as slugs reads them.
+  EXPECT_EQ(session("slugs/semantics_diference.slugsin", "XGETINIT\nXSTRATEGYTRANSITION 01\n1. 0\n0\n"),
+            "> \n01,0\n> \nAS\n1\n0\n> ");
+  // What a command does not read is read next, as from the stream.
+  EXPECT_EQ(session("slugs/semantics_diference.slugsin", "XGETINIT\nXMAKETRANS 1 XGETINIT\n"),
+            "> \n01,0\n> \n11,0\n> \n01,0\n> ");
+  // A command without arguments is still the whole line.
+  EXPECT_NE(session("slugs/semantics_diference.slugsin", "XGETINIT now\n")
+                .find("Error: Did not understand command 'XGETINIT NOW'"),
+            std::string::npos);
+}
+
+TEST(Interactive, ACounterTooLargeIsAnErrorNotAWrapAround) {
+  const Spec spec = read_slugsin_file(test::data_path("slugs/semantics_diference.slugsin"));
+  const GameGraph game = build_game(spec);
+  const Solution sol = make_engine("sequential")->solve(game, SolveOptions{1, {}});
+  const SystemRanks ranks(game, sol.winning);
+  std::istringstream in("XSTRATEGYTRANSITION 01 1. 0 99999999999999999999999\nXSTRATEGYTRANSITION 01 1. 0 "
+                        "18446744073709551615\n");
+  std::ostringstream out, diag;
+  serve_interactive(in, out, diag, spec, ranks, true);
+  EXPECT_EQ(out.str(), "> \nERROR\n> \nAS\n1\n0\n> ");  // 2^64 - 1 fits; it is 0 modulo the one guarantee
+  EXPECT_NE(diag.str().find("counter too large (at most 18446744073709551615)"), std::string::npos) << diag.str();
+}
+
 TEST(Interactive, MalformedCommandsGetAnErrorLineAndTheSessionGoesOn) {
   const std::string out = session("slugs/semantics_diference.slugsin",
                                   "XMAKETRANS\n1\nbogus\nXGETINIT\nXMAKETRANS\nz\nXSTRATEGYTRANSITION\n0\nXMAKETRANS\n");
