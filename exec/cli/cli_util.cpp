@@ -127,18 +127,21 @@ std::size_t parse_size(std::string_view option, std::string_view text) {
 }
 
 unsigned parse_unsigned(std::string_view option, std::string_view text, unsigned min, unsigned max) {
+  const std::string expects = std::string(option) + " expects a whole number from " + std::to_string(min) + " to " +
+                              std::to_string(max) + ", got " + quoted(text);
   std::uint64_t n = 0;
-  bool ok = !text.empty() && text.size() <= 10;
+  bool digits = !text.empty(), overflow = false;
   for (char c : text) {
     if (c < '0' || c > '9') {
-      ok = false;
+      digits = false;
       break;
     }
-    n = n * 10 + static_cast<std::uint64_t>(c - '0');
+    if (n > (std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(c - '0')) / 10) overflow = true;
+    else n = n * 10 + static_cast<std::uint64_t>(c - '0');
   }
-  if (!ok || n < min || n > max)
-    usage_error(std::string(option) + " expects a whole number from " + std::to_string(min) + " to " +
-                std::to_string(max) + ", got " + quoted(text));
+  if (!digits) usage_error(expects);
+  if (overflow || n > max) usage_error(expects + ": too large (at most " + std::to_string(max) + ")");
+  if (n < min) usage_error(expects + ": too small (at least " + std::to_string(min) + ")");
   return static_cast<unsigned>(n);
 }
 

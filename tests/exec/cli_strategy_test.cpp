@@ -90,6 +90,18 @@ TEST(StrategyCli, AnUnknownExtensionIsRefusedBeforeSolving) {
   EXPECT_EQ(dir.entries(), 0u);
 }
 
+TEST(StrategyCli, ACountTooLargeSaysSoWithTheLimit) {
+  for (const char* value : {"4294967295", "99999999999999999999999", "4097"}) {
+    const auto r = run_gr1x("solve " + slugs("firefighting") + " --threads " + value);
+    EXPECT_EQ(r.exit_code, kBadInput);
+    EXPECT_TRUE(contains(r.err, std::string("--threads expects a whole number from 1 to 4096, got '") + value +
+                                    "': too large (at most 4096)"))
+        << r.err;
+  }
+  const auto r = run_gr1x("solve " + slugs("firefighting") + " --threads 0");
+  EXPECT_TRUE(contains(r.err, "got '0': too small (at least 1)")) << r.err;
+}
+
 // ---------------------------------------------------------------------------
 // Names and paths that are not UTF-8
 
