@@ -260,8 +260,10 @@ std::string solve_help() {
          "      the game is the same for every N)\n"
          "  --max-memory SIZE\n"
          "      refuse, with exit code 3 and the counts reached, a game graph that would\n"
-         "      take more than SIZE bytes; SIZE is a number with an optional K, M, G or T\n"
-         "      (powers of 1024), e.g. 512M or 4G (default: half of physical memory)\n"
+         "      take more than SIZE bytes, or a strategy that would take the game past\n"
+         "      it (before the file is written); SIZE is a number with an optional K, M,\n"
+         "      G or T (powers of 1024), e.g. 512M or 4G (default: half of physical\n"
+         "      memory)\n"
          "  --full-states\n"
          "      keep every valuation as its own state (no merging; as with --strategy)\n"
          "  --stats, --stats=text\n"
@@ -340,7 +342,9 @@ int cmd_solve(const Args& args) {
 
   if (config.outputs.any()) {
     const auto strategy_start = Clock::now();
-    write_strategy_outputs(loaded, game, result.solution, verdict, result.engine, config.outputs);
+    StrategyOutputs outputs_with_budget = config.outputs;
+    outputs_with_budget.max_memory = result.memory_budget;
+    write_strategy_outputs(loaded, game, result.solution, verdict, result.engine, outputs_with_budget);
     run.strategy = seconds_since(strategy_start);
   }
   run.total = seconds_since(start);

@@ -1,5 +1,6 @@
 // gr1x verify SPEC STRATEGY: the independent verifier (gr1x/verify.hpp).
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ std::string readable_formats() {
 
 std::string verify_help() {
   return "usage: gr1x verify SPEC STRATEGY [--semantics standard|robotics]\n"
+         "                   [--max-memory SIZE]\n"
          "\n"
          "Checks that STRATEGY (" + readable_formats() + ", detected from the contents)\n"
          "implements SPEC, without using the solver: it evaluates the\n"
@@ -42,6 +44,10 @@ std::string verify_help() {
          "      initial-condition semantics (default: the one recorded in a gr1x-json\n"
          "      strategy, else the spec format's default: standard for slugsin,\n"
          "      robotics for LTLMoP .spec)\n"
+         "  --max-memory SIZE\n"
+         "      refuse, with exit code 3 and the counts reached, a strategy file, or a\n"
+         "      strategy and the verifier's arrays, that would take more than SIZE\n"
+         "      bytes; SIZE as for gr1x solve (default: half of physical memory)\n"
          "  -h, --help\n"
          "      show this help\n"
          "\n"
@@ -50,7 +56,8 @@ std::string verify_help() {
          "  1   invalid: the offending node and the reason are printed\n"
          "  2   bad input or usage (unreadable or malformed files, variables that\n"
          "      differ from the spec's)\n"
-         "  3   a condition reads too many variables to enumerate\n"
+         "  3   resource limit (--max-memory), or a condition reads too many\n"
+         "      variables to enumerate\n"
          "  4   internal error\n";
 }
 
@@ -63,14 +70,21 @@ const char* const kVerifyHelp = [] {
 }();
 
 int cmd_verify(const Args& args) {
-  static const OptionSpec kOptions[] = {{"--semantics", OptionSpec::Value::Required}};
+  static const OptionSpec kOptions[] = {{"--semantics", OptionSpec::Value::Required},
+                                         {"--max-memory", OptionSpec::Value::Required}};
   const ParsedArgs parsed = parse_args("gr1x verify", args, kOptions);
   expect_positional("gr1x verify", parsed, 2, "SPEC STRATEGY");
+  std::optional<Semantics> semantics_option;
+  if (const auto* o = parsed.last("--semantics")) semantics_option = parse_semantics("--semantics", *o->value);
+  std::size_t budget = default_memory_budget();
+  if (const auto* o = parsed.last("--max-memory")) budget = parse_size("--max-memory", *o->value);
   const LoadedSpec loaded = load_spec_file(parsed.positional[0]);
-  const Strategy st = read_strategy_file(parsed.positional[1], &loaded.spec);
-  Semantics semantics = st.marks_initial ? st.semantics : loaded.default_semantics;
-  if (const auto* o = parsed.last("--semantics")) semantics = parse_semantics("--semantics", *o->value);
-  const VerifyResult r = verify_strategy(loaded.spec, st, semantics);
+  StrategyReadOptions read;
+  read.spec = &loaded.spec;
+  read.max_memory = budget;
+  const Strategy st = read_strategy_file(parsed.positional[1], read);
+  const Semantics semantics = semantics_option.value_or(st.marks_initial ? st.semantics : loaded.default_semantics);
+  const VerifyResult r = verify_strategy(loaded.spec, st, semantics, budget);
   const char* what = st.player == Player::System ? "strategy" : "counter-strategy";
   if (r.valid) {
     std::printf("valid: %s with %zu nodes and %zu edges implements %s (%s semantics)\n", what, r.nodes, r.edges,

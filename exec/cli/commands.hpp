@@ -30,6 +30,10 @@ struct StrategyOutputs {
   std::string counter_strategy_path;
   StrategyFormat strategy_format = StrategyFormat::Gr1xJson;
   StrategyFormat counter_strategy_format = StrategyFormat::Gr1xJson;
+  // The memory budget for the game, the ranks and the strategy together
+  // (the resolved --max-memory): a strategy past it is refused before it
+  // is written.
+  std::size_t max_memory = 0;
   bool any() const { return !strategy_path.empty() || !counter_strategy_path.empty(); }
 };
 void write_strategy_outputs(const LoadedSpec& spec, const GameGraph& game, const Solution& solution,

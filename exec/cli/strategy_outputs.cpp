@@ -23,6 +23,7 @@ void write_strategy_outputs(const LoadedSpec& spec, const GameGraph& game, const
                             const Verdict& verdict, const std::string& engine_name, const StrategyOutputs& outputs) {
   StrategyOptions options;
   options.spec = &spec.spec;
+  options.max_memory = outputs.max_memory;
   if (!outputs.strategy_path.empty()) {
     const StrategyFormat format = outputs.strategy_format;
     if (!verdict.realizable) {

@@ -639,11 +639,21 @@ class Verifier {
 
 }  // namespace
 
-VerifyResult verify_strategy(const Spec& spec, const Strategy& strategy, Semantics semantics) {
+VerifyResult verify_strategy(const Spec& spec, const Strategy& strategy, Semantics semantics, std::size_t max_memory) {
   const auto start = std::chrono::steady_clock::now();
   if (strategy.num_vars() != spec.num_vars() || strategy.words_per_node * 64 < spec.num_vars())
     throw Error(ErrorKind::Input, "the strategy has " + std::to_string(strategy.num_vars()) + " variables, the spec " +
                                       std::to_string(spec.num_vars()));
+  // A byte per edge and goal for the labels and one for the kept edges; the
+  // SCC search's index, low link, stack and call stack per node.
+  const std::size_t goals = std::max<std::size_t>(1, spec.env_liveness.size()) +
+                            std::max<std::size_t>(1, spec.sys_liveness.size());
+  const std::size_t need = strategy.memory_bytes() + strategy.num_edges() * (goals + 1) + strategy.num_nodes() * 26;
+  if (max_memory && need > max_memory)
+    throw_resource_error("verifying the strategy (" + std::to_string(strategy.num_nodes()) + " nodes, " +
+                         std::to_string(strategy.num_edges()) + " edges, " + std::to_string(goals) +
+                         " goals) needs about " + format_bytes(need) + ", past the memory budget of " +
+                         format_bytes(max_memory) + " (--max-memory)");
   VerifyResult r = Verifier(spec, strategy, semantics).run();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

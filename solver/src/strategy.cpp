@@ -160,7 +160,9 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
     for (ChoiceId c = game.bundle_choices[b]; c < game.bundle_choices[b + 1]; ++c) {
       const EdgeId e = move(s, j, c);
       const Strategy::NodeId m = node_for(game.successors[e], ranks.goal_after(j, e), 0);
+      const std::size_t capacity = st.succ.capacity();
       st.succ.push_back(m);
+      if (st.succ.capacity() != capacity) check_budget();
     }
     st.succ_begin.push_back(static_cast<std::uint32_t>(st.succ.size()));
   }

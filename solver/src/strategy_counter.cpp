@@ -417,8 +417,12 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
       st.game_state.push_back(Strategy::kNoState);
       st.succ.push_back(d);
     } else {
-      for (EdgeId e = game.choice_edges[best]; e < game.choice_edges[best + 1]; ++e)
-        st.succ.push_back(node_for(game.successors[e], env_goal_after(game, i, e), 0));
+      for (EdgeId e = game.choice_edges[best]; e < game.choice_edges[best + 1]; ++e) {
+        const Strategy::NodeId next = node_for(game.successors[e], env_goal_after(game, i, e), 0);
+        const std::size_t capacity = st.succ.capacity();
+        st.succ.push_back(next);
+        if (st.succ.capacity() != capacity) check_budget();
+      }
     }
     st.succ_begin.push_back(static_cast<std::uint32_t>(st.succ.size()));
   }

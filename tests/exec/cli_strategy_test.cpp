@@ -103,6 +103,88 @@ TEST(StrategyCli, ACountTooLargeSaysSoWithTheLimit) {
 }
 
 // ---------------------------------------------------------------------------
+// --max-memory: refused with exit 3 and the counts reached
+
+constexpr int kResource = 3;
+
+// 3 inputs and 10 outputs nothing constrains: a small game (one bundle) with
+// a strategy of 8,192 nodes and 65,536 edges, or, with a goal that never
+// holds, a counter-strategy of 8,192 nodes and 8 M edges.
+std::string wide_spec(const TempDir& dir, bool realizable) {
+  std::string text = "[INPUT]\ni0\ni1\ni2\n[OUTPUT]\n";
+  for (int k = 0; k < 10; ++k) text += "o" + std::to_string(k) + "\n";
+  if (!realizable) text += "[SYS_LIVENESS]\n& i0 ! i0\n";
+  return quoted(dir.write(realizable ? "wide.slugsin" : "lost.slugsin", text));
+}
+
+// The game's bytes as --stats=json counts them, with every valuation kept
+// (as when a strategy is asked for).
+std::size_t game_bytes(const std::string& spec) {
+  const auto r = run_gr1x("solve " + spec + " --full-states --stats=json");
+  return nlohmann::json::parse(r.out.substr(r.out.find('{'))).at("bytes").get<std::size_t>();
+}
+
+TEST(LimitsCli, SolveRefusesAGamePastTheBudgetWithTheCounts) {
+  const TempDir dir;
+  const auto r = run_gr1x("solve " + wide_spec(dir, true) + " --full-states --max-memory 64K");
+  EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(contains(r.err, "the game graph would pass the memory budget of 64.0 KiB (--max-memory): ")) << r.err;
+  EXPECT_TRUE(contains(r.err, " states, ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "enumerated so far")) << r.err;
+}
+
+TEST(LimitsCli, AStrategyPastTheBudgetIsRefusedBeforeItIsWritten) {
+  const TempDir dir;
+  const std::string spec = wide_spec(dir, true);
+  const std::size_t game = game_bytes(spec);
+  // Room for the game, not for the game and its strategy.
+  const std::string budget = std::to_string(game * 5 / 4);
+  auto r = run_gr1x("solve " + spec + " --max-memory " + budget + " --strategy " + quoted(dir.file("s.json")));
+  EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
+  EXPECT_EQ(r.out, "realizable\nsemantics: standard\n");  // the game was solved
+  EXPECT_TRUE(contains(r.err, "the strategy would pass the memory budget of")) << r.err;
+  EXPECT_TRUE(contains(r.err, "nodes and ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "edges extracted so far")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
+  EXPECT_EQ(dir.entries(), 1u);  // the spec only: no temporary file either
+  // The counter-strategy likewise.
+  const std::string lost = wide_spec(dir, false);
+  r = run_gr1x("solve " + lost + " --max-memory " + std::to_string(game_bytes(lost) * 2) + " --counter-strategy " +
+               quoted(dir.file("c.json")));
+  EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "the counter-strategy would pass the memory budget of")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.json")));
+  // A budget with room writes it.
+  r = run_gr1x("solve " + spec + " --max-memory 64M --strategy " + quoted(dir.file("s.json")));
+  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("s.json")));
+}
+
+TEST(LimitsCli, VerifyRefusesAStrategyPastTheBudget) {
+  const TempDir dir;
+  const std::string spec = wide_spec(dir, true);
+  const std::string strategy = dir.file("s.json");
+  ASSERT_EQ(run_gr1x("solve " + spec + " --strategy " + quoted(strategy)).exit_code, kRealizable);
+  const std::size_t file = std::filesystem::file_size(strategy);
+  // The file itself is past the budget: refused before it is read.
+  auto r = run_gr1x("verify " + spec + " " + quoted(strategy) + " --max-memory " + std::to_string(file / 2));
+  EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(contains(r.err, "past the memory budget of")) << r.err;
+  // The text fits, the nodes do not: refused with the counts read.
+  r = run_gr1x("verify " + spec + " " + quoted(strategy) + " --max-memory=" + std::to_string(file + file / 10));
+  EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "nodes and ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "edges read so far")) << r.err;
+  // Enough room verifies it; a bad size is a usage error.
+  EXPECT_EQ(run_gr1x("verify " + spec + " " + quoted(strategy) + " --max-memory 64M").exit_code, 0);
+  r = run_gr1x("verify " + spec + " " + quoted(strategy) + " --max-memory lots");
+  EXPECT_EQ(r.exit_code, kBadInput);
+  EXPECT_TRUE(contains(r.err, "--max-memory expects a size")) << r.err;
+}
+
+// ---------------------------------------------------------------------------
 // Names and paths that are not UTF-8
 
 TEST(StrategyCli, ANameThatIsNotUtf8) {

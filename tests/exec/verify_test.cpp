@@ -181,6 +181,22 @@ TEST(Verify, RejectsADeadlockTheSystemCanAnswer) {
   EXPECT_NE(r.reason.find(": the system can answer (a=1, x=1)"), std::string::npos) << r.reason;
 }
 
+TEST(Verify, RefusesPastTheMemoryBudgetBeforeAnyWork) {
+  const Fixture f = solved("slugs/firefighting.slugsin");
+  try {
+    verify_strategy(f.spec, f.st, Semantics::Standard, 1024);
+    ADD_FAILURE() << "verified";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Resource);
+    EXPECT_NE(std::string(e.what()).find("verifying the strategy (" + std::to_string(f.st.num_nodes()) + " nodes, " +
+                                         std::to_string(f.st.num_edges()) + " edges"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("past the memory budget of 1.0 KiB"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(verify_strategy(f.spec, f.st, Semantics::Standard, 16 << 20).valid);
+}
+
 TEST(Verify, CliExitCodes) {
   const std::string spec = test::data_path("slugs/firefighting.slugsin");
   const std::string out = "/tmp/gr1x-verify-test.aut";

@@ -45,7 +45,10 @@ struct VerifyResult {
 
 // Throws gr1x::Error (Input) when the strategy's variables do not match the
 // spec's, and (Resource) when an initial condition or ρe reads more than 24
-// variables that would have to be enumerated.
-VerifyResult verify_strategy(const Spec& spec, const Strategy& strategy, Semantics semantics);
+// variables that would have to be enumerated, or when the strategy and the
+// verifier's arrays (edge labels per goal, the SCC search) would pass
+// `max_memory` bytes (0 = no limit), before any work.
+VerifyResult verify_strategy(const Spec& spec, const Strategy& strategy, Semantics semantics,
+                             std::size_t max_memory = 0);
 
 }  // namespace gr1x
