@@ -9,6 +9,7 @@
 #include <set>
 
 #include "gr1x/error.hpp"
+#include "model_counter.hpp"
 
 namespace gr1x {
 
@@ -16,134 +17,6 @@ namespace {
 
 using NodeId = Strategy::NodeId;
 constexpr std::size_t kMaxEnumerated = 24;
-
-// Counts the assignments of a few variables that satisfy a formula, the
-// others fixed, by splitting on the variables one at a time with a
-// three-valued evaluation (false, true, not yet known): a subtree whose
-// value is known is counted without enumerating it. Counting the legal
-// answers of a node by enumerating all 2^k next outputs made a 4,097-node
-// counter-strategy over a 12-bit counter take tens of seconds; splitting
-// meets a wrong bit at once. Still at most 2^(k+1) evaluations.
-class ModelCounter {
- public:
-  explicit ModelCounter(const FormulaStore& store) : store_(store), stamp_(store.size(), 0), value_(store.size()) {}
-
-  // Assignments of `vars` (primed copies when `primed`, else current
-  // values) that satisfy f, with every other variable read from cur and
-  // next; stops early once `enough` are found. On return the words hold
-  // the last assignment tried (the first model when stopped at enough = 1).
-  std::uint64_t count(FormulaId f, std::vector<std::uint64_t>& cur, std::vector<std::uint64_t>& next,
-                      const std::vector<VarId>& vars, bool primed, std::uint64_t enough = ~0ull) {
-    f_ = f;
-    cur_ = &cur;
-    next_ = &next;
-    vars_ = &vars;
-    primed_ = primed;
-    enough_ = enough;
-    unknown_.assign(std::max(cur.size(), next.size()), 0);
-    for (VarId v : vars) unknown_[v / 64] |= std::uint64_t{1} << (v % 64);
-    evaluations_ = 0;
-    return split(0);
-  }
-  std::uint64_t evaluations() const { return evaluations_; }  // made by the last count()
-
- private:
-  static constexpr std::uint8_t kFalse = 0, kTrue = 1, kUnknown = 2;
-
-  std::uint64_t split(std::size_t k) {
-    const std::uint8_t v = evaluate3();
-    if (v == kFalse) return 0;
-    if (v == kTrue) return std::uint64_t{1} << (vars_->size() - k);
-    const VarId var = (*vars_)[k];  // some variable is still unknown, so k < vars_.size()
-    std::vector<std::uint64_t>& words = primed_ ? *next_ : *cur_;
-    const std::uint64_t bit = std::uint64_t{1} << (var % 64);
-    unknown_[var / 64] &= ~bit;
-    words[var / 64] &= ~bit;
-    std::uint64_t n = split(k + 1);
-    if (n < enough_) {
-      words[var / 64] |= bit;
-      n += split(k + 1);
-      if (n < enough_) words[var / 64] &= ~bit;
-    }
-    if (n < enough_) unknown_[var / 64] |= bit;
-    return n;
-  }
-
-  std::uint8_t evaluate3() {
-    ++evaluations_;
-    if (++epoch_ == 0) {  // wrapped: forget every stamp
-      std::fill(stamp_.begin(), stamp_.end(), 0);
-      epoch_ = 1;
-    }
-    return rec(f_);
-  }
-
-  std::uint8_t rec(FormulaId f) {
-    if (stamp_[f] == epoch_) return value_[f];
-    const FormulaNode& n = store_.node(f);
-    std::uint8_t v = kUnknown;
-    switch (n.op) {
-      case Op::False: v = kFalse; break;
-      case Op::True: v = kTrue; break;
-      case Op::Var: {
-        const bool unknown = n.primed == primed_ && ((unknown_[n.var / 64] >> (n.var % 64)) & 1u);
-        v = unknown ? kUnknown : value_of(n.primed ? Valuation(*next_) : Valuation(*cur_), n.var) ? kTrue : kFalse;
-        break;
-      }
-      case Op::Not: {
-        const std::uint8_t c = rec(store_.children(f)[0]);
-        v = c == kUnknown ? kUnknown : c == kTrue ? kFalse : kTrue;
-        break;
-      }
-      case Op::And:
-      case Op::Or: {
-        const std::uint8_t absorbing = n.op == Op::And ? kFalse : kTrue;
-        bool unknown = false;
-        v = n.op == Op::And ? kTrue : kFalse;
-        for (FormulaId c : store_.children(f)) {
-          const std::uint8_t x = rec(c);
-          if (x == absorbing) {
-            v = absorbing;
-            unknown = false;
-            break;
-          }
-          unknown |= x == kUnknown;
-        }
-        if (unknown) v = kUnknown;
-        break;
-      }
-      case Op::Xor: {
-        std::uint8_t parity = kFalse;
-        for (FormulaId c : store_.children(f)) {
-          const std::uint8_t x = rec(c);
-          if (x == kUnknown) {
-            parity = kUnknown;
-            break;
-          }
-          parity ^= x;
-        }
-        v = parity;
-        break;
-      }
-    }
-    stamp_[f] = epoch_;
-    value_[f] = v;
-    return v;
-  }
-
-  const FormulaStore& store_;
-  std::vector<std::uint32_t> stamp_;
-  std::vector<std::uint8_t> value_;
-  std::uint32_t epoch_ = 0;
-  FormulaId f_ = 0;
-  std::vector<std::uint64_t>* cur_ = nullptr;
-  std::vector<std::uint64_t>* next_ = nullptr;
-  const std::vector<VarId>* vars_ = nullptr;
-  bool primed_ = false;
-  std::uint64_t enough_ = ~0ull;
-  std::vector<std::uint64_t> unknown_;  // the variables of vars_ not yet split on
-  std::uint64_t evaluations_ = 0;
-};
 
 class Verifier {
  public:
@@ -633,7 +506,7 @@ class Verifier {
   FormulaId theta_e_ = 0, theta_ = 0, rho_e_ = 0, rho_s_ = 0;
   std::vector<FormulaId> env_goals_, sys_goals_;
   std::optional<std::vector<VarId>> rho_e_inputs_, rho_s_outputs_;
-  mutable std::optional<ModelCounter> counter_;
+  mutable std::optional<detail::ModelCounter> counter_;
   mutable std::uint64_t evaluations_ = 0;
 };
 
