@@ -2,6 +2,8 @@
 // value checks (the translation itself is tested under tests/frontend/).
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <ostream>
 #include <string>
 
 #include "test_support.hpp"
@@ -19,6 +21,13 @@ struct CompileUsage {
   const char* args;
   const char* message;
 };
+
+// ctest shows the parameter: the arguments, readable.
+void PrintTo(const CompileUsage& u, std::ostream* os) {
+  std::string label;
+  for (const char* c = u.args; *c; ++c) label += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+  *os << (label.empty() ? "no_arguments" : label);
+}
 
 class CompileUsageErrors : public testing::TestWithParam<CompileUsage> {};
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -113,6 +114,14 @@ struct Malformed {
   const char* text;
   const char* message;
 };
+
+// ctest shows the parameter: a readable label instead of the bytes.
+void PrintTo(const Malformed& m, std::ostream* os) {
+  std::string label;
+  for (const char* c = m.message; *c && label.size() < 48; ++c)
+    label += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+  *os << label;
+}
 
 class StrategyMalformed : public testing::TestWithParam<Malformed> {};
 
