@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/pipeline.hpp"
+#include "gr1x/strategy_io.hpp"
 
 namespace gr1x::cli {
 
@@ -62,13 +63,20 @@ SolveConfig parse_config(const Args& args) {
   c.full_states = parsed.has("--full-states");
   c.outputs.strategy_path = parsed.value_or("--strategy", "");
   c.outputs.counter_strategy_path = parsed.value_or("--counter-strategy", "");
+  std::optional<StrategyFormat> format;
   if (const auto* o = parsed.last("--format")) {
-    parse_choice("--format", *o->value, {"gr1x-json", "slugs-json", "aut", "dot"});
+    std::vector<std::string_view> names;
+    for (const auto& f : strategy_formats()) names.emplace_back(f.name);
+    format = strategy_formats()[parse_choice("--format", *o->value, names)].format;
     if (!c.outputs.any())
       throw Error(ErrorKind::Usage,
                   "--format needs --strategy OUT or --counter-strategy OUT (see 'gr1x solve --help')");
-    c.outputs.format = *o->value;
   }
+  // Resolved now, so that a file name with no known extension fails before the work.
+  auto format_for = [&](const std::string& path) { return format ? *format : strategy_format_for_path(path); };
+  if (!c.outputs.strategy_path.empty()) c.outputs.strategy_format = format_for(c.outputs.strategy_path);
+  if (!c.outputs.counter_strategy_path.empty())
+    c.outputs.counter_strategy_format = format_for(c.outputs.counter_strategy_path);
   return c;
 }
 
@@ -176,7 +184,8 @@ void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec
         {"iterations", {{"outer", s.outer_iterations}, {"inner", s.inner_iterations}}},
         {"edge_visits", s.edge_visits},
     };
-    std::printf("%s\n", j.dump().c_str());
+    // A name or path that is not UTF-8 is shown with U+FFFD, never an exception.
+    std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return;
   }
   std::printf("states: %zu", game.num_states());
@@ -205,6 +214,14 @@ std::string solve_help() {
     char line[256];
     std::snprintf(line, sizeof line, "      %-11s %s\n", e.name, e.description);
     engines_text += line;
+  }
+  std::string formats_text;
+  for (const auto& f : strategy_formats()) {
+    std::string extensions;
+    for (const char* ext : f.extensions) extensions += (extensions.empty() ? "" : " ") + std::string(ext);
+    char line[256];
+    std::snprintf(line, sizeof line, "        %-11s %-12s %s\n", f.name, extensions.c_str(), f.description);
+    formats_text += line;
   }
   return std::string(
              "usage: gr1x solve FILE [OPTIONS]\n"
@@ -243,8 +260,10 @@ std::string solve_help() {
          "      the game is the same for every N)\n"
          "  --max-memory SIZE\n"
          "      refuse, with exit code 3 and the counts reached, a game graph that would\n"
-         "      take more than SIZE bytes; SIZE is a number with an optional K, M, G or T\n"
-         "      (powers of 1024), e.g. 512M or 4G (default: half of physical memory)\n"
+         "      take more than SIZE bytes, or a strategy that would take the game past\n"
+         "      it (before the file is written); SIZE is a number with an optional K,\n"
+         "      M, G or T (powers of 1024), e.g. 512M or 4G\n"
+         "      (default: half of physical memory)\n"
          "  --full-states\n"
          "      keep every valuation as its own state (no merging; as with --strategy)\n"
          "  --stats, --stats=text\n"
@@ -258,8 +277,8 @@ std::string solve_help() {
          "      write the system's winning strategy to OUT\n"
          "  --counter-strategy OUT\n"
          "      write the environment's counter-strategy to OUT\n"
-         "  --format gr1x-json|slugs-json|aut|dot\n"
-         "      format of OUT (default: chosen from OUT's extension)\n"
+         "  --format " + strategy_format_names("|") + "\n" +
+         "      format of OUT (default: chosen from OUT's extension, as listed):\n" + formats_text +
          "  -h, --help\n"
          "      show this help\n"
          "\n"
@@ -292,6 +311,12 @@ int cmd_solve(const Args& args) {
   const LoadedSpec loaded = load_spec_file(config.path);
   RunFigures run;
   run.parse = seconds_since(parse_start);
+  // A name the strategy's format cannot hold is refused before the work.
+  const StrategyOutputs& outputs = config.outputs;
+  if (!outputs.strategy_path.empty())
+    check_names_writable(loaded.spec.inputs, loaded.spec.outputs, outputs.strategy_format);
+  if (!outputs.counter_strategy_path.empty())
+    check_names_writable(loaded.spec.inputs, loaded.spec.outputs, outputs.counter_strategy_format);
 
   SolveRequest request;
   request.semantics = config.semantics.value_or(loaded.default_semantics);
@@ -317,7 +342,9 @@ int cmd_solve(const Args& args) {
 
   if (config.outputs.any()) {
     const auto strategy_start = Clock::now();
-    write_strategy_outputs(loaded, game, result.solution, verdict, result.engine, config.outputs);
+    StrategyOutputs outputs_with_budget = config.outputs;
+    outputs_with_budget.max_memory = result.memory_budget;
+    write_strategy_outputs(loaded, game, result.solution, verdict, result.engine, outputs_with_budget);
     run.strategy = seconds_since(strategy_start);
   }
   run.total = seconds_since(start);

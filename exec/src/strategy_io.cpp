@@ -1,186 +1,112 @@
-// Strategy writers and readers: gr1x-json, slugs-json, aut, dot.
+// The strategy format table, format lookup by name and file name, and
+// reading and writing strategy files. The formats themselves live in
+// strategy_json.cpp and strategy_text.cpp (strategy_formats.hpp).
 #include "gr1x/strategy_io.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <cctype>
-#include <charconv>
-#include <fstream>
-#include <nlohmann/json.hpp>
+#include <cerrno>
+#include <cstring>
+#include <new>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
+#include "gr1x/atomic_file.hpp"
 #include "gr1x/error.hpp"
+#include "gr1x/game.hpp"
+#include "strategy_formats.hpp"
 
 namespace gr1x {
 
-const char* to_string(StrategyFormat f) {
-  switch (f) {
-    case StrategyFormat::Gr1xJson: return "gr1x-json";
-    case StrategyFormat::SlugsJson: return "slugs-json";
-    case StrategyFormat::Aut: return "aut";
-    case StrategyFormat::Dot: return "dot";
-  }
-  return "?";
-}
-
-StrategyFormat parse_strategy_format(std::string_view name) {
-  for (StrategyFormat f : {StrategyFormat::Gr1xJson, StrategyFormat::SlugsJson, StrategyFormat::Aut, StrategyFormat::Dot})
-    if (name == to_string(f)) return f;
-  throw Error(ErrorKind::Usage,
-              "unknown strategy format '" + std::string(name) + "' (known: gr1x-json, slugs-json, aut, dot)");
-}
-
-StrategyFormat strategy_format_for_path(const std::string& path) {
-  auto ends_with = [&](std::string_view suffix) {
-    return path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
-  if (ends_with(".slugs.json")) return StrategyFormat::SlugsJson;
-  if (ends_with(".json")) return StrategyFormat::Gr1xJson;
-  if (ends_with(".aut")) return StrategyFormat::Aut;
-  if (ends_with(".dot") || ends_with(".gv")) return StrategyFormat::Dot;
-  throw Error(ErrorKind::Usage, "cannot tell the strategy format from '" + path +
-                                    "' (use .json, .slugs.json, .aut or .dot, or --format)");
-}
-
-// ---------------------------------------------------------------------------
-// Writers
-
 namespace {
 
-using NodeId = Strategy::NodeId;
+constexpr const char* kGr1xJsonExtensions[] = {".json"};
+constexpr const char* kSlugsJsonExtensions[] = {".slugs.json"};
+constexpr const char* kAutExtensions[] = {".aut"};
+constexpr const char* kDotExtensions[] = {".dot", ".gv"};
 
-void write_bits(std::ostream& out, const Strategy& st, NodeId n, std::size_t count, bool named) {
-  for (std::size_t v = 0; v < count; ++v) {
-    if (v) out << ", ";
-    if (named) out << (v < st.inputs.size() ? st.inputs[v] : st.outputs[v - st.inputs.size()]) << ':';
-    out << (st.value(n, static_cast<VarId>(v)) ? '1' : '0');
-  }
-}
+// Detection order matters: gr1x-json before slugs-json (both are JSON objects).
+const StrategyFormatInfo kFormats[] = {
+    {StrategyFormat::Gr1xJson, "gr1x-json", kGr1xJsonExtensions, &detail::read_gr1x_json, &detail::write_gr1x_json,
+     &detail::is_gr1x_json, true, "gr1x's own: player, initial nodes, goals"},
+    {StrategyFormat::SlugsJson, "slugs-json", kSlugsJsonExtensions, &detail::read_slugs_json,
+     &detail::write_slugs_json, &detail::is_json_object, true, "slugs --jsonOutput, byte for byte"},
+    {StrategyFormat::Aut, "aut", kAutExtensions, &detail::read_aut, &detail::write_aut, &detail::is_aut, false,
+     "slugs' text format, also LTLMoP's .aut"},
+    {StrategyFormat::Dot, "dot", kDotExtensions, nullptr, &detail::write_dot, nullptr, false,
+     "Graphviz, for small strategies (write only)"},
+};
 
-void write_ids(std::ostream& out, std::span<const NodeId> ids) {
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (k) out << ", ";
-    out << ids[k];
-  }
-}
-
-std::string json_string(const std::string& s) { return nlohmann::json(s).dump(); }
-
-// slugs' extensionExtractExplicitStrategy layout (jsonOutput = true).
-void write_slugs_json(std::ostream& out, const Strategy& st) {
-  out << "{\"version\": 0,\n \"slugs\": \"0.0.1\",\n\n \"variables\": [";
-  for (std::size_t v = 0; v < st.num_vars(); ++v) {
-    if (v) out << ", ";
-    out << json_string(v < st.inputs.size() ? st.inputs[v] : st.outputs[v - st.inputs.size()]);
-  }
-  out << "],\n\n \"nodes\": {\n";
-  for (NodeId n = 0; n < st.num_nodes(); ++n) {
-    out << '"' << n << "\": {\n\t\"rank\": " << st.goal[n] << ",\n\t\"state\": [";
-    write_bits(out, st, n, st.num_vars(), false);
-    out << "],\n\t\"trans\": [";
-    write_ids(out, st.successors(n));
-    out << "]\n}";
-    if (n + 1 < st.num_nodes()) out << ',';
-    out << "\n\n";
-  }
-  out << "}}\n";
-}
-
-// slugs' text layout; counter-strategies as extensionExtractExplicitCounterstrategy.
-void write_aut(std::ostream& out, const Strategy& st) {
-  const bool env = st.player == Player::Environment;
-  for (NodeId n = 0; n < st.num_nodes(); ++n) {
-    out << "State " << n << " with rank ";
-    if (env) out << '(' << st.goal[n] << ',' << st.blocked_goal[n] << ')';
-    else out << st.goal[n];
-    out << " -> <";
-    if (st.is_deadlock(n)) {
-      write_bits(out, st, n, st.inputs.size(), true);
-      out << ">\n\tWith no successors.\n";
-      continue;
-    }
-    write_bits(out, st, n, st.num_vars(), true);
-    out << ">\n\tWith successors : ";
-    write_ids(out, st.successors(n));
-    out << '\n';
-  }
-}
-
-void write_gr1x_json(std::ostream& out, const Strategy& st) {
-  const bool env = st.player == Player::Environment;
-  out << "{\"format\": \"gr1x-strategy\", \"version\": 1,\n";
-  out << " \"player\": \"" << (env ? "environment" : "system") << "\", \"semantics\": \"" << to_string(st.semantics)
-      << "\", \"engine\": " << json_string(st.engine) << ", \"spec\": " << json_string(st.spec_name) << ",\n";
-  out << " \"goal\": \""
-      << (env ? "environment assumption the node drives towards; blocked: the system goal kept from happening"
-              : "system goal the node pursues")
-      << "\",\n";
-  auto names = [&](const std::vector<std::string>& v) {
-    out << '[';
-    for (std::size_t k = 0; k < v.size(); ++k) out << (k ? ", " : "") << json_string(v[k]);
-    out << ']';
-  };
-  out << " \"inputs\": ";
-  names(st.inputs);
-  out << ",\n \"outputs\": ";
-  names(st.outputs);
-  out << ",\n \"notes\": ";
-  names(st.notes);
-  out << ",\n \"nodes\": [";
-  for (NodeId n = 0; n < st.num_nodes(); ++n) {
-    out << (n ? ",\n  " : "\n  ") << "{\"id\": " << n << ", \"initial\": " << (st.is_initial(n) ? "true" : "false")
-        << ", \"goal\": " << st.goal[n];
-    if (env) out << ", \"blocked\": " << st.blocked_goal[n] << ", \"deadlock\": " << (st.is_deadlock(n) ? "true" : "false");
-    out << ", \"state\": [";
-    write_bits(out, st, n, st.num_vars(), false);
-    out << "], \"trans\": [";
-    write_ids(out, st.successors(n));
-    out << "]}";
-  }
-  out << "\n ]}\n";
-}
-
-std::string dot_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
-void write_dot(std::ostream& out, const Strategy& st) {
-  const bool env = st.player == Player::Environment;
-  out << "digraph " << (env ? "counter_strategy" : "strategy") << " {\n"
-      << "  node [shape=box, fontname=\"monospace\"];\n";
-  for (NodeId n = 0; n < st.num_nodes(); ++n) {
-    std::string label = std::to_string(n) + (env ? " env goal " : " goal ") + std::to_string(st.goal[n]);
-    if (env) label += " blocks " + std::to_string(st.blocked_goal[n]);
-    label += "\\n";
-    std::string bits;
-    const std::size_t count = st.is_deadlock(n) ? st.inputs.size() : st.num_vars();
-    for (std::size_t v = 0; v < count; ++v) {
-      const std::string& name = v < st.inputs.size() ? st.inputs[v] : st.outputs[v - st.inputs.size()];
-      bits += (bits.empty() ? "" : " ") + std::string(st.value(n, static_cast<VarId>(v)) ? "" : "!") + name;
-    }
-    label += dot_escape(bits);
-    if (st.is_deadlock(n)) label += "\\n(system has no move)";
-    out << "  n" << n << " [label=\"" << label << "\"" << (st.is_initial(n) ? ", peripheries=2" : "") << "];\n";
-  }
-  for (NodeId n = 0; n < st.num_nodes(); ++n)
-    for (NodeId m : st.successors(n)) out << "  n" << n << " -> n" << m << ";\n";
-  out << "}\n";
+bool ends_with(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
 
 }  // namespace
 
+std::span<const StrategyFormatInfo> strategy_formats() { return kFormats; }
+
+const StrategyFormatInfo& format_info(StrategyFormat format) {
+  for (const auto& f : kFormats)
+    if (f.format == format) return f;
+  throw Error(ErrorKind::Internal, "strategy format missing from the table");
+}
+
+const StrategyFormatInfo* find_strategy_format(std::string_view name) {
+  for (const auto& f : kFormats)
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+std::string strategy_format_names(std::string_view separator) {
+  std::string names;
+  for (const auto& f : kFormats) names += (names.empty() ? "" : std::string(separator)) + f.name;
+  return names;
+}
+
+const char* to_string(StrategyFormat f) { return format_info(f).name; }
+
+StrategyFormat parse_strategy_format(std::string_view name) {
+  if (const StrategyFormatInfo* f = find_strategy_format(name)) return f->format;
+  throw Error(ErrorKind::Usage,
+              "unknown strategy format '" + std::string(name) + "' (known: " + strategy_format_names(", ") + ")");
+}
+
+StrategyFormat strategy_format_for_path(const std::string& path) {
+  const StrategyFormatInfo* best = nullptr;
+  std::size_t best_length = 0;
+  std::string known;
+  for (const auto& f : kFormats)
+    for (const char* ext : f.extensions) {
+      known += (known.empty() ? "" : ", ") + std::string(ext);
+      const std::size_t length = std::string_view(ext).size();
+      if (ends_with(path, ext) && length > best_length) {
+        best = &f;
+        best_length = length;
+      }
+    }
+  if (!best)
+    throw Error(ErrorKind::Usage,
+                "cannot tell the strategy format from '" + path + "' (use " + known + ", or --format)");
+  return best->format;
+}
+
+void check_names_writable(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs,
+                          StrategyFormat format) {
+  if (!format_info(format).utf8_names) return;
+  for (const auto* names : {&inputs, &outputs})
+    for (const std::string& name : *names)
+      if (!detail::is_utf8(name))
+        throw Error(ErrorKind::Input, "variable '" + detail::escaped(name) + "' is not valid UTF-8: " +
+                                          to_string(format) + " holds UTF-8 names only (aut holds any bytes)");
+}
+
 void write_strategy(std::ostream& out, const Strategy& strategy, StrategyFormat format) {
-  switch (format) {
-    case StrategyFormat::Gr1xJson: write_gr1x_json(out, strategy); break;
-    case StrategyFormat::SlugsJson: write_slugs_json(out, strategy); break;
-    case StrategyFormat::Aut: write_aut(out, strategy); break;
-    case StrategyFormat::Dot: write_dot(out, strategy); break;
-  }
+  check_names_writable(strategy.inputs, strategy.outputs, format);
+  format_info(format).write(out, strategy);
 }
 
 std::string strategy_to_string(const Strategy& strategy, StrategyFormat format) {
@@ -190,29 +116,186 @@ std::string strategy_to_string(const Strategy& strategy, StrategyFormat format) 
 }
 
 void write_strategy_file(const std::string& path, const Strategy& strategy, StrategyFormat format) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw Error(ErrorKind::Input, "cannot write strategy file '" + path + "'");
-  write_strategy(out, strategy, format);
-  out.flush();
-  if (!out) throw Error(ErrorKind::Input, "writing strategy file '" + path + "' failed");
+  check_names_writable(strategy.inputs, strategy.outputs, format);
+  write_file_atomically(path, [&](std::ostream& out) { format_info(format).write(out, strategy); });
 }
 
-// ---------------------------------------------------------------------------
-// Readers
+Strategy parse_strategy(std::string_view text, const StrategyReadOptions& options) {
+  const std::string_view rest = detail::skip_blanks(text);
+  if (rest.empty())
+    detail::fail(options.file, 0,
+                 std::string(text.empty() ? "empty file" : "blank file") +
+                     ": expected a strategy (JSON, or slugs' text format 'State 0 with rank ...')");
+  try {
+    for (const auto& f : kFormats)
+      if (f.detect && f.detect(text)) return f.read(text, options);
+  } catch (const std::bad_alloc&) {
+    throw Error(ErrorKind::Resource, "reading strategy file '" + options.file + "': out of memory (" +
+                                         format_bytes(text.size()) + " of text; try a smaller --max-memory)");
+  } catch (const std::length_error&) {
+    throw Error(ErrorKind::Resource, "reading strategy file '" + options.file + "': too large for this machine");
+  }
+  const std::size_t offset = text.size() - rest.size();
+  detail::fail(options.file, detail::line_of(text, offset), detail::column_of(text, offset),
+               "not a strategy: expected JSON ('{') or slugs' text format ('State 0 with rank ...')");
+}
+
+Strategy parse_strategy(std::string_view text, const std::string& file, const Spec* spec) {
+  StrategyReadOptions options;
+  options.file = file;
+  options.spec = spec;
+  return parse_strategy(text, options);
+}
 
 namespace {
 
-[[noreturn]] void fail(const std::string& file, int line, const std::string& msg) {
-  throw_input_error(SourceLocation{file, line, 0}, msg);
+std::string system_error(const std::string& what, const std::string& path) {
+  return what + " '" + path + "': " + std::strerror(errno);
 }
 
-int line_of(std::string_view text, std::size_t byte) {
-  byte = std::min(byte, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(byte), '\n'));
+// The whole of a regular file, refusing anything else before reading, and
+// files past `cap` bytes.
+std::string read_regular_file(const std::string& path, std::size_t cap) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw Error(ErrorKind::Input, system_error("cannot read strategy file", path));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) throw Error(ErrorKind::Input, system_error("cannot read strategy file", path));
+  if (S_ISDIR(info.st_mode))
+    throw Error(ErrorKind::Input, "'" + path + "' is a directory, not a strategy file");
+  if (!S_ISREG(info.st_mode))
+    throw Error(ErrorKind::Input,
+                "'" + path + "' is not a regular file (a device, pipe or socket): strategies are read from files");
+  // `at_least`: the file grew while it was read, past what fstat said.
+  auto too_big = [&](std::size_t bytes, bool at_least) {
+    return Error(ErrorKind::Resource, "strategy file '" + path + "' is " + (at_least ? "more than " : "") +
+                                          format_bytes(bytes) + ", past the memory budget of " + format_bytes(cap) +
+                                          " (--max-memory)");
+  };
+  if (static_cast<std::uint64_t>(info.st_size) > cap) throw too_big(static_cast<std::size_t>(info.st_size), false);
+  std::string text;
+  text.reserve(static_cast<std::size_t>(info.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Error(ErrorKind::Input, system_error("cannot read strategy file", path));
+    }
+    if (n == 0) break;
+    if (text.size() + static_cast<std::size_t>(n) > cap) throw too_big(cap, true);
+    text.append(buffer, static_cast<std::size_t>(n));
+  }
+  return text;
 }
 
-// Splits the variable list at the spec's inputs.
-void split_variables(Strategy& st, const std::vector<std::string>& vars, const Spec* spec, const std::string& file) {
+}  // namespace
+
+Strategy read_strategy_file(const std::string& path, const StrategyReadOptions& options) {
+  StrategyReadOptions with_path = options;
+  with_path.file = path;
+  const std::size_t budget = options.max_memory ? options.max_memory : default_memory_budget();
+  return parse_strategy(read_regular_file(path, budget), with_path);
+}
+
+Strategy read_strategy_file(const std::string& path, const Spec* spec) {
+  StrategyReadOptions options;
+  options.spec = spec;
+  return read_strategy_file(path, options);
+}
+
+// ---------------------------------------------------------------------------
+// Shared by the writers and readers
+
+namespace detail {
+
+bool is_utf8(std::string_view s) {
+  std::size_t k = 0;
+  while (k < s.size()) {
+    const auto c = static_cast<unsigned char>(s[k]);
+    std::size_t extra = 0;
+    std::uint32_t code = 0, min = 0;
+    if (c < 0x80) { ++k; continue; }
+    if ((c & 0xe0) == 0xc0) { extra = 1; code = c & 0x1fu; min = 0x80; }
+    else if ((c & 0xf0) == 0xe0) { extra = 2; code = c & 0x0fu; min = 0x800; }
+    else if ((c & 0xf8) == 0xf0) { extra = 3; code = c & 0x07u; min = 0x10000; }
+    else return false;
+    if (k + extra >= s.size()) return false;
+    for (std::size_t i = 1; i <= extra; ++i) {
+      const auto d = static_cast<unsigned char>(s[k + i]);
+      if ((d & 0xc0) != 0x80) return false;
+      code = (code << 6) | (d & 0x3fu);
+    }
+    // Overlong forms, UTF-16 surrogates and code points past U+10FFFF are not UTF-8.
+    if (code < min || (code >= 0xd800 && code <= 0xdfff) || code > 0x10ffff) return false;
+    k += extra + 1;
+  }
+  return true;
+}
+
+std::string escaped(std::string_view s) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += ch;
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
+const std::string& var_name(const Strategy& st, std::size_t v) {
+  return v < st.inputs.size() ? st.inputs[v] : st.outputs[v - st.inputs.size()];
+}
+
+void write_bits(std::ostream& out, const Strategy& st, Strategy::NodeId n, std::size_t count, bool named) {
+  for (std::size_t v = 0; v < count; ++v) {
+    if (v) out << ", ";
+    if (named) out << var_name(st, v) << ':';
+    out << (st.value(n, static_cast<VarId>(v)) ? '1' : '0');
+  }
+}
+
+void write_ids(std::ostream& out, std::span<const Strategy::NodeId> ids) {
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (k) out << ", ";
+    out << ids[k];
+  }
+}
+
+void fail(const std::string& file, int line, int column, const std::string& message) {
+  throw_input_error(SourceLocation{file, line, column}, message);
+}
+
+int line_of(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+}
+
+int column_of(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  const std::size_t newline = text.substr(0, offset).rfind('\n');
+  return static_cast<int>(offset - (newline == std::string_view::npos ? 0 : newline + 1)) + 1;
+}
+
+std::string_view skip_blanks(std::string_view text) {
+  std::size_t k = 0;
+  while (k < text.size() && (text[k] == ' ' || text[k] == '\t' || text[k] == '\n' || text[k] == '\r')) ++k;
+  return text.substr(k);
+}
+
+void split_variables(Strategy& st, const std::vector<std::string>& vars, const StrategyReadOptions& options) {
+  const std::string& file = options.file;
+  const Spec* spec = options.spec;
   if (!spec)
     fail(file, 0, "this strategy format does not say which variables are inputs: the spec is needed to read it");
   if (vars.size() != spec->num_vars())
@@ -227,258 +310,126 @@ void split_variables(Strategy& st, const std::vector<std::string>& vars, const S
   st.spec_name = spec->name;
 }
 
-std::uint32_t as_u32(const nlohmann::json& j, const std::string& file, int line, const char* what) {
-  if (!j.is_number_unsigned() || j.get<std::uint64_t>() > 0xfffffffeu)
-    fail(file, line, std::string("expected a non-negative integer for ") + what);
-  return j.get<std::uint32_t>();
+std::string too_large(const std::string& what, std::string_view number, std::uint64_t limit) {
+  const std::string shown = number.size() > 40 ? std::string(number.substr(0, 40)) + "..." : std::string(number);
+  return what + " is too large: " + shown + " (at most " + std::to_string(limit) + ")";
 }
 
-std::vector<bool> as_bits(const nlohmann::json& j, std::size_t count, const std::string& file, int line) {
-  if (!j.is_array()) fail(file, line, "expected \"state\" to be an array of 0/1");
-  if (j.size() != count)
-    fail(file, line, "\"state\" has " + std::to_string(j.size()) + " values, expected " + std::to_string(count));
-  std::vector<bool> bits;
-  for (const auto& b : j) {
-    if (!b.is_number_unsigned() || b.get<std::uint64_t>() > 1) fail(file, line, "\"state\" values must be 0 or 1");
-    bits.push_back(b.get<std::uint64_t>() == 1);
-  }
-  return bits;
+NodeAssembler::NodeAssembler(Strategy& st, const StrategyReadOptions& options, std::string_view text,
+                             const char* what)
+    : st_(st), options_(options), what_(what), text_bytes_(text.size()),
+      budget_(options.max_memory ? options.max_memory : default_memory_budget()),
+      // Each node takes more than 8 bytes of text in every format, so a file
+      // of B bytes holds fewer than B / 8 + 1 nodes.
+      id_limit_(text.size() / 8 + 1) {
+  st_.succ_begin.assign(1, 0);
 }
 
-void finish(Strategy& st, const std::vector<std::vector<NodeId>>& trans, const std::string& file) {
-  for (NodeId n = 0; n < trans.size(); ++n) {
-    for (NodeId m : trans[n]) {
-      if (m >= trans.size())
-        fail(file, 0, "node " + std::to_string(n) + " has successor " + std::to_string(m) + ", which does not exist");
-      st.succ.push_back(m);
-    }
-    st.succ_begin.push_back(static_cast<std::uint32_t>(st.succ.size()));
-  }
+std::string NodeAssembler::at(std::size_t slot) const {
+  std::string s = std::string(what_) + " " + std::to_string(ids_[slot]);
+  if (lines_[slot] > 0) s += " (line " + std::to_string(lines_[slot]) + ")";
+  return s;
 }
 
-Strategy parse_json(std::string_view text, const std::string& file, const Spec* spec) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    fail(file, line_of(text, e.byte ? e.byte - 1 : 0), std::string("malformed JSON: ") + e.what());
-  }
-  if (!doc.is_object()) fail(file, 1, "expected a JSON object");
-  Strategy st;
-  std::vector<std::vector<NodeId>> trans;
-  try {
-    if (doc.contains("format")) {
-      if (doc["format"] != "gr1x-strategy") fail(file, 1, "unknown \"format\" (expected \"gr1x-strategy\")");
-      const bool env = doc.value("player", "system") == "environment";
-      st.player = env ? Player::Environment : Player::System;
-      st.semantics = doc.value("semantics", "standard") == "robotics" ? Semantics::Robotics : Semantics::Standard;
-      st.engine = doc.value("engine", "");
-      st.spec_name = doc.value("spec", "");
-      st.inputs = doc.at("inputs").get<std::vector<std::string>>();
-      st.outputs = doc.at("outputs").get<std::vector<std::string>>();
-      if (doc.contains("notes")) st.notes = doc["notes"].get<std::vector<std::string>>();
-      st.words_per_node = std::max<std::size_t>(1, (st.num_vars() + 63) / 64);
-      const auto& nodes = doc.at("nodes");
-      if (!nodes.is_array()) fail(file, 1, "expected \"nodes\" to be an array");
-      for (std::size_t k = 0; k < nodes.size(); ++k) {
-        const auto& nd = nodes[k];
-        if (!nd.is_object()) fail(file, 0, "node " + std::to_string(k) + " is not an object");
-        if (as_u32(nd.at("id"), file, 0, "\"id\"") != k)
-          fail(file, 0, "node " + std::to_string(k) + " has id " + nd.at("id").dump() + " (ids must be 0, 1, ...)");
-        std::uint8_t flags = nd.value("initial", false) ? Strategy::kInitial : 0;
-        if (env && nd.value("deadlock", false)) flags |= Strategy::kDeadlock;
-        st.add_node(as_bits(nd.at("state"), st.num_vars(), file, 0), as_u32(nd.at("goal"), file, 0, "\"goal\""),
-                    flags, env ? as_u32(nd.value("blocked", nlohmann::json(0u)), file, 0, "\"blocked\"") : 0);
-        std::vector<NodeId> t;
-        for (const auto& id : nd.at("trans")) t.push_back(as_u32(id, file, 0, "a successor id"));
-        trans.push_back(std::move(t));
-      }
-    } else {
-      // slugs --jsonOutput
-      const auto vars = doc.at("variables").get<std::vector<std::string>>();
-      split_variables(st, vars, spec, file);
-      st.marks_initial = false;
-      st.words_per_node = std::max<std::size_t>(1, (st.num_vars() + 63) / 64);
-      const auto& nodes = doc.at("nodes");
-      if (!nodes.is_object()) fail(file, 1, "expected \"nodes\" to be an object");
-      std::vector<const nlohmann::json*> by_id(nodes.size(), nullptr);
-      for (auto it = nodes.begin(); it != nodes.end(); ++it) {
-        std::uint32_t id = 0;
-        const std::string& key = it.key();
-        auto [p, ec] = std::from_chars(key.data(), key.data() + key.size(), id);
-        if (ec != std::errc() || p != key.data() + key.size() || id >= by_id.size() || by_id[id])
-          fail(file, 0, "node key \"" + key + "\" is not one of 0.." + std::to_string(by_id.size() - 1) + " exactly once");
-        by_id[id] = &it.value();
-      }
-      for (std::size_t k = 0; k < by_id.size(); ++k) {
-        const auto& nd = *by_id[k];
-        st.add_node(as_bits(nd.at("state"), st.num_vars(), file, 0), as_u32(nd.at("rank"), file, 0, "\"rank\""));
-        std::vector<NodeId> t;
-        for (const auto& id : nd.at("trans")) t.push_back(as_u32(id, file, 0, "a successor id"));
-        trans.push_back(std::move(t));
-      }
-    }
-  } catch (const nlohmann::json::exception& e) {
-    fail(file, 0, std::string("unexpected strategy JSON: ") + e.what());
-  }
-  if (spec && st.player == Player::System && (st.inputs != spec->inputs || st.outputs != spec->outputs))
-    fail(file, 0, "the strategy's variables differ from the spec's");
-  finish(st, trans, file);
-  return st;
+void NodeAssembler::begin(std::uint64_t id, std::uint32_t goal, std::uint8_t flags, std::uint32_t blocked, int line) {
+  if (id >= id_limit_)
+    fail(options_.file, line,
+         std::string(what_) + " number " + std::to_string(id) + " is too large: a file of " +
+             std::to_string(text_bytes_) + " bytes holds at most " + std::to_string(id_limit_) +
+             " nodes, numbered from 0");
+  if (id / 64 >= defined_.size()) defined_.resize(id / 64 + 1, 0);
+  std::uint64_t& word = defined_[id / 64];
+  const std::uint64_t bit = std::uint64_t{1} << (id % 64);
+  if (word & bit) fail(options_.file, line, std::string(what_) + " " + std::to_string(id) + " is defined twice");
+  word |= bit;
+  if (!ids_.empty()) st_.succ_begin.push_back(static_cast<std::uint32_t>(st_.succ.size()));
+  ids_.push_back(static_cast<std::uint32_t>(id));
+  lines_.push_back(line);
+  max_id_ = std::max<std::size_t>(max_id_, id);
+  st_.valuations.resize(st_.valuations.size() + st_.words_per_node, 0);
+  st_.goal.push_back(goal);
+  st_.flags.push_back(flags);
+  if (st_.player == Player::Environment) st_.blocked_goal.push_back(blocked);
+  check_budget();
 }
 
-// "State N with rank R -> <a:0, b:1>" then "\tWith successors : 1, 2"
-// (or "\tWith no successors." for a counter-strategy deadlock).
-Strategy parse_aut(std::string_view text, const std::string& file, const Spec* spec) {
-  Strategy st;
-  struct Raw {
-    std::uint32_t goal = 0, blocked = 0;
-    std::vector<std::pair<std::string, bool>> vars;
-    std::vector<NodeId> trans;
-    bool deadlock = false;
-    bool defined = false;
-  };
-  std::vector<Raw> raw;
-  bool env = false, first_state = true;
-  std::size_t pos = 0;
-  int line_no = 0;
-  Raw* pending = nullptr;
-  auto parse_uint = [&](std::string_view s, const char* what) {
-    std::uint32_t v = 0;
-    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || ec != std::errc() || p != s.data() + s.size() || v > 0x7fffffffu)
-      fail(file, line_no, std::string("expected ") + what + ", found '" + std::string(s) + "'");
-    return v;
-  };
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    std::string_view trimmed = line;
-    while (!trimmed.empty() && (trimmed.front() == ' ' || trimmed.front() == '\t')) trimmed.remove_prefix(1);
-    if (trimmed.empty()) continue;
-    if (trimmed.rfind("State ", 0) == 0) {
-      if (pending) fail(file, line_no, "expected 'With successors : ...' before the next state");
-      const std::size_t with = trimmed.find(" with rank ");
-      const std::size_t arrow = trimmed.find(" -> <");
-      if (with == std::string_view::npos || arrow == std::string_view::npos || arrow < with || trimmed.back() != '>')
-        fail(file, line_no, "expected 'State N with rank R -> <name:0, ...>'");
-      const std::uint32_t id = parse_uint(trimmed.substr(6, with - 6), "a state number");
-      if (id > 50'000'000) fail(file, line_no, "state number too large");
-      if (id >= raw.size()) raw.resize(id + 1);
-      if (raw[id].defined) fail(file, line_no, "state " + std::to_string(id) + " is defined twice");
-      Raw& r = raw[id];
-      r.defined = true;
-      std::string_view rank = trimmed.substr(with + 11, arrow - with - 11);
-      const bool pair = !rank.empty() && rank.front() == '(';
-      if (first_state) env = pair;
-      else if (pair != env) fail(file, line_no, "mixed strategy and counter-strategy ranks");
-      first_state = false;
-      if (pair) {
-        const std::size_t comma = rank.find(',');
-        if (rank.back() != ')' || comma == std::string_view::npos) fail(file, line_no, "expected a rank '(i,j)'");
-        r.goal = parse_uint(rank.substr(1, comma - 1), "a rank");
-        r.blocked = parse_uint(rank.substr(comma + 1, rank.size() - comma - 2), "a rank");
-      } else {
-        r.goal = parse_uint(rank, "a rank");
-      }
-      std::string_view body = trimmed.substr(arrow + 5, trimmed.size() - arrow - 6);
-      while (!body.empty()) {
-        std::size_t comma = body.find(", ");
-        std::string_view item = body.substr(0, comma);
-        body = comma == std::string_view::npos ? std::string_view{} : body.substr(comma + 2);
-        const std::size_t colon = item.rfind(':');
-        if (colon == std::string_view::npos || colon + 2 != item.size() || (item.back() != '0' && item.back() != '1'))
-          fail(file, line_no, "expected 'name:0' or 'name:1', found '" + std::string(item) + "'");
-        r.vars.emplace_back(std::string(item.substr(0, colon)), item.back() == '1');
-      }
-      pending = &r;
-    } else if (trimmed.rfind("With successors", 0) == 0) {
-      if (!pending) fail(file, line_no, "'With successors' without a state");
-      std::string_view rest = trimmed.substr(15);
-      while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
-      if (rest.empty() || rest.front() != ':') fail(file, line_no, "expected 'With successors : ...'");
-      rest.remove_prefix(1);
-      while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
-      while (!rest.empty()) {
-        std::size_t comma = rest.find(',');
-        pending->trans.push_back(parse_uint(rest.substr(0, comma), "a successor number"));
-        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-      }
-      pending = nullptr;
-    } else if (trimmed.rfind("With no successors", 0) == 0) {
-      if (!pending) fail(file, line_no, "'With no successors' without a state");
-      pending->deadlock = true;
-      pending = nullptr;
-    } else {
-      fail(file, line_no, "expected 'State N with rank R -> <...>' or 'With successors : ...'");
-    }
-  }
-  if (pending) fail(file, line_no, "the last state has no 'With successors' line");
-  if (raw.empty()) {
-    if (!spec) fail(file, 0, "empty strategy: the spec is needed to name its variables");
-    st.inputs = spec->inputs;
-    st.outputs = spec->outputs;
-    st.marks_initial = false;
-    return st;
-  }
-  for (std::size_t id = 0; id < raw.size(); ++id)
-    if (!raw[id].defined) fail(file, 0, "state " + std::to_string(id) + " is referenced or skipped but never defined");
-  // Variable names from the first complete node.
-  std::vector<std::string> vars;
-  for (const Raw& r : raw)
-    if (!r.deadlock) {
-      for (const auto& [name, value] : r.vars) vars.push_back(name);
-      break;
-    }
-  st.player = env ? Player::Environment : Player::System;
-  if (vars.empty() && spec)  // only deadlock nodes: take the names from the spec
-    for (VarId v = 0; v < spec->num_vars(); ++v) vars.push_back(spec->var_name(v));
-  split_variables(st, vars, spec, file);
-  st.marks_initial = false;
-  st.words_per_node = std::max<std::size_t>(1, (st.num_vars() + 63) / 64);
-  std::vector<std::vector<NodeId>> trans;
-  for (std::size_t id = 0; id < raw.size(); ++id) {
-    const Raw& r = raw[id];
-    const std::size_t expect = r.deadlock ? st.inputs.size() : st.num_vars();
-    if (r.vars.size() != expect)
-      fail(file, 0, "state " + std::to_string(id) + " lists " + std::to_string(r.vars.size()) + " variables, expected " +
-                        std::to_string(expect));
-    std::vector<bool> bits(st.num_vars(), false);
-    for (std::size_t v = 0; v < r.vars.size(); ++v) {
-      if (r.vars[v].first != vars[v])
-        fail(file, 0, "state " + std::to_string(id) + " names variable " + std::to_string(v) + " '" + r.vars[v].first +
-                          "', expected '" + vars[v] + "'");
-      bits[v] = r.vars[v].second;
-    }
-    st.add_node(bits, r.goal, r.deadlock ? Strategy::kDeadlock : 0, r.blocked);
-    trans.push_back(r.trans);
-  }
-  finish(st, trans, file);
-  return st;
+void NodeAssembler::set_flag(std::uint8_t flag) { st_.flags.back() |= flag; }
+
+void NodeAssembler::set_value(VarId v) {
+  st_.valuations[(ids_.size() - 1) * st_.words_per_node + v / 64] |= std::uint64_t{1} << (v % 64);
 }
 
-}  // namespace
-
-Strategy parse_strategy(std::string_view text, const std::string& file, const Spec* spec) {
-  std::size_t k = 0;
-  while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
-  if (k < text.size() && text[k] == '{') return parse_json(text, file, spec);
-  if (text.substr(k).rfind("State ", 0) == 0 || k == text.size()) return parse_aut(text, file, spec);
-  fail(file, line_of(text, k), "not a strategy: expected JSON ('{') or slugs' text format ('State 0 with rank ...')");
+void NodeAssembler::add_successor(std::uint64_t id) {
+  if (id > kMaxNumber)
+    fail(options_.file, lines_.empty() ? 0 : lines_.back(), too_large("a successor id", std::to_string(id), kMaxNumber));
+  const std::size_t capacity = st_.succ.capacity();
+  st_.succ.push_back(static_cast<Strategy::NodeId>(id));
+  if (st_.succ.capacity() != capacity) check_budget();
 }
 
-Strategy read_strategy_file(const std::string& path, const Spec* spec) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Input, "cannot read strategy file '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_strategy(ss.str(), path, spec);
+void NodeAssembler::check_budget() {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  const std::size_t used = text_bytes_ + bytes(st_.valuations) + bytes(st_.goal) + bytes(st_.blocked_goal) +
+                           bytes(st_.flags) + bytes(st_.succ_begin) + bytes(st_.succ) + bytes(ids_) + bytes(lines_) +
+                           bytes(defined_);
+  if (used > budget_)
+    throw Error(ErrorKind::Resource, "reading strategy file '" + options_.file +
+                                         "': the strategy would pass the memory budget of " + format_bytes(budget_) +
+                                         " (--max-memory): " + std::to_string(ids_.size()) + " nodes and " +
+                                         std::to_string(st_.succ.size()) + " edges read so far (" +
+                                         format_bytes(used) + " with the text)");
 }
+
+void NodeAssembler::finish() {
+  const std::size_t n = ids_.size();
+  if (n == 0) return;
+  st_.succ_begin.push_back(static_cast<std::uint32_t>(st_.succ.size()));
+  if (max_id_ + 1 != n) {  // some id below max_id_ is missing
+    std::size_t k = 0;
+    while ((defined_[k / 64] >> (k % 64)) & 1u) ++k;
+    fail(options_.file, 0,
+         std::string(what_) + " " + std::to_string(k) + " is referenced or skipped but never defined (" + what_ +
+             "s are numbered 0.." + std::to_string(max_id_) + ")");
+  }
+  bool in_order = true;
+  for (std::size_t slot = 0; slot < n; ++slot) {
+    in_order &= ids_[slot] == slot;
+    for (std::uint32_t k = st_.succ_begin[slot]; k < st_.succ_begin[slot + 1]; ++k)
+      if (st_.succ[k] >= n)
+        fail(options_.file, lines_[slot],
+             at(slot) + " has successor " + std::to_string(st_.succ[k]) + ", which does not exist");
+  }
+  if (in_order) return;
+  // Lay the nodes out by id.
+  const std::size_t w = st_.words_per_node;
+  const bool env = st_.player == Player::Environment;
+  std::vector<std::uint32_t> slot_of(n);
+  for (std::size_t slot = 0; slot < n; ++slot) slot_of[ids_[slot]] = static_cast<std::uint32_t>(slot);
+  Strategy out;
+  out.valuations.resize(n * w);
+  out.goal.resize(n);
+  out.flags.resize(n);
+  if (env) out.blocked_goal.resize(n);
+  out.succ_begin.assign(1, 0);
+  out.succ.reserve(st_.succ.size());
+  for (std::size_t id = 0; id < n; ++id) {
+    const std::uint32_t slot = slot_of[id];
+    std::copy_n(st_.valuations.begin() + static_cast<std::ptrdiff_t>(slot * w), w,
+                out.valuations.begin() + static_cast<std::ptrdiff_t>(id * w));
+    out.goal[id] = st_.goal[slot];
+    out.flags[id] = st_.flags[slot];
+    if (env) out.blocked_goal[id] = st_.blocked_goal[slot];
+    out.succ.insert(out.succ.end(), st_.succ.begin() + st_.succ_begin[slot], st_.succ.begin() + st_.succ_begin[slot + 1]);
+    out.succ_begin.push_back(static_cast<std::uint32_t>(out.succ.size()));
+  }
+  st_.valuations.swap(out.valuations);
+  st_.goal.swap(out.goal);
+  st_.flags.swap(out.flags);
+  st_.blocked_goal.swap(out.blocked_goal);
+  st_.succ.swap(out.succ);
+  st_.succ_begin.swap(out.succ_begin);
+}
+
+}  // namespace detail
 
 }  // namespace gr1x

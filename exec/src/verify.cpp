@@ -9,6 +9,7 @@
 #include <set>
 
 #include "gr1x/error.hpp"
+#include "model_counter.hpp"
 
 namespace gr1x {
 
@@ -30,6 +31,7 @@ class Verifier {
     sys_goals_ = spec.sys_liveness;
     if (env_goals_.empty()) env_goals_.push_back(FormulaStore::kTrue);
     if (sys_goals_.empty()) sys_goals_.push_back(FormulaStore::kTrue);
+    counter_.emplace(local_.formulas);  // after the conjunctions above: it sizes its memo by the store
   }
 
   VerifyResult run() {
@@ -53,6 +55,7 @@ class Verifier {
       r.node = bad.node;
       r.reason = bad.reason;
     }
+    r.evaluations = evaluations_;
     return r;
   }
 
@@ -63,7 +66,10 @@ class Verifier {
   };
   [[noreturn]] void invalid(std::uint32_t node, std::string reason) const { throw Invalid{node, std::move(reason)}; }
 
-  bool eval(FormulaId f, Valuation cur, Valuation next) const { return evaluate(local_.formulas, f, cur, next); }
+  bool eval(FormulaId f, Valuation cur, Valuation next) const {
+    ++evaluations_;
+    return evaluate(local_.formulas, f, cur, next);
+  }
   Valuation val(NodeId n) const { return st_.valuation(n); }
 
   std::string bits_of(Valuation v, std::size_t first, std::size_t count) const {
@@ -127,6 +133,21 @@ class Verifier {
       }
       if (!f(Valuation(base))) return;
     }
+  }
+
+  // Models of f over `vars` (see ModelCounter), with the enumeration limit
+  // enumerate() has.
+  std::uint64_t count_models(FormulaId f, Valuation cur, Valuation next, const std::vector<VarId>& vars, bool primed,
+                             const char* what, std::uint64_t enough = ~0ull,
+                             std::vector<std::uint64_t>* model = nullptr) const {
+    if (vars.size() > kMaxEnumerated)
+      throw_resource_error(std::string(what) + " reads " + std::to_string(vars.size()) +
+                           " variables; the verifier enumerates at most " + std::to_string(kMaxEnumerated));
+    std::vector<std::uint64_t> c(cur.begin(), cur.end()), n(next.begin(), next.end());
+    const std::uint64_t found = counter_->count(f, c, n, vars, primed, enough);
+    evaluations_ += counter_->evaluations();
+    if (model) *model = primed ? n : c;
+    return found;
   }
 
   std::vector<std::uint64_t> key_of(Valuation v, const std::vector<VarId>& vars) const {
@@ -238,12 +259,9 @@ class Verifier {
     // Every admissible x' must be answered: count them over ρe's support.
     const std::vector<VarId>& p = rho_e_next_inputs();
     const std::size_t free = spec_.num_inputs() - p.size();
-    std::size_t admissible = 0;
     std::vector<std::uint64_t> base(cur.begin(), cur.end());
-    enumerate(p, base, [&](Valuation next) {
-      admissible += eval(rho_e_, cur, next);
-      return true;
-    }, "the environment safety assumption (next inputs)");
+    const std::uint64_t admissible =
+        count_models(rho_e_, cur, base, p, true, "the environment safety assumption (next inputs)");
     if (free < 64 && seen.size() == admissible * (std::size_t{1} << free)) return;
     // Name an unanswered input.
     std::string missing;
@@ -372,15 +390,23 @@ class Verifier {
     for (VarId v = static_cast<VarId>(spec_.num_inputs()); v < spec_.num_vars(); ++v) outs.push_back(v);
     std::map<std::vector<std::uint64_t>, std::vector<NodeId>> by_input;
     for (NodeId n : cand) by_input[key_of(val(n), input_vars())].push_back(n);
+    // The candidates satisfy θ, so their outputs cover every θ-allowed one
+    // exactly when there are as many; θ never reads next values (front
+    // ends refuse them in initial conditions; otherwise enumerate).
+    const bool current_only = support(local_.formulas, theta_).next.empty();
     for (const auto& [key, nodes] : by_input) {
       std::vector<std::uint64_t> base(val(nodes.front()).begin(), val(nodes.front()).end());
       std::set<std::vector<std::uint64_t>> covered;
       for (NodeId n : nodes) covered.insert(key_of(val(n), outs));
       bool all = true;
-      enumerate(outs, base, [&](Valuation full) {
-        if (eval(theta_, full, full) && !covered.count(key_of(full, outs))) all = false;
-        return all;
-      }, "the system's initial outputs");
+      if (current_only) {
+        all = count_models(theta_, base, base, outs, false, "the system's initial outputs") == covered.size();
+      } else {
+        enumerate(outs, base, [&](Valuation full) {
+          if (eval(theta_, full, full) && !covered.count(key_of(full, outs))) all = false;
+          return all;
+        }, "the system's initial outputs");
+      }
       if (all) return;
     }
     invalid(VerifyResult::kNoNode,
@@ -425,12 +451,10 @@ class Verifier {
                        failing(spec_.env_safety, cur, next));
       if (st_.is_deadlock(m)) {
         if (succ.size() != 1) invalid(n, "a deadlock successor must be the only one");
-        std::vector<std::uint64_t> base(next.begin(), next.end());
-        enumerate(rho_s_next_outputs(), base, [&](Valuation full) {
-          if (eval(rho_s_, cur, full))
-            invalid(n, "deadlock node " + std::to_string(m) + ": the system can answer (" + state_of(full) + ")");
-          return true;
-        }, "the system safety guarantee (next outputs)");
+        std::vector<std::uint64_t> answer;
+        if (count_models(rho_s_, cur, next, rho_s_next_outputs(), true, "the system safety guarantee (next outputs)", 1,
+                         &answer) > 0)
+          invalid(n, "deadlock node " + std::to_string(m) + ": the system can answer (" + state_of(answer) + ")");
         return;
       }
       if (!eval(rho_s_, cur, next))
@@ -443,12 +467,8 @@ class Verifier {
       invalid(n, "two successors for the same system answer");
     const std::vector<VarId>& q = rho_s_next_outputs();
     const std::size_t free = spec_.num_outputs() - q.size();
-    std::size_t legal = 0;
-    std::vector<std::uint64_t> base(val(succ[0]).begin(), val(succ[0]).end());
-    enumerate(q, base, [&](Valuation next) {
-      legal += eval(rho_s_, cur, next);
-      return true;
-    }, "the system safety guarantee (next outputs)");
+    const std::uint64_t legal =
+        count_models(rho_s_, cur, val(succ[0]), q, true, "the system safety guarantee (next outputs)");
     if (!(free < 64 && answers.size() == legal * (std::size_t{1} << free)))
       invalid(n, "some legal system answer to the chosen input has no successor (" + std::to_string(answers.size()) +
                      " successors, " + std::to_string(legal) + "×2^" + std::to_string(free) + " answers)");
@@ -486,15 +506,27 @@ class Verifier {
   FormulaId theta_e_ = 0, theta_ = 0, rho_e_ = 0, rho_s_ = 0;
   std::vector<FormulaId> env_goals_, sys_goals_;
   std::optional<std::vector<VarId>> rho_e_inputs_, rho_s_outputs_;
+  mutable std::optional<detail::ModelCounter> counter_;
+  mutable std::uint64_t evaluations_ = 0;
 };
 
 }  // namespace
 
-VerifyResult verify_strategy(const Spec& spec, const Strategy& strategy, Semantics semantics) {
+VerifyResult verify_strategy(const Spec& spec, const Strategy& strategy, Semantics semantics, std::size_t max_memory) {
   const auto start = std::chrono::steady_clock::now();
   if (strategy.num_vars() != spec.num_vars() || strategy.words_per_node * 64 < spec.num_vars())
     throw Error(ErrorKind::Input, "the strategy has " + std::to_string(strategy.num_vars()) + " variables, the spec " +
                                       std::to_string(spec.num_vars()));
+  // A byte per edge and goal for the labels and one for the kept edges; the
+  // SCC search's index, low link, stack and call stack per node.
+  const std::size_t goals = std::max<std::size_t>(1, spec.env_liveness.size()) +
+                            std::max<std::size_t>(1, spec.sys_liveness.size());
+  const std::size_t need = strategy.memory_bytes() + strategy.num_edges() * (goals + 1) + strategy.num_nodes() * 26;
+  if (max_memory && need > max_memory)
+    throw_resource_error("verifying the strategy (" + std::to_string(strategy.num_nodes()) + " nodes, " +
+                         std::to_string(strategy.num_edges()) + " edges, " + std::to_string(goals) +
+                         " goals) needs about " + format_bytes(need) + ", past the memory budget of " +
+                         format_bytes(max_memory) + " (--max-memory)");
   VerifyResult r = Verifier(spec, strategy, semantics).run();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

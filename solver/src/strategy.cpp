@@ -1,9 +1,10 @@
-// Explicit system strategies: extraction from SystemRanks, and stepping.
+// Explicit system strategies: extraction from SystemRanks.
 #include "gr1x/strategy.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <unordered_map>
 
 #include "gr1x/error.hpp"
 
@@ -14,6 +15,15 @@ std::vector<Strategy::NodeId> Strategy::initial_nodes() const {
   for (NodeId n = 0; n < num_nodes(); ++n)
     if (is_initial(n)) out.push_back(n);
   return out;
+}
+
+std::size_t Strategy::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t n = bytes(valuations) + bytes(goal) + bytes(blocked_goal) + bytes(flags) + bytes(succ_begin) +
+                  bytes(succ) + bytes(game_state);
+  for (const auto* names : {&inputs, &outputs, &notes})
+    for (const std::string& s : *names) n += sizeof(s) + s.capacity();
+  return n;
 }
 
 Strategy::NodeId Strategy::add_node(const std::vector<bool>& bits, std::uint32_t goal_counter, std::uint8_t node_flags,
@@ -72,12 +82,56 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
   name_strategy_variables(st, game, options.spec);
 
   // (state, goal) → node, dense: the ranks already cost as much per goal.
+  const std::size_t fixed_bytes = game.memory_bytes() + ranks.memory_bytes();
+  if (options.max_memory && fixed_bytes + num_goals * game.num_states() * sizeof(Strategy::NodeId) > options.max_memory)
+    throw_resource_error("the strategy's node table (" + std::to_string(num_goals) + " goals × " +
+                         std::to_string(game.num_states()) + " states) would pass the memory budget of " +
+                         format_bytes(options.max_memory) + " (--max-memory)");
   std::vector<Strategy::NodeId> node_of(num_goals * game.num_states(), Strategy::kNoState);
+
+  // The move candidates of wide choices, once per (goal, choice): without
+  // them every node of a bundle would scan the bundle's every edge, and a
+  // bundle shared by many states (outputs nothing constrains) would cost
+  // states × edges. Narrow choices are scanned per node, which costs as much
+  // as the lookup.
+  constexpr std::size_t kWideChoice = 16;
+  std::unordered_map<std::uint64_t, SystemRanks::MoveCandidates> candidates;
+  std::uint64_t edges_scanned = 0;
+  auto move = [&](StateId s, std::uint32_t j, ChoiceId c) {
+    const std::size_t width = game.choice_edges[c + 1] - game.choice_edges[c];
+    if (width < kWideChoice) {
+      edges_scanned += width;
+      return ranks.best_move(s, j, c, options.seed);
+    }
+    auto [it, added] = candidates.try_emplace(std::uint64_t(j) * game.num_choices() + c);
+    if (added) {
+      it->second = ranks.move_candidates(j, c, options.seed);
+      edges_scanned += width;
+    }
+    return ranks.best_move(s, j, c, it->second);
+  };
+  auto bytes_in_use = [&] {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return fixed_bytes + bytes(node_of) + candidates.size() * (sizeof(SystemRanks::MoveCandidates) + 32) +
+           bytes(st.valuations) + bytes(st.goal) + bytes(st.flags) + bytes(st.game_state) + bytes(st.succ) +
+           bytes(st.succ_begin);
+  };
+  auto check_budget = [&] {
+    if (!options.max_memory) return;
+    const std::size_t used = bytes_in_use();
+    if (used > options.max_memory)
+      throw_resource_error("the strategy would pass the memory budget of " + format_bytes(options.max_memory) +
+                           " (--max-memory): " + std::to_string(st.num_nodes()) + " nodes and " +
+                           std::to_string(st.num_edges()) + " edges extracted so far (" + format_bytes(used) +
+                           " with the game and the ranks)");
+  };
+
   auto node_for = [&](StateId s, std::uint32_t j, std::uint8_t flag) -> Strategy::NodeId {
     Strategy::NodeId& slot = node_of[std::size_t(j) * game.num_states() + s];
     if (slot != Strategy::kNoState) return slot;
     if (options.max_nodes && st.num_nodes() >= options.max_nodes)
       throw_resource_error("strategy has more than " + std::to_string(options.max_nodes) + " nodes");
+    if ((st.num_nodes() & 1023) == 0) check_budget();
     slot = static_cast<Strategy::NodeId>(st.num_nodes());
     Valuation v = game.valuation(s);
     st.valuations.insert(st.valuations.end(), v.begin(), v.end());
@@ -104,9 +158,11 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
     const BundleId b = game.state_bundle[s];
     if (game.bundle_choices[b] == game.bundle_choices[b + 1]) ++env_stuck;
     for (ChoiceId c = game.bundle_choices[b]; c < game.bundle_choices[b + 1]; ++c) {
-      const EdgeId e = ranks.best_move(s, j, c, options.seed);
+      const EdgeId e = move(s, j, c);
       const Strategy::NodeId m = node_for(game.successors[e], ranks.goal_after(j, e), 0);
+      const std::size_t capacity = st.succ.capacity();
       st.succ.push_back(m);
+      if (st.succ.capacity() != capacity) check_budget();
     }
     st.succ_begin.push_back(static_cast<std::uint32_t>(st.succ.size()));
   }
@@ -134,7 +190,9 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
     st.notes.push_back("every system goal holds on every move: the strategy only has to respect the safety "
                        "guarantees");
 
+  check_budget();
   if (stats) {
+    stats->edges_scanned = edges_scanned;
     stats->rank_seconds = ranks.seconds();
     stats->extract_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
@@ -143,84 +201,8 @@ Strategy extract_strategy(const SystemRanks& ranks, Semantics semantics, const s
 
 Strategy extract_strategy(const GameGraph& game, const Bitset& winning, Semantics semantics, const std::string& engine,
                           const StrategyOptions& options, ExtractStats* stats) {
-  SystemRanks ranks(game, winning);
+  SystemRanks ranks(game, winning, options.max_memory);
   return extract_strategy(ranks, semantics, engine, options, stats);
 }
-
-// ---------------------------------------------------------------------------
-// StrategyRunner
-
-StrategyRunner::StrategyRunner(const Strategy& strategy)
-    : strategy_(&strategy), input_words_((strategy.inputs.size() + 63) / 64) {
-  sorted_succ_ = strategy.succ;
-  for (Strategy::NodeId n = 0; n < strategy.num_nodes(); ++n) {
-    auto first = sorted_succ_.begin() + strategy.succ_begin[n], last = sorted_succ_.begin() + strategy.succ_begin[n + 1];
-    std::sort(first, last, [&](Strategy::NodeId a, Strategy::NodeId b) {
-      return input_key(strategy.valuation(a)) < input_key(strategy.valuation(b));
-    });
-  }
-}
-
-std::vector<std::uint64_t> StrategyRunner::input_key(Valuation v) const {
-  std::vector<std::uint64_t> key(v.begin(), v.begin() + input_words_);
-  const std::size_t rest = strategy_->inputs.size() % 64;
-  if (rest && !key.empty()) key.back() &= (std::uint64_t{1} << rest) - 1;
-  return key;
-}
-
-namespace {
-std::vector<std::uint64_t> pack(const std::vector<bool>& bits, std::size_t offset, std::size_t words) {
-  std::vector<std::uint64_t> out(words, 0);
-  for (std::size_t i = 0; i < bits.size(); ++i)
-    if (bits[i]) out[(offset + i) / 64] |= std::uint64_t{1} << ((offset + i) % 64);
-  return out;
-}
-}  // namespace
-
-bool StrategyRunner::start(const std::vector<bool>& inputs, const std::vector<bool>* outputs) {
-  const Strategy& st = *strategy_;
-  if (inputs.size() != st.inputs.size() || (outputs && outputs->size() != st.outputs.size()))
-    throw Error(ErrorKind::Usage, "strategy runner: wrong number of input or output values");
-  for (Strategy::NodeId n = 0; n < st.num_nodes(); ++n) {
-    if (!st.is_initial(n)) continue;
-    bool match = true;
-    for (std::size_t v = 0; v < inputs.size() && match; ++v) match = st.value(n, static_cast<VarId>(v)) == inputs[v];
-    if (outputs)
-      for (std::size_t v = 0; v < outputs->size() && match; ++v)
-        match = st.value(n, static_cast<VarId>(inputs.size() + v)) == (*outputs)[v];
-    if (match) {
-      current_ = n;
-      return true;
-    }
-  }
-  return false;
-}
-
-std::optional<StrategyRunner::Step> StrategyRunner::next(const std::vector<bool>& inputs) {
-  const Strategy& st = *strategy_;
-  if (!current_) return std::nullopt;
-  if (inputs.size() != st.inputs.size())
-    throw Error(ErrorKind::Usage, "strategy runner: expected " + std::to_string(st.inputs.size()) + " input values");
-  const auto want = pack(inputs, 0, input_words_);
-  const Strategy::NodeId n = *current_;
-  auto first = sorted_succ_.begin() + st.succ_begin[n], last = sorted_succ_.begin() + st.succ_begin[n + 1];
-  auto it = std::lower_bound(first, last, want, [&](Strategy::NodeId a, const std::vector<std::uint64_t>& key) {
-    return input_key(st.valuation(a)) < key;
-  });
-  if (it == last || input_key(st.valuation(*it)) != want) return std::nullopt;
-  current_ = *it;
-  return Step{*it, outputs(), st.goal[*it]};
-}
-
-std::vector<bool> StrategyRunner::outputs() const {
-  std::vector<bool> out;
-  if (!current_) return out;
-  const Strategy& st = *strategy_;
-  for (std::size_t v = 0; v < st.outputs.size(); ++v)
-    out.push_back(st.value(*current_, static_cast<VarId>(st.inputs.size() + v)));
-  return out;
-}
-
-std::uint32_t StrategyRunner::goal() const { return current_ ? strategy_->goal[*current_] : 0; }
 
 }  // namespace gr1x

@@ -37,11 +37,18 @@ struct VerifyResult {
   std::string reason;            // empty when valid
   std::size_t nodes = 0, edges = 0;
   double seconds = 0;
+  // Formula evaluations made (two- and three-valued): about a constant per
+  // edge and per node, not 2^k per node for the k next values a safety
+  // condition reads.
+  std::uint64_t evaluations = 0;
 };
 
 // Throws gr1x::Error (Input) when the strategy's variables do not match the
 // spec's, and (Resource) when an initial condition or ρe reads more than 24
-// variables that would have to be enumerated.
-VerifyResult verify_strategy(const Spec& spec, const Strategy& strategy, Semantics semantics);
+// variables that would have to be enumerated, or when the strategy and the
+// verifier's arrays (edge labels per goal, the SCC search) would pass
+// `max_memory` bytes (0 = no limit), before any work.
+VerifyResult verify_strategy(const Spec& spec, const Strategy& strategy, Semantics semantics,
+                             std::size_t max_memory = 0);
 
 }  // namespace gr1x

@@ -16,7 +16,6 @@
 //                   files. extract_strategy() builds it from SystemRanks;
 //                   extract_counter_strategy() builds the environment's
 //                   winning strategy from the dual fixpoint.
-//   StrategyRunner  steps a Strategy: current node, next(inputs) → outputs.
 //
 // Semantics of goals and counters: docs/semantics.md §5.
 // A goal is tested on the edge a move takes (GameGraph::goal_holds), so the
@@ -47,7 +46,11 @@ class SystemRanks {
   // `winning` must be the winning region of `game` (from any engine); when it
   // is not a fixpoint of the GR(1) operator — some state of W cannot be
   // ranked for some goal — throws gr1x::Error (Internal) naming the state.
-  SystemRanks(const GameGraph& game, const Bitset& winning);
+  // With max_memory, refuses (Resource) before the game and the ranks would
+  // pass that many bytes.
+  SystemRanks(const GameGraph& game, const Bitset& winning, std::size_t max_memory = 0);
+  // Bytes the ranks hold.
+  std::size_t memory_bytes() const;
 
   const GameGraph& game() const { return *game_; }
   const Bitset& winning() const { return *winning_; }
@@ -70,8 +73,25 @@ class SystemRanks {
   // The move the strategy makes from (s, goal) for choice c (an admissible
   // next input of s's bundle): the best class, then the lowest successor rank,
   // then no self-loop, then a seeded hash. Throws Internal when no successor
-  // of c is good (cannot happen for a correct W).
+  // of c is good (cannot happen for a correct W). Scans c's edges.
   EdgeId best_move(StateId s, std::uint32_t goal, ChoiceId c, std::uint64_t seed = 0) const;
+
+  // best_move() in two steps, for callers that step many states of one
+  // bundle: a state's best move depends on the state only through its rank
+  // and the no-self-loop tie-break, so the candidates of (goal, choice) are
+  // found once, by one scan of the choice's edges, and the pick for each
+  // state is then O(1). best_move(s, j, c, seed) is exactly
+  // best_move(s, j, c, move_candidates(j, c, seed)).
+  struct MoveCandidates {
+    static constexpr EdgeId kNone = 0xffffffffu;
+    EdgeId reach[2] = {kNone, kNone};  // the two best edges reaching Js_j inside W, by (rank after, tie-break)
+    std::uint32_t reach_rank[2] = {kUnranked, kUnranked};
+    EdgeId lowest = kNone;  // else: the best other edge into W, by (rank, tie-break)
+    std::uint32_t lowest_rank = kUnranked;
+    EdgeId wait[2] = {kNone, kNone};  // the two best at lowest_rank avoiding the Je_i that rank waits on
+  };
+  MoveCandidates move_candidates(std::uint32_t goal, ChoiceId c, std::uint64_t seed = 0) const;
+  EdgeId best_move(StateId s, std::uint32_t goal, ChoiceId c, const MoveCandidates& candidates) const;
   // All good moves of (s, goal) for choice c (for random stepping).
   void good_moves(StateId s, std::uint32_t goal, ChoiceId c, std::vector<EdgeId>& out) const;
   // The goal counter after taking edge e while pursuing `goal`.
@@ -89,7 +109,6 @@ class SystemRanks {
   const Bitset* winning_;
   std::vector<std::vector<std::uint32_t>> rank_;      // [goal][state]
   std::vector<std::vector<std::uint32_t>> waits_on_;  // [goal][rank]
-  std::vector<EdgeId> edge_source_choice_;            // only when needed: edge → choice
   double seconds_ = 0;
 };
 
@@ -145,6 +164,8 @@ struct Strategy {
     return {succ.data() + succ_begin[n], succ_begin[n + 1] - succ_begin[n]};
   }
   std::vector<NodeId> initial_nodes() const;
+  // Bytes held by the arrays (capacity, not just size), for memory budgets.
+  std::size_t memory_bytes() const;
 
   // Appends a node (valuation bits given as a bool per variable) and returns
   // its id; successors are added with add_successor() in node order.
@@ -155,6 +176,10 @@ struct Strategy {
 struct StrategyOptions {
   std::uint64_t seed = 0;     // tie-break among equally good moves; same seed, same strategy
   std::size_t max_nodes = 0;  // refuse (Resource) beyond this many nodes; 0 = no limit
+  // Refuse (Resource), with the counts reached, before the game, the ranks
+  // (or the dual fixpoint) and the strategy together would pass this many
+  // bytes; 0 = no limit.
+  std::size_t max_memory = 0;
   // Variable names and spec name for the strategy; without a spec the
   // variables are called i0.. (inputs) and o0.. (outputs).
   const Spec* spec = nullptr;
@@ -163,6 +188,10 @@ struct StrategyOptions {
 struct ExtractStats {
   double rank_seconds = 0;     // SystemRanks / dual fixpoint
   double extract_seconds = 0;  // building the Mealy machine
+  // Game edges looked at while choosing the strategy's moves. Each choice's
+  // edges are scanned once per goal (or, for narrow choices, once per node):
+  // about goals × game edges + nodes × a small constant, not nodes × edges.
+  std::uint64_t edges_scanned = 0;
 };
 
 // The system's winning strategy, reachable part only: its initial nodes are
@@ -190,39 +219,5 @@ Strategy extract_counter_strategy(const GameGraph& game, const Bitset& winning, 
 // Fills st.inputs/outputs/spec_name from the spec (when it matches the
 // game's variable counts), else with the names i0.., o0...
 void name_strategy_variables(Strategy& st, const GameGraph& game, const Spec* spec);
-
-// Steps a system strategy: the executor's view of a Strategy. Inputs and
-// outputs are one bool per variable, in declaration order.
-class StrategyRunner {
- public:
-  explicit StrategyRunner(const Strategy& strategy);
-
-  // Moves to the first initial node whose inputs match (and whose outputs
-  // match too, when `outputs` is given). Returns false when there is none.
-  bool start(const std::vector<bool>& inputs, const std::vector<bool>* outputs = nullptr);
-  // Moves to node n directly.
-  void reset(Strategy::NodeId n) { current_ = n; }
-
-  struct Step {
-    Strategy::NodeId node;
-    std::vector<bool> outputs;
-    std::uint32_t goal;
-  };
-  // The strategy's reaction to the next inputs; nullopt (and no move) when
-  // the inputs are not admissible from the current node or no node is set.
-  std::optional<Step> next(const std::vector<bool>& inputs);
-
-  std::optional<Strategy::NodeId> current() const { return current_; }
-  std::vector<bool> outputs() const;
-  std::uint32_t goal() const;
-
- private:
-  std::vector<std::uint64_t> input_key(Valuation v) const;
-  const Strategy* strategy_;
-  std::optional<Strategy::NodeId> current_;
-  // Successors of each node sorted by their input bits, for binary search.
-  std::vector<Strategy::NodeId> sorted_succ_;
-  std::size_t input_words_;
-};
 
 }  // namespace gr1x
