@@ -190,23 +190,15 @@ TEST(LimitsCli, VerifyRefusesAStrategyPastTheBudget) {
 TEST(StrategyCli, ANameThatIsNotUtf8) {
   const TempDir dir;
   const std::string spec = quoted(dir.write("odd.slugsin", "[OUTPUT]\n\xfe\n"));
-  // --stats=json shows it with U+FFFD (it used to exit 4 after "realizable").
-  auto r = run_gr1x("solve " + spec + " --stats=json");
-  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
-  const std::string json = r.out.substr(r.out.find('{'));
-  EXPECT_TRUE(nlohmann::json::accept(json)) << json;
-  EXPECT_EQ(nlohmann::json::parse(json).at("merged_variables"), nlohmann::json::array({"\xef\xbf\xbd"}));
-  // A JSON strategy cannot hold it: refused before the work, no file left
-  // (it used to leave a truncated 200-byte file).
-  r = run_gr1x("solve " + spec + " --strategy " + quoted(dir.file("s.json")));
-  EXPECT_EQ(r.exit_code, kBadInput) << r.err;
-  EXPECT_EQ(r.out, "");
-  EXPECT_TRUE(contains(r.err, "variable '\\xfe' is not valid UTF-8")) << r.err;
+  // The reader refuses the name at its line and column, before any verdict
+  // (it used to exit 4 after "realizable", leaving a truncated strategy file).
+  for (const std::string& extra : std::vector<std::string>{" --stats=json", " --strategy " + quoted(dir.file("s.json"))}) {
+    const auto r = run_gr1x("solve " + spec + extra);
+    EXPECT_EQ(r.exit_code, kBadInput) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_TRUE(contains(r.err, "odd.slugsin:2:1: variable name '\\xfe' is not valid UTF-8")) << r.err;
+  }
   EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
-  // aut holds any bytes, and reads back.
-  r = run_gr1x("solve " + spec + " --strategy " + quoted(dir.file("s.aut")));
-  EXPECT_EQ(r.exit_code, kRealizable) << r.err;
-  EXPECT_EQ(run_gr1x("verify " + spec + " " + quoted(dir.file("s.aut"))).exit_code, 0);
 }
 
 TEST(StrategyCli, ASpecPathThatIsNotUtf8) {
