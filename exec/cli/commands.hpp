@@ -19,6 +19,7 @@ int cmd_solve(const Args& args);        // cmd_solve.cpp
 int cmd_compile(const Args& args);      // cmd_compile.cpp
 int cmd_interactive(const Args& args);  // cmd_interactive.cpp
 int cmd_verify(const Args& args);       // cmd_verify.cpp
+int cmd_run(const Args& args);          // cmd_run.cpp
 
 // `gr1x solve --strategy OUT --counter-strategy OUT --format F`: cmd_solve
 // parses the options (each file's format: F, else from its extension) and,
@@ -46,5 +47,6 @@ extern const char* const kSolveHelp;
 extern const char* const kCompileHelp;
 extern const char* const kInteractiveHelp;
 extern const char* const kVerifyHelp;
+extern const char* const kRunHelp;
 
 }  // namespace gr1x::cli

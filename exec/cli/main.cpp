@@ -19,6 +19,7 @@ const char* const kMainHelp =
     "  compile FILE      translate an LTLMoP .spec to GR(1) formulas or slugsin\n"
     "  interactive FILE  step a strategy over slugs' --interactiveStrategy protocol\n"
     "  verify SPEC STRAT check a strategy against a spec, independently of the solver\n"
+    "  run FILE          run the mission on the executor (events, open world, map)\n"
     "  help [COMMAND]    show help\n"
     "\n"
     "Run 'gr1x COMMAND --help' for the options of a command.\n";
@@ -34,6 +35,7 @@ const Command kCommands[] = {
     {"compile", &gr1x::cli::cmd_compile, &gr1x::cli::kCompileHelp},
     {"interactive", &gr1x::cli::cmd_interactive, &gr1x::cli::kInteractiveHelp},
     {"verify", &gr1x::cli::cmd_verify, &gr1x::cli::kVerifyHelp},
+    {"run", &gr1x::cli::cmd_run, &gr1x::cli::kRunHelp},
 };
 
 const Command* find(const char* name) {

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "gr1x/structured_english.hpp"
-#include "input_file.hpp"
+#include "gr1x/input_file.hpp"
 #include "text.hpp"
 
 namespace gr1x {

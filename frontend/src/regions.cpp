@@ -9,7 +9,7 @@
 
 #include "gr1x/mission.hpp"
 #include "gr1x/regions.hpp"
-#include "input_file.hpp"
+#include "gr1x/input_file.hpp"
 #include "text.hpp"
 
 namespace gr1x {
@@ -173,6 +173,7 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
     if (!map.are_adjacent(i, j)) map.adjacent.push_back({i, j});
   }
   std::sort(map.adjacent.begin(), map.adjacent.end());
+  map.shapes = parse_region_shapes(text, map.regions);
   return map;
 }
 

@@ -1,7 +1,7 @@
 // The slugsin reader (format: gr1x/slugsin.hpp); the writer is slugsin_write.cpp.
 #include "gr1x/slugsin.hpp"
 
-#include "input_file.hpp"
+#include "gr1x/input_file.hpp"
 #include "slugsin_format.hpp"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // LTLMoP .regions files: the named places of a map, its obstacles and which
-// places touch. The geometry itself is not kept.
+// places touch, and (for drawing the map only) each place's outline.
 #pragma once
 
 #include <cstddef>
@@ -9,6 +9,13 @@
 
 namespace gr1x {
 
+// The outline of a region in map coordinates (LTLMoP's: x right, y down),
+// only for drawing the map.
+struct RegionShape {
+  std::vector<std::pair<double, double>> points;  // empty when the file gives none
+  int red = 200, green = 200, blue = 200;         // the file's colour
+};
+
 // The places of a .regions file: `boundary` and Obstacles removed.
 struct RegionMap {
   std::string file;
@@ -16,6 +23,8 @@ struct RegionMap {
   // Adjacent pairs (i < j), from Transitions; staying is always allowed.
   std::vector<std::pair<std::size_t, std::size_t>> adjacent;
   std::vector<std::string> notes;  // approximations made (printed by compile)
+  // Parallel to `regions` (see parse_region_shapes).
+  std::vector<RegionShape> shapes;
 
   std::ptrdiff_t find(const std::string& name) const;  // exact name, or -1
   bool are_adjacent(std::size_t a, std::size_t b) const;
@@ -29,5 +38,11 @@ struct RegionMap {
 RegionMap parse_regions(const std::string& text, const std::string& file);
 // Reads the file (a regular file of at most 256 MiB) and parses it.
 RegionMap read_regions_file(const std::string& path);
+// The polygons of `regions` in a .regions text (JSON "points" offset by
+// "position", or the tab format's vertices offset by Pos X/Y), one per name;
+// a region the file gives no usable geometry for gets no points. Never
+// throws: the geometry is only drawn. parse_regions() fills RegionMap::shapes
+// with it.
+std::vector<RegionShape> parse_region_shapes(const std::string& text, const std::vector<std::string>& regions);
 
 }  // namespace gr1x

@@ -1,4 +1,4 @@
-// How the front end reads a file: regular files only, and at most
+// How gr1x reads an input file: regular files only, and at most
 // kMaxInputBytes of them, so that `RegionFile: /dev/zero`, a directory or a
 // FIFO is an error instead of a hang or an endless read.
 #pragma once

@@ -1,4 +1,4 @@
-#include "input_file.hpp"
+#include "gr1x/input_file.hpp"
 
 #include <cerrno>
 #include <cstring>

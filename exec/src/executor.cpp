@@ -1,0 +1,430 @@
+// The executor: construction, queries, start and step on SystemRanks, broken
+// assumptions. The open world and the worker: executor_open_world.cpp.
+// What is guaranteed, and on which thread: ../include/gr1x/executor.hpp.
+#include "gr1x/executor.hpp"
+
+#include <algorithm>
+#include <bit>
+
+#include "executor_internal.hpp"
+#include "gr1x/error.hpp"
+#include "gr1x/slugsin.hpp"
+
+namespace gr1x {
+
+namespace {
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+const char* to_string(StepResult::Status status) {
+  switch (status) {
+    case StepResult::Status::Moved: return "moved";
+    case StepResult::Status::Recovered: return "recovered";
+    case StepResult::Status::Stopped: return "stopped";
+  }
+  return "moved";
+}
+
+// ---------------------------------------------------------------- construction
+
+Executor::Executor(Mission mission, ExecutorOptions options, ExecutorCallbacks callbacks)
+    : Executor(std::optional<Mission>(std::move(mission)), std::nullopt, std::move(options), std::move(callbacks)) {}
+
+Executor::Executor(Spec spec, ExecutorOptions options, ExecutorCallbacks callbacks)
+    : Executor(std::nullopt, std::optional<Spec>(std::move(spec)), std::move(options), std::move(callbacks)) {}
+
+Executor::Executor(std::optional<Mission> mission, std::optional<Spec> spec, ExecutorOptions options,
+                   ExecutorCallbacks callbacks)
+    : mission_(std::move(mission)), options_(std::move(options)), callbacks_(std::move(callbacks)) {
+  semantics_ = options_.semantics.value_or(mission_ ? Semantics::Robotics : Semantics::Standard);
+  engine_info(options_.engine);  // an unknown engine fails before any work
+  GroupContents groups = mission_ ? mission_->initial_groups() : GroupContents{};
+  Spec initial = mission_ ? translate(*mission_, groups) : std::move(*spec);
+  install(solve_initial(std::move(initial), std::move(groups)));
+  pending_ = current_->groups;
+  worker_ = std::thread([this] { worker_loop(); });
+}
+
+std::unique_ptr<Executor> Executor::open(const std::string& path, ExecutorOptions options,
+                                         ExecutorCallbacks callbacks) {
+  if (ends_with(path, ".spec"))
+    return std::make_unique<Executor>(load_mission(path), std::move(options), std::move(callbacks));
+  if (ends_with(path, ".slugsin") || ends_with(path, ".slugs"))
+    return std::make_unique<Executor>(read_slugsin_file(path), std::move(options), std::move(callbacks));
+  throw Error(ErrorKind::Input, "cannot tell the format of '" + path + "': expected a .spec or .slugsin file");
+}
+
+Executor::~Executor() {
+  {
+    std::lock_guard lock(worker_mutex_);
+    worker_stop_ = true;
+    cancel_ = true;
+  }
+  worker_wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void Executor::set_callbacks(ExecutorCallbacks callbacks) { callbacks_ = std::move(callbacks); }
+
+std::shared_ptr<SolvedMission> Executor::solve_initial(Spec spec, GroupContents groups) {
+  SolveRequest request;
+  request.semantics = semantics_;
+  request.engine = options_.engine;
+  request.threads = options_.threads;
+  request.max_memory = options_.max_memory;
+  Resynthesis r = resolve(nullptr, spec, request, options_.resolve);
+  auto m = std::make_shared<SolvedMission>();
+  m->groups = std::move(groups);
+  m->spec = std::move(spec);
+  m->solved = std::move(r.result);
+  m->goals = detail::goal_infos(m->spec, m->game());
+  if (m->winning().any()) m->ranks = std::make_unique<SystemRanks>(m->game(), m->winning());
+  m->choices = ChoiceIndex(m->game());
+  return m;
+}
+
+std::string_view Executor::intern(const std::string& name) {
+  auto it = names_.find(name);
+  if (it != names_.end()) return it->second;
+  const std::string& stored = name_store_.emplace_back(name);
+  return names_.emplace(stored, std::string_view(stored)).first->second;
+}
+
+void Executor::install(std::shared_ptr<const SolvedMission> mission) {
+  current_ = std::move(mission);
+  const Spec& spec = current_->spec;
+  const GameGraph& game = current_->game();
+  var_names_.clear();
+  var_index_.clear();
+  region_vars_.clear();
+  action_vars_.clear();
+  region_names_.clear();
+  group_action_vars_.clear();
+  resynthesize_var_.reset();
+  action_mask_.assign(game.words_per_state, 0);
+  for (VarId v = 0; v < spec.num_vars(); ++v) {
+    const std::string_view name = intern(spec.var_name(v));
+    var_names_.push_back(name);
+    var_index_.emplace(name, v);
+    if (spec.is_input(v)) continue;
+    if (mission_ && mission_->regions.find(spec.var_name(v)) >= 0) {
+      region_vars_.push_back(v);
+      region_names_.push_back(name);
+      continue;
+    }
+    action_vars_.push_back(v);
+    action_mask_[v / 64] |= std::uint64_t{1} << (v % 64);
+    if (detail::lower(name) == "resynthesize") resynthesize_var_ = v;
+  }
+  if (mission_)
+    for (const GroupAction& a : mission_->group_actions)
+      if (const auto v = spec.find_var(a.output); v >= 0) group_action_vars_.push_back({static_cast<VarId>(v), a});
+  input_bits_.assign(game.words_per_state, 0);
+  actions_.reserve(action_vars_.size());
+  std::lock_guard lock(snapshot_mutex_);
+  snapshot_.mission = current_->id;
+}
+
+// ---------------------------------------------------------------- queries
+
+std::string_view Executor::region() const {
+  if (!started_) return {};
+  const GameGraph& g = current_->game();
+  for (std::size_t i = 0; i < region_vars_.size(); ++i)
+    if (g.value(state_, region_vars_[i])) return region_names_[i];
+  return {};
+}
+
+bool Executor::value(std::string_view name) const {
+  const auto it = var_index_.find(name);
+  if (it == var_index_.end())
+    throw Error(ErrorKind::Usage, "the mission has no proposition '" + std::string(name) + "'");
+  return started_ && current_->game().value(state_, it->second);
+}
+
+bool Executor::resynthesis_running() const {
+  std::lock_guard lock(worker_mutex_);
+  return worker_busy_ || job_ || outcome_;
+}
+
+ExecutorSnapshot Executor::snapshot() const {
+  ExecutorSnapshot s;
+  {
+    std::lock_guard lock(snapshot_mutex_);
+    s = snapshot_;
+  }
+  s.resynthesis_running = resynthesis_running();
+  return s;
+}
+
+// ---------------------------------------------------------------- callbacks
+
+void Executor::report_failure(const char* callback, const std::string& what) {
+  if (!callbacks_.callback_failed) return;
+  try {
+    callbacks_.callback_failed(CallbackFailure{callback, what, step_});
+  } catch (...) {
+  }
+}
+
+// ---------------------------------------------------------------- start and step
+
+StepResult Executor::start(const SensorReadings& readings, std::string_view region) {
+  if (started_) throw Error(ErrorKind::Usage, "the executor has started already");
+  for (const auto& [name, v] : readings) {
+    if (const auto it = var_index_.find(name); it != var_index_.end() && !current_->spec.is_input(it->second))
+      throw Error(ErrorKind::Usage, "'" + name + "' is a robot proposition, not a sensor");
+    sensors_[name] = v;
+  }
+  const SolvedMission& m = *current_;
+  const GameGraph& g = m.game();
+  std::optional<VarId> region_var;
+  if (!region.empty()) {
+    for (std::size_t i = 0; i < region_vars_.size(); ++i)
+      if (region_names_[i] == region) region_var = region_vars_[i];
+    if (!region_var) {
+      std::string known;
+      for (auto r : region_names_) known += (known.empty() ? "" : ", ") + std::string(r);
+      throw Error(ErrorKind::Usage, "no region '" + std::string(region) + "' in the mission" +
+                                        (known.empty() ? " (it has no map)" : " (regions: " + known + ")"));
+    }
+  }
+  std::vector<std::uint64_t> x(g.words_per_state, 0);
+  for (VarId v = 0; v < g.num_inputs; ++v) {
+    const auto it = sensors_.find(var_names_[v]);
+    if (it != sensors_.end() && it->second) x[v / 64] |= std::uint64_t{1} << (v % 64);
+  }
+  auto matches = [&](StateId s) {
+    for (VarId v = 0; v < g.num_inputs; ++v)
+      if (g.value(s, v) != value_of(x, v)) return false;
+    return !region_var || g.value(s, *region_var);
+  };
+  auto actions_on = [&](StateId s) {
+    std::size_t n = 0;
+    const Valuation val = g.valuation(s);
+    for (std::size_t w = 0; w < val.size(); ++w) n += static_cast<std::size_t>(std::popcount(val[w] & action_mask_[w]));
+    return n;
+  };
+  auto pick = [&](auto&& candidates) -> std::optional<StateId> {
+    std::optional<StateId> best;
+    for (StateId s : candidates)
+      if (m.winning().test(s) && matches(s) && (!best || actions_on(s) < actions_on(*best))) best = s;
+    return best;
+  };
+  const std::string where = region_var ? " in " + std::string(region) : "";
+  if (!m.ranks) throw Error(ErrorKind::Input, "no state of the mission is winning: it is unrealizable from everywhere");
+  std::optional<StateId> s = pick(g.init_states);
+  StepResult::Status status = StepResult::Status::Moved;
+  if (!s) {
+    AssumptionViolation violation;
+    for (std::size_t i = 0; i < m.spec.env_init.size(); ++i)
+      if (!evaluate(m.spec.formulas, m.spec.env_init[i], x, x))
+        violation.broken.push_back({to_infix(m.spec, m.spec.env_init[i]),
+                                    i < m.spec.env_init_origin.size() ? m.spec.env_init_origin[i] : Origin{}});
+    if (violation.broken.empty())
+      throw Error(ErrorKind::Input, "no winning initial state has these sensor values" + where +
+                                        ": the mission cannot be won from there");
+    std::vector<StateId> all(g.num_states());
+    for (StateId t = 0; t < g.num_states(); ++t) all[t] = t;
+    s = pick(all);
+    violation.recovered = s.has_value();
+    violation.message = "the initial sensor values break the environment's initial condition (" +
+                        violation.broken.front().formula + ")" +
+                        (s ? "; starting from a winning state that matches them"
+                           : "; no winning state matches them" + where);
+    if (callbacks_.assumption_violated)
+      guarded("assumption_violated", [&] { callbacks_.assumption_violated(violation); });
+    if (!s) throw Error(ErrorKind::Input, "cannot start: " + violation.message);
+    status = StepResult::Status::Recovered;
+  }
+  state_ = *s;
+  goal_ = 0;
+  step_ = 0;
+  started_ = true;
+  std::copy(g.valuation(state_).begin(), g.valuation(state_).end(), input_bits_.begin());
+  return finish_step(status, false);
+}
+
+StepResult Executor::step(const SensorReadings& readings, std::span<const Arrival> arrivals) {
+  if (!started_) throw Error(ErrorKind::Usage, "step() before start()");
+  const std::size_t ni = current_->spec.num_inputs();
+  for (const auto& [name, v] : readings) {
+    if (const auto it = var_index_.find(name); it != var_index_.end()) {
+      const VarId var = it->second;
+      if (var >= ni) throw Error(ErrorKind::Usage, "'" + name + "' is a robot proposition, not a sensor");
+      if (v) input_bits_[var / 64] |= std::uint64_t{1} << (var % 64);
+      else input_bits_[var / 64] &= ~(std::uint64_t{1} << (var % 64));
+    }
+    if (auto s = sensors_.find(name); s != sensors_.end()) s->second = v;
+    else sensors_.emplace(name, v);
+  }
+  arrivals_.insert(arrivals_.end(), arrivals.begin(), arrivals.end());
+  // A new mission installed now continues from the current state; the
+  // readings were given for the old inputs, so re-apply them after.
+  if (options_.resynthesis == ResynthesisMode::Background && take_outcome(false)) {
+    for (const auto& [name, v] : readings)
+      if (const auto it = var_index_.find(name); it != var_index_.end() && it->second < current_->spec.num_inputs()) {
+        const VarId var = it->second;
+        if (v) input_bits_[var / 64] |= std::uint64_t{1} << (var % 64);
+        else input_bits_[var / 64] &= ~(std::uint64_t{1} << (var % 64));
+      }
+    return advance(input_bits_, true);
+  }
+  return advance(input_bits_, false);
+}
+
+StepResult Executor::step_values(std::span<const std::uint8_t> inputs) {
+  if (!started_) throw Error(ErrorKind::Usage, "step() before start()");
+  if (inputs.size() != current_->spec.num_inputs())
+    throw Error(ErrorKind::Usage, "step_values: " + std::to_string(inputs.size()) + " values for " +
+                                      std::to_string(current_->spec.num_inputs()) + " inputs");
+  if (options_.resynthesis == ResynthesisMode::Background) {
+    // A new mission may take over first: its inputs differ, so the values
+    // (given in the old order) go in by name.
+    const auto before = current_;
+    if (take_outcome(false)) {
+      SensorReadings readings;
+      for (VarId v = 0; v < inputs.size(); ++v) readings[before->spec.inputs[v]] = inputs[v] != 0;
+      for (const auto& [name, value] : readings)
+        if (const auto it = var_index_.find(name); it != var_index_.end() && it->second < current_->spec.num_inputs()) {
+          const VarId var = it->second;
+          if (value) input_bits_[var / 64] |= std::uint64_t{1} << (var % 64);
+          else input_bits_[var / 64] &= ~(std::uint64_t{1} << (var % 64));
+        }
+      return advance(input_bits_, true);
+    }
+  }
+  for (VarId v = 0; v < inputs.size(); ++v) {
+    if (inputs[v]) input_bits_[v / 64] |= std::uint64_t{1} << (v % 64);
+    else input_bits_[v / 64] &= ~(std::uint64_t{1} << (v % 64));
+  }
+  return advance(input_bits_, false);
+}
+
+// The order of SystemRanks::best_move (class, then the successor's rank),
+// then fewer actions on, then no self-loop, then the seeded hash or the edge.
+// The later keys are computed only on a tie: on a big game each is a read
+// of another array, and a cache miss.
+EdgeId Executor::choose_move(StateId s, std::uint32_t goal, ChoiceId c) const {
+  const SystemRanks& ranks = *current_->ranks;
+  const GameGraph& g = current_->game();
+  struct Key {
+    std::uint64_t k[5];
+    bool operator<(const Key& o) const { return std::lexicographical_compare(k, k + 5, o.k, o.k + 5); }
+  };
+  EdgeId best = 0;
+  bool found = false;
+  Key best_key{};
+  for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
+    const std::uint32_t cls = ranks.move_class(s, goal, e);
+    if (cls == SystemRanks::kBadMove || (found && cls > best_key.k[0])) continue;
+    const StateId t = g.successors[e];
+    const std::uint32_t sub = cls == 0 ? ranks.rank(ranks.goal_after(goal, e), t) : cls == 1 ? ranks.rank(goal, t) : 0;
+    if (found && cls == best_key.k[0] && sub > best_key.k[1]) continue;
+    std::uint64_t on = 0;
+    const Valuation val = g.valuation(t);
+    for (std::size_t w = 0; w < val.size(); ++w) on += static_cast<std::uint64_t>(std::popcount(val[w] & action_mask_[w]));
+    const Key key{{cls, sub, on, t == s ? 1u : 0u,
+                   options_.seed ? detail::mix64(options_.seed ^ (std::uint64_t{e} << 1)) : e}};
+    if (!found || key < best_key) {
+      best_key = key;
+      best = e;
+      found = true;
+    }
+  }
+  if (!found)
+    throw Error(ErrorKind::Internal, "executor: no move of the strategy from state " + std::to_string(s) +
+                                         " for goal " + std::to_string(goal) + " (the winning region is wrong)");
+  return best;
+}
+
+StepResult Executor::advance(Valuation next_inputs, bool switched) {
+  ++step_;
+  const SolvedMission& m = *current_;
+  const std::optional<ChoiceId> c = m.ranks ? m.choices.find(state_, next_inputs) : std::nullopt;
+  if (!c) return violation(next_inputs, switched);
+  const EdgeId e = choose_move(state_, goal_, *c);
+  const StateId before = state_;
+  last_move_ = {true, state_, e, goal_, m.id};
+  goal_ = m.ranks->goal_after(goal_, e);
+  state_ = m.game().successors[e];
+  status_ = StepResult::Status::Moved;
+  if (mission_ && !group_action_vars_.empty()) {
+    open_world(before, state_);
+    if (resynthesis_due()) switched = request_resynthesis() || switched;
+  }
+  return finish_step(StepResult::Status::Moved, switched);
+}
+
+StepResult Executor::violation(Valuation next_inputs, bool switched) {
+  const SolvedMission& m = *current_;
+  const GameGraph& g = m.game();
+  // The readings with the robot as it is: the inputs of the step, the outputs of now.
+  std::vector<std::uint64_t> target(g.valuation(state_).begin(), g.valuation(state_).end());
+  for (VarId v = 0; v < g.num_inputs; ++v) {
+    if (value_of(next_inputs, v)) target[v / 64] |= std::uint64_t{1} << (v % 64);
+    else target[v / 64] &= ~(std::uint64_t{1} << (v % 64));
+  }
+  AssumptionViolation report;
+  report.step = step_;
+  const Valuation now = g.valuation(state_);
+  for (std::size_t i = 0; i < m.spec.env_safety.size(); ++i)
+    if (!evaluate(m.spec.formulas, m.spec.env_safety[i], now, target))
+      report.broken.push_back({to_infix(m.spec, m.spec.env_safety[i]),
+                               i < m.spec.env_safety_origin.size() ? m.spec.env_safety_origin[i] : Origin{}});
+  std::optional<StateId> t = m.states().find(target);
+  report.recovered = t && m.winning().test(*t);
+  std::string what = report.broken.empty() ? std::string("the sensor readings are not allowed from the current state")
+                                           : "the sensor readings break the assumption " + report.broken[0].formula;
+  if (!report.broken.empty() && !report.broken[0].origin.text.empty())
+    what += " (" + (report.broken[0].origin.where.str().empty() ? "" : report.broken[0].origin.where.str() + ": ") +
+            "\"" + report.broken[0].origin.text + "\")";
+  if (report.broken.size() > 1) what += " and " + std::to_string(report.broken.size() - 1) + " more";
+  const std::string here = region().empty() ? "" : " in " + std::string(region());
+  if (report.recovered) {
+    report.message = "step " + std::to_string(step_) + ": " + what +
+                     "; recovered: the robot continues from the winning state with these readings" + here;
+    state_ = *t;
+    status_ = StepResult::Status::Recovered;
+  } else {
+    report.message = "step " + std::to_string(step_) + ": " + what +
+                     "; stopped: no winning state has these readings with the robot as it is; it stays" + here +
+                     " and waits for readings the assumptions allow";
+    status_ = StepResult::Status::Stopped;
+  }
+  // Continue from the same inputs as the state the robot is in.
+  std::copy(g.valuation(state_).begin(), g.valuation(state_).end(), input_bits_.begin());
+  last_move_.valid = false;
+  if (callbacks_.assumption_violated) guarded("assumption_violated", [&] { callbacks_.assumption_violated(report); });
+  return finish_step(status_, switched);
+}
+
+StepResult Executor::finish_step(StepResult::Status status, bool resynthesized) {
+  const GameGraph& g = current_->game();
+  actions_.clear();
+  for (VarId v : action_vars_)
+    if (g.value(state_, v)) actions_.push_back(var_names_[v]);
+  StepResult r;
+  r.status = status;
+  r.step = step_;
+  r.state = state_;
+  r.goal = goal_;
+  r.region = region();
+  r.actions = actions_;
+  r.resynthesized = resynthesized;
+  std::lock_guard lock(snapshot_mutex_);
+  snapshot_.started = true;
+  snapshot_.step = step_;
+  snapshot_.state = state_;
+  snapshot_.goal = goal_;
+  snapshot_.mission = current_->id;
+  snapshot_.region = r.region;
+  snapshot_.status = status;
+  return r;
+}
+
+}  // namespace gr1x
