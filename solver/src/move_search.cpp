@@ -115,41 +115,94 @@ std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
 PieceCompiler::PieceCompiler(FormulaStore& store, std::size_t num_slots)
     : store_(store), num_slots_(num_slots), words_(std::max<std::size_t>(1, (num_slots + 63) / 64)) {}
 
-bool PieceCompiler::to_cnf(FormulaId f, bool negated, std::vector<std::vector<std::uint32_t>>& out,
-                           std::size_t limit) {
-  // Copies: the Xor case adds nodes, which may move the store's arrays.
+void Cnf::cross(const Cnf& a, const Cnf& b, Cnf& out) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const auto x = a.clause(i);
+      const auto y = b.clause(j);
+      out.lits.insert(out.lits.end(), x.begin(), x.end());
+      out.lits.insert(out.lits.end(), y.begin(), y.end());
+      out.end_clause();
+    }
+}
+
+std::size_t PieceCompiler::cnf_size(FormulaId f, bool negated, std::size_t limit) const {
+  const FormulaNode& n = store_.node(f);
+  const auto kids = store_.children(f);
+  const std::size_t over = limit + 1;
+  auto mul = [&](std::size_t a, std::size_t b) { return (a != 0 && b > over / a) ? over : std::min(over, a * b); };
+  switch (n.op) {
+    case Op::True:
+    case Op::False:
+      return (n.op == Op::False) != negated ? 1 : 0;
+    case Op::Var:
+      return 1;
+    case Op::Not:
+      return cnf_size(kids[0], !negated, limit);
+    case Op::Xor: {
+      if (kids.size() > 3) return over;
+      // As to_cnf: a ⊕ b with b = kids[1] ⊕ kids[2] for three children.
+      auto size_b = [&](bool nb) {
+        if (kids.size() == 2) return cnf_size(kids[1], nb, limit);
+        std::size_t c = 0;
+        for (bool n1 : {false, true}) c += mul(cnf_size(kids[1], n1, limit), cnf_size(kids[2], n1 != nb, limit));
+        return std::min(over, c);
+      };
+      std::size_t c = 0;
+      for (bool na : {false, true}) c += mul(cnf_size(kids[0], na, limit), size_b(na != negated));
+      return std::min(over, c);
+    }
+    case Op::And:
+    case Op::Or:
+      break;
+  }
+  if ((n.op == Op::And) != negated) {
+    std::size_t c = 0;
+    for (FormulaId k : kids) {
+      c += cnf_size(k, negated, limit);
+      if (c > limit) return over;
+    }
+    return c;
+  }
+  // Stops where to_cnf would: at the first prefix product past the limit.
+  std::size_t c = 1;
+  for (FormulaId k : kids) {
+    c = mul(c, cnf_size(k, negated, limit));
+    if (c == 0 || c == over) return c;
+  }
+  return c;
+}
+
+bool PieceCompiler::to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limit) {
+  // Copied, and children re-read by position: the Xor case adds nodes, which
+  // may move the store's arrays.
   const FormulaNode n = store_.node(f);
-  const auto span = store_.children(f);
-  const std::vector<FormulaId> kids_copy(span.begin(), span.end());
-  const std::span<const FormulaId> kids(kids_copy);
+  const std::size_t arity = store_.children(f).size();
+  auto kid = [&](std::size_t i) { return store_.children(f)[i]; };
   const bool conjunctive = (n.op == Op::And) != negated;
   switch (n.op) {
     case Op::True:
     case Op::False:
-      if ((n.op == Op::False) != negated) out.emplace_back();  // the empty clause
+      if ((n.op == Op::False) != negated) out.end_clause();  // the empty clause
       return true;
     case Op::Var:
-      out.push_back({n.var * 2 + (negated ? 1u : 0u)});
+      out.lits.push_back(n.var * 2 + (negated ? 1u : 0u));
+      out.end_clause();
       return true;
     case Op::Not:
-      return to_cnf(kids[0], !negated, out, limit);
+      return to_cnf(kid(0), !negated, out, limit);
     case Op::Xor: {
       // a ⊕ b = (a ∨ b) ∧ (¬a ∨ ¬b); ¬(a ⊕ b) = (a ∨ ¬b) ∧ (¬a ∨ b). Longer
       // chains fold as a ⊕ (b ⊕ …).
-      const FormulaId a = kids[0];
-      const FormulaId b = kids.size() == 2 ? kids[1] : store_.exclusive_or(kids.subspan(1)[0], kids.subspan(1)[1]);
-      if (kids.size() > 3) return false;
+      if (arity > 3) return false;
+      const FormulaId a = kid(0);
+      const FormulaId b = arity == 2 ? kid(1) : store_.exclusive_or(kid(1), kid(2));
       for (bool na : {false, true}) {
         const bool nb = na != negated;  // xor: (a,b) then (¬a,¬b); xnor: (a,¬b) then (¬a,b)
-        std::vector<std::vector<std::uint32_t>> ca, cb;
+        Cnf ca, cb;
         if (!to_cnf(a, na, ca, limit) || !to_cnf(b, nb, cb, limit)) return false;
-        for (const auto& x : ca)
-          for (const auto& y : cb) {
-            auto m = x;
-            m.insert(m.end(), y.begin(), y.end());
-            out.push_back(std::move(m));
-            if (out.size() > limit) return false;
-          }
+        if (out.size() + ca.size() * cb.size() > limit) return false;
+        Cnf::cross(ca, cb, out);
       }
       return true;
     }
@@ -158,29 +211,30 @@ bool PieceCompiler::to_cnf(FormulaId f, bool negated, std::vector<std::vector<st
       break;
   }
   if (conjunctive) {
-    for (FormulaId k : kids) {
-      if (!to_cnf(k, negated, out, limit)) return false;
+    for (std::size_t i = 0; i < arity; ++i) {
+      if (!to_cnf(kid(i), negated, out, limit)) return false;
       if (out.size() > limit) return false;
     }
     return true;
   }
   // Disjunction: the cross product of the children's clause sets.
-  std::vector<std::vector<std::uint32_t>> acc{{}};
-  for (FormulaId k : kids) {
-    std::vector<std::vector<std::uint32_t>> child;
-    if (!to_cnf(k, negated, child, limit)) return false;
-    std::vector<std::vector<std::uint32_t>> next;
-    for (const auto& a : acc)
-      for (const auto& c : child) {
-        auto m = a;
-        m.insert(m.end(), c.begin(), c.end());
-        next.push_back(std::move(m));
-        if (next.size() > limit) return false;
-      }
-    acc = std::move(next);
+  Cnf acc, child, next;
+  acc.end_clause();
+  for (std::size_t i = 0; i < arity; ++i) {
+    child.clear();
+    if (!to_cnf(kid(i), negated, child, limit)) return false;
+    if (acc.size() * child.size() > limit) return false;
+    next.clear();
+    Cnf::cross(acc, child, next);
+    std::swap(acc, next);
   }
-  out.insert(out.end(), acc.begin(), acc.end());
-  return out.size() <= limit;
+  if (out.size() + acc.size() > limit) return false;
+  for (std::size_t i = 0; i < acc.size(); ++i) {
+    const auto c = acc.clause(i);
+    out.lits.insert(out.lits.end(), c.begin(), c.end());
+    out.end_clause();
+  }
+  return true;
 }
 
 std::size_t PieceCompiler::literal_count(FormulaId f) const {
@@ -227,7 +281,9 @@ bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
   return true;
 }
 
-void PieceCompiler::add_clause(Pieces& p, std::vector<std::uint32_t> lits) {
+void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause) {
+  std::vector<std::uint32_t>& lits = clause_scratch_;
+  lits.assign(clause.begin(), clause.end());
   std::sort(lits.begin(), lits.end());
   lits.erase(std::unique(lits.begin(), lits.end()), lits.end());
   for (std::size_t i = 0; i + 1 < lits.size(); ++i)
@@ -271,9 +327,12 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     // A CNF no bigger than the formula itself propagates best (binary clauses
     // become implication masks); a disjunction of cubes whose CNF would blow
     // up is kept as cubes.
-    std::vector<std::vector<std::uint32_t>> cnf;
-    if (to_cnf(f, false, cnf, std::min(kCnfClauseLimit, 2 * literal_count(f) + 8))) {
-      for (auto& c : cnf) add_clause(p, std::move(c));
+    // Counted first: most formulas whose CNF is too big would otherwise be
+    // built until they pass the limit.
+    cnf_scratch_.clear();
+    const std::size_t limit = std::min(kCnfClauseLimit, 2 * literal_count(f) + 8);
+    if (cnf_size(f, false, limit) <= limit && to_cnf(f, false, cnf_scratch_, limit)) {
+      for (std::size_t i = 0; i < cnf_scratch_.size(); ++i) add_clause(p, cnf_scratch_.clause(i));
       continue;
     }
     if (to_dnf(f, p)) continue;
@@ -290,7 +349,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
         if (prog.evaluate(slots.data())) continue;
         std::vector<std::uint32_t> clause;
         for (std::size_t i = 0; i < k; ++i) clause.push_back(sup.current[i] * 2 + (((a >> i) & 1u) ? 1u : 0u));
-        add_clause(p, std::move(clause));
+        add_clause(p, clause);
       }
       continue;
     }

@@ -49,6 +49,27 @@ struct Pieces {
   std::vector<std::uint32_t> generals;            // indices into the compiler's programs
 };
 
+// Clauses as one array of literal codes and the end of each clause: the CNF
+// conversion makes many short clauses, and one allocation per clause was most
+// of the enumerator's time on small real specs.
+struct Cnf {
+  std::vector<std::uint32_t> lits;
+  std::vector<std::uint32_t> ends;  // clause i is lits[ends[i-1], ends[i])
+
+  std::size_t size() const { return ends.size(); }
+  std::span<const std::uint32_t> clause(std::size_t i) const {
+    const std::uint32_t from = i == 0 ? 0 : ends[i - 1];
+    return {lits.data() + from, ends[i] - from};
+  }
+  void end_clause() { ends.push_back(static_cast<std::uint32_t>(lits.size())); }
+  void clear() {
+    lits.clear();
+    ends.clear();
+  }
+  // Appends to `out` the clause x ∪ y for every x of a and y of b.
+  static void cross(const Cnf& a, const Cnf& b, Cnf& out);
+};
+
 // Compiles residual formulas (over slots, in `store`) to Pieces, memoised by id.
 class PieceCompiler {
  public:
@@ -60,16 +81,20 @@ class PieceCompiler {
   std::size_t words() const { return words_; }
 
  private:
-  bool to_cnf(FormulaId f, bool negated, std::vector<std::vector<std::uint32_t>>& out, std::size_t limit);
+  bool to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limit);
+  // The number of clauses to_cnf(f, negated) makes, or limit + 1 if more.
+  std::size_t cnf_size(FormulaId f, bool negated, std::size_t limit) const;
   bool to_dnf(FormulaId f, Pieces& p);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
-  void add_clause(Pieces& p, std::vector<std::uint32_t> lits);
+  void add_clause(Pieces& p, std::span<const std::uint32_t> clause);
 
   FormulaStore& store_;
   std::size_t num_slots_, words_;
   std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
   std::vector<Pieces> pieces_;
   std::vector<Program> generals_;
+  Cnf cnf_scratch_;                          // pieces()' CNF of one conjunct
+  std::vector<std::uint32_t> clause_scratch_;  // add_clause()'s sorted copy
 };
 
 // A conjunction of pieces to enumerate the solutions of. Static pieces (those
