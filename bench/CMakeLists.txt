@@ -1,18 +1,38 @@
-# Google Benchmark suite: enumeration, solve throughput, global vs local resynthesis.
-file(GLOB GR1X_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Benchmark support: the instance families (grid delivery, generated
+# buildings, growth sequences), shared by the benchmarks and the tools.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(gr1x_bench_families STATIC grid_spec.cpp building_map.cpp growth.cpp)
+target_include_directories(gr1x_bench_families PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gr1x_bench_families PUBLIC gr1x::frontend gr1x::solver)
+
+# Google Benchmark suite: enumeration, solve throughput, the executor.
+file(GLOB GR1X_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 if(GR1X_BENCH_SOURCES)
   add_executable(gr1x_bench ${GR1X_BENCH_SOURCES})
-  target_link_libraries(gr1x_bench PRIVATE gr1x::exec gr1x::frontend gr1x::solver benchmark::benchmark)
+  target_link_libraries(gr1x_bench PRIVATE gr1x_bench_families gr1x::exec gr1x::frontend gr1x::solver benchmark::benchmark)
   set_target_properties(gr1x_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 
+# Global vs local re-solving on growing missions: a per-step CSV and the
+# growth exponents (Eigen least squares), see tools/resolve_bench.cpp.
+add_executable(gr1x_resolve_bench tools/resolve_bench.cpp)
+target_link_libraries(gr1x_resolve_bench PRIVATE gr1x_bench_families gr1x::exec Eigen3::Eigen)
+set_target_properties(gr1x_resolve_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Generated buildings as LTLMoP .regions (and the mailbot .spec on them).
+add_executable(gr1x_mapgen tools/mapgen.cpp)
+target_link_libraries(gr1x_mapgen PRIVATE gr1x_bench_families)
+set_target_properties(gr1x_mapgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 # The benchmark family as slugsin files, for gr1x solve and other tools.
-add_executable(gr1x_gridgen tools/gridgen.cpp grid_spec.cpp)
-target_include_directories(gr1x_gridgen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gr1x_gridgen PRIVATE gr1x::frontend gr1x::solver)
+add_executable(gr1x_gridgen tools/gridgen.cpp)
+target_link_libraries(gr1x_gridgen PRIVATE gr1x_bench_families)
 set_target_properties(gr1x_gridgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(GR1X_BUILD_TESTS)
   # The file it writes solves through the CLI with the family's verdict.
   add_test(NAME Gridgen.WritesASpecThatGr1xSolves
            COMMAND sh -c "'$<TARGET_FILE:gr1x_gridgen>' 25 3 --blocked > gridgen-25-3.slugsin && '$<TARGET_FILE:gr1x>' solve gridgen-25-3.slugsin --stats; test $? -eq 10")
+  # A generated building and its mailbot mission solve through the CLI (realizable).
+  add_test(NAME Mapgen.WritesAMailbotThatGr1xSolves
+           COMMAND sh -c "'$<TARGET_FILE:gr1x_mapgen>' 40 --seed 3 -o mapgen-40.regions --spec mapgen-40.spec && '$<TARGET_FILE:gr1x>' solve mapgen-40.spec; test $? -eq 10")
 endif()

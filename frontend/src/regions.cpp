@@ -170,9 +170,12 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
     }
     if (a == b) continue;
     const auto i = static_cast<std::size_t>(std::min(a, b)), j = static_cast<std::size_t>(std::max(a, b));
-    if (!map.are_adjacent(i, j)) map.adjacent.push_back({i, j});
+    map.adjacent.push_back({i, j});
   }
+  // Repeated transitions once each (sorted, then unique: linear in the
+  // file, where a lookup per line was quadratic on large maps).
   std::sort(map.adjacent.begin(), map.adjacent.end());
+  map.adjacent.erase(std::unique(map.adjacent.begin(), map.adjacent.end()), map.adjacent.end());
   map.shapes = parse_region_shapes(text, map.regions);
   return map;
 }

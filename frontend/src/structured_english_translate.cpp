@@ -183,10 +183,21 @@ void Translator::add_region_constraints() {
   const Origin one = origin("region map: the robot is in exactly one region");
   add(SpecPart::SysInit, exactly_one_region(false), one);
   add(SpecPart::SysSafety, exactly_one_region(true), one);
+  // Each region's neighbours, itself included, in region order (one pass
+  // over the adjacency list: a lookup per pair of regions was quadratic).
+  std::vector<std::vector<std::size_t>> neighbours(map.regions.size());
+  for (std::size_t k = 0; k < map.regions.size(); ++k) neighbours[k].push_back(k);
+  for (const auto& [a, b] : map.adjacent)
+    if (a != b && a < map.regions.size() && b < map.regions.size()) {
+      neighbours[a].push_back(b);
+      neighbours[b].push_back(a);
+    }
   for (std::size_t k = 0; k < map.regions.size(); ++k) {
+    auto& near = neighbours[k];
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
     std::vector<FormulaId> to;
-    for (std::size_t j = 0; j < map.regions.size(); ++j)
-      if (map.are_adjacent(k, j)) to.push_back(region(j, true));
+    for (std::size_t j : near) to.push_back(region(j, true));
     add(SpecPart::SysSafety, f.implies(region(k, false), f.disj(to)),
         origin("region map: from " + map.regions[k] + " the robot moves only to adjacent regions"));
   }

@@ -1,0 +1,347 @@
+// gr1x_resolve_bench — the global-vs-local re-solve suite (issue 12).
+//
+//   build/gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R]
+//                            [--family NAME]… [--budget SECONDS]
+//
+// For each growth sequence (bench/growth.hpp: mailbot, mailbot_memory and
+// patrol on generated buildings, grid delivery), step i's mission is
+// re-solved from step i−1's solution through the call the executor makes,
+// resolve(previous, next, request, mode), once per mode:
+//   global  ResolveMode::Global;
+//   local   resolve_mode_from_name("local") — when this build has no such
+//           mode the column stays empty and "local: not built" is printed:
+//           there is no number to report.
+// One row per step to DIR/local_vs_global.csv:
+//   family,size,step,change,states,choices,edges,global_seconds,local_seconds,same_w,path
+// (states/choices/edges of the global game; same_w: the two W's agree state
+// by state, each state of one game looked up by its valuation in the other;
+// path: what the local call reports it did). Then the growth exponent of
+// time against states, per family and mode, by least squares on log–log
+// axes (Eigen), to stdout and DIR/local_vs_global_fits.txt.
+//
+// Why a driver and not Google Benchmark: a step is one instance of a chain
+// (the local re-solve of step i needs step i−1's solution, kept alive), each
+// row is a different instance, and the row must also say whether the two
+// W's agree. Google Benchmark repeats one fixed function and aggregates; it
+// has no place for a per-step chain or for a per-row check.
+//
+// Timing: the wall time of the resolve() call (enumeration, solving and
+// deciding; translation of the grown mission is done before and not
+// counted). Global and local alternate within a step. A step whose first
+// global run takes under 0.5 s is run `repeat` times (default 3) and the
+// median is reported; longer steps are run once.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "building_map.hpp"
+#include "gr1x/error.hpp"
+#include "gr1x/executor.hpp"
+#include "growth.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using gr1x::bench::GrowthSequence;
+
+struct Options {
+  bool quick = false;
+  std::string out = "out";
+  unsigned threads = 0;
+  int repeat = 3;
+  double budget = 0;  // seconds per family; 0 = the configuration's
+  std::set<std::string> families;
+};
+
+struct Row {
+  std::string family;
+  std::size_t size = 0, step = 0;
+  std::string change;
+  std::size_t states = 0, choices = 0, edges = 0;
+  double global_seconds = 0;
+  std::optional<double> local_seconds;
+  std::optional<bool> same_w;
+  std::string path;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+// W of `a` and W of `b` agree state by state, states matched by valuation.
+bool same_winning(const gr1x::SolveResult& a, const gr1x::SolveResult& b) {
+  if (a.game.num_states() != b.game.num_states() || a.game.words_per_state != b.game.words_per_state) return false;
+  const gr1x::StateIndex index(b.game);
+  for (gr1x::StateId s = 0; s < a.game.num_states(); ++s) {
+    const auto t = index.find(a.game.valuation(s));
+    if (!t || a.solution.winning.test(s) != b.solution.winning.test(*t)) return false;
+  }
+  return true;
+}
+
+struct Timed {
+  gr1x::Resynthesis r;
+  double seconds = 0;
+};
+
+Timed timed_resolve(const gr1x::SolveResult* previous, const gr1x::Spec& next, const gr1x::SolveRequest& request,
+                    gr1x::ResolveMode mode) {
+  const auto t0 = Clock::now();
+  Timed t{gr1x::resolve(previous, next, request, mode), 0};
+  t.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return t;
+}
+
+// One family: base solve (not recorded), then each step in both modes.
+void run_sequence(const GrowthSequence& seq, const Options& o, double budget, std::optional<gr1x::ResolveMode> local,
+                  std::vector<Row>& rows, std::ostream& csv) {
+  gr1x::SolveRequest request;
+  request.semantics = seq.semantics;
+  request.threads = o.threads;
+  const gr1x::Spec base = seq.spec(0);
+  std::unique_ptr<gr1x::SolveResult> previous_global =
+      gr1x::resolve(nullptr, base, request, gr1x::ResolveMode::Global).result;
+  std::unique_ptr<gr1x::SolveResult> previous_local;
+  if (local) previous_local = gr1x::resolve(nullptr, base, request, *local).result;
+  std::printf("%s size %zu: base %zu states, %s\n", seq.family.c_str(), seq.size, previous_global->game.num_states(),
+              previous_global->verdict.realizable ? "realizable" : "unrealizable");
+  double spent = 0, last_step_seconds = 0;
+  for (std::size_t step = 1; step <= seq.steps; ++step) {
+    const gr1x::Spec next = seq.spec(step);
+    std::vector<double> global_times, local_times;
+    Timed g = timed_resolve(previous_global.get(), next, request, gr1x::ResolveMode::Global);
+    global_times.push_back(g.seconds);
+    std::optional<Timed> l;
+    if (local) {
+      l = timed_resolve(previous_local.get(), next, request, *local);
+      local_times.push_back(l->seconds);
+    }
+    const int runs = g.seconds < 0.5 ? o.repeat : 1;
+    for (int r = 1; r < runs; ++r) {
+      global_times.push_back(timed_resolve(previous_global.get(), next, request, gr1x::ResolveMode::Global).seconds);
+      if (local) local_times.push_back(timed_resolve(previous_local.get(), next, request, *local).seconds);
+    }
+    Row row;
+    row.family = seq.family;
+    row.size = seq.size;
+    row.step = step;
+    row.change = seq.change(step);
+    const gr1x::GameGraph& game = g.r.result->game;
+    row.states = game.num_states();
+    row.choices = game.num_choices();
+    row.edges = game.num_edges();
+    row.global_seconds = median(global_times);
+    if (l) {
+      row.local_seconds = median(local_times);
+      row.same_w = same_winning(*g.r.result, *l->r.result);
+      row.path = gr1x::to_string(l->r.path);
+    }
+    csv << row.family << ',' << row.size << ',' << row.step << ',' << row.change << ',' << row.states << ','
+        << row.choices << ',' << row.edges << ',' << row.global_seconds << ',';
+    if (row.local_seconds) csv << *row.local_seconds;
+    csv << ',';
+    if (row.same_w) csv << (*row.same_w ? "yes" : "no");
+    csv << ',' << row.path << '\n';
+    csv.flush();
+    std::printf("  step %2zu %-13s %9zu states %10zu choices %11zu edges  global %.4f s (%zu run%s)", step,
+                row.change.c_str(), row.states, row.choices, row.edges, row.global_seconds, global_times.size(),
+                global_times.size() == 1 ? "" : "s");
+    if (row.local_seconds)
+      std::printf("  local %.4f s  x%.1f  same_w %s  path %s", *row.local_seconds,
+                  row.global_seconds / std::max(*row.local_seconds, 1e-9), *row.same_w ? "yes" : "NO",
+                  row.path.c_str());
+    else
+      std::printf("  local: not built");
+    std::printf("%s\n", g.r.result->verdict.realizable ? "" : "  (unrealizable)");
+    std::fflush(stdout);
+    rows.push_back(row);
+    previous_global = std::move(g.r.result);
+    if (l) previous_local = std::move(l->r.result);
+    const double step_seconds = row.global_seconds * static_cast<double>(global_times.size()) +
+                                (row.local_seconds ? *row.local_seconds * static_cast<double>(local_times.size()) : 0);
+    spent += step_seconds;
+    // The next step costs about this one times the last step's growth
+    // factor (states double or quadruple per step): stop before it would
+    // pass the family's budget.
+    const double growth = last_step_seconds > 0 ? std::max(1.0, step_seconds / last_step_seconds) : 1.0;
+    const double predicted = step_seconds * growth;
+    last_step_seconds = step_seconds;
+    if (budget > 0 && step < seq.steps && spent + predicted > budget) {
+      std::printf("  (stopped after step %zu: %.1f s spent, the next step would take about %.0f s more; budget %.0f s)\n",
+                  step, spent, predicted, budget);
+      break;
+    }
+  }
+}
+
+// Least squares on log–log axes: log t = a + b log states. Returns b and R².
+struct Fit {
+  double exponent = 0, r2 = 0;
+  std::size_t points = 0;
+};
+std::optional<Fit> fit_exponent(const std::vector<std::pair<double, double>>& points) {
+  std::vector<std::pair<double, double>> p;
+  for (const auto& [x, y] : points)
+    if (x > 0 && y > 0) p.push_back({std::log(x), std::log(y)});
+  std::set<double> xs;
+  for (const auto& q : p) xs.insert(q.first);
+  if (xs.size() < 2) return std::nullopt;
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(p.size()), 2);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    a(k, 0) = 1;
+    a(k, 1) = p[i].first;
+    y(k) = p[i].second;
+  }
+  const Eigen::VectorXd coef = a.colPivHouseholderQr().solve(y);
+  const Eigen::VectorXd residual = y - a * coef;
+  const double mean = y.mean();
+  const double total = (y.array() - mean).square().sum();
+  Fit f;
+  f.exponent = coef(1);
+  f.r2 = total > 0 ? 1 - residual.squaredNorm() / total : 1;
+  f.points = p.size();
+  return f;
+}
+
+std::string fits_text(const std::vector<Row>& rows) {
+  std::map<std::string, std::vector<const Row*>> by_family;
+  // A family's points over all its maps: the patrol family keeps its states
+  // within a map (a region member changes goals only), so its curve runs
+  // across map sizes.
+  for (const auto& r : rows) by_family[r.family].push_back(&r);
+  std::ostringstream s;
+  s << "Growth exponent b in seconds ~ states^b (least squares on log-log axes, Eigen), per family\n"
+       "(every step of every map of the family; b < 1 where fixed costs dominate the small steps):\n";
+  auto line = [&](const std::string& name, const std::vector<const Row*>& rs) {
+    std::vector<std::pair<double, double>> global, local;
+    for (const Row* r : rs) {
+      global.push_back({static_cast<double>(r->states), r->global_seconds});
+      if (r->local_seconds) local.push_back({static_cast<double>(r->states), *r->local_seconds});
+    }
+    char buf[256];
+    const auto g = fit_exponent(global);
+    if (g) std::snprintf(buf, sizeof buf, "  %-28s global b = %.2f (R^2 %.2f, %zu steps)", name.c_str(), g->exponent, g->r2, g->points);
+    else std::snprintf(buf, sizeof buf, "  %-28s global: too few sizes to fit", name.c_str());
+    s << buf;
+    const auto l = fit_exponent(local);
+    if (l) std::snprintf(buf, sizeof buf, "   local b = %.2f (R^2 %.2f, %zu steps)\n", l->exponent, l->r2, l->points);
+    else if (local.empty()) std::snprintf(buf, sizeof buf, "   local: not built\n");
+    else std::snprintf(buf, sizeof buf, "   local: too few sizes to fit\n");
+    s << buf;
+  };
+  for (const auto& [name, rs] : by_family) line(name, rs);
+  std::vector<const Row*> all;
+  for (const auto& r : rows) all.push_back(&r);
+  line("all families", all);
+  return s.str();
+}
+
+int usage(const std::string& why) {
+  std::fprintf(stderr,
+               "gr1x_resolve_bench: %s\n"
+               "usage: gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R] [--family NAME]... "
+               "[--budget SECONDS]\n"
+               "  families: mailbot mailbot_memory patrol grid\n",
+               why.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::optional<std::string> {
+      if (i + 1 >= argc) return std::nullopt;
+      return std::string(argv[++i]);
+    };
+    if (a == "--quick") o.quick = true;
+    else if (a == "--out" || a == "--threads" || a == "--repeat" || a == "--family" || a == "--budget") {
+      const auto v = value();
+      if (!v) return usage(a + " needs a value");
+      char* end = nullptr;
+      if (a == "--out") o.out = *v;
+      else if (a == "--family") o.families.insert(*v);
+      else if (a == "--threads") o.threads = static_cast<unsigned>(std::strtoul(v->c_str(), &end, 10));
+      else if (a == "--repeat") o.repeat = std::max(1, static_cast<int>(std::strtol(v->c_str(), &end, 10)));
+      else o.budget = std::strtod(v->c_str(), &end);
+      if (end && *end) return usage("bad number for " + a + ": " + *v);
+    } else {
+      return usage("unknown argument " + a);
+    }
+  }
+  const std::optional<gr1x::ResolveMode> local = gr1x::resolve_mode_from_name("local");
+  if (!local) std::printf("local: not built (resolve_mode_from_name(\"local\") has no mode); local column left empty\n");
+
+  using gr1x::bench::BuildingMapOptions;
+  using gr1x::bench::make_building_map;
+  // What each configuration runs: (sequence, budget in seconds). Sizes are
+  // chosen so that --quick stays under two minutes on 2 shared cores and its
+  // grid steps pass 10^6 states.
+  struct Planned {
+    std::function<GrowthSequence()> make;
+    double budget;
+  };
+  std::vector<Planned> plan;
+  auto building = [](std::size_t n) { return make_building_map(BuildingMapOptions{n, 1}); };
+  gr1x::bench::GridSpecOptions grid;
+  grid.regions = 200;
+  grid.letters = 0;
+  if (o.quick) {
+    plan.push_back({[&] { return gr1x::bench::mailbot_growth(building(12), 12, false); }, 15});
+    plan.push_back({[&] { return gr1x::bench::mailbot_growth(building(12), 6, true); }, 15});
+    plan.push_back({[&] { return gr1x::bench::patrol_growth(building(12), 4, 8); }, 10});
+    plan.push_back({[&] { return gr1x::bench::patrol_growth(building(100), 4, 11); }, 40});
+    plan.push_back({[grid] { return gr1x::bench::grid_growth(grid, 8); }, 30});
+  } else {
+    for (std::size_t n : {12, 100, 300})
+      plan.push_back({[&, n] { return gr1x::bench::mailbot_growth(building(n), 16, false); }, 120});
+    for (std::size_t n : {12, 100})
+      plan.push_back({[&, n] { return gr1x::bench::mailbot_growth(building(n), 8, true); }, 120});
+    for (std::size_t n : {12, 100, 300})
+      plan.push_back({[&, n] { return gr1x::bench::patrol_growth(building(n), 8, n == 12 ? 12 : 10); }, 120});
+    plan.push_back({[grid] { return gr1x::bench::grid_growth(grid, 9); }, 200});
+  }
+
+  std::filesystem::create_directories(o.out);
+  const std::string csv_path = o.out + "/local_vs_global.csv";
+  std::ofstream csv(csv_path);
+  csv << "family,size,step,change,states,choices,edges,global_seconds,local_seconds,same_w,path\n";
+  std::vector<Row> rows;
+  const auto t0 = Clock::now();
+  try {
+    for (const auto& p : plan) {
+      const GrowthSequence seq = p.make();
+      if (!o.families.empty() && !o.families.count(seq.family)) continue;
+      run_sequence(seq, o, o.budget > 0 ? o.budget : p.budget, local, rows, csv);
+    }
+  } catch (const gr1x::Error& e) {
+    std::fprintf(stderr, "gr1x_resolve_bench: %s\n", e.what());
+    return 4;
+  }
+  const std::string fits = fits_text(rows);
+  std::printf("\n%s", fits.c_str());
+  std::ofstream(o.out + "/local_vs_global_fits.txt") << fits;
+  std::printf("wrote %s and %s/local_vs_global_fits.txt (%zu rows, %.1f s)\n", csv_path.c_str(), o.out.c_str(),
+              rows.size(), std::chrono::duration<double>(Clock::now() - t0).count());
+  return 0;
+}
