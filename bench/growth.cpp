@@ -11,7 +11,6 @@ namespace gr1x::bench {
 namespace {
 
 std::string letter_name(std::size_t i) { return "l" + std::to_string(i); }
-std::string slot_name(std::size_t i) { return "carrying" + std::to_string(i); }
 
 TranslateOptions encoding_for(const BuildingMap& map) {
   TranslateOptions o;
@@ -37,17 +36,12 @@ std::vector<std::string> offices(const BuildingMap& map, std::size_t letters) {
   return out;
 }
 
-void add_letters(GroupContents& g, const std::vector<std::string>& office, std::size_t k, bool memory) {
+void add_letters(GroupContents& g, const std::vector<std::string>& office, std::size_t k) {
   for (std::size_t i = 1; i <= k; ++i) {
     // As the executor grounds a new letter: partners by position, so that
     // two letters may share an office.
     g.add_to_group("Letters", letter_name(i));
-    if (memory) {
-      g.set_partner("Letters", letter_name(i), "Carrying", slot_name(i));
-      g.set_partner("Carrying", slot_name(i), "Offices", office[i - 1]);
-    } else {
-      g.set_partner("Letters", letter_name(i), "Offices", office[i - 1]);
-    }
+    g.set_partner("Letters", letter_name(i), "Offices", office[i - 1]);
   }
 }
 
@@ -60,22 +54,19 @@ std::string mailbot_mission_text(const BuildingMap& map, const MailbotMissionOpt
     for (const auto& r : spread_rooms(map, options.patrol_rooms - 1, 0)) patrol.push_back(r);
   s << "# The mailbot (data/ltlmop/mailbot/dynamicletters_simple.spec) on a generated building.\n";
   s << "Group Letters is empty\n";
-  if (options.memory) s << "Group Carrying is empty\n";
   s << "Group Offices is empty\n";
   s << "Group PatrolRooms is";
   for (std::size_t i = 0; i < patrol.size(); ++i) s << (i ? ", " : " ") << patrol[i];
   s << "\n";
+  s << "Letters correspond to Offices\n";
   if (options.memory) {
-    s << "Letters correspond to Carrying\n";
-    s << "Carrying correspond to Offices\n";
-    s << "Each Carrying is set on the corresponding Letter and reset on the corresponding Office\n";
-    s << "If you are activating any Carrying then go to the corresponding Office\n";
-    s << "If you are not activating any Carrying then visit each PatrolRoom\n";
+    // One memory per letter, _after_each_1_<letter>: "carrying letter i",
+    // set when its sensor is read, reset in its office.
+    s << "After each time you are sensing each Letter, visit the corresponding Office\n";
   } else {
-    s << "Letters correspond to Offices\n";
     s << "If you are sensing any Letter then go to the corresponding Office\n";
-    s << "If you are not sensing any Letters then visit each PatrolRoom\n";
   }
+  s << "If you are not sensing any Letters then visit each PatrolRoom\n";
   s << "If you are sensing newLetter then add to group Letters and resynthesize\n";
   return s.str();
 }
@@ -107,9 +98,9 @@ GrowthSequence mailbot_growth(const BuildingMap& map, std::size_t letters, bool 
   seq.mission = parse(map, {memory, 3});
   const std::vector<std::string> office = offices(map, letters);
   const auto mission = seq.mission;
-  seq.groups = [mission, office, memory](std::size_t step) {
+  seq.groups = [mission, office](std::size_t step) {
     GroupContents g = mission->initial_groups();
-    add_letters(g, office, step, memory);
+    add_letters(g, office, step);
     return g;
   };
   const TranslateOptions encoding = encoding_for(map);
@@ -134,7 +125,7 @@ GrowthSequence patrol_growth(const BuildingMap& map, std::size_t rooms, std::siz
   const auto mission = seq.mission;
   seq.groups = [mission, office, letters, patrol](std::size_t step) {
     GroupContents g = mission->initial_groups();
-    add_letters(g, office, letters, false);
+    add_letters(g, office, letters);
     for (std::size_t i = 0; i < step; ++i) g.add_to_group("PatrolRooms", patrol[i]);
     return g;
   };

@@ -12,10 +12,11 @@
 //                   adds letter l<i> (a sensor) and its office (a room) —
 //                   change "sensor";
 //   mailbot_memory  the same with a memory slot per letter, "carrying
-//                   letter i" (`each Carrying is set on the corresponding
-//                   Letter and reset on the corresponding Office`): step i
-//                   adds the letter, its slot and its office — change
-//                   "sensor+memory";
+//                   letter i" (`After each time you are sensing each
+//                   Letter, visit the corresponding Office`: the memory
+//                   _after_each_1_l<i> rises with the letter's sensor and
+//                   falls in its office): step i adds the letter, its slot
+//                   and its office — change "sensor+memory";
 //   patrol          the mailbot with `letters` letters known, whose patrol
 //                   group grows one room at a time — change "region";
 //   grid            the grid delivery family (grid_spec.hpp), M → M+1
@@ -52,7 +53,7 @@ struct GrowthSequence {
 // are mailRoom and `patrol_rooms` − 1 rooms spread over the map (or, for
 // the patrol family, only mailRoom: the group grows), letters start empty.
 struct MailbotMissionOptions {
-  bool memory = false;            // the Carrying group ("carrying letter i")
+  bool memory = false;            // a memory per letter ("carrying letter i")
   std::size_t patrol_rooms = 3;   // mailRoom and 2 more
 };
 std::string mailbot_mission_text(const BuildingMap& map, const MailbotMissionOptions& options);

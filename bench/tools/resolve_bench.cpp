@@ -51,6 +51,9 @@
 #include "building_map.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/executor.hpp"
+#if __has_include("gr1x/resolve.hpp")
+#include "gr1x/resolve.hpp"  // where resolve() lives once local re-solving is built
+#endif
 #include "growth.hpp"
 
 namespace {
@@ -95,15 +98,37 @@ bool same_winning(const gr1x::SolveResult& a, const gr1x::SolveResult& b) {
   return true;
 }
 
+using Previous = std::shared_ptr<const gr1x::SolveResult>;
+
+// resolve() with the previous solution shared when the library takes it so
+// (a reused graph is then borrowed, not copied, as the executor does), else
+// as a plain pointer. A template so that the test is made where it is used.
+template <class P>
+gr1x::Resynthesis resolve_from(const P& previous, const gr1x::Spec& next, const gr1x::SolveRequest& request,
+                               gr1x::ResolveMode mode) {
+  if constexpr (requires { gr1x::resolve(previous, next, request, mode); })
+    return gr1x::resolve(previous, next, request, mode);
+  else
+    return gr1x::resolve(previous.get(), next, request, mode);
+}
+
+// What the call says it did: ResolveStats::path ("local",
+// "local-fallback-global", …) where the library reports it, else the mode.
+template <class R>
+std::string path_of(const R& r) {
+  if constexpr (requires { r.stats.path; }) return gr1x::to_string(r.stats.path);
+  else return gr1x::to_string(r.path);
+}
+
 struct Timed {
   gr1x::Resynthesis r;
   double seconds = 0;
 };
 
-Timed timed_resolve(const gr1x::SolveResult* previous, const gr1x::Spec& next, const gr1x::SolveRequest& request,
+Timed timed_resolve(const Previous& previous, const gr1x::Spec& next, const gr1x::SolveRequest& request,
                     gr1x::ResolveMode mode) {
   const auto t0 = Clock::now();
-  Timed t{gr1x::resolve(previous, next, request, mode), 0};
+  Timed t{resolve_from(previous, next, request, mode), 0};
   t.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return t;
 }
@@ -115,27 +140,26 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
   request.semantics = seq.semantics;
   request.threads = o.threads;
   const gr1x::Spec base = seq.spec(0);
-  std::unique_ptr<gr1x::SolveResult> previous_global =
-      gr1x::resolve(nullptr, base, request, gr1x::ResolveMode::Global).result;
-  std::unique_ptr<gr1x::SolveResult> previous_local;
-  if (local) previous_local = gr1x::resolve(nullptr, base, request, *local).result;
+  Previous previous_global = resolve_from(Previous{}, base, request, gr1x::ResolveMode::Global).result;
+  Previous previous_local;
+  if (local) previous_local = resolve_from(Previous{}, base, request, *local).result;
   std::printf("%s size %zu: base %zu states, %s\n", seq.family.c_str(), seq.size, previous_global->game.num_states(),
               previous_global->verdict.realizable ? "realizable" : "unrealizable");
   double spent = 0, last_step_seconds = 0;
   for (std::size_t step = 1; step <= seq.steps; ++step) {
     const gr1x::Spec next = seq.spec(step);
     std::vector<double> global_times, local_times;
-    Timed g = timed_resolve(previous_global.get(), next, request, gr1x::ResolveMode::Global);
+    Timed g = timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global);
     global_times.push_back(g.seconds);
     std::optional<Timed> l;
     if (local) {
-      l = timed_resolve(previous_local.get(), next, request, *local);
+      l = timed_resolve(previous_local, next, request, *local);
       local_times.push_back(l->seconds);
     }
     const int runs = g.seconds < 0.5 ? o.repeat : 1;
     for (int r = 1; r < runs; ++r) {
-      global_times.push_back(timed_resolve(previous_global.get(), next, request, gr1x::ResolveMode::Global).seconds);
-      if (local) local_times.push_back(timed_resolve(previous_local.get(), next, request, *local).seconds);
+      global_times.push_back(timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global).seconds);
+      if (local) local_times.push_back(timed_resolve(previous_local, next, request, *local).seconds);
     }
     Row row;
     row.family = seq.family;
@@ -150,7 +174,7 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
     if (l) {
       row.local_seconds = median(local_times);
       row.same_w = same_winning(*g.r.result, *l->r.result);
-      row.path = gr1x::to_string(l->r.path);
+      row.path = path_of(l->r);
     }
     csv << row.family << ',' << row.size << ',' << row.step << ',' << row.change << ',' << row.states << ','
         << row.choices << ',' << row.edges << ',' << row.global_seconds << ',';

@@ -3,6 +3,7 @@
 // a file whose shapes cannot be read still loads.
 #include <cctype>
 #include <sstream>
+#include <unordered_map>
 
 #include <nlohmann/json.hpp>
 
@@ -37,10 +38,11 @@ int channel(const nlohmann::json& c, std::size_t i, int fallback) {
 
 std::vector<RegionShape> parse_region_shapes(const std::string& text, const std::vector<std::string>& regions) {
   std::vector<RegionShape> shapes(regions.size());
+  std::unordered_map<std::string, std::size_t> index;  // a lookup per line, linear on large maps
+  for (std::size_t i = 0; i < regions.size(); ++i) index.emplace(regions[i], i);
   auto slot = [&](const std::string& name) -> RegionShape* {
-    for (std::size_t i = 0; i < regions.size(); ++i)
-      if (regions[i] == name) return &shapes[i];
-    return nullptr;
+    const auto it = index.find(name);
+    return it == index.end() ? nullptr : &shapes[it->second];
   };
   try {
     std::istringstream in(text);

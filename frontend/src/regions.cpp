@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include <nlohmann/json.hpp>
 
@@ -143,9 +144,16 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
   std::set<std::string> not_places = {"boundary"};
   for (const auto& l : sections["Obstacles"]) not_places.insert(trim(l.text));
   std::map<std::string, const Line*> seen;  // lower-case name → first place of that name
+  // Name → place, for the lookups below (RegionMap::find is a linear scan:
+  // quadratic over a large map's lines).
+  std::unordered_map<std::string, std::ptrdiff_t> index;
+  auto find = [&](const std::string& name) {
+    const auto it = index.find(name);
+    return it == index.end() ? std::ptrdiff_t{-1} : it->second;
+  };
   for (const auto& place : all) {
     const std::string& name = place.text;
-    if (not_places.count(name) || map.find(name) >= 0) continue;
+    if (not_places.count(name) || find(name) >= 0) continue;
     const SourceLocation where{file, place.number, 1};
     if (const std::string why = proposition_name_error(name); !why.empty())
       throw_input_error(where, "region '" + name + "' cannot name a place: " + why);
@@ -153,18 +161,19 @@ RegionMap parse_regions(const std::string& text, const std::string& file) {
     if (!fresh)
       throw_input_error(where, "region '" + name + "' has the name of region '" + it->second->text + "' (line " +
                                    std::to_string(it->second->number) + "): names are case-insensitive");
+    index.emplace(name, static_cast<std::ptrdiff_t>(map.regions.size()));
     map.regions.push_back(name);
   }
   for (const auto& l : sections["Transitions"]) {
     auto fields = split_tabs(l.text);
     if (fields.size() < 2)
       throw_input_error({file, l.number, 1}, "expected a transition: region1<TAB>region2<TAB>faces…");
-    const auto a = map.find(fields[0]), b = map.find(fields[1]);
+    const auto a = find(fields[0]), b = find(fields[1]);
     if (a < 0 || b < 0) {
       // Edges to the boundary or an obstacle are not moves; anything else
       // must name regions of this file.
       for (const auto& f : {fields[0], fields[1]})
-        if (!not_places.count(f) && map.find(f) < 0)
+        if (!not_places.count(f) && find(f) < 0)
           throw_input_error({file, l.number, 1}, "transition names unknown region '" + f + "'");
       continue;
     }

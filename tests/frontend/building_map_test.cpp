@@ -51,7 +51,9 @@ TEST_P(BuildingMapSizes, ParsesWithEveryRegionAndIsConnected) {
   EXPECT_EQ(reached_from_first(map), n);
   EXPECT_EQ(map.shapes.size(), n);
   EXPECT_EQ(map.shapes[1].points.size(), 4u);  // the rect's corners, for the SVG map
-  if (n >= 12) EXPECT_GE(b.rooms().size(), n / 3);
+  if (n >= 12) {
+    EXPECT_GE(b.rooms().size(), n / 3);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, BuildingMapSizes, ::testing::Values(2, 3, 12, 100, 1000, 100000));
