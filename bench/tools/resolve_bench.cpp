@@ -332,7 +332,7 @@ int main(int argc, char** argv) {
   grid.letters = 0;
   if (o.quick) {
     plan.push_back({[&] { return gr1x::bench::mailbot_growth(building(12), 12, false); }, 15});
-    plan.push_back({[&] { return gr1x::bench::mailbot_growth(building(12), 6, true); }, 15});
+    plan.push_back({[&] { return gr1x::bench::mailbot_growth(building(12), 9, true); }, 15});
     plan.push_back({[&] { return gr1x::bench::patrol_growth(building(12), 4, 8); }, 10});
     plan.push_back({[&] { return gr1x::bench::patrol_growth(building(100), 4, 11); }, 40});
     plan.push_back({[grid] { return gr1x::bench::grid_growth(grid, 8); }, 30});
@@ -341,8 +341,8 @@ int main(int argc, char** argv) {
       plan.push_back({[&, n] { return gr1x::bench::mailbot_growth(building(n), 16, false); }, 120});
     for (std::size_t n : {12, 100})
       plan.push_back({[&, n] { return gr1x::bench::mailbot_growth(building(n), 8, true); }, 120});
-    for (std::size_t n : {12, 100, 300})
-      plan.push_back({[&, n] { return gr1x::bench::patrol_growth(building(n), 8, n == 12 ? 12 : 10); }, 120});
+    for (const auto& [n, letters] : {std::pair<std::size_t, std::size_t>{12, 12}, {100, 11}, {300, 8}})
+      plan.push_back({[&, n, letters] { return gr1x::bench::patrol_growth(building(n), 8, letters); }, 120});
     plan.push_back({[grid] { return gr1x::bench::grid_growth(grid, 9); }, 200});
   }
 
