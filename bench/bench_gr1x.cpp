@@ -19,10 +19,10 @@
 // The large instance is one-hot N=400 M=8 unless GR1X_BENCH_LARGE=enc,N,M
 // says otherwise (e.g. GR1X_BENCH_LARGE=onehot,200,10).
 //
-// Not here: a "global vs local resynthesis" family (mailbot with k letters
-// growing to k+1). The public API has no incremental re-solve yet, so there
-// is nothing local to measure against a global re-solve; a global re-solve
-// alone is end_to_end at M = k+1.
+// Not here: global vs local re-solving of growing missions (mailbot with k
+// letters growing to k+1, patrol rooms, the grid's letters). That is a chain
+// of distinct instances with a per-step CSV: tools/resolve_bench.cpp
+// (gr1x_resolve_bench, scripts/bench_resolve.sh).
 #include <benchmark/benchmark.h>
 
 #include <chrono>

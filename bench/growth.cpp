@@ -118,10 +118,10 @@ GrowthSequence patrol_growth(const BuildingMap& map, std::size_t rooms, std::siz
   seq.mission = parse(map, {false, 1});
   const std::vector<std::string> office = offices(map, letters);
   // New patrol rooms: spread over the map, away from the offices' offset.
+  // A small map has fewer rooms than steps asked for: as many steps as rooms besides mailRoom.
   const std::vector<std::string> patrol = spread_rooms(map, rooms, 2);
-  if (patrol.size() < rooms)
-    throw Error(ErrorKind::Usage, "building map: " + std::to_string(map.rooms().size()) + " rooms, fewer than " +
-                                      std::to_string(rooms) + " patrol rooms");
+  if (patrol.empty()) throw Error(ErrorKind::Usage, "building map: no room besides mailRoom to patrol");
+  seq.steps = patrol.size();
   const auto mission = seq.mission;
   seq.groups = [mission, office, letters, patrol](std::size_t step) {
     GroupContents g = mission->initial_groups();

@@ -67,6 +67,7 @@ std::string mailbot_spec_file(const BuildingMap& map, const MailbotMissionOption
 inline constexpr std::size_t kOneHotMaxRegions = 200;
 
 GrowthSequence mailbot_growth(const BuildingMap& map, std::size_t letters, bool memory);
+// `rooms` steps, or as many as the map has rooms besides mailRoom.
 GrowthSequence patrol_growth(const BuildingMap& map, std::size_t rooms, std::size_t letters);
 GrowthSequence grid_growth(const GridSpecOptions& base, std::size_t letters);
 
