@@ -278,11 +278,46 @@ std::string fits_text(const std::vector<Row>& rows) {
   return s.str();
 }
 
+// Rows of a CSV this program wrote (for --fits).
+std::vector<Row> read_rows(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw gr1x::Error(gr1x::ErrorKind::Usage, "cannot read " + path);
+  std::vector<Row> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  for (int number = 2; std::getline(in, line); ++number) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, ',')) f.push_back(field);
+    while (f.size() < 11) f.push_back("");
+    try {
+      Row r;
+      r.family = f[0];
+      r.size = std::stoul(f[1]);
+      r.step = std::stoul(f[2]);
+      r.change = f[3];
+      r.states = std::stoul(f[4]);
+      r.choices = std::stoul(f[5]);
+      r.edges = std::stoul(f[6]);
+      r.global_seconds = std::stod(f[7]);
+      if (!f[8].empty()) r.local_seconds = std::stod(f[8]);
+      if (!f[9].empty()) r.same_w = f[9] == "yes";
+      r.path = f[10];
+      rows.push_back(r);
+    } catch (const std::exception&) {
+      throw gr1x::Error(gr1x::ErrorKind::Input, "not a row of the suite's CSV", {path, number, 1});
+    }
+  }
+  return rows;
+}
+
 int usage(const std::string& why) {
   std::fprintf(stderr,
                "gr1x_resolve_bench: %s\n"
                "usage: gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R] [--family NAME]... "
                "[--budget SECONDS]\n"
+               "       gr1x_resolve_bench --fits CSV...   (the fits of rows written before, e.g. of several runs)\n"
                "  families: mailbot mailbot_memory patrol grid\n",
                why.c_str());
   return 2;
@@ -292,6 +327,18 @@ int usage(const std::string& why) {
 
 int main(int argc, char** argv) {
   Options o;
+  if (argc > 2 && std::string(argv[1]) == "--fits") {
+    try {
+      std::vector<Row> rows;
+      for (int i = 2; i < argc; ++i)
+        for (auto& r : read_rows(argv[i])) rows.push_back(std::move(r));
+      std::printf("%s", fits_text(rows).c_str());
+    } catch (const gr1x::Error& e) {
+      std::fprintf(stderr, "gr1x_resolve_bench: %s\n", e.what());
+      return 2;
+    }
+    return 0;
+  }
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::optional<std::string> {
@@ -352,20 +399,23 @@ int main(int argc, char** argv) {
   csv << "family,size,step,change,states,choices,edges,global_seconds,local_seconds,same_w,path\n";
   std::vector<Row> rows;
   const auto t0 = Clock::now();
-  try {
-    for (const auto& p : plan) {
+  int failures = 0;
+  for (const auto& p : plan) {
+    // A family that fails is reported and the others still run; the exit
+    // status says that one failed.
+    try {
       const GrowthSequence seq = p.make();
       if (!o.families.empty() && !o.families.count(seq.family)) continue;
       run_sequence(seq, o, o.budget > 0 ? o.budget : p.budget, local, rows, csv);
+    } catch (const gr1x::Error& e) {
+      std::fprintf(stderr, "gr1x_resolve_bench: %s\n", e.what());
+      ++failures;
     }
-  } catch (const gr1x::Error& e) {
-    std::fprintf(stderr, "gr1x_resolve_bench: %s\n", e.what());
-    return 4;
   }
   const std::string fits = fits_text(rows);
   std::printf("\n%s", fits.c_str());
   std::ofstream(o.out + "/local_vs_global_fits.txt") << fits;
   std::printf("wrote %s and %s/local_vs_global_fits.txt (%zu rows, %.1f s)\n", csv_path.c_str(), o.out.c_str(),
               rows.size(), std::chrono::duration<double>(Clock::now() - t0).count());
-  return 0;
+  return failures ? 4 : 0;
 }
