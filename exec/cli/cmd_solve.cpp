@@ -81,12 +81,27 @@ SolveConfig parse_config(const Args& args) {
 }
 
 // name=0/1 per variable; `*` for a variable the (merged) state does not keep.
+// Whether an initial state's value of v stands for every value: a merged
+// variable, or an input only goals read that θ leaves free (reduce_choices).
+bool initially_free(const GameGraph& game, VarId v) {
+  return !game.keeps(v) ||
+         (!game.initial_free_inputs.empty() && value_of({game.initial_free_inputs.data(), game.words_per_state}, v));
+}
+
 std::string valuation_text(const Spec& spec, const GameGraph& game, Valuation val, std::size_t num_vars) {
   if (num_vars == 0) return "(no inputs)";
   std::string text;
   for (VarId v = 0; v < num_vars; ++v)
-    text += (v ? " " : "") + spec.var_name(v) + "=" + (!game.keeps(v) ? "*" : value_of(val, v) ? "1" : "0");
+    text += (v ? " " : "") + spec.var_name(v) + "=" + (initially_free(game, v) ? "*" : value_of(val, v) ? "1" : "0");
   return text;
+}
+
+std::vector<std::string> label_only_names(const Spec& spec, const GameGraph& game) {
+  std::vector<std::string> names;
+  if (game.label_only_inputs.empty()) return names;
+  for (VarId v = 0; v < spec.num_inputs(); ++v)
+    if (value_of({game.label_only_inputs.data(), game.words_per_state}, v)) names.push_back(spec.var_name(v));
+  return names;
 }
 
 // The variables that merged states drop, by name.
@@ -123,7 +138,7 @@ void print_losing(const Spec& spec, const GameGraph& game, const Verdict& verdic
       std::string text;
       const Valuation x = game.init_input(g);
       for (VarId v = 0; v < spec.num_inputs(); ++v)
-        text += (v ? " " : "") + spec.var_name(v) + "=" + (value_of(x, v) ? "1" : "0");
+        text += (v ? " " : "") + spec.var_name(v) + "=" + (initially_free(game, v) && game.keeps(v) ? "*" : value_of(x, v) ? "1" : "0");
       if (spec.num_inputs() == 0) text = "(no inputs)";
       if (game.init_groups[g] == game.init_groups[g + 1]) text += " (no output satisfies SYS_INIT)";
       listed.push_back(text);
@@ -153,7 +168,7 @@ double per(std::size_t bytes, std::size_t count) {
 }
 
 void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec, const GameGraph& game,
-                 const Solution& solution, const Verdict& verdict, const RunFigures& run) {
+                 const BuildStats& build, const Solution& solution, const Verdict& verdict, const RunFigures& run) {
   const std::size_t bytes = game.memory_bytes();
   const SolveStats& s = solution.stats;
   if (format == StatsFormat::Json) {
@@ -165,6 +180,13 @@ void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec
         {"threads", run.threads},
         {"states", game.num_states()},
         {"merged_variables", merged_names(spec, game)},
+        {"label_only_inputs", label_only_names(spec, game)},
+        {"reduced",
+         {{"enabled", game.reduces_choices},
+          {"label_search_leaves", build.label_search_leaves},
+          {"label_assignments_dropped", build.label_assignments_dropped},
+          {"identical_choices_removed", build.identical_choices_removed},
+          {"dominated_choices_removed", build.dominated_choices_removed}}},
         {"bundles", game.num_bundles()},
         {"choices", game.num_choices()},
         {"edges", game.num_edges()},
@@ -193,7 +215,17 @@ void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec
     std::printf(" (merged: states that differ only in %s count once)", dropped_variables(spec, game).c_str());
   std::printf("\n");
   std::printf("bundles: %zu\n", game.num_bundles());
-  std::printf("choices: %zu\n", game.num_choices());
+  std::printf("choices: %zu", game.num_choices());
+  if (game.reduces_choices)
+    std::printf(" (reduced: %zu identical and %zu dominated choices removed)", build.identical_choices_removed,
+                build.dominated_choices_removed);
+  std::printf("\n");
+  if (game.reduces_choices && build.label_only_inputs) {
+    std::string names;
+    for (const std::string& n : label_only_names(spec, game)) names += (names.empty() ? "" : ", ") + n;
+    std::printf("goal-only inputs: %zu (%s), searched per move: %zu assignments reached, %zu beaten\n",
+                build.label_only_inputs, names.c_str(), build.label_search_leaves, build.label_assignments_dropped);
+  }
   std::printf("edges: %zu\n", game.num_edges());
   std::printf("initial: %zu states in %zu groups\n", distinct_initial_states(game), game.num_init_groups());
   std::printf("winning states: %zu\n", solution.winning.count());
@@ -240,7 +272,10 @@ std::string solve_help() {
              "current value ENV_TRANS and SYS_TRANS never read and that no liveness goal\n"
              "mentions (a sensor read only as its next value, say) are solved as one: they\n"
              "win or lose together, so the verdict is the same. --stats counts them once\n"
-             "and names those variables; a losing state shows them as name=*.\n"
+             "and names those variables; a losing state shows them as name=*. Environment\n"
+             "choices that cannot change the verdict (identical ones, ones another choice\n"
+             "beats for the environment, and the values of inputs only goals read) are\n"
+             "dropped too; --stats counts them. --full-states keeps the full game.\n"
              "\n"
              "options (each VALUE may also be given as --option=VALUE):\n"
              "  --semantics standard|robotics\n"
@@ -265,7 +300,8 @@ std::string solve_help() {
          "      M, G or T (powers of 1024), e.g. 512M or 4G\n"
          "      (default: half of physical memory)\n"
          "  --full-states\n"
-         "      keep every valuation as its own state (no merging; as with --strategy)\n"
+         "      keep every valuation as its own state and every environment choice (no\n"
+         "      merging, no reduction; as with --strategy)\n"
          "  --stats, --stats=text\n"
          "      after the verdict, print the game's size (states, bundles, choices, edges,\n"
          "      bytes, bytes per state and per edge), seconds per phase (parse,\n"
@@ -325,6 +361,8 @@ int cmd_solve(const Args& args) {
   request.max_memory = config.max_memory;
   // A strategy names every variable's value; a verdict needs only the classes.
   request.merge_unread_variables = !config.full_states && !config.outputs.any();
+  // Likewise, a strategy answers every input: only a verdict drops choices.
+  request.reduce_choices = request.merge_unread_variables;
   request.progress = progress.callback();
   request.phase_started = [&](const std::string& phase) { progress.begin(phase); };
   const SolveResult result = solve_spec(loaded.spec, request);
@@ -349,7 +387,7 @@ int cmd_solve(const Args& args) {
   }
   run.total = seconds_since(start);
   if (config.stats != StatsFormat::None)
-    print_stats(config.stats, config, loaded.spec, game, result.solution, verdict, run);
+    print_stats(config.stats, config, loaded.spec, game, result.build, result.solution, verdict, run);
   std::fflush(stdout);
   return verdict.realizable ? 10 : 20;
 }

@@ -32,7 +32,7 @@ void add_initial_states(const EnumerationContext& ctx, PartialEvaluator& eval, G
   detail::MoveSearch env_init(eval.compiler(), ctx.num_vars), sys_init(eval.compiler(), ctx.num_vars);
   for (FormulaId f : ctx.spec.env_init) env_init.add_static(eval.compiler().pieces(eval.residual(f, nullptr)));
   for (FormulaId f : ctx.spec.sys_init) sys_init.add_static(eval.compiler().pieces(eval.residual(f, nullptr)));
-  env_init.set_decision_slots(ctx.input_slots);
+  env_init.set_decision_slots(ctx.init_input_slots);
   sys_init.set_decision_slots(ctx.output_slots);
   std::vector<Word> x(ctx.words);
   env_init.enumerate(nullptr, nullptr, [&](const Word* xv) {
@@ -68,6 +68,13 @@ GameGraph build_game(const Spec& spec, const BuildOptions& options, BuildStats* 
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stats->search_nodes = producer.search_nodes();
     stats->bundle_support = ctx.bundle_support();
+    const ReductionCounts& r = producer.reductions();
+    stats->label_only_inputs = ctx.label_only.size();
+    stats->label_search_leaves = r.leaves;
+    stats->label_inputs_fixed = r.inputs_fixed;
+    stats->label_assignments_dropped = r.assignments_dropped;
+    stats->identical_choices_removed = r.identical;
+    stats->dominated_choices_removed = r.dominated;
   }
   return std::move(built.graph);
 }

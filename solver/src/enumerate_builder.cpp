@@ -14,6 +14,13 @@ GraphBuilder::GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgr
   g_.words_per_state = W_;
   g_.state_variables = ctx.state_mask;
   g_.merges_unread_variables = ctx.masking;
+  g_.bundle_variables = ctx.key_mask;
+  g_.reduces_choices = ctx.reduce;
+  if (ctx.reduce) {
+    g_.label_only_inputs = ctx.label_only_mask;
+    g_.initial_free_inputs = ctx.label_only_mask;
+    for (VarId v : ctx.init_input_slots) g_.initial_free_inputs[v / 64] &= ~(Word{1} << (v % 64));
+  }
   g_.bundle_choices.push_back(0);
   g_.choice_edges.push_back(0);
   g_.init_groups.push_back(0);

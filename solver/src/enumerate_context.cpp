@@ -24,6 +24,7 @@ EnumerationContext::EnumerationContext(const Spec& s, const BuildOptions& option
   register_edge_goals();
   prepare_transitions();
   choose_state_variables(options.merge_unread_variables);
+  choose_label_only_inputs(options.reduce_choices);
 }
 
 // What the parsers reject, checked again for specs built in code: the move
@@ -157,6 +158,42 @@ void EnumerationContext::choose_state_variables(bool merge) {
   // The answers to one choice share x': they can only collide when an output is dropped.
   dedupe = false;
   for (VarId v : output_slots) dedupe = dedupe || !has_var(state_mask, v);
+}
+
+void EnumerationContext::choose_label_only_inputs(bool reduce_choices) {
+  reduce = reduce_choices;
+  label_only_mask.assign(words, 0);
+  for (int side = 0; side < 2; ++side) {
+    const auto& part = side == 0 ? spec.env_liveness : spec.sys_liveness;
+    for (std::size_t i = 0; i < part.size(); ++i) {
+      const Support sup = support(store, part[i]);
+      const bool edge = !sup.current.empty() && !sup.next.empty();
+      liveness.push_back({part[i], side == 0, edge, edge ? edge_goal_index(side == 0, i) : 0});
+    }
+  }
+  std::vector<Word> in_transitions(words, 0), in_init(words, 0);
+  for (const auto* part : {&spec.env_safety, &spec.sys_safety})
+    for (FormulaId f : *part) {
+      const Support sup = support(store, f);
+      for (const auto* vars : {&sup.current, &sup.next})
+        for (VarId v : *vars) add_var(in_transitions, v);
+    }
+  for (const auto* part : {&spec.env_init, &spec.sys_init})
+    for (FormulaId f : *part) {
+      const Support sup = support(store, f);
+      for (const auto* vars : {&sup.current, &sup.next})
+        for (VarId v : *vars) add_var(in_init, v);
+    }
+  for (VarId v : input_slots) {
+    const bool label = reduce && !has_var(in_transitions, v) && !has_var(key_mask, v);
+    if (label) {
+      label_only.push_back(v);
+      add_var(label_only_mask, v);
+    } else {
+      env_decision_slots.push_back(v);
+    }
+    if (!label || has_var(in_init, v)) init_input_slots.push_back(v);
+  }
 }
 
 std::size_t EnumerationContext::bundle_support() const {

@@ -98,6 +98,29 @@ struct EnumerationContext {
   DynamicIndex env_index, sys_index;
   std::vector<EdgeGoal> edge_goals;
 
+  // BuildOptions::reduce_choices (enumerate_reduce.hpp).
+  bool reduce = false;
+  // Label-only inputs: inputs that no conjunct of ρe or ρs mentions, as
+  // current or next value, and that key no bundle. Only goals read them.
+  // Empty unless `reduce`.
+  std::vector<VarId> label_only;
+  std::vector<Word> label_only_mask;
+  // The inputs the environment's move search decides: all of them, or
+  // without the label-only ones (those are 0 in its solutions).
+  std::vector<VarId> env_decision_slots;
+  // The inputs θe's search decides: without the label-only inputs that
+  // neither θe nor θs mentions (any value gives a state of the same bundle).
+  std::vector<VarId> init_input_slots;
+  // Every liveness formula, assumptions first, in the order of
+  // ChoiceReducer's label vectors.
+  struct Liveness {
+    FormulaId formula;
+    bool env;
+    bool edge;                 // mixes current and next values
+    std::size_t edge_index;    // position in edge_goals when `edge`
+  };
+  std::vector<Liveness> liveness;
+
   void mask_state(Word* valuation) const {
     for (std::size_t w = 0; w < words; ++w) valuation[w] &= state_mask[w];
   }
@@ -115,6 +138,7 @@ struct EnumerationContext {
   void index_dynamic(const std::vector<Conjunct>& list, const std::vector<std::size_t>& dynamic,
                      DynamicIndex& out) const;
   void choose_state_variables(bool merge);
+  void choose_label_only_inputs(bool reduce);
 };
 
 }  // namespace gr1x::enumeration

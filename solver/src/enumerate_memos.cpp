@@ -50,7 +50,7 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
       const FormulaId r = eval.residual(c.formula, ctx.key_mask.data());
       (eval.reads_input(r) ? sys_dep_ : sys_core_).add_static(compiler.pieces(r));
     }
-  env_moves_.set_decision_slots(ctx.input_slots);
+  env_moves_.set_decision_slots(ctx.env_decision_slots);
 }
 
 void TransitionMemos::start_bundle(const BundleResiduals& r) {

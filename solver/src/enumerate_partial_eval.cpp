@@ -70,6 +70,57 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   return r;
 }
 
+FormulaId PartialEvaluator::residual_keeping(FormulaId f, const Word* current, const Word* next, const Word* keep) {
+  ++epoch_;
+  if (epoch_ == 0) {
+    std::fill(memo_stamp_.begin(), memo_stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  return keeping_rec(f, current, next, keep);
+}
+
+FormulaId PartialEvaluator::keeping_rec(FormulaId f, const Word* current, const Word* next, const Word* keep) {
+  if (memo_stamp_[f] == epoch_) return memo_value_[f];
+  const FormulaStore& store = ctx_.store;
+  const auto& n = store.node(f);
+  auto bit = [](const Word* w, VarId v) { return ((w[v / 64] >> (v % 64)) & 1u) != 0; };
+  FormulaId r = 0;
+  switch (n.op) {
+    case Op::False: r = FormulaStore::kFalse; break;
+    case Op::True: r = FormulaStore::kTrue; break;
+    case Op::Var:
+      if (bit(keep, n.var)) r = residuals_.var(n.var);
+      else r = residuals_.constant(bit(n.primed ? next : current, n.var));
+      break;
+    case Op::Not: r = residuals_.negate(keeping_rec(store.children(f)[0], current, next, keep)); break;
+    case Op::And:
+    case Op::Or: {
+      const bool is_and = n.op == Op::And;
+      const FormulaId absorbing = is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
+      std::vector<FormulaId> kids;
+      r = FormulaId(-1);
+      for (FormulaId k : store.children(f)) {
+        FormulaId rk = keeping_rec(k, current, next, keep);
+        if (rk == absorbing) {
+          r = absorbing;
+          break;
+        }
+        kids.push_back(rk);
+      }
+      if (r == FormulaId(-1)) r = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
+      break;
+    }
+    case Op::Xor: {
+      r = FormulaStore::kFalse;
+      for (FormulaId k : store.children(f)) r = residuals_.exclusive_or(r, keeping_rec(k, current, next, keep));
+      break;
+    }
+  }
+  memo_stamp_[f] = epoch_;
+  memo_value_[f] = r;
+  return r;
+}
+
 // Residual of a conjunct in the bundle with key `key`, memoised on the
 // conjunct's own current support when that has few values: with a wide
 // support (a 20-bit counter's carry) nearly every bundle projects

@@ -34,6 +34,11 @@ class PartialEvaluator {
   // current == nullptr, taken as slots themselves, for θ and goal formulas),
   // primed ones become slots.
   FormulaId residual(FormulaId f, const Word* current);
+  // Residual of f with every variable in `keep` left as a slot and every
+  // other one replaced by its value: unprimed ones from `current`, primed
+  // ones from `next` (ChoiceReducer: a goal on one successor, over the
+  // label-only inputs alone).
+  FormulaId residual_keeping(FormulaId f, const Word* current, const Word* next, const Word* keep);
   // The residuals of the dynamic conjuncts active in the bundle with key `key`.
   void collect(const Word* key, BundleResiduals& out);
   // Whether residual r reads an x' slot.
@@ -46,6 +51,7 @@ class PartialEvaluator {
 
  private:
   FormulaId residual_rec(FormulaId f, const Word* current);
+  FormulaId keeping_rec(FormulaId f, const Word* current, const Word* next, const Word* keep);
   FormulaId conjunct_residual(std::size_t index, const Conjunct& c, const Word* key);
   void collect(const std::vector<Conjunct>& list, const DynamicIndex& index, bool env, const Word* key,
                BundleResiduals& out);

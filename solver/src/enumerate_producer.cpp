@@ -8,7 +8,7 @@
 namespace gr1x::enumeration {
 
 Producer::Producer(const EnumerationContext& ctx)
-    : ctx_(ctx), W_(ctx.words), eval_(ctx), memos_(ctx, eval_), lists_(ctx) {
+    : ctx_(ctx), W_(ctx.words), eval_(ctx), memos_(ctx, eval_), lists_(ctx), reducer_(ctx, eval_) {
   start_.assign(W_, 0);
   key_scratch_.assign(W_, 0);
 }
@@ -16,6 +16,7 @@ Producer::Producer(const EnumerationContext& ctx)
 void Producer::produce(const Word* key, BundleMoves& out) {
   search(key);
   successors(out);
+  if (ctx_.reduce) reducer_.expand_label_only(key, out);
   // The tables of the shared lists are judged once the bundle is done.
   if (lists_.should_stop()) {
     lists_.stop();
@@ -23,6 +24,7 @@ void Producer::produce(const Word* key, BundleMoves& out) {
   }
   label_edges(out);
   finish(out);
+  if (ctx_.reduce) reducer_.drop_choices(key, out);
 }
 
 // The bundle's searches: the environment's moves, the system's core

@@ -19,6 +19,7 @@
 #include "enumerate_memos.hpp"
 #include "enumerate_moves.hpp"
 #include "enumerate_partial_eval.hpp"
+#include "enumerate_reduce.hpp"
 #include "enumerate_shared_lists.hpp"
 
 namespace gr1x::enumeration {
@@ -39,6 +40,8 @@ class Producer {
   PartialEvaluator& evaluator() { return eval_; }
   // Branching points of the move searches so far (BuildStats::search_nodes).
   std::uint64_t search_nodes() const { return memos_.search_nodes(); }
+  // What BuildOptions::reduce_choices removed so far.
+  const ReductionCounts& reductions() const { return reducer_.counts(); }
 
  private:
   void search(const Word* key);
@@ -52,6 +55,7 @@ class Producer {
   PartialEvaluator eval_;
   TransitionMemos memos_;  // holds references into eval_: declared after it
   SharedLists lists_;
+  ChoiceReducer reducer_;  // holds a reference to eval_
 
   // The bundle being expanded (search() fills these for successors()).
   BundleResiduals residuals_;

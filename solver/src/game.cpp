@@ -21,10 +21,10 @@ std::size_t GameGraph::memory_bytes() const {
 }
 
 void require_full_valuations(const GameGraph& game, const char* what) {
-  if (game.merges_unread_variables)
+  if (game.merges_unread_variables || game.reduces_choices)
     throw Error(ErrorKind::Internal, std::string(what) +
                                          " needs a game built with every variable's value "
-                                         "(BuildOptions::merge_unread_variables off)");
+                                         "(BuildOptions::merge_unread_variables and reduce_choices off)");
 }
 
 std::size_t default_memory_budget() {

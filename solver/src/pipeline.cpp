@@ -26,6 +26,7 @@ SolveResult solve_spec(const Spec& spec, const SolveRequest& request) {
   build.max_memory = r.memory_budget;
   build.threads = r.threads;
   build.merge_unread_variables = request.merge_unread_variables;
+  build.reduce_choices = request.reduce_choices;
   build.progress = request.progress;
   r.game = build_game(spec, build, &r.build);
   r.seconds.enumerate = seconds_since(start);

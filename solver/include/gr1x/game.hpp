@@ -63,6 +63,18 @@ struct GameGraph {
   // in `valuations`, and a state stands for every value they can take.
   std::vector<std::uint64_t> state_variables;
   bool merges_unread_variables = false;
+  // The current-state variables that key a bundle (what ρe, ρs and the edge
+  // goals read as current values), words_per_state words. Two states with the
+  // same key have the same choices, hence the same W status.
+  std::vector<std::uint64_t> bundle_variables;
+  // Built with BuildOptions::reduce_choices: identical and dominated
+  // environment choices are gone, so a bundle's choices no longer stand for
+  // every x' (docs/design.md §3).
+  bool reduces_choices = false;
+  // With reduce_choices: the label-only inputs (read by goals alone), and
+  // those of them that θe and θs do not mention either: initial states have
+  // them at 0, standing for every value. Empty otherwise.
+  std::vector<std::uint64_t> label_only_inputs, initial_free_inputs;
 
   // Level 0: states.
   LargeArray<std::uint64_t> valuations;  // num_states × words_per_state
@@ -143,20 +155,40 @@ struct BuildOptions {
   // top of this file). Enough for verdicts and winning regions; strategies,
   // which must name every variable's value, need it off.
   bool merge_unread_variables = false;
+  // Drop environment choices that cannot matter for W (docs/design.md §3):
+  //  - *label-only inputs* (inputs that neither ρe nor ρs mentions at all,
+  //    as current or next value; goals may read them) are not enumerated as
+  //    moves: per move of the other inputs, a search over them keeps only
+  //    the assignments whose goal labels no other assignment beats for the
+  //    environment (see enumerate_reduce.hpp for the proof);
+  //  - choices of one bundle with the same successors and labels are one;
+  //  - a choice dominated by another of its bundle (same successor keys,
+  //    labels no better for the environment) is dropped;
+  //  - initial inputs that neither θe nor θs mentions are fixed to 0.
+  // W of every reachable bundle and the verdicts stay the same; strategies,
+  // which must answer every x', need it off.
+  bool reduce_choices = false;
   // Called with ("bundles expanded", bundles expanded, bundles found).
   ProgressFn progress;
   // At most one progress call per interval; 0 reports at every check (tests).
   std::chrono::milliseconds progress_interval = kProgressInterval;
 };
 
-// Throws gr1x::Error (Internal) when `game` merges unread variables: `what`
-// needs full valuations.
+// Throws gr1x::Error (Internal) when `game` merges unread variables or
+// reduces choices: `what` needs full valuations and every x'.
 void require_full_valuations(const GameGraph& game, const char* what);
 
 struct BuildStats {
   double seconds = 0;
   std::size_t search_nodes = 0;     // branching points in the move searches
   std::size_t bundle_support = 0;   // current-state variables that key a bundle
+  // BuildOptions::reduce_choices: what it removed.
+  std::size_t label_only_inputs = 0;          // inputs searched per move instead of enumerated
+  std::size_t label_search_leaves = 0;        // assignments of them the searches reached
+  std::size_t label_inputs_fixed = 0;         // times an input was fixed (it could only hurt the system)
+  std::size_t label_assignments_dropped = 0;  // leaves beaten by another (antichain)
+  std::size_t identical_choices_removed = 0;
+  std::size_t dominated_choices_removed = 0;
 };
 
 // Half of physical memory: leaves room for the engines' sets.

@@ -10,6 +10,7 @@
 //   SolveRequest request;
 //   request.semantics = Semantics::Robotics;
 //   request.merge_unread_variables = true;   // a verdict only, no strategy
+//   request.reduce_choices = true;           // likewise
 //   SolveResult r = solve_spec(spec, request);
 //   if (r.verdict.realizable) …
 //
@@ -39,6 +40,10 @@ struct SolveRequest {
   // States as classes of valuations (game.hpp). Enough for the verdict and
   // W; strategies and SystemRanks need it off.
   bool merge_unread_variables = false;
+  // Identical and dominated environment choices dropped, label-only inputs
+  // searched instead of enumerated (BuildOptions::reduce_choices). Same
+  // verdict and W; strategies need it off.
+  bool reduce_choices = false;
   // Counts during long phases (see ProgressFn), and the start of each phase
   // ("enumerating the game", "solving (parallel engine)"), for progress lines.
   ProgressFn progress;

@@ -1,0 +1,55 @@
+// gr1x_mailbotgen — writes the mailbot of the benchmark family
+// (mailbot_spec.hpp) as slugsin:
+//
+//   build/gr1x_mailbotgen 16 12 > mailbot.slugsin        # k = 16 letters, 12 regions
+//   build/gr1x_mailbotgen 16 12 --memory                 # with "carrying letter i" outputs
+//   build/gr1x solve mailbot.slugsin --semantics robotics --stats
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "gr1x/error.hpp"
+#include "gr1x/slugsin.hpp"
+#include "mailbot_spec.hpp"
+
+namespace {
+
+int usage(const char* why) {
+  std::fprintf(stderr,
+               "gr1x_mailbotgen: %s\n"
+               "usage: gr1x_mailbotgen K R [--memory]\n"
+               "  K letters (0..10000), R regions (1..100000); writes slugsin to stdout.\n"
+               "  --memory   \"carrying letter i\" outputs, set on pick-up, reset on delivery\n",
+               why);
+  return 2;
+}
+
+bool count(const char* text, std::size_t& out) {
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text, &end, 10);
+  if (!*text || *end || v > 100000) return false;
+  out = static_cast<std::size_t>(v);
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gr1x::bench::MailbotSpecOptions o;
+  if (argc < 3) return usage("expected K and R");
+  if (!count(argv[1], o.letters) || o.letters > 10000) return usage("K must be a whole number up to 10000");
+  if (!count(argv[2], o.regions) || o.regions == 0) return usage("R must be a whole number from 1 to 100000");
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--memory") o.memory = true;
+    else return usage(("unknown option '" + a + "'").c_str());
+  }
+  try {
+    gr1x::write_slugsin(std::cout, gr1x::bench::make_mailbot_spec(o));
+  } catch (const gr1x::Error& e) {
+    std::fprintf(stderr, "gr1x_mailbotgen: %s\n", e.what());
+    return 2;
+  }
+  return std::cout.good() ? 0 : 1;
+}

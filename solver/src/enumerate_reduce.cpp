@@ -1,0 +1,477 @@
+// ChoiceReducer: identical and dominated environment choices, and the search
+// over label-only inputs (see enumerate_reduce.hpp for why each is sound).
+// Runs on whichever thread holds the Producer.
+#include "enumerate_reduce.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <string>
+
+namespace gr1x::enumeration {
+
+namespace {
+// The survivor memo is a cache: dropped past this many bytes.
+constexpr std::size_t kMemoBytes = std::size_t{16} << 20;
+// Pairwise dominance is quadratic in a group's choices and successors:
+// groups (choices with the same successor keys) larger than this keep
+// only the identical-choice reduction.
+constexpr std::size_t kMaxDominanceGroup = 64;
+// The antichain of a search is quadratic too: past this many kept leaves,
+// further leaves are kept without comparison (keeping a choice is always
+// sound), so a search without leverage costs what the enumeration costs.
+constexpr std::size_t kMaxAntichain = 1024;
+
+bool bit(const Word* w, std::size_t i) { return (w[i / 64] >> (i % 64)) & 1u; }
+}  // namespace
+
+std::size_t ChoiceReducer::WordsHash::operator()(const std::vector<FormulaId>& v) const noexcept {
+  std::uint64_t h = v.size();
+  for (FormulaId r : v) h = mix(h ^ r);
+  return static_cast<std::size_t>(h);
+}
+
+ChoiceReducer::ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& eval)
+    : ctx_(ctx), W_(ctx.words), G_(ctx.liveness.size()), eval_(eval) {
+  for (const auto& l : ctx.liveness)
+    state_programs_.push_back(l.edge ? nullptr : &eval.program(eval.residual(l.formula, nullptr)));
+}
+
+// ------------------------------------------------------------ label-only inputs
+
+void ChoiceReducer::polarity_rec(FormulaId r, bool negated, std::vector<std::uint8_t>& seen_pos,
+                                 std::vector<std::uint8_t>& seen_neg, std::vector<LabelVar>& out) {
+  const FormulaStore& store = eval_.residuals();
+  const auto& n = store.node(r);
+  switch (n.op) {
+    case Op::False:
+    case Op::True: return;
+    case Op::Var: {
+      auto it = std::find_if(out.begin(), out.end(), [&](const LabelVar& l) { return l.var == n.var; });
+      if (it == out.end()) it = out.insert(out.end(), {n.var, 0});
+      it->polarity |= negated ? 2 : 1;
+      return;
+    }
+    case Op::Not: polarity_rec(store.children(r)[0], !negated, seen_pos, seen_neg, out); return;
+    case Op::And:
+    case Op::Or: {
+      // A node seen already with this parity adds nothing (the residual is a DAG).
+      auto& seen = negated ? seen_neg : seen_pos;
+      if (r < seen.size() && seen[r]) return;
+      if (r >= seen.size()) seen.resize(r + 1, 0);
+      seen[r] = 1;
+      for (FormulaId k : store.children(r)) polarity_rec(k, negated, seen_pos, seen_neg, out);
+      return;
+    }
+    case Op::Xor:
+      // Not monotone: both polarities.
+      for (FormulaId k : store.children(r)) {
+        polarity_rec(k, false, seen_pos, seen_neg, out);
+        polarity_rec(k, true, seen_pos, seen_neg, out);
+      }
+      return;
+  }
+}
+
+const std::vector<ChoiceReducer::LabelVar>& ChoiceReducer::polarity(FormulaId residual) {
+  auto it = polarity_.find(residual);
+  if (it != polarity_.end()) return it->second;
+  std::vector<LabelVar> out;
+  std::vector<std::uint8_t> seen_pos, seen_neg;
+  polarity_rec(residual, false, seen_pos, seen_neg, out);
+  return polarity_.emplace(residual, std::move(out)).first->second;
+}
+
+bool ChoiceReducer::env_at_least(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) const {
+  for (std::size_t i = 0; i < n; ++i) {
+    // Guarantees: a's ⊆ b's. Assumptions: a's ⊇ b's.
+    if (label_env_[i] ? a[i] < b[i] : a[i] > b[i]) return false;
+  }
+  return true;
+}
+
+void ChoiceReducer::add_leaf(const std::vector<std::uint8_t>& state, const std::vector<Word>& value) {
+  const std::size_t n = state.size();
+  ++counts_.leaves;
+  if (++search_leaves_ * W_ * sizeof(Word) > ctx_.budget / 4)
+    throw_resource_error("one state has more than " + std::to_string(search_leaves_) +
+                         " moves, past the memory budget of " + format_bytes(ctx_.budget) + " (--max-memory)");
+  const std::size_t kept = leaf_values_.size() / W_;
+  if (kept >= kMaxAntichain) {
+    leaf_labels_.insert(leaf_labels_.end(), state.begin(), state.end());
+    for (std::size_t w = 0; w < W_; ++w) leaf_values_.push_back(value[w] & ctx_.label_only_mask[w]);
+    return;
+  }
+  for (std::size_t k = 0; k < kept; ++k)
+    if (env_at_least(leaf_labels_.data() + k * n, state.data(), n)) {
+      ++counts_.assignments_dropped;
+      return;
+    }
+  // Remove the leaves the new one beats, then add it.
+  std::size_t out = 0;
+  for (std::size_t k = 0; k < kept; ++k) {
+    if (env_at_least(state.data(), leaf_labels_.data() + k * n, n)) {
+      ++counts_.assignments_dropped;
+      continue;
+    }
+    if (out != k) {
+      std::copy_n(leaf_labels_.begin() + std::ptrdiff_t(k * n), n, leaf_labels_.begin() + std::ptrdiff_t(out * n));
+      std::copy_n(leaf_values_.begin() + std::ptrdiff_t(k * W_), W_, leaf_values_.begin() + std::ptrdiff_t(out * W_));
+    }
+    ++out;
+  }
+  leaf_labels_.resize(out * n);
+  leaf_values_.resize(out * W_);
+  leaf_labels_.insert(leaf_labels_.end(), state.begin(), state.end());
+  for (std::size_t w = 0; w < W_; ++w) leaf_values_.push_back(value[w] & ctx_.label_only_mask[w]);
+}
+
+// state[i]: label i's value under the partial assignment (0, 1, 2 unknown).
+// `changed`: the inputs assigned since the labels were last evaluated
+// (empty: evaluate every open label).
+void ChoiceReducer::search(std::vector<Word>& assigned, std::vector<Word>& value, std::vector<std::uint8_t>& state,
+                           std::vector<VarId>& changed) {
+  const std::size_t n = state.size();
+  for (;;) {
+    // Evaluate the open labels that read a changed input.
+    if (changed.empty()) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (state[i] == 2) state[i] = label_programs_[i]->evaluate3(assigned.data(), value.data());
+    } else {
+      ++stamp_;
+      for (VarId v : changed)
+        for (std::uint32_t i : labels_of_var_[v])
+          if (state[i] == 2 && label_stamp_[i] != stamp_) {
+            label_stamp_[i] = stamp_;
+            state[i] = label_programs_[i]->evaluate3(assigned.data(), value.data());
+          }
+      changed.clear();
+    }
+    // Per unassigned input: the values that hurt the system in the open
+    // labels that read it (bit 0: value 0 hurts, bit 1: value 1 hurts,
+    // both: it helps one label and hurts another), and how often it is read.
+    touched_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (state[i] != 2) continue;
+      const bool env = label_env_[i];
+      for (const LabelVar& l : *label_vars_[i]) {
+        if (bit(assigned.data(), l.var)) continue;
+        // A guarantee read positively is hurt by 0; an assumption read positively by 1.
+        std::uint8_t hurt = 0;
+        if (l.polarity & 1) hurt |= env ? 2 : 1;
+        if (l.polarity & 2) hurt |= env ? 1 : 2;
+        if (reads_[l.var]++ == 0) touched_.push_back(l.var);
+        want_[l.var] |= hurt;
+      }
+    }
+    if (touched_.empty()) {
+      add_leaf(state, value);
+      return;
+    }
+    VarId best = touched_[0];
+    for (VarId v : touched_) {
+      if (want_[v] == 1 || want_[v] == 2) {
+        assigned[v / 64] |= Word{1} << (v % 64);
+        if (want_[v] == 2) value[v / 64] |= Word{1} << (v % 64);
+        changed.push_back(v);
+        ++counts_.inputs_fixed;
+      }
+      if (reads_[v] > reads_[best]) best = v;
+    }
+    for (VarId v : touched_) want_[v] = 0, reads_[v] = 0;
+    if (!changed.empty()) continue;
+    // Branch on the input the open labels read most.
+    for (int b = 0; b < 2; ++b) {
+      std::vector<Word> a = assigned, val = value;
+      std::vector<std::uint8_t> st = state;
+      std::vector<VarId> ch{best};
+      a[best / 64] |= Word{1} << (best % 64);
+      if (b) val[best / 64] |= Word{1} << (best % 64);
+      search(a, val, st, ch);
+    }
+    return;
+  }
+}
+
+// labels: per distinct label, its residual and whether it is an assumption
+// (2 entries each); constants are left out: they are equal on every leaf.
+const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& labels) {
+  auto it = survivor_memo_.find(labels);
+  if (it != survivor_memo_.end()) return it->second;
+  if (memo_bytes_ > kMemoBytes) {
+    survivor_memo_.clear();
+    memo_bytes_ = 0;
+  }
+  const std::size_t n = labels.size() / 2;
+  label_programs_.resize(n);
+  label_env_.resize(n);
+  label_vars_.resize(n);
+  label_stamp_.assign(n, 0);
+  stamp_ = 0;
+  if (labels_of_var_.size() != ctx_.num_vars) labels_of_var_.resize(ctx_.num_vars);
+  for (VarId v : ctx_.label_only) labels_of_var_[v].clear();
+  want_.assign(ctx_.num_vars, 0);
+  reads_.assign(ctx_.num_vars, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    label_env_[i] = labels[2 * i + 1] != 0;
+    label_programs_[i] = &eval_.program(labels[2 * i]);
+    label_vars_[i] = &polarity(labels[2 * i]);
+    for (const LabelVar& l : *label_vars_[i]) labels_of_var_[l.var].push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<std::uint8_t> state(n, 2);
+  leaf_labels_.clear();
+  leaf_values_.clear();
+  search_leaves_ = 0;
+  std::vector<Word> assigned(W_, 0), value(W_, 0);
+  std::vector<VarId> changed;
+  search(assigned, value, state, changed);
+  memo_bytes_ += (labels.size() * sizeof(FormulaId) + leaf_values_.size() * sizeof(Word)) * 2 + 64;
+  return survivor_memo_.emplace(labels, leaf_values_).first->second;
+}
+
+void ChoiceReducer::expand_label_only(const Word* key, BundleMoves& out) {
+  if (ctx_.label_only.empty()) return;
+  if (!out.lists.empty()) throw Error(ErrorKind::Internal, "enumerator: label-only inputs with shared lists");
+  std::vector<Word>& batch = batch_scratch_;
+  std::vector<std::uint32_t>& ends = ends_scratch_;
+  batch.clear();
+  ends.clear();
+  const Word* keep = ctx_.label_only_mask.data();
+  std::vector<std::pair<FormulaId, FormulaId>> pairs;
+  std::vector<FormulaId> labels;
+  std::size_t begin = 0;
+  for (const std::uint32_t end : out.ends) {
+    // A label is a position of the vector ⊑ compares: two with the same
+    // residual and side agree on every assignment, and a constant agrees
+    // across all of them, so neither changes which assignments survive.
+    pairs.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const Word* t = out.batch.data() + i * W_;
+      for (std::size_t g = 0; g < G_; ++g) {
+        const auto& l = ctx_.liveness[g];
+        const FormulaId r = eval_.residual_keeping(l.formula, l.edge ? key : t, t, keep);
+        if (r != FormulaStore::kTrue && r != FormulaStore::kFalse) pairs.push_back({r, l.env ? 1u : 0u});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    labels.clear();
+    for (const auto& [r, env] : pairs) labels.push_back(r), labels.push_back(env);
+    const std::vector<Word>& assignments = survivors(labels);
+    const std::size_t count = assignments.size() / W_;
+    const std::size_t successors = end - begin;
+    if ((batch.size() + count * successors * W_) * sizeof(Word) > ctx_.budget / 4)
+      throw_resource_error("one state has more than " + std::to_string(batch.size() / W_ + count * successors) +
+                           " successors, past the memory budget of " + format_bytes(ctx_.budget) +
+                           " (--max-memory)");
+    for (std::size_t a = 0; a < count; ++a) {
+      const Word* bits = assignments.data() + a * W_;
+      for (std::size_t i = begin; i < end; ++i) {
+        const Word* t = out.batch.data() + i * W_;
+        for (std::size_t w = 0; w < W_; ++w) batch.push_back(t[w] | bits[w]);
+      }
+      ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
+    }
+    begin = end;
+  }
+  out.batch.swap(batch);
+  out.ends.swap(ends);
+}
+
+// ------------------------------------------------------------ identical and dominated choices
+
+bool ChoiceReducer::env_at_least_goals(const std::uint8_t* a, const std::uint8_t* b) const {
+  for (std::size_t g = 0; g < G_; ++g)
+    if (ctx_.liveness[g].env ? a[g] < b[g] : a[g] > b[g]) return false;
+  return true;
+}
+
+void ChoiceReducer::label_successor(const Word* /*key*/, const BundleMoves& out, std::size_t i,
+                                    std::size_t label_words, std::uint8_t* dst) {
+  for (std::size_t g = 0; g < G_; ++g) {
+    const auto& l = ctx_.liveness[g];
+    dst[g] = l.edge ? bit(out.edge_labels.data() + l.edge_index * label_words, i)
+                    : state_programs_[g]->evaluate(out.batch.data() + i * W_);
+  }
+}
+
+// Whether choice c dominates choice d (see the header): labels holds G_
+// values per successor in `batch`.
+bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/, const BundleMoves& out,
+                              const std::vector<std::uint8_t>& labels) {
+  const std::size_t cb = c ? out.ends[c - 1] : 0, ce = out.ends[c];
+  const std::size_t db = d ? out.ends[d - 1] : 0, de = out.ends[d];
+  for (std::size_t t = cb; t < ce; ++t) {
+    bool answered = false;
+    for (std::size_t u = db; u < de && !answered; ++u) {
+      if (out.bundle_hashes[t] != out.bundle_hashes[u]) continue;
+      const Word* a = out.batch.data() + t * W_;
+      const Word* b = out.batch.data() + u * W_;
+      bool same_key = true;
+      for (std::size_t w = 0; w < W_ && same_key; ++w) same_key = ((a[w] ^ b[w]) & ctx_.key_mask[w]) == 0;
+      answered = same_key && env_at_least_goals(labels.data() + t * G_, labels.data() + u * G_);
+    }
+    if (!answered) return false;
+  }
+  return true;
+}
+
+void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
+  const std::size_t num = out.ends.size();
+  if (num < 2) return;
+  std::vector<char> keep(num, 1);
+  auto range = [&](std::size_t c) {
+    return std::pair<std::size_t, std::size_t>{c ? out.ends[c - 1] : 0, out.ends[c]};
+  };
+  const std::size_t n = out.batch.size() / W_, label_words = (n + 63) / 64;
+  const std::size_t num_edge_goals = ctx_.edge_goals.size();
+  if (!out.lists.empty()) {
+    // Shared lists: the same list id is the same successor states, and with
+    // lists there are no edge goals, so the same labels.
+    std::unordered_map<std::uint32_t, std::size_t> first;
+    for (std::size_t c = 0; c < num; ++c) {
+      if (out.lists[c] == kNoList) continue;
+      if (!first.emplace(out.lists[c] & ~kFreshList, c).second) {
+        keep[c] = 0;
+        ++counts_.identical;
+      }
+    }
+    compact(out, keep);
+    return;
+  }
+  // Identical choices: the same successors in the same order, the same edge labels.
+  std::vector<std::uint64_t> sig(num);
+  for (std::size_t c = 0; c < num; ++c) {
+    const auto [b, e] = range(c);
+    std::uint64_t h = mix(e - b);
+    for (std::size_t i = b; i < e; ++i) {
+      h = mix(h ^ out.hashes[i]);
+      for (std::size_t g = 0; g < num_edge_goals; ++g)
+        h = mix(h ^ (bit(out.edge_labels.data() + g * label_words, i) ? 0x9e37u + g : g));
+    }
+    sig[c] = h;
+  }
+  auto same = [&](std::size_t c, std::size_t d) {
+    const auto [cb, ce] = range(c);
+    const auto [db, de] = range(d);
+    if (ce - cb != de - db) return false;
+    for (std::size_t k = 0; k < ce - cb; ++k) {
+      if (!std::equal(out.batch.data() + (cb + k) * W_, out.batch.data() + (cb + k + 1) * W_,
+                      out.batch.data() + (db + k) * W_))
+        return false;
+      for (std::size_t g = 0; g < num_edge_goals; ++g)
+        if (bit(out.edge_labels.data() + g * label_words, cb + k) !=
+            bit(out.edge_labels.data() + g * label_words, db + k))
+          return false;
+    }
+    return true;
+  };
+  {
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> by_sig;
+    for (std::size_t c = 0; c < num; ++c) {
+      auto& list = by_sig[sig[c]];
+      bool repeated = false;
+      for (std::size_t d : list)
+        if (same(c, d)) {
+          repeated = true;
+          break;
+        }
+      if (repeated) {
+        keep[c] = 0;
+        ++counts_.identical;
+      } else {
+        list.push_back(c);
+      }
+    }
+  }
+  // Dominance, among the remaining choices with the same set of successor keys.
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> groups;
+  std::vector<std::uint64_t> keys;
+  for (std::size_t c = 0; c < num; ++c) {
+    if (!keep[c]) continue;
+    const auto [b, e] = range(c);
+    keys.assign(out.bundle_hashes.begin() + std::ptrdiff_t(b), out.bundle_hashes.begin() + std::ptrdiff_t(e));
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    std::uint64_t h = mix(keys.size() + 1);
+    for (std::uint64_t k : keys) h = mix(h ^ k);
+    groups[h].push_back(c);
+  }
+  std::vector<std::uint8_t> labels;
+  bool labelled = false;
+  for (auto& [h, members] : groups) {
+    if (members.size() < 2 || members.size() > kMaxDominanceGroup) continue;
+    if (!labelled) {
+      labels.assign(n * G_, 0);
+      for (std::size_t i = 0; i < n; ++i) label_successor(key, out, i, label_words, labels.data() + i * G_);
+      labelled = true;
+    }
+    std::sort(members.begin(), members.end());
+    std::vector<std::size_t> kept;
+    for (std::size_t c : members) {
+      bool beaten = false;
+      for (std::size_t d : kept)
+        if (dominates(d, c, key, out, labels)) {
+          beaten = true;
+          break;
+        }
+      if (beaten) {
+        keep[c] = 0;
+        ++counts_.dominated;
+        continue;
+      }
+      std::size_t o = 0;
+      for (std::size_t d : kept) {
+        if (dominates(c, d, key, out, labels)) {
+          keep[d] = 0;
+          ++counts_.dominated;
+        } else {
+          kept[o++] = d;
+        }
+      }
+      kept.resize(o);
+      kept.push_back(c);
+    }
+  }
+  compact(out, keep);
+}
+
+// Keeps the choices with keep[c], rewriting every per-choice and
+// per-successor array of `out` consistently.
+void ChoiceReducer::compact(BundleMoves& out, const std::vector<char>& keep) {
+  const std::size_t num = out.ends.size();
+  if (std::all_of(keep.begin(), keep.end(), [](char k) { return k != 0; })) return;
+  const std::size_t n = out.batch.size() / W_, label_words = (n + 63) / 64;
+  const std::size_t goals = ctx_.edge_goals.size();
+  std::vector<std::uint32_t> kept_successors;
+  std::vector<std::uint32_t> ends, lists;
+  std::size_t begin = 0, at = 0;
+  for (std::size_t c = 0; c < num; ++c) {
+    const std::size_t end = out.ends[c];
+    if (keep[c]) {
+      for (std::size_t i = begin; i < end; ++i) kept_successors.push_back(static_cast<std::uint32_t>(i));
+      at += end - begin;
+      ends.push_back(static_cast<std::uint32_t>(at));
+      if (!out.lists.empty()) lists.push_back(out.lists[c]);
+    }
+    begin = end;
+  }
+  const std::size_t m = kept_successors.size(), kept_words = (m + 63) / 64;
+  std::vector<Word> batch(m * W_), labels(goals * kept_words, 0);
+  std::vector<std::uint64_t> hashes(m), bundle_hashes(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = kept_successors[k];
+    std::copy_n(out.batch.data() + i * W_, W_, batch.data() + k * W_);
+    hashes[k] = out.hashes[i];
+    bundle_hashes[k] = out.bundle_hashes[i];
+    for (std::size_t g = 0; g < goals; ++g)
+      if (bit(out.edge_labels.data() + g * label_words, i)) labels[g * kept_words + k / 64] |= Word{1} << (k % 64);
+  }
+  out.batch.swap(batch);
+  out.ends.swap(ends);
+  out.lists.swap(lists);
+  out.hashes.swap(hashes);
+  out.bundle_hashes.swap(bundle_hashes);
+  out.edge_labels.swap(labels);
+}
+
+}  // namespace gr1x::enumeration

@@ -1,0 +1,149 @@
+// ChoiceReducer: fewer environment choices with the same winning region
+// (BuildOptions::reduce_choices, docs/design.md §3). Owned by the Producer,
+// so used by one thread at a time; it reads the bundle's BundleMoves and
+// rewrites them before they go to the consumer.
+//
+// Labels. For an edge e = (s, c, t) (state s, choice c, successor t), its
+// label vector is the value of every liveness formula on e: assumptions
+// Je_1..Je_m and guarantees Js_1..Js_n, state goals read on t, edge goals on
+// (s, t). For the *environment*, label vector a is at least as good as b
+// (a ⊑ b) when every guarantee true in a is true in b and every assumption
+// true in b is true in a: fewer guarantees, more assumptions.
+//
+// Dominance. Choice c dominates choice c' of the same bundle when for every
+// successor t of c there is a successor t' of c' with the same bundle key as
+// t and label(c, t) ⊑ label(c', t'). (With no successor, c dominates every
+// c': the system loses at c.) Then the game without c' has the same W on
+// every state it reaches, and the same verdicts:
+//   * W only grows when c' goes: the environment has fewer moves.
+//   * W does not grow. Let σ win from s in the game without c' (a GR(1)
+//     strategy with memory). In the full game the system plays a *shadow*
+//     play of the reduced game: when the environment plays c', the shadow
+//     plays c, σ answers with t, and the system answers c' with the t' above
+//     (legal: t' is a successor of c'). t and t' have the same key, so the
+//     same bundle, hence the same choices: the real play can go on from t'
+//     exactly as the shadow goes on from t, and by induction every real step
+//     has a shadow step from the same bundle. (Choices other than c' are in
+//     both games and are answered as σ answers them, with the same state.)
+//     On every step the real labels are ⊒ the shadow's for the system: the
+//     guarantees hold at least where they hold in the shadow, the
+//     assumptions at most where they hold there. The shadow play is won by
+//     σ: it never deadlocks the system and either some assumption holds
+//     finitely often in it (then also in the real play) or every guarantee
+//     holds infinitely often (then also in the real play). So σ's lift wins.
+//   Dominance is transitive, so keeping the choices that no kept choice
+//   dominates (an antichain, one of each equal pair) removes only dominated
+//   choices, each dominated by a kept one, and the argument applies choice
+//   by choice.
+// Identical choices (the same successor states, in order, with the same
+// labels) dominate each other: one of them is kept.
+//
+// Label-only inputs (EnumerationContext::label_only): no conjunct of ρe or ρs
+// mentions them, so the environment may set them freely in every move, and
+// the successors of x' do not depend on them except through the
+// valuations' label-only bits. For each move of the other inputs the
+// reducer searches the assignments of the label-only inputs instead of
+// enumerating their 2^k values: a DFS with three-valued evaluation of every
+// label of every successor (over the label-only inputs alone: all else is
+// substituted). An unassigned input that, in every label still undecided
+// that reads it, occurs only positively or only negatively and so can only
+// hurt the system by one value (0 for a guarantee it occurs in positively,
+// 1 for an assumption, and conversely) is fixed to that value: every
+// assignment with the other value has, successor by successor, labels no
+// better for the environment, so it is dominated (same successor keys: the
+// successors differ only in label-only bits, which key no bundle). Any other
+// input is branched on. At a leaf every label is decided, and the leaves go
+// into an antichain under ⊑ applied successor by successor. Each surviving
+// assignment becomes one choice. The mailbot's letters: two survive per move
+// (all letters, no letter), after k + 1 leaves.
+//
+// A search that reaches more leaves than the plain enumeration may hold
+// under the memory budget stops with the plain enumeration's error.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "enumerate_context.hpp"
+#include "enumerate_key_index.hpp"
+#include "enumerate_moves.hpp"
+#include "enumerate_partial_eval.hpp"
+
+namespace gr1x::enumeration {
+
+struct ReductionCounts {
+  std::uint64_t leaves = 0, inputs_fixed = 0, assignments_dropped = 0, identical = 0, dominated = 0;
+};
+
+class ChoiceReducer {
+ public:
+  ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& eval);
+  ChoiceReducer(const ChoiceReducer&) = delete;
+  ChoiceReducer& operator=(const ChoiceReducer&) = delete;
+
+  // Right after the successors: each move's successors (full valuations,
+  // label-only inputs 0) become one choice per surviving assignment of the
+  // label-only inputs. Needs out.lists empty (no shared lists).
+  void expand_label_only(const Word* key, BundleMoves& out);
+  // After finish() (valuations masked and hashed): drops identical choices,
+  // and dominated ones when the bundle's successors are in `batch`.
+  void drop_choices(const Word* key, BundleMoves& out);
+
+  const ReductionCounts& counts() const { return counts_; }
+
+ private:
+  struct LabelVar {
+    VarId var;
+    std::uint8_t polarity;  // 1 positive, 2 negative, 3 both
+  };
+  const std::vector<LabelVar>& polarity(FormulaId residual);
+  void polarity_rec(FormulaId r, bool negated, std::vector<std::uint8_t>& seen_pos,
+                    std::vector<std::uint8_t>& seen_neg, std::vector<LabelVar>& out);
+  // The surviving assignments (W words each, label-only bits) for the
+  // distinct labels (residual, is-assumption), flattened.
+  const std::vector<Word>& survivors(const std::vector<FormulaId>& labels);
+  void search(std::vector<Word>& assigned, std::vector<Word>& value, std::vector<std::uint8_t>& state,
+              std::vector<VarId>& changed);
+  void add_leaf(const std::vector<std::uint8_t>& state, const std::vector<Word>& value);
+  // Whether leaf label vector a is ⊑ b for the environment (the search's labels).
+  bool env_at_least(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) const;
+  // Same for two successors' vectors of every liveness formula.
+  bool env_at_least_goals(const std::uint8_t* a, const std::uint8_t* b) const;
+  void label_successor(const Word* key, const BundleMoves& out, std::size_t i, std::size_t label_words,
+                       std::uint8_t* dst);
+  bool dominates(std::size_t c, std::size_t d, const Word* key, const BundleMoves& out,
+                 const std::vector<std::uint8_t>& labels);
+  void compact(BundleMoves& out, const std::vector<char>& keep);
+
+  const EnumerationContext& ctx_;
+  const std::size_t W_, G_;  // words; liveness formulas
+  PartialEvaluator& eval_;
+  std::vector<const detail::Program*> state_programs_;  // per liveness formula, state goals only
+  std::unordered_map<FormulaId, std::vector<LabelVar>> polarity_;
+  struct WordsHash {
+    std::size_t operator()(const std::vector<FormulaId>& v) const noexcept;
+  };
+  std::unordered_map<std::vector<FormulaId>, std::vector<Word>, WordsHash> survivor_memo_;
+  std::size_t memo_bytes_ = 0;
+  ReductionCounts counts_;
+
+  // The search in progress.
+  std::vector<const detail::Program*> label_programs_;
+  std::vector<char> label_env_;  // per label: an assumption
+  std::vector<const std::vector<LabelVar>*> label_vars_;  // per label: the inputs it reads
+  std::vector<std::vector<std::uint32_t>> labels_of_var_;  // input → the labels that read it
+  std::vector<std::uint32_t> label_stamp_;
+  std::uint32_t stamp_ = 0;
+  std::vector<std::uint8_t> want_;   // per input, search()'s scratch
+  std::vector<std::uint32_t> reads_;
+  std::vector<VarId> touched_;
+  std::vector<std::uint8_t> leaf_labels_;  // antichain: labels_->size() values per leaf
+  std::vector<Word> leaf_values_;          // antichain: W words per leaf
+  std::uint64_t search_leaves_ = 0;
+
+  std::vector<Word> batch_scratch_;
+  std::vector<std::uint32_t> ends_scratch_;
+};
+
+}  // namespace gr1x::enumeration
