@@ -73,7 +73,7 @@ GameGraph build_game(const Spec& spec, const BuildOptions& options, BuildStats* 
     stats->label_search_leaves = r.leaves;
     stats->label_inputs_fixed = r.inputs_fixed;
     stats->label_assignments_dropped = r.assignments_dropped;
-    stats->identical_choices_removed = r.identical;
+    stats->identical_choices_removed = r.identical + producer.identical_moves_skipped();
     stats->dominated_choices_removed = r.dominated;
   }
   return std::move(built.graph);

@@ -2,6 +2,7 @@
 // enumerate_memos.hpp). Runs on whichever thread holds the Producer.
 #include "enumerate_memos.hpp"
 
+#include <bit>
 #include <string>
 
 #include "enumerate_shared_lists.hpp"
@@ -56,7 +57,15 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
 void TransitionMemos::start_bundle(const BundleResiduals& r) {
   trim();
   lists_ = &r;
-  env_id_ = list_id(r.env);
+  if (ctx_.reduce) {
+    // The environment's search, keyed by what decides which inputs matter.
+    env_key_list_.assign(r.env.begin(), r.env.end());
+    env_key_list_.push_back(FormulaId(-3));  // separates the two lists
+    env_key_list_.insert(env_key_list_.end(), r.dep.begin(), r.dep.end());
+    env_id_ = list_id(env_key_list_);
+  } else {
+    env_id_ = list_id(r.env);
+  }
   core_id_ = list_id(r.core);
   dep_id_ = list_id(r.dep);
 }
@@ -111,8 +120,33 @@ const std::vector<Word>& TransitionMemos::solutions(detail::MoveSearch& moves, F
   return memo.values.back();
 }
 
+// With reduce_choices, the inputs that no residual of ρe or of ρs's
+// x'-reading part mentions in this bundle, that no state keeps (no goal
+// reads them, no bundle is keyed by them) and that are not label-only are
+// left undecided (0): every value gives the same successor states with the
+// same labels, so the choices would be identical (enumerate_reduce.hpp).
+// The grid's letter i while letter i is pending: `--free` has 2^8 moves
+// per bundle, of which 2^(8 - pending) differ.
 const std::vector<Word>& TransitionMemos::env_moves() {
-  return solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  if (!ctx_.reduce) return solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  env_decision_.assign(W_, 0);
+  env_moves_.static_slots(env_decision_.data());
+  std::vector<Word> dep(W_, 0);
+  sys_dep_.static_slots(dep.data());
+  for (std::size_t w = 0; w < W_; ++w) env_decision_[w] |= dep[w];
+  detail::PieceCompiler& compiler = eval_.compiler();
+  for (FormulaId r : lists_->env) compiler.mention(compiler.pieces(r), env_decision_.data());
+  for (FormulaId r : lists_->dep) compiler.mention(compiler.pieces(r), env_decision_.data());
+  std::size_t undecided = 0;
+  for (std::size_t w = 0; w < W_; ++w) {
+    env_decision_[w] = (env_decision_[w] | ctx_.state_mask[w]) & ctx_.input_mask[w] & ~ctx_.label_only_mask[w];
+    undecided += static_cast<std::size_t>(
+        std::popcount(ctx_.input_mask[w] & ~ctx_.label_only_mask[w] & ~env_decision_[w]));
+  }
+  env_moves_.set_decision_mask(env_decision_.data());
+  const std::vector<Word>& moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
+  return moves;
 }
 
 const std::vector<Word>& TransitionMemos::core_solutions() {

@@ -65,6 +65,11 @@ class TransitionMemos {
   // When lists stop being shared: completions memoised so far name no value.
   void forget_completion_values() { dep_values_.assign(dep_values_.size(), 0); }
 
+  // reduce_choices: the environment moves not enumerated in this build
+  // because they differ from one that is only in inputs that nothing reads
+  // in their bundle (identical choices never made).
+  std::uint64_t identical_moves_skipped() const { return moves_skipped_; }
+
   std::uint64_t search_nodes() const {
     return env_moves_.search_nodes() + sys_core_.search_nodes() + sys_dep_.search_nodes();
   }
@@ -97,6 +102,11 @@ class TransitionMemos {
   // The bundle being expanded.
   const BundleResiduals* lists_ = nullptr;
   FormulaId env_id_ = 0, core_id_ = 0, dep_id_ = 0;
+  // reduce_choices: the environment's search is keyed by its residuals and
+  // the x'-reading ones of ρs, which decide the inputs it must decide.
+  std::vector<FormulaId> env_key_list_;
+  std::vector<Word> env_decision_;
+  std::uint64_t moves_skipped_ = 0;
   std::uint32_t context_ = 0;
 
   // A dense id per distinct list of residuals: what the memos are keyed by.

@@ -42,6 +42,7 @@ class Producer {
   std::uint64_t search_nodes() const { return memos_.search_nodes(); }
   // What BuildOptions::reduce_choices removed so far.
   const ReductionCounts& reductions() const { return reducer_.counts(); }
+  std::uint64_t identical_moves_skipped() const { return memos_.identical_moves_skipped(); }
 
  private:
   void search(const Word* key);
