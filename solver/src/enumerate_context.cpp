@@ -2,6 +2,8 @@
 // once on the calling thread (see enumerate_context.hpp).
 #include "enumerate_context.hpp"
 
+#include "enumerate_key_index.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <string>
@@ -106,6 +108,24 @@ void EnumerationContext::split_conjuncts(const std::vector<FormulaId>& part, std
           break;
         }
       }
+      for (FormulaId k : store.children(f)) {
+        if (c.has_trigger || !c.trigger_cube.empty()) break;
+        const auto& kn = store.node(k);
+        if (kn.op != Op::Not || store.node(store.children(k)[0]).op != Op::And) continue;
+        std::vector<std::pair<VarId, bool>> cube;
+        bool literals = true;
+        for (FormulaId l : store.children(store.children(k)[0])) {
+          const auto& ln = store.node(l);
+          const bool neg = ln.op == Op::Not && store.node(store.children(l)[0]).op == Op::Var;
+          const auto& vn = neg ? store.node(store.children(l)[0]) : ln;
+          if ((ln.op != Op::Var && !neg) || vn.primed) {
+            literals = false;
+            break;
+          }
+          cube.push_back({vn.var, !neg});
+        }
+        if (literals && !cube.empty()) c.trigger_cube = std::move(cube);
+      }
     }
     out.push_back(std::move(c));
   }
@@ -135,6 +155,16 @@ void EnumerationContext::index_dynamic(const std::vector<Conjunct>& list, const 
     if (c.has_trigger && c.trigger_value) {
       out.on_one[c.trigger_var].push_back(i);
       add_var(out.one_mask, c.trigger_var);
+    } else if (!c.has_trigger && !c.trigger_cube.empty()) {
+      std::vector<Word> mask(words, 0), value(words, 0);
+      for (const auto& [v, val] : c.trigger_cube) {
+        add_var(mask, v);
+        if (val) add_var(value, v);
+      }
+      auto g = std::find_if(out.cube_groups.begin(), out.cube_groups.end(),
+                            [&](const DynamicIndex::CubeGroup& cg) { return cg.mask == mask; });
+      if (g == out.cube_groups.end()) g = out.cube_groups.insert(out.cube_groups.end(), {mask, {}});
+      g->on_value[hash_key(value.data(), words)].push_back(i);
     } else {
       out.always.push_back(i);
     }

@@ -22,6 +22,8 @@
 #pragma once
 
 #include <cstdint>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "gr1x/game.hpp"
@@ -43,6 +45,10 @@ struct Conjunct {
   bool has_trigger = false;
   VarId trigger_var = 0;
   bool trigger_value = false;  // the value of trigger_var that activates the conjunct
+  // Otherwise, when the conjunct is `¬(l_1 ∧ … ∧ l_n) ∨ …` for current
+  // literals l_i (a binary-encoded region: at(r) → …), it is true in every
+  // bundle whose key does not satisfy the cube: (variable, value) pairs.
+  std::vector<std::pair<VarId, bool>> trigger_cube;
   // Whether the conjunct mentions some x' at all. For ρs this, not whether a
   // bundle's residual still does, decides the phase (see Producer): then
   // the phase-1 pieces, and the memos keyed by them, do not vary with the
@@ -57,6 +63,15 @@ struct DynamicIndex {
   std::vector<std::size_t> always;               // checked in every bundle
   std::vector<Word> one_mask;                    // trigger variables of the others
   std::vector<std::vector<std::size_t>> on_one;  // variable → conjuncts it triggers at 1
+  // Conjuncts with a trigger cube, grouped by the cube's variables: a
+  // bundle finds its active ones by one lookup per group (its key masked to
+  // them), not one residual per conjunct: LTLMoP's bit-encoded topology has
+  // one conjunct per region, all over the same bits.
+  struct CubeGroup {
+    std::vector<Word> mask;                                             // the cube's variables
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> on_value;  // hash of the masked key → conjuncts
+  };
+  std::vector<CubeGroup> cube_groups;
 };
 
 // A liveness formula that mixes current and next values: it labels edges,
@@ -121,6 +136,13 @@ struct EnumerationContext {
   };
   std::vector<Liveness> liveness;
 
+  // Whether the bundle key satisfies conjunct c's trigger (single literal or cube).
+  bool triggered(const Conjunct& c, const Word* key) const {
+    if (c.has_trigger) return (((key[c.trigger_var / 64] >> (c.trigger_var % 64)) & 1u) != 0) == c.trigger_value;
+    for (const auto& [v, value] : c.trigger_cube)
+      if ((((key[v / 64] >> (v % 64)) & 1u) != 0) != value) return false;
+    return true;
+  }
   void mask_state(Word* valuation) const {
     for (std::size_t w = 0; w < words; ++w) valuation[w] &= state_mask[w];
   }

@@ -157,10 +157,16 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
       const auto& on = index.on_one[w * 64 + static_cast<std::size_t>(std::countr_zero(bits))];
       active_.insert(active_.end(), on.begin(), on.end());
     }
+  for (const auto& group : index.cube_groups) {
+    cube_key_.resize(ctx_.words);
+    for (std::size_t w = 0; w < ctx_.words; ++w) cube_key_[w] = key[w] & group.mask[w];
+    auto it = group.on_value.find(hash_key(cube_key_.data(), ctx_.words));
+    if (it != group.on_value.end()) active_.insert(active_.end(), it->second.begin(), it->second.end());
+  }
   std::sort(active_.begin(), active_.end());  // conjunct order: the lists key the memos
   for (std::size_t i : active_) {
     const Conjunct& c = list[i];
-    if (c.has_trigger && (((key[c.trigger_var / 64] >> (c.trigger_var % 64)) & 1u) != c.trigger_value)) continue;
+    if (!ctx_.triggered(c, key)) continue;  // also a cube whose hash collided
     // Memo keys number ρe's conjuncts first, then ρs's.
     const FormulaId r = conjunct_residual(i + (env ? 0 : ctx_.env_conjuncts.size()), c, key);
     if (r == FormulaStore::kTrue) continue;

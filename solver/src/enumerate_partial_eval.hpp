@@ -73,6 +73,7 @@ class PartialEvaluator {
   std::vector<std::int8_t> reads_input_;  // residual id → 1 if it mentions an x' slot, -1 unknown
   std::unordered_map<FormulaId, detail::Program> programs_;
   std::vector<std::size_t> active_;  // collect()'s scratch
+  std::vector<Word> cube_key_;
 };
 
 }  // namespace gr1x::enumeration

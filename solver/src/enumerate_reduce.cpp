@@ -34,6 +34,40 @@ ChoiceReducer::ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& ev
     : ctx_(ctx), W_(ctx.words), G_(ctx.liveness.size()), eval_(eval) {
   for (const auto& l : ctx.liveness)
     state_programs_.push_back(l.edge ? nullptr : &eval.program(eval.residual(l.formula, nullptr)));
+  goal_read_mask_.assign(W_, 0);
+  for (const auto& l : ctx.liveness) {
+    const Support sup = support(ctx.store, l.formula);
+    for (const auto* vars : {&sup.current, &sup.next})
+      for (VarId v : *vars) add_var(goal_read_mask_, v);
+    labels_read_key_ = labels_read_key_ || l.edge;
+  }
+  for (std::size_t w = 0; w < W_; ++w) goal_read_mask_[w] &= ~ctx.label_only_mask[w];
+}
+
+const std::vector<std::pair<FormulaId, FormulaId>>& ChoiceReducer::successor_labels(const Word* key, const Word* t) {
+  label_key_.resize(2 * W_);
+  for (std::size_t w = 0; w < W_; ++w) {
+    label_key_[w] = t[w] & goal_read_mask_[w];
+    label_key_[W_ + w] = labels_read_key_ ? key[w] & ctx_.key_mask[w] : 0;
+  }
+  const std::uint64_t h = hash_key(label_key_.data(), 2 * W_);
+  if (label_memo_entries_ > (std::size_t{1} << 16)) {
+    label_memo_.clear();
+    label_memo_entries_ = 0;
+  }
+  auto& bucket = label_memo_[h];
+  for (const auto& [k, labels] : bucket)
+    if (k == label_key_) return labels;
+  labels_scratch_.clear();
+  const Word* keep = ctx_.label_only_mask.data();
+  for (std::size_t g = 0; g < G_; ++g) {
+    const auto& l = ctx_.liveness[g];
+    const FormulaId r = eval_.residual_keeping(l.formula, l.edge ? key : t, t, keep);
+    if (r != FormulaStore::kTrue && r != FormulaStore::kFalse) labels_scratch_.push_back({r, l.env ? 1u : 0u});
+  }
+  ++label_memo_entries_;
+  bucket.push_back({label_key_, labels_scratch_});
+  return bucket.back().second;
 }
 
 // ------------------------------------------------------------ label-only inputs
@@ -235,22 +269,18 @@ void ChoiceReducer::expand_label_only(const Word* key, BundleMoves& out) {
   std::vector<std::uint32_t>& ends = ends_scratch_;
   batch.clear();
   ends.clear();
-  const Word* keep = ctx_.label_only_mask.data();
   std::vector<std::pair<FormulaId, FormulaId>> pairs;
   std::vector<FormulaId> labels;
   std::size_t begin = 0;
-  for (const std::uint32_t end : out.ends) {
+  origin_.clear();
+  for (const std::uint32_t& end : out.ends) {
     // A label is a position of the vector ⊑ compares: two with the same
     // residual and side agree on every assignment, and a constant agrees
     // across all of them, so neither changes which assignments survive.
     pairs.clear();
     for (std::size_t i = begin; i < end; ++i) {
-      const Word* t = out.batch.data() + i * W_;
-      for (std::size_t g = 0; g < G_; ++g) {
-        const auto& l = ctx_.liveness[g];
-        const FormulaId r = eval_.residual_keeping(l.formula, l.edge ? key : t, t, keep);
-        if (r != FormulaStore::kTrue && r != FormulaStore::kFalse) pairs.push_back({r, l.env ? 1u : 0u});
-      }
+      const auto& found = successor_labels(key, out.batch.data() + i * W_);
+      pairs.insert(pairs.end(), found.begin(), found.end());
     }
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
@@ -270,6 +300,7 @@ void ChoiceReducer::expand_label_only(const Word* key, BundleMoves& out) {
         for (std::size_t w = 0; w < W_; ++w) batch.push_back(t[w] | bits[w]);
       }
       ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
+      origin_.push_back(static_cast<std::uint32_t>(&end - out.ends.data()));
     }
     begin = end;
   }
@@ -397,13 +428,22 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     groups[h].push_back(c);
   }
   std::vector<std::uint8_t> labels;
-  bool labelled = false;
+  std::vector<char> labelled;
+  const bool have_origin = !ctx_.label_only.empty() && origin_.size() == num;
   for (auto& [h, members] : groups) {
     if (members.size() < 2 || members.size() > kMaxDominanceGroup) continue;
-    if (!labelled) {
+    if (have_origin && std::all_of(members.begin(), members.end(),
+                                   [&](std::size_t c) { return origin_[c] == origin_[members[0]]; }))
+      continue;
+    if (labelled.empty()) {
       labels.assign(n * G_, 0);
-      for (std::size_t i = 0; i < n; ++i) label_successor(key, out, i, label_words, labels.data() + i * G_);
-      labelled = true;
+      labelled.assign(num, 0);
+    }
+    for (std::size_t c : members) {
+      if (labelled[c]) continue;
+      labelled[c] = 1;
+      const auto [b, e] = range(c);
+      for (std::size_t i = b; i < e; ++i) label_successor(key, out, i, label_words, labels.data() + i * G_);
     }
     std::sort(members.begin(), members.end());
     std::vector<std::size_t> kept;

@@ -142,6 +142,22 @@ class ChoiceReducer {
   std::vector<Word> leaf_values_;          // antichain: W words per leaf
   std::uint64_t search_leaves_ = 0;
 
+  // A successor's non-constant labels, (residual, is-assumption) pairs,
+  // memoised on what they depend on: its values of the variables goals read
+  // (label-only ones aside) and, with edge goals, the bundle key.
+  const std::vector<std::pair<FormulaId, FormulaId>>& successor_labels(const Word* key, const Word* t);
+  std::vector<Word> goal_read_mask_;
+  bool labels_read_key_ = false;
+  std::unordered_map<std::uint64_t, std::vector<std::pair<std::vector<Word>, std::vector<std::pair<FormulaId, FormulaId>>>>>
+      label_memo_;
+  std::size_t label_memo_entries_ = 0;
+  std::vector<Word> label_key_;
+  std::vector<std::pair<FormulaId, FormulaId>> labels_scratch_;
+
+  // Per choice made by expand_label_only(), the move it came from: the
+  // survivors of one search are an antichain already.
+  std::vector<std::uint32_t> origin_;
+
   std::vector<Word> batch_scratch_;
   std::vector<std::uint32_t> ends_scratch_;
 };

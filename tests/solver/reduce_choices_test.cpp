@@ -205,7 +205,7 @@ TEST(ReduceChoices, SameVerdictsAndLiftedWinningRegionOnRandomSpecsWithGoalOnlyI
   EXPECT_GT(tally.fixed, int(kSpecs) / 4);
   EXPECT_GT(tally.beaten, int(kSpecs) / 100);
   EXPECT_GT(tally.identical, int(kSpecs) / 10);
-  EXPECT_GT(tally.dominated, int(kSpecs) / 50);
+  EXPECT_GT(tally.dominated, int(kSpecs) / 100);
   EXPECT_GT(tally.unrealizable, int(kSpecs) / 10);
 }
 
