@@ -6,7 +6,8 @@
 //   enumerate/threads:<t>/<enc>/N:<n>/M:<m>          build_game() alone (BuildOptions::threads)
 //   solve/<engine>/threads:<t>/<enc>/N:<n>/M:<m>     one engine's solve() on a prebuilt game
 //   end_to_end/<engine>/threads:<t>/onehot/N:200/M:8[/merged] generate → solve_spec (build, solve, decide)
-//   (…/merged: BuildOptions::merge_unread_variables, as `gr1x solve` builds without -o;
+//   (…/merged: BuildOptions::merge_unread_variables, and for end_to_end also
+//   reduce_choices, as `gr1x solve` builds without -o;
 //   enumerate/… has the same suffix at M = 8)
 //   throughput/<engine>/threads:<t>/<enc>/N/M        solve() on the largest instance (edge visits/s)
 //   speedup/<engine>/<enc>/N/M                       1 and 2 threads alternated in every iteration:
@@ -201,6 +202,7 @@ void bm_end_to_end(benchmark::State& state, std::string engine_name, unsigned th
     request.threads = threads;
     request.max_memory = kMaxGraphBytes;
     request.merge_unread_variables = states == States::Merged;
+    request.reduce_choices = states == States::Merged;  // as `gr1x solve` does for a verdict
     for (auto _ : state) {
       auto t0 = Clock::now();
       const gr1x::Spec spec = gr1x::bench::make_grid_spec(o);

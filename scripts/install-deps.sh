@@ -3,7 +3,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake libtbb-dev libeigen3-dev libsuitesparse-dev
       libbenchmark-dev libgtest-dev nlohmann-json3-dev python3-matplotlib
-      librsvg2-bin libpng-dev)
+      librsvg2-bin libpng-dev hyperfine)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
