@@ -149,6 +149,11 @@ void print_losing(const Spec& spec, const GameGraph& game, const Verdict& verdic
     if (game.merges_unread_variables)
       std::printf(" (states that differ only in %s, which nothing reads, count once)",
                   dropped_variables(spec, game).c_str());
+    std::string free_inputs;
+    for (VarId v = 0; v < spec.num_inputs(); ++v)
+      if (game.keeps(v) && initially_free(game, v)) free_inputs += (free_inputs.empty() ? "" : ", ") + spec.var_name(v);
+    if (!free_inputs.empty())
+      std::printf(" (initial states that differ only in %s, which only goals read, count once)", free_inputs.c_str());
     std::printf("\n");
     for (std::size_t i = 0; i < losing && i < kListedLosing; ++i)
       listed.push_back(valuation_text(spec, game, game.valuation(verdict.losing_init_states[i]), spec.num_vars()));

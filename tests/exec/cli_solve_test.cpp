@@ -175,9 +175,15 @@ TEST(SolveVerdict, LtlmopSpecDefaultsToRobotics) {
 }
 
 TEST(SolveVerdict, UnrealizableListsTheLosingInitialStates) {
-  // Robotics: both initial states with bit0=0 lose (bit0 must hold from the start).
+  // Robotics: both initial states with bit0=0 lose (bit0 must hold from the
+  // start). Only goals read person, so they count once (reduced choices).
   auto r = run_gr1x("solve " + kSmall + " --semantics=robotics");
   EXPECT_EQ(r.exit_code, kUnrealizable);
+  EXPECT_TRUE(contains(r.out, "losing initial states: 1 of 2 (initial states that differ only in person, which only "
+                              "goals read, count once)\n"))
+      << r.out;
+  EXPECT_TRUE(contains(r.out, "  person=* bit0=0\n")) << r.out;
+  r = run_gr1x("solve " + kSmall + " --semantics=robotics --full-states");
   EXPECT_TRUE(contains(r.out, "losing initial states: 2 of 4\n")) << r.out;
   EXPECT_TRUE(contains(r.out, "  person=0 bit0=0\n")) << r.out;
   EXPECT_TRUE(contains(r.out, "  person=1 bit0=0\n")) << r.out;
@@ -282,7 +288,8 @@ TEST(SolveStats, JsonIsOneObjectAfterTheVerdict) {
   EXPECT_EQ(j.at("engine"), "parallel");
   EXPECT_EQ(j.at("threads"), 1);
   EXPECT_EQ(j.at("states"), 4);
-  EXPECT_EQ(j.at("initial_states"), 4);
+  EXPECT_EQ(j.at("initial_states"), 2);  // person is read by goals alone: θ leaves it free
+  EXPECT_EQ(j.at("reduced").at("enabled"), true);
   EXPECT_EQ(j.at("winning_states"), 2);
   EXPECT_GT(j.at("edges").get<long>(), 0);
   EXPECT_GT(j.at("bytes").get<long>(), 0);
