@@ -2,6 +2,8 @@
 // once on the calling thread (see enumerate_context.hpp).
 #include "enumerate_context.hpp"
 
+#include "enumerate_key_index.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <string>
@@ -24,6 +26,7 @@ EnumerationContext::EnumerationContext(const Spec& s, const BuildOptions& option
   register_edge_goals();
   prepare_transitions();
   choose_state_variables(options.merge_unread_variables);
+  choose_label_only_inputs(options.reduce_choices);
 }
 
 // What the parsers reject, checked again for specs built in code: the move
@@ -105,6 +108,24 @@ void EnumerationContext::split_conjuncts(const std::vector<FormulaId>& part, std
           break;
         }
       }
+      for (FormulaId k : store.children(f)) {
+        if (c.has_trigger || !c.trigger_cube.empty()) break;
+        const auto& kn = store.node(k);
+        if (kn.op != Op::Not || store.node(store.children(k)[0]).op != Op::And) continue;
+        std::vector<std::pair<VarId, bool>> cube;
+        bool literals = true;
+        for (FormulaId l : store.children(store.children(k)[0])) {
+          const auto& ln = store.node(l);
+          const bool neg = ln.op == Op::Not && store.node(store.children(l)[0]).op == Op::Var;
+          const auto& vn = neg ? store.node(store.children(l)[0]) : ln;
+          if ((ln.op != Op::Var && !neg) || vn.primed) {
+            literals = false;
+            break;
+          }
+          cube.push_back({vn.var, !neg});
+        }
+        if (literals && !cube.empty()) c.trigger_cube = std::move(cube);
+      }
     }
     out.push_back(std::move(c));
   }
@@ -134,6 +155,16 @@ void EnumerationContext::index_dynamic(const std::vector<Conjunct>& list, const 
     if (c.has_trigger && c.trigger_value) {
       out.on_one[c.trigger_var].push_back(i);
       add_var(out.one_mask, c.trigger_var);
+    } else if (!c.has_trigger && !c.trigger_cube.empty()) {
+      std::vector<Word> mask(words, 0), value(words, 0);
+      for (const auto& [v, val] : c.trigger_cube) {
+        add_var(mask, v);
+        if (val) add_var(value, v);
+      }
+      auto g = std::find_if(out.cube_groups.begin(), out.cube_groups.end(),
+                            [&](const DynamicIndex::CubeGroup& cg) { return cg.mask == mask; });
+      if (g == out.cube_groups.end()) g = out.cube_groups.insert(out.cube_groups.end(), {mask, {}});
+      g->on_value[hash_key(value.data(), words)].push_back(i);
     } else {
       out.always.push_back(i);
     }
@@ -157,6 +188,42 @@ void EnumerationContext::choose_state_variables(bool merge) {
   // The answers to one choice share x': they can only collide when an output is dropped.
   dedupe = false;
   for (VarId v : output_slots) dedupe = dedupe || !has_var(state_mask, v);
+}
+
+void EnumerationContext::choose_label_only_inputs(bool reduce_choices) {
+  reduce = reduce_choices;
+  label_only_mask.assign(words, 0);
+  for (int side = 0; side < 2; ++side) {
+    const auto& part = side == 0 ? spec.env_liveness : spec.sys_liveness;
+    for (std::size_t i = 0; i < part.size(); ++i) {
+      const Support sup = support(store, part[i]);
+      const bool edge = !sup.current.empty() && !sup.next.empty();
+      liveness.push_back({part[i], side == 0, edge, edge ? edge_goal_index(side == 0, i) : 0});
+    }
+  }
+  std::vector<Word> in_transitions(words, 0), in_init(words, 0);
+  for (const auto* part : {&spec.env_safety, &spec.sys_safety})
+    for (FormulaId f : *part) {
+      const Support sup = support(store, f);
+      for (const auto* vars : {&sup.current, &sup.next})
+        for (VarId v : *vars) add_var(in_transitions, v);
+    }
+  for (const auto* part : {&spec.env_init, &spec.sys_init})
+    for (FormulaId f : *part) {
+      const Support sup = support(store, f);
+      for (const auto* vars : {&sup.current, &sup.next})
+        for (VarId v : *vars) add_var(in_init, v);
+    }
+  for (VarId v : input_slots) {
+    const bool label = reduce && !has_var(in_transitions, v) && !has_var(key_mask, v);
+    if (label) {
+      label_only.push_back(v);
+      add_var(label_only_mask, v);
+    } else {
+      env_decision_slots.push_back(v);
+    }
+    if (!label || has_var(in_init, v)) init_input_slots.push_back(v);
+  }
 }
 
 std::size_t EnumerationContext::bundle_support() const {
