@@ -1,7 +1,8 @@
-# Benchmark support: the instance families (grid delivery, generated
-# buildings, growth sequences), shared by the benchmarks and the tools.
+# Benchmark support: the instance families (grid delivery, the mailbot in
+# LTLMoP's encoding, generated buildings, growth sequences), shared by the
+# benchmarks and the tools.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-add_library(gr1x_bench_families STATIC grid_spec.cpp building_map.cpp growth.cpp)
+add_library(gr1x_bench_families STATIC grid_spec.cpp mailbot_spec.cpp building_map.cpp growth.cpp)
 target_include_directories(gr1x_bench_families PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gr1x_bench_families PUBLIC gr1x::frontend gr1x::solver)
 
@@ -28,9 +29,8 @@ set_target_properties(gr1x_mapgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 add_executable(gr1x_gridgen tools/gridgen.cpp)
 target_link_libraries(gr1x_gridgen PRIVATE gr1x_bench_families)
 set_target_properties(gr1x_gridgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-add_executable(gr1x_mailbotgen tools/mailbotgen.cpp mailbot_spec.cpp)
-target_include_directories(gr1x_mailbotgen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gr1x_mailbotgen PRIVATE gr1x::frontend gr1x::solver)
+add_executable(gr1x_mailbotgen tools/mailbotgen.cpp)
+target_link_libraries(gr1x_mailbotgen PRIVATE gr1x_bench_families)
 set_target_properties(gr1x_mailbotgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(GR1X_BUILD_TESTS)
   add_test(NAME Mailbotgen.WritesASpecThatGr1xSolves
