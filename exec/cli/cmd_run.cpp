@@ -58,7 +58,8 @@ const char* const kRunHelp =
     "  --trace OUT.jsonl     JSON Lines: one object per step {type: step, step,\n"
     "                        status, region, sensors, actions, goal}, one per\n"
     "                        resynthesis {type: resynthesis, added, goals_gained,\n"
-    "                        goals_changed, states, seconds, realizable, resolve},\n"
+    "                        goals_changed, states, seconds, realizable, resolve:\n"
+    "                        local|global|local-fallback-global, resolve_fallback},\n"
     "                        one per broken assumption {type: violation}\n"
     "  --svg OUT.svg         the map: regions coloured by group, the path taken,\n"
     "                        where each letter was picked up (disc) and delivered\n"
@@ -71,8 +72,15 @@ const char* const kRunHelp =
     "                        a solve does)\n"
     "  --step-ms MS          real time per step, 0..60000 (default 0: as fast as\n"
     "                        possible)\n"
-    "  --resolve global      how a grown mission is solved again (global: the\n"
-    "                        whole game; the only mode for now)\n"
+    "  --resolve local|global\n"
+    "                        how a grown mission is solved again. local (default):\n"
+    "                        reuse the previous game when the variables and the\n"
+    "                        safety formulas are unchanged (a region or action\n"
+    "                        member: new goals), starting from the previous\n"
+    "                        winning region when goals were only added; else a\n"
+    "                        global solve, reported as local-fallback-global with\n"
+    "                        the reason. global: always build and solve the whole\n"
+    "                        new game. The trace's `resolve` says which was done\n"
     "  --quiet               no per-step log, only resyntheses and the summary\n"
     "  --semantics standard|robotics, --engine NAME, --threads N, --max-memory SIZE\n"
     "                        as for 'gr1x solve'\n"
@@ -134,7 +142,7 @@ int cmd_run(const Args& args) {
                               ? ResynthesisMode::Blocking
                               : ResynthesisMode::Background;
   if (const auto* o = parsed.last("--resolve")) {
-    parse_choice("--resolve", *o->value, {"global"});
+    parse_choice("--resolve", *o->value, {"local", "global"});
     options.resolve = *resolve_mode_from_name(*o->value);
   }
   SimulationOptions sim_options;

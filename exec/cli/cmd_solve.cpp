@@ -9,7 +9,9 @@
 #include "commands.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/pipeline.hpp"
+#include "gr1x/resolve.hpp"
 #include "gr1x/strategy_io.hpp"
+#include "gr1x/structured_english.hpp"
 
 namespace gr1x::cli {
 
@@ -31,6 +33,8 @@ const OptionSpec kSolveOptions[] = {
     {"--counter-strategy", OptionSpec::Value::Required},
     {"--format", OptionSpec::Value::Required},
     {"--full-states", OptionSpec::Value::None},
+    {"--grow", OptionSpec::Value::Required},
+    {"--resolve", OptionSpec::Value::Required},
 };
 
 enum class StatsFormat { None, Text, Json };
@@ -44,6 +48,13 @@ struct SolveConfig {
   std::size_t max_memory = 0;  // 0: default_memory_budget()
   bool full_states = false;    // never merge unread variables
   StrategyOutputs outputs;
+  // Growth replay: one entry per --grow, each a list of (group, member, add).
+  struct GroupEdit {
+    std::string group, member;
+    bool add = true;
+  };
+  std::vector<std::vector<GroupEdit>> grow;
+  ResolveMode resolve = ResolveMode::Local;
 };
 
 // Validates every option before any work is done.
@@ -61,9 +72,37 @@ SolveConfig parse_config(const Args& args) {
         !o->value || parse_choice("--stats", *o->value, {"text", "json"}) == 0 ? StatsFormat::Text : StatsFormat::Json;
   if (const auto* o = parsed.last("--max-memory")) c.max_memory = parse_size("--max-memory", *o->value);
   c.full_states = parsed.has("--full-states");
+  for (const auto& o : parsed.options) {
+    if (o.name != "--grow") continue;
+    std::vector<SolveConfig::GroupEdit> step;
+    std::string_view rest = *o.value;
+    while (!rest.empty()) {
+      const std::size_t comma = rest.find(',');
+      std::string_view item = rest.substr(0, comma);
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+      SolveConfig::GroupEdit edit;
+      if (!item.empty() && item.front() == '-') edit.add = false, item.remove_prefix(1);
+      const std::size_t eq = item.find('=');
+      if (eq == std::string_view::npos || eq == 0 || eq + 1 == item.size())
+        throw Error(ErrorKind::Usage, "--grow expects GROUP=MEMBER[,GROUP=MEMBER...] (-GROUP=MEMBER removes), not '" +
+                                          *o.value + "'");
+      edit.group = std::string(item.substr(0, eq));
+      edit.member = std::string(item.substr(eq + 1));
+      step.push_back(std::move(edit));
+    }
+    if (step.empty()) throw Error(ErrorKind::Usage, "--grow expects GROUP=MEMBER[,GROUP=MEMBER...]");
+    c.grow.push_back(std::move(step));
+  }
+  if (const auto* o = parsed.last("--resolve")) {
+    if (c.grow.empty()) throw Error(ErrorKind::Usage, "--resolve needs --grow (see 'gr1x solve --help')");
+    parse_choice("--resolve", *o->value, {"local", "global"});
+    c.resolve = *resolve_mode_from_name(*o->value);
+  }
   c.outputs.strategy_path = parsed.value_or("--strategy", "");
   c.outputs.counter_strategy_path = parsed.value_or("--counter-strategy", "");
   std::optional<StrategyFormat> format;
+  if (!c.grow.empty() && (parsed.has("--strategy") || parsed.has("--counter-strategy")))
+    throw Error(ErrorKind::Usage, "--grow replays a growth sequence; it writes no strategy");
   if (const auto* o = parsed.last("--format")) {
     std::vector<std::string_view> names;
     for (const auto& f : strategy_formats()) names.emplace_back(f.name);
@@ -277,6 +316,24 @@ std::string solve_help() {
          "      write the system's winning strategy to OUT\n"
          "  --counter-strategy OUT\n"
          "      write the environment's counter-strategy to OUT\n"
+         "  --grow GROUP=MEMBER[,GROUP=MEMBER...]\n"
+         "      replay a growth sequence (a .spec mission only): solve the mission as\n"
+         "      declared, then once per --grow, in order, with those members added to\n"
+         "      their groups (-GROUP=MEMBER removes one; members of corresponding groups\n"
+         "      pair by position, so grow both in one step: Letters=l1,Offices=r1).\n"
+         "      Prints one line per step instead of the verdict lines:\n"
+         "        step K [changes]: states S, choices C, edges E, seconds T (label/\n"
+         "        enumerate L, solve V), path P, realizable|unrealizable\n"
+         "      where P is global, local, or local-fallback-global (reason); with\n"
+         "      --stats, the warm start and attractor counts too. Exit code: the last\n"
+         "      step's verdict. States are those of the game solved: a local step\n"
+         "      solves on the previous graph, which may hold more than the new\n"
+         "      initial states reach\n"
+         "  --resolve local|global\n"
+         "      with --grow: how each step is solved. local (default): reuse the\n"
+         "      previous step's game when the variables and safety formulas are the\n"
+         "      same (region and action members), warm-started from its winning\n"
+         "      region when goals were only added; global: build and solve anew\n"
          "  --format " + strategy_format_names("|") + "\n" +
          "      format of OUT (default: chosen from OUT's extension, as listed):\n" + formats_text +
          "  -h, --help\n"
@@ -301,9 +358,79 @@ const char* const kSolveHelp = [] {
   return text.c_str();
 }();
 
+namespace {
+
+std::string edits_text(const std::vector<SolveConfig::GroupEdit>& edits) {
+  std::string text;
+  for (const auto& e : edits) text += (text.empty() ? "" : ",") + std::string(e.add ? "+" : "-") + e.group + "=" + e.member;
+  return text;
+}
+
+// gr1x solve FILE --grow ...: the growth replay.
+int replay_growth(const SolveConfig& config) {
+  if (!config.path.ends_with(".spec"))
+    throw Error(ErrorKind::Usage, "--grow needs a .spec mission (groups), not '" + config.path + "'");
+  ProgressLine progress;
+  progress.begin("reading " + config.path);
+  const Mission mission = load_mission(config.path);
+  GroupContents groups = mission.initial_groups();
+  SolveRequest request;
+  request.semantics = config.semantics.value_or(Semantics::Robotics);
+  request.engine = config.engine;
+  request.threads = config.threads;
+  request.max_memory = config.max_memory;
+  request.merge_unread_variables = !config.full_states;
+  request.progress = progress.callback();
+  request.phase_started = [&](const std::string& phase) { progress.begin(phase); };
+  std::shared_ptr<const SolveResult> previous;
+  bool realizable = false;
+  for (std::size_t step = 0; step <= config.grow.size(); ++step) {
+    std::string changes = "as declared";
+    if (step > 0) {
+      const auto& edits = config.grow[step - 1];
+      for (const auto& e : edits) {
+        const GroupDecl* decl = mission.find_group(e.group);
+        if (!decl) throw Error(ErrorKind::Usage, "--grow: the mission declares no group '" + e.group + "'");
+        if (e.add) groups.add_to_group(decl->name, e.member);
+        else if (!groups.remove_from_group(decl->name, e.member))
+          throw Error(ErrorKind::Usage, "--grow: '" + e.member + "' is not a member of " + decl->name);
+      }
+      changes = edits_text(edits);
+    }
+    const auto t = Clock::now();
+    const Spec spec = translate(mission, groups);
+    const double translate_seconds = seconds_since(t);
+    Resynthesis r = resolve(previous, spec, request, step == 0 ? ResolveMode::Global : config.resolve);
+    progress.end();
+    const SolveResult& res = *r.result;
+    const GameGraph& g = res.game;
+    realizable = res.verdict.realizable;
+    std::string path = to_string(r.stats.path);
+    if (!r.stats.fallback.empty()) path += " (" + r.stats.fallback + ")";
+    std::printf("step %zu [%s]: states %zu, choices %zu, edges %zu, seconds %.6f (translate %.6f, %s %.6f, solve %.6f), "
+                "path %s, %s\n",
+                step, changes.c_str(), g.num_states(), g.num_choices(), g.num_edges(),
+                translate_seconds + res.seconds.enumerate + res.seconds.solve, translate_seconds,
+                r.path == ResolveMode::Local ? "label" : "enumerate", res.seconds.enumerate, res.seconds.solve,
+                path.c_str(), realizable ? "realizable" : "unrealizable");
+    if (config.stats != StatsFormat::None)
+      std::printf("  winning %zu, warm start %s%s, goals copied %zu, labelled %zu, attractors %llu, edge visits %llu\n",
+                  res.solution.winning.count(), r.stats.warm_start ? "yes" : "no",
+                  r.stats.warm_start ? (r.stats.z_changed ? " (W shrank)" : " (W unchanged)") : "",
+                  r.stats.goals_copied, r.stats.goals_labelled, static_cast<unsigned long long>(r.stats.attractors),
+                  static_cast<unsigned long long>(res.solution.stats.edge_visits));
+    std::fflush(stdout);
+    previous = std::move(r.result);
+  }
+  return realizable ? 10 : 20;
+}
+
+}  // namespace
+
 int cmd_solve(const Args& args) {
   const auto start = Clock::now();
   const SolveConfig config = parse_config(args);
+  if (!config.grow.empty()) return replay_growth(config);
   ProgressLine progress;
 
   progress.begin("reading " + config.path);

@@ -329,8 +329,13 @@ Executor::Outcome Executor::run_job(const Job& job) {
     request.progress = [this](const char*, std::uint64_t, std::uint64_t) {
       if (cancel_) throw Cancelled{};
     };
-    Resynthesis solved = resolve(job.previous ? job.previous->solved.get() : nullptr, next, request, options_.resolve);
+    // The previous game stays alive as long as a graph that reuses it
+    // (aliasing pointer: the mission owns its SolveResult).
+    std::shared_ptr<const SolveResult> previous;
+    if (job.previous) previous = std::shared_ptr<const SolveResult>(job.previous, job.previous->solved.get());
+    Resynthesis solved = resolve(std::move(previous), next, request, options_.resolve);
     r.resolve = solved.path;
+    r.resolve_stats = solved.stats;
     r.seconds.enumerate = solved.result->seconds.enumerate;
     r.seconds.solve = solved.result->seconds.solve;
     auto m = std::make_shared<SolvedMission>();

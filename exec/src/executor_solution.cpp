@@ -1,4 +1,4 @@
-// The solved-mission side of the executor: re-solving (resolve), the Eq. 4
+// The solved-mission side of the executor: the Eq. 4
 // initial condition, O(1) indexes on the game, and what a resynthesis
 // report says about goals.
 #include <algorithm>
@@ -12,26 +12,6 @@
 namespace gr1x {
 
 // ---------------------------------------------------------------- re-solving
-
-const char* to_string(ResolveMode mode) {
-  switch (mode) {
-    case ResolveMode::Global: return "global";
-  }
-  return "global";
-}
-
-std::optional<ResolveMode> resolve_mode_from_name(std::string_view name) {
-  if (name == "global") return ResolveMode::Global;
-  return std::nullopt;
-}
-
-Resynthesis resolve(const SolveResult* /*previous: the local path will reuse it*/, const Spec& next,
-                    const SolveRequest& request, ResolveMode mode) {
-  Resynthesis r;
-  r.path = mode;
-  r.result = std::make_unique<SolveResult>(solve_spec(next, request));
-  return r;
-}
 
 Spec with_initial_state(const Spec& spec, const std::function<bool(const std::string&)>& value,
                         const std::string& origin_text) {
@@ -261,7 +241,7 @@ std::string describe_changes(const std::vector<GroupChange>& changes) {
 std::string summarize(const ResynthesisReport& r) {
   char seconds[64];
   std::snprintf(seconds, sizeof seconds, "%.1f ms", r.seconds.total * 1e3);
-  std::string s = "resynthesis #" + std::to_string(r.id) + " (" + to_string(r.resolve) + ") from step " +
+  std::string s = "resynthesis #" + std::to_string(r.id) + " (" + to_string(r.resolve_stats.path) + ") from step " +
                   std::to_string(r.step) + ": " + describe_changes(r.changes);
   if (!r.error.empty()) return s + "; refused: " + r.error + " (" + seconds + ")";
   s += "; goals: " + std::to_string(r.goals_gained.size()) + " gained, " + std::to_string(r.goals_changed.size()) +

@@ -309,7 +309,9 @@ std::string trace_line(const ResynthesisReport& r) {
                         {"total", r.seconds.total}}},
                       {"realizable", r.realizable},
                       {"applied", r.applied},
-                      {"resolve", to_string(r.resolve)}};
+                      {"resolve", to_string(r.resolve_stats.path)}};
+  if (!r.resolve_stats.fallback.empty()) j["resolve_fallback"] = r.resolve_stats.fallback;
+  if (r.resolve_stats.path == ResolvePath::Local) j["resolve_warm_start"] = r.resolve_stats.warm_start;
   if (r.applied) j["applied_at"] = r.applied_at;
   if (!r.realizable && r.error.empty()) {
     j["unmet_goals"] = goals(r.unmet_goals);

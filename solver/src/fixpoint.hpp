@@ -651,12 +651,26 @@ void nu_x_worklist(Workspace<Counter>& ws, const Goal& env_goal, std::vector<Sta
 //   void nu_x(const Goal& env_goal, const Bitset& candidates, std::vector<StateId>& added);
 //                                   // added := X_i(Y) \ Y with X searched below candidates
 // and adds the edges it reads to stats.edge_visits.
+//
+// With a warm start (solver.hpp), Z starts at warm->z and the goals it marks
+// settled count as having left that Z unchanged: the round-robin stops when
+// every goal is settled, and a goal is settled when its μY_j left the current
+// Z unchanged. Without one, every goal starts unsettled (Z = all states), and
+// this is "n goals in a row" as above.
 template <class Kernel>
 Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats,
-                      detail::ThrottledProgress report = detail::ThrottledProgress()) {
+                      detail::ThrottledProgress report = detail::ThrottledProgress(),
+                      const WarmStart* warm = nullptr) {
   const std::size_t num_sys = game.sys_goals.size();
-  Bitset z(game.num_states(), true);
+  const bool warm_z = warm && warm->z && warm->z->size() == game.num_states();
+  Bitset z = warm_z ? *warm->z : Bitset(game.num_states(), true);
+  stats.warm_started = warm_z;
   if (num_sys == 0) return z;  // not produced by build_game; no goal to reach means every state wins
+  std::vector<char> settled(num_sys, 0);
+  std::size_t num_settled = 0;
+  if (warm_z)
+    for (std::size_t j = 0; j < num_sys && j < warm->settled.size(); ++j)
+      if (warm->settled[j]) settled[j] = 1, ++num_settled;
 
   // Env goals whose νX round can add anything (see holds_on_every_edge).
   std::vector<std::size_t> waiting;
@@ -669,15 +683,17 @@ Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats,
   // each X_i(Y) computed with Y ⊆ μY_j(Z) lies within f(μY_j(Z)) = μY_j(Z).
   // A gfp iteration may start from any upper bound of its result.
   // (Only kept when some νX round can run.)
-  std::vector<Bitset> bound(waiting.empty() ? 0 : num_sys, z);
+  // All states, also with a warm start: μY_j(Z) may hold states outside Z.
+  std::vector<Bitset> bound(waiting.empty() ? 0 : num_sys, Bitset(game.num_states(), true));
   std::vector<StateId> added;
 
-  std::size_t unchanged = 0;  // sys goals in a row that left Z as it was
-  for (std::size_t j = 0; unchanged < num_sys && z.any(); j = (j + 1) % num_sys) {
+  for (std::size_t j = 0; num_settled < num_sys && z.any(); j = (j + 1) % num_sys) {
     if (j == 0) ++stats.outer_iterations;
+    if (settled[j]) continue;
     const SysTarget target(game.sys_goals[j], z);
     kernel.attractor_start(target);
     ++stats.inner_iterations;
+    ++stats.goal_attractors;
 
     // Round-robin over the env goals until all of them in a row add nothing.
     bool complete = true;
@@ -697,10 +713,15 @@ Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats,
     if (complete && !waiting.empty()) bound[j] = kernel.reached();
 
     if (z.is_subset_of(kernel.reached())) {
-      ++unchanged;
+      settled[j] = 1;
+      ++num_settled;
     } else {
+      // Z shrank: no goal's attractor over the old Z says anything now.
       z &= kernel.reached();
-      unchanged = 0;
+      for (std::size_t k = 0; k < num_sys; ++k)
+        if (!(warm_z && warm->unsound_keep_settled && k < warm->settled.size() && warm->settled[k])) settled[k] = 0;
+      num_settled = 0;
+      for (char f : settled) num_settled += f != 0;
     }
     if (report.enabled()) report("nu-Z rounds; states out of Z", game.num_states() - z.count(), game.num_states());
   }

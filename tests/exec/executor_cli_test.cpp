@@ -38,7 +38,10 @@ TEST(ExecutorCli, RunsTheMailbotScenarioWithTraceAndMap) {
     }
     if (j["type"] == "resynthesis") {
       ++resyntheses;
-      EXPECT_EQ(j["resolve"], "global");
+      // A letter is a sensor member (a new input): the default local mode
+      // falls back to a global solve and says why.
+      EXPECT_EQ(j["resolve"], "local-fallback-global");
+      EXPECT_NE(j["resolve_fallback"].get<std::string>().find("sensor member"), std::string::npos);
       EXPECT_TRUE(j["realizable"].get<bool>());
     }
   }
@@ -85,9 +88,9 @@ TEST(ExecutorCli, BadInputIsAClearErrorWithExitCode2) {
   r = test::run_gr1x("run '" + test::data_path("slugs/firefighting.slugsin") + "' --svg x.svg");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--svg needs a .spec mission"), std::string::npos) << r.err;
-  r = test::run_gr1x("run " + spec + " --resolve local");
+  r = test::run_gr1x("run " + spec + " --resolve fast");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--resolve expects one of global"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resolve expects one of local, global"), std::string::npos) << r.err;
   r = test::run_gr1x("run");
   EXPECT_EQ(r.exit_code, 2);
   r = test::run_gr1x("help run");

@@ -141,7 +141,8 @@ TEST(ExecutorMailbot, ResynthesisGainsOneGoalAndChangesThePatrolGoals) {
   const ResynthesisReport& rep = reports[0];
   EXPECT_TRUE(rep.realizable);
   EXPECT_TRUE(rep.applied);
-  EXPECT_EQ(rep.resolve, ResolveMode::Global);
+  EXPECT_EQ(rep.resolve, ResolveMode::Global);  // a new letter is a new input: nothing to reuse
+  EXPECT_EQ(rep.resolve_stats.path, ResolvePath::LocalFallbackGlobal);
   ASSERT_EQ(rep.changes.size(), 2u);
   EXPECT_EQ(rep.changes[0].group, "Letters");
   EXPECT_EQ(rep.changes[0].member, "alice");
@@ -241,7 +242,7 @@ TEST(ExecutorMailbot, TheTraceHasOneObjectPerStepAndPerResynthesis) {
   ASSERT_EQ(sim.reports().size(), 1u);
   const nlohmann::json r = nlohmann::json::parse(trace_line(sim.reports()[0]));
   EXPECT_EQ(r["type"], "resynthesis");
-  EXPECT_EQ(r["resolve"], "global");
+  EXPECT_EQ(r["resolve"], "local-fallback-global");
   EXPECT_TRUE(r["realizable"].get<bool>());
   EXPECT_EQ(r["added"][0]["member"], "alice");
   EXPECT_EQ(r["goals_gained"].size(), 1u);

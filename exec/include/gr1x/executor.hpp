@@ -92,6 +92,7 @@
 #include <vector>
 
 #include "gr1x/pipeline.hpp"
+#include "gr1x/resolve.hpp"
 #include "gr1x/spec.hpp"
 #include "gr1x/strategy.hpp"
 #include "gr1x/structured_english.hpp"
@@ -100,24 +101,9 @@ namespace gr1x {
 
 // ---------------------------------------------------------------- re-solving
 
-// How a grown mission is solved again. Global: build and solve the new game
-// from scratch. (Local re-solving, which reuses the previous game, is
-// future work; it will be one more value here and one more branch in
-// resolve().)
-enum class ResolveMode { Global };
-const char* to_string(ResolveMode mode);  // "global"
-std::optional<ResolveMode> resolve_mode_from_name(std::string_view name);
-
-struct Resynthesis {
-  std::unique_ptr<SolveResult> result;  // the new game, W and verdict
-  ResolveMode path = ResolveMode::Global;  // what was done (the trace's "global"/"local")
-};
-
-// Solves `next` — a grown mission whose initial condition is the robot's
-// current state — given the solution the robot runs now (`previous`; may be
-// null; unused by the global path). Throws what solve_spec() throws.
-Resynthesis resolve(const SolveResult* previous, const Spec& next, const SolveRequest& request,
-                    ResolveMode mode = ResolveMode::Global);
+// How a grown mission is solved again: resolve(), ResolveMode, ResolvePath
+// and ResolveStats live in gr1x/resolve.hpp (the solver library), included
+// here. ExecutorOptions::resolve picks the mode; Local is the default.
 
 // `spec` with θe and θs replaced by the cube of one state: value(name) for
 // each variable (inputs into env init, outputs into sys init), with the
@@ -258,7 +244,8 @@ struct ResynthesisReport {
   struct Seconds {
     double translate = 0, enumerate = 0, solve = 0, ranks = 0, total = 0;
   } seconds;
-  ResolveMode resolve = ResolveMode::Global;
+  ResolveMode resolve = ResolveMode::Global;  // Local when the previous game was reused
+  ResolveStats resolve_stats;  // the path taken ("local", "global", "local-fallback-global") and why
   bool realizable = false;
   bool applied = false;  // the executor now runs the new strategy
   // Unrealizable: the goals the environment can keep from holding (the
@@ -328,7 +315,8 @@ struct ExecutorOptions {
   unsigned threads = 0;       // solver threads (0 = all)
   std::size_t max_memory = 0;  // 0 = default_memory_budget()
   ResynthesisMode resynthesis = ResynthesisMode::Blocking;
-  ResolveMode resolve = ResolveMode::Global;
+  // Local: reuse the previous game where the change allows (gr1x/resolve.hpp).
+  ResolveMode resolve = ResolveMode::Local;
   // Tie-breaks among equally good moves (same seed, same run). Among the
   // moves of the strategy the executor prefers the best class and rank
   // (SystemRanks::best_move's order), then fewer robot actions switched on,

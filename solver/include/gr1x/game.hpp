@@ -29,6 +29,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,11 @@ struct GameGraph {
 
   std::vector<Goal> env_goals;  // Je_1..Je_m; at least one (`true` if the spec has none)
   std::vector<Goal> sys_goals;  // Js_1..Js_n; at least one
+
+  // Set when the big arrays are views of another graph's (local re-solving
+  // reuses a graph with new goals and initial states, resolve.hpp): keeps
+  // their owner alive. Null for a graph that owns its arrays.
+  std::shared_ptr<const void> storage_owner;
 
   std::size_t num_states() const { return state_bundle.size(); }
   std::size_t num_bundles() const { return bundle_choices.empty() ? 0 : bundle_choices.size() - 1; }

@@ -14,6 +14,13 @@
 //   * keeps small ones in malloc.
 // The interface is the subset of std::vector that the graph needs, for
 // trivially copyable element types.
+//
+// borrow() makes a read-only view of another array's buffer (local
+// re-solving shares a game's structure between two GameGraphs, resolve.hpp):
+// the view does not free the buffer, the owner must outlive it (the graph
+// holds it, GameGraph::storage_owner), and a view that grows copies the
+// elements into a buffer of its own first. A view must not be written
+// through operator[] or data().
 #pragma once
 
 #include <sys/mman.h>
@@ -64,7 +71,19 @@ class LargeArray {
   LargeArray(It first, It last) { insert(end(), first, last); }
   LargeArray(const LargeArray& o) { insert(end(), o.begin(), o.end()); }
   LargeArray(LargeArray&& o) noexcept
-      : data_(std::exchange(o.data_, nullptr)), size_(std::exchange(o.size_, 0)), cap_(std::exchange(o.cap_, 0)) {}
+      : data_(std::exchange(o.data_, nullptr)),
+        size_(std::exchange(o.size_, 0)),
+        cap_(std::exchange(o.cap_, 0)),
+        borrowed_(std::exchange(o.borrowed_, false)) {}
+  // A view of o's elements (see the top of this file).
+  static LargeArray borrow(const LargeArray& o) noexcept {
+    LargeArray view;
+    view.data_ = const_cast<T*>(o.data_);
+    view.size_ = view.cap_ = o.size_;
+    view.borrowed_ = o.data_ != nullptr;
+    return view;
+  }
+  bool borrowed() const noexcept { return borrowed_; }
   LargeArray& operator=(const LargeArray& o) {
     if (this != &o) {
       clear();
@@ -74,19 +93,23 @@ class LargeArray {
   }
   LargeArray& operator=(LargeArray&& o) noexcept {
     if (this != &o) {
-      detail::LargeBuffer::release(data_, cap_ * sizeof(T));
+      if (!borrowed_) detail::LargeBuffer::release(data_, cap_ * sizeof(T));
       data_ = std::exchange(o.data_, nullptr);
       size_ = std::exchange(o.size_, 0);
       cap_ = std::exchange(o.cap_, 0);
+      borrowed_ = std::exchange(o.borrowed_, false);
     }
     return *this;
   }
-  ~LargeArray() { detail::LargeBuffer::release(data_, cap_ * sizeof(T)); }
+  ~LargeArray() {
+    if (!borrowed_) detail::LargeBuffer::release(data_, cap_ * sizeof(T));
+  }
 
   T* data() noexcept { return data_; }
   const T* data() const noexcept { return data_; }
   std::size_t size() const noexcept { return size_; }
-  std::size_t capacity() const noexcept { return cap_; }
+  // 0 for a view: it holds no memory of its own.
+  std::size_t capacity() const noexcept { return borrowed_ ? 0 : cap_; }
   bool empty() const noexcept { return size_ == 0; }
   T& operator[](std::size_t i) noexcept { return data_[i]; }
   const T& operator[](std::size_t i) const noexcept { return data_[i]; }
@@ -102,15 +125,22 @@ class LargeArray {
   void reserve(std::size_t n) {
     if (n > cap_) reallocate(n);
   }
-  void clear() noexcept { size_ = 0; }
+  void clear() noexcept {
+    if (borrowed_) {  // a view that is cleared lets go of the owner's buffer
+      data_ = nullptr;
+      cap_ = 0;
+      borrowed_ = false;
+    }
+    size_ = 0;
+  }
   void push_back(const T& v) {
-    if (size_ == cap_) grow_for(size_ + 1);
+    if (size_ == cap_ || borrowed_) grow_for(size_ + 1);
     data_[size_++] = v;
   }
   void pop_back() noexcept { --size_; }
   void resize(std::size_t n) { resize(n, T{}); }
   void resize(std::size_t n, const T& value) {
-    if (n > cap_) grow_for(n);
+    if (n > cap_ || (borrowed_ && n > size_)) grow_for(n);
     if (n > size_) std::fill(data_ + size_, data_ + n, value);
     size_ = n;
   }
@@ -129,7 +159,7 @@ class LargeArray {
     const std::size_t offset = static_cast<std::size_t>(at - data_);
     const auto n = static_cast<std::size_t>(std::distance(first, last));
     if (offset != size_) throw std::logic_error("LargeArray::insert: only at the end");
-    if (size_ + n > cap_) grow_for(size_ + n);
+    if (size_ + n > cap_ || (borrowed_ && n)) grow_for(size_ + n);
     std::copy(first, last, data_ + size_);
     size_ += n;
     return data_ + offset;
@@ -140,6 +170,10 @@ class LargeArray {
   template <class U>
   LargeArray<U> recycle_as() && {
     LargeArray<U> out;
+    if (borrowed_) {  // not ours to give
+      clear();
+      return out;
+    }
     out.data_ = reinterpret_cast<U*>(data_);
     out.cap_ = cap_ * sizeof(T) / sizeof(U);
     data_ = nullptr;
@@ -151,6 +185,7 @@ class LargeArray {
     std::swap(data_, o.data_);
     std::swap(size_, o.size_);
     std::swap(cap_, o.cap_);
+    std::swap(borrowed_, o.borrowed_);
   }
 
   friend bool operator==(const LargeArray& a, const LargeArray& b) {
@@ -162,6 +197,14 @@ class LargeArray {
   void reallocate(std::size_t n) {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
     std::size_t bytes = 0;
+    if (borrowed_) {  // copy on grow: the owner's buffer is not ours to move
+      T* own = static_cast<T*>(detail::LargeBuffer::allocate(n * sizeof(T), bytes));
+      std::copy(data_, data_ + std::min(size_, n), own);
+      data_ = own;
+      cap_ = bytes / sizeof(T);
+      borrowed_ = false;
+      return;
+    }
     data_ = static_cast<T*>(detail::LargeBuffer::reallocate(data_, cap_ * sizeof(T), size_ * sizeof(T),
                                                             n * sizeof(T), bytes));
     cap_ = bytes / sizeof(T);
@@ -172,6 +215,7 @@ class LargeArray {
 
   T* data_ = nullptr;
   std::size_t size_ = 0, cap_ = 0;
+  bool borrowed_ = false;  // a view of another array's buffer (borrow())
 };
 
 }  // namespace gr1x

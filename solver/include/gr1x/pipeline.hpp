@@ -20,6 +20,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "gr1x/game.hpp"
@@ -60,6 +61,9 @@ struct SolveResult {
   std::size_t memory_budget = 0;
   BuildStats build;
   SolveTimings seconds;
+  // The spec solved, kept by resolve() (gr1x/resolve.hpp) so that the next
+  // re-solve can compare against it; null from solve_spec().
+  std::shared_ptr<const Spec> spec;
 };
 
 // Builds the game of `spec`, solves it with the requested engine and decides

@@ -19,6 +19,20 @@
 
 namespace gr1x {
 
+// A warm start for νZ (local re-solving, resolve.hpp). `z` is an upper
+// bound of W, and every system goal j with settled[j] satisfies
+// z ⊆ μY_j(z) already (z was the fixpoint of those goals), so the first
+// round computes only the other goals' attractors; once Z shrinks every goal
+// is computed again. The caller vouches for both; wrong claims give a wrong W.
+struct WarmStart {
+  const Bitset* z = nullptr;   // over the game's states
+  std::vector<bool> settled;   // per system goal (missing entries: false)
+  // Mutation checks only (tests/solver/resolve_test.cpp): goals settled at
+  // the start stay settled after Z shrinks, i.e. a stale attractor is
+  // reused. Unsound; the equality tests must catch it.
+  bool unsound_keep_settled = false;
+};
+
 struct SolveOptions {
   unsigned threads = 0;  // 0 = all hardware threads (engines that run in parallel)
   // Called from the fixpoint driver once per νZ round at most, and at most
@@ -27,6 +41,9 @@ struct SolveOptions {
   ProgressFn progress;
   // 0 reports every round (tests); see kProgressInterval.
   std::chrono::milliseconds progress_interval = kProgressInterval;
+  // Honoured by the counter-based engines (parallel, sequential); the
+  // reference engine ignores it (it stays the textbook fixpoint).
+  const WarmStart* warm_start = nullptr;
 };
 
 struct SolveStats {
@@ -34,6 +51,8 @@ struct SolveStats {
   std::uint64_t outer_iterations = 0;  // νZ rounds
   std::uint64_t inner_iterations = 0;  // μY / νX rounds, summed over goals
   std::uint64_t edge_visits = 0;       // edges read by sweeps and worklists
+  std::uint64_t goal_attractors = 0;   // μY_j computed (counter-based engines)
+  bool warm_started = false;           // νZ started from SolveOptions::warm_start
 };
 
 struct Solution {

@@ -1,0 +1,172 @@
+// label_graph() and spec_masks(): the enumerator's goal and initial-state
+// steps (enumerate.cpp, enumerate_goals.cpp) run on a graph that exists.
+#include "resolve_labels.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <set>
+
+#include "enumerate_context.hpp"
+#include "enumerate_partial_eval.hpp"
+#include "gr1x/error.hpp"
+
+namespace gr1x::enumeration {
+
+SpecMasks spec_masks(const Spec& spec, bool merge_unread_variables) {
+  BuildOptions options;
+  options.merge_unread_variables = merge_unread_variables;
+  const EnumerationContext ctx(spec, options);
+  return {ctx.key_mask, ctx.state_mask};
+}
+
+namespace {
+
+using ValuationKey = std::vector<Word>;
+
+// θe's solutions x and, for each, θs's valuations (x, y), masked to what a
+// state keeps — as add_initial_states() in enumerate.cpp finds them.
+std::vector<std::pair<ValuationKey, std::vector<ValuationKey>>> initial_valuations(const EnumerationContext& ctx,
+                                                                                   PartialEvaluator& eval) {
+  detail::MoveSearch env_init(eval.compiler(), ctx.num_vars), sys_init(eval.compiler(), ctx.num_vars);
+  for (FormulaId f : ctx.spec.env_init) env_init.add_static(eval.compiler().pieces(eval.residual(f, nullptr)));
+  for (FormulaId f : ctx.spec.sys_init) sys_init.add_static(eval.compiler().pieces(eval.residual(f, nullptr)));
+  env_init.set_decision_slots(ctx.input_slots);
+  sys_init.set_decision_slots(ctx.output_slots);
+  std::vector<std::pair<ValuationKey, std::vector<ValuationKey>>> groups;
+  ValuationKey x(ctx.words);
+  env_init.enumerate(nullptr, nullptr, [&](const Word* xv) {
+    for (std::size_t w = 0; w < ctx.words; ++w) x[w] = xv[w] & ctx.input_mask[w];
+    groups.emplace_back(x, std::vector<ValuationKey>{});
+    sys_init.enumerate(ctx.input_mask.data(), x.data(), [&](const Word* xy) {
+      ValuationKey v(xy, xy + ctx.words);
+      ctx.mask_state(v.data());
+      groups.back().second.push_back(std::move(v));
+      return true;
+    });
+    return true;
+  });
+  return groups;
+}
+
+}  // namespace
+
+bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph& graph,
+                 const std::vector<std::int64_t>& env_from, const std::vector<std::int64_t>& sys_from,
+                 GameGraph& out, std::string& why) {
+  const EnumerationContext ctx(spec, options);
+  PartialEvaluator eval(ctx);
+  const std::size_t W = ctx.words;
+  if (W != graph.words_per_state) throw Error(ErrorKind::Internal, "label_graph: valuation width differs");
+
+  // Initial states: looked up among the graph's states by valuation, in one
+  // scan through an open-addressing table of the wanted valuations (a
+  // re-solve has one initial state, Eq. 4; a replay may have many).
+  const auto groups = initial_valuations(ctx, eval);
+  std::vector<Word> keys;  // distinct wanted valuations, W words each
+  std::uint64_t mask = 15;
+  std::size_t total = 0;
+  for (const auto& [x, list] : groups) total += list.size();
+  while (mask + 1 < 2 * total + 2) mask = mask * 2 + 1;
+  constexpr std::uint32_t kFree = 0xffffffffu;
+  std::vector<std::uint32_t> table(mask + 1, kFree);
+  auto hash = [&](const Word* v) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (std::size_t w = 0; w < W; ++w) h = (h ^ v[w]) * 0xff51afd7ed558ccdull, h ^= h >> 32;
+    return h;
+  };
+  // The key index of v: found or (when add) added; kFree when absent.
+  auto find = [&](const Word* v, bool add) -> std::uint32_t {
+    for (std::uint64_t i = hash(v) & mask;; i = (i + 1) & mask) {
+      const std::uint32_t k = table[i];
+      if (k == kFree) {
+        if (!add) return kFree;
+        table[i] = static_cast<std::uint32_t>(keys.size() / W);
+        keys.insert(keys.end(), v, v + W);
+        return table[i];
+      }
+      if (std::equal(v, v + W, keys.data() + std::size_t(k) * W)) return k;
+    }
+  };
+  for (const auto& [x, list] : groups)
+    for (const ValuationKey& v : list) find(v.data(), true);
+  const std::size_t num_keys = keys.size() / W;
+  std::vector<StateId> found(num_keys, kFree);
+  std::size_t missing = num_keys;
+  for (StateId s = 0; s < graph.num_states() && missing; ++s) {
+    const std::uint32_t k = find(graph.valuations.data() + std::size_t(s) * W, false);
+    if (k != kFree && found[k] == kFree) found[k] = s, --missing;
+  }
+  if (missing) {
+    why = "an initial state of the new spec is not a state of the previous game";
+    return false;
+  }
+  out.init_groups.assign(1, 0);
+  out.init_states.clear();
+  out.init_inputs.clear();
+  for (const auto& [x, list] : groups) {
+    out.init_inputs.insert(out.init_inputs.end(), x.begin(), x.end());
+    std::set<StateId> in_group;
+    for (const ValuationKey& v : list) {
+      const StateId s = found[find(v.data(), false)];
+      if (!ctx.dedupe || in_group.insert(s).second) out.init_states.push_back(s);
+    }
+    out.init_groups.push_back(static_cast<std::uint32_t>(out.init_states.size()));
+  }
+
+  // Goals.
+  const std::size_t n = graph.num_states();
+  for (int side = 0; side < 2; ++side) {
+    const auto& part = side == 0 ? spec.env_liveness : spec.sys_liveness;
+    const auto& from = side == 0 ? env_from : sys_from;
+    const auto& old_goals = side == 0 ? graph.env_goals : graph.sys_goals;
+    auto& goals = side == 0 ? out.env_goals : out.sys_goals;
+    goals.clear();
+    for (std::size_t i = 0; i < part.size(); ++i) {
+      if (i < from.size() && from[i] >= 0) {
+        goals.push_back(old_goals[static_cast<std::size_t>(from[i])]);
+        continue;
+      }
+      Goal goal;
+      const FormulaId f = part[i];
+      const Support s = support(ctx.store, f);
+      if (!s.current.empty() && !s.next.empty()) {
+        // An edge label: the residual on the bundle's current values (the
+        // key holds every current variable the goal reads), then evaluated
+        // on each successor, as the producer does.
+        goal.kind = Goal::Kind::Edge;
+        goal.edges = Bitset(graph.num_edges());
+        for (BundleId b = 0; b < graph.num_bundles(); ++b) {
+          if (graph.bundle_states[b] == graph.bundle_states[b + 1]) continue;
+          const StateId first = graph.bundle_state_ids[graph.bundle_states[b]];
+          const detail::Program& prog = eval.program(eval.residual(f, graph.valuation(first).data()));
+          for (ChoiceId c = graph.bundle_choices[b]; c < graph.bundle_choices[b + 1]; ++c)
+            for (EdgeId e = graph.choice_edges[c]; e < graph.choice_edges[c + 1]; ++e)
+              if (prog.evaluate(graph.valuation(graph.successors[e]).data())) goal.edges.set(e);
+        }
+      } else {
+        goal.states = Bitset(n);
+        const detail::Program prog = detail::compile_program(eval.residuals(), eval.residual(f, nullptr));
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, goal.states.num_words(), 64), [&](const auto& r) {
+          for (std::size_t w = r.begin(); w != r.end(); ++w) {
+            Bitset::Word bits = 0;
+            const std::size_t begin = w * Bitset::kBits, end = std::min(n, begin + Bitset::kBits);
+            for (std::size_t t = begin; t < end; ++t)
+              if (prog.evaluate(graph.valuations.data() + t * W)) bits |= Bitset::Word{1} << (t - begin);
+            goal.states.word(w) = bits;
+          }
+        });
+      }
+      goals.push_back(std::move(goal));
+    }
+    if (goals.empty()) {
+      Goal all;
+      all.states = Bitset(n, true);
+      goals.push_back(std::move(all));
+    }
+  }
+  return true;
+}
+
+}  // namespace gr1x::enumeration

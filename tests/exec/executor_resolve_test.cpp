@@ -1,0 +1,96 @@
+// The executor's re-solving modes: a patrol group that grows one region at
+// a time is re-solved locally (the previous game reused, warm-started from
+// its W), gives the same winning region as a global re-solve from the same
+// state, and the robot goes on to visit the new room; a letter (a new
+// sensor) falls back to global and says why.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "executor_check.hpp"
+#include "gr1x/executor.hpp"
+#include "test_support.hpp"
+
+namespace gr1x {
+namespace {
+
+RegionMap ring_map(std::size_t n) {
+  RegionMap map;
+  map.file = "<ring map>";
+  for (std::size_t i = 0; i < n; ++i) map.regions.push_back("r" + std::to_string(i));
+  for (std::size_t i = 0; i < n; ++i) map.adjacent.push_back({i, (i + 1) % n});
+  return map;
+}
+
+const char* const kPatrol =
+    "Group Patrol is r1\n"
+    "Visit each Patrol\n"
+    "If you are sensing newRoom then add to group Patrol and resynthesize\n"
+    "Robot starts in r0\n";
+
+struct Run {
+  std::vector<ResynthesisReport> reports;
+  std::vector<std::string> regions;
+  std::shared_ptr<const SolvedMission> last;
+};
+
+Run patrol(ResolveMode mode) {
+  const RegionMap map = ring_map(6);
+  ExecutorOptions options;
+  options.resolve = mode;
+  options.threads = 1;
+  Executor ex(mission_from_text(kPatrol, {"newRoom"}, {}, {}, map), options);
+  Run run;
+  ExecutorCallbacks cb;
+  cb.resynthesis_finished = [&](const ResynthesisReport& r) { run.reports.push_back(r); };
+  ex.set_callbacks(cb);
+  test::StepChecker check;
+  check.map_ = &map;
+  ex.start({}, "r0");
+  for (int t = 0; t < 40; ++t) {
+    const bool arrive = t == 3 || t == 12 || t == 20;
+    const std::string room = t == 3 ? "r4" : t == 12 ? "r2" : "r5";
+    std::vector<Arrival> arrivals;
+    if (arrive) arrivals.push_back({"Patrol", room, {}, {}});
+    check.before(ex);
+    const StepResult r = ex.step({{"newRoom", arrive}}, arrivals);
+    check.after(ex, r);
+    run.regions.emplace_back(r.region);
+  }
+  run.last = ex.mission();
+  return run;
+}
+
+TEST(ExecutorResolve, APatrolRoomIsResolvedLocallyAndMatchesGlobal) {
+  const Run local = patrol(ResolveMode::Local);
+  const Run global = patrol(ResolveMode::Global);
+  ASSERT_EQ(local.reports.size(), 3u);
+  ASSERT_EQ(global.reports.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const ResynthesisReport& l = local.reports[k];
+    EXPECT_TRUE(l.applied) << l.message;
+    EXPECT_EQ(l.resolve, ResolveMode::Local) << l.message;
+    EXPECT_EQ(l.resolve_stats.path, ResolvePath::Local) << l.resolve_stats.fallback;
+    EXPECT_TRUE(l.resolve_stats.warm_start);
+    EXPECT_EQ(l.resolve_stats.goals_labelled, 1u);  // the new room's goal only
+    EXPECT_NE(l.message.find("(local)"), std::string::npos) << l.message;
+    EXPECT_EQ(global.reports[k].resolve_stats.path, ResolvePath::Global);
+  }
+  // Same W on the states of the global game (lifted by valuation).
+  const GameGraph& g = global.last->game();
+  const GameGraph& l = local.last->game();
+  std::map<std::vector<std::uint64_t>, StateId> index;
+  for (StateId s = 0; s < l.num_states(); ++s)
+    index.emplace(std::vector<std::uint64_t>(l.valuation(s).begin(), l.valuation(s).end()), s);
+  for (StateId s = 0; s < g.num_states(); ++s) {
+    const auto it = index.find(std::vector<std::uint64_t>(g.valuation(s).begin(), g.valuation(s).end()));
+    ASSERT_NE(it, index.end());
+    EXPECT_EQ(global.last->winning().test(s), local.last->winning().test(it->second)) << s;
+  }
+  // The robot visits every room of the grown group after the last update.
+  for (const char* room : {"r1", "r2", "r4", "r5"})
+    EXPECT_NE(std::find(local.regions.begin() + 21, local.regions.end(), room), local.regions.end()) << room;
+}
+
+}  // namespace
+}  // namespace gr1x

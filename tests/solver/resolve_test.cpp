@@ -1,0 +1,452 @@
+// Local re-solving (gr1x/resolve.hpp): equality is the law. On seeded random
+// growth sequences — random specs, then additions of "region/action members"
+// (new system goals, same variables), "sensor members" (a new input, a new
+// goal, a goal weakened by it), "memory members" (a new output with its
+// update), removals of goals, added assumptions and Eq. 4 initial states —
+// the local and the global path give, at every step, the same W state by
+// state (lifted by valuation), the same verdict, and strategies that pass
+// the independent verifier. Deliberately unsound variants of the local path
+// (detail::ResolveMutation) must be caught by the same checks.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include "gr1x/resolve.hpp"
+#include "gr1x/strategy.hpp"
+#include "gr1x/verify.hpp"
+#include "random_spec.hpp"
+
+namespace gr1x {
+namespace {
+
+// ---------------------------------------------------------------- spec surgery
+
+// f of `from`, copied into `to` with variable v renamed var_map[v].
+FormulaId copy_formula(const FormulaStore& from, FormulaId f, FormulaStore& to, const std::vector<VarId>& var_map) {
+  const FormulaNode& n = from.node(f);
+  switch (n.op) {
+    case Op::False: return to.constant(false);
+    case Op::True: return to.constant(true);
+    case Op::Var: return to.var(var_map[n.var], n.primed);
+    case Op::Not: return to.negate(copy_formula(from, from.children(f)[0], to, var_map));
+    default: break;
+  }
+  std::vector<FormulaId> kids;
+  for (FormulaId k : from.children(f)) kids.push_back(copy_formula(from, k, to, var_map));
+  if (n.op == Op::And) return to.conj(kids);
+  if (n.op == Op::Or) return to.disj(kids);
+  FormulaId x = kids[0];
+  for (std::size_t i = 1; i < kids.size(); ++i) x = to.exclusive_or(x, kids[i]);
+  return x;
+}
+
+// `spec` with one more input (new_input) and/or output (new_output) at the
+// end of its kind; every formula copied over. The translation of a mission
+// does the same: a new member is a new proposition, the rest is rebuilt.
+Spec with_new_variables(const Spec& spec, const std::string& new_input, const std::string& new_output) {
+  Spec out;
+  out.name = spec.name;
+  std::vector<VarId> map(spec.num_vars());
+  for (VarId v = 0; v < spec.num_inputs(); ++v) map[v] = out.add_input(spec.inputs[v]);
+  if (!new_input.empty()) out.add_input(new_input);
+  for (VarId v = 0; v < spec.num_outputs(); ++v) map[spec.num_inputs() + v] = out.add_output(spec.outputs[v]);
+  if (!new_output.empty()) out.add_output(new_output);
+  for (SpecPart p : kSpecParts) {
+    for (FormulaId f : spec.part(p)) out.part(p).push_back(copy_formula(spec.formulas, f, out.formulas, map));
+    out.origins(p) = spec.origins(p);
+  }
+  return out;
+}
+
+// Random growth steps on a spec; each returns the next spec and its kind.
+class Grower {
+ public:
+  explicit Grower(std::uint64_t seed) : rng_(seed) {}
+  std::size_t below(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_); }
+  bool chance(double p) { return std::bernoulli_distribution(p)(rng_); }
+
+  FormulaId literal(Spec& s, bool allow_next) {
+    const VarId v = static_cast<VarId>(below(s.num_vars()));
+    const FormulaId x = s.formulas.var(v, allow_next && chance(0.3));
+    return chance(0.5) ? s.formulas.negate(x) : x;
+  }
+  FormulaId goal(Spec& s) {
+    const std::size_t kind = below(10);
+    if (kind < 7) return s.formulas.disj(literal(s, false), literal(s, false));  // a state goal (a region member)
+    if (kind < 8) return s.formulas.var(static_cast<VarId>(below(s.num_vars())), true);  // over next values
+    return s.formulas.disj(literal(s, false), s.formulas.var(static_cast<VarId>(below(s.num_vars())), true));  // mixed
+  }
+
+  // A new state goal over the current values (a patrol room).
+  Spec add_state_goal(const Spec& spec) {
+    Spec s = spec;
+    s.sys_liveness.push_back(s.formulas.disj(literal(s, false), literal(s, false)));
+    return s;
+  }
+  // A region or action member: one or two new system goals.
+  Spec add_goals(const Spec& spec) {
+    Spec s = spec;
+    for (std::size_t k = 1 + below(2); k > 0; --k) s.sys_liveness.push_back(goal(s));
+    return s;
+  }
+  // A guarantee that changes (a group in a goal grows by a disjunct).
+  Spec weaken_goal(const Spec& spec) {
+    Spec s = spec;
+    if (s.sys_liveness.empty()) return add_goals(spec);
+    FormulaId& g = s.sys_liveness[below(s.sys_liveness.size())];
+    g = s.formulas.disj(g, literal(s, false));
+    return s;
+  }
+  Spec remove_goal(const Spec& spec) {
+    Spec s = spec;
+    if (s.sys_liveness.empty()) return add_goals(spec);
+    s.sys_liveness.erase(s.sys_liveness.begin() + static_cast<std::ptrdiff_t>(below(s.sys_liveness.size())));
+    return s;
+  }
+  Spec add_assumption(const Spec& spec) {
+    Spec s = spec;
+    s.env_liveness.push_back(goal(s));
+    return s;
+  }
+  Spec remove_assumption(const Spec& spec) {
+    Spec s = spec;
+    if (s.env_liveness.empty()) return add_assumption(spec);
+    s.env_liveness.erase(s.env_liveness.begin() + static_cast<std::ptrdiff_t>(below(s.env_liveness.size())));
+    return s;
+  }
+  // A sensor member: a new input l, the goal []<>(l -> some output), and an
+  // existing goal weakened to hold also when l is off.
+  Spec add_sensor(const Spec& spec) {
+    Spec s = with_new_variables(spec, "l" + std::to_string(counter_++), "");
+    const FormulaId l = s.formulas.var(static_cast<VarId>(spec.num_inputs()));
+    if (!s.sys_liveness.empty()) {
+      FormulaId& g = s.sys_liveness[below(s.sys_liveness.size())];
+      g = s.formulas.disj(g, s.formulas.negate(l));
+    }
+    const VarId y = static_cast<VarId>(s.num_inputs() + below(s.num_outputs()));
+    s.sys_liveness.push_back(s.formulas.implies(l, s.formulas.var(y)));
+    return s;
+  }
+  // A memory member: a new output m with m' <-> (m | literal) and a goal on it.
+  Spec add_memory(const Spec& spec) {
+    Spec s = with_new_variables(spec, "", "m" + std::to_string(counter_++));
+    const VarId m = static_cast<VarId>(s.num_vars() - 1);
+    FormulaStore& f = s.formulas;
+    s.sys_safety.push_back(f.iff(f.var(m, true), f.disj(f.var(m), literal(s, false))));
+    s.sys_liveness.push_back(f.negate(f.var(m)));
+    return s;
+  }
+  // Eq. 4: the initial condition becomes the cube of one state of `game`.
+  Spec initial_state(const Spec& spec, const GameGraph& game) {
+    Spec s = spec;
+    if (game.num_states() == 0 || game.merges_unread_variables) return s;
+    const StateId t = static_cast<StateId>(below(game.num_states()));
+    s.env_init.clear();
+    s.sys_init.clear();
+    for (VarId v = 0; v < s.num_vars(); ++v) {
+      const FormulaId x = s.formulas.var(v);
+      (s.is_input(v) ? s.env_init : s.sys_init).push_back(game.value(t, v) ? x : s.formulas.negate(x));
+    }
+    for (SpecPart p : {SpecPart::EnvInit, SpecPart::SysInit}) s.origins(p).assign(s.part(p).size(), Origin{});
+    return s;
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  int counter_ = 0;
+};
+
+// ---------------------------------------------------------------- the checks
+
+// Per state of `global`, whether the state with its valuation in `local`
+// wins there too: the first state where they differ, or "".
+std::string compare_winning(const SolveResult& global, const SolveResult& local) {
+  const GameGraph& g = global.game;
+  const GameGraph& l = local.game;
+  if (g.words_per_state != l.words_per_state) return "valuation widths differ";
+  std::map<std::vector<std::uint64_t>, StateId> index;
+  for (StateId s = 0; s < l.num_states(); ++s) {
+    const Valuation v = l.valuation(s);
+    index.emplace(std::vector<std::uint64_t>(v.begin(), v.end()), s);
+  }
+  for (StateId s = 0; s < g.num_states(); ++s) {
+    const Valuation v = g.valuation(s);
+    const auto it = index.find(std::vector<std::uint64_t>(v.begin(), v.end()));
+    if (it == index.end()) return "global state " + std::to_string(s) + " is not a state of the local game";
+    if (global.solution.winning.test(s) != local.solution.winning.test(it->second))
+      return "global state " + std::to_string(s) + (global.solution.winning.test(s) ? " wins" : " loses") +
+             ", its local state " + std::to_string(it->second) + " does not";
+  }
+  return "";
+}
+
+struct StepCheck {
+  std::string mismatch;  // "" when local and global agree
+  ResolveStats stats;
+};
+
+StepCheck check_step(const Spec& spec, const SolveRequest& request, const SolveResult& global,
+                     const SolveResult& local, const ResolveStats& stats, bool verify) {
+  StepCheck c;
+  c.stats = stats;
+  if (global.verdict.realizable != local.verdict.realizable) c.mismatch = "verdicts differ";
+  else c.mismatch = compare_winning(global, local);
+  if (!c.mismatch.empty() || !verify || request.merge_unread_variables || !global.verdict.realizable) return c;
+  for (const SolveResult* r : {&global, &local}) {
+    StrategyOptions options;
+    options.spec = &spec;
+    const Strategy st = extract_strategy(r->game, r->solution.winning, request.semantics, r->engine, options);
+    const VerifyResult v = verify_strategy(spec, st, request.semantics);
+    if (!v.valid) c.mismatch = std::string(r == &global ? "global" : "local") + " strategy rejected: " + v.reason;
+  }
+  return c;
+}
+
+struct SequenceSummary {
+  std::size_t steps = 0, mismatches = 0, local = 0, warm = 0, warm_shrank = 0, fallback = 0;
+  std::string first_mismatch;
+};
+
+enum class Change { Goals, Weaken, RemoveGoal, AddAssumption, RemoveAssumption, Sensor, Memory, InitialState };
+
+// One seeded growth sequence of `steps` changes: global and local side by side.
+SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, bool verify,
+                             const std::vector<Change>& changes) {
+  test::RandomSpecOptions spec_options;
+  spec_options.max_vars = 6;
+  spec_options.max_inputs = 3;
+  Spec spec = test::random_spec(seed, spec_options);
+  Grower grow(seed * 7919 + 1);
+  SolveRequest request;
+  request.semantics = grow.chance(0.5) ? Semantics::Standard : Semantics::Robotics;
+  request.engine = grow.chance(0.5) ? "parallel" : "sequential";
+  request.threads = 2;
+  request.merge_unread_variables = merge;
+  SequenceSummary out;
+  std::shared_ptr<const SolveResult> local;
+  for (std::size_t step = 0; step <= steps; ++step) {
+    if (step > 0) {
+      switch (changes[grow.below(changes.size())]) {
+        case Change::Goals: spec = grow.add_goals(spec); break;
+        case Change::Weaken: spec = grow.weaken_goal(spec); break;
+        case Change::RemoveGoal: spec = grow.remove_goal(spec); break;
+        case Change::AddAssumption: spec = grow.add_assumption(spec); break;
+        case Change::RemoveAssumption: spec = grow.remove_assumption(spec); break;
+        case Change::Sensor: spec = grow.add_sensor(spec); break;
+        case Change::Memory: spec = grow.add_memory(spec); break;
+        case Change::InitialState: spec = grow.initial_state(spec, local->game); break;
+      }
+      if (spec.num_vars() > 9) break;  // keep the games small
+    }
+    Resynthesis g = resolve(nullptr, spec, request, ResolveMode::Global);
+    Resynthesis l = resolve(local, spec, request, ResolveMode::Local);
+    EXPECT_EQ(g.stats.path, ResolvePath::Global);
+    const StepCheck c = check_step(spec, request, *g.result, *l.result, l.stats, verify);
+    ++out.steps;
+    if (l.stats.path == ResolvePath::Local) ++out.local;
+    if (l.stats.path == ResolvePath::LocalFallbackGlobal && step > 0) ++out.fallback;
+    if (l.stats.warm_start) ++out.warm, out.warm_shrank += l.stats.z_changed;
+    if (!c.mismatch.empty()) {
+      ++out.mismatches;
+      if (out.first_mismatch.empty())
+        out.first_mismatch = "seed " + std::to_string(seed) + " step " + std::to_string(step) + " (" +
+                             to_string(l.stats.path) + (l.stats.warm_start ? ", warm" : "") + "): " + c.mismatch;
+    }
+    local = std::move(l.result);
+  }
+  return out;
+}
+
+const std::vector<Change> kAllChanges = {Change::Goals,         Change::Goals,          Change::Goals,
+                                         Change::Weaken,        Change::RemoveGoal,     Change::AddAssumption,
+                                         Change::RemoveAssumption, Change::Sensor,      Change::Memory,
+                                         Change::InitialState,  Change::InitialState};
+
+// ---------------------------------------------------------------- tests
+
+TEST(Resolve, RandomGrowthLocalEqualsGlobal) {
+  SequenceSummary total;
+  for (std::uint64_t seed = 1; seed <= 120; ++seed) {
+    const SequenceSummary s = run_sequence(seed, 8, false, true, kAllChanges);
+    total.steps += s.steps;
+    total.local += s.local;
+    total.warm += s.warm;
+    total.warm_shrank += s.warm_shrank;
+    total.fallback += s.fallback;
+    total.mismatches += s.mismatches;
+    EXPECT_EQ(s.mismatches, 0u) << s.first_mismatch;
+  }
+  std::printf("%zu steps: %zu local (%zu warm-started, %zu of them shrank W), %zu fell back to global\n", total.steps,
+              total.local, total.warm, total.warm_shrank, total.fallback);
+  // The sequences exercise every path, not only the fallback.
+  EXPECT_GT(total.local, total.steps / 4) << total.local << " of " << total.steps;
+  EXPECT_GT(total.warm, 20u);
+  EXPECT_GT(total.warm_shrank, 5u);  // a new goal shrank W: the fixpoint went on from the old W
+  EXPECT_GT(total.fallback, 20u);
+}
+
+TEST(Resolve, RandomGrowthWithMergedStates) {
+  for (std::uint64_t seed = 500; seed < 580; ++seed) {
+    const SequenceSummary s = run_sequence(seed, 6, true, false, kAllChanges);
+    EXPECT_EQ(s.mismatches, 0u) << s.first_mismatch;
+  }
+}
+
+// The mutation checks: each unsound variant must be caught by the checks above.
+std::size_t mismatches_under(detail::ResolveMutation mutation, const std::vector<Change>& changes) {
+  detail::set_resolve_mutation(mutation);
+  std::size_t caught = 0;
+  for (std::uint64_t seed = 1; seed <= 3000 && caught == 0; ++seed)
+    caught += run_sequence(seed, 8, false, false, changes).mismatches;
+  detail::set_resolve_mutation(detail::ResolveMutation::None);
+  return caught;
+}
+
+TEST(Resolve, MutationWarmStartWhenGoalRemovedIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::WarmStartAlways, {Change::Goals, Change::RemoveGoal}), 0u);
+}
+
+TEST(Resolve, MutationWarmStartWhenAssumptionAddedIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::WarmStartAlways, {Change::Goals, Change::AddAssumption}), 0u);
+}
+
+TEST(Resolve, MutationStaleAttractorIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::StaleAttractor, {Change::Goals}), 0u);
+}
+
+// The smallest case for the stale attractor: one output y, ρs = y → y'
+// (a state with y stays there), goal Js_1 = y. Both states win: from ¬y the
+// robot moves to y and stays. Adding Js_2 = ¬y shrinks Z to {¬y} (y cannot
+// reach ¬y), and then Js_1 has no target left in Z: W = ∅. Keeping Js_1
+// settled after Z shrank would answer W = {¬y}, realizable.
+TEST(Resolve, AGoalThatShrinksWRecomputesTheOldGoals) {
+  Spec before;
+  const VarId y = before.add_output("y");
+  FormulaStore& f = before.formulas;
+  before.sys_init.push_back(f.negate(f.var(y)));
+  before.sys_safety.push_back(f.implies(f.var(y), f.var(y, true)));
+  before.sys_liveness.push_back(f.var(y));
+  Spec after = before;
+  after.sys_liveness.push_back(after.formulas.negate(after.formulas.var(y)));
+  SolveRequest request;
+  request.threads = 1;
+  request.semantics = Semantics::Robotics;
+  for (const char* engine : {"parallel", "sequential"}) {
+    request.engine = engine;
+    std::shared_ptr<const SolveResult> first = resolve(nullptr, before, request, ResolveMode::Local).result;
+    ASSERT_TRUE(first->verdict.realizable);
+    EXPECT_EQ(first->solution.winning.count(), 2u);
+    for (auto mutation : {detail::ResolveMutation::None, detail::ResolveMutation::StaleAttractor}) {
+      detail::set_resolve_mutation(mutation);
+      const Resynthesis r = resolve(first, after, request, ResolveMode::Local);
+      detail::set_resolve_mutation(detail::ResolveMutation::None);
+      EXPECT_EQ(r.stats.path, ResolvePath::Local);
+      EXPECT_TRUE(r.stats.warm_start);
+      EXPECT_TRUE(r.stats.z_changed);
+      if (mutation == detail::ResolveMutation::None) {
+        EXPECT_FALSE(r.result->verdict.realizable) << engine;
+        EXPECT_EQ(r.result->solution.winning.count(), 0u) << engine;
+        EXPECT_EQ(r.stats.attractors, 2u) << engine;  // Js_2 on W_old, then Js_1 on the smaller Z empties it
+      } else {
+        EXPECT_TRUE(r.result->verdict.realizable) << "the mutation should have been unsound here";
+      }
+    }
+  }
+}
+
+// Which path each kind of change takes.
+TEST(Resolve, PathsByKindOfChange) {
+  const Spec base = test::random_spec(3);
+  SolveRequest request;
+  request.threads = 1;
+  std::shared_ptr<const SolveResult> first = resolve(nullptr, base, request, ResolveMode::Local).result;
+  ASSERT_TRUE(first->spec);
+  Grower grow(11);
+
+  const Resynthesis goals = resolve(first, grow.add_state_goal(base), request, ResolveMode::Local);
+  EXPECT_EQ(goals.stats.path, ResolvePath::Local);
+  EXPECT_EQ(goals.path, ResolveMode::Local);
+  EXPECT_TRUE(goals.stats.warm_start);
+  EXPECT_EQ(goals.stats.goals_copied, base.sys_liveness.size() + base.env_liveness.size());
+  // Views of the previous arrays, kept alive by the new graph.
+  EXPECT_TRUE(goals.result->game.successors.borrowed());
+  EXPECT_EQ(goals.result->game.storage_owner.get(), static_cast<const void*>(first.get()));
+
+  const Resynthesis removed = resolve(first, grow.remove_goal(base), request, ResolveMode::Local);
+  EXPECT_EQ(removed.stats.path, ResolvePath::Local);
+  EXPECT_FALSE(removed.stats.warm_start);
+
+  const Resynthesis sensor = resolve(first, grow.add_sensor(base), request, ResolveMode::Local);
+  EXPECT_EQ(sensor.stats.path, ResolvePath::LocalFallbackGlobal);
+  EXPECT_NE(sensor.stats.fallback.find("sensor member"), std::string::npos) << sensor.stats.fallback;
+  const Resynthesis memory = resolve(first, grow.add_memory(base), request, ResolveMode::Local);
+  EXPECT_EQ(memory.stats.path, ResolvePath::LocalFallbackGlobal);
+  EXPECT_NE(memory.stats.fallback.find("memory member"), std::string::npos) << memory.stats.fallback;
+
+  const Resynthesis asked_global = resolve(first, grow.add_goals(base), request, ResolveMode::Global);
+  EXPECT_EQ(asked_global.stats.path, ResolvePath::Global);
+  // A plain pointer: the arrays are copied, not borrowed.
+  const Resynthesis copied = resolve(first.get(), grow.add_state_goal(base), request, ResolveMode::Local);
+  EXPECT_EQ(copied.stats.path, ResolvePath::Local) << copied.stats.fallback;
+  EXPECT_FALSE(copied.result->game.successors.borrowed());
+  // From solve_spec (no spec kept): nothing to compare against.
+  auto bare = std::make_shared<const SolveResult>(solve_spec(base, request));
+  const Resynthesis from_bare = resolve(bare, base, request, ResolveMode::Local);
+  EXPECT_EQ(from_bare.stats.path, ResolvePath::LocalFallbackGlobal);
+}
+
+// A chain of local re-solves borrows from the first owner, so dropping the
+// intermediate solutions frees them and the last graph stays readable.
+TEST(Resolve, ChainsBorrowFromTheFirstOwner) {
+  const Spec base = test::random_spec(5);
+  SolveRequest request;
+  request.threads = 1;
+  std::shared_ptr<const SolveResult> first = resolve(nullptr, base, request, ResolveMode::Local).result;
+  Grower grow(2);
+  Spec spec = base;
+  std::shared_ptr<const SolveResult> prev = first;
+  for (int k = 0; k < 4; ++k) {
+    spec = grow.add_state_goal(spec);
+    Resynthesis r = resolve(prev, spec, request, ResolveMode::Local);
+    ASSERT_EQ(r.stats.path, ResolvePath::Local) << r.stats.fallback;
+    EXPECT_EQ(r.result->game.storage_owner.get(), static_cast<const void*>(first.get()));
+    prev = std::move(r.result);
+  }
+  const std::weak_ptr<const SolveResult> watch = first;
+  first.reset();
+  EXPECT_FALSE(watch.expired());  // the last graph holds it
+  const Resynthesis global = resolve(nullptr, spec, request, ResolveMode::Global);
+  EXPECT_EQ(compare_winning(*global.result, *prev), "");
+  prev.reset();
+  EXPECT_TRUE(watch.expired());
+}
+
+TEST(LargeArray, BorrowedViewCopiesOnGrowAndDoesNotFree) {
+  LargeArray<std::uint32_t> owner = {1, 2, 3};
+  {
+    LargeArray<std::uint32_t> view = LargeArray<std::uint32_t>::borrow(owner);
+    EXPECT_TRUE(view.borrowed());
+    EXPECT_EQ(view.data(), owner.data());
+    EXPECT_EQ(view.capacity(), 0u);
+    view.push_back(4);  // copies first
+    EXPECT_FALSE(view.borrowed());
+    EXPECT_NE(view.data(), owner.data());
+    EXPECT_EQ(view.size(), 4u);
+    EXPECT_EQ(view[2], 3u);
+  }
+  {
+    LargeArray<std::uint32_t> view = LargeArray<std::uint32_t>::borrow(owner);
+    view.resize(2);
+    view.resize(3, 9);  // would write into the owner's buffer: copies instead
+    EXPECT_EQ(view[2], 9u);
+    LargeArray<std::uint32_t> copy = view;
+    EXPECT_FALSE(copy.borrowed());
+  }
+  EXPECT_EQ(owner[2], 3u);
+  EXPECT_EQ(owner.size(), 3u);
+}
+
+}  // namespace
+}  // namespace gr1x
