@@ -186,7 +186,8 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   BuildOptions build;
   build.max_memory = r->memory_budget;
   build.merge_unread_variables = request.merge_unread_variables;
-  if (!enumeration::label_graph(next, build, prev->game, env_from, sys_from, labelled, why))
+  const bool same_initial = match.same_list(old.env_init, next.env_init) && match.same_list(old.sys_init, next.sys_init);
+  if (!enumeration::label_graph(next, build, prev->game, env_from, sys_from, same_initial, labelled, why))
     return global(next, request, ResolvePath::LocalFallbackGlobal, std::move(why));
   r->game = structure_of(prev->game, owner);
   r->game.init_groups = std::move(labelled.init_groups);

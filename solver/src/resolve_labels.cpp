@@ -50,16 +50,10 @@ std::vector<std::pair<ValuationKey, std::vector<ValuationKey>>> initial_valuatio
   return groups;
 }
 
-}  // namespace
-
-bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph& graph,
-                 const std::vector<std::int64_t>& env_from, const std::vector<std::int64_t>& sys_from,
-                 GameGraph& out, std::string& why) {
-  const EnumerationContext ctx(spec, options);
-  PartialEvaluator eval(ctx);
+// out's initial states: θe's and θs's solutions looked up in graph.
+bool find_initial_states(const EnumerationContext& ctx, PartialEvaluator& eval, const GameGraph& graph,
+                         GameGraph& out, std::string& why) {
   const std::size_t W = ctx.words;
-  if (W != graph.words_per_state) throw Error(ErrorKind::Internal, "label_graph: valuation width differs");
-
   // Initial states: looked up among the graph's states by valuation, in one
   // scan through an open-addressing table of the wanted valuations (a
   // re-solve has one initial state, Eq. 4; a replay may have many).
@@ -113,6 +107,27 @@ bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph&
       if (!ctx.dedupe || in_group.insert(s).second) out.init_states.push_back(s);
     }
     out.init_groups.push_back(static_cast<std::uint32_t>(out.init_states.size()));
+  }
+
+  return true;
+}
+
+}  // namespace
+
+bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph& graph,
+                 const std::vector<std::int64_t>& env_from, const std::vector<std::int64_t>& sys_from,
+                 bool same_initial, GameGraph& out, std::string& why) {
+  const EnumerationContext ctx(spec, options);
+  PartialEvaluator eval(ctx);
+  const std::size_t W = ctx.words;
+  if (W != graph.words_per_state) throw Error(ErrorKind::Internal, "label_graph: valuation width differs");
+
+  if (same_initial) {
+    out.init_groups = graph.init_groups;
+    out.init_states = graph.init_states;
+    out.init_inputs = graph.init_inputs;
+  } else if (!find_initial_states(ctx, eval, graph, out, why)) {
+    return false;
   }
 
   // Goals.

@@ -27,8 +27,10 @@ SpecMasks spec_masks(const Spec& spec, bool merge_unread_variables);
 // game of a spec with the same variables, ρe and ρs, state mask, and a key
 // mask that contains spec's. Returns false, with `why`, when an initial
 // state of `spec` is not a state of `graph` (then nothing is reusable).
+// With same_initial (θe and θs unchanged), graph's initial states are
+// copied instead of being found again.
 bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph& graph,
                  const std::vector<std::int64_t>& env_from, const std::vector<std::int64_t>& sys_from,
-                 GameGraph& out, std::string& why);
+                 bool same_initial, GameGraph& out, std::string& why);
 
 }  // namespace gr1x::enumeration

@@ -24,7 +24,7 @@ TEST(ExecutorCli, RunsTheMailbotScenarioWithTraceAndMap) {
                                 svg + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("summary: 200 steps; 8 letters, 8 delivered"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("resynthesis #8 (global)"), std::string::npos);
+  EXPECT_NE(r.out.find("resynthesis #8 (local-fallback-global)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("a letter for alice (office r1) arrives: newLetter rises"), std::string::npos);
   EXPECT_NE(r.out.find("delivered alice's letter to r1"), std::string::npos);
   std::istringstream lines(test::read_file(trace));

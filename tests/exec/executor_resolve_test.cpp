@@ -5,6 +5,7 @@
 // sensor) falls back to global and says why.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "executor_check.hpp"
@@ -28,19 +29,19 @@ const char* const kPatrol =
     "If you are sensing newRoom then add to group Patrol and resynthesize\n"
     "Robot starts in r0\n";
 
-struct Run {
+struct PatrolRun {
   std::vector<ResynthesisReport> reports;
   std::vector<std::string> regions;
   std::shared_ptr<const SolvedMission> last;
 };
 
-Run patrol(ResolveMode mode) {
+PatrolRun patrol(ResolveMode mode) {
   const RegionMap map = ring_map(6);
   ExecutorOptions options;
   options.resolve = mode;
   options.threads = 1;
   Executor ex(mission_from_text(kPatrol, {"newRoom"}, {}, {}, map), options);
-  Run run;
+  PatrolRun run;
   ExecutorCallbacks cb;
   cb.resynthesis_finished = [&](const ResynthesisReport& r) { run.reports.push_back(r); };
   ex.set_callbacks(cb);
@@ -62,8 +63,8 @@ Run patrol(ResolveMode mode) {
 }
 
 TEST(ExecutorResolve, APatrolRoomIsResolvedLocallyAndMatchesGlobal) {
-  const Run local = patrol(ResolveMode::Local);
-  const Run global = patrol(ResolveMode::Global);
+  const PatrolRun local = patrol(ResolveMode::Local);
+  const PatrolRun global = patrol(ResolveMode::Global);
   ASSERT_EQ(local.reports.size(), 3u);
   ASSERT_EQ(global.reports.size(), 3u);
   for (std::size_t k = 0; k < 3; ++k) {
