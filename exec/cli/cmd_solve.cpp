@@ -362,7 +362,8 @@ namespace {
 
 std::string edits_text(const std::vector<SolveConfig::GroupEdit>& edits) {
   std::string text;
-  for (const auto& e : edits) text += (text.empty() ? "" : ",") + std::string(e.add ? "+" : "-") + e.group + "=" + e.member;
+  for (const auto& e : edits)
+    text += (text.empty() ? "" : ",") + std::string(e.add ? "+" : "-") + e.group + "=" + e.member;
   return text;
 }
 
@@ -407,8 +408,8 @@ int replay_growth(const SolveConfig& config) {
     realizable = res.verdict.realizable;
     std::string path = to_string(r.stats.path);
     if (!r.stats.fallback.empty()) path += " (" + r.stats.fallback + ")";
-    std::printf("step %zu [%s]: states %zu, choices %zu, edges %zu, seconds %.6f (translate %.6f, %s %.6f, solve %.6f), "
-                "path %s, %s\n",
+    std::printf("step %zu [%s]: states %zu, choices %zu, edges %zu, seconds %.6f "
+                "(translate %.6f, %s %.6f, solve %.6f), path %s, %s\n",
                 step, changes.c_str(), g.num_states(), g.num_choices(), g.num_edges(),
                 translate_seconds + res.seconds.enumerate + res.seconds.solve, translate_seconds,
                 r.path == ResolveMode::Local ? "label" : "enumerate", res.seconds.enumerate, res.seconds.solve,

@@ -69,7 +69,8 @@ class SequentialEngine final : public Engine {
     with_counter_type(game, [&](auto counter) {
       WorklistKernel<decltype(counter)> kernel(game, out.stats);
       out.winning = winning_region(game, kernel, out.stats,
-                                   detail::ThrottledProgress(options.progress, options.progress_interval), options.warm_start);
+                                   detail::ThrottledProgress(options.progress, options.progress_interval),
+                                   options.warm_start);
     });
     return out;
   }
