@@ -336,6 +336,7 @@ Executor::Outcome Executor::run_job(const Job& job) {
     Resynthesis solved = resolve(std::move(previous), next, request, options_.resolve);
     r.resolve = solved.path;
     r.resolve_stats = solved.stats;
+    const std::vector<std::int64_t> ranks_from = std::move(solved.ranks_from);
     r.seconds.enumerate = solved.result->seconds.enumerate;
     r.seconds.solve = solved.result->seconds.solve;
     auto m = std::make_shared<SolvedMission>();
@@ -359,7 +360,12 @@ Executor::Outcome Executor::run_job(const Job& job) {
     r.realizable = g.init_states.size() == 1 && m->winning().test(g.init_states[0]);
     t = Clock::now();
     if (r.realizable) {
-      m->ranks = std::make_unique<SystemRanks>(g, m->winning());
+      // Local with W unchanged: the unchanged goals' ranks are the previous ones.
+      if (!ranks_from.empty() && job.previous && job.previous->ranks)
+        m->ranks = std::make_unique<SystemRanks>(g, m->winning(), *job.previous->ranks, ranks_from);
+      else
+        m->ranks = std::make_unique<SystemRanks>(g, m->winning());
+      r.ranks_copied = m->ranks->goals_copied();
       m->choices = ChoiceIndex(g);
       if (job.background) m->states();
       o.mission = std::move(m);

@@ -237,6 +237,9 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   stats.attractors = r->solution.stats.goal_attractors;
   stats.label_seconds = r->seconds.enumerate;
   stats.solve_seconds = r->seconds.solve;
+  bool same_order = env_from.size() == old.env_liveness.size();
+  for (std::size_t i = 0; i < env_from.size(); ++i) same_order = same_order && env_from[i] == std::int64_t(i);
+  if (same_order && !sys_from.empty() && r->solution.winning == prev->solution.winning) out.ranks_from = sys_from;
   out.result = std::move(r);
   return out;
 }

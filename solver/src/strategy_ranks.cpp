@@ -223,6 +223,10 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer
 }  // namespace
 
 SystemRanks::SystemRanks(const GameGraph& game, const Bitset& winning, std::size_t max_memory)
+    : SystemRanks(game, winning, *this, {}, max_memory) {}
+
+SystemRanks::SystemRanks(const GameGraph& game, const Bitset& winning, const SystemRanks& previous,
+                         const std::vector<std::int64_t>& from, std::size_t max_memory)
     : game_(&game), winning_(&winning) {
   require_full_valuations(game, "strategy extraction");
   if (winning.size() != game.num_states())
@@ -248,8 +252,15 @@ SystemRanks::SystemRanks(const GameGraph& game, const Bitset& winning, std::size
   // choice's edges per predecessor was quadratic in the choice's width).
   std::vector<EdgeId> pred_edges;
   if (edge_goals) pred_edges = fixpoint::predecessor_edges(game);
-  for (std::uint32_t j = 0; j < game.sys_goals.size(); ++j)
+  for (std::uint32_t j = 0; j < game.sys_goals.size(); ++j) {
+    if (j < from.size() && from[j] >= 0 && static_cast<std::size_t>(from[j]) < previous.rank_.size()) {
+      rank_[j] = previous.rank_[static_cast<std::size_t>(from[j])];
+      waits_on_[j] = previous.waits_on_[static_cast<std::size_t>(from[j])];
+      ++goals_copied_;
+      continue;
+    }
     RankBuilder(game, winning, j, pred_edges.empty() ? nullptr : &pred_edges).run(rank_[j], waits_on_[j]);
+  }
   seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

@@ -76,6 +76,17 @@ TEST(ExecutorResolve, APatrolRoomIsResolvedLocallyAndMatchesGlobal) {
     EXPECT_EQ(l.resolve_stats.goals_labelled, 1u);  // the new room's goal only
     EXPECT_NE(l.message.find("(local)"), std::string::npos) << l.message;
     EXPECT_EQ(global.reports[k].resolve_stats.path, ResolvePath::Global);
+    EXPECT_EQ(global.reports[k].ranks_copied, 0u);
+    // W did not change (every room is reachable): the old goals' ranks are reused.
+    EXPECT_EQ(l.ranks_copied, k + 1) << l.message;
+  }
+  // The reused ranks are the ranks a fresh computation gives.
+  const SystemRanks fresh(local.last->game(), local.last->winning());
+  ASSERT_EQ(fresh.num_goals(), local.last->ranks->num_goals());
+  for (std::uint32_t j = 0; j < fresh.num_goals(); ++j) {
+    ASSERT_EQ(fresh.num_ranks(j), local.last->ranks->num_ranks(j)) << j;
+    for (StateId s = 0; s < local.last->game().num_states(); ++s)
+      ASSERT_EQ(fresh.rank(j, s), local.last->ranks->rank(j, s)) << "goal " << j << " state " << s;
   }
   // Same W on the states of the global game (lifted by valuation).
   const GameGraph& g = global.last->game();

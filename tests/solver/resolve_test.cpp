@@ -11,8 +11,10 @@
 
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <random>
 
+#include "gr1x/error.hpp"
 #include "gr1x/resolve.hpp"
 #include "gr1x/strategy.hpp"
 #include "gr1x/verify.hpp"
@@ -205,7 +207,7 @@ StepCheck check_step(const Spec& spec, const SolveRequest& request, const SolveR
 }
 
 struct SequenceSummary {
-  std::size_t steps = 0, mismatches = 0, local = 0, warm = 0, warm_shrank = 0, fallback = 0;
+  std::size_t steps = 0, mismatches = 0, local = 0, warm = 0, warm_shrank = 0, fallback = 0, ranks_reused = 0;
   std::string first_mismatch;
 };
 
@@ -226,6 +228,7 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
   request.merge_unread_variables = merge;
   SequenceSummary out;
   std::shared_ptr<const SolveResult> local;
+  std::unique_ptr<SystemRanks> previous_ranks;  // of `local`
   for (std::size_t step = 0; step <= steps; ++step) {
     if (step > 0) {
       switch (changes[grow.below(changes.size())]) {
@@ -254,7 +257,33 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
         out.first_mismatch = "seed " + std::to_string(seed) + " step " + std::to_string(step) + " (" +
                              to_string(l.stats.path) + (l.stats.warm_start ? ", warm" : "") + "): " + c.mismatch;
     }
+    // Reused ranks (W unchanged) must be the ranks a fresh computation gives.
+    if (!merge && !l.ranks_from.empty() && previous_ranks && c.mismatch.empty()) {
+      const SystemRanks reused(l.result->game, l.result->solution.winning, *previous_ranks, l.ranks_from);
+      const SystemRanks fresh(l.result->game, l.result->solution.winning);
+      ++out.ranks_reused;
+      bool same = reused.num_goals() == fresh.num_goals();
+      for (std::uint32_t j = 0; same && j < fresh.num_goals(); ++j) {
+        same = reused.num_ranks(j) == fresh.num_ranks(j);
+        for (std::uint32_t r = 0; same && r < fresh.num_ranks(j); ++r) same = reused.waits_on(j, r) == fresh.waits_on(j, r);
+        for (StateId t = 0; same && t < l.result->game.num_states(); ++t) same = reused.rank(j, t) == fresh.rank(j, t);
+      }
+      if (!same) {
+        ++out.mismatches;
+        if (out.first_mismatch.empty())
+          out.first_mismatch = "seed " + std::to_string(seed) + " step " + std::to_string(step) + ": reused ranks differ";
+      }
+    }
     local = std::move(l.result);
+    previous_ranks.reset();
+    if (!merge) {
+      try {
+        previous_ranks = std::make_unique<SystemRanks>(local->game, local->solution.winning);
+      } catch (const Error& e) {  // a W that is not a fixpoint (the mutations) is refused here
+        ++out.mismatches;
+        if (out.first_mismatch.empty()) out.first_mismatch = "seed " + std::to_string(seed) + ": " + e.what();
+      }
+    }
   }
   return out;
 }
@@ -276,10 +305,12 @@ TEST(Resolve, RandomGrowthLocalEqualsGlobal) {
     total.warm_shrank += s.warm_shrank;
     total.fallback += s.fallback;
     total.mismatches += s.mismatches;
+    total.ranks_reused += s.ranks_reused;
     EXPECT_EQ(s.mismatches, 0u) << s.first_mismatch;
   }
-  std::printf("%zu steps: %zu local (%zu warm-started, %zu of them shrank W), %zu fell back to global\n", total.steps,
-              total.local, total.warm, total.warm_shrank, total.fallback);
+  EXPECT_GT(total.ranks_reused, 20u);
+  std::printf("%zu steps: %zu local (%zu warm-started, %zu of them shrank W), %zu fell back to global, %zu reused "
+              "ranks\n", total.steps, total.local, total.warm, total.warm_shrank, total.fallback, total.ranks_reused);
   // The sequences exercise every path, not only the fallback.
   EXPECT_GT(total.local, total.steps / 4) << total.local << " of " << total.steps;
   EXPECT_GT(total.warm, 20u);

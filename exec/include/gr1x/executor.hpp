@@ -246,6 +246,7 @@ struct ResynthesisReport {
   } seconds;
   ResolveMode resolve = ResolveMode::Global;  // Local when the previous game was reused
   ResolveStats resolve_stats;  // the path taken ("local", "global", "local-fallback-global") and why
+  std::size_t ranks_copied = 0;  // goals whose ranks came from the previous mission (local, W unchanged)
   bool realizable = false;
   bool applied = false;  // the executor now runs the new strategy
   // Unrealizable: the goals the environment can keep from holding (the

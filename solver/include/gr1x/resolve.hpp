@@ -46,6 +46,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "gr1x/pipeline.hpp"
 #include "gr1x/spec.hpp"
@@ -81,6 +82,11 @@ struct Resynthesis {
   std::unique_ptr<SolveResult> result;     // the new game, W and verdict; result->spec is set
   ResolveMode path = ResolveMode::Global;  // Local exactly when the previous graph was reused
   ResolveStats stats;
+  // Local with W unchanged and the same assumptions in the same order: per
+  // system goal of the new game, the previous goal it equals (-1: a new
+  // one), for SystemRanks' reusing constructor (strategy.hpp). Empty when
+  // the previous ranks say nothing about the new game.
+  std::vector<std::int64_t> ranks_from;
 };
 
 // Solves `next` given the solution in force (`previous`, may be null: then

@@ -49,6 +49,13 @@ class SystemRanks {
   // With max_memory, refuses (Resource) before the game and the ranks would
   // pass that many bytes.
   SystemRanks(const GameGraph& game, const Bitset& winning, std::size_t max_memory = 0);
+  // The same, but goal j's ranks are copied from previous's goal from[j]
+  // where from[j] ≥ 0 (local re-solving, resolve.hpp: Resynthesis::ranks_from).
+  // The caller vouches that `game` has previous's states and edges, the same
+  // W, the same env goals in the same order, and goal j equal to previous's
+  // goal from[j]: then the ranks are the ones this would compute.
+  SystemRanks(const GameGraph& game, const Bitset& winning, const SystemRanks& previous,
+              const std::vector<std::int64_t>& from, std::size_t max_memory = 0);
   // Bytes the ranks hold.
   std::size_t memory_bytes() const;
 
@@ -103,6 +110,7 @@ class SystemRanks {
   std::optional<ChoiceId> find_choice(StateId s, Valuation next_inputs) const;
 
   double seconds() const { return seconds_; }
+  std::size_t goals_copied() const { return goals_copied_; }  // by the second constructor
 
  private:
   const GameGraph* game_;
@@ -110,6 +118,7 @@ class SystemRanks {
   std::vector<std::vector<std::uint32_t>> rank_;      // [goal][state]
   std::vector<std::vector<std::uint32_t>> waits_on_;  // [goal][rank]
   double seconds_ = 0;
+  std::size_t goals_copied_ = 0;
 };
 
 // ---------------------------------------------------------------------------
