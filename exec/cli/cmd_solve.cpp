@@ -374,6 +374,10 @@ int replay_growth(const SolveConfig& config) {
   ProgressLine progress;
   progress.begin("reading " + config.path);
   const Mission mission = load_mission(config.path);
+  for (const auto& edits : config.grow)  // before any work
+    for (const auto& e : edits)
+      if (!mission.find_group(e.group))
+        throw Error(ErrorKind::Usage, "--grow: the mission declares no group '" + e.group + "'");
   GroupContents groups = mission.initial_groups();
   SolveRequest request;
   request.semantics = config.semantics.value_or(Semantics::Robotics);

@@ -106,3 +106,35 @@ TEST(ExecutorResolve, APatrolRoomIsResolvedLocallyAndMatchesGlobal) {
 
 }  // namespace
 }  // namespace gr1x
+
+namespace gr1x {
+namespace {
+
+// gr1x solve --grow: one line per step with the path taken.
+TEST(SolveGrowCli, ReplaysAGrowthSequenceWithThePathOfEachStep) {
+  const std::string spec = "'" + test::data_path("ltlmop/mailbot/mailbot.spec") + "'";
+  auto r = test::run_gr1x("solve " + spec +
+                          " --grow PatrolRooms=r1 --grow Letters=alice,Offices=r3 --grow PatrolRooms=r2 --stats");
+  EXPECT_EQ(r.exit_code, 10) << r.err;
+  EXPECT_NE(r.out.find("step 0 [as declared]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("step 1 [+PatrolRooms=r1]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("path local, realizable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("path local-fallback-global (the variables changed (1 new input: a sensor member))"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("warm start yes"), std::string::npos) << r.out;
+  const auto global = test::run_gr1x("solve " + spec + " --grow PatrolRooms=r1 --resolve global");
+  EXPECT_EQ(global.exit_code, 10) << global.err;
+  EXPECT_NE(global.out.find("step 1 [+PatrolRooms=r1]"), std::string::npos) << global.out;
+  EXPECT_NE(global.out.find("path global, realizable"), std::string::npos) << global.out;
+  r = test::run_gr1x("solve " + spec + " --grow Nope=x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out.find("step 0"), std::string::npos) << "refused before any work";
+  EXPECT_NE(r.err.find("declares no group 'Nope'"), std::string::npos) << r.err;
+  r = test::run_gr1x("solve " + spec + " --resolve local");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--resolve needs --grow"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace gr1x
