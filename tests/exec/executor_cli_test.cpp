@@ -24,7 +24,7 @@ TEST(ExecutorCli, RunsTheMailbotScenarioWithTraceAndMap) {
                                 svg + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("summary: 200 steps; 8 letters, 8 delivered"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("resynthesis #8 (global)"), std::string::npos);
+  EXPECT_NE(r.out.find("resynthesis #8 (local-fallback-global)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("a letter for alice (office r1) arrives: newLetter rises"), std::string::npos);
   EXPECT_NE(r.out.find("delivered alice's letter to r1"), std::string::npos);
   std::istringstream lines(test::read_file(trace));
@@ -38,7 +38,10 @@ TEST(ExecutorCli, RunsTheMailbotScenarioWithTraceAndMap) {
     }
     if (j["type"] == "resynthesis") {
       ++resyntheses;
-      EXPECT_EQ(j["resolve"], "global");
+      // A letter is a sensor member (a new input): the default local mode
+      // falls back to a global solve and says why.
+      EXPECT_EQ(j["resolve"], "local-fallback-global");
+      EXPECT_NE(j["resolve_fallback"].get<std::string>().find("sensor member"), std::string::npos);
       EXPECT_TRUE(j["realizable"].get<bool>());
     }
   }
@@ -85,9 +88,9 @@ TEST(ExecutorCli, BadInputIsAClearErrorWithExitCode2) {
   r = test::run_gr1x("run '" + test::data_path("slugs/firefighting.slugsin") + "' --svg x.svg");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--svg needs a .spec mission"), std::string::npos) << r.err;
-  r = test::run_gr1x("run " + spec + " --resolve local");
+  r = test::run_gr1x("run " + spec + " --resolve fast");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--resolve expects one of global"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resolve expects one of local, global"), std::string::npos) << r.err;
   r = test::run_gr1x("run");
   EXPECT_EQ(r.exit_code, 2);
   r = test::run_gr1x("help run");
