@@ -34,6 +34,12 @@ endif()
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# SuiteSparse:GraphBLAS (Debian: libgraphblas-dev), for the `graphblas` engine.
+find_path(GRAPHBLAS_INCLUDE_DIR GraphBLAS.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(GRAPHBLAS_LIBRARY NAMES graphblas REQUIRED)
+add_library(GraphBLAS::GraphBLAS UNKNOWN IMPORTED)
+set_target_properties(GraphBLAS::GraphBLAS PROPERTIES IMPORTED_LOCATION ${GRAPHBLAS_LIBRARY}
+                      INTERFACE_INCLUDE_DIRECTORIES ${GRAPHBLAS_INCLUDE_DIR})
 
 add_subdirectory(ir)
 add_subdirectory(solver)

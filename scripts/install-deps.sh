@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gr1x builds against, only those that are missing.
 set -euo pipefail
-pkgs=(build-essential cmake libtbb-dev libeigen3-dev libsuitesparse-dev
+pkgs=(build-essential cmake libtbb-dev libeigen3-dev libgraphblas-dev
       libbenchmark-dev libgtest-dev nlohmann-json3-dev python3-matplotlib
       librsvg2-bin libpng-dev)
 missing=()

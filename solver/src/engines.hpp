@@ -10,5 +10,6 @@ namespace gr1x::engine_factories {
 std::unique_ptr<Engine> make_reference();
 std::unique_ptr<Engine> make_sequential();
 std::unique_ptr<Engine> make_parallel();
+std::unique_ptr<Engine> make_graphblas();
 
 }  // namespace gr1x::engine_factories

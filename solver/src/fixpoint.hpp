@@ -98,6 +98,10 @@ class SysTarget {
   // State goals: the target states Js_j ∩ Z (then holds(e, t) is a test of
   // t alone); nullptr for edge goals.
   const Bitset* states() const { return goal_.kind == Goal::Kind::State ? &goal_in_z_ : nullptr; }
+  // The goal and Z, for engines that build the target their own way
+  // (graphblas: an edge goal is a matrix of its edges, times Z).
+  const Goal& goal() const { return goal_; }
+  const Bitset& z() const { return z_; }
 
  private:
   const Goal& goal_;

@@ -10,6 +10,8 @@ namespace gr1x {
 
 const std::vector<EngineInfo>& engines() {
   static const std::vector<EngineInfo> table = {
+      {"graphblas", "masked matrix-vector products on SuiteSparse:GraphBLAS (OpenMP), push from the frontier",
+       &engine_factories::make_graphblas},
       {"parallel", "counter-based predecessor sweeps on TBB, direction-optimizing (default)",
        &engine_factories::make_parallel},
       {"reference", "textbook nested fixpoint over explicit sets: small and obviously correct",

@@ -33,9 +33,9 @@ void expect_winning(const GameGraph& game, const States& expected, bool with_ref
   }
 }
 
-TEST(Registry, ListsTheThreeEngines) {
+TEST(Registry, ListsTheFourEngines) {
   const auto names = engine_names();
-  for (const char* name : {"parallel", "reference", "sequential"})
+  for (const char* name : {"graphblas", "parallel", "reference", "sequential"})
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   EXPECT_THROW(make_engine("no-such-engine"), Error);
 }

@@ -1,0 +1,51 @@
+// gr1x_evasiongen — writes a spec of the evasion family (evasion_spec.hpp)
+// as slugsin:
+//
+//   build/gr1x_evasiongen 4 8 > evasion.slugsin     # W=4, D=8: 2^16 valuations
+//   build/gr1x_evasiongen 16 10 > evasion.slugsin   # W=16, D=10: 2^26
+//   build/gr1x solve evasion.slugsin --stats
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "evasion_spec.hpp"
+#include "gr1x/error.hpp"
+#include "gr1x/slugsin.hpp"
+
+namespace {
+
+int usage(const char* why) {
+  std::fprintf(stderr,
+               "gr1x_evasiongen: %s\n"
+               "usage: gr1x_evasiongen W D\n"
+               "  a robot touring the corners of a W x W grid (3..1024) past an evader, with D doors\n"
+               "  (0..2W(W-1)) that the environment closes one at a time; writes slugsin to stdout.\n"
+               "  Valuations: 2^(4*ceil(log2 W) + D), e.g. W=4 D=8: 2^16, W=16 D=10: 2^26.\n",
+               why);
+  return 2;
+}
+
+bool count(const char* text, std::size_t& out) {
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text, &end, 10);
+  if (!*text || *end || v > 1000000) return false;
+  out = static_cast<std::size_t>(v);
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gr1x::bench::EvasionSpecOptions o;
+  if (argc != 3) return usage("expected W and D");
+  if (!count(argv[1], o.width)) return usage("W must be a whole number from 3 to 1024");
+  if (!count(argv[2], o.doors)) return usage("D must be a whole number");
+  try {
+    gr1x::write_slugsin(std::cout, gr1x::bench::make_evasion_spec(o));
+  } catch (const gr1x::Error& e) {
+    std::fprintf(stderr, "gr1x_evasiongen: %s\n", e.what());
+    return 2;
+  }
+  return std::cout.good() ? 0 : 1;
+}
