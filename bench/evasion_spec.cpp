@@ -1,5 +1,7 @@
 #include "evasion_spec.hpp"
 
+#include <algorithm>
+
 #include "gr1x/error.hpp"
 
 namespace gr1x::bench {
@@ -38,7 +40,7 @@ class Position {
 
 EvasionLayout evasion_layout(const EvasionSpecOptions& o) {
   const std::size_t w = o.width;
-  if (w < 3) throw Error(ErrorKind::Usage, "evasion spec: the grid must be at least 3 wide");
+  if (w < 4) throw Error(ErrorKind::Usage, "evasion spec: the grid must be at least 4 wide (the evader needs a cell away from the corners)");
   if (w > 1024) throw Error(ErrorKind::Usage, "evasion spec: the grid is at most 1024 wide");
   const std::size_t edges = 2 * w * (w - 1);
   if (o.doors > edges)
@@ -87,12 +89,20 @@ Spec make_evasion_spec(const EvasionSpecOptions& o) {
     if (b == 0) robot_first = v;
   }
   const Position evader(f, evader_first, bits), robot(f, robot_first, bits);
-  auto corner = [&](std::size_t x, std::size_t y) { return (x == 0 || x == w - 1) && (y == 0 || y == w - 1); };
-  // Where a walker on (x, y) may be next: itself and its 4-neighbours.
-  auto moves = [&](const Position& p, std::size_t x, std::size_t y, bool avoid_corners) {
+  // The evader keeps out of the corners and the cells next to them: a
+  // single evader could otherwise guard a corner for ever (from the cell
+  // diagonal to it, both ways in are one step away).
+  auto corner = [&](std::size_t x, std::size_t y) {
+    const std::size_t dx = std::min(x, w - 1 - x), dy = std::min(y, w - 1 - y);
+    return dx + dy <= 1;
+  };
+  // Where a walker on (x, y) may be next: itself and its 4-neighbours, and
+  // with `diagonal` its 8-neighbours.
+  auto moves = [&](const Position& p, std::size_t x, std::size_t y, bool avoid_corners, bool diagonal) {
     std::vector<FormulaId> to;
-    const std::pair<long, long> steps[] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    const std::pair<long, long> steps[] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
     for (auto [dx, dy] : steps) {
+      if (!diagonal && dx != 0 && dy != 0) continue;
       const long nx = static_cast<long>(x) + dx, ny = static_cast<long>(y) + dy;
       if (nx < 0 || ny < 0 || nx >= static_cast<long>(w) || ny >= static_cast<long>(w)) continue;
       if (avoid_corners && corner(static_cast<std::size_t>(nx), static_cast<std::size_t>(ny))) continue;
@@ -110,14 +120,14 @@ Spec make_evasion_spec(const EvasionSpecOptions& o) {
   // on the grid), at most one door closed.
   for (std::size_t y = 0; y < w; ++y)
     for (std::size_t x = 0; x < w; ++x)
-      if (!corner(x, y)) spec.env_safety.push_back(moves(evader, x, y, true));
+      if (!corner(x, y)) spec.env_safety.push_back(moves(evader, x, y, true, false));
   for (std::size_t k = 0; k < closed.size(); ++k)
     for (std::size_t m = k + 1; m < closed.size(); ++m)
       spec.env_safety.push_back(f.disj(f.negate(f.var(closed[k], true)), f.negate(f.var(closed[m], true))));
 
   // ρs: the robot's moves, the doors, no collision.
   for (std::size_t y = 0; y < w; ++y)
-    for (std::size_t x = 0; x < w; ++x) spec.sys_safety.push_back(moves(robot, x, y, false));
+    for (std::size_t x = 0; x < w; ++x) spec.sys_safety.push_back(moves(robot, x, y, false, true));
   for (std::size_t k = 0; k < l.doors.size(); ++k) {
     const auto [a, b] = l.doors[k];
     const FormulaId cross = f.disj(f.conj(robot.at(a % w, a / w, false), robot.at(b % w, b / w, true)),

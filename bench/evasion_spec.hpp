@@ -9,24 +9,29 @@
 //
 //   θe   the evader at the centre (W/2, W/2), every door open
 //   θs   the robot at (0, 0)
-//   ρe   the evader moves to a 4-neighbour or stays, never into a corner,
-//        never off the grid; at most one door is closed at a time
-//   ρs   the robot moves to a 4-neighbour or stays, never off the grid;
-//        it crosses door k only while the door is open next (¬closed_k');
+//   ρe   the evader moves to a 4-neighbour or stays, never into a corner
+//        or a cell next to one, never off the grid; at most one door is
+//        closed at a time
+//   ρs   the robot moves to an 8-neighbour or stays, never off the grid;
+//        it crosses door k (a grid edge, so only straight moves cross
+//        doors) only while the door is open next (¬closed_k');
 //        it never shares a cell with the evader: robot' ≠ evader'
 //   Je   []<>(¬closed_k) for every door k: no door stays closed for ever
 //   Js   []<>(robot at corner c) for the four corners
 //
 // Doors sit on D grid edges spread over the grid (evasion_layout()). The
 // robot reads the next inputs before it answers (GR(1) turn order), so it
-// dodges the evader's move; the evader may not enter corners, so a corner
-// is a refuge. The family exists to measure the engines on a game with many
+// dodges the evader's move. The robot is the faster walker (diagonal
+// steps): with 4-neighbour moves alone an evader that mirrors it across a
+// column keeps it out of half the grid for ever, and every instance past
+// W = 4 is unrealizable. The evader also keeps out of the corners and the
+// cells next to them, the robot's refuges. The family exists to measure the engines on a game with many
 // environment goals (the νX rounds matter) and many choices per bundle:
-// 5 evader moves × (D + 1) door states.
+// up to 5 evader moves × (D + 1) door states, up to 9 answers each.
 //
 // Valuations: 2^(4·⌈log2 W⌉ + D); W = 4, D = 8 is 2^16, W = 16, D = 10 is
 // 2^26 (as the performance issue's evasion game: 18 input and 8 output bits).
-// Reachable states: at most W² · (W² − 4) · (D + 1).
+// Reachable states: at most W² · (W² − 12) · (D + 1).
 #pragma once
 
 #include <cstddef>
@@ -39,7 +44,7 @@
 namespace gr1x::bench {
 
 struct EvasionSpecOptions {
-  std::size_t width = 4;  // W ≥ 3: the grid is W × W
+  std::size_t width = 4;  // W ≥ 4: the grid is W × W
   std::size_t doors = 8;  // D ≤ the grid's 2·W·(W−1) edges
 };
 
@@ -48,7 +53,7 @@ struct EvasionLayout {
   std::size_t width = 0, bits = 0;  // bits per coordinate
   std::vector<std::pair<std::size_t, std::size_t>> doors;
 };
-// Throws gr1x::Error (Usage) for W < 3 or too many doors.
+// Throws gr1x::Error (Usage) for W < 4 or too many doors.
 EvasionLayout evasion_layout(const EvasionSpecOptions& options);
 
 // The specification; its name is evasion_spec_name(options).

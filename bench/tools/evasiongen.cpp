@@ -19,7 +19,7 @@ int usage(const char* why) {
   std::fprintf(stderr,
                "gr1x_evasiongen: %s\n"
                "usage: gr1x_evasiongen W D\n"
-               "  a robot touring the corners of a W x W grid (3..1024) past an evader, with D doors\n"
+               "  a robot touring the corners of a W x W grid (4..1024) past an evader, with D doors\n"
                "  (0..2W(W-1)) that the environment closes one at a time; writes slugsin to stdout.\n"
                "  Valuations: 2^(4*ceil(log2 W) + D), e.g. W=4 D=8: 2^16, W=16 D=10: 2^26.\n",
                why);
@@ -39,7 +39,7 @@ bool count(const char* text, std::size_t& out) {
 int main(int argc, char** argv) {
   gr1x::bench::EvasionSpecOptions o;
   if (argc != 3) return usage("expected W and D");
-  if (!count(argv[1], o.width)) return usage("W must be a whole number from 3 to 1024");
+  if (!count(argv[1], o.width)) return usage("W must be a whole number from 4 to 1024");
   if (!count(argv[2], o.doors)) return usage("D must be a whole number");
   try {
     gr1x::write_slugsin(std::cout, gr1x::bench::make_evasion_spec(o));

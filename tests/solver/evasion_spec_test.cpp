@@ -30,13 +30,13 @@ TEST(EvasionSpec, DoorsAreDistinctGridEdges) {
     EXPECT_TRUE(horizontal || vertical) << a << "-" << b;
     EXPECT_LT(b, 25u);
   }
-  EXPECT_THROW(evasion_layout({2, 0}), Error);
-  EXPECT_THROW(evasion_layout({3, 13}), Error);
+  EXPECT_THROW(evasion_layout({3, 0}), Error);
+  EXPECT_THROW(evasion_layout({4, 25}), Error);
 }
 
 // Every engine on the same game: the same verdict and the same W.
 TEST(EvasionSpec, EveryEngineAgrees) {
-  for (const EvasionSpecOptions o : {EvasionSpecOptions{3, 2}, EvasionSpecOptions{4, 4}}) {
+  for (const EvasionSpecOptions o : {EvasionSpecOptions{4, 2}, EvasionSpecOptions{5, 4}}) {
     SCOPED_TRACE(evasion_spec_name(o));
     const Spec spec = make_evasion_spec(o);
     SolveRequest first_request;
