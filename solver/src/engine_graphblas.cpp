@@ -9,6 +9,8 @@
 //                         this is the predecessor index (pred_begin/pred_choices)
 //   B  bundles × choices  B(b, c) when c is a choice of b (one entry a column)
 //   S  states × bundles   S(s, b) when s is in bundle b (bundle_states)
+//   P  bundles × states   Sᵀ: state → its bundle (state_bundle)
+//   C  choices × bundles  Bᵀ: bundle → its choices (bundle_choices)
 // plus, per goal that labels edges, the same E restricted to the edges on
 // which a system goal holds (E_j) or an environment goal fails (V_i).
 // GraphBLAS 7.4 indexes with 64-bit GrB_Index, and the game's arrays are
@@ -27,7 +29,9 @@
 //                                        successor is in the target or Y)
 //              pending   -= B +.⊗ fc   (PLUS_PAIR: good choices per bundle;
 //                                       a bundle is good at 0 = all good)
-//   νX_i       live<open> = V_i +.⊗ X  (successors in X through ¬Je_i edges)
+//   νX_i       open bundles<pending ≠ 0> = P ⊕.⊗ X, open choices<¬good> =
+//              C ⊕.⊗ open bundles,
+//              live<open> = V_i +.⊗ X  (successors in X through ¬Je_i edges)
 //              a choice at 0 makes its bundle dead (B ⊕.⊗ dead), whose
 //              states leave X (S ⊕.⊗ dead bundles), which lowers live by
 //              V_i +.⊗ (states gone).
@@ -40,9 +44,8 @@
 // stays idle meanwhile, so the two do not oversubscribe the machine.
 //
 // Stats: edge_visits counts the entries of E (or E_j, V_i) in the columns of
-// each product's input vector, which is what a saxpy reads; the dot products
-// that start a νX round (bundles with a state in X, their open choices) read
-// B and S, one entry per choice and per state, and are not counted as edges.
+// each product's input vector, which is what a saxpy reads; the products
+// with B, S, P and C (one entry per choice or state) are not edges.
 
 // GraphBLAS.h 7.4 declares its C functions without extern "C" of its own.
 extern "C" {
@@ -251,6 +254,24 @@ class GraphBlasKernel {
       for (std::size_t k = 0; k < ns_; ++k) ai[k] = g_.bundle_state_ids[k];
       s_ = Matrix::pack_csc(ns_, nb_, ap, ai, true);
     }
+    // P: column s holds its bundle (state → bundle), and C = Bᵀ: column b
+    // holds the bundle's choices. With them the νX round's start is two
+    // saxpys from X as well (a vxm with S or B would be a dot over every
+    // column, or an explicit transpose, which is what GraphBLAS picks).
+    {
+      GrB_Index* ap = gb_alloc<GrB_Index>(ns_ + 1);
+      GrB_Index* ai = gb_alloc<GrB_Index>(ns_);
+      for (std::size_t s = 0; s <= ns_; ++s) ap[s] = s;
+      for (std::size_t s = 0; s < ns_; ++s) ai[s] = g_.state_bundle[s];
+      p_ = Matrix::pack_csc(nb_, ns_, ap, ai, false);
+    }
+    {
+      GrB_Index* ap = gb_alloc<GrB_Index>(nb_ + 1);
+      GrB_Index* ai = gb_alloc<GrB_Index>(nc_);
+      for (std::size_t b = 0; b <= nb_; ++b) ap[b] = g_.bundle_choices[b];
+      for (std::size_t c = 0; c < nc_; ++c) ai[c] = c;
+      bt_ = Matrix::pack_csc(nc_, nb_, ap, ai, false);
+    }
     // Choices per bundle, as a full vector.
     {
       std::uint32_t* d = gb_alloc<std::uint32_t>(nb_);
@@ -331,10 +352,10 @@ class GraphBlasKernel {
 
     // Open bundles: not in Y (pending ≠ 0) and with a state in X. Their
     // choices that are not good are the open choices.
-    GRB_CHECK(GrB_vxm(open_b_, pending_, nullptr, GxB_ANY_PAIR_BOOL, xall_, s_, GrB_DESC_R));
+    GRB_CHECK(GrB_mxv(open_b_, pending_, nullptr, GxB_ANY_PAIR_BOOL, p_, xall_, GrB_DESC_R));
     in_.fill_bool(false);
     in_.set_where(open_b_, true);
-    GRB_CHECK(GrB_vxm(open_c_, good_, nullptr, GxB_ANY_PAIR_BOOL, open_b_, b_, GrB_DESC_RC));
+    GRB_CHECK(GrB_mxv(open_c_, good_, nullptr, GxB_ANY_PAIR_BOOL, bt_, open_b_, GrB_DESC_RC));
     // live = successors in X through ¬Je_i edges, per open choice.
     GRB_CHECK(GrB_mxv(live_c_, open_c_, nullptr, GxB_PLUS_PAIR_UINT32, v, xs, GrB_DESC_RS));
     live_.fill_uint32(0);
@@ -431,7 +452,7 @@ class GraphBlasKernel {
   SolveStats& stats_;
   const std::size_t ns_, nb_, nc_;
   Bitset reached_, remaining_;
-  Matrix e_, b_, s_;
+  Matrix e_, b_, s_, p_, bt_;
   std::vector<EdgeId> pred_edges_;
   std::deque<EdgeMatrix> sys_matrices_, env_matrices_;
   // Full vectors: Y, good choices, pending counts, degrees, X, bundles in X,
