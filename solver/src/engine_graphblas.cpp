@@ -139,6 +139,10 @@ class Vector {
     bits.for_each([&](std::size_t i) { idx.push_back(i); });
     pack_set(idx);
   }
+  // Keep the vector sparse: GraphBLAS would otherwise switch a large
+  // frontier to a bitmap, and every later call on it (select, eWiseMult,
+  // the next product) would then cost the vector's length, per level.
+  void keep_sparse() { GRB_CHECK(GxB_Vector_Option_set(v_, GxB_SPARSITY_CONTROL, GxB_SPARSE)); }
   // Set masked entries (structural mask) to value.
   void set_where(GrB_Vector mask, bool value) {
     GRB_CHECK(GrB_Vector_assign_BOOL(v_, mask, nullptr, value, GrB_ALL, n_, GrB_DESC_S));
@@ -203,6 +207,13 @@ Matrix edge_matrix(const GameGraph& g, const std::vector<EdgeId>& pred_edges, Ke
 
 class GraphBlasKernel {
  public:
+  ~GraphBlasKernel() {
+    GrB_Descriptor_free(&level_r_);
+    GrB_Descriptor_free(&level_rc_);
+    GrB_Descriptor_free(&product_);
+  }
+  GraphBlasKernel(const GraphBlasKernel&) = delete;
+  GraphBlasKernel& operator=(const GraphBlasKernel&) = delete;
   GraphBlasKernel(const GameGraph& game, SolveStats& stats)
       : g_(game),
         stats_(stats),
@@ -229,7 +240,22 @@ class GraphBlasKernel {
         live_c_(GrB_UINT32, nc_),
         dead_(GrB_BOOL, nc_),
         dec_(GrB_UINT32, nc_),
-        tmp_c_(GrB_UINT32, nc_) {
+        tmp_c_(GrB_UINT32, nc_),
+        scratch_s_(GrB_BOOL, ns_),
+        scratch_b_(GrB_BOOL, nb_),
+        scratch_c_(GrB_BOOL, nc_) {
+    GRB_CHECK(GrB_Descriptor_new(&level_r_));
+    GRB_CHECK(GrB_Descriptor_set(level_r_, GrB_OUTP, GrB_REPLACE));
+    GRB_CHECK(GrB_Descriptor_new(&level_rc_));
+    GRB_CHECK(GrB_Descriptor_set(level_rc_, GrB_OUTP, GrB_REPLACE));
+    GRB_CHECK(GrB_Descriptor_set(level_rc_, GrB_MASK, GrB_COMP));
+    GRB_CHECK(GrB_Descriptor_new(&product_));
+    if (const char* m = std::getenv("GR1X_GRAPHBLAS_PRODUCT_METHOD"); m && std::strcmp(m, "hash") == 0)
+      GRB_CHECK(GrB_Descriptor_set(product_, GxB_AxB_METHOD, GxB_AxB_HASH));
+    if (const char* m = std::getenv("GR1X_GRAPHBLAS_MASKED_MXV")) masked_mxv_ = *m && std::strcmp(m, "0") != 0;
+    for (Vector* v : {&fy_, &fc_, &fb_, &delta_, &tmp_b_, &xs_, &xall_, &open_b_, &open_c_, &live_c_, &dead_, &dec_,
+                      &tmp_c_, &scratch_s_, &scratch_b_, &scratch_c_})
+      v->keep_sparse();
     // E by column is the predecessor index.
     {
       GrB_Index* ap = gb_alloc<GrB_Index>(ns_ + 1);
@@ -366,10 +392,10 @@ class GraphBlasKernel {
     Vector gv(GrB_BOOL, ns_);
     while (dead_.nvals() != 0) {
       // Bundles still in X with a dead choice leave, and so do their states.
-      GRB_CHECK(GrB_mxv(fb_, in_, nullptr, GxB_ANY_PAIR_BOOL, b_, dead_, GrB_DESC_R));
+      level_product(fb_, in_, false, b_, dead_, scratch_b_);
       if (fb_.nvals() == 0) break;
       in_.set_where(fb_, false);
-      GRB_CHECK(GrB_mxv(fy_, x_, nullptr, GxB_ANY_PAIR_BOOL, s_, fb_, GrB_DESC_R));
+      level_product(fy_, x_, false, s_, fb_, scratch_s_);
       if (fy_.nvals() == 0) break;
       x_.set_where(fy_, false);
       fy_.indices(gone);
@@ -411,7 +437,7 @@ class GraphBlasKernel {
     for (bool first = true;; first = false) {
       if (!(first && from_states)) {
         if (fb_.nvals() == 0) break;
-        GRB_CHECK(GrB_mxv(fy_, y_, nullptr, GxB_ANY_PAIR_BOOL, s_, fb_, GrB_DESC_RC));
+        level_product(fy_, y_, true, s_, fb_, scratch_s_);
       }
       if (fy_.nvals() == 0) break;
       y_.set_where(fy_, true);
@@ -420,7 +446,7 @@ class GraphBlasKernel {
         reached_.set(s);
         stats_.edge_visits += in_degree(g_, static_cast<StateId>(s));
       }
-      GRB_CHECK(GrB_mxv(fc_, good_, nullptr, GxB_ANY_PAIR_BOOL, e_, fy_, GrB_DESC_RC));
+      level_product(fc_, good_, true, e_, fy_, scratch_c_);
       if (fc_.nvals() == 0) break;
       good_.set_where(fc_, true);
       GRB_CHECK(GrB_mxv(delta_, nullptr, nullptr, GxB_PLUS_PAIR_UINT32, b_, fc_, nullptr));
@@ -428,6 +454,27 @@ class GraphBlasKernel {
       GRB_CHECK(GrB_Vector_eWiseMult_BinaryOp(tmp_b_, nullptr, nullptr, GrB_FIRST_UINT32, pending_, delta_, nullptr));
       GRB_CHECK(GrB_Vector_select_UINT32(fb_, nullptr, nullptr, GrB_VALUEEQ_UINT32, tmp_b_, 0, nullptr));
     }
+  }
+
+  // out<mask or ¬mask, replace> = A ⊕.⊗ u over ANY_PAIR, for the level
+  // steps, whose u is a frontier. Written as the product without a mask
+  // followed by a masked copy: GrB_mxv with the full valued mask costs a few
+  // ms per call whatever the frontier (its saxpy reads the mask's whole
+  // length, measured with the burble on the grid N=100 M=6: 80% of the
+  // time), while the product alone and the masked copy cost the frontier.
+  // GR1X_GRAPHBLAS_MASKED_MXV=1 runs the single masked product instead.
+  void level_product(GrB_Vector out, GrB_Vector mask, bool complement, GrB_Matrix a, GrB_Vector u,
+                     GrB_Vector scratch) {
+    if (masked_mxv_) {
+      GRB_CHECK(GrB_mxv(out, mask, nullptr, GxB_ANY_PAIR_BOOL, a, u, complement ? level_rc_ : level_r_));
+      return;
+    }
+    GRB_CHECK(GrB_mxv(scratch, nullptr, nullptr, GxB_ANY_PAIR_BOOL, a, u, product_));
+    // scratch .* mask keeps the frontier's pattern, with the mask's values
+    // (SECOND) or their negation (true > mask); select keeps the true ones.
+    GRB_CHECK(GrB_Vector_eWiseMult_BinaryOp(out, nullptr, nullptr, complement ? GrB_GT_BOOL : GrB_SECOND_BOOL,
+                                            scratch, mask, nullptr));
+    GRB_CHECK(GrB_Vector_select_BOOL(out, nullptr, nullptr, GrB_VALUEEQ_BOOL, out, true, nullptr));
   }
 
   void count_columns(const Bitset& states) {
@@ -450,6 +497,9 @@ class GraphBlasKernel {
 
   const GameGraph& g_;
   SolveStats& stats_;
+  // Descriptors of the level products (replace; with ¬mask).
+  GrB_Descriptor level_r_ = nullptr, level_rc_ = nullptr, product_ = nullptr;
+  bool masked_mxv_ = false;
   const std::size_t ns_, nb_, nc_;
   Bitset reached_, remaining_;
   Matrix e_, b_, s_, p_, bt_;
@@ -460,6 +510,7 @@ class GraphBlasKernel {
   Vector y_, good_, pending_, degree_, x_, in_, live_;
   // Sparse frontiers and temporaries.
   Vector fy_, fc_, fb_, delta_, tmp_b_, xs_, xall_, open_b_, open_c_, live_c_, dead_, dec_, tmp_c_;
+  Vector scratch_s_, scratch_b_, scratch_c_;  // level products before their mask
 };
 
 class GraphBlasEngine final : public Engine {
