@@ -58,7 +58,7 @@ TEST(EvasionSpec, EveryEngineAgrees) {
 // Without the doors' assumptions the environment can keep one door closed
 // for ever; the verdict may change but never for the better, and the
 // winning region only shrinks.
-TEST(EvasionSpec, DropingTheDoorAssumptionsShrinksW) {
+TEST(EvasionSpec, DroppingTheDoorAssumptionsShrinksW) {
   const EvasionSpecOptions o{4, 4};
   Spec spec = make_evasion_spec(o);
   const SolveResult with = solve_spec(spec, {});
