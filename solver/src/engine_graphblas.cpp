@@ -22,8 +22,9 @@
 // Sets are Boolean vectors: long-lived ones (Y, the good choices, X, the
 // bundles still in X) are full vectors used as valued masks and updated by
 // masked scalar assignment; frontiers are sparse vectors, the outputs of
-// products under complemented masks with replace, so that each round reads
-// only the columns of its frontier and writes only the open part:
+// products under (mostly complemented) masks with replace, so that each
+// round reads only the columns of its frontier and keeps only the open part
+// (the level steps apply their mask after the product: level_product()):
 //   attractor  fy<¬Y>     = S ⊕.⊗ newly good bundles         (ANY_PAIR)
 //              fc<¬good>  = E ⊕.⊗ fy   (a choice is good when some
 //                                        successor is in the target or Y)
