@@ -42,3 +42,15 @@ if(GR1X_BUILD_TESTS)
   add_test(NAME Mapgen.WritesAMailbotThatGr1xSolves
            COMMAND sh -c "'$<TARGET_FILE:gr1x_mapgen>' 40 --seed 3 -o mapgen-40.regions --spec mapgen-40.spec && '$<TARGET_FILE:gr1x>' solve mapgen-40.spec; test $? -eq 10")
 endif()
+
+# The evasion family as slugsin files.
+add_executable(gr1x_evasiongen tools/evasiongen.cpp evasion_spec.cpp)
+target_include_directories(gr1x_evasiongen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gr1x_evasiongen PRIVATE gr1x::frontend gr1x::solver)
+set_target_properties(gr1x_evasiongen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(GR1X_BUILD_TESTS)
+  # The smallest of the family (2^16 valuations) solves through the CLI with
+  # the graphblas engine and the default one alike: the same verdict.
+  add_test(NAME Evasiongen.WritesASpecThatGr1xSolves
+           COMMAND sh -c "'$<TARGET_FILE:gr1x_evasiongen>' 4 8 > evasion-4-8.slugsin && '$<TARGET_FILE:gr1x>' solve evasion-4-8.slugsin --stats; a=$?; '$<TARGET_FILE:gr1x>' solve evasion-4-8.slugsin --engine graphblas; b=$?; echo verdicts $a $b; test $a -eq $b && { test $a -eq 10 || test $a -eq 20; }")
+endif()
