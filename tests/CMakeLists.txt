@@ -29,3 +29,8 @@ foreach(part ir solver frontend exec)
     gtest_discover_tests(test_${part} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endif()
 endforeach()
+
+# The fuzz harnesses replay their corpora (with GR1X_FUZZ they are the fuzzers instead).
+if(NOT GR1X_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -57,12 +57,18 @@ int cmd_interactive(const Args& args) {
   SolveRequest request;
   request.semantics = semantics;
   request.engine = parsed.value_or("--engine", kDefaultEngine);
+  ProgressLine progress;  // on a terminal, while solving takes long
+  request.progress = progress.callback();
+  request.phase_started = [&](const std::string& phase) { progress.begin(phase); };
   const SolveResult result = solve_spec(loaded.spec, request);
+  progress.end();
   const GameGraph& game = result.game;
   const Solution& solution = result.solution;
   const Verdict& verdict = result.verdict;
   std::fprintf(stderr, "RESULT: Specification is %s.\n", verdict.realizable ? "realizable" : "unrealizable");
+  progress.begin("ranking the strategy's moves");
   const SystemRanks ranks(game, solution.winning);
+  progress.end();
   std::ios::sync_with_stdio(false);
   serve_interactive(std::cin, std::cout, std::cerr, loaded.spec, ranks, verdict.realizable, options);
   std::cout.flush();

@@ -344,7 +344,9 @@ int cmd_solve(const Args& args) {
     const auto strategy_start = Clock::now();
     StrategyOutputs outputs_with_budget = config.outputs;
     outputs_with_budget.max_memory = result.memory_budget;
+    progress.begin("extracting and writing the strategy");
     write_strategy_outputs(loaded, game, result.solution, verdict, result.engine, outputs_with_budget);
+    progress.end();
     run.strategy = seconds_since(strategy_start);
   }
   run.total = seconds_since(start);

@@ -78,13 +78,19 @@ int cmd_verify(const Args& args) {
   if (const auto* o = parsed.last("--semantics")) semantics_option = parse_semantics("--semantics", *o->value);
   std::size_t budget = default_memory_budget();
   if (const auto* o = parsed.last("--max-memory")) budget = parse_size("--max-memory", *o->value);
+  // A line on a terminal while a phase runs longer than about a second.
+  ProgressLine progress;
+  progress.begin("reading " + parsed.positional[0]);
   const LoadedSpec loaded = load_spec_file(parsed.positional[0]);
   StrategyReadOptions read;
   read.spec = &loaded.spec;
   read.max_memory = budget;
+  progress.begin("reading " + parsed.positional[1]);
   const Strategy st = read_strategy_file(parsed.positional[1], read);
   const Semantics semantics = semantics_option.value_or(st.marks_initial ? st.semantics : loaded.default_semantics);
+  progress.begin("verifying the strategy");
   const VerifyResult r = verify_strategy(loaded.spec, st, semantics, budget);
+  progress.end();
   const char* what = st.player == Player::System ? "strategy" : "counter-strategy";
   if (r.valid) {
     std::printf("valid: %s with %zu nodes and %zu edges implements %s (%s semantics)\n", what, r.nodes, r.edges,

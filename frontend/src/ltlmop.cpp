@@ -168,6 +168,15 @@ Mission load_mission(const std::string& spec_path) {
   return parse_mission(settings, regions, spec_path);
 }
 
+Mission parse_mission_texts(const std::string& spec_text, const std::string& spec_path,
+                            const std::string& regions_text, const std::string& region_path) {
+  const SpecSettings settings = parse_spec_settings(spec_text, spec_path);
+  RegionMap regions;
+  if (!settings.region_file.empty()) regions = parse_regions(regions_text, region_path);
+  apply_region_mapping(regions, settings.region_mapping);
+  return parse_mission(settings, regions, spec_path);
+}
+
 Spec load_ltlmop_spec(const std::string& path, const GroupOverrides& groups) {
   const Mission mission = load_mission(path);
   return translate(mission, apply_overrides(mission, groups));

@@ -123,26 +123,54 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   if ((base >> 16) != (g_.successors.size() >> 16)) check_budget();
 }
 
-std::size_t GraphBuilder::estimated_bytes() const {
+// The budget bounds the process's peak, not only the finished graph's
+// arrays (issue 13, finding 8: a 453 M-edge game peaked at twice what its
+// arrays took). Four parts:
+//  - the graph's arrays as they are resident: a LargeArray's written part
+//    (it grows by mremap, moving its pages instead of holding two copies,
+//    and its untouched capacity is not resident), a vector's capacity; with
+//    the predecessor index and the goal bits that finish() adds;
+//  - the producer's tables, which this thread cannot see: an eighth of the
+//    budget (the memos and the shared lists are each kept to a sixteenth);
+//  - what solving adds (fixpoint.hpp's Workspace, the parallel engine's
+//    marks and frontiers): per state a mark byte, two 4-byte frontier
+//    entries and a bit for each set (Y, X \ Y, Z, W, a warm-start bound per
+//    system goal); per bundle a counter and two bits; per choice a counter
+//    and a bit; per edge, when an assumption labels edges, the predecessor
+//    edge index and its counting sort's two scratch arrays;
+//  - while enumerating, the next rehash of the state table: it fills a new
+//    table twice the size before it frees the old one, and the next check
+//    may come after it.
+std::size_t GraphBuilder::estimated_bytes(bool with_growth) const {
   const std::size_t states = g_.valuations.size() / W_;
+  const std::size_t bundles = bundles_found(), choices = g_.choice_bundle.size(), edges = g_.successors.size();
   std::size_t labels = 0;
   for (const auto& l : edge_labels_) labels += l.capacity() * sizeof(Word);
-  return g_.valuations.capacity() * sizeof(Word) + states_.bytes() + bundles_.bytes() +
-         bundle_keys_.capacity() * sizeof(Word) +
-         states * (4 /*state_bundle*/ + 4 /*pred_begin*/ + 4 /*bundle_state_ids*/) +
-         g_.successors.capacity() * (4 + 4 /*pred_choices*/) + g_.choice_edges.capacity() * 4 +
-         g_.choice_bundle.capacity() * 4 + g_.bundle_choices.capacity() * 8 + labels +
-         (list_states_.capacity() + list_begin_.capacity()) * 4;
+  const std::size_t goals = ctx_.spec.env_liveness.size() + ctx_.spec.sys_liveness.size();
+  const std::size_t graph =
+      g_.valuations.size() * sizeof(Word) + states_.bytes() + bundles_.bytes() +
+      bundle_keys_.capacity() * sizeof(Word) +
+      states * (4 /*state_bundle*/ + 4 /*pred_begin*/ + 4 /*bundle_state_ids*/) + states * goals / 8 +
+      edges * (4 + 4 /*pred_choices*/) + (choices + 1) * 4 /*choice_edges*/ + choices * 4 /*choice_bundle*/ +
+      g_.bundle_choices.capacity() * 8 + labels +
+      (list_states_.capacity() + list_begin_.capacity() + interned_.capacity()) * 4;
+  const std::size_t producer = ctx_.budget / 8;
+  const bool env_edge_goal =
+      std::any_of(ctx_.edge_goals.begin(), ctx_.edge_goals.end(), [](const EdgeGoal& e) { return e.env; });
+  const std::size_t solve = states * (1 + 8) + states * (ctx_.spec.sys_liveness.size() + 4) / 8 +
+                            bundles * (4 + 1) + choices * (4 + 1) + (env_edge_goal ? edges * 12 : 0);
+  const std::size_t growth = with_growth ? 2 * states_.bytes() : 0;
+  return graph + producer + solve + growth;
 }
 
 std::string GraphBuilder::counts() const {
   return std::to_string(g_.valuations.size() / W_) + " states, " + std::to_string(g_.choice_bundle.size()) +
          " environment choices and " + std::to_string(g_.successors.size()) + " edges enumerated so far (" +
-         format_bytes(estimated_bytes()) + ")";
+         format_bytes(estimated_bytes(false)) + " with the producer's share and what solving adds)";
 }
 
-void GraphBuilder::check_budget() {
-  if (estimated_bytes() > ctx_.budget)
+void GraphBuilder::check_budget(bool finished) {
+  if (estimated_bytes(!finished) > ctx_.budget)
     throw_resource_error("the game graph would pass the memory budget of " + format_bytes(ctx_.budget) +
                          " (--max-memory): " + counts());
   if (progress_.enabled()) progress_("bundles expanded", g_.num_bundles(), bundles_found());

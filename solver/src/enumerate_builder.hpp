@@ -55,16 +55,17 @@ class GraphBuilder {
   // While `sink` is set, the key of every new bundle is appended to it too.
   void forward_new_bundles(std::vector<Word>* sink) { new_bundles_ = sink; }
 
-  // Throws gr1x::Error (Resource) when the graph would pass the budget;
-  // reports progress.
-  void check_budget();
+  // Throws gr1x::Error (Resource) when the graph and solving it would pass
+  // the budget (see estimated_bytes), counting, until the last bundle is in
+  // (`finished`), room for the next reallocation; reports progress.
+  void check_budget(bool finished = false);
 
   BuiltGraph finish() &&;
 
  private:
   StateId intern(const Word* val, std::uint64_t h, std::uint64_t bh);
   void on_new_state(StateId id, std::uint64_t bh);
-  std::size_t estimated_bytes() const;
+  std::size_t estimated_bytes(bool with_growth) const;
   std::string counts() const;
 
   const EnumerationContext& ctx_;

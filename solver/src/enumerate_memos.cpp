@@ -2,6 +2,8 @@
 // enumerate_memos.hpp). Runs on whichever thread holds the Producer.
 #include "enumerate_memos.hpp"
 
+#include <algorithm>
+
 #include <string>
 
 #include "enumerate_shared_lists.hpp"
@@ -222,7 +224,9 @@ void TransitionMemos::trim() {
     clear_phase2_memos();
     return;
   }
-  if (memo_bytes() > kMemoBytes) clear_memos();
+  // The builder counts budget / 8 for the producer's tables (memos and
+  // shared lists, each at most budget / 16): see GraphBuilder::estimated_bytes.
+  if (memo_bytes() > std::min(kMemoBytes, ctx_.budget / 16)) clear_memos();
 }
 
 }  // namespace gr1x::enumeration

@@ -217,7 +217,7 @@ void expand_bundles(const EnumerationContext& ctx, Producer& producer, GraphBuil
   BundleId b = serial(0, threads > 1 ? kSerialBundles : kNoBundle);
   if (threads > 1 && b < builder.bundles_found()) b = TwoThreadPipeline(ctx.words, producer, builder).run(b);
   serial(b, kNoBundle);
-  builder.check_budget();
+  builder.check_budget(/*finished=*/true);
 }
 
 }  // namespace gr1x::enumeration

@@ -1,5 +1,6 @@
 #include "test_support.hpp"
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -47,6 +48,28 @@ CommandResult run_gr1x(const std::string& args, const std::string& stdin_text) {
   std::remove(out.c_str());
   std::remove(err.c_str());
   return r;
+}
+
+MeasuredRun run_gr1x_measured(const std::string& args) {
+  const std::string out = temp_path(), err = temp_path();
+  const std::string cmd = std::string("exec '") + GR1X_BINARY + "' " + args + " </dev/null >'" + out + "' 2>'" + err + "'";
+  MeasuredRun run;
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  if (::wait4(pid, &status, 0, &usage) != pid) throw std::runtime_error("wait4 failed");
+  run.result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.peak_rss_bytes = static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // ru_maxrss is in KiB on Linux
+  run.result.out = read_file(out);
+  run.result.err = read_file(err);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return run;
 }
 
 bool equivalent(const Spec& spec, FormulaId f, FormulaId g) {

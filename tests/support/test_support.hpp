@@ -1,6 +1,7 @@
 // Helpers shared by the test binaries.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "gr1x/spec.hpp"
@@ -22,5 +23,13 @@ struct CommandResult {
 bool equivalent(const Spec& spec, FormulaId f, FormulaId g);
 
 CommandResult run_gr1x(const std::string& args, const std::string& stdin_text = "");
+
+// run_gr1x, also measuring the gr1x process's peak resident set size
+// (getrusage's ru_maxrss of the child, through wait4: the shell execs gr1x).
+struct MeasuredRun {
+  CommandResult result;
+  std::size_t peak_rss_bytes = 0;
+};
+MeasuredRun run_gr1x_measured(const std::string& args);
 
 }  // namespace gr1x::test

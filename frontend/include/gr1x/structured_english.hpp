@@ -90,6 +90,11 @@ std::vector<Sentence> parse_ltl(const std::string& text, int first_line, Mission
 // Reads a .spec and its region file (RegionFile, relative to the .spec).
 // Both must be regular files of at most 256 MiB.
 Mission load_mission(const std::string& spec_path);
+// load_mission on texts instead of files (for the fuzzers): `regions_text`
+// stands for the file the spec's RegionFile names, read as `region_path`;
+// it is not parsed when the spec names no region file.
+Mission parse_mission_texts(const std::string& spec_text, const std::string& spec_path,
+                            const std::string& regions_text, const std::string& region_path);
 
 // Convenience for tests and tools: a mission from Structured English text
 // with the given propositions and region map (no files involved).
