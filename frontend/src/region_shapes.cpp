@@ -29,8 +29,12 @@ bool is_header(const std::string& line, std::string& name) {
   return true;
 }
 
+// A colour channel, clamped to 0..255: a number out of int's range (1e300)
+// must not be cast to int (undefined behaviour), and NaN becomes 0.
 int channel(const nlohmann::json& c, std::size_t i, int fallback) {
-  return c.is_array() && c.size() > i && c[i].is_number() ? c[i].get<int>() : fallback;
+  if (!c.is_array() || c.size() <= i || !c[i].is_number()) return fallback;
+  const double v = c[i].get<double>();
+  return v >= 0 && v <= 255 ? static_cast<int>(v) : v > 255 ? 255 : 0;
 }
 
 }  // namespace

@@ -99,17 +99,20 @@ TEST(PeakRss, ASolveThatFitsStaysWithinTheBudget) {
 TEST(PeakRss, AStrategyPastTheBudgetStopsWithinIt) {
   const LimitsDir dir;
   const std::size_t baseline = baseline_rss(dir);
-  const std::string spec = latch_spec(dir, 9);
-  // The game fits; its strategy (one node per state and goal) does not.
+  // 3 inputs, 10 free outputs and a goal that never holds: a game of one
+  // bundle, and a counter-strategy of 8,192 nodes and 8 M edges (32 MiB of
+  // edges alone), refused before it is written.
+  std::string text = "[INPUT]\ni0\ni1\ni2\n[OUTPUT]\n";
+  for (int k = 0; k < 10; ++k) text += "o" + std::to_string(k) + "\n";
+  text += "[SYS_LIVENESS]\n& i0 ! i0\n";
+  const std::string spec = dir.write("lost.slugsin", text);
   const std::size_t budget = 8 * kMiB;
   const auto run = run_gr1x_measured("solve " + spec + " --max-memory " + std::to_string(budget) +
-                                     " --strategy '" + dir.file("s.json") + "'");
-  if (run.result.exit_code == kResource) {
-    EXPECT_TRUE(contains(run.result.err, "memory budget")) << run.result.err;
-    EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
-  } else {
-    EXPECT_EQ(run.result.exit_code, kRealizable) << run.result.err;
-  }
+                                     " --counter-strategy '" + dir.file("c.json") + "'");
+  EXPECT_EQ(run.result.exit_code, kResource) << run.result.out << run.result.err;
+  EXPECT_TRUE(contains(run.result.err, "the counter-strategy would pass the memory budget")) << run.result.err;
+  EXPECT_TRUE(contains(run.result.err, "nodes and ")) << run.result.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.json")));
   expect_within(run, budget, baseline);
 }
 

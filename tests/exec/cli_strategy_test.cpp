@@ -117,11 +117,17 @@ std::string wide_spec(const TempDir& dir, bool realizable) {
   return quoted(dir.write(realizable ? "wide.slugsin" : "lost.slugsin", text));
 }
 
-// The game's bytes as --stats=json counts them, with every valuation kept
-// (as when a strategy is asked for).
-std::size_t game_bytes(const std::string& spec) {
-  const auto r = run_gr1x("solve " + spec + " --full-states --stats=json");
-  return nlohmann::json::parse(r.out.substr(r.out.find('{'))).at("bytes").get<std::size_t>();
+// The smallest --max-memory (to 1%) with which the game is built and solved
+// with every valuation kept: the game, the enumerator's tables and what
+// solving adds, as the budget counts them.
+std::size_t smallest_solving_budget(const std::string& spec) {
+  std::size_t lo = 1024, hi = std::size_t{64} << 20;  // refused at lo, solved at hi
+  while (hi - lo > lo / 100) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    const int code = run_gr1x("solve " + spec + " --full-states --max-memory " + std::to_string(mid)).exit_code;
+    (code == kResource ? lo : hi) = mid;
+  }
+  return hi;
 }
 
 TEST(LimitsCli, SolveRefusesAGamePastTheBudgetWithTheCounts) {
@@ -137,9 +143,8 @@ TEST(LimitsCli, SolveRefusesAGamePastTheBudgetWithTheCounts) {
 TEST(LimitsCli, AStrategyPastTheBudgetIsRefusedBeforeItIsWritten) {
   const TempDir dir;
   const std::string spec = wide_spec(dir, true);
-  const std::size_t game = game_bytes(spec);
-  // Room for the game, not for the game and its strategy.
-  const std::string budget = std::to_string(game * 5 / 4);
+  // Room for the game and solving it, not for its strategy too.
+  const std::string budget = std::to_string(smallest_solving_budget(spec) * 21 / 20);
   auto r = run_gr1x("solve " + spec + " --max-memory " + budget + " --strategy " + quoted(dir.file("s.json")));
   EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
   EXPECT_EQ(r.out, "realizable\nsemantics: standard\n");  // the game was solved
@@ -150,7 +155,7 @@ TEST(LimitsCli, AStrategyPastTheBudgetIsRefusedBeforeItIsWritten) {
   EXPECT_EQ(dir.entries(), 1u);  // the spec only: no temporary file either
   // The counter-strategy likewise.
   const std::string lost = wide_spec(dir, false);
-  r = run_gr1x("solve " + lost + " --max-memory " + std::to_string(game_bytes(lost) * 2) + " --counter-strategy " +
+  r = run_gr1x("solve " + lost + " --max-memory " + std::to_string(smallest_solving_budget(lost) * 2) + " --counter-strategy " +
                quoted(dir.file("c.json")));
   EXPECT_EQ(r.exit_code, kResource) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, "the counter-strategy would pass the memory budget of")) << r.err;

@@ -3,6 +3,9 @@
 # with replay_main.cpp and ctest replays its corpus, tests/fuzz/<harness>/.
 set(GR1X_FUZZ_HARNESSES slugsin structured_english ltl regions strategy_gr1x_json strategy_slugs_json
     strategy_aut interactive events)
+if(NOT GR1X_FUZZ)
+  add_library(gr1x_fuzz_replay_main OBJECT replay_main.cpp)
+endif()
 foreach(harness ${GR1X_FUZZ_HARNESSES})
   if(GR1X_FUZZ)
     set(target fuzz_${harness})
@@ -10,7 +13,7 @@ foreach(harness ${GR1X_FUZZ_HARNESSES})
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   else()
     set(target replay_${harness})
-    add_executable(${target} ${harness}.cpp replay_main.cpp)
+    add_executable(${target} ${harness}.cpp $<TARGET_OBJECTS:gr1x_fuzz_replay_main>)
     add_test(NAME fuzz_replay.${harness} COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/${harness})
     set_tests_properties(fuzz_replay.${harness} PROPERTIES TIMEOUT 300)
   endif()
