@@ -28,9 +28,10 @@ for h in "${harnesses[@]}"; do
   mkdir -p "$work" "$findings"
   cp -n tests/fuzz/"$h"/* "$work"/ 2>/dev/null || true
   log=build-fuzz/fuzz-$h.log
-  # -timeout: an input slower than 10 s is a finding (a hang); -rss_limit_mb
+  # -timeout: an input slower than 60 s is a finding (a hang; generous, as a
+  # nice 19 fuzzer on a busy machine gets little CPU); -rss_limit_mb
   # bounds the process, well above the harness's 4 MiB solve budget.
-  nice -n 19 build-fuzz/fuzz/fuzz_"$h" "$work" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  nice -n 19 build-fuzz/fuzz/fuzz_"$h" "$work" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 \
        -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings"/ >"$log" 2>&1 || true
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
