@@ -172,9 +172,12 @@ nlohmann::json parse_streaming(std::string_view text, OnMember&& on_member, OnNo
   return nlohmann::json::parse(text.begin(), text.end(), callback);
 }
 
+// Strategies and counter-strategies alike: a counter-strategy whose
+// variables differ was once let through, and the verifier refused it with
+// no file named (found by tests/fuzz/strategy_gr1x_json).
 void check_against_spec(const Strategy& st, const StrategyReadOptions& options) {
   const Spec* spec = options.spec;
-  if (spec && st.player == Player::System && (st.inputs != spec->inputs || st.outputs != spec->outputs))
+  if (spec && (st.inputs != spec->inputs || st.outputs != spec->outputs))
     fail(options.file, 0, "the strategy's variables differ from the spec's");
 }
 
