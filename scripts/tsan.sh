@@ -10,14 +10,16 @@ cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGR1X_TSAN=ON -DGR1X
 cmake --build build-tsan -j"$(nproc)" --target test_solver test_exec gr1x
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
 # Gating: the enumerator on one and two threads (std::thread and the
-# pipeline's queues) and every executor test that resynthesizes in the
-# background.
-threaded='OneAndTwoThreads|^ExecutorOpenWorld\.|BackgroundResynthesis|^ExecutorMailbot\.'
-(cd build-tsan && ctest --output-on-failure -j"$(nproc)" -R "$threaded")
-# Not gating yet: the parallel engine (Engines, Differential, SolveSpec).
-# Debian's libtbb is not instrumented, so TSan does not see the join at the
-# end of a parallel_for, and reports the next phase's reads of what the
-# workers wrote (fixpoint.hpp's marks) with the writer's stack lost. Making
-# this gating needs oneTBB built with -fsanitize=thread (docs/testing.md).
-engines='^Engines\.|^Differential\.|^SolveSpec\.'
-(cd build-tsan && ctest -j"$(nproc)" -R "$engines") || echo "tsan.sh: the parallel engine's tests report races under TSan (not gating; see above)"
+# pipeline's queues).
+(cd build-tsan && ctest --output-on-failure -j"$(nproc)" -R 'OneAndTwoThreads')
+# Not gating yet: everything that runs the parallel engine: its own tests
+# (Engines, Differential, SolveSpec) and the executor's background
+# resynthesis, which solves with it. Debian's libtbb is not instrumented, so
+# TSan does not see a task's spawn or a parallel_for's join; it reports the
+# workers' reads of what the spawning thread wrote (the engine's marks
+# array) with the other stack lost. No report so far has its accessing frame
+# in executor code. Gating on these needs oneTBB built with
+# -fsanitize=thread (docs/testing.md).
+engine_users='^Engines\.|^Differential\.|^SolveSpec\.|^ExecutorOpenWorld\.|BackgroundResynthesis|^ExecutorMailbot\.'
+(cd build-tsan && ctest -j"$(nproc)" -R "$engine_users") ||
+  echo "tsan.sh: tests that run the parallel engine report races under TSan (not gating; see above)"
