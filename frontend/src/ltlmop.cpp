@@ -164,6 +164,9 @@ Mission load_mission(const std::string& spec_path) {
     const std::string text = read_input_file(region_path, "region file", {spec_path, settings.region_file_line, 1});
     regions = parse_regions(text, region_path);
   }
+  // Regions that only the spec's RegionMapping names are cited at the spec
+  // (found by tests/fuzz/structured_english: their errors named no file).
+  if (regions.file.empty()) regions.file = spec_path;
   apply_region_mapping(regions, settings.region_mapping);
   return parse_mission(settings, regions, spec_path);
 }
@@ -173,6 +176,9 @@ Mission parse_mission_texts(const std::string& spec_text, const std::string& spe
   const SpecSettings settings = parse_spec_settings(spec_text, spec_path);
   RegionMap regions;
   if (!settings.region_file.empty()) regions = parse_regions(regions_text, region_path);
+  // Regions that only the spec's RegionMapping names are cited at the spec
+  // (found by tests/fuzz/structured_english: their errors named no file).
+  if (regions.file.empty()) regions.file = spec_path;
   apply_region_mapping(regions, settings.region_mapping);
   return parse_mission(settings, regions, spec_path);
 }
