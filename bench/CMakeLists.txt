@@ -1,8 +1,8 @@
 # Benchmark support: the instance families (grid delivery, the mailbot in
-# LTLMoP's encoding, generated buildings, growth sequences), shared by the
-# benchmarks and the tools.
+# LTLMoP's encoding, evasion, generated buildings, growth sequences), shared
+# by the benchmarks and the tools.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-add_library(gr1x_bench_families STATIC grid_spec.cpp mailbot_spec.cpp building_map.cpp growth.cpp)
+add_library(gr1x_bench_families STATIC grid_spec.cpp mailbot_spec.cpp evasion_spec.cpp building_map.cpp growth.cpp)
 target_include_directories(gr1x_bench_families PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gr1x_bench_families PUBLIC gr1x::frontend gr1x::solver)
 
@@ -44,9 +44,8 @@ if(GR1X_BUILD_TESTS)
 endif()
 
 # The evasion family as slugsin files.
-add_executable(gr1x_evasiongen tools/evasiongen.cpp evasion_spec.cpp)
-target_include_directories(gr1x_evasiongen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gr1x_evasiongen PRIVATE gr1x::frontend gr1x::solver)
+add_executable(gr1x_evasiongen tools/evasiongen.cpp)
+target_link_libraries(gr1x_evasiongen PRIVATE gr1x_bench_families)
 set_target_properties(gr1x_evasiongen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(GR1X_BUILD_TESTS)
   # The smallest of the family (2^16 valuations) solves through the CLI with

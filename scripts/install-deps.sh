@@ -3,7 +3,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake libtbb-dev libeigen3-dev libgraphblas-dev
       libbenchmark-dev libgtest-dev nlohmann-json3-dev python3-matplotlib
-      librsvg2-bin libpng-dev hyperfine)
+      librsvg2-bin libpng-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
