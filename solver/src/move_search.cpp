@@ -113,7 +113,7 @@ std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
 // ---------------------------------------------------------- PieceCompiler
 
 PieceCompiler::PieceCompiler(FormulaStore& store, std::size_t num_slots)
-    : store_(store), num_slots_(num_slots), words_(std::max<std::size_t>(1, (num_slots + 63) / 64)) {}
+    : store_(store), words_(std::max<std::size_t>(1, (num_slots + 63) / 64)) {}
 
 void Cnf::cross(const Cnf& a, const Cnf& b, Cnf& out) {
   for (std::size_t i = 0; i < a.size(); ++i)

@@ -89,7 +89,7 @@ class PieceCompiler {
   void add_clause(Pieces& p, std::span<const std::uint32_t> clause);
 
   FormulaStore& store_;
-  std::size_t num_slots_, words_;
+  std::size_t words_;  // words per slot bit set
   std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
   std::vector<Pieces> pieces_;
   std::vector<Program> generals_;
