@@ -206,9 +206,12 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   // Warm start: same assumptions (as sets), every previous system goal kept.
   bool same_assumptions = true, goals_kept = true;
   for (std::int64_t k : env_from) same_assumptions = same_assumptions && k >= 0;
-  for (std::int64_t k : match.match(next.env_liveness, old.env_liveness))
+  // The other direction needs its own matcher: `match` reads its first
+  // argument's ids in the previous store and its second's in the next one.
+  FormulaMatcher match_back(next.formulas, old.formulas);
+  for (std::int64_t k : match_back.match(next.env_liveness, old.env_liveness))
     same_assumptions = same_assumptions && k >= 0;
-  for (std::int64_t k : match.match(next.sys_liveness, old.sys_liveness)) goals_kept = goals_kept && k >= 0;
+  for (std::int64_t k : match_back.match(next.sys_liveness, old.sys_liveness)) goals_kept = goals_kept && k >= 0;
   const detail::ResolveMutation mutation = detail::g_mutation_value();
   WarmStart warm;
   const bool use_warm = (same_assumptions && goals_kept) || mutation == detail::ResolveMutation::WarmStartAlways;
