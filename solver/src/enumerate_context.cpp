@@ -15,7 +15,7 @@ EnumerationContext::EnumerationContext(const Spec& s, const BuildOptions& option
       store(s.formulas),
       num_vars(s.num_vars()),
       words(std::max<std::size_t>(1, (s.num_vars() + 63) / 64)),
-      budget(options.max_memory ? options.max_memory : default_memory_budget()) {
+      budget(resolve_memory_budget(options.max_memory)) {
   input_mask.assign(words, 0);
   for (VarId v = 0; v < num_vars; ++v) {
     (spec.is_input(v) ? input_slots : output_slots).push_back(v);

@@ -33,6 +33,10 @@ std::size_t default_memory_budget() {
   return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 2;
 }
 
+std::size_t resolve_memory_budget(std::size_t requested) {
+  return requested ? requested : default_memory_budget();
+}
+
 unsigned resolve_threads(unsigned requested) {
   return requested ? requested : static_cast<unsigned>(tbb::info::default_concurrency());
 }

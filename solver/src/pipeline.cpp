@@ -15,7 +15,7 @@ SolveResult solve_spec(const Spec& spec, const SolveRequest& request) {
   SolveResult r;
   r.engine = engine_entry.name;
   r.threads = resolve_threads(request.threads);
-  r.memory_budget = request.max_memory ? request.max_memory : default_memory_budget();
+  r.memory_budget = resolve_memory_budget(request.max_memory);
   auto phase = [&](const std::string& name) {
     if (request.phase_started) request.phase_started(name);
   };

@@ -179,7 +179,7 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   auto r = std::make_unique<SolveResult>();
   r->engine = engine_entry.name;
   r->threads = resolve_threads(request.threads);
-  r->memory_budget = request.max_memory ? request.max_memory : default_memory_budget();
+  r->memory_budget = resolve_memory_budget(request.max_memory);
   const std::vector<std::int64_t> env_from = match.match(old.env_liveness, next.env_liveness);
   const std::vector<std::int64_t> sys_from = match.match(old.sys_liveness, next.sys_liveness);
   GameGraph labelled;

@@ -199,6 +199,8 @@ struct BuildStats {
 
 // Half of physical memory: leaves room for the engines' sets.
 std::size_t default_memory_budget();
+// A --max-memory value as used: 0 means default_memory_budget().
+std::size_t resolve_memory_budget(std::size_t requested);
 
 // Enumerates the reachable game. Throws gr1x::Error (Resource) with the counts
 // reached so far when the graph would pass the memory budget or 2^32 ids.
