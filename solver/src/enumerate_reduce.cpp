@@ -527,7 +527,10 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   std::vector<std::uint8_t> labels;
   std::vector<char> labelled;
   const bool have_origin = !ctx_.label_only.empty() && origin_.size() == num;
-  for (auto& [h, members] : groups) {
+  for (auto& group : groups) {
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one
+    // in the lambda below.
+    std::vector<std::size_t>& members = group.second;
     if (members.size() < 2 || members.size() > kMaxDominanceGroup) continue;
     if (have_origin && std::all_of(members.begin(), members.end(),
                                    [&](std::size_t c) { return origin_[c] == origin_[members[0]]; }))
