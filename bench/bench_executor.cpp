@@ -1,10 +1,11 @@
 // The executor on the paper's mailbot: the cost of a step with k letters
 // known (target ≤ 1 µs median at k = 16), of the resynthesis after the k-th
-// letter end to end, translation included (target ≤ 10 ms for k ≤ 16; every
-// letter doubles today's game, see issue 10), and of the whole 16-letter
+// letter end to end, translation included (target ≤ 1 ms for k ≤ 64 on the
+// reduced game, issue 12), and of the whole 16-letter
 // scenario (target ≤ 1 s).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -102,10 +103,15 @@ BENCHMARK(BM_ExecutorStepByName)->Arg(0)->Arg(8)->Arg(16)->Unit(benchmark::kNano
 
 // The resynthesis the k-th letter causes: the robot knows k-1 letters, a
 // letter for a new recipient arrives; timed from the report (translation,
-// enumeration, solving, ranks and the step index: what the step waits for).
+// enumeration, solving, ranks and the step index: what the step waits for;
+// target ≤ 1 ms for every k ≤ 64, issue 12). Each iteration is a fresh
+// executor started on the mission with k-1 letters, and the real step that
+// raises newLetter triggers the resynthesis. The counters are the medians of
+// the iterations (the time column is their mean).
 void BM_ExecutorResynthesis(benchmark::State& state) {
   const int k = static_cast<int>(state.range(0));
   gr1x::ResynthesisReport report;
+  std::vector<double> total, translate, enumerate, solve, ranks;
   for (auto _ : state) {
     state.PauseTiming();
     gr1x::ExecutorCallbacks cb;
@@ -113,23 +119,39 @@ void BM_ExecutorResynthesis(benchmark::State& state) {
     auto ex = std::make_unique<gr1x::Executor>(mailbot(k - 1), gr1x::ExecutorOptions{}, cb);
     ex->start({}, "mailRoom");
     const gr1x::Arrival letter{"", "newcomer", {{"", "r2"}}, {{"newcomer", true}}};
+    report = {};
     state.ResumeTiming();
     ex->step({{"newLetter", true}, {"newcomer", true}}, {&letter, 1});
     state.SetIterationTime(report.seconds.total);
     state.PauseTiming();
+    if (!report.realizable || !report.applied) {
+      state.SkipWithError("the grown mailbot should be realizable and the resynthesis applied");
+      break;
+    }
+    total.push_back(report.seconds.total);
+    translate.push_back(report.seconds.translate);
+    enumerate.push_back(report.seconds.enumerate);
+    solve.push_back(report.seconds.solve);
+    ranks.push_back(report.seconds.ranks);
     ex.reset();
     state.ResumeTiming();
   }
+  auto median_ms = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2] * 1e3;
+  };
   state.counters["states"] = static_cast<double>(report.states);
-  state.counters["translate_ms"] = report.seconds.translate * 1e3;
-  state.counters["enumerate_ms"] = report.seconds.enumerate * 1e3;
-  state.counters["solve_ms"] = report.seconds.solve * 1e3;
-  state.counters["ranks_ms"] = report.seconds.ranks * 1e3;
-  if (!report.realizable) state.SkipWithError("the grown mailbot should be realizable");
+  state.counters["median_ms"] = median_ms(total);
+  state.counters["translate_ms"] = median_ms(translate);
+  state.counters["enumerate_ms"] = median_ms(enumerate);
+  state.counters["solve_ms"] = median_ms(solve);
+  state.counters["ranks_ms"] = median_ms(ranks);
+  state.SetLabel(gr1x::to_string(report.resolve_stats.path));
 }
 BENCHMARK(BM_ExecutorResynthesis)
-    ->DenseRange(1, 16, 1)
-    ->Iterations(1)
+    ->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(24)->Arg(32)->Arg(48)->Arg(64)
+    ->Iterations(7)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 

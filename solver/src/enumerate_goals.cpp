@@ -102,13 +102,13 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
         // One-step goals are state sets: unprimed ones read the state as
         // current, primed ones as next; both are just the state's valuation.
         goal.states = Bitset(n);
-        const detail::Program prog = detail::compile_program(eval.residuals(), eval.residual(f, nullptr));
         // A goal over bundle-key variables only (the grid's pending bits and
         // region) is one evaluation per bundle.
         bool on_key = true;
         for (const auto* vars : {&s.current, &s.next})
           for (VarId v : *vars) on_key = on_key && has_var(ctx.key_mask, v);
         if (on_key) {
+          const detail::Program prog = detail::compile_program(eval.residuals(), eval.residual(f, nullptr));
           std::vector<char> holds(g.num_bundles());
           for (std::size_t b = 0; b < holds.size(); ++b) holds[b] = prog.evaluate(built.bundle_keys.data() + b * W);
           for (StateId t = 0; t < n; ++t)

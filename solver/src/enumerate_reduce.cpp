@@ -20,6 +20,8 @@ constexpr std::size_t kMaxDominanceGroup = 64;
 // further leaves are kept without comparison (keeping a choice is always
 // sound), so a search without leverage costs what the enumeration costs.
 constexpr std::size_t kMaxAntichain = 1024;
+// state_labels()'s memo holds at most this many successors' labels.
+constexpr std::size_t kMaxStateLabelRows = std::size_t{1} << 14;
 
 bool bit(const Word* w, std::size_t i) { return (w[i / 64] >> (i % 64)) & 1u; }
 }  // namespace
@@ -35,10 +37,14 @@ ChoiceReducer::ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& ev
   for (const auto& l : ctx.liveness)
     state_programs_.push_back(l.edge ? nullptr : &eval.program(eval.residual(l.formula, nullptr)));
   std::vector<Word> read(W_, 0);
+  state_read_mask_.assign(W_, 0);
   for (const auto& l : ctx.liveness) {
     const Support sup = support(ctx.store, l.formula);
     for (const auto* vars : {&sup.current, &sup.next})
-      for (VarId v : *vars) add_var(read, v);
+      for (VarId v : *vars) {
+        add_var(read, v);
+        if (!l.edge) add_var(state_read_mask_, v);
+      }
     labels_read_key_ = labels_read_key_ || l.edge;
   }
   // A search's labels depend on what goals read besides its own variables
@@ -413,12 +419,35 @@ bool ChoiceReducer::env_at_least_goals(const std::uint8_t* a, const std::uint8_t
   return true;
 }
 
+const std::uint8_t* ChoiceReducer::state_labels(const Word* t) {
+  state_key_scratch_.resize(W_);
+  for (std::size_t w = 0; w < W_; ++w) state_key_scratch_[w] = t[w] & state_read_mask_[w];
+  const std::uint64_t h = hash_key(state_key_scratch_.data(), W_);
+  auto& rows = state_label_index_[h];
+  for (std::uint32_t r : rows)
+    if (std::equal(state_key_scratch_.begin(), state_key_scratch_.end(), state_label_keys_.begin() + std::ptrdiff_t(r * W_)))
+      return state_label_rows_.data() + std::size_t{r} * G_;
+  if (state_label_keys_.size() / std::max<std::size_t>(W_, 1) >= kMaxStateLabelRows) {
+    state_label_index_.clear();
+    state_label_keys_.clear();
+    state_label_rows_.clear();
+    return state_labels(t);
+  }
+  const auto r = static_cast<std::uint32_t>(state_label_rows_.size() / std::max<std::size_t>(G_, 1));
+  state_label_keys_.insert(state_label_keys_.end(), state_key_scratch_.begin(), state_key_scratch_.end());
+  // The programs read t itself: masked-off bits are ones they do not read.
+  for (std::size_t g = 0; g < G_; ++g)
+    state_label_rows_.push_back(ctx_.liveness[g].edge ? 0 : state_programs_[g]->evaluate(t));
+  state_label_index_[h].push_back(r);
+  return state_label_rows_.data() + std::size_t{r} * G_;
+}
+
 void ChoiceReducer::label_successor(const Word* /*key*/, const BundleMoves& out, std::size_t i,
                                     std::size_t label_words, std::uint8_t* dst) {
+  const std::uint8_t* state = G_ ? state_labels(out.batch.data() + i * W_) : nullptr;
   for (std::size_t g = 0; g < G_; ++g) {
     const auto& l = ctx_.liveness[g];
-    dst[g] = l.edge ? bit(out.edge_labels.data() + l.edge_index * label_words, i)
-                    : state_programs_[g]->evaluate(out.batch.data() + i * W_);
+    dst[g] = l.edge ? bit(out.edge_labels.data() + l.edge_index * label_words, i) : state[g];
   }
 }
 
