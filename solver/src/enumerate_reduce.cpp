@@ -199,7 +199,7 @@ void ChoiceReducer::add_leaf(const std::vector<std::uint8_t>& state, const std::
 // `changed`: the inputs assigned since the labels were last evaluated
 // (empty: evaluate every open label).
 void ChoiceReducer::search(std::vector<Word>& assigned, std::vector<Word>& value, std::vector<std::uint8_t>& state,
-                           std::vector<VarId>& changed) {
+                           std::vector<VarId>& changed, std::size_t depth) {
   const std::size_t n = state.size();
   for (;;) {
     // Evaluate the open labels that read a changed input.
@@ -250,13 +250,16 @@ void ChoiceReducer::search(std::vector<Word>& assigned, std::vector<Word>& value
     for (VarId v : touched_) want_[v] = 0, reads_[v] = 0;
     if (!changed.empty()) continue;
     // Branch on the input the open labels read most.
+    if (frames_.size() <= depth) frames_.emplace_back();
+    SearchFrame& f = frames_[depth];
     for (int b = 0; b < 2; ++b) {
-      std::vector<Word> a = assigned, val = value;
-      std::vector<std::uint8_t> st = state;
-      std::vector<VarId> ch{best};
-      a[best / 64] |= Word{1} << (best % 64);
-      if (b) val[best / 64] |= Word{1} << (best % 64);
-      search(a, val, st, ch);
+      f.assigned = assigned;
+      f.value = value;
+      f.state = state;
+      f.changed.assign(1, best);
+      f.assigned[best / 64] |= Word{1} << (best % 64);
+      if (b) f.value[best / 64] |= Word{1} << (best % 64);
+      search(f.assigned, f.value, f.state, f.changed, depth + 1);
     }
     return;
   }
@@ -305,7 +308,7 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
   search_leaves_ = 0;
   std::vector<Word> assigned(W_, 0), value(W_, 0);
   std::vector<VarId> changed;
-  search(assigned, value, state, changed);
+  search(assigned, value, state, changed, 0);
   memo_bytes_ += (labels.size() * sizeof(FormulaId) + leaf_values_.size() * sizeof(Word)) * 2 + 64;
   return survivor_memo_.emplace(labels, leaf_values_).first->second;
 }

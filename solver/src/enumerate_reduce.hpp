@@ -117,6 +117,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <unordered_map>
 #include <vector>
 
@@ -167,7 +168,16 @@ class ChoiceReducer {
   enum Side : std::uint8_t { kInputs = 0, kOutputs = 1 };
   const std::vector<Word>& survivors(const std::vector<FormulaId>& labels, Side side);
   void search(std::vector<Word>& assigned, std::vector<Word>& value, std::vector<std::uint8_t>& state,
-              std::vector<VarId>& changed);
+              std::vector<VarId>& changed, std::size_t depth);
+  // search()'s copies per branch depth, reused from search to search
+  // instead of allocated per branch (a deque: growing it keeps the frames
+  // that the searches further up hold in place).
+  struct SearchFrame {
+    std::vector<Word> assigned, value;
+    std::vector<std::uint8_t> state;
+    std::vector<VarId> changed;
+  };
+  std::deque<SearchFrame> frames_;
   void add_leaf(const std::vector<std::uint8_t>& state, const std::vector<Word>& value);
   // Whether leaf label vector a is ⊑ b for the environment (the search's labels).
   bool env_at_least(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) const;
