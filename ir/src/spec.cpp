@@ -266,13 +266,23 @@ bool FormulaEvaluator::value(const FormulaStore& store, FormulaId root, Valuatio
 
 Support support(const FormulaStore& store, std::span<const FormulaId> roots) {
   Support s;
-  std::vector<char> seen(store.size(), 0);
-  std::vector<FormulaId> stack(roots.begin(), roots.end());
+  // Visited marks by generation, kept per thread: a call costs the size of
+  // the formula, not of the store (the enumerator asks for the support of
+  // every goal several times; the mailbot's store at 64 letters is large).
+  thread_local std::vector<std::uint32_t> seen;
+  thread_local std::uint32_t generation = 0;
+  if (seen.size() < store.size()) seen.resize(store.size(), 0);
+  if (++generation == 0) {
+    std::fill(seen.begin(), seen.end(), 0);
+    generation = 1;
+  }
+  thread_local std::vector<FormulaId> stack;
+  stack.assign(roots.begin(), roots.end());
   while (!stack.empty()) {
     FormulaId f = stack.back();
     stack.pop_back();
-    if (seen[f]) continue;
-    seen[f] = 1;
+    if (seen[f] == generation) continue;
+    seen[f] = generation;
     const auto& n = store.node(f);
     if (n.op == Op::Var) (n.primed ? s.next : s.current).push_back(n.var);
     for (FormulaId k : store.children(f)) stack.push_back(k);
