@@ -86,6 +86,16 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
   GameGraph& g = built.graph;
   const std::size_t n = g.state_bundle.size();
   const std::size_t W = ctx.words;
+  // Goals evaluated 64 states at a time, filled in after the loop below:
+  // each block of states is transposed once into columns of every variable
+  // such a goal reads, not once per goal (the mailbot at 64 letters has 66
+  // goals, most over the same region and letter variables).
+  struct BlockGoal {
+    int side;
+    std::size_t index;
+    BlockEvaluator block;
+  };
+  std::vector<BlockGoal> block_goals;
   for (int side = 0; side < 2; ++side) {
     const auto& part = side == 0 ? ctx.spec.env_liveness : ctx.spec.sys_liveness;
     auto& goals = side == 0 ? g.env_goals : g.sys_goals;
@@ -114,22 +124,7 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
           for (StateId t = 0; t < n; ++t)
             if (holds[g.state_bundle[t]]) goal.states.set(t);
         } else {
-          BlockEvaluator block(ctx.store, f);
-          const auto& vars = block.vars();
-          std::vector<std::uint64_t> columns(vars.size());
-          for (std::size_t begin = 0; begin < n; begin += 64) {
-            const std::size_t end = std::min<std::size_t>(n, begin + 64);
-            std::fill(columns.begin(), columns.end(), 0);
-            for (std::size_t t = begin; t < end; ++t) {
-              const std::uint64_t* val = g.valuations.data() + t * W;
-              for (std::size_t v = 0; v < vars.size(); ++v)
-                columns[v] |= ((val[vars[v] / 64] >> (vars[v] % 64)) & 1u) << (t - begin);
-            }
-            std::uint64_t holds = block.evaluate(columns);
-            if (end - begin < 64) holds &= (std::uint64_t{1} << (end - begin)) - 1;
-            // States are numbered from 0: block `begin` is Bitset word begin / 64.
-            goal.states.word(begin / 64) = holds;
-          }
+          block_goals.push_back({side, goals.size(), BlockEvaluator(ctx.store, f)});
         }
       }
       goals.push_back(std::move(goal));
@@ -138,6 +133,35 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
       Goal all;
       all.states = Bitset(n, true);
       goals.push_back(std::move(all));
+    }
+  }
+  if (block_goals.empty()) return;
+  // The variables the block goals read, each with its column in `columns`.
+  std::vector<VarId> read;
+  for (const auto& bg : block_goals) read.insert(read.end(), bg.block.vars().begin(), bg.block.vars().end());
+  std::sort(read.begin(), read.end());
+  read.erase(std::unique(read.begin(), read.end()), read.end());
+  std::unordered_map<VarId, std::uint32_t> column_of;
+  for (std::uint32_t c = 0; c < read.size(); ++c) column_of.emplace(read[c], c);
+  std::vector<std::vector<std::uint32_t>> slots(block_goals.size());
+  for (std::size_t k = 0; k < block_goals.size(); ++k)
+    for (VarId v : block_goals[k].block.vars()) slots[k].push_back(column_of.at(v));
+  std::vector<std::uint64_t> columns(read.size()), goal_columns;
+  for (std::size_t begin = 0; begin < n; begin += 64) {
+    const std::size_t end = std::min<std::size_t>(n, begin + 64);
+    std::fill(columns.begin(), columns.end(), 0);
+    for (std::size_t t = begin; t < end; ++t) {
+      const std::uint64_t* val = g.valuations.data() + t * W;
+      for (std::size_t c = 0; c < read.size(); ++c) columns[c] |= ((val[read[c] / 64] >> (read[c] % 64)) & 1u) << (t - begin);
+    }
+    for (std::size_t k = 0; k < block_goals.size(); ++k) {
+      goal_columns.resize(slots[k].size());
+      for (std::size_t v = 0; v < slots[k].size(); ++v) goal_columns[v] = columns[slots[k][v]];
+      std::uint64_t holds = block_goals[k].block.evaluate(goal_columns);
+      if (end - begin < 64) holds &= (std::uint64_t{1} << (end - begin)) - 1;
+      // States are numbered from 0: block `begin` is Bitset word begin / 64.
+      auto& goals = block_goals[k].side == 0 ? g.env_goals : g.sys_goals;
+      goals[block_goals[k].index].states.word(begin / 64) = holds;
     }
   }
 }
