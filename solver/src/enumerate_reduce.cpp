@@ -195,6 +195,16 @@ void ChoiceReducer::add_leaf(const std::vector<std::uint8_t>& state, const std::
   for (std::size_t w = 0; w < W_; ++w) leaf_values_.push_back(value[w] & search_mask_[w]);
 }
 
+// Label i's value under the partial assignment (0, 1, 2 unknown): a label
+// that is one literal (the mailbot's "letter i is not held" in every
+// region but its office) is read off the assignment, others are evaluated.
+std::uint8_t ChoiceReducer::evaluate_label(std::size_t i, const Word* assigned, const Word* value) const {
+  const LabelLiteral l = label_literals_[i];
+  if (l.var == kNoLiteral) return label_programs_[i]->evaluate3(assigned, value);
+  if (!bit(assigned, l.var)) return 2;
+  return static_cast<std::uint8_t>(bit(value, l.var) ^ l.negated);
+}
+
 // state[i]: label i's value under the partial assignment (0, 1, 2 unknown).
 // `changed`: the inputs assigned since the labels were last evaluated
 // (empty: evaluate every open label).
@@ -205,14 +215,14 @@ void ChoiceReducer::search(std::vector<Word>& assigned, std::vector<Word>& value
     // Evaluate the open labels that read a changed input.
     if (changed.empty()) {
       for (std::size_t i = 0; i < n; ++i)
-        if (state[i] == 2) state[i] = label_programs_[i]->evaluate3(assigned.data(), value.data());
+        if (state[i] == 2) state[i] = evaluate_label(i, assigned.data(), value.data());
     } else {
       ++stamp_;
       for (VarId v : changed)
         for (std::uint32_t i : labels_of_var_[v])
           if (state[i] == 2 && label_stamp_[i] != stamp_) {
             label_stamp_[i] = stamp_;
-            state[i] = label_programs_[i]->evaluate3(assigned.data(), value.data());
+            state[i] = evaluate_label(i, assigned.data(), value.data());
           }
       changed.clear();
     }
@@ -296,9 +306,20 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
   for (VarId v : *search_vars_) labels_of_var_[v].clear();
   want_.assign(ctx_.num_vars, 0);
   reads_.assign(ctx_.num_vars, 0);
+  label_literals_.assign(n, LabelLiteral{});
   for (std::size_t i = 0; i < n; ++i) {
     label_env_[i] = labels[2 * i + 1] != 0;
     label_programs_[i] = &eval_.program(labels[2 * i]);
+    {
+      const FormulaStore& store = eval_.residuals();
+      FormulaId r = labels[2 * i];
+      bool negated = false;
+      if (store.node(r).op == Op::Not) {
+        r = store.children(r)[0];
+        negated = true;
+      }
+      if (store.node(r).op == Op::Var) label_literals_[i] = {store.node(r).var, negated};
+    }
     label_vars_[i] = &polarity(labels[2 * i]);
     for (const LabelVar& l : *label_vars_[i]) labels_of_var_[l.var].push_back(static_cast<std::uint32_t>(i));
   }

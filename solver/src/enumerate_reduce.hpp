@@ -209,6 +209,14 @@ class ChoiceReducer {
   // The search in progress.
   std::vector<const detail::Program*> label_programs_;
   std::vector<char> label_env_;  // per label: an assumption
+  // Per label: the variable it is a literal of (kNoLiteral: not a literal).
+  static constexpr VarId kNoLiteral = ~VarId{0};
+  struct LabelLiteral {
+    VarId var = kNoLiteral;
+    bool negated = false;
+  };
+  std::vector<LabelLiteral> label_literals_;
+  std::uint8_t evaluate_label(std::size_t i, const Word* assigned, const Word* value) const;
   std::vector<const std::vector<LabelVar>*> label_vars_;  // per label: the inputs it reads
   std::vector<std::vector<std::uint32_t>> labels_of_var_;  // input → the labels that read it
   std::vector<std::uint32_t> label_stamp_;
