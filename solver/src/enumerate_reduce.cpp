@@ -20,7 +20,7 @@ constexpr std::size_t kMaxDominanceGroup = 64;
 // further leaves are kept without comparison (keeping a choice is always
 // sound), so a search without leverage costs what the enumeration costs.
 constexpr std::size_t kMaxAntichain = 1024;
-// state_labels()'s memo holds at most this many successors' labels.
+// state_label_row()'s memo holds about this many successors' labels (checked between bundles).
 constexpr std::size_t kMaxStateLabelRows = std::size_t{1} << 14;
 
 bool bit(const Word* w, std::size_t i) { return (w[i / 64] >> (i % 64)) & 1u; }
@@ -443,42 +443,38 @@ bool ChoiceReducer::env_at_least_goals(const std::uint8_t* a, const std::uint8_t
   return true;
 }
 
-const std::uint8_t* ChoiceReducer::state_labels(const Word* t) {
+std::uint32_t ChoiceReducer::state_label_row(const Word* t) {
+  if (G_ == 0) return 0;  // no labels: every successor's (empty) labels are equal
   state_key_scratch_.resize(W_);
   for (std::size_t w = 0; w < W_; ++w) state_key_scratch_[w] = t[w] & state_read_mask_[w];
   const std::uint64_t h = hash_key(state_key_scratch_.data(), W_);
   auto& rows = state_label_index_[h];
   for (std::uint32_t r : rows)
     if (std::equal(state_key_scratch_.begin(), state_key_scratch_.end(), state_label_keys_.begin() + std::ptrdiff_t(r * W_)))
-      return state_label_rows_.data() + std::size_t{r} * G_;
-  if (state_label_keys_.size() / std::max<std::size_t>(W_, 1) >= kMaxStateLabelRows) {
-    state_label_index_.clear();
-    state_label_keys_.clear();
-    state_label_rows_.clear();
-    return state_labels(t);
-  }
+      return r;
   const auto r = static_cast<std::uint32_t>(state_label_rows_.size() / std::max<std::size_t>(G_, 1));
   state_label_keys_.insert(state_label_keys_.end(), state_key_scratch_.begin(), state_key_scratch_.end());
   // The programs read t itself: masked-off bits are ones they do not read.
   for (std::size_t g = 0; g < G_; ++g)
     state_label_rows_.push_back(ctx_.liveness[g].edge ? 0 : state_programs_[g]->evaluate(t));
-  state_label_index_[h].push_back(r);
-  return state_label_rows_.data() + std::size_t{r} * G_;
+  rows.push_back(r);
+  return r;
 }
 
 void ChoiceReducer::label_successor(const Word* /*key*/, const BundleMoves& out, std::size_t i,
                                     std::size_t label_words, std::uint8_t* dst) {
-  const std::uint8_t* state = G_ ? state_labels(out.batch.data() + i * W_) : nullptr;
+  const std::size_t r = state_label_row(out.batch.data() + i * W_);  // may grow the rows: first
+  const std::uint8_t* state = state_label_rows_.data() + r * G_;
   for (std::size_t g = 0; g < G_; ++g) {
     const auto& l = ctx_.liveness[g];
     dst[g] = l.edge ? bit(out.edge_labels.data() + l.edge_index * label_words, i) : state[g];
   }
 }
 
-// Whether choice c dominates choice d (see the header): labels holds G_
-// values per successor in `batch`.
+// Whether choice c dominates choice d (see the header): successor i's G_
+// label values are at labels + row[i] * G_ (equal rows: equal labels).
 bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/, const BundleMoves& out,
-                              const std::vector<std::uint8_t>& labels) {
+                              const std::uint8_t* labels, const std::vector<std::uint32_t>& row) {
   const std::size_t cb = c ? out.ends[c - 1] : 0, ce = out.ends[c];
   const std::size_t db = d ? out.ends[d - 1] : 0, de = out.ends[d];
   for (std::size_t t = cb; t < ce; ++t) {
@@ -489,7 +485,8 @@ bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/,
       const Word* b = out.batch.data() + u * W_;
       bool same_key = true;
       for (std::size_t w = 0; w < W_ && same_key; ++w) same_key = ((a[w] ^ b[w]) & ctx_.key_mask[w]) == 0;
-      answered = same_key && env_at_least_goals(labels.data() + t * G_, labels.data() + u * G_);
+      answered = same_key && (row[t] == row[u] ||
+                              env_at_least_goals(labels + std::size_t{row[t]} * G_, labels + std::size_t{row[u]} * G_));
     }
     if (!answered) return false;
   }
@@ -577,7 +574,16 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     for (std::uint64_t k : keys) h = mix(h ^ k);
     groups[h].push_back(c);
   }
+  // Successors' labels: with no edge goals, each successor's row of the
+  // state-label memo; else G_ values per successor in `labels`.
+  const bool state_rows = ctx_.edge_goals.empty();
+  if (state_label_keys_.size() / std::max<std::size_t>(W_, 1) >= kMaxStateLabelRows) {
+    state_label_index_.clear();
+    state_label_keys_.clear();
+    state_label_rows_.clear();
+  }
   std::vector<std::uint8_t> labels;
+  std::vector<std::uint32_t> row;
   std::vector<char> labelled;
   const bool have_origin = !ctx_.label_only.empty() && origin_.size() == num;
   for (auto& [h, members] : groups) {
@@ -586,21 +592,31 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
                                    [&](std::size_t c) { return origin_[c] == origin_[members[0]]; }))
       continue;
     if (labelled.empty()) {
-      labels.assign(n * G_, 0);
+      if (!state_rows) labels.assign(n * G_, 0);
+      row.assign(n, 0);
       labelled.assign(num, 0);
     }
     for (std::size_t c : members) {
       if (labelled[c]) continue;
       labelled[c] = 1;
       const auto [b, e] = range(c);
-      for (std::size_t i = b; i < e; ++i) label_successor(key, out, i, label_words, labels.data() + i * G_);
+      for (std::size_t i = b; i < e; ++i) {
+        if (state_rows) {
+          row[i] = state_label_row(out.batch.data() + i * W_);
+        } else {
+          row[i] = static_cast<std::uint32_t>(i);
+          label_successor(key, out, i, label_words, labels.data() + i * G_);
+        }
+      }
     }
+    // The memo's rows stay put from here on: this bundle adds none.
+    const std::uint8_t* label_base = state_rows ? state_label_rows_.data() : labels.data();
     std::sort(members.begin(), members.end());
     std::vector<std::size_t> kept;
     for (std::size_t c : members) {
       bool beaten = false;
       for (std::size_t d : kept)
-        if (dominates(d, c, key, out, labels)) {
+        if (dominates(d, c, key, out, label_base, row)) {
           beaten = true;
           break;
         }
@@ -611,7 +627,7 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
       }
       std::size_t o = 0;
       for (std::size_t d : kept) {
-        if (dominates(c, d, key, out, labels)) {
+        if (dominates(c, d, key, out, label_base, row)) {
           keep[d] = 0;
           ++counts_.dominated;
         } else {

@@ -185,13 +185,15 @@ class ChoiceReducer {
   bool env_at_least_goals(const std::uint8_t* a, const std::uint8_t* b) const;
   void label_successor(const Word* key, const BundleMoves& out, std::size_t i, std::size_t label_words,
                        std::uint8_t* dst);
-  // The state goals' values on successor t (G_ bytes, edge goals 0),
-  // memoised on t's values of the variables they read: a game's successors
-  // take few distinct such values (the mailbot: a region and "all letters"
-  // or "no letter"), and each is evaluated once per enumeration.
-  const std::uint8_t* state_labels(const Word* t);
-  bool dominates(std::size_t c, std::size_t d, const Word* key, const BundleMoves& out,
-                 const std::vector<std::uint8_t>& labels);
+  // The row of state_label_rows_ holding the state goals' values on
+  // successor t (G_ bytes, edge goals 0), memoised on t's values of the
+  // variables they read: a game's successors take few distinct such values
+  // (the mailbot: a region and "all letters" or "no letter"), and each is
+  // evaluated once per enumeration. Rows are added, and the memo is cleared
+  // only between bundles (drop_choices), so rows stay valid within one.
+  std::uint32_t state_label_row(const Word* t);
+  bool dominates(std::size_t c, std::size_t d, const Word* key, const BundleMoves& out, const std::uint8_t* labels,
+                 const std::vector<std::uint32_t>& row);
   void compact(BundleMoves& out, const std::vector<char>& keep);
 
   const EnumerationContext& ctx_;
@@ -254,8 +256,8 @@ class ChoiceReducer {
   // survivors of one search are an antichain already.
   std::vector<std::uint32_t> origin_;
 
-  // state_labels()'s memo: per entry, W key words and G_ label bytes;
-  // cleared past kMaxStateLabelRows entries.
+  // state_label_row()'s memo: per entry, W key words and G_ label bytes;
+  // cleared between bundles past kMaxStateLabelRows entries.
   std::vector<Word> state_read_mask_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> state_label_index_;
   std::vector<Word> state_label_keys_;
