@@ -309,7 +309,6 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
   label_literals_.assign(n, LabelLiteral{});
   for (std::size_t i = 0; i < n; ++i) {
     label_env_[i] = labels[2 * i + 1] != 0;
-    label_programs_[i] = &eval_.program(labels[2 * i]);
     {
       const FormulaStore& store = eval_.residuals();
       FormulaId r = labels[2 * i];
@@ -320,6 +319,8 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
       }
       if (store.node(r).op == Op::Var) label_literals_[i] = {store.node(r).var, negated};
     }
+    // A literal is read off the assignment (evaluate_label): no program.
+    label_programs_[i] = label_literals_[i].var == kNoLiteral ? &eval_.program(labels[2 * i]) : nullptr;
     label_vars_[i] = &polarity(labels[2 * i]);
     for (const LabelVar& l : *label_vars_[i]) labels_of_var_[l.var].push_back(static_cast<std::uint32_t>(i));
   }
