@@ -20,6 +20,8 @@ constexpr std::size_t kMaxDominanceGroup = 64;
 // further leaves are kept without comparison (keeping a choice is always
 // sound), so a search without leverage costs what the enumeration costs.
 constexpr std::size_t kMaxAntichain = 1024;
+// state_label_row()'s memo holds about this many successors' labels (checked between bundles).
+constexpr std::size_t kMaxStateLabelRows = std::size_t{1} << 14;
 
 bool bit(const Word* w, std::size_t i) { return (w[i / 64] >> (i % 64)) & 1u; }
 }  // namespace
@@ -35,10 +37,14 @@ ChoiceReducer::ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& ev
   for (const auto& l : ctx.liveness)
     state_programs_.push_back(l.edge ? nullptr : &eval.program(eval.residual(l.formula, nullptr)));
   std::vector<Word> read(W_, 0);
+  state_read_mask_.assign(W_, 0);
   for (const auto& l : ctx.liveness) {
     const Support sup = support(ctx.store, l.formula);
     for (const auto* vars : {&sup.current, &sup.next})
-      for (VarId v : *vars) add_var(read, v);
+      for (VarId v : *vars) {
+        add_var(read, v);
+        if (!l.edge) add_var(state_read_mask_, v);
+      }
     labels_read_key_ = labels_read_key_ || l.edge;
   }
   // A search's labels depend on what goals read besides its own variables
@@ -189,24 +195,34 @@ void ChoiceReducer::add_leaf(const std::vector<std::uint8_t>& state, const std::
   for (std::size_t w = 0; w < W_; ++w) leaf_values_.push_back(value[w] & search_mask_[w]);
 }
 
+// Label i's value under the partial assignment (0, 1, 2 unknown): a label
+// that is one literal (the mailbot's "letter i is not held" in every
+// region but its office) is read off the assignment, others are evaluated.
+std::uint8_t ChoiceReducer::evaluate_label(std::size_t i, const Word* assigned, const Word* value) const {
+  const LabelLiteral l = label_literals_[i];
+  if (l.var == kNoLiteral) return label_programs_[i]->evaluate3(assigned, value);
+  if (!bit(assigned, l.var)) return 2;
+  return static_cast<std::uint8_t>(bit(value, l.var) ^ l.negated);
+}
+
 // state[i]: label i's value under the partial assignment (0, 1, 2 unknown).
 // `changed`: the inputs assigned since the labels were last evaluated
 // (empty: evaluate every open label).
 void ChoiceReducer::search(std::vector<Word>& assigned, std::vector<Word>& value, std::vector<std::uint8_t>& state,
-                           std::vector<VarId>& changed) {
+                           std::vector<VarId>& changed, std::size_t depth) {
   const std::size_t n = state.size();
   for (;;) {
     // Evaluate the open labels that read a changed input.
     if (changed.empty()) {
       for (std::size_t i = 0; i < n; ++i)
-        if (state[i] == 2) state[i] = label_programs_[i]->evaluate3(assigned.data(), value.data());
+        if (state[i] == 2) state[i] = evaluate_label(i, assigned.data(), value.data());
     } else {
       ++stamp_;
       for (VarId v : changed)
         for (std::uint32_t i : labels_of_var_[v])
           if (state[i] == 2 && label_stamp_[i] != stamp_) {
             label_stamp_[i] = stamp_;
-            state[i] = label_programs_[i]->evaluate3(assigned.data(), value.data());
+            state[i] = evaluate_label(i, assigned.data(), value.data());
           }
       changed.clear();
     }
@@ -244,13 +260,16 @@ void ChoiceReducer::search(std::vector<Word>& assigned, std::vector<Word>& value
     for (VarId v : touched_) want_[v] = 0, reads_[v] = 0;
     if (!changed.empty()) continue;
     // Branch on the input the open labels read most.
+    if (frames_.size() <= depth) frames_.emplace_back();
+    SearchFrame& f = frames_[depth];
     for (int b = 0; b < 2; ++b) {
-      std::vector<Word> a = assigned, val = value;
-      std::vector<std::uint8_t> st = state;
-      std::vector<VarId> ch{best};
-      a[best / 64] |= Word{1} << (best % 64);
-      if (b) val[best / 64] |= Word{1} << (best % 64);
-      search(a, val, st, ch);
+      f.assigned = assigned;
+      f.value = value;
+      f.state = state;
+      f.changed.assign(1, best);
+      f.assigned[best / 64] |= Word{1} << (best % 64);
+      if (b) f.value[best / 64] |= Word{1} << (best % 64);
+      search(f.assigned, f.value, f.state, f.changed, depth + 1);
     }
     return;
   }
@@ -287,9 +306,21 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
   for (VarId v : *search_vars_) labels_of_var_[v].clear();
   want_.assign(ctx_.num_vars, 0);
   reads_.assign(ctx_.num_vars, 0);
+  label_literals_.assign(n, LabelLiteral{});
   for (std::size_t i = 0; i < n; ++i) {
     label_env_[i] = labels[2 * i + 1] != 0;
-    label_programs_[i] = &eval_.program(labels[2 * i]);
+    {
+      const FormulaStore& store = eval_.residuals();
+      FormulaId r = labels[2 * i];
+      bool negated = false;
+      if (store.node(r).op == Op::Not) {
+        r = store.children(r)[0];
+        negated = true;
+      }
+      if (store.node(r).op == Op::Var) label_literals_[i] = {store.node(r).var, negated};
+    }
+    // A literal is read off the assignment (evaluate_label): no program.
+    label_programs_[i] = label_literals_[i].var == kNoLiteral ? &eval_.program(labels[2 * i]) : nullptr;
     label_vars_[i] = &polarity(labels[2 * i]);
     for (const LabelVar& l : *label_vars_[i]) labels_of_var_[l.var].push_back(static_cast<std::uint32_t>(i));
   }
@@ -299,7 +330,7 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
   search_leaves_ = 0;
   std::vector<Word> assigned(W_, 0), value(W_, 0);
   std::vector<VarId> changed;
-  search(assigned, value, state, changed);
+  search(assigned, value, state, changed, 0);
   memo_bytes_ += (labels.size() * sizeof(FormulaId) + leaf_values_.size() * sizeof(Word)) * 2 + 64;
   return survivor_memo_.emplace(labels, leaf_values_).first->second;
 }
@@ -413,19 +444,38 @@ bool ChoiceReducer::env_at_least_goals(const std::uint8_t* a, const std::uint8_t
   return true;
 }
 
+std::uint32_t ChoiceReducer::state_label_row(const Word* t) {
+  if (G_ == 0) return 0;  // no labels: every successor's (empty) labels are equal
+  state_key_scratch_.resize(W_);
+  for (std::size_t w = 0; w < W_; ++w) state_key_scratch_[w] = t[w] & state_read_mask_[w];
+  const std::uint64_t h = hash_key(state_key_scratch_.data(), W_);
+  auto& rows = state_label_index_[h];
+  for (std::uint32_t r : rows)
+    if (std::equal(state_key_scratch_.begin(), state_key_scratch_.end(), state_label_keys_.begin() + std::ptrdiff_t(r * W_)))
+      return r;
+  const auto r = static_cast<std::uint32_t>(state_label_rows_.size() / std::max<std::size_t>(G_, 1));
+  state_label_keys_.insert(state_label_keys_.end(), state_key_scratch_.begin(), state_key_scratch_.end());
+  // The programs read t itself: masked-off bits are ones they do not read.
+  for (std::size_t g = 0; g < G_; ++g)
+    state_label_rows_.push_back(ctx_.liveness[g].edge ? 0 : state_programs_[g]->evaluate(t));
+  rows.push_back(r);
+  return r;
+}
+
 void ChoiceReducer::label_successor(const Word* /*key*/, const BundleMoves& out, std::size_t i,
                                     std::size_t label_words, std::uint8_t* dst) {
+  const std::size_t r = state_label_row(out.batch.data() + i * W_);  // may grow the rows: first
+  const std::uint8_t* state = state_label_rows_.data() + r * G_;
   for (std::size_t g = 0; g < G_; ++g) {
     const auto& l = ctx_.liveness[g];
-    dst[g] = l.edge ? bit(out.edge_labels.data() + l.edge_index * label_words, i)
-                    : state_programs_[g]->evaluate(out.batch.data() + i * W_);
+    dst[g] = l.edge ? bit(out.edge_labels.data() + l.edge_index * label_words, i) : state[g];
   }
 }
 
-// Whether choice c dominates choice d (see the header): labels holds G_
-// values per successor in `batch`.
+// Whether choice c dominates choice d (see the header): successor i's G_
+// label values are at labels + row[i] * G_ (equal rows: equal labels).
 bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/, const BundleMoves& out,
-                              const std::vector<std::uint8_t>& labels) {
+                              const std::uint8_t* labels, const std::vector<std::uint32_t>& row) {
   const std::size_t cb = c ? out.ends[c - 1] : 0, ce = out.ends[c];
   const std::size_t db = d ? out.ends[d - 1] : 0, de = out.ends[d];
   for (std::size_t t = cb; t < ce; ++t) {
@@ -436,7 +486,8 @@ bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/,
       const Word* b = out.batch.data() + u * W_;
       bool same_key = true;
       for (std::size_t w = 0; w < W_ && same_key; ++w) same_key = ((a[w] ^ b[w]) & ctx_.key_mask[w]) == 0;
-      answered = same_key && env_at_least_goals(labels.data() + t * G_, labels.data() + u * G_);
+      answered = same_key && (row[t] == row[u] ||
+                              env_at_least_goals(labels + std::size_t{row[t]} * G_, labels + std::size_t{row[u]} * G_));
     }
     if (!answered) return false;
   }
@@ -524,7 +575,16 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     for (std::uint64_t k : keys) h = mix(h ^ k);
     groups[h].push_back(c);
   }
+  // Successors' labels: with no edge goals, each successor's row of the
+  // state-label memo; else G_ values per successor in `labels`.
+  const bool state_rows = ctx_.edge_goals.empty();
+  if (state_label_keys_.size() / std::max<std::size_t>(W_, 1) >= kMaxStateLabelRows) {
+    state_label_index_.clear();
+    state_label_keys_.clear();
+    state_label_rows_.clear();
+  }
   std::vector<std::uint8_t> labels;
+  std::vector<std::uint32_t> row;
   std::vector<char> labelled;
   const bool have_origin = !ctx_.label_only.empty() && origin_.size() == num;
   for (auto& group : groups) {
@@ -536,21 +596,31 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
                                    [&](std::size_t c) { return origin_[c] == origin_[members[0]]; }))
       continue;
     if (labelled.empty()) {
-      labels.assign(n * G_, 0);
+      if (!state_rows) labels.assign(n * G_, 0);
+      row.assign(n, 0);
       labelled.assign(num, 0);
     }
     for (std::size_t c : members) {
       if (labelled[c]) continue;
       labelled[c] = 1;
       const auto [b, e] = range(c);
-      for (std::size_t i = b; i < e; ++i) label_successor(key, out, i, label_words, labels.data() + i * G_);
+      for (std::size_t i = b; i < e; ++i) {
+        if (state_rows) {
+          row[i] = state_label_row(out.batch.data() + i * W_);
+        } else {
+          row[i] = static_cast<std::uint32_t>(i);
+          label_successor(key, out, i, label_words, labels.data() + i * G_);
+        }
+      }
     }
+    // The memo's rows stay put from here on: this bundle adds none.
+    const std::uint8_t* label_base = state_rows ? state_label_rows_.data() : labels.data();
     std::sort(members.begin(), members.end());
     std::vector<std::size_t> kept;
     for (std::size_t c : members) {
       bool beaten = false;
       for (std::size_t d : kept)
-        if (dominates(d, c, key, out, labels)) {
+        if (dominates(d, c, key, out, label_base, row)) {
           beaten = true;
           break;
         }
@@ -561,7 +631,7 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
       }
       std::size_t o = 0;
       for (std::size_t d : kept) {
-        if (dominates(c, d, key, out, labels)) {
+        if (dominates(c, d, key, out, label_base, row)) {
           keep[d] = 0;
           ++counts_.dominated;
         } else {

@@ -117,6 +117,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <unordered_map>
 #include <vector>
 
@@ -167,7 +168,16 @@ class ChoiceReducer {
   enum Side : std::uint8_t { kInputs = 0, kOutputs = 1 };
   const std::vector<Word>& survivors(const std::vector<FormulaId>& labels, Side side);
   void search(std::vector<Word>& assigned, std::vector<Word>& value, std::vector<std::uint8_t>& state,
-              std::vector<VarId>& changed);
+              std::vector<VarId>& changed, std::size_t depth);
+  // search()'s copies per branch depth, reused from search to search
+  // instead of allocated per branch (a deque: growing it keeps the frames
+  // that the searches further up hold in place).
+  struct SearchFrame {
+    std::vector<Word> assigned, value;
+    std::vector<std::uint8_t> state;
+    std::vector<VarId> changed;
+  };
+  std::deque<SearchFrame> frames_;
   void add_leaf(const std::vector<std::uint8_t>& state, const std::vector<Word>& value);
   // Whether leaf label vector a is ⊑ b for the environment (the search's labels).
   bool env_at_least(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) const;
@@ -175,8 +185,15 @@ class ChoiceReducer {
   bool env_at_least_goals(const std::uint8_t* a, const std::uint8_t* b) const;
   void label_successor(const Word* key, const BundleMoves& out, std::size_t i, std::size_t label_words,
                        std::uint8_t* dst);
-  bool dominates(std::size_t c, std::size_t d, const Word* key, const BundleMoves& out,
-                 const std::vector<std::uint8_t>& labels);
+  // The row of state_label_rows_ holding the state goals' values on
+  // successor t (G_ bytes, edge goals 0), memoised on t's values of the
+  // variables they read: a game's successors take few distinct such values
+  // (the mailbot: a region and "all letters" or "no letter"), and each is
+  // evaluated once per enumeration. Rows are added, and the memo is cleared
+  // only between bundles (drop_choices), so rows stay valid within one.
+  std::uint32_t state_label_row(const Word* t);
+  bool dominates(std::size_t c, std::size_t d, const Word* key, const BundleMoves& out, const std::uint8_t* labels,
+                 const std::vector<std::uint32_t>& row);
   void compact(BundleMoves& out, const std::vector<char>& keep);
 
   const EnumerationContext& ctx_;
@@ -194,6 +211,14 @@ class ChoiceReducer {
   // The search in progress.
   std::vector<const detail::Program*> label_programs_;
   std::vector<char> label_env_;  // per label: an assumption
+  // Per label: the variable it is a literal of (kNoLiteral: not a literal).
+  static constexpr VarId kNoLiteral = ~VarId{0};
+  struct LabelLiteral {
+    VarId var = kNoLiteral;
+    bool negated = false;
+  };
+  std::vector<LabelLiteral> label_literals_;
+  std::uint8_t evaluate_label(std::size_t i, const Word* assigned, const Word* value) const;
   std::vector<const std::vector<LabelVar>*> label_vars_;  // per label: the inputs it reads
   std::vector<std::vector<std::uint32_t>> labels_of_var_;  // input → the labels that read it
   std::vector<std::uint32_t> label_stamp_;
@@ -230,6 +255,14 @@ class ChoiceReducer {
   // Per choice made by expand_label_only(), the move it came from: the
   // survivors of one search are an antichain already.
   std::vector<std::uint32_t> origin_;
+
+  // state_label_row()'s memo: per entry, W key words and G_ label bytes;
+  // cleared between bundles past kMaxStateLabelRows entries.
+  std::vector<Word> state_read_mask_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> state_label_index_;
+  std::vector<Word> state_label_keys_;
+  std::vector<std::uint8_t> state_label_rows_;
+  std::vector<Word> state_key_scratch_;
 
   std::vector<Word> batch_scratch_;
   std::vector<std::uint32_t> ends_scratch_;
