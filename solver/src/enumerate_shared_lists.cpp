@@ -29,8 +29,10 @@ std::uint32_t SharedLists::shape_id(const Word* core, const std::uint32_t* patte
   return shapes_.try_emplace(std::move(key), static_cast<std::uint32_t>(shapes_.size())).first->second;
 }
 
-// Parts are chained: [shape, x'] then one pattern at a time, each step a
-// fixed-width key.
+namespace {
+constexpr Word kEmptySlot = ~Word{0};
+}  // namespace
+
 std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const Word* xv, const std::uint32_t* values,
                                                      std::size_t num_values) {
   const std::vector<Word>& input = ctx_.input_mask;
@@ -47,51 +49,68 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
     for (std::size_t w = 0; w < W_; ++w) x[w] = xv[w] & input[w] & kept[w];
     x_part = Word{1} << 63 | intern_value(std::move(x));
   }
-  std::uint32_t prefix = 0;
-  if (first_part_valid_ && first_part_shape_ == shape && first_part_x_ == x_part) {
-    prefix = first_part_;
-  } else {
-    prefix = list_part(Word{shape}, x_part);
-    first_part_valid_ = true;
-    first_part_shape_ = shape;
-    first_part_x_ = x_part;
-    first_part_ = prefix;
-  }
-  for (std::size_t p = 0; p < num_values; ++p) prefix = list_part(Word{1} << 32 | prefix, Word{values[p]});
-  std::uint32_t& list = list_of_part_[prefix];
-  if (list != kNoList) {
-    ++list_hits_;
-    return {list, false};
+  list_key_.clear();
+  list_key_.push_back(Word{shape} << 32 | Word(num_values));
+  list_key_.push_back(x_part);
+  for (std::size_t p = 0; p < num_values; p += 2)
+    list_key_.push_back(Word{values[p]} | (p + 1 < num_values ? Word{values[p + 1]} << 32 : 0));
+  const std::size_t len = list_key_.size();
+  const std::uint64_t h = hash_key(list_key_.data(), len);
+  if (list_slots_.empty()) list_slots_.assign(1024, kEmptySlot);
+  const std::size_t lists = list_key_begin_.size() - 1;
+  if ((lists + 1) * 4 > list_slots_.size() * 3) grow_lists();
+  const std::size_t mask = list_slots_.size() - 1;
+  const Word tag = (h >> 32) << 32;
+  std::size_t i = h & mask;
+  for (;; i = (i + 1) & mask) {
+    const Word slot = list_slots_[i];
+    if (slot == kEmptySlot) break;
+    if ((slot & ~Word{0xffffffff}) != tag) continue;
+    const auto id = static_cast<std::uint32_t>(slot);
+    const std::size_t b = list_key_begin_[id];
+    if (list_key_begin_[id + 1] - b == len && std::equal(list_key_.begin(), list_key_.end(), list_keys_.begin() + std::ptrdiff_t(b))) {
+      ++list_hits_;
+      return {id, false};
+    }
   }
   // Ids leave bit 31 to kFreshList; past that, new lists are not shared (kNoList | kFreshList == kNoList).
-  if (lists_made_ >= kFreshList - 1) return {kNoList, true};
-  list = lists_made_++;
-  return {list, true};
+  if (lists >= kFreshList - 1) return {kNoList, true};
+  const auto id = static_cast<std::uint32_t>(lists);
+  list_slots_[i] = tag | id;
+  list_keys_.insert(list_keys_.end(), list_key_.begin(), list_key_.end());
+  list_key_begin_.push_back(list_keys_.size());
+  return {id, true};
 }
 
-std::uint32_t SharedLists::list_part(Word a, Word b) {
-  list_key_.assign({a, b, 0});
-  list_parts_.reserve(1, list_part_keys_);
-  const std::uint32_t id =
-      list_parts_.find_or_add_hashed(list_key_.data(), hash_key(list_key_.data(), 3), list_part_keys_).first;
-  if (id >= list_of_part_.size()) list_of_part_.resize(id + 1, kNoList);
-  return id;
+// Rehashes from the keys, in id order.
+void SharedLists::grow_lists() {
+  std::vector<Word> bigger(list_slots_.size() * 2, kEmptySlot);
+  const std::size_t mask = bigger.size() - 1;
+  for (std::size_t id = 0; id + 1 < list_key_begin_.size(); ++id) {
+    const std::size_t b = list_key_begin_[id];
+    const std::uint64_t h = hash_key(list_keys_.data() + b, list_key_begin_[id + 1] - b);
+    std::size_t i = h & mask;
+    while (bigger[i] != kEmptySlot) i = (i + 1) & mask;
+    bigger[i] = ((h >> 32) << 32) | id;
+  }
+  list_slots_ = std::move(bigger);
 }
 
 bool SharedLists::should_stop() const {
   return active_ && ((choices_produced_ >= kProbeChoices && list_hits_ * 4 < choices_produced_) ||
-                     value_bytes_ + list_part_keys_.capacity() * sizeof(Word) + list_parts_.bytes() > ctx_.budget / 16);
+                     value_bytes_ + (list_slots_.capacity() + list_keys_.capacity()) * sizeof(Word) +
+                             list_key_begin_.capacity() * sizeof(std::size_t) >
+                         ctx_.budget / 16);
 }
 
 void SharedLists::stop() {
   active_ = false;
-  first_part_valid_ = false;
   value_bytes_ = 0;
   values_ = {};
   shapes_ = {};
-  list_parts_.clear();
-  list_part_keys_ = {};
-  list_of_part_ = {};
+  list_slots_ = {};
+  list_keys_ = {};
+  list_key_begin_ = {0};
 }
 
 }  // namespace gr1x::enumeration

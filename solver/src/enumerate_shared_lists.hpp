@@ -51,12 +51,12 @@ class SharedLists {
   void stop();
 
  private:
-  std::uint32_t list_part(Word a, Word b);
   struct WordsHash {
     std::size_t operator()(const std::vector<Word>& v) const noexcept {
       return static_cast<std::size_t>(hash_key(v.data(), v.size()) ^ v.size());
     }
   };
+  void grow_lists();
 
   const EnumerationContext& ctx_;
   const std::size_t W_;
@@ -64,15 +64,16 @@ class SharedLists {
   std::size_t choices_produced_ = 0, list_hits_ = 0;
   std::unordered_map<std::vector<Word>, std::uint32_t, WordsHash> values_, shapes_;
   std::size_t value_bytes_ = 0;
-  KeyIndex list_parts_{3};  // chained list keys, see list_for()
-  std::vector<Word> list_part_keys_;
-  std::vector<std::uint32_t> list_of_part_;  // prefix id → list id, or kNoList
-  std::uint32_t lists_made_ = 0;
-  std::vector<Word> list_key_;
-  // The first part repeats for a bundle's choices when x' is masked away.
-  bool first_part_valid_ = false;
-  std::uint32_t first_part_shape_ = 0, first_part_ = 0;
-  Word first_part_x_ = 0;
+  // The lists by their whole key, one lookup per choice: [shape and the
+  // number of values, x' part, the values two to a word]. Open addressing
+  // over list ids (a 32-bit hash tag and the id per slot); the keys, of
+  // varying length, stay in list_keys_ from list_key_begin_[id]. A chain of
+  // fixed-width parts, one per pattern, cost a cache miss per pattern: on
+  // the evasion family, with a pattern per robot move, most of the build.
+  std::vector<Word> list_slots_;
+  std::vector<Word> list_keys_;
+  std::vector<std::size_t> list_key_begin_{0};
+  std::vector<Word> list_key_;  // list_for()'s scratch
 };
 
 }  // namespace gr1x::enumeration
