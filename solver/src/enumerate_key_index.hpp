@@ -43,7 +43,8 @@ inline std::uint64_t hash_key(const Word* key, std::size_t words) {
 // key compare almost always a hit. Big tables sit on huge pages.
 class KeyIndex {
  public:
-  explicit KeyIndex(std::size_t words) : words_(words) { allocate(1024); }
+  // `capacity`: the first table's slots, a power of two.
+  explicit KeyIndex(std::size_t words, std::size_t capacity = 1024) : words_(words) { allocate(capacity); }
 
   // Returns the id of `key`, adding it (appending to `keys`) when new.
   template <class Keys>

@@ -24,6 +24,8 @@ constexpr std::size_t kMemoBytes = std::size_t{64} << 20;
 // whose bundles found their system core memoised less than 1 time in 8
 // keeps its memos per bundle from then on. Either way the graph is the same.
 constexpr std::size_t kProbeBundles = 2048;
+// The move memo is judged after this many lookups.
+constexpr std::size_t kProbeMoves = std::size_t{1} << 14;
 }  // namespace
 
 std::size_t TransitionMemos::ListHash::operator()(const std::vector<FormulaId>& list) const noexcept {
@@ -40,8 +42,10 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
       sys_core_(eval.compiler(), ctx.num_vars),
       sys_dep_(eval.compiler(), ctx.num_vars),
       contexts_index_(ctx.words + 1),
-      dep_memo_(ctx.words + 1) {
+      dep_memo_(ctx.words + 1),
+      move_groups_index_(1) {
   dep_key_.assign(W_ + 1, 0);
+  move_key_.assign(W_, 0);
   context_key_.assign(W_ + 1, 0);
   detail::PieceCompiler& compiler = eval.compiler();
   // A static conjunct reads no current value: any key gives its residual.
@@ -193,6 +197,7 @@ const DepContext& TransitionMemos::dep_context() {
     c.fixed[w] = ctx_.input_mask[w] | c.core_mask[w];
     c.reads[w] &= c.fixed[w];
   }
+
   if (ctx_.num_vars % 64) c.dep_mask[W_ - 1] &= (Word{1} << (ctx_.num_vars % 64)) - 1;
   return c;
 }
@@ -221,10 +226,72 @@ Completions TransitionMemos::completions(const Word* start, SharedLists* lists) 
   return {begin, dep_ext_.size(), value};
 }
 
+MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
+                                                 std::size_t num_patterns, SharedLists* lists) {
+  const DepContext& c = contexts_[context_];
+  std::vector<Word>& start = move_start_;
+  start.resize(W_);
+  auto fill = [&](MoveCompletions::Range* out) {
+    for (std::size_t p = 0; p < num_patterns; ++p) {
+      const Word* pc = core + pattern_core[p] * W_;
+      for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
+      const Completions done = completions(start.data(), lists);
+      out[p] = {static_cast<std::uint32_t>(done.begin), static_cast<std::uint32_t>(done.end), done.value};
+    }
+  };
+  // Ranges are kept in 32 bits: past that, and when the memo does not pay, moves are not memoised.
+  const bool memoise = move_memo_on_ && shared_memos_ && dep_ext_.size() < (std::size_t{1} << 31);
+  if (!memoise) {
+    unmemoised_ranges_.resize(num_patterns);
+    fill(unmemoised_ranges_.data());
+    return {unmemoised_ranges_.data(), nullptr};
+  }
+  MoveGroup& g = move_groups_[group_];
+  for (std::size_t w = 0; w < W_; ++w)
+    move_key_[w] = xv[w] & ctx_.input_mask[w] & (c.reads[w] | (lists ? ctx_.state_mask[w] : 0));
+  const auto [entry, fresh] = g.index.find_or_add(move_key_.data(), g.keys);
+  ++move_lookups_;
+  if (!fresh) {
+    ++move_hits_;
+    return {g.ranges.data() + g.first[entry], &g.list[entry]};
+  }
+  const std::size_t first = g.ranges.size();
+  g.first.push_back(static_cast<std::uint32_t>(first));
+  g.list.push_back(kNoList);
+  g.ranges.resize(first + num_patterns);
+  fill(g.ranges.data() + first);
+  // Keys and entries, and the table's slots at its worst load.
+  move_bytes_ += (2 * W_ + 2) * sizeof(Word) + num_patterns * sizeof(MoveCompletions::Range);
+  return {g.ranges.data() + first, &g.list[entry]};
+}
+
+void TransitionMemos::forget_completion_values() {
+  dep_values_.assign(dep_values_.size(), 0);
+  clear_move_memo();
+}
+
+void TransitionMemos::begin_moves() {
+  if (!move_memo_on_ || !shared_memos_) return;
+  const Word key = Word{context_} | Word{core_id_} << 32;
+  const auto [group, fresh] = move_groups_index_.find_or_add(&key, move_group_keys_);
+  if (fresh) {
+    move_groups_.emplace_back(W_);
+    move_bytes_ += 64 * sizeof(Word) + sizeof(MoveGroup);
+  }
+  group_ = group;
+}
+
+void TransitionMemos::clear_move_memo() {
+  move_groups_index_.clear();
+  move_group_keys_.clear();
+  move_groups_.clear();
+  move_bytes_ = 0;
+}
+
 std::size_t TransitionMemos::memo_bytes() const {
   return env_memo_.bytes + core_memo_.bytes + list_bytes_ +
          (dep_ext_.size() + dep_memo_keys_.size() + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
-         context_keys_.size() * 4 * sizeof(Word);
+         context_keys_.size() * 4 * sizeof(Word) + move_bytes_;
 }
 
 // What per-bundle memos drop at every bundle.
@@ -236,6 +303,7 @@ void TransitionMemos::clear_phase2_memos() {
   dep_ext_.clear();
   dep_ranges_.clear();
   dep_values_.clear();
+  clear_move_memo();
   loaded_env_ = loaded_core_ = loaded_dep_ = FormulaId(-1);
 }
 
@@ -250,6 +318,12 @@ void TransitionMemos::clear_memos() {
 }
 
 void TransitionMemos::trim() {
+  // The move memo costs a lookup per move on top of the patterns' own: kept
+  // while at least 1 in 4 of its lookups hit.
+  if (move_memo_on_ && move_lookups_ >= kProbeMoves && move_hits_ * 4 < move_lookups_) {
+    move_memo_on_ = false;
+    clear_move_memo();
+  }
   if (shared_memos_ && ++bundles_produced_ == kProbeBundles && memo_hits_ * 8 < memo_lookups_) {
     shared_memos_ = false;
     clear_memos();

@@ -16,6 +16,7 @@
 
 #include "enumerate_context.hpp"
 #include "enumerate_key_index.hpp"
+#include "enumerate_moves.hpp"
 #include "enumerate_partial_eval.hpp"
 #include "move_search.hpp"
 
@@ -40,6 +41,18 @@ struct Completions {
   std::uint32_t value = 0;
 };
 
+// A move's phase 2, for every pattern of its bundle at once (see
+// TransitionMemos::move_completions): per pattern, its completions as
+// words [begin, end) of completion_words() and their value id; and the id
+// of the move's shared list, once it has one.
+struct MoveCompletions {
+  struct Range {
+    std::uint32_t begin, end, value;
+  };
+  const Range* patterns = nullptr;
+  std::uint32_t* list = nullptr;  // kNoList until set (by the caller); null when the move is not memoised
+};
+
 class TransitionMemos {
  public:
   // Adds the static conjuncts' pieces (those that read no current value) to the searches.
@@ -62,8 +75,20 @@ class TransitionMemos {
   // `lists`, the completions' masked values are named there.
   Completions completions(const Word* start, SharedLists* lists);
   const Word* completion_words() const { return dep_ext_.data(); }
-  // When lists stop being shared: completions memoised so far name no value.
-  void forget_completion_values() { dep_values_.assign(dep_values_.size(), 0); }
+  // Phase 2 of environment move `xv` for each of the bundle's `num_patterns`
+  // patterns (pattern p's core solution at `core` + W·pattern_core[p]),
+  // memoised on (context, core list, the inputs the context reads and, with
+  // `lists`, those a state keeps): every pattern's completions are a
+  // function of the context and the fixed slots it reads, the patterns of
+  // the context and the core list, and a move's list of successors of
+  // those and of x' as a state keeps it. One lookup per move instead of one
+  // per pattern, and one per list. Call begin_moves() first in each bundle.
+  void begin_moves();
+  MoveCompletions move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
+                                   std::size_t num_patterns, SharedLists* lists);
+  // When lists stop being shared: completions memoised so far name no value
+  // and moves no list.
+  void forget_completion_values();
 
   // reduce_choices: the environment moves not enumerated in this build
   // because they differ from one that is only in inputs that nothing reads
@@ -92,6 +117,7 @@ class TransitionMemos {
   std::size_t memo_bytes() const;
   void clear_phase2_memos();
   void clear_memos();
+  void clear_move_memo();
   void trim();
 
   const EnumerationContext& ctx_;
@@ -127,6 +153,26 @@ class TransitionMemos {
   std::vector<Word> dep_key_, dep_memo_keys_, dep_ext_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry
   std::vector<std::uint32_t> dep_values_;                        // per completion memo entry
+  // move_completions()'s memo, in two levels: a group per (context, core
+  // list), found once per bundle, and in it the moves by x' masked. A
+  // bundle's moves then look in a table of their own group (for the
+  // evasion family a few thousand moves, not a few hundred thousand): in
+  // cache. Dropped with the phase-2 memos, and for good when it hits too rarely.
+  struct MoveGroup {
+    explicit MoveGroup(std::size_t words) : index(words, 64) {}
+    KeyIndex index;  // [x' masked] → entry
+    std::vector<Word> keys;
+    std::vector<std::uint32_t> first, list;  // per entry: its ranges' offset, its list
+    std::vector<MoveCompletions::Range> ranges;
+  };
+  KeyIndex move_groups_index_;  // [context | core list id << 32] → group
+  std::vector<Word> move_group_keys_, move_key_, move_start_;
+  std::vector<MoveGroup> move_groups_;
+  std::size_t group_ = 0;  // the bundle's group
+  std::size_t move_bytes_ = 0;
+  std::vector<MoveCompletions::Range> unmemoised_ranges_;
+  bool move_memo_on_ = true;
+  std::size_t move_lookups_ = 0, move_hits_ = 0;
 };
 
 }  // namespace gr1x::enumeration

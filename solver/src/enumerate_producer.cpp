@@ -79,19 +79,23 @@ void Producer::successors(BundleMoves& out) {
   SharedLists* lists = lists_.active() ? &lists_ : nullptr;
   const std::uint32_t shape = lists ? lists->shape_id(core_.data(), pattern_of_.data(), num_core) : 0;
   values_of_pattern_.resize(patterns_.size());
-  ranges_.resize(patterns_.size());
+  memos_.begin_moves();
   const std::size_t num_moves = moves_.size() / W_;
   for (std::size_t m = 0; m < num_moves; ++m) {
     const Word* xv = moves_.data() + m * W_;
-    for (std::size_t p = 0; p < patterns_.size(); ++p) {
-      const Word* core = core_.data() + patterns_[p] * W_;
-      for (std::size_t w = 0; w < W_; ++w) start_[w] = (xv[w] & input[w]) | core[w];
-      const Completions done = memos_.completions(start_.data(), lists);
-      ranges_[p] = {done.begin, done.end};
-      values_of_pattern_[p] = done.value;
-    }
+    const MoveCompletions done =
+        memos_.move_completions(xv, core_.data(), patterns_.data(), patterns_.size(), lists);
+    ranges_ = done.patterns;
     if (lists) {
+      if (done.list && *done.list != kNoList) {
+        lists->count_known_list();
+        out.lists.push_back(*done.list);
+        out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
+        continue;
+      }
+      for (std::size_t p = 0; p < patterns_.size(); ++p) values_of_pattern_[p] = ranges_[p].value;
       const auto [list, fresh] = lists->list_for(shape, xv, values_of_pattern_.data(), patterns_.size());
+      if (done.list) *done.list = list;  // kNoList when no more ids were left: asked again next time
       if (!fresh) {
         out.lists.push_back(list);
         out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
@@ -101,8 +105,8 @@ void Producer::successors(BundleMoves& out) {
     }
     std::size_t count = 0;
     for (std::size_t k = 0; k < num_core; ++k) {
-      const auto [begin, end] = ranges_[pattern_of_[k]];
-      count += (end - begin) / W_;
+      const MoveCompletions::Range& r = ranges_[pattern_of_[k]];
+      count += (r.end - r.begin) / W_;
     }
     const std::size_t at = batch.size();
     if ((at + count * W_) * sizeof(Word) > ctx_.budget / 4)
@@ -114,8 +118,8 @@ void Producer::successors(BundleMoves& out) {
     const Word* ext = memos_.completion_words();
     for (std::size_t k = 0; k < num_core; ++k) {
       const Word* core = core_.data() + k * W_;
-      const auto [begin, end] = ranges_[pattern_of_[k]];
-      for (std::size_t e = begin; e < end; e += W_, dst += W_)
+      const MoveCompletions::Range& r = ranges_[pattern_of_[k]];
+      for (std::size_t e = r.begin; e < r.end; e += W_, dst += W_)
         for (std::size_t w = 0; w < W_; ++w) dst[w] = (xv[w] & input[w]) | core[w] | ext[e + w];
     }
     out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));

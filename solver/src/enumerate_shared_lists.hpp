@@ -43,6 +43,12 @@ class SharedLists {
   // choices and the repeats for should_stop().
   std::pair<std::uint32_t, bool> list_for(std::uint32_t shape, const Word* xv, const std::uint32_t* values,
                                           std::size_t num_values);
+  // A choice whose list the caller knows already (the move memo remembers
+  // what list_for() said): counted as list_for() would count it.
+  void count_known_list() {
+    ++choices_produced_;
+    ++list_hits_;
+  }
   // After a bundle: whether sharing stopped paying, or its tables grew past
   // their share of the budget (the producer's tables count against no
   // budget the consumer checks: keep them small).
