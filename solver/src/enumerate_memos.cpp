@@ -236,6 +236,9 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
       const Word* pc = core + pattern_core[p] * W_;
       for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
       const Completions done = completions(start.data(), lists);
+      if (done.end > UINT32_MAX)
+        throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
+                             format_bytes(ctx_.budget) + " (--max-memory)");
       out[p] = {static_cast<std::uint32_t>(done.begin), static_cast<std::uint32_t>(done.end), done.value};
     }
   };

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <span>
 
 #include "enumerate_key_index.hpp"
 
@@ -44,9 +45,10 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
     case Op::Not: r = residuals_.negate(residual_rec(store.children(f)[0], current)); break;
     case Op::And:
     case Op::Or: {
+      // Kids on a shared stack: no allocation per node.
       const bool is_and = n.op == Op::And;
       const FormulaId absorbing = is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
-      std::vector<FormulaId> kids;
+      const std::size_t base = residual_kids_.size();
       r = FormulaId(-1);
       for (FormulaId k : store.children(f)) {
         FormulaId rk = residual_rec(k, current);
@@ -54,9 +56,13 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
           r = absorbing;
           break;
         }
-        kids.push_back(rk);
+        residual_kids_.push_back(rk);
       }
-      if (r == FormulaId(-1)) r = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
+      if (r == FormulaId(-1)) {
+        const std::span<const FormulaId> kids(residual_kids_.data() + base, residual_kids_.size() - base);
+        r = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
+      }
+      residual_kids_.resize(base);
       break;
     }
     case Op::Xor: {

@@ -73,6 +73,7 @@ class PartialEvaluator {
   std::vector<char> memo_read_;
   bool read_value_ = false;
   std::vector<FormulaId> kids_stack_;
+  std::vector<FormulaId> residual_kids_;  // residual_rec()'s kids, node above node
   // conjunct_residual(): keyed by (conjunct, its current support's values).
   struct MemoEntry {
     std::size_t index;

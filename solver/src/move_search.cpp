@@ -127,6 +127,30 @@ void Cnf::cross(const Cnf& a, const Cnf& b, Cnf& out) {
 }
 
 std::size_t PieceCompiler::cnf_size(FormulaId f, bool negated, std::size_t limit) const {
+  if (++cnf_size_epoch_ == 0) {
+    std::fill(cnf_size_stamp_.begin(), cnf_size_stamp_.end(), 0);
+    cnf_size_epoch_ = 1;
+  }
+  if (cnf_size_stamp_.size() < 2 * store_.size()) {
+    cnf_size_stamp_.resize(2 * store_.size() + 2048, 0);
+    cnf_size_value_.resize(cnf_size_stamp_.size());
+  }
+  return cnf_size_rec(f, negated, limit);
+}
+
+// Memoised per (node, polarity) within one cnf_size() call: residuals are
+// DAGs (slugsin's `$` shares subformulas), which the plain recursion walks
+// once per path: water_reservoir's adders made it a third of the build.
+std::size_t PieceCompiler::cnf_size_rec(FormulaId f, bool negated, std::size_t limit) const {
+  const std::size_t at = std::size_t(f) * 2 + (negated ? 1 : 0);
+  if (cnf_size_stamp_[at] == cnf_size_epoch_) return cnf_size_value_[at];
+  const std::size_t c = cnf_size_node(f, negated, limit);
+  cnf_size_stamp_[at] = cnf_size_epoch_;
+  cnf_size_value_[at] = c;
+  return c;
+}
+
+std::size_t PieceCompiler::cnf_size_node(FormulaId f, bool negated, std::size_t limit) const {
   const FormulaNode& n = store_.node(f);
   const auto kids = store_.children(f);
   const std::size_t over = limit + 1;
@@ -138,18 +162,18 @@ std::size_t PieceCompiler::cnf_size(FormulaId f, bool negated, std::size_t limit
     case Op::Var:
       return 1;
     case Op::Not:
-      return cnf_size(kids[0], !negated, limit);
+      return cnf_size_rec(kids[0], !negated, limit);
     case Op::Xor: {
       if (kids.size() > 3) return over;
       // As to_cnf: a ⊕ b with b = kids[1] ⊕ kids[2] for three children.
       auto size_b = [&](bool nb) {
-        if (kids.size() == 2) return cnf_size(kids[1], nb, limit);
+        if (kids.size() == 2) return cnf_size_rec(kids[1], nb, limit);
         std::size_t c = 0;
-        for (bool n1 : {false, true}) c += mul(cnf_size(kids[1], n1, limit), cnf_size(kids[2], n1 != nb, limit));
+        for (bool n1 : {false, true}) c += mul(cnf_size_rec(kids[1], n1, limit), cnf_size_rec(kids[2], n1 != nb, limit));
         return std::min(over, c);
       };
       std::size_t c = 0;
-      for (bool na : {false, true}) c += mul(cnf_size(kids[0], na, limit), size_b(na != negated));
+      for (bool na : {false, true}) c += mul(cnf_size_rec(kids[0], na, limit), size_b(na != negated));
       return std::min(over, c);
     }
     case Op::And:
@@ -159,7 +183,7 @@ std::size_t PieceCompiler::cnf_size(FormulaId f, bool negated, std::size_t limit
   if ((n.op == Op::And) != negated) {
     std::size_t c = 0;
     for (FormulaId k : kids) {
-      c += cnf_size(k, negated, limit);
+      c += cnf_size_rec(k, negated, limit);
       if (c > limit) return over;
     }
     return c;
@@ -167,7 +191,7 @@ std::size_t PieceCompiler::cnf_size(FormulaId f, bool negated, std::size_t limit
   // Stops where to_cnf would: at the first prefix product past the limit.
   std::size_t c = 1;
   for (FormulaId k : kids) {
-    c = mul(c, cnf_size(k, negated, limit));
+    c = mul(c, cnf_size_rec(k, negated, limit));
     if (c == 0 || c == over) return c;
   }
   return c;
@@ -235,6 +259,57 @@ bool PieceCompiler::to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limi
     out.end_clause();
   }
   return true;
+}
+
+// Bit a of the result: whether f holds when support[i] has the value of bit
+// i of a, for every a < 2^k (k = support.size() <= 6). Over the DAG, each
+// node once.
+Word PieceCompiler::truth_table(FormulaId root, const std::vector<VarId>& support) {
+  static constexpr Word kLane[6] = {0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull, 0xF0F0F0F0F0F0F0F0ull,
+                                    0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
+  if (++table_epoch_ == 0) {
+    std::fill(table_stamp_.begin(), table_stamp_.end(), 0);
+    table_epoch_ = 1;
+  }
+  if (table_stamp_.size() < store_.size()) {
+    table_stamp_.resize(store_.size() + 2048, 0);
+    table_value_.resize(table_stamp_.size());
+  }
+  std::vector<std::pair<FormulaId, bool>>& stack = table_stack_;
+  stack.assign({{root, false}});
+  while (!stack.empty()) {
+    auto [f, expanded] = stack.back();
+    if (table_stamp_[f] == table_epoch_) {
+      stack.pop_back();
+      continue;
+    }
+    const auto kids = store_.children(f);
+    if (!expanded && !kids.empty()) {
+      stack.back().second = true;
+      for (FormulaId c : kids)
+        if (table_stamp_[c] != table_epoch_) stack.push_back({c, false});
+      continue;
+    }
+    stack.pop_back();
+    const FormulaNode& n = store_.node(f);
+    Word r = 0;
+    switch (n.op) {
+      case Op::False: r = 0; break;
+      case Op::True: r = ~Word{0}; break;
+      case Op::Var: {
+        const auto it = std::find(support.begin(), support.end(), n.var);
+        r = it == support.end() ? 0 : kLane[it - support.begin()];
+        break;
+      }
+      case Op::Not: r = ~table_value_[kids[0]]; break;
+      case Op::And: r = ~Word{0}; for (FormulaId c : kids) r &= table_value_[c]; break;
+      case Op::Or: r = 0; for (FormulaId c : kids) r |= table_value_[c]; break;
+      case Op::Xor: r = 0; for (FormulaId c : kids) r ^= table_value_[c]; break;
+    }
+    table_stamp_[f] = table_epoch_;
+    table_value_[f] = r;
+  }
+  return table_value_[root];
 }
 
 std::size_t PieceCompiler::literal_count(FormulaId f) const {
@@ -338,16 +413,15 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     if (to_dnf(f, p)) continue;
     const Support sup = support(store_, f);
     if (sup.current.size() <= kTruthTableSlots) {
-      // One blocking clause per falsifying assignment of the support.
-      const Program prog = compile_program(store_, f);
-      std::vector<Word> slots(words_, 0);
+      // One blocking clause per falsifying assignment of the support, in
+      // the order of the assignments; all 2^k of them evaluated at once, one
+      // bit lane each (k <= 6).
       const std::size_t k = sup.current.size();
+      const Word table = truth_table(f, sup.current);
+      std::vector<std::uint32_t>& clause = truth_clause_;
       for (std::uint64_t a = 0; a < (std::uint64_t{1} << k); ++a) {
-        std::fill(slots.begin(), slots.end(), 0);
-        for (std::size_t i = 0; i < k; ++i)
-          if ((a >> i) & 1u) set_bit(slots.data(), sup.current[i]);
-        if (prog.evaluate(slots.data())) continue;
-        std::vector<std::uint32_t> clause;
+        if ((table >> a) & 1u) continue;
+        clause.clear();
         for (std::size_t i = 0; i < k; ++i) clause.push_back(sup.current[i] * 2 + (((a >> i) & 1u) ? 1u : 0u));
         add_clause(p, clause);
       }

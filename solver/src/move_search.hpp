@@ -84,8 +84,11 @@ class PieceCompiler {
   bool to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limit);
   // The number of clauses to_cnf(f, negated) makes, or limit + 1 if more.
   std::size_t cnf_size(FormulaId f, bool negated, std::size_t limit) const;
+  std::size_t cnf_size_rec(FormulaId f, bool negated, std::size_t limit) const;
+  std::size_t cnf_size_node(FormulaId f, bool negated, std::size_t limit) const;
   bool to_dnf(FormulaId f, Pieces& p);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
+  Word truth_table(FormulaId f, const std::vector<VarId>& support);
   void add_clause(Pieces& p, std::span<const std::uint32_t> clause);
 
   FormulaStore& store_;
@@ -95,6 +98,16 @@ class PieceCompiler {
   std::vector<Program> generals_;
   Cnf cnf_scratch_;                          // pieces()' CNF of one conjunct
   std::vector<std::uint32_t> clause_scratch_;  // add_clause()'s sorted copy
+  // cnf_size()'s memo: per (node, polarity), the call (epoch) it was counted in and its count.
+  mutable std::vector<std::uint32_t> cnf_size_stamp_;
+  mutable std::vector<std::size_t> cnf_size_value_;
+  mutable std::uint32_t cnf_size_epoch_ = 0;
+  // truth_table()'s per-node lanes, stamped like cnf_size()'s memo.
+  std::vector<std::uint32_t> table_stamp_;
+  std::vector<Word> table_value_;
+  std::uint32_t table_epoch_ = 0;
+  std::vector<std::pair<FormulaId, bool>> table_stack_;
+  std::vector<std::uint32_t> truth_clause_;
 };
 
 // A conjunction of pieces to enumerate the solutions of. Static pieces (those
