@@ -132,10 +132,11 @@ void Producer::label_edges(BundleMoves& out) const {
   const std::size_t n = out.batch.size() / W_;
   const std::size_t label_words = (n + 63) / 64;
   out.edge_labels.assign(edge_programs_.size() * label_words, 0);
+  // 64 successors at a time, a bit lane each.
   for (std::size_t gi = 0; gi < edge_programs_.size(); ++gi)
-    for (std::size_t i = 0; i < n; ++i)
-      if (edge_programs_[gi]->evaluate(out.batch.data() + i * W_))
-        out.edge_labels[gi * label_words + i / 64] |= Word{1} << (i % 64);
+    for (std::size_t i = 0; i < n; i += 64)
+      out.edge_labels[gi * label_words + i / 64] =
+          edge_programs_[gi]->evaluate_lanes(out.batch.data() + i * W_, std::min<std::size_t>(64, n - i), W_);
 }
 
 // Masks the successors to what a state keeps, drops the repeats that makes,

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <unordered_map>
 
 #include "gr1x/error.hpp"
 
@@ -24,17 +23,31 @@ constexpr std::size_t kCnfClauseLimit = 4096;
 // ---------------------------------------------------------------- Program
 
 Program compile_program(const FormulaStore& store, FormulaId root) {
+  // Each node's instruction, stamped per call: a residual's program is
+  // compiled for every bundle that makes a new one, and a hash map per call
+  // was most of that.
+  thread_local std::vector<std::uint32_t> stamp, at;
+  thread_local std::uint32_t epoch = 0;
+  thread_local std::vector<std::pair<FormulaId, bool>> stack;
+  if (++epoch == 0) {
+    std::fill(stamp.begin(), stamp.end(), 0);
+    epoch = 1;
+  }
+  if (stamp.size() < store.size()) {
+    stamp.resize(store.size() + 2048, 0);
+    at.resize(stamp.size());
+  }
+  auto done = [&](FormulaId f) { return stamp[f] == epoch; };
   Program p;
-  std::unordered_map<FormulaId, std::uint32_t> at;
-  std::vector<std::pair<FormulaId, bool>> stack{{root, false}};
+  stack.assign({{root, false}});
   while (!stack.empty()) {
     auto [f, expanded] = stack.back();
-    if (at.count(f)) { stack.pop_back(); continue; }
+    if (done(f)) { stack.pop_back(); continue; }
     const auto& n = store.node(f);
     auto kids = store.children(f);
     if (!expanded && !kids.empty()) {
       stack.back().second = true;
-      for (FormulaId k : kids) if (!at.count(k)) stack.push_back({k, false});
+      for (FormulaId k : kids) if (!done(k)) stack.push_back({k, false});
       continue;
     }
     stack.pop_back();
@@ -42,9 +55,10 @@ Program compile_program(const FormulaStore& store, FormulaId root) {
     if (n.op == Op::Var) ins.arg = n.var;
     if (!kids.empty()) {
       ins.arg = static_cast<std::uint32_t>(p.kids.size());
-      for (FormulaId k : kids) p.kids.push_back(at.at(k));
+      for (FormulaId k : kids) p.kids.push_back(at[k]);
     }
-    at.emplace(f, static_cast<std::uint32_t>(p.code.size()));
+    stamp[f] = epoch;
+    at[f] = static_cast<std::uint32_t>(p.code.size());
     p.code.push_back(ins);
   }
   return p;
@@ -69,6 +83,32 @@ bool Program::evaluate(const Word* slots) const {
     v[i] = r;
   }
   return v.back() != 0;
+}
+
+Word Program::evaluate_lanes(const Word* slots, std::size_t count, std::size_t words) const {
+  thread_local std::vector<Word> v;
+  v.resize(code.size());
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    const Instr& in = code[i];
+    const std::uint32_t* k = kids.data() + (in.arity ? in.arg : 0);
+    Word r = 0;
+    switch (in.op) {
+      case Op::False: r = 0; break;
+      case Op::True: r = ~Word{0}; break;
+      case Op::Var: {
+        const Word* at = slots + in.arg / 64;
+        const unsigned shift = in.arg % 64;
+        for (std::size_t j = 0; j < count; ++j) r |= ((at[j * words] >> shift) & 1u) << j;
+        break;
+      }
+      case Op::Not: r = ~v[k[0]]; break;
+      case Op::And: r = ~Word{0}; for (std::uint32_t j = 0; j < in.arity; ++j) r &= v[k[j]]; break;
+      case Op::Or: r = 0; for (std::uint32_t j = 0; j < in.arity; ++j) r |= v[k[j]]; break;
+      case Op::Xor: r = 0; for (std::uint32_t j = 0; j < in.arity; ++j) r ^= v[k[j]]; break;
+    }
+    v[i] = r;
+  }
+  return count == 64 ? v.back() : v.back() & ((Word{1} << count) - 1);
 }
 
 std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {

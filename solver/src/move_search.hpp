@@ -34,6 +34,9 @@ struct Program {
   std::vector<Instr> code;
   std::vector<std::uint32_t> kids;  // child instruction indices
   bool evaluate(const Word* slots) const;
+  // evaluate() on `count` <= 64 valuations at once (valuation i at
+  // slots + i·words): bit i of the result is evaluate(slots + i·words).
+  Word evaluate_lanes(const Word* slots, std::size_t count, std::size_t words) const;
   // Three-valued: 0 false, 1 true, 2 unknown.
   std::uint8_t evaluate3(const Word* assigned, const Word* value) const;
 };
