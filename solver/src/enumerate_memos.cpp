@@ -25,7 +25,7 @@ constexpr std::size_t kMemoBytes = std::size_t{64} << 20;
 // keeps its memos per bundle from then on. Either way the graph is the same.
 constexpr std::size_t kProbeBundles = 2048;
 // The move memo is judged after this many lookups.
-constexpr std::size_t kProbeMoves = std::size_t{1} << 14;
+constexpr std::size_t kProbeMoves = std::size_t{1} << 12;
 }  // namespace
 
 std::size_t TransitionMemos::ListHash::operator()(const std::vector<FormulaId>& list) const noexcept {
