@@ -130,6 +130,21 @@ void Executor::install(std::shared_ptr<const SolvedMission> mission) {
   if (mission_)
     for (const GroupAction& a : mission_->group_actions)
       if (const auto v = spec.find_var(a.output); v >= 0) group_action_vars_.push_back({static_cast<VarId>(v), a});
+  // The goals as bit masks (or flat programs), once per mission: the label
+  // check of a lift evaluates up to every goal on the real edge.
+  goal_labels_sys_.clear();
+  goal_labels_env_.clear();
+  if (spec.sys_liveness.size() == game.sys_goals.size())
+    for (FormulaId f : spec.sys_liveness) goal_labels_sys_.emplace_back(spec.formulas, f, game.words_per_state);
+  if (spec.env_liveness.size() == game.env_goals.size())
+    for (FormulaId f : spec.env_liveness) goal_labels_env_.emplace_back(spec.formulas, f, game.words_per_state);
+  input_mask_.assign(game.words_per_state, 0);
+  for (VarId v = 0; v < game.num_inputs; ++v) input_mask_[v / 64] |= std::uint64_t{1} << (v % 64);
+  decided_input_mask_ = input_mask_;
+  if (!game.label_only_inputs.empty())
+    for (std::size_t w = 0; w < game.words_per_state; ++w) decided_input_mask_[w] &= ~game.label_only_inputs[w];
+  safety_memo_.reset(2 * game.words_per_state + 1, 1024);
+  move_orders_.reset(game);
   input_bits_.assign(game.words_per_state, 0);
   real_.resize(game.words_per_state, 0);
   actions_.reserve(action_vars_.size());
@@ -269,15 +284,22 @@ StepResult Executor::start(const SensorReadings& readings, std::string_view regi
 StepResult Executor::step(const SensorReadings& readings, std::span<const Arrival> arrivals) {
   if (!started_) throw Error(ErrorKind::Usage, "step() before start()");
   const std::size_t ni = current_->spec.num_inputs();
+  // readings, var_index_ and sensors_ are sorted by the same order (by
+  // name): one merge walk, not two lookups per reading. A name not met
+  // before goes into sensors_ at its place (the hint).
+  auto var_it = var_index_.begin();
+  auto sensor_it = sensors_.begin();
   for (const auto& [name, v] : readings) {
-    if (const auto it = var_index_.find(name); it != var_index_.end()) {
-      const VarId var = it->second;
-      if (var >= ni) throw Error(ErrorKind::Usage, "'" + name + "' is a robot proposition, not a sensor");
-      if (v) input_bits_[var / 64] |= std::uint64_t{1} << (var % 64);
-      else input_bits_[var / 64] &= ~(std::uint64_t{1} << (var % 64));
+    while (var_it != var_index_.end() && var_it->first < name) ++var_it;
+    if (var_it != var_index_.end() && var_it->first == name) {
+      const VarId id = var_it->second;
+      if (id >= ni) throw Error(ErrorKind::Usage, "'" + name + "' is a robot proposition, not a sensor");
+      if (v) input_bits_[id / 64] |= std::uint64_t{1} << (id % 64);
+      else input_bits_[id / 64] &= ~(std::uint64_t{1} << (id % 64));
     }
-    if (auto s = sensors_.find(name); s != sensors_.end()) s->second = v;
-    else sensors_.emplace(name, v);
+    while (sensor_it != sensors_.end() && sensor_it->first < name) ++sensor_it;
+    if (sensor_it != sensors_.end() && sensor_it->first == name) sensor_it->second = v;
+    else sensor_it = sensors_.emplace_hint(sensor_it, name, v);
   }
   arrivals_.insert(arrivals_.end(), arrivals.begin(), arrivals.end());
   // A new mission installed now continues from the current state; the
@@ -340,7 +362,7 @@ EdgeId Executor::choose_move(StateId s, std::uint32_t goal, ChoiceId c) const {
     const std::uint32_t cls = ranks.move_class(s, goal, e);
     if (cls == SystemRanks::kBadMove || (found && cls > best_key.k[0])) continue;
     const StateId t = g.successors[e];
-    const std::uint32_t sub = cls == 0 ? ranks.rank(ranks.goal_after(goal, e), t) : cls == 1 ? ranks.rank(goal, t) : 0;
+    const std::uint32_t sub = cls == 0 ? ranks.rank(goal_after(goal, e), t) : cls == 1 ? ranks.rank(goal, t) : 0;
     if (found && cls == best_key.k[0] && sub > best_key.k[1]) continue;
     std::uint64_t on = 0;
     const Valuation val = g.valuation(t);
@@ -359,6 +381,38 @@ EdgeId Executor::choose_move(StateId s, std::uint32_t goal, ChoiceId c) const {
   return best;
 }
 
+// choose_move() over moves whose class and sub-rank are known (the good
+// moves of choice c from s, in edge order): the same pick.
+EdgeId Executor::pick_move(StateId s, ChoiceId c, std::span<const MoveScratch> moves) const {
+  const GameGraph& g = current_->game();
+  struct Key {
+    std::uint64_t k[5];
+    bool operator<(const Key& o) const { return std::lexicographical_compare(k, k + 5, o.k, o.k + 5); }
+  };
+  EdgeId best = 0;
+  bool found = false;
+  Key best_key{};
+  for (const MoveScratch& mv : moves) {
+    if (found && (mv.cls > best_key.k[0] || (mv.cls == best_key.k[0] && mv.sub > best_key.k[1]))) continue;
+    const StateId t = g.successors[mv.edge];
+    std::uint64_t on = 0;
+    const Valuation val = g.valuation(t);
+    for (std::size_t w = 0; w < val.size(); ++w) on += static_cast<std::uint64_t>(std::popcount(val[w] & action_mask_[w]));
+    const Key key{{mv.cls, mv.sub, on, t == s ? 1u : 0u,
+                   options_.seed ? detail::mix64(options_.seed ^ (std::uint64_t{mv.edge} << 1)) : mv.edge}};
+    if (!found || key < best_key) {
+      best_key = key;
+      best = mv.edge;
+      found = true;
+    }
+  }
+  if (!found)
+    throw Error(ErrorKind::Internal, "executor: no move of the strategy from state " + std::to_string(s) +
+                                         " for goal " + std::to_string(goal_) + ", choice " + std::to_string(c) +
+                                         " (the winning region is wrong)");
+  return best;
+}
+
 bool Executor::readings_allowed(Valuation next_inputs) const {
   if (!started_) return false;
   if (!current_->game().reduces_choices) return current_->choices.find(state_, next_inputs).has_value();
@@ -366,9 +420,13 @@ bool Executor::readings_allowed(Valuation next_inputs) const {
 }
 
 bool Executor::env_allows(Valuation next_inputs) const {
-  const Spec& spec = current_->spec;
-  scratch_next_.assign(real_.begin(), real_.end());
-  for (VarId v = 0; v < spec.num_inputs(); ++v) set_value(scratch_next_, v, value_of(next_inputs, v));
+  // The robot's valuation with the next inputs (ρe reads x, y and x').
+  const std::size_t W = real_.size();
+  scratch_next_.resize(W);
+  for (std::size_t w = 0; w < W; ++w) {
+    const std::uint64_t x = w < next_inputs.size() ? next_inputs[w] : 0;
+    scratch_next_[w] = (real_[w] & ~input_mask_[w]) | (x & input_mask_[w]);
+  }
   return safety_holds(false, real_, scratch_next_);
 }
 
@@ -376,28 +434,70 @@ bool Executor::env_allows(Valuation next_inputs) const {
 // their value on a pair of valuations is memoised on the pair without those
 // inputs: however the letters come, a robot's steps meet few such pairs,
 // and evaluating the mission's safety formulas was most of a step.
-std::size_t Executor::SafetyKeyHash::operator()(const std::vector<std::uint64_t>& key) const noexcept {
-  std::uint64_t h = 0x9ae16a3b2f90404full;
-  for (std::uint64_t w : key) h = detail::mix64(h ^ w);
-  return static_cast<std::size_t>(h);
+void Executor::SafetyMemo::reset(std::size_t words, std::size_t slots) {
+  key_words = words;
+  size = 0;
+  mask = slots - 1;  // slots: a power of two
+  keys.assign(slots * words, 0);
+  values.assign(slots, -1);
+}
+
+void Executor::MoveOrders::reset(const GameGraph& g) {
+  game = &g;
+  goals = g.sys_goals.size();
+  first_slot.assign(g.num_states() <= kMaxSlots ? g.num_states() : 0, kUnknown);
+  slots.clear();
+  pool.clear();
+}
+
+std::pair<std::uint32_t, std::uint32_t>* Executor::MoveOrders::range(StateId s, std::uint32_t goal,
+                                                                      std::uint32_t local) {
+  if (first_slot.empty()) return nullptr;
+  const BundleId b = game->state_bundle[s];
+  const std::size_t choices = game->bundle_choices[b + 1] - game->bundle_choices[b];
+  if (goals * choices > kMaxSlots) return nullptr;
+  auto forget = [&] {
+    std::fill(first_slot.begin(), first_slot.end(), kUnknown);
+    slots.clear();
+    pool.clear();
+  };
+  for (;;) {
+    if (first_slot[s] == kUnknown) {
+      if (slots.size() + goals * choices > kMaxSlots) forget();
+      first_slot[s] = static_cast<std::uint32_t>(slots.size());
+      slots.resize(slots.size() + goals * choices, {kUnknown, 0});
+    }
+    auto* r = &slots[first_slot[s] + goal * choices + local];
+    if (r->first != kUnknown || pool.size() <= kMaxPool) return r;
+    forget();  // a new run past the pool's bound: start afresh
+  }
 }
 
 bool Executor::safety_holds(bool system, Valuation now, Valuation next) const {
   const SolvedMission& m = *current_;
   const GameGraph& g = m.game();
-  if (safety_memo_owner_.lock() != current_ || safety_memo_.size() >= kSafetyMemoEntries) {
-    safety_memo_.clear();
-    safety_memo_owner_ = current_;
-  }
+  SafetyMemo& memo = safety_memo_;
+  if (memo.size >= kSafetyMemoEntries) memo.reset(memo.key_words, memo.mask + 1);
   const std::size_t W = g.words_per_state;
   safety_key_.resize(2 * W + 1);
+  std::uint64_t h = 0x9ae16a3b2f90404full ^ static_cast<std::uint64_t>(system);
   for (std::size_t w = 0; w < W; ++w) {
     const std::uint64_t keep = g.label_only_inputs.empty() ? ~std::uint64_t{0} : ~g.label_only_inputs[w];
     safety_key_[w] = now[w] & keep;
     safety_key_[W + w] = next[w] & keep;
+    h = detail::mix64(h ^ safety_key_[w]);
+    h = detail::mix64(h ^ safety_key_[W + w]);
   }
   safety_key_[2 * W] = system;
-  if (const auto it = safety_memo_.find(safety_key_); it != safety_memo_.end()) return it->second;
+  const std::size_t K = memo.key_words;
+  std::size_t slot = static_cast<std::size_t>(h) & memo.mask;
+  for (;; slot = (slot + 1) & memo.mask) {
+    if (memo.values[slot] < 0) break;
+    const std::uint64_t* key = memo.keys.data() + slot * K;
+    bool same = true;
+    for (std::size_t w = 0; w < K && same; ++w) same = key[w] == safety_key_[w];
+    if (same) return memo.values[slot] != 0;
+  }
   const Spec& spec = m.spec;
   bool holds = true;
   eval_.start();
@@ -406,7 +506,31 @@ bool Executor::safety_holds(bool system, Valuation now, Valuation next) const {
       holds = false;
       break;
     }
-  safety_memo_.emplace(safety_key_, holds);
+  // At most half full: grow (and place every key again) before inserting.
+  if (2 * (memo.size + 1) > memo.mask + 1) {
+    SafetyMemo grown;
+    grown.reset(K, 2 * (memo.mask + 1));
+    for (std::size_t s = 0; s <= memo.mask; ++s) {
+      if (memo.values[s] < 0) continue;
+      const auto key = memo.keys.begin() + static_cast<std::ptrdiff_t>(s * K);
+      std::uint64_t hk = 0x9ae16a3b2f90404full ^ key[K - 1];
+      for (std::size_t w = 0; w < W; ++w) {
+        hk = detail::mix64(hk ^ key[w]);
+        hk = detail::mix64(hk ^ key[W + w]);
+      }
+      std::size_t t = static_cast<std::size_t>(hk) & grown.mask;
+      while (grown.values[t] >= 0) t = (t + 1) & grown.mask;
+      std::copy(key, key + static_cast<std::ptrdiff_t>(K), grown.keys.begin() + static_cast<std::ptrdiff_t>(t * K));
+      grown.values[t] = memo.values[s];
+    }
+    grown.size = memo.size;
+    memo = std::move(grown);
+    slot = static_cast<std::size_t>(h) & memo.mask;
+    while (memo.values[slot] >= 0) slot = (slot + 1) & memo.mask;
+  }
+  std::copy(safety_key_.begin(), safety_key_.end(), memo.keys.begin() + static_cast<std::ptrdiff_t>(slot * K));
+  memo.values[slot] = holds;
+  ++memo.size;
   return holds;
 }
 
@@ -418,30 +542,43 @@ bool Executor::safety_holds(bool system, Valuation now, Valuation next) const {
 bool Executor::lifts(EdgeId e, Valuation real_next) const {
   const SolvedMission& m = *current_;
   const GameGraph& g = m.game();
-  const Spec& spec = m.spec;
   const Valuation t = g.valuation(g.successors[e]);
   for (std::size_t w = 0; w < g.words_per_state; ++w)
     if ((t[w] ^ real_next[w]) & g.bundle_variables[w]) return false;
-  if (!safety_holds(true, real_, real_next)) return false;
-  if (kSkipLabelCheckForMutationTest) return true;
-  // Two passes over one memo each: the edge goals on (v, t'), then the
-  // state goals on t' alone.
-  for (int pass = 0; pass < 2; ++pass) {
-    const Goal::Kind kind = pass == 0 ? Goal::Kind::Edge : Goal::Kind::State;
-    eval_.start();
-    const Valuation now = pass == 0 ? Valuation(real_) : real_next;
-    if (spec.sys_liveness.size() == g.sys_goals.size())
-      for (std::size_t j = 0; j < g.sys_goals.size(); ++j)
-        if (g.sys_goals[j].kind == kind && g.goal_holds(g.sys_goals[j], e) &&
-            !eval_.value(spec.formulas, spec.sys_liveness[j], now, real_next))
-          return false;
-    if (spec.env_liveness.size() == g.env_goals.size())
-      for (std::size_t i = 0; i < g.env_goals.size(); ++i)
-        if (g.env_goals[i].kind == kind && !g.goal_holds(g.env_goals[i], e) &&
-            eval_.value(spec.formulas, spec.env_liveness[i], now, real_next))
-          return false;
+  // The labels first (a few word operations per goal), then ρs (a memo lookup).
+  if (!kSkipLabelCheckForMutationTest && !labels_lift(e, real_next)) return false;
+  return safety_holds(true, real_, real_next);
+}
+
+// label(c, t) ⊑ label(v → t') on the compiled goals. Only the labels the
+// order can fail on are evaluated: a guarantee the shadow edge meets, an
+// assumption it does not meet. Edge goals read (v, t'), state goals t' alone.
+bool Executor::labels_lift(EdgeId e, Valuation real_next) const {
+  const GameGraph& g = current_->game();
+  for (std::size_t j = 0; j < goal_labels_sys_.size(); ++j) {
+    const Goal& goal = g.sys_goals[j];
+    if (!g.goal_holds(goal, e)) continue;
+    if (!goal_labels_sys_[j](goal.kind == Goal::Kind::Edge ? Valuation(real_) : real_next, real_next)) return false;
+  }
+  for (std::size_t i = 0; i < goal_labels_env_.size(); ++i) {
+    const Goal& goal = g.env_goals[i];
+    if (g.goal_holds(goal, e)) continue;
+    if (goal_labels_env_[i](goal.kind == Goal::Kind::Edge ? Valuation(real_) : real_next, real_next)) return false;
   }
   return true;
+}
+
+// SystemRanks::goal_after, without a division per goal: the goal counter
+// past the goals edge e meets.
+std::uint32_t Executor::goal_after(std::uint32_t goal, EdgeId e) const {
+  const GameGraph& g = current_->game();
+  const auto n = static_cast<std::uint32_t>(g.sys_goals.size());
+  std::uint32_t k = goal;
+  do {
+    if (!g.goal_holds(g.sys_goals[k], e)) break;
+    k = k + 1 == n ? 0 : k + 1;
+  } while (k != goal);
+  return k;
 }
 
 // The goal counter past the goals the robot's own step (before_real_ →
@@ -456,17 +593,15 @@ bool Executor::lifts(EdgeId e, Valuation real_next) const {
 // assumption fails from then on in the shadow, hence in the real play (an
 // assumption the real edge meets, the shadow's meets too).
 std::uint32_t Executor::real_goal_after(std::uint32_t goal) const {
-  const SolvedMission& m = *current_;
-  const GameGraph& g = m.game();
-  const Spec& spec = m.spec;
-  if (spec.sys_liveness.size() != g.sys_goals.size()) return goal;  // the one goal `true`
+  const GameGraph& g = current_->game();
+  if (goal_labels_sys_.empty()) return goal;  // the one goal `true`
   const auto n = static_cast<std::uint32_t>(g.sys_goals.size());
   std::uint32_t k = goal;
   for (std::uint32_t tried = 0; tried < n; ++tried) {
     const bool state_goal = g.sys_goals[k].kind == Goal::Kind::State;
     const Valuation from = state_goal ? Valuation(real_) : Valuation(before_real_);
-    if (!eval_(spec.formulas, spec.sys_liveness[k], from, real_)) break;
-    k = (k + 1) % n;
+    if (!goal_labels_sys_[k](from, real_)) break;
+    k = k + 1 == n ? 0 : k + 1;
   }
   return k;
 }
@@ -482,12 +617,11 @@ std::optional<Executor::ShadowMove> Executor::shadow_move(Valuation next_inputs)
   const SystemRanks& ranks = *m.ranks;
   const Spec& spec = m.spec;
   const BundleId b = g.state_bundle[state_];
+  const std::size_t W = g.words_per_state;
   auto same_decided_inputs = [&](ChoiceId c) {
     const Valuation t = g.valuation(g.successors[g.choice_edges[c]]);
-    for (VarId v = 0; v < g.num_inputs; ++v)
-      if (value_of(t, v) != value_of(next_inputs, v) &&
-          !(!g.label_only_inputs.empty() && value_of(g.label_only_inputs, v)))
-        return false;
+    for (std::size_t w = 0; w < W; ++w)
+      if ((t[w] ^ next_inputs[w]) & decided_input_mask_[w]) return false;
     return true;
   };
   choice_scratch_.clear();
@@ -498,25 +632,39 @@ std::optional<Executor::ShadowMove> Executor::shadow_move(Valuation next_inputs)
   auto answer = [&](EdgeId e) {
     // x' with the outputs of the shadow's successor.
     const Valuation t = g.valuation(g.successors[e]);
-    scratch_.assign(t.begin(), t.end());
-    for (VarId v = 0; v < g.num_inputs; ++v) set_value(scratch_, v, value_of(next_inputs, v));
+    scratch_.resize(W);
+    for (std::size_t w = 0; w < W; ++w) scratch_[w] = (t[w] & ~input_mask_[w]) | (next_inputs[w] & input_mask_[w]);
   };
-  auto good_edges = [&](ChoiceId c) {
-    edge_scratch_.clear();
-    const EdgeId first = choose_move(state_, goal_, c);
-    edge_scratch_.push_back({0, first});
+  // The strategy's moves of c: choose_move()'s pick first, then the other
+  // good moves by (class, sub-rank). One pass computes each edge's class
+  // and sub-rank; the pick is choose_move()'s order over them. They depend
+  // on (state, goal, c) alone: kept per mission (move_orders_).
+  auto good_edges = [&](ChoiceId c) -> std::span<const std::pair<std::uint64_t, EdgeId>> {
+    const std::uint32_t local = c - g.bundle_choices[b];
+    std::pair<std::uint32_t, std::uint32_t>* range = move_orders_.range(state_, goal_, local);
+    if (range && range->first != MoveOrders::kUnknown)
+      return {move_orders_.pool.data() + range->first, range->second};
+    move_scratch_.clear();
     for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
       const std::uint32_t cls = ranks.move_class(state_, goal_, e);
-      if (cls == SystemRanks::kBadMove || e == first) continue;
+      if (cls == SystemRanks::kBadMove) continue;
       const StateId t = g.successors[e];
-      const std::uint32_t sub =
-          cls == 0 ? ranks.rank(ranks.goal_after(goal_, e), t) : cls == 1 ? ranks.rank(goal_, t) : 0;
-      edge_scratch_.push_back({(std::uint64_t{cls} + 1) << 32 | sub, e});
+      const std::uint32_t sub = cls == 0 ? ranks.rank(goal_after(goal_, e), t) : cls == 1 ? ranks.rank(goal_, t) : 0;
+      move_scratch_.push_back({e, cls, sub});
     }
+    const EdgeId first = pick_move(state_, c, move_scratch_);
+    edge_scratch_.clear();
+    edge_scratch_.push_back({0, first});
+    for (const MoveScratch& mv : move_scratch_)
+      if (mv.edge != first) edge_scratch_.push_back({(std::uint64_t{mv.cls} + 1) << 32 | mv.sub, mv.edge});
     std::sort(edge_scratch_.begin() + 1, edge_scratch_.end());
+    if (!range) return edge_scratch_;
+    *range = {static_cast<std::uint32_t>(move_orders_.pool.size()), static_cast<std::uint32_t>(edge_scratch_.size())};
+    move_orders_.pool.insert(move_orders_.pool.end(), edge_scratch_.begin(), edge_scratch_.end());
+    return {move_orders_.pool.data() + range->first, range->second};
   };
   // Among the lifts, the strategy's order (class, then rank: the first
-  // entries of edge_scratch_), then fewer robot actions on, as on the full
+  // entries of good_edges()), then fewer robot actions on, as on the full
   // game: an action the mission does not force goes back to false (an `add
   // to group` action must not rise because the shadow's choice had the
   // sensor that raises it). Each move is tried with y'(t) and with y'(t)'s
@@ -529,9 +677,9 @@ std::optional<Executor::ShadowMove> Executor::shadow_move(Valuation next_inputs)
     return on;
   };
   for (ChoiceId c : choice_scratch_) {
-    good_edges(c);
-    for (std::size_t i = 0; i < edge_scratch_.size(); ++i) {
-      const auto [order, e] = edge_scratch_[i];
+    const auto moves = good_edges(c);
+    for (std::size_t i = 0; i < moves.size(); ++i) {
+      const auto [order, e] = moves[i];
       // The strategy's best move of c first (order 0), then by class and rank.
       const std::uint64_t rank_part = i == 0 ? 0 : (order >> 32) << 20 | std::min<std::uint64_t>(order & 0xffffffffu, 0xfffff);
       if (best && (rank_part << 12) > best_score) break;
@@ -572,8 +720,7 @@ std::optional<Executor::ShadowMove> Executor::shadow_move(Valuation next_inputs)
     if (!value_of(g.bundle_variables, v)) free_outputs.push_back(v);
   if (free_outputs.size() <= 16)
     for (ChoiceId c : choice_scratch_) {
-      good_edges(c);
-      for (const auto& [key, e] : edge_scratch_) {
+      for (const auto& [key, e] : good_edges(c)) {
         answer(e);
         for (std::uint32_t bits = 0; bits < (std::uint32_t{1} << free_outputs.size()); ++bits) {
           for (std::size_t i = 0; i < free_outputs.size(); ++i) set_value(scratch_, free_outputs[i], (bits >> i) & 1u);
@@ -614,7 +761,7 @@ StepResult Executor::advance(Valuation next_inputs, bool switched) {
   before_real_.swap(real_);
   real_.swap(scratch_);
   last_move_ = {true, state_, e, goal_, m.id};
-  goal_ = m.ranks->goal_after(goal_, e);
+  goal_ = goal_after(goal_, e);
   if (g.reduces_choices) goal_ = real_goal_after(goal_);
   state_ = g.successors[e];
   status_ = StepResult::Status::Moved;

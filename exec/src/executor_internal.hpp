@@ -61,7 +61,13 @@ inline bool is_identifier(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
-std::uint64_t mix64(std::uint64_t x);  // splitmix64 finalizer
+// splitmix64 finalizer (inline: the safety memo hashes with it on every step).
+inline std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
 
 inline void set_value(std::vector<std::uint64_t>& val, VarId v, bool value) {
   const std::uint64_t bit = std::uint64_t{1} << (v % 64);

@@ -171,13 +171,6 @@ const StateIndex& SolvedMission::states() const {
 
 namespace detail {
 
-std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 std::vector<GoalInfo> goal_infos(const Spec& spec, const GameGraph& game) {
   std::vector<GoalInfo> out;
   if (spec.sys_liveness.size() == game.sys_goals.size()) {

@@ -537,6 +537,7 @@ class Executor {
   std::optional<ShadowMove> shadow_move(Valuation next_inputs);
   bool env_allows(Valuation next_inputs) const;
   bool lifts(EdgeId e, Valuation real_next) const;
+  bool labels_lift(EdgeId e, Valuation real_next) const;
   std::uint32_t real_goal_after(std::uint32_t goal) const;
   StepResult finish_step(StepResult::Status status, bool resynthesized);
   void open_world(Valuation before, Valuation after);
@@ -578,17 +579,56 @@ class Executor {
   std::vector<std::uint64_t> real_;  // the robot's state (== valuation of state_ on a full game)
   std::vector<std::uint64_t> scratch_, before_real_, best_real_;
   mutable std::vector<std::uint64_t> scratch_next_;
-  mutable FormulaEvaluator eval_;  // ρe, ρs and the goals on real valuations
+  mutable FormulaEvaluator eval_;  // ρe and ρs on real valuations (memo misses)
+  // The current mission's goals compiled once (install()), for the label
+  // check of every lift and the goal counter: goal_labels_sys_[j] is
+  // spec.sys_liveness[j] (empty when the game's goals are not the spec's:
+  // the one goal `true`), goal_labels_env_[i] spec.env_liveness[i] (same).
+  std::vector<CompiledFormula> goal_labels_sys_, goal_labels_env_;
+  // The inputs, and those that are not label-only (a kept choice's x' must
+  // match the readings there first), as valuation words.
+  std::vector<std::uint64_t> input_mask_, decided_input_mask_;
   // safety_holds(): ρe or ρs on a pair of valuations, memoised without the
-  // label-only inputs, for the mission it was filled on.
+  // label-only inputs, for the current mission (install() empties it).
   bool safety_holds(bool system, Valuation now, Valuation next) const;
-  struct SafetyKeyHash {
-    std::size_t operator()(const std::vector<std::uint64_t>& key) const noexcept;
+  // Open addressing, keys of key_words words (now, next, ρs or ρe) in one
+  // array: a lookup is a hash and a compare, no allocation.
+  struct SafetyMemo {
+    std::size_t key_words = 0, size = 0, mask = 0;
+    std::vector<std::uint64_t> keys;  // slot × key_words
+    std::vector<std::int8_t> values;  // per slot: -1 empty, else whether the formulas hold
+    void reset(std::size_t words, std::size_t slots);
   };
   static constexpr std::size_t kSafetyMemoEntries = std::size_t{1} << 16;  // then it starts afresh
-  mutable std::unordered_map<std::vector<std::uint64_t>, bool, SafetyKeyHash> safety_memo_;
-  mutable std::weak_ptr<const SolvedMission> safety_memo_owner_;
+  mutable SafetyMemo safety_memo_;
   mutable std::vector<std::uint64_t> safety_key_;
+  // A lift's candidate moves of one kept choice: (edge, class, sub-rank).
+  struct MoveScratch {
+    EdgeId edge;
+    std::uint32_t cls, sub;
+  };
+  std::vector<MoveScratch> move_scratch_;
+  // The shadow's candidate moves per (state, goal, kept choice): choose_
+  // move()'s pick, then the other good moves by class and sub-rank (what
+  // shadow_move() tries in order), as (order key, edge) runs in one pool.
+  // Filled as the shadow meets them, per mission (install() empties it).
+  struct MoveOrders {
+    static constexpr std::uint32_t kUnknown = ~std::uint32_t{0};
+    static constexpr std::size_t kMaxSlots = std::size_t{1} << 22;  // past this: not kept
+    static constexpr std::size_t kMaxPool = std::size_t{1} << 24;   // then it starts afresh
+    std::size_t goals = 0;
+    std::vector<std::uint32_t> first_slot;  // per state: its bundle's first slot in `slots`, or kUnknown
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> slots;  // (offset in pool, count), or (kUnknown, 0)
+    std::vector<std::pair<std::uint64_t, EdgeId>> pool;
+    void reset(const GameGraph& game);
+    // The slot of choice `local` (index within s's bundle) for `goal`, or
+    // null when the table would grow too large.
+    std::pair<std::uint32_t, std::uint32_t>* range(StateId s, std::uint32_t goal, std::uint32_t local);
+    const GameGraph* game = nullptr;
+  };
+  MoveOrders move_orders_;
+  std::uint32_t goal_after(std::uint32_t goal, EdgeId e) const;
+  EdgeId pick_move(StateId s, ChoiceId c, std::span<const MoveScratch> moves) const;
   std::vector<std::pair<std::uint64_t, EdgeId>> edge_scratch_;
   std::vector<ChoiceId> choice_scratch_;
   std::uint32_t goal_ = 0;
