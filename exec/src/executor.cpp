@@ -138,6 +138,15 @@ void Executor::install(std::shared_ptr<const SolvedMission> mission) {
     for (FormulaId f : spec.sys_liveness) goal_labels_sys_.emplace_back(spec.formulas, f, game.words_per_state);
   if (spec.env_liveness.size() == game.env_goals.size())
     for (FormulaId f : spec.env_liveness) goal_labels_env_.emplace_back(spec.formulas, f, game.words_per_state);
+  goal_next_support_.assign(goal_labels_sys_.size() * game.words_per_state, 0);
+  for (std::size_t j = 0; j < goal_labels_sys_.size(); ++j) {
+    // A state goal is evaluated on t' alone: its current variables are t''s too.
+    const Support read = support(spec.formulas, spec.sys_liveness[j]);
+    for (VarId v : read.next) goal_next_support_[j * game.words_per_state + v / 64] |= std::uint64_t{1} << (v % 64);
+    if (game.sys_goals[j].kind == Goal::Kind::State)
+      for (VarId v : read.current)
+        goal_next_support_[j * game.words_per_state + v / 64] |= std::uint64_t{1} << (v % 64);
+  }
   input_mask_.assign(game.words_per_state, 0);
   for (VarId v = 0; v < game.num_inputs; ++v) input_mask_[v / 64] |= std::uint64_t{1} << (v % 64);
   decided_input_mask_ = input_mask_;
@@ -337,9 +346,13 @@ StepResult Executor::step_values(std::span<const std::uint8_t> inputs) {
       return advance(input_bits_, true);
     }
   }
-  for (VarId v = 0; v < inputs.size(); ++v) {
-    if (inputs[v]) input_bits_[v / 64] |= std::uint64_t{1} << (v % 64);
-    else input_bits_[v / 64] &= ~(std::uint64_t{1} << (v % 64));
+  // Word by word, without a branch per value (random sensors mispredict).
+  for (std::size_t first = 0; first < inputs.size(); first += 64) {
+    const std::size_t n = std::min<std::size_t>(64, inputs.size() - first);
+    std::uint64_t word = 0;
+    for (std::size_t i = 0; i < n; ++i) word |= std::uint64_t{inputs[first + i] != 0} << i;
+    const std::uint64_t keep = n == 64 ? 0 : ~std::uint64_t{0} << n;
+    input_bits_[first / 64] = (input_bits_[first / 64] & keep) | word;
   }
   return advance(input_bits_, false);
 }
@@ -539,27 +552,42 @@ bool Executor::safety_holds(bool system, Valuation now, Valuation next) const {
 // labels at least as good for the system (enumerate_reduce.hpp: label(c, t)
 // ⊑ label(real edge): every guarantee the shadow edge meets, the real one
 // meets; every assumption the real edge meets, the shadow one meets).
-bool Executor::lifts(EdgeId e, Valuation real_next) const {
+bool Executor::lifts(EdgeId e, Valuation real_next, std::size_t* failed_label) const {
   const SolvedMission& m = *current_;
   const GameGraph& g = m.game();
   const Valuation t = g.valuation(g.successors[e]);
   for (std::size_t w = 0; w < g.words_per_state; ++w)
     if ((t[w] ^ real_next[w]) & g.bundle_variables[w]) return false;
   // The labels first (a few word operations per goal), then ρs (a memo lookup).
-  if (!kSkipLabelCheckForMutationTest && !labels_lift(e, real_next)) return false;
+  if (!kSkipLabelCheckForMutationTest && !labels_lift(e, real_next)) {
+    if (failed_label) *failed_label = last_failed_env_ ? kNoGoal : last_failed_sys_;
+    return false;
+  }
   return safety_holds(true, real_, real_next);
 }
 
 // label(c, t) ⊑ label(v → t') on the compiled goals. Only the labels the
 // order can fail on are evaluated: a guarantee the shadow edge meets, an
 // assumption it does not meet. Edge goals read (v, t'), state goals t' alone.
+// The guarantee that failed last is tried first: within a step the moves
+// tried one after the other mostly fail on the same one (a letter the robot
+// carries and the shadow's move does not), and the order of a conjunction
+// does not change its value.
 bool Executor::labels_lift(EdgeId e, Valuation real_next) const {
   const GameGraph& g = current_->game();
-  for (std::size_t j = 0; j < goal_labels_sys_.size(); ++j) {
+  auto sys_fails = [&](std::size_t j) {
     const Goal& goal = g.sys_goals[j];
-    if (!g.goal_holds(goal, e)) continue;
-    if (!goal_labels_sys_[j](goal.kind == Goal::Kind::Edge ? Valuation(real_) : real_next, real_next)) return false;
-  }
+    return g.goal_holds(goal, e) &&
+           !goal_labels_sys_[j](goal.kind == Goal::Kind::Edge ? Valuation(real_) : real_next, real_next);
+  };
+  last_failed_env_ = false;
+  if (last_failed_sys_ < goal_labels_sys_.size() && sys_fails(last_failed_sys_)) return false;
+  for (std::size_t j = 0; j < goal_labels_sys_.size(); ++j)
+    if (j != last_failed_sys_ && sys_fails(j)) {
+      last_failed_sys_ = j;
+      return false;
+    }
+  last_failed_env_ = true;
   for (std::size_t i = 0; i < goal_labels_env_.size(); ++i) {
     const Goal& goal = g.env_goals[i];
     if (g.goal_holds(goal, e)) continue;
@@ -683,20 +711,24 @@ std::optional<Executor::ShadowMove> Executor::shadow_move(Valuation next_inputs)
       // The strategy's best move of c first (order 0), then by class and rank.
       const std::uint64_t rank_part = i == 0 ? 0 : (order >> 32) << 20 | std::min<std::uint64_t>(order & 0xffffffffu, 0xfffff);
       if (best && (rank_part << 12) > best_score) break;
+      // The guarantee variant 0's labels failed on (none: kNoGoal): when it
+      // reads none of the actions variant 1 turns off, variant 1 fails on it too.
+      std::size_t failed_on = kNoGoal;
       for (int variant = 0; variant < 2; ++variant) {
         answer(e);
         if (variant == 1) {
-          bool changed = false;
+          bool changed = false, same_failure = failed_on != kNoGoal;
           for (std::size_t w = 0; w < scratch_.size(); ++w) {
             const std::uint64_t off = scratch_[w] & action_mask_[w] & ~g.bundle_variables[w];
             changed = changed || off;
+            if (same_failure) same_failure = (off & goal_next_support_[failed_on * W + w]) == 0;
             scratch_[w] &= ~off;
           }
-          if (!changed) break;
+          if (!changed || same_failure) break;
         }
         const std::uint64_t score = rank_part << 12 | std::min<std::uint64_t>(actions_on(scratch_), 0xfff);
         if (best && score >= best_score) continue;
-        if (!lifts(e, scratch_)) continue;
+        if (!lifts(e, scratch_, &failed_on)) continue;
         best_score = score;
         best_real_.swap(scratch_);
         best = ShadowMove{e, &best_real_};

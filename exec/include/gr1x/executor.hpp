@@ -536,8 +536,13 @@ class Executor {
   };
   std::optional<ShadowMove> shadow_move(Valuation next_inputs);
   bool env_allows(Valuation next_inputs) const;
-  bool lifts(EdgeId e, Valuation real_next) const;
+  // failed_label, when given, is set to the guarantee whose label failed
+  // (kNoGoal: the key, ρs or an assumption's label failed).
+  static constexpr std::size_t kNoGoal = ~std::size_t{0};
+  bool lifts(EdgeId e, Valuation real_next, std::size_t* failed_label = nullptr) const;
   bool labels_lift(EdgeId e, Valuation real_next) const;
+  mutable std::size_t last_failed_sys_ = 0;  // labels_lift()'s first guess
+  mutable bool last_failed_env_ = false;     // labels_lift() failed on an assumption
   std::uint32_t real_goal_after(std::uint32_t goal) const;
   StepResult finish_step(StepResult::Status status, bool resynthesized);
   void open_world(Valuation before, Valuation after);
@@ -585,6 +590,9 @@ class Executor {
   // spec.sys_liveness[j] (empty when the game's goals are not the spec's:
   // the one goal `true`), goal_labels_env_[i] spec.env_liveness[i] (same).
   std::vector<CompiledFormula> goal_labels_sys_, goal_labels_env_;
+  // The variables of t' each guarantee reads (W words per goal): its primed
+  // ones, and for a state goal (evaluated on t' alone) its unprimed ones.
+  std::vector<std::uint64_t> goal_next_support_;
   // The inputs, and those that are not label-only (a kept choice's x' must
   // match the readings there first), as valuation words.
   std::vector<std::uint64_t> input_mask_, decided_input_mask_;
