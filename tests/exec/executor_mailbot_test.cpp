@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -282,6 +283,50 @@ TEST(ExecutorMailbot, TheTraceHasOneObjectPerStepAndPerResynthesis) {
   EXPECT_EQ(r["goals_changed"].size(), 3u);
   EXPECT_GT(r["states"].get<int>(), 0);
   EXPECT_GE(r["seconds"]["total"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace gr1x
+
+namespace gr1x {
+namespace {
+
+// step() by name (a merge walk of the readings with the known names) moves
+// exactly as step_values() with the same values, with names the mission does
+// not know mixed in (before, between and after its own), and with readings
+// that leave some sensors out (they keep their value).
+TEST(ExecutorMailbot, StepByNameEqualsStepValues) {
+  Mission mission = load_mission(test::data_path(kMailbot));
+  for (auto& g : mission.groups)
+    for (int i = 1; i <= 4; ++i) {
+      if (g.name == "Letters") g.members.push_back("l0" + std::to_string(i));
+      if (g.name == "Offices") g.members.push_back("r" + std::to_string(i));
+    }
+  Executor by_name(mission), by_values(mission);
+  by_name.start({}, "mailRoom");
+  by_values.start({}, "mailRoom");
+  const std::vector<std::string>& inputs = by_values.inputs();
+  std::mt19937_64 rng(5);
+  std::vector<std::uint8_t> values(inputs.size(), 0);
+  std::set<std::string_view> regions;
+  for (int step = 0; step < 300; ++step) {
+    SensorReadings readings{{"AAA_unknown", true}, {"l015_unknown", rng() & 1}, {"zzz", true}};
+    for (std::size_t v = 0; v < inputs.size(); ++v) {
+      if (inputs[v] == "newLetter") continue;  // no resynthesis
+      if (rng() % 4 == 0) continue;            // left out: keeps its value
+      values[v] = rng() & 1;
+      readings[inputs[v]] = values[v] != 0;
+    }
+    const StepResult a = by_name.step(readings);
+    const StepResult b = by_values.step_values(values);
+    ASSERT_EQ(a.status, b.status) << "step " << step;
+    ASSERT_EQ(a.state, b.state) << "step " << step;
+    ASSERT_EQ(a.goal, b.goal) << "step " << step;
+    ASSERT_TRUE(std::equal(by_name.valuation().begin(), by_name.valuation().end(), by_values.valuation().begin()))
+        << "step " << step;
+    regions.insert(a.region);
+  }
+  EXPECT_GE(regions.size(), 5u);  // the robot went about (offices and patrol rooms)
 }
 
 }  // namespace
