@@ -625,7 +625,7 @@ class Executor {
     static constexpr std::size_t kMaxSlots = std::size_t{1} << 22;  // past this: not kept
     static constexpr std::size_t kMaxPool = std::size_t{1} << 24;   // then it starts afresh
     std::size_t goals = 0;
-    std::vector<std::uint32_t> first_slot;  // per state: its bundle's first slot in `slots`, or kUnknown
+    std::vector<std::uint32_t> first_slot;  // per state: where its goals × choices slots begin, or kUnknown
     std::vector<std::pair<std::uint32_t, std::uint32_t>> slots;  // (offset in pool, count), or (kUnknown, 0)
     std::vector<std::pair<std::uint64_t, EdgeId>> pool;
     void reset(const GameGraph& game);
