@@ -12,6 +12,9 @@ if(GR1X_BUILD_BENCH AND GR1X_BENCH_SOURCES)
   find_package(benchmark REQUIRED)
   add_executable(gr1x_bench ${GR1X_BENCH_SOURCES})
   target_link_libraries(gr1x_bench PRIVATE gr1x_bench_families gr1x::exec gr1x::frontend gr1x::solver benchmark::benchmark)
+  # Absolute, so that the suite finds data/ from any directory (__FILE__ is
+  # relative under ccache's base_dir).
+  target_compile_definitions(gr1x_bench PRIVATE GR1X_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   set_target_properties(gr1x_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 

@@ -17,7 +17,7 @@
 namespace {
 
 std::string data(const std::string& relative) {
-  return (std::filesystem::path(__FILE__).parent_path() / "../data" / relative).string();
+  return (std::filesystem::path(GR1X_DATA_DIR) / relative).string();
 }
 
 // The mailbot with k letters known already (l01 … lk for offices r1 … r6 in turn).

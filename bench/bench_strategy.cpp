@@ -35,7 +35,7 @@ void BM_ExtractGrid(benchmark::State& state) {
 BENCHMARK(BM_ExtractGrid)->Args({16, 2})->Args({64, 2})->Args({64, 4})->Args({256, 4})->Unit(benchmark::kMillisecond);
 
 void BM_ExtractCorpus(benchmark::State& state, const char* file) {
-  extract(state, gr1x::read_slugsin_file((std::filesystem::path(__FILE__).parent_path() / "../data/slugs" / file).string()));
+  extract(state, gr1x::read_slugsin_file((std::filesystem::path(GR1X_DATA_DIR) / "slugs" / file).string()));
 }
 BENCHMARK_CAPTURE(BM_ExtractCorpus, water_reservoir, "water_reservoir.slugsin")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ExtractCorpus, fastslow_orig, "fastslow_orig.slugsin")->Unit(benchmark::kMillisecond);
