@@ -102,9 +102,19 @@ bool is_utf8(std::string_view text) {
 }
 
 std::string printable(std::string_view text) {
-  std::string out;
+  // Plain ASCII (tab and newline allowed) comes back as it is, in one copy:
+  // the slugsin reader quotes every formula line through here (530 KB for
+  // the 1000-region mailbot), and a byte-by-byte append was 4% of its solve.
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x7F || (c < 0x20 && c != '\t' && c != '\n')) break;
+    ++i;
+  }
+  std::string out(text.substr(0, i));
+  if (i == text.size()) return out;
   out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size();) {
+  while (i < text.size()) {
     const auto c = static_cast<unsigned char>(text[i]);
     const std::size_t n = utf8_sequence_length(text, i);
     if (n == 0 || (n == 1 && ((c < 0x20 && c != '\t' && c != '\n') || c == 0x7F))) {
