@@ -61,7 +61,7 @@ extern "C" {
 #include <new>
 #include <string>
 
-#include "engines.hpp"
+#include "engine_plugin.hpp"
 #include "fixpoint.hpp"
 
 namespace gr1x {
@@ -529,7 +529,14 @@ class GraphBlasEngine final : public Engine {
 
 }  // namespace
 
-namespace engine_factories {
-std::unique_ptr<Engine> make_graphblas() { return std::make_unique<GraphBlasEngine>(); }
-}  // namespace engine_factories
 }  // namespace gr1x
+
+// The plugin's entry points (engine_plugin.hpp): this file is the shared
+// object gr1x_engine_graphblas.so, which the registry dlopens the first time
+// the engine is asked for, so that no other process maps GraphBLAS.
+extern "C" __attribute__((visibility("default"))) const char* gr1x_engine_plugin_abi() {
+  return gr1x::engine_plugin_abi();
+}
+extern "C" __attribute__((visibility("default"))) gr1x::Engine* gr1x_engine_plugin_make() {
+  return new gr1x::GraphBlasEngine();
+}

@@ -10,7 +10,8 @@ namespace gr1x {
 
 const std::vector<EngineInfo>& engines() {
   static const std::vector<EngineInfo> table = {
-      {"graphblas", "masked matrix-vector products on SuiteSparse:GraphBLAS (OpenMP), push from the frontier",
+      {"graphblas", "masked matrix-vector products on SuiteSparse:GraphBLAS (OpenMP), push from the frontier; "
+       "a plugin, gr1x_engine_graphblas.so, loaded on first use",
        &engine_factories::make_graphblas},
       {"parallel", "counter-based predecessor sweeps on TBB, direction-optimizing (default)",
        &engine_factories::make_parallel},

@@ -38,6 +38,9 @@ TEST(Registry, ListsTheFiveEngines) {
   for (const char* name : {"graphblas", "parallel", "recycling", "reference", "sequential"})
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   EXPECT_THROW(make_engine("no-such-engine"), Error);
+  // graphblas is a plugin (engine_plugin.hpp): the registry loads it from
+  // the build tree for this test binary, which lives elsewhere.
+  EXPECT_NE(make_engine("graphblas"), nullptr);
 }
 
 // A state whose bundle has no choice is won at once (the environment has no
