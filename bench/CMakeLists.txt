@@ -54,3 +54,7 @@ if(GR1X_BUILD_TESTS)
   add_test(NAME Evasiongen.WritesASpecThatGr1xSolves
            COMMAND sh -c "'$<TARGET_FILE:gr1x_evasiongen>' 4 8 > evasion-4-8.slugsin && '$<TARGET_FILE:gr1x>' solve evasion-4-8.slugsin --stats; a=$?; '$<TARGET_FILE:gr1x>' solve evasion-4-8.slugsin --engine graphblas; b=$?; echo verdicts $a $b; test $a -eq $b && { test $a -eq 10 || test $a -eq 20; }")
 endif()
+
+# Process wall time including start-up (scripts/bench_startup.sh).
+add_executable(gr1x_spawn_time tools/spawn_time.cpp)
+set_target_properties(gr1x_spawn_time PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
