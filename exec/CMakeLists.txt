@@ -18,3 +18,6 @@ if(GR1X_BUILD_TESTS)
   enable_testing()
 endif()
 add_subdirectory(examples)
+# `cmake --install`: gr1x in bin/, its engine plugins in lib/gr1x/ (solver/CMakeLists.txt).
+include(GNUInstallDirs)
+install(TARGETS gr1x RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

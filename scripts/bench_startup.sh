@@ -6,6 +6,7 @@
 #
 #   bash scripts/bench_startup.sh [BUILD_DIR] [RUNS]    # defaults: build 30
 #   GR1X=/path/to/other/gr1x bash scripts/bench_startup.sh   # time another binary
+#   BEFORE=/path/to/old/gr1x bash scripts/bench_startup.sh   # old and new, row by row
 #
 # Targets: mailbot K <= 64 on 12 regions <= 5 ms; K = 64 on 1000 regions <= 50 ms.
 # The figures depend on the machine's load: it is printed first.
@@ -26,12 +27,21 @@ printf '[INPUT]\na\n\n[OUTPUT]\nb\n\n[SYS_LIVENESS]\nb\n' > "$work/trivial.slugs
 for k in 1 8 16 32 64; do "$gen" "$k" 12 > "$work/mb$k-12.slugsin"; done
 "$gen" 64 1000 > "$work/mb64-1000.slugsin"
 
-echo "gr1x: $gr1x; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); $runs runs each"
-row() { printf '%-26s %s\n' "$1" "$("$timer" "$runs" "${@:2}")"; }
-row "/bin/true (the floor)" /bin/true
-row "gr1x --help" "$gr1x" --help
-row "gr1x solve trivial" "$gr1x" solve "$work/trivial.slugsin"
+echo "gr1x: $gr1x${BEFORE:+ (before: $BEFORE)}; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); $runs runs each"
+# row LABEL ARGS...: times "$gr1x ARGS" (and "$BEFORE ARGS" just before it).
+row() {
+  local label=$1; shift
+  if [[ -n ${BEFORE:-} ]]; then
+    printf '%-26s before: %s\n' "$label" "$("$timer" "$runs" "$BEFORE" "$@")"
+    printf '%-26s now:    %s\n' "" "$("$timer" "$runs" "$gr1x" "$@")"
+  else
+    printf '%-26s %s\n' "$label" "$("$timer" "$runs" "$gr1x" "$@")"
+  fi
+}
+printf '%-26s %s\n' "/bin/true (the floor)" "$("$timer" "$runs" /bin/true)"
+row "gr1x --help" --help
+row "gr1x solve trivial" solve "$work/trivial.slugsin"
 for k in 1 8 16 32 64; do
-  row "mailbot K=$k, 12 regions" "$gr1x" solve "$work/mb$k-12.slugsin"
+  row "mailbot K=$k, 12 regions" solve "$work/mb$k-12.slugsin"
 done
-row "mailbot K=64, 1000 regions" "$gr1x" solve "$work/mb64-1000.slugsin"
+row "mailbot K=64, 1000 regions" solve "$work/mb64-1000.slugsin"

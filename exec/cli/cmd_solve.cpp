@@ -232,6 +232,7 @@ void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec
         {"semantics", to_string(verdict.semantics)},
         {"engine", config.engine},
         {"threads", run.threads},
+        {"solve_threads", s.threads},
         {"states", game.num_states()},
         {"merged_variables", merged_names(spec, game)},
         {"label_only_inputs", label_only_names(spec, game)},
@@ -304,7 +305,12 @@ void print_stats(StatsFormat format, const SolveConfig& config, const Spec& spec
               static_cast<unsigned long long>(s.inner_iterations));
   std::printf("edge visits: %llu\n", static_cast<unsigned long long>(s.edge_visits));
   std::printf("engine: %s\n", config.engine.c_str());
-  std::printf("threads: %u\n", run.threads);
+  if (s.threads && s.threads != run.threads)
+    // Engine::solve kept a small game on the calling thread (SolveOptions::one_thread_below_edges).
+    std::printf("threads: %u (the engine ran on %u: %zu edges, fewer than the %zu worth starting threads for)\n",
+                run.threads, s.threads, game.num_edges(), kOneThreadBelowEdges);
+  else
+    std::printf("threads: %u\n", run.threads);
 }
 
 std::string solve_help() {
@@ -357,7 +363,9 @@ std::string solve_help() {
          engines_text +
          "  --threads N\n"
          "      worker threads, 1..4096 (default: all hardware threads): for the engines\n"
-         "      that run in parallel (the others use one), and for enumerating the game\n"
+         "      that run in parallel (the others use one; a game of fewer than " +
+         std::to_string(kOneThreadBelowEdges) + " edges\n"
+         "      is solved on one thread, without starting any), and for enumerating the game\n"
          "      (with 2 or more, one thread searches moves while another numbers states;\n"
          "      the game is the same for every N)\n"
          "  --max-memory SIZE\n"

@@ -23,6 +23,12 @@ class ParallelEngine final : public Engine {
     });
     return out;
   }
+  // A game below SolveOptions::one_thread_below_edges: the sequential
+  // engine's worklists, without starting TBB (the kernel above runs them
+  // too, for frontiers this small, but inside parallel_for's machinery).
+  Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options) override {
+    return solve_with_worklists(game, options);
+  }
 };
 
 }  // namespace

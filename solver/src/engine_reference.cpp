@@ -74,6 +74,10 @@ class ReferenceEngine final : public Engine {
     out.winning = winning_region(game, out.stats, detail::ThrottledProgress(options.progress, options.progress_interval));
     return out;
   }
+  // No TBB in here: no arena either.
+  Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options) override {
+    return compute(game, options);
+  }
 };
 
 }  // namespace

@@ -65,18 +65,26 @@ class WorklistKernel {
 class SequentialEngine final : public Engine {
  public:
   Solution compute(const GameGraph& game, const SolveOptions& options) override {
-    Solution out;
-    with_counter_type(game, [&](auto counter) {
-      WorklistKernel<decltype(counter)> kernel(game, out.stats);
-      out.winning = winning_region(game, kernel, out.stats,
-                                   detail::ThrottledProgress(options.progress, options.progress_interval),
-                                   options.warm_start);
-    });
-    return out;
+    return solve_with_worklists(game, options);
+  }
+  // No TBB in here: no arena either.
+  Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options) override {
+    return compute(game, options);
   }
 };
 
 }  // namespace
+
+Solution solve_with_worklists(const GameGraph& game, const SolveOptions& options) {
+  Solution out;
+  with_counter_type(game, [&](auto counter) {
+    WorklistKernel<decltype(counter)> kernel(game, out.stats);
+    out.winning = winning_region(game, kernel, out.stats,
+                                 detail::ThrottledProgress(options.progress, options.progress_interval),
+                                 options.warm_start);
+  });
+  return out;
+}
 
 namespace engine_factories {
 std::unique_ptr<Engine> make_sequential() { return std::make_unique<SequentialEngine>(); }

@@ -1,9 +1,11 @@
 // GameGraph's methods and the options' defaults (gr1x/game.hpp); the graph
 // itself is built by build_game() (enumerate.cpp).
-#include <tbb/info.h>
+#include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <string>
+#include <thread>
 
 #include "gr1x/game.hpp"
 
@@ -39,7 +41,14 @@ std::size_t resolve_memory_budget(std::size_t requested) {
 }
 
 unsigned resolve_threads(unsigned requested) {
-  return requested ? requested : static_cast<unsigned>(tbb::info::default_concurrency());
+  if (requested) return requested;
+  // The CPUs this process may run on: what tbb::info::default_concurrency()
+  // answers, without starting TBB (a small game never needs it).
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  if (sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) > 0)
+    return static_cast<unsigned>(CPU_COUNT(&cpus));
+  return std::max(1u, std::thread::hardware_concurrency());
 }
 
 }  // namespace gr1x

@@ -39,6 +39,7 @@ SolveResult solve_spec(const Spec& spec, const SolveRequest& request) {
   options.threads = r.threads;
   options.progress = request.progress;
   options.max_memory = r.memory_budget;
+  options.one_thread_below_edges = kOneThreadBelowEdges;
   r.solution = engine->solve(r.game, options);
   r.verdict = decide(r.game, r.solution.winning, request.semantics);
   r.seconds.solve = seconds_since(start);

@@ -48,9 +48,25 @@ std::unique_ptr<Engine> make_engine(std::string_view name) { return engine_info(
 Solution Engine::solve(const GameGraph& game, const SolveOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Solution out;
-  tbb::task_arena arena(static_cast<int>(resolve_threads(options.threads)));
-  arena.execute([&] { out = compute(game, options); });
+  const unsigned threads = resolve_threads(options.threads);
+  if (game.num_edges() < options.one_thread_below_edges) {
+    SolveOptions one = options;
+    one.threads = 1;
+    out = solve_on_one_thread(game, one);
+    out.stats.threads = 1;
+  } else {
+    tbb::task_arena arena(static_cast<int>(threads));
+    arena.execute([&] { out = compute(game, options); });
+    out.stats.threads = threads;
+  }
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+Solution Engine::solve_on_one_thread(const GameGraph& game, const SolveOptions& options) {
+  Solution out;
+  tbb::task_arena arena(1);
+  arena.execute([&] { out = compute(game, options); });
   return out;
 }
 

@@ -48,10 +48,21 @@ struct SolveOptions {
   // Engines that keep sets beyond their fixed workspace (recycling: the
   // recorded X per goal and step) keep them within what the game leaves.
   std::size_t max_memory = 0;
+  // Games with fewer edges than this are solved on the calling thread
+  // without TBB (0 = never; the pipeline sets kOneThreadBelowEdges): for a
+  // game this small, starting TBB (about 1 ms: its allocator, its arena)
+  // costs more than the solve. See Engine::solve_on_one_thread.
+  std::size_t one_thread_below_edges = 0;
 };
+
+// What solve_spec() sets SolveOptions::one_thread_below_edges to: the
+// mailbot's 92 edges and the slugs examples run without TBB; the 1000-region
+// mailbot (9,744 edges), where `parallel`'s sweeps beat the worklists, does not.
+inline constexpr std::size_t kOneThreadBelowEdges = 1024;
 
 struct SolveStats {
   double seconds = 0;
+  unsigned threads = 0;                // threads the engine ran on (set by Engine::solve)
   std::uint64_t outer_iterations = 0;  // νZ rounds
   std::uint64_t inner_iterations = 0;  // μY / νX rounds, summed over goals
   std::uint64_t edge_visits = 0;       // edges read by sweeps and worklists
@@ -70,13 +81,20 @@ class Engine {
  public:
   virtual ~Engine() = default;
   // W of `game`. Runs compute() inside a TBB arena of options.threads
-  // threads (resolved by resolve_threads) and records the seconds it took,
-  // so that every engine is timed and confined alike.
+  // threads (resolved by resolve_threads) and records the seconds it took
+  // and the threads, so that every engine is timed and confined alike; a
+  // game below options.one_thread_below_edges goes to solve_on_one_thread().
   Solution solve(const GameGraph& game, const SolveOptions& options);
 
  protected:
   // The engine's own method; stats.seconds is filled in by solve().
   virtual Solution compute(const GameGraph& game, const SolveOptions& options) = 0;
+  // The same W on the calling thread alone (options.threads is 1). By
+  // default compute() in a TBB arena of one thread; the engines that can do
+  // without TBB override it (sequential, reference: compute() itself;
+  // parallel: the sequential engine's worklists, which its own kernel uses
+  // for small frontiers anyway).
+  virtual Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options);
 };
 
 // Registry: one table in registry.cpp lists every engine (as oink's solvers.cpp).
