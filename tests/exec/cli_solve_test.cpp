@@ -276,6 +276,19 @@ TEST(SolveStats, TextFollowsTheVerdict) {
   EXPECT_FALSE(contains(r.out, "\nstates: 0\n")) << r.out;
 }
 
+// A game this small is solved on the calling thread (kOneThreadBelowEdges),
+// and --stats says so rather than claiming the threads asked for.
+TEST(SolveStats, SaysWhenTheEngineRanOnOneThread) {
+  const auto r = run_gr1x("solve " + kSmall + " --stats --threads 2");
+  EXPECT_TRUE(contains(r.out, "\nthreads: 2 (the engine ran on 1: ")) << r.out;
+  const auto j = run_gr1x("solve " + kSmall + " --stats=json --threads 2");
+  const std::size_t brace = j.out.find('{');
+  ASSERT_NE(brace, std::string::npos) << j.out;
+  const auto json = nlohmann::json::parse(j.out.substr(brace));
+  EXPECT_EQ(json.at("threads"), 2);
+  EXPECT_EQ(json.at("solve_threads"), 1);
+}
+
 TEST(SolveStats, JsonIsOneObjectAfterTheVerdict) {
   const auto r = run_gr1x("solve " + kSmall + " --semantics robotics --stats=json --threads 1");
   EXPECT_EQ(r.exit_code, kUnrealizable) << r.err;
@@ -287,6 +300,7 @@ TEST(SolveStats, JsonIsOneObjectAfterTheVerdict) {
   EXPECT_EQ(j.at("semantics"), "robotics");
   EXPECT_EQ(j.at("engine"), "parallel");
   EXPECT_EQ(j.at("threads"), 1);
+  EXPECT_EQ(j.at("solve_threads"), 1);
   EXPECT_EQ(j.at("states"), 4);
   EXPECT_EQ(j.at("initial_states"), 2);  // person is read by goals alone: θ leaves it free
   EXPECT_EQ(j.at("reduced").at("enabled"), true);

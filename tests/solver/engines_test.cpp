@@ -29,7 +29,16 @@ void expect_winning(const GameGraph& game, const States& expected, bool with_ref
       const Solution sol = info.make()->solve(game, options);
       ASSERT_EQ(sol.winning.size(), game.num_states()) << info.name;
       EXPECT_EQ(sol.winning.to_vector(), expected) << "engine " << info.name << ", " << threads << " threads";
+      EXPECT_EQ(sol.stats.threads, threads) << info.name;
     }
+    // The small-game path (Engine::solve_on_one_thread; parallel: the
+    // sequential worklists, without TBB): the same W, on one thread.
+    SolveOptions small;
+    small.threads = 2;
+    small.one_thread_below_edges = game.num_edges() + 1;
+    const Solution sol = info.make()->solve(game, small);
+    EXPECT_EQ(sol.winning.to_vector(), expected) << "engine " << info.name << " on its one-thread path";
+    EXPECT_EQ(sol.stats.threads, 1u) << info.name;
   }
 }
 

@@ -8,6 +8,7 @@
 #include "gr1x/pipeline.hpp"
 #include "gr1x/slugsin.hpp"
 #include "brute_force_game.hpp"
+#include "mailbot_spec.hpp"
 #include "test_support.hpp"
 
 namespace gr1x {
@@ -51,6 +52,32 @@ TEST(SolveSpec, ResolvesEachOptionOnce) {
   EXPECT_EQ(two.threads, 2u);
   EXPECT_EQ(two.memory_budget, std::size_t{64} << 20);
   EXPECT_EQ(test::graph_difference(r.game, two.game), "");
+}
+
+// A game below kOneThreadBelowEdges is solved on the calling thread (no TBB
+// started); a bigger one on the threads asked for. The same W either way.
+TEST(SolveSpec, SolvesSmallGamesOnOneThread) {
+  SolveRequest request;
+  request.threads = 2;
+  request.semantics = Semantics::Robotics;
+  request.merge_unread_variables = request.reduce_choices = request.reduce_outputs = true;  // as gr1x solve
+  bench::MailbotSpecOptions mailbot;
+  mailbot.letters = 8;
+  for (std::size_t regions : {std::size_t{12}, std::size_t{300}}) {
+    mailbot.regions = regions;
+    const Spec spec = bench::make_mailbot_spec(mailbot);
+    const SolveResult r = solve_spec(spec, request);
+    const bool small = r.game.num_edges() < kOneThreadBelowEdges;
+    EXPECT_EQ(small, regions == 12) << r.game.num_edges() << " edges";
+    EXPECT_EQ(r.threads, 2u);
+    EXPECT_EQ(r.solution.stats.threads, small ? 1u : 2u) << regions << " regions";
+    EXPECT_TRUE(r.verdict.realizable);
+    SolveOptions threaded;  // one_thread_below_edges 0: parallel's own kernel, in an arena of 2
+    threaded.threads = 2;
+    const Solution direct = make_engine("parallel")->solve(r.game, threaded);
+    EXPECT_EQ(direct.stats.threads, 2u);
+    EXPECT_TRUE(r.solution.winning == direct.winning) << regions << " regions";
+  }
 }
 
 TEST(SolveSpec, MergesWhenAsked) {
