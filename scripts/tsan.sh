@@ -1,25 +1,27 @@
 #!/usr/bin/env bash
 # The threaded tests under ThreadSanitizer (GR1X_TSAN): the enumerator on two
 # threads, the parallel engine, the executor's background resynthesis.
-# Builds only the two test binaries (and the gr1x binary the CLI test runs)
-# in build-tsan. tests/tsan.supp holds the suppressions (TBB internals only).
+# Debian's libtbb is not instrumented, so TSan could not see a task's spawn
+# or a parallel_for's join; scripts/tsan-tbb.sh first builds Debian's own
+# oneTBB source (the installed version) with -fsanitize=thread, once, into
+# build-tsan-tbb, and build-tsan links against it. Builds only the two test
+# binaries (and the gr1x binary the CLI test runs). Every test here gates.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/tsan-tbb.sh build-tsan-tbb
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGR1X_TSAN=ON -DGR1X_NATIVE=OFF \
-      -DGR1X_BUILD_BENCH=OFF >/dev/null
+      -DGR1X_BUILD_BENCH=OFF -DTBB_DIR="$PWD/build-tsan-tbb/install/lib/cmake/TBB" >/dev/null
 cmake --build build-tsan -j"$(nproc)" --target test_solver test_exec gr1x
+# The tests must run the instrumented libtbb, not /lib's.
+libs=$(ldd build-tsan/tests/test_solver)
+if [[ $libs != *build-tsan-tbb/install/lib/libtbb* ]]; then
+  echo "tsan.sh: test_solver does not load the instrumented libtbb:" >&2
+  grep tbb <<<"$libs" >&2
+  exit 1
+fi
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
-# Gating: the enumerator on one and two threads (std::thread and the
-# pipeline's queues).
-(cd build-tsan && ctest --output-on-failure -j"$(nproc)" -R 'OneAndTwoThreads')
-# Not gating yet: everything that runs the parallel engine: its own tests
-# (Engines, Differential, SolveSpec) and the executor's background
-# resynthesis, which solves with it. Debian's libtbb is not instrumented, so
-# TSan does not see a task's spawn or a parallel_for's join; it reports the
-# workers' reads of what the spawning thread wrote (the engine's marks
-# array) with the other stack lost. No report so far has its accessing frame
-# in executor code. Gating on these needs oneTBB built with
-# -fsanitize=thread (docs/testing.md).
-engine_users='^Engines\.|^Differential\.|^SolveSpec\.|^ExecutorOpenWorld\.|BackgroundResynthesis|^ExecutorMailbot\.'
-(cd build-tsan && ctest -j"$(nproc)" -R "$engine_users") ||
-  echo "tsan.sh: tests that run the parallel engine report races under TSan (not gating; see above)"
+# The enumerator on one and two threads (std::thread and the pipeline's
+# queues), everything that runs the parallel engine (its own tests and the
+# CLI's), and the executor's background resynthesis, which solves with it.
+threaded='OneAndTwoThreads|^Engines\.|^Differential\.|^SolveSpec\.|^ExecutorOpenWorld\.|BackgroundResynthesis|^ExecutorMailbot\.'
+(cd build-tsan && ctest --output-on-failure -j"$(nproc)" -R "$threaded")
