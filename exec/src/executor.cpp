@@ -24,6 +24,23 @@ bool ends_with(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// A move's place in the order of SystemRanks::best_move (class, then the
+// successor's rank), then fewer actions on, then no self-loop, then the
+// seeded hash or the edge: smaller is better.
+struct MoveKey {
+  std::uint64_t k[5];
+  bool operator<(const MoveKey& o) const { return std::lexicographical_compare(k, k + 5, o.k, o.k + 5); }
+};
+
+MoveKey move_key(const GameGraph& g, std::span<const std::uint64_t> action_mask, std::uint64_t seed, StateId s,
+                 std::uint64_t cls, std::uint64_t sub, EdgeId e) {
+  const StateId t = g.successors[e];
+  std::uint64_t on = 0;
+  const Valuation val = g.valuation(t);
+  for (std::size_t w = 0; w < val.size(); ++w) on += static_cast<std::uint64_t>(std::popcount(val[w] & action_mask[w]));
+  return {{cls, sub, on, t == s ? 1u : 0u, seed ? detail::mix64(seed ^ (std::uint64_t{e} << 1)) : e}};
+}
+
 }  // namespace
 
 const char* to_string(StepResult::Status status) {
@@ -357,31 +374,21 @@ StepResult Executor::step_values(std::span<const std::uint8_t> inputs) {
   return advance(input_bits_, false);
 }
 
-// The order of SystemRanks::best_move (class, then the successor's rank),
-// then fewer actions on, then no self-loop, then the seeded hash or the edge.
-// The later keys are computed only on a tie: on a big game each is a read
-// of another array, and a cache miss.
+// The best move by MoveKey. The later keys are computed only on a tie: on a
+// big game each is a read of another array, and a cache miss.
 EdgeId Executor::choose_move(StateId s, std::uint32_t goal, ChoiceId c) const {
   const SystemRanks& ranks = *current_->ranks;
   const GameGraph& g = current_->game();
-  struct Key {
-    std::uint64_t k[5];
-    bool operator<(const Key& o) const { return std::lexicographical_compare(k, k + 5, o.k, o.k + 5); }
-  };
   EdgeId best = 0;
   bool found = false;
-  Key best_key{};
+  MoveKey best_key{};
   for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) {
     const std::uint32_t cls = ranks.move_class(s, goal, e);
     if (cls == SystemRanks::kBadMove || (found && cls > best_key.k[0])) continue;
     const StateId t = g.successors[e];
     const std::uint32_t sub = cls == 0 ? ranks.rank(goal_after(goal, e), t) : cls == 1 ? ranks.rank(goal, t) : 0;
     if (found && cls == best_key.k[0] && sub > best_key.k[1]) continue;
-    std::uint64_t on = 0;
-    const Valuation val = g.valuation(t);
-    for (std::size_t w = 0; w < val.size(); ++w) on += static_cast<std::uint64_t>(std::popcount(val[w] & action_mask_[w]));
-    const Key key{{cls, sub, on, t == s ? 1u : 0u,
-                   options_.seed ? detail::mix64(options_.seed ^ (std::uint64_t{e} << 1)) : e}};
+    const MoveKey key = move_key(g, action_mask_, options_.seed, s, cls, sub, e);
     if (!found || key < best_key) {
       best_key = key;
       best = e;
@@ -398,21 +405,12 @@ EdgeId Executor::choose_move(StateId s, std::uint32_t goal, ChoiceId c) const {
 // moves of choice c from s, in edge order): the same pick.
 EdgeId Executor::pick_move(StateId s, ChoiceId c, std::span<const MoveScratch> moves) const {
   const GameGraph& g = current_->game();
-  struct Key {
-    std::uint64_t k[5];
-    bool operator<(const Key& o) const { return std::lexicographical_compare(k, k + 5, o.k, o.k + 5); }
-  };
   EdgeId best = 0;
   bool found = false;
-  Key best_key{};
+  MoveKey best_key{};
   for (const MoveScratch& mv : moves) {
     if (found && (mv.cls > best_key.k[0] || (mv.cls == best_key.k[0] && mv.sub > best_key.k[1]))) continue;
-    const StateId t = g.successors[mv.edge];
-    std::uint64_t on = 0;
-    const Valuation val = g.valuation(t);
-    for (std::size_t w = 0; w < val.size(); ++w) on += static_cast<std::uint64_t>(std::popcount(val[w] & action_mask_[w]));
-    const Key key{{mv.cls, mv.sub, on, t == s ? 1u : 0u,
-                   options_.seed ? detail::mix64(options_.seed ^ (std::uint64_t{mv.edge} << 1)) : mv.edge}};
+    const MoveKey key = move_key(g, action_mask_, options_.seed, s, mv.cls, mv.sub, mv.edge);
     if (!found || key < best_key) {
       best_key = key;
       best = mv.edge;

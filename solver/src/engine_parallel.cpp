@@ -14,14 +14,7 @@ class ParallelEngine final : public Engine {
  public:
   // Runs inside the arena that Engine::solve sets up with options.threads.
   Solution compute(const GameGraph& game, const SolveOptions& options) override {
-    Solution out;
-    with_counter_type(game, [&](auto counter) {
-      DirectionOptimizingKernel<decltype(counter)> kernel(game, out.stats);
-      out.winning = winning_region(game, kernel, out.stats,
-                                   detail::ThrottledProgress(options.progress, options.progress_interval),
-                                   options.warm_start);
-    });
-    return out;
+    return solve_with_kernel<DirectionOptimizingKernel>(game, options);
   }
   // A game below SolveOptions::one_thread_below_edges: the sequential
   // engine's worklists, without starting TBB (the kernel above runs them

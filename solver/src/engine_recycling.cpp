@@ -61,7 +61,6 @@ using namespace fixpoint;
 class RecyclingEngine final : public Engine {
  public:
   Solution compute(const GameGraph& game, const SolveOptions& options) override {
-    Solution out;
     const std::size_t budget = resolve_memory_budget(options.max_memory);
     const std::size_t game_bytes = game.memory_bytes();
     NuXRecords records(game.sys_goals.size(), game.num_states(), budget > game_bytes ? (budget - game_bytes) / 4 : 0);
@@ -71,12 +70,7 @@ class RecyclingEngine final : public Engine {
       for (const Goal& goal : game.env_goals) running += !holds_on_every_edge(game, goal);
       records.unsound_stage_distance = running ? running : 1;
     }
-    with_counter_type(game, [&](auto counter) {
-      DirectionOptimizingKernel<decltype(counter)> kernel(game, out.stats);
-      out.winning = winning_region(game, kernel, out.stats,
-                                   detail::ThrottledProgress(options.progress, options.progress_interval),
-                                   options.warm_start, &records);
-    });
+    Solution out = solve_with_kernel<DirectionOptimizingKernel>(game, options, &records);
     out.stats.recycled_bytes = records.bytes();
     return out;
   }

@@ -76,14 +76,7 @@ class SequentialEngine final : public Engine {
 }  // namespace
 
 Solution solve_with_worklists(const GameGraph& game, const SolveOptions& options) {
-  Solution out;
-  with_counter_type(game, [&](auto counter) {
-    WorklistKernel<decltype(counter)> kernel(game, out.stats);
-    out.winning = winning_region(game, kernel, out.stats,
-                                 detail::ThrottledProgress(options.progress, options.progress_interval),
-                                 options.warm_start);
-  });
-  return out;
+  return solve_with_kernel<WorklistKernel>(game, options);
 }
 
 namespace engine_factories {

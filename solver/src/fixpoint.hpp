@@ -798,4 +798,19 @@ Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats,
   return z;
 }
 
+// What every engine built on winning_region() does: Kernel instantiated for
+// the game's counter type, the options' progress and warm start. `records`
+// as winning_region's.
+template <template <class> class Kernel>
+Solution solve_with_kernel(const GameGraph& game, const SolveOptions& options, NuXRecords* records = nullptr) {
+  Solution out;
+  with_counter_type(game, [&](auto counter) {
+    Kernel<decltype(counter)> kernel(game, out.stats);
+    out.winning = winning_region(game, kernel, out.stats,
+                                 detail::ThrottledProgress(options.progress, options.progress_interval),
+                                 options.warm_start, records);
+  });
+  return out;
+}
+
 }  // namespace gr1x::fixpoint
