@@ -73,7 +73,7 @@ void GraphBuilder::on_new_state(StateId id, std::uint64_t bh) {
 
 void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   const std::size_t n = moves.batch.size() / W_;
-  const std::size_t base = g_.successors.size();
+  const std::size_t base = g_.successors.size(), choices_before = g_.choice_bundle.size();
   auto too_many_edges = [&] { throw_resource_error("the game has more than 2^32 edges: " + counts()); };
   if (base + n >= UINT32_MAX) too_many_edges();
   states_.reserve(n, g_.valuations);
@@ -133,7 +133,10 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
         bits[(base + i) / 64] |= Word{1} << ((base + i) % 64);
   }
   g_.bundle_choices.push_back(static_cast<ChoiceId>(g_.choice_bundle.size()));
-  if ((base >> 16) != (g_.successors.size() >> 16)) check_budget();
+  // Every 2^16 edges or choices: a game of many dead choices (no system
+  // answer, no edge) grows by its choices alone.
+  if ((base >> 16) != (g_.successors.size() >> 16) || (choices_before >> 16) != (g_.choice_bundle.size() >> 16))
+    check_budget();
 }
 
 // The budget bounds the process's peak, not only the finished graph's

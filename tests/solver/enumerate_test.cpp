@@ -164,8 +164,10 @@ TEST(BuildGame, RejectsPrimedOutputsInEnvSafety) {
 // A k-bit binary counter: each state is its own bundle and the BFS levels
 // hold one bundle each, the case where the two-thread build hands the rest
 // to one thread.
-Spec counter(std::size_t k) {
+// `inputs` free inputs come first, read by nothing.
+Spec counter(std::size_t k, std::size_t inputs = 0) {
   Spec s;
+  for (std::size_t i = 0; i < inputs; ++i) s.add_input("x" + std::to_string(i));
   std::vector<VarId> bits;
   for (std::size_t i = 0; i < k; ++i) bits.push_back(s.add_output("b" + std::to_string(i)));
   auto& f = s.formulas;
@@ -238,6 +240,38 @@ TEST(BuildGame, ProducerThreadErrorsReachTheCaller) {
     s.sys_safety.push_back(f.implies(some_one, f.iff(f.var(VarId(i), true), y[i])));
   }
   expect_successor_budget_error(s, std::size_t{8} << 20, 2);
+}
+
+// A game that grows by its choices alone: a 12-bit counter (4,096 states,
+// each its own bundle) under 11 free inputs whose every value but zero
+// leaves the system no answer, so 2,047 of each state's 2,048 choices are
+// dead and add no edge (a fuzzer's slugsin input: 4 M choices, 2,048
+// edges). The budget must stop it while it enumerates, not after the last
+// bundle.
+TEST(BuildGame, DeadChoicesCountAgainstTheBudget) {
+  Spec s = counter(12, 11);
+  FormulaStore& f = s.formulas;
+  for (VarId x = 0; x < 11; ++x) s.sys_safety.push_back(f.negate(f.var(x, /*primed=*/true)));
+  for (unsigned threads : {1u, 2u}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    BuildOptions opt;
+    opt.max_memory = std::size_t{16} << 20;
+    opt.threads = threads;
+    try {
+      const GameGraph g = build_game(s, opt);
+      FAIL() << "expected a resource error; the game has " << g.num_choices() << " choices";
+    } catch (const Error& e) {
+      ASSERT_EQ(e.kind(), ErrorKind::Resource) << e.what();
+      const std::string what = e.what();
+      const std::size_t at = what.find(" environment choices");
+      ASSERT_NE(at, std::string::npos) << what;
+      const std::size_t begin = what.find_last_of(' ', at - 1) + 1;
+      const std::size_t choices = std::stoull(what.substr(begin, at - begin));
+      // 16 MiB at 13 bytes or more per choice: refused near 1.3 M choices,
+      // well before the 8.4 M of the whole game.
+      EXPECT_LT(choices, std::size_t{2} << 20) << what;
+    }
+  }
 }
 
 // Formula walkers recurse on depth: the deepest formula the front ends
