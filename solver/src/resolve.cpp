@@ -1,12 +1,14 @@
 // resolve(): global and local re-solving (gr1x/resolve.hpp, docs/design.md §11).
 #include "gr1x/resolve.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <unordered_map>
 
 #include "gr1x/error.hpp"
 #include "resolve_labels.hpp"
+#include "resolve_product.hpp"
 
 namespace gr1x {
 
@@ -29,6 +31,7 @@ const char* to_string(ResolvePath path) {
     case ResolvePath::Global: return "global";
     case ResolvePath::Local: return "local";
     case ResolvePath::LocalFallbackGlobal: return "local-fallback-global";
+    case ResolvePath::LocalProduct: return "local-product";
   }
   return "global";
 }
@@ -65,7 +68,22 @@ class FormulaMatcher {
     if (eq && nx.op != Op::Var && nx.op != Op::True && nx.op != Op::False) {
       const auto kx = a_.children(x), ky = b_.children(y);
       eq = kx.size() == ky.size();
-      for (std::size_t i = 0; eq && i < kx.size(); ++i) eq = same(kx[i], ky[i]);
+      bool ordered = eq;
+      for (std::size_t i = 0; ordered && i < kx.size(); ++i) ordered = same(kx[i], ky[i]);
+      // And, Or and Xor keep their children sorted by id, and two stores
+      // number the same subformulas differently: compare them as multisets
+      // (greedily: structural equality is an equivalence).
+      if (eq && !ordered && nx.op != Op::Not) {
+        std::vector<bool> used(ky.size(), false);
+        for (std::size_t i = 0; eq && i < kx.size(); ++i) {
+          bool hit = false;
+          for (std::size_t k = 0; !hit && k < ky.size(); ++k)
+            if (!used[k] && same(kx[i], ky[k])) used[k] = hit = true;
+          eq = hit;
+        }
+      } else {
+        eq = ordered;
+      }
     }
     memo_.emplace(key, eq);
     return eq;
@@ -147,6 +165,7 @@ GameGraph structure_of(const GameGraph& old, const std::shared_ptr<const void>& 
   g.words_per_state = old.words_per_state;
   g.state_variables = old.state_variables;
   g.merges_unread_variables = old.merges_unread_variables;
+  g.bundle_variables = old.bundle_variables;
   g.bundle_choices = old.bundle_choices;
   g.bundle_states = old.bundle_states;
   auto take = [&](auto& to, const auto& from) {
@@ -165,6 +184,169 @@ GameGraph structure_of(const GameGraph& old, const std::shared_ptr<const void>& 
   return g;
 }
 
+// Whether f (of `store`) is a memory member's update, m' <-> u or
+// m' <-> !u with m a variable ≥ first_new: then (m, u, negated).
+std::optional<enumeration::MemoryUpdate> memory_update(const FormulaStore& store, FormulaId f, std::size_t first_new) {
+  bool negated = true;  // Xor(m', u) alone says m' = !u
+  const FormulaNode* n = &store.node(f);
+  if (n->op == Op::Not) {
+    negated = false;
+    f = store.children(f)[0];
+    n = &store.node(f);
+  }
+  if (n->op != Op::Xor || store.children(f).size() != 2) return std::nullopt;
+  for (int side = 0; side < 2; ++side) {
+    const FormulaId m = store.children(f)[side], u = store.children(f)[1 - side];
+    const FormulaNode& mn = store.node(m);
+    if (mn.op == Op::Var && mn.primed && mn.var >= first_new) return enumeration::MemoryUpdate{mn.var, u, negated};
+  }
+  return std::nullopt;
+}
+
+// The memory product (resolve.hpp, docs/design.md §11): `next` adds only
+// outputs to `prev`'s spec. Returns the re-solve, or nothing with `why`.
+std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& next, const SolveRequest& request,
+                                           const EngineInfo& engine_entry, FormulaMatcher& match, std::string& why) {
+  const Spec& old = *prev->spec;
+  const std::size_t first_new = old.num_vars();
+  if (prev->game.reduces_choices || request.reduce_choices || prev->game.reduces_outputs || request.reduce_outputs) {
+    why = "the game is reduced: its dominated choices and kept answers depend on the goals";
+    return std::nullopt;
+  }
+  if (!match.same_list(old.env_safety, next.env_safety)) {
+    why = "the environment's safety (rho_e) changed";
+    return std::nullopt;
+  }
+  // ρs: every previous conjunct, and one update per new output.
+  FormulaMatcher match_back(next.formulas, old.formulas);
+  for (std::int64_t k : match_back.match(next.sys_safety, old.sys_safety))
+    if (k < 0) {
+      why = "a conjunct of the system's safety (rho_s) changed or was removed";
+      return std::nullopt;
+    }
+  std::vector<std::optional<enumeration::MemoryUpdate>> by_var(next.num_vars() - first_new);
+  const std::vector<std::int64_t> safety_from = match.match(old.sys_safety, next.sys_safety);
+  for (std::size_t i = 0; i < next.sys_safety.size(); ++i) {
+    if (safety_from[i] >= 0) continue;
+    const auto u = memory_update(next.formulas, next.sys_safety[i], first_new);
+    if (!u) {
+      why = "a new conjunct of the system's safety (rho_s) is not a memory update m' <-> u";
+      return std::nullopt;
+    }
+    if (by_var[u->var - first_new]) {
+      why = "a memory member has two updates";
+      return std::nullopt;
+    }
+    by_var[u->var - first_new] = u;
+  }
+  std::vector<enumeration::MemoryUpdate> updates;
+  for (const auto& u : by_var) {
+    if (!u) {
+      why = "a new output has no update m' <-> u";
+      return std::nullopt;
+    }
+    updates.push_back(*u);
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  if (request.phase_started) request.phase_started("extending the previous game by its memory members");
+  auto r = std::make_unique<SolveResult>();
+  r->engine = engine_entry.name;
+  r->threads = resolve_threads(request.threads);
+  r->memory_budget = resolve_memory_budget(request.max_memory);
+  BuildOptions build;
+  build.max_memory = r->memory_budget;
+  build.merge_unread_variables = request.merge_unread_variables;
+  const enumeration::SpecMasks old_masks = prev->resolve_cache
+                                               ? prev->resolve_cache->masks
+                                               : enumeration::spec_masks(old, request.merge_unread_variables);
+  const std::vector<std::uint64_t>& old_key =
+      prev->game.bundle_variables.empty() ? old_masks.key_mask : prev->game.bundle_variables;
+  const detail::ResolveMutation mutation = detail::g_mutation_value();
+  const auto product_mutation = mutation == detail::ResolveMutation::ProductWrongUpdate
+                                    ? enumeration::ProductMutation::WrongUpdateOnOneEdge
+                                : mutation == detail::ResolveMutation::ProductWrongInitial
+                                    ? enumeration::ProductMutation::WrongInitialMemory
+                                    : enumeration::ProductMutation::None;
+  enumeration::ProductGame product;
+  auto cache = std::make_shared<ResolveCache>();
+  cache->columns = std::make_shared<StateColumns>();
+  if (!enumeration::build_memory_product(next, build, prev->game, first_new, old_key, updates, product, cache->masks,
+                                         why, product_mutation))
+    return std::nullopt;
+  // Every goal labelled on the product's states (their columns are kept
+  // for the next re-solve); the initial states are the product's.
+  GameGraph labelled;
+  const std::vector<std::int64_t> env_new(next.env_liveness.size(), -1), sys_new(next.sys_liveness.size(), -1);
+  enumeration::SpecMasks masks;
+  if (!enumeration::label_graph(next, build, product.game, env_new, sys_new, true, cache->masks, masks, labelled, why,
+                                cache->columns.get()))
+    return std::nullopt;
+  r->game = std::move(product.game);
+  r->game.env_goals = std::move(labelled.env_goals);
+  r->game.sys_goals = std::move(labelled.sys_goals);
+  r->resolve_cache = std::move(cache);
+
+  Resynthesis out;
+  out.path = ResolveMode::Local;
+  ResolveStats& stats = out.stats;
+  stats.path = ResolvePath::LocalProduct;
+  stats.memory_members = updates.size();
+  stats.goals_labelled = next.env_liveness.size() + next.sys_liveness.size();
+
+  // Warm start from the previous W lifted, when W_new projects into W_old:
+  // the same assumptions (as sets) and every previous system goal kept. A
+  // play of the product projects to a play of the previous game with the
+  // same values of every previous formula, so a state (s, m) that wins
+  // here has s winning there. The previous goals are settled: the
+  // projection is a bisimulation for every formula that does not read the
+  // memory, so μY_j over the lifted Z is the lift of the previous one, which
+  // contained W_old.
+  const std::vector<std::int64_t> env_from = match.match(old.env_liveness, next.env_liveness);
+  const std::vector<std::int64_t> sys_from = match.match(old.sys_liveness, next.sys_liveness);
+  bool same_assumptions = true, goals_kept = true;
+  for (std::int64_t k : env_from) same_assumptions = same_assumptions && k >= 0;
+  for (std::int64_t k : match_back.match(next.env_liveness, old.env_liveness)) same_assumptions = same_assumptions && k >= 0;
+  for (std::int64_t k : match_back.match(next.sys_liveness, old.sys_liveness)) goals_kept = goals_kept && k >= 0;
+  const bool use_warm = (same_assumptions && goals_kept) || mutation == detail::ResolveMutation::WarmStartAlways;
+  WarmStart warm;
+  Bitset lifted;
+  if (use_warm) {
+    const std::size_t n = r->game.num_states();
+    lifted = Bitset(n);
+    const Bitset& old_w = prev->solution.winning;
+    for (std::size_t p = 0; p < n; ++p)
+      if (old_w.test(product.origin[p])) lifted.set(p);
+    warm.z = &lifted;
+    warm.settled.assign(r->game.sys_goals.size(), false);
+    for (std::size_t j = 0; j < sys_from.size() && j < warm.settled.size(); ++j) warm.settled[j] = sys_from[j] >= 0;
+    warm.unsound_keep_settled = mutation == detail::ResolveMutation::StaleAttractor;
+  }
+  product.origin = {};
+  r->build.seconds = r->seconds.enumerate = seconds_since(start);
+
+  if (request.phase_started) request.phase_started("solving (" + r->engine + " engine, memory product)");
+  const auto solve_start = std::chrono::steady_clock::now();
+  const auto engine = engine_entry.make();
+  SolveOptions options;
+  options.threads = r->threads;
+  options.progress = request.progress;
+  options.warm_start = use_warm ? &warm : nullptr;
+  options.max_memory = r->memory_budget;
+  r->solution = engine->solve(r->game, options);
+  r->verdict = decide(r->game, r->solution.winning, request.semantics);
+  r->seconds.solve = seconds_since(solve_start);
+  r->spec = std::make_shared<const Spec>(next);
+
+  stats.warm_start = r->solution.stats.warm_started;
+  stats.z_changed = stats.warm_start && r->solution.winning != lifted;
+  stats.attractors = r->solution.stats.goal_attractors;
+  stats.label_seconds = r->seconds.enumerate;
+  stats.solve_seconds = r->seconds.solve;
+  out.result = std::move(r);
+  return out;
+}
+
 Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const void>& owner, const Spec& next,
                          const SolveRequest& request, ResolveMode mode) {
   const EngineInfo& engine_entry = engine_info(request.engine);  // unknown names fail before any work
@@ -172,6 +354,15 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   static const FormulaStore no_store;
   FormulaMatcher match(prev && prev->spec ? prev->spec->formulas : no_store, next.formulas);
   std::string why = reuse_blocker(prev, next, request, match);
+  // Only new outputs, after the previous ones: memory members, for the product.
+  // (Merging is compared by the state masks there.)
+  if (!why.empty() && prev && prev->spec &&
+      prev->spec->inputs == next.inputs && next.outputs.size() > prev->spec->outputs.size() &&
+      std::equal(prev->spec->outputs.begin(), prev->spec->outputs.end(), next.outputs.begin())) {
+    std::string product_why;
+    if (auto done = resolve_product(prev, next, request, engine_entry, match, product_why)) return std::move(*done);
+    why += "; no memory product: " + product_why;
+  }
   if (!why.empty()) return global(next, request, ResolvePath::LocalFallbackGlobal, std::move(why));
 
   const Spec& old = *prev->spec;

@@ -22,12 +22,6 @@ SpecMasks spec_masks(const Spec& spec, bool merge_unread_variables) {
   return {ctx.key_mask, ctx.state_mask};
 }
 
-namespace {
-
-using ValuationKey = std::vector<Word>;
-
-// θe's solutions x and, for each, θs's valuations (x, y), masked to what a
-// state keeps — as add_initial_states() in enumerate.cpp finds them.
 std::vector<std::pair<ValuationKey, std::vector<ValuationKey>>> initial_valuations(const EnumerationContext& ctx,
                                                                                    PartialEvaluator& eval) {
   detail::MoveSearch env_init(eval.compiler(), ctx.num_vars), sys_init(eval.compiler(), ctx.num_vars);
@@ -50,6 +44,46 @@ std::vector<std::pair<ValuationKey, std::vector<ValuationKey>>> initial_valuatio
   });
   return groups;
 }
+
+std::vector<StateId> find_states(const GameGraph& graph, const std::vector<Word>& keys) {
+  const std::size_t W = graph.words_per_state;
+  const std::size_t num_keys = keys.size() / W;
+  std::uint64_t mask = 15;
+  while (mask + 1 < 2 * num_keys + 2) mask = mask * 2 + 1;
+  constexpr std::uint32_t kFree = 0xffffffffu;
+  std::vector<std::uint32_t> table(mask + 1, kFree);
+  auto hash = [&](const Word* v) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (std::size_t w = 0; w < W; ++w) h = (h ^ v[w]) * 0xff51afd7ed558ccdull, h ^= h >> 32;
+    return h;
+  };
+  // The key index of v (or, with add, v added as key k); kFree when absent.
+  auto find = [&](const Word* v, std::uint32_t add) -> std::uint32_t {
+    for (std::uint64_t i = hash(v) & mask;; i = (i + 1) & mask) {
+      const std::uint32_t k = table[i];
+      if (k == kFree) {
+        if (add != kFree) table[i] = add;
+        return add;
+      }
+      if (std::equal(v, v + W, keys.data() + std::size_t(k) * W)) return k;
+    }
+  };
+  std::vector<std::uint32_t> first(num_keys);  // the first key equal to key k
+  std::size_t missing = 0;
+  for (std::uint32_t k = 0; k < num_keys; ++k) {
+    first[k] = find(keys.data() + std::size_t(k) * W, k);
+    missing += first[k] == k;
+  }
+  std::vector<StateId> found(num_keys, kFree);
+  for (StateId s = 0; s < graph.num_states() && missing; ++s) {
+    const std::uint32_t k = find(graph.valuations.data() + std::size_t(s) * W, kFree);
+    if (k != kFree && found[k] == kFree) found[k] = s, --missing;
+  }
+  for (std::uint32_t k = 0; k < num_keys; ++k) found[k] = found[first[k]];
+  return found;
+}
+
+namespace {
 
 // out's initial states: θe's and θs's solutions looked up in graph.
 bool find_initial_states(const EnumerationContext& ctx, PartialEvaluator& eval, const GameGraph& graph,

@@ -49,6 +49,20 @@ namespace gr1x::enumeration {
 
 SpecMasks spec_masks(const Spec& spec, bool merge_unread_variables);
 
+struct EnumerationContext;
+class PartialEvaluator;
+using ValuationKey = std::vector<std::uint64_t>;
+
+// θe's solutions x and, for each, θs's valuations (x, y) masked to what a
+// state keeps, in the order add_initial_states() (enumerate.cpp) finds them.
+std::vector<std::pair<ValuationKey, std::vector<ValuationKey>>> initial_valuations(const EnumerationContext& ctx,
+                                                                                   PartialEvaluator& eval);
+
+// For each valuation of `keys` (graph.words_per_state words each), the
+// first state of `graph` with that valuation, or 0xffffffff: one scan of
+// the states through an open-addressing table of the keys.
+std::vector<StateId> find_states(const GameGraph& graph, const std::vector<std::uint64_t>& keys);
+
 // Fills out.env_goals, out.sys_goals and out's initial states (init_groups,
 // init_states, init_inputs) for `spec` on the states and edges of `graph`:
 // goal i of a part is copied from graph's goal env_from[i] (sys_from[i]) when

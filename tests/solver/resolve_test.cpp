@@ -131,13 +131,29 @@ class Grower {
     s.sys_liveness.push_back(s.formulas.implies(l, s.formulas.var(y)));
     return s;
   }
-  // A memory member: a new output m with m' <-> (m | literal) and a goal on it.
+  // A memory member: a new output m with an update m' <-> u and a goal on
+  // it, as the mission language's memories are: "at least once"
+  // (m' <-> m | c, []<>m), "after each time" (m' <-> (c | m) & !r,
+  // []<>!m), or a flip-flop written m' <-> !u. The literals c, r are over
+  // current or (sometimes) next values of the old variables.
   Spec add_memory(const Spec& spec) {
     Spec s = with_new_variables(spec, "", "m" + std::to_string(counter_++));
     const VarId m = static_cast<VarId>(s.num_vars() - 1);
     FormulaStore& f = s.formulas;
-    s.sys_safety.push_back(f.iff(f.var(m, true), f.disj(f.var(m), literal(s, false))));
-    s.sys_liveness.push_back(f.negate(f.var(m)));
+    const std::size_t old_vars = s.num_vars() - 1;
+    auto old_literal = [&] {
+      const FormulaId x = f.var(static_cast<VarId>(below(old_vars)), chance(0.4));
+      return chance(0.5) ? f.negate(x) : x;
+    };
+    const std::size_t kind = below(3);
+    FormulaId update;
+    if (kind == 0) update = f.disj(f.var(m), old_literal());
+    else if (kind == 1) update = f.conj(f.disj(old_literal(), f.var(m)), f.negate(old_literal()));
+    else update = f.negate(f.exclusive_or(f.var(m), old_literal()));
+    s.sys_safety.push_back(f.iff(f.var(m, true), update));
+    if (chance(0.5)) s.sys_init.push_back(f.negate(f.var(m)));
+    s.origins(SpecPart::SysInit).resize(s.sys_init.size());
+    s.sys_liveness.push_back(kind == 0 ? f.var(m) : f.negate(f.var(m)));
     return s;
   }
   // Eq. 4: the initial condition becomes the cube of one state of `game`.
@@ -220,6 +236,8 @@ StepCheck check_step(const Spec& spec, const SolveRequest& request, const SolveR
 
 struct SequenceSummary {
   std::size_t steps = 0, mismatches = 0, local = 0, warm = 0, warm_shrank = 0, fallback = 0, ranks_reused = 0;
+  std::size_t memory_steps = 0, product = 0, product_warm = 0;  // memory members, and those the product took
+  std::map<std::string, std::size_t> memory_fallbacks;           // why the others fell back
   std::string first_mismatch;
 };
 
@@ -242,8 +260,10 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
   std::shared_ptr<const SolveResult> local;
   std::unique_ptr<SystemRanks> previous_ranks;  // of `local`
   for (std::size_t step = 0; step <= steps; ++step) {
+    Change change = Change::Goals;
     if (step > 0) {
-      switch (changes[grow.below(changes.size())]) {
+      change = changes[grow.below(changes.size())];
+      switch (change) {
         case Change::Goals: spec = grow.add_goals(spec); break;
         case Change::Weaken: spec = grow.weaken_goal(spec); break;
         case Change::RemoveGoal: spec = grow.remove_goal(spec); break;
@@ -258,9 +278,28 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
     Resynthesis g = resolve(nullptr, spec, request, ResolveMode::Global);
     Resynthesis l = resolve(local, spec, request, ResolveMode::Local);
     EXPECT_EQ(g.stats.path, ResolvePath::Global);
-    const StepCheck c = check_step(spec, request, *g.result, *l.result, l.stats, verify);
+    StepCheck c = check_step(spec, request, *g.result, *l.result, l.stats, verify);
     ++out.steps;
     if (l.stats.path == ResolvePath::Local) ++out.local;
+    if (step > 0 && change == Change::Memory) {
+      ++out.memory_steps;
+      if (l.stats.path == ResolvePath::LocalProduct) {
+        ++out.product, out.product_warm += l.stats.warm_start;
+        // The product holds exactly what the new initial states reach.
+        if (l.result->game.num_states() != g.result->game.num_states() ||
+            l.result->game.num_edges() != g.result->game.num_edges())
+          c.mismatch = c.mismatch.empty() ? "the product's size differs from the enumerated game's: " +
+                                                std::to_string(l.result->game.num_states()) + " states, " +
+                                                std::to_string(l.result->game.num_edges()) + " edges against " +
+                                                std::to_string(g.result->game.num_states()) + ", " +
+                                                std::to_string(g.result->game.num_edges())
+                                          : c.mismatch;
+      } else {
+        ++out.memory_fallbacks[l.stats.fallback.substr(l.stats.fallback.find("no memory product") == std::string::npos
+                                                           ? 0
+                                                           : l.stats.fallback.find("no memory product"))];
+      }
+    }
     if (l.stats.path == ResolvePath::LocalFallbackGlobal && step > 0) ++out.fallback;
     if (l.stats.warm_start) ++out.warm, out.warm_shrank += l.stats.z_changed;
     if (!c.mismatch.empty()) {
@@ -318,9 +357,19 @@ TEST(Resolve, RandomGrowthLocalEqualsGlobal) {
     total.fallback += s.fallback;
     total.mismatches += s.mismatches;
     total.ranks_reused += s.ranks_reused;
+    total.memory_steps += s.memory_steps;
+    total.product += s.product;
+    total.product_warm += s.product_warm;
+    for (const auto& [why, n] : s.memory_fallbacks) total.memory_fallbacks[why] += n;
     EXPECT_EQ(s.mismatches, 0u) << s.first_mismatch;
   }
   EXPECT_GT(total.ranks_reused, 20u);
+  std::printf("%zu memory members: %zu by the product (%zu warm-started)\n", total.memory_steps, total.product,
+              total.product_warm);
+  for (const auto& [why, n] : total.memory_fallbacks) std::printf("  %zu fell back: %s\n", n, why.c_str());
+  // Memory members take the product on most steps, warm-started on some.
+  EXPECT_GT(total.product, total.memory_steps / 2) << total.product << " of " << total.memory_steps;
+  EXPECT_GT(total.product_warm, 10u);
   std::printf("%zu steps: %zu local (%zu warm-started, %zu of them shrank W), %zu fell back to global, %zu reused "
               "ranks\n", total.steps, total.local, total.warm, total.warm_shrank, total.fallback, total.ranks_reused);
   // The sequences exercise every path, not only the fallback.
@@ -331,10 +380,18 @@ TEST(Resolve, RandomGrowthLocalEqualsGlobal) {
 }
 
 TEST(Resolve, RandomGrowthWithMergedStates) {
+  std::size_t memory_steps = 0, product = 0;
+  std::map<std::string, std::size_t> fallbacks;
   for (std::uint64_t seed = 500; seed < 580; ++seed) {
     const SequenceSummary s = run_sequence(seed, 6, true, false, kAllChanges);
     EXPECT_EQ(s.mismatches, 0u) << s.first_mismatch;
+    memory_steps += s.memory_steps;
+    product += s.product;
+    for (const auto& [why, n] : s.memory_fallbacks) fallbacks[why] += n;
   }
+  std::printf("merged states: %zu memory members, %zu by the product\n", memory_steps, product);
+  for (const auto& [why, n] : fallbacks) std::printf("  %zu fell back: %s\n", n, why.c_str());
+  EXPECT_GT(product, memory_steps / 4) << product << " of " << memory_steps;
 }
 
 // The mutation checks: each unsound variant must be caught by the checks above.

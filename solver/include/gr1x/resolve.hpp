@@ -23,10 +23,21 @@
 //     are known to contain it, so the first round computes only the new
 //     goals'. If they leave Z unchanged the solve is done; else the
 //     ordinary fixpoint goes on from the smaller Z, every goal computed.
-//   * Anything else (a sensor member: a new input; a memory member: a new
-//     output; a changed safety formula, initial states outside the previous
-//     graph, no previous solution): a global solve, reported as
-//     ResolvePath::LocalFallbackGlobal with the reason.
+//   * Memory product. When the new spec adds outputs m (memory members)
+//     whose only new safety conjuncts are updates m' <-> u (u over current
+//     values and old next values), with ρe and the old ρs conjuncts
+//     unchanged, the new game is the previous graph times a deterministic
+//     monitor: (s, m) → (t, u(m, s, t)) for each old edge s → t. It is
+//     built from the previous CSR arrays in O(edges) over the (s, m) the new
+//     initial states reach, without the move search, then labelled and
+//     solved (ResolvePath::LocalProduct). With the same assumptions and
+//     every previous system goal kept, νZ starts from the previous W lifted
+//     (W_new projects into W_old) and the previous goals are settled (their
+//     attractors lift exactly: the projection is a bisimulation for them).
+//   * Anything else (a sensor member: a new input; a memory member whose
+//     update the product cannot take; a changed safety formula, initial
+//     states outside the previous graph, no previous solution): a global
+//     solve, reported as ResolvePath::LocalFallbackGlobal with the reason.
 //
 // The reused graph's arrays are not copied: the new GameGraph's arrays are
 // views of the previous one's (LargeArray::borrow), kept alive through
@@ -65,8 +76,9 @@ enum class ResolvePath {
   Global,               // asked for global
   Local,                // the previous graph reused (warm start or not: ResolveStats)
   LocalFallbackGlobal,  // asked for local; nothing reusable (ResolveStats::fallback says why)
+  LocalProduct,         // memory members: the previous graph times their monitor, built without the move search
 };
-const char* to_string(ResolvePath path);  // "global", "local", "local-fallback-global"
+const char* to_string(ResolvePath path);  // "global", "local", "local-fallback-global", "local-product"
 
 struct ResolveStats {
   ResolvePath path = ResolvePath::Global;
@@ -76,6 +88,7 @@ struct ResolveStats {
   std::size_t goals_copied = 0;     // goal sets copied from the previous game
   std::size_t goals_labelled = 0;   // goal sets evaluated on the reused graph
   std::uint64_t attractors = 0;     // μY_j computed by the engine
+  std::size_t memory_members = 0;   // LocalProduct: outputs added by the product
   double label_seconds = 0;         // Local: initial states and goal sets (SolveTimings::enumerate)
   double solve_seconds = 0;         // engine and decide (SolveTimings::solve)
 };
@@ -109,6 +122,8 @@ enum class ResolveMutation {
   None,
   WarmStartAlways,  // warm start whenever the graph is reused (goals removed, assumptions changed)
   StaleAttractor,   // the previous goals stay settled after Z shrinks
+  ProductWrongUpdate,   // the memory product: m' flipped on one edge
+  ProductWrongInitial,  // the memory product: the initial memory bits flipped
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail

@@ -1,0 +1,64 @@
+// Internal: the game of a spec that differs from the previous one by memory
+// members, built from the previous game without the move search
+// (resolve.cpp, docs/design.md §11 "Memory members: the product").
+//
+// A memory member is a new output m whose only new transition constraint is
+// a ρs conjunct m' ↔ u, u over the current values of every variable and the
+// next values of the old ones. With ρe unchanged and the old ρs conjuncts
+// all still there, the new game is the product of the previous game with a
+// deterministic monitor: state (s, m), and each edge s → t of a choice
+// becomes (s, m) → (t, u(m, s, t)). The environment's choices stay: ρe does
+// not read m, and for each old answer exactly one value of m' fits. A new
+// bundle is an old bundle split by the new key variables (the memory bits,
+// and any current variable the update or a new edge goal reads that did not
+// key the previous bundles).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gr1x/game.hpp"
+#include "gr1x/spec.hpp"
+#include "resolve_labels.hpp"
+
+namespace gr1x::enumeration {
+
+// New output `var` follows m' = update (negated: m' = ¬update); `update` is
+// a formula of the next spec's store.
+struct MemoryUpdate {
+  VarId var = 0;
+  FormulaId update = 0;
+  bool negated = false;
+};
+
+// The product's structure and initial states (goals are left empty), and
+// for each product state the previous game's state it extends.
+struct ProductGame {
+  GameGraph game;
+  std::vector<StateId> origin;
+};
+
+// What a test may break on purpose (detail::ResolveMutation): the equality
+// checks must catch each.
+enum class ProductMutation : std::uint8_t {
+  None,
+  WrongUpdateOnOneEdge,  // m' flipped on the first edge whose update is not constant
+  WrongInitialMemory,    // the initial states' memory bits flipped
+};
+
+// Builds the product of `previous` (a game whose first `previous_vars`
+// variables are next's old ones) with the monitor of `updates`, over the
+// states that next's initial states reach. `previous_key` is the key mask
+// previous's bundles are split by (or contained in). Returns false, with
+// `why`, when the product is not next's game or cannot be built here:
+// another state mask (merged states), an update that reads a next value a
+// merged state does not keep or a new output's next value, an initial
+// state outside previous, too many new key bits, or the memory budget.
+// Sets `masks` to next's.
+bool build_memory_product(const Spec& next, const BuildOptions& options, const GameGraph& previous,
+                          std::size_t previous_vars, const std::vector<std::uint64_t>& previous_key,
+                          const std::vector<MemoryUpdate>& updates, ProductGame& out, SpecMasks& masks,
+                          std::string& why, ProductMutation mutation = ProductMutation::None);
+
+}  // namespace gr1x::enumeration
