@@ -236,12 +236,16 @@ StepCheck check_step(const Spec& spec, const SolveRequest& request, const SolveR
 
 struct SequenceSummary {
   std::size_t steps = 0, mismatches = 0, local = 0, warm = 0, warm_shrank = 0, fallback = 0, ranks_reused = 0;
-  std::size_t memory_steps = 0, product = 0, product_warm = 0;  // memory members, and those the product took
+  std::size_t memory_steps = 0, product = 0, product_warm = 0, product_shrank = 0;  // memory members, and those the product took
   std::map<std::string, std::size_t> memory_fallbacks;           // why the others fell back
   std::string first_mismatch;
 };
 
-enum class Change { Goals, Weaken, RemoveGoal, AddAssumption, RemoveAssumption, Sensor, Memory, InitialState };
+enum class Change {
+  Goals, Weaken, RemoveGoal, AddAssumption, RemoveAssumption, Sensor, Memory, InitialState,
+  MemoryRemovingGoal,      // a memory member and, in the same step, a previous goal removed
+  MemoryAddingAssumption,  // a memory member and a new assumption
+};
 
 // One seeded growth sequence of `steps` changes: global and local side by side.
 SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, bool verify,
@@ -272,6 +276,8 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
         case Change::Sensor: spec = grow.add_sensor(spec); break;
         case Change::Memory: spec = grow.add_memory(spec); break;
         case Change::InitialState: spec = grow.initial_state(spec, local->game); break;
+        case Change::MemoryRemovingGoal: spec = grow.remove_goal(grow.add_memory(spec)); break;
+        case Change::MemoryAddingAssumption: spec = grow.add_assumption(grow.add_memory(spec)); break;
       }
       if (spec.num_vars() > 9) break;  // keep the games small
     }
@@ -281,10 +287,11 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
     StepCheck c = check_step(spec, request, *g.result, *l.result, l.stats, verify);
     ++out.steps;
     if (l.stats.path == ResolvePath::Local) ++out.local;
-    if (step > 0 && change == Change::Memory) {
+    if (step > 0 && (change == Change::Memory || change == Change::MemoryRemovingGoal ||
+                     change == Change::MemoryAddingAssumption)) {
       ++out.memory_steps;
       if (l.stats.path == ResolvePath::LocalProduct) {
-        ++out.product, out.product_warm += l.stats.warm_start;
+        ++out.product, out.product_warm += l.stats.warm_start, out.product_shrank += l.stats.z_changed;
         // The product holds exactly what the new initial states reach.
         if (l.result->game.num_states() != g.result->game.num_states() ||
             l.result->game.num_edges() != g.result->game.num_edges())
@@ -342,7 +349,8 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
 const std::vector<Change> kAllChanges = {Change::Goals,         Change::Goals,          Change::Goals,
                                          Change::Weaken,        Change::RemoveGoal,     Change::AddAssumption,
                                          Change::RemoveAssumption, Change::Sensor,      Change::Memory,
-                                         Change::InitialState,  Change::InitialState};
+                                         Change::InitialState,  Change::InitialState,   Change::MemoryRemovingGoal,
+                                         Change::MemoryAddingAssumption};
 
 // ---------------------------------------------------------------- tests
 
@@ -360,16 +368,19 @@ TEST(Resolve, RandomGrowthLocalEqualsGlobal) {
     total.memory_steps += s.memory_steps;
     total.product += s.product;
     total.product_warm += s.product_warm;
+    total.product_shrank += s.product_shrank;
     for (const auto& [why, n] : s.memory_fallbacks) total.memory_fallbacks[why] += n;
     EXPECT_EQ(s.mismatches, 0u) << s.first_mismatch;
   }
   EXPECT_GT(total.ranks_reused, 20u);
-  std::printf("%zu memory members: %zu by the product (%zu warm-started)\n", total.memory_steps, total.product,
-              total.product_warm);
+  std::printf("%zu memory members: %zu by the product (%zu warm-started, %zu of them shrank W)\n", total.memory_steps,
+              total.product, total.product_warm, total.product_shrank);
   for (const auto& [why, n] : total.memory_fallbacks) std::printf("  %zu fell back: %s\n", n, why.c_str());
   // Memory members take the product on most steps, warm-started on some.
   EXPECT_GT(total.product, total.memory_steps / 2) << total.product << " of " << total.memory_steps;
   EXPECT_GT(total.product_warm, 10u);
+  EXPECT_LT(total.product_warm, total.product);  // a goal removed or an assumption added: no warm start
+  EXPECT_GT(total.product_shrank, 0u);           // the new memory goal shrank W: the fixpoint went on
   std::printf("%zu steps: %zu local (%zu warm-started, %zu of them shrank W), %zu fell back to global, %zu reused "
               "ranks\n", total.steps, total.local, total.warm, total.warm_shrank, total.fallback, total.ranks_reused);
   // The sequences exercise every path, not only the fallback.
@@ -410,6 +421,23 @@ TEST(Resolve, MutationWarmStartWhenGoalRemovedIsCaught) {
 
 TEST(Resolve, MutationWarmStartWhenAssumptionAddedIsCaught) {
   EXPECT_GT(mismatches_under(detail::ResolveMutation::WarmStartAlways, {Change::Goals, Change::AddAssumption}), 0u);
+}
+
+// The memory product: a warm start after a goal was removed or an
+// assumption added (W may grow), a wrong m' on one edge, wrong initial
+// memory bits.
+TEST(Resolve, MutationProductWarmStartIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::WarmStartAlways,
+                             {Change::Goals, Change::MemoryRemovingGoal, Change::MemoryAddingAssumption}),
+            0u);
+}
+
+TEST(Resolve, MutationProductWrongUpdateIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductWrongUpdate, {Change::Goals, Change::Memory}), 0u);
+}
+
+TEST(Resolve, MutationProductWrongInitialMemoryIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductWrongInitial, {Change::Goals, Change::Memory}), 0u);
 }
 
 TEST(Resolve, MutationStaleAttractorIsCaught) {
@@ -482,8 +510,28 @@ TEST(Resolve, PathsByKindOfChange) {
   EXPECT_EQ(sensor.stats.path, ResolvePath::LocalFallbackGlobal);
   EXPECT_NE(sensor.stats.fallback.find("sensor member"), std::string::npos) << sensor.stats.fallback;
   const Resynthesis memory = resolve(first, grow.add_memory(base), request, ResolveMode::Local);
-  EXPECT_EQ(memory.stats.path, ResolvePath::LocalFallbackGlobal);
-  EXPECT_NE(memory.stats.fallback.find("memory member"), std::string::npos) << memory.stats.fallback;
+  EXPECT_EQ(memory.stats.path, ResolvePath::LocalProduct) << memory.stats.fallback;
+  EXPECT_EQ(memory.path, ResolveMode::Local);
+  EXPECT_EQ(memory.stats.memory_members, 1u);
+  EXPECT_TRUE(memory.stats.warm_start);
+  EXPECT_EQ(compare_winning(*resolve(nullptr, memory.result->spec ? *memory.result->spec : base, request,
+                                     ResolveMode::Global).result,
+                            *memory.result),
+            "");
+  // A new output that is not a memory update (m' -> y: the system may
+  // choose m): the product does not apply.
+  Spec free_output = with_new_variables(base, "", "m");
+  {
+    FormulaStore& f = free_output.formulas;
+    const VarId m = static_cast<VarId>(free_output.num_vars() - 1);
+    free_output.sys_safety.push_back(f.implies(f.var(m, true), f.var(static_cast<VarId>(base.num_inputs()), true)));
+  }
+  const Resynthesis not_memory = resolve(first, free_output, request, ResolveMode::Local);
+  EXPECT_EQ(not_memory.stats.path, ResolvePath::LocalFallbackGlobal);
+  EXPECT_NE(not_memory.stats.fallback.find("memory member"), std::string::npos) << not_memory.stats.fallback;
+  EXPECT_NE(not_memory.stats.fallback.find("not a memory update"), std::string::npos) << not_memory.stats.fallback;
+  EXPECT_EQ(compare_winning(*resolve(nullptr, free_output, request, ResolveMode::Global).result, *not_memory.result),
+            "");
 
   const Resynthesis asked_global = resolve(first, grow.add_goals(base), request, ResolveMode::Global);
   EXPECT_EQ(asked_global.stats.path, ResolvePath::Global);
