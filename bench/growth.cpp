@@ -58,6 +58,7 @@ std::string mailbot_mission_text(const BuildingMap& map, const MailbotMissionOpt
   s << "Group PatrolRooms is";
   for (std::size_t i = 0; i < patrol.size(); ++i) s << (i ? ", " : " ") << patrol[i];
   s << "\n";
+  if (options.pickups) s << "Group Pickups is empty\n";
   s << "Letters correspond to Offices\n";
   if (options.memory) {
     // One memory per letter, _after_each_1_<letter>: "carrying letter i",
@@ -67,6 +68,8 @@ std::string mailbot_mission_text(const BuildingMap& map, const MailbotMissionOpt
     s << "If you are sensing any Letter then go to the corresponding Office\n";
   }
   s << "If you are not sensing any Letters then visit each PatrolRoom\n";
+  // Last, so that a new pickup's memory is the last output.
+  if (options.pickups) s << "Visit each Pickup at least once\n";
   s << "If you are sensing newLetter then add to group Letters and resynthesize\n";
   return s.str();
 }
@@ -95,7 +98,7 @@ GrowthSequence mailbot_growth(const BuildingMap& map, std::size_t letters, bool 
   seq.family = memory ? "mailbot_memory" : "mailbot";
   seq.size = map.regions;
   seq.steps = letters;
-  seq.mission = parse(map, {memory, 3});
+  seq.mission = parse(map, {memory, 3, false});
   const std::vector<std::string> office = offices(map, letters);
   const auto mission = seq.mission;
   seq.groups = [mission, office](std::size_t step) {
@@ -115,7 +118,7 @@ GrowthSequence patrol_growth(const BuildingMap& map, std::size_t rooms, std::siz
   seq.family = "patrol";
   seq.size = map.regions;
   seq.steps = rooms;
-  seq.mission = parse(map, {false, 1});
+  seq.mission = parse(map, {false, 1, false});
   const std::vector<std::string> office = offices(map, letters);
   // New patrol rooms: spread over the map, away from the offices' offset.
   // A small map has fewer rooms than steps asked for: as many steps as rooms besides mailRoom.
@@ -133,6 +136,30 @@ GrowthSequence patrol_growth(const BuildingMap& map, std::size_t rooms, std::siz
   const auto groups = seq.groups;
   seq.spec = [mission, groups, encoding](std::size_t step) { return translate(*mission, groups(step), encoding); };
   seq.change = [](std::size_t) { return std::string("region"); };
+  return seq;
+}
+
+GrowthSequence pickup_growth(const BuildingMap& map, std::size_t rooms, std::size_t letters) {
+  GrowthSequence seq;
+  seq.family = "mailbot_pickups";
+  seq.size = map.regions;
+  seq.mission = parse(map, {false, 3, true});
+  const std::vector<std::string> office = offices(map, letters);
+  // Pickup rooms: spread over the map, at another offset than the offices.
+  const std::vector<std::string> pickups = spread_rooms(map, rooms, 3);
+  if (pickups.empty()) throw Error(ErrorKind::Usage, "building map: no room besides mailRoom for a pickup");
+  seq.steps = pickups.size();
+  const auto mission = seq.mission;
+  seq.groups = [mission, office, letters, pickups](std::size_t step) {
+    GroupContents g = mission->initial_groups();
+    add_letters(g, office, letters);
+    for (std::size_t i = 0; i < step; ++i) g.add_to_group("Pickups", pickups[i]);
+    return g;
+  };
+  const TranslateOptions encoding = encoding_for(map);
+  const auto groups = seq.groups;
+  seq.spec = [mission, groups, encoding](std::size_t step) { return translate(*mission, groups(step), encoding); };
+  seq.change = [](std::size_t) { return std::string("memory"); };
   return seq;
 }
 

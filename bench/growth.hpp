@@ -19,6 +19,12 @@
 //                   and its office — change "sensor+memory";
 //   patrol          the mailbot with `letters` letters known, whose patrol
 //                   group grows one room at a time — change "region";
+//   mailbot_pickups the mailbot with `letters` letters known and a group
+//                   Pickups (`Visit each Pickup at least once`: the memory
+//                   _at_least_once_<k>_<room> rises in its room) that grows
+//                   one room per step — change "memory": one new output,
+//                   its update m' <-> (m | room) and the goal []<>m, nothing
+//                   else (the suite's only pure memory member);
 //   grid            the grid delivery family (grid_spec.hpp), M → M+1
 //                   letters — change "sensor+memory" (letter_i and pending_i).
 #pragma once
@@ -55,6 +61,7 @@ struct GrowthSequence {
 struct MailbotMissionOptions {
   bool memory = false;            // a memory per letter ("carrying letter i")
   std::size_t patrol_rooms = 3;   // mailRoom and 2 more
+  bool pickups = false;           // a group Pickups, empty, each visited at least once (a memory per room)
 };
 std::string mailbot_mission_text(const BuildingMap& map, const MailbotMissionOptions& options);
 // The same as a whole LTLMoP .spec file, whose RegionFile is `region_file`.
@@ -69,6 +76,8 @@ inline constexpr std::size_t kOneHotMaxRegions = 200;
 GrowthSequence mailbot_growth(const BuildingMap& map, std::size_t letters, bool memory);
 // `rooms` steps, or as many as the map has rooms besides mailRoom.
 GrowthSequence patrol_growth(const BuildingMap& map, std::size_t rooms, std::size_t letters);
+// `rooms` steps (fewer on a small map), each adding a pickup room.
+GrowthSequence pickup_growth(const BuildingMap& map, std::size_t rooms, std::size_t letters);
 GrowthSequence grid_growth(const GridSpecOptions& base, std::size_t letters);
 
 }  // namespace gr1x::bench

@@ -4,7 +4,7 @@
 //                            [--family NAME]… [--budget SECONDS]
 //
 // For each growth sequence (bench/growth.hpp: mailbot, mailbot_memory and
-// patrol on generated buildings, grid delivery), step i's mission is
+// patrol and mailbot_pickups on generated buildings, grid delivery), step i's mission is
 // re-solved from step i−1's solution through the call the executor makes,
 // resolve(previous, next, request, mode), once per mode:
 //   global  ResolveMode::Global;
@@ -384,6 +384,7 @@ int main(int argc, char** argv) {
   if (o.quick) {
     plan.push_back({[&] { return gr1x::bench::mailbot_growth(building(12), 12, false); }, 15});
     plan.push_back({[&] { return gr1x::bench::mailbot_growth(building(12), 9, true); }, 15});
+    plan.push_back({[&] { return gr1x::bench::pickup_growth(building(12), 3, 11); }, 30});
     plan.push_back({[&] { return gr1x::bench::patrol_growth(building(12), 4, 8); }, 10});
     plan.push_back({[&] { return gr1x::bench::patrol_growth(building(100), 4, 11); }, 40});
     plan.push_back({[grid] { return gr1x::bench::grid_growth(grid, 8); }, 30});
@@ -394,6 +395,8 @@ int main(int argc, char** argv) {
       plan.push_back({[&, n] { return gr1x::bench::mailbot_growth(building(n), 8, true); }, 120});
     for (const auto& [n, letters] : {std::pair<std::size_t, std::size_t>{12, 12}, {100, 11}, {300, 8}})
       plan.push_back({[&, n, letters] { return gr1x::bench::patrol_growth(building(n), 8, letters); }, 120});
+    for (const auto& [n, letters] : {std::pair<std::size_t, std::size_t>{12, 12}, {100, 9}})
+      plan.push_back({[&, n, letters] { return gr1x::bench::pickup_growth(building(n), 4, letters); }, 150});
     plan.push_back({[grid] { return gr1x::bench::grid_growth(grid, 9); }, 200});
   }
 

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <unordered_map>
 
@@ -268,18 +270,51 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
                                 : mutation == detail::ResolveMutation::ProductWrongInitial
                                     ? enumeration::ProductMutation::WrongInitialMemory
                                     : enumeration::ProductMutation::None;
+  // θe unchanged and θs the previous one plus conjuncts over the memory
+  // alone: the initial states are the previous ones with their memory.
+  std::vector<FormulaId> memory_init;
+  bool init_from_previous = match.same_list(old.env_init, next.env_init);
+  for (std::int64_t k : match_back.match(next.sys_init, old.sys_init)) init_from_previous = init_from_previous && k >= 0;
+  {
+    const std::vector<std::int64_t> init_from = match.match(old.sys_init, next.sys_init);
+    for (std::size_t i = 0; init_from_previous && i < next.sys_init.size(); ++i) {
+      if (init_from[i] >= 0) continue;
+      const Support sup = support(next.formulas, next.sys_init[i]);
+      for (VarId v : sup.current) init_from_previous = init_from_previous && v >= first_new;
+      init_from_previous = init_from_previous && sup.next.empty();
+      memory_init.push_back(next.sys_init[i]);
+    }
+  }
   enumeration::ProductGame product;
   auto cache = std::make_shared<ResolveCache>();
   cache->columns = std::make_shared<StateColumns>();
-  if (!enumeration::build_memory_product(next, build, prev->game, first_new, old_key, updates, product, cache->masks,
-                                         why, product_mutation))
+  // The previous graph's columns: shared with the previous result (a
+  // chain of results on that graph keeps them), or for this call only.
+  const std::shared_ptr<StateColumns> previous_columns =
+      prev->resolve_cache ? prev->resolve_cache->columns : std::make_shared<StateColumns>();
+  if (!enumeration::build_memory_product(next, build, prev->game, first_new, old_key, updates,
+                                         init_from_previous ? &memory_init : nullptr, *previous_columns, product,
+                                         cache->masks, why, product_mutation))
     return std::nullopt;
-  // Every goal labelled on the product's states (their columns are kept
-  // for the next re-solve); the initial states are the product's.
+  const double product_seconds = seconds_since(start);
+  // Goals: the previous goals whose formula is unchanged, lifted (they do
+  // not read the memory); the others labelled on the product's states
+  // (their columns are kept for the next re-solve). The initial states
+  // are the product's.
+  const std::vector<std::int64_t> env_from = match.match(old.env_liveness, next.env_liveness);
+  const std::vector<std::int64_t> sys_from = match.match(old.sys_liveness, next.sys_liveness);
+  for (int side = 0; side < 2; ++side) {
+    const auto& from = side == 0 ? env_from : sys_from;
+    const auto& old_goals = side == 0 ? prev->game.env_goals : prev->game.sys_goals;
+    auto& lifted_goals = side == 0 ? product.game.env_goals : product.game.sys_goals;
+    lifted_goals.assign(old_goals.size(), Goal{});
+    for (std::int64_t k : from)
+      if (k >= 0 && lifted_goals[std::size_t(k)].states.size() == 0 && lifted_goals[std::size_t(k)].edges.size() == 0)
+        lifted_goals[std::size_t(k)] = enumeration::lift_goal(old_goals[std::size_t(k)], prev->game, product);
+  }
   GameGraph labelled;
-  const std::vector<std::int64_t> env_new(next.env_liveness.size(), -1), sys_new(next.sys_liveness.size(), -1);
   enumeration::SpecMasks masks;
-  if (!enumeration::label_graph(next, build, product.game, env_new, sys_new, true, cache->masks, masks, labelled, why,
+  if (!enumeration::label_graph(next, build, product.game, env_from, sys_from, true, cache->masks, masks, labelled, why,
                                 cache->columns.get()))
     return std::nullopt;
   r->game = std::move(product.game);
@@ -292,7 +327,9 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   ResolveStats& stats = out.stats;
   stats.path = ResolvePath::LocalProduct;
   stats.memory_members = updates.size();
-  stats.goals_labelled = next.env_liveness.size() + next.sys_liveness.size();
+  stats.product_seconds = product_seconds;
+  for (const auto* from : {&env_from, &sys_from})
+    for (std::int64_t k : *from) (k >= 0 ? stats.goals_copied : stats.goals_labelled)++;
 
   // Warm start from the previous W lifted, when W_new projects into W_old:
   // the same assumptions (as sets) and every previous system goal kept. A
@@ -302,8 +339,6 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   // projection is a bisimulation for every formula that does not read the
   // memory, so μY_j over the lifted Z is the lift of the previous one, which
   // contained W_old.
-  const std::vector<std::int64_t> env_from = match.match(old.env_liveness, next.env_liveness);
-  const std::vector<std::int64_t> sys_from = match.match(old.sys_liveness, next.sys_liveness);
   bool same_assumptions = true, goals_kept = true;
   for (std::int64_t k : env_from) same_assumptions = same_assumptions && k >= 0;
   for (std::int64_t k : match_back.match(next.env_liveness, old.env_liveness)) same_assumptions = same_assumptions && k >= 0;
@@ -343,6 +378,9 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   stats.attractors = r->solution.stats.goal_attractors;
   stats.label_seconds = r->seconds.enumerate;
   stats.solve_seconds = r->seconds.solve;
+  if (std::getenv("GR1X_RESOLVE_TIMES"))
+    std::fprintf(stderr, "product %.4f label+lift %.4f solve %.4f states %zu\n", product_seconds,
+                 stats.label_seconds - product_seconds, stats.solve_seconds, out.result ? 0 : r->game.num_states());
   out.result = std::move(r);
   return out;
 }

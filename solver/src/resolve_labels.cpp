@@ -255,6 +255,12 @@ std::vector<VarId> variables_of(const FormulaStore& store, FormulaId f) {
 
 }  // namespace
 
+Bitset states_satisfying(const FormulaStore& store, FormulaId f, const GameGraph& graph, StateColumns& columns) {
+  const std::vector<VarId> vars = variables_of(store, f);
+  ColumnEvaluator by_columns(store, graph.num_states(), vars, columns_of(columns, graph, vars));
+  return by_columns.eval(f);
+}
+
 bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph& graph,
                  const std::vector<std::int64_t>& env_from, const std::vector<std::int64_t>& sys_from,
                  bool same_initial, const SpecMasks& previous_masks, SpecMasks& masks, GameGraph& out,

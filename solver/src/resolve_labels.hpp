@@ -78,6 +78,11 @@ std::vector<StateId> find_states(const GameGraph& graph, const std::vector<std::
 // bundles. With `columns` (for graph's states),
 // a new state goal is evaluated on the columns of the variables it reads
 // (computed into `columns` when missing) rather than state by state.
+// The states of `graph` where f (of `store`) holds, primed and unprimed
+// variables both read from the state's valuation, word-wise over the
+// columns (computed into `columns`, which must be graph's, when missing).
+Bitset states_satisfying(const FormulaStore& store, FormulaId f, const GameGraph& graph, StateColumns& columns);
+
 bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph& graph,
                  const std::vector<std::int64_t>& env_from, const std::vector<std::int64_t>& sys_from,
                  bool same_initial, const SpecMasks& previous_masks, SpecMasks& masks, GameGraph& out,

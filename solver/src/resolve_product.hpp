@@ -36,8 +36,14 @@ struct MemoryUpdate {
 // for each product state the previous game's state it extends.
 struct ProductGame {
   GameGraph game;
-  std::vector<StateId> origin;
+  std::vector<StateId> origin;          // product state → previous state
+  std::vector<ChoiceId> choice_origin;  // product choice → previous choice (the same edges, in order)
 };
+
+// Goal `goal` of the previous game on the product (a formula that does not
+// read the memory has the same value on (s, m) as on s, and on an edge as
+// on the edge it extends).
+Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& product);
 
 // What a test may break on purpose (detail::ResolveMutation): the equality
 // checks must catch each.
@@ -55,10 +61,16 @@ enum class ProductMutation : std::uint8_t {
 // another state mask (merged states), an update that reads a next value a
 // merged state does not keep or a new output's next value, an initial
 // state outside previous, too many new key bits, or the memory budget.
-// Sets `masks` to next's.
+// Sets `masks` to next's. With `memory_init` (θe unchanged, and θs the
+// previous θs plus these conjuncts, which read only the memory), the
+// initial states are previous's, each with every memory value they allow;
+// else θe and θs are enumerated and looked up in previous.
+// `previous_columns` are previous's (StateColumns): an update's residual
+// is evaluated on them, word-wise, once per residual.
 bool build_memory_product(const Spec& next, const BuildOptions& options, const GameGraph& previous,
                           std::size_t previous_vars, const std::vector<std::uint64_t>& previous_key,
-                          const std::vector<MemoryUpdate>& updates, ProductGame& out, SpecMasks& masks,
-                          std::string& why, ProductMutation mutation = ProductMutation::None);
+                          const std::vector<MemoryUpdate>& updates, const std::vector<FormulaId>* memory_init,
+                          StateColumns& previous_columns, ProductGame& out, SpecMasks& masks, std::string& why,
+                          ProductMutation mutation = ProductMutation::None);
 
 }  // namespace gr1x::enumeration

@@ -90,6 +90,7 @@ struct ResolveStats {
   std::uint64_t attractors = 0;     // μY_j computed by the engine
   std::size_t memory_members = 0;   // LocalProduct: outputs added by the product
   double label_seconds = 0;         // Local: initial states and goal sets (SolveTimings::enumerate)
+  double product_seconds = 0;       // LocalProduct: building the product (part of label_seconds)
   double solve_seconds = 0;         // engine and decide (SolveTimings::solve)
 };
 
