@@ -303,18 +303,26 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   // are the product's.
   const std::vector<std::int64_t> env_from = match.match(old.env_liveness, next.env_liveness);
   const std::vector<std::int64_t> sys_from = match.match(old.sys_liveness, next.sys_liveness);
+  // A state goal is cheaper to evaluate word-wise on the product's
+  // columns (one bit transpose pass for all of them) than to gather bit by
+  // bit through `origin`; an edge goal is lifted.
+  std::vector<std::int64_t> env_lift = env_from, sys_lift = sys_from;
   for (int side = 0; side < 2; ++side) {
-    const auto& from = side == 0 ? env_from : sys_from;
+    auto& from = side == 0 ? env_lift : sys_lift;
     const auto& old_goals = side == 0 ? prev->game.env_goals : prev->game.sys_goals;
     auto& lifted_goals = side == 0 ? product.game.env_goals : product.game.sys_goals;
     lifted_goals.assign(old_goals.size(), Goal{});
-    for (std::int64_t k : from)
-      if (k >= 0 && lifted_goals[std::size_t(k)].states.size() == 0 && lifted_goals[std::size_t(k)].edges.size() == 0)
-        lifted_goals[std::size_t(k)] = enumeration::lift_goal(old_goals[std::size_t(k)], prev->game, product);
+    for (std::int64_t& k : from) {
+      if (k < 0) continue;
+      const Goal& old_goal = old_goals[std::size_t(k)];
+      if (old_goal.kind == Goal::Kind::State) k = -1;
+      else if (lifted_goals[std::size_t(k)].edges.size() == 0)
+        lifted_goals[std::size_t(k)] = enumeration::lift_goal(old_goal, prev->game, product);
+    }
   }
   GameGraph labelled;
   enumeration::SpecMasks masks;
-  if (!enumeration::label_graph(next, build, product.game, env_from, sys_from, true, cache->masks, masks, labelled, why,
+  if (!enumeration::label_graph(next, build, product.game, env_lift, sys_lift, true, cache->masks, masks, labelled, why,
                                 cache->columns.get()))
     return std::nullopt;
   r->game = std::move(product.game);
@@ -357,7 +365,7 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
     for (std::size_t j = 0; j < sys_from.size() && j < warm.settled.size(); ++j) warm.settled[j] = sys_from[j] >= 0;
     warm.unsound_keep_settled = mutation == detail::ResolveMutation::StaleAttractor;
   }
-  product.origin = {};
+  product.origin = LargeArray<StateId>();
   r->build.seconds = r->seconds.enumerate = seconds_since(start);
 
   if (request.phase_started) request.phase_started("solving (" + r->engine + " engine, memory product)");

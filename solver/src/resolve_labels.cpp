@@ -290,6 +290,24 @@ bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph&
 
   // Goals.
   const std::size_t n = graph.num_states();
+  if (columns) {
+    // The columns every state goal to evaluate reads, in one pass per
+    // valuation word (per goal, a goal reading a variable the previous
+    // ones did not would cost a pass of its own).
+    std::vector<VarId> wanted;
+    for (int side = 0; side < 2; ++side) {
+      const auto& part = side == 0 ? spec.env_liveness : spec.sys_liveness;
+      const auto& from = side == 0 ? env_from : sys_from;
+      for (std::size_t i = 0; i < part.size(); ++i) {
+        if (i < from.size() && from[i] >= 0) continue;
+        const Support s = support(ctx.store, part[i]);
+        if (!s.current.empty() && !s.next.empty()) continue;  // an edge goal
+        for (VarId v : variables_of(ctx.store, part[i]))
+          if (std::find(wanted.begin(), wanted.end(), v) == wanted.end()) wanted.push_back(v);
+      }
+    }
+    if (!wanted.empty()) columns_of(*columns, graph, wanted);
+  }
   for (int side = 0; side < 2; ++side) {
     const auto& part = side == 0 ? spec.env_liveness : spec.sys_liveness;
     const auto& from = side == 0 ? env_from : sys_from;

@@ -120,13 +120,14 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   g.merges_unread_variables = ctx.masking;
   g.bundle_variables = ctx.key_mask;
 
-  std::vector<std::uint32_t> id_of(std::size_t(n0) << mb, kNone);  // (old state, memory) → product state
-  std::vector<StateId>& origin = out.origin;
+  // (old state, memory) → product state; LargeArrays take huge pages.
+  LargeArray<std::uint32_t> id_of(std::size_t(n0) << mb, kNone);
+  LargeArray<StateId>& origin = out.origin;
   std::vector<ChoiceId>& choice_origin = out.choice_origin;
   origin.clear();
   choice_origin.clear();
   origin.reserve(n0);
-  std::vector<std::uint8_t> memory;
+  LargeArray<std::uint8_t> memory;
   memory.reserve(n0);
   auto state_of = [&](StateId s, std::uint32_t m) {
     std::uint32_t& slot = id_of[(std::size_t(s) << mb) | m];
@@ -287,7 +288,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   }
   lap("bfs");
   const std::size_t n = origin.size();
-  id_of = {};
+  id_of = LargeArray<std::uint32_t>();
   bundle_of = {};
   bundle_by_key = {};
   g.valuations.resize(n * W1);

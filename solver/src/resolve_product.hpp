@@ -36,7 +36,7 @@ struct MemoryUpdate {
 // for each product state the previous game's state it extends.
 struct ProductGame {
   GameGraph game;
-  std::vector<StateId> origin;          // product state → previous state
+  LargeArray<StateId> origin;           // product state → previous state
   std::vector<ChoiceId> choice_origin;  // product choice → previous choice (the same edges, in order)
 };
 
