@@ -6,6 +6,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -120,24 +122,22 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   g.merges_unread_variables = ctx.masking;
   g.bundle_variables = ctx.key_mask;
 
-  // (old state, memory) → product state; LargeArrays take huge pages.
-  LargeArray<std::uint32_t> id_of(std::size_t(n0) << mb, kNone);
+  // A product state is q = (old state << mb) | memory until it is
+  // numbered. Reached ones are marked in a bitset (an eighth of a byte per
+  // pair: it stays in cache where a table of ids would not) and queued.
+  Bitset reached(std::size_t(n0) << mb);
+  LargeArray<std::uint32_t> queue;
+  queue.reserve(n0);
+  auto state_of = [&](StateId s, std::uint32_t m) {
+    const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(s) << mb) | m);
+    if (!reached.test(q)) {
+      reached.set(q);
+      queue.push_back(q);
+    }
+    return q;
+  };
   LargeArray<StateId>& origin = out.origin;
   std::vector<ChoiceId>& choice_origin = out.choice_origin;
-  origin.clear();
-  choice_origin.clear();
-  origin.reserve(n0);
-  LargeArray<std::uint8_t> memory;
-  memory.reserve(n0);
-  auto state_of = [&](StateId s, std::uint32_t m) {
-    std::uint32_t& slot = id_of[(std::size_t(s) << mb) | m];
-    if (slot == kNone) {
-      slot = static_cast<std::uint32_t>(origin.size());
-      origin.push_back(s);
-      memory.push_back(static_cast<std::uint8_t>(m));
-    }
-    return slot;
-  };
   const std::uint32_t init_flip = mutation == ProductMutation::WrongInitialMemory ? 1u : 0u;
   g.init_groups.assign(1, 0);
   if (memory_init) {
@@ -198,112 +198,182 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   }
 
   lap("initial");
-  // Breadth first, as the builder numbers states: a state's bundle is
-  // expanded when the first of its states is met, and its successors are
-  // numbered in edge order.
+  // Which states are reached: a product bundle's moves are its old
+  // bundle's, so each is scanned once, when the first of its states is
+  // met. A bundle is a value of next's key; previous bundles split by a
+  // variable next's key no longer holds (an edge goal gone) are one bundle
+  // here, with the choices of the first of them met: they have the same
+  // moves.
+  struct ProductBundle {
+    BundleId old_bundle;
+    std::uint32_t m_constant = 0;        // the memory bits whose update is constant here
+    std::array<const Bitset*, 4> sets{};  // else: the old successors where update j holds
+  };
+  std::vector<ProductBundle> bundles;
   std::vector<std::uint32_t> bundle_of(std::size_t(nb0) << split.size(), kNone);  // (old bundle, split bits) → bundle
   std::map<ValuationKey, std::uint32_t> bundle_by_key;
-  std::vector<Word> current(W1);
   // A residual of an update, over next values only, as the set of previous
   // states t where it holds: word-wise on previous's columns, once per
   // residual; then an edge costs one bit test.
   std::map<FormulaId, Bitset> update_sets;
-  std::vector<const Bitset*> programs(mb);
-  std::vector<int> constant(mb);  // -1: evaluate; 0/1: the update's value in this bundle
-  bool mutated = mutation != ProductMutation::WrongUpdateOnOneEdge;
-  g.state_bundle.reserve(n0);
-  g.successors.reserve(previous.num_edges() << mb);
-  g.choice_edges.reserve(previous.num_choices() + 1);
-  g.choice_bundle.reserve(previous.num_choices());
-  choice_origin.reserve(previous.num_choices());
-  g.bundle_choices.assign(1, 0);
-  g.choice_edges.push_back(0);
-  for (std::size_t p = 0; p < origin.size(); ++p) {
-    const StateId s = origin[p];
-    const std::uint32_t m = memory[p];
-    std::copy_n(previous.valuations.data() + std::size_t(s) * W0, W0, current.data());
-    set_memory(current.data(), m);
-    std::size_t key = previous.state_bundle[s];
+  std::vector<Word> current(W1);
+  const std::uint32_t memory_mask = (1u << mb) - 1;
+  auto load = [&](std::uint32_t q) {
+    const Word* from = previous.valuations.data() + std::size_t(q >> mb) * W0;
+    for (std::size_t w = 0; w < W0; ++w) current[w] = from[w];
+    for (std::size_t w = W0; w < W1; ++w) current[w] = 0;
+    set_memory(current.data(), q & memory_mask);
+  };
+  auto dense_key = [&](std::uint32_t q) {
+    std::size_t key = previous.state_bundle[q >> mb];
     for (VarId v : split) key = (key << 1) | ((current[v / 64] >> (v % 64)) & 1u);
-    std::uint32_t& b = bundle_of[key];
-    if (b != kNone) {
-      g.state_bundle.push_back(b);
-      continue;
+    return key;
+  };
+  // The mutation: m' of update j flipped on one edge, the first of the
+  // first bundle whose update j is not constant.
+  std::uint32_t mutated_bundle = kNone;
+  std::size_t mutated_update = 0;
+  auto next_memory = [&](const ProductBundle& pb, StateId t, bool first_edge, std::uint32_t b) {
+    std::uint32_t m = pb.m_constant;
+    for (std::size_t j = 0; j < mb; ++j)
+      if (pb.sets[j]) {
+        bool value = pb.sets[j]->test(t);
+        if (first_edge && b == mutated_bundle && j == mutated_update) value = !value;
+        m |= std::uint32_t(value != updates[j].negated) << j;
+      }
+    return m;
+  };
+  // The dense key reads the valuation only for old variables that split.
+  bool split_reads_old = false;
+  std::vector<std::uint32_t> split_memory_bit(split.size(), kNone);
+  for (std::size_t i = 0; i < split.size(); ++i) {
+    if (split[i] >= previous_vars) split_memory_bit[i] = static_cast<std::uint32_t>(split[i] - previous_vars);
+    else split_reads_old = true;
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t q = queue[head];
+    std::size_t key;
+    if (split_reads_old) {
+      load(q);
+      key = dense_key(q);
+    } else {
+      key = previous.state_bundle[q >> mb];
+      for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((q >> bit) & 1u);
     }
-    // A bundle is a value of next's key. Previous bundles split by a
-    // variable next's key no longer holds (an edge goal gone) are one
-    // bundle here, with the choices of the first of them met: they have the
-    // same moves.
+    std::uint32_t& slot = bundle_of[key];
+    if (slot != kNone) continue;
+    if (!split_reads_old) load(q);
     ValuationKey masked(current);
     for (std::size_t w = 0; w < W1; ++w) masked[w] &= ctx.key_mask[w];
-    const auto [at, fresh] = bundle_by_key.emplace(std::move(masked), static_cast<std::uint32_t>(g.num_bundles()));
-    b = at->second;
-    g.state_bundle.push_back(b);
+    const auto [at, fresh] = bundle_by_key.emplace(std::move(masked), static_cast<std::uint32_t>(bundles.size()));
+    slot = at->second;
     if (!fresh) continue;
-    bool all_constant = true;
-    std::uint32_t m_constant = 0;
+    ProductBundle pb;
+    pb.old_bundle = previous.state_bundle[q >> mb];
     for (std::size_t j = 0; j < mb; ++j) {
       const FormulaId r = eval.residual(updates[j].update, current.data());
       const Op op = eval.residuals().node(r).op;
-      constant[j] = op == Op::True ? 1 : op == Op::False ? 0 : -1;
-      if (constant[j] < 0) {
-        auto it = update_sets.find(r);
-        if (it == update_sets.end())
-          it = update_sets.emplace(r, states_satisfying(eval.residuals(), r, previous, previous_columns)).first;
-        programs[j] = &it->second;
-        all_constant = false;
+      if (op == Op::True || op == Op::False) {
+        pb.m_constant |= std::uint32_t((op == Op::True) != updates[j].negated) << j;
+        continue;
       }
-      else m_constant |= std::uint32_t((constant[j] == 1) != updates[j].negated) << j;
+      auto it = update_sets.find(r);
+      if (it == update_sets.end())
+        it = update_sets.emplace(r, states_satisfying(eval.residuals(), r, previous, previous_columns)).first;
+      pb.sets[j] = &it->second;
+      if (mutation == ProductMutation::WrongUpdateOnOneEdge && mutated_bundle == kNone)
+        mutated_bundle = slot, mutated_update = j;
     }
-    const BundleId old_bundle = previous.state_bundle[s];
-    const ChoiceId c_begin = previous.bundle_choices[old_bundle], c_end = previous.bundle_choices[old_bundle + 1];
-    if (all_constant) {
-      // m' is the same on every edge (the update reads current values only):
-      // the old lists, with one memory value.
-      for (ChoiceId c = c_begin; c < c_end; ++c) {
-        for (EdgeId e = previous.choice_edges[c]; e < previous.choice_edges[c + 1]; ++e)
-          g.successors.push_back(state_of(previous.successors[e], m_constant));
-        g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
-        g.choice_bundle.push_back(b);
-        choice_origin.push_back(c);
-      }
-    } else {
-      for (ChoiceId c = c_begin; c < c_end; ++c) {
-        for (EdgeId e = previous.choice_edges[c]; e < previous.choice_edges[c + 1]; ++e) {
-          const StateId t = previous.successors[e];
-          std::uint32_t m_next = 0;
-          for (std::size_t j = 0; j < mb; ++j) {
-            bool value = constant[j] >= 0 ? constant[j] == 1 : programs[j]->test(t);
-            if (!mutated && constant[j] < 0) value = !value, mutated = true;
-            m_next |= std::uint32_t(value != updates[j].negated) << j;
-          }
-          g.successors.push_back(state_of(t, m_next));
-        }
-        g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
-        g.choice_bundle.push_back(b);
-        choice_origin.push_back(c);
-      }
+    bundles.push_back(pb);
+    const ChoiceId c_begin = previous.bundle_choices[pb.old_bundle], c_end = previous.bundle_choices[pb.old_bundle + 1];
+    if (c_begin == c_end) continue;
+    const EdgeId e_begin = previous.choice_edges[c_begin], e_end = previous.choice_edges[c_end];
+    for (EdgeId e = e_begin; e < e_end; ++e) {
+      const StateId t = previous.successors[e];
+      state_of(t, next_memory(pb, t, e == e_begin, slot));
     }
-    g.bundle_choices.push_back(static_cast<ChoiceId>(g.choice_bundle.size()));
   }
-  lap("bfs");
-  const std::size_t n = origin.size();
-  id_of = LargeArray<std::uint32_t>();
-  bundle_of = {};
-  bundle_by_key = {};
+  lap("reach");
+
+  // Numbering: by (old state, memory), so the product keeps the previous
+  // game's BFS order; the id of q is its rank among the reached pairs.
+  const std::size_t n = queue.size();
+  queue = LargeArray<std::uint32_t>();
+  std::vector<std::uint32_t> rank(reached.num_words() + 1, 0);
+  for (std::size_t w = 0; w < reached.num_words(); ++w)
+    rank[w + 1] = rank[w] + static_cast<std::uint32_t>(std::popcount(reached.word(w)));
+  auto id_of = [&](std::uint32_t q) {
+    const Word below = reached.word(q / 64) & ((Word{1} << (q % 64)) - 1);
+    return static_cast<StateId>(rank[q / 64] + static_cast<std::uint32_t>(std::popcount(below)));
+  };
+  for (StateId& q : g.init_states) q = id_of(q);
+  origin.resize(n);
+  g.state_bundle.resize(n);
   g.valuations.resize(n * W1);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384), [&](const auto& r) {
-    for (std::size_t p = r.begin(); p != r.end(); ++p) {
-      Word* val = g.valuations.data() + p * W1;
-      std::copy_n(previous.valuations.data() + std::size_t(origin[p]) * W0, W0, val);
-      std::fill(val + W0, val + W1, Word{0});
-      set_memory(val, memory[p]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, reached.num_words(), 1024), [&](const auto& r) {
+    std::vector<Word> v(W1);
+    for (std::size_t w = r.begin(); w != r.end(); ++w) {
+      std::size_t id = rank[w];
+      for (Word bits = reached.word(w); bits; bits &= bits - 1, ++id) {
+        const std::uint32_t q = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)));
+        const StateId s = q >> mb;
+        origin[id] = s;
+        Word* val = g.valuations.data() + id * W1;
+        const Word* from = previous.valuations.data() + std::size_t(s) * W0;
+        for (std::size_t k = 0; k < W0; ++k) val[k] = from[k];
+        for (std::size_t k = W0; k < W1; ++k) val[k] = 0;
+        set_memory(val, q & memory_mask);
+        std::size_t key = previous.state_bundle[s];
+        for (VarId x : split) key = (key << 1) | ((val[x / 64] >> (x % 64)) & 1u);
+        g.state_bundle[id] = bundle_of[key];
+      }
     }
   });
-  lap("valuations");
+  lap("number");
+
+  // The levels: bundle b's choices are its old bundle's, in order; the
+  // offsets first, then every bundle filled in parallel.
+  const std::size_t nb = bundles.size();
+  g.bundle_choices.assign(nb + 1, 0);
+  std::vector<EdgeId> bundle_edges(nb + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const BundleId ob = bundles[b].old_bundle;
+    const ChoiceId c0 = previous.bundle_choices[ob], c1 = previous.bundle_choices[ob + 1];
+    g.bundle_choices[b + 1] = g.bundle_choices[b] + (c1 - c0);
+    bundle_edges[b + 1] = bundle_edges[b] + (previous.choice_edges[c1] - previous.choice_edges[c0]);
+  }
+  const std::size_t num_choices = g.bundle_choices[nb];
+  g.choice_edges.resize(num_choices + 1);
+  g.choice_edges[num_choices] = bundle_edges[nb];
+  g.choice_bundle.resize(num_choices);
+  choice_origin.resize(num_choices);
+  g.successors.resize(bundle_edges[nb]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), [&](const auto& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b) {
+      const ProductBundle& pb = bundles[b];
+      const ChoiceId c0 = previous.bundle_choices[pb.old_bundle];
+      const EdgeId e0 = previous.choice_edges[c0];
+      for (ChoiceId c = g.bundle_choices[b]; c < g.bundle_choices[b + 1]; ++c) {
+        const ChoiceId oc = c0 + (c - g.bundle_choices[b]);
+        g.choice_edges[c] = bundle_edges[b] + (previous.choice_edges[oc] - e0);
+        g.choice_bundle[c] = static_cast<BundleId>(b);
+        choice_origin[c] = oc;
+      }
+      const EdgeId e_end = previous.choice_edges[previous.bundle_choices[pb.old_bundle + 1]];
+      EdgeId out_e = bundle_edges[b];
+      for (EdgeId e = e0; e < e_end; ++e, ++out_e) {
+        const StateId t = previous.successors[e];
+        const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(t) << mb) |
+                                                           next_memory(pb, t, e == e0, static_cast<std::uint32_t>(b)));
+        g.successors[out_e] = id_of(q);
+      }
+    }
+  });
+  bundle_of = {};
+  bundle_by_key = {};
+  lap("levels");
   // bundle → states and state → predecessor choices, by counting sort, as
   // build_indexes() (enumerate_indexes.cpp) makes them.
-  const std::size_t nb = g.num_bundles();
   g.bundle_states.assign(nb + 1, 0);
   for (BundleId b : g.state_bundle) ++g.bundle_states[b + 1];
   for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
