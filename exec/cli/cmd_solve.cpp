@@ -496,6 +496,9 @@ int replay_growth(const SolveConfig& config) {
                   r.stats.warm_start ? (r.stats.z_changed ? " (W shrank)" : " (W unchanged)") : "",
                   r.stats.goals_copied, r.stats.goals_labelled, static_cast<unsigned long long>(r.stats.attractors),
                   static_cast<unsigned long long>(res.solution.stats.edge_visits));
+    if (config.stats != StatsFormat::None && r.stats.path == ResolvePath::LocalProduct)
+      std::printf("  memory members %zu, product built in %.6f s (of the label time)\n", r.stats.memory_members,
+                  r.stats.product_seconds);
     std::fflush(stdout);
     previous = std::move(r.result);
   }

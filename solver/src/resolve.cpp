@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
-#include <cstdlib>
 #include <chrono>
 #include <unordered_map>
 
@@ -336,7 +334,7 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   stats.path = ResolvePath::LocalProduct;
   stats.memory_members = updates.size();
   stats.product_seconds = product_seconds;
-  for (const auto* from : {&env_from, &sys_from})
+  for (const auto* from : {&env_lift, &sys_lift})
     for (std::int64_t k : *from) (k >= 0 ? stats.goals_copied : stats.goals_labelled)++;
 
   // Warm start from the previous W lifted, when W_new projects into W_old:
@@ -386,9 +384,6 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   stats.attractors = r->solution.stats.goal_attractors;
   stats.label_seconds = r->seconds.enumerate;
   stats.solve_seconds = r->seconds.solve;
-  if (std::getenv("GR1X_RESOLVE_TIMES"))
-    std::fprintf(stderr, "product %.4f label+lift %.4f solve %.4f states %zu\n", product_seconds,
-                 stats.label_seconds - product_seconds, stats.solve_seconds, out.result ? 0 : r->game.num_states());
   out.result = std::move(r);
   return out;
 }

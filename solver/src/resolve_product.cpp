@@ -7,10 +7,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -33,13 +31,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
                           const std::vector<MemoryUpdate>& updates, const std::vector<FormulaId>* memory_init,
                           StateColumns& previous_columns, ProductGame& out, SpecMasks& masks, std::string& why,
                           ProductMutation mutation) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what) {
-    if (std::getenv("GR1X_RESOLVE_TIMES"))
-      std::fprintf(stderr, "  %s %.4f\n", what, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  };
   const EnumerationContext ctx(next, options);
-  lap("context");
   masks = {ctx.key_mask, ctx.state_mask};
   const std::size_t W0 = previous.words_per_state, W1 = ctx.words;
   const std::size_t n0 = previous.num_states();
@@ -107,7 +99,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   }
 
   PartialEvaluator eval(ctx);
-  lap("evaluator");
   auto set_memory = [&](Word* v, std::uint32_t m) {
     for (std::size_t j = 0; j < mb; ++j)
       if ((m >> j) & 1u) v[updates[j].var / 64] |= Word{1} << (updates[j].var % 64);
@@ -197,7 +188,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
   }
 
-  lap("initial");
   // Which states are reached: a product bundle's moves are its old
   // bundle's, so each is scanned once, when the first of its states is
   // met. A bundle is a value of next's key; previous bundles split by a
@@ -293,7 +283,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       state_of(t, next_memory(pb, t, e == e_begin, slot));
     }
   }
-  lap("reach");
 
   // Numbering: by (old state, memory), so the product keeps the previous
   // game's BFS order; the id of q is its rank among the reached pairs.
@@ -329,7 +318,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       }
     }
   });
-  lap("number");
 
   // The levels: bundle b's choices are its old bundle's, in order; the
   // offsets first, then every bundle filled in parallel.
@@ -371,7 +359,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   });
   bundle_of = {};
   bundle_by_key = {};
-  lap("levels");
   // bundle → states and state → predecessor choices, by counting sort, as
   // build_indexes() (enumerate_indexes.cpp) makes them.
   g.bundle_states.assign(nb + 1, 0);
@@ -383,7 +370,12 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     for (StateId q = 0; q < n; ++q) g.bundle_state_ids[fill[g.state_bundle[q]]++] = q;
   }
   g.pred_begin.assign(n + 1, 0);
-  for (StateId t : g.successors) ++g.pred_begin[t + 1];
+  // The counts in parallel (relaxed atomic increments); the scatter stays
+  // sequential, so each list is in choice order as build_indexes() makes it.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.successors.size(), 1 << 16), [&](const auto& r) {
+    for (std::size_t e = r.begin(); e != r.end(); ++e)
+      std::atomic_ref<std::uint32_t>(g.pred_begin[g.successors[e] + 1]).fetch_add(1, std::memory_order_relaxed);
+  });
   for (std::size_t q = 0; q < n; ++q) g.pred_begin[q + 1] += g.pred_begin[q];
   g.pred_choices.resize(g.successors.size());
   for (ChoiceId c = 0; c < g.num_choices(); ++c)
@@ -391,7 +383,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       g.pred_choices[g.pred_begin[g.successors[e]]++] = c;
   for (std::size_t q = n; q > 0; --q) g.pred_begin[q] = g.pred_begin[q - 1];
   g.pred_begin[0] = 0;
-  lap("indexes");
   return true;
 }
 
