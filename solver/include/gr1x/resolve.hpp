@@ -96,7 +96,7 @@ struct ResolveStats {
 
 struct Resynthesis {
   std::unique_ptr<SolveResult> result;     // the new game, W and verdict; result->spec is set
-  ResolveMode path = ResolveMode::Global;  // Local exactly when the previous graph was reused
+  ResolveMode path = ResolveMode::Global;  // Local exactly when the previous graph was reused (or extended: LocalProduct)
   ResolveStats stats;
   // Local with W unchanged and the same assumptions in the same order: per
   // system goal of the new game, the previous goal it equals (-1: a new
