@@ -353,11 +353,7 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   WarmStart warm;
   Bitset lifted;
   if (use_warm) {
-    const std::size_t n = r->game.num_states();
-    lifted = Bitset(n);
-    const Bitset& old_w = prev->solution.winning;
-    for (std::size_t p = 0; p < n; ++p)
-      if (old_w.test(product.origin[p])) lifted.set(p);
+    lifted = enumeration::lift_states(prev->solution.winning, product.origin);
     warm.z = &lifted;
     warm.settled.assign(r->game.sys_goals.size(), false);
     for (std::size_t j = 0; j < sys_from.size() && j < warm.settled.size(); ++j) warm.settled[j] = sys_from[j] >= 0;

@@ -386,22 +386,26 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   return true;
 }
 
+Bitset lift_states(const Bitset& states, const LargeArray<StateId>& origin) {
+  const std::size_t n = origin.size();
+  Bitset out(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.num_words(), 256), [&](const auto& r) {
+    for (std::size_t w = r.begin(); w != r.end(); ++w) {
+      Bitset::Word bits = 0;
+      const std::size_t begin = w * Bitset::kBits, end = std::min(n, begin + Bitset::kBits);
+      for (std::size_t p = begin; p < end; ++p) bits |= Bitset::Word{states.test(origin[p])} << (p - begin);
+      out.word(w) = bits;
+    }
+  });
+  return out;
+}
+
 Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& product) {
   const GameGraph& g = product.game;
   Goal out;
   out.kind = goal.kind;
   if (goal.kind == Goal::Kind::State) {
-    const std::size_t n = g.num_states();
-    out.states = Bitset(n);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.states.num_words(), 256), [&](const auto& r) {
-      for (std::size_t w = r.begin(); w != r.end(); ++w) {
-        Bitset::Word bits = 0;
-        const std::size_t begin = w * Bitset::kBits, end = std::min(n, begin + Bitset::kBits);
-        for (std::size_t p = begin; p < end; ++p)
-          bits |= Bitset::Word{goal.states.test(product.origin[p])} << (p - begin);
-        out.states.word(w) = bits;
-      }
-    });
+    out.states = lift_states(goal.states, product.origin);
   } else {
     out.edges = Bitset(g.num_edges());
     for (ChoiceId c = 0; c < g.num_choices(); ++c) {

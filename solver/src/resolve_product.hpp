@@ -44,6 +44,8 @@ struct ProductGame {
 // read the memory has the same value on (s, m) as on s, and on an edge as
 // on the edge it extends).
 Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& product);
+// A set of previous's states on the product: (s, m) is in when s is.
+Bitset lift_states(const Bitset& states, const LargeArray<StateId>& origin);
 
 // What a test may break on purpose (detail::ResolveMutation): the equality
 // checks must catch each.
