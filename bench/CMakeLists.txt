@@ -47,6 +47,12 @@ if(GR1X_BUILD_TESTS)
            COMMAND sh -c "'$<TARGET_FILE:gr1x_mapgen>' 40 --seed 3 -o mapgen-40.regions --spec mapgen-40.spec && '$<TARGET_FILE:gr1x>' solve mapgen-40.spec; test $? -eq 10")
 endif()
 
+# One line per spec: the game's counts and a hash of all its arrays, to
+# check that a speed-up builds the same game (tools/game_hash.cpp).
+add_executable(gr1x_game_hash tools/game_hash.cpp)
+target_link_libraries(gr1x_game_hash PRIVATE gr1x::frontend gr1x::solver)
+set_target_properties(gr1x_game_hash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 # The evasion family as slugsin files.
 add_executable(gr1x_evasiongen tools/evasiongen.cpp)
 target_link_libraries(gr1x_evasiongen PRIVATE gr1x_bench_families)

@@ -83,30 +83,164 @@ FormulaId PartialEvaluator::residual_keeping(FormulaId f, const Word* current, c
     epoch_ = 1;
   }
   if (memo_read_.size() != memo_stamp_.size()) memo_read_.assign(memo_stamp_.size(), 0);
-  std::vector<FormulaId>* cache = nullptr;
-  for (auto& [mask, values] : kept_only_)
-    if (mask == keep) cache = &values;
-  if (!cache && kept_only_.size() < 4) {
-    kept_only_.push_back({keep, std::vector<FormulaId>(ctx_.store.size(), kNotCached)});
-    cache = &kept_only_.back().second;
+  KeepMemo* memo = nullptr;
+  for (auto& m : keep_memos_)
+    if (m.mask == keep) memo = &m;
+  if (!memo && keep_memos_.size() < 4) {
+    const std::size_t n = ctx_.store.size();
+    keep_memos_.push_back({keep, std::vector<FormulaId>(n, kNotCached), std::vector<std::uint8_t>(n, kUnknown),
+                           std::vector<std::uint32_t>(n, 0), {}});
+    memo = &keep_memos_.back();
   }
   read_value_ = false;
   kids_stack_.clear();
-  return keeping_rec(f, current, next, keep, cache);
+  return keeping_rec(f, current, next, keep, memo);
 }
 
-// Sets read_value_ when the result depends on `current` or `next`.
+// Which of the kept variables and the others f's support has (flags, with
+// kConstantNode set so that a known entry is never kUnknown).
+std::uint8_t PartialEvaluator::reads(KeepMemo& m, FormulaId f) {
+  if (m.reads[f] != kUnknown) return m.reads[f];
+  const FormulaStore& store = ctx_.store;
+  const auto& n = store.node(f);
+  std::uint8_t r = kConstantNode;
+  if (n.op == Op::Var)
+    r |= ((m.mask[n.var / 64] >> (n.var % 64)) & 1u) ? kReadsKept : kReadsValue;
+  else
+    for (FormulaId k : store.children(f)) r |= reads(m, k);
+  m.reads[f] = r;
+  return r;
+}
+
+std::uint32_t PartialEvaluator::literal_test(FormulaId f) {
+  if (literal_test_of_.size() != ctx_.store.size()) literal_test_of_.assign(ctx_.store.size(), 0);
+  if (literal_test_of_[f] != 0) return literal_test_of_[f] == kNoSplit ? 0 : literal_test_of_[f];
+  const FormulaStore& store = ctx_.store;
+  LiteralTest t;
+  FormulaId body = f;
+  if (store.node(f).op == Op::Not && store.node(store.children(f)[0]).op != Op::Var) {
+    t.negate = true;
+    body = store.children(f)[0];
+  }
+  // A literal: (var, negated), or none.
+  auto literal = [&](FormulaId g, VarId& var, bool& primed, bool& negated) {
+    negated = store.node(g).op == Op::Not;
+    if (negated) g = store.children(g)[0];
+    const auto& n = store.node(g);
+    if (n.op != Op::Var) return false;
+    var = n.var;
+    primed = n.primed;
+    return true;
+  };
+  auto add = [&](VarId var, bool primed, bool negated) {
+    const std::size_t w = var / 64;
+    auto it = std::find_if(t.words.begin(), t.words.end(), [&](const auto& e) { return e[0] == w; });
+    if (it == t.words.end()) it = t.words.insert(t.words.end(), {Word(w), 0, 0, 0, 0});
+    (*it)[1 + (primed ? 2 : 0) + (negated ? 1 : 0)] |= Word{1} << (var % 64);
+  };
+  const auto& n = store.node(body);
+  VarId var = 0;
+  bool primed = false, negated = false;
+  bool ok = true;
+  if (literal(body, var, primed, negated)) {
+    add(var, primed, negated);
+  } else if (n.op == Op::And || n.op == Op::Or) {
+    t.is_or = n.op == Op::Or;
+    for (FormulaId k : store.children(body)) {
+      if (!(ok = literal(k, var, primed, negated))) break;
+      add(var, primed, negated);
+    }
+  } else {
+    ok = false;
+  }
+  if (!ok) {
+    literal_test_of_[f] = kNoSplit;
+    return 0;
+  }
+  literal_tests_.push_back(std::move(t));
+  literal_test_of_[f] = static_cast<std::uint32_t>(literal_tests_.size());
+  return literal_test_of_[f];
+}
+
+// The value of literal test `test` (literal_test()'s index + 1): unprimed
+// variables read from `current`, primed ones from `next`.
+bool PartialEvaluator::test_value(std::uint32_t test, const Word* current, const Word* next) const {
+  const LiteralTest& t = literal_tests_[test - 1];
+  bool value = !t.is_or;
+  for (const auto& e : t.words) {
+    const Word c = current[e[0]], x = next[e[0]];
+    if (t.is_or) {
+      if ((c & e[1]) | (~c & e[2]) | (x & e[3]) | (~x & e[4])) {
+        value = true;
+        break;
+      }
+    } else if ((c & e[1]) != e[1] || (c & e[2]) || (x & e[3]) != e[3] || (x & e[4])) {
+      value = false;
+      break;
+    }
+  }
+  return value != t.negate;
+}
+
+// f's split (see KeepMemo), index + 1 into m.splits, or 0.
+std::uint32_t PartialEvaluator::split(KeepMemo& m, FormulaId f) {
+  if (m.split[f] != 0) return m.split[f] == kNoSplit ? 0 : m.split[f];
+  const FormulaStore& store = ctx_.store;
+  Split s;
+  bool ok = (store.node(f).op == Op::And || store.node(f).op == Op::Or) &&
+            reads(m, f) == (kConstantNode | kReadsKept | kReadsValue);
+  if (ok)
+    for (FormulaId k : store.children(f)) {
+      const std::uint8_t r = reads(m, k);
+      if (!(r & kReadsValue)) continue;  // reads no value: cached once computed
+      const std::uint32_t test = (r & kReadsKept) ? 0 : literal_test(k);
+      if (!(ok = test != 0)) break;
+      s.value_kids.push_back(test);
+    }
+  if (!ok) {
+    m.split[f] = kNoSplit;
+    return 0;
+  }
+  m.splits.push_back(std::move(s));
+  m.split[f] = static_cast<std::uint32_t>(m.splits.size());
+  return m.split[f];
+}
+
+// Sets read_value_ when the result depends on `current` or `next`. With a
+// memo (keep masks past the fourth have none) the shortcuts above; each
+// returns what the full walk returns and leaves the residual store as the
+// full walk would (a literal test builds nothing; a split's shortcut is
+// taken only once the walk has built its `rest`).
 FormulaId PartialEvaluator::keeping_rec(FormulaId f, const Word* current, const Word* next, const Word* keep,
-                                        std::vector<FormulaId>* cache) {
-  if (cache && (*cache)[f] != kNotCached) return (*cache)[f];
+                                        KeepMemo* memo) {
+  if (memo && memo->kept_only[f] != kNotCached) return memo->kept_only[f];
   if (memo_stamp_[f] == epoch_) {
     read_value_ = read_value_ || memo_read_[f];
     return memo_value_[f];
   }
-  const bool outer_read = read_value_;
-  read_value_ = false;
   const FormulaStore& store = ctx_.store;
   const auto& n = store.node(f);
+  std::uint32_t split_index = 0;
+  if (memo) {
+    const std::uint8_t r = reads(*memo, f);
+    if (r == (kConstantNode | kReadsValue)) {
+      if (const std::uint32_t test = literal_test(f)) {
+        read_value_ = true;
+        return residuals_.constant(test_value(test, current, next));
+      }
+    } else if (r == (kConstantNode | kReadsKept | kReadsValue) && (split_index = split(*memo, f)) != 0) {
+      const Split& s = memo->splits[split_index - 1];
+      if (s.rest != kNotCached) {
+        const bool is_and = n.op == Op::And;
+        read_value_ = true;
+        for (std::uint32_t test : s.value_kids)
+          if (test_value(test, current, next) != is_and) return is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
+        return s.rest;
+      }
+    }
+  }
+  const bool outer_read = read_value_;
+  read_value_ = false;
   auto bit = [](const Word* w, VarId v) { return ((w[v / 64] >> (v % 64)) & 1u) != 0; };
   FormulaId r = 0;
   switch (n.op) {
@@ -120,7 +254,7 @@ FormulaId PartialEvaluator::keeping_rec(FormulaId f, const Word* current, const 
         read_value_ = true;
       }
       break;
-    case Op::Not: r = residuals_.negate(keeping_rec(store.children(f)[0], current, next, keep, cache)); break;
+    case Op::Not: r = residuals_.negate(keeping_rec(store.children(f)[0], current, next, keep, memo)); break;
     case Op::And:
     case Op::Or: {
       // Kids on a shared stack (no allocation per node); the unit dropped
@@ -130,8 +264,13 @@ FormulaId PartialEvaluator::keeping_rec(FormulaId f, const Word* current, const 
       const FormulaId unit = is_and ? FormulaStore::kTrue : FormulaStore::kFalse;
       const std::size_t base = kids_stack_.size();
       r = FormulaId(-1);
+      bool values_at_unit = true;  // every kid that reads a value came out as the unit
       for (FormulaId k : store.children(f)) {
-        const FormulaId rk = keeping_rec(k, current, next, keep, cache);
+        const bool kid_read = read_value_;
+        read_value_ = false;
+        const FormulaId rk = keeping_rec(k, current, next, keep, memo);
+        if (read_value_ && rk != unit) values_at_unit = false;
+        read_value_ = read_value_ || kid_read;
         if (rk == absorbing) {
           r = absorbing;
           break;
@@ -142,25 +281,25 @@ FormulaId PartialEvaluator::keeping_rec(FormulaId f, const Word* current, const 
         const std::size_t count = kids_stack_.size() - base;
         if (count == 0) r = unit;
         else if (count == 1) r = kids_stack_[base];
-        else {
-          const std::vector<FormulaId> kids(kids_stack_.begin() + std::ptrdiff_t(base), kids_stack_.end());
-          r = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
-        }
+        else r = is_and ? residuals_.conj({kids_stack_.data() + base, count})
+                        : residuals_.disj({kids_stack_.data() + base, count});
       }
       kids_stack_.resize(base);
+      // A split node whose value kids were all at the unit: r is its rest.
+      if (split_index != 0 && values_at_unit) memo->splits[split_index - 1].rest = r;
       break;
     }
     case Op::Xor: {
       r = FormulaStore::kFalse;
       for (FormulaId k : store.children(f))
-        r = residuals_.exclusive_or(r, keeping_rec(k, current, next, keep, cache));
+        r = residuals_.exclusive_or(r, keeping_rec(k, current, next, keep, memo));
       break;
     }
   }
   memo_stamp_[f] = epoch_;
   memo_value_[f] = r;
   memo_read_[f] = read_value_;
-  if (cache && !read_value_) (*cache)[f] = r;
+  if (memo && !read_value_) memo->kept_only[f] = r;
   read_value_ = read_value_ || outer_read;
   return r;
 }

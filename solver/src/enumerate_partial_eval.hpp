@@ -8,6 +8,7 @@
 // while it runs.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -50,9 +51,9 @@ class PartialEvaluator {
   const FormulaStore& residuals() const { return residuals_; }
 
  private:
+  struct KeepMemo;  // residual_keeping()'s memos, below
   FormulaId residual_rec(FormulaId f, const Word* current);
-  FormulaId keeping_rec(FormulaId f, const Word* current, const Word* next, const Word* keep,
-                        std::vector<FormulaId>* cache);
+  FormulaId keeping_rec(FormulaId f, const Word* current, const Word* next, const Word* keep, KeepMemo* memo);
   FormulaId conjunct_residual(std::size_t index, const Conjunct& c, const Word* key);
   void collect(const std::vector<Conjunct>& list, const DynamicIndex& index, bool env, const Word* key,
                BundleResiduals& out);
@@ -64,12 +65,51 @@ class PartialEvaluator {
   std::vector<std::uint32_t> memo_stamp_;
   std::vector<FormulaId> memo_value_;
   std::uint32_t epoch_ = 0;
-  // residual_keeping(): per keep mask (ChoiceReducer has two), per formula
-  // node, its residual when it read no value (only kept variables and
-  // constants), kNotCached otherwise: such a node's residual is the same in
-  // every call. memo_read_: within an epoch, whether the node read a value.
+  // residual_keeping()'s memos, per keep mask (ChoiceReducer has two):
+  //  - kept_only: per formula node, its residual when it read no value (only
+  //    kept variables and constants), kNotCached otherwise: such a node's
+  //    residual is the same in every call;
+  //  - reads: per node, which of the kept variables (kReadsKept) and the
+  //    others (kReadsValue) its support has, kUnknown until asked. A node
+  //    with only kReadsValue has a constant residual: its value, found by a
+  //    literal test (value_only()) where it is a literal or a cube or clause
+  //    of literals, with no residual built;
+  //  - split: per And/Or node that reads both, index + 1 into splits (0: not
+  //    looked at yet; kNoSplit: not of that shape). A split node's kids that
+  //    read values are all literal tests and the others read no value (a
+  //    goal `office_i | !l_i`, a patrol goal `p | l_1 | … | l_k`): once its
+  //    residual with every value kid at its unit is known (`rest`), a call
+  //    tests the value kids and returns the absorbing constant or `rest`,
+  //    the residual the full walk gives (same kids, same order, same store).
   static constexpr FormulaId kNotCached = FormulaId(-1);
-  std::vector<std::pair<const Word*, std::vector<FormulaId>>> kept_only_;
+  static constexpr std::uint8_t kUnknown = 0, kReadsValue = 1, kReadsKept = 2, kConstantNode = 4;
+  static constexpr std::uint32_t kNoSplit = ~std::uint32_t{0};
+  struct Split {
+    std::vector<std::uint32_t> value_kids;  // literal tests, in kid order
+    FormulaId rest = kNotCached;
+  };
+  struct KeepMemo {
+    const Word* mask;
+    std::vector<FormulaId> kept_only;
+    std::vector<std::uint8_t> reads;
+    std::vector<std::uint32_t> split;
+    std::vector<Split> splits;
+  };
+  // A literal, or an And/Or of literals (negated when `negate`), as masks on
+  // the words it reads: each entry is (word, current true, current false,
+  // next true, next false).
+  struct LiteralTest {
+    bool is_or = false, negate = false;
+    std::vector<std::array<Word, 5>> words;
+  };
+  std::uint8_t reads(KeepMemo& m, FormulaId f);
+  std::uint32_t split(KeepMemo& m, FormulaId f);
+  // Index + 1 into literal_tests_ of f's test, 0 if f has no such shape.
+  std::uint32_t literal_test(FormulaId f);
+  bool test_value(std::uint32_t test, const Word* current, const Word* next) const;
+  std::vector<KeepMemo> keep_memos_;
+  std::vector<std::uint32_t> literal_test_of_;  // per node: 0 unknown, kNoSplit none, else index + 1
+  std::vector<LiteralTest> literal_tests_;
   std::vector<char> memo_read_;
   bool read_value_ = false;
   std::vector<FormulaId> kids_stack_;
