@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <span>
+#include <unordered_map>
 #include <vector>
 
 namespace gr1x {
@@ -79,30 +81,45 @@ struct Token {
 struct Line {
   int number;  // 1-based
   std::string_view text;  // without the line break
-  std::vector<Token> tokens;
+  std::span<const Token> tokens;  // in Lines::tokens
   int end_column;  // column just after the last character before any comment
 };
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+// Every line's tokens in one array (a vector per line was an allocation and
+// its regrowth per line: 530 KB of formulas are 250 k tokens).
+struct Lines {
+  std::vector<Line> lines;
+  std::vector<Token> tokens;
+};
 
-// Splits at whitespace; a token starting with `#` starts a comment.
-Line tokenize(int number, std::string_view text) {
+// ' ', '\t', '\v', '\f', '\r' (9, 11, 12, 13: not '\n', 10, which ends lines).
+bool is_space(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return u == ' ' || (u <= '\r' && u >= '\t' && u != '\n');
+}
+
+// Splits at whitespace; a token starting with `#` starts a comment. The
+// tokens go to `tokens`; the line's span is set once all are read.
+Line tokenize(int number, std::string_view text, std::vector<Token>& tokens) {
   Line line{number, text, {}, 1};
-  std::size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && is_space(text[i])) ++i;
-    if (i == text.size() || text[i] == '#') break;
-    const std::size_t start = i;
-    while (i < text.size() && !is_space(text[i])) ++i;
-    line.tokens.push_back({text.substr(start, i - start), static_cast<int>(start) + 1});
-    line.end_column = static_cast<int>(i) + 1;
+  const char* const begin = text.data();
+  const char* const end = begin + text.size();
+  const char* p = begin;
+  while (p != end) {
+    while (p != end && is_space(*p)) ++p;
+    if (p == end || *p == '#') break;
+    const char* const start = p;
+    while (p != end && !is_space(*p)) ++p;
+    tokens.push_back({std::string_view(start, std::size_t(p - start)), static_cast<int>(start - begin) + 1});
+    line.end_column = static_cast<int>(p - begin) + 1;
   }
   return line;
 }
 
-std::vector<Line> split_lines(std::string_view text) {
+Lines split_lines(std::string_view text) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte order mark
-  std::vector<Line> lines;
+  Lines out;
+  std::vector<std::size_t> first;  // per line, its first token's index
   int number = 0;
   std::size_t pos = 0;
   while (pos < text.size()) {
@@ -110,10 +127,14 @@ std::vector<Line> split_lines(std::string_view text) {
     if (end == std::string_view::npos) end = text.size();
     std::string_view content = text.substr(pos, end - pos);
     if (!content.empty() && content.back() == '\r') content.remove_suffix(1);
-    lines.push_back(tokenize(++number, content));
+    first.push_back(out.tokens.size());
+    out.lines.push_back(tokenize(++number, content, out.tokens));
     pos = end + 1;
   }
-  return lines;
+  first.push_back(out.tokens.size());
+  for (std::size_t l = 0; l < out.lines.size(); ++l)
+    out.lines[l].tokens = {out.tokens.data() + first[l], first[l + 1] - first[l]};
+  return out;
 }
 
 bool is_operator_token(std::string_view t) {
@@ -135,7 +156,8 @@ class Reader {
 
   Spec read() {
     spec_.name = file_;
-    const std::vector<Line> lines = split_lines(text_);
+    const Lines split = split_lines(text_);
+    const std::vector<Line>& lines = split.lines;
     std::vector<std::pair<const Line*, SpecPart>> formula_lines;
     std::optional<Section> current;
     bool any_section = false;
@@ -221,7 +243,16 @@ class Reader {
     return n;
   }
 
+  // A variable token: its id and prime, looked up once per distinct text
+  // (the map and the checks below were a third of the parse).
   FormulaId variable(const Line& line, const Token& token, SpecPart section) {
+    const auto seen = seen_tokens_.find(token.text);
+    if (seen != seen_tokens_.end()) {
+      const auto [v, primed] = seen->second;
+      const bool input = spec_.is_input(v);
+      const unsigned kind = primed ? (input ? kNextInput : kNextOutput) : (input ? kCurrentInput : kCurrentOutput);
+      if (allowed(section) & kind) return var_formula_[2 * std::size_t(v) + primed];
+    }
     std::string_view name = token.text;
     const bool primed = name.back() == '\'';
     if (primed) name.remove_suffix(1);
@@ -248,7 +279,11 @@ class Reader {
         rule = bare(section) + " may not mention the next value of an output";
       fail(line, token, rule + ", found " + what);
     }
-    return spec_.formulas.var(v, primed);
+    if (var_formula_.empty()) var_formula_.assign(2 * spec_.num_vars(), FormulaStore::kFalse);
+    FormulaId& f = var_formula_[2 * std::size_t(v) + primed];
+    if (f == FormulaStore::kFalse) f = spec_.formulas.var(v, primed);
+    seen_tokens_.emplace(token.text, std::pair<VarId, bool>{v, primed});
+    return f;
   }
 
   // An operator, or a `$` block, waiting for its operands. Fixed size, so
@@ -384,10 +419,15 @@ class Reader {
       }
       const Token& tok = tokens[i++];
       const std::string_view t = tok.text;
+      // The operators, `$`, `?` and the constants are one character; most
+      // tokens are variables: one test sends them on.
+      const char c = t.size() == 1 ? t[0] : '\0';
       std::optional<FormulaId> value;
-      if (t == "!" || t == "&" || t == "|" || t == "^") {
+      if (c == '\0') {
+        value = variable(line, tok, section);
+      } else if (c == '!' || c == '&' || c == '|' || c == '^') {
         stack.push_back({t[0], tok, t == "!" ? 1u : 2u});
-      } else if (t == "$") {
+      } else if (c == '$') {
         const Token& count = argument(tok, "the number of shared subformulas");
         const auto n = number(count.text);
         const std::size_t remaining = tokens.size() - i;
@@ -398,21 +438,22 @@ class Reader {
         stack.push_back({'$', tok, *n});
         scopes.push_back({tok, {}});
         scopes.back().elements.reserve(static_cast<std::size_t>(*n));
-      } else if (t == "?") {
+      } else if (c == '?') {
         const Token& index = argument(tok, "the index of a shared subformula");
         if (scopes.empty()) fail(line, tok, "'?' outside a '$' block: expected '$ N' before it on the line");
         const Scope& scope = scopes.back();
         const auto n = number(index.text);
         const std::size_t defined = scope.elements.size();
-        const std::string block = "the '$' block at column " + std::to_string(scope.token.column);
-        if (defined == 0) fail(line, tok, "'?' before any shared subformula of " + block + " is complete");
+        // Built only for a message: a `?` is a third of a large spec's tokens.
+        auto block = [&] { return "the '$' block at column " + std::to_string(scope.token.column); };
+        if (defined == 0) fail(line, tok, "'?' before any shared subformula of " + block() + " is complete");
         if (!n || *n >= defined)
           fail(line, index,
                "expected the index of a completed shared subformula (0.." + std::to_string(defined - 1) + ") of " +
-                   block + ", found " + quoted(index.text));
+                   block() + ", found " + quoted(index.text));
         value = scope.elements[static_cast<std::size_t>(*n)];
-      } else if (t == "1" || t == "0") {
-        value = spec_.formulas.constant(t == "1");
+      } else if (c == '1' || c == '0') {
+        value = spec_.formulas.constant(c == '1');
       } else {
         value = variable(line, tok, section);
       }
@@ -445,6 +486,8 @@ class Reader {
   std::vector<Declaration> declarations_;
   std::map<std::string_view, int> first_declared_;  // name → line
   std::map<std::string, VarId, std::less<>> var_ids_;
+  std::unordered_map<std::string_view, std::pair<VarId, bool>> seen_tokens_;  // token text → (variable, primed)
+  std::vector<FormulaId> var_formula_;  // 2v + primed → the store's node, kFalse until made
 };
 
 }  // namespace

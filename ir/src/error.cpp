@@ -1,5 +1,8 @@
 #include "gr1x/error.hpp"
 
+#include <cstdint>
+#include <cstring>
+
 #include <cstdio>
 #include <iterator>
 
@@ -105,7 +108,17 @@ std::string printable(std::string_view text) {
   // Plain ASCII (tab and newline allowed) comes back as it is, in one copy:
   // the slugsin reader quotes every formula line through here (530 KB for
   // the 1000-region mailbot), and a byte-by-byte append was 4% of its solve.
+  // Eight bytes at a time while none is below 0x20 or above 0x7E (a tab
+  // or a newline, allowed, stops the word test; the byte loop then decides).
   std::size_t i = 0;
+  constexpr std::uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull;
+  while (i + 8 <= text.size()) {
+    std::uint64_t w;
+    std::memcpy(&w, text.data() + i, 8);
+    // A byte < 0x20 or >= 0x7F: (b - 0x20) or (b + 1) sets its high bit, or b has it.
+    if (((w - 0x20 * kOnes) | (w + kOnes) | w) & kHigh) break;
+    i += 8;
+  }
   while (i < text.size()) {
     const auto c = static_cast<unsigned char>(text[i]);
     if (c >= 0x7F || (c < 0x20 && c != '\t' && c != '\n')) break;
