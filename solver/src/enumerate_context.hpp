@@ -164,6 +164,11 @@ struct EnumerationContext {
   std::size_t bundle_support() const;
 
  private:
+  // support(store, f), memoised while the constructor runs (its steps ask
+  // for the same formulas' supports up to four times: 12 M instructions of
+  // the 1,000-region mailbot); emptied before it returns.
+  const Support& support_of(FormulaId f) const;
+  mutable std::unordered_map<FormulaId, Support> support_memo_;
   void validate() const;
   void classify_goals();
   void register_edge_goals();
