@@ -19,6 +19,19 @@ PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx)
     : ctx_(ctx), compiler_(residuals_, ctx.num_vars) {
   memo_stamp_.assign(ctx.store.size(), 0);
   memo_value_.assign(ctx.store.size(), 0);
+  next_only_residual_.assign(ctx.store.size(), kNotCached);
+  reads_current_.assign(ctx.store.size(), 0);
+}
+
+bool PartialEvaluator::reads_current(FormulaId f) {
+  if (reads_current_[f] == 0) {
+    const auto& n = ctx_.store.node(f);
+    bool reads = n.op == Op::Var && !n.primed;
+    if (n.op != Op::Var)
+      for (FormulaId k : ctx_.store.children(f)) reads = reads_current(k) || reads;
+    reads_current_[f] = reads ? 2 : 1;
+  }
+  return reads_current_[f] == 2;
 }
 
 FormulaId PartialEvaluator::residual(FormulaId f, const Word* current) {
@@ -32,6 +45,7 @@ FormulaId PartialEvaluator::residual(FormulaId f, const Word* current) {
 
 FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   if (memo_stamp_[f] == epoch_) return memo_value_[f];
+  if (next_only_residual_[f] != kNotCached) return next_only_residual_[f];
   const FormulaStore& store = ctx_.store;
   const auto& n = store.node(f);
   FormulaId r = 0;
@@ -73,6 +87,9 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   }
   memo_stamp_[f] = epoch_;
   memo_value_[f] = r;
+  // Without current values read, r is what every later call would build
+  // again (the same kids, so the store's existing node): kept.
+  if (!reads_current(f)) next_only_residual_[f] = r;
   return r;
 }
 

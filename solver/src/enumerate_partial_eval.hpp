@@ -64,6 +64,13 @@ class PartialEvaluator {
   // residual(): per formula node, the epoch it was last computed in and its value.
   std::vector<std::uint32_t> memo_stamp_;
   std::vector<FormulaId> memo_value_;
+  // residual(): per node that reads no current value (only next values and
+  // constants), its residual, the same in every call (the neighbour cubes
+  // of a region's transition rule, shared by its neighbours' rules);
+  // kNotCached before the first. reads_current_: 0 unknown, 1 no, 2 yes.
+  std::vector<FormulaId> next_only_residual_;
+  std::vector<std::uint8_t> reads_current_;
+  bool reads_current(FormulaId f);
   std::uint32_t epoch_ = 0;
   // residual_keeping()'s memos, per keep mask (ChoiceReducer has two):
   //  - kept_only: per formula node, its residual when it read no value (only
