@@ -3,11 +3,14 @@
 //
 //   build/gr1x_spawn_time 50 build/gr1x solve mb64.slugsin
 //
-// Prints "median M ms, min m ms, exit E (N runs)" for N runs (the first run,
-// which may fault the program in from disk, is run once more and dropped).
+// Prints "median M ms, min m ms, cpu median C ms, exit E (N runs)" for N
+// runs (the first run, which may fault the program in from disk, is run
+// once more and dropped). cpu is the child's user + system time (wait4):
+// on a loaded machine it stays put while the wall time grows.
 // scripts/bench_startup.sh runs it on the start-up cases.
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -20,8 +23,9 @@ extern char** environ;
 
 namespace {
 
-// One run: milliseconds of wall time, and the exit code (-1 when killed).
-double run_once(char** argv, int& exit_code) {
+// One run: milliseconds of wall time, of CPU time (user + system) in
+// cpu_ms, and the exit code (-1 when killed).
+double run_once(char** argv, int& exit_code, double& cpu_ms) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
@@ -33,7 +37,10 @@ double run_once(char** argv, int& exit_code) {
     std::exit(2);
   }
   int status = 0;
-  waitpid(pid, &status, 0);
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
+  auto ms = [](const timeval& t) { return double(t.tv_sec) * 1e3 + double(t.tv_usec) / 1e3; };
+  cpu_ms = ms(usage.ru_utime) + ms(usage.ru_stime);
   const auto end = std::chrono::steady_clock::now();
   posix_spawn_file_actions_destroy(&actions);
   exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -53,10 +60,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   int exit_code = 0;
-  run_once(argv + 2, exit_code);  // warm-up
-  std::vector<double> ms;
-  for (int i = 0; i < runs; ++i) ms.push_back(run_once(argv + 2, exit_code));
+  double cpu = 0;
+  run_once(argv + 2, exit_code, cpu);  // warm-up
+  std::vector<double> ms, cpu_ms;
+  for (int i = 0; i < runs; ++i) {
+    ms.push_back(run_once(argv + 2, exit_code, cpu));
+    cpu_ms.push_back(cpu);
+  }
   std::sort(ms.begin(), ms.end());
-  std::printf("median %.2f ms, min %.2f ms, exit %d (%d runs)\n", ms[ms.size() / 2], ms.front(), exit_code, runs);
+  std::sort(cpu_ms.begin(), cpu_ms.end());
+  std::printf("median %.2f ms, min %.2f ms, cpu median %.2f ms, exit %d (%d runs)\n", ms[ms.size() / 2], ms.front(),
+              cpu_ms[cpu_ms.size() / 2], exit_code, runs);
   return 0;
 }

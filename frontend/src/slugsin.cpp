@@ -81,15 +81,8 @@ struct Token {
 struct Line {
   int number;  // 1-based
   std::string_view text;  // without the line break
-  std::span<const Token> tokens;  // in Lines::tokens
+  std::span<const Token> tokens;  // set by tokenize(), valid until its next call
   int end_column;  // column just after the last character before any comment
-};
-
-// Every line's tokens in one array (a vector per line was an allocation and
-// its regrowth per line: 530 KB of formulas are 250 k tokens).
-struct Lines {
-  std::vector<Line> lines;
-  std::vector<Token> tokens;
 };
 
 // ' ', '\t', '\v', '\f', '\r' (9, 11, 12, 13: not '\n', 10, which ends lines).
@@ -98,28 +91,30 @@ bool is_space(char c) {
   return u == ' ' || (u <= '\r' && u >= '\t' && u != '\n');
 }
 
-// Splits at whitespace; a token starting with `#` starts a comment. The
-// tokens go to `tokens`; the line's span is set once all are read.
-Line tokenize(int number, std::string_view text, std::vector<Token>& tokens) {
-  Line line{number, text, {}, 1};
-  const char* const begin = text.data();
-  const char* const end = begin + text.size();
+// Splits line.text at whitespace into `scratch` (a token starting with `#`
+// starts a comment), at most `limit` tokens. One scratch array for every
+// line: 530 KB of formulas are 250 k tokens, and an array of them all (or
+// a vector per line) was megabytes of fresh pages.
+void tokenize(Line& line, std::vector<Token>& scratch, std::size_t limit = ~std::size_t{0}) {
+  scratch.clear();
+  line.end_column = 1;
+  const char* const begin = line.text.data();
+  const char* const end = begin + line.text.size();
   const char* p = begin;
-  while (p != end) {
+  while (p != end && scratch.size() < limit) {
     while (p != end && is_space(*p)) ++p;
     if (p == end || *p == '#') break;
     const char* const start = p;
     while (p != end && !is_space(*p)) ++p;
-    tokens.push_back({std::string_view(start, std::size_t(p - start)), static_cast<int>(start - begin) + 1});
+    scratch.push_back({std::string_view(start, std::size_t(p - start)), static_cast<int>(start - begin) + 1});
     line.end_column = static_cast<int>(p - begin) + 1;
   }
-  return line;
+  line.tokens = scratch;
 }
 
-Lines split_lines(std::string_view text) {
+std::vector<Line> split_lines(std::string_view text) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte order mark
-  Lines out;
-  std::vector<std::size_t> first;  // per line, its first token's index
+  std::vector<Line> lines;
   int number = 0;
   std::size_t pos = 0;
   while (pos < text.size()) {
@@ -127,14 +122,10 @@ Lines split_lines(std::string_view text) {
     if (end == std::string_view::npos) end = text.size();
     std::string_view content = text.substr(pos, end - pos);
     if (!content.empty() && content.back() == '\r') content.remove_suffix(1);
-    first.push_back(out.tokens.size());
-    out.lines.push_back(tokenize(++number, content, out.tokens));
+    lines.push_back({++number, content, {}, 1});
     pos = end + 1;
   }
-  first.push_back(out.tokens.size());
-  for (std::size_t l = 0; l < out.lines.size(); ++l)
-    out.lines[l].tokens = {out.tokens.data() + first[l], first[l + 1] - first[l]};
-  return out;
+  return lines;
 }
 
 bool is_operator_token(std::string_view t) {
@@ -156,13 +147,20 @@ class Reader {
 
   Spec read() {
     spec_.name = file_;
-    const Lines split = split_lines(text_);
-    const std::vector<Line>& lines = split.lines;
-    std::vector<std::pair<const Line*, SpecPart>> formula_lines;
+    std::vector<Line> lines = split_lines(text_);
+    std::vector<std::pair<Line*, SpecPart>> formula_lines;
     std::optional<Section> current;
     bool any_section = false;
-    for (const Line& line : lines) {
+    std::vector<Token> scratch;
+    for (Line& line : lines) {
+      tokenize(line, scratch, 1);
       if (line.tokens.empty()) continue;
+      const bool formula = line.tokens[0].text.front() != '[' && current && current->kind == Section::Kind::Part;
+      if (formula) {
+        formula_lines.emplace_back(&line, current->part);
+        continue;
+      }
+      tokenize(line, scratch);
       const Token& first = line.tokens[0];
       if (first.text.front() == '[') {
         current = find_section(first.text);
@@ -172,10 +170,8 @@ class Reader {
         any_section = true;
       } else if (!current) {
         fail(line, first, "expected a section header (one of " + section_list() + ") before the first formula");
-      } else if (current->kind != Section::Kind::Part) {
-        declare(line, current->kind == Section::Kind::Inputs);
       } else {
-        formula_lines.emplace_back(&line, current->part);
+        declare(line, current->kind == Section::Kind::Inputs);
       }
     }
     if (!any_section)
@@ -188,6 +184,7 @@ class Reader {
     for (VarId v = 0; v < spec_.num_vars(); ++v) var_ids_.emplace(spec_.var_name(v), v);
 
     for (const auto& [line, part] : formula_lines) {
+      tokenize(*line, scratch);
       const FormulaId f = parse_formula(*line, part);
       if (spec_.formulas.depth(f) > FormulaStore::kMaxDepth)
         fail(*line, line->tokens[0], spec_.formulas.depth_error(f));
