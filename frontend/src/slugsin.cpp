@@ -5,6 +5,8 @@
 #include "slugsin_format.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <span>
@@ -86,10 +88,17 @@ struct Line {
 };
 
 // ' ', '\t', '\v', '\f', '\r' (9, 11, 12, 13: not '\n', 10, which ends lines).
-bool is_space(char c) {
+constexpr bool is_space(char c) {
   const auto u = static_cast<unsigned char>(c);
   return u == ' ' || (u <= '\r' && u >= '\t' && u != '\n');
 }
+
+// is_space() as a table, for the tokenizer's inner loops.
+constexpr auto kSpace = [] {
+  std::array<bool, 256> t{};
+  for (int c = 0; c < 256; ++c) t[static_cast<std::size_t>(c)] = is_space(static_cast<char>(c));
+  return t;
+}();
 
 // Splits line.text at whitespace into `scratch` (a token starting with `#`
 // starts a comment), at most `limit` tokens. One scratch array for every
@@ -102,10 +111,10 @@ void tokenize(Line& line, std::vector<Token>& scratch, std::size_t limit = ~std:
   const char* const end = begin + line.text.size();
   const char* p = begin;
   while (p != end && scratch.size() < limit) {
-    while (p != end && is_space(*p)) ++p;
+    while (p != end && kSpace[static_cast<unsigned char>(*p)]) ++p;
     if (p == end || *p == '#') break;
     const char* const start = p;
-    while (p != end && !is_space(*p)) ++p;
+    while (p != end && !kSpace[static_cast<unsigned char>(*p)]) ++p;
     scratch.push_back({std::string_view(start, std::size_t(p - start)), static_cast<int>(start - begin) + 1});
     line.end_column = static_cast<int>(p - begin) + 1;
   }
@@ -483,7 +492,15 @@ class Reader {
   std::vector<Declaration> declarations_;
   std::map<std::string_view, int> first_declared_;  // name → line
   std::map<std::string, VarId, std::less<>> var_ids_;
-  std::unordered_map<std::string_view, std::pair<VarId, bool>> seen_tokens_;  // token text → (variable, primed)
+  // FNV-1a: names are short, and std::hash's was half of a lookup.
+  struct NameHash {
+    std::size_t operator()(std::string_view s) const {
+      std::uint64_t h = 0xcbf29ce484222325ull;
+      for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  std::unordered_map<std::string_view, std::pair<VarId, bool>, NameHash> seen_tokens_;  // token text → (variable, primed)
   std::vector<FormulaId> var_formula_;  // 2v + primed → the store's node, kFalse until made
 };
 
