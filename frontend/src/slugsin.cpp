@@ -383,7 +383,13 @@ class Reader {
   FormulaId combine(char op, FormulaId first, FormulaId last) {
     auto& s = spec_.formulas;
     switch (op) {
-      case '!': return s.negate(materialize(last));
+      case '!': {
+        // Memoised: `! x'` recurs thousands of times, and negate() hashes.
+        const FormulaId f = materialize(last);
+        if (f >= negation_.size()) negation_.resize(std::size_t(f) + 1024, FormulaStore::kFalse);
+        if (negation_[f] == FormulaStore::kFalse) negation_[f] = s.negate(f);
+        return negation_[f];
+      }
       case '&':
       case '|': return chain(op, first, last);
       case '^': return s.exclusive_or(materialize(first), materialize(last));
@@ -397,8 +403,12 @@ class Reader {
   FormulaId parse_formula(const Line& line, SpecPart section) {
     const auto& tokens = line.tokens;
     tokens_ += tokens.size();
-    std::vector<Frame> stack;
-    std::vector<Scope> scopes;
+    // Kept between lines (no allocation per line); empty at every start, as
+    // a line either completes its formula or throws.
+    std::vector<Frame>& stack = stack_;
+    std::vector<Scope>& scopes = scopes_;
+    stack.clear();
+    scopes.clear();
     std::size_t i = 0;
     auto argument = [&](const Token& op, const char* what) -> const Token& {
       if (i >= tokens.size())
@@ -501,6 +511,9 @@ class Reader {
     }
   };
   std::unordered_map<std::string_view, std::pair<VarId, bool>, NameHash> seen_tokens_;  // token text → (variable, primed)
+  std::vector<Frame> stack_;  // parse_formula()'s
+  std::vector<Scope> scopes_;
+  std::vector<FormulaId> negation_;  // f → negate(f), kFalse until asked
   std::vector<FormulaId> var_formula_;  // 2v + primed → the store's node, kFalse until made
 };
 
