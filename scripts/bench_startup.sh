@@ -2,7 +2,8 @@
 # Process wall time of gr1x, start-up included (issues 10 and 14): median and
 # min of RUNS posix_spawn runs (build/gr1x_spawn_time) of `gr1x --help`, a
 # trivial spec, the mailbot on 12 regions for K = 1, 8, 16, 32, 64 letters,
-# and K = 64 on 1000 regions.
+# and K = 64 on 1000 regions; and the median CPU time (user + system) of the
+# child, which the machine's load inflates far less than the wall time.
 #
 #   bash scripts/bench_startup.sh [BUILD_DIR] [RUNS]    # defaults: build 30
 #   GR1X=/path/to/other/gr1x bash scripts/bench_startup.sh   # time another binary
