@@ -94,12 +94,6 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
 }
 
 FormulaId PartialEvaluator::residual_keeping(FormulaId f, const Word* current, const Word* next, const Word* keep) {
-  ++epoch_;
-  if (epoch_ == 0) {
-    std::fill(memo_stamp_.begin(), memo_stamp_.end(), 0);
-    epoch_ = 1;
-  }
-  if (memo_read_.size() != memo_stamp_.size()) memo_read_.assign(memo_stamp_.size(), 0);
   KeepMemo* memo = nullptr;
   for (auto& m : keep_memos_)
     if (m.mask == keep) memo = &m;
@@ -109,6 +103,24 @@ FormulaId PartialEvaluator::residual_keeping(FormulaId f, const Word* current, c
                            std::vector<std::uint32_t>(n, 0), {}});
     memo = &keep_memos_.back();
   }
+  // A goal whose whole residual is cached, or a split with its rest: no
+  // walk, so no epoch either (one goal per region and goal: 67 k calls).
+  if (memo) {
+    if (memo->kept_only[f] != kNotCached) return memo->kept_only[f];
+    if (const std::uint32_t i = memo->split[f]; i != 0 && i != kNoSplit && memo->splits[i - 1].rest != kNotCached) {
+      const Split& s = memo->splits[i - 1];
+      const bool is_and = ctx_.store.node(f).op == Op::And;
+      for (std::uint32_t test : s.value_kids)
+        if (test_value(test, current, next) != is_and) return is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
+      return s.rest;
+    }
+  }
+  ++epoch_;
+  if (epoch_ == 0) {
+    std::fill(memo_stamp_.begin(), memo_stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  if (memo_read_.size() != memo_stamp_.size()) memo_read_.assign(memo_stamp_.size(), 0);
   read_value_ = false;
   kids_stack_.clear();
   return keeping_rec(f, current, next, keep, memo);
