@@ -252,9 +252,9 @@ class Reader {
   // A variable token: its id and prime, looked up once per distinct text
   // (the map and the checks below were a third of the parse).
   FormulaId variable(const Line& line, const Token& token, SpecPart section) {
-    const auto seen = seen_tokens_.find(token.text);
-    if (seen != seen_tokens_.end()) {
-      const auto [v, primed] = seen->second;
+    if (const SeenToken* seen = find_seen(token.text)) {
+      const VarId v = seen->var;
+      const bool primed = seen->primed;
       const bool input = spec_.is_input(v);
       const unsigned kind = primed ? (input ? kNextInput : kNextOutput) : (input ? kCurrentInput : kCurrentOutput);
       if (allowed(section) & kind) return var_formula_[2 * std::size_t(v) + primed];
@@ -288,7 +288,7 @@ class Reader {
     if (var_formula_.empty()) var_formula_.assign(2 * spec_.num_vars(), FormulaStore::kFalse);
     FormulaId& f = var_formula_[2 * std::size_t(v) + primed];
     if (f == FormulaStore::kFalse) f = spec_.formulas.var(v, primed);
-    seen_tokens_.emplace(token.text, std::pair<VarId, bool>{v, primed});
+    add_seen(token.text, v, primed);
     return f;
   }
 
@@ -502,15 +502,44 @@ class Reader {
   std::vector<Declaration> declarations_;
   std::map<std::string_view, int> first_declared_;  // name → line
   std::map<std::string, VarId, std::less<>> var_ids_;
-  // FNV-1a: names are short, and std::hash's was half of a lookup.
-  struct NameHash {
-    std::size_t operator()(std::string_view s) const {
-      std::uint64_t h = 0xcbf29ce484222325ull;
-      for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
-      return static_cast<std::size_t>(h ^ (h >> 29));
-    }
+  // Token text → (variable, primed): open addressing on FNV-1a, at most
+  // half full (names are short; std::unordered_map's hash and buckets were
+  // most of a lookup).
+  struct SeenToken {
+    std::string_view text;  // empty: a free slot
+    VarId var = 0;
+    bool primed = false;
   };
-  std::unordered_map<std::string_view, std::pair<VarId, bool>, NameHash> seen_tokens_;  // token text → (variable, primed)
+  std::vector<SeenToken> seen_;
+  std::size_t seen_count_ = 0;
+  static std::size_t name_hash(std::string_view s) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+  const SeenToken* find_seen(std::string_view text) const {
+    if (seen_.empty()) return nullptr;
+    const std::size_t mask = seen_.size() - 1;
+    for (std::size_t i = name_hash(text) & mask;; i = (i + 1) & mask) {
+      const SeenToken& e = seen_[i];
+      if (e.text.empty()) return nullptr;
+      if (e.text == text) return &e;
+    }
+  }
+  void add_seen(std::string_view text, VarId v, bool primed) {
+    if (2 * (seen_count_ + 1) > seen_.size()) {
+      std::vector<SeenToken> old(std::max<std::size_t>(64, 2 * seen_.size()));
+      old.swap(seen_);
+      seen_count_ = 0;
+      for (const SeenToken& e : old)
+        if (!e.text.empty()) add_seen(e.text, e.var, e.primed);
+    }
+    const std::size_t mask = seen_.size() - 1;
+    std::size_t i = name_hash(text) & mask;
+    while (!seen_[i].text.empty()) i = (i + 1) & mask;
+    seen_[i] = {text, v, primed};
+    ++seen_count_;
+  }
   std::vector<Frame> stack_;  // parse_formula()'s
   std::vector<Scope> scopes_;
   std::vector<FormulaId> negation_;  // f → negate(f), kFalse until asked
