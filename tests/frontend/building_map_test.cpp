@@ -4,7 +4,7 @@
 // seed), and the grown missions translate and solve.
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <ctime>
 #include <deque>
 
 #include "gr1x/pipeline.hpp"
@@ -75,15 +75,24 @@ TEST(BuildingMap, RefusesSizesOutsideItsRange) {
   EXPECT_THROW(make_building_map({1'000'001, 1}), Error);
 }
 
-TEST(BuildingMap, TheLargestMapParsesInAFewSeconds) {
+TEST(BuildingMap, ParsingGrowsLinearlyInTheRegions) {
   // The reader once looked up every transition in the list so far
-  // (quadratic): 10^5 regions must stay linear.
-  const std::string text = bench::to_regions_text(make_building_map({100000, 2}));
-  const auto t0 = std::chrono::steady_clock::now();
-  const RegionMap map = parse_regions(text, "big.regions");
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(map.regions.size(), 100000u);
-  EXPECT_LT(seconds, 10.0);
+  // (quadratic). Four times the regions must cost about four times the
+  // time (quadratic: sixteen). A ratio of CPU times, the best of three runs
+  // each, rather than a time limit, so that a loaded machine does not fail it.
+  auto best_seconds = [](std::size_t regions) {
+    const std::string text = bench::to_regions_text(make_building_map({regions, 2}));
+    double best = 1e9;
+    for (int run = 0; run < 3; ++run) {
+      const std::clock_t t0 = std::clock();
+      const RegionMap map = parse_regions(text, "big.regions");
+      best = std::min(best, double(std::clock() - t0) / CLOCKS_PER_SEC);
+      EXPECT_EQ(map.regions.size(), regions);
+    }
+    return best;
+  };
+  const double small = best_seconds(5000), large = best_seconds(20000);
+  EXPECT_LT(large, 10 * small) << "5,000 regions: " << small << " s, 20,000: " << large << " s";
 }
 
 TEST(GrowthSequences, MailbotStepsAddOneSensorAndItsGoal) {
