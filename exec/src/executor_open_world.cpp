@@ -316,9 +316,8 @@ Executor::Outcome Executor::run_job(const Job& job) {
   r.resolve = options_.resolve;
   try {
     auto t = Clock::now();
-    const Spec translated = translate(*mission_, job.groups);
     Spec next = with_initial_state(
-        translated,
+        translate(*mission_, job.groups),
         [&](const std::string& name) {
           const auto it = job.values.find(name);
           return it != job.values.end() && it->second;

@@ -13,9 +13,9 @@ namespace gr1x {
 
 // ---------------------------------------------------------------- re-solving
 
-Spec with_initial_state(const Spec& spec, const std::function<bool(const std::string&)>& value,
+Spec with_initial_state(Spec spec, const std::function<bool(const std::string&)>& value,
                         const std::string& origin_text) {
-  Spec out = spec;
+  Spec out = std::move(spec);
   for (SpecPart p : {SpecPart::EnvInit, SpecPart::SysInit}) {
     out.part(p).clear();
     out.origins(p).clear();
@@ -199,6 +199,10 @@ std::string origin_key(const Origin& o) { return o.where.str() + "\n" + o.text; 
 
 GoalDiff diff_goals(const std::vector<GoalInfo>& before, const std::vector<GoalInfo>& after) {
   GoalDiff d;
+  // Each goal's sentence key once (comparing keys is quadratic in the goals).
+  std::vector<std::string> before_key, after_key;
+  for (const auto& g : before) before_key.push_back(origin_key(g.origin));
+  for (const auto& g : after) after_key.push_back(origin_key(g.origin));
   d.old_to_new.assign(before.size(), -1);
   std::vector<bool> new_used(after.size(), false);
   // Same formula: the same goal (first the same sentence, then anywhere).
@@ -207,7 +211,7 @@ GoalDiff diff_goals(const std::vector<GoalInfo>& before, const std::vector<GoalI
       if (d.old_to_new[i] >= 0) continue;
       for (std::size_t j = 0; j < after.size(); ++j) {
         if (new_used[j] || after[j].formula != before[i].formula) continue;
-        if (pass == 0 && origin_key(after[j].origin) != origin_key(before[i].origin)) continue;
+        if (pass == 0 && after_key[j] != before_key[i]) continue;
         d.old_to_new[i] = static_cast<std::int64_t>(j);
         new_used[j] = true;
         break;
@@ -217,7 +221,7 @@ GoalDiff diff_goals(const std::vector<GoalInfo>& before, const std::vector<GoalI
   for (std::size_t i = 0; i < before.size(); ++i) {
     if (d.old_to_new[i] >= 0) continue;
     for (std::size_t j = 0; j < after.size(); ++j) {
-      if (new_used[j] || origin_key(after[j].origin) != origin_key(before[i].origin)) continue;
+      if (new_used[j] || after_key[j] != before_key[i]) continue;
       d.old_to_new[i] = static_cast<std::int64_t>(j);
       new_used[j] = true;
       d.changed.push_back({before[i], after[j]});

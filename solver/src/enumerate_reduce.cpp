@@ -200,7 +200,25 @@ void ChoiceReducer::add_leaf(const std::vector<std::uint8_t>& state, const std::
 // region but its office) is read off the assignment, others are evaluated.
 std::uint8_t ChoiceReducer::evaluate_label(std::size_t i, const Word* assigned, const Word* value) const {
   const LabelLiteral l = label_literals_[i];
-  if (l.var == kNoLiteral) return label_programs_[i]->evaluate3(assigned, value);
+  if (l.var == kNoLiteral) {
+    if (const std::uint8_t kind = label_clause_[i]; kind != kNotClause) {
+      // Kleene's three values on whole words: a literal true under the
+      // assignment decides an Or (a false one an And); else it is open
+      // while one of its variables is unassigned.
+      const Word* pos = clause_masks_.data() + 2 * W_ * i;
+      const Word* neg = pos + W_;
+      Word decided = 0, open = 0;
+      for (std::size_t w = 0; w < W_; ++w) {
+        const Word on = kind == kOrClause ? value[w] : ~value[w];
+        decided |= assigned[w] & ((on & pos[w]) | (~on & neg[w]));
+        open |= (pos[w] | neg[w]) & ~assigned[w];
+      }
+      if (decided) return kind == kOrClause ? 1 : 0;
+      if (open) return 2;
+      return kind == kOrClause ? 0 : 1;
+    }
+    return label_programs_[i]->evaluate3(assigned, value);
+  }
   if (!bit(assigned, l.var)) return 2;
   return static_cast<std::uint8_t>(bit(value, l.var) ^ l.negated);
 }
@@ -226,40 +244,46 @@ void ChoiceReducer::search(std::vector<Word>& assigned, std::vector<Word>& value
           }
       changed.clear();
     }
-    // Per unassigned input: the values that hurt the system in the open
-    // labels that read it (bit 0: value 0 hurts, bit 1: value 1 hurts,
-    // both: it helps one label and hurts another), and how often it is read.
+    // The unassigned inputs that only one value can hurt the system by in
+    // every open label that reads them (hurt_masks_): fixed to it, on words.
+    {
+      Word* const h0 = hurt_scratch_.data();
+      Word* const h1 = h0 + W_;
+      std::fill_n(h0, 2 * W_, Word{0});
+      for (std::size_t i = 0; i < n; ++i) {
+        if (state[i] != 2) continue;
+        const Word* m = hurt_masks_.data() + 2 * W_ * i;
+        for (std::size_t w = 0; w < W_; ++w) h0[w] |= m[w] & ~assigned[w], h1[w] |= m[W_ + w] & ~assigned[w];
+      }
+      bool open = false;
+      for (std::size_t w = 0; w < W_; ++w) {
+        open = open || (h0[w] | h1[w]) != 0;
+        for (Word fix = h0[w] ^ h1[w]; fix; fix &= fix - 1) {
+          const auto v = static_cast<VarId>(64 * w + static_cast<std::size_t>(std::countr_zero(fix)));
+          assigned[w] |= Word{1} << (v % 64);
+          if ((h1[w] >> (v % 64)) & 1u) value[w] |= Word{1} << (v % 64);
+          changed.push_back(v);
+          ++*count_fixed_;
+        }
+      }
+      if (!open) {
+        add_leaf(state, value);
+        return;
+      }
+      if (!changed.empty()) continue;
+    }
+    // Every unassigned input read helps one label and hurts another: branch
+    // on the one the open labels read most (the first of them in label order).
     touched_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       if (state[i] != 2) continue;
-      const bool env = label_env_[i];
-      for (const LabelVar& l : *label_vars_[i]) {
-        if (bit(assigned.data(), l.var)) continue;
-        // A guarantee read positively is hurt by 0; an assumption read positively by 1.
-        std::uint8_t hurt = 0;
-        if (l.polarity & 1) hurt |= env ? 2 : 1;
-        if (l.polarity & 2) hurt |= env ? 1 : 2;
-        if (reads_[l.var]++ == 0) touched_.push_back(l.var);
-        want_[l.var] |= hurt;
-      }
-    }
-    if (touched_.empty()) {
-      add_leaf(state, value);
-      return;
+      for (const LabelVar& l : *label_vars_[i])
+        if (!bit(assigned.data(), l.var) && reads_[l.var]++ == 0) touched_.push_back(l.var);
     }
     VarId best = touched_[0];
-    for (VarId v : touched_) {
-      if (want_[v] == 1 || want_[v] == 2) {
-        assigned[v / 64] |= Word{1} << (v % 64);
-        if (want_[v] == 2) value[v / 64] |= Word{1} << (v % 64);
-        changed.push_back(v);
-        ++*count_fixed_;
-      }
+    for (VarId v : touched_)
       if (reads_[v] > reads_[best]) best = v;
-    }
-    for (VarId v : touched_) want_[v] = 0, reads_[v] = 0;
-    if (!changed.empty()) continue;
-    // Branch on the input the open labels read most.
+    for (VarId v : touched_) reads_[v] = 0;
     if (frames_.size() <= depth) frames_.emplace_back();
     SearchFrame& f = frames_[depth];
     for (int b = 0; b < 2; ++b) {
@@ -304,9 +328,12 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
   stamp_ = 0;
   if (labels_of_var_.size() != ctx_.num_vars) labels_of_var_.resize(ctx_.num_vars);
   for (VarId v : *search_vars_) labels_of_var_[v].clear();
-  want_.assign(ctx_.num_vars, 0);
   reads_.assign(ctx_.num_vars, 0);
   label_literals_.assign(n, LabelLiteral{});
+  label_clause_.assign(n, kNotClause);
+  clause_masks_.assign(2 * W_ * n, 0);
+  hurt_masks_.assign(2 * W_ * n, 0);
+  hurt_scratch_.assign(2 * W_, 0);
   for (std::size_t i = 0; i < n; ++i) {
     label_env_[i] = labels[2 * i + 1] != 0;
     {
@@ -319,10 +346,41 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
       }
       if (store.node(r).op == Op::Var) label_literals_[i] = {store.node(r).var, negated};
     }
-    // A literal is read off the assignment (evaluate_label): no program.
-    label_programs_[i] = label_literals_[i].var == kNoLiteral ? &eval_.program(labels[2 * i]) : nullptr;
+    // A literal is read off the assignment (evaluate_label): no program;
+    // nor a flat clause, read off on words.
+    label_clause_[i] = kNotClause;
+    if (label_literals_[i].var == kNoLiteral) {
+      const FormulaStore& store = eval_.residuals();
+      const auto& node = store.node(labels[2 * i]);
+      if (node.op == Op::Or || node.op == Op::And) {
+        Word* pos = clause_masks_.data() + 2 * W_ * i;
+        Word* neg = pos + W_;
+        bool flat = true;
+        for (FormulaId c : store.children(labels[2 * i])) {
+          bool negated = false;
+          if (store.node(c).op == Op::Not) c = store.children(c)[0], negated = true;
+          if (store.node(c).op != Op::Var) {
+            flat = false;
+            break;
+          }
+          const VarId v = store.node(c).var;
+          (negated ? neg : pos)[v / 64] |= Word{1} << (v % 64);
+        }
+        if (flat) label_clause_[i] = node.op == Op::Or ? kOrClause : kAndClause;
+      }
+    }
+    label_programs_[i] = label_literals_[i].var == kNoLiteral && label_clause_[i] == kNotClause
+                             ? &eval_.program(labels[2 * i])
+                             : nullptr;
     label_vars_[i] = &polarity(labels[2 * i]);
-    for (const LabelVar& l : *label_vars_[i]) labels_of_var_[l.var].push_back(static_cast<std::uint32_t>(i));
+    for (const LabelVar& l : *label_vars_[i]) {
+      labels_of_var_[l.var].push_back(static_cast<std::uint32_t>(i));
+      // A guarantee read positively is hurt by 0; an assumption read positively by 1.
+      Word* hurt0 = hurt_masks_.data() + 2 * W_ * i;
+      Word* hurt1 = hurt0 + W_;
+      if (l.polarity & 1) (label_env_[i] ? hurt1 : hurt0)[l.var / 64] |= Word{1} << (l.var % 64);
+      if (l.polarity & 2) (label_env_[i] ? hurt0 : hurt1)[l.var / 64] |= Word{1} << (l.var % 64);
+    }
   }
   std::vector<std::uint8_t> state(n, 2);
   leaf_labels_.clear();

@@ -218,12 +218,21 @@ class ChoiceReducer {
     bool negated = false;
   };
   std::vector<LabelLiteral> label_literals_;
+  // Per label: whether it is a flat clause, an And or an Or of literals
+  // (the mailbot's "some letter is held", k literals), evaluated on words:
+  // kNotClause, or the op; its literals' masks at clause_masks_ + 2 W i
+  // (positive, then negative).
+  enum ClauseKind : std::uint8_t { kNotClause = 0, kOrClause = 1, kAndClause = 2 };
+  std::vector<std::uint8_t> label_clause_;
+  std::vector<Word> clause_masks_;
+  // Per label: the inputs whose value 0 hurts the system in it, then those
+  // whose value 1 does (2 W words each); search()'s union of them.
+  std::vector<Word> hurt_masks_, hurt_scratch_;
   std::uint8_t evaluate_label(std::size_t i, const Word* assigned, const Word* value) const;
   std::vector<const std::vector<LabelVar>*> label_vars_;  // per label: the inputs it reads
   std::vector<std::vector<std::uint32_t>> labels_of_var_;  // input → the labels that read it
   std::vector<std::uint32_t> label_stamp_;
   std::uint32_t stamp_ = 0;
-  std::vector<std::uint8_t> want_;   // per input, search()'s scratch
   std::vector<std::uint32_t> reads_;
   std::vector<VarId> touched_;
   std::vector<std::uint8_t> leaf_labels_;  // antichain: labels_->size() values per leaf

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <unordered_map>
 
 #include "gr1x/error.hpp"
 #include "gr1x/strategy.hpp"
@@ -257,14 +258,37 @@ SystemRanks::SystemRanks(const GameGraph& game, const Bitset& winning, const Sys
   // choice's edges per predecessor was quadratic in the choice's width).
   std::vector<EdgeId> pred_edges;
   if (edge_goals) pred_edges = fixpoint::predecessor_edges(game);
+  // A goal that holds on the same states (or edges) as an earlier one has
+  // its ranks: RankBuilder reads the goal through goal_holds() alone. The
+  // mailbot's letters for one office are such goals (in the reduced game a
+  // successor holds every letter or none).
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> same_goal;
+  auto goal_hash = [](const Goal& g) {
+    const Bitset& b = g.kind == Goal::Kind::State ? g.states : g.edges;
+    std::uint64_t h = mix(b.size() * 2 + (g.kind == Goal::Kind::Edge));
+    for (std::size_t w = 0; w < b.num_words(); ++w) h = mix(h ^ b.word(w));
+    return h;
+  };
+  auto same_sets = [](const Goal& a, const Goal& b) {
+    return a.kind == b.kind && (a.kind == Goal::Kind::State ? a.states == b.states : a.edges == b.edges);
+  };
   for (std::uint32_t j = 0; j < game.sys_goals.size(); ++j) {
+    auto& earlier = same_goal[goal_hash(game.sys_goals[j])];
+    const std::uint32_t* twin = nullptr;
+    for (const std::uint32_t& i : earlier)
+      if (same_sets(game.sys_goals[i], game.sys_goals[j])) twin = &i;
     if (j < from.size() && from[j] >= 0 && static_cast<std::size_t>(from[j]) < previous.rank_.size()) {
       rank_[j] = previous.rank_[static_cast<std::size_t>(from[j])];
       waits_on_[j] = previous.waits_on_[static_cast<std::size_t>(from[j])];
       ++goals_copied_;
+    } else if (twin) {
+      rank_[j] = rank_[*twin];
+      waits_on_[j] = waits_on_[*twin];
       continue;
+    } else {
+      RankBuilder(game, winning, j, pred_edges.empty() ? nullptr : &pred_edges).run(rank_[j], waits_on_[j]);
     }
-    RankBuilder(game, winning, j, pred_edges.empty() ? nullptr : &pred_edges).run(rank_[j], waits_on_[j]);
+    if (!twin) earlier.push_back(j);
   }
   seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

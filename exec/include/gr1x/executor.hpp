@@ -154,8 +154,9 @@ namespace gr1x {
 
 // `spec` with θe and θs replaced by the cube of one state: value(name) for
 // each variable (inputs into env init, outputs into sys init), with the
-// given origin text. The Eq. 4 initial condition.
-Spec with_initial_state(const Spec& spec, const std::function<bool(const std::string& name)>& value,
+// given origin text. The Eq. 4 initial condition. (By value: a spec moved
+// in is not copied.)
+Spec with_initial_state(Spec spec, const std::function<bool(const std::string& name)>& value,
                         const std::string& origin_text);
 
 // ---------------------------------------------------------------- indexes on a solved game
