@@ -28,6 +28,14 @@ EnumerationContext::EnumerationContext(const Spec& s, const BuildOptions& option
   choose_state_variables(options.merge_unread_variables);
   choose_label_only_inputs(options.reduce_choices);
   choose_label_only_outputs(options.reduce_outputs);
+  for (const Liveness& l : liveness) liveness_support.push_back(support_of(l.formula));
+  supports_ = {};
+}
+
+const Support& EnumerationContext::support_of(FormulaId f) const {
+  auto it = supports_.find(f);
+  if (it == supports_.end()) it = supports_.emplace(f, support(store, f)).first;
+  return it->second;
 }
 
 // What the parsers reject, checked again for specs built in code: the move
@@ -41,16 +49,16 @@ void EnumerationContext::validate() const {
     for (FormulaId f : spec.part(part))
       if (store.depth(f) > FormulaStore::kMaxDepth) throw Error(ErrorKind::Input, "a " + store.depth_error(f));
   for (FormulaId f : spec.env_safety)
-    for (VarId v : support(store, f).next)
+    for (VarId v : support_of(f).next)
       if (!spec.is_input(v)) fail("env safety", ("mentions the next value of output " + spec.var_name(v)).c_str());
   for (FormulaId f : spec.env_init) {
-    const Support sup = support(store, f);
+    const Support& sup = support_of(f);
     if (!sup.next.empty()) fail("env init", "mentions a next value");
     for (VarId v : sup.current)
       if (!spec.is_input(v)) fail("env init", ("mentions output " + spec.var_name(v)).c_str());
   }
   for (FormulaId f : spec.sys_init)
-    if (!support(store, f).next.empty()) fail("sys init", "mentions a next value");
+    if (!support_of(f).next.empty()) fail("sys init", "mentions a next value");
 }
 
 // Goals that mix current and next values are edge labels: the current
@@ -59,7 +67,7 @@ void EnumerationContext::classify_goals() {
   key_mask.assign(words, 0);
   for (auto* part : {&spec.env_liveness, &spec.sys_liveness}) {
     for (FormulaId f : *part) {
-      const Support sup = support(store, f);
+      const Support& sup = support_of(f);
       if (!sup.current.empty() && !sup.next.empty())
         for (VarId v : sup.current) add_var(key_mask, v);
     }
@@ -70,7 +78,7 @@ void EnumerationContext::register_edge_goals() {
   for (int side = 0; side < 2; ++side) {
     const auto& part = side == 0 ? spec.env_liveness : spec.sys_liveness;
     for (std::size_t i = 0; i < part.size(); ++i) {
-      const Support sup = support(store, part[i]);
+      const Support& sup = support_of(part[i]);
       if (!sup.current.empty() && !sup.next.empty()) edge_goals.push_back({part[i], side == 0, i});
     }
   }
@@ -94,7 +102,7 @@ void EnumerationContext::split_conjuncts(const std::vector<FormulaId>& part, std
     }
     Conjunct c;
     c.formula = f;
-    const Support sup = support(store, f);
+    const Support& sup = support_of(f);
     c.current = sup.current;
     c.reads_next_input = std::any_of(sup.next.begin(), sup.next.end(), [&](VarId v) { return spec.is_input(v); });
     if (store.node(f).op == Op::Or) {
@@ -179,7 +187,7 @@ void EnumerationContext::choose_state_variables(bool merge) {
   if (merge)
     for (const auto* part : {&spec.env_liveness, &spec.sys_liveness})
       for (FormulaId f : *part) {
-        const Support sup = support(store, f);
+        const Support& sup = support_of(f);
         for (const auto* vars : {&sup.current, &sup.next})
           for (VarId v : *vars) add_var(state_mask, v);
       }
@@ -197,7 +205,7 @@ void EnumerationContext::choose_label_only_inputs(bool reduce_choices) {
   for (int side = 0; side < 2; ++side) {
     const auto& part = side == 0 ? spec.env_liveness : spec.sys_liveness;
     for (std::size_t i = 0; i < part.size(); ++i) {
-      const Support sup = support(store, part[i]);
+      const Support& sup = support_of(part[i]);
       const bool edge = !sup.current.empty() && !sup.next.empty();
       liveness.push_back({part[i], side == 0, edge, edge ? edge_goal_index(side == 0, i) : 0});
     }
@@ -205,13 +213,13 @@ void EnumerationContext::choose_label_only_inputs(bool reduce_choices) {
   std::vector<Word> in_transitions(words, 0), in_init(words, 0);
   for (const auto* part : {&spec.env_safety, &spec.sys_safety})
     for (FormulaId f : *part) {
-      const Support sup = support(store, f);
+      const Support& sup = support_of(f);
       for (const auto* vars : {&sup.current, &sup.next})
         for (VarId v : *vars) add_var(in_transitions, v);
     }
   for (const auto* part : {&spec.env_init, &spec.sys_init})
     for (FormulaId f : *part) {
-      const Support sup = support(store, f);
+      const Support& sup = support_of(f);
       for (const auto* vars : {&sup.current, &sup.next})
         for (VarId v : *vars) add_var(in_init, v);
     }
@@ -233,7 +241,7 @@ void EnumerationContext::choose_label_only_outputs(bool reduce_outputs_option) {
   std::vector<Word> excluded(words, 0), in_sys_init(words, 0);
   for (const auto* part : {&spec.env_safety, &spec.sys_safety})
     for (FormulaId f : *part) {
-      const Support sup = support(store, f);
+      const Support& sup = support_of(f);
       for (const auto* vars : {&sup.current, &sup.next})
         for (VarId v : *vars) add_var(excluded, v);
     }
@@ -241,7 +249,7 @@ void EnumerationContext::choose_label_only_outputs(bool reduce_outputs_option) {
   // its label open over that input, with every output substituted, so its
   // outputs stay enumerated.
   for (const Liveness& l : liveness) {
-    const Support sup = support(store, l.formula);
+    const Support& sup = support_of(l.formula);
     bool reads_label_input = false;
     for (const auto* vars : {&sup.current, &sup.next})
       for (VarId v : *vars) reads_label_input = reads_label_input || has_var(label_only_mask, v);
@@ -250,14 +258,14 @@ void EnumerationContext::choose_label_only_outputs(bool reduce_outputs_option) {
       for (VarId v : *vars) add_var(excluded, v);
   }
   for (FormulaId f : spec.sys_init) {
-    const Support sup = support(store, f);
+    const Support& sup = support_of(f);
     for (VarId v : sup.current) add_var(in_sys_init, v);
   }
   // Only outputs some goal reads: one nothing reads is merged away (or
   // enumerated without merging), and would cost the shared lists here.
   std::vector<Word> goal_read(words, 0);
   for (const Liveness& l : liveness) {
-    const Support sup = support(store, l.formula);
+    const Support& sup = support_of(l.formula);
     for (const auto* vars : {&sup.current, &sup.next})
       for (VarId v : *vars) add_var(goal_read, v);
   }

@@ -147,6 +147,9 @@ struct EnumerationContext {
     std::size_t edge_index;    // position in edge_goals when `edge`
   };
   std::vector<Liveness> liveness;
+  // support(store, liveness[i].formula), computed once (ChoiceReducer and
+  // the goals read them).
+  std::vector<Support> liveness_support;
 
   // Whether the bundle key satisfies conjunct c's trigger (single literal or cube).
   bool triggered(const Conjunct& c, const Word* key) const {
@@ -174,6 +177,11 @@ struct EnumerationContext {
   void choose_state_variables(bool merge);
   void choose_label_only_inputs(bool reduce);
   void choose_label_only_outputs(bool reduce);
+  // support(store, f), memoised: the steps above ask for the same formulas'
+  // supports several times each (the mailbot at 64 letters: ~1,300 calls
+  // for ~200 formulas). Construction only (one thread); cleared after it.
+  const Support& support_of(FormulaId f) const;
+  mutable std::unordered_map<FormulaId, Support> supports_;
 };
 
 }  // namespace gr1x::enumeration

@@ -38,8 +38,9 @@ ChoiceReducer::ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& ev
     state_programs_.push_back(l.edge ? nullptr : &eval.program(eval.residual(l.formula, nullptr)));
   std::vector<Word> read(W_, 0);
   state_read_mask_.assign(W_, 0);
-  for (const auto& l : ctx.liveness) {
-    const Support sup = support(ctx.store, l.formula);
+  for (std::size_t g = 0; g < G_; ++g) {
+    const auto& l = ctx.liveness[g];
+    const Support& sup = ctx.liveness_support[g];
     for (const auto* vars : {&sup.current, &sup.next})
       for (VarId v : *vars) {
         add_var(read, v);
