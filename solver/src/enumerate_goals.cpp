@@ -102,7 +102,7 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
     for (std::size_t i = 0; i < part.size(); ++i) {
       Goal goal;
       const FormulaId f = part[i];
-      const Support s = support(ctx.store, f);
+      const Support& s = ctx.liveness_support[(side == 0 ? 0 : ctx.spec.env_liveness.size()) + i];  // of f
       if (!s.current.empty() && !s.next.empty()) {
         goal.kind = Goal::Kind::Edge;
         goal.edges = Bitset(g.successors.size());
