@@ -206,23 +206,34 @@ void Translator::add_region_constraints() {
 const std::string& Translator::partner(const std::string& target, const Binding& b, const Sentence& s) {
   // Breadth-first through the correspondences: chains (G1 ~ G2 ~ G3) pair
   // members by position all along.
-  for (const auto& [bound, index] : b) {
+  // Whether `target` is reached from a group is asked once per copy of a
+  // sentence (the mailbot: once per letter), so it is kept per pair.
+  auto reaches = [&](const std::string& bound) {
+    auto [it, fresh] = reaches_.try_emplace({bound, target}, false);
+    if (!fresh) return it->second;
     std::set<std::string> visited = {bound};
     std::deque<std::string> queue = {bound};
-    while (!queue.empty()) {
+    while (!queue.empty() && !it->second) {
       const std::string g = queue.front();
       queue.pop_front();
       if (g == target) {
-        const auto& members = groups_.at(target).members;
-        if (index >= members.size())
-          fail(s, "'" + groups_.at(bound).members[index] + "' of " + bound + " has no partner in " + target);
-        return members[index];
+        it->second = true;
+        break;
       }
       for (const auto& c : m_.correspondences) {
         if (c.from.empty()) continue;
         for (const std::string& next : {c.from == g ? c.to : std::string(), c.to == g ? c.from : std::string()})
           if (!next.empty() && visited.insert(next).second) queue.push_back(next);
       }
+    }
+    return it->second;
+  };
+  for (const auto& [bound, index] : b) {
+    if (reaches(bound)) {
+      const auto& members = groups_.at(target).members;
+      if (index >= members.size())
+        fail(s, "'" + groups_.at(bound).members[index] + "' of " + bound + " has no partner in " + target);
+      return members[index];
     }
     // Proposition pairs (`a, b correspond to x, y`) with a partner in target.
     const std::string& member = groups_.at(bound).members[index];

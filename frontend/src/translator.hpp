@@ -87,6 +87,8 @@ class Translator {
   std::size_t region_bits_ = 0;
   VarId first_region_var_ = 0;
   std::set<std::pair<SpecPart, FormulaId>> seen_;
+  // partner(): (group, target) → whether correspondences lead from one to the other.
+  std::map<std::pair<std::string, std::string>, bool> reaches_;
 };
 
 }  // namespace gr1x
