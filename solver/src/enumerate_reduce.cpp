@@ -152,47 +152,59 @@ const std::vector<ChoiceReducer::LabelVar>& ChoiceReducer::polarity(FormulaId re
   return polarity_.emplace(residual, std::move(out)).first->second;
 }
 
-bool ChoiceReducer::env_at_least(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) const {
-  for (std::size_t i = 0; i < n; ++i) {
-    // Guarantees: a's ⊆ b's. Assumptions: a's ⊇ b's.
-    if (label_env_[i] ? a[i] < b[i] : a[i] > b[i]) return false;
+// Leaf label vectors as two bit planes per NW = ⌈n / 64⌉ words: value ≥ 1,
+// value 2 (the values are ordered 0 < 1 < 2, and a leaf's are 0 or 1 unless
+// a label reads a variable the search does not assign).
+bool ChoiceReducer::env_at_least(const Word* a, const Word* b) const {
+  const std::size_t nw = label_guarantees_.size();
+  for (std::size_t w = 0; w < nw; ++w) {
+    // Guarantees: a's ⊆ b's (a ≤ b). Assumptions: a's ⊇ b's (a ≥ b).
+    const Word a1 = a[w], a2 = a[nw + w], b1 = b[w], b2 = b[nw + w];
+    if ((label_guarantees_[w] & ((a1 & ~b1) | (a2 & ~b2))) | (label_assumptions_[w] & ((b1 & ~a1) | (b2 & ~a2))))
+      return false;
   }
   return true;
 }
 
 void ChoiceReducer::add_leaf(const std::vector<std::uint8_t>& state, const std::vector<Word>& value) {
-  const std::size_t n = state.size();
+  const std::size_t n = state.size(), nw = label_guarantees_.size(), size = 2 * nw;
   ++*count_leaves_;
   if (++search_leaves_ * W_ * sizeof(Word) > ctx_.budget / 4)
     throw_resource_error("one state has more than " + std::to_string(search_leaves_) +
                          " moves, past the memory budget of " + format_bytes(ctx_.budget) + " (--max-memory)");
+  Word* planes = leaf_scratch_.data();
+  std::fill_n(planes, size, Word{0});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (state[i] >= 1) planes[i / 64] |= Word{1} << (i % 64);
+    if (state[i] == 2) planes[nw + i / 64] |= Word{1} << (i % 64);
+  }
   const std::size_t kept = leaf_values_.size() / W_;
   if (kept >= kMaxAntichain) {
-    leaf_labels_.insert(leaf_labels_.end(), state.begin(), state.end());
+    leaf_labels_.insert(leaf_labels_.end(), planes, planes + size);
     for (std::size_t w = 0; w < W_; ++w) leaf_values_.push_back(value[w] & search_mask_[w]);
     return;
   }
   for (std::size_t k = 0; k < kept; ++k)
-    if (env_at_least(leaf_labels_.data() + k * n, state.data(), n)) {
+    if (env_at_least(leaf_labels_.data() + k * size, planes)) {
       ++*count_dropped_;
       return;
     }
   // Remove the leaves the new one beats, then add it.
   std::size_t out = 0;
   for (std::size_t k = 0; k < kept; ++k) {
-    if (env_at_least(state.data(), leaf_labels_.data() + k * n, n)) {
+    if (env_at_least(planes, leaf_labels_.data() + k * size)) {
       ++*count_dropped_;
       continue;
     }
     if (out != k) {
-      std::copy_n(leaf_labels_.begin() + std::ptrdiff_t(k * n), n, leaf_labels_.begin() + std::ptrdiff_t(out * n));
+      std::copy_n(leaf_labels_.begin() + std::ptrdiff_t(k * size), size, leaf_labels_.begin() + std::ptrdiff_t(out * size));
       std::copy_n(leaf_values_.begin() + std::ptrdiff_t(k * W_), W_, leaf_values_.begin() + std::ptrdiff_t(out * W_));
     }
     ++out;
   }
-  leaf_labels_.resize(out * n);
+  leaf_labels_.resize(out * size);
   leaf_values_.resize(out * W_);
-  leaf_labels_.insert(leaf_labels_.end(), state.begin(), state.end());
+  leaf_labels_.insert(leaf_labels_.end(), planes, planes + size);
   for (std::size_t w = 0; w < W_; ++w) leaf_values_.push_back(value[w] & search_mask_[w]);
 }
 
@@ -335,8 +347,12 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
   clause_masks_.assign(2 * W_ * n, 0);
   hurt_masks_.assign(2 * W_ * n, 0);
   hurt_scratch_.assign(2 * W_, 0);
+  label_guarantees_.assign((n + 63) / 64, 0);
+  label_assumptions_.assign((n + 63) / 64, 0);
+  leaf_scratch_.assign(2 * ((n + 63) / 64), 0);
   for (std::size_t i = 0; i < n; ++i) {
     label_env_[i] = labels[2 * i + 1] != 0;
+    (label_env_[i] ? label_assumptions_ : label_guarantees_)[i / 64] |= Word{1} << (i % 64);
     {
       const FormulaStore& store = eval_.residuals();
       FormulaId r = labels[2 * i];

@@ -179,8 +179,9 @@ class ChoiceReducer {
   };
   std::deque<SearchFrame> frames_;
   void add_leaf(const std::vector<std::uint8_t>& state, const std::vector<Word>& value);
-  // Whether leaf label vector a is ⊑ b for the environment (the search's labels).
-  bool env_at_least(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) const;
+  // Whether leaf label vector a is ⊑ b for the environment (the search's
+  // labels, as add_leaf()'s bit planes).
+  bool env_at_least(const Word* a, const Word* b) const;
   // Same for two successors' vectors of every liveness formula.
   bool env_at_least_goals(const std::uint8_t* a, const std::uint8_t* b) const;
   void label_successor(const Word* key, const BundleMoves& out, std::size_t i, std::size_t label_words,
@@ -235,7 +236,9 @@ class ChoiceReducer {
   std::uint32_t stamp_ = 0;
   std::vector<std::uint32_t> reads_;
   std::vector<VarId> touched_;
-  std::vector<std::uint8_t> leaf_labels_;  // antichain: labels_->size() values per leaf
+  // Antichain: per leaf its labels' values as two bit planes of ⌈n / 64⌉
+  // words (value ≥ 1, value 2); the labels that are guarantees, assumptions.
+  std::vector<Word> leaf_labels_, leaf_scratch_, label_guarantees_, label_assumptions_;
   std::vector<Word> leaf_values_;          // antichain: W words per leaf
   std::uint64_t search_leaves_ = 0;
 
