@@ -194,13 +194,29 @@ std::vector<GoalInfo> goal_infos(const Spec& spec, const GameGraph& game) {
 }
 
 namespace {
-std::string origin_key(const Origin& o) { return o.where.str() + "\n" + o.text; }
+// Two origins are the same sentence when they print the same place and
+// text: the place as SourceLocation::str() prints it (unknown parts left
+// out), compared without building the string.
+struct OriginKey {
+  const std::string* file;
+  int line, column;
+  const std::string* text;
+  bool operator==(const OriginKey& o) const {
+    return line == o.line && column == o.column && *file == *o.file && *text == *o.text;
+  }
+};
+OriginKey origin_key(const Origin& o) {
+  static const std::string unnamed = "<input>";
+  const int line = o.where.line > 0 ? o.where.line : 0;
+  return {o.where.file.empty() ? &unnamed : &o.where.file, line, line > 0 && o.where.column > 0 ? o.where.column : 0,
+          &o.text};
+}
 }  // namespace
 
 GoalDiff diff_goals(const std::vector<GoalInfo>& before, const std::vector<GoalInfo>& after) {
   GoalDiff d;
   // Each goal's sentence key once (comparing keys is quadratic in the goals).
-  std::vector<std::string> before_key, after_key;
+  std::vector<OriginKey> before_key, after_key;
   for (const auto& g : before) before_key.push_back(origin_key(g.origin));
   for (const auto& g : after) after_key.push_back(origin_key(g.origin));
   d.old_to_new.assign(before.size(), -1);

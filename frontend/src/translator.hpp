@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "gr1x/structured_english.hpp"
@@ -79,11 +80,13 @@ class Translator {
   TranslateOptions options_;
   Spec spec_;
   std::map<std::string, Group> groups_;
-  std::map<std::string, PropKind> kind_;   // every proposition, declared spelling
-  std::map<std::string, std::string> canonical_;  // lower-case → declared spelling
+  // Looked up by name for every atom of every copy of a sentence, never
+  // iterated: hash maps.
+  std::unordered_map<std::string, PropKind> kind_;   // every proposition, declared spelling
+  std::unordered_map<std::string, std::string> canonical_;  // lower-case → declared spelling
   std::vector<std::string> new_sensors_, new_actions_;
-  std::map<std::string, VarId> var_;
-  std::map<std::string, std::size_t> region_index_;
+  std::unordered_map<std::string, VarId> var_;
+  std::unordered_map<std::string, std::size_t> region_index_;
   std::size_t region_bits_ = 0;
   VarId first_region_var_ = 0;
   std::set<std::pair<SpecPart, FormulaId>> seen_;
