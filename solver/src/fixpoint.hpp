@@ -29,6 +29,7 @@
 #include <cstring>
 #include <limits>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #if defined(__BMI2__)
@@ -745,9 +746,39 @@ Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats,
   std::vector<StateId> added;
   Bitset recycled;  // records: the start of the current νX
 
+  // A goal with the same states (or edges) as an earlier one has its μY_j(Z)
+  // for every Z: settled when that one is, in the same νZ round (it runs
+  // first, and a shrinking Z unsettles both). The mailbot's letters for one
+  // office are such goals in the reduced game.
+  std::vector<std::size_t> twin(num_sys);
+  {
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> by_hash;
+    for (std::size_t j = 0; j < num_sys; ++j) {
+      const Goal& g = game.sys_goals[j];
+      const Bitset& b = g.kind == Goal::Kind::State ? g.states : g.edges;
+      std::uint64_t h = b.size() * 2 + (g.kind == Goal::Kind::Edge);
+      for (std::size_t w = 0; w < b.num_words(); ++w) h = (h ^ b.word(w)) * 0x9e3779b97f4a7c15ull + (h >> 29);
+      twin[j] = j;
+      auto& list = by_hash[h];
+      for (std::size_t i : list) {
+        const Goal& e = game.sys_goals[i];
+        if (e.kind == g.kind && (g.kind == Goal::Kind::State ? e.states == g.states : e.edges == g.edges)) {
+          twin[j] = i;
+          break;
+        }
+      }
+      if (twin[j] == j) list.push_back(j);
+    }
+  }
+
   for (std::size_t j = 0; num_settled < num_sys && z.any(); j = (j + 1) % num_sys) {
     if (j == 0) ++stats.outer_iterations;
     if (settled[j]) continue;
+    if (twin[j] != j && settled[twin[j]]) {
+      settled[j] = 1;
+      ++num_settled;
+      continue;
+    }
     const SysTarget target(game.sys_goals[j], z);
     kernel.attractor_start(target);
     ++stats.inner_iterations;
