@@ -34,8 +34,17 @@ std::size_t ChoiceReducer::WordsHash::operator()(const std::vector<FormulaId>& v
 
 ChoiceReducer::ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx), W_(ctx.words), G_(ctx.liveness.size()), eval_(eval) {
-  for (const auto& l : ctx.liveness)
-    state_programs_.push_back(l.edge ? nullptr : &eval.program(eval.residual(l.formula, nullptr)));
+  state_cubes_.resize(G_);
+  for (std::size_t g = 0; g < G_; ++g) {
+    const auto& l = ctx.liveness[g];
+    if (l.edge) {
+      state_programs_.push_back(nullptr);
+      continue;
+    }
+    const FormulaId r = eval.residual(l.formula, nullptr);
+    state_programs_.push_back(&eval.program(r));
+    state_cubes_[g] = cubes_of(eval.residuals(), r);
+  }
   std::vector<Word> read(W_, 0);
   state_read_mask_.assign(W_, 0);
   for (std::size_t g = 0; g < G_; ++g) {
@@ -519,6 +528,54 @@ bool ChoiceReducer::env_at_least_goals(const std::uint8_t* a, const std::uint8_t
   return true;
 }
 
+// A formula as a disjunction of cubes when it is one: a literal, a cube
+// (an And of literals), or an Or of literals and cubes (the mailbot's
+// "letter i → at its office" and "no letter → at a patrol room"). Reads a
+// variable's value as the program does (primes aside: on the successor).
+ChoiceReducer::Cubes ChoiceReducer::cubes_of(const FormulaStore& store, FormulaId r) const {
+  Cubes out;
+  auto literal = [&](FormulaId f, Word* pos, Word* neg) {
+    bool negated = false;
+    if (store.node(f).op == Op::Not) f = store.children(f)[0], negated = true;
+    if (store.node(f).op != Op::Var) return false;
+    const VarId v = store.node(f).var;
+    (negated ? neg : pos)[v / 64] |= Word{1} << (v % 64);
+    return true;
+  };
+  auto cube = [&](FormulaId f) {
+    const std::size_t at = out.masks.size();
+    out.masks.resize(at + 2 * W_, 0);
+    Word* pos = out.masks.data() + at;
+    Word* neg = pos + W_;
+    if (store.node(f).op == Op::True) return true;  // the empty cube
+    if (store.node(f).op != Op::And) return literal(f, pos, neg);
+    for (FormulaId k : store.children(f))
+      if (!literal(k, pos, neg)) return false;
+    return true;
+  };
+  const Op op = store.node(r).op;
+  if (op == Op::False) out.dnf = true;  // no cube
+  else if (op == Op::Or) {
+    out.dnf = true;
+    for (FormulaId k : store.children(r)) out.dnf = out.dnf && cube(k);
+  } else {
+    out.dnf = cube(r);
+  }
+  if (!out.dnf) out.masks.clear();
+  return out;
+}
+
+std::uint8_t ChoiceReducer::holds(const Cubes& c, const Word* t) const {
+  for (std::size_t at = 0; at < c.masks.size(); at += 2 * W_) {
+    const Word* pos = c.masks.data() + at;
+    const Word* neg = pos + W_;
+    Word miss = 0;
+    for (std::size_t w = 0; w < W_; ++w) miss |= (pos[w] & ~t[w]) | (neg[w] & t[w]);
+    if (!miss) return 1;
+  }
+  return 0;
+}
+
 std::uint32_t ChoiceReducer::state_label_row(const Word* t) {
   if (G_ == 0) return 0;  // no labels: every successor's (empty) labels are equal
   state_key_scratch_.resize(W_);
@@ -532,7 +589,9 @@ std::uint32_t ChoiceReducer::state_label_row(const Word* t) {
   state_label_keys_.insert(state_label_keys_.end(), state_key_scratch_.begin(), state_key_scratch_.end());
   // The programs read t itself: masked-off bits are ones they do not read.
   for (std::size_t g = 0; g < G_; ++g)
-    state_label_rows_.push_back(ctx_.liveness[g].edge ? 0 : state_programs_[g]->evaluate(t));
+    state_label_rows_.push_back(ctx_.liveness[g].edge        ? 0
+                                : state_cubes_[g].dnf       ? holds(state_cubes_[g], t)
+                                                            : state_programs_[g]->evaluate(t));
   rows.push_back(r);
   return r;
 }

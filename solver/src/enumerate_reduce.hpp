@@ -201,6 +201,15 @@ class ChoiceReducer {
   const std::size_t W_, G_;  // words; liveness formulas
   PartialEvaluator& eval_;
   std::vector<const detail::Program*> state_programs_;  // per liveness formula, state goals only
+  // A state goal that is a disjunction of cubes, read off on words instead
+  // of by its program (state_label_row(): every goal on every new row).
+  struct Cubes {
+    bool dnf = false;
+    std::vector<Word> masks;  // per cube: W words positive, W words negative
+  };
+  std::vector<Cubes> state_cubes_;
+  Cubes cubes_of(const FormulaStore& store, FormulaId residual) const;
+  std::uint8_t holds(const Cubes& c, const Word* t) const;
   std::unordered_map<FormulaId, std::vector<LabelVar>> polarity_;
   struct WordsHash {
     std::size_t operator()(const std::vector<FormulaId>& v) const noexcept;
