@@ -41,9 +41,11 @@ ChoiceReducer::ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& ev
       state_programs_.push_back(nullptr);
       continue;
     }
+    // The goal as the programs read it (its residual), as cubes when it is
+    // a disjunction of them; a program only for the others.
     const FormulaId r = eval.residual(l.formula, nullptr);
-    state_programs_.push_back(&eval.program(r));
     state_cubes_[g] = cubes_of(eval.residuals(), r);
+    state_programs_.push_back(state_cubes_[g].dnf ? nullptr : &eval.program(r));
   }
   std::vector<Word> read(W_, 0);
   state_read_mask_.assign(W_, 0);
