@@ -8,6 +8,7 @@
 
 #include "brute_force_game.hpp"
 #include "gr1x/solver.hpp"
+#include "gr1x/strategy.hpp"
 #include "random_spec.hpp"
 
 namespace gr1x {
@@ -153,6 +154,53 @@ TEST(Differential, RecyclingStartsAreUsed) {
     if (HasFatalFailure()) return;
   }
   EXPECT_GT(recycled, 20u);
+}
+
+// System goals with equal sets (the reduced mailbot's letters for one
+// office): every engine's W is the W without the repeats, the fixpoint
+// settles a repeat with its first copy instead of recomputing it, and the
+// ranks of a repeat are its first copy's.
+TEST(Differential, RepeatedGoalsShareTheirAttractorsAndRanks) {
+  const auto reference = make_engine("reference");
+  std::uint64_t attractors_once = 0, attractors_repeated = 0;
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    test::RandomGameOptions options;
+    options.states = 400;
+    options.window = seed % 2 ? 0 : 100;
+    const GameGraph g = test::random_game(500 + seed, options);
+    GameGraph repeated = test::random_game(500 + seed, options);
+    // Goals 0, 1, 0, 1, 0 (or 0, 0, 0): each repeat's first copy comes first.
+    std::vector<std::uint32_t> first;
+    repeated.sys_goals.clear();
+    for (std::uint32_t k = 0; k < 5; ++k) {
+      first.push_back(static_cast<std::uint32_t>(k % g.sys_goals.size()));
+      repeated.sys_goals.push_back(g.sys_goals[first.back()]);
+    }
+    ASSERT_EQ(test::game_invariant_violation(repeated), "");
+    const Bitset w = reference->solve(g, {}).winning;
+    for (const EngineInfo& info : engines()) {
+      const Solution sol = info.make()->solve(repeated, {});
+      ASSERT_EQ(sol.winning, w) << "engine " << info.name << ", seed " << seed;
+      if (std::string_view(info.name) == "sequential") {
+        attractors_repeated += sol.stats.goal_attractors;
+        attractors_once += info.make()->solve(g, {}).stats.goal_attractors;
+      }
+    }
+    if (!w.any()) continue;
+    const SystemRanks once(g, w), shared(repeated, w);
+    for (StateId s = 0; s < g.num_states(); ++s) {
+      if (!w.test(s)) continue;
+      const BundleId b = g.state_bundle[s];
+      for (ChoiceId c = g.bundle_choices[b]; c < g.bundle_choices[b + 1]; ++c)
+        for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
+          for (std::uint32_t j = 0; j < first.size(); ++j)
+            ASSERT_EQ(shared.move_class(s, j, e), once.move_class(s, first[j], e))
+                << "seed " << seed << ", state " << s << ", goal " << j;
+    }
+  }
+  // Recomputing every repeat would take about 5 / 2 times the attractors.
+  EXPECT_GT(attractors_once, 0u);
+  EXPECT_LT(attractors_repeated, attractors_once * 3 / 2);
 }
 
 TEST(Differential, RandomSpecsAreReproducible) {
