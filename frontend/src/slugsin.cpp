@@ -5,8 +5,12 @@
 #include "slugsin_format.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
+#include <unordered_map>
 #include <vector>
 
 namespace gr1x {
@@ -79,25 +83,42 @@ struct Token {
 struct Line {
   int number;  // 1-based
   std::string_view text;  // without the line break
-  std::vector<Token> tokens;
+  std::span<const Token> tokens;  // set by tokenize(), valid until its next call
   int end_column;  // column just after the last character before any comment
 };
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+// ' ', '\t', '\v', '\f', '\r' (9, 11, 12, 13: not '\n', 10, which ends lines).
+constexpr bool is_space(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return u == ' ' || (u <= '\r' && u >= '\t' && u != '\n');
+}
 
-// Splits at whitespace; a token starting with `#` starts a comment.
-Line tokenize(int number, std::string_view text) {
-  Line line{number, text, {}, 1};
-  std::size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && is_space(text[i])) ++i;
-    if (i == text.size() || text[i] == '#') break;
-    const std::size_t start = i;
-    while (i < text.size() && !is_space(text[i])) ++i;
-    line.tokens.push_back({text.substr(start, i - start), static_cast<int>(start) + 1});
-    line.end_column = static_cast<int>(i) + 1;
+// is_space() as a table, for the tokenizer's inner loops.
+constexpr auto kSpace = [] {
+  std::array<bool, 256> t{};
+  for (int c = 0; c < 256; ++c) t[static_cast<std::size_t>(c)] = is_space(static_cast<char>(c));
+  return t;
+}();
+
+// Splits line.text at whitespace into `scratch` (a token starting with `#`
+// starts a comment), at most `limit` tokens. One scratch array for every
+// line: 530 KB of formulas are 250 k tokens, and an array of them all (or
+// a vector per line) was megabytes of fresh pages.
+void tokenize(Line& line, std::vector<Token>& scratch, std::size_t limit = ~std::size_t{0}) {
+  scratch.clear();
+  line.end_column = 1;
+  const char* const begin = line.text.data();
+  const char* const end = begin + line.text.size();
+  const char* p = begin;
+  while (p != end && scratch.size() < limit) {
+    while (p != end && kSpace[static_cast<unsigned char>(*p)]) ++p;
+    if (p == end || *p == '#') break;
+    const char* const start = p;
+    while (p != end && !kSpace[static_cast<unsigned char>(*p)]) ++p;
+    scratch.push_back({std::string_view(start, std::size_t(p - start)), static_cast<int>(start - begin) + 1});
+    line.end_column = static_cast<int>(p - begin) + 1;
   }
-  return line;
+  line.tokens = scratch;
 }
 
 std::vector<Line> split_lines(std::string_view text) {
@@ -110,7 +131,7 @@ std::vector<Line> split_lines(std::string_view text) {
     if (end == std::string_view::npos) end = text.size();
     std::string_view content = text.substr(pos, end - pos);
     if (!content.empty() && content.back() == '\r') content.remove_suffix(1);
-    lines.push_back(tokenize(++number, content));
+    lines.push_back({++number, content, {}, 1});
     pos = end + 1;
   }
   return lines;
@@ -135,12 +156,20 @@ class Reader {
 
   Spec read() {
     spec_.name = file_;
-    const std::vector<Line> lines = split_lines(text_);
-    std::vector<std::pair<const Line*, SpecPart>> formula_lines;
+    std::vector<Line> lines = split_lines(text_);
+    std::vector<std::pair<Line*, SpecPart>> formula_lines;
     std::optional<Section> current;
     bool any_section = false;
-    for (const Line& line : lines) {
+    std::vector<Token> scratch;
+    for (Line& line : lines) {
+      tokenize(line, scratch, 1);
       if (line.tokens.empty()) continue;
+      const bool formula = line.tokens[0].text.front() != '[' && current && current->kind == Section::Kind::Part;
+      if (formula) {
+        formula_lines.emplace_back(&line, current->part);
+        continue;
+      }
+      tokenize(line, scratch);
       const Token& first = line.tokens[0];
       if (first.text.front() == '[') {
         current = find_section(first.text);
@@ -150,10 +179,8 @@ class Reader {
         any_section = true;
       } else if (!current) {
         fail(line, first, "expected a section header (one of " + section_list() + ") before the first formula");
-      } else if (current->kind != Section::Kind::Part) {
-        declare(line, current->kind == Section::Kind::Inputs);
       } else {
-        formula_lines.emplace_back(&line, current->part);
+        declare(line, current->kind == Section::Kind::Inputs);
       }
     }
     if (!any_section)
@@ -166,6 +193,7 @@ class Reader {
     for (VarId v = 0; v < spec_.num_vars(); ++v) var_ids_.emplace(spec_.var_name(v), v);
 
     for (const auto& [line, part] : formula_lines) {
+      tokenize(*line, scratch);
       const FormulaId f = parse_formula(*line, part);
       if (spec_.formulas.depth(f) > FormulaStore::kMaxDepth)
         fail(*line, line->tokens[0], spec_.formulas.depth_error(f));
@@ -221,7 +249,16 @@ class Reader {
     return n;
   }
 
+  // A variable token: its id and prime, looked up once per distinct text
+  // (the map and the checks below were a third of the parse).
   FormulaId variable(const Line& line, const Token& token, SpecPart section) {
+    if (const SeenToken* seen = find_seen(token.text)) {
+      const VarId v = seen->var;
+      const bool primed = seen->primed;
+      const bool input = spec_.is_input(v);
+      const unsigned kind = primed ? (input ? kNextInput : kNextOutput) : (input ? kCurrentInput : kCurrentOutput);
+      if (allowed(section) & kind) return var_formula_[2 * std::size_t(v) + primed];
+    }
     std::string_view name = token.text;
     const bool primed = name.back() == '\'';
     if (primed) name.remove_suffix(1);
@@ -248,7 +285,11 @@ class Reader {
         rule = bare(section) + " may not mention the next value of an output";
       fail(line, token, rule + ", found " + what);
     }
-    return spec_.formulas.var(v, primed);
+    if (var_formula_.empty()) var_formula_.assign(2 * spec_.num_vars(), FormulaStore::kFalse);
+    FormulaId& f = var_formula_[2 * std::size_t(v) + primed];
+    if (f == FormulaStore::kFalse) f = spec_.formulas.var(v, primed);
+    add_seen(token.text, v, primed);
+    return f;
   }
 
   // An operator, or a `$` block, waiting for its operands. Fixed size, so
@@ -342,7 +383,13 @@ class Reader {
   FormulaId combine(char op, FormulaId first, FormulaId last) {
     auto& s = spec_.formulas;
     switch (op) {
-      case '!': return s.negate(materialize(last));
+      case '!': {
+        // Memoised: `! x'` recurs thousands of times, and negate() hashes.
+        const FormulaId f = materialize(last);
+        if (f >= negation_.size()) negation_.resize(std::size_t(f) + 1024, FormulaStore::kFalse);
+        if (negation_[f] == FormulaStore::kFalse) negation_[f] = s.negate(f);
+        return negation_[f];
+      }
       case '&':
       case '|': return chain(op, first, last);
       case '^': return s.exclusive_or(materialize(first), materialize(last));
@@ -356,8 +403,12 @@ class Reader {
   FormulaId parse_formula(const Line& line, SpecPart section) {
     const auto& tokens = line.tokens;
     tokens_ += tokens.size();
-    std::vector<Frame> stack;
-    std::vector<Scope> scopes;
+    // Kept between lines (no allocation per line); empty at every start, as
+    // a line either completes its formula or throws.
+    std::vector<Frame>& stack = stack_;
+    std::vector<Scope>& scopes = scopes_;
+    stack.clear();
+    scopes.clear();
     std::size_t i = 0;
     auto argument = [&](const Token& op, const char* what) -> const Token& {
       if (i >= tokens.size())
@@ -384,10 +435,15 @@ class Reader {
       }
       const Token& tok = tokens[i++];
       const std::string_view t = tok.text;
+      // The operators, `$`, `?` and the constants are one character; most
+      // tokens are variables: one test sends them on.
+      const char c = t.size() == 1 ? t[0] : '\0';
       std::optional<FormulaId> value;
-      if (t == "!" || t == "&" || t == "|" || t == "^") {
+      if (c == '\0') {
+        value = variable(line, tok, section);
+      } else if (c == '!' || c == '&' || c == '|' || c == '^') {
         stack.push_back({t[0], tok, t == "!" ? 1u : 2u});
-      } else if (t == "$") {
+      } else if (c == '$') {
         const Token& count = argument(tok, "the number of shared subformulas");
         const auto n = number(count.text);
         const std::size_t remaining = tokens.size() - i;
@@ -398,21 +454,22 @@ class Reader {
         stack.push_back({'$', tok, *n});
         scopes.push_back({tok, {}});
         scopes.back().elements.reserve(static_cast<std::size_t>(*n));
-      } else if (t == "?") {
+      } else if (c == '?') {
         const Token& index = argument(tok, "the index of a shared subformula");
         if (scopes.empty()) fail(line, tok, "'?' outside a '$' block: expected '$ N' before it on the line");
         const Scope& scope = scopes.back();
         const auto n = number(index.text);
         const std::size_t defined = scope.elements.size();
-        const std::string block = "the '$' block at column " + std::to_string(scope.token.column);
-        if (defined == 0) fail(line, tok, "'?' before any shared subformula of " + block + " is complete");
+        // Built only for a message: a `?` is a third of a large spec's tokens.
+        auto block = [&] { return "the '$' block at column " + std::to_string(scope.token.column); };
+        if (defined == 0) fail(line, tok, "'?' before any shared subformula of " + block() + " is complete");
         if (!n || *n >= defined)
           fail(line, index,
                "expected the index of a completed shared subformula (0.." + std::to_string(defined - 1) + ") of " +
-                   block + ", found " + quoted(index.text));
+                   block() + ", found " + quoted(index.text));
         value = scope.elements[static_cast<std::size_t>(*n)];
-      } else if (t == "1" || t == "0") {
-        value = spec_.formulas.constant(t == "1");
+      } else if (c == '1' || c == '0') {
+        value = spec_.formulas.constant(c == '1');
       } else {
         value = variable(line, tok, section);
       }
@@ -445,6 +502,48 @@ class Reader {
   std::vector<Declaration> declarations_;
   std::map<std::string_view, int> first_declared_;  // name → line
   std::map<std::string, VarId, std::less<>> var_ids_;
+  // Token text → (variable, primed): open addressing on FNV-1a, at most
+  // half full (names are short; std::unordered_map's hash and buckets were
+  // most of a lookup).
+  struct SeenToken {
+    std::string_view text;  // empty: a free slot
+    VarId var = 0;
+    bool primed = false;
+  };
+  std::vector<SeenToken> seen_;
+  std::size_t seen_count_ = 0;
+  static std::size_t name_hash(std::string_view s) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+  const SeenToken* find_seen(std::string_view text) const {
+    if (seen_.empty()) return nullptr;
+    const std::size_t mask = seen_.size() - 1;
+    for (std::size_t i = name_hash(text) & mask;; i = (i + 1) & mask) {
+      const SeenToken& e = seen_[i];
+      if (e.text.empty()) return nullptr;
+      if (e.text == text) return &e;
+    }
+  }
+  void add_seen(std::string_view text, VarId v, bool primed) {
+    if (2 * (seen_count_ + 1) > seen_.size()) {
+      std::vector<SeenToken> old(std::max<std::size_t>(64, 2 * seen_.size()));
+      old.swap(seen_);
+      seen_count_ = 0;
+      for (const SeenToken& e : old)
+        if (!e.text.empty()) add_seen(e.text, e.var, e.primed);
+    }
+    const std::size_t mask = seen_.size() - 1;
+    std::size_t i = name_hash(text) & mask;
+    while (!seen_[i].text.empty()) i = (i + 1) & mask;
+    seen_[i] = {text, v, primed};
+    ++seen_count_;
+  }
+  std::vector<Frame> stack_;  // parse_formula()'s
+  std::vector<Scope> scopes_;
+  std::vector<FormulaId> negation_;  // f → negate(f), kFalse until asked
+  std::vector<FormulaId> var_formula_;  // 2v + primed → the store's node, kFalse until made
 };
 
 }  // namespace

@@ -29,12 +29,12 @@ EnumerationContext::EnumerationContext(const Spec& s, const BuildOptions& option
   choose_label_only_inputs(options.reduce_choices);
   choose_label_only_outputs(options.reduce_outputs);
   for (const Liveness& l : liveness) liveness_support.push_back(support_of(l.formula));
-  supports_ = {};
+  support_memo_.clear();
 }
 
 const Support& EnumerationContext::support_of(FormulaId f) const {
-  auto it = supports_.find(f);
-  if (it == supports_.end()) it = supports_.emplace(f, support(store, f)).first;
+  auto it = support_memo_.find(f);
+  if (it == support_memo_.end()) it = support_memo_.emplace(f, support(store, f)).first;
   return it->second;
 }
 

@@ -49,6 +49,20 @@ namespace gr1x::enumeration {
 
 SpecMasks spec_masks(const Spec& spec, bool merge_unread_variables);
 
+struct EnumerationContext;
+class PartialEvaluator;
+using ValuationKey = std::vector<std::uint64_t>;
+
+// θe's solutions x and, for each, θs's valuations (x, y) masked to what a
+// state keeps, in the order add_initial_states() (enumerate.cpp) finds them.
+std::vector<std::pair<ValuationKey, std::vector<ValuationKey>>> initial_valuations(const EnumerationContext& ctx,
+                                                                                   PartialEvaluator& eval);
+
+// For each valuation of `keys` (graph.words_per_state words each), the
+// first state of `graph` with that valuation, or 0xffffffff: one scan of
+// the states through an open-addressing table of the keys.
+std::vector<StateId> find_states(const GameGraph& graph, const std::vector<std::uint64_t>& keys);
+
 // Fills out.env_goals, out.sys_goals and out's initial states (init_groups,
 // init_states, init_inputs) for `spec` on the states and edges of `graph`:
 // goal i of a part is copied from graph's goal env_from[i] (sys_from[i]) when
@@ -64,6 +78,11 @@ SpecMasks spec_masks(const Spec& spec, bool merge_unread_variables);
 // bundles. With `columns` (for graph's states),
 // a new state goal is evaluated on the columns of the variables it reads
 // (computed into `columns` when missing) rather than state by state.
+// The states of `graph` where f (of `store`) holds, primed and unprimed
+// variables both read from the state's valuation, word-wise over the
+// columns (computed into `columns`, which must be graph's, when missing).
+Bitset states_satisfying(const FormulaStore& store, FormulaId f, const GameGraph& graph, StateColumns& columns);
+
 bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph& graph,
                  const std::vector<std::int64_t>& env_from, const std::vector<std::int64_t>& sys_from,
                  bool same_initial, const SpecMasks& previous_masks, SpecMasks& masks, GameGraph& out,

@@ -1,0 +1,420 @@
+// build_memory_product(): a memory member's game from the previous game's
+// CSR arrays (resolve_product.hpp, docs/design.md §11).
+#include "resolve_product.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <bit>
+#include <map>
+#include <set>
+
+#include "enumerate_context.hpp"
+#include "enumerate_partial_eval.hpp"
+#include "gr1x/error.hpp"
+
+namespace gr1x::enumeration {
+
+namespace {
+
+bool has_bit(const std::vector<Word>& mask, VarId v) { return v / 64 < mask.size() && ((mask[v / 64] >> (v % 64)) & 1u); }
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+
+}  // namespace
+
+bool build_memory_product(const Spec& next, const BuildOptions& options, const GameGraph& previous,
+                          std::size_t previous_vars, const std::vector<std::uint64_t>& previous_key,
+                          const std::vector<MemoryUpdate>& updates, const std::vector<FormulaId>* memory_init,
+                          StateColumns& previous_columns, ProductGame& out, SpecMasks& masks, std::string& why,
+                          ProductMutation mutation) {
+  const EnumerationContext ctx(next, options);
+  masks = {ctx.key_mask, ctx.state_mask};
+  const std::size_t W0 = previous.words_per_state, W1 = ctx.words;
+  const std::size_t n0 = previous.num_states();
+  const std::size_t mb = updates.size();
+  if (mb == 0 || mb > 4) {
+    why = "the product takes one to four memory members at a time";
+    return false;
+  }
+  if (previous_vars != previous.num_vars || next.num_vars() != previous_vars + mb) {
+    why = "the new variables are not exactly the memory members";
+    return false;
+  }
+  for (std::size_t j = 0; j < mb; ++j)
+    if (updates[j].var != previous_vars + j) {
+      why = "the memory members are not the last outputs";
+      return false;
+    }
+
+  // A state keeps what it kept, and the memory: then a product state's
+  // valuation is its origin's plus the memory bits.
+  for (VarId v = 0; v < ctx.num_vars; ++v) {
+    const bool kept = has_bit(ctx.state_mask, v);
+    if (v >= previous_vars ? !kept : kept != has_bit(previous.state_variables, v)) {
+      why = v >= previous_vars ? "a memory member is not kept by the merged states"
+                               : "the variables a state keeps changed (merged states)";
+      return false;
+    }
+  }
+  // What splits an old bundle: the new key variables.
+  std::vector<VarId> split;
+  for (VarId v = 0; v < ctx.num_vars; ++v)
+    if (has_bit(ctx.key_mask, v) && (v >= previous_vars || !has_bit(previous_key, v))) split.push_back(v);
+  const std::size_t nb0 = previous.num_bundles();
+  if (split.size() > 16 || (std::uint64_t(nb0) << split.size()) > (std::uint64_t{1} << 28)) {
+    why = "the memory splits the previous bundles by too many new key variables";
+    return false;
+  }
+  // Each update, compiled once per product bundle below: what it reads.
+  for (const MemoryUpdate& u : updates) {
+    const Support s = support(ctx.store, u.update);
+    for (VarId v : s.next)
+      if (v >= previous_vars || !has_bit(previous.state_variables, v)) {
+        why = v >= previous_vars ? "a memory member's update reads a memory member's next value"
+                                 : "a memory member's update reads a next value the merged states do not keep";
+        return false;
+      }
+    for (VarId v : s.current)
+      if (!has_bit(ctx.key_mask, v)) {
+        why = "a memory member's update reads a current value that keys no bundle";
+        return false;
+      }
+  }
+  // The memory budget, on the product's largest size (every state with
+  // every memory value).
+  const std::uint64_t max_states = std::uint64_t(n0) << mb, max_edges = std::uint64_t(previous.num_edges()) << mb;
+  if (max_states >= kNone || max_edges >= kNone) {
+    why = "the product could pass 2^32 states or edges";
+    return false;
+  }
+  const std::uint64_t bytes = max_states * (8 * W1 + 4 * 5 + 1) + max_edges * 8 +
+                              (std::uint64_t(previous.num_choices()) << mb) * 8;
+  if (bytes > ctx.budget) {
+    why = "the product could pass the memory budget";
+    return false;
+  }
+
+  PartialEvaluator eval(ctx);
+  auto set_memory = [&](Word* v, std::uint32_t m) {
+    for (std::size_t j = 0; j < mb; ++j)
+      if ((m >> j) & 1u) v[updates[j].var / 64] |= Word{1} << (updates[j].var % 64);
+  };
+
+  GameGraph& g = out.game;
+  g = GameGraph{};
+  g.num_vars = ctx.num_vars;
+  g.num_inputs = next.num_inputs();
+  g.words_per_state = W1;
+  g.state_variables = ctx.state_mask;
+  g.merges_unread_variables = ctx.masking;
+  g.bundle_variables = ctx.key_mask;
+
+  // A product state is q = (old state << mb) | memory until it is
+  // numbered. Reached ones are marked in a bitset (an eighth of a byte per
+  // pair: it stays in cache where a table of ids would not) and queued.
+  Bitset reached(std::size_t(n0) << mb);
+  LargeArray<std::uint32_t> queue;
+  queue.reserve(n0);
+  auto state_of = [&](StateId s, std::uint32_t m) {
+    const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(s) << mb) | m);
+    if (!reached.test(q)) {
+      reached.set(q);
+      queue.push_back(q);
+    }
+    return q;
+  };
+  LargeArray<StateId>& origin = out.origin;
+  std::vector<ChoiceId>& choice_origin = out.choice_origin;
+  const std::uint32_t init_flip = mutation == ProductMutation::WrongInitialMemory ? 1u : 0u;
+  g.init_groups.assign(1, 0);
+  if (memory_init) {
+    // previous's initial states, each with the memory values θs allows.
+    std::vector<std::uint32_t> allowed;
+    std::vector<Word> v(W1);
+    for (std::uint32_t m = 0; m < (1u << mb); ++m) {
+      std::fill(v.begin(), v.end(), Word{0});
+      set_memory(v.data(), m);
+      bool ok = true;
+      for (FormulaId f : *memory_init) {
+        const FormulaId r = eval.residual(f, v.data());
+        if (eval.residuals().node(r).op == Op::False) ok = false;
+        else if (eval.residuals().node(r).op != Op::True) {
+          why = "an initial condition of a memory member reads more than the memory";
+          return false;
+        }
+      }
+      if (ok) allowed.push_back(m);
+    }
+    for (std::size_t grp = 0; grp < previous.num_init_groups(); ++grp) {
+      const Valuation x = previous.init_input(static_cast<std::uint32_t>(grp));
+      g.init_inputs.insert(g.init_inputs.end(), x.begin(), x.end());
+      g.init_inputs.resize(g.init_inputs.size() + (W1 - W0), 0);
+      for (std::uint32_t k = previous.init_groups[grp]; k < previous.init_groups[grp + 1]; ++k)
+        for (std::uint32_t m : allowed) g.init_states.push_back(state_of(previous.init_states[k], m ^ init_flip));
+      g.init_groups.push_back(static_cast<std::uint32_t>(g.init_states.size()));
+    }
+  } else {
+    // next's initial states, found by their old part in previous.
+    const auto groups = initial_valuations(ctx, eval);
+    std::vector<Word> keys;
+    const Word last_word_mask = previous_vars % 64 ? (Word{1} << (previous_vars % 64)) - 1 : ~Word{0};
+    for (const auto& [x, list] : groups)
+      for (const ValuationKey& v : list)
+        for (std::size_t w = 0; w < W0; ++w) keys.push_back(w + 1 == W0 ? v[w] & last_word_mask : v[w]);
+    const std::vector<StateId> found = find_states(previous, keys);
+    if (std::find(found.begin(), found.end(), kNone) != found.end()) {
+      why = "an initial state of the new spec is not a state of the previous game";
+      return false;
+    }
+    auto memory_of = [&](const Word* v) {
+      std::uint32_t m = 0;
+      for (std::size_t j = 0; j < mb; ++j)
+        m |= std::uint32_t((v[updates[j].var / 64] >> (updates[j].var % 64)) & 1u) << j;
+      return m;
+    };
+    std::size_t k = 0;
+    for (const auto& [x, list] : groups) {
+      g.init_inputs.insert(g.init_inputs.end(), x.begin(), x.end());
+      std::set<StateId> in_group;
+      for (const ValuationKey& v : list) {
+        const StateId p = state_of(found[k++], memory_of(v.data()) ^ init_flip);
+        if (!ctx.dedupe || in_group.insert(p).second) g.init_states.push_back(p);
+      }
+      g.init_groups.push_back(static_cast<std::uint32_t>(g.init_states.size()));
+    }
+  }
+
+  // Which states are reached: a product bundle's moves are its old
+  // bundle's, so each is scanned once, when the first of its states is
+  // met. A bundle is a value of next's key; previous bundles split by a
+  // variable next's key no longer holds (an edge goal gone) are one bundle
+  // here, with the choices of the first of them met: they have the same
+  // moves.
+  struct ProductBundle {
+    BundleId old_bundle;
+    std::uint32_t m_constant = 0;        // the memory bits whose update is constant here
+    std::array<const Bitset*, 4> sets{};  // else: the old successors where update j holds
+  };
+  std::vector<ProductBundle> bundles;
+  std::vector<std::uint32_t> bundle_of(std::size_t(nb0) << split.size(), kNone);  // (old bundle, split bits) → bundle
+  std::map<ValuationKey, std::uint32_t> bundle_by_key;
+  // A residual of an update, over next values only, as the set of previous
+  // states t where it holds: word-wise on previous's columns, once per
+  // residual; then an edge costs one bit test.
+  std::map<FormulaId, Bitset> update_sets;
+  std::vector<Word> current(W1);
+  const std::uint32_t memory_mask = (1u << mb) - 1;
+  auto load = [&](std::uint32_t q) {
+    const Word* from = previous.valuations.data() + std::size_t(q >> mb) * W0;
+    for (std::size_t w = 0; w < W0; ++w) current[w] = from[w];
+    for (std::size_t w = W0; w < W1; ++w) current[w] = 0;
+    set_memory(current.data(), q & memory_mask);
+  };
+  auto dense_key = [&](std::uint32_t q) {
+    std::size_t key = previous.state_bundle[q >> mb];
+    for (VarId v : split) key = (key << 1) | ((current[v / 64] >> (v % 64)) & 1u);
+    return key;
+  };
+  // The mutation: m' of update j flipped on one edge, the first of the
+  // first bundle whose update j is not constant.
+  std::uint32_t mutated_bundle = kNone;
+  std::size_t mutated_update = 0;
+  auto next_memory = [&](const ProductBundle& pb, StateId t, bool first_edge, std::uint32_t b) {
+    std::uint32_t m = pb.m_constant;
+    for (std::size_t j = 0; j < mb; ++j)
+      if (pb.sets[j]) {
+        bool value = pb.sets[j]->test(t);
+        if (first_edge && b == mutated_bundle && j == mutated_update) value = !value;
+        m |= std::uint32_t(value != updates[j].negated) << j;
+      }
+    return m;
+  };
+  // The dense key reads the valuation only for old variables that split.
+  bool split_reads_old = false;
+  std::vector<std::uint32_t> split_memory_bit(split.size(), kNone);
+  for (std::size_t i = 0; i < split.size(); ++i) {
+    if (split[i] >= previous_vars) split_memory_bit[i] = static_cast<std::uint32_t>(split[i] - previous_vars);
+    else split_reads_old = true;
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t q = queue[head];
+    std::size_t key;
+    if (split_reads_old) {
+      load(q);
+      key = dense_key(q);
+    } else {
+      key = previous.state_bundle[q >> mb];
+      for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((q >> bit) & 1u);
+    }
+    std::uint32_t& slot = bundle_of[key];
+    if (slot != kNone) continue;
+    if (!split_reads_old) load(q);
+    ValuationKey masked(current);
+    for (std::size_t w = 0; w < W1; ++w) masked[w] &= ctx.key_mask[w];
+    const auto [at, fresh] = bundle_by_key.emplace(std::move(masked), static_cast<std::uint32_t>(bundles.size()));
+    slot = at->second;
+    if (!fresh) continue;
+    ProductBundle pb;
+    pb.old_bundle = previous.state_bundle[q >> mb];
+    for (std::size_t j = 0; j < mb; ++j) {
+      const FormulaId r = eval.residual(updates[j].update, current.data());
+      const Op op = eval.residuals().node(r).op;
+      if (op == Op::True || op == Op::False) {
+        pb.m_constant |= std::uint32_t((op == Op::True) != updates[j].negated) << j;
+        continue;
+      }
+      auto it = update_sets.find(r);
+      if (it == update_sets.end())
+        it = update_sets.emplace(r, states_satisfying(eval.residuals(), r, previous, previous_columns)).first;
+      pb.sets[j] = &it->second;
+      if (mutation == ProductMutation::WrongUpdateOnOneEdge && mutated_bundle == kNone)
+        mutated_bundle = slot, mutated_update = j;
+    }
+    bundles.push_back(pb);
+    const ChoiceId c_begin = previous.bundle_choices[pb.old_bundle], c_end = previous.bundle_choices[pb.old_bundle + 1];
+    if (c_begin == c_end) continue;
+    const EdgeId e_begin = previous.choice_edges[c_begin], e_end = previous.choice_edges[c_end];
+    for (EdgeId e = e_begin; e < e_end; ++e) {
+      const StateId t = previous.successors[e];
+      state_of(t, next_memory(pb, t, e == e_begin, slot));
+    }
+  }
+
+  // Numbering: by (old state, memory), so the product keeps the previous
+  // game's BFS order; the id of q is its rank among the reached pairs.
+  const std::size_t n = queue.size();
+  queue = LargeArray<std::uint32_t>();
+  std::vector<std::uint32_t> rank(reached.num_words() + 1, 0);
+  for (std::size_t w = 0; w < reached.num_words(); ++w)
+    rank[w + 1] = rank[w] + static_cast<std::uint32_t>(std::popcount(reached.word(w)));
+  auto id_of = [&](std::uint32_t q) {
+    const Word below = reached.word(q / 64) & ((Word{1} << (q % 64)) - 1);
+    return static_cast<StateId>(rank[q / 64] + static_cast<std::uint32_t>(std::popcount(below)));
+  };
+  for (StateId& q : g.init_states) q = id_of(q);
+  origin.resize(n);
+  g.state_bundle.resize(n);
+  g.valuations.resize(n * W1);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, reached.num_words(), 1024), [&](const auto& r) {
+    std::vector<Word> v(W1);
+    for (std::size_t w = r.begin(); w != r.end(); ++w) {
+      std::size_t id = rank[w];
+      for (Word bits = reached.word(w); bits; bits &= bits - 1, ++id) {
+        const std::uint32_t q = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)));
+        const StateId s = q >> mb;
+        origin[id] = s;
+        Word* val = g.valuations.data() + id * W1;
+        const Word* from = previous.valuations.data() + std::size_t(s) * W0;
+        for (std::size_t k = 0; k < W0; ++k) val[k] = from[k];
+        for (std::size_t k = W0; k < W1; ++k) val[k] = 0;
+        set_memory(val, q & memory_mask);
+        std::size_t key = previous.state_bundle[s];
+        for (VarId x : split) key = (key << 1) | ((val[x / 64] >> (x % 64)) & 1u);
+        g.state_bundle[id] = bundle_of[key];
+      }
+    }
+  });
+
+  // The levels: bundle b's choices are its old bundle's, in order; the
+  // offsets first, then every bundle filled in parallel.
+  const std::size_t nb = bundles.size();
+  g.bundle_choices.assign(nb + 1, 0);
+  std::vector<EdgeId> bundle_edges(nb + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const BundleId ob = bundles[b].old_bundle;
+    const ChoiceId c0 = previous.bundle_choices[ob], c1 = previous.bundle_choices[ob + 1];
+    g.bundle_choices[b + 1] = g.bundle_choices[b] + (c1 - c0);
+    bundle_edges[b + 1] = bundle_edges[b] + (previous.choice_edges[c1] - previous.choice_edges[c0]);
+  }
+  const std::size_t num_choices = g.bundle_choices[nb];
+  g.choice_edges.resize(num_choices + 1);
+  g.choice_edges[num_choices] = bundle_edges[nb];
+  g.choice_bundle.resize(num_choices);
+  choice_origin.resize(num_choices);
+  g.successors.resize(bundle_edges[nb]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), [&](const auto& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b) {
+      const ProductBundle& pb = bundles[b];
+      const ChoiceId c0 = previous.bundle_choices[pb.old_bundle];
+      const EdgeId e0 = previous.choice_edges[c0];
+      for (ChoiceId c = g.bundle_choices[b]; c < g.bundle_choices[b + 1]; ++c) {
+        const ChoiceId oc = c0 + (c - g.bundle_choices[b]);
+        g.choice_edges[c] = bundle_edges[b] + (previous.choice_edges[oc] - e0);
+        g.choice_bundle[c] = static_cast<BundleId>(b);
+        choice_origin[c] = oc;
+      }
+      const EdgeId e_end = previous.choice_edges[previous.bundle_choices[pb.old_bundle + 1]];
+      EdgeId out_e = bundle_edges[b];
+      for (EdgeId e = e0; e < e_end; ++e, ++out_e) {
+        const StateId t = previous.successors[e];
+        const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(t) << mb) |
+                                                           next_memory(pb, t, e == e0, static_cast<std::uint32_t>(b)));
+        g.successors[out_e] = id_of(q);
+      }
+    }
+  });
+  bundle_of = {};
+  bundle_by_key = {};
+  // bundle → states and state → predecessor choices, by counting sort, as
+  // build_indexes() (enumerate_indexes.cpp) makes them.
+  g.bundle_states.assign(nb + 1, 0);
+  for (BundleId b : g.state_bundle) ++g.bundle_states[b + 1];
+  for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
+  g.bundle_state_ids.resize(n);
+  {
+    std::vector<std::uint32_t> fill(g.bundle_states.begin(), g.bundle_states.end() - 1);
+    for (StateId q = 0; q < n; ++q) g.bundle_state_ids[fill[g.state_bundle[q]]++] = q;
+  }
+  g.pred_begin.assign(n + 1, 0);
+  // The counts in parallel (relaxed atomic increments); the scatter stays
+  // sequential, so each list is in choice order as build_indexes() makes it.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.successors.size(), 1 << 16), [&](const auto& r) {
+    for (std::size_t e = r.begin(); e != r.end(); ++e)
+      std::atomic_ref<std::uint32_t>(g.pred_begin[g.successors[e] + 1]).fetch_add(1, std::memory_order_relaxed);
+  });
+  for (std::size_t q = 0; q < n; ++q) g.pred_begin[q + 1] += g.pred_begin[q];
+  g.pred_choices.resize(g.successors.size());
+  for (ChoiceId c = 0; c < g.num_choices(); ++c)
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
+      g.pred_choices[g.pred_begin[g.successors[e]]++] = c;
+  for (std::size_t q = n; q > 0; --q) g.pred_begin[q] = g.pred_begin[q - 1];
+  g.pred_begin[0] = 0;
+  return true;
+}
+
+Bitset lift_states(const Bitset& states, const LargeArray<StateId>& origin) {
+  const std::size_t n = origin.size();
+  Bitset out(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.num_words(), 256), [&](const auto& r) {
+    for (std::size_t w = r.begin(); w != r.end(); ++w) {
+      Bitset::Word bits = 0;
+      const std::size_t begin = w * Bitset::kBits, end = std::min(n, begin + Bitset::kBits);
+      for (std::size_t p = begin; p < end; ++p) bits |= Bitset::Word{states.test(origin[p])} << (p - begin);
+      out.word(w) = bits;
+    }
+  });
+  return out;
+}
+
+Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& product) {
+  const GameGraph& g = product.game;
+  Goal out;
+  out.kind = goal.kind;
+  if (goal.kind == Goal::Kind::State) {
+    out.states = lift_states(goal.states, product.origin);
+  } else {
+    out.edges = Bitset(g.num_edges());
+    for (ChoiceId c = 0; c < g.num_choices(); ++c) {
+      const EdgeId from = previous.choice_edges[product.choice_origin[c]];
+      for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
+        if (goal.edges.test(from + (e - g.choice_edges[c]))) out.edges.set(e);
+    }
+  }
+  return out;
+}
+
+}  // namespace gr1x::enumeration
