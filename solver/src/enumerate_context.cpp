@@ -28,6 +28,7 @@ EnumerationContext::EnumerationContext(const Spec& s, const BuildOptions& option
   choose_state_variables(options.merge_unread_variables);
   choose_label_only_inputs(options.reduce_choices);
   choose_label_only_outputs(options.reduce_outputs);
+  for (const Liveness& l : liveness) liveness_support.push_back(support_of(l.formula));
   support_memo_.clear();
 }
 

@@ -147,6 +147,9 @@ struct EnumerationContext {
     std::size_t edge_index;    // position in edge_goals when `edge`
   };
   std::vector<Liveness> liveness;
+  // support(store, liveness[i].formula), computed once (ChoiceReducer and
+  // the goals read them).
+  std::vector<Support> liveness_support;
 
   // Whether the bundle key satisfies conjunct c's trigger (single literal or cube).
   bool triggered(const Conjunct& c, const Word* key) const {

@@ -34,12 +34,24 @@ std::size_t ChoiceReducer::WordsHash::operator()(const std::vector<FormulaId>& v
 
 ChoiceReducer::ChoiceReducer(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx), W_(ctx.words), G_(ctx.liveness.size()), eval_(eval) {
-  for (const auto& l : ctx.liveness)
-    state_programs_.push_back(l.edge ? nullptr : &eval.program(eval.residual(l.formula, nullptr)));
+  state_cubes_.resize(G_);
+  for (std::size_t g = 0; g < G_; ++g) {
+    const auto& l = ctx.liveness[g];
+    if (l.edge) {
+      state_programs_.push_back(nullptr);
+      continue;
+    }
+    // The goal as the programs read it (its residual), as cubes when it is
+    // a disjunction of them; a program only for the others.
+    const FormulaId r = eval.residual(l.formula, nullptr);
+    state_cubes_[g] = cubes_of(eval.residuals(), r);
+    state_programs_.push_back(state_cubes_[g].dnf ? nullptr : &eval.program(r));
+  }
   std::vector<Word> read(W_, 0);
   state_read_mask_.assign(W_, 0);
-  for (const auto& l : ctx.liveness) {
-    const Support sup = support(ctx.store, l.formula);
+  for (std::size_t g = 0; g < G_; ++g) {
+    const auto& l = ctx.liveness[g];
+    const Support& sup = ctx.liveness_support[g];
     for (const auto* vars : {&sup.current, &sup.next})
       for (VarId v : *vars) {
         add_var(read, v);
@@ -151,47 +163,59 @@ const std::vector<ChoiceReducer::LabelVar>& ChoiceReducer::polarity(FormulaId re
   return polarity_.emplace(residual, std::move(out)).first->second;
 }
 
-bool ChoiceReducer::env_at_least(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) const {
-  for (std::size_t i = 0; i < n; ++i) {
-    // Guarantees: a's ⊆ b's. Assumptions: a's ⊇ b's.
-    if (label_env_[i] ? a[i] < b[i] : a[i] > b[i]) return false;
+// Leaf label vectors as two bit planes per NW = ⌈n / 64⌉ words: value ≥ 1,
+// value 2 (the values are ordered 0 < 1 < 2, and a leaf's are 0 or 1 unless
+// a label reads a variable the search does not assign).
+bool ChoiceReducer::env_at_least(const Word* a, const Word* b) const {
+  const std::size_t nw = label_guarantees_.size();
+  for (std::size_t w = 0; w < nw; ++w) {
+    // Guarantees: a's ⊆ b's (a ≤ b). Assumptions: a's ⊇ b's (a ≥ b).
+    const Word a1 = a[w], a2 = a[nw + w], b1 = b[w], b2 = b[nw + w];
+    if ((label_guarantees_[w] & ((a1 & ~b1) | (a2 & ~b2))) | (label_assumptions_[w] & ((b1 & ~a1) | (b2 & ~a2))))
+      return false;
   }
   return true;
 }
 
 void ChoiceReducer::add_leaf(const std::vector<std::uint8_t>& state, const std::vector<Word>& value) {
-  const std::size_t n = state.size();
+  const std::size_t n = state.size(), nw = label_guarantees_.size(), size = 2 * nw;
   ++*count_leaves_;
   if (++search_leaves_ * W_ * sizeof(Word) > ctx_.budget / 4)
     throw_resource_error("one state has more than " + std::to_string(search_leaves_) +
                          " moves, past the memory budget of " + format_bytes(ctx_.budget) + " (--max-memory)");
+  Word* planes = leaf_scratch_.data();
+  std::fill_n(planes, size, Word{0});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (state[i] >= 1) planes[i / 64] |= Word{1} << (i % 64);
+    if (state[i] == 2) planes[nw + i / 64] |= Word{1} << (i % 64);
+  }
   const std::size_t kept = leaf_values_.size() / W_;
   if (kept >= kMaxAntichain) {
-    leaf_labels_.insert(leaf_labels_.end(), state.begin(), state.end());
+    leaf_labels_.insert(leaf_labels_.end(), planes, planes + size);
     for (std::size_t w = 0; w < W_; ++w) leaf_values_.push_back(value[w] & search_mask_[w]);
     return;
   }
   for (std::size_t k = 0; k < kept; ++k)
-    if (env_at_least(leaf_labels_.data() + k * n, state.data(), n)) {
+    if (env_at_least(leaf_labels_.data() + k * size, planes)) {
       ++*count_dropped_;
       return;
     }
   // Remove the leaves the new one beats, then add it.
   std::size_t out = 0;
   for (std::size_t k = 0; k < kept; ++k) {
-    if (env_at_least(state.data(), leaf_labels_.data() + k * n, n)) {
+    if (env_at_least(planes, leaf_labels_.data() + k * size)) {
       ++*count_dropped_;
       continue;
     }
     if (out != k) {
-      std::copy_n(leaf_labels_.begin() + std::ptrdiff_t(k * n), n, leaf_labels_.begin() + std::ptrdiff_t(out * n));
+      std::copy_n(leaf_labels_.begin() + std::ptrdiff_t(k * size), size, leaf_labels_.begin() + std::ptrdiff_t(out * size));
       std::copy_n(leaf_values_.begin() + std::ptrdiff_t(k * W_), W_, leaf_values_.begin() + std::ptrdiff_t(out * W_));
     }
     ++out;
   }
-  leaf_labels_.resize(out * n);
+  leaf_labels_.resize(out * size);
   leaf_values_.resize(out * W_);
-  leaf_labels_.insert(leaf_labels_.end(), state.begin(), state.end());
+  leaf_labels_.insert(leaf_labels_.end(), planes, planes + size);
   for (std::size_t w = 0; w < W_; ++w) leaf_values_.push_back(value[w] & search_mask_[w]);
 }
 
@@ -200,7 +224,25 @@ void ChoiceReducer::add_leaf(const std::vector<std::uint8_t>& state, const std::
 // region but its office) is read off the assignment, others are evaluated.
 std::uint8_t ChoiceReducer::evaluate_label(std::size_t i, const Word* assigned, const Word* value) const {
   const LabelLiteral l = label_literals_[i];
-  if (l.var == kNoLiteral) return label_programs_[i]->evaluate3(assigned, value);
+  if (l.var == kNoLiteral) {
+    if (const std::uint8_t kind = label_clause_[i]; kind != kNotClause) {
+      // Kleene's three values on whole words: a literal true under the
+      // assignment decides an Or (a false one an And); else it is open
+      // while one of its variables is unassigned.
+      const Word* pos = clause_masks_.data() + 2 * W_ * i;
+      const Word* neg = pos + W_;
+      Word decided = 0, open = 0;
+      for (std::size_t w = 0; w < W_; ++w) {
+        const Word on = kind == kOrClause ? value[w] : ~value[w];
+        decided |= assigned[w] & ((on & pos[w]) | (~on & neg[w]));
+        open |= (pos[w] | neg[w]) & ~assigned[w];
+      }
+      if (decided) return kind == kOrClause ? 1 : 0;
+      if (open) return 2;
+      return kind == kOrClause ? 0 : 1;
+    }
+    return label_programs_[i]->evaluate3(assigned, value);
+  }
   if (!bit(assigned, l.var)) return 2;
   return static_cast<std::uint8_t>(bit(value, l.var) ^ l.negated);
 }
@@ -226,40 +268,46 @@ void ChoiceReducer::search(std::vector<Word>& assigned, std::vector<Word>& value
           }
       changed.clear();
     }
-    // Per unassigned input: the values that hurt the system in the open
-    // labels that read it (bit 0: value 0 hurts, bit 1: value 1 hurts,
-    // both: it helps one label and hurts another), and how often it is read.
+    // The unassigned inputs that only one value can hurt the system by in
+    // every open label that reads them (hurt_masks_): fixed to it, on words.
+    {
+      Word* const h0 = hurt_scratch_.data();
+      Word* const h1 = h0 + W_;
+      std::fill_n(h0, 2 * W_, Word{0});
+      for (std::size_t i = 0; i < n; ++i) {
+        if (state[i] != 2) continue;
+        const Word* m = hurt_masks_.data() + 2 * W_ * i;
+        for (std::size_t w = 0; w < W_; ++w) h0[w] |= m[w] & ~assigned[w], h1[w] |= m[W_ + w] & ~assigned[w];
+      }
+      bool open = false;
+      for (std::size_t w = 0; w < W_; ++w) {
+        open = open || (h0[w] | h1[w]) != 0;
+        for (Word fix = h0[w] ^ h1[w]; fix; fix &= fix - 1) {
+          const auto v = static_cast<VarId>(64 * w + static_cast<std::size_t>(std::countr_zero(fix)));
+          assigned[w] |= Word{1} << (v % 64);
+          if ((h1[w] >> (v % 64)) & 1u) value[w] |= Word{1} << (v % 64);
+          changed.push_back(v);
+          ++*count_fixed_;
+        }
+      }
+      if (!open) {
+        add_leaf(state, value);
+        return;
+      }
+      if (!changed.empty()) continue;
+    }
+    // Every unassigned input read helps one label and hurts another: branch
+    // on the one the open labels read most (the first of them in label order).
     touched_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       if (state[i] != 2) continue;
-      const bool env = label_env_[i];
-      for (const LabelVar& l : *label_vars_[i]) {
-        if (bit(assigned.data(), l.var)) continue;
-        // A guarantee read positively is hurt by 0; an assumption read positively by 1.
-        std::uint8_t hurt = 0;
-        if (l.polarity & 1) hurt |= env ? 2 : 1;
-        if (l.polarity & 2) hurt |= env ? 1 : 2;
-        if (reads_[l.var]++ == 0) touched_.push_back(l.var);
-        want_[l.var] |= hurt;
-      }
-    }
-    if (touched_.empty()) {
-      add_leaf(state, value);
-      return;
+      for (const LabelVar& l : *label_vars_[i])
+        if (!bit(assigned.data(), l.var) && reads_[l.var]++ == 0) touched_.push_back(l.var);
     }
     VarId best = touched_[0];
-    for (VarId v : touched_) {
-      if (want_[v] == 1 || want_[v] == 2) {
-        assigned[v / 64] |= Word{1} << (v % 64);
-        if (want_[v] == 2) value[v / 64] |= Word{1} << (v % 64);
-        changed.push_back(v);
-        ++*count_fixed_;
-      }
+    for (VarId v : touched_)
       if (reads_[v] > reads_[best]) best = v;
-    }
-    for (VarId v : touched_) want_[v] = 0, reads_[v] = 0;
-    if (!changed.empty()) continue;
-    // Branch on the input the open labels read most.
+    for (VarId v : touched_) reads_[v] = 0;
     if (frames_.size() <= depth) frames_.emplace_back();
     SearchFrame& f = frames_[depth];
     for (int b = 0; b < 2; ++b) {
@@ -304,11 +352,18 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
   stamp_ = 0;
   if (labels_of_var_.size() != ctx_.num_vars) labels_of_var_.resize(ctx_.num_vars);
   for (VarId v : *search_vars_) labels_of_var_[v].clear();
-  want_.assign(ctx_.num_vars, 0);
   reads_.assign(ctx_.num_vars, 0);
   label_literals_.assign(n, LabelLiteral{});
+  label_clause_.assign(n, kNotClause);
+  clause_masks_.assign(2 * W_ * n, 0);
+  hurt_masks_.assign(2 * W_ * n, 0);
+  hurt_scratch_.assign(2 * W_, 0);
+  label_guarantees_.assign((n + 63) / 64, 0);
+  label_assumptions_.assign((n + 63) / 64, 0);
+  leaf_scratch_.assign(2 * ((n + 63) / 64), 0);
   for (std::size_t i = 0; i < n; ++i) {
     label_env_[i] = labels[2 * i + 1] != 0;
+    (label_env_[i] ? label_assumptions_ : label_guarantees_)[i / 64] |= Word{1} << (i % 64);
     {
       const FormulaStore& store = eval_.residuals();
       FormulaId r = labels[2 * i];
@@ -319,10 +374,41 @@ const std::vector<Word>& ChoiceReducer::survivors(const std::vector<FormulaId>& 
       }
       if (store.node(r).op == Op::Var) label_literals_[i] = {store.node(r).var, negated};
     }
-    // A literal is read off the assignment (evaluate_label): no program.
-    label_programs_[i] = label_literals_[i].var == kNoLiteral ? &eval_.program(labels[2 * i]) : nullptr;
+    // A literal is read off the assignment (evaluate_label): no program;
+    // nor a flat clause, read off on words.
+    label_clause_[i] = kNotClause;
+    if (label_literals_[i].var == kNoLiteral) {
+      const FormulaStore& store = eval_.residuals();
+      const auto& node = store.node(labels[2 * i]);
+      if (node.op == Op::Or || node.op == Op::And) {
+        Word* pos = clause_masks_.data() + 2 * W_ * i;
+        Word* neg = pos + W_;
+        bool flat = true;
+        for (FormulaId c : store.children(labels[2 * i])) {
+          bool negated = false;
+          if (store.node(c).op == Op::Not) c = store.children(c)[0], negated = true;
+          if (store.node(c).op != Op::Var) {
+            flat = false;
+            break;
+          }
+          const VarId v = store.node(c).var;
+          (negated ? neg : pos)[v / 64] |= Word{1} << (v % 64);
+        }
+        if (flat) label_clause_[i] = node.op == Op::Or ? kOrClause : kAndClause;
+      }
+    }
+    label_programs_[i] = label_literals_[i].var == kNoLiteral && label_clause_[i] == kNotClause
+                             ? &eval_.program(labels[2 * i])
+                             : nullptr;
     label_vars_[i] = &polarity(labels[2 * i]);
-    for (const LabelVar& l : *label_vars_[i]) labels_of_var_[l.var].push_back(static_cast<std::uint32_t>(i));
+    for (const LabelVar& l : *label_vars_[i]) {
+      labels_of_var_[l.var].push_back(static_cast<std::uint32_t>(i));
+      // A guarantee read positively is hurt by 0; an assumption read positively by 1.
+      Word* hurt0 = hurt_masks_.data() + 2 * W_ * i;
+      Word* hurt1 = hurt0 + W_;
+      if (l.polarity & 1) (label_env_[i] ? hurt1 : hurt0)[l.var / 64] |= Word{1} << (l.var % 64);
+      if (l.polarity & 2) (label_env_[i] ? hurt0 : hurt1)[l.var / 64] |= Word{1} << (l.var % 64);
+    }
   }
   std::vector<std::uint8_t> state(n, 2);
   leaf_labels_.clear();
@@ -444,6 +530,54 @@ bool ChoiceReducer::env_at_least_goals(const std::uint8_t* a, const std::uint8_t
   return true;
 }
 
+// A formula as a disjunction of cubes when it is one: a literal, a cube
+// (an And of literals), or an Or of literals and cubes (the mailbot's
+// "letter i → at its office" and "no letter → at a patrol room"). Reads a
+// variable's value as the program does (primes aside: on the successor).
+ChoiceReducer::Cubes ChoiceReducer::cubes_of(const FormulaStore& store, FormulaId r) const {
+  Cubes out;
+  auto literal = [&](FormulaId f, Word* pos, Word* neg) {
+    bool negated = false;
+    if (store.node(f).op == Op::Not) f = store.children(f)[0], negated = true;
+    if (store.node(f).op != Op::Var) return false;
+    const VarId v = store.node(f).var;
+    (negated ? neg : pos)[v / 64] |= Word{1} << (v % 64);
+    return true;
+  };
+  auto cube = [&](FormulaId f) {
+    const std::size_t at = out.masks.size();
+    out.masks.resize(at + 2 * W_, 0);
+    Word* pos = out.masks.data() + at;
+    Word* neg = pos + W_;
+    if (store.node(f).op == Op::True) return true;  // the empty cube
+    if (store.node(f).op != Op::And) return literal(f, pos, neg);
+    for (FormulaId k : store.children(f))
+      if (!literal(k, pos, neg)) return false;
+    return true;
+  };
+  const Op op = store.node(r).op;
+  if (op == Op::False) out.dnf = true;  // no cube
+  else if (op == Op::Or) {
+    out.dnf = true;
+    for (FormulaId k : store.children(r)) out.dnf = out.dnf && cube(k);
+  } else {
+    out.dnf = cube(r);
+  }
+  if (!out.dnf) out.masks.clear();
+  return out;
+}
+
+std::uint8_t ChoiceReducer::holds(const Cubes& c, const Word* t) const {
+  for (std::size_t at = 0; at < c.masks.size(); at += 2 * W_) {
+    const Word* pos = c.masks.data() + at;
+    const Word* neg = pos + W_;
+    Word miss = 0;
+    for (std::size_t w = 0; w < W_; ++w) miss |= (pos[w] & ~t[w]) | (neg[w] & t[w]);
+    if (!miss) return 1;
+  }
+  return 0;
+}
+
 std::uint32_t ChoiceReducer::state_label_row(const Word* t) {
   if (G_ == 0) return 0;  // no labels: every successor's (empty) labels are equal
   state_key_scratch_.resize(W_);
@@ -457,7 +591,9 @@ std::uint32_t ChoiceReducer::state_label_row(const Word* t) {
   state_label_keys_.insert(state_label_keys_.end(), state_key_scratch_.begin(), state_key_scratch_.end());
   // The programs read t itself: masked-off bits are ones they do not read.
   for (std::size_t g = 0; g < G_; ++g)
-    state_label_rows_.push_back(ctx_.liveness[g].edge ? 0 : state_programs_[g]->evaluate(t));
+    state_label_rows_.push_back(ctx_.liveness[g].edge        ? 0
+                                : state_cubes_[g].dnf       ? holds(state_cubes_[g], t)
+                                                            : state_programs_[g]->evaluate(t));
   rows.push_back(r);
   return r;
 }

@@ -179,8 +179,9 @@ class ChoiceReducer {
   };
   std::deque<SearchFrame> frames_;
   void add_leaf(const std::vector<std::uint8_t>& state, const std::vector<Word>& value);
-  // Whether leaf label vector a is ⊑ b for the environment (the search's labels).
-  bool env_at_least(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) const;
+  // Whether leaf label vector a is ⊑ b for the environment (the search's
+  // labels, as add_leaf()'s bit planes).
+  bool env_at_least(const Word* a, const Word* b) const;
   // Same for two successors' vectors of every liveness formula.
   bool env_at_least_goals(const std::uint8_t* a, const std::uint8_t* b) const;
   void label_successor(const Word* key, const BundleMoves& out, std::size_t i, std::size_t label_words,
@@ -200,6 +201,15 @@ class ChoiceReducer {
   const std::size_t W_, G_;  // words; liveness formulas
   PartialEvaluator& eval_;
   std::vector<const detail::Program*> state_programs_;  // per liveness formula, state goals only
+  // A state goal that is a disjunction of cubes, read off on words instead
+  // of by its program (state_label_row(): every goal on every new row).
+  struct Cubes {
+    bool dnf = false;
+    std::vector<Word> masks;  // per cube: W words positive, W words negative
+  };
+  std::vector<Cubes> state_cubes_;
+  Cubes cubes_of(const FormulaStore& store, FormulaId residual) const;
+  std::uint8_t holds(const Cubes& c, const Word* t) const;
   std::unordered_map<FormulaId, std::vector<LabelVar>> polarity_;
   struct WordsHash {
     std::size_t operator()(const std::vector<FormulaId>& v) const noexcept;
@@ -218,15 +228,26 @@ class ChoiceReducer {
     bool negated = false;
   };
   std::vector<LabelLiteral> label_literals_;
+  // Per label: whether it is a flat clause, an And or an Or of literals
+  // (the mailbot's "some letter is held", k literals), evaluated on words:
+  // kNotClause, or the op; its literals' masks at clause_masks_ + 2 W i
+  // (positive, then negative).
+  enum ClauseKind : std::uint8_t { kNotClause = 0, kOrClause = 1, kAndClause = 2 };
+  std::vector<std::uint8_t> label_clause_;
+  std::vector<Word> clause_masks_;
+  // Per label: the inputs whose value 0 hurts the system in it, then those
+  // whose value 1 does (2 W words each); search()'s union of them.
+  std::vector<Word> hurt_masks_, hurt_scratch_;
   std::uint8_t evaluate_label(std::size_t i, const Word* assigned, const Word* value) const;
   std::vector<const std::vector<LabelVar>*> label_vars_;  // per label: the inputs it reads
   std::vector<std::vector<std::uint32_t>> labels_of_var_;  // input → the labels that read it
   std::vector<std::uint32_t> label_stamp_;
   std::uint32_t stamp_ = 0;
-  std::vector<std::uint8_t> want_;   // per input, search()'s scratch
   std::vector<std::uint32_t> reads_;
   std::vector<VarId> touched_;
-  std::vector<std::uint8_t> leaf_labels_;  // antichain: labels_->size() values per leaf
+  // Antichain: per leaf its labels' values as two bit planes of ⌈n / 64⌉
+  // words (value ≥ 1, value 2); the labels that are guarantees, assumptions.
+  std::vector<Word> leaf_labels_, leaf_scratch_, label_guarantees_, label_assumptions_;
   std::vector<Word> leaf_values_;          // antichain: W words per leaf
   std::uint64_t search_leaves_ = 0;
 
