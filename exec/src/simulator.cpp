@@ -312,7 +312,8 @@ std::string trace_line(const ResynthesisReport& r) {
                       {"applied", r.applied},
                       {"resolve", to_string(r.resolve_stats.path)}};
   if (!r.resolve_stats.fallback.empty()) j["resolve_fallback"] = r.resolve_stats.fallback;
-  if (r.resolve_stats.path == ResolvePath::Local) j["resolve_warm_start"] = r.resolve_stats.warm_start;
+  if (r.resolve_stats.path == ResolvePath::Local || r.resolve_stats.path == ResolvePath::LocalProduct)
+    j["resolve_warm_start"] = r.resolve_stats.warm_start;
   if (r.applied) j["applied_at"] = r.applied_at;
   if (!r.realizable && r.error.empty()) {
     j["unmet_goals"] = goals(r.unmet_goals);
