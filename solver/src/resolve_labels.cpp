@@ -90,55 +90,26 @@ bool find_initial_states(const EnumerationContext& ctx, PartialEvaluator& eval, 
                          GameGraph& out, std::string& why) {
   const std::size_t W = ctx.words;
   // Initial states: looked up among the graph's states by valuation, in one
-  // scan through an open-addressing table of the wanted valuations (a
-  // re-solve has one initial state, Eq. 4; a replay may have many).
+  // scan (find_states; a re-solve has one initial state, Eq. 4; a replay may
+  // have many).
   const auto groups = initial_valuations(ctx, eval);
-  std::vector<Word> keys;  // distinct wanted valuations, W words each
-  std::uint64_t mask = 15;
-  std::size_t total = 0;
-  for (const auto& [x, list] : groups) total += list.size();
-  while (mask + 1 < 2 * total + 2) mask = mask * 2 + 1;
-  constexpr std::uint32_t kFree = 0xffffffffu;
-  std::vector<std::uint32_t> table(mask + 1, kFree);
-  auto hash = [&](const Word* v) {
-    std::uint64_t h = 0x9e3779b97f4a7c15ull;
-    for (std::size_t w = 0; w < W; ++w) h = (h ^ v[w]) * 0xff51afd7ed558ccdull, h ^= h >> 32;
-    return h;
-  };
-  // The key index of v: found or (when add) added; kFree when absent.
-  auto find = [&](const Word* v, bool add) -> std::uint32_t {
-    for (std::uint64_t i = hash(v) & mask;; i = (i + 1) & mask) {
-      const std::uint32_t k = table[i];
-      if (k == kFree) {
-        if (!add) return kFree;
-        table[i] = static_cast<std::uint32_t>(keys.size() / W);
-        keys.insert(keys.end(), v, v + W);
-        return table[i];
-      }
-      if (std::equal(v, v + W, keys.data() + std::size_t(k) * W)) return k;
-    }
-  };
+  std::vector<Word> keys;  // every wanted valuation, W words each, group by group
   for (const auto& [x, list] : groups)
-    for (const ValuationKey& v : list) find(v.data(), true);
-  const std::size_t num_keys = keys.size() / W;
-  std::vector<StateId> found(num_keys, kFree);
-  std::size_t missing = num_keys;
-  for (StateId s = 0; s < graph.num_states() && missing; ++s) {
-    const std::uint32_t k = find(graph.valuations.data() + std::size_t(s) * W, false);
-    if (k != kFree && found[k] == kFree) found[k] = s, --missing;
-  }
-  if (missing) {
+    for (const ValuationKey& v : list) keys.insert(keys.end(), v.data(), v.data() + W);
+  const std::vector<StateId> found = find_states(graph, keys);
+  if (std::find(found.begin(), found.end(), StateId{0xffffffffu}) != found.end()) {  // find_states: absent
     why = "an initial state of the new spec is not a state of the previous game";
     return false;
   }
   out.init_groups.assign(1, 0);
   out.init_states.clear();
   out.init_inputs.clear();
+  std::size_t next_key = 0;
   for (const auto& [x, list] : groups) {
     out.init_inputs.insert(out.init_inputs.end(), x.begin(), x.end());
     std::set<StateId> in_group;
-    for (const ValuationKey& v : list) {
-      const StateId s = found[find(v.data(), false)];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const StateId s = found[next_key++];
       if (!ctx.dedupe || in_group.insert(s).second) out.init_states.push_back(s);
     }
     out.init_groups.push_back(static_cast<std::uint32_t>(out.init_states.size()));

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 
 #include "gr1x/error.hpp"
 #include "gr1x/resolve.hpp"
@@ -543,6 +544,51 @@ TEST(Resolve, PathsByKindOfChange) {
   auto bare = std::make_shared<const SolveResult>(solve_spec(base, request));
   const Resynthesis from_bare = resolve(bare, base, request, ResolveMode::Local);
   EXPECT_EQ(from_bare.stats.path, ResolvePath::LocalFallbackGlobal);
+}
+
+// Many initial states (no θe, no θs): a local re-solve finds each one
+// among the previous graph's states by its valuation, group by group, and
+// must find the states the global path enumerates.
+TEST(Resolve, LocalFindsEveryInitialStateOfTheNewSpec) {
+  auto initial_valuations = [](const GameGraph& g) {
+    std::vector<std::set<std::vector<std::uint64_t>>> groups;
+    for (std::size_t k = 0; k + 1 < g.init_groups.size(); ++k) {
+      groups.emplace_back();
+      for (std::uint32_t i = g.init_groups[k]; i < g.init_groups[k + 1]; ++i) {
+        const auto v = g.valuation(g.init_states[i]);
+        groups.back().insert({v.begin(), v.end()});
+      }
+    }
+    return groups;
+  };
+  SolveRequest request;
+  request.threads = 1;
+  std::size_t compared = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Spec base = test::random_spec(seed);
+    base.env_init.clear();
+    base.sys_init.clear();
+    std::shared_ptr<const SolveResult> first = resolve(nullptr, base, request, ResolveMode::Local).result;
+    Grower grow(seed);
+    // A narrower θ (one input and one output fixed at first), so the initial
+    // states are looked up rather than copied; every one of them is a state
+    // of the previous graph, which started from all valuations.
+    Spec next = grow.add_state_goal(base);
+    FormulaStore& f = next.formulas;
+    if (next.num_inputs() > 0) next.env_init.push_back(f.negate(f.var(VarId{0})));
+    if (next.num_outputs() > 0) next.sys_init.push_back(f.negate(f.var(static_cast<VarId>(next.num_inputs()))));
+    const Resynthesis local = resolve(first, next, request, ResolveMode::Local);
+    if (local.stats.path != ResolvePath::Local) {
+      ADD_FAILURE() << "seed " << seed << ": " << to_string(local.stats.path) << " " << local.stats.fallback;
+      continue;
+    }
+    const Resynthesis global = resolve(nullptr, next, request, ResolveMode::Global);
+    const auto want = initial_valuations(global.result->game);
+    EXPECT_EQ(initial_valuations(local.result->game), want) << "seed " << seed;
+    EXPECT_EQ(local.result->verdict.realizable, global.result->verdict.realizable) << "seed " << seed;
+    compared += want.size() > 1 || (!want.empty() && want[0].size() > 1);
+  }
+  EXPECT_GT(compared, 5u);  // most seeds have more than one initial state
 }
 
 // A chain of local re-solves borrows from the first owner, so dropping the
