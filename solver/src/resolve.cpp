@@ -122,6 +122,57 @@ Resynthesis global(const Spec& next, const SolveRequest& request, ResolvePath pa
   return r;
 }
 
+// νZ may start from the previous W when the new W lies inside it: the same
+// assumptions (as sets) and every previous system goal kept (docs/design.md
+// §11). env_from: for each new assumption, the previous one it equals.
+bool warm_start_sound(const Spec& old, const Spec& next, const std::vector<std::int64_t>& env_from) {
+  bool same_assumptions = true, goals_kept = true;
+  for (std::int64_t k : env_from) same_assumptions = same_assumptions && k >= 0;
+  // The other direction needs its own matcher: a matcher reads its first
+  // argument's ids in the previous store and its second's in the next one.
+  FormulaMatcher match_back(next.formulas, old.formulas);
+  for (std::int64_t k : match_back.match(next.env_liveness, old.env_liveness))
+    same_assumptions = same_assumptions && k >= 0;
+  for (std::int64_t k : match_back.match(next.sys_liveness, old.sys_liveness)) goals_kept = goals_kept && k >= 0;
+  return same_assumptions && goals_kept;
+}
+
+// A warm start from z: the system goals equal to a previous one (sys_from)
+// are settled, since z was their fixpoint.
+WarmStart warm_start_from(const Bitset& z, std::size_t sys_goals, const std::vector<std::int64_t>& sys_from,
+                          detail::ResolveMutation mutation) {
+  WarmStart warm;
+  warm.z = &z;
+  warm.settled.assign(sys_goals, false);
+  for (std::size_t j = 0; j < sys_from.size() && j < warm.settled.size(); ++j) warm.settled[j] = sys_from[j] >= 0;
+  warm.unsound_keep_settled = mutation == detail::ResolveMutation::StaleAttractor;
+  return warm;
+}
+
+// Solves r.game (from `warm` when given) and fills r's solution, verdict,
+// solve time and spec, and the solve figures of stats. start_z: the W a
+// warm start began from, to tell whether Z shrank.
+void solve_reused(SolveResult& r, const EngineInfo& engine_entry, const Spec& next, const SolveRequest& request,
+                  const char* path, const WarmStart* warm, const Bitset& start_z, ResolveStats& stats) {
+  if (request.phase_started) request.phase_started("solving (" + r.engine + " engine, " + path + ")");
+  const auto solve_start = std::chrono::steady_clock::now();
+  const auto engine = engine_entry.make();
+  SolveOptions options;
+  options.threads = r.threads;
+  options.progress = request.progress;
+  options.warm_start = warm;
+  options.max_memory = r.memory_budget;
+  r.solution = engine->solve(r.game, options);
+  r.verdict = decide(r.game, r.solution.winning, request.semantics);
+  r.seconds.solve = seconds_since(solve_start);
+  r.spec = std::make_shared<const Spec>(next);
+  stats.warm_start = r.solution.stats.warm_started;
+  stats.z_changed = stats.warm_start && r.solution.winning != start_z;
+  stats.attractors = r.solution.stats.goal_attractors;
+  stats.label_seconds = r.seconds.enumerate;
+  stats.solve_seconds = r.seconds.solve;
+}
+
 std::string count_phrase(std::size_t n, const char* what) {
   return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
 }
@@ -345,41 +396,17 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   // projection is a bisimulation for every formula that does not read the
   // memory, so μY_j over the lifted Z is the lift of the previous one, which
   // contained W_old.
-  bool same_assumptions = true, goals_kept = true;
-  for (std::int64_t k : env_from) same_assumptions = same_assumptions && k >= 0;
-  for (std::int64_t k : match_back.match(next.env_liveness, old.env_liveness)) same_assumptions = same_assumptions && k >= 0;
-  for (std::int64_t k : match_back.match(next.sys_liveness, old.sys_liveness)) goals_kept = goals_kept && k >= 0;
-  const bool use_warm = (same_assumptions && goals_kept) || mutation == detail::ResolveMutation::WarmStartAlways;
+  const bool use_warm =
+      warm_start_sound(old, next, env_from) || mutation == detail::ResolveMutation::WarmStartAlways;
   WarmStart warm;
   Bitset lifted;
   if (use_warm) {
     lifted = enumeration::lift_states(prev->solution.winning, product.origin);
-    warm.z = &lifted;
-    warm.settled.assign(r->game.sys_goals.size(), false);
-    for (std::size_t j = 0; j < sys_from.size() && j < warm.settled.size(); ++j) warm.settled[j] = sys_from[j] >= 0;
-    warm.unsound_keep_settled = mutation == detail::ResolveMutation::StaleAttractor;
+    warm = warm_start_from(lifted, r->game.sys_goals.size(), sys_from, mutation);
   }
   product.origin = LargeArray<StateId>();
   r->build.seconds = r->seconds.enumerate = seconds_since(start);
-
-  if (request.phase_started) request.phase_started("solving (" + r->engine + " engine, memory product)");
-  const auto solve_start = std::chrono::steady_clock::now();
-  const auto engine = engine_entry.make();
-  SolveOptions options;
-  options.threads = r->threads;
-  options.progress = request.progress;
-  options.warm_start = use_warm ? &warm : nullptr;
-  options.max_memory = r->memory_budget;
-  r->solution = engine->solve(r->game, options);
-  r->verdict = decide(r->game, r->solution.winning, request.semantics);
-  r->seconds.solve = seconds_since(solve_start);
-  r->spec = std::make_shared<const Spec>(next);
-
-  stats.warm_start = r->solution.stats.warm_started;
-  stats.z_changed = stats.warm_start && r->solution.winning != lifted;
-  stats.attractors = r->solution.stats.goal_attractors;
-  stats.label_seconds = r->seconds.enumerate;
-  stats.solve_seconds = r->seconds.solve;
+  solve_reused(*r, engine_entry, next, request, "memory product", use_warm ? &warm : nullptr, lifted, stats);
   out.result = std::move(r);
   return out;
 }
@@ -444,44 +471,13 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   for (const auto* from : {&env_from, &sys_from})
     for (std::int64_t k : *from) (k >= 0 ? stats.goals_copied : stats.goals_labelled)++;
 
-  // Warm start: same assumptions (as sets), every previous system goal kept.
-  bool same_assumptions = true, goals_kept = true;
-  for (std::int64_t k : env_from) same_assumptions = same_assumptions && k >= 0;
-  // The other direction needs its own matcher: `match` reads its first
-  // argument's ids in the previous store and its second's in the next one.
-  FormulaMatcher match_back(next.formulas, old.formulas);
-  for (std::int64_t k : match_back.match(next.env_liveness, old.env_liveness))
-    same_assumptions = same_assumptions && k >= 0;
-  for (std::int64_t k : match_back.match(next.sys_liveness, old.sys_liveness)) goals_kept = goals_kept && k >= 0;
   const detail::ResolveMutation mutation = detail::g_mutation_value();
+  const bool use_warm =
+      warm_start_sound(old, next, env_from) || mutation == detail::ResolveMutation::WarmStartAlways;
   WarmStart warm;
-  const bool use_warm = (same_assumptions && goals_kept) || mutation == detail::ResolveMutation::WarmStartAlways;
-  if (use_warm) {
-    warm.z = &prev->solution.winning;
-    warm.settled.assign(r->game.sys_goals.size(), false);
-    for (std::size_t j = 0; j < sys_from.size() && j < warm.settled.size(); ++j) warm.settled[j] = sys_from[j] >= 0;
-    warm.unsound_keep_settled = mutation == detail::ResolveMutation::StaleAttractor;
-  }
+  if (use_warm) warm = warm_start_from(prev->solution.winning, r->game.sys_goals.size(), sys_from, mutation);
   r->build.seconds = r->seconds.enumerate = seconds_since(start);
-
-  if (request.phase_started) request.phase_started("solving (" + r->engine + " engine, local)");
-  const auto solve_start = std::chrono::steady_clock::now();
-  const auto engine = engine_entry.make();
-  SolveOptions options;
-  options.threads = r->threads;
-  options.progress = request.progress;
-  options.warm_start = use_warm ? &warm : nullptr;
-  options.max_memory = r->memory_budget;
-  r->solution = engine->solve(r->game, options);
-  r->verdict = decide(r->game, r->solution.winning, request.semantics);
-  r->seconds.solve = seconds_since(solve_start);
-  r->spec = std::make_shared<const Spec>(next);
-
-  stats.warm_start = r->solution.stats.warm_started;
-  stats.z_changed = stats.warm_start && r->solution.winning != prev->solution.winning;
-  stats.attractors = r->solution.stats.goal_attractors;
-  stats.label_seconds = r->seconds.enumerate;
-  stats.solve_seconds = r->seconds.solve;
+  solve_reused(*r, engine_entry, next, request, "local", use_warm ? &warm : nullptr, prev->solution.winning, stats);
   bool same_order = env_from.size() == old.env_liveness.size();
   for (std::size_t i = 0; i < env_from.size(); ++i) same_order = same_order && env_from[i] == std::int64_t(i);
   if (same_order && !sys_from.empty() && r->solution.winning == prev->solution.winning) out.ranks_from = sys_from;
