@@ -17,6 +17,9 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
 // Fills graph.bundle_states / bundle_state_ids and the predecessor index
 // (pred_begin / pred_choices), by counting sort; the predecessor lists take
 // the memory of the state table.
+// bundle → states (bundle_states, bundle_state_ids) from state_bundle, by
+// counting sort.
+void index_bundle_states(GameGraph& g);
 void build_indexes(BuiltGraph& built);
 
 }  // namespace gr1x::enumeration

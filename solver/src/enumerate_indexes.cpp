@@ -6,19 +6,21 @@
 
 namespace gr1x::enumeration {
 
-void build_indexes(BuiltGraph& built) {
-  GameGraph& g = built.graph;
+void index_bundle_states(GameGraph& g) {
   const std::size_t n = g.state_bundle.size();
   const std::size_t nb = g.num_bundles();
-  // bundle → states.
   g.bundle_states.assign(nb + 1, 0);
   for (BundleId b : g.state_bundle) ++g.bundle_states[b + 1];
   for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
   g.bundle_state_ids.resize(n);
-  {
-    std::vector<std::uint32_t> fill(g.bundle_states.begin(), g.bundle_states.end() - 1);
-    for (StateId s = 0; s < n; ++s) g.bundle_state_ids[fill[g.state_bundle[s]]++] = s;
-  }
+  std::vector<std::uint32_t> fill(g.bundle_states.begin(), g.bundle_states.end() - 1);
+  for (StateId s = 0; s < n; ++s) g.bundle_state_ids[fill[g.state_bundle[s]]++] = s;
+}
+
+void build_indexes(BuiltGraph& built) {
+  GameGraph& g = built.graph;
+  const std::size_t n = g.state_bundle.size();
+  index_bundle_states(g);
   // state → predecessor choices, on the state table's memory (no longer
   // needed, and already written once).
   g.pred_begin.assign(n + 1, 0);

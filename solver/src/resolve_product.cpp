@@ -13,6 +13,7 @@
 #include <set>
 
 #include "enumerate_context.hpp"
+#include "enumerate_finish.hpp"
 #include "enumerate_partial_eval.hpp"
 #include "gr1x/error.hpp"
 
@@ -361,14 +362,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   bundle_by_key = {};
   // bundle → states and state → predecessor choices, by counting sort, as
   // build_indexes() (enumerate_indexes.cpp) makes them.
-  g.bundle_states.assign(nb + 1, 0);
-  for (BundleId b : g.state_bundle) ++g.bundle_states[b + 1];
-  for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
-  g.bundle_state_ids.resize(n);
-  {
-    std::vector<std::uint32_t> fill(g.bundle_states.begin(), g.bundle_states.end() - 1);
-    for (StateId q = 0; q < n; ++q) g.bundle_state_ids[fill[g.state_bundle[q]]++] = q;
-  }
+  index_bundle_states(g);
   g.pred_begin.assign(n + 1, 0);
   // The counts in parallel (relaxed atomic increments); the scatter stays
   // sequential, so each list is in choice order as build_indexes() makes it.
