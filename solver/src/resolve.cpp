@@ -183,8 +183,10 @@ std::string reuse_blocker(const SolveResult* prev, const Spec& next, const Solve
   if (!prev) return "no previous solution";
   if (!prev->spec) return "the previous solution does not carry its spec (not from resolve())";
   const Spec& old = *prev->spec;
-  if (prev->game.merges_unread_variables != request.merge_unread_variables)
-    return "merge_unread_variables differs from the previous solve";
+  // merge_unread_variables is not compared: the state masks are (label_graph
+  // and the product compare the graph's own against next's), so a graph
+  // built with merging that merged nothing serves a request without, and
+  // the other way round.
   if (old.inputs != next.inputs || old.outputs != next.outputs) {
     std::string why = "the variables changed";
     if (next.inputs.size() > old.inputs.size())
@@ -450,9 +452,14 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   auto cache = std::make_shared<ResolveCache>();
   cache->columns = std::make_shared<StateColumns>();
   if (prev->resolve_cache) cache->columns->of_var = prev->resolve_cache->columns->of_var;
-  const enumeration::SpecMasks old_masks = prev->resolve_cache
-                                               ? prev->resolve_cache->masks
-                                               : enumeration::spec_masks(old, request.merge_unread_variables);
+  // The masks of the graph itself (what its states keep, what keys its
+  // bundles), not of the previous spec under this request: a graph built
+  // without merging keeps every variable whatever the request says.
+  const enumeration::SpecMasks old_masks =
+      !prev->game.state_variables.empty() && !prev->game.bundle_variables.empty()
+          ? enumeration::SpecMasks{prev->game.bundle_variables, prev->game.state_variables}
+      : prev->resolve_cache ? prev->resolve_cache->masks
+                            : enumeration::spec_masks(old, request.merge_unread_variables);
   if (!enumeration::label_graph(next, build, prev->game, env_from, sys_from, same_initial, old_masks, cache->masks,
                                 labelled, why, cache->columns.get()))
     return global(next, request, ResolvePath::LocalFallbackGlobal, std::move(why));

@@ -546,6 +546,44 @@ TEST(Resolve, PathsByKindOfChange) {
   EXPECT_EQ(from_bare.stats.path, ResolvePath::LocalFallbackGlobal);
 }
 
+// Merging is decided by the state masks, not by the request's flag: a graph
+// built with merging that merged nothing (every variable is read by ρ or a
+// goal) is reused by a merged request and by a full one, while a full graph
+// is not reused where merging would drop a variable.
+TEST(Resolve, MergingIsComparedByTheStateMasks) {
+  SolveRequest merged, full;
+  merged.threads = full.threads = 1;
+  merged.merge_unread_variables = true;
+  std::size_t reused = 0, refused = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Spec base = test::random_spec(seed);
+    Grower grow(seed);
+    const Spec next = grow.add_state_goal(base);
+    std::shared_ptr<const SolveResult> first = resolve(nullptr, base, merged, ResolveMode::Local).result;
+    if (!first->game.merges_unread_variables) {
+      for (const SolveRequest* request : {&merged, &full}) {
+        const Resynthesis local = resolve(first, next, *request, ResolveMode::Local);
+        EXPECT_EQ(local.stats.path, ResolvePath::Local) << "seed " << seed << ": " << local.stats.fallback;
+        const Resynthesis global = resolve(nullptr, next, *request, ResolveMode::Global);
+        EXPECT_EQ(compare_winning(*global.result, *local.result), "") << "seed " << seed;
+        EXPECT_EQ(local.result->game.merges_unread_variables, global.result->game.merges_unread_variables);
+        ++reused;
+      }
+      continue;
+    }
+    // The full graph under a merged request whose states would keep less.
+    std::shared_ptr<const SolveResult> unmerged = resolve(nullptr, base, full, ResolveMode::Local).result;
+    const Resynthesis local = resolve(unmerged, next, merged, ResolveMode::Local);
+    const Resynthesis global = resolve(nullptr, next, merged, ResolveMode::Global);
+    if (!global.result->game.merges_unread_variables) continue;
+    EXPECT_EQ(local.stats.path, ResolvePath::LocalFallbackGlobal) << "seed " << seed;
+    EXPECT_NE(local.stats.fallback.find("variables a state keeps"), std::string::npos) << local.stats.fallback;
+    ++refused;
+  }
+  EXPECT_GT(reused, 4u);
+  EXPECT_GT(refused, 2u);
+}
+
 // Many initial states (no θe, no θs): a local re-solve finds each one
 // among the previous graph's states by its valuation, group by group, and
 // must find the states the global path enumerates.
