@@ -42,9 +42,8 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
       sys_core_(eval.compiler(), ctx.num_vars),
       sys_dep_(eval.compiler(), ctx.num_vars),
       contexts_index_(ctx.words + 1),
-      dep_memo_(ctx.words + 1),
       move_groups_index_(1) {
-  dep_key_.assign(W_ + 1, 0);
+  dep_key_.assign(W_, 0);
   move_key_.assign(W_, 0);
   context_key_.assign(W_ + 1, 0);
   detail::PieceCompiler& compiler = eval.compiler();
@@ -185,6 +184,14 @@ const DepContext& TransitionMemos::dep_context() {
   load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
   // Cleared contexts keep their buffers: no allocation per bundle.
   if (id == contexts_.size()) contexts_.emplace_back();
+  if (id == context_memos_.size()) {
+    context_memos_.emplace_back(W_);
+  } else {
+    ContextMemo& m = context_memos_[id];
+    m.index.clear();
+    m.keys.clear();
+    m.entries.clear();
+  }
   DepContext& c = contexts_[id];
   c.core_mask.assign(mask, mask + W_);
   c.dep_mask.assign(W_, 0);
@@ -204,10 +211,15 @@ const DepContext& TransitionMemos::dep_context() {
 
 Completions TransitionMemos::completions(const Word* start, SharedLists* lists) {
   const DepContext& c = contexts_[context_];
-  dep_key_[0] = context_;
-  for (std::size_t w = 0; w < W_; ++w) dep_key_[1 + w] = start[w] & c.reads[w];
-  auto [entry, fresh] = dep_memo_.find_or_add(dep_key_.data(), dep_memo_keys_);
-  if (!fresh) return {dep_ranges_[entry].first, dep_ranges_[entry].second, dep_values_[entry]};
+  ContextMemo& m = context_memos_[context_];
+  for (std::size_t w = 0; w < W_; ++w) dep_key_[w] = start[w] & c.reads[w];
+  const auto [local, fresh] = m.index.find_or_add(dep_key_.data(), m.keys);
+  if (!fresh) {
+    const std::uint32_t entry = m.entries[local];
+    return {dep_ranges_[entry].first, dep_ranges_[entry].second, dep_values_[entry]};
+  }
+  m.entries.push_back(static_cast<std::uint32_t>(dep_ranges_.size()));
+  dep_memo_words_ += W_;
   load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
   sys_dep_.set_decision_mask(c.dep_mask.data());
   const std::size_t begin = dep_ext_.size();
@@ -293,7 +305,7 @@ void TransitionMemos::clear_move_memo() {
 
 std::size_t TransitionMemos::memo_bytes() const {
   return env_memo_.bytes + core_memo_.bytes + list_bytes_ +
-         (dep_ext_.size() + dep_memo_keys_.size() + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
+         (dep_ext_.size() + 2 * dep_memo_words_ + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
          context_keys_.size() * 4 * sizeof(Word) + move_bytes_;
 }
 
@@ -301,8 +313,7 @@ std::size_t TransitionMemos::memo_bytes() const {
 void TransitionMemos::clear_phase2_memos() {
   contexts_index_.clear();
   context_keys_.clear();
-  dep_memo_.clear();
-  dep_memo_keys_.clear();
+  dep_memo_words_ = 0;
   dep_ext_.clear();
   dep_ranges_.clear();
   dep_values_.clear();
@@ -318,6 +329,7 @@ void TransitionMemos::clear_memos() {
   core_masks_index_.clear();
   core_masks_.clear();
   clear_phase2_memos();
+  context_memos_.clear();  // their tables' memory too (per-bundle memos reuse them)
 }
 
 void TransitionMemos::trim() {

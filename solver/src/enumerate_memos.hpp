@@ -149,8 +149,19 @@ class TransitionMemos {
   KeyIndex contexts_index_;  // [dep list id, core mask] → context
   std::vector<Word> context_key_, context_keys_;
   std::vector<DepContext> contexts_;
-  KeyIndex dep_memo_;  // [context, fixed slots read] → completion memo entry
-  std::vector<Word> dep_key_, dep_memo_keys_, dep_ext_;
+  // The completion memo, a table per context (parallel to contexts_): [fixed
+  // slots read] → completion memo entry. A bundle looks in its context's
+  // table alone, a few hundred keys that stay in cache; one table for all
+  // contexts (59 k keys on the `--free` grid) missed in cache on most lookups.
+  struct ContextMemo {
+    explicit ContextMemo(std::size_t words) : index(words, 64) {}
+    KeyIndex index;
+    std::vector<Word> keys;
+    std::vector<std::uint32_t> entries;  // per key: its completion memo entry
+  };
+  std::vector<ContextMemo> context_memos_;
+  std::size_t dep_memo_words_ = 0;  // the keys' words, over every context
+  std::vector<Word> dep_key_, dep_ext_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry
   std::vector<std::uint32_t> dep_values_;                        // per completion memo entry
   // move_completions()'s memo, in two levels: a group per (context, core

@@ -641,16 +641,26 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   const std::size_t num_edge_goals = ctx_.edge_goals.size();
   if (!out.lists.empty()) {
     // Shared lists: the same list id is the same successor states, and with
-    // lists there are no edge goals, so the same labels.
-    std::unordered_map<std::uint32_t, std::size_t> first;
+    // lists there are no edge goals, so the same labels. Ids are dense: a
+    // stamp per id says whether this bundle has it already (a hash map of
+    // the ids, a node per choice, was an eighth of the `--free` grid's build).
+    if (++list_epoch_ == 0) {
+      std::fill(list_stamp_.begin(), list_stamp_.end(), 0);
+      list_epoch_ = 1;
+    }
+    bool repeated = false;
     for (std::size_t c = 0; c < num; ++c) {
       if (out.lists[c] == kNoList) continue;
-      if (!first.emplace(out.lists[c] & ~kFreshList, c).second) {
+      const std::uint32_t id = out.lists[c] & ~kFreshList;
+      if (id >= list_stamp_.size()) list_stamp_.resize(std::max<std::size_t>(2 * list_stamp_.size(), id + 1024), 0);
+      if (list_stamp_[id] == list_epoch_) {
         keep[c] = 0;
         ++counts_.identical;
+        repeated = true;
       }
+      list_stamp_[id] = list_epoch_;
     }
-    compact(out, keep);
+    if (repeated) compact(out, keep);
     return;
   }
   // Identical choices: the same successors in the same order, the same edge labels.

@@ -287,6 +287,9 @@ class ChoiceReducer {
 
   std::vector<Word> batch_scratch_;
   std::vector<std::uint32_t> ends_scratch_;
+  // drop_choices()' shared-list ids seen in the bundle: list_stamp_[id] == list_epoch_.
+  std::vector<std::uint32_t> list_stamp_;
+  std::uint32_t list_epoch_ = 0;
 };
 
 }  // namespace gr1x::enumeration
