@@ -3,6 +3,9 @@
 #include "enumerate_memos.hpp"
 
 #include <algorithm>
+#if defined(__BMI2__)
+#include <immintrin.h>
+#endif
 #include <bit>
 #include <string>
 
@@ -184,14 +187,8 @@ const DepContext& TransitionMemos::dep_context() {
   load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
   // Cleared contexts keep their buffers: no allocation per bundle.
   if (id == contexts_.size()) contexts_.emplace_back();
-  if (id == context_memos_.size()) {
-    context_memos_.emplace_back(W_);
-  } else {
-    ContextMemo& m = context_memos_[id];
-    m.index.clear();
-    m.keys.clear();
-    m.entries.clear();
-  }
+  if (id == context_memos_.size()) context_memos_.emplace_back(W_);
+  else context_memos_[id].reset();
   DepContext& c = contexts_[id];
   c.core_mask.assign(mask, mask + W_);
   c.dep_mask.assign(W_, 0);
@@ -206,19 +203,31 @@ const DepContext& TransitionMemos::dep_context() {
   }
 
   if (ctx_.num_vars % 64) c.dep_mask[W_ - 1] &= (Word{1} << (ctx_.num_vars % 64)) - 1;
+  ContextMemo& m = context_memos_[id];
+  m.input_reads.assign(W_, 0);
+  m.input_bits = 0;
+  for (std::size_t w = 0; w < W_; ++w) {
+    m.input_reads[w] = c.reads[w] & ctx_.input_mask[w];
+    m.input_bits += static_cast<unsigned>(std::popcount(m.input_reads[w]));
+  }
+  m.dense_rows = m.input_bits <= kDenseInputBits;
   return c;
 }
 
 Completions TransitionMemos::completions(const Word* start, SharedLists* lists) {
+  const std::uint32_t entry = completion_entry(start, lists);
+  return {dep_ranges_[entry].first, dep_ranges_[entry].second, dep_values_[entry]};
+}
+
+// The completion memo entry of `start`, made when new.
+std::uint32_t TransitionMemos::completion_entry(const Word* start, SharedLists* lists) {
   const DepContext& c = contexts_[context_];
   ContextMemo& m = context_memos_[context_];
   for (std::size_t w = 0; w < W_; ++w) dep_key_[w] = start[w] & c.reads[w];
   const auto [local, fresh] = m.index.find_or_add(dep_key_.data(), m.keys);
-  if (!fresh) {
-    const std::uint32_t entry = m.entries[local];
-    return {dep_ranges_[entry].first, dep_ranges_[entry].second, dep_values_[entry]};
-  }
-  m.entries.push_back(static_cast<std::uint32_t>(dep_ranges_.size()));
+  if (!fresh) return m.entries[local];
+  const auto entry = static_cast<std::uint32_t>(dep_ranges_.size());
+  m.entries.push_back(entry);
   dep_memo_words_ += W_;
   load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
   sys_dep_.set_decision_mask(c.dep_mask.data());
@@ -235,7 +244,7 @@ Completions TransitionMemos::completions(const Word* start, SharedLists* lists) 
     value = lists->intern_value(std::move(masked));
   }
   dep_values_.push_back(value);
-  return {begin, dep_ext_.size(), value};
+  return entry;
 }
 
 MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
@@ -244,6 +253,52 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
   std::vector<Word>& start = move_start_;
   start.resize(W_);
   auto fill = [&](MoveCompletions::Range* out) {
+    ContextMemo& m = context_memos_[context_];
+    if (m.dense_rows) {
+      if (!pattern_rows_known_) {
+        // The rows of the bundle's patterns: what the context reads of their core solutions.
+        pattern_rows_.resize(num_patterns);
+        for (std::size_t p = 0; p < num_patterns; ++p) {
+          const Word* pc = core + pattern_core[p] * W_;
+          for (std::size_t w = 0; w < W_; ++w) dep_key_[w] = pc[w] & c.reads[w] & ~ctx_.input_mask[w];
+          const auto [row, fresh] = m.rows.find_or_add(dep_key_.data(), m.row_keys);
+          if (fresh) {
+            m.dense.resize((std::size_t{row} + 1) << m.input_bits, 0);
+            dep_memo_words_ += W_ + (std::size_t{1} << m.input_bits) / 2;
+          }
+          pattern_rows_[p] = row;
+        }
+        pattern_rows_known_ = true;
+      }
+      std::size_t inputs = 0;
+      unsigned shift = 0;
+      for (std::size_t w = 0; w < W_; ++w) {
+        const Word r = m.input_reads[w];
+        if (!r) continue;
+#if defined(__BMI2__)
+        inputs |= static_cast<std::size_t>(_pext_u64(xv[w], r)) << shift;
+        shift += static_cast<unsigned>(std::popcount(r));
+#else
+        for (Word b = r; b; b &= b - 1, ++shift)
+          inputs |= static_cast<std::size_t>((xv[w] >> std::countr_zero(b)) & 1u) << shift;
+#endif
+      }
+      for (std::size_t p = 0; p < num_patterns; ++p) {
+        std::uint32_t& slot = m.dense[(std::size_t{pattern_rows_[p]} << m.input_bits) | inputs];
+        if (slot == 0) {
+          const Word* pc = core + pattern_core[p] * W_;
+          for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
+          slot = completion_entry(start.data(), lists) + 1;
+        }
+        const std::uint32_t entry = slot - 1;
+        if (dep_ranges_[entry].second > UINT32_MAX)
+          throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
+                               format_bytes(ctx_.budget) + " (--max-memory)");
+        out[p] = {static_cast<std::uint32_t>(dep_ranges_[entry].first), static_cast<std::uint32_t>(dep_ranges_[entry].second),
+                  dep_values_[entry]};
+      }
+      return;
+    }
     for (std::size_t p = 0; p < num_patterns; ++p) {
       const Word* pc = core + pattern_core[p] * W_;
       for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
@@ -286,6 +341,7 @@ void TransitionMemos::forget_completion_values() {
 }
 
 void TransitionMemos::begin_moves() {
+  pattern_rows_known_ = false;
   if (!move_memo_on_ || !shared_memos_) return;
   const Word key = Word{context_} | Word{core_id_} << 32;
   const auto [group, fresh] = move_groups_index_.find_or_add(&key, move_group_keys_);

@@ -153,13 +153,37 @@ class TransitionMemos {
   // slots read] → completion memo entry. A bundle looks in its context's
   // table alone, a few hundred keys that stay in cache; one table for all
   // contexts (59 k keys on the `--free` grid) missed in cache on most lookups.
+  //
+  // When the context reads few inputs (at most kDenseInputBits), a start's
+  // entry is also found without hashing: the start's core part (what the
+  // context reads of a pattern's core solution) names a row, looked up once
+  // per bundle and pattern, and its read inputs, gathered into an integer,
+  // index the row. A move then costs a load per pattern.
   struct ContextMemo {
-    explicit ContextMemo(std::size_t words) : index(words, 64) {}
+    explicit ContextMemo(std::size_t words) : index(words, 64), rows(words, 64) {}
+    void reset() {
+      index.clear();
+      keys.clear();
+      entries.clear();
+      rows.clear();
+      row_keys.clear();
+      dense.clear();
+    }
     KeyIndex index;
     std::vector<Word> keys;
     std::vector<std::uint32_t> entries;  // per key: its completion memo entry
+    bool dense_rows = false;
+    unsigned input_bits = 0;             // inputs the context reads
+    std::vector<Word> input_reads;       // those inputs (W words)
+    KeyIndex rows;                       // [core part of a start] → row
+    std::vector<Word> row_keys;
+    std::vector<std::uint32_t> dense;    // row r, inputs i: at r·2^input_bits + i, its entry + 1 (0: not yet)
   };
+  static constexpr unsigned kDenseInputBits = 12;
+  std::uint32_t completion_entry(const Word* start, SharedLists* lists);
   std::vector<ContextMemo> context_memos_;
+  std::vector<std::uint32_t> pattern_rows_;  // the bundle's row per pattern (dense contexts)
+  bool pattern_rows_known_ = false;          // pattern_rows_ is this bundle's
   std::size_t dep_memo_words_ = 0;  // the keys' words, over every context
   std::vector<Word> dep_key_, dep_ext_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry

@@ -49,13 +49,15 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
     for (std::size_t w = 0; w < W_; ++w) x[w] = xv[w] & input[w] & kept[w];
     x_part = Word{1} << 63 | intern_value(std::move(x));
   }
-  list_key_.clear();
-  list_key_.push_back(Word{shape} << 32 | Word(num_values));
-  list_key_.push_back(x_part);
+  // Written in place (a push_back per word was a third of the lookup).
+  const std::size_t len = 2 + (num_values + 1) / 2;
+  if (list_key_.size() < len) list_key_.resize(len);
+  Word* key = list_key_.data();
+  key[0] = Word{shape} << 32 | Word(num_values);
+  key[1] = x_part;
   for (std::size_t p = 0; p < num_values; p += 2)
-    list_key_.push_back(Word{values[p]} | (p + 1 < num_values ? Word{values[p + 1]} << 32 : 0));
-  const std::size_t len = list_key_.size();
-  const std::uint64_t h = hash_key(list_key_.data(), len);
+    key[2 + p / 2] = Word{values[p]} | (p + 1 < num_values ? Word{values[p + 1]} << 32 : 0);
+  const std::uint64_t h = hash_key(key, len);
   if (list_slots_.empty()) list_slots_.assign(1024, kEmptySlot);
   const std::size_t lists = list_key_begin_.size() - 1;
   if ((lists + 1) * 4 > list_slots_.size() * 3) grow_lists();
@@ -68,7 +70,11 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
     if ((slot & ~Word{0xffffffff}) != tag) continue;
     const auto id = static_cast<std::uint32_t>(slot);
     const std::size_t b = list_key_begin_[id];
-    if (list_key_begin_[id + 1] - b == len && std::equal(list_key_.begin(), list_key_.end(), list_keys_.begin() + std::ptrdiff_t(b))) {
+    if (list_key_begin_[id + 1] - b != len) continue;
+    const Word* known = list_keys_.data() + b;
+    std::size_t w = 0;
+    while (w < len && known[w] == key[w]) ++w;
+    if (w == len) {
       ++list_hits_;
       return {id, false};
     }
@@ -77,7 +83,7 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
   if (lists >= kFreshList - 1) return {kNoList, true};
   const auto id = static_cast<std::uint32_t>(lists);
   list_slots_[i] = tag | id;
-  list_keys_.insert(list_keys_.end(), list_key_.begin(), list_key_.end());
+  list_keys_.insert(list_keys_.end(), key, key + len);
   list_key_begin_.push_back(list_keys_.size());
   return {id, true};
 }
