@@ -397,15 +397,28 @@ bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& hit, Visits& v) 
   const GameGraph& g = ws.game;
   const ChoiceId end = g.bundle_choices[b + 1];
   ChoiceId c = end - ws.bundle_pending[b];
+  // Counted in locals: the marks are bytes, which may alias anything, so
+  // counting in `v` stored it once per edge.
+  const EdgeId* edges = g.choice_edges.data();
+  const StateId* successors = g.successors.data();
+  std::uint64_t visited = 0;
+  const EdgeId first_settled = edges[c];
+  EdgeId e = first_settled;
   for (; c < end; ++c) {
+    const EdgeId stop = edges[c + 1];
     bool good = false;
-    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1] && !good; ++e) {
-      ++v.edges;
-      good = hit(e, g.successors[e]);
+    for (; e < stop; ++e) {
+      ++visited;
+      if (hit(e, successors[e])) {
+        good = true;
+        break;
+      }
     }
     if (!good) break;
-    v.settled += out_degree(g, c);
+    e = stop;
   }
+  v.edges += visited;
+  v.settled += edges[c] - first_settled;
   ws.bundle_pending[b] = static_cast<Counter>(end - c);
   if (c < end) ++v.stuck;
   return c == end;
