@@ -136,6 +136,17 @@ const std::vector<Word>& TransitionMemos::solutions(detail::MoveSearch& moves, F
 // per bundle, of which 2^(8 - pending) differ.
 const std::vector<Word>& TransitionMemos::env_moves() {
   if (!ctx_.reduce) return solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  if (shared_memos_) {
+    const auto found = env_decisions_index_.find(env_id_);
+    if (found != env_decisions_index_.end()) {
+      const Word* known = env_decisions_.data() + found->second;
+      env_moves_.set_decision_mask(known);
+      const std::size_t undecided = known[W_];
+      const std::vector<Word>& moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+      if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
+      return moves;
+    }
+  }
   env_decision_.assign(W_, 0);
   env_moves_.static_slots(env_decision_.data());
   std::vector<Word> dep(W_, 0);
@@ -151,6 +162,11 @@ const std::vector<Word>& TransitionMemos::env_moves() {
         std::popcount(ctx_.input_mask[w] & ~ctx_.label_only_mask[w] & ~env_decision_[w]));
   }
   env_moves_.set_decision_mask(env_decision_.data());
+  if (shared_memos_) {
+    env_decisions_index_.emplace(env_id_, env_decisions_.size());
+    env_decisions_.insert(env_decisions_.end(), env_decision_.begin(), env_decision_.end());
+    env_decisions_.push_back(undecided);
+  }
   const std::vector<Word>& moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
   if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
   return moves;
@@ -360,7 +376,7 @@ void TransitionMemos::clear_move_memo() {
 }
 
 std::size_t TransitionMemos::memo_bytes() const {
-  return env_memo_.bytes + core_memo_.bytes + list_bytes_ +
+  return env_memo_.bytes + core_memo_.bytes + list_bytes_ + env_decisions_.size() * 2 * sizeof(Word) +
          (dep_ext_.size() + 2 * dep_memo_words_ + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
          context_keys_.size() * 4 * sizeof(Word) + move_bytes_;
 }
@@ -382,6 +398,8 @@ void TransitionMemos::clear_memos() {
   list_bytes_ = 0;
   env_memo_ = {};
   core_memo_ = {};
+  env_decisions_index_.clear();
+  env_decisions_.clear();
   core_masks_index_.clear();
   core_masks_.clear();
   clear_phase2_memos();

@@ -132,6 +132,11 @@ class TransitionMemos {
   // the x'-reading ones of ρs, which decide the inputs it must decide.
   std::vector<FormulaId> env_key_list_;
   std::vector<Word> env_decision_;
+  // The decision mask and undecided inputs per env_id_ (shared memos only):
+  // W words and the count, from env_decisions_index_[id]. Finding them
+  // visited every piece of the bundle's residuals.
+  std::unordered_map<FormulaId, std::size_t> env_decisions_index_;
+  std::vector<Word> env_decisions_;
   std::uint64_t moves_skipped_ = 0;
   std::uint32_t context_ = 0;
 
