@@ -439,6 +439,29 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
       for (FormulaId k : kids) todo.push_back(store_.negate(k));
       continue;
     }
+    // A clause of literals is its own CNF (the one-hot groups' mutual
+    // exclusions: ~20 k of them for 200 regions, each once counted and
+    // converted by the general route below).
+    if (n.op == Op::Or) {
+      std::vector<std::uint32_t>& lits = truth_clause_;
+      lits.clear();
+      bool flat = true;
+      for (FormulaId k : store_.children(f)) {
+        const FormulaNode& kn = store_.node(k);
+        if (kn.op == Op::Var) {
+          lits.push_back(kn.var * 2);
+        } else if (kn.op == Op::Not && store_.node(store_.children(k)[0]).op == Op::Var) {
+          lits.push_back(store_.node(store_.children(k)[0]).var * 2 + 1);
+        } else {
+          flat = false;
+          break;
+        }
+      }
+      if (flat) {
+        add_clause(p, lits);
+        continue;
+      }
+    }
     // A CNF no bigger than the formula itself propagates best (binary clauses
     // become implication masks); a disjunction of cubes whose CNF would blow
     // up is kept as cubes.
