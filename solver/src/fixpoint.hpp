@@ -393,12 +393,14 @@ class Hits {
 // order, up to the first bad one; true when none is left (the bundle is
 // good). The caller owns b.
 template <class Counter, class Hit>
-bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& hit, Visits& v) {
+bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& shared_hit, Visits& v) {
+  // A local copy: `shared_hit` lives in memory that the byte marks may
+  // alias, so its members were loaded again after every mark.
+  const Hit hit = shared_hit;
   const GameGraph& g = ws.game;
   const ChoiceId end = g.bundle_choices[b + 1];
   ChoiceId c = end - ws.bundle_pending[b];
-  // Counted in locals: the marks are bytes, which may alias anything, so
-  // counting in `v` stored it once per edge.
+  // Counted in locals, for the same reason: counting in `v` stored it once per edge.
   const EdgeId* edges = g.choice_edges.data();
   const StateId* successors = g.successors.data();
   std::uint64_t visited = 0;
