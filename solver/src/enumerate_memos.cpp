@@ -279,8 +279,8 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
           for (std::size_t w = 0; w < W_; ++w) dep_key_[w] = pc[w] & c.reads[w] & ~ctx_.input_mask[w];
           const auto [row, fresh] = m.rows.find_or_add(dep_key_.data(), m.row_keys);
           if (fresh) {
-            m.dense.resize((std::size_t{row} + 1) << m.input_bits, 0);
-            dep_memo_words_ += W_ + (std::size_t{1} << m.input_bits) / 2;
+            m.dense.resize((std::size_t{row} + 1) << m.input_bits, ContextMemo::DenseSlot{0, 0, 0, 0});
+            dep_memo_words_ += W_ + (std::size_t{1} << m.input_bits) * 2;
           }
           pattern_rows_[p] = row;
         }
@@ -300,18 +300,18 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
 #endif
       }
       for (std::size_t p = 0; p < num_patterns; ++p) {
-        std::uint32_t& slot = m.dense[(std::size_t{pattern_rows_[p]} << m.input_bits) | inputs];
-        if (slot == 0) {
+        ContextMemo::DenseSlot& slot = m.dense[(std::size_t{pattern_rows_[p]} << m.input_bits) | inputs];
+        if (!slot.known) {
           const Word* pc = core + pattern_core[p] * W_;
           for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
-          slot = completion_entry(start.data(), lists) + 1;
+          const std::uint32_t entry = completion_entry(start.data(), lists);
+          if (dep_ranges_[entry].second > UINT32_MAX)
+            throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
+                                 format_bytes(ctx_.budget) + " (--max-memory)");
+          slot = {static_cast<std::uint32_t>(dep_ranges_[entry].first), static_cast<std::uint32_t>(dep_ranges_[entry].second),
+                  dep_values_[entry], 1};
         }
-        const std::uint32_t entry = slot - 1;
-        if (dep_ranges_[entry].second > UINT32_MAX)
-          throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
-                               format_bytes(ctx_.budget) + " (--max-memory)");
-        out[p] = {static_cast<std::uint32_t>(dep_ranges_[entry].first), static_cast<std::uint32_t>(dep_ranges_[entry].second),
-                  dep_values_[entry]};
+        out[p] = {slot.begin, slot.end, slot.value};
       }
       return;
     }
@@ -353,6 +353,7 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
 
 void TransitionMemos::forget_completion_values() {
   dep_values_.assign(dep_values_.size(), 0);
+  for (ContextMemo& m : context_memos_) m.dense.assign(m.dense.size(), ContextMemo::DenseSlot{0, 0, 0, 0});
   clear_move_memo();
 }
 

@@ -182,7 +182,12 @@ class TransitionMemos {
     std::vector<Word> input_reads;       // those inputs (W words)
     KeyIndex rows;                       // [core part of a start] → row
     std::vector<Word> row_keys;
-    std::vector<std::uint32_t> dense;    // row r, inputs i: at r·2^input_bits + i, its entry + 1 (0: not yet)
+    // Row r, inputs i: at r·2^input_bits + i, the entry's range and value
+    // themselves (known = 0: not looked up yet), one load per pattern.
+    struct DenseSlot {
+      std::uint32_t begin, end, value, known;
+    };
+    std::vector<DenseSlot> dense;
   };
   static constexpr unsigned kDenseInputBits = 12;
   std::uint32_t completion_entry(const Word* start, SharedLists* lists);
