@@ -190,6 +190,62 @@ TEST(BuildGame, ChainIsTheSameOnOneAndTwoThreads) {
   EXPECT_EQ(test::graph_difference(a, b), "");
 }
 
+// The system's answers when its x'-reading part reads k inputs: up to 12
+// the completion memo finds them by a row and an index of the read inputs,
+// past that by hashing the whole start (enumerate_memos.hpp). ρe pairs the
+// inputs up (x_i' = x_{i mod 2}'): 4 moves; ρs: y' = ∧_i x_i', r' = ¬r (the
+// core). Every choice must have exactly its one successor.
+Spec wide_answers(std::size_t k) {
+  Spec s;
+  std::vector<VarId> x;
+  for (std::size_t i = 0; i < k; ++i) x.push_back(s.add_input("x" + std::to_string(i)));
+  const VarId y = s.add_output("y"), r = s.add_output("r");
+  auto& f = s.formulas;
+  for (std::size_t i = 2; i < k; ++i) s.env_safety.push_back(f.iff(f.var(x[i], true), f.var(x[i % 2], true)));
+  std::vector<FormulaId> all;
+  for (VarId v : x) all.push_back(f.var(v, true));
+  s.sys_safety.push_back(f.iff(f.var(y, true), f.conj(all)));
+  s.sys_safety.push_back(f.iff(f.var(r, true), f.negate(f.var(r))));
+  for (VarId v : x) s.env_init.push_back(f.negate(f.var(v)));
+  s.sys_init.push_back(f.negate(f.var(y)));
+  s.sys_init.push_back(f.negate(f.var(r)));
+  s.sys_liveness.push_back(f.var(r));
+  return s;
+}
+
+void expect_wide_answers(std::size_t k) {
+  const Spec s = wide_answers(k);
+  const GameGraph g = build_game(s);
+  auto bit = [&](StateId t, VarId v) { return static_cast<unsigned>((g.valuation(t)[v / 64] >> (v % 64)) & 1u); };
+  const VarId y = static_cast<VarId>(k), r = static_cast<VarId>(k + 1);
+  // (x0, x1, r) with y = x0 ∧ x1, the other inputs copies: 8 states but the initial one's x0 = x1 = 0 twins.
+  EXPECT_EQ(g.num_states(), 8u) << "k = " << k;
+  for (StateId t = 0; t < g.num_states(); ++t) {
+    const BundleId b = g.state_bundle[t];
+    std::set<std::pair<unsigned, unsigned>> moves;
+    for (ChoiceId c = g.bundle_choices[b]; c < g.bundle_choices[b + 1]; ++c) {
+      ASSERT_EQ(g.choice_edges[c + 1] - g.choice_edges[c], 1u) << "k = " << k << ", state " << t;
+      const StateId u = g.successors[g.choice_edges[c]];
+      const unsigned x0 = bit(u, 0), x1 = bit(u, 1);
+      for (VarId i = 2; i < k; ++i) EXPECT_EQ(bit(u, i), i % 2 ? x1 : x0) << "k = " << k;
+      EXPECT_EQ(bit(u, y), x0 & x1) << "k = " << k << ", state " << t << ", x = " << x0 << x1;
+      EXPECT_NE(bit(u, r), bit(t, r)) << "k = " << k;
+      moves.insert({x0, x1});
+    }
+    EXPECT_EQ(moves.size(), 4u) << "k = " << k << ", state " << t;
+  }
+}
+
+TEST(BuildGame, AnswersReadingFewInputsAreFoundByIndex) {
+  expect_wide_answers(3);
+  expect_wide_answers(12);
+}
+
+TEST(BuildGame, AnswersReadingManyInputsAreFoundByHash) {
+  expect_wide_answers(13);
+  expect_wide_answers(20);
+}
+
 // A bundle whose successors alone pass the budget: the move search fails,
 // with a resource error on either thread count. (Here it is the first
 // bundle, which is always expanded on the calling thread; the hand-back of
