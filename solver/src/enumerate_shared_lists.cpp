@@ -60,7 +60,7 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
   const std::uint64_t h = hash_key(key, len);
   if (list_slots_.empty()) list_slots_.assign(1024, kEmptySlot);
   const std::size_t lists = list_key_begin_.size() - 1;
-  if ((lists + 1) * 4 > list_slots_.size() * 3) grow_lists();
+  if ((lists + 1) * 2 > list_slots_.size()) grow_lists();
   const std::size_t mask = list_slots_.size() - 1;
   const Word tag = (h >> 32) << 32;
   std::size_t i = h & mask;
