@@ -711,6 +711,11 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
       }
     }
     bool forced = false;
+    // search()'s branching clause, found on the way (the pass that forces
+    // nothing sees the state search() will see): the shortest open clause,
+    // the first of its length.
+    branch_literal_ = UINT32_MAX;
+    branch_open_ = INT32_MAX;
     for (const std::vector<std::uint32_t>* list : {&static_clauses_, &clauses_}) {
       const std::uint32_t* c = list->data();
       const std::uint32_t* end = c + list->size();
@@ -721,6 +726,9 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
         if (st.unassigned == 1) {
           assign(assigned, value, st.open_literal, queue);
           forced = true;
+        } else if (st.unassigned < branch_open_) {
+          branch_open_ = st.unassigned;
+          branch_literal_ = st.open_literal;
         }
       }
     }
@@ -775,17 +783,10 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   ++nodes_;
   if (!propagate(assigned, value, queue_)) return true;
   const std::size_t W = words_;
-  // Branch on the shortest open clause: propagation then settles the rest.
-  std::uint32_t branch = UINT32_MAX;
-  int best = INT32_MAX;
-  for (const std::vector<std::uint32_t>* list : {&static_clauses_, &clauses_}) {
-    const std::uint32_t* c = list->data();
-    const std::uint32_t* end = c + list->size();
-    for (; c < end && best > 2; c += 1 + c[0]) {
-      const ClauseStatus st = clause_status(c, assigned, value);
-      if (!st.satisfied && st.unassigned < best) { best = st.unassigned; branch = st.open_literal; }
-    }
-  }
+  // Branch on the shortest open clause (propagate() found it): propagation
+  // then settles the rest.
+  std::uint32_t branch = branch_literal_;
+  const int best = branch_open_;
   if (best > 2) {
     // An open disjunction of cubes: branch on a literal of its first live cube
     // (a positive one kills the other one-hot cubes at once). Per-bundle ones

@@ -181,6 +181,10 @@ class MoveSearch {
   std::vector<Word> decision_;
   std::vector<Word> stack_;  // per-depth copies of assigned/value
   std::vector<std::uint32_t> queue_;
+  // propagate()'s last clause pass: the first shortest open clause's open
+  // literal and its number of unassigned literals (UINT32_MAX / INT32_MAX: none).
+  mutable std::uint32_t branch_literal_ = UINT32_MAX;
+  mutable int branch_open_ = INT32_MAX;
   const std::function<bool(const Word*)>* on_solution_ = nullptr;
   std::vector<Word> scratch_;
   std::uint64_t nodes_ = 0;
