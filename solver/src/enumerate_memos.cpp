@@ -3,6 +3,9 @@
 #include "enumerate_memos.hpp"
 
 #include <algorithm>
+#if defined(__BMI2__)
+#include <immintrin.h>
+#endif
 #include <bit>
 #include <string>
 
@@ -42,9 +45,8 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
       sys_core_(eval.compiler(), ctx.num_vars),
       sys_dep_(eval.compiler(), ctx.num_vars),
       contexts_index_(ctx.words + 1),
-      dep_memo_(ctx.words + 1),
       move_groups_index_(1) {
-  dep_key_.assign(W_ + 1, 0);
+  dep_key_.assign(W_, 0);
   move_key_.assign(W_, 0);
   context_key_.assign(W_ + 1, 0);
   detail::PieceCompiler& compiler = eval.compiler();
@@ -134,6 +136,17 @@ const std::vector<Word>& TransitionMemos::solutions(detail::MoveSearch& moves, F
 // per bundle, of which 2^(8 - pending) differ.
 const std::vector<Word>& TransitionMemos::env_moves() {
   if (!ctx_.reduce) return solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  if (shared_memos_) {
+    const auto found = env_decisions_index_.find(env_id_);
+    if (found != env_decisions_index_.end()) {
+      const Word* known = env_decisions_.data() + found->second;
+      env_moves_.set_decision_mask(known);
+      const std::size_t undecided = known[W_];
+      const std::vector<Word>& moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+      if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
+      return moves;
+    }
+  }
   env_decision_.assign(W_, 0);
   env_moves_.static_slots(env_decision_.data());
   std::vector<Word> dep(W_, 0);
@@ -149,6 +162,11 @@ const std::vector<Word>& TransitionMemos::env_moves() {
         std::popcount(ctx_.input_mask[w] & ~ctx_.label_only_mask[w] & ~env_decision_[w]));
   }
   env_moves_.set_decision_mask(env_decision_.data());
+  if (shared_memos_) {
+    env_decisions_index_.emplace(env_id_, env_decisions_.size());
+    env_decisions_.insert(env_decisions_.end(), env_decision_.begin(), env_decision_.end());
+    env_decisions_.push_back(undecided);
+  }
   const std::vector<Word>& moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
   if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
   return moves;
@@ -185,6 +203,8 @@ const DepContext& TransitionMemos::dep_context() {
   load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
   // Cleared contexts keep their buffers: no allocation per bundle.
   if (id == contexts_.size()) contexts_.emplace_back();
+  if (id == context_memos_.size()) context_memos_.emplace_back(W_);
+  else context_memos_[id].reset();
   DepContext& c = contexts_[id];
   c.core_mask.assign(mask, mask + W_);
   c.dep_mask.assign(W_, 0);
@@ -199,15 +219,32 @@ const DepContext& TransitionMemos::dep_context() {
   }
 
   if (ctx_.num_vars % 64) c.dep_mask[W_ - 1] &= (Word{1} << (ctx_.num_vars % 64)) - 1;
+  ContextMemo& m = context_memos_[id];
+  m.input_reads.assign(W_, 0);
+  m.input_bits = 0;
+  for (std::size_t w = 0; w < W_; ++w) {
+    m.input_reads[w] = c.reads[w] & ctx_.input_mask[w];
+    m.input_bits += static_cast<unsigned>(std::popcount(m.input_reads[w]));
+  }
+  m.dense_rows = m.input_bits <= kDenseInputBits;
   return c;
 }
 
 Completions TransitionMemos::completions(const Word* start, SharedLists* lists) {
+  const std::uint32_t entry = completion_entry(start, lists);
+  return {dep_ranges_[entry].first, dep_ranges_[entry].second, dep_values_[entry]};
+}
+
+// The completion memo entry of `start`, made when new.
+std::uint32_t TransitionMemos::completion_entry(const Word* start, SharedLists* lists) {
   const DepContext& c = contexts_[context_];
-  dep_key_[0] = context_;
-  for (std::size_t w = 0; w < W_; ++w) dep_key_[1 + w] = start[w] & c.reads[w];
-  auto [entry, fresh] = dep_memo_.find_or_add(dep_key_.data(), dep_memo_keys_);
-  if (!fresh) return {dep_ranges_[entry].first, dep_ranges_[entry].second, dep_values_[entry]};
+  ContextMemo& m = context_memos_[context_];
+  for (std::size_t w = 0; w < W_; ++w) dep_key_[w] = start[w] & c.reads[w];
+  const auto [local, fresh] = m.index.find_or_add(dep_key_.data(), m.keys);
+  if (!fresh) return m.entries[local];
+  const auto entry = static_cast<std::uint32_t>(dep_ranges_.size());
+  m.entries.push_back(entry);
+  dep_memo_words_ += W_;
   load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
   sys_dep_.set_decision_mask(c.dep_mask.data());
   const std::size_t begin = dep_ext_.size();
@@ -223,7 +260,7 @@ Completions TransitionMemos::completions(const Word* start, SharedLists* lists) 
     value = lists->intern_value(std::move(masked));
   }
   dep_values_.push_back(value);
-  return {begin, dep_ext_.size(), value};
+  return entry;
 }
 
 MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
@@ -232,6 +269,52 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
   std::vector<Word>& start = move_start_;
   start.resize(W_);
   auto fill = [&](MoveCompletions::Range* out) {
+    ContextMemo& m = context_memos_[context_];
+    if (m.dense_rows) {
+      if (!pattern_rows_known_) {
+        // The rows of the bundle's patterns: what the context reads of their core solutions.
+        pattern_rows_.resize(num_patterns);
+        for (std::size_t p = 0; p < num_patterns; ++p) {
+          const Word* pc = core + pattern_core[p] * W_;
+          for (std::size_t w = 0; w < W_; ++w) dep_key_[w] = pc[w] & c.reads[w] & ~ctx_.input_mask[w];
+          const auto [row, fresh] = m.rows.find_or_add(dep_key_.data(), m.row_keys);
+          if (fresh) {
+            m.dense.resize((std::size_t{row} + 1) << m.input_bits, ContextMemo::DenseSlot{0, 0, 0, 0});
+            dep_memo_words_ += W_ + (std::size_t{1} << m.input_bits) * 2;
+          }
+          pattern_rows_[p] = row;
+        }
+        pattern_rows_known_ = true;
+      }
+      std::size_t inputs = 0;
+      unsigned shift = 0;
+      for (std::size_t w = 0; w < W_; ++w) {
+        const Word r = m.input_reads[w];
+        if (!r) continue;
+#if defined(__BMI2__)
+        inputs |= static_cast<std::size_t>(_pext_u64(xv[w], r)) << shift;
+        shift += static_cast<unsigned>(std::popcount(r));
+#else
+        for (Word b = r; b; b &= b - 1, ++shift)
+          inputs |= static_cast<std::size_t>((xv[w] >> std::countr_zero(b)) & 1u) << shift;
+#endif
+      }
+      for (std::size_t p = 0; p < num_patterns; ++p) {
+        ContextMemo::DenseSlot& slot = m.dense[(std::size_t{pattern_rows_[p]} << m.input_bits) | inputs];
+        if (!slot.known) {
+          const Word* pc = core + pattern_core[p] * W_;
+          for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
+          const std::uint32_t entry = completion_entry(start.data(), lists);
+          if (dep_ranges_[entry].second > UINT32_MAX)
+            throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
+                                 format_bytes(ctx_.budget) + " (--max-memory)");
+          slot = {static_cast<std::uint32_t>(dep_ranges_[entry].first), static_cast<std::uint32_t>(dep_ranges_[entry].second),
+                  dep_values_[entry], 1};
+        }
+        out[p] = {slot.begin, slot.end, slot.value};
+      }
+      return;
+    }
     for (std::size_t p = 0; p < num_patterns; ++p) {
       const Word* pc = core + pattern_core[p] * W_;
       for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
@@ -270,10 +353,12 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
 
 void TransitionMemos::forget_completion_values() {
   dep_values_.assign(dep_values_.size(), 0);
+  for (ContextMemo& m : context_memos_) m.dense.assign(m.dense.size(), ContextMemo::DenseSlot{0, 0, 0, 0});
   clear_move_memo();
 }
 
 void TransitionMemos::begin_moves() {
+  pattern_rows_known_ = false;
   if (!move_memo_on_ || !shared_memos_) return;
   const Word key = Word{context_} | Word{core_id_} << 32;
   const auto [group, fresh] = move_groups_index_.find_or_add(&key, move_group_keys_);
@@ -292,8 +377,8 @@ void TransitionMemos::clear_move_memo() {
 }
 
 std::size_t TransitionMemos::memo_bytes() const {
-  return env_memo_.bytes + core_memo_.bytes + list_bytes_ +
-         (dep_ext_.size() + dep_memo_keys_.size() + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
+  return env_memo_.bytes + core_memo_.bytes + list_bytes_ + env_decisions_.size() * 2 * sizeof(Word) +
+         (dep_ext_.size() + 2 * dep_memo_words_ + context_keys_.size() + core_masks_.size()) * sizeof(Word) +
          context_keys_.size() * 4 * sizeof(Word) + move_bytes_;
 }
 
@@ -301,8 +386,7 @@ std::size_t TransitionMemos::memo_bytes() const {
 void TransitionMemos::clear_phase2_memos() {
   contexts_index_.clear();
   context_keys_.clear();
-  dep_memo_.clear();
-  dep_memo_keys_.clear();
+  dep_memo_words_ = 0;
   dep_ext_.clear();
   dep_ranges_.clear();
   dep_values_.clear();
@@ -315,9 +399,12 @@ void TransitionMemos::clear_memos() {
   list_bytes_ = 0;
   env_memo_ = {};
   core_memo_ = {};
+  env_decisions_index_.clear();
+  env_decisions_.clear();
   core_masks_index_.clear();
   core_masks_.clear();
   clear_phase2_memos();
+  context_memos_.clear();  // their tables' memory too (per-bundle memos reuse them)
 }
 
 void TransitionMemos::trim() {

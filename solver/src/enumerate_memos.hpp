@@ -132,6 +132,11 @@ class TransitionMemos {
   // the x'-reading ones of ρs, which decide the inputs it must decide.
   std::vector<FormulaId> env_key_list_;
   std::vector<Word> env_decision_;
+  // The decision mask and undecided inputs per env_id_ (shared memos only):
+  // W words and the count, from env_decisions_index_[id]. Finding them
+  // visited every piece of the bundle's residuals.
+  std::unordered_map<FormulaId, std::size_t> env_decisions_index_;
+  std::vector<Word> env_decisions_;
   std::uint64_t moves_skipped_ = 0;
   std::uint32_t context_ = 0;
 
@@ -149,8 +154,48 @@ class TransitionMemos {
   KeyIndex contexts_index_;  // [dep list id, core mask] → context
   std::vector<Word> context_key_, context_keys_;
   std::vector<DepContext> contexts_;
-  KeyIndex dep_memo_;  // [context, fixed slots read] → completion memo entry
-  std::vector<Word> dep_key_, dep_memo_keys_, dep_ext_;
+  // The completion memo, a table per context (parallel to contexts_): [fixed
+  // slots read] → completion memo entry. A bundle looks in its context's
+  // table alone, a few hundred keys that stay in cache; one table for all
+  // contexts (59 k keys on the `--free` grid) missed in cache on most lookups.
+  //
+  // When the context reads few inputs (at most kDenseInputBits), a start's
+  // entry is also found without hashing: the start's core part (what the
+  // context reads of a pattern's core solution) names a row, looked up once
+  // per bundle and pattern, and its read inputs, gathered into an integer,
+  // index the row. A move then costs a load per pattern.
+  struct ContextMemo {
+    explicit ContextMemo(std::size_t words) : index(words, 64), rows(words, 64) {}
+    void reset() {
+      index.clear();
+      keys.clear();
+      entries.clear();
+      rows.clear();
+      row_keys.clear();
+      dense.clear();
+    }
+    KeyIndex index;
+    std::vector<Word> keys;
+    std::vector<std::uint32_t> entries;  // per key: its completion memo entry
+    bool dense_rows = false;
+    unsigned input_bits = 0;             // inputs the context reads
+    std::vector<Word> input_reads;       // those inputs (W words)
+    KeyIndex rows;                       // [core part of a start] → row
+    std::vector<Word> row_keys;
+    // Row r, inputs i: at r·2^input_bits + i, the entry's range and value
+    // themselves (known = 0: not looked up yet), one load per pattern.
+    struct DenseSlot {
+      std::uint32_t begin, end, value, known;
+    };
+    std::vector<DenseSlot> dense;
+  };
+  static constexpr unsigned kDenseInputBits = 12;
+  std::uint32_t completion_entry(const Word* start, SharedLists* lists);
+  std::vector<ContextMemo> context_memos_;
+  std::vector<std::uint32_t> pattern_rows_;  // the bundle's row per pattern (dense contexts)
+  bool pattern_rows_known_ = false;          // pattern_rows_ is this bundle's
+  std::size_t dep_memo_words_ = 0;  // the keys' words, over every context
+  std::vector<Word> dep_key_, dep_ext_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry
   std::vector<std::uint32_t> dep_values_;                        // per completion memo entry
   // move_completions()'s memo, in two levels: a group per (context, core

@@ -393,19 +393,34 @@ class Hits {
 // order, up to the first bad one; true when none is left (the bundle is
 // good). The caller owns b.
 template <class Counter, class Hit>
-bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& hit, Visits& v) {
+bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& shared_hit, Visits& v) {
+  // A local copy: `shared_hit` lives in memory that the byte marks may
+  // alias, so its members were loaded again after every mark.
+  const Hit hit = shared_hit;
   const GameGraph& g = ws.game;
   const ChoiceId end = g.bundle_choices[b + 1];
   ChoiceId c = end - ws.bundle_pending[b];
+  // Counted in locals, for the same reason: counting in `v` stored it once per edge.
+  const EdgeId* edges = g.choice_edges.data();
+  const StateId* successors = g.successors.data();
+  std::uint64_t visited = 0;
+  const EdgeId first_settled = edges[c];
+  EdgeId e = first_settled;
   for (; c < end; ++c) {
+    const EdgeId stop = edges[c + 1];
     bool good = false;
-    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1] && !good; ++e) {
-      ++v.edges;
-      good = hit(e, g.successors[e]);
+    for (; e < stop; ++e) {
+      ++visited;
+      if (hit(e, successors[e])) {
+        good = true;
+        break;
+      }
     }
     if (!good) break;
-    v.settled += out_degree(g, c);
+    e = stop;
   }
+  v.edges += visited;
+  v.settled += edges[c] - first_settled;
   ws.bundle_pending[b] = static_cast<Counter>(end - c);
   if (c < end) ++v.stuck;
   return c == end;
