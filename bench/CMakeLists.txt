@@ -50,7 +50,8 @@ endif()
 # One line per spec: the game's counts and a hash of all its arrays, to
 # check that a speed-up builds the same game (tools/game_hash.cpp).
 add_executable(gr1x_game_hash tools/game_hash.cpp)
-target_link_libraries(gr1x_game_hash PRIVATE gr1x::frontend gr1x::solver)
+target_link_libraries(gr1x_game_hash PRIVATE gr1x::exec gr1x::frontend gr1x::solver)
+target_compile_definitions(gr1x_game_hash PRIVATE GR1X_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 set_target_properties(gr1x_game_hash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The evasion family as slugsin files.

@@ -5,6 +5,14 @@
 // used to check that a speed-up changed nothing (issue 10).
 //
 //   build/gr1x_game_hash spec.slugsin [--full-states] [--threads N]
+//   build/gr1x_game_hash --executor-mailbot K
+//       the executor's mailbot (data/ltlmop/mailbot) started with K-1 letters
+//       and the resynthesis the K-th letter (a new sensor) causes, as
+//       BM_ExecutorResynthesis runs it: the line of the game before and of
+//       the game after, each with its W.
+//   build/gr1x_game_hash --executor-mailbot-chain K
+//       one executor started with no letter, letters 1..K arriving one by
+//       one (each resynthesis follows the previous one): a line per game.
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -12,6 +20,7 @@
 #include <string>
 
 #include "gr1x/error.hpp"
+#include "gr1x/executor.hpp"
 #include "gr1x/frontend.hpp"
 #include "gr1x/game.hpp"
 
@@ -31,9 +40,108 @@ struct Fnv {
   }
 };
 
+std::string hash_line(const gr1x::GameGraph& g, const gr1x::Bitset* winning) {
+  Fnv f;
+  f.array(g.state_variables);
+  f.array(g.bundle_variables);
+  f.array(g.label_only_inputs);
+  f.array(g.initial_free_inputs);
+  f.array(g.label_only_outputs);
+  f.array(g.initial_free_outputs);
+  f.array(g.valuations);
+  f.array(g.state_bundle);
+  f.array(g.bundle_choices);
+  f.array(g.bundle_states);
+  f.array(g.bundle_state_ids);
+  f.array(g.choice_edges);
+  f.array(g.successors);
+  f.array(g.choice_bundle);
+  f.array(g.pred_begin);
+  f.array(g.pred_choices);
+  f.array(g.init_groups);
+  f.array(g.init_states);
+  f.array(g.init_inputs);
+  for (const auto* goals : {&g.env_goals, &g.sys_goals})
+    for (const gr1x::Goal& goal : *goals) {
+      const auto kind = static_cast<std::uint8_t>(goal.kind);
+      f.bytes(&kind, 1);
+      const gr1x::Bitset& b = goal.kind == gr1x::Goal::Kind::State ? goal.states : goal.edges;
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        const unsigned char bit = b.test(i);
+        f.bytes(&bit, 1);
+      }
+    }
+  char line[256];
+  std::snprintf(line, sizeof line, "states %zu bundles %zu choices %zu edges %zu goals %zu+%zu hash %016llx",
+                g.num_states(), g.num_bundles(), g.num_choices(), g.num_edges(), g.env_goals.size(),
+                g.sys_goals.size(), static_cast<unsigned long long>(f.h));
+  std::string out = line;
+  if (winning) {
+    Fnv w;
+    for (std::size_t i = 0; i < winning->size(); ++i) {
+      const unsigned char bit = winning->test(i);
+      w.bytes(&bit, 1);
+    }
+    std::snprintf(line, sizeof line, " W %zu hash %016llx", winning->count(), static_cast<unsigned long long>(w.h));
+    out += line;
+  }
+  return out;
+}
+
+// The mailbot of bench/bench_executor.cpp with k letters known already (l01 … lk for offices r1 … r6 in turn).
+gr1x::Mission mailbot(int k) {
+  gr1x::Mission m = gr1x::load_mission(GR1X_DATA_DIR "/ltlmop/mailbot/dynamicletters_simple.spec");
+  for (auto& g : m.groups)
+    for (int i = 1; i <= k; ++i) {
+      if (g.name == "Letters") g.members.push_back((i < 10 ? "l0" : "l") + std::to_string(i));
+      if (g.name == "Offices") g.members.push_back("r" + std::to_string(1 + (i - 1) % 6));
+    }
+  return m;
+}
+
+void print_mission(const char* what, const gr1x::Executor& ex, const char* path) {
+  const auto m = ex.mission();
+  std::printf("%s %s path %s\n", what, hash_line(m->game(), &m->winning()).c_str(), path);
+}
+
+int executor_mailbot(int k, bool chain) {
+  gr1x::ExecutorCallbacks cb;
+  std::string path = "-";
+  bool applied = true;
+  cb.resynthesis_finished = [&](const gr1x::ResynthesisReport& r) {
+    path = gr1x::to_string(r.resolve_stats.path);
+    applied = r.applied && r.realizable;
+  };
+  gr1x::Executor ex(mailbot(chain ? 0 : k - 1), gr1x::ExecutorOptions{}, cb);
+  ex.start({}, "mailRoom");
+  print_mission("before", ex, "-");
+  for (int i = chain ? 1 : k; i <= k; ++i) {
+    const std::string name = "newcomer" + std::to_string(i);
+    const std::string office = "r" + std::to_string(1 + (i - 1) % 6);
+    const gr1x::Arrival letter{"", name, {{"", office}}, {{name, true}}};
+    ex.step({{"newLetter", true}, {name, true}}, {&letter, 1});
+    ex.step({{"newLetter", false}, {name, true}});
+    std::printf("k=%d ", i);
+    print_mission("after", ex, path.c_str());
+    if (!applied) {
+      std::fprintf(stderr, "gr1x_game_hash: the resynthesis after letter %d was not applied\n", i);
+      return 1;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 3 && (!std::strcmp(argv[1], "--executor-mailbot") || !std::strcmp(argv[1], "--executor-mailbot-chain"))) {
+    try {
+      return executor_mailbot(std::stoi(argv[2]), !std::strcmp(argv[1], "--executor-mailbot-chain"));
+    } catch (const gr1x::Error& e) {
+      std::fprintf(stderr, "gr1x_game_hash: %s\n", e.what());
+      return 1;
+    }
+  }
   if (argc < 2) {
     std::fprintf(stderr, "usage: gr1x_game_hash SPEC [--full-states] [--threads N]\n");
     return 2;
@@ -54,39 +162,7 @@ int main(int argc, char** argv) {
     o.threads = threads;
     o.merge_unread_variables = o.reduce_choices = o.reduce_outputs = !full;
     const gr1x::GameGraph g = gr1x::build_game(loaded.spec, o);
-    Fnv f;
-    f.array(g.state_variables);
-    f.array(g.bundle_variables);
-    f.array(g.label_only_inputs);
-    f.array(g.initial_free_inputs);
-    f.array(g.label_only_outputs);
-    f.array(g.initial_free_outputs);
-    f.array(g.valuations);
-    f.array(g.state_bundle);
-    f.array(g.bundle_choices);
-    f.array(g.bundle_states);
-    f.array(g.bundle_state_ids);
-    f.array(g.choice_edges);
-    f.array(g.successors);
-    f.array(g.choice_bundle);
-    f.array(g.pred_begin);
-    f.array(g.pred_choices);
-    f.array(g.init_groups);
-    f.array(g.init_states);
-    f.array(g.init_inputs);
-    for (const auto* goals : {&g.env_goals, &g.sys_goals})
-      for (const gr1x::Goal& goal : *goals) {
-        const auto kind = static_cast<std::uint8_t>(goal.kind);
-        f.bytes(&kind, 1);
-        const gr1x::Bitset& b = goal.kind == gr1x::Goal::Kind::State ? goal.states : goal.edges;
-        for (std::size_t i = 0; i < b.size(); ++i) {
-          const unsigned char bit = b.test(i);
-          f.bytes(&bit, 1);
-        }
-      }
-    std::printf("states %zu bundles %zu choices %zu edges %zu goals %zu+%zu hash %016llx\n", g.num_states(),
-                g.num_bundles(), g.num_choices(), g.num_edges(), g.env_goals.size(), g.sys_goals.size(),
-                static_cast<unsigned long long>(f.h));
+    std::printf("%s\n", hash_line(g, nullptr).c_str());
   } catch (const gr1x::Error& e) {
     std::fprintf(stderr, "gr1x_game_hash: %s\n", e.what());
     return 1;
