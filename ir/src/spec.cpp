@@ -325,40 +325,49 @@ std::string to_prefix(const Spec& spec, FormulaId root) {
   return out;
 }
 
-std::string to_infix(const Spec& spec, FormulaId root) {
+namespace {
+// to_infix's walk, appending to one string (no string per node: the
+// executor names its 67 goals at every resynthesis).
+void append_infix(const Spec& spec, FormulaId f, std::string& out) {
   const auto& store = spec.formulas;
-  std::function<std::string(FormulaId)> rec = [&](FormulaId f) -> std::string {
-    const auto& n = store.node(f);
-    auto kids = store.children(f);
-    switch (n.op) {
-      case Op::False: return "false";
-      case Op::True: return "true";
-      case Op::Var: {
-        std::string name = spec.var_name(n.var);
-        return n.primed ? std::string("next(").append(name).append(")") : name;
-      }
-      case Op::Not: {
-        const auto& k = store.node(kids[0]);
-        std::string inner = rec(kids[0]);
-        const bool bare = k.op == Op::Var || k.op == Op::Not;
-        return std::string(bare ? "!" : "!(").append(inner).append(bare ? "" : ")");
-      }
-      default: {
-        const char* sym = n.op == Op::And ? " & " : n.op == Op::Or ? " | " : " ^ ";
-        std::string out;
-        for (std::size_t i = 0; i < kids.size(); ++i) {
-          if (i) out += sym;
-          const auto& k = store.node(kids[i]);
-          bool paren = k.op == Op::And || k.op == Op::Or || k.op == Op::Xor;
-          if (paren) out += '(';
-          out += rec(kids[i]);
-          if (paren) out += ')';
-        }
-        return out;
-      }
+  const auto& n = store.node(f);
+  auto kids = store.children(f);
+  switch (n.op) {
+    case Op::False: out += "false"; return;
+    case Op::True: out += "true"; return;
+    case Op::Var:
+      if (n.primed) out += "next(";
+      out += spec.var_name(n.var);
+      if (n.primed) out += ')';
+      return;
+    case Op::Not: {
+      const auto& k = store.node(kids[0]);
+      const bool bare = k.op == Op::Var || k.op == Op::Not;
+      out += bare ? "!" : "!(";
+      append_infix(spec, kids[0], out);
+      if (!bare) out += ')';
+      return;
     }
-  };
-  return rec(root);
+    default: {
+      const char* sym = n.op == Op::And ? " & " : n.op == Op::Or ? " | " : " ^ ";
+      for (std::size_t i = 0; i < kids.size(); ++i) {
+        if (i) out += sym;
+        const auto& k = store.node(kids[i]);
+        const bool paren = k.op == Op::And || k.op == Op::Or || k.op == Op::Xor;
+        if (paren) out += '(';
+        append_infix(spec, kids[i], out);
+        if (paren) out += ')';
+      }
+      return;
+    }
+  }
+}
+}  // namespace
+
+std::string to_infix(const Spec& spec, FormulaId root) {
+  std::string out;
+  append_infix(spec, root, out);
+  return out;
 }
 
 }  // namespace gr1x
