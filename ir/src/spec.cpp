@@ -91,8 +91,8 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   const bool is_and = op == Op::And;
   const FormulaId unit = is_and ? kTrue : kFalse;
   const FormulaId zero = is_and ? kFalse : kTrue;
-  std::vector<FormulaId> flat;
-  flat.reserve(fs.size());
+  std::vector<FormulaId>& flat = nary_scratch_;  // never aliases fs (private)
+  flat.clear();
   for (FormulaId f : fs) {
     if (f == unit) continue;
     if (f == zero) return zero;

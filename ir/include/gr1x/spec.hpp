@@ -83,6 +83,9 @@ class FormulaStore {
   std::uint64_t hash(Op op, std::span<const FormulaId> kids, VarId v, bool primed) const;
   void grow_index();
   std::vector<FormulaId> index_;  // power of two; kNoNode = empty
+  // nary()'s flattened operands, kept between calls (the executor's
+  // translation builds ~1,000 n-ary nodes per resynthesis).
+  std::vector<FormulaId> nary_scratch_;
 };
 
 // Where a section entry came from (for error messages and `gr1x compile`).
