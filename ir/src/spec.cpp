@@ -71,6 +71,20 @@ FormulaId FormulaStore::make(Op op, std::span<const FormulaId> kids, VarId v, bo
   }
 }
 
+FormulaId FormulaStore::find(Op op, std::span<const FormulaId> kids, VarId v, bool primed) const {
+  if (op == Op::False) return kFalse;
+  if (op == Op::True) return kTrue;
+  const std::size_t mask = index_.size() - 1;
+  for (std::size_t i = hash(op, kids, v, primed) & mask;; i = (i + 1) & mask) {
+    const FormulaId id = index_[i];
+    if (id == kNoNode) return kNotFound;
+    const FormulaNode& n = nodes_[id];
+    if (n.op == op && n.primed == primed && (op != Op::Var || n.var == v) && n.arity == kids.size() &&
+        std::equal(kids.begin(), kids.end(), children_.begin() + n.first))
+      return id;
+  }
+}
+
 std::string FormulaStore::depth_error(FormulaId f) const {
   return "formula nested " + std::to_string(depth_[f]) + " levels deep; gr1x accepts at most " +
          std::to_string(kMaxDepth);

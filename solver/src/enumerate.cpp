@@ -17,6 +17,7 @@
 #include "enumerate_builder.hpp"
 #include "enumerate_context.hpp"
 #include "enumerate_finish.hpp"
+#include "enumerate_piece_cache.hpp"
 #include "enumerate_pipeline.hpp"
 #include "enumerate_producer.hpp"
 #include "gr1x/game.hpp"
@@ -54,7 +55,7 @@ GameGraph build_game(const Spec& spec, const BuildOptions& options, BuildStats* 
   using namespace enumeration;
   const auto start = std::chrono::steady_clock::now();
   const EnumerationContext ctx(spec, options);
-  Producer producer(ctx);
+  Producer producer(ctx, options.reuse_pieces.get());
   BuiltGraph built;
   {
     GraphBuilder builder(ctx, detail::ThrottledProgress(options.progress, options.progress_interval));
@@ -64,9 +65,15 @@ GameGraph build_game(const Spec& spec, const BuildOptions& options, BuildStats* 
   }
   add_goals(ctx, producer.evaluator(), built);
   build_indexes(built);
+  if (options.keep_pieces) {
+    auto kept = std::make_shared<PieceCache>();
+    producer.evaluator().take_pieces(*kept);
+    *options.keep_pieces = std::move(kept);
+  }
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stats->search_nodes = producer.search_nodes();
+    stats->pieces_reused = producer.evaluator().pieces_reused();
     stats->bundle_support = ctx.bundle_support();
     const ReductionCounts& r = producer.reductions();
     stats->label_only_inputs = ctx.label_only.size();

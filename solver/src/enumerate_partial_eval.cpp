@@ -15,8 +15,12 @@ namespace {
 constexpr std::size_t kMemoSupport = 12;
 }  // namespace
 
-PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx)
+PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCache* reuse)
     : ctx_(ctx), compiler_(residuals_, ctx.num_vars) {
+  if (reuse) {
+    reuse_ = std::make_unique<PieceReuse>(*reuse, ctx.spec, residuals_);
+    if (reuse_->usable()) compiler_.set_source(reuse_.get());
+  }
   memo_stamp_.assign(ctx.store.size(), 0);
   memo_value_.assign(ctx.store.size(), 0);
   next_only_residual_.assign(ctx.store.size(), kNotCached);
@@ -399,6 +403,15 @@ const detail::Program& PartialEvaluator::program(FormulaId r) {
   auto it = programs_.find(r);
   if (it == programs_.end()) it = programs_.emplace(r, detail::compile_program(residuals_, r)).first;
   return it->second;
+}
+
+void PartialEvaluator::take_pieces(PieceCache& out) {
+  out.variables.clear();
+  for (VarId v = 0; v < ctx_.spec.num_vars(); ++v) out.variables.push_back(ctx_.spec.var_name(v));
+  out.words = compiler_.words();
+  compiler_.set_source(nullptr);
+  compiler_.take_pieces(out.index, out.pieces, out.reusable);
+  out.residuals = std::move(residuals_);
 }
 
 }  // namespace gr1x::enumeration

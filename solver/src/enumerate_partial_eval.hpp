@@ -10,10 +10,12 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <unordered_map>
 #include <vector>
 
 #include "enumerate_context.hpp"
+#include "enumerate_piece_cache.hpp"
 #include "move_search.hpp"
 
 namespace gr1x::enumeration {
@@ -26,7 +28,9 @@ struct BundleResiduals {
 
 class PartialEvaluator {
  public:
-  explicit PartialEvaluator(const EnumerationContext& ctx);
+  // With `reuse`, the previous build's pieces are offered to the compiler
+  // (enumerate_piece_cache.hpp).
+  explicit PartialEvaluator(const EnumerationContext& ctx, const PieceCache* reuse = nullptr);
   // The compiler and the move searches hold references into this object.
   PartialEvaluator(const PartialEvaluator&) = delete;
   PartialEvaluator& operator=(const PartialEvaluator&) = delete;
@@ -48,7 +52,11 @@ class PartialEvaluator {
   const detail::Program& program(FormulaId r);
 
   detail::PieceCompiler& compiler() { return compiler_; }
+  // This build's residuals and pieces, moved out for the next build (the
+  // evaluator is spent afterwards).
+  void take_pieces(PieceCache& out);
   const FormulaStore& residuals() const { return residuals_; }
+  std::size_t pieces_reused() const { return reuse_ ? reuse_->hits() : 0; }
 
  private:
   struct KeepMemo;  // residual_keeping()'s memos, below
@@ -61,6 +69,7 @@ class PartialEvaluator {
   const EnumerationContext& ctx_;
   FormulaStore residuals_;
   detail::PieceCompiler compiler_;  // over residuals_
+  std::unique_ptr<PieceReuse> reuse_;  // the compiler's source, or null
   // residual(): per formula node, the epoch it was last computed in and its value.
   std::vector<std::uint32_t> memo_stamp_;
   std::vector<FormulaId> memo_value_;

@@ -7,8 +7,8 @@
 
 namespace gr1x::enumeration {
 
-Producer::Producer(const EnumerationContext& ctx)
-    : ctx_(ctx), W_(ctx.words), eval_(ctx), memos_(ctx, eval_), lists_(ctx), reducer_(ctx, eval_) {
+Producer::Producer(const EnumerationContext& ctx, const PieceCache* reuse)
+    : ctx_(ctx), W_(ctx.words), eval_(ctx, reuse), memos_(ctx, eval_), lists_(ctx), reducer_(ctx, eval_) {
   start_.assign(W_, 0);
   key_scratch_.assign(W_, 0);
 }

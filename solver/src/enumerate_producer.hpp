@@ -26,7 +26,8 @@ namespace gr1x::enumeration {
 
 class Producer {
  public:
-  explicit Producer(const EnumerationContext& ctx);
+  // `reuse`: see PartialEvaluator.
+  explicit Producer(const EnumerationContext& ctx, const PieceCache* reuse = nullptr);
   Producer(const Producer&) = delete;
   Producer& operator=(const Producer&) = delete;
 

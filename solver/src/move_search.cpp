@@ -260,6 +260,7 @@ bool PieceCompiler::to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limi
       // chains fold as a ⊕ (b ⊕ …).
       if (arity > 3) return false;
       const FormulaId a = kid(0);
+      store_touched_ = store_touched_ || arity != 2;
       const FormulaId b = arity == 2 ? kid(1) : store_.exclusive_or(kid(1), kid(2));
       for (bool na : {false, true}) {
         const bool nb = na != negated;  // xor: (a,b) then (¬a,¬b); xnor: (a,¬b) then (¬a,b)
@@ -420,6 +421,13 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   if (index_[residual] >= 0) return pieces_[index_[residual]];
   Pieces p;
+  if (source_ && source_->find(residual, p)) {
+    index_[residual] = static_cast<std::int32_t>(pieces_.size());
+    pieces_.push_back(std::move(p));
+    reusable_.push_back(true);
+    return pieces_.back();
+  }
+  store_touched_ = false;
   p.unit_pos.assign(words_, 0);
   p.unit_neg.assign(words_, 0);
   std::vector<FormulaId> todo{residual};
@@ -436,6 +444,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     if (n.op == Op::Not && store_.node(store_.children(f)[0]).op == Op::Or) {
       const auto span = store_.children(store_.children(f)[0]);
       const std::vector<FormulaId> kids(span.begin(), span.end());  // negate() may grow the store
+      store_touched_ = true;
       for (FormulaId k : kids) todo.push_back(store_.negate(k));
       continue;
     }
@@ -472,8 +481,19 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   }
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
+  reusable_.push_back(!store_touched_ && p.generals.empty());
   pieces_.push_back(std::move(p));
   return pieces_.back();
+}
+
+void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces,
+                                std::vector<bool>& reusable) {
+  index = std::move(index_);
+  pieces = std::move(pieces_);
+  reusable = std::move(reusable_);
+  index_.clear();
+  pieces_.clear();
+  reusable_.clear();
 }
 
 // ------------------------------------------------------------- MoveSearch

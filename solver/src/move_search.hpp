@@ -73,11 +73,28 @@ struct Cnf {
   static void cross(const Cnf& a, const Cnf& b, Cnf& out);
 };
 
+// Pieces compiled by an earlier build, offered to a PieceCompiler before it
+// compiles (enumeration::PieceReuse, enumerate_piece_cache.hpp): find()
+// fills `out` with what compiling `residual` would give, or returns false.
+class PieceSource {
+ public:
+  virtual ~PieceSource() = default;
+  virtual bool find(FormulaId residual, Pieces& out) = 0;
+};
+
 // Compiles residual formulas (over slots, in `store`) to Pieces, memoised by id.
 class PieceCompiler {
  public:
   PieceCompiler(FormulaStore& store, std::size_t num_slots);
   const Pieces& pieces(FormulaId residual);
+  // pieces() asks `source` first (null: compiles everything).
+  void set_source(PieceSource* source) { source_ = source; }
+  // For the next build's PieceSource: per residual id, the entry of its
+  // pieces (-1: none), and the pieces, moved out; `reusable[e]` says
+  // whether compiling entry e left the store as it was and needed no
+  // general program (only such pieces can stand for a compile elsewhere).
+  // The compiler is empty afterwards.
+  void take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces, std::vector<bool>& reusable);
   const Program& general(std::uint32_t i) const { return generals_[i]; }
   // Sets in `out` the slots that `p` mentions.
   void mention(const Pieces& p, Word* out) const;
@@ -98,6 +115,9 @@ class PieceCompiler {
   std::size_t words_;  // words per slot bit set
   std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
   std::vector<Pieces> pieces_;
+  PieceSource* source_ = nullptr;
+  std::vector<bool> reusable_;  // per entry, see take_pieces()
+  bool store_touched_ = false;  // a store method that may add a node was called during this compile
   std::vector<Program> generals_;
   Cnf cnf_scratch_;                          // pieces()' CNF of one conjunct
   std::vector<std::uint32_t> clause_scratch_;  // add_clause()'s sorted copy

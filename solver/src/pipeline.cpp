@@ -29,6 +29,8 @@ SolveResult solve_spec(const Spec& spec, const SolveRequest& request) {
   build.reduce_choices = request.reduce_choices;
   build.reduce_outputs = request.reduce_outputs;
   build.progress = request.progress;
+  build.reuse_pieces = request.reuse_pieces;
+  if (request.keep_pieces) build.keep_pieces = &r.pieces;
   r.game = build_game(spec, build, &r.build);
   r.seconds.enumerate = seconds_since(start);
 

@@ -109,9 +109,16 @@ class FormulaMatcher {
   std::unordered_map<std::uint64_t, bool> memo_;
 };
 
-Resynthesis global(const Spec& next, const SolveRequest& request, ResolvePath path, std::string why) {
+// A global solve; the previous solution's compiled pieces are offered to
+// the enumerator and this one's kept for the next re-solve.
+Resynthesis global(const SolveResult* prev, const Spec& next, const SolveRequest& request, ResolvePath path,
+                   std::string why) {
   Resynthesis r;
-  r.result = std::make_unique<SolveResult>(solve_spec(next, request));
+  SolveRequest with_pieces = request;
+  with_pieces.keep_pieces = true;
+  if (prev && detail::g_mutation_value() != detail::ResolveMutation::NoPieceReuse)
+    with_pieces.reuse_pieces = prev->pieces;
+  r.result = std::make_unique<SolveResult>(solve_spec(next, with_pieces));
   r.result->spec = std::make_shared<const Spec>(next);
   r.path = ResolveMode::Global;
   r.stats.path = path;
@@ -414,7 +421,7 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
 Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const void>& owner, const Spec& next,
                          const SolveRequest& request, ResolveMode mode) {
   const EngineInfo& engine_entry = engine_info(request.engine);  // unknown names fail before any work
-  if (mode == ResolveMode::Global) return global(next, request, ResolvePath::Global, "");
+  if (mode == ResolveMode::Global) return global(prev, next, request, ResolvePath::Global, "");
   static const FormulaStore no_store;
   FormulaMatcher match(prev && prev->spec ? prev->spec->formulas : no_store, next.formulas);
   std::string why = reuse_blocker(prev, next, request, match);
@@ -427,7 +434,7 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
     if (auto done = resolve_product(prev, next, request, engine_entry, match, product_why)) return std::move(*done);
     why += "; no memory product: " + product_why;
   }
-  if (!why.empty()) return global(next, request, ResolvePath::LocalFallbackGlobal, std::move(why));
+  if (!why.empty()) return global(prev, next, request, ResolvePath::LocalFallbackGlobal, std::move(why));
 
   const Spec& old = *prev->spec;
   const auto start = std::chrono::steady_clock::now();
@@ -455,8 +462,9 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
                                                : enumeration::spec_masks(old, request.merge_unread_variables);
   if (!enumeration::label_graph(next, build, prev->game, env_from, sys_from, same_initial, old_masks, cache->masks,
                                 labelled, why, cache->columns.get()))
-    return global(next, request, ResolvePath::LocalFallbackGlobal, std::move(why));
+    return global(prev, next, request, ResolvePath::LocalFallbackGlobal, std::move(why));
   r->resolve_cache = std::move(cache);
+  r->pieces = prev->pieces;
   r->game = structure_of(prev->game, owner);
   r->game.init_groups = std::move(labelled.init_groups);
   r->game.init_states = std::move(labelled.init_states);

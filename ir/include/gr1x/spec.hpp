@@ -52,6 +52,10 @@ class FormulaStore {
   FormulaId iff(FormulaId a, FormulaId b) { return negate(exclusive_or(a, b)); }
 
   const FormulaNode& node(FormulaId f) const { return nodes_[f]; }
+  // The node with exactly this operator, variable and children (in this
+  // order), or kNotFound: a lookup, no simplification, nothing added.
+  static constexpr FormulaId kNotFound = ~FormulaId{0};
+  FormulaId find(Op op, std::span<const FormulaId> kids, VarId v = 0, bool primed = false) const;
   std::span<const FormulaId> children(FormulaId f) const {
     const auto& n = nodes_[f];
     return {children_.data() + n.first, n.arity};

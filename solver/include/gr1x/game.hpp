@@ -164,6 +164,10 @@ inline constexpr std::chrono::milliseconds kProgressInterval{250};
 // takes a thread count goes through this one function.
 unsigned resolve_threads(unsigned requested);
 
+namespace enumeration {
+struct PieceCache;  // solver/src/enumerate_piece_cache.hpp
+}
+
 struct BuildOptions {
   // Refuse (gr1x::Error, ErrorKind::Resource) before the graph's arrays would
   // pass this many bytes. 0 = default_memory_budget().
@@ -203,6 +207,14 @@ struct BuildOptions {
   // treat the label-only outputs as free, see GameGraph::reduces_outputs).
   // Independent of reduce_choices.
   bool reduce_outputs = false;
+  // The move-search pieces an earlier build compiled (kept through
+  // keep_pieces), offered to this build's compiler: a residual with the
+  // same structure over the same variables (by name) takes them instead of
+  // being compiled (solver/src/enumerate_piece_cache.hpp). The graph is the
+  // same with or without. resolve() passes a re-solve the previous one's.
+  std::shared_ptr<const enumeration::PieceCache> reuse_pieces;
+  // When set, receives this build's pieces for a later build.
+  std::shared_ptr<const enumeration::PieceCache>* keep_pieces = nullptr;
   // Called with ("bundles expanded", bundles expanded, bundles found).
   ProgressFn progress;
   // At most one progress call per interval; 0 reports at every check (tests).
@@ -217,6 +229,7 @@ void require_full_valuations(const GameGraph& game, const char* what);
 struct BuildStats {
   double seconds = 0;
   std::size_t search_nodes = 0;     // branching points in the move searches
+  std::size_t pieces_reused = 0;    // residuals that took an earlier build's pieces (BuildOptions::reuse_pieces)
   std::size_t bundle_support = 0;   // current-state variables that key a bundle
   // BuildOptions::reduce_choices: what it removed.
   std::size_t label_only_inputs = 0;          // inputs searched per move instead of enumerated

@@ -52,6 +52,11 @@ struct SolveRequest {
   // ("enumerating the game", "solving (parallel engine)"), for progress lines.
   ProgressFn progress;
   std::function<void(const std::string& phase)> phase_started;
+  // The enumerator's compiled pieces of an earlier solve (SolveResult::pieces)
+  // to reuse (BuildOptions::reuse_pieces); and whether to keep this solve's
+  // in SolveResult::pieces. Same game either way. resolve() sets both.
+  std::shared_ptr<const enumeration::PieceCache> reuse_pieces;
+  bool keep_pieces = false;
 };
 
 struct SolveTimings {
@@ -78,6 +83,10 @@ struct SolveResult {
   // this game's states, shared by the results that reuse the graph; the
   // spec's variable masks): set by resolve()'s local path, else null.
   std::shared_ptr<const ResolveCache> resolve_cache;
+  // The enumerator's compiled move-search pieces, for the next re-solve's
+  // build (SolveRequest::keep_pieces; a local re-solve carries the previous
+  // result's forward): null unless asked for.
+  std::shared_ptr<const enumeration::PieceCache> pieces;
 };
 
 // Builds the game of `spec`, solves it with the requested engine and decides

@@ -125,6 +125,8 @@ enum class ResolveMutation {
   StaleAttractor,   // the previous goals stay settled after Z shrinks
   ProductWrongUpdate,   // the memory product: m' flipped on one edge
   ProductWrongInitial,  // the memory product: the initial memory bits flipped
+  NoPieceReuse,         // not unsound: a global re-solve compiles every piece afresh (the reference for reuse)
+  StalePieces,          // a residual the previous build's store lacks takes the previous pieces of its id
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
