@@ -390,11 +390,17 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
   }
 }
 
+// Whether some slot of r (an unprimed variable of the residual store) is an
+// input: memoised per node of the DAG, so the region rules, which share
+// their neighbour cubes, are walked once (not a support set per rule).
 bool PartialEvaluator::reads_input(FormulaId r) {
   if (r >= reads_input_.size()) reads_input_.resize(residuals_.size() + 1024, -1);
   if (reads_input_[r] < 0) {
-    const Support s = support(residuals_, r);
-    reads_input_[r] = std::any_of(s.current.begin(), s.current.end(), [&](VarId v) { return ctx_.spec.is_input(v); });
+    const FormulaNode& n = residuals_.node(r);
+    bool reads = n.op == Op::Var && !n.primed && ctx_.spec.is_input(n.var);
+    for (std::size_t i = 0; !reads && i < n.arity && n.op != Op::Var; ++i)
+      reads = reads_input(residuals_.children(r)[i]);
+    reads_input_[r] = reads ? 1 : 0;
   }
   return reads_input_[r] == 1;
 }
