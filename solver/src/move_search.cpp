@@ -430,6 +430,17 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   store_touched_ = false;
   p.unit_pos.assign(words_, 0);
   p.unit_neg.assign(words_, 0);
+  // A literal (θ of a resynthesis is one per variable) is its unit: what
+  // the CNF path below gives it, without the walk.
+  const FormulaNode& top = store_.node(residual);
+  const bool negated = top.op == Op::Not && store_.node(store_.children(residual)[0]).op == Op::Var;
+  if (top.op == Op::Var || negated) {
+    set_bit((negated ? p.unit_neg : p.unit_pos).data(), negated ? store_.node(store_.children(residual)[0]).var : top.var);
+    index_[residual] = static_cast<std::int32_t>(pieces_.size());
+    reusable_.push_back(true);
+    pieces_.push_back(std::move(p));
+    return pieces_.back();
+  }
   std::vector<FormulaId> todo{residual};
   while (!todo.empty() && !p.unsatisfiable) {
     FormulaId f = todo.back();
