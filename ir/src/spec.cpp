@@ -71,6 +71,20 @@ FormulaId FormulaStore::make(Op op, std::span<const FormulaId> kids, VarId v, bo
   }
 }
 
+FormulaId FormulaStore::find(Op op, std::span<const FormulaId> kids, VarId v, bool primed) const {
+  if (op == Op::False) return kFalse;
+  if (op == Op::True) return kTrue;
+  const std::size_t mask = index_.size() - 1;
+  for (std::size_t i = hash(op, kids, v, primed) & mask;; i = (i + 1) & mask) {
+    const FormulaId id = index_[i];
+    if (id == kNoNode) return kNotFound;
+    const FormulaNode& n = nodes_[id];
+    if (n.op == op && n.primed == primed && (op != Op::Var || n.var == v) && n.arity == kids.size() &&
+        std::equal(kids.begin(), kids.end(), children_.begin() + n.first))
+      return id;
+  }
+}
+
 std::string FormulaStore::depth_error(FormulaId f) const {
   return "formula nested " + std::to_string(depth_[f]) + " levels deep; gr1x accepts at most " +
          std::to_string(kMaxDepth);
@@ -91,8 +105,8 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   const bool is_and = op == Op::And;
   const FormulaId unit = is_and ? kTrue : kFalse;
   const FormulaId zero = is_and ? kFalse : kTrue;
-  std::vector<FormulaId> flat;
-  flat.reserve(fs.size());
+  std::vector<FormulaId>& flat = nary_scratch_;  // never aliases fs (private)
+  flat.clear();
   for (FormulaId f : fs) {
     if (f == unit) continue;
     if (f == zero) return zero;
@@ -325,40 +339,49 @@ std::string to_prefix(const Spec& spec, FormulaId root) {
   return out;
 }
 
-std::string to_infix(const Spec& spec, FormulaId root) {
+namespace {
+// to_infix's walk, appending to one string (no string per node: the
+// executor names its 67 goals at every resynthesis).
+void append_infix(const Spec& spec, FormulaId f, std::string& out) {
   const auto& store = spec.formulas;
-  std::function<std::string(FormulaId)> rec = [&](FormulaId f) -> std::string {
-    const auto& n = store.node(f);
-    auto kids = store.children(f);
-    switch (n.op) {
-      case Op::False: return "false";
-      case Op::True: return "true";
-      case Op::Var: {
-        std::string name = spec.var_name(n.var);
-        return n.primed ? std::string("next(").append(name).append(")") : name;
-      }
-      case Op::Not: {
-        const auto& k = store.node(kids[0]);
-        std::string inner = rec(kids[0]);
-        const bool bare = k.op == Op::Var || k.op == Op::Not;
-        return std::string(bare ? "!" : "!(").append(inner).append(bare ? "" : ")");
-      }
-      default: {
-        const char* sym = n.op == Op::And ? " & " : n.op == Op::Or ? " | " : " ^ ";
-        std::string out;
-        for (std::size_t i = 0; i < kids.size(); ++i) {
-          if (i) out += sym;
-          const auto& k = store.node(kids[i]);
-          bool paren = k.op == Op::And || k.op == Op::Or || k.op == Op::Xor;
-          if (paren) out += '(';
-          out += rec(kids[i]);
-          if (paren) out += ')';
-        }
-        return out;
-      }
+  const auto& n = store.node(f);
+  auto kids = store.children(f);
+  switch (n.op) {
+    case Op::False: out += "false"; return;
+    case Op::True: out += "true"; return;
+    case Op::Var:
+      if (n.primed) out += "next(";
+      out += spec.var_name(n.var);
+      if (n.primed) out += ')';
+      return;
+    case Op::Not: {
+      const auto& k = store.node(kids[0]);
+      const bool bare = k.op == Op::Var || k.op == Op::Not;
+      out += bare ? "!" : "!(";
+      append_infix(spec, kids[0], out);
+      if (!bare) out += ')';
+      return;
     }
-  };
-  return rec(root);
+    default: {
+      const char* sym = n.op == Op::And ? " & " : n.op == Op::Or ? " | " : " ^ ";
+      for (std::size_t i = 0; i < kids.size(); ++i) {
+        if (i) out += sym;
+        const auto& k = store.node(kids[i]);
+        const bool paren = k.op == Op::And || k.op == Op::Or || k.op == Op::Xor;
+        if (paren) out += '(';
+        append_infix(spec, kids[i], out);
+        if (paren) out += ')';
+      }
+      return;
+    }
+  }
+}
+}  // namespace
+
+std::string to_infix(const Spec& spec, FormulaId root) {
+  std::string out;
+  append_infix(spec, root, out);
+  return out;
 }
 
 }  // namespace gr1x

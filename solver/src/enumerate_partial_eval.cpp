@@ -15,8 +15,12 @@ namespace {
 constexpr std::size_t kMemoSupport = 12;
 }  // namespace
 
-PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx)
+PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCache* reuse)
     : ctx_(ctx), compiler_(residuals_, ctx.num_vars) {
+  if (reuse) {
+    reuse_ = std::make_unique<PieceReuse>(*reuse, ctx.spec, residuals_);
+    if (reuse_->usable()) compiler_.set_source(reuse_.get());
+  }
   memo_stamp_.assign(ctx.store.size(), 0);
   memo_value_.assign(ctx.store.size(), 0);
   next_only_residual_.assign(ctx.store.size(), kNotCached);
@@ -386,11 +390,17 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
   }
 }
 
+// Whether some slot of r (an unprimed variable of the residual store) is an
+// input: memoised per node of the DAG, so the region rules, which share
+// their neighbour cubes, are walked once (not a support set per rule).
 bool PartialEvaluator::reads_input(FormulaId r) {
   if (r >= reads_input_.size()) reads_input_.resize(residuals_.size() + 1024, -1);
   if (reads_input_[r] < 0) {
-    const Support s = support(residuals_, r);
-    reads_input_[r] = std::any_of(s.current.begin(), s.current.end(), [&](VarId v) { return ctx_.spec.is_input(v); });
+    const FormulaNode& n = residuals_.node(r);
+    bool reads = n.op == Op::Var && !n.primed && ctx_.spec.is_input(n.var);
+    for (std::size_t i = 0; !reads && i < n.arity && n.op != Op::Var; ++i)
+      reads = reads_input(residuals_.children(r)[i]);
+    reads_input_[r] = reads ? 1 : 0;
   }
   return reads_input_[r] == 1;
 }
@@ -399,6 +409,15 @@ const detail::Program& PartialEvaluator::program(FormulaId r) {
   auto it = programs_.find(r);
   if (it == programs_.end()) it = programs_.emplace(r, detail::compile_program(residuals_, r)).first;
   return it->second;
+}
+
+void PartialEvaluator::take_pieces(PieceCache& out) {
+  out.variables.clear();
+  for (VarId v = 0; v < ctx_.spec.num_vars(); ++v) out.variables.push_back(ctx_.spec.var_name(v));
+  out.words = compiler_.words();
+  compiler_.set_source(nullptr);
+  compiler_.take_pieces(out.index, out.pieces, out.reusable);
+  out.residuals = std::move(residuals_);
 }
 
 }  // namespace gr1x::enumeration

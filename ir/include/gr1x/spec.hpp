@@ -52,6 +52,10 @@ class FormulaStore {
   FormulaId iff(FormulaId a, FormulaId b) { return negate(exclusive_or(a, b)); }
 
   const FormulaNode& node(FormulaId f) const { return nodes_[f]; }
+  // The node with exactly this operator, variable and children (in this
+  // order), or kNotFound: a lookup, no simplification, nothing added.
+  static constexpr FormulaId kNotFound = ~FormulaId{0};
+  FormulaId find(Op op, std::span<const FormulaId> kids, VarId v = 0, bool primed = false) const;
   std::span<const FormulaId> children(FormulaId f) const {
     const auto& n = nodes_[f];
     return {children_.data() + n.first, n.arity};
@@ -83,6 +87,9 @@ class FormulaStore {
   std::uint64_t hash(Op op, std::span<const FormulaId> kids, VarId v, bool primed) const;
   void grow_index();
   std::vector<FormulaId> index_;  // power of two; kNoNode = empty
+  // nary()'s flattened operands, kept between calls (the executor's
+  // translation builds ~1,000 n-ary nodes per resynthesis).
+  std::vector<FormulaId> nary_scratch_;
 };
 
 // Where a section entry came from (for error messages and `gr1x compile`).
