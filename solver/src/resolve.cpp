@@ -318,6 +318,8 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
                                     ? enumeration::ProductMutation::WrongUpdateOnOneEdge
                                 : mutation == detail::ResolveMutation::ProductWrongInitial
                                     ? enumeration::ProductMutation::WrongInitialMemory
+                                : mutation == detail::ResolveMutation::ProductWrongPredecessors
+                                    ? enumeration::ProductMutation::WrongPredecessors
                                     : enumeration::ProductMutation::None;
   // θe unchanged and θs the previous one plus conjuncts over the memory
   // alone: the initial states are the previous ones with their memory.

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <bit>
 #include <map>
 #include <set>
@@ -360,23 +359,130 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   });
   bundle_of = {};
   bundle_by_key = {};
-  // bundle → states and state → predecessor choices, by counting sort, as
-  // build_indexes() (enumerate_indexes.cpp) makes them.
+  // bundle → states by counting sort, as build_indexes()
+  // (enumerate_indexes.cpp) makes them.
   index_bundle_states(g);
-  g.pred_begin.assign(n + 1, 0);
-  // The counts in parallel (relaxed atomic increments); the scatter stays
-  // sequential, so each list is in choice order as build_indexes() makes it.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.successors.size(), 1 << 16), [&](const auto& r) {
-    for (std::size_t e = r.begin(); e != r.end(); ++e)
-      std::atomic_ref<std::uint32_t>(g.pred_begin[g.successors[e] + 1]).fetch_add(1, std::memory_order_relaxed);
+  // state → predecessor choices, from previous's: the edges into (t, m')
+  // are the edges c → t of previous, once for each product bundle over c's
+  // bundle whose update sends them to m'. So t's lists are read off t's
+  // old list, in product-state order: sequential reads and writes, where a
+  // counting sort over the successors scatters into an array of the edges'
+  // size. Each list is then sorted, so that it is in choice order as
+  // build_indexes() (enumerate_indexes.cpp) makes it.
+  //
+  // What an old entry needs, in two small arrays: per old choice, its
+  // product bundles (a range of `over`); per product bundle, its choice
+  // base (product choice = base + old choice, mod 2^32) and its update.
+  struct Over {
+    std::uint32_t base;
+    std::uint32_t bundle;
+    std::uint32_t m_constant;
+    std::array<std::uint32_t, 4> set{};  // index in update_list, or kNoSet
+  };
+  constexpr std::uint32_t kNoSet = kNone;
+  std::vector<const Bitset*> update_list;  // the distinct residual sets
+  std::vector<std::uint32_t> over_begin(nb0 + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) ++over_begin[bundles[b].old_bundle + 1];
+  for (std::size_t ob = 0; ob < nb0; ++ob) over_begin[ob + 1] += over_begin[ob];
+  std::vector<Over> over(nb);
+  bool sets_fit = true;  // at most 64 distinct sets: their bits at t in one word
+  {
+    std::map<const Bitset*, std::uint32_t> set_index;
+    std::vector<std::uint32_t> cursor(over_begin.begin(), over_begin.end() - 1);
+    for (std::size_t b = 0; b < nb; ++b) {
+      const ProductBundle& pb = bundles[b];
+      Over& o = over[cursor[pb.old_bundle]++];
+      o.base = g.bundle_choices[b] - previous.bundle_choices[pb.old_bundle];
+      o.bundle = static_cast<std::uint32_t>(b);
+      o.m_constant = pb.m_constant;
+      for (std::size_t j = 0; j < 4; ++j) {
+        o.set[j] = kNoSet;
+        if (j >= mb || !pb.sets[j]) continue;
+        auto [it, fresh] = set_index.emplace(pb.sets[j], static_cast<std::uint32_t>(update_list.size()));
+        if (fresh) update_list.push_back(pb.sets[j]);
+        o.set[j] = it->second;
+      }
+    }
+    sets_fit = update_list.size() <= 64;
+  }
+  // Old choice → its range of `over` (its bundle's).
+  LargeArray<std::uint32_t> choice_over;
+  choice_over.resize(previous.num_choices());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb0, 4096), [&](const auto& r) {
+    for (std::size_t ob = r.begin(); ob != r.end(); ++ob)
+      for (ChoiceId c = previous.bundle_choices[ob]; c < previous.bundle_choices[ob + 1]; ++c) choice_over[c] = static_cast<std::uint32_t>(ob);
   });
-  for (std::size_t q = 0; q < n; ++q) g.pred_begin[q + 1] += g.pred_begin[q];
+  const bool wrong_predecessors = mutation == ProductMutation::WrongPredecessors;
+  auto over_end = [&](std::uint32_t ob) {
+    return wrong_predecessors ? std::min(over_begin[ob] + 1, over_begin[ob + 1]) : over_begin[ob + 1];
+  };
+  // The product ids of t's pairs: consecutive, from the rank of (t, 0).
+  auto memory_bits = [&](StateId t) {
+    const std::uint32_t q = static_cast<std::uint32_t>(std::size_t(t) << mb);
+    const std::uint32_t pairs = 1u << mb;  // t's pairs: 2^mb bits, within one word (2^mb divides 64)
+    return static_cast<std::uint32_t>((reached.word(q / 64) >> (q % 64)) & ((std::uint64_t{1} << pairs) - 1));
+  };
+  // Pass 1: how many product edges enter t's pairs (each old entry, once
+  // per product bundle over its bundle); t's block starts after those of
+  // the states before it.
+  LargeArray<std::uint32_t> block(n0 + 1);
+  block[0] = 0;
+  const std::size_t pred_grain = 4096;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n0, pred_grain), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      std::uint32_t total = 0;
+      if (memory_bits(static_cast<StateId>(t)))
+        for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
+          const std::uint32_t ob = choice_over[previous.pred_choices[k]];
+          total += over_end(ob) - over_begin[ob];
+        }
+      block[t + 1] = total;
+    }
+  });
+  for (std::size_t t = 0; t < n0; ++t) block[t + 1] += block[t];
+  // Pass 2: t's entries as (m', choice), sorted, written in t's block; the
+  // pairs' list starts from the counts.
+  g.pred_begin.resize(n + 1);
+  g.pred_begin[n] = block[n0];
   g.pred_choices.resize(g.successors.size());
-  for (ChoiceId c = 0; c < g.num_choices(); ++c)
-    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
-      g.pred_choices[g.pred_begin[g.successors[e]]++] = c;
-  for (std::size_t q = n; q > 0; --q) g.pred_begin[q] = g.pred_begin[q - 1];
-  g.pred_begin[0] = 0;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n0, pred_grain), [&](const auto& r) {
+    std::vector<std::uint64_t> entries;
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const std::uint32_t bits = memory_bits(static_cast<StateId>(t));
+      if (!bits) continue;
+      std::uint64_t at_t = 0;  // update_list's bits at t
+      if (sets_fit)
+        for (std::size_t i = 0; i < update_list.size(); ++i) at_t |= std::uint64_t{update_list[i]->test(t)} << i;
+      entries.clear();
+      for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
+        const ChoiceId oc = previous.pred_choices[k];
+        const std::uint32_t ob = choice_over[oc];
+        // The mutated edge (the first of its bundle): the edges pass flips it.
+        const bool first_edge = mutated_bundle != kNone && oc == previous.bundle_choices[ob] &&
+                                previous.successors[previous.choice_edges[oc]] == t;
+        for (std::uint32_t i = over_begin[ob], end = over_end(ob); i < end; ++i) {
+          const Over& o = over[i];
+          std::uint32_t m = o.m_constant;
+          for (std::size_t j = 0; j < mb; ++j)
+            if (o.set[j] != kNoSet) {
+              bool value = sets_fit ? (at_t >> o.set[j]) & 1u : update_list[o.set[j]]->test(t);
+              if (first_edge && o.bundle == mutated_bundle && j == mutated_update) value = !value;
+              m |= std::uint32_t(value != updates[j].negated) << j;
+            }
+          entries.push_back((std::uint64_t{m} << 32) | (o.base + oc));
+        }
+      }
+      std::sort(entries.begin(), entries.end());
+      std::uint32_t at = block[t];
+      StateId id = id_of(static_cast<std::uint32_t>(t << mb));
+      std::size_t e = 0;
+      for (std::uint32_t m = 0; m <= memory_mask; ++m) {
+        if (!((bits >> m) & 1u)) continue;
+        g.pred_begin[id++] = at;
+        for (; e < entries.size() && (entries[e] >> 32) == m; ++e) g.pred_choices[at++] = static_cast<ChoiceId>(entries[e]);
+      }
+    }
+  });
   return true;
 }
 

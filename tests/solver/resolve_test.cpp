@@ -213,6 +213,26 @@ std::string compare_winning(const SolveResult& global, const SolveResult& local)
   return "";
 }
 
+// The predecessor index of g as build_indexes() makes it from the
+// successors (counting sort: each list in choice order), against g's own:
+// the memory product derives its lists from the previous game's.
+std::string predecessor_index_mismatch(const GameGraph& g) {
+  const std::size_t n = g.num_states();
+  std::vector<std::uint32_t> begin(n + 1, 0);
+  for (StateId t : g.successors) ++begin[t + 1];
+  for (std::size_t s = 0; s < n; ++s) begin[s + 1] += begin[s];
+  std::vector<ChoiceId> preds(g.successors.size());
+  std::vector<std::uint32_t> cursor(begin.begin(), begin.end() - 1);
+  for (ChoiceId c = 0; c < g.num_choices(); ++c)
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) preds[cursor[g.successors[e]]++] = c;
+  if (g.pred_begin.size() != n + 1 || g.pred_choices.size() != preds.size()) return "the predecessor index's sizes differ";
+  for (std::size_t s = 0; s <= n; ++s)
+    if (g.pred_begin[s] != begin[s]) return "the predecessor list of state " + std::to_string(s) + " starts elsewhere";
+  for (std::size_t k = 0; k < preds.size(); ++k)
+    if (g.pred_choices[k] != preds[k]) return "predecessor entry " + std::to_string(k) + " differs";
+  return "";
+}
+
 struct StepCheck {
   std::string mismatch;  // "" when local and global agree
   ResolveStats stats;
@@ -302,6 +322,7 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
                                                 std::to_string(g.result->game.num_states()) + ", " +
                                                 std::to_string(g.result->game.num_edges())
                                           : c.mismatch;
+        if (c.mismatch.empty()) c.mismatch = predecessor_index_mismatch(l.result->game);
       } else {
         ++out.memory_fallbacks[l.stats.fallback.substr(l.stats.fallback.find("no memory product") == std::string::npos
                                                            ? 0
@@ -439,6 +460,12 @@ TEST(Resolve, MutationProductWrongUpdateIsCaught) {
 
 TEST(Resolve, MutationProductWrongInitialMemoryIsCaught) {
   EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductWrongInitial, {Change::Goals, Change::Memory}), 0u);
+}
+
+// The product's predecessor lists are read off the previous game's; one
+// product bundle per previous bundle would lose the edges of the others.
+TEST(Resolve, MutationProductWrongPredecessorsIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductWrongPredecessors, {Change::Goals, Change::Memory}), 0u);
 }
 
 TEST(Resolve, MutationStaleAttractorIsCaught) {

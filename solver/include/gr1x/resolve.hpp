@@ -125,6 +125,7 @@ enum class ResolveMutation {
   StaleAttractor,   // the previous goals stay settled after Z shrinks
   ProductWrongUpdate,   // the memory product: m' flipped on one edge
   ProductWrongInitial,  // the memory product: the initial memory bits flipped
+  ProductWrongPredecessors,  // the memory product: predecessors from one product bundle per previous bundle
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
