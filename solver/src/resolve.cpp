@@ -403,10 +403,10 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   WarmStart warm;
   Bitset lifted;
   if (use_warm) {
-    lifted = enumeration::lift_states(prev->solution.winning, product.origin);
+    lifted = enumeration::lift_states(prev->solution.winning, product);
     warm = warm_start_from(lifted, r->game.sys_goals.size(), sys_from, mutation);
   }
-  product.origin = LargeArray<StateId>();
+  product.pairs = Bitset();
   r->build.seconds = r->seconds.enumerate = seconds_since(start);
   solve_reused(*r, engine_entry, next, request, "memory product", use_warm ? &warm : nullptr, lifted, stats);
   out.result = std::move(r);

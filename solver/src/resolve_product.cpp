@@ -115,10 +115,12 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
 
   // A product state is q = (old state << mb) | memory until it is
   // numbered. Reached ones are marked in a bitset (an eighth of a byte per
-  // pair: it stays in cache where a table of ids would not) and queued.
-  Bitset reached(std::size_t(n0) << mb);
+  // pair: it stays in cache where a table of ids would not); the initial
+  // ones are queued, the others lead only to their bundle (below).
+  Bitset& reached = out.pairs;
+  reached = Bitset(std::size_t(n0) << mb);
+  out.memory_bits = mb;
   LargeArray<std::uint32_t> queue;
-  queue.reserve(n0);
   auto state_of = [&](StateId s, std::uint32_t m) {
     const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(s) << mb) | m);
     if (!reached.test(q)) {
@@ -127,8 +129,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
     return q;
   };
-  LargeArray<StateId>& origin = out.origin;
-  std::vector<ChoiceId>& choice_origin = out.choice_origin;
   const std::uint32_t init_flip = mutation == ProductMutation::WrongInitialMemory ? 1u : 0u;
   g.init_groups.assign(1, 0);
   if (memory_init) {
@@ -189,7 +189,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   }
 
   // Which states are reached: a product bundle's moves are its old
-  // bundle's, so each is scanned once, when the first of its states is
+  // bundle's, so each is scanned once, after the first of its states is
   // met. A bundle is a value of next's key; previous bundles split by a
   // variable next's key no longer holds (an edge goal gone) are one bundle
   // here, with the choices of the first of them met: they have the same
@@ -240,8 +240,9 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     if (split[i] >= previous_vars) split_memory_bit[i] = static_cast<std::uint32_t>(split[i] - previous_vars);
     else split_reads_old = true;
   }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::uint32_t q = queue[head];
+  // A pair just reached: its bundle, made (and queued for its scan) when
+  // it is the first pair met of it.
+  auto meet = [&](std::uint32_t q) {
     std::size_t key;
     if (split_reads_old) {
       load(q);
@@ -251,13 +252,13 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((q >> bit) & 1u);
     }
     std::uint32_t& slot = bundle_of[key];
-    if (slot != kNone) continue;
+    if (slot != kNone) return;
     if (!split_reads_old) load(q);
     ValuationKey masked(current);
     for (std::size_t w = 0; w < W1; ++w) masked[w] &= ctx.key_mask[w];
     const auto [at, fresh] = bundle_by_key.emplace(std::move(masked), static_cast<std::uint32_t>(bundles.size()));
     slot = at->second;
-    if (!fresh) continue;
+    if (!fresh) return;
     ProductBundle pb;
     pb.old_bundle = previous.state_bundle[q >> mb];
     for (std::size_t j = 0; j < mb; ++j) {
@@ -275,28 +276,37 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
         mutated_bundle = slot, mutated_update = j;
     }
     bundles.push_back(pb);
+  };
+  for (std::uint32_t q : queue) meet(q);
+  queue = LargeArray<std::uint32_t>();
+  // The bundles are the queue: each scanned once, its moves' targets met.
+  for (std::size_t head = 0; head < bundles.size(); ++head) {
+    const ProductBundle pb = bundles[head];  // a copy: meet() may grow `bundles`
     const ChoiceId c_begin = previous.bundle_choices[pb.old_bundle], c_end = previous.bundle_choices[pb.old_bundle + 1];
     if (c_begin == c_end) continue;
     const EdgeId e_begin = previous.choice_edges[c_begin], e_end = previous.choice_edges[c_end];
     for (EdgeId e = e_begin; e < e_end; ++e) {
       const StateId t = previous.successors[e];
-      state_of(t, next_memory(pb, t, e == e_begin, slot));
+      const std::uint32_t q = static_cast<std::uint32_t>(
+          (std::size_t(t) << mb) | next_memory(pb, t, e == e_begin, static_cast<std::uint32_t>(head)));
+      if (reached.test(q)) continue;
+      reached.set(q);
+      meet(q);
     }
   }
 
   // Numbering: by (old state, memory), so the product keeps the previous
   // game's BFS order; the id of q is its rank among the reached pairs.
-  const std::size_t n = queue.size();
-  queue = LargeArray<std::uint32_t>();
-  std::vector<std::uint32_t> rank(reached.num_words() + 1, 0);
+  std::vector<std::uint32_t>& rank = out.rank;
+  rank.assign(reached.num_words() + 1, 0);
   for (std::size_t w = 0; w < reached.num_words(); ++w)
     rank[w + 1] = rank[w] + static_cast<std::uint32_t>(std::popcount(reached.word(w)));
+  const std::size_t n = rank[reached.num_words()];
   auto id_of = [&](std::uint32_t q) {
     const Word below = reached.word(q / 64) & ((Word{1} << (q % 64)) - 1);
     return static_cast<StateId>(rank[q / 64] + static_cast<std::uint32_t>(std::popcount(below)));
   };
   for (StateId& q : g.init_states) q = id_of(q);
-  origin.resize(n);
   g.state_bundle.resize(n);
   g.valuations.resize(n * W1);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, reached.num_words(), 1024), [&](const auto& r) {
@@ -306,7 +316,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       for (Word bits = reached.word(w); bits; bits &= bits - 1, ++id) {
         const std::uint32_t q = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)));
         const StateId s = q >> mb;
-        origin[id] = s;
         Word* val = g.valuations.data() + id * W1;
         const Word* from = previous.valuations.data() + std::size_t(s) * W0;
         for (std::size_t k = 0; k < W0; ++k) val[k] = from[k];
@@ -334,7 +343,8 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   g.choice_edges.resize(num_choices + 1);
   g.choice_edges[num_choices] = bundle_edges[nb];
   g.choice_bundle.resize(num_choices);
-  choice_origin.resize(num_choices);
+  out.bundle_origin.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) out.bundle_origin[b] = bundles[b].old_bundle;
   g.successors.resize(bundle_edges[nb]);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), [&](const auto& r) {
     for (std::size_t b = r.begin(); b != r.end(); ++b) {
@@ -345,7 +355,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
         const ChoiceId oc = c0 + (c - g.bundle_choices[b]);
         g.choice_edges[c] = bundle_edges[b] + (previous.choice_edges[oc] - e0);
         g.choice_bundle[c] = static_cast<BundleId>(b);
-        choice_origin[c] = oc;
       }
       const EdgeId e_end = previous.choice_edges[previous.bundle_choices[pb.old_bundle + 1]];
       EdgeId out_e = bundle_edges[b];
@@ -486,15 +495,16 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   return true;
 }
 
-Bitset lift_states(const Bitset& states, const LargeArray<StateId>& origin) {
-  const std::size_t n = origin.size();
-  Bitset out(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.num_words(), 256), [&](const auto& r) {
+Bitset lift_states(const Bitset& states, const ProductGame& product) {
+  const Bitset& pairs = product.pairs;
+  const std::size_t mb = product.memory_bits;
+  Bitset out(product.rank.empty() ? 0 : product.rank.back());
+  // By words of `pairs`: two words' pairs may share a word of `out`.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.num_words(), 1024), [&](const auto& r) {
     for (std::size_t w = r.begin(); w != r.end(); ++w) {
-      Bitset::Word bits = 0;
-      const std::size_t begin = w * Bitset::kBits, end = std::min(n, begin + Bitset::kBits);
-      for (std::size_t p = begin; p < end; ++p) bits |= Bitset::Word{states.test(origin[p])} << (p - begin);
-      out.word(w) = bits;
+      std::size_t id = product.rank[w];
+      for (Bitset::Word bits = pairs.word(w); bits; bits &= bits - 1, ++id)
+        if (states.test((w * Bitset::kBits + static_cast<std::size_t>(std::countr_zero(bits))) >> mb)) out.atomic_set(id);
     }
   });
   return out;
@@ -505,11 +515,13 @@ Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& p
   Goal out;
   out.kind = goal.kind;
   if (goal.kind == Goal::Kind::State) {
-    out.states = lift_states(goal.states, product.origin);
+    out.states = lift_states(goal.states, product);
   } else {
     out.edges = Bitset(g.num_edges());
     for (ChoiceId c = 0; c < g.num_choices(); ++c) {
-      const EdgeId from = previous.choice_edges[product.choice_origin[c]];
+      const BundleId b = g.choice_bundle[c];
+      const ChoiceId oc = previous.bundle_choices[product.bundle_origin[b]] + (c - g.bundle_choices[b]);
+      const EdgeId from = previous.choice_edges[oc];
       for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
         if (goal.edges.test(from + (e - g.choice_edges[c]))) out.edges.set(e);
     }

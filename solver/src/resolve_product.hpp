@@ -33,11 +33,18 @@ struct MemoryUpdate {
 };
 
 // The product's structure and initial states (goals are left empty), and
-// for each product state the previous game's state it extends.
+// what each product state and choice extends. Product state p is the p-th
+// pair (s, m) of `pairs`, bit (s << memory_bits) | m, in bit order (so
+// rank[w] is the id of the first pair of word w); product bundle b's
+// choices are previous bundle bundle_origin[b]'s, in order. (Per-state and
+// per-choice origin arrays would be written, and their memory touched,
+// for a lift that these answer as fast.)
 struct ProductGame {
   GameGraph game;
-  LargeArray<StateId> origin;           // product state → previous state
-  std::vector<ChoiceId> choice_origin;  // product choice → previous choice (the same edges, in order)
+  Bitset pairs;                          // over previous state × memory
+  std::vector<std::uint32_t> rank;       // pairs.num_words() + 1
+  std::size_t memory_bits = 0;
+  std::vector<BundleId> bundle_origin;   // product bundle → previous bundle
 };
 
 // Goal `goal` of the previous game on the product (a formula that does not
@@ -45,7 +52,7 @@ struct ProductGame {
 // on the edge it extends).
 Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& product);
 // A set of previous's states on the product: (s, m) is in when s is.
-Bitset lift_states(const Bitset& states, const LargeArray<StateId>& origin);
+Bitset lift_states(const Bitset& states, const ProductGame& product);
 
 // What a test may break on purpose (detail::ResolveMutation): the equality
 // checks must catch each.
