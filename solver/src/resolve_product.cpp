@@ -287,10 +287,18 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     const EdgeId e_begin = previous.choice_edges[c_begin], e_end = previous.choice_edges[c_end];
     for (EdgeId e = e_begin; e < e_end; ++e) {
       const StateId t = previous.successors[e];
+      // The bundle of a pair met is a random read: fetched ahead.
+      if (e + 8 < e_end) __builtin_prefetch(previous.state_bundle.data() + previous.successors[e + 8]);
       const std::uint32_t q = static_cast<std::uint32_t>(
           (std::size_t(t) << mb) | next_memory(pb, t, e == e_begin, static_cast<std::uint32_t>(head)));
       if (reached.test(q)) continue;
       reached.set(q);
+      // Most pairs land in a bundle already made: tested here, inline.
+      if (!split_reads_old) {
+        std::size_t key = previous.state_bundle[t];
+        for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((q >> bit) & 1u);
+        if (bundle_of[key] != kNone) continue;
+      }
       meet(q);
     }
   }
@@ -382,38 +390,48 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   // What an old entry needs, in two small arrays: per old choice, its
   // product bundles (a range of `over`); per product bundle, its choice
   // base (product choice = base + old choice, mod 2^32) and its update.
+  // An entry of `over` in 8 bytes (the array is read at random, once per
+  // product edge): code = the constant memory bits, then per update j, in
+  // 7 bits from bit 4 + 7j, 1 + the index of its set in update_list (0:
+  // constant). With more than 64 sets, over_sets holds the indices.
   struct Over {
     std::uint32_t base;
-    std::uint32_t bundle;
-    std::uint32_t m_constant;
-    std::array<std::uint32_t, 4> set{};  // index in update_list, or kNoSet
+    std::uint32_t code;
   };
-  constexpr std::uint32_t kNoSet = kNone;
   std::vector<const Bitset*> update_list;  // the distinct residual sets
   std::vector<std::uint32_t> over_begin(nb0 + 1, 0);
   for (std::size_t b = 0; b < nb; ++b) ++over_begin[bundles[b].old_bundle + 1];
   for (std::size_t ob = 0; ob < nb0; ++ob) over_begin[ob + 1] += over_begin[ob];
-  std::vector<Over> over(nb);
-  bool sets_fit = true;  // at most 64 distinct sets: their bits at t in one word
+  std::vector<std::array<std::uint32_t, 4>> set_of(nb);
   {
     std::map<const Bitset*, std::uint32_t> set_index;
+    for (std::size_t b = 0; b < nb; ++b)
+      for (std::size_t j = 0; j < mb; ++j)
+        if (const Bitset* set = bundles[b].sets[j]) {
+          const auto [it, fresh] = set_index.emplace(set, static_cast<std::uint32_t>(update_list.size()));
+          if (fresh) update_list.push_back(set);
+          set_of[b][j] = it->second;
+        }
+  }
+  const bool sets_fit = update_list.size() <= 64;  // their bits at t in one word
+  std::vector<Over> over(nb);
+  std::vector<std::uint32_t> over_bundle(nb);  // read for the mutation only
+  std::vector<std::array<std::uint32_t, 4>> over_sets(sets_fit ? 0 : nb);
+  {
     std::vector<std::uint32_t> cursor(over_begin.begin(), over_begin.end() - 1);
     for (std::size_t b = 0; b < nb; ++b) {
       const ProductBundle& pb = bundles[b];
-      Over& o = over[cursor[pb.old_bundle]++];
+      const std::uint32_t i = cursor[pb.old_bundle]++;
+      Over& o = over[i];
       o.base = g.bundle_choices[b] - previous.bundle_choices[pb.old_bundle];
-      o.bundle = static_cast<std::uint32_t>(b);
-      o.m_constant = pb.m_constant;
-      for (std::size_t j = 0; j < 4; ++j) {
-        o.set[j] = kNoSet;
-        if (j >= mb || !pb.sets[j]) continue;
-        auto [it, fresh] = set_index.emplace(pb.sets[j], static_cast<std::uint32_t>(update_list.size()));
-        if (fresh) update_list.push_back(pb.sets[j]);
-        o.set[j] = it->second;
-      }
+      o.code = pb.m_constant;
+      for (std::size_t j = 0; j < mb; ++j)
+        if (pb.sets[j]) o.code |= (sets_fit ? set_of[b][j] + 1 : 1u) << (4 + 7 * j);
+      over_bundle[i] = static_cast<std::uint32_t>(b);
+      if (!sets_fit) over_sets[i] = set_of[b];
     }
-    sets_fit = update_list.size() <= 64;
   }
+  set_of = {};
   // Old choice → its range of `over` (its bundle's).
   LargeArray<std::uint32_t> choice_over;
   choice_over.resize(previous.num_choices());
@@ -470,18 +488,27 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
         const bool first_edge = mutated_bundle != kNone && oc == previous.bundle_choices[ob] &&
                                 previous.successors[previous.choice_edges[oc]] == t;
         for (std::uint32_t i = over_begin[ob], end = over_end(ob); i < end; ++i) {
-          const Over& o = over[i];
-          std::uint32_t m = o.m_constant;
+          const Over o = over[i];
+          std::uint32_t m = o.code & 15u;
           for (std::size_t j = 0; j < mb; ++j)
-            if (o.set[j] != kNoSet) {
-              bool value = sets_fit ? (at_t >> o.set[j]) & 1u : update_list[o.set[j]]->test(t);
-              if (first_edge && o.bundle == mutated_bundle && j == mutated_update) value = !value;
+            if (const std::uint32_t set = (o.code >> (4 + 7 * j)) & 127u) {
+              bool value = sets_fit ? (at_t >> (set - 1)) & 1u : update_list[over_sets[i][j]]->test(t);
+              if (first_edge && over_bundle[i] == mutated_bundle && j == mutated_update) value = !value;
               m |= std::uint32_t(value != updates[j].negated) << j;
             }
           entries.push_back((std::uint64_t{m} << 32) | (o.base + oc));
         }
       }
-      std::sort(entries.begin(), entries.end());
+      if (entries.size() > 24) {
+        std::sort(entries.begin(), entries.end());
+      } else {  // a few: insertion sort
+        for (std::size_t i = 1; i < entries.size(); ++i) {
+          const std::uint64_t x = entries[i];
+          std::size_t j = i;
+          for (; j > 0 && entries[j - 1] > x; --j) entries[j] = entries[j - 1];
+          entries[j] = x;
+        }
+      }
       std::uint32_t at = block[t];
       StateId id = id_of(static_cast<std::uint32_t>(t << mb));
       std::size_t e = 0;
