@@ -315,8 +315,9 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     return static_cast<StateId>(rank[q / 64] + static_cast<std::uint32_t>(std::popcount(below)));
   };
   for (StateId& q : g.init_states) q = id_of(q);
-  g.state_bundle.resize(n);
-  g.valuations.resize(n * W1);
+  // The big arrays are each filled completely by a parallel loop below.
+  g.state_bundle.resize_for_overwrite(n);
+  g.valuations.resize_for_overwrite(n * W1);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, reached.num_words(), 1024), [&](const auto& r) {
     std::vector<Word> v(W1);
     for (std::size_t w = r.begin(); w != r.end(); ++w) {
@@ -348,12 +349,12 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     bundle_edges[b + 1] = bundle_edges[b] + (previous.choice_edges[c1] - previous.choice_edges[c0]);
   }
   const std::size_t num_choices = g.bundle_choices[nb];
-  g.choice_edges.resize(num_choices + 1);
+  g.choice_edges.resize_for_overwrite(num_choices + 1);
   g.choice_edges[num_choices] = bundle_edges[nb];
-  g.choice_bundle.resize(num_choices);
+  g.choice_bundle.resize_for_overwrite(num_choices);
   out.bundle_origin.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) out.bundle_origin[b] = bundles[b].old_bundle;
-  g.successors.resize(bundle_edges[nb]);
+  g.successors.resize_for_overwrite(bundle_edges[nb]);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), [&](const auto& r) {
     for (std::size_t b = r.begin(); b != r.end(); ++b) {
       const ProductBundle& pb = bundles[b];
@@ -434,7 +435,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   set_of = {};
   // Old choice → its range of `over` (its bundle's).
   LargeArray<std::uint32_t> choice_over;
-  choice_over.resize(previous.num_choices());
+  choice_over.resize_for_overwrite(previous.num_choices());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb0, 4096), [&](const auto& r) {
     for (std::size_t ob = r.begin(); ob != r.end(); ++ob)
       for (ChoiceId c = previous.bundle_choices[ob]; c < previous.bundle_choices[ob + 1]; ++c) choice_over[c] = static_cast<std::uint32_t>(ob);
@@ -452,7 +453,8 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   // Pass 1: how many product edges enter t's pairs (each old entry, once
   // per product bundle over its bundle); t's block starts after those of
   // the states before it.
-  LargeArray<std::uint32_t> block(n0 + 1);
+  LargeArray<std::uint32_t> block;
+  block.resize_for_overwrite(n0 + 1);
   block[0] = 0;
   const std::size_t pred_grain = 4096;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n0, pred_grain), [&](const auto& r) {
@@ -469,9 +471,9 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   for (std::size_t t = 0; t < n0; ++t) block[t + 1] += block[t];
   // Pass 2: t's entries as (m', choice), sorted, written in t's block; the
   // pairs' list starts from the counts.
-  g.pred_begin.resize(n + 1);
+  g.pred_begin.resize_for_overwrite(n + 1);
   g.pred_begin[n] = block[n0];
-  g.pred_choices.resize(g.successors.size());
+  g.pred_choices.resize_for_overwrite(block[n0]);  // the number of product edges
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n0, pred_grain), [&](const auto& r) {
     std::vector<std::uint64_t> entries;
     for (std::size_t t = r.begin(); t != r.end(); ++t) {

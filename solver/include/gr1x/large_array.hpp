@@ -139,6 +139,14 @@ class LargeArray {
   }
   void pop_back() noexcept { --size_; }
   void resize(std::size_t n) { resize(n, T{}); }
+  // Size n without writing the new elements, for an array its caller then
+  // fills completely (in parallel: the first touch of its memory, see
+  // above, is then shared by the threads that write it, where resize()
+  // would fault it all in on the calling thread first).
+  void resize_for_overwrite(std::size_t n) {
+    if (n > cap_ || (borrowed_ && n > size_)) grow_for(n);
+    size_ = n;
+  }
   void resize(std::size_t n, const T& value) {
     if (n > cap_ || (borrowed_ && n > size_)) grow_for(n);
     if (n > size_) std::fill(data_ + size_, data_ + n, value);
