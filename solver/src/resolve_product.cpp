@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <bit>
 #include <map>
 #include <set>
@@ -116,10 +115,12 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
 
   // A product state is q = (old state << mb) | memory until it is
   // numbered. Reached ones are marked in a bitset (an eighth of a byte per
-  // pair: it stays in cache where a table of ids would not) and queued.
-  Bitset reached(std::size_t(n0) << mb);
+  // pair: it stays in cache where a table of ids would not); the initial
+  // ones are queued, the others lead only to their bundle (below).
+  Bitset& reached = out.pairs;
+  reached = Bitset(std::size_t(n0) << mb);
+  out.memory_bits = mb;
   LargeArray<std::uint32_t> queue;
-  queue.reserve(n0);
   auto state_of = [&](StateId s, std::uint32_t m) {
     const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(s) << mb) | m);
     if (!reached.test(q)) {
@@ -128,8 +129,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
     return q;
   };
-  LargeArray<StateId>& origin = out.origin;
-  std::vector<ChoiceId>& choice_origin = out.choice_origin;
   const std::uint32_t init_flip = mutation == ProductMutation::WrongInitialMemory ? 1u : 0u;
   g.init_groups.assign(1, 0);
   if (memory_init) {
@@ -190,7 +189,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   }
 
   // Which states are reached: a product bundle's moves are its old
-  // bundle's, so each is scanned once, when the first of its states is
+  // bundle's, so each is scanned once, after the first of its states is
   // met. A bundle is a value of next's key; previous bundles split by a
   // variable next's key no longer holds (an edge goal gone) are one bundle
   // here, with the choices of the first of them met: they have the same
@@ -241,8 +240,9 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     if (split[i] >= previous_vars) split_memory_bit[i] = static_cast<std::uint32_t>(split[i] - previous_vars);
     else split_reads_old = true;
   }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::uint32_t q = queue[head];
+  // A pair just reached: its bundle, made (and queued for its scan) when
+  // it is the first pair met of it.
+  auto meet = [&](std::uint32_t q) {
     std::size_t key;
     if (split_reads_old) {
       load(q);
@@ -252,13 +252,13 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((q >> bit) & 1u);
     }
     std::uint32_t& slot = bundle_of[key];
-    if (slot != kNone) continue;
+    if (slot != kNone) return;
     if (!split_reads_old) load(q);
     ValuationKey masked(current);
     for (std::size_t w = 0; w < W1; ++w) masked[w] &= ctx.key_mask[w];
     const auto [at, fresh] = bundle_by_key.emplace(std::move(masked), static_cast<std::uint32_t>(bundles.size()));
     slot = at->second;
-    if (!fresh) continue;
+    if (!fresh) return;
     ProductBundle pb;
     pb.old_bundle = previous.state_bundle[q >> mb];
     for (std::size_t j = 0; j < mb; ++j) {
@@ -276,30 +276,48 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
         mutated_bundle = slot, mutated_update = j;
     }
     bundles.push_back(pb);
+  };
+  for (std::uint32_t q : queue) meet(q);
+  queue = LargeArray<std::uint32_t>();
+  // The bundles are the queue: each scanned once, its moves' targets met.
+  for (std::size_t head = 0; head < bundles.size(); ++head) {
+    const ProductBundle pb = bundles[head];  // a copy: meet() may grow `bundles`
     const ChoiceId c_begin = previous.bundle_choices[pb.old_bundle], c_end = previous.bundle_choices[pb.old_bundle + 1];
     if (c_begin == c_end) continue;
     const EdgeId e_begin = previous.choice_edges[c_begin], e_end = previous.choice_edges[c_end];
     for (EdgeId e = e_begin; e < e_end; ++e) {
       const StateId t = previous.successors[e];
-      state_of(t, next_memory(pb, t, e == e_begin, slot));
+      // The bundle of a pair met is a random read: fetched ahead.
+      if (e + 8 < e_end) __builtin_prefetch(previous.state_bundle.data() + previous.successors[e + 8]);
+      const std::uint32_t q = static_cast<std::uint32_t>(
+          (std::size_t(t) << mb) | next_memory(pb, t, e == e_begin, static_cast<std::uint32_t>(head)));
+      if (reached.test(q)) continue;
+      reached.set(q);
+      // Most pairs land in a bundle already made: tested here, inline.
+      if (!split_reads_old) {
+        std::size_t key = previous.state_bundle[t];
+        for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((q >> bit) & 1u);
+        if (bundle_of[key] != kNone) continue;
+      }
+      meet(q);
     }
   }
 
   // Numbering: by (old state, memory), so the product keeps the previous
   // game's BFS order; the id of q is its rank among the reached pairs.
-  const std::size_t n = queue.size();
-  queue = LargeArray<std::uint32_t>();
-  std::vector<std::uint32_t> rank(reached.num_words() + 1, 0);
+  std::vector<std::uint32_t>& rank = out.rank;
+  rank.assign(reached.num_words() + 1, 0);
   for (std::size_t w = 0; w < reached.num_words(); ++w)
     rank[w + 1] = rank[w] + static_cast<std::uint32_t>(std::popcount(reached.word(w)));
+  const std::size_t n = rank[reached.num_words()];
   auto id_of = [&](std::uint32_t q) {
     const Word below = reached.word(q / 64) & ((Word{1} << (q % 64)) - 1);
     return static_cast<StateId>(rank[q / 64] + static_cast<std::uint32_t>(std::popcount(below)));
   };
   for (StateId& q : g.init_states) q = id_of(q);
-  origin.resize(n);
-  g.state_bundle.resize(n);
-  g.valuations.resize(n * W1);
+  // The big arrays are each filled completely by a parallel loop below.
+  g.state_bundle.resize_for_overwrite(n);
+  g.valuations.resize_for_overwrite(n * W1);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, reached.num_words(), 1024), [&](const auto& r) {
     std::vector<Word> v(W1);
     for (std::size_t w = r.begin(); w != r.end(); ++w) {
@@ -307,7 +325,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       for (Word bits = reached.word(w); bits; bits &= bits - 1, ++id) {
         const std::uint32_t q = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)));
         const StateId s = q >> mb;
-        origin[id] = s;
         Word* val = g.valuations.data() + id * W1;
         const Word* from = previous.valuations.data() + std::size_t(s) * W0;
         for (std::size_t k = 0; k < W0; ++k) val[k] = from[k];
@@ -332,11 +349,12 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     bundle_edges[b + 1] = bundle_edges[b] + (previous.choice_edges[c1] - previous.choice_edges[c0]);
   }
   const std::size_t num_choices = g.bundle_choices[nb];
-  g.choice_edges.resize(num_choices + 1);
+  g.choice_edges.resize_for_overwrite(num_choices + 1);
   g.choice_edges[num_choices] = bundle_edges[nb];
-  g.choice_bundle.resize(num_choices);
-  choice_origin.resize(num_choices);
-  g.successors.resize(bundle_edges[nb]);
+  g.choice_bundle.resize_for_overwrite(num_choices);
+  out.bundle_origin.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) out.bundle_origin[b] = bundles[b].old_bundle;
+  g.successors.resize_for_overwrite(bundle_edges[nb]);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), [&](const auto& r) {
     for (std::size_t b = r.begin(); b != r.end(); ++b) {
       const ProductBundle& pb = bundles[b];
@@ -346,7 +364,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
         const ChoiceId oc = c0 + (c - g.bundle_choices[b]);
         g.choice_edges[c] = bundle_edges[b] + (previous.choice_edges[oc] - e0);
         g.choice_bundle[c] = static_cast<BundleId>(b);
-        choice_origin[c] = oc;
       }
       const EdgeId e_end = previous.choice_edges[previous.bundle_choices[pb.old_bundle + 1]];
       EdgeId out_e = bundle_edges[b];
@@ -360,35 +377,163 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   });
   bundle_of = {};
   bundle_by_key = {};
-  // bundle → states and state → predecessor choices, by counting sort, as
-  // build_indexes() (enumerate_indexes.cpp) makes them.
+  // bundle → states by counting sort, as build_indexes()
+  // (enumerate_indexes.cpp) makes them.
   index_bundle_states(g);
-  g.pred_begin.assign(n + 1, 0);
-  // The counts in parallel (relaxed atomic increments); the scatter stays
-  // sequential, so each list is in choice order as build_indexes() makes it.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.successors.size(), 1 << 16), [&](const auto& r) {
-    for (std::size_t e = r.begin(); e != r.end(); ++e)
-      std::atomic_ref<std::uint32_t>(g.pred_begin[g.successors[e] + 1]).fetch_add(1, std::memory_order_relaxed);
+  // state → predecessor choices, from previous's: the edges into (t, m')
+  // are the edges c → t of previous, once for each product bundle over c's
+  // bundle whose update sends them to m'. So t's lists are read off t's
+  // old list, in product-state order: sequential reads and writes, where a
+  // counting sort over the successors scatters into an array of the edges'
+  // size. Each list is then sorted, so that it is in choice order as
+  // build_indexes() (enumerate_indexes.cpp) makes it.
+  //
+  // What an old entry needs, in two small arrays: per old choice, its
+  // product bundles (a range of `over`); per product bundle, its choice
+  // base (product choice = base + old choice, mod 2^32) and its update.
+  // An entry of `over` in 8 bytes (the array is read at random, once per
+  // product edge): code = the constant memory bits, then per update j, in
+  // 7 bits from bit 4 + 7j, 1 + the index of its set in update_list (0:
+  // constant). With more than 64 sets, over_sets holds the indices.
+  struct Over {
+    std::uint32_t base;
+    std::uint32_t code;
+  };
+  std::vector<const Bitset*> update_list;  // the distinct residual sets
+  std::vector<std::uint32_t> over_begin(nb0 + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) ++over_begin[bundles[b].old_bundle + 1];
+  for (std::size_t ob = 0; ob < nb0; ++ob) over_begin[ob + 1] += over_begin[ob];
+  std::vector<std::array<std::uint32_t, 4>> set_of(nb);
+  {
+    std::map<const Bitset*, std::uint32_t> set_index;
+    for (std::size_t b = 0; b < nb; ++b)
+      for (std::size_t j = 0; j < mb; ++j)
+        if (const Bitset* set = bundles[b].sets[j]) {
+          const auto [it, fresh] = set_index.emplace(set, static_cast<std::uint32_t>(update_list.size()));
+          if (fresh) update_list.push_back(set);
+          set_of[b][j] = it->second;
+        }
+  }
+  const bool sets_fit = update_list.size() <= 64;  // their bits at t in one word
+  std::vector<Over> over(nb);
+  std::vector<std::uint32_t> over_bundle(nb);  // read for the mutation only
+  std::vector<std::array<std::uint32_t, 4>> over_sets(sets_fit ? 0 : nb);
+  {
+    std::vector<std::uint32_t> cursor(over_begin.begin(), over_begin.end() - 1);
+    for (std::size_t b = 0; b < nb; ++b) {
+      const ProductBundle& pb = bundles[b];
+      const std::uint32_t i = cursor[pb.old_bundle]++;
+      Over& o = over[i];
+      o.base = g.bundle_choices[b] - previous.bundle_choices[pb.old_bundle];
+      o.code = pb.m_constant;
+      for (std::size_t j = 0; j < mb; ++j)
+        if (pb.sets[j]) o.code |= (sets_fit ? set_of[b][j] + 1 : 1u) << (4 + 7 * j);
+      over_bundle[i] = static_cast<std::uint32_t>(b);
+      if (!sets_fit) over_sets[i] = set_of[b];
+    }
+  }
+  set_of = {};
+  // Old choice → its range of `over` (its bundle's).
+  LargeArray<std::uint32_t> choice_over;
+  choice_over.resize_for_overwrite(previous.num_choices());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb0, 4096), [&](const auto& r) {
+    for (std::size_t ob = r.begin(); ob != r.end(); ++ob)
+      for (ChoiceId c = previous.bundle_choices[ob]; c < previous.bundle_choices[ob + 1]; ++c) choice_over[c] = static_cast<std::uint32_t>(ob);
   });
-  for (std::size_t q = 0; q < n; ++q) g.pred_begin[q + 1] += g.pred_begin[q];
-  g.pred_choices.resize(g.successors.size());
-  for (ChoiceId c = 0; c < g.num_choices(); ++c)
-    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
-      g.pred_choices[g.pred_begin[g.successors[e]]++] = c;
-  for (std::size_t q = n; q > 0; --q) g.pred_begin[q] = g.pred_begin[q - 1];
-  g.pred_begin[0] = 0;
+  const bool wrong_predecessors = mutation == ProductMutation::WrongPredecessors;
+  auto over_end = [&](std::uint32_t ob) {
+    return wrong_predecessors ? std::min(over_begin[ob] + 1, over_begin[ob + 1]) : over_begin[ob + 1];
+  };
+  // The product ids of t's pairs: consecutive, from the rank of (t, 0).
+  auto memory_bits = [&](StateId t) {
+    const std::uint32_t q = static_cast<std::uint32_t>(std::size_t(t) << mb);
+    const std::uint32_t pairs = 1u << mb;  // t's pairs: 2^mb bits, within one word (2^mb divides 64)
+    return static_cast<std::uint32_t>((reached.word(q / 64) >> (q % 64)) & ((std::uint64_t{1} << pairs) - 1));
+  };
+  // Pass 1: how many product edges enter t's pairs (each old entry, once
+  // per product bundle over its bundle); t's block starts after those of
+  // the states before it.
+  LargeArray<std::uint32_t> block;
+  block.resize_for_overwrite(n0 + 1);
+  block[0] = 0;
+  const std::size_t pred_grain = 4096;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n0, pred_grain), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      std::uint32_t total = 0;
+      if (memory_bits(static_cast<StateId>(t)))
+        for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
+          const std::uint32_t ob = choice_over[previous.pred_choices[k]];
+          total += over_end(ob) - over_begin[ob];
+        }
+      block[t + 1] = total;
+    }
+  });
+  for (std::size_t t = 0; t < n0; ++t) block[t + 1] += block[t];
+  // Pass 2: t's entries as (m', choice), sorted, written in t's block; the
+  // pairs' list starts from the counts.
+  g.pred_begin.resize_for_overwrite(n + 1);
+  g.pred_begin[n] = block[n0];
+  g.pred_choices.resize_for_overwrite(block[n0]);  // the number of product edges
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n0, pred_grain), [&](const auto& r) {
+    std::vector<std::uint64_t> entries;
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const std::uint32_t bits = memory_bits(static_cast<StateId>(t));
+      if (!bits) continue;
+      std::uint64_t at_t = 0;  // update_list's bits at t
+      if (sets_fit)
+        for (std::size_t i = 0; i < update_list.size(); ++i) at_t |= std::uint64_t{update_list[i]->test(t)} << i;
+      entries.clear();
+      for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
+        const ChoiceId oc = previous.pred_choices[k];
+        const std::uint32_t ob = choice_over[oc];
+        // The mutated edge (the first of its bundle): the edges pass flips it.
+        const bool first_edge = mutated_bundle != kNone && oc == previous.bundle_choices[ob] &&
+                                previous.successors[previous.choice_edges[oc]] == t;
+        for (std::uint32_t i = over_begin[ob], end = over_end(ob); i < end; ++i) {
+          const Over o = over[i];
+          std::uint32_t m = o.code & 15u;
+          for (std::size_t j = 0; j < mb; ++j)
+            if (const std::uint32_t set = (o.code >> (4 + 7 * j)) & 127u) {
+              bool value = sets_fit ? (at_t >> (set - 1)) & 1u : update_list[over_sets[i][j]]->test(t);
+              if (first_edge && over_bundle[i] == mutated_bundle && j == mutated_update) value = !value;
+              m |= std::uint32_t(value != updates[j].negated) << j;
+            }
+          entries.push_back((std::uint64_t{m} << 32) | (o.base + oc));
+        }
+      }
+      if (entries.size() > 24) {
+        std::sort(entries.begin(), entries.end());
+      } else {  // a few: insertion sort
+        for (std::size_t i = 1; i < entries.size(); ++i) {
+          const std::uint64_t x = entries[i];
+          std::size_t j = i;
+          for (; j > 0 && entries[j - 1] > x; --j) entries[j] = entries[j - 1];
+          entries[j] = x;
+        }
+      }
+      std::uint32_t at = block[t];
+      StateId id = id_of(static_cast<std::uint32_t>(t << mb));
+      std::size_t e = 0;
+      for (std::uint32_t m = 0; m <= memory_mask; ++m) {
+        if (!((bits >> m) & 1u)) continue;
+        g.pred_begin[id++] = at;
+        for (; e < entries.size() && (entries[e] >> 32) == m; ++e) g.pred_choices[at++] = static_cast<ChoiceId>(entries[e]);
+      }
+    }
+  });
   return true;
 }
 
-Bitset lift_states(const Bitset& states, const LargeArray<StateId>& origin) {
-  const std::size_t n = origin.size();
-  Bitset out(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.num_words(), 256), [&](const auto& r) {
+Bitset lift_states(const Bitset& states, const ProductGame& product) {
+  const Bitset& pairs = product.pairs;
+  const std::size_t mb = product.memory_bits;
+  Bitset out(product.rank.empty() ? 0 : product.rank.back());
+  // By words of `pairs`: two words' pairs may share a word of `out`.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.num_words(), 1024), [&](const auto& r) {
     for (std::size_t w = r.begin(); w != r.end(); ++w) {
-      Bitset::Word bits = 0;
-      const std::size_t begin = w * Bitset::kBits, end = std::min(n, begin + Bitset::kBits);
-      for (std::size_t p = begin; p < end; ++p) bits |= Bitset::Word{states.test(origin[p])} << (p - begin);
-      out.word(w) = bits;
+      std::size_t id = product.rank[w];
+      for (Bitset::Word bits = pairs.word(w); bits; bits &= bits - 1, ++id)
+        if (states.test((w * Bitset::kBits + static_cast<std::size_t>(std::countr_zero(bits))) >> mb)) out.atomic_set(id);
     }
   });
   return out;
@@ -399,11 +544,13 @@ Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& p
   Goal out;
   out.kind = goal.kind;
   if (goal.kind == Goal::Kind::State) {
-    out.states = lift_states(goal.states, product.origin);
+    out.states = lift_states(goal.states, product);
   } else {
     out.edges = Bitset(g.num_edges());
     for (ChoiceId c = 0; c < g.num_choices(); ++c) {
-      const EdgeId from = previous.choice_edges[product.choice_origin[c]];
+      const BundleId b = g.choice_bundle[c];
+      const ChoiceId oc = previous.bundle_choices[product.bundle_origin[b]] + (c - g.bundle_choices[b]);
+      const EdgeId from = previous.choice_edges[oc];
       for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
         if (goal.edges.test(from + (e - g.choice_edges[c]))) out.edges.set(e);
     }

@@ -127,6 +127,7 @@ enum class ResolveMutation {
   ProductWrongInitial,  // the memory product: the initial memory bits flipped
   NoPieceReuse,         // not unsound: a global re-solve compiles every piece afresh (the reference for reuse)
   StalePieces,          // a residual the previous build's store lacks takes the previous pieces of its id
+  ProductWrongPredecessors,  // the memory product: predecessors from one product bundle per previous bundle
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
