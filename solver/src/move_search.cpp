@@ -397,13 +397,19 @@ bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
   return true;
 }
 
-void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause) {
+// Sorted, without duplicates, into clause_scratch_; false for a tautology (l ∨ ¬l).
+bool PieceCompiler::normalise_clause(std::span<const std::uint32_t> clause) {
   std::vector<std::uint32_t>& lits = clause_scratch_;
   lits.assign(clause.begin(), clause.end());
   std::sort(lits.begin(), lits.end());
   lits.erase(std::unique(lits.begin(), lits.end()), lits.end());
   for (std::size_t i = 0; i + 1 < lits.size(); ++i)
-    if ((lits[i] ^ 1u) == lits[i + 1]) return;  // l ∨ ¬l
+    if ((lits[i] ^ 1u) == lits[i + 1]) return false;
+  return true;
+}
+
+// A normalised clause.
+void PieceCompiler::insert_clause(Pieces& p, std::span<const std::uint32_t> lits) {
   if (lits.empty()) { p.unsatisfiable = true; return; }
   if (lits.size() == 1) {
     const std::uint32_t slot = lits[0] / 2;
@@ -415,6 +421,88 @@ void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause)
   if (lits.size() == 2) { p.binary.emplace_back(lits[0], lits[1]); return; }
   p.clauses.push_back(static_cast<std::uint32_t>(lits.size()));
   p.clauses.insert(p.clauses.end(), lits.begin(), lits.end());
+}
+
+void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause) {
+  if (normalise_clause(clause)) insert_clause(p, clause_scratch_);
+}
+
+// The pieces of one conjunct that is not a literal clause, memoised by id:
+// residuals of different bundles share most of their conjuncts (the store
+// is hash-consed). water_reservoir's level arithmetic makes 284 residuals of
+// 2,402 conjuncts, 44 of them distinct: compiled once each, every other time
+// replayed. A function of the conjunct alone: the CNF walk, the cube test,
+// the support and truth table read only its subformula, and a node the CNF
+// walk adds (a ⊕ chain) is there the next time, so the store ends the same.
+const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
+  if (f >= conjunct_index_.size()) conjunct_index_.resize(store_.size() + 1024, -1);
+  if (conjunct_index_[f] >= 0) {
+    std::size_t at = static_cast<std::size_t>(conjunct_index_[f]);
+    // The test's mutation: a conjunct compiled before another one's entry.
+    if (memo_mutation_ && at + 1 < conjuncts_.size()) at += 1;
+    return conjuncts_[at];
+  }
+  ConjunctPieces e;
+  const bool touched_before = store_touched_;
+  store_touched_ = false;
+  compile_conjunct(f, e);
+  e.touched = store_touched_;
+  store_touched_ = touched_before;
+  if (f >= conjunct_index_.size()) conjunct_index_.resize(store_.size() + 1024, -1);
+  conjunct_index_[f] = static_cast<std::int32_t>(conjuncts_.size());
+  conjuncts_.push_back(std::move(e));
+  return conjuncts_.back();
+}
+
+void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e) {
+  store_touched_ = store_touched_ || e.touched;
+  for (std::size_t i = 0; i < e.clauses.size(); i += 1 + e.clauses[i])
+    insert_clause(p, {e.clauses.data() + i + 1, e.clauses[i]});
+  if (e.has_dnf) p.dnfs.push_back(e.dnf);
+  if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
+}
+
+void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
+  auto keep = [&](std::span<const std::uint32_t> clause) {
+    if (!normalise_clause(clause)) return;
+    e.clauses.push_back(static_cast<std::uint32_t>(clause_scratch_.size()));
+    e.clauses.insert(e.clauses.end(), clause_scratch_.begin(), clause_scratch_.end());
+  };
+  // A CNF no bigger than the formula itself propagates best (binary clauses
+  // become implication masks); a disjunction of cubes whose CNF would blow
+  // up is kept as cubes.
+  // Counted first: most formulas whose CNF is too big would otherwise be
+  // built until they pass the limit.
+  cnf_scratch_.clear();
+  const std::size_t limit = std::min(kCnfClauseLimit, 2 * literal_count(f) + 8);
+  if (cnf_size(f, false, limit) <= limit && to_cnf(f, false, cnf_scratch_, limit)) {
+    for (std::size_t i = 0; i < cnf_scratch_.size(); ++i) keep(cnf_scratch_.clause(i));
+    return;
+  }
+  Pieces cubes;
+  if (to_dnf(f, cubes)) {
+    e.has_dnf = true;
+    e.dnf = std::move(cubes.dnfs.back());
+    return;
+  }
+  const Support sup = support(store_, f);
+  if (sup.current.size() <= kTruthTableSlots) {
+    // One blocking clause per falsifying assignment of the support, in
+    // the order of the assignments; all 2^k of them evaluated at once, one
+    // bit lane each (k <= 6).
+    const std::size_t k = sup.current.size();
+    const Word table = truth_table(f, sup.current);
+    std::vector<std::uint32_t>& clause = truth_clause_;
+    for (std::uint64_t a = 0; a < (std::uint64_t{1} << k); ++a) {
+      if ((table >> a) & 1u) continue;
+      clause.clear();
+      for (std::size_t i = 0; i < k; ++i) clause.push_back(sup.current[i] * 2 + (((a >> i) & 1u) ? 1u : 0u));
+      keep(clause);
+    }
+    return;
+  }
+  e.general = static_cast<std::int32_t>(generals_.size());
+  generals_.push_back(compile_program(store_, f));
 }
 
 const Pieces& PieceCompiler::pieces(FormulaId residual) {
@@ -482,36 +570,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
         continue;
       }
     }
-    // A CNF no bigger than the formula itself propagates best (binary clauses
-    // become implication masks); a disjunction of cubes whose CNF would blow
-    // up is kept as cubes.
-    // Counted first: most formulas whose CNF is too big would otherwise be
-    // built until they pass the limit.
-    cnf_scratch_.clear();
-    const std::size_t limit = std::min(kCnfClauseLimit, 2 * literal_count(f) + 8);
-    if (cnf_size(f, false, limit) <= limit && to_cnf(f, false, cnf_scratch_, limit)) {
-      for (std::size_t i = 0; i < cnf_scratch_.size(); ++i) add_clause(p, cnf_scratch_.clause(i));
-      continue;
-    }
-    if (to_dnf(f, p)) continue;
-    const Support sup = support(store_, f);
-    if (sup.current.size() <= kTruthTableSlots) {
-      // One blocking clause per falsifying assignment of the support, in
-      // the order of the assignments; all 2^k of them evaluated at once, one
-      // bit lane each (k <= 6).
-      const std::size_t k = sup.current.size();
-      const Word table = truth_table(f, sup.current);
-      std::vector<std::uint32_t>& clause = truth_clause_;
-      for (std::uint64_t a = 0; a < (std::uint64_t{1} << k); ++a) {
-        if ((table >> a) & 1u) continue;
-        clause.clear();
-        for (std::size_t i = 0; i < k; ++i) clause.push_back(sup.current[i] * 2 + (((a >> i) & 1u) ? 1u : 0u));
-        add_clause(p, clause);
-      }
-      continue;
-    }
-    p.generals.push_back(static_cast<std::uint32_t>(generals_.size()));
-    generals_.push_back(compile_program(store_, f));
+    add_conjunct(p, conjunct(f));
   }
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   index_[residual] = static_cast<std::int32_t>(pieces_.size());

@@ -99,6 +99,9 @@ class PieceCompiler {
   // Sets in `out` the slots that `p` mentions.
   void mention(const Pieces& p, Word* out) const;
   std::size_t words() const { return words_; }
+  // Tests only: the conjunct memo answers with the entry after the right
+  // one (tests/solver/conjunct_memo_test.cpp must then see other pieces).
+  void set_memo_mutation(bool on) { memo_mutation_ = on; }
 
  private:
   bool to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limit);
@@ -110,6 +113,22 @@ class PieceCompiler {
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
   void add_clause(Pieces& p, std::span<const std::uint32_t> clause);
+  bool normalise_clause(std::span<const std::uint32_t> clause);
+  void insert_clause(Pieces& p, std::span<const std::uint32_t> lits);
+  // What one conjunct (past the literal and literal-clause cases) adds to
+  // its residual's pieces: normalised clauses ([length, literals…]*), or
+  // one cube list, or one general program; `touched`: compiling it called
+  // a store method that may add a node.
+  struct ConjunctPieces {
+    std::vector<std::uint32_t> clauses;
+    std::vector<Word> dnf;
+    bool has_dnf = false;
+    std::int32_t general = -1;
+    bool touched = false;
+  };
+  const ConjunctPieces& conjunct(FormulaId f);
+  void compile_conjunct(FormulaId f, ConjunctPieces& e);
+  void add_conjunct(Pieces& p, const ConjunctPieces& e);
 
   FormulaStore& store_;
   std::size_t words_;  // words per slot bit set
@@ -119,6 +138,9 @@ class PieceCompiler {
   std::vector<bool> reusable_;  // per entry, see take_pieces()
   bool store_touched_ = false;  // a store method that may add a node was called during this compile
   std::vector<Program> generals_;
+  std::vector<std::int32_t> conjunct_index_;  // conjunct id → entry in conjuncts_, -1 = not compiled
+  std::vector<ConjunctPieces> conjuncts_;
+  bool memo_mutation_ = false;
   Cnf cnf_scratch_;                          // pieces()' CNF of one conjunct
   std::vector<std::uint32_t> clause_scratch_;  // add_clause()'s sorted copy
   // cnf_size()'s memo: per (node, polarity), the call (epoch) it was counted in and its count.
