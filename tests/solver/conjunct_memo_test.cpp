@@ -1,0 +1,125 @@
+// PieceCompiler's conjunct memo (solver/src/move_search.cpp): a residual's
+// pieces are assembled from its conjuncts' memoised pieces. Equality is the
+// law: every residual compiled by one compiler that has seen many residuals
+// sharing conjuncts must give exactly the pieces a fresh compiler gives it
+// alone (clauses, implications, cubes, and general programs compared by
+// their code). The mutation (the memo answering with the next entry) must
+// be caught by the same comparison.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "../../solver/src/move_search.hpp"
+
+namespace gr1x {
+namespace {
+
+using detail::PieceCompiler;
+using detail::Pieces;
+using detail::Program;
+
+constexpr std::size_t kSlots = 9;
+
+// Bit i of x + k, x = slots 0..bits-1, k a constant: water_reservoir's level
+// adders once the current level is known (a carry chain of And/Or/Xor).
+FormulaId sum_bit(FormulaStore& s, unsigned k, std::size_t i) {
+  FormulaId carry = s.constant(false);
+  FormulaId bit = s.constant(false);
+  for (std::size_t j = 0; j <= i; ++j) {
+    const FormulaId x = s.var(static_cast<VarId>(j));
+    const FormulaId c = s.constant((k >> j) & 1u);
+    const FormulaId xs[3] = {x, c, carry};
+    bit = s.exclusive_or(s.exclusive_or(x, c), carry);
+    const FormulaId pairs[3] = {s.conj(xs[0], xs[1]), s.conj(xs[0], xs[2]), s.conj(xs[1], xs[2])};
+    carry = s.disj(pairs);
+  }
+  return bit;
+}
+
+FormulaId literal(FormulaStore& s, std::mt19937& rng) {
+  const FormulaId v = s.var(static_cast<VarId>(rng() % kSlots));
+  return rng() % 2 ? s.negate(v) : v;
+}
+
+// Conjuncts of every kind the compiler tells apart: small CNFs, cube
+// disjunctions, truth tables (support <= 6), general programs (support 7+).
+std::vector<FormulaId> conjunct_pool(FormulaStore& s, std::mt19937& rng) {
+  std::vector<FormulaId> pool;
+  for (unsigned k = 0; k < 6; ++k)
+    for (std::size_t i = 0; i < 8; ++i) {
+      const FormulaId b = sum_bit(s, k * 37 + 5, i);
+      pool.push_back((k + i) % 2 ? s.negate(b) : b);
+    }
+  for (int n = 0; n < 12; ++n) {  // cubes
+    std::vector<FormulaId> cubes;
+    for (int c = 0; c < 4; ++c) {
+      const FormulaId lits[3] = {literal(s, rng), literal(s, rng), literal(s, rng)};
+      cubes.push_back(s.conj(lits));
+    }
+    pool.push_back(s.disj(cubes));
+  }
+  for (int n = 0; n < 12; ++n) {  // an implication onto an xor, small support
+    const FormulaId a = s.disj(literal(s, rng), literal(s, rng));
+    pool.push_back(s.implies(a, s.exclusive_or(literal(s, rng), literal(s, rng))));
+  }
+  return pool;
+}
+
+bool same_program(const Program& a, const Program& b) {
+  if (a.code.size() != b.code.size() || a.kids != b.kids) return false;
+  for (std::size_t i = 0; i < a.code.size(); ++i)
+    if (a.code[i].op != b.code[i].op || a.code[i].arg != b.code[i].arg || a.code[i].arity != b.code[i].arity)
+      return false;
+  return true;
+}
+
+bool same_pieces(const PieceCompiler& ca, const Pieces& a, const PieceCompiler& cb, const Pieces& b) {
+  if (a.unsatisfiable != b.unsatisfiable || a.unit_pos != b.unit_pos || a.unit_neg != b.unit_neg ||
+      a.binary != b.binary || a.clauses != b.clauses || a.dnfs != b.dnfs || a.generals.size() != b.generals.size())
+    return false;
+  for (std::size_t i = 0; i < a.generals.size(); ++i)
+    if (!same_program(ca.general(a.generals[i]), cb.general(b.generals[i]))) return false;
+  return true;
+}
+
+// Residuals: random conjunctions over the pool, many sharing conjuncts.
+// Returns how many of them the memoised compiler got differently from a
+// fresh compile.
+std::size_t mismatches(bool mutation, std::size_t* compared_kinds = nullptr) {
+  std::mt19937 rng(14);
+  FormulaStore store;
+  const std::vector<FormulaId> pool = conjunct_pool(store, rng);
+  std::vector<FormulaId> residuals;
+  for (int r = 0; r < 200; ++r) {
+    std::vector<FormulaId> kids;
+    const std::size_t n = 1 + rng() % 6;
+    for (std::size_t i = 0; i < n; ++i) kids.push_back(pool[rng() % pool.size()]);
+    residuals.push_back(store.conj(kids));
+  }
+  PieceCompiler memoised(store, kSlots);
+  memoised.set_memo_mutation(mutation);
+  std::size_t bad = 0, dnfs = 0, generals = 0, clauses = 0;
+  for (FormulaId r : residuals) {
+    const Pieces got = memoised.pieces(r);  // a copy: later compiles may move the memo
+    PieceCompiler fresh(store, kSlots);
+    const Pieces& want = fresh.pieces(r);
+    if (!same_pieces(memoised, got, fresh, want)) ++bad;
+    dnfs += !want.dnfs.empty();
+    generals += !want.generals.empty();
+    clauses += !want.clauses.empty() || !want.binary.empty();
+  }
+  if (compared_kinds) *compared_kinds = (dnfs > 0) + (generals > 0) + (clauses > 0);
+  return bad;
+}
+
+TEST(ConjunctMemo, SameWhatAFreshCompileGives) {
+  std::size_t kinds = 0;
+  EXPECT_EQ(mismatches(false, &kinds), 0u);
+  EXPECT_EQ(kinds, 3u);  // cubes, general programs and clauses all compared
+}
+
+TEST(ConjunctMemo, AWrongEntryIsCaught) { EXPECT_GT(mismatches(true), 0u); }
+
+}  // namespace
+}  // namespace gr1x
