@@ -316,14 +316,21 @@ std::vector<Row> read_rows(const std::string& path) {
   return rows;
 }
 
-int usage(const std::string& why) {
-  std::fprintf(stderr,
-               "gr1x_resolve_bench: %s\n"
+constexpr const char* kFamilies[] = {"mailbot", "mailbot_memory", "patrol", "mailbot_pickups", "grid"};
+
+void print_usage(std::FILE* to) {
+  std::fprintf(to,
                "usage: gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R] [--family NAME]... "
                "[--budget SECONDS]\n"
                "       gr1x_resolve_bench --fits CSV...   (the fits of rows written before, e.g. of several runs)\n"
-               "  families: mailbot mailbot_memory patrol grid\n",
-               why.c_str());
+               "  families (default: all):");
+  for (const char* f : kFamilies) std::fprintf(to, " %s", f);
+  std::fprintf(to, "\n");
+}
+
+int usage(const std::string& why) {
+  std::fprintf(stderr, "gr1x_resolve_bench: %s\n", why.c_str());
+  print_usage(stderr);
   return 2;
 }
 
@@ -349,13 +356,21 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) return std::nullopt;
       return std::string(argv[++i]);
     };
+    if (a == "--help" || a == "-h") {
+      print_usage(stdout);
+      return 0;
+    }
     if (a == "--quick") o.quick = true;
     else if (a == "--out" || a == "--threads" || a == "--repeat" || a == "--family" || a == "--budget") {
       const auto v = value();
       if (!v) return usage(a + " needs a value");
       char* end = nullptr;
       if (a == "--out") o.out = *v;
-      else if (a == "--family") o.families.insert(*v);
+      else if (a == "--family") {
+        if (std::find(std::begin(kFamilies), std::end(kFamilies), *v) == std::end(kFamilies))
+          return usage("unknown family " + *v);
+        o.families.insert(*v);
+      }
       else if (a == "--threads") o.threads = static_cast<unsigned>(std::strtoul(v->c_str(), &end, 10));
       else if (a == "--repeat") o.repeat = std::max(1, static_cast<int>(std::strtol(v->c_str(), &end, 10)));
       else o.budget = std::strtod(v->c_str(), &end);
