@@ -15,7 +15,9 @@
 //       one (each resynthesis follows the previous one): a line per game.
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <span>
 #include <string>
 
@@ -133,24 +135,39 @@ int executor_mailbot(int k, bool chain) {
 
 }  // namespace
 
+namespace {
+int usage(std::FILE* to, int code) {
+  std::fprintf(to,
+               "usage: gr1x_game_hash SPEC [--full-states] [--threads N]\n"
+               "       gr1x_game_hash --executor-mailbot K | --executor-mailbot-chain K\n"
+               "  one line per game: its counts and a hash of every GameGraph array (and W for the executor's)\n");
+  return code;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) return usage(stdout, 0);
   if (argc == 3 && (!std::strcmp(argv[1], "--executor-mailbot") || !std::strcmp(argv[1], "--executor-mailbot-chain"))) {
     try {
       return executor_mailbot(std::stoi(argv[2]), !std::strcmp(argv[1], "--executor-mailbot-chain"));
-    } catch (const gr1x::Error& e) {
+    } catch (const std::exception& e) {
       std::fprintf(stderr, "gr1x_game_hash: %s\n", e.what());
       return 1;
     }
   }
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: gr1x_game_hash SPEC [--full-states] [--threads N]\n");
-    return 2;
-  }
+  if (argc < 2) return usage(stderr, 2);
   bool full = false;
   unsigned threads = 0;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--full-states")) full = true;
-    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = unsigned(std::stoul(argv[++i]));
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
+      char* end = nullptr;
+      threads = unsigned(std::strtoul(argv[++i], &end, 10));
+      if (*end || threads == 0) {
+        std::fprintf(stderr, "gr1x_game_hash: --threads needs a positive number, not '%s'\n", argv[i]);
+        return 2;
+      }
+    }
     else {
       std::fprintf(stderr, "gr1x_game_hash: unknown option '%s'\n", argv[i]);
       return 2;
@@ -163,7 +180,7 @@ int main(int argc, char** argv) {
     o.merge_unread_variables = o.reduce_choices = o.reduce_outputs = !full;
     const gr1x::GameGraph g = gr1x::build_game(loaded.spec, o);
     std::printf("%s\n", hash_line(g, nullptr).c_str());
-  } catch (const gr1x::Error& e) {
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "gr1x_game_hash: %s\n", e.what());
     return 1;
   }
