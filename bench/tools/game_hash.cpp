@@ -28,63 +28,15 @@
 
 namespace {
 
-struct Fnv {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-  }
-  template <class T>
-  void array(const T& a) {
-    const std::uint64_t n = a.size();
-    bytes(&n, sizeof n);
-    if (n) bytes(a.data(), n * sizeof(a.data()[0]));
-  }
-};
-
 std::string hash_line(const gr1x::GameGraph& g, const gr1x::Bitset* winning) {
-  Fnv f;
-  f.array(g.state_variables);
-  f.array(g.bundle_variables);
-  f.array(g.label_only_inputs);
-  f.array(g.initial_free_inputs);
-  f.array(g.label_only_outputs);
-  f.array(g.initial_free_outputs);
-  f.array(g.valuations);
-  f.array(g.state_bundle);
-  f.array(g.bundle_choices);
-  f.array(g.bundle_states);
-  f.array(g.bundle_state_ids);
-  f.array(g.choice_edges);
-  f.array(g.successors);
-  f.array(g.choice_bundle);
-  f.array(g.pred_begin);
-  f.array(g.pred_choices);
-  f.array(g.init_groups);
-  f.array(g.init_states);
-  f.array(g.init_inputs);
-  for (const auto* goals : {&g.env_goals, &g.sys_goals})
-    for (const gr1x::Goal& goal : *goals) {
-      const auto kind = static_cast<std::uint8_t>(goal.kind);
-      f.bytes(&kind, 1);
-      const gr1x::Bitset& b = goal.kind == gr1x::Goal::Kind::State ? goal.states : goal.edges;
-      for (std::size_t i = 0; i < b.size(); ++i) {
-        const unsigned char bit = b.test(i);
-        f.bytes(&bit, 1);
-      }
-    }
   char line[256];
   std::snprintf(line, sizeof line, "states %zu bundles %zu choices %zu edges %zu goals %zu+%zu hash %016llx",
                 g.num_states(), g.num_bundles(), g.num_choices(), g.num_edges(), g.env_goals.size(),
-                g.sys_goals.size(), static_cast<unsigned long long>(f.h));
+                g.sys_goals.size(), static_cast<unsigned long long>(gr1x::content_hash(g)));
   std::string out = line;
   if (winning) {
-    Fnv w;
-    for (std::size_t i = 0; i < winning->size(); ++i) {
-      const unsigned char bit = winning->test(i);
-      w.bytes(&bit, 1);
-    }
-    std::snprintf(line, sizeof line, " W %zu hash %016llx", winning->count(), static_cast<unsigned long long>(w.h));
+    std::snprintf(line, sizeof line, " W %zu hash %016llx", winning->count(),
+                  static_cast<unsigned long long>(gr1x::content_hash(*winning)));
     out += line;
   }
   return out;

@@ -22,6 +22,64 @@ std::size_t GameGraph::memory_bytes() const {
   return n;
 }
 
+namespace {
+struct Fnv {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+  }
+  template <class T>
+  void array(const T& a) {
+    const std::uint64_t n = a.size();
+    bytes(&n, sizeof n);
+    if (n) bytes(a.data(), n * sizeof(a.data()[0]));
+  }
+  void bits(const Bitset& b) {
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      const unsigned char bit = b.test(i);
+      bytes(&bit, 1);
+    }
+  }
+};
+}  // namespace
+
+std::uint64_t content_hash(const GameGraph& g) {
+  Fnv f;
+  f.array(g.state_variables);
+  f.array(g.bundle_variables);
+  f.array(g.label_only_inputs);
+  f.array(g.initial_free_inputs);
+  f.array(g.label_only_outputs);
+  f.array(g.initial_free_outputs);
+  f.array(g.valuations);
+  f.array(g.state_bundle);
+  f.array(g.bundle_choices);
+  f.array(g.bundle_states);
+  f.array(g.bundle_state_ids);
+  f.array(g.choice_edges);
+  f.array(g.successors);
+  f.array(g.choice_bundle);
+  f.array(g.pred_begin);
+  f.array(g.pred_choices);
+  f.array(g.init_groups);
+  f.array(g.init_states);
+  f.array(g.init_inputs);
+  for (const auto* goals : {&g.env_goals, &g.sys_goals})
+    for (const Goal& goal : *goals) {
+      const auto kind = static_cast<std::uint8_t>(goal.kind);
+      f.bytes(&kind, 1);
+      f.bits(goal.kind == Goal::Kind::State ? goal.states : goal.edges);
+    }
+  return f.h;
+}
+
+std::uint64_t content_hash(const Bitset& bits) {
+  Fnv f;
+  f.bits(bits);
+  return f.h;
+}
+
 void require_full_valuations(const GameGraph& game, const char* what) {
   if (game.merges_unread_variables || game.reduces_choices || game.reduces_outputs)
     throw Error(ErrorKind::Internal, std::string(what) +

@@ -20,70 +20,7 @@
 namespace gr1x {
 namespace {
 
-struct Fnv {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-  }
-  template <class T>
-  void array(const T& a) {
-    const std::uint64_t n = a.size();
-    bytes(&n, sizeof n);
-    if (n) bytes(a.data(), n * sizeof(a.data()[0]));
-  }
-};
-
-// Every GameGraph array and goal bit (as bench/tools/game_hash.cpp).
-std::uint64_t graph_hash(const GameGraph& g) {
-  Fnv f;
-  f.array(g.state_variables);
-  f.array(g.bundle_variables);
-  f.array(g.label_only_inputs);
-  f.array(g.initial_free_inputs);
-  f.array(g.label_only_outputs);
-  f.array(g.initial_free_outputs);
-  f.array(g.valuations);
-  f.array(g.state_bundle);
-  f.array(g.bundle_choices);
-  f.array(g.bundle_states);
-  f.array(g.bundle_state_ids);
-  f.array(g.choice_edges);
-  f.array(g.successors);
-  f.array(g.choice_bundle);
-  f.array(g.pred_begin);
-  f.array(g.pred_choices);
-  f.array(g.init_groups);
-  f.array(g.init_states);
-  f.array(g.init_inputs);
-  for (const auto* goals : {&g.env_goals, &g.sys_goals})
-    for (const Goal& goal : *goals) {
-      const Bitset& b = goal.kind == Goal::Kind::State ? goal.states : goal.edges;
-      for (std::size_t i = 0; i < b.size(); ++i) {
-        const unsigned char bit = b.test(i);
-        f.bytes(&bit, 1);
-      }
-    }
-  return f.h;
-}
-
-FormulaId copy_formula(const FormulaStore& from, FormulaId f, FormulaStore& to, const std::vector<VarId>& var_map) {
-  const FormulaNode& n = from.node(f);
-  switch (n.op) {
-    case Op::False: return to.constant(false);
-    case Op::True: return to.constant(true);
-    case Op::Var: return to.var(var_map[n.var], n.primed);
-    case Op::Not: return to.negate(copy_formula(from, from.children(f)[0], to, var_map));
-    default: break;
-  }
-  std::vector<FormulaId> kids;
-  for (FormulaId k : from.children(f)) kids.push_back(copy_formula(from, k, to, var_map));
-  if (n.op == Op::And) return to.conj(kids);
-  if (n.op == Op::Or) return to.disj(kids);
-  FormulaId x = kids[0];
-  for (std::size_t i = 1; i < kids.size(); ++i) x = to.exclusive_or(x, kids[i]);
-  return x;
-}
+using test::copy_formula;
 
 // `spec` with a new first input (every variable shifts by one: what a new
 // sensor does to the outputs) and a new system goal reading it; with
@@ -137,7 +74,7 @@ Outcome compare(std::uint64_t seeds, bool change_rho_s) {
         const GameGraph reused = build_game(s1, again, &stats);
         ++o.builds;
         o.reused += stats.pieces_reused;
-        if (graph_hash(fresh) != graph_hash(reused)) {
+        if (content_hash(fresh) != content_hash(reused)) {
           ++o.mismatches;
           if (o.first.empty()) o.first = "seed " + std::to_string(seed) + (reduce ? " reduced" : " full");
         }
@@ -186,7 +123,7 @@ TEST(PieceReuse, ResolveCarriesThePiecesForward) {
       for (const Spec* next : {&s1, &s2}) {
         Resynthesis r = resolve(prev, *next, request, ResolveMode::Local);
         const SolveResult fresh = solve_spec(*next, request);
-        EXPECT_EQ(graph_hash(r.result->game), graph_hash(fresh.game)) << "seed " << seed;
+        EXPECT_EQ(content_hash(r.result->game), content_hash(fresh.game)) << "seed " << seed;
         EXPECT_EQ(r.result->solution.winning, fresh.solution.winning) << "seed " << seed;
         reused += r.result->build.pieces_reused;
         ++steps;

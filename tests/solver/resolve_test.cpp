@@ -24,26 +24,9 @@
 namespace gr1x {
 namespace {
 
-// ---------------------------------------------------------------- spec surgery
+using test::copy_formula;
 
-// f of `from`, copied into `to` with variable v renamed var_map[v].
-FormulaId copy_formula(const FormulaStore& from, FormulaId f, FormulaStore& to, const std::vector<VarId>& var_map) {
-  const FormulaNode& n = from.node(f);
-  switch (n.op) {
-    case Op::False: return to.constant(false);
-    case Op::True: return to.constant(true);
-    case Op::Var: return to.var(var_map[n.var], n.primed);
-    case Op::Not: return to.negate(copy_formula(from, from.children(f)[0], to, var_map));
-    default: break;
-  }
-  std::vector<FormulaId> kids;
-  for (FormulaId k : from.children(f)) kids.push_back(copy_formula(from, k, to, var_map));
-  if (n.op == Op::And) return to.conj(kids);
-  if (n.op == Op::Or) return to.disj(kids);
-  FormulaId x = kids[0];
-  for (std::size_t i = 1; i < kids.size(); ++i) x = to.exclusive_or(x, kids[i]);
-  return x;
-}
+// ---------------------------------------------------------------- spec surgery
 
 // `spec` with one more input (new_input) and/or output (new_output) at the
 // end of its kind; every formula copied over. The translation of a mission

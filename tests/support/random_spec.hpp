@@ -36,6 +36,10 @@ Spec random_spec_with_label_only_inputs(std::uint64_t seed);
 FormulaId substitute(FormulaStore& f, FormulaId id, const std::vector<int>& fixed,
                      std::map<FormulaId, FormulaId>& memo, bool current_only = false);
 
+// f of `from`, copied into `to` with variable v renamed var_map[v] (spec
+// surgery: a new member shifts the variables after it).
+FormulaId copy_formula(const FormulaStore& from, FormulaId f, FormulaStore& to, const std::vector<VarId>& var_map);
+
 struct RandomGameOptions {
   std::uint32_t states = 20000;
   std::uint32_t max_states_per_bundle = 3;

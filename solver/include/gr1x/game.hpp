@@ -221,6 +221,14 @@ struct BuildOptions {
   std::chrono::milliseconds progress_interval = kProgressInterval;
 };
 
+// FNV-1a over every array of `game` and every goal's bits (not its
+// statistics): two builds that give equal hashes built the same graph, id
+// for id. For checking that a change to the builder changed nothing
+// (gr1x_game_hash, the reuse tests); not a cryptographic hash.
+std::uint64_t content_hash(const GameGraph& game);
+// The same over a bit set's bits (a winning region, say).
+std::uint64_t content_hash(const Bitset& bits);
+
 // Throws gr1x::Error (Internal) when `game` merges unread variables,
 // reduces choices or reduces outputs: `what` needs full valuations, every
 // x' and every y'.
