@@ -456,8 +456,7 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   const bool same_initial = match.same_list(old.env_init, next.env_init) && match.same_list(old.sys_init, next.sys_init);
   // The columns belong to the graph's states: the new result starts with
   // the previous result's (the bitsets are shared, not copied) and adds
-  // what its goals need, so the previous result's stay as they were. The
-  // previous spec's masks: kept by a local re-solve, else computed.
+  // what its goals need, so the previous result's stay as they were.
   auto cache = std::make_shared<ResolveCache>();
   cache->columns = std::make_shared<StateColumns>();
   if (prev->resolve_cache) cache->columns->of_var = prev->resolve_cache->columns->of_var;
