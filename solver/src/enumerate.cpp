@@ -65,10 +65,10 @@ GameGraph build_game(const Spec& spec, const BuildOptions& options, BuildStats* 
   {
     GraphBuilder builder(ctx, detail::ThrottledProgress(options.progress, options.progress_interval));
     add_initial_states(ctx, producer.evaluator(), builder);
-    expand_bundles(ctx, producer, builder, threads);
+    expand_bundles(ctx, producer, builder, threads, options.parallel_from_edges);
     built = std::move(builder).finish();
   }
-  if (threads > 1 && built.graph.successors.size() >= kParallelFinishEdges) {
+  if (threads > 1 && built.graph.successors.size() >= options.parallel_from_edges) {
     tbb::task_arena arena(static_cast<int>(threads));
     arena.execute([&] {
       tbb::parallel_invoke([&] { add_goals(ctx, producer.evaluator(), built); },

@@ -52,6 +52,7 @@ class GraphBuilder {
   // Bundles found so far (expanded or not), and the key of one of them.
   std::size_t bundles_found() const { return bundle_keys_.size() / W_; }
   const Word* bundle_key(BundleId b) const { return bundle_keys_.data() + std::size_t(b) * W_; }
+  std::size_t edges_added() const { return g_.successors.size(); }
   // While `sink` is set, the key of every new bundle is appended to it too.
   void forward_new_bundles(std::vector<Word>* sink) { new_bundles_ = sink; }
 

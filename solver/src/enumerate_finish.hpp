@@ -9,10 +9,6 @@
 
 namespace gr1x::enumeration {
 
-// Below this many edges the finishing steps run on the calling thread alone:
-// starting TBB's threads would cost more than they save.
-constexpr std::size_t kParallelFinishEdges = std::size_t{1} << 16;
-
 // Fills graph.env_goals and graph.sys_goals: state goals evaluated on the
 // states (once per bundle when they read only the bundle key), edge goals
 // from the producer's labels; `true` for a part without goals.
@@ -21,7 +17,8 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
 // Fills graph.bundle_states / bundle_state_ids and the predecessor index
 // (pred_begin / pred_choices), by counting sort, the latter on up to
 // `threads` threads of the current TBB arena (the index is the same for
-// any number); the predecessor lists take the memory of the state table.
+// any number; more than one only with two edges per state); the
+// predecessor lists take the memory of the state table.
 // bundle → states (bundle_states, bundle_state_ids) from state_bundle, by
 // counting sort.
 void index_bundle_states(GameGraph& g);

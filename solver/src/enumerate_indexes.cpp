@@ -35,15 +35,23 @@ void build_indexes(BuiltGraph& built, unsigned threads) {
   // parts. At most two, and only with two edges per state: their cursors
   // (8 bytes per state) then fit in what the budget counts for solving,
   // which is not allocated yet (GraphBuilder::estimated_bytes).
-  const std::size_t parts = threads > 1 && edges >= kParallelFinishEdges && edges >= 2 * n ? 2 : 1;
+  const std::size_t parts = threads > 1 && edges >= 2 * n ? 2 : 1;
   if (parts == 1) {
     for (StateId t : g.successors) ++g.pred_begin[t + 1];
     for (std::size_t s = 0; s < n; ++s) g.pred_begin[s + 1] += g.pred_begin[s];
     // pred_begin[t] serves as t's cursor, which leaves it at t+1's start;
-    // shifting back restores it.
-    for (ChoiceId c = 0; c < choices; ++c)
-      for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
-        g.pred_choices[g.pred_begin[g.successors[e]]++] = c;
+    // shifting back restores it. Through local pointers with the choice's
+    // end held: a store through `cursor` could otherwise change
+    // choice_edges for all the compiler knows, and a dense game (275 edges
+    // per state) reloaded it on every edge.
+    const EdgeId* choice_edges = g.choice_edges.data();
+    const StateId* successors = g.successors.data();
+    std::uint32_t* cursor = g.pred_begin.data();
+    ChoiceId* pred = g.pred_choices.data();
+    for (ChoiceId c = 0; c < choices; ++c) {
+      const EdgeId end = choice_edges[c + 1];
+      for (EdgeId e = choice_edges[c]; e < end; ++e) pred[cursor[successors[e]]++] = c;
+    }
     for (std::size_t s = n; s > 0; --s) g.pred_begin[s] = g.pred_begin[s - 1];
     g.pred_begin[0] = 0;
     return;

@@ -15,7 +15,8 @@ namespace gr1x::enumeration {
 namespace {
 
 constexpr BundleId kNoBundle = ~BundleId{0};
-// Bundles expanded on the calling thread before a second one starts.
+// Bundles expanded on the calling thread before a second one starts (and
+// the caller's serial_edges edges).
 constexpr BundleId kSerialBundles = 1024;
 
 // The queues carry batches, not single bundles: a 20-bit counter has a
@@ -202,11 +203,12 @@ BundleId TwoThreadPipeline::stop_producer(BundleId next) {
 
 }  // namespace
 
-void expand_bundles(const EnumerationContext& ctx, Producer& producer, GraphBuilder& builder, unsigned threads) {
+void expand_bundles(const EnumerationContext& ctx, Producer& producer, GraphBuilder& builder, unsigned threads,
+                    std::size_t serial_edges) {
   BundleMoves moves;
   std::vector<Word> key(ctx.words);
-  auto serial = [&](BundleId b, BundleId stop) {
-    for (; b < stop && b < builder.bundles_found(); ++b) {
+  auto serial = [&](BundleId b, BundleId stop, std::size_t stop_edges) {
+    for (; (b < stop || builder.edges_added() < stop_edges) && b < builder.bundles_found(); ++b) {
       // A copy: adding the bundle may move the keys.
       std::copy(builder.bundle_key(b), builder.bundle_key(b) + ctx.words, key.begin());
       producer.produce(key.data(), moves);
@@ -214,9 +216,9 @@ void expand_bundles(const EnumerationContext& ctx, Producer& producer, GraphBuil
     }
     return b;
   };
-  BundleId b = serial(0, threads > 1 ? kSerialBundles : kNoBundle);
+  BundleId b = threads > 1 ? serial(0, kSerialBundles, serial_edges) : serial(0, kNoBundle, 0);
   if (threads > 1 && b < builder.bundles_found()) b = TwoThreadPipeline(ctx.words, producer, builder).run(b);
-  serial(b, kNoBundle);
+  serial(b, kNoBundle, 0);
   builder.check_budget(/*finished=*/true);
 }
 

@@ -2,9 +2,10 @@
 // GraphBuilder found them, with one Producer and one GraphBuilder.
 //
 // Threads: the calling thread runs the builder throughout. The first
-// kSerialBundles bundles (a small game is done before a second thread would
-// have started) and, on a chain of narrow BFS levels (a counter), the rest
-// run on the calling thread alone, producer and consumer in turn. Otherwise
+// kSerialBundles bundles and `serial_edges` edges (a small game is done
+// before a second thread would pay) and, on a chain of narrow BFS levels (a
+// counter), the rest run on the calling thread alone, producer and consumer
+// in turn. Otherwise
 // a producer thread takes the Producer while the calling thread consumes:
 // bundle keys go to it and BundleMoves come back in batches through queues,
 // and nothing else is shared. The producer runs the same code on the same
@@ -17,8 +18,10 @@
 namespace gr1x::enumeration {
 
 // Expands bundles until the builder finds no new one. `threads` ≥ 2 lets
-// the producer run on a thread of its own. An error from either side
+// the producer run on a thread of its own once `serial_edges` edges are in
+// (BuildOptions::parallel_from_edges). An error from either side
 // (gr1x::Error, Resource) reaches the caller once both have stopped.
-void expand_bundles(const EnumerationContext& ctx, Producer& producer, GraphBuilder& builder, unsigned threads);
+void expand_bundles(const EnumerationContext& ctx, Producer& producer, GraphBuilder& builder, unsigned threads,
+                    std::size_t serial_edges);
 
 }  // namespace gr1x::enumeration

@@ -99,6 +99,7 @@ TEST(BuildGame, ReportsProgress) {
     std::uint64_t last_done = 0, last_total = 0;
     BuildOptions options;
     options.threads = threads;
+    options.parallel_from_edges = 0;
     options.progress_interval = std::chrono::milliseconds(0);
     options.progress = [&](const char* phase, std::uint64_t done, std::uint64_t total) {
       ++calls;
@@ -184,6 +185,7 @@ TEST(BuildGame, ChainIsTheSameOnOneAndTwoThreads) {
   BuildOptions one, two;
   one.threads = 1;
   two.threads = 2;
+  two.parallel_from_edges = 0;  // the pipeline from bundle 1,024 on, then its fallback
   const GameGraph a = build_game(counter(12), one), b = build_game(counter(12), two);
   EXPECT_EQ(a.num_states(), 4096u);
   EXPECT_EQ(a.num_bundles(), 4096u);
@@ -255,6 +257,7 @@ void expect_successor_budget_error(const Spec& s, std::size_t max_memory, unsign
   BuildOptions opt;
   opt.max_memory = max_memory;
   opt.threads = threads;
+  opt.parallel_from_edges = 0;
   try {
     const GameGraph g = build_game(s, opt);
     FAIL() << "expected a resource error; the game has " << g.num_states() << " states";
@@ -313,6 +316,7 @@ TEST(BuildGame, DeadChoicesCountAgainstTheBudget) {
     BuildOptions opt;
     opt.max_memory = std::size_t{16} << 20;
     opt.threads = threads;
+    opt.parallel_from_edges = 0;
     try {
       const GameGraph g = build_game(s, opt);
       FAIL() << "expected a resource error; the game has " << g.num_choices() << " choices";

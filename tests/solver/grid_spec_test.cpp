@@ -305,6 +305,7 @@ TEST(GridSpec, SameGraphOnOneAndTwoThreads) {
     BuildOptions one, two;
     one.threads = 1;
     two.threads = 2;
+    two.parallel_from_edges = 0;  // two threads from bundle 1,024 on, on these small grids too
     const GameGraph a = build_game(spec, one), b = build_game(spec, two);
     // Past the first 1,024 bundles, built on one thread, by several times the bundles in flight.
     EXPECT_GT(a.num_bundles(), 3000u);
@@ -320,9 +321,9 @@ TEST(GridSpec, PredecessorIndexOnSeveralThreads) {
   for (unsigned threads : {2u, 3u}) {
     BuildOptions o;
     o.threads = threads;
+    o.parallel_from_edges = 0;
     const GameGraph g = build_game(spec, o);
-    // Big enough to be sorted in parts: 2^16 edges, and two per state.
-    ASSERT_GE(g.num_edges(), std::size_t{1} << 16);
+    // Sorted in parts: two edges per state.
     ASSERT_GE(g.num_edges(), 2 * g.num_states());
     GameGraph sorted_once = g;
     test::index_game(sorted_once);
@@ -337,6 +338,7 @@ TEST(GridSpec, BudgetErrorStopsThePipeline) {
   const std::size_t full = build_game(spec).memory_bytes();
   BuildOptions two;
   two.threads = 2;
+  two.parallel_from_edges = 0;
   two.max_memory = full / 2;
   try {
     build_game(spec, two);
@@ -377,6 +379,7 @@ TEST(GridSpec, MergedIsTheQuotientOnALargeGrid) {
   const Spec spec = make_grid_spec(opts(100, 8, RegionEncoding::OneHot));
   BuildOptions full_options, merged_options;
   full_options.threads = merged_options.threads = 2;
+  full_options.parallel_from_edges = merged_options.parallel_from_edges = 0;
   merged_options.merge_unread_variables = true;
   const GameGraph full = build_game(spec, full_options);
   const GameGraph merged = build_game(spec, merged_options);

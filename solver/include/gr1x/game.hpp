@@ -168,6 +168,9 @@ namespace enumeration {
 struct PieceCache;  // solver/src/enumerate_piece_cache.hpp
 }
 
+// BuildOptions::parallel_from_edges by default.
+inline constexpr std::size_t kParallelFromEdges = std::size_t{1} << 20;
+
 struct BuildOptions {
   // Refuse (gr1x::Error, ErrorKind::Resource) before the graph's arrays would
   // pass this many bytes. 0 = default_memory_budget().
@@ -176,6 +179,12 @@ struct BuildOptions {
   // (the move searches) while another adds their edges to the graph; the
   // graph is the same for every thread count.
   unsigned threads = 0;
+  // With two or more threads: the second thread starts once this many edges
+  // (and the first 1,024 bundles) are in, and the goals and the predecessor
+  // index are made on several threads only for a game of at least this many
+  // edges. Below about 2^20 edges neither paid (docs/design.md §2). Tests
+  // set it low, to run those paths on small games.
+  std::size_t parallel_from_edges = kParallelFromEdges;
   // Make states classes of valuations that agree on what is read (see the
   // top of this file). Enough for verdicts and winning regions; strategies,
   // which must name every variable's value, need it off.
