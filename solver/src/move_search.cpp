@@ -60,7 +60,10 @@ Program compile_program(const FormulaStore& store, FormulaId root) {
     stamp[f] = epoch;
     at[f] = static_cast<std::uint32_t>(p.code.size());
     p.code.push_back(ins);
+    if (n.op == Op::Var) p.support.push_back(n.var);
   }
+  std::sort(p.support.begin(), p.support.end());
+  p.support.erase(std::unique(p.support.begin(), p.support.end()), p.support.end());
   return p;
 }
 
@@ -112,6 +115,25 @@ Word Program::evaluate_lanes(const Word* slots, std::size_t count, std::size_t w
 }
 
 std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
+  if (memo3.empty()) {
+    if (support.size() > kMemoSlots || ++calls3 < kMemoAfterCalls) return evaluate3_uncached(assigned, value);
+    memo3.assign(((std::size_t{1} << (2 * support.size())) + 3) / 4, 0xFF);
+  }
+  std::size_t key = 0;
+  for (std::size_t i = 0; i < support.size(); ++i) {
+    const std::uint32_t s = support[i];
+    if (bit(assigned, s)) key |= (std::size_t{1} | std::size_t{bit(value, s)} << support.size()) << i;
+  }
+  std::uint8_t& cell = memo3[key / 4];
+  const unsigned shift = 2 * (key % 4);
+  const std::uint8_t known = (cell >> shift) & 3u;
+  if (known != 3) return known;
+  const std::uint8_t r = evaluate3_uncached(assigned, value);
+  cell = static_cast<std::uint8_t>((cell & ~(3u << shift)) | unsigned{r} << shift);
+  return r;
+}
+
+std::uint8_t Program::evaluate3_uncached(const Word* assigned, const Word* value) const {
   thread_local std::vector<std::uint8_t> v;
   v.resize(code.size());
   for (std::size_t i = 0; i < code.size(); ++i) {
@@ -617,8 +639,11 @@ void mark_slots(const Pieces& p, Word* out) {
   for (auto [a, b] : p.binary) { set_bit(out, a / 2); set_bit(out, b / 2); }
   for (std::size_t i = 0; i < p.clauses.size(); i += 1 + p.clauses[i])
     for (std::uint32_t j = 1; j <= p.clauses[i]; ++j) set_bit(out, p.clauses[i + j] / 2);
+  // A DNF's cubes are pos[W], neg[W] after one another: word by word,
+  // without a division per word.
   for (const auto& d : p.dnfs)
-    for (std::size_t i = 0; i < d.size(); ++i) out[i % W] |= d[i];
+    for (std::size_t i = 0; i < d.size(); i += W)
+      for (std::size_t w = 0; w < W; ++w) out[w] |= d[i + w];
 }
 }  // namespace
 

@@ -33,12 +33,25 @@ struct Program {
   };
   std::vector<Instr> code;
   std::vector<std::uint32_t> kids;  // child instruction indices
+  std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing
   bool evaluate(const Word* slots) const;
   // evaluate() on `count` <= 64 valuations at once (valuation i at
   // slots + i·words): bit i of the result is evaluate(slots + i·words).
   Word evaluate_lanes(const Word* slots, std::size_t count, std::size_t words) const;
-  // Three-valued: 0 false, 1 true, 2 unknown.
+  // Three-valued (Kleene): 0 false, 1 true, 2 unknown. A function of which
+  // support slots are assigned and their values alone, so past
+  // kMemoAfterCalls calls a program of at most kMemoSlots slots answers
+  // from a table over those (2 bits an entry, 3 until computed): a static
+  // conjunct of the system's core is evaluated at every node of every core
+  // search (water_reservoir: 2 programs, 3,500 calls of 1,350 instructions).
+  // The table is a cache in a const object: a Program belongs to one
+  // PieceCompiler, used by one thread at a time.
   std::uint8_t evaluate3(const Word* assigned, const Word* value) const;
+  std::uint8_t evaluate3_uncached(const Word* assigned, const Word* value) const;
+  static constexpr std::size_t kMemoSlots = 8;
+  static constexpr std::uint32_t kMemoAfterCalls = 32;
+  mutable std::uint32_t calls3 = 0;
+  mutable std::vector<std::uint8_t> memo3;
 };
 Program compile_program(const FormulaStore& store, FormulaId f);
 

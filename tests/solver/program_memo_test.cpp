@@ -1,0 +1,90 @@
+// Program::evaluate3's table (solver/src/move_search.cpp): past a few calls,
+// a general program of at most Program::kMemoSlots slots answers from a
+// table keyed by which of its slots are assigned and their values. The law:
+// on every partial assignment of its slots, asked in any order and any
+// number of times, the table answers what the Kleene evaluation answers.
+// A key that loses a value bit, or a cell that answers for its neighbour,
+// breaks the comparison below.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "../../solver/src/move_search.hpp"
+
+namespace gr1x {
+namespace {
+
+using detail::Program;
+using detail::Word;
+
+// Bit i of x + k, x = slots 0..i (with slot offset `at`): a carry chain of
+// And/Or/Xor, water_reservoir's level adders, the general programs of the
+// move search.
+FormulaId sum_bit(FormulaStore& s, unsigned k, std::size_t i, VarId at) {
+  FormulaId carry = s.constant(false);
+  FormulaId bit = s.constant(false);
+  for (std::size_t j = 0; j <= i; ++j) {
+    const FormulaId x = s.var(static_cast<VarId>(at + j));
+    const FormulaId c = s.constant((k >> j) & 1u);
+    bit = s.exclusive_or(s.exclusive_or(x, c), carry);
+    const FormulaId pairs[3] = {s.conj(x, c), s.conj(x, carry), s.conj(c, carry)};
+    carry = s.disj(pairs);
+  }
+  return bit;
+}
+
+// Every assignment of the program's support slots to unassigned, false or
+// true (3^k of them), shuffled: (assigned, value), one word each.
+std::vector<std::pair<Word, Word>> partial_assignments(const Program& p, std::mt19937& rng) {
+  std::vector<std::pair<Word, Word>> out;
+  std::size_t total = 1;
+  for (std::size_t i = 0; i < p.support.size(); ++i) total *= 3;
+  for (std::size_t code = 0; code < total; ++code) {
+    Word assigned = 0, value = 0;
+    std::size_t c = code;
+    for (std::uint32_t slot : p.support) {
+      if (c % 3) assigned |= Word{1} << slot;
+      if (c % 3 == 2) value |= Word{1} << slot;
+      c /= 3;
+    }
+    // Values of unassigned slots must not matter: set some at random.
+    value |= ~assigned & rng();
+    out.push_back({assigned, value});
+  }
+  std::shuffle(out.begin(), out.end(), rng);
+  return out;
+}
+
+TEST(ProgramMemo, TableAnswersAsKleeneEvaluationOnEveryPartialAssignment) {
+  FormulaStore s;
+  std::mt19937 rng(14);
+  std::vector<FormulaId> formulas;
+  // Supports of 7 and 8 slots (tabled), offset within the word, and 9 (not).
+  for (unsigned k : {5u, 43u, 201u})  // odd: every lower slot reaches bit i through the carry
+    for (std::size_t i : {6u, 7u, 8u}) formulas.push_back(sum_bit(s, k, i, static_cast<VarId>(3 + k % 5)));
+  // Two sums over the same slots, one negated: where Kleene logic says
+  // unknown and the exact answer is known, the table must say unknown too.
+  formulas.push_back(s.conj(sum_bit(s, 9, 6, 0), s.negate(sum_bit(s, 10, 6, 0))));
+  std::size_t tabled = 0, checked = 0;
+  for (FormulaId f : formulas) {
+    const Program p = detail::compile_program(s, f);
+    ASSERT_FALSE(p.support.empty());
+    ASSERT_TRUE(std::is_sorted(p.support.begin(), p.support.end()));
+    for (int pass = 0; pass < 2; ++pass)
+      for (const auto& [assigned, value] : partial_assignments(p, rng)) {
+        const std::uint8_t expected = p.evaluate3_uncached(&assigned, &value);
+        ASSERT_EQ(p.evaluate3(&assigned, &value), expected)
+            << "support " << p.support.size() << ", assigned " << assigned << ", value " << value;
+        ++checked;
+      }
+    if (!p.memo3.empty()) ++tabled;
+    EXPECT_EQ(!p.memo3.empty(), p.support.size() <= Program::kMemoSlots);
+  }
+  EXPECT_EQ(tabled, 7u);  // 3 formulas of 7 slots, 3 of 8, and the pair of sums (7)
+  EXPECT_GT(checked, 40000u);
+}
+
+}  // namespace
+}  // namespace gr1x
