@@ -3,6 +3,9 @@
 #include "enumerate_partial_eval.hpp"
 
 #include <algorithm>
+#if defined(__BMI2__)
+#include <immintrin.h>
+#endif
 #include <bit>
 #include <span>
 #include <utility>
@@ -74,6 +77,12 @@ const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f)
     s.first = static_cast<std::uint32_t>(support_vars_.size());
     s.size = static_cast<std::uint8_t>(count);
     support_vars_.insert(support_vars_.end(), vars.begin(), vars.begin() + std::ptrdiff_t(count));
+    const auto sorted = support_vars_.begin() + std::ptrdiff_t(s.first);
+    std::sort(sorted, support_vars_.end());
+    if (count > 0 && sorted[0] / 64 == support_vars_.back() / 64) {
+      s.word = sorted[0] / 64;
+      for (std::size_t i = 0; i < count; ++i) s.mask |= Word{1} << (sorted[std::ptrdiff_t(i)] % 64);
+    }
   }
   supports_[f] = s;
   return supports_[f];
@@ -100,8 +109,18 @@ std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
     support_memo_.resize(support_memo_.size() + entries, kNotCached);
   }
   if (s.table == kNeverTable) return kNoSlot;
-  const VarId* vars = support_vars_.data() + s.first;
   std::size_t bits = 0;
+  if (s.word != kManyWords) {
+#if defined(__BMI2__)
+    bits = static_cast<std::size_t>(_pext_u64(current[s.word], s.mask));
+#else
+    const Word v = current[s.word];
+    unsigned i = 0;
+    for (Word m = s.mask; m; m &= m - 1, ++i) bits |= static_cast<std::size_t>((v >> std::countr_zero(m)) & 1u) << i;
+#endif
+    return s.table + bits;
+  }
+  const VarId* vars = support_vars_.data() + s.first;
   for (std::size_t i = 0; i < s.size; ++i) bits |= std::size_t((current[vars[i] / 64] >> (vars[i] % 64)) & 1u) << i;
   return s.table + bits;
 }

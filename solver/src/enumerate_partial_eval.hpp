@@ -97,12 +97,18 @@ class PartialEvaluator {
   static constexpr std::size_t kSupportMemoVars = 8;
   static constexpr std::size_t kSupportMemoEntries = std::size_t{1} << 20;
   static constexpr std::uint32_t kNoTable = ~std::uint32_t{0}, kSeenOnce = kNoTable - 1, kNeverTable = kNoTable - 2;
+  // The variables are in increasing order, so when they share one word of
+  // the valuation (`mask` in word `word`) their bits, as an entry's index,
+  // are that word's bits under `mask`, gathered by one pext.
+  static constexpr std::uint32_t kManyWords = ~std::uint32_t{0};
   struct NodeSupport {
     std::uint32_t first = 0;   // into support_vars_
     std::uint8_t size = 0;
     bool known = false;
     bool wide = false;         // more than kSupportMemoVars variables
     std::uint32_t table = kNoTable;  // kNoTable, kSeenOnce until looked at twice, kNeverTable when it has none
+    std::uint32_t word = kManyWords;
+    Word mask = 0;
   };
   const NodeSupport& node_support(FormulaId f);
   // The index into support_memo_ of f's entry for `current`, or kNoSlot.
