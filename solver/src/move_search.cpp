@@ -12,6 +12,8 @@ namespace {
 inline bool bit(const Word* w, std::uint32_t i) { return (w[i / 64] >> (i % 64)) & 1u; }
 inline void set_bit(Word* w, std::uint32_t i) { w[i / 64] |= Word{1} << (i % 64); }
 
+void mark_slots(const Pieces& p, Word* out);
+
 // Truth tables are used for residuals without a small CNF up to this support.
 constexpr std::size_t kTruthTableSlots = 6;
 // Distribution (Or over And) is abandoned past this many clauses: `a -> (¬b ∧ ¬c …)`
@@ -60,10 +62,7 @@ Program compile_program(const FormulaStore& store, FormulaId root) {
     stamp[f] = epoch;
     at[f] = static_cast<std::uint32_t>(p.code.size());
     p.code.push_back(ins);
-    if (n.op == Op::Var) p.support.push_back(n.var);
   }
-  std::sort(p.support.begin(), p.support.end());
-  p.support.erase(std::unique(p.support.begin(), p.support.end()), p.support.end());
   return p;
 }
 
@@ -116,7 +115,20 @@ Word Program::evaluate_lanes(const Word* slots, std::size_t count, std::size_t w
 
 std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
   if (memo3.empty()) {
-    if (support.size() > kMemoSlots || ++calls3 < kMemoAfterCalls) return evaluate3_uncached(assigned, value);
+    // A program compiled for one bundle (a region rule of the 1,000-region
+    // mailbot) is evaluated a few times: it pays neither support nor table.
+    if (calls3 < kMemoAfterCalls) {
+      ++calls3;
+      return evaluate3_uncached(assigned, value);
+    }
+    if (calls3 == kMemoAfterCalls) {
+      ++calls3;
+      for (const Instr& in : code)
+        if (in.op == Op::Var) support.push_back(in.arg);
+      std::sort(support.begin(), support.end());
+      support.erase(std::unique(support.begin(), support.end()), support.end());
+    }
+    if (support.size() > kMemoSlots) return evaluate3_uncached(assigned, value);
     memo3.assign(((std::size_t{1} << (2 * support.size())) + 3) / 4, 0xFF);
   }
   std::size_t key = 0;
@@ -532,6 +544,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   if (index_[residual] >= 0) return pieces_[index_[residual]];
   Pieces p;
   if (source_ && source_->find(residual, p)) {
+    keep_slots(p);
     index_[residual] = static_cast<std::int32_t>(pieces_.size());
     pieces_.push_back(std::move(p));
     reusable_.push_back(true);
@@ -546,6 +559,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   const bool negated = top.op == Op::Not && store_.node(store_.children(residual)[0]).op == Op::Var;
   if (top.op == Op::Var || negated) {
     set_bit((negated ? p.unit_neg : p.unit_pos).data(), negated ? store_.node(store_.children(residual)[0]).var : top.var);
+    keep_slots(p);
     index_[residual] = static_cast<std::int32_t>(pieces_.size());
     reusable_.push_back(true);
     pieces_.push_back(std::move(p));
@@ -595,6 +609,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     add_conjunct(p, conjunct(f));
   }
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
+  keep_slots(p);
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
   reusable_.push_back(!store_touched_ && p.generals.empty());
   pieces_.push_back(std::move(p));
@@ -609,13 +624,23 @@ void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pi
   index_.clear();
   pieces_.clear();
   reusable_.clear();
+  slots_.clear();
+  for (Pieces& p : pieces) p.slots_at = Pieces::kNoSlots;
+}
+
+void PieceCompiler::keep_slots(Pieces& p) {
+  p.slots_at = slots_.size();
+  slots_.resize(slots_.size() + words_, 0);
+  mark_slots(p, slots_.data() + p.slots_at);
+}
+
+void PieceCompiler::mentioned_slots(const Pieces& p, Word* out) const {
+  if (p.slots_at == Pieces::kNoSlots) return mark_slots(p, out);
+  const Word* kept = slots_.data() + p.slots_at;
+  for (std::size_t w = 0; w < words_; ++w) out[w] |= kept[w];
 }
 
 // ------------------------------------------------------------- MoveSearch
-
-namespace {
-void mark_slots(const Pieces& p, Word* out);
-}  // namespace
 
 MoveSearch::MoveSearch(PieceCompiler& compiler, std::size_t num_slots)
     : compiler_(compiler), slots_(num_slots), words_(compiler.words()) {
@@ -648,7 +673,7 @@ void mark_slots(const Pieces& p, Word* out) {
 }  // namespace
 
 void PieceCompiler::mention(const Pieces& p, Word* out) const {
-  mark_slots(p, out);
+  mentioned_slots(p, out);
   for (std::uint32_t g : p.generals)
     for (const auto& in : generals_[g].code)
       if (in.op == Op::Var) set_bit(out, in.arg);
@@ -686,7 +711,7 @@ void MoveSearch::add_static(const Pieces& p) {
     set_bit(imp_vars_.data(), b / 2);
   }
   static_clauses_.insert(static_clauses_.end(), p.clauses.begin(), p.clauses.end());
-  mark_slots(p, static_slots_.data());
+  compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
   for (const auto& d : p.dnfs) {
     static_dnfs_.push_back({static_dnf_words_.size(), d.size() / (2 * words_)});
@@ -718,7 +743,7 @@ void MoveSearch::add_dynamic(const Pieces& p) {
   }
   for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
   clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
-  mark_slots(p, dynamic_slots_.data());
+  compiler_.mentioned_slots(p, dynamic_slots_.data());
   for (const auto& d : p.dnfs) {
     dnfs_.push_back({dnf_words_.size(), d.size() / (2 * words_)});
     dnf_words_.insert(dnf_words_.end(), d.begin(), d.end());

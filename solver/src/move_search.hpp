@@ -33,7 +33,6 @@ struct Program {
   };
   std::vector<Instr> code;
   std::vector<std::uint32_t> kids;  // child instruction indices
-  std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing
   bool evaluate(const Word* slots) const;
   // evaluate() on `count` <= 64 valuations at once (valuation i at
   // slots + i·words): bit i of the result is evaluate(slots + i·words).
@@ -51,6 +50,7 @@ struct Program {
   static constexpr std::size_t kMemoSlots = 8;
   static constexpr std::uint32_t kMemoAfterCalls = 32;
   mutable std::uint32_t calls3 = 0;
+  mutable std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing (with the table)
   mutable std::vector<std::uint8_t> memo3;
 };
 Program compile_program(const FormulaStore& store, FormulaId f);
@@ -63,6 +63,10 @@ struct Pieces {
   std::vector<std::uint32_t> clauses;             // per clause: length, then its literal codes
   std::vector<std::vector<Word>> dnfs;            // per DNF: per cube pos[W], neg[W]
   std::vector<std::uint32_t> generals;            // indices into the compiler's programs
+  // Where PieceCompiler::pieces() keeps the slots the above mention,
+  // generals aside (see PieceCompiler::mentioned_slots).
+  static constexpr std::size_t kNoSlots = ~std::size_t{0};
+  std::size_t slots_at = kNoSlots;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -111,6 +115,11 @@ class PieceCompiler {
   const Program& general(std::uint32_t i) const { return generals_[i]; }
   // Sets in `out` the slots that `p` mentions.
   void mention(const Pieces& p, Word* out) const;
+  // The same, generals aside: for pieces() of this compiler read from what
+  // it kept, once per pieces (a bundle's searches and masks take them per
+  // list of residuals, and water_reservoir's adder CNF, 600 literals, was
+  // walked for them each time), for others walked.
+  void mentioned_slots(const Pieces& p, Word* out) const;
   std::size_t words() const { return words_; }
   // Tests only: the conjunct memo answers with the entry after the right
   // one (tests/solver/conjunct_memo_test.cpp must then see other pieces).
@@ -147,6 +156,8 @@ class PieceCompiler {
   std::size_t words_;  // words per slot bit set
   std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
   std::vector<Pieces> pieces_;
+  std::vector<Word> slots_;  // each entry's mentioned slots, W words at its slots_at
+  void keep_slots(Pieces& p);
   PieceSource* source_ = nullptr;
   std::vector<bool> reusable_;  // per entry, see take_pieces()
   bool store_touched_ = false;  // a store method that may add a node was called during this compile

@@ -35,16 +35,26 @@ FormulaId sum_bit(FormulaStore& s, unsigned k, std::size_t i, VarId at) {
   return bit;
 }
 
-// Every assignment of the program's support slots to unassigned, false or
-// true (3^k of them), shuffled: (assigned, value), one word each.
-std::vector<std::pair<Word, Word>> partial_assignments(const Program& p, std::mt19937& rng) {
+// The slots a program reads, increasing.
+std::vector<std::uint32_t> slots_read(const Program& p) {
+  std::vector<std::uint32_t> out;
+  for (const auto& in : p.code)
+    if (in.op == Op::Var) out.push_back(in.arg);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// Every assignment of `slots` to unassigned, false or true (3^k of them),
+// shuffled: (assigned, value), one word each.
+std::vector<std::pair<Word, Word>> partial_assignments(const std::vector<std::uint32_t>& slots, std::mt19937& rng) {
   std::vector<std::pair<Word, Word>> out;
   std::size_t total = 1;
-  for (std::size_t i = 0; i < p.support.size(); ++i) total *= 3;
+  for (std::size_t i = 0; i < slots.size(); ++i) total *= 3;
   for (std::size_t code = 0; code < total; ++code) {
     Word assigned = 0, value = 0;
     std::size_t c = code;
-    for (std::uint32_t slot : p.support) {
+    for (std::uint32_t slot : slots) {
       if (c % 3) assigned |= Word{1} << slot;
       if (c % 3 == 2) value |= Word{1} << slot;
       c /= 3;
@@ -70,17 +80,18 @@ TEST(ProgramMemo, TableAnswersAsKleeneEvaluationOnEveryPartialAssignment) {
   std::size_t tabled = 0, checked = 0;
   for (FormulaId f : formulas) {
     const Program p = detail::compile_program(s, f);
-    ASSERT_FALSE(p.support.empty());
-    ASSERT_TRUE(std::is_sorted(p.support.begin(), p.support.end()));
+    const std::vector<std::uint32_t> slots = slots_read(p);
+    ASSERT_FALSE(slots.empty());
     for (int pass = 0; pass < 2; ++pass)
-      for (const auto& [assigned, value] : partial_assignments(p, rng)) {
+      for (const auto& [assigned, value] : partial_assignments(slots, rng)) {
         const std::uint8_t expected = p.evaluate3_uncached(&assigned, &value);
         ASSERT_EQ(p.evaluate3(&assigned, &value), expected)
-            << "support " << p.support.size() << ", assigned " << assigned << ", value " << value;
+            << "support " << slots.size() << ", assigned " << assigned << ", value " << value;
         ++checked;
       }
+    EXPECT_EQ(p.support, slots);
     if (!p.memo3.empty()) ++tabled;
-    EXPECT_EQ(!p.memo3.empty(), p.support.size() <= Program::kMemoSlots);
+    EXPECT_EQ(!p.memo3.empty(), slots.size() <= Program::kMemoSlots);
   }
   EXPECT_EQ(tabled, 7u);  // 3 formulas of 7 slots, 3 of 8, and the pair of sums (7)
   EXPECT_GT(checked, 40000u);
