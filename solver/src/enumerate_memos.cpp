@@ -31,10 +31,13 @@ constexpr std::size_t kProbeBundles = 2048;
 constexpr std::size_t kProbeMoves = std::size_t{1} << 12;
 }  // namespace
 
+// A multiply per element and one mix at the end: three lists per bundle
+// (networks: 40 k lists of about 25 residuals) were a full mix per element,
+// 4 % of its build. Only the map's buckets depend on it, not the ids.
 std::size_t TransitionMemos::ListHash::operator()(const std::vector<FormulaId>& list) const noexcept {
   std::uint64_t h = list.size();
-  for (FormulaId r : list) h = mix(h ^ r);
-  return static_cast<std::size_t>(h);
+  for (FormulaId r : list) h = (h ^ r) * 0x9e3779b97f4a7c15ull;
+  return static_cast<std::size_t>(mix(h));
 }
 
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
