@@ -3,8 +3,8 @@
 // table keyed by which of its slots are assigned and their values. The law:
 // on every partial assignment of its slots, asked in any order and any
 // number of times, the table answers what the Kleene evaluation answers.
-// A key that loses a value bit, or a cell that answers for its neighbour,
-// breaks the comparison below.
+// A key that loses the value bits (assigned slots only) breaks the
+// comparison below.
 #include <gtest/gtest.h>
 
 #include <algorithm>
