@@ -815,35 +815,41 @@ void ChoiceReducer::compact(BundleMoves& out, const std::vector<char>& keep) {
   if (std::all_of(keep.begin(), keep.end(), [](char k) { return k != 0; })) return;
   const std::size_t n = out.batch.size() / W_, label_words = (n + 63) / 64;
   const std::size_t goals = ctx_.edge_goals.size();
-  std::vector<std::uint32_t> kept_successors;
-  std::vector<std::uint32_t> ends, lists;
-  std::size_t begin = 0, at = 0;
+  // Kept choices and successors keep their order, so each lands at or
+  // before where it was: the arrays are compacted in place (seven new
+  // arrays per call, and their frees, were 2 % of networks' solve), the
+  // labels, whose rows shrink, through a scratch row set.
+  std::vector<std::uint32_t>& kept_successors = kept_successors_;
+  kept_successors.clear();
+  std::size_t begin = 0, at = 0, kept = 0;
   for (std::size_t c = 0; c < num; ++c) {
     const std::size_t end = out.ends[c];
     if (keep[c]) {
       for (std::size_t i = begin; i < end; ++i) kept_successors.push_back(static_cast<std::uint32_t>(i));
       at += end - begin;
-      ends.push_back(static_cast<std::uint32_t>(at));
-      if (!out.lists.empty()) lists.push_back(out.lists[c]);
+      out.ends[kept] = static_cast<std::uint32_t>(at);
+      if (!out.lists.empty()) out.lists[kept] = out.lists[c];
+      ++kept;
     }
     begin = end;
   }
+  out.ends.resize(kept);
+  if (!out.lists.empty()) out.lists.resize(kept);
   const std::size_t m = kept_successors.size(), kept_words = (m + 63) / 64;
-  std::vector<Word> batch(m * W_), labels(goals * kept_words, 0);
-  std::vector<std::uint64_t> hashes(m), bundle_hashes(m);
+  std::vector<Word>& labels = kept_labels_;
+  labels.assign(goals * kept_words, 0);
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t i = kept_successors[k];
-    std::copy_n(out.batch.data() + i * W_, W_, batch.data() + k * W_);
-    hashes[k] = out.hashes[i];
-    bundle_hashes[k] = out.bundle_hashes[i];
     for (std::size_t g = 0; g < goals; ++g)
       if (bit(out.edge_labels.data() + g * label_words, i)) labels[g * kept_words + k / 64] |= Word{1} << (k % 64);
+    if (i == k) continue;
+    std::copy_n(out.batch.data() + i * W_, W_, out.batch.data() + k * W_);
+    out.hashes[k] = out.hashes[i];
+    out.bundle_hashes[k] = out.bundle_hashes[i];
   }
-  out.batch.swap(batch);
-  out.ends.swap(ends);
-  out.lists.swap(lists);
-  out.hashes.swap(hashes);
-  out.bundle_hashes.swap(bundle_hashes);
+  out.batch.resize(m * W_);
+  out.hashes.resize(m);
+  out.bundle_hashes.resize(m);
   out.edge_labels.swap(labels);
 }
 

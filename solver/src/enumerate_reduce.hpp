@@ -294,6 +294,8 @@ class ChoiceReducer {
   // choice) pairs; and one choice's successor key hashes.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> choice_order_;
   std::vector<std::uint64_t> key_hashes_;
+  std::vector<std::uint32_t> kept_successors_;  // compact()'s scratch
+  std::vector<Word> kept_labels_;
 };
 
 }  // namespace gr1x::enumeration
