@@ -37,8 +37,21 @@ struct Program {
   // evaluate() on `count` <= 64 valuations at once (valuation i at
   // slots + i·words): bit i of the result is evaluate(slots + i·words).
   Word evaluate_lanes(const Word* slots, std::size_t count, std::size_t words) const;
-  // Three-valued: 0 false, 1 true, 2 unknown.
+  // Three-valued (Kleene): 0 false, 1 true, 2 unknown. A function of which
+  // support slots are assigned and their values alone, so past
+  // kMemoAfterCalls calls a program of at most kMemoSlots slots answers
+  // from a table over those (2 bits an entry, 3 until computed): a static
+  // conjunct of the system's core is evaluated at every node of every core
+  // search (water_reservoir: 2 programs, 3,500 calls of 1,350 instructions).
+  // The table is a cache in a const object: a Program belongs to one
+  // PieceCompiler, used by one thread at a time.
   std::uint8_t evaluate3(const Word* assigned, const Word* value) const;
+  std::uint8_t evaluate3_uncached(const Word* assigned, const Word* value) const;
+  static constexpr std::size_t kMemoSlots = 8;
+  static constexpr std::uint32_t kMemoAfterCalls = 32;
+  mutable std::uint32_t calls3 = 0;
+  mutable std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing (with the table)
+  mutable std::vector<std::uint8_t> memo3;
 };
 Program compile_program(const FormulaStore& store, FormulaId f);
 
@@ -50,6 +63,10 @@ struct Pieces {
   std::vector<std::uint32_t> clauses;             // per clause: length, then its literal codes
   std::vector<std::vector<Word>> dnfs;            // per DNF: per cube pos[W], neg[W]
   std::vector<std::uint32_t> generals;            // indices into the compiler's programs
+  // Where PieceCompiler::pieces() keeps the slots the above mention,
+  // generals aside (see PieceCompiler::mentioned_slots).
+  static constexpr std::size_t kNoSlots = ~std::size_t{0};
+  std::size_t slots_at = kNoSlots;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -98,6 +115,11 @@ class PieceCompiler {
   const Program& general(std::uint32_t i) const { return generals_[i]; }
   // Sets in `out` the slots that `p` mentions.
   void mention(const Pieces& p, Word* out) const;
+  // The same, generals aside: for pieces() of this compiler read from what
+  // it kept, once per pieces (a bundle's searches and masks take them per
+  // list of residuals, and water_reservoir's adder CNF, 600 literals, was
+  // walked for them each time), for others walked.
+  void mentioned_slots(const Pieces& p, Word* out) const;
   std::size_t words() const { return words_; }
   // Tests only: the conjunct memo answers with the entry after the right
   // one (tests/solver/conjunct_memo_test.cpp must then see other pieces).
@@ -134,6 +156,8 @@ class PieceCompiler {
   std::size_t words_;  // words per slot bit set
   std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
   std::vector<Pieces> pieces_;
+  std::vector<Word> slots_;  // each entry's mentioned slots, W words at its slots_at
+  void keep_slots(Pieces& p);
   PieceSource* source_ = nullptr;
   std::vector<bool> reusable_;  // per entry, see take_pieces()
   bool store_touched_ = false;  // a store method that may add a node was called during this compile
