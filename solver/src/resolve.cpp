@@ -158,9 +158,14 @@ WarmStart warm_start_from(const Bitset& z, std::size_t sys_goals, const std::vec
 
 // Solves r.game (from `warm` when given) and fills r's solution, verdict,
 // solve time and spec, and the solve figures of stats. start_z: the W a
-// warm start began from, to tell whether Z shrank.
+// warm start began from, to tell whether Z shrank. same_initial_as: a
+// previous result on the same states with the same initial states, or
+// null; when W is its W too, its verdict is this one (the verdict reads
+// only the initial states and W), which saves a pass over the initial
+// states (every state, 1.64 M, in the building missions).
 void solve_reused(SolveResult& r, const EngineInfo& engine_entry, const Spec& next, const SolveRequest& request,
-                  const char* path, const WarmStart* warm, const Bitset& start_z, ResolveStats& stats) {
+                  const char* path, const WarmStart* warm, const Bitset& start_z, ResolveStats& stats,
+                  const SolveResult* same_initial_as = nullptr) {
   if (request.phase_started) request.phase_started("solving (" + r.engine + " engine, " + path + ")");
   const auto solve_start = std::chrono::steady_clock::now();
   const auto engine = engine_entry.make();
@@ -170,7 +175,12 @@ void solve_reused(SolveResult& r, const EngineInfo& engine_entry, const Spec& ne
   options.warm_start = warm;
   options.max_memory = r.memory_budget;
   r.solution = engine->solve(r.game, options);
-  r.verdict = decide(r.game, r.solution.winning, request.semantics);
+  const bool stale_verdict = detail::g_mutation_value() == detail::ResolveMutation::StaleVerdict;
+  if (same_initial_as && same_initial_as->verdict.semantics == request.semantics &&
+      (stale_verdict || r.solution.winning == same_initial_as->solution.winning))
+    r.verdict = same_initial_as->verdict;
+  else
+    r.verdict = decide(r.game, r.solution.winning, request.semantics);
   r.seconds.solve = seconds_since(solve_start);
   r.spec = std::make_shared<const Spec>(next);
   stats.warm_start = r.solution.stats.warm_started;
@@ -493,7 +503,8 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   WarmStart warm;
   if (use_warm) warm = warm_start_from(prev->solution.winning, r->game.sys_goals.size(), sys_from, mutation);
   r->build.seconds = r->seconds.enumerate = seconds_since(start);
-  solve_reused(*r, engine_entry, next, request, "local", use_warm ? &warm : nullptr, prev->solution.winning, stats);
+  solve_reused(*r, engine_entry, next, request, "local", use_warm ? &warm : nullptr, prev->solution.winning, stats,
+               same_initial ? prev : nullptr);
   bool same_order = env_from.size() == old.env_liveness.size();
   for (std::size_t i = 0; i < env_from.size(); ++i) same_order = same_order && env_from[i] == std::int64_t(i);
   if (same_order && !sys_from.empty() && r->solution.winning == prev->solution.winning) out.ranks_from = sys_from;

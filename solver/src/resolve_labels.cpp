@@ -12,6 +12,11 @@
 #include "enumerate_context.hpp"
 #include "enumerate_partial_eval.hpp"
 #include "gr1x/error.hpp"
+#include "gr1x/resolve.hpp"
+
+namespace gr1x::detail {
+ResolveMutation g_mutation_value();  // resolve.cpp
+}  // namespace gr1x::detail
 
 namespace gr1x::enumeration {
 
@@ -130,8 +135,40 @@ void transpose64(std::uint64_t a[64]) {
     }
 }
 
-// The columns of `vars` in `columns`: the missing ones of a valuation word
-// in one parallel pass over that word of the valuations, 64 states at a
+// Whether every state of a bundle has the same value of v: v keys the
+// bundles (a bundle is one value of the key, GameGraph::bundle_variables).
+bool keys_bundles(const GameGraph& graph, VarId v) {
+  if (detail::g_mutation_value() == detail::ResolveMutation::BundleColumnAnyVariable) return true;
+  return v / 64 < graph.bundle_variables.size() && ((graph.bundle_variables[v / 64] >> (v % 64)) & 1u);
+}
+
+// The column of a variable that keys the bundles: the states of the bundles
+// where it is true, read off one state per bundle. It writes only the
+// smaller side (the bundles where v is false, when v holds in most states),
+// so a new room's column at 100 regions sets the bits of its one bundle
+// (1/100 of the states) where a pass over the valuations reads them all.
+Bitset column_from_bundles(const GameGraph& graph, VarId v) {
+  const std::size_t num_bundles = graph.num_bundles();
+  std::vector<char> value(num_bundles, 0);
+  std::size_t true_states = 0;
+  for (BundleId b = 0; b < num_bundles; ++b) {
+    const std::uint32_t begin = graph.bundle_states[b], end = graph.bundle_states[b + 1];
+    if (begin == end) continue;
+    value[b] = graph.value(graph.bundle_state_ids[begin], v);
+    if (value[b]) true_states += end - begin;
+  }
+  const bool most = 2 * true_states > graph.num_states();
+  Bitset column(graph.num_states(), most);
+  for (BundleId b = 0; b < num_bundles; ++b)
+    if ((value[b] != 0) != most)
+      for (std::uint32_t k = graph.bundle_states[b]; k < graph.bundle_states[b + 1]; ++k)
+        column.assign(graph.bundle_state_ids[k], !most);
+  return column;
+}
+
+// The columns of `vars` in `columns`: a variable that keys the bundles from
+// the bundles (column_from_bundles); the other missing ones of a valuation
+// word in one parallel pass over that word of the valuations, 64 states at a
 // time by one bit transpose. (Computing all 64 columns of the word at once,
 // for later goals, made the steps that cross into a new word about three
 // times slower at 1.64 M states, for writing 13 MB of columns, and the
@@ -140,6 +177,9 @@ std::vector<std::shared_ptr<const Bitset>> columns_of(StateColumns& columns, con
                                                       const std::vector<VarId>& vars) {
   const std::lock_guard<std::mutex> lock(columns.mutex);
   if (columns.of_var.size() < graph.num_vars) columns.of_var.resize(graph.num_vars);
+  for (VarId v : vars)
+    if (!columns.of_var.at(v) && keys_bundles(graph, v))
+      columns.of_var[v] = std::make_shared<const Bitset>(column_from_bundles(graph, v));
   std::vector<std::size_t> words;  // valuation words with a missing column
   for (VarId v : vars)
     if (!columns.of_var.at(v) && std::find(words.begin(), words.end(), v / 64) == words.end()) words.push_back(v / 64);
@@ -172,7 +212,9 @@ std::vector<std::shared_ptr<const Bitset>> columns_of(StateColumns& columns, con
 // The states where formula f of `store` holds, word-wise over the columns
 // (a state goal: primed and unprimed variables both read the state's
 // valuation, as the enumerator's add_goals reads them). Memoised on nodes:
-// formulas are DAGs.
+// formulas are DAGs. A node's set is referenced, not copied (a variable's
+// is its column): at 1.64 M states a copy is 205 KB of fresh memory, and
+// copying every operand made a patrol goal over a dozen letters cost 2–3 ms.
 class ColumnEvaluator {
  public:
   ColumnEvaluator(const FormulaStore& store, std::size_t n, const std::vector<VarId>& vars,
@@ -180,14 +222,16 @@ class ColumnEvaluator {
       : store_(store), n_(n) {
     for (std::size_t k = 0; k < vars.size(); ++k) column_[vars[k]] = cols[k].get();
   }
-  Bitset eval(FormulaId f) {
-    if (const auto it = memo_.find(f); it != memo_.end()) return it->second;
+  // Valid as long as the evaluator (memo_'s nodes do not move on rehash).
+  const Bitset& eval(FormulaId f) {
     const FormulaNode& node = store_.node(f);
+    if (node.op == Op::Var) return *column_.at(node.var);
+    if (const auto it = memo_.find(f); it != memo_.end()) return it->second;
     Bitset out;
     switch (node.op) {
+      case Op::Var: break;
       case Op::False: out = Bitset(n_); break;
       case Op::True: out = Bitset(n_, true); break;
-      case Op::Var: out = *column_.at(node.var); break;
       case Op::Not: out = ~eval(store_.children(f)[0]); break;
       case Op::And:
       case Op::Or:
@@ -195,7 +239,7 @@ class ColumnEvaluator {
         const auto kids = store_.children(f);
         out = eval(kids[0]);
         for (std::size_t i = 1; i < kids.size(); ++i) {
-          const Bitset b = eval(kids[i]);
+          const Bitset& b = eval(kids[i]);
           if (node.op == Op::And) out &= b;
           else if (node.op == Op::Or) out |= b;
           else
@@ -204,8 +248,7 @@ class ColumnEvaluator {
         break;
       }
     }
-    memo_.emplace(f, out);
-    return out;
+    return memo_.emplace(f, std::move(out)).first->second;
   }
 
  private:

@@ -455,6 +455,19 @@ TEST(Resolve, MutationStaleAttractorIsCaught) {
   EXPECT_GT(mismatches_under(detail::ResolveMutation::StaleAttractor, {Change::Goals}), 0u);
 }
 
+// A new state goal's column read off one state per bundle is right only for
+// a variable that keys the bundles; for another one it is the first
+// state's value for the whole bundle.
+TEST(Resolve, MutationBundleColumnOfAnUnkeyedVariableIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::BundleColumnAnyVariable, {Change::Goals}), 0u);
+}
+
+// The previous verdict holds only while W is the same: kept after a new
+// goal shrank W, it says realizable where the game is not.
+TEST(Resolve, MutationStaleVerdictIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::StaleVerdict, {Change::Goals}), 0u);
+}
+
 // The smallest case for the stale attractor: one output y, ρs = y → y'
 // (a state with y stays there), goal Js_1 = y. Both states win: from ¬y the
 // robot moves to y and stays. Adding Js_2 = ¬y shrinks Z to {¬y} (y cannot

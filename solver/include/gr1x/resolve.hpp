@@ -128,6 +128,8 @@ enum class ResolveMutation {
   NoPieceReuse,         // not unsound: a global re-solve compiles every piece afresh (the reference for reuse)
   StalePieces,          // a residual the previous build's store lacks takes the previous pieces of its id
   ProductWrongPredecessors,  // the memory product: predecessors from one product bundle per previous bundle
+  BundleColumnAnyVariable,   // a column read off one state per bundle also for a variable that keys no bundle
+  StaleVerdict,              // the previous verdict kept whenever the initial states are the same (W changed or not)
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
