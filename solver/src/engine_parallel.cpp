@@ -2,10 +2,24 @@
 //
 // The kernel (bundle sweeps, direction-optimizing levels) is in
 // parallel_kernel.hpp; this engine drives it with winning_region().
+#include <atomic>
+
 #include "engines.hpp"
 #include "parallel_kernel.hpp"
 
 namespace gr1x {
+namespace {
+std::atomic<std::size_t> g_flagged_bundle_states{fixpoint::kFlaggedBundleStates};
+}  // namespace
+
+namespace detail {
+void set_flagged_bundle_states(std::size_t min_states) {
+  g_flagged_bundle_states.store(min_states ? min_states : fixpoint::kFlaggedBundleStates);
+}
+}  // namespace detail
+
+std::size_t fixpoint::flagged_bundle_states() { return g_flagged_bundle_states.load(); }
+
 namespace {
 
 using namespace fixpoint;

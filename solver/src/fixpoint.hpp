@@ -359,19 +359,30 @@ constexpr std::uint8_t kMarkInY = 2;     // in Y
 // Edge e into t leads to the target or into Y, during bundle sweeps: one
 // byte load for state goals. Other tasks may add states to the marks
 // meanwhile, hence the atomic loads (plain moves on x86).
+// With bundle_in_y (flagged bundles, parallel_kernel.hpp), a state of a
+// flagged bundle is in Y when its bundle's flag is set, not its mark.
 class MarkHits {
  public:
-  MarkHits(const std::uint8_t* marks, const SysTarget& target)
-      : marks_(marks), target_(target), edge_goal_(target.states() == nullptr) {}
+  MarkHits(const std::uint8_t* marks, const SysTarget& target, const std::uint8_t* bundle_in_y = nullptr,
+           const BundleId* state_bundle = nullptr)
+      : marks_(marks),
+        target_(target),
+        edge_goal_(target.states() == nullptr),
+        bundle_in_y_(bundle_in_y),
+        state_bundle_(state_bundle) {}
   bool operator()(EdgeId e, StateId t) const {
     const std::uint8_t m = std::atomic_ref<const std::uint8_t>(marks_[t]).load(std::memory_order_relaxed);
-    return edge_goal_ ? (m != 0 || target_.holds(e, t)) : m != 0;
+    if (m != 0 || (edge_goal_ && target_.holds(e, t))) return true;
+    return bundle_in_y_ &&
+           std::atomic_ref<const std::uint8_t>(bundle_in_y_[state_bundle_[t]]).load(std::memory_order_relaxed) != 0;
   }
 
  private:
   const std::uint8_t* marks_;
   const SysTarget& target_;
   bool edge_goal_;
+  const std::uint8_t* bundle_in_y_;
+  const BundleId* state_bundle_;
 };
 
 // Edge e into t leads to the target or into `reached` (Y).
@@ -525,6 +536,17 @@ inline void reached_from_marks_word(const GameGraph& g, const std::uint8_t* mark
 #endif
   for (std::size_t s = begin; s < end; ++s) in |= Bitset::Word{(marks[s] & kMarkInY) != 0} << (s - begin);
   reached.word(w) = in;
+}
+
+// After bundle sweeps with flagged bundles: the states of word w whose
+// bundle's flag is set join word w of `reached`.
+inline void reached_from_flags_word(const GameGraph& g, const std::uint8_t* bundle_in_y, Bitset& reached,
+                                    std::size_t w) {
+  const std::size_t begin = w * Bitset::kBits, end = std::min(g.num_states(), begin + Bitset::kBits);
+  const BundleId* bundle = g.state_bundle.data();
+  Bitset::Word in = 0;
+  for (std::size_t s = begin; s < end; ++s) in |= Bitset::Word{bundle_in_y[bundle[s]] != 0} << (s - begin);
+  reached.word(w) |= in;
 }
 
 // After bundle sweeps: word w of choice_good from the prefixes known good.
@@ -771,8 +793,12 @@ Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats,
     for (std::size_t j = 0; j < num_sys; ++j) {
       const Goal& g = game.sys_goals[j];
       const Bitset& b = g.kind == Goal::Kind::State ? g.states : g.edges;
+      // A bucket key only (equal sets are compared in full below), so up to
+      // 1,024 words spread over the set: hashing every word of every goal
+      // took a tenth of a warm-started re-solve with one new goal.
       std::uint64_t h = b.size() * 2 + (g.kind == Goal::Kind::Edge);
-      for (std::size_t w = 0; w < b.num_words(); ++w) h = (h ^ b.word(w)) * 0x9e3779b97f4a7c15ull + (h >> 29);
+      const std::size_t stride = std::max<std::size_t>(1, b.num_words() / 1024);
+      for (std::size_t w = 0; w < b.num_words(); w += stride) h = (h ^ b.word(w)) * 0x9e3779b97f4a7c15ull + (h >> 29);
       twin[j] = j;
       auto& list = by_hash[h];
       for (std::size_t i : list) {

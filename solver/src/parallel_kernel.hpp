@@ -68,11 +68,27 @@ inline constexpr std::size_t kBundleWordGrain = 8;
 // mean in-degree): a push level would read only those entries.
 inline constexpr std::uint64_t kSweepFactor = 6;
 
+// Flagged bundles: in bundle sweeps, a bundle of at least this many states
+// enters Y by one byte of its own instead of a mark per state, when such
+// bundles hold at least a quarter of the states; the hit test then reads the
+// state's bundle's flag after a zero mark, and Y is read off the flags at
+// the end (a sequential pass over state_bundle). A building's 100 regions
+// are 100 bundles of 16,384 states at 1.64 M states, whose marks are
+// scattered byte stores, one cache line each: 60% of an attractor.
+inline constexpr std::size_t kFlaggedBundleStates = 64;
+// kFlaggedBundleStates, or what the tests set (detail::set_flagged_bundle_states).
+std::size_t flagged_bundle_states();
+
 template <class Counter>
 class DirectionOptimizingKernel {
  public:
   DirectionOptimizingKernel(const GameGraph& game, SolveStats& stats) : ws_(game), stats_(stats) {
     marks_.resize(game.num_states());
+    flag_states_ = flagged_bundle_states();
+    std::size_t in_large = 0;
+    for (BundleId b = 0; b < game.num_bundles(); ++b)
+      if (bundle_size(b) >= flag_states_) in_large += bundle_size(b);
+    if (4 * in_large >= game.num_states() && in_large > 0) bundle_in_y_.assign(game.num_bundles(), 0);
   }
   ~DirectionOptimizingKernel() { stats_.edge_visits += edges_.load(); }
 
@@ -83,6 +99,8 @@ class DirectionOptimizingKernel {
     target_ = &target;
     exact_ = false;
     ws_.unsettled_edges = g.num_edges();
+    std::fill(bundle_in_y_.begin(), bundle_in_y_.end(), std::uint8_t{0});
+    flagged_.store(false, std::memory_order_relaxed);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
       for (std::size_t w = r.begin(); w != r.end(); ++w) init_marks_word(g, marks_.data(), target, w);
     });
@@ -95,14 +113,18 @@ class DirectionOptimizingKernel {
                             const std::size_t n = g.bundle_choices[b + 1] - g.bundle_choices[b];
                             ws_.bundle_pending[b] = static_cast<Counter>(n);
                             if (n) open |= bit;
-                            else enter_marks(g, marks_.data(), static_cast<BundleId>(b));
+                            else enter(static_cast<BundleId>(b));
                           });
                           ws_.bundle_open.word(w) = open;
                         }
                       });
     const bool closed = bundle_sweeps();
+    const bool flagged = flagged_.load(std::memory_order_relaxed);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
-      for (std::size_t w = r.begin(); w != r.end(); ++w) reached_from_marks_word(g, marks_.data(), ws_.reached, w);
+      for (std::size_t w = r.begin(); w != r.end(); ++w) {
+        reached_from_marks_word(g, marks_.data(), ws_.reached, w);
+        if (flagged) reached_from_flags_word(g, bundle_in_y_.data(), ws_.reached, w);
+      }
     });
     if (!closed) materialize();
   }
@@ -145,10 +167,13 @@ class DirectionOptimizingKernel {
   bool bundle_sweeps() {
     const GameGraph& g = ws_.game;
     std::uint8_t* marks = marks_.data();
-    const MarkHits hit(marks, *target_);
+    const MarkHits hit(marks, *target_, bundle_in_y_.empty() ? nullptr : bundle_in_y_.data(), g.state_bundle.data());
     const std::size_t words = ws_.bundle_open.num_words();
-    const std::size_t chunks = (words + kBundleWordGrain - 1) / kBundleWordGrain;
     const auto workers = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+    // Few bundle words (a building's regions: 100 bundles of 16,384 states
+    // at 1.64 M states): smaller chunks, so that every thread has some.
+    const std::size_t grain = std::clamp<std::size_t>(words / (2 * workers), 1, kBundleWordGrain);
+    const std::size_t chunks = (words + grain - 1) / grain;
     for (bool reverse = false;; reverse = !reverse) {
       std::atomic<std::uint64_t> stuck{0}, entered{0}, edges{0};
       // The threads take chunks of words in sweep order from one counter,
@@ -160,8 +185,8 @@ class DirectionOptimizingKernel {
         Visits v;
         for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
           const std::size_t chunk = reverse ? chunks - 1 - i : i;
-          const std::size_t begin = chunk * kBundleWordGrain, end = std::min(words, begin + kBundleWordGrain);
-          auto good = [&](BundleId b) { enter_marks(g, marks, b); };
+          const std::size_t begin = chunk * grain, end = std::min(words, begin + grain);
+          auto good = [&](BundleId b) { enter(b); };
           if (reverse)
             for (std::size_t w = end; w-- > begin;) bundle_pull_word(ws_, w, true, marks, hit, v, good);
           else
@@ -174,6 +199,19 @@ class DirectionOptimizingKernel {
       });
       if (entered.load() == 0 || stuck.load() == 0) return true;
       if (edges.load() * g.num_states() > kSweepFactor * entered.load() * g.num_edges()) return false;
+    }
+  }
+
+  std::size_t bundle_size(BundleId b) const { return ws_.game.bundle_states[b + 1] - ws_.game.bundle_states[b]; }
+
+  // Bundle b is good, in bundle sweeps: its states enter Y, by its flag when
+  // it is flagged, else by their marks.
+  void enter(BundleId b) {
+    if (!bundle_in_y_.empty() && bundle_size(b) >= flag_states_) {
+      std::atomic_ref<std::uint8_t>(bundle_in_y_[b]).store(1, std::memory_order_relaxed);
+      flagged_.store(true, std::memory_order_relaxed);
+    } else {
+      enter_marks(ws_.game, marks_.data(), b);
     }
   }
 
@@ -306,6 +344,10 @@ class DirectionOptimizingKernel {
   };
   // Bundle sweeps: Y and the target states (fixpoint.hpp).
   LargeArray<std::uint8_t> marks_;
+  // Flagged bundles: per bundle, in Y (empty when the bundles are small).
+  std::vector<std::uint8_t> bundle_in_y_;
+  std::size_t flag_states_ = kFlaggedBundleStates;
+  std::atomic<bool> flagged_{false};  // some flagged bundle entered Y in this attractor's sweeps
   const SysTarget* target_ = nullptr;  // of the current attractor (the driver keeps it alive)
   bool exact_ = true;                   // choice_good holds every good choice
   const Enter enter_{&ws_};

@@ -128,6 +128,36 @@ TEST(Differential, EnginesMatchReferenceOnRandomGraphs) {
 // about 70 over these 606 games, since random games rarely take several νZ
 // rounds with νX stages in them. A wrong start, detail::set_recycling_mutation,
 // changed no W here; the hand-made game of engines_test catches it.)
+// Flagged bundles (parallel_kernel.hpp: in bundle sweeps a large bundle
+// enters Y by one flag, not a mark per state) are taken only where bundles
+// are large, as in the building missions; with every bundle flagged, the
+// random specs and graphs above must still give the reference's W.
+TEST(Differential, FlaggedBundlesMatchReference) {
+  struct Restore {
+    ~Restore() { detail::set_flagged_bundle_states(0); }
+  } restore;
+  detail::set_flagged_bundle_states(1);
+  const auto reference = make_engine("reference");
+  test::RandomSpecOptions larger;
+  larger.max_vars = 11;
+  larger.max_inputs = 5;
+  for (std::uint64_t seed = 0; seed < 1040; ++seed) {
+    const Spec spec = seed < 1000 ? test::random_spec(seed) : test::random_spec(1'000'000 + seed, larger);
+    const GameGraph g = test::brute_force_game(spec);
+    expect_engines_agree(g, reference->solve(g, {}).winning, spec);
+    if (HasFatalFailure()) return;
+  }
+  const Spec no_spec;
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    test::RandomGameOptions options;
+    options.states = 3000 + 500 * static_cast<std::uint32_t>(seed);
+    options.window = seed % 2 ? 0 : 1000;
+    const GameGraph g = test::random_game(seed, options);
+    expect_engines_agree(g, reference->solve(g, {}).winning, no_spec);
+    if (HasFatalFailure()) return;
+  }
+}
+
 TEST(Differential, RecyclingStartsAreUsed) {
   const auto reference = make_engine("reference");
   const auto recycling = make_engine("recycling");

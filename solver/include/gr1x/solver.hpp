@@ -130,6 +130,11 @@ namespace detail {
 // earlier in the same νZ round, a lower bound of the true X rather than an
 // upper one. Unsound; the equality tests against `reference` must fail.
 void set_recycling_mutation(bool on);
+// Tests only (tests/solver/differential_test.cpp): the parallel kernel's
+// bundle sweeps flag every bundle of at least `min_states` states (0: the
+// default, parallel_kernel.hpp's kFlaggedBundleStates), so that small
+// random games take the flagged path too.
+void set_flagged_bundle_states(std::size_t min_states);
 }  // namespace detail
 
 }  // namespace gr1x
