@@ -9,6 +9,10 @@
 #include <set>
 #include <unordered_map>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #include "enumerate_context.hpp"
 #include "enumerate_partial_eval.hpp"
 #include "gr1x/error.hpp"
@@ -196,6 +200,27 @@ std::vector<std::shared_ptr<const Bitset>> columns_of(StateColumns& columns, con
       for (std::size_t w = r.begin(); w != r.end(); ++w) {
         const std::size_t begin = w * Bitset::kBits, end = std::min(n, begin + Bitset::kBits);
         const Word* val = graph.valuations.data() + q;
+#if defined(__AVX512F__)
+        // A full block: the wanted bits of 8 states at a time, one gather
+        // and one test per bit, where the transpose computes all 64 rows
+        // (11 letters' columns at 1.64 M states: about 4x fewer cycles).
+        if (end - begin == Bitset::kBits) {
+          const auto stride = static_cast<long long>(W);
+          const __m512i index = _mm512_set_epi64(7 * stride, 6 * stride, 5 * stride, 4 * stride, 3 * stride,
+                                                 2 * stride, stride, 0);
+          std::fill(block, block + count, std::uint64_t{0});
+          for (std::size_t k = 0; k < 8; ++k) {
+            const __m512i v =
+                _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), 0xff, index, val + (begin + 8 * k) * W, 8);
+            for (std::size_t b = 0; b < count; ++b)
+              block[b] |= std::uint64_t{_mm512_test_epi64_mask(v, _mm512_set1_epi64(
+                                                                     static_cast<long long>(Word{1} << bits[b])))}
+                          << (8 * k);
+          }
+          for (std::size_t b = 0; b < count; ++b) fresh[b].word(w) = block[b];
+          continue;
+        }
+#endif
         for (std::size_t t = begin; t < begin + 64; ++t) block[t - begin] = t < end ? val[t * W] : 0;
         transpose64(block);
         for (std::size_t b = 0; b < count; ++b) fresh[b].word(w) = block[bits[b]];
