@@ -485,7 +485,15 @@ Resynthesis resolve_impl(const SolveResult* prev, const std::shared_ptr<const vo
   r->pieces = prev->pieces;
   r->game = structure_of(prev->game, owner);
   r->game.init_groups = std::move(labelled.init_groups);
-  r->game.init_states = std::move(labelled.init_states);
+  // With the same initial states, a view of the previous ones (every state,
+  // 6.5 MB, in the building missions) when they live in the storage owner,
+  // as the arrays above: the previous graph owns its arrays, or borrowed
+  // its initial states from its owner in turn. Else a copy.
+  if (labelled.init_states.borrowed() &&
+      !(owner && (!prev->game.storage_owner || prev->game.init_states.borrowed())))
+    r->game.init_states = LargeArray<StateId>(labelled.init_states);
+  else
+    r->game.init_states = std::move(labelled.init_states);
   r->game.init_inputs = std::move(labelled.init_inputs);
   r->game.env_goals = std::move(labelled.env_goals);
   r->game.sys_goals = std::move(labelled.sys_goals);

@@ -321,7 +321,7 @@ bool label_graph(const Spec& spec, const BuildOptions& options, const GameGraph&
 
   if (same_initial) {
     out.init_groups = graph.init_groups;
-    out.init_states = graph.init_states;
+    out.init_states = LargeArray<StateId>::borrow(graph.init_states);  // the caller keeps or copies it
     out.init_inputs = graph.init_inputs;
   } else if (!find_initial_states(ctx, eval, graph, out, why)) {
     return false;

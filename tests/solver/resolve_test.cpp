@@ -662,13 +662,25 @@ TEST(Resolve, ChainsBorrowFromTheFirstOwner) {
   Grower grow(2);
   Spec spec = base;
   std::shared_ptr<const SolveResult> prev = first;
-  for (int k = 0; k < 4; ++k) {
-    spec = grow.add_state_goal(spec);
+  // Initial states are borrowed only from the owner: after step 2 found its
+  // own (a new initial condition), the next steps copy them.
+  std::size_t borrowed = 0, copied = 0;
+  for (int k = 0; k < 6; ++k) {
+    spec = k == 2 ? grow.initial_state(grow.add_state_goal(spec), prev->game) : grow.add_state_goal(spec);
     Resynthesis r = resolve(prev, spec, request, ResolveMode::Local);
     ASSERT_EQ(r.stats.path, ResolvePath::Local) << r.stats.fallback;
     EXPECT_EQ(r.result->game.storage_owner.get(), static_cast<const void*>(first.get()));
+    const LargeArray<StateId>& init = r.result->game.init_states;
+    if (init.borrowed()) {
+      EXPECT_EQ(init.data(), first->game.init_states.data()) << "step " << k;
+      ++borrowed;
+    } else {
+      copied += k > 2;
+    }
     prev = std::move(r.result);
   }
+  EXPECT_EQ(borrowed, 2u);
+  EXPECT_EQ(copied, 3u);
   const std::weak_ptr<const SolveResult> watch = first;
   first.reset();
   EXPECT_FALSE(watch.expired());  // the last graph holds it

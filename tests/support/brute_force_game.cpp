@@ -311,7 +311,7 @@ GameGraph make_game(const std::vector<BundleId>& state_bundle,
   }
   index_game(g);
   g.init_groups = {0, static_cast<std::uint32_t>(initial.size())};
-  g.init_states = initial;
+  g.init_states.assign(initial.begin(), initial.end());
   Goal always;
   always.states = Bitset(g.num_states(), true);
   g.env_goals = {always};

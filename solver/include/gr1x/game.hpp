@@ -117,7 +117,7 @@ struct GameGraph {
   // fits x). Robotics semantics uses the union; standard semantics needs one
   // winning state per group.
   std::vector<std::uint32_t> init_groups;  // num_groups + 1
-  std::vector<StateId> init_states;
+  LargeArray<StateId> init_states;
   std::vector<std::uint64_t> init_inputs;  // group g's x: words_per_state words from g × words_per_state
 
   std::vector<Goal> env_goals;  // Je_1..Je_m; at least one (`true` if the spec has none)
