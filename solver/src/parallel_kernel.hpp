@@ -70,11 +70,16 @@ inline constexpr std::uint64_t kSweepFactor = 6;
 
 // Flagged bundles: in bundle sweeps, a bundle of at least this many states
 // enters Y by one byte of its own instead of a mark per state, when such
-// bundles hold at least a quarter of the states; the hit test then reads the
-// state's bundle's flag after a zero mark, and Y is read off the flags at
-// the end (a sequential pass over state_bundle). A building's 100 regions
-// are 100 bundles of 16,384 states at 1.64 M states, whose marks are
-// scattered byte stores, one cache line each: 60% of an attractor.
+// bundles hold at least a quarter of the states and the attractor's target
+// (a state goal within Z) at least 15/16 of them; the hit test then reads
+// the state's bundle's flag after a zero mark, and Y is read off the flags
+// at the end (a sequential pass over state_bundle). A building's 100
+// regions are 100 bundles of 16,384 states at 1.64 M states, whose marks
+// are scattered byte stores, one cache line each: 60% of the attractor of
+// a new patrol goal (a target of all but 1/2048 of the states), 4.2 -> 2.2
+// ms with the flags. With a sparser target most tests see a zero mark and
+// pay a random read of state_bundle: the cold solve of that game took 52 ms
+// instead of 42 with every attractor flagged.
 inline constexpr std::size_t kFlaggedBundleStates = 64;
 // kFlaggedBundleStates, or what the tests set (detail::set_flagged_bundle_states).
 std::size_t flagged_bundle_states();
@@ -101,6 +106,10 @@ class DirectionOptimizingKernel {
     ws_.unsettled_edges = g.num_edges();
     std::fill(bundle_in_y_.begin(), bundle_in_y_.end(), std::uint8_t{0});
     flagged_.store(false, std::memory_order_relaxed);
+    // The tests' setting flags every attractor's bundles, whatever its target.
+    flag_now_ = !bundle_in_y_.empty() &&
+                (flag_states_ != kFlaggedBundleStates ||
+                 (target.states() && 16 * target.states()->count() >= 15 * g.num_states()));
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
       for (std::size_t w = r.begin(); w != r.end(); ++w) init_marks_word(g, marks_.data(), target, w);
     });
@@ -167,7 +176,7 @@ class DirectionOptimizingKernel {
   bool bundle_sweeps() {
     const GameGraph& g = ws_.game;
     std::uint8_t* marks = marks_.data();
-    const MarkHits hit(marks, *target_, bundle_in_y_.empty() ? nullptr : bundle_in_y_.data(), g.state_bundle.data());
+    const MarkHits hit(marks, *target_, flag_now_ ? bundle_in_y_.data() : nullptr, g.state_bundle.data());
     const std::size_t words = ws_.bundle_open.num_words();
     const auto workers = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
     // Few bundle words (a building's regions: 100 bundles of 16,384 states
@@ -207,7 +216,7 @@ class DirectionOptimizingKernel {
   // Bundle b is good, in bundle sweeps: its states enter Y, by its flag when
   // it is flagged, else by their marks.
   void enter(BundleId b) {
-    if (!bundle_in_y_.empty() && bundle_size(b) >= flag_states_) {
+    if (flag_now_ && bundle_size(b) >= flag_states_) {
       std::atomic_ref<std::uint8_t>(bundle_in_y_[b]).store(1, std::memory_order_relaxed);
       flagged_.store(true, std::memory_order_relaxed);
     } else {
@@ -347,6 +356,7 @@ class DirectionOptimizingKernel {
   // Flagged bundles: per bundle, in Y (empty when the bundles are small).
   std::vector<std::uint8_t> bundle_in_y_;
   std::size_t flag_states_ = kFlaggedBundleStates;
+  bool flag_now_ = false;             // this attractor's sweeps flag the large bundles
   std::atomic<bool> flagged_{false};  // some flagged bundle entered Y in this attractor's sweeps
   const SysTarget* target_ = nullptr;  // of the current attractor (the driver keeps it alive)
   bool exact_ = true;                   // choice_good holds every good choice
