@@ -359,28 +359,36 @@ constexpr std::uint8_t kMarkInY = 2;     // in Y
 // Edge e into t leads to the target or into Y, during bundle sweeps: one
 // byte load for state goals. Other tasks may add states to the marks
 // meanwhile, hence the atomic loads (plain moves on x86).
-// With bundle_in_y (flagged bundles, parallel_kernel.hpp), a state of a
-// flagged bundle is in Y when its bundle's flag is set, not its mark.
 class MarkHits {
  public:
-  MarkHits(const std::uint8_t* marks, const SysTarget& target, const std::uint8_t* bundle_in_y = nullptr,
-           const BundleId* state_bundle = nullptr)
-      : marks_(marks),
-        target_(target),
-        edge_goal_(target.states() == nullptr),
-        bundle_in_y_(bundle_in_y),
-        state_bundle_(state_bundle) {}
+  MarkHits(const std::uint8_t* marks, const SysTarget& target)
+      : marks_(marks), target_(target), edge_goal_(target.states() == nullptr) {}
   bool operator()(EdgeId e, StateId t) const {
     const std::uint8_t m = std::atomic_ref<const std::uint8_t>(marks_[t]).load(std::memory_order_relaxed);
-    if (m != 0 || (edge_goal_ && target_.holds(e, t))) return true;
-    return bundle_in_y_ &&
-           std::atomic_ref<const std::uint8_t>(bundle_in_y_[state_bundle_[t]]).load(std::memory_order_relaxed) != 0;
+    return edge_goal_ ? (m != 0 || target_.holds(e, t)) : m != 0;
   }
 
  private:
   const std::uint8_t* marks_;
   const SysTarget& target_;
   bool edge_goal_;
+};
+
+// MarkHits with flagged bundles (parallel_kernel.hpp): a state of a flagged
+// bundle is in Y when its bundle's flag is set, not its mark. A type of its
+// own, so that sweeps without flags run MarkHits' test unchanged.
+class FlaggedMarkHits {
+ public:
+  FlaggedMarkHits(const std::uint8_t* marks, const SysTarget& target, const std::uint8_t* bundle_in_y,
+                  const BundleId* state_bundle)
+      : marks_(marks, target), bundle_in_y_(bundle_in_y), state_bundle_(state_bundle) {}
+  bool operator()(EdgeId e, StateId t) const {
+    return marks_(e, t) ||
+           std::atomic_ref<const std::uint8_t>(bundle_in_y_[state_bundle_[t]]).load(std::memory_order_relaxed) != 0;
+  }
+
+ private:
+  MarkHits marks_;
   const std::uint8_t* bundle_in_y_;
   const BundleId* state_bundle_;
 };

@@ -175,8 +175,14 @@ class DirectionOptimizingKernel {
   // pulls take over).
   bool bundle_sweeps() {
     const GameGraph& g = ws_.game;
+    if (flag_now_)
+      return bundle_sweeps(FlaggedMarkHits(marks_.data(), *target_, bundle_in_y_.data(), g.state_bundle.data()));
+    return bundle_sweeps(MarkHits(marks_.data(), *target_));
+  }
+  template <class Hit>
+  bool bundle_sweeps(const Hit& hit) {
+    const GameGraph& g = ws_.game;
     std::uint8_t* marks = marks_.data();
-    const MarkHits hit(marks, *target_, flag_now_ ? bundle_in_y_.data() : nullptr, g.state_bundle.data());
     const std::size_t words = ws_.bundle_open.num_words();
     const auto workers = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
     // Few bundle words (a building's regions: 100 bundles of 16,384 states
