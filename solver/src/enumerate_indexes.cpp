@@ -15,7 +15,7 @@ void index_bundle_states(GameGraph& g) {
   g.bundle_states.assign(nb + 1, 0);
   for (BundleId b : g.state_bundle) ++g.bundle_states[b + 1];
   for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
-  g.bundle_state_ids.resize(n);
+  g.bundle_state_ids.resize_for_overwrite(n);  // every entry is written below
   std::vector<std::uint32_t> fill(g.bundle_states.begin(), g.bundle_states.end() - 1);
   for (StateId s = 0; s < n; ++s) g.bundle_state_ids[fill[g.state_bundle[s]]++] = s;
 }

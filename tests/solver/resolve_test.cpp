@@ -216,6 +216,24 @@ std::string predecessor_index_mismatch(const GameGraph& g) {
   return "";
 }
 
+// The bundle → states index of g as a counting sort of state_bundle makes
+// it (each list in state order), against g's own.
+std::string bundle_index_mismatch(const GameGraph& g) {
+  const std::size_t n = g.num_states(), nb = g.num_bundles();
+  std::vector<std::uint32_t> begin(nb + 1, 0);
+  for (std::size_t s = 0; s < n; ++s) ++begin[g.state_bundle[s] + 1];
+  for (std::size_t b = 0; b < nb; ++b) begin[b + 1] += begin[b];
+  std::vector<StateId> ids(n);
+  std::vector<std::uint32_t> cursor(begin.begin(), begin.end() - 1);
+  for (std::size_t s = 0; s < n; ++s) ids[cursor[g.state_bundle[s]]++] = static_cast<StateId>(s);
+  if (g.bundle_states.size() != nb + 1 || g.bundle_state_ids.size() != n) return "the bundle index's sizes differ";
+  for (std::size_t b = 0; b <= nb; ++b)
+    if (g.bundle_states[b] != begin[b]) return "the state list of bundle " + std::to_string(b) + " starts elsewhere";
+  for (std::size_t k = 0; k < n; ++k)
+    if (g.bundle_state_ids[k] != ids[k]) return "bundle state entry " + std::to_string(k) + " differs";
+  return "";
+}
+
 struct StepCheck {
   std::string mismatch;  // "" when local and global agree
   ResolveStats stats;
@@ -306,6 +324,7 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
                                                 std::to_string(g.result->game.num_edges())
                                           : c.mismatch;
         if (c.mismatch.empty()) c.mismatch = predecessor_index_mismatch(l.result->game);
+        if (c.mismatch.empty()) c.mismatch = bundle_index_mismatch(l.result->game);
       } else {
         ++out.memory_fallbacks[l.stats.fallback.substr(l.stats.fallback.find("no memory product") == std::string::npos
                                                            ? 0
