@@ -5,8 +5,13 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#if defined(__BMI2__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <map>
 #include <set>
@@ -526,16 +531,62 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   return true;
 }
 
+namespace {
+
+// Bit i of `bits` (i < 64 >> mb) copied to bits i·2^mb … i·2^mb + 2^mb − 1.
+Word spread_to_pairs(Word bits, std::size_t mb) {
+  if (mb == 1) {  // each bit of the low half to two (Morton order)
+    Word x = bits & 0xffffffffu;
+    x = (x | (x << 16)) & 0x0000ffff0000ffffull;
+    x = (x | (x << 8)) & 0x00ff00ff00ff00ffull;
+    x = (x | (x << 4)) & 0x0f0f0f0f0f0f0f0full;
+    x = (x | (x << 2)) & 0x3333333333333333ull;
+    x = (x | (x << 1)) & 0x5555555555555555ull;
+    return x | (x << 1);
+  }
+  const Word copies = (Word{1} << (std::size_t{1} << mb)) - 1;
+  Word out = 0;
+  for (Word b = bits; b; b &= b - 1) out |= copies << (static_cast<std::size_t>(std::countr_zero(b)) << mb);
+  return out;
+}
+
+// The bits of x at the set bits of mask, packed from bit 0.
+Word extract_bits(Word x, Word mask) {
+#if defined(__BMI2__)
+  return _pext_u64(x, mask);
+#else
+  Word out = 0;
+  std::size_t k = 0;
+  for (Word b = mask; b; b &= b - 1, ++k) out |= ((x >> std::countr_zero(b)) & 1u) << k;
+  return out;
+#endif
+}
+
+}  // namespace
+
 Bitset lift_states(const Bitset& states, const ProductGame& product) {
   const Bitset& pairs = product.pairs;
   const std::size_t mb = product.memory_bits;
   Bitset out(product.rank.empty() ? 0 : product.rank.back());
-  // By words of `pairs`: two words' pairs may share a word of `out`.
+  // A word of `pairs` holds the pairs of 64 >> mb consecutive old states:
+  // their bits of `states`, each copied to its 2^mb pairs, then the reached
+  // pairs' packed, are the next popcount bits of `out` from the word's rank.
+  // Two words of `pairs` may share a word of `out`: written by atomic or.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.num_words(), 1024), [&](const auto& r) {
     for (std::size_t w = r.begin(); w != r.end(); ++w) {
-      std::size_t id = product.rank[w];
-      for (Bitset::Word bits = pairs.word(w); bits; bits &= bits - 1, ++id)
-        if (states.test((w * Bitset::kBits + static_cast<std::size_t>(std::countr_zero(bits))) >> mb)) out.atomic_set(id);
+      const Word reached = pairs.word(w);
+      if (!reached) continue;
+      const std::size_t first_state = (w * Bitset::kBits) >> mb, per_word = Bitset::kBits >> mb;
+      const Word old_bits = mb == 0 ? states.word(w)
+                                    : (states.word(first_state / Bitset::kBits) >> (first_state % Bitset::kBits)) &
+                                          ((Word{1} << per_word) - 1);
+      const Word bits = extract_bits(spread_to_pairs(old_bits, mb), reached);
+      if (!bits) continue;
+      const std::size_t at = product.rank[w], shift = at % Bitset::kBits;
+      std::atomic_ref<Word>(out.word(at / Bitset::kBits)).fetch_or(bits << shift, std::memory_order_relaxed);
+      if (shift && (bits >> (Bitset::kBits - shift)))
+        std::atomic_ref<Word>(out.word(at / Bitset::kBits + 1))
+            .fetch_or(bits >> (Bitset::kBits - shift), std::memory_order_relaxed);
     }
   });
   return out;

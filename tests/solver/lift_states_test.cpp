@@ -1,0 +1,48 @@
+// lift_states (solver/src/resolve_product.cpp): a set of the previous
+// game's states as the set of the memory product's states over them. It
+// copies each old bit to its pairs and packs the reached ones a word at a
+// time; the product's id of pair q is its rank among the reached pairs.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <random>
+
+#include "../../solver/src/resolve_product.hpp"
+
+namespace gr1x::enumeration {
+namespace {
+
+TEST(LiftStates, EqualsTheLiftPairByPair) {
+  std::mt19937_64 rng(12);
+  for (std::size_t mb = 1; mb <= 4; ++mb)
+    for (const std::size_t n0 : {std::size_t{1}, std::size_t{37}, std::size_t{5000}, std::size_t{200000}}) {
+      ProductGame product;
+      product.memory_bits = mb;
+      product.pairs = Bitset(n0 << mb);
+      Bitset states(n0);
+      // Dense and sparse stretches of reached pairs, so that words of the
+      // lifted set are shared by several words of pairs.
+      for (std::size_t q = 0; q < (n0 << mb); ++q)
+        if (rng() % ((q / 4096) % 3 == 0 ? 8 : 2) != 0) product.pairs.set(q);
+      for (std::size_t s = 0; s < n0; ++s)
+        if (rng() % 3 == 0) states.set(s);
+      product.rank.assign(product.pairs.num_words() + 1, 0);
+      for (std::size_t w = 0; w < product.pairs.num_words(); ++w)
+        product.rank[w + 1] = product.rank[w] + static_cast<std::uint32_t>(std::popcount(product.pairs.word(w)));
+      Bitset expected(product.rank.back());
+      std::size_t id = 0;
+      for (std::size_t q = 0; q < (n0 << mb); ++q)
+        if (product.pairs.test(q)) {
+          if (states.test(q >> mb)) expected.set(id);
+          ++id;
+        }
+      const Bitset lifted = lift_states(states, product);
+      ASSERT_EQ(lifted.size(), expected.size()) << "mb " << mb << ", n0 " << n0;
+      for (std::size_t p = 0; p < expected.size(); ++p)
+        ASSERT_EQ(lifted.test(p), expected.test(p)) << "product state " << p << ", mb " << mb << ", n0 " << n0;
+    }
+}
+
+}  // namespace
+}  // namespace gr1x::enumeration
