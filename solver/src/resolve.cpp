@@ -363,28 +363,37 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   // are the product's.
   const std::vector<std::int64_t> env_from = match.match(old.env_liveness, next.env_liveness);
   const std::vector<std::int64_t> sys_from = match.match(old.sys_liveness, next.sys_liveness);
-  // A state goal is cheaper to evaluate word-wise on the product's
-  // columns (one bit transpose pass for all of them) than to gather bit by
-  // bit through `origin`; an edge goal is lifted.
+  // A state goal is lifted a word of pairs at a time (lift_states), which
+  // costs less than a transpose pass over the product's valuations for its
+  // columns; an edge goal edge by edge.
   std::vector<std::int64_t> env_lift = env_from, sys_lift = sys_from;
   for (int side = 0; side < 2; ++side) {
     auto& from = side == 0 ? env_lift : sys_lift;
     const auto& old_goals = side == 0 ? prev->game.env_goals : prev->game.sys_goals;
     auto& lifted_goals = side == 0 ? product.game.env_goals : product.game.sys_goals;
     lifted_goals.assign(old_goals.size(), Goal{});
-    for (std::int64_t& k : from) {
-      if (k < 0) continue;
-      const Goal& old_goal = old_goals[std::size_t(k)];
-      if (old_goal.kind == Goal::Kind::State) k = -1;
-      else if (lifted_goals[std::size_t(k)].edges.size() == 0)
-        lifted_goals[std::size_t(k)] = enumeration::lift_goal(old_goal, prev->game, product);
+    std::vector<bool> lifted(old_goals.size(), false);
+    for (std::int64_t k : from) {
+      if (k < 0 || lifted[std::size_t(k)]) continue;
+      lifted_goals[std::size_t(k)] = enumeration::lift_goal(old_goals[std::size_t(k)], prev->game, product);
+      lifted[std::size_t(k)] = true;
     }
   }
+  // The columns the new goals read: a memory member's from the pairs, an
+  // old variable's lifted from the previous game's when it has one, both
+  // in place of a transpose pass over the product's valuations.
+  cache->columns->derive = [&](VarId v) -> std::shared_ptr<const Bitset> {
+    if (v >= first_new) return std::make_shared<const Bitset>(enumeration::memory_column(product, v - first_new));
+    const std::lock_guard<std::mutex> lock(previous_columns->mutex);
+    if (v >= previous_columns->of_var.size() || !previous_columns->of_var[v]) return nullptr;
+    return std::make_shared<const Bitset>(enumeration::lift_states(*previous_columns->of_var[v], product));
+  };
   GameGraph labelled;
   enumeration::SpecMasks masks;
-  if (!enumeration::label_graph(next, build, product.game, env_lift, sys_lift, true, cache->masks, masks, labelled, why,
-                                cache->columns.get()))
-    return std::nullopt;
+  const bool labelled_ok = enumeration::label_graph(next, build, product.game, env_lift, sys_lift, true, cache->masks,
+                                                    masks, labelled, why, cache->columns.get());
+  cache->columns->derive = nullptr;
+  if (!labelled_ok) return std::nullopt;
   r->game = std::move(product.game);
   r->game.env_goals = std::move(labelled.env_goals);
   r->game.sys_goals = std::move(labelled.sys_goals);

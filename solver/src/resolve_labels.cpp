@@ -140,6 +140,9 @@ std::vector<std::shared_ptr<const Bitset>> columns_of(StateColumns& columns, con
                                                       const std::vector<VarId>& vars) {
   const std::lock_guard<std::mutex> lock(columns.mutex);
   if (columns.of_var.size() < graph.num_vars) columns.of_var.resize(graph.num_vars);
+  if (columns.derive)
+    for (VarId v : vars)
+      if (!columns.of_var.at(v)) columns.of_var[v] = columns.derive(v);
   std::vector<std::size_t> words;  // valuation words with a missing column
   for (VarId v : vars)
     if (!columns.of_var.at(v) && std::find(words.begin(), words.end(), v / 64) == words.end()) words.push_back(v / 64);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -33,6 +34,10 @@ namespace gr1x {
 struct StateColumns {
   std::mutex mutex;                                 // held while columns are added
   std::vector<std::shared_ptr<const Bitset>> of_var;  // by VarId; null until computed
+  // A missing column from something cheaper than a pass over the
+  // valuations, or null (the memory product derives its columns from the
+  // previous game's and from its pairs); set only while the graph is labelled.
+  std::function<std::shared_ptr<const Bitset>(VarId)> derive;
 };
 
 // What a local re-solve keeps with its result (SolveResult::resolve_cache)

@@ -564,23 +564,21 @@ Word extract_bits(Word x, Word mask) {
 
 }  // namespace
 
-Bitset lift_states(const Bitset& states, const ProductGame& product) {
+namespace {
+
+// The product's states as a bitset whose bits, over word w of the pairs,
+// are the bits of pair_bits(w) (over the same 64 pairs) at the reached
+// pairs, packed: the next popcount bits from the word's rank. Two words of
+// pairs may share a word of the result: written by atomic or.
+template <class PairBits>
+Bitset pack_reached(const ProductGame& product, const PairBits& pair_bits) {
   const Bitset& pairs = product.pairs;
-  const std::size_t mb = product.memory_bits;
   Bitset out(product.rank.empty() ? 0 : product.rank.back());
-  // A word of `pairs` holds the pairs of 64 >> mb consecutive old states:
-  // their bits of `states`, each copied to its 2^mb pairs, then the reached
-  // pairs' packed, are the next popcount bits of `out` from the word's rank.
-  // Two words of `pairs` may share a word of `out`: written by atomic or.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.num_words(), 1024), [&](const auto& r) {
     for (std::size_t w = r.begin(); w != r.end(); ++w) {
       const Word reached = pairs.word(w);
       if (!reached) continue;
-      const std::size_t first_state = (w * Bitset::kBits) >> mb, per_word = Bitset::kBits >> mb;
-      const Word old_bits = mb == 0 ? states.word(w)
-                                    : (states.word(first_state / Bitset::kBits) >> (first_state % Bitset::kBits)) &
-                                          ((Word{1} << per_word) - 1);
-      const Word bits = extract_bits(spread_to_pairs(old_bits, mb), reached);
+      const Word bits = extract_bits(pair_bits(w), reached);
       if (!bits) continue;
       const std::size_t at = product.rank[w], shift = at % Bitset::kBits;
       std::atomic_ref<Word>(out.word(at / Bitset::kBits)).fetch_or(bits << shift, std::memory_order_relaxed);
@@ -590,6 +588,28 @@ Bitset lift_states(const Bitset& states, const ProductGame& product) {
     }
   });
   return out;
+}
+
+}  // namespace
+
+Bitset lift_states(const Bitset& states, const ProductGame& product) {
+  // A word of pairs holds the pairs of 64 >> mb consecutive old states:
+  // their bits of `states`, each copied to its 2^mb pairs.
+  const std::size_t mb = product.memory_bits;
+  return pack_reached(product, [&](std::size_t w) {
+    const std::size_t first_state = (w * Bitset::kBits) >> mb, per_word = Bitset::kBits >> mb;
+    const Word old_bits = mb == 0 ? states.word(w)
+                                  : (states.word(first_state / Bitset::kBits) >> (first_state % Bitset::kBits)) &
+                                        ((Word{1} << per_word) - 1);
+    return spread_to_pairs(old_bits, mb);
+  });
+}
+
+Bitset memory_column(const ProductGame& product, std::size_t j) {
+  // Pair q holds memory q mod 2^mb, and a word of pairs starts at a multiple of 2^mb.
+  Word pattern = 0;
+  for (std::size_t p = 0; p < Bitset::kBits; ++p) pattern |= Word{(p >> j) & 1u} << p;
+  return pack_reached(product, [&](std::size_t) { return pattern; });
 }
 
 Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& product) {

@@ -53,6 +53,8 @@ struct ProductGame {
 Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& product);
 // A set of previous's states on the product: (s, m) is in when s is.
 Bitset lift_states(const Bitset& states, const ProductGame& product);
+// The product's states whose memory bit j (memory member j) is true.
+Bitset memory_column(const ProductGame& product, std::size_t j);
 
 // What a test may break on purpose (detail::ResolveMutation): the equality
 // checks must catch each.
