@@ -550,8 +550,10 @@ Word spread_to_pairs(Word bits, std::size_t mb) {
   return out;
 }
 
-// The bits of x at the set bits of mask, packed from bit 0.
+// The bits of x at the set bits of mask, packed from bit 0. Most words of
+// pairs are all reached, or their old states all out of the set.
 Word extract_bits(Word x, Word mask) {
+  if (mask == ~Word{0} || x == 0) return x;
 #if defined(__BMI2__)
   return _pext_u64(x, mask);
 #else

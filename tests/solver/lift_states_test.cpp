@@ -21,10 +21,12 @@ TEST(LiftStates, EqualsTheLiftPairByPair) {
       product.memory_bits = mb;
       product.pairs = Bitset(n0 << mb);
       Bitset states(n0);
-      // Dense and sparse stretches of reached pairs, so that words of the
-      // lifted set are shared by several words of pairs.
-      for (std::size_t q = 0; q < (n0 << mb); ++q)
-        if (rng() % ((q / 4096) % 3 == 0 ? 8 : 2) != 0) product.pairs.set(q);
+      // Stretches of pairs all reached, 7 in 8 and 1 in 2 reached, so that
+      // words of the lifted set are shared by several words of pairs.
+      for (std::size_t q = 0; q < (n0 << mb); ++q) {
+        const std::size_t stretch = (q / 4096) % 3;
+        if (stretch == 2 || rng() % (stretch == 0 ? 8 : 2) != 0) product.pairs.set(q);
+      }
       for (std::size_t s = 0; s < n0; ++s)
         if (rng() % 3 == 0) states.set(s);
       product.rank.assign(product.pairs.num_words() + 1, 0);
