@@ -170,8 +170,9 @@ Bitset column_from_bundles(const GameGraph& graph, VarId v) {
   return column;
 }
 
-// The columns of `vars` in `columns`: a variable that keys the bundles from
-// the bundles (column_from_bundles); the other missing ones of a valuation
+// The columns of `vars` in `columns`: first those the graph's owner can
+// derive (columns.derive); a variable that keys the bundles from the
+// bundles (column_from_bundles); the other missing ones of a valuation
 // word in one parallel pass over that word of the valuations, 64 states at a
 // time by one bit transpose. (Computing all 64 columns of the word at once,
 // for later goals, made the steps that cross into a new word about three
@@ -181,6 +182,9 @@ std::vector<std::shared_ptr<const Bitset>> columns_of(StateColumns& columns, con
                                                       const std::vector<VarId>& vars) {
   const std::lock_guard<std::mutex> lock(columns.mutex);
   if (columns.of_var.size() < graph.num_vars) columns.of_var.resize(graph.num_vars);
+  if (columns.derive)
+    for (VarId v : vars)
+      if (!columns.of_var.at(v)) columns.of_var[v] = columns.derive(v);
   for (VarId v : vars)
     if (!columns.of_var.at(v) && keys_bundles(graph, v))
       columns.of_var[v] = std::make_shared<const Bitset>(column_from_bundles(graph, v));
