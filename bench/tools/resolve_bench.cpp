@@ -1,7 +1,7 @@
 // gr1x_resolve_bench — the global-vs-local re-solve suite (issue 12).
 //
 //   build/gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R]
-//                            [--family NAME]… [--budget SECONDS]
+//                            [--family NAME]… [--budget SECONDS] [--local-first]
 //
 // For each growth sequence (bench/growth.hpp: mailbot, mailbot_memory and
 // patrol and mailbot_pickups on generated buildings, grid delivery), step i's mission is
@@ -27,9 +27,16 @@
 //
 // Timing: the wall time of the resolve() call (enumeration, solving and
 // deciding; translation of the grown mission is done before and not
-// counted). Global and local alternate within a step. A mode whose first
-// run of a step takes under 0.5 s is run `repeat` times (default 3) and the
-// median is reported; longer runs are made once.
+// counted). Global and local alternate within a step, global first unless
+// --local-first. A mode whose first run of a step takes under 0.5 s is run
+// `repeat` times (default 3) and the median is reported; longer runs are made
+// once. The order matters on big games: the second mode's run finds the
+// pages the step's previous games freed taken by the first's result, and
+// faults fresh memory, which on a VM that reports free pages to its host
+// costs about 2 ms per MiB (docs/design.md §10). With the memory family at
+// 4.18 M states, local ran in 0.59 s second and 0.23 s first, global in
+// 1.6 s second and 1.1 s first. The default order is the one that puts
+// that cost on local.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,6 +75,7 @@ struct Options {
   std::string out = "out";
   unsigned threads = 0;
   int repeat = 3;
+  bool local_first = false;
   double budget = 0;  // seconds per family; 0 = the configuration's
   std::set<std::string> families;
 };
@@ -151,13 +159,16 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
   for (std::size_t step = 1; step <= seq.steps; ++step) {
     const gr1x::Spec next = seq.spec(step);
     std::vector<double> global_times, local_times;
-    Timed g = timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global);
-    global_times.push_back(g.seconds);
     std::optional<Timed> l;
-    if (local) {
+    auto run_local = [&] {
+      if (!local) return;
       l = timed_resolve(previous_local, next, request, *local);
       local_times.push_back(l->seconds);
-    }
+    };
+    if (o.local_first) run_local();
+    Timed g = timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global);
+    global_times.push_back(g.seconds);
+    if (!o.local_first) run_local();
     // Each mode is repeated when it is short (a local run leaves the
     // previous solution as it was, so its repeats are alike).
     const int runs = g.seconds < 0.5 ? o.repeat : 1;
@@ -323,7 +334,7 @@ constexpr const char* kFamilies[] = {"mailbot", "mailbot_memory", "patrol", "mai
 void print_usage(std::FILE* to) {
   std::fprintf(to,
                "usage: gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R] [--family NAME]... "
-               "[--budget SECONDS]\n"
+               "[--budget SECONDS] [--local-first]\n"
                "       gr1x_resolve_bench --fits CSV...   (the fits of rows written before, e.g. of several runs)\n"
                "  families (default: all):");
   for (const char* f : kFamilies) std::fprintf(to, " %s", f);
@@ -363,6 +374,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (a == "--quick") o.quick = true;
+    else if (a == "--local-first") o.local_first = true;
     else if (a == "--out" || a == "--threads" || a == "--repeat" || a == "--family" || a == "--budget") {
       const auto v = value();
       if (!v) return usage(a + " needs a value");
