@@ -102,6 +102,15 @@ TEST(Differential, EnginesMatchReferenceOnLargerSpecs) {
   }
 }
 
+// One of six random graphs of 3,000–5,500 states, half of them with a
+// window on their successors.
+GameGraph large_random_game(std::uint64_t seed) {
+  test::RandomGameOptions options;
+  options.states = 3000 + 500 * static_cast<std::uint32_t>(seed);
+  options.window = seed % 2 ? 0 : 1000;
+  return test::random_game(seed, options);
+}
+
 // Random graphs of thousands of states: frontiers large enough that the
 // parallel engine runs its push and its pull levels (measured: both occur
 // dozens of times over these six), not only its single-threaded worklist.
@@ -109,10 +118,7 @@ TEST(Differential, EnginesMatchReferenceOnRandomGraphs) {
   const auto reference = make_engine("reference");
   const Spec no_spec;
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
-    test::RandomGameOptions options;
-    options.states = 3000 + 500 * static_cast<std::uint32_t>(seed);
-    options.window = seed % 2 ? 0 : 1000;
-    const GameGraph g = test::random_game(seed, options);
+    const GameGraph g = large_random_game(seed);
     ASSERT_EQ(test::game_invariant_violation(g), "");
     const Bitset w = reference->solve(g, {}).winning;
     const std::size_t n = w.count();
@@ -123,11 +129,6 @@ TEST(Differential, EnginesMatchReferenceOnRandomGraphs) {
   }
 }
 
-// The recycling engine starts νX rounds from recorded sets on these games,
-// so the comparisons above test recycled starts, not only plain ones. (Few:
-// about 70 over these 606 games, since random games rarely take several νZ
-// rounds with νX stages in them. A wrong start, detail::set_recycling_mutation,
-// changed no W here; the hand-made game of engines_test catches it.)
 // Flagged bundles (parallel_kernel.hpp: in bundle sweeps a large bundle
 // enters Y by one flag, not a mark per state) are taken only where bundles
 // are large, as in the building missions; with every bundle flagged, the
@@ -149,15 +150,17 @@ TEST(Differential, FlaggedBundlesMatchReference) {
   }
   const Spec no_spec;
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
-    test::RandomGameOptions options;
-    options.states = 3000 + 500 * static_cast<std::uint32_t>(seed);
-    options.window = seed % 2 ? 0 : 1000;
-    const GameGraph g = test::random_game(seed, options);
+    const GameGraph g = large_random_game(seed);
     expect_engines_agree(g, reference->solve(g, {}).winning, no_spec);
     if (HasFatalFailure()) return;
   }
 }
 
+// The recycling engine starts νX rounds from recorded sets on these games,
+// so the comparisons above test recycled starts, not only plain ones. (Few:
+// about 70 over these 606 games, since random games rarely take several νZ
+// rounds with νX stages in them. A wrong start, detail::set_recycling_mutation,
+// changed no W here; the hand-made game of engines_test catches it.)
 TEST(Differential, RecyclingStartsAreUsed) {
   const auto reference = make_engine("reference");
   const auto recycling = make_engine("recycling");
