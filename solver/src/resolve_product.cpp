@@ -564,10 +564,6 @@ Word extract_bits(Word x, Word mask) {
 #endif
 }
 
-}  // namespace
-
-namespace {
-
 // The product's states as a bitset whose bits, over word w of the pairs,
 // are the bits of pair_bits(w) (over the same 64 pairs) at the reached
 // pairs, packed: the next popcount bits from the word's rank. Two words of
