@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gr1x/pipeline.hpp"
 #include "gr1x/slugsin.hpp"
 #include "brute_force_game.hpp"
+#include "evasion_spec.hpp"
 #include "mailbot_spec.hpp"
 #include "test_support.hpp"
 
@@ -63,20 +65,24 @@ TEST(SolveSpec, SolvesSmallGamesOnOneThread) {
   request.merge_unread_variables = request.reduce_choices = request.reduce_outputs = true;  // as gr1x solve
   bench::MailbotSpecOptions mailbot;
   mailbot.letters = 8;
-  for (std::size_t regions : {std::size_t{12}, std::size_t{300}}) {
-    mailbot.regions = regions;
-    const Spec spec = bench::make_mailbot_spec(mailbot);
+  mailbot.regions = 300;
+  bench::EvasionSpecOptions evasion;  // 160 k edges
+  evasion.width = 6;
+  evasion.doors = 6;
+  const std::vector<std::pair<Spec, bool>> specs = {{bench::make_mailbot_spec(mailbot), true},
+                                                    {bench::make_evasion_spec(evasion), false}};
+  for (const auto& [spec, expect_small] : specs) {
     const SolveResult r = solve_spec(spec, request);
     const bool small = r.game.num_edges() < kOneThreadBelowEdges;
-    EXPECT_EQ(small, regions == 12) << r.game.num_edges() << " edges";
+    EXPECT_EQ(small, expect_small) << r.game.num_edges() << " edges";
     EXPECT_EQ(r.threads, 2u);
-    EXPECT_EQ(r.solution.stats.threads, small ? 1u : 2u) << regions << " regions";
+    EXPECT_EQ(r.solution.stats.threads, small ? 1u : 2u) << r.game.num_edges() << " edges";
     EXPECT_TRUE(r.verdict.realizable);
     SolveOptions threaded;  // one_thread_below_edges 0: parallel's own kernel, in an arena of 2
     threaded.threads = 2;
     const Solution direct = make_engine("parallel")->solve(r.game, threaded);
     EXPECT_EQ(direct.stats.threads, 2u);
-    EXPECT_TRUE(r.solution.winning == direct.winning) << regions << " regions";
+    EXPECT_TRUE(r.solution.winning == direct.winning) << r.game.num_edges() << " edges";
   }
 }
 

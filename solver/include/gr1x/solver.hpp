@@ -50,15 +50,19 @@ struct SolveOptions {
   std::size_t max_memory = 0;
   // Games with fewer edges than this are solved on the calling thread
   // without TBB (0 = never; the pipeline sets kOneThreadBelowEdges): for a
-  // game this small, starting TBB (about 1 ms: its allocator, its arena)
+  // game this small, starting TBB (about 0.5 ms: its allocator, its arena)
   // costs more than the solve. See Engine::solve_on_one_thread.
   std::size_t one_thread_below_edges = 0;
 };
 
-// What solve_spec() sets SolveOptions::one_thread_below_edges to: the
-// mailbot's 92 edges and the slugs examples run without TBB; the 1000-region
-// mailbot (9,744 edges), where `parallel`'s sweeps beat the worklists, does not.
-inline constexpr std::size_t kOneThreadBelowEdges = 1024;
+// What solve_spec() sets SolveOptions::one_thread_below_edges to. TBB's first
+// arena costs about 0.5 ms (2026-12-24, 2 cores: water_reservoir's solve, 3,218
+// edges, takes 0.61 ms with it and 0.05 ms without), and on one thread the
+// worklists beat the sweeps on two up to 5·10^4 edges at least (robotWaiter,
+// 15.5 k edges: 0.75 → 0.13 ms; evasion 5 6, 48 k: 0.84 → 0.45 ms). The
+// crossover depends on the game: networks (161 k) is still faster on one
+// thread, evasion 6 6 (161 k) already faster on two (1.20 against 1.45 ms).
+inline constexpr std::size_t kOneThreadBelowEdges = std::size_t{1} << 16;
 
 struct SolveStats {
   double seconds = 0;
