@@ -26,6 +26,17 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
   if(GR1X_NATIVE)
     add_compile_options(-march=native)
+    # AMD's Zen 1 and Zen 2 (family 0x17; Hygon's Dhyana, 0x18, is Zen 1)
+    # have BMI2 but run pext in microcode, some 250 cycles instead of 3, so
+    # the loops that gather bits with it (lift_states, support_slot, the
+    # fixpoint's byte packing) are faster in their portable form there.
+    if(EXISTS /proc/cpuinfo)
+      file(READ /proc/cpuinfo GR1X_CPUINFO LIMIT 2048)
+      if(GR1X_CPUINFO MATCHES "(AuthenticAMD|HygonGenuine)" AND GR1X_CPUINFO MATCHES "cpu family[ \t]*: (23|24)\n")
+        add_compile_options(-mno-bmi2)
+        message(STATUS "gr1x: AMD CPU family ${CMAKE_MATCH_1} (Zen 1/2, pext in microcode): building with -mno-bmi2")
+      endif()
+    endif()
   endif()
 endif()
 if(GR1X_SANITIZE)
