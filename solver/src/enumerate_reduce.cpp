@@ -672,20 +672,19 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     return;
   }
   // Identical choices: the same successors in the same order, the same
-  // edge labels. Choices are sorted by a signature of those (a hash: equal
-  // choices have equal signatures, and same() decides), then each is
-  // compared with the earlier distinct choices of its signature.
+  // edge labels. Choices are sorted by a signature of their successors (a
+  // hash: equal choices have equal signatures, and same() decides), then
+  // each is compared with the earlier distinct choices of its signature.
+  // The labels stay out of the signature: within a bundle they are a
+  // function of the successor (merged states keep every variable an edge
+  // goal reads), and gathering their bits per successor was 9 M of
+  // networks' 280 M instructions.
   std::vector<std::pair<std::uint64_t, std::uint32_t>>& by_sig = choice_order_;
   by_sig.clear();
   for (std::size_t c = 0; c < num; ++c) {
     const auto [b, e] = range(c);
     std::uint64_t h = 0x9e3779b97f4a7c15ull ^ (e - b);
-    for (std::size_t i = b; i < e; ++i) {
-      Word labels_of_i = 0;
-      for (std::size_t g = 0; g < num_edge_goals; ++g)
-        labels_of_i = (labels_of_i << 1) ^ (labels_of_i >> 63) ^ Word{bit(out.edge_labels.data() + g * label_words, i)};
-      h = (h ^ out.hashes[i] ^ (labels_of_i * 0x9e3779b97f4a7c15ull)) * 0xbf58476d1ce4e5b9ull + (h >> 29);
-    }
+    for (std::size_t i = b; i < e; ++i) h = (h ^ out.hashes[i]) * 0xbf58476d1ce4e5b9ull + (h >> 29);
     by_sig.emplace_back(mix(h), static_cast<std::uint32_t>(c));
   }
   std::sort(by_sig.begin(), by_sig.end());
@@ -723,12 +722,35 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     }
   }
   // Dominance, among the remaining choices with the same set of successor
-  // keys: groups are runs of (hash of that set, choice), sorted.
+  // keys: groups are runs of (hash of that set, choice), sorted. Sorting
+  // each choice's keys for that hash was a fifth of networks' and
+  // error_resilience's drop_choices, for groups that almost never form, so
+  // a summary that equal sets share (the least and the greatest key hash,
+  // a bit per key's top six bits) is taken first, in one pass: only the
+  // choices whose summary another choice shares can be in a group.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>>& summaries = key_summaries_;
+  summaries.clear();
+  for (std::size_t c = 0; c < num && distinct > 1; ++c) {
+    if (!keep[c]) continue;
+    const auto [b, e] = range(c);
+    std::uint64_t lo = ~std::uint64_t{0}, hi = 0, top = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      const std::uint64_t k = out.bundle_hashes[i];
+      lo = std::min(lo, k);
+      hi = std::max(hi, k);
+      top |= std::uint64_t{1} << (k >> 58);
+    }
+    summaries.emplace_back(mix(mix(lo ^ top) ^ hi), static_cast<std::uint32_t>(c));
+  }
+  std::sort(summaries.begin(), summaries.end());
   std::vector<std::pair<std::uint64_t, std::uint32_t>>& groups = choice_order_;
   groups.clear();
   std::vector<std::uint64_t>& keys = key_hashes_;
-  for (std::size_t c = 0; c < num && distinct > 1; ++c) {
-    if (!keep[c]) continue;
+  for (std::size_t s = 0; s < summaries.size(); ++s) {
+    const bool shared = (s > 0 && summaries[s - 1].first == summaries[s].first) ||
+                        (s + 1 < summaries.size() && summaries[s + 1].first == summaries[s].first);
+    if (!shared) continue;
+    const std::uint32_t c = summaries[s].second;
     const auto [b, e] = range(c);
     keys.assign(out.bundle_hashes.begin() + std::ptrdiff_t(b), out.bundle_hashes.begin() + std::ptrdiff_t(e));
     std::sort(keys.begin(), keys.end());

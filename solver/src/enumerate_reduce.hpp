@@ -291,8 +291,10 @@ class ChoiceReducer {
   std::vector<std::uint32_t> list_stamp_;
   std::uint32_t list_epoch_ = 0;
   // drop_choices()' (signature, choice) pairs, then (successor keys' hash,
-  // choice) pairs; and one choice's successor key hashes.
+  // choice) pairs; (successor keys' summary, choice) pairs; and one
+  // choice's successor key hashes.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> choice_order_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> key_summaries_;
   std::vector<std::uint64_t> key_hashes_;
   std::vector<std::uint32_t> kept_successors_;  // compact()'s scratch
   std::vector<Word> kept_labels_;
