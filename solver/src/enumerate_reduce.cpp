@@ -24,6 +24,13 @@ constexpr std::size_t kMaxAntichain = 1024;
 constexpr std::size_t kMaxStateLabelRows = std::size_t{1} << 14;
 
 bool bit(const Word* w, std::size_t i) { return (w[i / 64] >> (i % 64)) & 1u; }
+// Bits [i, i + len) of the `words` words at w, len ≤ 64, as the low bits.
+Word bits_at(const Word* w, std::size_t words, std::size_t i, std::size_t len) {
+  const std::size_t at = i / 64, shift = i % 64;
+  Word v = w[at] >> shift;
+  if (shift && at + 1 < words) v |= w[at + 1] << (64 - shift);
+  return len == 64 ? v : v & ((Word{1} << len) - 1);
+}
 }  // namespace
 
 std::size_t ChoiceReducer::WordsHash::operator()(const std::vector<FormulaId>& v) const noexcept {
@@ -641,7 +648,8 @@ bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/,
 void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   const std::size_t num = out.ends.size();
   if (num < 2) return;
-  std::vector<char> keep(num, 1);
+  std::vector<char>& keep = keep_scratch_;
+  keep.assign(num, 1);
   auto range = [&](std::size_t c) {
     return std::pair<std::size_t, std::size_t>{c ? out.ends[c - 1] : 0, out.ends[c]};
   };
@@ -688,18 +696,20 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     by_sig.emplace_back(mix(h), static_cast<std::uint32_t>(c));
   }
   std::sort(by_sig.begin(), by_sig.end());
+  // A choice's successors are consecutive in the batch and in each goal's
+  // labels: compared as one run of words, and 64 label bits at a time.
   auto same = [&](std::size_t c, std::size_t d) {
     const auto [cb, ce] = range(c);
     const auto [db, de] = range(d);
     if (ce - cb != de - db) return false;
-    for (std::size_t k = 0; k < ce - cb; ++k) {
-      if (!std::equal(out.batch.data() + (cb + k) * W_, out.batch.data() + (cb + k + 1) * W_,
-                      out.batch.data() + (db + k) * W_))
-        return false;
-      for (std::size_t g = 0; g < num_edge_goals; ++g)
-        if (bit(out.edge_labels.data() + g * label_words, cb + k) !=
-            bit(out.edge_labels.data() + g * label_words, db + k))
-          return false;
+    if (!std::equal(out.batch.data() + cb * W_, out.batch.data() + ce * W_, out.batch.data() + db * W_))
+      return false;
+    for (std::size_t g = 0; g < num_edge_goals; ++g) {
+      const Word* labels = out.edge_labels.data() + g * label_words;
+      for (std::size_t k = 0; k < ce - cb; k += 64) {
+        const std::size_t len = std::min<std::size_t>(64, ce - cb - k);
+        if (bits_at(labels, label_words, cb + k, len) != bits_at(labels, label_words, db + k, len)) return false;
+      }
     }
     return true;
   };

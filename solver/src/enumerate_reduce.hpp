@@ -296,6 +296,7 @@ class ChoiceReducer {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> choice_order_;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> key_summaries_;
   std::vector<std::uint64_t> key_hashes_;
+  std::vector<char> keep_scratch_;               // drop_choices()' choices kept
   std::vector<std::uint32_t> kept_successors_;  // compact()'s scratch
   std::vector<Word> kept_labels_;
 };
