@@ -29,6 +29,7 @@ GraphBuilder::GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgr
   }
   g_.bundle_choices.push_back(0);
   g_.choice_edges.push_back(0);
+  g_.pred_begin.push_back(0);
   g_.init_groups.push_back(0);
   key_.assign(W_, 0);
   state_.assign(W_, 0);
@@ -67,6 +68,7 @@ void GraphBuilder::on_new_state(StateId id, std::uint64_t bh) {
   bundles_.reserve(1, bundle_keys_);
   const auto [b, fresh] = bundles_.find_or_add_hashed(key_.data(), bh, bundle_keys_);
   g_.state_bundle.push_back(b);
+  g_.pred_begin.push_back(0);
   if (fresh && new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
   if ((id & 4095) == 0) check_budget();
 }
@@ -123,6 +125,17 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
       g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
       g_.choice_bundle.push_back(b);
     }
+  }
+  // Each new edge's target counted at pred_begin[t + 1], for
+  // build_indexes(): here the edges are in cache, and this thread waits on
+  // the producer in the pipeline, where a pass after the last bundle would
+  // be on the critical path (2.4 M of example_outermost's instructions).
+  {
+    const StateId* targets = g_.successors.data();
+    std::uint32_t* in_degree = g_.pred_begin.data() + 1;
+    const std::size_t end = g_.successors.size();
+#pragma GCC unroll 4
+    for (std::size_t e = base; e < end; ++e) ++in_degree[targets[e]];
   }
   // The bundle's label bits, a word at a time, shifted to the edges' place.
   const std::size_t label_words = (n + 63) / 64, shift = base % 64;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <vector>
 
-#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "enumerate_finish.hpp"
 
@@ -20,6 +20,23 @@ void index_bundle_states(GameGraph& g) {
   for (StateId s = 0; s < n; ++s) g.bundle_state_ids[fill[g.state_bundle[s]]++] = s;
 }
 
+namespace {
+// pred[cursor[t]++] = c for each edge c → t of choices [first, last).
+// Through local pointers with the choice's end held: a store through
+// `cursor` could otherwise change choice_edges for all the compiler knows,
+// and a dense game (275 edges per state) reloaded it on every edge.
+void fill_predecessors(GameGraph& g, std::size_t first, std::size_t last, std::uint32_t* cursor) {
+  const EdgeId* choice_edges = g.choice_edges.data();
+  const StateId* successors = g.successors.data();
+  ChoiceId* pred = g.pred_choices.data();
+  for (std::size_t c = first; c < last; ++c) {
+    const EdgeId end = choice_edges[c + 1];
+#pragma GCC unroll 4
+    for (EdgeId e = choice_edges[c]; e < end; ++e) pred[cursor[successors[e]]++] = static_cast<ChoiceId>(c);
+  }
+}
+}  // namespace
+
 void build_indexes(BuiltGraph& built, unsigned threads) {
   GameGraph& g = built.graph;
   const std::size_t n = g.state_bundle.size(), edges = g.successors.size(), choices = g.num_choices();
@@ -28,62 +45,48 @@ void build_indexes(BuiltGraph& built, unsigned threads) {
   // needed, and already written once). Every entry is written below.
   g.pred_choices = std::move(built.state_table).recycle_as<ChoiceId>();
   g.pred_choices.resize_for_overwrite(edges);
-  g.pred_begin.assign(n + 1, 0);
-  // Sorted in `parts` consecutive ranges of choices at once, each with a
-  // cursor per state: t's list holds part 0's choices into t, then part
-  // 1's, ..., in choice order as one pass makes it, for any number of
-  // parts. At most two, and only with two edges per state: their cursors
-  // (8 bytes per state) then fit in what the budget counts for solving,
-  // which is not allocated yet (GraphBuilder::estimated_bytes).
-  const std::size_t parts = threads > 1 && edges >= 2 * n ? 2 : 1;
-  if (parts == 1) {
-    for (StateId t : g.successors) ++g.pred_begin[t + 1];
+  // pred_begin[t + 1] holds t's in-degree (GraphBuilder::add_bundle).
+  if (g.pred_begin.size() != n + 1) throw Error(ErrorKind::Internal, "enumerator: in-degrees not counted");
+  // Sorted in one range of choices, or in two consecutive ones at once,
+  // each with a cursor per state: t's list holds part 0's choices into t,
+  // then part 1's, in choice order as one pass makes it. Two only with two
+  // edges per state: their cursors (8 bytes per state) then fit in what
+  // the budget counts for solving, which is not allocated yet
+  // (GraphBuilder::estimated_bytes).
+  if (threads < 2 || edges < 2 * n) {
     for (std::size_t s = 0; s < n; ++s) g.pred_begin[s + 1] += g.pred_begin[s];
     // pred_begin[t] serves as t's cursor, which leaves it at t+1's start;
-    // shifting back restores it. Through local pointers with the choice's
-    // end held: a store through `cursor` could otherwise change
-    // choice_edges for all the compiler knows, and a dense game (275 edges
-    // per state) reloaded it on every edge.
-    const EdgeId* choice_edges = g.choice_edges.data();
-    const StateId* successors = g.successors.data();
-    std::uint32_t* cursor = g.pred_begin.data();
-    ChoiceId* pred = g.pred_choices.data();
-    for (ChoiceId c = 0; c < choices; ++c) {
-      const EdgeId end = choice_edges[c + 1];
-      for (EdgeId e = choice_edges[c]; e < end; ++e) pred[cursor[successors[e]]++] = c;
-    }
+    // shifting back restores it.
+    fill_predecessors(g, 0, choices, g.pred_begin.data());
     for (std::size_t s = n; s > 0; --s) g.pred_begin[s] = g.pred_begin[s - 1];
     g.pred_begin[0] = 0;
     return;
   }
-  // Part p: choices [first[p], first[p + 1]), about edges / parts edges each.
-  std::vector<std::size_t> first(parts + 1, choices);
-  for (std::size_t p = 0; p < parts; ++p)
-    first[p] = static_cast<std::size_t>(
-        std::lower_bound(g.choice_edges.begin(), g.choice_edges.begin() + std::ptrdiff_t(choices),
-                         static_cast<EdgeId>(p * edges / parts)) -
-        g.choice_edges.begin());
-  std::vector<std::uint32_t> cursor(parts * n, 0);  // part p's at p·n + t
-  tbb::parallel_for(std::size_t{0}, parts, [&](std::size_t p) {
-    std::uint32_t* count = cursor.data() + p * n;
-    for (EdgeId e = g.choice_edges[first[p]]; e < g.choice_edges[first[p + 1]]; ++e) ++count[g.successors[e]];
-  });
+  // Part 0: choices [0, middle), about half the edges; part 1 the rest.
+  const auto middle = static_cast<std::size_t>(
+      std::lower_bound(g.choice_edges.begin(), g.choice_edges.begin() + std::ptrdiff_t(choices),
+                       static_cast<EdgeId>(edges / 2)) -
+      g.choice_edges.begin());
+  // Part 0's in-degrees counted here; part 1's are the rest of each total.
+  std::vector<std::uint32_t> cursor(2 * n, 0);  // part p's at p·n + t
+  {
+    const StateId* successors = g.successors.data();
+    std::uint32_t* count = cursor.data();
+    const EdgeId end = g.choice_edges[middle];
+#pragma GCC unroll 4
+    for (EdgeId e = 0; e < end; ++e) ++count[successors[e]];
+  }
   std::uint32_t at = 0;
   for (std::size_t t = 0; t < n; ++t) {
+    const std::uint32_t total = g.pred_begin[t + 1], in_part0 = cursor[t];
     g.pred_begin[t] = at;
-    for (std::size_t p = 0; p < parts; ++p) {
-      const std::uint32_t count = cursor[p * n + t];
-      cursor[p * n + t] = at;
-      at += count;
-    }
+    cursor[t] = at;
+    cursor[n + t] = at + in_part0;
+    at += total;
   }
   g.pred_begin[n] = at;
-  tbb::parallel_for(std::size_t{0}, parts, [&](std::size_t p) {
-    std::uint32_t* next = cursor.data() + p * n;
-    for (std::size_t c = first[p]; c < first[p + 1]; ++c)
-      for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e)
-        g.pred_choices[next[g.successors[e]]++] = static_cast<ChoiceId>(c);
-  });
+  tbb::parallel_invoke([&] { fill_predecessors(g, 0, middle, cursor.data()); },
+                       [&] { fill_predecessors(g, middle, choices, cursor.data() + n); });
 }
 
 }  // namespace gr1x::enumeration
