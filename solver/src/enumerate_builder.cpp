@@ -46,7 +46,7 @@ void GraphBuilder::add_initial_state(const Word* xy) {
   std::copy(xy, xy + W_, state_.begin());
   ctx_.mask_state(state_.data());
   for (std::size_t w = 0; w < W_; ++w) key_[w] = state_[w] & ctx_.key_mask[w];
-  const StateId s = intern(state_.data(), hash_key(state_.data(), W_), hash_key(key_.data(), W_));
+  const StateId s = intern(state_.data(), hash_key(state_.data(), W_));
   // Merged outputs can make two answers one state: list it once.
   if (!ctx_.dedupe || in_group_.insert(s).second) g_.init_states.push_back(s);
 }
@@ -54,19 +54,19 @@ void GraphBuilder::add_initial_state(const Word* xy) {
 void GraphBuilder::end_initial_group() { g_.init_groups.push_back(static_cast<std::uint32_t>(g_.init_states.size())); }
 
 // Looks a valuation up, adding it as a new state (and its bundle, when new)
-// when it is not known yet. h: the valuation's hash; bh: its bundle key's.
-inline StateId GraphBuilder::intern(const Word* val, std::uint64_t h, std::uint64_t bh) {
+// when it is not known yet. h: the valuation's hash.
+inline StateId GraphBuilder::intern(const Word* val, std::uint64_t h) {
   auto [id, fresh] = states_.find_or_add_hashed(val, h, g_.valuations);
-  if (fresh) on_new_state(id, bh);
+  if (fresh) on_new_state(id);
   return id;
 }
 
-void GraphBuilder::on_new_state(StateId id, std::uint64_t bh) {
+void GraphBuilder::on_new_state(StateId id) {
   if (id >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
   const Word* val = g_.valuations.data() + std::size_t(id) * W_;
   for (std::size_t w = 0; w < W_; ++w) key_[w] = val[w] & ctx_.key_mask[w];
   bundles_.reserve(1, bundle_keys_);
-  const auto [b, fresh] = bundles_.find_or_add_hashed(key_.data(), bh, bundle_keys_);
+  const auto [b, fresh] = bundles_.find_or_add(key_.data(), bundle_keys_);
   g_.state_bundle.push_back(b);
   g_.pred_begin.push_back(0);
   if (fresh && new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
@@ -79,9 +79,13 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   auto too_many_edges = [&] { throw_resource_error("the game has more than 2^32 edges: " + counts()); };
   if (base + n >= UINT32_MAX) too_many_edges();
   states_.reserve(n, g_.valuations);
+  // The successors hashed here, not by the producer: this thread waits on
+  // it, and only the edges of the choices kept are hashed.
+  hashes_.resize(n);
+  std::uint64_t* hashes = hashes_.data();
+  for (std::size_t i = 0; i < n; ++i) hashes[i] = hash_key(moves.batch.data() + i * W_, W_);
   // Two stages ahead: the slot, then the key it names.
   constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8;
-  const std::uint64_t* hashes = moves.hashes.data();
   for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
   // Straight into the graph when no list is shared; else into interned_,
   // from which the choices take their ranges.
@@ -89,7 +93,7 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
     for (std::size_t i = 0; i < n; ++i) {
       if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
       if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
-      append(intern(moves.batch.data() + i * W_, hashes[i], moves.bundle_hashes[i]));
+      append(intern(moves.batch.data() + i * W_, hashes[i]));
     }
   };
   if (moves.lists.empty()) {

@@ -64,8 +64,8 @@ class GraphBuilder {
   BuiltGraph finish() &&;
 
  private:
-  StateId intern(const Word* val, std::uint64_t h, std::uint64_t bh);
-  void on_new_state(StateId id, std::uint64_t bh);
+  StateId intern(const Word* val, std::uint64_t h);
+  void on_new_state(StateId id);
   std::size_t estimated_bytes(bool with_growth) const;
   std::string counts() const;
 
@@ -82,6 +82,7 @@ class GraphBuilder {
   std::vector<std::uint32_t> list_begin_{0};
   std::vector<StateId> list_states_;
   std::vector<StateId> interned_;  // a bundle's batch, as states
+  std::vector<std::uint64_t> hashes_;  // a bundle's batch, hashed
   std::vector<std::vector<Word>> edge_labels_;
 };
 

@@ -7,7 +7,7 @@
 // The steps a bundle's moves go through in the producer, in order:
 //   successors   per choice (x'), its successor valuations, or a shared list's id
 //   labels       edge-goal labels, from the full valuations (x', y')
-//   finish       masked to what a state keeps, repeats dropped, hashed
+//   finish       masked to what a state keeps, repeats dropped
 // A step that changes the choices of a bundle (e.g. merging choices that
 // are the same move) belongs between labels and finish: it sees full
 // valuations and every label, and leaves ends/lists/labels consistent.
@@ -36,10 +36,6 @@ struct BundleMoves {
   // to be remembered under that id), or an id alone (the successors of an
   // earlier choice; none in `batch`). Ids are handed out in order, from 0.
   std::vector<std::uint32_t> lists;
-  // Per successor in `batch`: its hash, and its bundle key's (for the state
-  // and bundle tables, should it be new).
-  std::vector<std::uint64_t> hashes;
-  std::vector<std::uint64_t> bundle_hashes;
   // Per edge goal g (EnumerationContext::edge_goals), ⌈n/64⌉ words from
   // g·⌈n/64⌉, n = successors in `batch`: bit i says whether g holds on the
   // edge to successor i.

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <string>
-#include <tuple>
 
 namespace gr1x::enumeration {
 
@@ -139,19 +138,15 @@ void Producer::label_edges(BundleMoves& out) const {
           edge_programs_[gi]->evaluate_lanes(out.batch.data() + i * W_, std::min<std::size_t>(64, n - i), W_);
 }
 
-// Masks the successors to what a state keeps, drops the repeats that makes,
-// and hashes them (and their bundle keys) for the consumer's tables.
+// Masks the successors to what a state keeps and drops the repeats that
+// makes. The consumer hashes them for its tables (it waits on this thread).
 void Producer::finish(BundleMoves& out) {
   std::vector<Word>& batch = out.batch;
-  std::size_t n = batch.size() / W_;
+  const std::size_t n = batch.size() / W_;
   if (ctx_.masking) {
     for (std::size_t i = 0; i < n; ++i) ctx_.mask_state(batch.data() + i * W_);
-    if (ctx_.dedupe) n = drop_repeated_successors(out);
+    if (ctx_.dedupe) drop_repeated_successors(out);
   }
-  out.hashes.resize(n);
-  out.bundle_hashes.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    std::tie(out.hashes[i], out.bundle_hashes[i]) = hash_key_and_masked(batch.data() + i * W_, ctx_.key_mask.data(), W_);
 }
 
 // Merged answers to one choice can be the same state: keeps the first of

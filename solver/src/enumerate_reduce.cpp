@@ -626,13 +626,14 @@ void ChoiceReducer::label_successor(const Word* /*key*/, const BundleMoves& out,
 // Whether choice c dominates choice d (see the header): successor i's G_
 // label values are at labels + row[i] * G_ (equal rows: equal labels).
 bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/, const BundleMoves& out,
-                              const std::uint8_t* labels, const std::vector<std::uint32_t>& row) {
+                              const std::uint64_t* key_hashes, const std::uint8_t* labels,
+                              const std::vector<std::uint32_t>& row) {
   const std::size_t cb = c ? out.ends[c - 1] : 0, ce = out.ends[c];
   const std::size_t db = d ? out.ends[d - 1] : 0, de = out.ends[d];
   for (std::size_t t = cb; t < ce; ++t) {
     bool answered = false;
     for (std::size_t u = db; u < de && !answered; ++u) {
-      if (out.bundle_hashes[t] != out.bundle_hashes[u]) continue;
+      if (key_hashes[t] != key_hashes[u]) continue;
       const Word* a = out.batch.data() + t * W_;
       const Word* b = out.batch.data() + u * W_;
       bool same_key = true;
@@ -681,18 +682,19 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   }
   // Identical choices: the same successors in the same order, the same
   // edge labels. Choices are sorted by a signature of their successors (a
-  // hash: equal choices have equal signatures, and same() decides), then
-  // each is compared with the earlier distinct choices of its signature.
-  // The labels stay out of the signature: within a bundle they are a
-  // function of the successor (merged states keep every variable an edge
-  // goal reads), and gathering their bits per successor was 9 M of
-  // networks' 280 M instructions.
+  // hash of their words, which lie in one run: equal choices have equal
+  // signatures, and same() decides), then each is compared with the
+  // earlier distinct choices of its signature. The labels stay out of the
+  // signature: within a bundle they are a function of the successor
+  // (merged states keep every variable an edge goal reads), and gathering
+  // their bits per successor was 9 M of networks' 280 M instructions.
   std::vector<std::pair<std::uint64_t, std::uint32_t>>& by_sig = choice_order_;
   by_sig.clear();
   for (std::size_t c = 0; c < num; ++c) {
     const auto [b, e] = range(c);
     std::uint64_t h = 0x9e3779b97f4a7c15ull ^ (e - b);
-    for (std::size_t i = b; i < e; ++i) h = (h ^ out.hashes[i]) * 0xbf58476d1ce4e5b9ull + (h >> 29);
+    for (const Word* w = out.batch.data() + b * W_; w != out.batch.data() + e * W_; ++w)
+      h = (h ^ *w) * 0xbf58476d1ce4e5b9ull + (h >> 29);
     by_sig.emplace_back(mix(h), static_cast<std::uint32_t>(c));
   }
   std::sort(by_sig.begin(), by_sig.end());
@@ -738,14 +740,27 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   // a summary that equal sets share (the least and the greatest key hash,
   // a bit per key's top six bits) is taken first, in one pass: only the
   // choices whose summary another choice shares can be in a group.
+  // The kept choices' successor keys are hashed here, in the bundles that
+  // get this far, by hash_key's chain without its final mix: a bijection,
+  // which separates no more keys, and one multiply for a one-word key.
   std::vector<std::pair<std::uint64_t, std::uint32_t>>& summaries = key_summaries_;
   summaries.clear();
+  std::vector<std::uint64_t>& key_of = successor_keys_;
+  if (distinct > 1) key_of.resize(n);
+  // Local pointers: a store to key_of could change the others' data for all
+  // the compiler knows.
+  const Word* const batch = out.batch.data();
+  const Word* const key_mask = ctx_.key_mask.data();
+  std::uint64_t* const key_at = key_of.data();
   for (std::size_t c = 0; c < num && distinct > 1; ++c) {
     if (!keep[c]) continue;
     const auto [b, e] = range(c);
     std::uint64_t lo = ~std::uint64_t{0}, hi = 0, top = 0;
     for (std::size_t i = b; i < e; ++i) {
-      const std::uint64_t k = out.bundle_hashes[i];
+      const Word* t = batch + i * W_;
+      std::uint64_t k = 0;
+      for (std::size_t w = 0; w < W_; ++w) k = (k ^ (t[w] & key_mask[w])) * 0xbf58476d1ce4e5b9ull + (k >> 29);
+      key_at[i] = k;
       lo = std::min(lo, k);
       hi = std::max(hi, k);
       top |= std::uint64_t{1} << (k >> 58);
@@ -762,7 +777,7 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     if (!shared) continue;
     const std::uint32_t c = summaries[s].second;
     const auto [b, e] = range(c);
-    keys.assign(out.bundle_hashes.begin() + std::ptrdiff_t(b), out.bundle_hashes.begin() + std::ptrdiff_t(e));
+    keys.assign(key_of.begin() + std::ptrdiff_t(b), key_of.begin() + std::ptrdiff_t(e));
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     std::uint64_t h = mix(keys.size() + 1);
@@ -815,7 +830,7 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     for (std::size_t c : members) {
       bool beaten = false;
       for (std::size_t d : kept)
-        if (dominates(d, c, key, out, label_base, row)) {
+        if (dominates(d, c, key, out, key_of.data(), label_base, row)) {
           beaten = true;
           break;
         }
@@ -826,7 +841,7 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
       }
       std::size_t o = 0;
       for (std::size_t d : kept) {
-        if (dominates(c, d, key, out, label_base, row)) {
+        if (dominates(c, d, key, out, key_of.data(), label_base, row)) {
           keep[d] = 0;
           ++counts_.dominated;
         } else {
@@ -876,12 +891,8 @@ void ChoiceReducer::compact(BundleMoves& out, const std::vector<char>& keep) {
       if (bit(out.edge_labels.data() + g * label_words, i)) labels[g * kept_words + k / 64] |= Word{1} << (k % 64);
     if (i == k) continue;
     std::copy_n(out.batch.data() + i * W_, W_, out.batch.data() + k * W_);
-    out.hashes[k] = out.hashes[i];
-    out.bundle_hashes[k] = out.bundle_hashes[i];
   }
   out.batch.resize(m * W_);
-  out.hashes.resize(m);
-  out.bundle_hashes.resize(m);
   out.edge_labels.swap(labels);
 }
 

@@ -193,7 +193,8 @@ class ChoiceReducer {
   // evaluated once per enumeration. Rows are added, and the memo is cleared
   // only between bundles (drop_choices), so rows stay valid within one.
   std::uint32_t state_label_row(const Word* t);
-  bool dominates(std::size_t c, std::size_t d, const Word* key, const BundleMoves& out, const std::uint8_t* labels,
+  bool dominates(std::size_t c, std::size_t d, const Word* key, const BundleMoves& out,
+                 const std::uint64_t* key_hashes, const std::uint8_t* labels,
                  const std::vector<std::uint32_t>& row);
   void compact(BundleMoves& out, const std::vector<char>& keep);
 
@@ -296,6 +297,7 @@ class ChoiceReducer {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> choice_order_;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> key_summaries_;
   std::vector<std::uint64_t> key_hashes_;
+  std::vector<std::uint64_t> successor_keys_;  // drop_choices()' hash of each successor's bundle key
   std::vector<char> keep_scratch_;               // drop_choices()' choices kept
   std::vector<std::uint32_t> kept_successors_;  // compact()'s scratch
   std::vector<Word> kept_labels_;
