@@ -83,13 +83,25 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   // it, and only the edges of the choices kept are hashed.
   hashes_.resize(n);
   std::uint64_t* hashes = hashes_.data();
-  for (std::size_t i = 0; i < n; ++i) hashes[i] = hash_key(moves.batch.data() + i * W_, W_);
-  // Two stages ahead: the slot, then the key it names.
-  constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8;
-  for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
+  if (W_ == 1) {  // the word loop unrolled away
+    for (std::size_t i = 0; i < n; ++i) hashes[i] = hash_key(moves.batch.data() + i, 1);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) hashes[i] = hash_key(moves.batch.data() + i * W_, W_);
+  }
+  // Two stages ahead: the slot, then the key it names; not while the
+  // table is small enough to stay in cache, where the prefetches were a
+  // tenth of the lookups' instructions (networks, 13 k states).
+  constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8, kCachedTableBytes = std::size_t{256} << 10;
+  const bool prefetch = states_.bytes() > kCachedTableBytes;
+  if (prefetch)
+    for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
   // Straight into the graph when no list is shared; else into interned_,
   // from which the choices take their ranges.
   auto intern_batch = [&](auto&& append) {
+    if (!prefetch) {
+      for (std::size_t i = 0; i < n; ++i) append(intern(moves.batch.data() + i * W_, hashes[i]));
+      return;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
       if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());

@@ -759,7 +759,11 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     for (std::size_t i = b; i < e; ++i) {
       const Word* t = batch + i * W_;
       std::uint64_t k = 0;
-      for (std::size_t w = 0; w < W_; ++w) k = (k ^ (t[w] & key_mask[w])) * 0xbf58476d1ce4e5b9ull + (k >> 29);
+      if (W_ == 1) {
+        k = (t[0] & key_mask[0]) * 0xbf58476d1ce4e5b9ull;  // the chain's one step from 0
+      } else {
+        for (std::size_t w = 0; w < W_; ++w) k = (k ^ (t[w] & key_mask[w])) * 0xbf58476d1ce4e5b9ull + (k >> 29);
+      }
       key_at[i] = k;
       lo = std::min(lo, k);
       hi = std::max(hi, k);
