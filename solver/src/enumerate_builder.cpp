@@ -81,7 +81,7 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   states_.reserve(n, g_.valuations);
   // The successors hashed here, not by the producer: this thread waits on
   // it, and only the edges of the choices kept are hashed.
-  hashes_.resize(n);
+  if (hashes_.size() < n) hashes_.resize(n);  // only grows: resize() zeroes what it adds
   std::uint64_t* hashes = hashes_.data();
   if (W_ == 1) {  // the word loop unrolled away
     for (std::size_t i = 0; i < n; ++i) hashes[i] = hash_key(moves.batch.data() + i, 1);
@@ -95,28 +95,26 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   const bool prefetch = states_.bytes() > kCachedTableBytes;
   if (prefetch)
     for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
-  // Straight into the graph when no list is shared; else into interned_,
-  // from which the choices take their ranges.
-  auto intern_batch = [&](auto&& append) {
-    if (!prefetch) {
-      for (std::size_t i = 0; i < n; ++i) append(intern(moves.batch.data() + i * W_, hashes[i]));
-      return;
-    }
+  // Into interned_, through a pointer (a push_back per edge checked the
+  // graph's capacity each time), from which the choices take their ranges.
+  if (interned_.size() < n) interned_.resize(n);
+  StateId* const ids = interned_.data();
+  if (prefetch) {
     for (std::size_t i = 0; i < n; ++i) {
       if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
       if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
-      append(intern(moves.batch.data() + i * W_, hashes[i]));
+      ids[i] = intern(moves.batch.data() + i * W_, hashes[i]);
     }
-  };
+  } else {
+    for (std::size_t i = 0; i < n; ++i) ids[i] = intern(moves.batch.data() + i * W_, hashes[i]);
+  }
   if (moves.lists.empty()) {
-    intern_batch([&](StateId t) { g_.successors.push_back(t); });
+    g_.successors.insert(g_.successors.end(), ids, ids + n);
     for (std::uint32_t end : moves.ends) {
       g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
       g_.choice_bundle.push_back(b);
     }
   } else {
-    interned_.clear();
-    intern_batch([&](StateId t) { interned_.push_back(t); });
     std::size_t at = 0;
     for (std::size_t m = 0; m < moves.ends.size(); ++m) {
       const std::uint32_t list = moves.lists[m];

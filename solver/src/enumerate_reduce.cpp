@@ -746,7 +746,7 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   std::vector<std::pair<std::uint64_t, std::uint32_t>>& summaries = key_summaries_;
   summaries.clear();
   std::vector<std::uint64_t>& key_of = successor_keys_;
-  if (distinct > 1) key_of.resize(n);
+  if (distinct > 1 && key_of.size() < n) key_of.resize(n);  // only grows: resize() zeroes what it adds
   // Local pointers: a store to key_of could change the others' data for all
   // the compiler knows.
   const Word* const batch = out.batch.data();
