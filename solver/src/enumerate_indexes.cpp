@@ -21,10 +21,11 @@ void index_bundle_states(GameGraph& g) {
 }
 
 namespace {
-// pred[cursor[t]++] = c for each edge c → t of choices [first, last).
-// Through local pointers with the choice's end held: a store through
-// `cursor` could otherwise change choice_edges for all the compiler knows,
-// and a dense game (275 edges per state) reloaded it on every edge.
+// pred[cursor[t]++] = c for each edge c → t of choices [first, last), in
+// choice order. Through local pointers with the choice's end held: a
+// store through `cursor` could otherwise change choice_edges for all the
+// compiler knows, and a dense game (275 edges per state) reloaded it on
+// every edge.
 void fill_predecessors(GameGraph& g, std::size_t first, std::size_t last, std::uint32_t* cursor) {
   const EdgeId* choice_edges = g.choice_edges.data();
   const StateId* successors = g.successors.data();
@@ -33,6 +34,18 @@ void fill_predecessors(GameGraph& g, std::size_t first, std::size_t last, std::u
     const EdgeId end = choice_edges[c + 1];
 #pragma GCC unroll 4
     for (EdgeId e = choice_edges[c]; e < end; ++e) pred[cursor[successors[e]]++] = static_cast<ChoiceId>(c);
+  }
+}
+// The same from the lists' ends: pred[--cursor[t]] = c, choices from last
+// - 1 down to first, so each list's tail holds them in choice order.
+void fill_predecessors_backwards(GameGraph& g, std::size_t first, std::size_t last, std::uint32_t* cursor) {
+  const EdgeId* choice_edges = g.choice_edges.data();
+  const StateId* successors = g.successors.data();
+  ChoiceId* pred = g.pred_choices.data();
+  for (std::size_t c = last; c-- > first;) {
+    const EdgeId begin = choice_edges[c];
+#pragma GCC unroll 4
+    for (EdgeId e = choice_edges[c + 1]; e-- > begin;) pred[--cursor[successors[e]]] = static_cast<ChoiceId>(c);
   }
 }
 }  // namespace
@@ -47,6 +60,7 @@ void build_indexes(BuiltGraph& built, unsigned threads) {
   g.pred_choices.resize_for_overwrite(edges);
   // pred_begin[t + 1] holds t's in-degree (GraphBuilder::add_bundle).
   if (g.pred_begin.size() != n + 1) throw Error(ErrorKind::Internal, "enumerator: in-degrees not counted");
+  for (std::size_t s = 0; s < n; ++s) g.pred_begin[s + 1] += g.pred_begin[s];
   // Sorted in one range of choices, or in two consecutive ones at once,
   // each with a cursor per state: t's list holds part 0's choices into t,
   // then part 1's, in choice order as one pass makes it. Two only with two
@@ -54,7 +68,6 @@ void build_indexes(BuiltGraph& built, unsigned threads) {
   // the budget counts for solving, which is not allocated yet
   // (GraphBuilder::estimated_bytes).
   if (threads < 2 || edges < 2 * n) {
-    for (std::size_t s = 0; s < n; ++s) g.pred_begin[s + 1] += g.pred_begin[s];
     // pred_begin[t] serves as t's cursor, which leaves it at t+1's start;
     // shifting back restores it.
     fill_predecessors(g, 0, choices, g.pred_begin.data());
@@ -67,26 +80,12 @@ void build_indexes(BuiltGraph& built, unsigned threads) {
       std::lower_bound(g.choice_edges.begin(), g.choice_edges.begin() + std::ptrdiff_t(choices),
                        static_cast<EdgeId>(edges / 2)) -
       g.choice_edges.begin());
-  // Part 0's in-degrees counted here; part 1's are the rest of each total.
-  std::vector<std::uint32_t> cursor(2 * n, 0);  // part p's at p·n + t
-  {
-    const StateId* successors = g.successors.data();
-    std::uint32_t* count = cursor.data();
-    const EdgeId end = g.choice_edges[middle];
-#pragma GCC unroll 4
-    for (EdgeId e = 0; e < end; ++e) ++count[successors[e]];
-  }
-  std::uint32_t at = 0;
-  for (std::size_t t = 0; t < n; ++t) {
-    const std::uint32_t total = g.pred_begin[t + 1], in_part0 = cursor[t];
-    g.pred_begin[t] = at;
-    cursor[t] = at;
-    cursor[n + t] = at + in_part0;
-    at += total;
-  }
-  g.pred_begin[n] = at;
+  // Part 0 fills each list from its start, part 1 from its end: neither
+  // needs the other's counts.
+  std::vector<std::uint32_t> cursor(g.pred_begin.begin(), g.pred_begin.end() - 1);  // list starts
+  std::vector<std::uint32_t> ends(g.pred_begin.begin() + 1, g.pred_begin.end());
   tbb::parallel_invoke([&] { fill_predecessors(g, 0, middle, cursor.data()); },
-                       [&] { fill_predecessors(g, middle, choices, cursor.data() + n); });
+                       [&] { fill_predecessors_backwards(g, middle, choices, ends.data()); });
 }
 
 }  // namespace gr1x::enumeration
