@@ -79,8 +79,10 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   auto too_many_edges = [&] { throw_resource_error("the game has more than 2^32 edges: " + counts()); };
   if (base + n >= UINT32_MAX) too_many_edges();
   states_.reserve(n, g_.valuations);
-  // The successors hashed here, not by the producer: this thread waits on
-  // it, and only the edges of the choices kept are hashed.
+  // The successors hashed here, not by the producer, which hashed every
+  // successor and its bundle key before drop_choices() dropped 57 % of
+  // networks' choices: now only the kept choices' successors are, and a
+  // bundle key only for a new state.
   if (hashes_.size() < n) hashes_.resize(n);  // only grows: resize() zeroes what it adds
   std::uint64_t* hashes = hashes_.data();
   if (W_ == 1) {  // the word loop unrolled away
@@ -141,9 +143,9 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
     }
   }
   // Each new edge's target counted at pred_begin[t + 1], for
-  // build_indexes(): here the edges are in cache, and this thread waits on
-  // the producer in the pipeline, where a pass after the last bundle would
-  // be on the critical path (2.4 M of example_outermost's instructions).
+  // build_indexes(): here the edges are in cache, and in the pipeline this
+  // thread waits on the producer, where a pass after the last bundle would
+  // be on the critical path.
   {
     const StateId* targets = g_.successors.data();
     std::uint32_t* in_degree = g_.pred_begin.data() + 1;

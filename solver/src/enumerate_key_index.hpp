@@ -35,18 +35,6 @@ inline std::uint64_t hash_key(const Word* key, std::size_t words) {
   return mix(h);
 }
 
-// hash_key of `key` and of `key` & `mask` in one pass: two independent
-// chains of multiplies overlap, and the masked key is never stored.
-inline std::pair<std::uint64_t, std::uint64_t> hash_key_and_masked(const Word* key, const Word* mask,
-                                                                   std::size_t words) {
-  std::uint64_t h = 0x9e3779b97f4a7c15ull ^ words, m = h;
-  for (std::size_t w = 0; w < words; ++w) {
-    h = (h ^ key[w]) * 0xbf58476d1ce4e5b9ull + (h >> 29);
-    m = (m ^ (key[w] & mask[w])) * 0xbf58476d1ce4e5b9ull + (m >> 29);
-  }
-  return {mix(h), mix(m)};
-}
-
 // Open addressing over ids: a slot holds a 32-bit hash tag and the id, and
 // the keys themselves stay in the caller's array (`keys`, W words per id,
 // appended to as ids are handed out). Eight bytes a slot keep the table at a

@@ -139,7 +139,7 @@ void Producer::label_edges(BundleMoves& out) const {
 }
 
 // Masks the successors to what a state keeps and drops the repeats that
-// makes. The consumer hashes them for its tables (it waits on this thread).
+// makes. The consumer hashes the successors it keeps, for its tables.
 void Producer::finish(BundleMoves& out) {
   std::vector<Word>& batch = out.batch;
   const std::size_t n = batch.size() / W_;
