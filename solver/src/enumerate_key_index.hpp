@@ -78,6 +78,10 @@ class KeyIndex {
       if ((slot & ~Word{0xffffffff}) != tag) continue;
       const auto id = static_cast<std::uint32_t>(slot);
       const Word* k = keys.data() + std::size_t(id) * words_;
+      if (words_ == 1) {  // most specs' states: one compare, no loop
+        if (k[0] == key[0]) return {id, false};
+        continue;
+      }
       std::size_t w = 0;
       while (w < words_ && k[w] == key[w]) ++w;
       if (w == words_) return {id, false};
