@@ -29,6 +29,7 @@ GraphBuilder::GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgr
   }
   g_.bundle_choices.push_back(0);
   g_.choice_edges.push_back(0);
+  g_.pred_begin.push_back(0);
   g_.init_groups.push_back(0);
   key_.assign(W_, 0);
   state_.assign(W_, 0);
@@ -45,7 +46,7 @@ void GraphBuilder::add_initial_state(const Word* xy) {
   std::copy(xy, xy + W_, state_.begin());
   ctx_.mask_state(state_.data());
   for (std::size_t w = 0; w < W_; ++w) key_[w] = state_[w] & ctx_.key_mask[w];
-  const StateId s = intern(state_.data(), hash_key(state_.data(), W_), hash_key(key_.data(), W_));
+  const StateId s = intern(state_.data(), hash_key(state_.data(), W_));
   // Merged outputs can make two answers one state: list it once.
   if (!ctx_.dedupe || in_group_.insert(s).second) g_.init_states.push_back(s);
 }
@@ -53,20 +54,21 @@ void GraphBuilder::add_initial_state(const Word* xy) {
 void GraphBuilder::end_initial_group() { g_.init_groups.push_back(static_cast<std::uint32_t>(g_.init_states.size())); }
 
 // Looks a valuation up, adding it as a new state (and its bundle, when new)
-// when it is not known yet. h: the valuation's hash; bh: its bundle key's.
-inline StateId GraphBuilder::intern(const Word* val, std::uint64_t h, std::uint64_t bh) {
+// when it is not known yet. h: the valuation's hash.
+inline StateId GraphBuilder::intern(const Word* val, std::uint64_t h) {
   auto [id, fresh] = states_.find_or_add_hashed(val, h, g_.valuations);
-  if (fresh) on_new_state(id, bh);
+  if (fresh) on_new_state(id);
   return id;
 }
 
-void GraphBuilder::on_new_state(StateId id, std::uint64_t bh) {
+void GraphBuilder::on_new_state(StateId id) {
   if (id >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
   const Word* val = g_.valuations.data() + std::size_t(id) * W_;
   for (std::size_t w = 0; w < W_; ++w) key_[w] = val[w] & ctx_.key_mask[w];
   bundles_.reserve(1, bundle_keys_);
-  const auto [b, fresh] = bundles_.find_or_add_hashed(key_.data(), bh, bundle_keys_);
+  const auto [b, fresh] = bundles_.find_or_add(key_.data(), bundle_keys_);
   g_.state_bundle.push_back(b);
+  g_.pred_begin.push_back(0);
   if (fresh && new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
   if ((id & 4095) == 0) check_budget();
 }
@@ -77,28 +79,44 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   auto too_many_edges = [&] { throw_resource_error("the game has more than 2^32 edges: " + counts()); };
   if (base + n >= UINT32_MAX) too_many_edges();
   states_.reserve(n, g_.valuations);
-  // Two stages ahead: the slot, then the key it names.
-  constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8;
-  const std::uint64_t* hashes = moves.hashes.data();
-  for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
-  // Straight into the graph when no list is shared; else into interned_,
-  // from which the choices take their ranges.
-  auto intern_batch = [&](auto&& append) {
+  // The successors hashed here, not by the producer, which hashed every
+  // successor and its bundle key before drop_choices() dropped 57 % of
+  // networks' choices: now only the kept choices' successors are, and a
+  // bundle key only for a new state.
+  if (hashes_.size() < n) hashes_.resize(n);  // only grows: resize() zeroes what it adds
+  std::uint64_t* hashes = hashes_.data();
+  if (W_ == 1) {  // the word loop unrolled away
+    for (std::size_t i = 0; i < n; ++i) hashes[i] = hash_key(moves.batch.data() + i, 1);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) hashes[i] = hash_key(moves.batch.data() + i * W_, W_);
+  }
+  // Two stages ahead: the slot, then the key it names; not while the
+  // table is small enough to stay in cache, where the prefetches were a
+  // tenth of the lookups' instructions (networks, 13 k states).
+  constexpr std::size_t kSlotAhead = 16, kKeyAhead = 8, kCachedTableBytes = std::size_t{256} << 10;
+  const bool prefetch = states_.bytes() > kCachedTableBytes;
+  if (prefetch)
+    for (std::size_t i = 0; i < std::min(n, kSlotAhead); ++i) states_.prefetch_slot(hashes[i]);
+  // Into interned_, through a pointer (a push_back per edge checked the
+  // graph's capacity each time), from which the choices take their ranges.
+  if (interned_.size() < n) interned_.resize(n);
+  StateId* const ids = interned_.data();
+  if (prefetch) {
     for (std::size_t i = 0; i < n; ++i) {
       if (i + kSlotAhead < n) states_.prefetch_slot(hashes[i + kSlotAhead]);
       if (i + kKeyAhead < n) states_.prefetch_key(hashes[i + kKeyAhead], g_.valuations.data());
-      append(intern(moves.batch.data() + i * W_, hashes[i], moves.bundle_hashes[i]));
+      ids[i] = intern(moves.batch.data() + i * W_, hashes[i]);
     }
-  };
+  } else {
+    for (std::size_t i = 0; i < n; ++i) ids[i] = intern(moves.batch.data() + i * W_, hashes[i]);
+  }
   if (moves.lists.empty()) {
-    intern_batch([&](StateId t) { g_.successors.push_back(t); });
+    g_.successors.insert(g_.successors.end(), ids, ids + n);
     for (std::uint32_t end : moves.ends) {
       g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
       g_.choice_bundle.push_back(b);
     }
   } else {
-    interned_.clear();
-    intern_batch([&](StateId t) { interned_.push_back(t); });
     std::size_t at = 0;
     for (std::size_t m = 0; m < moves.ends.size(); ++m) {
       const std::uint32_t list = moves.lists[m];
@@ -123,6 +141,17 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
       g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
       g_.choice_bundle.push_back(b);
     }
+  }
+  // Each new edge's target counted at pred_begin[t + 1], for
+  // build_indexes(): here the edges are in cache, and in the pipeline this
+  // thread waits on the producer, where a pass after the last bundle would
+  // be on the critical path.
+  {
+    const StateId* targets = g_.successors.data();
+    std::uint32_t* in_degree = g_.pred_begin.data() + 1;
+    const std::size_t end = g_.successors.size();
+#pragma GCC unroll 4
+    for (std::size_t e = base; e < end; ++e) ++in_degree[targets[e]];
   }
   // The bundle's label bits, a word at a time, shifted to the edges' place.
   const std::size_t label_words = (n + 63) / 64, shift = base % 64;

@@ -24,6 +24,13 @@ constexpr std::size_t kMaxAntichain = 1024;
 constexpr std::size_t kMaxStateLabelRows = std::size_t{1} << 14;
 
 bool bit(const Word* w, std::size_t i) { return (w[i / 64] >> (i % 64)) & 1u; }
+// Bits [i, i + len) of the `words` words at w, len ≤ 64, as the low bits.
+Word bits_at(const Word* w, std::size_t words, std::size_t i, std::size_t len) {
+  const std::size_t at = i / 64, shift = i % 64;
+  Word v = w[at] >> shift;
+  if (shift && at + 1 < words) v |= w[at + 1] << (64 - shift);
+  return len == 64 ? v : v & ((Word{1} << len) - 1);
+}
 }  // namespace
 
 std::size_t ChoiceReducer::WordsHash::operator()(const std::vector<FormulaId>& v) const noexcept {
@@ -619,13 +626,14 @@ void ChoiceReducer::label_successor(const Word* /*key*/, const BundleMoves& out,
 // Whether choice c dominates choice d (see the header): successor i's G_
 // label values are at labels + row[i] * G_ (equal rows: equal labels).
 bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/, const BundleMoves& out,
-                              const std::uint8_t* labels, const std::vector<std::uint32_t>& row) {
+                              const std::uint64_t* key_hashes, const std::uint8_t* labels,
+                              const std::vector<std::uint32_t>& row) {
   const std::size_t cb = c ? out.ends[c - 1] : 0, ce = out.ends[c];
   const std::size_t db = d ? out.ends[d - 1] : 0, de = out.ends[d];
   for (std::size_t t = cb; t < ce; ++t) {
     bool answered = false;
     for (std::size_t u = db; u < de && !answered; ++u) {
-      if (out.bundle_hashes[t] != out.bundle_hashes[u]) continue;
+      if (key_hashes[t] != key_hashes[u]) continue;
       const Word* a = out.batch.data() + t * W_;
       const Word* b = out.batch.data() + u * W_;
       bool same_key = true;
@@ -641,7 +649,8 @@ bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/,
 void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   const std::size_t num = out.ends.size();
   if (num < 2) return;
-  std::vector<char> keep(num, 1);
+  std::vector<char>& keep = keep_scratch_;
+  keep.assign(num, 1);
   auto range = [&](std::size_t c) {
     return std::pair<std::size_t, std::size_t>{c ? out.ends[c - 1] : 0, out.ends[c]};
   };
@@ -672,35 +681,37 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     return;
   }
   // Identical choices: the same successors in the same order, the same
-  // edge labels. Choices are sorted by a signature of those (a hash: equal
-  // choices have equal signatures, and same() decides), then each is
-  // compared with the earlier distinct choices of its signature.
+  // edge labels. Choices are sorted by a signature of their successors (a
+  // hash of their words, which lie in one run: equal choices have equal
+  // signatures, and same() decides), then each is compared with the
+  // earlier distinct choices of its signature. The labels stay out of the
+  // signature: within a bundle they are a function of the successor
+  // (merged states keep every variable an edge goal reads), and gathering
+  // their bits per successor was 9 M of networks' 280 M instructions.
   std::vector<std::pair<std::uint64_t, std::uint32_t>>& by_sig = choice_order_;
   by_sig.clear();
   for (std::size_t c = 0; c < num; ++c) {
     const auto [b, e] = range(c);
     std::uint64_t h = 0x9e3779b97f4a7c15ull ^ (e - b);
-    for (std::size_t i = b; i < e; ++i) {
-      Word labels_of_i = 0;
-      for (std::size_t g = 0; g < num_edge_goals; ++g)
-        labels_of_i = (labels_of_i << 1) ^ (labels_of_i >> 63) ^ Word{bit(out.edge_labels.data() + g * label_words, i)};
-      h = (h ^ out.hashes[i] ^ (labels_of_i * 0x9e3779b97f4a7c15ull)) * 0xbf58476d1ce4e5b9ull + (h >> 29);
-    }
+    for (const Word* w = out.batch.data() + b * W_; w != out.batch.data() + e * W_; ++w)
+      h = (h ^ *w) * 0xbf58476d1ce4e5b9ull + (h >> 29);
     by_sig.emplace_back(mix(h), static_cast<std::uint32_t>(c));
   }
   std::sort(by_sig.begin(), by_sig.end());
+  // A choice's successors are consecutive in the batch and in each goal's
+  // labels: compared as one run of words, and 64 label bits at a time.
   auto same = [&](std::size_t c, std::size_t d) {
     const auto [cb, ce] = range(c);
     const auto [db, de] = range(d);
     if (ce - cb != de - db) return false;
-    for (std::size_t k = 0; k < ce - cb; ++k) {
-      if (!std::equal(out.batch.data() + (cb + k) * W_, out.batch.data() + (cb + k + 1) * W_,
-                      out.batch.data() + (db + k) * W_))
-        return false;
-      for (std::size_t g = 0; g < num_edge_goals; ++g)
-        if (bit(out.edge_labels.data() + g * label_words, cb + k) !=
-            bit(out.edge_labels.data() + g * label_words, db + k))
-          return false;
+    if (!std::equal(out.batch.data() + cb * W_, out.batch.data() + ce * W_, out.batch.data() + db * W_))
+      return false;
+    for (std::size_t g = 0; g < num_edge_goals; ++g) {
+      const Word* labels = out.edge_labels.data() + g * label_words;
+      for (std::size_t k = 0; k < ce - cb; k += 64) {
+        const std::size_t len = std::min<std::size_t>(64, ce - cb - k);
+        if (bits_at(labels, label_words, cb + k, len) != bits_at(labels, label_words, db + k, len)) return false;
+      }
     }
     return true;
   };
@@ -723,14 +734,54 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     }
   }
   // Dominance, among the remaining choices with the same set of successor
-  // keys: groups are runs of (hash of that set, choice), sorted.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>>& groups = choice_order_;
-  groups.clear();
-  std::vector<std::uint64_t>& keys = key_hashes_;
+  // keys: groups are runs of (hash of that set, choice), sorted. Sorting
+  // each choice's keys for that hash was a fifth of networks' and
+  // error_resilience's drop_choices, for groups that almost never form, so
+  // a summary that equal sets share (the least and the greatest key hash,
+  // a bit per key's top six bits) is taken first, in one pass: only the
+  // choices whose summary another choice shares can be in a group.
+  // The kept choices' successor keys are hashed here, in the bundles that
+  // get this far, by hash_key's chain without its final mix: a bijection,
+  // which separates no more keys, and one multiply for a one-word key.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>>& summaries = key_summaries_;
+  summaries.clear();
+  std::vector<std::uint64_t>& key_of = successor_keys_;
+  if (distinct > 1 && key_of.size() < n) key_of.resize(n);  // only grows: resize() zeroes what it adds
+  // Local pointers: a store to key_of could change the others' data for all
+  // the compiler knows.
+  const Word* const batch = out.batch.data();
+  const Word* const key_mask = ctx_.key_mask.data();
+  std::uint64_t* const key_at = key_of.data();
   for (std::size_t c = 0; c < num && distinct > 1; ++c) {
     if (!keep[c]) continue;
     const auto [b, e] = range(c);
-    keys.assign(out.bundle_hashes.begin() + std::ptrdiff_t(b), out.bundle_hashes.begin() + std::ptrdiff_t(e));
+    std::uint64_t lo = ~std::uint64_t{0}, hi = 0, top = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      const Word* t = batch + i * W_;
+      std::uint64_t k = 0;
+      if (W_ == 1) {
+        k = (t[0] & key_mask[0]) * 0xbf58476d1ce4e5b9ull;  // the chain's one step from 0
+      } else {
+        for (std::size_t w = 0; w < W_; ++w) k = (k ^ (t[w] & key_mask[w])) * 0xbf58476d1ce4e5b9ull + (k >> 29);
+      }
+      key_at[i] = k;
+      lo = std::min(lo, k);
+      hi = std::max(hi, k);
+      top |= std::uint64_t{1} << (k >> 58);
+    }
+    summaries.emplace_back(mix(mix(lo ^ top) ^ hi), static_cast<std::uint32_t>(c));
+  }
+  std::sort(summaries.begin(), summaries.end());
+  std::vector<std::pair<std::uint64_t, std::uint32_t>>& groups = choice_order_;
+  groups.clear();
+  std::vector<std::uint64_t>& keys = key_hashes_;
+  for (std::size_t s = 0; s < summaries.size(); ++s) {
+    const bool shared = (s > 0 && summaries[s - 1].first == summaries[s].first) ||
+                        (s + 1 < summaries.size() && summaries[s + 1].first == summaries[s].first);
+    if (!shared) continue;
+    const std::uint32_t c = summaries[s].second;
+    const auto [b, e] = range(c);
+    keys.assign(key_of.begin() + std::ptrdiff_t(b), key_of.begin() + std::ptrdiff_t(e));
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     std::uint64_t h = mix(keys.size() + 1);
@@ -783,7 +834,7 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     for (std::size_t c : members) {
       bool beaten = false;
       for (std::size_t d : kept)
-        if (dominates(d, c, key, out, label_base, row)) {
+        if (dominates(d, c, key, out, key_of.data(), label_base, row)) {
           beaten = true;
           break;
         }
@@ -794,7 +845,7 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
       }
       std::size_t o = 0;
       for (std::size_t d : kept) {
-        if (dominates(c, d, key, out, label_base, row)) {
+        if (dominates(c, d, key, out, key_of.data(), label_base, row)) {
           keep[d] = 0;
           ++counts_.dominated;
         } else {
@@ -844,12 +895,8 @@ void ChoiceReducer::compact(BundleMoves& out, const std::vector<char>& keep) {
       if (bit(out.edge_labels.data() + g * label_words, i)) labels[g * kept_words + k / 64] |= Word{1} << (k % 64);
     if (i == k) continue;
     std::copy_n(out.batch.data() + i * W_, W_, out.batch.data() + k * W_);
-    out.hashes[k] = out.hashes[i];
-    out.bundle_hashes[k] = out.bundle_hashes[i];
   }
   out.batch.resize(m * W_);
-  out.hashes.resize(m);
-  out.bundle_hashes.resize(m);
   out.edge_labels.swap(labels);
 }
 
