@@ -30,13 +30,24 @@
 // counted). Global and local alternate within a step, global first unless
 // --local-first. A mode whose first run of a step takes under 0.5 s is run
 // `repeat` times (default 3) and the median is reported; longer runs are made
-// once. The order matters on big games: the second mode's run finds the
-// pages the step's previous games freed taken by the first's result, and
-// faults fresh memory, which on a VM that reports free pages to its host
-// costs about 2 ms per MiB (docs/design.md §10). With the memory family at
-// 4.18 M states, local ran in 0.59 s second and 0.23 s first, global in
-// 1.6 s second and 1.1 s first. The default order is the one that puts
-// that cost on local.
+// once.
+//
+// Memory: every result a family's runs make (both chains' and the repeats')
+// is kept until the family ends, so no timed run finds pages another run
+// freed: each faults its new game's memory fresh, as a re-solve does in
+// use, where the previous game is kept and the one before it was freed
+// long before (a VM reports freed pages to its host about 2 s after they
+// are freed; touching memory the host has taken back costs 1–5 ms per MiB,
+// docs/design.md §10). Freeing results between runs made the order decide
+// the ratio: whichever mode ran second in a step (or after a repeat)
+// faulted pages the other mode had left warm or had taken, and with the
+// memory family at 4.18 M states local took 0.23 s first and 0.59 s
+// second, global 1.1 s first and 1.6 s second. With nothing freed, the
+// order moves the step's ratio less than the run-to-run noise (4 runs, 2
+// of each order, 2026-12-24: 1.3–2.0× global first, 1.5–1.7× local first at
+// 3.51 M states, 1.9–2.1× and 2.2× at 4.18 M). The cost is the memory: the
+// memory family held 2.2 GB at its end. The small first steps of the family
+// after it may still meet the pages it freed warm.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -51,6 +62,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 // The fit is over a handful of points, so Eigen's vector code buys nothing
@@ -153,6 +165,8 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
   Previous previous_global = resolve_from(Previous{}, base, request, gr1x::ResolveMode::Global).result;
   Previous previous_local;
   if (local) previous_local = resolve_from(Previous{}, base, request, *local).result;
+  // Every result of the family, kept until it ends (the header says why).
+  std::vector<Previous> kept;
   std::printf("%s size %zu: base %zu states, %s\n", seq.family.c_str(), seq.size, previous_global->game.num_states(),
               previous_global->verdict.realizable ? "realizable" : "unrealizable");
   double spent = 0, last_step_seconds = 0;
@@ -174,9 +188,16 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
     const int runs = g.seconds < 0.5 ? o.repeat : 1;
     const int local_runs = l && l->seconds < 0.5 ? o.repeat : 1;
     for (int r = 1; r < std::max(runs, local_runs); ++r) {
-      if (r < runs)
-        global_times.push_back(timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global).seconds);
-      if (local && r < local_runs) local_times.push_back(timed_resolve(previous_local, next, request, *local).seconds);
+      if (r < runs) {
+        Timed t = timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global);
+        global_times.push_back(t.seconds);
+        kept.push_back(std::move(t.r.result));
+      }
+      if (local && r < local_runs) {
+        Timed t = timed_resolve(previous_local, next, request, *local);
+        local_times.push_back(t.seconds);
+        kept.push_back(std::move(t.r.result));
+      }
     }
     Row row;
     row.family = seq.family;
@@ -204,16 +225,18 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
                 row.change.c_str(), row.states, row.choices, row.edges, row.global_seconds, global_times.size(),
                 global_times.size() == 1 ? "" : "s");
     if (row.local_seconds)
-      std::printf("  local %.4f s (%zu)  x%.1f  same_w %s  path %s", *row.local_seconds,
-                  local_times.size(), row.global_seconds / std::max(*row.local_seconds, 1e-9), *row.same_w ? "yes" : "NO",
-                  row.path.c_str());
+      std::printf("  local %.4f s (%zu)  x%.1f  same_w %s  path %s  (first local run: labels %.4f s, of them "
+                  "product %.4f s; solve %.4f s)",
+                  *row.local_seconds, local_times.size(), row.global_seconds / std::max(*row.local_seconds, 1e-9),
+                  *row.same_w ? "yes" : "NO", row.path.c_str(), l->r.stats.label_seconds, l->r.stats.product_seconds,
+                  l->r.stats.solve_seconds);
     else
       std::printf("  local: not built");
     std::printf("%s\n", g.r.result->verdict.realizable ? "" : "  (unrealizable)");
     std::fflush(stdout);
     rows.push_back(row);
-    previous_global = std::move(g.r.result);
-    if (l) previous_local = std::move(l->r.result);
+    kept.push_back(std::exchange(previous_global, std::move(g.r.result)));
+    if (l) kept.push_back(std::exchange(previous_local, std::move(l->r.result)));
     const double step_seconds = row.global_seconds * static_cast<double>(global_times.size()) +
                                 (row.local_seconds ? *row.local_seconds * static_cast<double>(local_times.size()) : 0);
     spent += step_seconds;
@@ -336,6 +359,9 @@ void print_usage(std::FILE* to) {
                "usage: gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R] [--family NAME]... "
                "[--budget SECONDS] [--local-first]\n"
                "       gr1x_resolve_bench --fits CSV...   (the fits of rows written before, e.g. of several runs)\n"
+               "  every run's result is kept until its family ends, so each run faults its game's memory\n"
+               "  fresh, as in use; --local-first runs local before global in each step (the order\n"
+               "  should not matter: a check of that)\n"
                "  families (default: all):");
   for (const char* f : kFamilies) std::fprintf(to, " %s", f);
   std::fprintf(to, "\n");
