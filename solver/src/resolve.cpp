@@ -2,6 +2,7 @@
 #include "gr1x/resolve.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <unordered_map>
@@ -376,17 +377,23 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   // A state goal is lifted a word of pairs at a time (lift_states), which
   // costs less than a transpose pass over the product's valuations for its
   // columns; an edge goal edge by edge.
+  // They are moved into the new game after labelling: label_graph copies
+  // a reused goal from the graph it labels, and a copy is memory touched
+  // for the first time (0.5 MiB per state goal at 4.18 M states), so the
+  // product's goals are left empty for it.
   std::vector<std::int64_t> env_lift = env_from, sys_lift = sys_from;
+  std::array<std::vector<Goal>, 2> lifted_goals;  // per side, by previous goal
   for (int side = 0; side < 2; ++side) {
     auto& from = side == 0 ? env_lift : sys_lift;
     const auto& old_goals = side == 0 ? prev->game.env_goals : prev->game.sys_goals;
-    auto& lifted_goals = side == 0 ? product.game.env_goals : product.game.sys_goals;
-    lifted_goals.assign(old_goals.size(), Goal{});
-    std::vector<bool> lifted(old_goals.size(), false);
+    auto& lifted = lifted_goals[std::size_t(side)];
+    lifted.assign(old_goals.size(), Goal{});
+    (side == 0 ? product.game.env_goals : product.game.sys_goals).assign(old_goals.size(), Goal{});
+    std::vector<bool> done(old_goals.size(), false);
     for (std::int64_t k : from) {
-      if (k < 0 || lifted[std::size_t(k)]) continue;
-      lifted_goals[std::size_t(k)] = enumeration::lift_goal(old_goals[std::size_t(k)], prev->game, product);
-      lifted[std::size_t(k)] = true;
+      if (k < 0 || done[std::size_t(k)]) continue;
+      lifted[std::size_t(k)] = enumeration::lift_goal(old_goals[std::size_t(k)], prev->game, product);
+      done[std::size_t(k)] = true;
     }
   }
   // The columns the new goals read: a memory member's from the pairs, an
@@ -407,6 +414,27 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
   r->game = std::move(product.game);
   r->game.env_goals = std::move(labelled.env_goals);
   r->game.sys_goals = std::move(labelled.sys_goals);
+  for (int side = 0; side < 2; ++side) {
+    const auto& from = side == 0 ? env_lift : sys_lift;
+    auto& goals = side == 0 ? r->game.env_goals : r->game.sys_goals;
+    auto& lifted = lifted_goals[std::size_t(side)];
+    // The slots that take a lifted goal; the mutation rotates the goals
+    // among them.
+    std::vector<std::size_t> slots;
+    for (std::size_t i = 0; i < from.size() && i < goals.size(); ++i)
+      if (from[i] >= 0) slots.push_back(i);
+    const bool rotate = mutation == detail::ResolveMutation::ProductLiftedGoalInAnotherSlot && slots.size() > 1;
+    std::vector<std::int64_t> first_slot(lifted.size(), -1);  // a previous goal twice: the second a copy
+    for (std::size_t n = 0; n < slots.size(); ++n) {
+      const std::size_t i = slots[n], k = std::size_t(from[rotate ? slots[(n + 1) % slots.size()] : i]);
+      if (first_slot[k] < 0) {
+        goals[i] = std::move(lifted[k]);
+        first_slot[k] = std::int64_t(i);
+      } else {
+        goals[i] = goals[std::size_t(first_slot[k])];
+      }
+    }
+  }
   r->resolve_cache = std::move(cache);
 
   Resynthesis out;

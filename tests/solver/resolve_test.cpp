@@ -470,6 +470,13 @@ TEST(Resolve, MutationProductWrongPredecessorsIsCaught) {
   EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductWrongPredecessors, {Change::Goals, Change::Memory}), 0u);
 }
 
+// The product's lifted previous goals are moved into their new slots after
+// labelling; each goal in another's slot must show in the goal comparison.
+TEST(Resolve, MutationProductLiftedGoalInAnotherSlotIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductLiftedGoalInAnotherSlot, {Change::Goals, Change::Memory}),
+            0u);
+}
+
 TEST(Resolve, MutationStaleAttractorIsCaught) {
   EXPECT_GT(mismatches_under(detail::ResolveMutation::StaleAttractor, {Change::Goals}), 0u);
 }

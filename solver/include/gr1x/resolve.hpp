@@ -130,6 +130,7 @@ enum class ResolveMutation {
   ProductWrongPredecessors,  // the memory product: predecessors from one product bundle per previous bundle
   BundleColumnAnyVariable,   // a column read off one state per bundle also for a variable that keys no bundle
   StaleVerdict,              // the previous verdict kept whenever the initial states are the same (W changed or not)
+  ProductLiftedGoalInAnotherSlot,  // the memory product: the lifted previous goals rotated among their new slots
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
