@@ -27,10 +27,11 @@
 //
 // Timing: the wall time of the resolve() call (enumeration, solving and
 // deciding; translation of the grown mission is done before and not
-// counted). Global and local alternate within a step, global first unless
-// --local-first. A mode whose first run of a step takes under 0.5 s is run
-// `repeat` times (default 3) and the median is reported; longer runs are made
-// once.
+// counted). A step runs in rounds of both modes, in the orders A B B A (A:
+// global first, or local first with --local-first), so that each mode runs
+// as often first as second: two rounds, or `repeat` (default 3) rounded up
+// to even when both modes' first runs take under 0.5 s. Each mode's figure
+// is the median of its runs.
 //
 // Memory: every result a family's runs make (both chains' and the repeats')
 // is kept until the family ends, so no timed run finds pages another run
@@ -43,11 +44,12 @@
 // faulted pages the other mode had left warm or had taken, and with the
 // memory family at 4.18 M states local took 0.23 s first and 0.59 s
 // second, global 1.1 s first and 1.6 s second. With nothing freed, the
-// order moves the step's ratio less than the run-to-run noise (4 runs, 2
-// of each order, 2026-12-24: 1.3–2.0× global first, 1.5–1.7× local first at
-// 3.51 M states, 1.9–2.1× and 2.2× at 4.18 M). The cost is the memory: the
-// memory family held 2.2 GB at its end. The small first steps of the family
-// after it may still meet the pages it freed warm.
+// order still moved local's time, less (4 runs of each order at load
+// 3.2–4.6, 2026-12-24, median 0.64 s global first against 0.38 s local
+// first at 3.51 M states, 0.77 against 0.60 s at 4.18 M): hence the rounds
+// in both orders. The cost is the memory: the memory family held 2.2 GB
+// at its end. The small first steps of the family after it may still meet
+// the pages it freed warm.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -173,45 +175,49 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
   for (std::size_t step = 1; step <= seq.steps; ++step) {
     const gr1x::Spec next = seq.spec(step);
     std::vector<double> global_times, local_times;
-    std::optional<Timed> l;
+    // The first run of each mode gives the row's game, W and path, and the
+    // chain's next previous solution; the others are kept (the header says why).
+    std::optional<Timed> g, l;
+    auto keep = [&](std::optional<Timed>& first, Timed t) {
+      if (!first) first = std::move(t);
+      else kept.push_back(std::move(t.r.result));
+    };
+    auto run_global = [&] {
+      Timed t = timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global);
+      global_times.push_back(t.seconds);
+      keep(g, std::move(t));
+    };
     auto run_local = [&] {
       if (!local) return;
-      l = timed_resolve(previous_local, next, request, *local);
-      local_times.push_back(l->seconds);
+      Timed t = timed_resolve(previous_local, next, request, *local);
+      local_times.push_back(t.seconds);
+      keep(l, std::move(t));
     };
-    if (o.local_first) run_local();
-    Timed g = timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global);
-    global_times.push_back(g.seconds);
-    if (!o.local_first) run_local();
-    // Each mode is repeated when it is short (a local run leaves the
-    // previous solution as it was, so its repeats are alike).
-    const int runs = g.seconds < 0.5 ? o.repeat : 1;
-    const int local_runs = l && l->seconds < 0.5 ? o.repeat : 1;
-    for (int r = 1; r < std::max(runs, local_runs); ++r) {
-      if (r < runs) {
-        Timed t = timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global);
-        global_times.push_back(t.seconds);
-        kept.push_back(std::move(t.r.result));
-      }
-      if (local && r < local_runs) {
-        Timed t = timed_resolve(previous_local, next, request, *local);
-        local_times.push_back(t.seconds);
-        kept.push_back(std::move(t.r.result));
-      }
-    }
+    auto round = [&](bool local_first) {
+      if (local_first) run_local();
+      run_global();
+      if (!local_first) run_local();
+    };
+    // Rounds in the orders A B B A (A: global first, or local first with
+    // --local-first): each mode runs as often first as second. Two rounds,
+    // or `repeat` rounded up to even when both modes take under 0.5 s.
+    round(o.local_first);
+    const bool short_step = g->seconds < 0.5 && (!l || l->seconds < 0.5);
+    const int rounds = short_step ? std::max(2, (o.repeat + 1) / 2 * 2) : 2;
+    for (int r = 1; r < rounds; ++r) round(o.local_first != (r % 4 == 1 || r % 4 == 2));
     Row row;
     row.family = seq.family;
     row.size = seq.size;
     row.step = step;
     row.change = seq.change(step);
-    const gr1x::GameGraph& game = g.r.result->game;
+    const gr1x::GameGraph& game = g->r.result->game;
     row.states = game.num_states();
     row.choices = game.num_choices();
     row.edges = game.num_edges();
     row.global_seconds = median(global_times);
     if (l) {
       row.local_seconds = median(local_times);
-      row.same_w = same_winning(*g.r.result, *l->r.result);
+      row.same_w = same_winning(*g->r.result, *l->r.result);
       row.path = path_of(l->r);
     }
     csv << row.family << ',' << row.size << ',' << row.step << ',' << row.change << ',' << row.states << ','
@@ -232,10 +238,10 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
                   l->r.stats.solve_seconds);
     else
       std::printf("  local: not built");
-    std::printf("%s\n", g.r.result->verdict.realizable ? "" : "  (unrealizable)");
+    std::printf("%s\n", g->r.result->verdict.realizable ? "" : "  (unrealizable)");
     std::fflush(stdout);
     rows.push_back(row);
-    kept.push_back(std::exchange(previous_global, std::move(g.r.result)));
+    kept.push_back(std::exchange(previous_global, std::move(g->r.result)));
     if (l) kept.push_back(std::exchange(previous_local, std::move(l->r.result)));
     const double step_seconds = row.global_seconds * static_cast<double>(global_times.size()) +
                                 (row.local_seconds ? *row.local_seconds * static_cast<double>(local_times.size()) : 0);
