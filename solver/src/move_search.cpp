@@ -457,8 +457,11 @@ void PieceCompiler::insert_clause(Pieces& p, std::span<const std::uint32_t> lits
   p.clauses.insert(p.clauses.end(), lits.begin(), lits.end());
 }
 
-void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause) {
-  if (normalise_clause(clause)) insert_clause(p, clause_scratch_);
+// Files a normalised copy of `clause` in `p` and marks its slots in `mentioned`.
+void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned) {
+  if (!normalise_clause(clause)) return;
+  insert_clause(p, clause_scratch_);
+  for (std::uint32_t lit : clause_scratch_) set_bit(mentioned, lit / 2);
 }
 
 // The pieces of one conjunct that is not a literal clause, memoised by id:
@@ -480,6 +483,7 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
   const bool touched_before = store_touched_;
   store_touched_ = false;
   compile_conjunct(f, e);
+  file_clauses(e);
   e.touched = store_touched_;
   store_touched_ = touched_before;
   if (f >= conjunct_index_.size()) conjunct_index_.resize(store_.size() + 1024, -1);
@@ -488,19 +492,48 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
   return conjuncts_.back();
 }
 
-void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e) {
+// compile_conjunct()'s clauses as insert_clause() would file them one after another into a
+// Pieces, and the slots they and the cubes mention (see ConjunctPieces).
+void PieceCompiler::file_clauses(ConjunctPieces& e) {
+  e.slots.assign(words_, 0);
+  const std::vector<std::uint32_t>& clauses = conjunct_clauses_;
+  for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+    const std::uint32_t length = clauses[i];
+    const std::uint32_t* lits = clauses.data() + i + 1;
+    for (std::uint32_t j = 0; j < length; ++j) set_bit(e.slots.data(), lits[j] / 2);
+    if (length == 0) {
+      e.empty_clause = true;
+    } else if (length == 1) {
+      e.units.push_back(lits[0]);
+    } else if (length == 2) {
+      e.binary.emplace_back(lits[0], lits[1]);
+    } else {
+      e.long_clauses.insert(e.long_clauses.end(), lits - 1, lits + length);
+    }
+  }
+  for (std::size_t i = 0; i < e.dnf.size(); i += words_)
+    for (std::size_t w = 0; w < words_; ++w) e.slots[w] |= e.dnf[i + w];
+}
+
+// What inserting e's clauses one by one, then its cubes and program, gives
+// `p`; e's slots marked in `mentioned`.
+void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned) {
   store_touched_ = store_touched_ || e.touched;
-  for (std::size_t i = 0; i < e.clauses.size(); i += 1 + e.clauses[i])
-    insert_clause(p, {e.clauses.data() + i + 1, e.clauses[i]});
+  if (e.empty_clause) p.unsatisfiable = true;
+  for (std::uint32_t lit : e.units) insert_clause(p, {&lit, 1});
+  p.binary.insert(p.binary.end(), e.binary.begin(), e.binary.end());
+  p.clauses.insert(p.clauses.end(), e.long_clauses.begin(), e.long_clauses.end());
+  for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
   if (e.has_dnf) p.dnfs.push_back(e.dnf);
   if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
 }
 
 void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
+  conjunct_clauses_.clear();
   auto keep = [&](std::span<const std::uint32_t> clause) {
     if (!normalise_clause(clause)) return;
-    e.clauses.push_back(static_cast<std::uint32_t>(clause_scratch_.size()));
-    e.clauses.insert(e.clauses.end(), clause_scratch_.begin(), clause_scratch_.end());
+    conjunct_clauses_.push_back(static_cast<std::uint32_t>(clause_scratch_.size()));
+    conjunct_clauses_.insert(conjunct_clauses_.end(), clause_scratch_.begin(), clause_scratch_.end());
   };
   // A CNF no bigger than the formula itself propagates best (binary clauses
   // become implication masks); a disjunction of cubes whose CNF would blow
@@ -565,6 +598,8 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     pieces_.push_back(std::move(p));
     return pieces_.back();
   }
+  mentioned_scratch_.assign(words_, 0);
+  Word* mentioned = mentioned_scratch_.data();
   std::vector<FormulaId> todo{residual};
   while (!todo.empty() && !p.unsatisfiable) {
     FormulaId f = todo.back();
@@ -602,14 +637,14 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
         }
       }
       if (flat) {
-        add_clause(p, lits);
+        add_clause(p, lits, mentioned);
         continue;
       }
     }
-    add_conjunct(p, conjunct(f));
+    add_conjunct(p, conjunct(f), mentioned);
   }
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
-  keep_slots(p);
+  keep_slots(p, mentioned);
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
   reusable_.push_back(!store_touched_ && p.generals.empty());
   pieces_.push_back(std::move(p));
@@ -632,6 +667,12 @@ void PieceCompiler::keep_slots(Pieces& p) {
   p.slots_at = slots_.size();
   slots_.resize(slots_.size() + words_, 0);
   mark_slots(p, slots_.data() + p.slots_at);
+}
+
+// `mentioned`: what mark_slots() would find in p, gathered while p was built.
+void PieceCompiler::keep_slots(Pieces& p, const Word* mentioned) {
+  p.slots_at = slots_.size();
+  slots_.insert(slots_.end(), mentioned, mentioned + words_);
 }
 
 void PieceCompiler::mentioned_slots(const Pieces& p, Word* out) const {

@@ -134,15 +134,23 @@ class PieceCompiler {
   bool to_dnf(FormulaId f, Pieces& p);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
-  void add_clause(Pieces& p, std::span<const std::uint32_t> clause);
+  void add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned);
   bool normalise_clause(std::span<const std::uint32_t> clause);
   void insert_clause(Pieces& p, std::span<const std::uint32_t> lits);
   // What one conjunct (past the literal and literal-clause cases) adds to
-  // its residual's pieces: normalised clauses ([length, literals…]*), or
-  // one cube list, or one general program; `touched`: compiling it called
-  // a store method that may add a node.
+  // its residual's pieces: normalised clauses, or one cube list, or one
+  // general program; `touched`: compiling it called a store method that may
+  // add a node. The clauses are kept as insert_clause() files them (units
+  // as masks, binary pairs, longer clauses in their order), with the slots
+  // they and the cubes mention: a residual is assembled from its
+  // conjuncts' entries by ors and appends (water_reservoir: 2,402 replays,
+  // each clause inserted and each slot marked again, were 15 % of its build).
   struct ConjunctPieces {
-    std::vector<std::uint32_t> clauses;
+    bool empty_clause = false;
+    std::vector<std::uint32_t> units;  // literal codes
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;
+    std::vector<std::uint32_t> long_clauses;  // [length, literals…]*, length >= 3
+    std::vector<Word> slots;                  // W words
     std::vector<Word> dnf;
     bool has_dnf = false;
     std::int32_t general = -1;
@@ -150,7 +158,9 @@ class PieceCompiler {
   };
   const ConjunctPieces& conjunct(FormulaId f);
   void compile_conjunct(FormulaId f, ConjunctPieces& e);
-  void add_conjunct(Pieces& p, const ConjunctPieces& e);
+  void file_clauses(ConjunctPieces& e);
+  std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
+  void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* slots);
 
   FormulaStore& store_;
   std::size_t words_;  // words per slot bit set
@@ -158,6 +168,8 @@ class PieceCompiler {
   std::vector<Pieces> pieces_;
   std::vector<Word> slots_;  // each entry's mentioned slots, W words at its slots_at
   void keep_slots(Pieces& p);
+  void keep_slots(Pieces& p, const Word* mentioned);
+  std::vector<Word> mentioned_scratch_;  // pieces()' slots, gathered as it goes
   PieceSource* source_ = nullptr;
   std::vector<bool> reusable_;  // per entry, see take_pieces()
   bool store_touched_ = false;  // a store method that may add a node was called during this compile

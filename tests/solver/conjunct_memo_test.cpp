@@ -104,7 +104,13 @@ std::size_t mismatches(bool mutation, std::size_t* compared_kinds = nullptr) {
     const Pieces got = memoised.pieces(r);  // a copy: later compiles may move the memo
     PieceCompiler fresh(store, kSlots);
     const Pieces& want = fresh.pieces(r);
-    if (!same_pieces(memoised, got, fresh, want)) ++bad;
+    // The slots gathered while assembling are the ones the pieces mention.
+    Pieces walked_copy = got;
+    walked_copy.slots_at = Pieces::kNoSlots;
+    std::vector<detail::Word> kept(1, 0), walked(1, 0);
+    memoised.mentioned_slots(got, kept.data());
+    memoised.mentioned_slots(walked_copy, walked.data());
+    if (!same_pieces(memoised, got, fresh, want) || kept != walked) ++bad;
     dnfs += !want.dnfs.empty();
     generals += !want.generals.empty();
     clauses += !want.clauses.empty() || !want.binary.empty();
