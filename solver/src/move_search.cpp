@@ -837,13 +837,20 @@ bool MoveSearch::assign(Word* assigned, Word* value, std::uint32_t lit,
   return true;
 }
 
-MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
-                                             const Word* value, std::size_t& alive_cube) const {
-  const std::size_t W = words_;
-  // 0 dead, 1 satisfied, 2 alive but open
+// A cube's state: 0 dead, 1 satisfied, 2 alive but open. kOneWord: W = 1,
+// the loop unrolled (most specs have at most 64 variables).
+template <bool kOneWord>
+MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* words, const Word* assigned,
+                                                const Word* value, std::size_t& alive_cube) const {
+  const std::size_t W = kOneWord ? 1 : words_;
   auto cube_state = [&](std::size_t k) {
     const Word* pos = words + d.offset + k * 2 * W;
     const Word* neg = pos + W;
+    if constexpr (kOneWord) {
+      const Word a = assigned[0], v = value[0];
+      if ((pos[0] & a & ~v) | (neg[0] & a & v)) return 0;
+      return ((pos[0] | neg[0]) & ~a) ? 2 : 1;
+    }
     bool all_true = true;
     for (std::size_t w = 0; w < W; ++w) {
       if ((pos[w] & assigned[w] & ~value[w]) | (neg[w] & assigned[w] & value[w])) return 0;
@@ -862,6 +869,12 @@ MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, co
     if (alive >= 2) return DnfStatus::Open;
   }
   return alive == 0 ? DnfStatus::Conflict : DnfStatus::Forced;
+}
+
+MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
+                                             const Word* value, std::size_t& alive_cube) const {
+  return words_ == 1 ? dnf_status_in<true>(d, words, assigned, value, alive_cube)
+                     : dnf_status_in<false>(d, words, assigned, value, alive_cube);
 }
 
 bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const {
@@ -939,25 +952,31 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
   }
 }
 
+// Every value of the free decision slots, in the order of a counter whose
+// bit i is the i-th free slot (slots increasing): the next subset of the
+// free mask, word 0 lowest, carrying into the next word when one wraps to 0.
 bool MoveSearch::emit(const Word* assigned, const Word* value) {
-  std::vector<std::uint32_t> free_slots;
-  for (std::size_t w = 0; w < words_; ++w)
-    for (Word m = decision_[w] & ~assigned[w]; m; m &= m - 1)
-      free_slots.push_back(static_cast<std::uint32_t>(w * 64 + std::countr_zero(m)));
-  if (free_slots.size() > 40)
-    throw_resource_error("a move leaves " + std::to_string(free_slots.size()) +
-                         " variables unconstrained: more than 2^40 successors from one state");
-  scratch_.assign(value, value + words_);
-  const std::uint64_t combos = std::uint64_t{1} << free_slots.size();
-  for (std::uint64_t m = 0; m < combos; ++m) {
-    for (std::size_t i = 0; i < free_slots.size(); ++i) {
-      const std::uint32_t s = free_slots[i];
-      const Word b = Word{1} << (s % 64);
-      if ((m >> i) & 1u) scratch_[s / 64] |= b; else scratch_[s / 64] &= ~b;
-    }
-    if (!(*on_solution_)(scratch_.data())) return false;
+  std::size_t free_count = 0;
+  free_.resize(words_);
+  for (std::size_t w = 0; w < words_; ++w) {
+    free_[w] = decision_[w] & ~assigned[w];
+    free_count += static_cast<std::size_t>(std::popcount(free_[w]));
   }
-  return true;
+  if (free_count > 40)
+    throw_resource_error("a move leaves " + std::to_string(free_count) +
+                         " variables unconstrained: more than 2^40 successors from one state");
+  // Unassigned slots are 0 in `value`, so value | subset is the solution.
+  scratch_.assign(value, value + words_);
+  for (;;) {
+    if (!(*on_solution_)(scratch_.data())) return false;
+    std::size_t w = 0;
+    for (; w < words_; ++w) {
+      const Word subset = ((scratch_[w] & free_[w]) - free_[w]) & free_[w];
+      scratch_[w] = (scratch_[w] & ~free_[w]) | subset;
+      if (subset) break;
+    }
+    if (w == words_) return true;
+  }
 }
 
 bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {

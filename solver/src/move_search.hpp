@@ -228,6 +228,9 @@ class MoveSearch {
   enum class DnfStatus { Conflict, Satisfied, Open, Forced };
   DnfStatus dnf_status(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
                        std::size_t& alive_cube) const;
+  template <bool kOneWord>
+  DnfStatus dnf_status_in(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
+                          std::size_t& alive_cube) const;
   bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const;
   bool assign(Word* assigned, Word* value, std::uint32_t lit, std::vector<std::uint32_t>& queue) const;
   bool search(Word* assigned, Word* value, std::size_t depth);
@@ -264,7 +267,7 @@ class MoveSearch {
   mutable std::uint32_t branch_literal_ = UINT32_MAX;
   mutable int branch_open_ = INT32_MAX;
   const std::function<bool(const Word*)>* on_solution_ = nullptr;
-  std::vector<Word> scratch_;
+  std::vector<Word> scratch_, free_;  // emit()'s solution and free decision slots
   std::uint64_t nodes_ = 0;
 };
 
