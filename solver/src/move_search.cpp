@@ -752,6 +752,7 @@ void MoveSearch::add_static(const Pieces& p) {
     set_bit(imp_vars_.data(), b / 2);
   }
   static_clauses_.insert(static_clauses_.end(), p.clauses.begin(), p.clauses.end());
+  if (words_ == 1) add_clause_masks(p.clauses, static_clause_masks_);
   compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
   for (const auto& d : p.dnfs) {
@@ -764,6 +765,7 @@ void MoveSearch::reset_dynamic() {
   unit_pos_.assign(words_, 0);
   unit_neg_.assign(words_, 0);
   clauses_.clear();
+  clause_masks_.clear();
   generals_.clear();
   dnfs_.clear();
   dnf_words_.clear();
@@ -782,8 +784,10 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     unit_neg_[w] |= p.unit_neg[w];
     if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
   }
+  const std::size_t first = clauses_.size();
   for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
   clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
+  if (words_ == 1) add_clause_masks({clauses_.data() + first, clauses_.size() - first}, clause_masks_);
   compiler_.mentioned_slots(p, dynamic_slots_.data());
   for (const auto& d : p.dnfs) {
     dnfs_.push_back({dnf_words_.size(), d.size() / (2 * words_)});
@@ -793,6 +797,17 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     generals_.push_back(g);
     for (const auto& in : compiler_.general(g).code)
       if (in.op == Op::Var) set_bit(general_support_.data(), in.arg);
+  }
+}
+
+// Clauses [length, literals…]* of one-word valuations as (positive, negative)
+// slot masks. Their literals are increasing (normalised), so a clause's last
+// unassigned literal is its highest unassigned slot.
+void MoveSearch::add_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std::pair<Word, Word>>& out) {
+  for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+    Word pos = 0, neg = 0;
+    for (std::uint32_t j = 1; j <= clauses[i]; ++j) ((clauses[i + j] & 1u) ? neg : pos) |= Word{1} << (clauses[i + j] / 2);
+    out.emplace_back(pos, neg);
   }
 }
 
@@ -910,19 +925,40 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     // the first of its length.
     branch_literal_ = UINT32_MAX;
     branch_open_ = INT32_MAX;
-    for (const std::vector<std::uint32_t>* list : {&static_clauses_, &clauses_}) {
-      const std::uint32_t* c = list->data();
-      const std::uint32_t* end = c + list->size();
-      for (; c < end; c += 1 + c[0]) {
-        const ClauseStatus st = clause_status(c, assigned, value);
-        if (st.satisfied) continue;
-        if (st.unassigned == 0) { queue.clear(); return false; }
-        if (st.unassigned == 1) {
-          assign(assigned, value, st.open_literal, queue);
-          forced = true;
-        } else if (st.unassigned < branch_open_) {
-          branch_open_ = st.unassigned;
-          branch_literal_ = st.open_literal;
+    if (W == 1) {
+      // The same pass on masks: no loop over literals.
+      for (const std::vector<std::pair<Word, Word>>* list : {&static_clause_masks_, &clause_masks_})
+        for (const auto& [pos, neg] : *list) {
+          const Word a = assigned[0], v = value[0];
+          if ((pos & a & v) | (neg & a & ~v)) continue;
+          const Word open = (pos | neg) & ~a;
+          if (!open) { queue.clear(); return false; }
+          const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
+          const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
+          const int unassigned = std::popcount(open);
+          if (unassigned == 1) {
+            assign(assigned, value, lit, queue);
+            forced = true;
+          } else if (unassigned < branch_open_) {
+            branch_open_ = unassigned;
+            branch_literal_ = lit;
+          }
+        }
+    } else {
+      for (const std::vector<std::uint32_t>* list : {&static_clauses_, &clauses_}) {
+        const std::uint32_t* c = list->data();
+        const std::uint32_t* end = c + list->size();
+        for (; c < end; c += 1 + c[0]) {
+          const ClauseStatus st = clause_status(c, assigned, value);
+          if (st.satisfied) continue;
+          if (st.unassigned == 0) { queue.clear(); return false; }
+          if (st.unassigned == 1) {
+            assign(assigned, value, st.open_literal, queue);
+            forced = true;
+          } else if (st.unassigned < branch_open_) {
+            branch_open_ = st.unassigned;
+            branch_literal_ = st.open_literal;
+          }
         }
       }
     }

@@ -252,6 +252,11 @@ class MoveSearch {
   // Dynamic part.
   std::vector<Word> unit_pos_, unit_neg_;
   std::vector<std::uint32_t> clauses_;
+  // With one-word valuations, the clauses (static ones, then the dynamic
+  // binary and longer ones) also as (positive, negative) slot masks, for
+  // propagate(): water_reservoir's adder CNF is hundreds of literals.
+  std::vector<std::pair<Word, Word>> static_clause_masks_, clause_masks_;
+  static void add_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std::pair<Word, Word>>& out);
   std::vector<std::uint32_t> generals_;
   std::vector<Dnf> dnfs_;
   std::vector<Word> dnf_words_;
