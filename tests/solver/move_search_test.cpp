@@ -1,10 +1,15 @@
-// MoveSearch's emission (solver/src/move_search.cpp): the decision slots a
+// MoveSearch (solver/src/move_search.cpp). Emission: the decision slots a
 // solution leaves free take every value, in the order of a counter whose
 // bit i is the i-th free slot, slots increasing across words. The order is
 // part of the graph (state ids follow it), so a carry that skips a word or
-// a subset stepped in the wrong order fails the comparison below.
+// a subset stepped in the wrong order fails the comparison below. And the
+// one-word clause pass (slot masks) must find what the literal loop of
+// wider valuations finds, down to the branching literal: the same clauses
+// over 12 slots searched with one word and with two give the same
+// solutions in the same order.
 #include <gtest/gtest.h>
 
+#include <random>
 #include <vector>
 
 #include "../../solver/src/move_search.hpp"
@@ -41,6 +46,52 @@ TEST(MoveSearchEmit, FreeSlotsCountAcrossWordsInSlotOrder) {
       if ((m >> i) & 1u) want[free[i] / 64] |= Word{1} << (free[i] % 64);
     ASSERT_EQ(got[m], want) << "solution " << m;
   }
+}
+
+// Every solution of random clauses over slots 0..11, in order, with
+// valuations of `slots` slots: static clauses, and dynamic ones loaded per round.
+std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  FormulaStore store;
+  PieceCompiler compiler(store, slots);
+  MoveSearch search(compiler, slots);
+  auto clause = [&](std::size_t length) {
+    std::vector<FormulaId> lits;
+    for (std::size_t i = 0; i < length; ++i) {
+      const FormulaId v = store.var(static_cast<VarId>(rng() % 12));
+      lits.push_back(rng() % 2 ? store.negate(v) : v);
+    }
+    return store.disj(lits);
+  };
+  std::vector<FormulaId> fixed;
+  for (int i = 0; i < 6; ++i) fixed.push_back(clause(2 + rng() % 3));
+  search.add_static(compiler.pieces(store.conj(fixed)));
+  std::vector<std::uint32_t> decision;
+  for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
+  search.set_decision_slots(decision);
+  std::vector<std::vector<Word>> out;
+  for (int round = 0; round < 40; ++round) {
+    search.reset_dynamic();
+    std::vector<FormulaId> dynamic;
+    for (int i = 0; i < 5; ++i) dynamic.push_back(clause(2 + rng() % 4));
+    search.add_dynamic(compiler.pieces(store.conj(dynamic)));
+    search.enumerate(nullptr, nullptr, [&](const Word* v) {
+      out.emplace_back(1, v[0]);
+      return true;
+    });
+    out.emplace_back(1, ~Word{0});  // the round's end
+  }
+  return out;
+}
+
+TEST(MoveSearchClauses, OneWordMasksSearchAsTheLiteralLoop) {
+  std::size_t total = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    const auto one_word = solutions(12, seed), two_words = solutions(100, seed);
+    ASSERT_EQ(one_word, two_words) << "seed " << seed;
+    total += one_word.size();
+  }
+  EXPECT_GT(total, 2000u);  // enough solutions that the order says something
 }
 
 }  // namespace
