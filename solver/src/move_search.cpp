@@ -14,6 +14,34 @@ inline void set_bit(Word* w, std::uint32_t i) { w[i / 64] |= Word{1} << (i % 64)
 
 void mark_slots(const Pieces& p, Word* out);
 
+// Clauses [length, literals…]* of one-word valuations as (positive,
+// negative) slot masks, appended to `out`; whether each one's literals
+// increase (taken as true without `check`).
+bool append_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std::pair<Word, Word>>& out, bool check) {
+  if (!check) {
+    for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+      Word pos = 0, neg = 0;
+      for (std::uint32_t j = 1; j <= clauses[i]; ++j) ((clauses[i + j] & 1u) ? neg : pos) |= Word{1} << (clauses[i + j] / 2);
+      out.emplace_back(pos, neg);
+    }
+    return true;
+  }
+  bool ordered = true;
+  for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+    Word pos = 0, neg = 0;
+    std::uint32_t after_previous = 0;  // the previous literal's slot + 1
+    const std::uint32_t* lits = clauses.data() + i + 1;
+    for (std::uint32_t j = 0; j < clauses[i]; ++j) {
+      const std::uint32_t slot = lits[j] / 2;
+      ((lits[j] & 1u) ? neg : pos) |= Word{1} << slot;
+      ordered &= slot + 1 > after_previous;
+      after_previous = slot + 1;
+    }
+    out.emplace_back(pos, neg);
+  }
+  return ordered;
+}
+
 // Truth tables are used for residuals without a small CNF up to this support.
 constexpr std::size_t kTruthTableSlots = 6;
 // Distribution (Or over And) is abandoned past this many clauses: `a -> (¬b ∧ ¬c …)`
@@ -584,6 +612,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     return pieces_.back();
   }
   store_touched_ = false;
+  p.normalised = true;
   p.unit_pos.assign(words_, 0);
   p.unit_neg.assign(words_, 0);
   // A literal (θ of a resynthesis is one per variable) is its unit: what
@@ -752,7 +781,8 @@ void MoveSearch::add_static(const Pieces& p) {
     set_bit(imp_vars_.data(), b / 2);
   }
   static_clauses_.insert(static_clauses_.end(), p.clauses.begin(), p.clauses.end());
-  if (words_ == 1) add_clause_masks(p.clauses, static_clause_masks_);
+  if (words_ == 1)
+    static_masks_ordered_ = append_clause_masks(p.clauses, static_clause_masks_, !p.normalised) && static_masks_ordered_;
   compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
   for (const auto& d : p.dnfs) {
@@ -766,6 +796,7 @@ void MoveSearch::reset_dynamic() {
   unit_neg_.assign(words_, 0);
   clauses_.clear();
   clause_masks_.clear();
+  masks_ordered_ = true;
   generals_.clear();
   dnfs_.clear();
   dnf_words_.clear();
@@ -787,7 +818,9 @@ void MoveSearch::add_dynamic(const Pieces& p) {
   const std::size_t first = clauses_.size();
   for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
   clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
-  if (words_ == 1) add_clause_masks({clauses_.data() + first, clauses_.size() - first}, clause_masks_);
+  if (words_ == 1)
+    masks_ordered_ = append_clause_masks({clauses_.data() + first, clauses_.size() - first}, clause_masks_, !p.normalised) &&
+                     masks_ordered_;
   compiler_.mentioned_slots(p, dynamic_slots_.data());
   for (const auto& d : p.dnfs) {
     dnfs_.push_back({dnf_words_.size(), d.size() / (2 * words_)});
@@ -797,17 +830,6 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     generals_.push_back(g);
     for (const auto& in : compiler_.general(g).code)
       if (in.op == Op::Var) set_bit(general_support_.data(), in.arg);
-  }
-}
-
-// Clauses [length, literals…]* of one-word valuations as (positive, negative)
-// slot masks. Their literals are increasing (normalised), so a clause's last
-// unassigned literal is its highest unassigned slot.
-void MoveSearch::add_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std::pair<Word, Word>>& out) {
-  for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
-    Word pos = 0, neg = 0;
-    for (std::uint32_t j = 1; j <= clauses[i]; ++j) ((clauses[i + j] & 1u) ? neg : pos) |= Word{1} << (clauses[i + j] / 2);
-    out.emplace_back(pos, neg);
   }
 }
 
@@ -925,10 +947,11 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     // the first of its length.
     branch_literal_ = UINT32_MAX;
     branch_open_ = INT32_MAX;
-    if (W == 1) {
-      // The same pass on masks: no loop over literals.
-      for (const std::vector<std::pair<Word, Word>>* list : {&static_clause_masks_, &clause_masks_})
-        for (const auto& [pos, neg] : *list) {
+    for (int which = 0; which < 2; ++which) {
+      const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
+      if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
+        // The same pass on masks: no loop over literals.
+        for (const auto& [pos, neg] : which ? clause_masks_ : static_clause_masks_) {
           const Word a = assigned[0], v = value[0];
           if ((pos & a & v) | (neg & a & ~v)) continue;
           const Word open = (pos | neg) & ~a;
@@ -944,21 +967,20 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
             branch_literal_ = lit;
           }
         }
-    } else {
-      for (const std::vector<std::uint32_t>* list : {&static_clauses_, &clauses_}) {
-        const std::uint32_t* c = list->data();
-        const std::uint32_t* end = c + list->size();
-        for (; c < end; c += 1 + c[0]) {
-          const ClauseStatus st = clause_status(c, assigned, value);
-          if (st.satisfied) continue;
-          if (st.unassigned == 0) { queue.clear(); return false; }
-          if (st.unassigned == 1) {
-            assign(assigned, value, st.open_literal, queue);
-            forced = true;
-          } else if (st.unassigned < branch_open_) {
-            branch_open_ = st.unassigned;
-            branch_literal_ = st.open_literal;
-          }
+        continue;
+      }
+      const std::uint32_t* c = list.data();
+      const std::uint32_t* end = c + list.size();
+      for (; c < end; c += 1 + c[0]) {
+        const ClauseStatus st = clause_status(c, assigned, value);
+        if (st.satisfied) continue;
+        if (st.unassigned == 0) { queue.clear(); return false; }
+        if (st.unassigned == 1) {
+          assign(assigned, value, st.open_literal, queue);
+          forced = true;
+        } else if (st.unassigned < branch_open_) {
+          branch_open_ = st.unassigned;
+          branch_literal_ = st.open_literal;
         }
       }
     }

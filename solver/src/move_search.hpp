@@ -67,6 +67,10 @@ struct Pieces {
   // generals aside (see PieceCompiler::mentioned_slots).
   static constexpr std::size_t kNoSlots = ~std::size_t{0};
   std::size_t slots_at = kNoSlots;
+  // Every clause's literals increase: true of what the compiler compiles,
+  // not known of other pieces (a PieceSource renumbers slots). See
+  // MoveSearch's clause masks.
+  bool normalised = false;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -252,11 +256,14 @@ class MoveSearch {
   // Dynamic part.
   std::vector<Word> unit_pos_, unit_neg_;
   std::vector<std::uint32_t> clauses_;
-  // With one-word valuations, the clauses (static ones, then the dynamic
-  // binary and longer ones) also as (positive, negative) slot masks, for
-  // propagate(): water_reservoir's adder CNF is hundreds of literals.
+  // With one-word valuations, the clauses (static ones; the dynamic binary
+  // and longer ones) also as (positive, negative) slot masks, for
+  // propagate(): water_reservoir's adder CNF is hundreds of literals. A
+  // clause's last unassigned literal is then its highest unassigned slot,
+  // so a list with a clause whose literals do not increase is passed
+  // literal by literal.
   std::vector<std::pair<Word, Word>> static_clause_masks_, clause_masks_;
-  static void add_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std::pair<Word, Word>>& out);
+  bool static_masks_ordered_ = true, masks_ordered_ = true;
   std::vector<std::uint32_t> generals_;
   std::vector<Dnf> dnfs_;
   std::vector<Word> dnf_words_;

@@ -6,9 +6,11 @@
 // one-word clause pass (slot masks) must find what the literal loop of
 // wider valuations finds, down to the branching literal: the same clauses
 // over 12 slots searched with one word and with two give the same
-// solutions in the same order.
+// solutions in the same order; also for clauses whose literals do not
+// increase (a PieceSource's renumbering), which the masks cannot order.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -50,7 +52,9 @@ TEST(MoveSearchEmit, FreeSlotsCountAcrossWordsInSlotOrder) {
 
 // Every solution of random clauses over slots 0..11, in order, with
 // valuations of `slots` slots: static clauses, and dynamic ones loaded per round.
-std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed) {
+// With `unordered`, the dynamic clauses are pieces made by hand, each with
+// distinct slots in a random order.
+std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed, bool unordered = false) {
   std::mt19937 rng(seed);
   FormulaStore store;
   PieceCompiler compiler(store, slots);
@@ -74,7 +78,22 @@ std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed) 
     search.reset_dynamic();
     std::vector<FormulaId> dynamic;
     for (int i = 0; i < 5; ++i) dynamic.push_back(clause(2 + rng() % 4));
-    search.add_dynamic(compiler.pieces(store.conj(dynamic)));
+    if (unordered) {
+      detail::Pieces p;
+      p.unit_pos.assign((slots + 63) / 64, 0);
+      p.unit_neg = p.unit_pos;
+      for (int i = 0; i < 5; ++i) {
+        std::vector<std::uint32_t> picked;
+        for (std::uint32_t s = 0; s < 12; ++s) picked.push_back(s);
+        std::shuffle(picked.begin(), picked.end(), rng);
+        const auto length = static_cast<std::uint32_t>(3 + rng() % 3);
+        p.clauses.push_back(length);
+        for (std::uint32_t j = 0; j < length; ++j) p.clauses.push_back(picked[j] * 2 + static_cast<std::uint32_t>(rng() % 2));
+      }
+      search.add_dynamic(p);
+    } else {
+      search.add_dynamic(compiler.pieces(store.conj(dynamic)));
+    }
     search.enumerate(nullptr, nullptr, [&](const Word* v) {
       out.emplace_back(1, v[0]);
       return true;
@@ -87,9 +106,11 @@ std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed) 
 TEST(MoveSearchClauses, OneWordMasksSearchAsTheLiteralLoop) {
   std::size_t total = 0;
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
-    const auto one_word = solutions(12, seed), two_words = solutions(100, seed);
-    ASSERT_EQ(one_word, two_words) << "seed " << seed;
-    total += one_word.size();
+    for (bool unordered : {false, true}) {
+      const auto one_word = solutions(12, seed, unordered), two_words = solutions(100, seed, unordered);
+      ASSERT_EQ(one_word, two_words) << "seed " << seed << (unordered ? ", unordered clauses" : "");
+      total += one_word.size();
+    }
   }
   EXPECT_GT(total, 2000u);  // enough solutions that the order says something
 }
