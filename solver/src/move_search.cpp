@@ -627,7 +627,8 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     pieces_.push_back(std::move(p));
     return pieces_.back();
   }
-  mentioned_scratch_.assign(words_, 0);
+  mentioned_scratch_.resize(words_);
+  std::fill(mentioned_scratch_.begin(), mentioned_scratch_.end(), 0);
   Word* mentioned = mentioned_scratch_.data();
   std::vector<FormulaId> todo{residual};
   while (!todo.empty() && !p.unsatisfiable) {
@@ -958,13 +959,15 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
           if (!open) { queue.clear(); return false; }
           const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
           const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
-          const int unassigned = std::popcount(open);
-          if (unassigned == 1) {
+          if ((open & (open - 1)) == 0) {
             assign(assigned, value, lit, queue);
             forced = true;
-          } else if (unassigned < branch_open_) {
-            branch_open_ = unassigned;
-            branch_literal_ = lit;
+          } else if (branch_open_ > 2) {  // otherwise no open clause can be shorter
+            const int unassigned = std::popcount(open);
+            if (unassigned < branch_open_) {
+              branch_open_ = unassigned;
+              branch_literal_ = lit;
+            }
           }
         }
         continue;
@@ -1014,15 +1017,20 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
 // bit i is the i-th free slot (slots increasing): the next subset of the
 // free mask, word 0 lowest, carrying into the next word when one wraps to 0.
 bool MoveSearch::emit(const Word* assigned, const Word* value) {
+  // Counted bit by bit: few are free, and without a popcount instruction
+  // (x86-64 baseline builds) std::popcount is a library call.
   std::size_t free_count = 0;
   free_.resize(words_);
   for (std::size_t w = 0; w < words_; ++w) {
     free_[w] = decision_[w] & ~assigned[w];
-    free_count += static_cast<std::size_t>(std::popcount(free_[w]));
+    for (Word m = free_[w]; m && free_count <= 40; m &= m - 1) ++free_count;
   }
-  if (free_count > 40)
+  if (free_count > 40) {
+    free_count = 0;
+    for (std::size_t w = 0; w < words_; ++w) free_count += static_cast<std::size_t>(std::popcount(free_[w]));
     throw_resource_error("a move leaves " + std::to_string(free_count) +
                          " variables unconstrained: more than 2^40 successors from one state");
+  }
   // Unassigned slots are 0 in `value`, so value | subset is the solution.
   scratch_.assign(value, value + words_);
   for (;;) {

@@ -2,9 +2,10 @@
 // a general program of at most Program::kMemoSlots slots answers from a
 // table keyed by which of its slots are assigned and their values. The law:
 // on every partial assignment of its slots, asked in any order and any
-// number of times, the table answers what the Kleene evaluation answers.
-// A key that loses the value bits (assigned slots only) breaks the
-// comparison below.
+// number of times, the table answers what the Kleene evaluation answers,
+// and so does the program's own evaluation, both against a plain recursive
+// Kleene evaluation of the formula. A key that loses the value bits
+// (assigned slots only) breaks the comparison below.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,6 +34,42 @@ FormulaId sum_bit(FormulaStore& s, unsigned k, std::size_t i, VarId at) {
     carry = s.disj(pairs);
   }
   return bit;
+}
+
+// Kleene's three-valued logic on the formula itself: 0 false, 1 true, 2 unknown.
+std::uint8_t kleene(const FormulaStore& s, FormulaId f, Word assigned, Word value) {
+  const FormulaNode& n = s.node(f);
+  const auto kids = s.children(f);
+  switch (n.op) {
+    case Op::False: return 0;
+    case Op::True: return 1;
+    case Op::Var: return ((assigned >> n.var) & 1u) ? static_cast<std::uint8_t>((value >> n.var) & 1u) : 2;
+    case Op::Not: {
+      const std::uint8_t k = kleene(s, kids[0], assigned, value);
+      return k == 2 ? 2 : static_cast<std::uint8_t>(1 - k);
+    }
+    case Op::And:
+    case Op::Or: {
+      const std::uint8_t absorbing = n.op == Op::And ? 0 : 1;
+      std::uint8_t r = static_cast<std::uint8_t>(1 - absorbing);
+      for (FormulaId k : kids) {
+        const std::uint8_t x = kleene(s, k, assigned, value);
+        if (x == absorbing) return absorbing;
+        if (x == 2) r = 2;
+      }
+      return r;
+    }
+    case Op::Xor: {
+      std::uint8_t r = 0;
+      for (FormulaId k : kids) {
+        const std::uint8_t x = kleene(s, k, assigned, value);
+        if (x == 2) return 2;
+        r ^= x;
+      }
+      return r;
+    }
+  }
+  return 2;
 }
 
 // The slots a program reads, increasing.
@@ -84,7 +121,9 @@ TEST(ProgramMemo, TableAnswersAsKleeneEvaluationOnEveryPartialAssignment) {
     ASSERT_FALSE(slots.empty());
     for (int pass = 0; pass < 2; ++pass)
       for (const auto& [assigned, value] : partial_assignments(slots, rng)) {
-        const std::uint8_t expected = p.evaluate3_uncached(&assigned, &value);
+        const std::uint8_t expected = kleene(s, f, assigned, value);
+        ASSERT_EQ(p.evaluate3_uncached(&assigned, &value), expected)
+            << "support " << slots.size() << ", assigned " << assigned << ", value " << value;
         ASSERT_EQ(p.evaluate3(&assigned, &value), expected)
             << "support " << slots.size() << ", assigned " << assigned << ", value " << value;
         ++checked;
