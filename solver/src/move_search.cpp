@@ -881,13 +881,14 @@ template <bool kOneWord>
 MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* words, const Word* assigned,
                                                 const Word* value, std::size_t& alive_cube) const {
   const std::size_t W = kOneWord ? 1 : words_;
+  // One word: the slots assigned false and true, read once.
+  const Word unassigned = ~assigned[0], assigned_false = assigned[0] & ~value[0], assigned_true = assigned[0] & value[0];
   auto cube_state = [&](std::size_t k) {
     const Word* pos = words + d.offset + k * 2 * W;
     const Word* neg = pos + W;
     if constexpr (kOneWord) {
-      const Word a = assigned[0], v = value[0];
-      if ((pos[0] & a & ~v) | (neg[0] & a & v)) return 0;
-      return ((pos[0] | neg[0]) & ~a) ? 2 : 1;
+      if ((pos[0] & assigned_false) | (neg[0] & assigned_true)) return 0;
+      return ((pos[0] | neg[0]) & unassigned) ? 2 : 1;
     }
     bool all_true = true;
     for (std::size_t w = 0; w < W; ++w) {
@@ -909,8 +910,8 @@ MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* words,
   return alive == 0 ? DnfStatus::Conflict : DnfStatus::Forced;
 }
 
-MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
-                                             const Word* value, std::size_t& alive_cube) const {
+inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
+                                                    const Word* value, std::size_t& alive_cube) const {
   return words_ == 1 ? dnf_status_in<true>(d, words, assigned, value, alive_cube)
                      : dnf_status_in<false>(d, words, assigned, value, alive_cube);
 }
