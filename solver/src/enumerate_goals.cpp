@@ -140,7 +140,12 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
         if (on_key) {
           const detail::Program prog = detail::compile_program(eval.residuals(), eval.residual(f, nullptr));
           std::vector<char> holds(g.num_bundles());
-          for (std::size_t b = 0; b < holds.size(); ++b) holds[b] = prog.evaluate(built.bundle_keys.data() + b * W);
+          // 64 bundles at a time, a bit lane each (CleanRooms: 4 % of its build one by one).
+          for (std::size_t b = 0; b < holds.size(); b += 64) {
+            const std::size_t count = std::min<std::size_t>(64, holds.size() - b);
+            const std::uint64_t lanes = prog.evaluate_lanes(built.bundle_keys.data() + b * W, count, W);
+            for (std::size_t j = 0; j < count; ++j) holds[b + j] = static_cast<char>((lanes >> j) & 1u);
+          }
           for (StateId t = 0; t < n; ++t)
             if (holds[g.state_bundle[t]]) goal.states.set(t);
         } else {
