@@ -454,14 +454,29 @@ FormulaId PartialEvaluator::conjunct_residual(std::size_t index, const Conjunct&
   for (std::size_t i = 0; i < c.current.size(); ++i)
     bits |= std::uint64_t((key[c.current[i] / 64] >> (c.current[i] % 64)) & 1u) << i;
   const std::uint64_t memo_key = mix(bits ^ mix(index + 1));
-  auto [it, fresh] = residual_memo_.try_emplace(memo_key);
-  auto& bucket = it->second;
-  if (!fresh)
-    for (const auto& e : bucket)
-      if (e.index == index && e.bits == bits) return e.residual;
+  if (!residual_memo_.empty())
+    if (const MemoEntry& e = memo_slot(memo_key, index, bits); e.residual != kNotCached) return e.residual;
   const FormulaId r = residual(c.formula, key);
-  bucket.push_back({index, bits, r});
+  // Grown (keys at most 3/4 of the slots) before the slot is taken.
+  if ((residual_memo_count_ + 1) * 4 > residual_memo_.size() * 3) {
+    std::vector<MemoEntry> old(std::max<std::size_t>(1024, residual_memo_.size() * 2));
+    old.swap(residual_memo_);
+    for (const MemoEntry& e : old)
+      if (e.residual != kNotCached) memo_slot(mix(e.bits ^ mix(e.index + 1)), e.index, e.bits) = e;
+  }
+  memo_slot(memo_key, index, bits) = {index, bits, r};
+  ++residual_memo_count_;
   return r;
+}
+
+// The slot of (index, bits) in residual_memo_ (which has slots), or the
+// empty one where it would go.
+PartialEvaluator::MemoEntry& PartialEvaluator::memo_slot(std::uint64_t hash, std::size_t index, std::uint64_t bits) {
+  const std::size_t mask = residual_memo_.size() - 1;
+  for (std::size_t i = hash & mask;; i = (i + 1) & mask) {
+    MemoEntry& e = residual_memo_[i];
+    if (e.residual == kNotCached || (e.index == index && e.bits == bits)) return e;
+  }
 }
 
 void PartialEvaluator::collect(const Word* key, BundleResiduals& out) {

@@ -169,13 +169,17 @@ class PartialEvaluator {
   bool read_value_ = false;
   std::vector<FormulaId> kids_stack_;
   std::vector<FormulaId> residual_kids_;  // residual_rec()'s kids, node above node
-  // conjunct_residual(): keyed by (conjunct, its current support's values).
+  // conjunct_residual(): keyed by (conjunct, its current support's values),
+  // open addressing on a hash of both (a map with a vector per key was an
+  // allocation per new key: CleanRooms' region rules).
   struct MemoEntry {
     std::size_t index;
     std::uint64_t bits;
-    FormulaId residual;
+    FormulaId residual = kNotCached;  // kNotCached: an empty slot
   };
-  std::unordered_map<std::uint64_t, std::vector<MemoEntry>> residual_memo_;
+  std::vector<MemoEntry> residual_memo_;  // a power of two of slots, or none
+  std::size_t residual_memo_count_ = 0;
+  MemoEntry& memo_slot(std::uint64_t hash, std::size_t index, std::uint64_t bits);
   std::vector<std::int8_t> reads_input_;  // residual id → 1 if it mentions an x' slot, -1 unknown
   std::unordered_map<FormulaId, detail::Program> programs_;
   // collect()'s scratch: a bit per conjunct (all clear between calls), and
