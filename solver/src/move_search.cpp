@@ -1095,8 +1095,13 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   Word* a = stack_.data() + (depth + 1) * 2 * W;
   Word* v = a + W;
   for (std::uint32_t lit : {branch, branch ^ 1u}) {
-    std::copy(assigned, assigned + W, a);
-    std::copy(value, value + W, v);
+    if (W == 1) {  // no memcpy call for one word
+      a[0] = assigned[0];
+      v[0] = value[0];
+    } else {
+      std::copy(assigned, assigned + W, a);
+      std::copy(value, value + W, v);
+    }
     assign(a, v, lit, queue_);
     if (!search(a, v, depth + 1)) return false;
   }
