@@ -42,6 +42,22 @@ bool append_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std
   return ordered;
 }
 
+// p's clause masks (see Pieces::clause_masks).
+void make_clause_masks(const Pieces& p) {
+  p.clause_masks.clear();
+  p.clause_masks.reserve(p.binary.size() + p.clauses.size() / 3);
+  bool ordered = true;
+  for (auto [a, b] : p.binary) {
+    Word pos = 0, neg = 0;
+    ((a & 1u) ? neg : pos) |= Word{1} << (a / 2);
+    ((b & 1u) ? neg : pos) |= Word{1} << (b / 2);
+    p.clause_masks.emplace_back(pos, neg);
+    ordered = ordered && a / 2 < b / 2;
+  }
+  p.masks_ordered = append_clause_masks(p.clauses, p.clause_masks, !p.normalised) && ordered;
+  p.has_masks = true;
+}
+
 // Truth tables are used for residuals without a small CNF up to this support.
 constexpr std::size_t kTruthTableSlots = 6;
 // Distribution (Or over And) is abandoned past this many clauses: `a -> (¬b ∧ ¬c …)`
@@ -782,8 +798,12 @@ void MoveSearch::add_static(const Pieces& p) {
     set_bit(imp_vars_.data(), b / 2);
   }
   static_clauses_.insert(static_clauses_.end(), p.clauses.begin(), p.clauses.end());
-  if (words_ == 1)
-    static_masks_ordered_ = append_clause_masks(p.clauses, static_clause_masks_, !p.normalised) && static_masks_ordered_;
+  if (words_ == 1) {
+    if (!p.has_masks) make_clause_masks(p);
+    static_clause_masks_.insert(static_clause_masks_.end(), p.clause_masks.begin() + std::ptrdiff_t(p.binary.size()),
+                                p.clause_masks.end());
+    static_masks_ordered_ = static_masks_ordered_ && p.masks_ordered;
+  }
   compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
   for (const auto& d : p.dnfs) {
@@ -816,12 +836,13 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     unit_neg_[w] |= p.unit_neg[w];
     if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
   }
-  const std::size_t first = clauses_.size();
   for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
   clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
-  if (words_ == 1)
-    masks_ordered_ = append_clause_masks({clauses_.data() + first, clauses_.size() - first}, clause_masks_, !p.normalised) &&
-                     masks_ordered_;
+  if (words_ == 1) {
+    if (!p.has_masks) make_clause_masks(p);
+    clause_masks_.insert(clause_masks_.end(), p.clause_masks.begin(), p.clause_masks.end());
+    masks_ordered_ = masks_ordered_ && p.masks_ordered;
+  }
   compiler_.mentioned_slots(p, dynamic_slots_.data());
   for (const auto& d : p.dnfs) {
     dnfs_.push_back({dnf_words_.size(), d.size() / (2 * words_)});

@@ -71,6 +71,13 @@ struct Pieces {
   // not known of other pieces (a PieceSource renumbers slots). See
   // MoveSearch's clause masks.
   bool normalised = false;
+  // With one-word valuations, the binary and then the longer clauses as
+  // MoveSearch's clause masks, and whether each clause's literals increase:
+  // made by the first search that loads these pieces (has_masks), a cache
+  // for the searches of the same thread (error_resilience loads the same
+  // pieces into a search many times, each time a few propagations).
+  mutable std::vector<std::pair<Word, Word>> clause_masks;
+  mutable bool has_masks = false, masks_ordered = false;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -257,11 +264,11 @@ class MoveSearch {
   std::vector<Word> unit_pos_, unit_neg_;
   std::vector<std::uint32_t> clauses_;
   // With one-word valuations, the clauses (static ones; the dynamic binary
-  // and longer ones) also as (positive, negative) slot masks, for
-  // propagate(): water_reservoir's adder CNF is hundreds of literals. A
-  // clause's last unassigned literal is then its highest unassigned slot,
-  // so a list with a clause whose literals do not increase is passed
-  // literal by literal.
+  // and longer ones) also as (positive, negative) slot masks, copied from
+  // Pieces::clause_masks, for propagate(): water_reservoir's adder CNF is
+  // hundreds of literals. A clause's last unassigned literal is then its
+  // highest unassigned slot, so a list with a clause whose literals do not
+  // increase is passed literal by literal.
   std::vector<std::pair<Word, Word>> static_clause_masks_, clause_masks_;
   bool static_masks_ordered_ = true, masks_ordered_ = true;
   std::vector<std::uint32_t> generals_;
