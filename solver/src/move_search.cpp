@@ -798,12 +798,8 @@ void MoveSearch::add_static(const Pieces& p) {
     set_bit(imp_vars_.data(), b / 2);
   }
   static_clauses_.insert(static_clauses_.end(), p.clauses.begin(), p.clauses.end());
-  if (words_ == 1) {
-    if (!p.has_masks) make_clause_masks(p);
-    static_clause_masks_.insert(static_clause_masks_.end(), p.clause_masks.begin() + std::ptrdiff_t(p.binary.size()),
-                                p.clause_masks.end());
-    static_masks_ordered_ = static_masks_ordered_ && p.masks_ordered;
-  }
+  if (words_ == 1)
+    static_masks_ordered_ = append_clause_masks(p.clauses, static_clause_masks_, !p.normalised) && static_masks_ordered_;
   compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
   for (const auto& d : p.dnfs) {
@@ -836,12 +832,19 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     unit_neg_[w] |= p.unit_neg[w];
     if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
   }
+  const std::size_t first = clauses_.size();
   for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
   clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
   if (words_ == 1) {
-    if (!p.has_masks) make_clause_masks(p);
-    clause_masks_.insert(clause_masks_.end(), p.clause_masks.begin(), p.clause_masks.end());
-    masks_ordered_ = masks_ordered_ && p.masks_ordered;
+    if (!p.has_masks && p.loaded) make_clause_masks(p);
+    if (p.has_masks) {
+      clause_masks_.insert(clause_masks_.end(), p.clause_masks.begin(), p.clause_masks.end());
+      masks_ordered_ = masks_ordered_ && p.masks_ordered;
+    } else {
+      p.loaded = true;
+      masks_ordered_ = append_clause_masks({clauses_.data() + first, clauses_.size() - first}, clause_masks_, !p.normalised) &&
+                       masks_ordered_;
+    }
   }
   compiler_.mentioned_slots(p, dynamic_slots_.data());
   for (const auto& d : p.dnfs) {

@@ -73,11 +73,12 @@ struct Pieces {
   bool normalised = false;
   // With one-word valuations, the binary and then the longer clauses as
   // MoveSearch's clause masks, and whether each clause's literals increase:
-  // made by the first search that loads these pieces (has_masks), a cache
-  // for the searches of the same thread (error_resilience loads the same
-  // pieces into a search many times, each time a few propagations).
+  // kept by the second load of these pieces into a search (has_masks), a
+  // cache for the searches of the same thread (error_resilience loads the
+  // same pieces many times, each time for a few propagations; most of
+  // water_reservoir's are loaded once, and keeping theirs cost 80 page faults).
   mutable std::vector<std::pair<Word, Word>> clause_masks;
-  mutable bool has_masks = false, masks_ordered = false;
+  mutable bool loaded = false, has_masks = false, masks_ordered = false;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF

@@ -53,7 +53,9 @@ TEST(MoveSearchEmit, FreeSlotsCountAcrossWordsInSlotOrder) {
 // Every solution of random clauses over slots 0..11, in order, with
 // valuations of `slots` slots: static clauses, and dynamic ones loaded per round.
 // With `unordered`, the dynamic clauses are pieces made by hand, each with
-// distinct slots in a random order.
+// distinct slots in a random order. Three rounds in a row load the same
+// pieces alone: their first, second and third load (the masks made for
+// the search, then kept with the pieces, then copied from them).
 std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed, bool unordered = false) {
   std::mt19937 rng(seed);
   FormulaStore store;
@@ -74,12 +76,16 @@ std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed, 
   for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
   search.set_decision_slots(decision);
   std::vector<std::vector<Word>> out;
-  for (int round = 0; round < 40; ++round) {
+  constexpr std::size_t kPieces = 20;
+  std::vector<FormulaId> residuals;
+  std::vector<detail::Pieces> made(kPieces);  // never moved: the pieces keep their masks
+  for (std::size_t round = 0; round < 3 * kPieces; ++round) {
     search.reset_dynamic();
-    std::vector<FormulaId> dynamic;
-    for (int i = 0; i < 5; ++i) dynamic.push_back(clause(2 + rng() % 4));
-    if (unordered) {
-      detail::Pieces p;
+    const std::size_t at = round / 3;
+    if (round % 3) {
+      search.add_dynamic(unordered ? made[at] : compiler.pieces(residuals[at]));
+    } else if (unordered) {
+      detail::Pieces& p = made[at];
       p.unit_pos.assign((slots + 63) / 64, 0);
       p.unit_neg = p.unit_pos;
       for (int i = 0; i < 5; ++i) {
@@ -92,7 +98,10 @@ std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed, 
       }
       search.add_dynamic(p);
     } else {
-      search.add_dynamic(compiler.pieces(store.conj(dynamic)));
+      std::vector<FormulaId> dynamic;
+      for (int i = 0; i < 5; ++i) dynamic.push_back(clause(2 + rng() % 4));
+      residuals.push_back(store.conj(dynamic));
+      search.add_dynamic(compiler.pieces(residuals[at]));
     }
     search.enumerate(nullptr, nullptr, [&](const Word* v) {
       out.emplace_back(1, v[0]);
