@@ -152,8 +152,8 @@ class PieceCompiler {
   // What one conjunct (past the literal and literal-clause cases) adds to
   // its residual's pieces: normalised clauses, or one cube list, or one
   // general program; `touched`: compiling it called a store method that may
-  // add a node. The clauses are kept as insert_clause() files them (units
-  // as masks, binary pairs, longer clauses in their order), with the slots
+  // add a node. The clauses are kept as insert_clause() files them (unit
+  // literals, binary pairs, longer clauses in their order), with the slots
   // they and the cubes mention: a residual is assembled from its
   // conjuncts' entries by ors and appends (water_reservoir: 2,402 replays,
   // each clause inserted and each slot marked again, were 15 % of its build).
@@ -172,7 +172,7 @@ class PieceCompiler {
   void compile_conjunct(FormulaId f, ConjunctPieces& e);
   void file_clauses(ConjunctPieces& e);
   std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
-  void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* slots);
+  void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);
 
   FormulaStore& store_;
   std::size_t words_;  // words per slot bit set
@@ -265,8 +265,9 @@ class MoveSearch {
   std::vector<Word> unit_pos_, unit_neg_;
   std::vector<std::uint32_t> clauses_;
   // With one-word valuations, the clauses (static ones; the dynamic binary
-  // and longer ones) also as (positive, negative) slot masks, copied from
-  // Pieces::clause_masks, for propagate(): water_reservoir's adder CNF is
+  // and longer ones) also as (positive, negative) slot masks (made from the
+  // clauses at a pieces' first load, copied from Pieces::clause_masks at
+  // later ones), for propagate(): water_reservoir's adder CNF is
   // hundreds of literals. A clause's last unassigned literal is then its
   // highest unassigned slot, so a list with a clause whose literals do not
   // increase is passed literal by literal.
