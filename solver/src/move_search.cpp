@@ -14,6 +14,50 @@ inline void set_bit(Word* w, std::uint32_t i) { w[i / 64] |= Word{1} << (i % 64)
 
 void mark_slots(const Pieces& p, Word* out);
 
+// Clauses [length, literals…]* of one-word valuations as (positive,
+// negative) slot masks, appended to `out`; whether each one's literals
+// increase (taken as true without `check`).
+bool append_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std::pair<Word, Word>>& out, bool check) {
+  if (!check) {
+    for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+      Word pos = 0, neg = 0;
+      for (std::uint32_t j = 1; j <= clauses[i]; ++j) ((clauses[i + j] & 1u) ? neg : pos) |= Word{1} << (clauses[i + j] / 2);
+      out.emplace_back(pos, neg);
+    }
+    return true;
+  }
+  bool ordered = true;
+  for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+    Word pos = 0, neg = 0;
+    std::uint32_t after_previous = 0;  // the previous literal's slot + 1
+    const std::uint32_t* lits = clauses.data() + i + 1;
+    for (std::uint32_t j = 0; j < clauses[i]; ++j) {
+      const std::uint32_t slot = lits[j] / 2;
+      ((lits[j] & 1u) ? neg : pos) |= Word{1} << slot;
+      ordered &= slot + 1 > after_previous;
+      after_previous = slot + 1;
+    }
+    out.emplace_back(pos, neg);
+  }
+  return ordered;
+}
+
+// p's clause masks (see Pieces::clause_masks).
+void make_clause_masks(const Pieces& p) {
+  p.clause_masks.clear();
+  p.clause_masks.reserve(p.binary.size() + p.clauses.size() / 3);
+  bool ordered = true;
+  for (auto [a, b] : p.binary) {
+    Word pos = 0, neg = 0;
+    ((a & 1u) ? neg : pos) |= Word{1} << (a / 2);
+    ((b & 1u) ? neg : pos) |= Word{1} << (b / 2);
+    p.clause_masks.emplace_back(pos, neg);
+    ordered = ordered && a / 2 < b / 2;
+  }
+  p.masks_ordered = append_clause_masks(p.clauses, p.clause_masks, !p.normalised) && ordered;
+  p.has_masks = true;
+}
+
 // Truth tables are used for residuals without a small CNF up to this support.
 constexpr std::size_t kTruthTableSlots = 6;
 // Distribution (Or over And) is abandoned past this many clauses: `a -> (¬b ∧ ¬c …)`
@@ -457,8 +501,11 @@ void PieceCompiler::insert_clause(Pieces& p, std::span<const std::uint32_t> lits
   p.clauses.insert(p.clauses.end(), lits.begin(), lits.end());
 }
 
-void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause) {
-  if (normalise_clause(clause)) insert_clause(p, clause_scratch_);
+// Files a normalised copy of `clause` in `p` and marks its slots in `mentioned`.
+void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned) {
+  if (!normalise_clause(clause)) return;
+  insert_clause(p, clause_scratch_);
+  for (std::uint32_t lit : clause_scratch_) set_bit(mentioned, lit / 2);
 }
 
 // The pieces of one conjunct that is not a literal clause, memoised by id:
@@ -480,6 +527,7 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
   const bool touched_before = store_touched_;
   store_touched_ = false;
   compile_conjunct(f, e);
+  file_clauses(e);
   e.touched = store_touched_;
   store_touched_ = touched_before;
   if (f >= conjunct_index_.size()) conjunct_index_.resize(store_.size() + 1024, -1);
@@ -488,19 +536,48 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
   return conjuncts_.back();
 }
 
-void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e) {
+// compile_conjunct()'s clauses as insert_clause() would file them one after another into a
+// Pieces, and the slots they and the cubes mention (see ConjunctPieces).
+void PieceCompiler::file_clauses(ConjunctPieces& e) {
+  e.slots.assign(words_, 0);
+  const std::vector<std::uint32_t>& clauses = conjunct_clauses_;
+  for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+    const std::uint32_t length = clauses[i];
+    const std::uint32_t* lits = clauses.data() + i + 1;
+    for (std::uint32_t j = 0; j < length; ++j) set_bit(e.slots.data(), lits[j] / 2);
+    if (length == 0) {
+      e.empty_clause = true;
+    } else if (length == 1) {
+      e.units.push_back(lits[0]);
+    } else if (length == 2) {
+      e.binary.emplace_back(lits[0], lits[1]);
+    } else {
+      e.long_clauses.insert(e.long_clauses.end(), lits - 1, lits + length);
+    }
+  }
+  for (std::size_t i = 0; i < e.dnf.size(); i += words_)
+    for (std::size_t w = 0; w < words_; ++w) e.slots[w] |= e.dnf[i + w];
+}
+
+// What inserting e's clauses one by one, then its cubes and program, gives
+// `p`; e's slots marked in `mentioned`.
+void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned) {
   store_touched_ = store_touched_ || e.touched;
-  for (std::size_t i = 0; i < e.clauses.size(); i += 1 + e.clauses[i])
-    insert_clause(p, {e.clauses.data() + i + 1, e.clauses[i]});
+  if (e.empty_clause) p.unsatisfiable = true;
+  for (std::uint32_t lit : e.units) insert_clause(p, {&lit, 1});
+  p.binary.insert(p.binary.end(), e.binary.begin(), e.binary.end());
+  p.clauses.insert(p.clauses.end(), e.long_clauses.begin(), e.long_clauses.end());
+  for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
   if (e.has_dnf) p.dnfs.push_back(e.dnf);
   if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
 }
 
 void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
+  conjunct_clauses_.clear();
   auto keep = [&](std::span<const std::uint32_t> clause) {
     if (!normalise_clause(clause)) return;
-    e.clauses.push_back(static_cast<std::uint32_t>(clause_scratch_.size()));
-    e.clauses.insert(e.clauses.end(), clause_scratch_.begin(), clause_scratch_.end());
+    conjunct_clauses_.push_back(static_cast<std::uint32_t>(clause_scratch_.size()));
+    conjunct_clauses_.insert(conjunct_clauses_.end(), clause_scratch_.begin(), clause_scratch_.end());
   };
   // A CNF no bigger than the formula itself propagates best (binary clauses
   // become implication masks); a disjunction of cubes whose CNF would blow
@@ -551,6 +628,7 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     return pieces_.back();
   }
   store_touched_ = false;
+  p.normalised = true;
   p.unit_pos.assign(words_, 0);
   p.unit_neg.assign(words_, 0);
   // A literal (θ of a resynthesis is one per variable) is its unit: what
@@ -565,6 +643,9 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     pieces_.push_back(std::move(p));
     return pieces_.back();
   }
+  mentioned_scratch_.resize(words_);
+  std::fill(mentioned_scratch_.begin(), mentioned_scratch_.end(), 0);
+  Word* mentioned = mentioned_scratch_.data();
   std::vector<FormulaId> todo{residual};
   while (!todo.empty() && !p.unsatisfiable) {
     FormulaId f = todo.back();
@@ -602,14 +683,14 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
         }
       }
       if (flat) {
-        add_clause(p, lits);
+        add_clause(p, lits, mentioned);
         continue;
       }
     }
-    add_conjunct(p, conjunct(f));
+    add_conjunct(p, conjunct(f), mentioned);
   }
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
-  keep_slots(p);
+  keep_slots(p, mentioned);
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
   reusable_.push_back(!store_touched_ && p.generals.empty());
   pieces_.push_back(std::move(p));
@@ -632,6 +713,12 @@ void PieceCompiler::keep_slots(Pieces& p) {
   p.slots_at = slots_.size();
   slots_.resize(slots_.size() + words_, 0);
   mark_slots(p, slots_.data() + p.slots_at);
+}
+
+// `mentioned`: what mark_slots() would find in p, gathered while p was built.
+void PieceCompiler::keep_slots(Pieces& p, const Word* mentioned) {
+  p.slots_at = slots_.size();
+  slots_.insert(slots_.end(), mentioned, mentioned + words_);
 }
 
 void PieceCompiler::mentioned_slots(const Pieces& p, Word* out) const {
@@ -711,6 +798,8 @@ void MoveSearch::add_static(const Pieces& p) {
     set_bit(imp_vars_.data(), b / 2);
   }
   static_clauses_.insert(static_clauses_.end(), p.clauses.begin(), p.clauses.end());
+  if (words_ == 1)
+    static_masks_ordered_ = append_clause_masks(p.clauses, static_clause_masks_, !p.normalised) && static_masks_ordered_;
   compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
   for (const auto& d : p.dnfs) {
@@ -723,6 +812,8 @@ void MoveSearch::reset_dynamic() {
   unit_pos_.assign(words_, 0);
   unit_neg_.assign(words_, 0);
   clauses_.clear();
+  clause_masks_.clear();
+  masks_ordered_ = true;
   generals_.clear();
   dnfs_.clear();
   dnf_words_.clear();
@@ -741,8 +832,20 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     unit_neg_[w] |= p.unit_neg[w];
     if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
   }
+  const std::size_t first = clauses_.size();
   for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
   clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
+  if (words_ == 1) {
+    if (!p.has_masks && p.loaded) make_clause_masks(p);
+    if (p.has_masks) {
+      clause_masks_.insert(clause_masks_.end(), p.clause_masks.begin(), p.clause_masks.end());
+      masks_ordered_ = masks_ordered_ && p.masks_ordered;
+    } else {
+      p.loaded = true;
+      masks_ordered_ = append_clause_masks({clauses_.data() + first, clauses_.size() - first}, clause_masks_, !p.normalised) &&
+                       masks_ordered_;
+    }
+  }
   compiler_.mentioned_slots(p, dynamic_slots_.data());
   for (const auto& d : p.dnfs) {
     dnfs_.push_back({dnf_words_.size(), d.size() / (2 * words_)});
@@ -796,13 +899,21 @@ bool MoveSearch::assign(Word* assigned, Word* value, std::uint32_t lit,
   return true;
 }
 
-MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
-                                             const Word* value, std::size_t& alive_cube) const {
-  const std::size_t W = words_;
-  // 0 dead, 1 satisfied, 2 alive but open
+// A cube's state: 0 dead, 1 satisfied, 2 alive but open. kOneWord: W = 1,
+// the loop unrolled (most specs have at most 64 variables).
+template <bool kOneWord>
+MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* words, const Word* assigned,
+                                                const Word* value, std::size_t& alive_cube) const {
+  const std::size_t W = kOneWord ? 1 : words_;
+  // One word: the slots assigned false and true, read once.
+  const Word unassigned = ~assigned[0], assigned_false = assigned[0] & ~value[0], assigned_true = assigned[0] & value[0];
   auto cube_state = [&](std::size_t k) {
     const Word* pos = words + d.offset + k * 2 * W;
     const Word* neg = pos + W;
+    if constexpr (kOneWord) {
+      if ((pos[0] & assigned_false) | (neg[0] & assigned_true)) return 0;
+      return ((pos[0] | neg[0]) & unassigned) ? 2 : 1;
+    }
     bool all_true = true;
     for (std::size_t w = 0; w < W; ++w) {
       if ((pos[w] & assigned[w] & ~value[w]) | (neg[w] & assigned[w] & value[w])) return 0;
@@ -821,6 +932,12 @@ MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, co
     if (alive >= 2) return DnfStatus::Open;
   }
   return alive == 0 ? DnfStatus::Conflict : DnfStatus::Forced;
+}
+
+inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
+                                                    const Word* value, std::size_t& alive_cube) const {
+  return words_ == 1 ? dnf_status_in<true>(d, words, assigned, value, alive_cube)
+                     : dnf_status_in<false>(d, words, assigned, value, alive_cube);
 }
 
 bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const {
@@ -856,9 +973,32 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     // the first of its length.
     branch_literal_ = UINT32_MAX;
     branch_open_ = INT32_MAX;
-    for (const std::vector<std::uint32_t>* list : {&static_clauses_, &clauses_}) {
-      const std::uint32_t* c = list->data();
-      const std::uint32_t* end = c + list->size();
+    for (int which = 0; which < 2; ++which) {
+      const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
+      if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
+        // The same pass on masks: no loop over literals.
+        for (const auto& [pos, neg] : which ? clause_masks_ : static_clause_masks_) {
+          const Word a = assigned[0], v = value[0];
+          if ((pos & a & v) | (neg & a & ~v)) continue;
+          const Word open = (pos | neg) & ~a;
+          if (!open) { queue.clear(); return false; }
+          const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
+          const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
+          if ((open & (open - 1)) == 0) {
+            assign(assigned, value, lit, queue);
+            forced = true;
+          } else if (branch_open_ > 2) {  // otherwise no open clause can be shorter
+            const int unassigned = std::popcount(open);
+            if (unassigned < branch_open_) {
+              branch_open_ = unassigned;
+              branch_literal_ = lit;
+            }
+          }
+        }
+        continue;
+      }
+      const std::uint32_t* c = list.data();
+      const std::uint32_t* end = c + list.size();
       for (; c < end; c += 1 + c[0]) {
         const ClauseStatus st = clause_status(c, assigned, value);
         if (st.satisfied) continue;
@@ -898,25 +1038,36 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
   }
 }
 
+// Every value of the free decision slots, in the order of a counter whose
+// bit i is the i-th free slot (slots increasing): the next subset of the
+// free mask, word 0 lowest, carrying into the next word when one wraps to 0.
 bool MoveSearch::emit(const Word* assigned, const Word* value) {
-  std::vector<std::uint32_t> free_slots;
-  for (std::size_t w = 0; w < words_; ++w)
-    for (Word m = decision_[w] & ~assigned[w]; m; m &= m - 1)
-      free_slots.push_back(static_cast<std::uint32_t>(w * 64 + std::countr_zero(m)));
-  if (free_slots.size() > 40)
-    throw_resource_error("a move leaves " + std::to_string(free_slots.size()) +
-                         " variables unconstrained: more than 2^40 successors from one state");
-  scratch_.assign(value, value + words_);
-  const std::uint64_t combos = std::uint64_t{1} << free_slots.size();
-  for (std::uint64_t m = 0; m < combos; ++m) {
-    for (std::size_t i = 0; i < free_slots.size(); ++i) {
-      const std::uint32_t s = free_slots[i];
-      const Word b = Word{1} << (s % 64);
-      if ((m >> i) & 1u) scratch_[s / 64] |= b; else scratch_[s / 64] &= ~b;
-    }
-    if (!(*on_solution_)(scratch_.data())) return false;
+  // Counted bit by bit: few are free, and without a popcount instruction
+  // (x86-64 baseline builds) std::popcount is a library call.
+  std::size_t free_count = 0;
+  free_.resize(words_);
+  for (std::size_t w = 0; w < words_; ++w) {
+    free_[w] = decision_[w] & ~assigned[w];
+    for (Word m = free_[w]; m && free_count <= 40; m &= m - 1) ++free_count;
   }
-  return true;
+  if (free_count > 40) {
+    free_count = 0;
+    for (std::size_t w = 0; w < words_; ++w) free_count += static_cast<std::size_t>(std::popcount(free_[w]));
+    throw_resource_error("a move leaves " + std::to_string(free_count) +
+                         " variables unconstrained: more than 2^40 successors from one state");
+  }
+  // Unassigned slots are 0 in `value`, so value | subset is the solution.
+  scratch_.assign(value, value + words_);
+  for (;;) {
+    if (!(*on_solution_)(scratch_.data())) return false;
+    std::size_t w = 0;
+    for (; w < words_; ++w) {
+      const Word subset = ((scratch_[w] & free_[w]) - free_[w]) & free_[w];
+      scratch_[w] = (scratch_[w] & ~free_[w]) | subset;
+      if (subset) break;
+    }
+    if (w == words_) return true;
+  }
 }
 
 bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
@@ -968,8 +1119,13 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   Word* a = stack_.data() + (depth + 1) * 2 * W;
   Word* v = a + W;
   for (std::uint32_t lit : {branch, branch ^ 1u}) {
-    std::copy(assigned, assigned + W, a);
-    std::copy(value, value + W, v);
+    if (W == 1) {  // no memcpy call for one word
+      a[0] = assigned[0];
+      v[0] = value[0];
+    } else {
+      std::copy(assigned, assigned + W, a);
+      std::copy(value, value + W, v);
+    }
     assign(a, v, lit, queue_);
     if (!search(a, v, depth + 1)) return false;
   }

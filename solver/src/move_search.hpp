@@ -67,6 +67,18 @@ struct Pieces {
   // generals aside (see PieceCompiler::mentioned_slots).
   static constexpr std::size_t kNoSlots = ~std::size_t{0};
   std::size_t slots_at = kNoSlots;
+  // Every clause's literals increase: true of what the compiler compiles,
+  // not known of other pieces (a PieceSource renumbers slots). See
+  // MoveSearch's clause masks.
+  bool normalised = false;
+  // With one-word valuations, the binary and then the longer clauses as
+  // MoveSearch's clause masks, and whether each clause's literals increase:
+  // kept by the second load of these pieces into a search (has_masks), a
+  // cache for the searches of the same thread (error_resilience loads the
+  // same pieces many times, each time for a few propagations; most of
+  // water_reservoir's are loaded once, and keeping theirs cost 80 page faults).
+  mutable std::vector<std::pair<Word, Word>> clause_masks;
+  mutable bool loaded = false, has_masks = false, masks_ordered = false;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -134,15 +146,23 @@ class PieceCompiler {
   bool to_dnf(FormulaId f, Pieces& p);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
-  void add_clause(Pieces& p, std::span<const std::uint32_t> clause);
+  void add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned);
   bool normalise_clause(std::span<const std::uint32_t> clause);
   void insert_clause(Pieces& p, std::span<const std::uint32_t> lits);
   // What one conjunct (past the literal and literal-clause cases) adds to
-  // its residual's pieces: normalised clauses ([length, literals…]*), or
-  // one cube list, or one general program; `touched`: compiling it called
-  // a store method that may add a node.
+  // its residual's pieces: normalised clauses, or one cube list, or one
+  // general program; `touched`: compiling it called a store method that may
+  // add a node. The clauses are kept as insert_clause() files them (unit
+  // literals, binary pairs, longer clauses in their order), with the slots
+  // they and the cubes mention: a residual is assembled from its
+  // conjuncts' entries by ors and appends (water_reservoir: 2,402 replays,
+  // each clause inserted and each slot marked again, were 15 % of its build).
   struct ConjunctPieces {
-    std::vector<std::uint32_t> clauses;
+    bool empty_clause = false;
+    std::vector<std::uint32_t> units;  // literal codes
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;
+    std::vector<std::uint32_t> long_clauses;  // [length, literals…]*, length >= 3
+    std::vector<Word> slots;                  // W words
     std::vector<Word> dnf;
     bool has_dnf = false;
     std::int32_t general = -1;
@@ -150,7 +170,9 @@ class PieceCompiler {
   };
   const ConjunctPieces& conjunct(FormulaId f);
   void compile_conjunct(FormulaId f, ConjunctPieces& e);
-  void add_conjunct(Pieces& p, const ConjunctPieces& e);
+  void file_clauses(ConjunctPieces& e);
+  std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
+  void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);
 
   FormulaStore& store_;
   std::size_t words_;  // words per slot bit set
@@ -158,6 +180,8 @@ class PieceCompiler {
   std::vector<Pieces> pieces_;
   std::vector<Word> slots_;  // each entry's mentioned slots, W words at its slots_at
   void keep_slots(Pieces& p);
+  void keep_slots(Pieces& p, const Word* mentioned);
+  std::vector<Word> mentioned_scratch_;  // pieces()' slots, gathered as it goes
   PieceSource* source_ = nullptr;
   std::vector<bool> reusable_;  // per entry, see take_pieces()
   bool store_touched_ = false;  // a store method that may add a node was called during this compile
@@ -216,6 +240,9 @@ class MoveSearch {
   enum class DnfStatus { Conflict, Satisfied, Open, Forced };
   DnfStatus dnf_status(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
                        std::size_t& alive_cube) const;
+  template <bool kOneWord>
+  DnfStatus dnf_status_in(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
+                          std::size_t& alive_cube) const;
   bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const;
   bool assign(Word* assigned, Word* value, std::uint32_t lit, std::vector<std::uint32_t>& queue) const;
   bool search(Word* assigned, Word* value, std::size_t depth);
@@ -237,6 +264,15 @@ class MoveSearch {
   // Dynamic part.
   std::vector<Word> unit_pos_, unit_neg_;
   std::vector<std::uint32_t> clauses_;
+  // With one-word valuations, the clauses (static ones; the dynamic binary
+  // and longer ones) also as (positive, negative) slot masks (made from the
+  // clauses at a pieces' first load, copied from Pieces::clause_masks at
+  // later ones), for propagate(): water_reservoir's adder CNF is
+  // hundreds of literals. A clause's last unassigned literal is then its
+  // highest unassigned slot, so a list with a clause whose literals do not
+  // increase is passed literal by literal.
+  std::vector<std::pair<Word, Word>> static_clause_masks_, clause_masks_;
+  bool static_masks_ordered_ = true, masks_ordered_ = true;
   std::vector<std::uint32_t> generals_;
   std::vector<Dnf> dnfs_;
   std::vector<Word> dnf_words_;
@@ -252,7 +288,7 @@ class MoveSearch {
   mutable std::uint32_t branch_literal_ = UINT32_MAX;
   mutable int branch_open_ = INT32_MAX;
   const std::function<bool(const Word*)>* on_solution_ = nullptr;
-  std::vector<Word> scratch_;
+  std::vector<Word> scratch_, free_;  // emit()'s solution and free decision slots
   std::uint64_t nodes_ = 0;
 };
 
