@@ -30,11 +30,10 @@ class ParallelEngine final : public Engine {
   Solution compute(const GameGraph& game, const SolveOptions& options) override {
     return solve_with_kernel<DirectionOptimizingKernel>(game, options);
   }
-  // A game below SolveOptions::one_thread_below_edges: the sequential
-  // engine's worklists, without starting TBB (the kernel above runs them
-  // too, for frontiers this small, but inside parallel_for's machinery).
+  // A game below SolveOptions::one_thread_below_edges: the same kernel with
+  // its loops inline, so TBB is never started (parallel_kernel.hpp).
   Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options) override {
-    return solve_with_worklists(game, options);
+    return solve_with_kernel<DirectionOptimizingKernel>(game, options, nullptr, Loops::Inline);
   }
 };
 

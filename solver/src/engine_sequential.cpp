@@ -65,7 +65,7 @@ class WorklistKernel {
 class SequentialEngine final : public Engine {
  public:
   Solution compute(const GameGraph& game, const SolveOptions& options) override {
-    return solve_with_worklists(game, options);
+    return solve_with_kernel<WorklistKernel>(game, options);
   }
   // No TBB in here: no arena either.
   Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options) override {
@@ -74,10 +74,6 @@ class SequentialEngine final : public Engine {
 };
 
 }  // namespace
-
-Solution solve_with_worklists(const GameGraph& game, const SolveOptions& options) {
-  return solve_with_kernel<WorklistKernel>(game, options);
-}
 
 namespace engine_factories {
 std::unique_ptr<Engine> make_sequential() { return std::make_unique<SequentialEngine>(); }

@@ -880,12 +880,13 @@ Bitset winning_region(const GameGraph& game, Kernel& kernel, SolveStats& stats,
 
 // What every engine built on winning_region() does: Kernel instantiated for
 // the game's counter type, the options' progress and warm start. `records`
-// as winning_region's.
-template <template <class> class Kernel>
-Solution solve_with_kernel(const GameGraph& game, const SolveOptions& options, NuXRecords* records = nullptr) {
+// as winning_region's; `kernel_args` go to the kernel's constructor.
+template <template <class> class Kernel, class... KernelArgs>
+Solution solve_with_kernel(const GameGraph& game, const SolveOptions& options, NuXRecords* records = nullptr,
+                           KernelArgs... kernel_args) {
   Solution out;
   with_counter_type(game, [&](auto counter) {
-    Kernel<decltype(counter)> kernel(game, out.stats);
+    Kernel<decltype(counter)> kernel(game, out.stats, kernel_args...);
     out.winning = winning_region(game, kernel, out.stats,
                                  detail::ThrottledProgress(options.progress, options.progress_interval),
                                  options.warm_start, records);

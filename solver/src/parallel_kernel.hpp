@@ -38,6 +38,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <optional>
+#include <vector>
 
 #include "fixpoint.hpp"
 
@@ -84,10 +86,40 @@ inline constexpr std::size_t kFlaggedBundleStates = 64;
 // kFlaggedBundleStates, or what the tests set (detail::set_flagged_bundle_states).
 std::size_t flagged_bundle_states();
 
+// A vector per thread, or with `single` one vector: TBB's
+// enumerable_thread_specific allocates through TBB as soon as it is
+// constructed, which loads and sets up tbbmalloc (about 0.3 ms), and
+// Loops::Inline must start nothing.
+template <class T>
+class PerThreadVectors {
+ public:
+  explicit PerThreadVectors(bool single) {
+    if (!single) per_thread_.emplace();
+  }
+  std::vector<T>& local() { return per_thread_ ? per_thread_->local() : single_; }
+  template <class F>
+  void for_each(F&& f) {
+    if (!per_thread_) return f(single_);
+    for (std::vector<T>& v : *per_thread_) f(v);
+  }
+
+ private:
+  std::vector<T> single_;
+  std::optional<tbb::enumerable_thread_specific<std::vector<T>>> per_thread_;
+};
+
+// How the kernel runs its loops: on TBB, inside the arena Engine::solve set
+// up, or inline on the calling thread without ever starting TBB, for a game
+// too small to be worth it (ParallelEngine::solve_on_one_thread). Inline, its
+// sweeps and direction choices still read far fewer edges than the
+// sequential engine's worklists (CleanRooms: 142 k visits against 806 k).
+enum class Loops { OnTbb, Inline };
+
 template <class Counter>
 class DirectionOptimizingKernel {
  public:
-  DirectionOptimizingKernel(const GameGraph& game, SolveStats& stats) : ws_(game), stats_(stats) {
+  DirectionOptimizingKernel(const GameGraph& game, SolveStats& stats, Loops loops = Loops::OnTbb)
+      : ws_(game), stats_(stats), inline_(loops == Loops::Inline), collected_(inline_), states_(inline_) {
     marks_.resize(game.num_states());
     flag_states_ = flagged_bundle_states();
     std::size_t in_large = 0;
@@ -110,11 +142,11 @@ class DirectionOptimizingKernel {
     flag_now_ = !bundle_in_y_.empty() &&
                 (flag_states_ != kFlaggedBundleStates ||
                  (target.states() && 16 * target.states()->count() >= 15 * g.num_states()));
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
+    for_range(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
       for (std::size_t w = r.begin(); w != r.end(); ++w) init_marks_word(g, marks_.data(), target, w);
     });
     // Every choice is pending; a bundle without choices is good at once.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kWordGrain),
+    for_range(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kWordGrain),
                       [&](const auto& r) {
                         for (std::size_t w = r.begin(); w != r.end(); ++w) {
                           Bitset::Word open = 0;
@@ -129,7 +161,7 @@ class DirectionOptimizingKernel {
                       });
     const bool closed = bundle_sweeps();
     const bool flagged = flagged_.load(std::memory_order_relaxed);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
+    for_range(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
       for (std::size_t w = r.begin(); w != r.end(); ++w) {
         reached_from_marks_word(g, marks_.data(), ws_.reached, w);
         if (flagged) reached_from_flags_word(g, bundle_in_y_.data(), ws_.reached, w);
@@ -149,7 +181,7 @@ class DirectionOptimizingKernel {
   void nu_x(const Goal& env_goal, const Bitset& candidates, std::vector<StateId>& added) {
     if (!exact_) materialize();
     begin_nu_x(ws_, candidates);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.bundle_out.num_words(), kWordGrain),
+    for_range(tbb::blocked_range<std::size_t>(0, ws_.bundle_out.num_words(), kWordGrain),
                       [&](const auto& r) {
                         for (std::size_t w = r.begin(); w != r.end(); ++w) init_out_word(ws_, w);
                       });
@@ -184,7 +216,7 @@ class DirectionOptimizingKernel {
     const GameGraph& g = ws_.game;
     std::uint8_t* marks = marks_.data();
     const std::size_t words = ws_.bundle_open.num_words();
-    const auto workers = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+    const auto workers = inline_ ? std::size_t{1} : static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
     // Few bundle words (a building's regions: 100 bundles of 16,384 states
     // at 1.64 M states): smaller chunks, so that every thread has some.
     const std::size_t grain = std::clamp<std::size_t>(words / (2 * workers), 1, kBundleWordGrain);
@@ -196,7 +228,7 @@ class DirectionOptimizingKernel {
       // the others completed just before (blocked ranges would start a
       // thread in the middle, where little is complete yet).
       std::atomic<std::size_t> next{0};
-      tbb::parallel_for(std::size_t{0}, std::min(workers, chunks), [&](std::size_t) {
+      for_index(std::min(workers, chunks), [&](std::size_t) {
         Visits v;
         for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
           const std::size_t chunk = reverse ? chunks - 1 - i : i;
@@ -234,7 +266,7 @@ class DirectionOptimizingKernel {
   // over them, against the target and Y), then closes Y by levels: after
   // this, choice_good is exact, as pushes and νX need.
   void materialize() {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.choice_good.num_words(), kWordGrain),
+    for_range(tbb::blocked_range<std::size_t>(0, ws_.choice_good.num_words(), kWordGrain),
                       [&](const auto& r) {
                         for (std::size_t w = r.begin(); w != r.end(); ++w) good_prefix_word(ws_, w);
                       });
@@ -276,7 +308,7 @@ class DirectionOptimizingKernel {
       if (entries * kPullFactor > ws_.unsettled_edges) {
         sweep_words(ws_.choice_good.num_words(), pull_word);
       } else {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frontier_.size(), kStateGrain), [&](const auto& r) {
+        for_range(tbb::blocked_range<std::size_t>(0, frontier_.size(), kStateGrain), [&](const auto& r) {
           Visits v;
           auto& found = collected_.local();
           for (std::size_t k = r.begin(); k != r.end(); ++k) push_state(frontier_[k], v, found);
@@ -291,7 +323,7 @@ class DirectionOptimizingKernel {
   // Runs body(w, visits, collected bundles) over every word index in parallel.
   template <class Body>
   void sweep_words(std::size_t num_words, Body&& body) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_words, kWordGrain), [&](const auto& r) {
+    for_range(tbb::blocked_range<std::size_t>(0, num_words, kWordGrain), [&](const auto& r) {
       Visits v;
       auto& found = collected_.local();
       for (std::size_t w = r.begin(); w != r.end(); ++w) body(w, v, found);
@@ -305,10 +337,10 @@ class DirectionOptimizingKernel {
   template <class Expand>
   void expand_collected(Expand&& expand) {
     bundles_.clear();
-    for (auto& found : collected_) {
+    collected_.for_each([&](std::vector<BundleId>& found) {
       bundles_.insert(bundles_.end(), found.begin(), found.end());
       found.clear();
-    }
+    });
     if (bundles_.size() <= 64) {
       for (BundleId b : bundles_) expand(Serial{}, b, frontier_);
       return;
@@ -319,20 +351,20 @@ class DirectionOptimizingKernel {
     if (moved * kSweepStates > g.num_states()) {
       // Many states: stream over all state words (no atomics, sequential
       // reads of state_bundle) rather than scatter locked updates.
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
+      for_range(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
         auto& out = states_.local();
         for (std::size_t w = r.begin(); w != r.end(); ++w) expand.sweep(w, out);
       });
     } else {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bundles_.size(), 64), [&](const auto& r) {
+      for_range(tbb::blocked_range<std::size_t>(0, bundles_.size(), 64), [&](const auto& r) {
         auto& out = states_.local();
         for (std::size_t k = r.begin(); k != r.end(); ++k) expand(Atomic{}, bundles_[k], out);
       });
     }
-    for (auto& out : states_) {
+    states_.for_each([&](std::vector<StateId>& out) {
       frontier_.insert(frontier_.end(), out.begin(), out.end());
       out.clear();
-    }
+    });
   }
 
   void account(const Visits& v) {
@@ -371,8 +403,23 @@ class DirectionOptimizingKernel {
   std::atomic<std::uint64_t> edges_{0};
   std::vector<StateId> frontier_;
   std::vector<BundleId> bundles_;
-  tbb::enumerable_thread_specific<std::vector<BundleId>> collected_;
-  tbb::enumerable_thread_specific<std::vector<StateId>> states_;
+  const bool inline_;  // Loops::Inline
+  template <class Body>
+  void for_range(const tbb::blocked_range<std::size_t>& range, const Body& body) const {
+    if (inline_)
+      body(range);
+    else
+      tbb::parallel_for(range, body);
+  }
+  template <class Body>
+  void for_index(std::size_t n, const Body& body) const {
+    if (inline_)
+      for (std::size_t i = 0; i < n; ++i) body(i);
+    else
+      tbb::parallel_for(std::size_t{0}, n, body);
+  }
+  PerThreadVectors<BundleId> collected_;
+  PerThreadVectors<StateId> states_;
 };
 
 }  // namespace gr1x::fixpoint

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <sstream>
+#include <string>
 
 #include "brute_force_game.hpp"
 #include "gr1x/solver.hpp"
@@ -44,20 +45,23 @@ struct Tally {
 };
 
 // Solves g with every engine but the reference (the parallel one with 1 and
-// 2 threads) and compares against `expected`.
+// 2 threads), and with each engine's small-game path (solve_on_one_thread:
+// parallel's kernel outside any arena), and compares against `expected`.
 void expect_engines_agree(const GameGraph& g, const Bitset& expected, const Spec& spec) {
   ASSERT_EQ(expected.size(), g.num_states());
   for (const EngineInfo& info : engines()) {
     if (std::string_view(info.name) == "reference") continue;
-    for (unsigned threads : {1u, 2u}) {
+    for (unsigned threads : {0u, 1u, 2u}) {  // 0: two threads asked for, the game taken as small
       if (threads == 2 && std::string_view(info.name) != "parallel" && std::string_view(info.name) != "recycling")
         continue;
       SolveOptions options;
-      options.threads = threads;
+      options.threads = threads == 0 ? 2 : threads;
+      if (threads == 0) options.one_thread_below_edges = g.num_edges() + 1;
       const Bitset w = info.make()->solve(g, options).winning;
-      ASSERT_EQ(w, expected) << "engine " << info.name << " (" << threads << " threads) on\n" << describe(spec)
-                             << "W = " << ::testing::PrintToString(w.to_vector()) << "\nreference = "
-                             << ::testing::PrintToString(expected.to_vector());
+      ASSERT_EQ(w, expected) << "engine " << info.name << " ("
+                             << (threads == 0 ? std::string("small-game path") : std::to_string(threads) + " threads")
+                             << ") on\n" << describe(spec) << "W = " << ::testing::PrintToString(w.to_vector())
+                             << "\nreference = " << ::testing::PrintToString(expected.to_vector());
     }
   }
 }

@@ -31,8 +31,8 @@ void expect_winning(const GameGraph& game, const States& expected, bool with_ref
       EXPECT_EQ(sol.winning.to_vector(), expected) << "engine " << info.name << ", " << threads << " threads";
       EXPECT_EQ(sol.stats.threads, threads) << info.name;
     }
-    // The small-game path (Engine::solve_on_one_thread; parallel: the
-    // sequential worklists, without TBB): the same W, on one thread.
+    // The small-game path (Engine::solve_on_one_thread; parallel: its kernel
+    // outside any arena, running its loops inline): the same W, on one thread.
     SolveOptions small;
     small.threads = 2;
     small.one_thread_below_edges = game.num_edges() + 1;

@@ -56,12 +56,12 @@ struct SolveOptions {
 };
 
 // What solve_spec() sets SolveOptions::one_thread_below_edges to. TBB's first
-// arena costs about 0.5 ms (2026-12-24, 2 cores: water_reservoir's solve, 3,218
-// edges, takes 0.61 ms with it and 0.05 ms without), and on one thread the
-// worklists beat the sweeps on two up to 5·10^4 edges at least (robotWaiter,
-// 15.5 k edges: 0.75 → 0.13 ms; evasion 5 6, 48 k: 0.84 → 0.45 ms). The
-// crossover depends on the game: networks (161 k) is still faster on one
-// thread, evasion 6 6 (161 k) already faster on two (1.20 against 1.45 ms).
+// arena costs about 0.5 ms, and below this size `parallel`'s kernel with its
+// loops inline beats its sweeps on two threads (2026-12-24, 2 cores, solve
+// phase: water_reservoir, 3,218 edges, 0.61 → 0.07 ms; CleanRooms, 43 k,
+// 0.77 → 0.30 ms; evasion 5 6, 48 k, 0.84 → 0.24 ms). The crossover depends on
+// the game and on the load, somewhere around 1.5–3·10^5 edges on a quiet
+// machine.
 inline constexpr std::size_t kOneThreadBelowEdges = std::size_t{1} << 16;
 
 struct SolveStats {
