@@ -43,7 +43,7 @@ std::uint8_t kleene(const FormulaStore& s, FormulaId f, Word assigned, Word valu
   switch (n.op) {
     case Op::False: return 0;
     case Op::True: return 1;
-    case Op::Var: return ((assigned >> n.var) & 1u) ? static_cast<std::uint8_t>((value >> n.var) & 1u) : 2;
+    case Op::Var: return ((assigned >> n.var) & 1u) ? static_cast<std::uint8_t>((value >> n.var) & 1u) : std::uint8_t{2};
     case Op::Not: {
       const std::uint8_t k = kleene(s, kids[0], assigned, value);
       return k == 2 ? 2 : static_cast<std::uint8_t>(1 - k);
