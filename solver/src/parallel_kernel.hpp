@@ -147,18 +147,18 @@ class DirectionOptimizingKernel {
     });
     // Every choice is pending; a bundle without choices is good at once.
     for_range(tbb::blocked_range<std::size_t>(0, ws_.bundle_open.num_words(), kWordGrain),
-                      [&](const auto& r) {
-                        for (std::size_t w = r.begin(); w != r.end(); ++w) {
-                          Bitset::Word open = 0;
-                          for_each_bit(valid_bits(g.num_bundles(), w), w, [&](std::size_t b, Bitset::Word bit) {
-                            const std::size_t n = g.bundle_choices[b + 1] - g.bundle_choices[b];
-                            ws_.bundle_pending[b] = static_cast<Counter>(n);
-                            if (n) open |= bit;
-                            else enter(static_cast<BundleId>(b));
-                          });
-                          ws_.bundle_open.word(w) = open;
-                        }
-                      });
+              [&](const auto& r) {
+                for (std::size_t w = r.begin(); w != r.end(); ++w) {
+                  Bitset::Word open = 0;
+                  for_each_bit(valid_bits(g.num_bundles(), w), w, [&](std::size_t b, Bitset::Word bit) {
+                    const std::size_t n = g.bundle_choices[b + 1] - g.bundle_choices[b];
+                    ws_.bundle_pending[b] = static_cast<Counter>(n);
+                    if (n) open |= bit;
+                    else enter(static_cast<BundleId>(b));
+                  });
+                  ws_.bundle_open.word(w) = open;
+                }
+              });
     const bool closed = bundle_sweeps();
     const bool flagged = flagged_.load(std::memory_order_relaxed);
     for_range(tbb::blocked_range<std::size_t>(0, ws_.reached.num_words(), kWordGrain), [&](const auto& r) {
@@ -182,9 +182,9 @@ class DirectionOptimizingKernel {
     if (!exact_) materialize();
     begin_nu_x(ws_, candidates);
     for_range(tbb::blocked_range<std::size_t>(0, ws_.bundle_out.num_words(), kWordGrain),
-                      [&](const auto& r) {
-                        for (std::size_t w = r.begin(); w != r.end(); ++w) init_out_word(ws_, w);
-                      });
+              [&](const auto& r) {
+                for (std::size_t w = r.begin(); w != r.end(); ++w) init_out_word(ws_, w);
+              });
     auto recount = [&](std::size_t w, Visits& v, auto& dead) {
       count_live_word<Atomic>(ws_, env_goal, w, v, [&](BundleId b) { dead.push_back(b); });
     };
@@ -267,9 +267,9 @@ class DirectionOptimizingKernel {
   // this, choice_good is exact, as pushes and νX need.
   void materialize() {
     for_range(tbb::blocked_range<std::size_t>(0, ws_.choice_good.num_words(), kWordGrain),
-                      [&](const auto& r) {
-                        for (std::size_t w = r.begin(); w != r.end(); ++w) good_prefix_word(ws_, w);
-                      });
+              [&](const auto& r) {
+                for (std::size_t w = r.begin(); w != r.end(); ++w) good_prefix_word(ws_, w);
+              });
     const Hits hit(ws_.reached, *target_);  // Y is not written during the pull
     sweep_words(ws_.choice_good.num_words(), [&](std::size_t w, Visits& v, auto& ready) {
       attractor_pull_word<Atomic>(ws_, w, v, [&](BundleId b) { ready.push_back(b); }, hit);
