@@ -1,14 +1,18 @@
 // The enumerator's hash tables: KeyIndex numbers fixed-width keys of packed
-// words (states, bundle keys, memo keys) in the order they are first seen.
+// words (states, bundle keys, memo keys) in the order they are first seen;
+// SpanIndex numbers keys of varying length (lists of residuals, completion
+// values, bundle shapes) the same way.
 //
-// A KeyIndex is not thread-safe and needs none: each one is a member of the
+// A KeyIndex or SpanIndex is not thread-safe and needs none: each one is a member of the
 // object of the one thread that uses it (the GraphBuilder's state and bundle
 // tables on the consumer, the Producer's memo tables on the producer).
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include "gr1x/large_array.hpp"
 #include "move_search.hpp"
@@ -136,6 +140,74 @@ class KeyIndex {
   std::size_t words_;
   std::size_t count_ = 0, mask_ = 0;
   LargeArray<Word> table_;
+};
+
+// Dense ids for keys of varying length, in the order first seen: the keys
+// one after another in one array, and open addressing over ids (a 32-bit
+// hash tag and the id per slot, at most half full). A std::unordered_map
+// keyed by vectors was two allocations per new key and a free of each when
+// the producer went (10 k frees, 2 % of example_outermost's enumeration),
+// and its callers built a vector per lookup.
+template <class T>
+class SpanIndex {
+ public:
+  // Returns the id of `key` (`len` elements), adding it when new.
+  std::pair<std::uint32_t, bool> find_or_add(const T* key, std::size_t len) {
+    if ((size() + 1) * 2 > slots_.size()) grow();
+    const std::uint64_t h = hash(key, len);
+    const Word tag = (h >> 32) << 32;
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = h & mask;
+    for (;; i = (i + 1) & mask) {
+      const Word slot = slots_[i];
+      if (slot == kEmpty) break;
+      if ((slot & ~Word{0xffffffff}) != tag) continue;
+      const auto id = static_cast<std::uint32_t>(slot);
+      if (begin_[id + 1] - begin_[id] == len && std::equal(key, key + len, keys_.data() + begin_[id]))
+        return {id, false};
+    }
+    const auto id = static_cast<std::uint32_t>(size());
+    slots_[i] = tag | id;
+    keys_.insert(keys_.end(), key, key + len);
+    begin_.push_back(keys_.size());
+    return {id, true};
+  }
+  std::pair<std::uint32_t, bool> find_or_add(std::span<const T> key) { return find_or_add(key.data(), key.size()); }
+  std::size_t size() const { return begin_.size() - 1; }
+  std::span<const T> key(std::uint32_t id) const { return {keys_.data() + begin_[id], begin_[id + 1] - begin_[id]}; }
+  void clear() {
+    slots_.clear();
+    keys_.clear();
+    begin_.assign(1, 0);
+  }
+  std::size_t bytes() const {
+    return slots_.capacity() * sizeof(Word) + keys_.capacity() * sizeof(T) + begin_.capacity() * sizeof(std::size_t);
+  }
+
+ private:
+  static constexpr Word kEmpty = ~Word{0};
+  // A multiply per element and one mix at the end (lists of residuals are
+  // hashed three times per bundle); only the slots depend on it, not the ids.
+  static std::uint64_t hash(const T* key, std::size_t len) {
+    std::uint64_t h = len;
+    for (std::size_t i = 0; i < len; ++i) h = (h ^ std::uint64_t(key[i])) * 0x9e3779b97f4a7c15ull + (h >> 29);
+    return mix(h);
+  }
+  // Rehashes from the keys, in id order.
+  void grow() {
+    std::vector<Word> bigger(std::max<std::size_t>(64, slots_.size() * 2), kEmpty);
+    const std::size_t mask = bigger.size() - 1;
+    for (std::uint32_t id = 0; id < size(); ++id) {
+      const std::uint64_t h = hash(keys_.data() + begin_[id], begin_[id + 1] - begin_[id]);
+      std::size_t i = h & mask;
+      while (bigger[i] != kEmpty) i = (i + 1) & mask;
+      bigger[i] = ((h >> 32) << 32) | id;
+    }
+    slots_ = std::move(bigger);
+  }
+  std::vector<Word> slots_;
+  std::vector<T> keys_;
+  std::vector<std::size_t> begin_{0};
 };
 
 }  // namespace gr1x::enumeration

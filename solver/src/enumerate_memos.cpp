@@ -31,15 +31,6 @@ constexpr std::size_t kProbeBundles = 2048;
 constexpr std::size_t kProbeMoves = std::size_t{1} << 12;
 }  // namespace
 
-// A multiply per element and one mix at the end: three lists per bundle
-// (networks: 40 k lists of about 25 residuals) were a full mix per element,
-// 4 % of its build. Only the map's buckets depend on it, not the ids.
-std::size_t TransitionMemos::ListHash::operator()(const std::vector<FormulaId>& list) const noexcept {
-  std::uint64_t h = list.size();
-  for (FormulaId r : list) h = (h ^ r) * 0x9e3779b97f4a7c15ull;
-  return static_cast<std::size_t>(mix(h));
-}
-
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx),
       W_(ctx.words),
@@ -82,12 +73,11 @@ void TransitionMemos::start_bundle(const BundleResiduals& r) {
 
 FormulaId TransitionMemos::list_id(const std::vector<FormulaId>& list) {
   if (!shared_memos_) return kUnshared;
-  auto it = list_ids_.find(list);
-  if (it == list_ids_.end()) {
-    it = list_ids_.emplace(list, static_cast<FormulaId>(list_ids_.size())).first;
-    list_bytes_ += 64 + list.size() * sizeof(FormulaId);  // node, vector and its buffer, roughly
-  }
-  return it->second;
+  const auto [id, fresh] = list_ids_.find_or_add(list.data(), list.size());
+  // What a hash map's node, vector and buffer took, roughly: the memos are
+  // judged by it (trim()), so the bound stays where it was.
+  if (fresh) list_bytes_ += 64 + list.size() * sizeof(FormulaId);
+  return id;
 }
 
 // Loads the search `moves` with the dynamic pieces of `list` unless it
@@ -102,32 +92,36 @@ void TransitionMemos::load(detail::MoveSearch& moves, FormulaId& loaded, Formula
 
 // The solutions of a search whose dynamic pieces are `list` (with id `id`),
 // memoised by id.
-const std::vector<Word>& TransitionMemos::solutions(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id,
-                                                    const std::vector<FormulaId>& list, SolutionMemo& memo) {
+std::span<const Word> TransitionMemos::solutions(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id,
+                                                 const std::vector<FormulaId>& list, SolutionMemo& memo) {
   // The system's core decides (see trim()): ρe is often the same everywhere.
   const bool counted = &memo == &core_memo_;
   memo_lookups_ += counted;
   if (shared_memos_) {
-    auto [it, fresh] = memo.index.try_emplace(id, static_cast<std::uint32_t>(memo.values.size()));
-    if (!fresh) {
+    if (memo.entry.size() <= id) memo.entry.resize(list_ids_.size(), 0);
+    if (const std::uint32_t e = memo.entry[id]) {
       memo_hits_ += counted;
-      return memo.values[it->second];
+      return {memo.values.data() + memo.begin[e - 1], memo.begin[e] - memo.begin[e - 1]};
     }
   }
   load(moves, loaded, id, list);
-  std::vector<Word>& out = unshared_solutions_;
-  out.clear();
+  // Shared: appended to the memo's values in place.
+  std::vector<Word>& out = shared_memos_ ? memo.values : unshared_solutions_;
+  if (!shared_memos_) out.clear();
+  const std::size_t at = out.size();
   moves.enumerate(nullptr, nullptr, [&](const Word* v) {
     out.insert(out.end(), v, v + W_);
-    if ((out.size() & 0xFFFF) == 0 && out.size() * sizeof(Word) > ctx_.budget / 4)
-      throw_resource_error("one state has more than " + std::to_string(out.size() / W_) +
+    const std::size_t size = out.size() - at;
+    if ((size & 0xFFFF) == 0 && size * sizeof(Word) > ctx_.budget / 4)
+      throw_resource_error("one state has more than " + std::to_string(size / W_) +
                            " moves, past the memory budget of " + format_bytes(ctx_.budget) + " (--max-memory)");
     return true;
   });
   if (!shared_memos_) return out;
-  memo.bytes += out.size() * sizeof(Word);
-  memo.values.push_back(out);
-  return memo.values.back();
+  memo.bytes += (out.size() - at) * sizeof(Word);
+  memo.begin.push_back(out.size());
+  memo.entry[id] = static_cast<std::uint32_t>(memo.begin.size() - 1);
+  return {out.data() + at, out.size() - at};
 }
 
 // With reduce_choices, the inputs that no residual of ρe or of ρs's
@@ -137,24 +131,24 @@ const std::vector<Word>& TransitionMemos::solutions(detail::MoveSearch& moves, F
 // same labels, so the choices would be identical (enumerate_reduce.hpp).
 // The grid's letter i while letter i is pending: `--free` has 2^8 moves
 // per bundle, of which 2^(8 - pending) differ.
-const std::vector<Word>& TransitionMemos::env_moves() {
+std::span<const Word> TransitionMemos::env_moves() {
   if (!ctx_.reduce) return solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
   if (shared_memos_) {
-    const auto found = env_decisions_index_.find(env_id_);
-    if (found != env_decisions_index_.end()) {
-      const Word* known = env_decisions_.data() + found->second;
+    if (env_decisions_index_.size() <= env_id_) env_decisions_index_.resize(list_ids_.size(), kNotKnown);
+    if (const std::size_t found = env_decisions_index_[env_id_]; found != kNotKnown) {
+      const Word* known = env_decisions_.data() + found;
       env_moves_.set_decision_mask(known);
       const std::size_t undecided = known[W_];
-      const std::vector<Word>& moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+      const std::span<const Word> moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
       if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
       return moves;
     }
   }
   env_decision_.assign(W_, 0);
   env_moves_.static_slots(env_decision_.data());
-  std::vector<Word> dep(W_, 0);
-  sys_dep_.static_slots(dep.data());
-  for (std::size_t w = 0; w < W_; ++w) env_decision_[w] |= dep[w];
+  dep_decision_.assign(W_, 0);
+  sys_dep_.static_slots(dep_decision_.data());
+  for (std::size_t w = 0; w < W_; ++w) env_decision_[w] |= dep_decision_[w];
   detail::PieceCompiler& compiler = eval_.compiler();
   for (FormulaId r : lists_->env) compiler.mention(compiler.pieces(r), env_decision_.data());
   for (FormulaId r : lists_->dep) compiler.mention(compiler.pieces(r), env_decision_.data());
@@ -166,32 +160,38 @@ const std::vector<Word>& TransitionMemos::env_moves() {
   }
   env_moves_.set_decision_mask(env_decision_.data());
   if (shared_memos_) {
-    env_decisions_index_.emplace(env_id_, env_decisions_.size());
+    env_decisions_index_[env_id_] = env_decisions_.size();
     env_decisions_.insert(env_decisions_.end(), env_decision_.begin(), env_decision_.end());
     env_decisions_.push_back(undecided);
   }
-  const std::vector<Word>& moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  const std::span<const Word> moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
   if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
   return moves;
 }
 
-const std::vector<Word>& TransitionMemos::core_solutions() {
+std::span<const Word> TransitionMemos::core_solutions() {
   sys_core_.set_decision_mask(core_mask());
   return solutions(sys_core_, loaded_core_, core_id_, lists_->core, core_memo_);
 }
 
 // The output slots the core decides: those its pieces mention.
 const Word* TransitionMemos::core_mask() {
-  if (!shared_memos_) core_masks_index_.clear(), core_masks_.clear();
-  auto [it, fresh] = core_masks_index_.try_emplace(core_id_, core_masks_.size());
-  if (fresh) {
-    core_masks_.resize(core_masks_.size() + W_);
-    Word* m = core_masks_.data() + it->second;
-    sys_core_.static_slots(m);
-    for (FormulaId r : lists_->core) eval_.compiler().mention(eval_.compiler().pieces(r), m);
-    for (std::size_t w = 0; w < W_; ++w) m[w] &= ~ctx_.input_mask[w];
+  std::size_t* known = nullptr;
+  if (shared_memos_) {
+    if (core_masks_index_.size() <= core_id_) core_masks_index_.resize(list_ids_.size(), kNotKnown);
+    known = &core_masks_index_[core_id_];
+    if (*known != kNotKnown) return core_masks_.data() + *known;
+  } else {
+    core_masks_.clear();
   }
-  return core_masks_.data() + it->second;
+  const std::size_t at = core_masks_.size();
+  core_masks_.resize(at + W_);
+  Word* m = core_masks_.data() + at;
+  sys_core_.static_slots(m);
+  for (FormulaId r : lists_->core) eval_.compiler().mention(eval_.compiler().pieces(r), m);
+  for (std::size_t w = 0; w < W_; ++w) m[w] &= ~ctx_.input_mask[w];
+  if (known) *known = at;
+  return m;
 }
 
 // Contexts are keyed by the x'-reading pieces and the core's slots, not by
@@ -259,9 +259,9 @@ std::uint32_t TransitionMemos::completion_entry(const Word* start, SharedLists* 
   dep_ranges_.push_back({begin, dep_ext_.size()});
   std::uint32_t value = 0;
   if (lists) {
-    std::vector<Word> masked(dep_ext_.begin() + std::ptrdiff_t(begin), dep_ext_.end());
-    for (std::size_t i = 0; i < masked.size(); ++i) masked[i] &= ctx_.state_mask[i % W_];
-    value = lists->intern_value(std::move(masked));
+    masked_values_.assign(dep_ext_.begin() + std::ptrdiff_t(begin), dep_ext_.end());
+    for (std::size_t i = 0; i < masked_values_.size(); ++i) masked_values_[i] &= ctx_.state_mask[i % W_];
+    value = lists->intern_value(masked_values_.data(), masked_values_.size());
   }
   dep_values_.push_back(value);
   return entry;

@@ -10,7 +10,7 @@
 #pragma once
 
 #include <cstdint>
-#include <unordered_map>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -64,10 +64,11 @@ class TransitionMemos {
   // until the next call): drops memos that grew too large or do not pay,
   // then names the three lists.
   void start_bundle(const BundleResiduals& r);
-  // The bundle's environment moves, W words each.
-  const std::vector<Word>& env_moves();
-  // The solutions of the system's core, over the output slots it decides.
-  const std::vector<Word>& core_solutions();
+  // The bundle's environment moves, W words each (valid until the next call).
+  std::span<const Word> env_moves();
+  // The solutions of the system's core, over the output slots it decides
+  // (valid until the next call).
+  std::span<const Word> core_solutions();
   // The bundle's phase-2 context (call once per bundle, after the above).
   const DepContext& dep_context();
   // Phase 2 from `start` (x' and a core solution, masked to the core's
@@ -100,19 +101,19 @@ class TransitionMemos {
   }
 
  private:
+  // Indexed by list id (ids are dense): no hash map, no allocation per entry.
+  static constexpr std::size_t kNotKnown = ~std::size_t{0};
   struct SolutionMemo {
-    std::unordered_map<FormulaId, std::uint32_t> index;  // id of the list of dynamic residuals → values
-    std::vector<std::vector<Word>> values;               // its solutions, W words each
+    std::vector<std::uint32_t> entry;  // per id of a list of dynamic residuals: its entry + 1, or 0
+    std::vector<Word> values;          // the entries' solutions, W words each, entry after entry
+    std::vector<std::size_t> begin{0};  // per entry, into values
     std::size_t bytes = 0;
-  };
-  struct ListHash {
-    std::size_t operator()(const std::vector<FormulaId>& list) const noexcept;
   };
 
   FormulaId list_id(const std::vector<FormulaId>& list);
   void load(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id, const std::vector<FormulaId>& list);
-  const std::vector<Word>& solutions(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id,
-                                     const std::vector<FormulaId>& list, SolutionMemo& memo);
+  std::span<const Word> solutions(detail::MoveSearch& moves, FormulaId& loaded, FormulaId id,
+                                  const std::vector<FormulaId>& list, SolutionMemo& memo);
   const Word* core_mask();
   std::size_t memo_bytes() const;
   void clear_phase2_memos();
@@ -131,17 +132,17 @@ class TransitionMemos {
   // reduce_choices: the environment's search is keyed by its residuals and
   // the x'-reading ones of ρs, which decide the inputs it must decide.
   std::vector<FormulaId> env_key_list_;
-  std::vector<Word> env_decision_;
+  std::vector<Word> env_decision_, dep_decision_;
   // The decision mask and undecided inputs per env_id_ (shared memos only):
-  // W words and the count, from env_decisions_index_[id]. Finding them
-  // visited every piece of the bundle's residuals.
-  std::unordered_map<FormulaId, std::size_t> env_decisions_index_;
+  // W words and the count, from env_decisions_index_[id] (kNotKnown: not
+  // yet). Finding them visited every piece of the bundle's residuals.
+  std::vector<std::size_t> env_decisions_index_;
   std::vector<Word> env_decisions_;
   std::uint64_t moves_skipped_ = 0;
   std::uint32_t context_ = 0;
 
   // A dense id per distinct list of residuals: what the memos are keyed by.
-  std::unordered_map<std::vector<FormulaId>, FormulaId, ListHash> list_ids_;
+  SpanIndex<FormulaId> list_ids_;
   std::size_t list_bytes_ = 0;
   bool shared_memos_ = true;  // see trim()
   std::size_t bundles_produced_ = 0, memo_lookups_ = 0, memo_hits_ = 0;
@@ -149,7 +150,7 @@ class TransitionMemos {
   // The id of the list each search holds the dynamic pieces of (see load()).
   FormulaId loaded_env_ = FormulaId(-1), loaded_core_ = FormulaId(-1), loaded_dep_ = FormulaId(-1);
   SolutionMemo env_memo_, core_memo_;
-  std::unordered_map<FormulaId, std::size_t> core_masks_index_;  // core list id → offset in core_masks_
+  std::vector<std::size_t> core_masks_index_;  // core list id → offset in core_masks_, or kNotKnown
   std::vector<Word> core_masks_;
   KeyIndex contexts_index_;  // [dep list id, core mask] → context
   std::vector<Word> context_key_, context_keys_;
@@ -195,7 +196,7 @@ class TransitionMemos {
   std::vector<std::uint32_t> pattern_rows_;  // the bundle's row per pattern (dense contexts)
   bool pattern_rows_known_ = false;          // pattern_rows_ is this bundle's
   std::size_t dep_memo_words_ = 0;  // the keys' words, over every context
-  std::vector<Word> dep_key_, dep_ext_;
+  std::vector<Word> dep_key_, dep_ext_, masked_values_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry
   std::vector<std::uint32_t> dep_values_;                        // per completion memo entry
   // move_completions()'s memo, in two levels: a group per (context, core

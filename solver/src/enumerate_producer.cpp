@@ -40,9 +40,13 @@ void Producer::search(const Word* key) {
 
   // Copies: the memos may be dropped by a later bundle, and a search may
   // reallocate the memo's values.
-  moves_ = memos_.env_moves();
+  const std::span<const Word> moves = memos_.env_moves();
+  moves_.assign(moves.begin(), moves.end());
   core_.clear();
-  if (!moves_.empty()) core_ = memos_.core_solutions();
+  if (!moves_.empty()) {
+    const std::span<const Word> core = memos_.core_solutions();
+    core_.assign(core.begin(), core.end());
+  }
   const DepContext& c = memos_.dep_context();
   const std::size_t num_core = core_.size() / W_;
   for (std::size_t k = 0; k < num_core; ++k)

@@ -20,20 +20,23 @@ SharedLists::SharedLists(const EnumerationContext& ctx)
   }
 }
 
-std::uint32_t SharedLists::intern_value(std::vector<Word>&& v) {
-  value_bytes_ += 64 + v.size() * sizeof(Word);
-  return values_.try_emplace(std::move(v), static_cast<std::uint32_t>(values_.size())).first->second;
+// value_bytes_ counts what a hash map's node and vector took, roughly, for
+// every call (should_stop() is judged by it: the bound stays where it was).
+std::uint32_t SharedLists::intern_value(const Word* v, std::size_t size) {
+  value_bytes_ += 64 + size * sizeof(Word);
+  return values_.find_or_add(v, size).first;
 }
 
 std::uint32_t SharedLists::shape_id(const Word* core, const std::uint32_t* pattern_of, std::size_t num_core) {
-  std::vector<Word> key;
-  key.reserve(num_core * (W_ + 1));
+  std::vector<Word>& key = scratch_;
+  key.resize(num_core * (W_ + 1));
+  Word* at = key.data();
   for (std::size_t k = 0; k < num_core; ++k) {
-    key.push_back(pattern_of[k]);
-    for (std::size_t w = 0; w < W_; ++w) key.push_back(core[k * W_ + w] & ctx_.state_mask[w]);
+    *at++ = pattern_of[k];
+    for (std::size_t w = 0; w < W_; ++w) *at++ = core[k * W_ + w] & ctx_.state_mask[w];
   }
   value_bytes_ += 64 + key.size() * sizeof(Word);
-  return shapes_.try_emplace(std::move(key), static_cast<std::uint32_t>(shapes_.size())).first->second;
+  return shapes_.find_or_add(key.data(), key.size()).first;
 }
 
 namespace {
@@ -53,9 +56,9 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
   if (small_x) {
     x_part = xv[0] & kept[0];
   } else {
-    std::vector<Word> x(W_);
-    for (std::size_t w = 0; w < W_; ++w) x[w] = xv[w] & kept[w];
-    x_part = Word{1} << 63 | intern_value(std::move(x));
+    scratch_.resize(W_);
+    for (std::size_t w = 0; w < W_; ++w) scratch_[w] = xv[w] & kept[w];
+    x_part = Word{1} << 63 | intern_value(scratch_.data(), W_);
   }
   // Written in place (a push_back per word was a third of the lookup).
   const std::size_t len = 2 + (num_values + 1) / 2;
@@ -120,8 +123,8 @@ bool SharedLists::should_stop() const {
 void SharedLists::stop() {
   active_ = false;
   value_bytes_ = 0;
-  values_ = {};
-  shapes_ = {};
+  values_ = SpanIndex<Word>();
+  shapes_ = SpanIndex<Word>();
   list_slots_ = {};
   list_keys_ = {};
   list_key_begin_ = {0};

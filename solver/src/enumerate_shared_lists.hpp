@@ -16,7 +16,6 @@
 #pragma once
 
 #include <cstdint>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -34,7 +33,7 @@ class SharedLists {
   bool active() const { return active_; }
 
   // A dense id per distinct vector of words (the completions' masked values).
-  std::uint32_t intern_value(std::vector<Word>&& v);
+  std::uint32_t intern_value(const Word* v, std::size_t size);
   // The id of a bundle's shape: its core solutions (W words each, masked to
   // the core's slots) with the pattern of each.
   std::uint32_t shape_id(const Word* core, const std::uint32_t* pattern_of, std::size_t num_core);
@@ -57,11 +56,6 @@ class SharedLists {
   void stop();
 
  private:
-  struct WordsHash {
-    std::size_t operator()(const std::vector<Word>& v) const noexcept {
-      return static_cast<std::size_t>(hash_key(v.data(), v.size()) ^ v.size());
-    }
-  };
   void grow_lists();
 
   const EnumerationContext& ctx_;
@@ -72,7 +66,8 @@ class SharedLists {
   std::vector<Word> kept_inputs_;
   bool small_x_always_ = false;
   std::size_t choices_produced_ = 0, list_hits_ = 0;
-  std::unordered_map<std::vector<Word>, std::uint32_t, WordsHash> values_, shapes_;
+  SpanIndex<Word> values_, shapes_;
+  std::vector<Word> scratch_;  // shape_id()'s key, list_for()'s x' masked
   std::size_t value_bytes_ = 0;
   // The lists by their whole key, one lookup per choice: [shape and the
   // number of values, x' part, the values two to a word]. Open addressing

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <map>
+#include <random>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +38,33 @@ TEST(KeyIndex, KeysSharingSlotAndTagStayDistinct) {
     EXPECT_EQ(index.find_or_add(p.b.data(), keys), (Found{1, true}));
     EXPECT_EQ(index.find_or_add(p.a.data(), keys), (Found{0, false}));
     EXPECT_EQ(index.find_or_add(p.b.data(), keys), (Found{1, false}));
+  }
+}
+
+// SpanIndex: ids dense in first-seen order, as the hash maps it replaced
+// gave (the memos' and shared lists' ids are those maps' sizes), for keys
+// that are prefixes of one another, empty, or repeated, across growth and
+// after clear(); key(id) gives the key back.
+TEST(SpanIndex, NumbersKeysInFirstSeenOrderAsAMapWould) {
+  std::mt19937_64 rng(14);
+  SpanIndex<std::uint32_t> index;
+  for (int round = 0; round < 2; ++round) {
+    std::map<std::vector<std::uint32_t>, std::uint32_t> reference;
+    for (int i = 0; i < 20000; ++i) {
+      std::vector<std::uint32_t> key(rng() % 6);
+      for (auto& x : key) x = static_cast<std::uint32_t>(rng() % 5);
+      const auto [it, fresh] = reference.try_emplace(key, static_cast<std::uint32_t>(reference.size()));
+      const auto [id, added] = index.find_or_add(key.data(), key.size());
+      ASSERT_EQ(id, it->second) << "key " << i;
+      ASSERT_EQ(added, fresh) << "key " << i;
+    }
+    ASSERT_EQ(index.size(), reference.size());
+    for (const auto& [key, id] : reference) {
+      const std::span<const std::uint32_t> back = index.key(id);
+      EXPECT_EQ(std::vector<std::uint32_t>(back.begin(), back.end()), key);
+    }
+    index.clear();
+    EXPECT_EQ(index.size(), 0u);
   }
 }
 
