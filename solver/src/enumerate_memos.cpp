@@ -328,7 +328,8 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
     }
   };
   // Ranges are kept in 32 bits: past that, and when the memo does not pay, moves are not memoised.
-  const bool memoise = move_memo_on_ && shared_memos_ && dep_ext_.size() < (std::size_t{1} << 31);
+  const bool memoise =
+      move_memo_on_ && shared_memos_ && group_ != kNoTable && dep_ext_.size() < (std::size_t{1} << 31);
   if (!memoise) {
     unmemoised_ranges_.resize(num_patterns);
     fill(unmemoised_ranges_.data());
@@ -359,21 +360,30 @@ void TransitionMemos::forget_completion_values() {
   clear_move_memo();
 }
 
-void TransitionMemos::begin_moves() {
+void TransitionMemos::begin_moves(std::size_t num_moves) {
   pattern_rows_known_ = false;
+  group_ = kNoTable;
   if (!move_memo_on_ || !shared_memos_) return;
   const Word key = Word{context_} | Word{core_id_} << 32;
   const auto [group, fresh] = move_groups_index_.find_or_add(&key, move_group_keys_);
   if (fresh) {
+    move_group_table_.push_back(kNoTable);
+    move_bytes_ += 2 * sizeof(Word);
+    if (num_moves < kEagerGroupMoves) return;
+  }
+  std::uint32_t& table = move_group_table_[group];
+  if (table == kNoTable) {
+    table = static_cast<std::uint32_t>(move_groups_.size());
     move_groups_.emplace_back(W_);
     move_bytes_ += 64 * sizeof(Word) + sizeof(MoveGroup);
   }
-  group_ = group;
+  group_ = table;
 }
 
 void TransitionMemos::clear_move_memo() {
   move_groups_index_.clear();
   move_group_keys_.clear();
+  move_group_table_.clear();
   move_groups_.clear();
   move_bytes_ = 0;
 }

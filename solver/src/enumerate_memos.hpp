@@ -83,8 +83,9 @@ class TransitionMemos {
   // function of the context and the fixed slots it reads, the patterns of
   // the context and the core list, and a move's list of successors of
   // those and of x' as a state keeps it. One lookup per move instead of one
-  // per pattern, and one per list. Call begin_moves() first in each bundle.
-  void begin_moves();
+  // per pattern, and one per list. Call begin_moves() first in each bundle,
+  // with the number of its moves.
+  void begin_moves(std::size_t num_moves);
   MoveCompletions move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
                                    std::size_t num_patterns, SharedLists* lists);
   // When lists stop being shared: completions memoised so far name no value
@@ -204,6 +205,14 @@ class TransitionMemos {
   // bundle's moves then look in a table of their own group (for the
   // evasion family a few thousand moves, not a few hundred thousand): in
   // cache. Dropped with the phase-2 memos, and for good when it hits too rarely.
+  // A group's table is made when a second bundle meets the group, or at
+  // once for a bundle of kEagerGroupMoves moves or more: most of
+  // water_reservoir's 728 bundles are their group's only one, with 2 moves,
+  // and making a table for each (its slots, keys and entries, then freeing
+  // them) cost more than their moves; CleanRooms' bundles, of 16 moves,
+  // hit in the table their group's first bundle filled. (Tried: a table
+  // for every group's first bundle, emptied for each; CleanRooms' second
+  // bundles then missed, +7 % instructions.)
   struct MoveGroup {
     explicit MoveGroup(std::size_t words) : index(words, 64) {}
     KeyIndex index;  // [x' masked] → entry
@@ -213,8 +222,11 @@ class TransitionMemos {
   };
   KeyIndex move_groups_index_;  // [context | core list id << 32] → group
   std::vector<Word> move_group_keys_, move_key_, move_start_;
+  static constexpr std::uint32_t kNoTable = ~std::uint32_t{0};
+  static constexpr std::size_t kEagerGroupMoves = 8;
+  std::vector<std::uint32_t> move_group_table_;  // per group: its index in move_groups_, or kNoTable
   std::vector<MoveGroup> move_groups_;
-  std::size_t group_ = 0;  // the bundle's group
+  std::uint32_t group_ = kNoTable;  // the bundle's group's table, or kNoTable: not memoised
   std::size_t move_bytes_ = 0;
   std::vector<MoveCompletions::Range> unmemoised_ranges_;
   bool move_memo_on_ = true;
