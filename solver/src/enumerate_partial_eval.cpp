@@ -17,6 +17,18 @@ namespace gr1x::enumeration {
 namespace {
 // Conjuncts reading at most this many current variables have their residuals memoised.
 constexpr std::size_t kMemoSupport = 12;
+
+// The bits of v under mask, packed in mask's order.
+inline std::size_t gather(Word v, Word mask) {
+#if defined(__BMI2__)
+  return static_cast<std::size_t>(_pext_u64(v, mask));
+#else
+  std::size_t bits = 0;
+  unsigned i = 0;
+  for (Word m = mask; m; m &= m - 1, ++i) bits |= static_cast<std::size_t>((v >> std::countr_zero(m)) & 1u) << i;
+  return bits;
+#endif
+}
 }  // namespace
 
 PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCache* reuse)
@@ -38,6 +50,7 @@ PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCac
     }
   }
   active_.assign(env_always_.bits.size(), 0);
+  conjunct_tables_.resize(ctx.env_conjuncts.size() + ctx.sys_conjuncts.size());
 }
 
 bool PartialEvaluator::reads_current(FormulaId f) {
@@ -109,17 +122,8 @@ std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
     support_memo_.resize(support_memo_.size() + entries, kNotCached);
   }
   if (s.table == kNeverTable) return kNoSlot;
+  if (s.word != kManyWords) return s.table + gather(current[s.word], s.mask);
   std::size_t bits = 0;
-  if (s.word != kManyWords) {
-#if defined(__BMI2__)
-    bits = static_cast<std::size_t>(_pext_u64(current[s.word], s.mask));
-#else
-    const Word v = current[s.word];
-    unsigned i = 0;
-    for (Word m = s.mask; m; m &= m - 1, ++i) bits |= static_cast<std::size_t>((v >> std::countr_zero(m)) & 1u) << i;
-#endif
-    return s.table + bits;
-  }
   const VarId* vars = support_vars_.data() + s.first;
   for (std::size_t i = 0; i < s.size; ++i) bits |= std::size_t((current[vars[i] / 64] >> (vars[i] % 64)) & 1u) << i;
   return s.table + bits;
@@ -442,10 +446,25 @@ FormulaId PartialEvaluator::keeping_rec(FormulaId f, const Word* current, const 
 // kSupportMemoVars variables residual() memoises itself, by indexing.
 FormulaId PartialEvaluator::conjunct_residual(std::size_t index, const Conjunct& c, const Word* key) {
   if (c.current.size() <= kSupportMemoVars) {
+    ConjunctTable& t = conjunct_tables_[index];
+    if (t.table != kNoTable) {
+      const std::size_t bits = gather(key[t.word], t.mask);
+      if (const FormulaId r = support_memo_[t.table + bits]; r != kNotCached) {
+        ++support_memo_hits_;
+        if (support_memo_mutation_)
+          if (const FormulaId other = support_memo_[t.table + (bits ^ 1u)]; other != kNotCached) return other;
+        return r;
+      }
+      return residual(c.formula, key);
+    }
     const std::size_t slot = support_slot(c.formula, key);
-    if (slot != kNoSlot && support_memo_[slot] != kNotCached && !support_memo_mutation_) {
-      ++support_memo_hits_;
-      return support_memo_[slot];
+    if (slot != kNoSlot) {
+      const NodeSupport& s = supports_[c.formula];
+      if (s.word != kManyWords) t = {s.table, s.word, s.mask};
+      if (support_memo_[slot] != kNotCached && !support_memo_mutation_) {
+        ++support_memo_hits_;
+        return support_memo_[slot];
+      }
     }
     return residual(c.formula, key);
   }

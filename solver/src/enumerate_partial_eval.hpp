@@ -113,6 +113,17 @@ class PartialEvaluator {
   const NodeSupport& node_support(FormulaId f);
   // The index into support_memo_ of f's entry for `current`, or kNoSlot.
   std::size_t support_slot(FormulaId f, const Word* current);
+  // conjunct_residual(): per conjunct (memo index), its formula's table
+  // once it has one and its support lies in one word, so that a bundle's
+  // lookup is a gather and a load (support_slot() first reads the node's
+  // NodeSupport, scattered over the store, and steps its states);
+  // kNoTable until then.
+  struct ConjunctTable {
+    std::uint32_t table = kNoTable;
+    std::uint32_t word = 0;
+    Word mask = 0;
+  };
+  std::vector<ConjunctTable> conjunct_tables_;
   static constexpr std::size_t kNoSlot = ~std::size_t{0};
   std::vector<NodeSupport> supports_;
   std::vector<VarId> support_vars_, support_scratch_;

@@ -126,5 +126,45 @@ TEST(ResidualSupportMemo, ResidualsAreTheFormulaOnTheCurrentValues) {
 
 TEST(ResidualSupportMemo, MutationIsCaught) { EXPECT_GT(check(true).mismatches, 0u); }
 
+// collect(): a conjunct whose table lies in one word is looked up there
+// directly (conjunct_residual). The bundle's dynamic ρs residuals, together,
+// must be its dynamic conjuncts on the bundle's values, on every next
+// valuation; the same mutation must be caught on this path too.
+Outcome check_collect(bool mutation) {
+  const Spec spec = memo_spec();
+  BuildOptions options;
+  const enumeration::EnumerationContext ctx(spec, options);
+  enumeration::PartialEvaluator eval(ctx);
+  eval.set_support_memo_mutation(mutation);
+  std::mt19937 rng(11);
+  Outcome out;
+  enumeration::BundleResiduals lists;
+  for (int b = 0; b < 200; ++b) {
+    const std::uint64_t key[1] = {rng() % (1u << kVars) & ctx.key_mask[0]};
+    eval.collect(key, lists);
+    bool same = true;
+    for (std::uint64_t n = 0; n < (1u << kVars) && same; ++n) {
+      const std::uint64_t next[1] = {n};
+      bool expected = true, got = true;
+      for (const enumeration::Conjunct& c : ctx.sys_conjuncts)
+        if (!c.current.empty()) expected = expected && evaluate(ctx.store, c.formula, key, next);
+      for (const auto* list : {&lists.core, &lists.dep})
+        for (FormulaId r : *list) got = got && evaluate(eval.residuals(), r, next, next);
+      same = expected == got;
+    }
+    out.mismatches += !same;
+  }
+  out.hits = eval.support_memo_hits();
+  return out;
+}
+
+TEST(ResidualSupportMemo, CollectedResidualsAreTheConjunctsOnTheBundle) {
+  const Outcome o = check_collect(false);
+  EXPECT_EQ(o.mismatches, 0u);
+  EXPECT_GT(o.hits, 200u);
+}
+
+TEST(ResidualSupportMemo, CollectMutationIsCaught) { EXPECT_GT(check_collect(true).mismatches, 0u); }
+
 }  // namespace
 }  // namespace gr1x
