@@ -540,7 +540,13 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
       const Conjunct& c = list[i];
       if (!ctx_.triggered(c, key)) continue;  // also a cube whose hash collided
       // Memo keys number ρe's conjuncts first, then ρs's.
-      const FormulaId r = conjunct_residual(i + (env ? 0 : ctx_.env_conjuncts.size()), c, key);
+      const std::size_t memo_index = i + (env ? 0 : ctx_.env_conjuncts.size());
+      // A hit in the conjunct's own table without the call (most lookups).
+      const ConjunctTable& t = conjunct_tables_[memo_index];
+      FormulaId r = kNotCached;
+      if (t.table != kNoTable && !support_memo_mutation_) r = support_memo_[t.table + gather(key[t.word], t.mask)];
+      if (r != kNotCached) ++support_memo_hits_;
+      else r = conjunct_residual(memo_index, c, key);
       if (r == FormulaStore::kTrue) continue;
       (env ? out.env : c.reads_next_input ? out.dep : out.core).push_back(r);
     }
