@@ -101,7 +101,13 @@ const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f)
   return supports_[f];
 }
 
-std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
+inline std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
+  const NodeSupport& s = supports_[f];
+  if (s.table < kNeverTable && s.word != kManyWords) return s.table + gather(current[s.word], s.mask);
+  return support_slot_rest(f, current);
+}
+
+std::size_t PartialEvaluator::support_slot_rest(FormulaId f, const Word* current) {
   NodeSupport& s = supports_[f];
   // Made on the second visit: a node seen once (a region rule of the
   // 1,000-region mailbot, one bundle each) costs no support and no table.

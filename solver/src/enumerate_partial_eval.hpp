@@ -111,8 +111,10 @@ class PartialEvaluator {
     Word mask = 0;
   };
   const NodeSupport& node_support(FormulaId f);
-  // The index into support_memo_ of f's entry for `current`, or kNoSlot.
+  // The index into support_memo_ of f's entry for `current`, or kNoSlot:
+  // inline for a table in one word (most calls), else support_slot_rest().
   std::size_t support_slot(FormulaId f, const Word* current);
+  std::size_t support_slot_rest(FormulaId f, const Word* current);
   // conjunct_residual(): per conjunct (memo index), its formula's table
   // once it has one and its support lies in one word, so that a bundle's
   // lookup is a gather and a load (support_slot() first reads the node's
