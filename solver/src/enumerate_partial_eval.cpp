@@ -200,7 +200,8 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   memo_value_[f] = r;
   // Without current values read, r is what every later call would build
   // again (the same kids, so the store's existing node): kept.
-  if (!reads_current(f)) next_only_residual_[f] = r;
+  if (const std::uint8_t known = reads_current_[f]; known == 1 || (known == 0 && !reads_current(f)))
+    next_only_residual_[f] = r;
   if (slot != kNoSlot) support_memo_[slot] = r;
   return r;
 }
