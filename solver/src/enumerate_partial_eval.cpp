@@ -17,6 +17,18 @@ namespace gr1x::enumeration {
 namespace {
 // Conjuncts reading at most this many current variables have their residuals memoised.
 constexpr std::size_t kMemoSupport = 12;
+
+// The bits of v under mask, packed in mask's order.
+inline std::size_t gather(Word v, Word mask) {
+#if defined(__BMI2__)
+  return static_cast<std::size_t>(_pext_u64(v, mask));
+#else
+  std::size_t bits = 0;
+  unsigned i = 0;
+  for (Word m = mask; m; m &= m - 1, ++i) bits |= static_cast<std::size_t>((v >> std::countr_zero(m)) & 1u) << i;
+  return bits;
+#endif
+}
 }  // namespace
 
 PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCache* reuse)
@@ -38,6 +50,7 @@ PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCac
     }
   }
   active_.assign(env_always_.bits.size(), 0);
+  conjunct_tables_.resize(ctx.env_conjuncts.size() + ctx.sys_conjuncts.size());
 }
 
 bool PartialEvaluator::reads_current(FormulaId f) {
@@ -88,7 +101,13 @@ const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f)
   return supports_[f];
 }
 
-std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
+inline std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
+  const NodeSupport& s = supports_[f];
+  if (s.table < kNeverTable && s.word != kManyWords) return s.table + gather(current[s.word], s.mask);
+  return support_slot_rest(f, current);
+}
+
+std::size_t PartialEvaluator::support_slot_rest(FormulaId f, const Word* current) {
   NodeSupport& s = supports_[f];
   // Made on the second visit: a node seen once (a region rule of the
   // 1,000-region mailbot, one bundle each) costs no support and no table.
@@ -109,17 +128,8 @@ std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
     support_memo_.resize(support_memo_.size() + entries, kNotCached);
   }
   if (s.table == kNeverTable) return kNoSlot;
+  if (s.word != kManyWords) return s.table + gather(current[s.word], s.mask);
   std::size_t bits = 0;
-  if (s.word != kManyWords) {
-#if defined(__BMI2__)
-    bits = static_cast<std::size_t>(_pext_u64(current[s.word], s.mask));
-#else
-    const Word v = current[s.word];
-    unsigned i = 0;
-    for (Word m = s.mask; m; m &= m - 1, ++i) bits |= static_cast<std::size_t>((v >> std::countr_zero(m)) & 1u) << i;
-#endif
-    return s.table + bits;
-  }
   const VarId* vars = support_vars_.data() + s.first;
   for (std::size_t i = 0; i < s.size; ++i) bits |= std::size_t((current[vars[i] / 64] >> (vars[i] % 64)) & 1u) << i;
   return s.table + bits;
@@ -190,7 +200,8 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   memo_value_[f] = r;
   // Without current values read, r is what every later call would build
   // again (the same kids, so the store's existing node): kept.
-  if (!reads_current(f)) next_only_residual_[f] = r;
+  if (const std::uint8_t known = reads_current_[f]; known == 1 || (known == 0 && !reads_current(f)))
+    next_only_residual_[f] = r;
   if (slot != kNoSlot) support_memo_[slot] = r;
   return r;
 }
@@ -442,10 +453,25 @@ FormulaId PartialEvaluator::keeping_rec(FormulaId f, const Word* current, const 
 // kSupportMemoVars variables residual() memoises itself, by indexing.
 FormulaId PartialEvaluator::conjunct_residual(std::size_t index, const Conjunct& c, const Word* key) {
   if (c.current.size() <= kSupportMemoVars) {
+    ConjunctTable& t = conjunct_tables_[index];
+    if (t.table != kNoTable) {
+      const std::size_t bits = gather(key[t.word], t.mask);
+      if (const FormulaId r = support_memo_[t.table + bits]; r != kNotCached) {
+        ++support_memo_hits_;
+        if (support_memo_mutation_)
+          if (const FormulaId other = support_memo_[t.table + (bits ^ 1u)]; other != kNotCached) return other;
+        return r;
+      }
+      return residual(c.formula, key);
+    }
     const std::size_t slot = support_slot(c.formula, key);
-    if (slot != kNoSlot && support_memo_[slot] != kNotCached && !support_memo_mutation_) {
-      ++support_memo_hits_;
-      return support_memo_[slot];
+    if (slot != kNoSlot) {
+      const NodeSupport& s = supports_[c.formula];
+      if (s.word != kManyWords) t = {s.table, s.word, s.mask};
+      if (support_memo_[slot] != kNotCached && !support_memo_mutation_) {
+        ++support_memo_hits_;
+        return support_memo_[slot];
+      }
     }
     return residual(c.formula, key);
   }
@@ -521,7 +547,13 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
       const Conjunct& c = list[i];
       if (!ctx_.triggered(c, key)) continue;  // also a cube whose hash collided
       // Memo keys number ρe's conjuncts first, then ρs's.
-      const FormulaId r = conjunct_residual(i + (env ? 0 : ctx_.env_conjuncts.size()), c, key);
+      const std::size_t memo_index = i + (env ? 0 : ctx_.env_conjuncts.size());
+      // A hit in the conjunct's own table without the call (most lookups).
+      const ConjunctTable& t = conjunct_tables_[memo_index];
+      FormulaId r = kNotCached;
+      if (t.table != kNoTable && !support_memo_mutation_) r = support_memo_[t.table + gather(key[t.word], t.mask)];
+      if (r != kNotCached) ++support_memo_hits_;
+      else r = conjunct_residual(memo_index, c, key);
       if (r == FormulaStore::kTrue) continue;
       (env ? out.env : c.reads_next_input ? out.dep : out.core).push_back(r);
     }
