@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
+#include <map>
+#include <mutex>
 #include <new>
 
 namespace gr1x::detail {
@@ -26,7 +29,132 @@ void* map_aligned(std::size_t bytes) {
   madvise(p, bytes, MADV_HUGEPAGE);
   return p;
 }
+
+// Released big buffers kept mapped, for the next big allocations, when a
+// caller opts in (keep_released_buffers). On this VM memory a process
+// unmaps is reported free to the host about 2 s later, and touching it
+// again then costs 1.4–1.8 ms per MiB, where a buffer kept mapped costs
+// nothing to reuse (docs/design.md §10). The ranges are kept by address
+// and coalesced, so that a game's arrays released one by one serve the
+// next game's, whatever their sizes; every range starts and ends on a
+// 2 MiB boundary, so its pages stay huge.
+class Pool {
+ public:
+  std::size_t set_limit(std::size_t bytes) {
+    const std::lock_guard lock(mutex_);
+    const std::size_t before = limit_;
+    limit_ = bytes;
+    while (held_ > limit_) {  // the largest ranges first: fewest unmaps
+      auto largest = free_.begin();
+      for (auto it = free_.begin(); it != free_.end(); ++it)
+        if (it->second > largest->second) largest = it;
+      munmap(largest->first, largest->second);
+      held_ -= largest->second;
+      free_.erase(largest);
+    }
+    return before;
+  }
+  std::size_t held() {
+    const std::lock_guard lock(mutex_);
+    return held_;
+  }
+  std::size_t ranges() {
+    const std::lock_guard lock(mutex_);
+    return free_.size();
+  }
+  // The head of the smallest pooled range that holds `bytes`, the rest left
+  // pooled; else, with `or_smaller`, the largest range, its size in `size`
+  // (the caller grows it); else nullptr.
+  void* take(std::size_t bytes, bool or_smaller, std::size_t& size) {
+    const std::lock_guard lock(mutex_);
+    auto fit = free_.end(), below = free_.end();
+    for (auto it = free_.begin(); it != free_.end(); ++it) {
+      if (it->second >= bytes) {
+        if (fit == free_.end() || it->second < fit->second) fit = it;
+      } else if (below == free_.end() || it->second > below->second) {
+        below = it;
+      }
+    }
+    const auto it = fit != free_.end() ? fit : or_smaller ? below : free_.end();
+    if (it == free_.end()) return nullptr;
+    return take_head(it, std::min(bytes, it->second), size);
+  }
+  // [at, at + bytes) when the pool holds it as the head of a range: growing
+  // a buffer into the range that follows it needs no system call.
+  bool take_at(char* at, std::size_t bytes) {
+    const std::lock_guard lock(mutex_);
+    const auto it = free_.find(at);
+    if (it == free_.end() || it->second < bytes) return false;
+    std::size_t size = 0;
+    take_head(it, bytes, size);
+    return true;
+  }
+  // Keeps [p, p + bytes); false when the pool is off or full.
+  bool give(void* p, std::size_t bytes) noexcept {
+    const std::lock_guard lock(mutex_);
+    if (held_ + bytes > limit_) return false;
+    auto* at = static_cast<char*>(p);
+    try {
+      auto next = free_.lower_bound(at);
+      if (next != free_.end() && next->first == at + bytes) {  // joins the range after it
+        bytes += next->second;
+        held_ -= next->second;
+        next = free_.erase(next);
+      }
+      if (next != free_.begin()) {
+        const auto before = std::prev(next);
+        if (before->first + before->second == at) {  // and the one before it
+          before->second += bytes;
+          held_ += bytes;
+          return true;
+        }
+      }
+      free_.emplace_hint(next, at, bytes);
+    } catch (...) {
+      return false;
+    }
+    held_ += bytes;
+    return true;
+  }
+
+ private:
+  void* take_head(std::map<char*, std::size_t>::iterator it, std::size_t bytes, std::size_t& size) {
+    char* const p = it->first;
+    const std::size_t n = it->second;
+    free_.erase(it);
+    if (n > bytes) free_.emplace(p + bytes, n - bytes);
+    held_ -= bytes;
+    size = bytes;
+    return p;
+  }
+  std::mutex mutex_;
+  std::map<char*, std::size_t> free_;  // start → size
+  std::size_t held_ = 0, limit_ = 0;
+};
+
+// Never destroyed: arrays with static storage may be released after it.
+Pool& pool() {
+  static Pool* const instance = new Pool;
+  return *instance;
+}
+
+// A buffer of `bytes` (a multiple of kHuge) from the pool, or nullptr.
+void* from_pool(std::size_t bytes) {
+  std::size_t size = 0;
+  void* p = pool().take(bytes, true, size);
+  if (!p || size == bytes) return p;
+  std::size_t grown = 0;  // a smaller one: grown by mremap, its pages kept
+  try {
+    return LargeBuffer::reallocate(p, size, 0, bytes, grown);
+  } catch (const std::bad_alloc&) {
+    LargeBuffer::release(p, size);
+    throw;
+  }
+}
 }  // namespace
+
+std::size_t LargeBuffer::pooled_bytes() { return pool().held(); }
+std::size_t LargeBuffer::pooled_ranges() { return pool().ranges(); }
 
 void* LargeBuffer::allocate(std::size_t bytes, std::size_t& capacity_bytes) {
   if (bytes < kHuge) {
@@ -36,6 +164,7 @@ void* LargeBuffer::allocate(std::size_t bytes, std::size_t& capacity_bytes) {
     return p;
   }
   capacity_bytes = round_up(bytes);
+  if (void* p = from_pool(capacity_bytes)) return p;
   return map_aligned(capacity_bytes);
 }
 
@@ -59,6 +188,10 @@ void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, std::size_t u
     new_capacity_bytes = capacity_bytes;
     return p;
   }
+  if (rounded > capacity_bytes && pool().take_at(static_cast<char*>(p) + capacity_bytes, rounded - capacity_bytes)) {
+    new_capacity_bytes = rounded;
+    return p;
+  }
   // In place when the address space after the mapping is free (or to shrink).
   void* q = mremap(p, capacity_bytes, rounded, 0);
   if (q != MAP_FAILED) {
@@ -74,8 +207,14 @@ void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, std::size_t u
   const std::uintptr_t aligned = (at + kHuge - 1) / kHuge * kHuge;
   q = mremap(p, capacity_bytes, rounded, MREMAP_MAYMOVE | MREMAP_FIXED, reinterpret_cast<void*>(aligned));
   if (q == MAP_FAILED) {
+    // mremap moves one mapping only, and a buffer from the pool may span two
+    // that were coalesced there: copy it.
     munmap(target, rounded + kHuge);
-    throw std::bad_alloc();
+    q = map_aligned(rounded);
+    std::memcpy(q, p, used);
+    release(p, capacity_bytes);
+    new_capacity_bytes = rounded;
+    return q;
   }
   // What mremap did not cover of the reservation goes back.
   if (aligned > at) munmap(target, aligned - at);
@@ -89,7 +228,12 @@ void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, std::size_t u
 void LargeBuffer::release(void* p, std::size_t capacity_bytes) noexcept {
   if (!p) return;
   if (capacity_bytes < kHuge) std::free(p);
-  else munmap(p, capacity_bytes);
+  else if (!pool().give(p, capacity_bytes)) munmap(p, capacity_bytes);
 }
 
 }  // namespace gr1x::detail
+
+namespace gr1x {
+std::size_t keep_released_buffers(std::size_t max_bytes) { return detail::pool().set_limit(max_bytes); }
+
+}  // namespace gr1x

@@ -8,6 +8,7 @@
 // the independent verifier. Deliberately unsound variants of the local path
 // (detail::ResolveMutation) must be caught by the same checks.
 #include <gtest/gtest.h>
+#include <sys/mman.h>
 
 #include <cstdio>
 #include <map>
@@ -16,6 +17,7 @@
 #include <set>
 
 #include "gr1x/error.hpp"
+#include "gr1x/large_array.hpp"
 #include "gr1x/resolve.hpp"
 #include "gr1x/strategy.hpp"
 #include "gr1x/verify.hpp"
@@ -739,6 +741,84 @@ TEST(LargeArray, BorrowedViewCopiesOnGrowAndDoesNotFree) {
   }
   EXPECT_EQ(owner[2], 3u);
   EXPECT_EQ(owner.size(), 3u);
+}
+
+// The pool of released big buffers (keep_released_buffers), on and empty
+// for a test, its limit restored after.
+class PoolOn {
+ public:
+  explicit PoolOn(std::size_t bytes) : before_(keep_released_buffers(0)) { keep_released_buffers(bytes); }
+  ~PoolOn() { keep_released_buffers(before_); }
+  PoolOn(const PoolOn&) = delete;
+  PoolOn& operator=(const PoolOn&) = delete;
+
+ private:
+  std::size_t before_;
+};
+constexpr std::size_t kMiB = std::size_t{1} << 20;
+constexpr std::size_t kWordsPerMiB = kMiB / sizeof(std::uint64_t);
+
+TEST(LargeArray, ReleasedBufferServesTheNextAllocationAndItsGrowth) {
+  const PoolOn pool(64 * kMiB);
+  const std::size_t n = 8 * kWordsPerMiB;
+  const std::uint64_t* at = nullptr;
+  {
+    const LargeArray<std::uint64_t> a(n, 7);
+    at = a.data();
+  }
+  EXPECT_EQ(detail::LargeBuffer::pooled_bytes(), 8 * kMiB);
+  LargeArray<std::uint64_t> b;
+  b.resize(n / 2, 3);  // the head of the released range; its tail stays pooled
+  EXPECT_EQ(b.data(), at);
+  EXPECT_EQ(detail::LargeBuffer::pooled_bytes(), 4 * kMiB);
+  b.resize(n, 5);  // grows into the pooled tail, in place
+  EXPECT_EQ(b.data(), at);
+  EXPECT_EQ(detail::LargeBuffer::pooled_bytes(), 0u);
+  EXPECT_EQ(b[0], 3u);
+  EXPECT_EQ(b[n / 2 - 1], 3u);
+  EXPECT_EQ(b[n / 2], 5u);
+  EXPECT_EQ(b[n - 1], 5u);
+}
+
+TEST(LargeArray, AdjacentReleasesAreJoinedAndThePoolKeepsToItsLimit) {
+  const PoolOn pool(64 * kMiB);
+  const std::size_t n = 4 * kWordsPerMiB;
+  { const LargeArray<std::uint64_t> whole(2 * n, 1); }
+  const std::uint64_t* first = nullptr;
+  {
+    const LargeArray<std::uint64_t> a(n, 1), b(n, 2);  // the two halves of `whole`
+    first = a.data();
+    ASSERT_EQ(b.data(), a.data() + n);
+  }  // released one by one: one range again
+  EXPECT_EQ(detail::LargeBuffer::pooled_ranges(), 1u);
+  EXPECT_EQ(detail::LargeBuffer::pooled_bytes(), 8 * kMiB);
+  {
+    const LargeArray<std::uint64_t> c(2 * n, 4);
+    EXPECT_EQ(c.data(), first);
+    EXPECT_EQ(detail::LargeBuffer::pooled_bytes(), 0u);
+  }
+  keep_released_buffers(4 * kMiB);  // lowered: what is above it is unmapped
+  EXPECT_EQ(detail::LargeBuffer::pooled_bytes(), 0u);
+  { const LargeArray<std::uint64_t> d(n, 1); }
+  EXPECT_EQ(detail::LargeBuffer::pooled_bytes(), 4 * kMiB);
+  { const LargeArray<std::uint64_t> e(2 * n, 1); }  // takes d's range, grows it, passes the limit: unmapped
+  EXPECT_EQ(detail::LargeBuffer::pooled_bytes(), 0u);
+}
+
+// Two buffers mapped apart and joined in the pool (adjacent ranges) are two
+// mappings, which mremap cannot grow or move as one: growing a buffer that
+// spans both must still keep its contents. Two mappings made here by
+// advising half of one buffer differently.
+TEST(LargeArray, GrowingABufferThatSpansTwoMappingsKeepsItsContents) {
+  const PoolOn pool(0);
+  const std::size_t n = 4 * kWordsPerMiB;
+  LargeArray<std::uint64_t> z;
+  z.resize_for_overwrite(2 * n);
+  for (std::size_t i = 0; i < z.size(); ++i) z[i] = i * 3;
+  ASSERT_EQ(madvise(z.data() + n, 4 * kMiB, MADV_NOHUGEPAGE), 0);
+  z.resize(6 * n, 0);
+  for (std::size_t i = 0; i < 2 * n; ++i) ASSERT_EQ(z[i], i * 3) << i;
+  EXPECT_EQ(z[6 * n - 1], 0u);
 }
 
 }  // namespace

@@ -48,8 +48,23 @@ struct LargeBuffer {
   static void* reallocate(void* p, std::size_t capacity_bytes, std::size_t used, std::size_t bytes,
                           std::size_t& new_capacity_bytes);
   static void release(void* p, std::size_t capacity_bytes) noexcept;
+  // What the pool of released buffers holds now (keep_released_buffers).
+  static std::size_t pooled_bytes();
+  static std::size_t pooled_ranges();
 };
 }  // namespace detail
+
+// Released big buffers (from kHugePage up) stay mapped, up to `max_bytes`
+// in all, and serve the next big allocations and growths, instead of being
+// unmapped; 0 (the default) unmaps them at once, and lowering the limit
+// unmaps what is above it. Returns the previous limit. Process-wide. For a
+// process that frees games and builds new ones of about their size (the
+// executor's re-solves): memory unmapped here is reported free to the host
+// about 2 s later and then costs its first touch again, 1.4–1.8 ms per MiB
+// (docs/design.md §10). The cost is that the pooled memory stays resident.
+// A reused buffer holds old contents: LargeArray's resize() fills what it
+// adds, and resize_for_overwrite() callers write every element.
+std::size_t keep_released_buffers(std::size_t max_bytes);
 
 template <class T>
 class LargeArray {
