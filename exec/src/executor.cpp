@@ -8,6 +8,7 @@
 
 #include "executor_internal.hpp"
 #include "gr1x/error.hpp"
+#include "gr1x/large_array.hpp"
 #include "gr1x/slugsin.hpp"
 
 namespace gr1x {
@@ -65,6 +66,13 @@ Executor::Executor(std::optional<Mission> mission, std::optional<Spec> spec, Exe
     : mission_(std::move(mission)), options_(std::move(options)), callbacks_(std::move(callbacks)) {
   semantics_ = options_.semantics.value_or(mission_ ? Semantics::Robotics : Semantics::Standard);
   engine_info(options_.engine);  // an unknown engine fails before any work
+  // A re-solve releases the game two re-solves back (the previous one is
+  // kept until the new one is complete) at about the size of the next:
+  // kept mapped, its pages serve the next game instead of fresh ones
+  // (large_array.hpp). Up to a quarter of the memory budget; raised only,
+  // as the setting is the process's.
+  const std::size_t pool = (options_.max_memory ? options_.max_memory : default_memory_budget()) / 4;
+  if (const std::size_t before = keep_released_buffers(pool); before > pool) keep_released_buffers(before);
   GroupContents groups = mission_ ? mission_->initial_groups() : GroupContents{};
   Spec initial = mission_ ? translate(*mission_, groups) : std::move(*spec);
   install(solve_initial(std::move(initial), std::move(groups)));

@@ -114,6 +114,19 @@ namespace gr1x {
 namespace {
 
 // gr1x solve --grow: one line per step with the path taken.
+// The executor keeps released big buffers mapped for the next re-solve
+// (large_array.hpp): its games two re-solves back are freed at about the
+// size of the next one.
+TEST(ExecutorResolve, KeepsReleasedBuffersForTheNextGame) {
+  const std::size_t before = keep_released_buffers(0);
+  {
+    ExecutorOptions options;
+    options.threads = 1;
+    Executor ex(mission_from_text(kPatrol, {"newRoom"}, {}, {}, ring_map(6)), options);
+  }
+  EXPECT_GT(keep_released_buffers(before), 0u);
+}
+
 TEST(SolveGrowCli, ReplaysAGrowthSequenceWithThePathOfEachStep) {
   const std::string spec = "'" + test::data_path("ltlmop/mailbot/mailbot.spec") + "'";
   auto r = test::run_gr1x("solve " + spec +
