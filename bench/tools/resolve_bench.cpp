@@ -2,6 +2,7 @@
 //
 //   build/gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R]
 //                            [--family NAME]… [--budget SECONDS] [--local-first]
+//                            [--lifetime fresh|executor] [--pool]
 //
 // For each growth sequence (bench/growth.hpp: mailbot, mailbot_memory and
 // patrol and mailbot_pickups on generated buildings, grid delivery), step i's mission is
@@ -50,6 +51,25 @@
 // in both orders. The cost is the memory: the memory family held 2.2 GB
 // at its end. The small first steps of the family after it may still meet
 // the pages it freed warm.
+//
+// --lifetime executor mirrors instead what the executor's open world keeps
+// (exec/, run_job): the previous game until the new one is complete, so the
+// game two re-solves back is the one released. Each run of a step is its
+// own chain (a step's k-th run of a mode continues that mode's k-th chain,
+// so every step runs the same number of rounds, `repeat` rounded up to
+// even, at least 2), and just before a chain's run at step i its game of
+// step i−2 is released. Before that, whatever an earlier run left in the
+// pool of released buffers is unmapped, so that no run is served by
+// another chain's memory (the other mode's above all); the order effects
+// that remain (a just-unmapped page is cheap to fault again for a second,
+// docs/design.md §10) are balanced by the A B B A rounds. --pool keeps
+// released big buffers mapped (keep_released_buffers, large_array.hpp, as
+// the executor does): the released game's pages then serve the new one.
+// Without --pool the released game is unmapped just before the run, which
+// is kinder to that case than the executor is, whose re-solves are seconds
+// apart (the host has taken the pages back by then).
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -76,6 +96,7 @@
 #include "building_map.hpp"
 #include "gr1x/error.hpp"
 #include "gr1x/executor.hpp"
+#include "gr1x/large_array.hpp"
 #include "gr1x/resolve.hpp"
 #include "growth.hpp"
 
@@ -90,6 +111,8 @@ struct Options {
   unsigned threads = 0;
   int repeat = 3;
   bool local_first = false;
+  bool executor_lifetime = false;  // --lifetime executor (the header says what it changes)
+  bool pool = false;               // --pool
   double budget = 0;  // seconds per family; 0 = the configuration's
   std::set<std::string> families;
 };
@@ -157,6 +180,26 @@ Timed timed_resolve(const Previous& previous, const gr1x::Spec& next, const gr1x
   return t;
 }
 
+// A mode's chain under --lifetime executor: the game the next run re-solves
+// from, and the one before it, released just before that run.
+struct Chain {
+  Previous previous, older;
+};
+
+// What --pool keeps: at most a quarter of physical memory.
+std::size_t pool_limit() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? static_cast<std::size_t>(pages) / 4 * static_cast<std::size_t>(page) : 0;
+}
+
+// Releases the chain's game two re-solves back, into a pool that holds
+// nothing else (see the header).
+void release_older(Chain& c, const Options& o) {
+  gr1x::keep_released_buffers(0);
+  if (o.pool) gr1x::keep_released_buffers(pool_limit());
+  c.older.reset();
+}
+
 // One family: base solve (not recorded), then each step in both modes.
 void run_sequence(const GrowthSequence& seq, const Options& o, double budget, std::optional<gr1x::ResolveMode> local,
                   std::vector<Row>& rows, std::ostream& csv) {
@@ -167,10 +210,19 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
   Previous previous_global = resolve_from(Previous{}, base, request, gr1x::ResolveMode::Global).result;
   Previous previous_local;
   if (local) previous_local = resolve_from(Previous{}, base, request, *local).result;
-  // Every result of the family, kept until it ends (the header says why).
+  // Every result of the family, kept until it ends (the header says why);
+  // under --lifetime executor, the chains instead.
   std::vector<Previous> kept;
   std::printf("%s size %zu: base %zu states, %s\n", seq.family.c_str(), seq.size, previous_global->game.num_states(),
               previous_global->verdict.realizable ? "realizable" : "unrealizable");
+  const int executor_rounds = std::max(2, (o.repeat + 1) / 2 * 2);
+  std::vector<Chain> global_chains, local_chains;
+  if (o.executor_lifetime) {
+    global_chains.assign(static_cast<std::size_t>(executor_rounds), Chain{previous_global, nullptr});
+    if (local) local_chains.assign(static_cast<std::size_t>(executor_rounds), Chain{previous_local, nullptr});
+    previous_global.reset();
+    previous_local.reset();
+  }
   double spent = 0, last_step_seconds = 0;
   for (std::size_t step = 1; step <= seq.steps; ++step) {
     const gr1x::Spec next = seq.spec(step);
@@ -182,13 +234,32 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
       if (!first) first = std::move(t);
       else kept.push_back(std::move(t.r.result));
     };
+    // Under --lifetime executor the k-th run of a mode continues its k-th chain.
+    auto run_chained = [&](std::vector<Chain>& chains, std::size_t k, gr1x::ResolveMode mode,
+                           std::optional<Timed>& first) {
+      Chain& c = chains[k];
+      release_older(c, o);
+      Timed t = timed_resolve(c.previous, next, request, mode);
+      const double seconds = t.seconds;
+      c.older = std::exchange(c.previous, Previous(std::move(t.r.result)));
+      if (!first) first = std::move(t);  // its stats; the result is the chain's
+      return seconds;
+    };
     auto run_global = [&] {
+      if (o.executor_lifetime) {
+        global_times.push_back(run_chained(global_chains, global_times.size(), gr1x::ResolveMode::Global, g));
+        return;
+      }
       Timed t = timed_resolve(previous_global, next, request, gr1x::ResolveMode::Global);
       global_times.push_back(t.seconds);
       keep(g, std::move(t));
     };
     auto run_local = [&] {
       if (!local) return;
+      if (o.executor_lifetime) {
+        local_times.push_back(run_chained(local_chains, local_times.size(), *local, l));
+        return;
+      }
       Timed t = timed_resolve(previous_local, next, request, *local);
       local_times.push_back(t.seconds);
       keep(l, std::move(t));
@@ -203,21 +274,25 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
     // or `repeat` rounded up to even when both modes take under 0.5 s.
     round(o.local_first);
     const bool short_step = g->seconds < 0.5 && (!l || l->seconds < 0.5);
-    const int rounds = short_step ? std::max(2, (o.repeat + 1) / 2 * 2) : 2;
+    const int rounds = o.executor_lifetime ? executor_rounds : short_step ? std::max(2, (o.repeat + 1) / 2 * 2) : 2;
     for (int r = 1; r < rounds; ++r) round(o.local_first != (r % 4 == 1 || r % 4 == 2));
     Row row;
     row.family = seq.family;
     row.size = seq.size;
     row.step = step;
     row.change = seq.change(step);
-    const gr1x::GameGraph& game = g->r.result->game;
+    // The row's game: the first run's (under --lifetime executor, chain 0's).
+    const gr1x::SolveResult& global_result = o.executor_lifetime ? *global_chains[0].previous : *g->r.result;
+    const gr1x::SolveResult* local_result =
+        !l ? nullptr : o.executor_lifetime ? local_chains[0].previous.get() : l->r.result.get();
+    const gr1x::GameGraph& game = global_result.game;
     row.states = game.num_states();
     row.choices = game.num_choices();
     row.edges = game.num_edges();
     row.global_seconds = median(global_times);
     if (l) {
       row.local_seconds = median(local_times);
-      row.same_w = same_winning(*g->r.result, *l->r.result);
+      row.same_w = same_winning(global_result, *local_result);
       row.path = path_of(l->r);
     }
     csv << row.family << ',' << row.size << ',' << row.step << ',' << row.change << ',' << row.states << ','
@@ -238,11 +313,13 @@ void run_sequence(const GrowthSequence& seq, const Options& o, double budget, st
                   l->r.stats.solve_seconds);
     else
       std::printf("  local: not built");
-    std::printf("%s\n", g->r.result->verdict.realizable ? "" : "  (unrealizable)");
+    std::printf("%s\n", global_result.verdict.realizable ? "" : "  (unrealizable)");
     std::fflush(stdout);
     rows.push_back(row);
-    kept.push_back(std::exchange(previous_global, std::move(g->r.result)));
-    if (l) kept.push_back(std::exchange(previous_local, std::move(l->r.result)));
+    if (!o.executor_lifetime) {
+      kept.push_back(std::exchange(previous_global, std::move(g->r.result)));
+      if (l) kept.push_back(std::exchange(previous_local, std::move(l->r.result)));
+    }
     const double step_seconds = row.global_seconds * static_cast<double>(global_times.size()) +
                                 (row.local_seconds ? *row.local_seconds * static_cast<double>(local_times.size()) : 0);
     spent += step_seconds;
@@ -363,11 +440,14 @@ constexpr const char* kFamilies[] = {"mailbot", "mailbot_memory", "patrol", "mai
 void print_usage(std::FILE* to) {
   std::fprintf(to,
                "usage: gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R] [--family NAME]... "
-               "[--budget SECONDS] [--local-first]\n"
+               "[--budget SECONDS] [--local-first] [--lifetime fresh|executor] [--pool]\n"
                "       gr1x_resolve_bench --fits CSV...   (the fits of rows written before, e.g. of several runs)\n"
                "  every run's result is kept until its family ends, so each run faults its game's memory\n"
                "  fresh, as in use; --local-first runs local before global in each step (the order\n"
                "  should not matter: a check of that)\n"
+               "  --lifetime executor: each run's chain releases its game two re-solves back just before\n"
+               "  the run, as the executor does (default: fresh, nothing released); --pool keeps released\n"
+               "  big buffers mapped for the next allocations, as the executor does\n"
                "  families (default: all):");
   for (const char* f : kFamilies) std::fprintf(to, " %s", f);
   std::fprintf(to, "\n");
@@ -407,11 +487,17 @@ int main(int argc, char** argv) {
     }
     if (a == "--quick") o.quick = true;
     else if (a == "--local-first") o.local_first = true;
-    else if (a == "--out" || a == "--threads" || a == "--repeat" || a == "--family" || a == "--budget") {
+    else if (a == "--pool") o.pool = true;
+    else if (a == "--out" || a == "--threads" || a == "--repeat" || a == "--family" || a == "--budget" ||
+             a == "--lifetime") {
       const auto v = value();
       if (!v) return usage(a + " needs a value");
       char* end = nullptr;
       if (a == "--out") o.out = *v;
+      else if (a == "--lifetime") {
+        if (*v != "fresh" && *v != "executor") return usage("--lifetime takes fresh or executor, not " + *v);
+        o.executor_lifetime = *v == "executor";
+      }
       else if (a == "--family") {
         if (std::find(std::begin(kFamilies), std::end(kFamilies), *v) == std::end(kFamilies))
           return usage("unknown family " + *v);
@@ -425,6 +511,7 @@ int main(int argc, char** argv) {
       return usage("unknown argument " + a);
     }
   }
+  if (o.pool) gr1x::keep_released_buffers(pool_limit());
   const std::optional<gr1x::ResolveMode> local = gr1x::resolve_mode_from_name("local");
   if (!local) std::printf("local: not built (resolve_mode_from_name(\"local\") has no mode); local column left empty\n");
 
