@@ -208,9 +208,12 @@ void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, std::size_t u
   q = mremap(p, capacity_bytes, rounded, MREMAP_MAYMOVE | MREMAP_FIXED, reinterpret_cast<void*>(aligned));
   if (q == MAP_FAILED) {
     // mremap moves one mapping only, and a buffer from the pool may span two
-    // that were coalesced there: copy it.
+    // that were coalesced there: copy it, into a pooled range that holds it
+    // when there is one (a copy costs less than fresh pages).
     munmap(target, rounded + kHuge);
-    q = map_aligned(rounded);
+    std::size_t size = 0;
+    q = pool().take(rounded, false, size);
+    if (!q) q = map_aligned(rounded);
     std::memcpy(q, p, used);
     release(p, capacity_bytes);
     new_capacity_bytes = rounded;

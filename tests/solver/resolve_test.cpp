@@ -807,18 +807,31 @@ TEST(LargeArray, AdjacentReleasesAreJoinedAndThePoolKeepsToItsLimit) {
 
 // Two buffers mapped apart and joined in the pool (adjacent ranges) are two
 // mappings, which mremap cannot grow or move as one: growing a buffer that
-// spans both must still keep its contents. Two mappings made here by
-// advising half of one buffer differently.
+// spans both must still keep its contents, copied into a pooled range that
+// holds it. Two mappings made here by advising half of one buffer
+// differently.
 TEST(LargeArray, GrowingABufferThatSpansTwoMappingsKeepsItsContents) {
-  const PoolOn pool(0);
+  const PoolOn pool(64 * kMiB);
   const std::size_t n = 4 * kWordsPerMiB;
-  LargeArray<std::uint64_t> z;
-  z.resize_for_overwrite(2 * n);
-  for (std::size_t i = 0; i < z.size(); ++i) z[i] = i * 3;
-  ASSERT_EQ(madvise(z.data() + n, 4 * kMiB, MADV_NOHUGEPAGE), 0);
-  z.resize(6 * n, 0);
-  for (std::size_t i = 0; i < 2 * n; ++i) ASSERT_EQ(z[i], i * 3) << i;
-  EXPECT_EQ(z[6 * n - 1], 0u);
+  for (const bool pooled : {false, true}) {
+    LargeArray<std::uint64_t> z;
+    z.resize_for_overwrite(2 * n);
+    for (std::size_t i = 0; i < z.size(); ++i) z[i] = i * 3;
+    ASSERT_EQ(madvise(z.data() + n, 4 * kMiB, MADV_NOHUGEPAGE), 0);
+    keep_released_buffers(0);
+    keep_released_buffers(64 * kMiB);
+    const std::uint64_t* target = nullptr;
+    if (pooled) {
+      const LargeArray<std::uint64_t> w(6 * n, 1);
+      target = w.data();
+    }
+    z.resize(6 * n, 0);
+    for (std::size_t i = 0; i < 2 * n; ++i) ASSERT_EQ(z[i], i * 3) << i;
+    EXPECT_EQ(z[6 * n - 1], 0u);
+    if (pooled) {
+      EXPECT_EQ(z.data(), target);
+    }
+  }
 }
 
 }  // namespace
