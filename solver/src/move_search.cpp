@@ -42,6 +42,13 @@ bool append_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std
   return ordered;
 }
 
+// The (positive, negative) slot masks of a clause of one-word valuations.
+std::pair<Word, Word> clause_mask(std::span<const std::uint32_t> lits) {
+  Word masks[2] = {0, 0};
+  for (std::uint32_t lit : lits) masks[lit & 1u] |= Word{1} << (lit / 2);
+  return {masks[0], masks[1]};
+}
+
 // p's clause masks (see Pieces::clause_masks).
 void make_clause_masks(const Pieces& p) {
   p.clause_masks.clear();
@@ -178,15 +185,93 @@ std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
   std::size_t key = 0;
   for (std::size_t i = 0; i < support.size(); ++i) {
     const std::uint32_t s = support[i];
-    if (bit(assigned, s)) key |= (std::size_t{1} | std::size_t{bit(value, s)} << support.size()) << i;
+    if (bit(assigned, s)) key |= (std::size_t{bit(value, s)} | std::size_t{1} << support.size()) << i;
   }
   std::uint8_t& cell = memo3[key / 4];
   const unsigned shift = 2 * (key % 4);
   const std::uint8_t known = (cell >> shift) & 3u;
   if (known != 3) return known;
-  const std::uint8_t r = evaluate3_uncached(assigned, value);
-  cell = static_cast<std::uint8_t>((cell & ~(3u << shift)) | unsigned{r} << shift);
-  return r;
+  if (support.size() < 3) {
+    const std::uint8_t r = evaluate3_uncached(assigned, value);
+    cell = static_cast<std::uint8_t>((cell & ~(3u << shift)) | unsigned{r} << shift);
+    return r;
+  }
+  fill_block(key / 64);
+  return (cell >> shift) & 3u;
+}
+
+// Keys block·64 … block·64 + 63 of the table, one bit lane each, each value
+// as the lanes where it may be true and those where it may be false
+// (Kleene's And is the And of the first and the Or of the second, and so
+// on): a block costs about what one evaluation does, and a search's
+// successive keys mostly differ in which slots are assigned, not in their
+// values, so they share blocks (water_reservoir's level checks: 690 misses
+// in 23 programs).
+void Program::fill_block(std::size_t block) const {
+  static constexpr Word kLane[6] = {0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull, 0xF0F0F0F0F0F0F0F0ull,
+                                    0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
+  // The lanes where key bit b is set.
+  auto lanes = [&](std::size_t b) -> Word { return b < 6 ? kLane[b] : ((block >> (b - 6)) & 1u) ? ~Word{0} : 0; };
+  if (support_index.empty()) {
+    support_index.resize(code.size());
+    for (std::size_t i = 0; i < code.size(); ++i)
+      if (code[i].op == Op::Var)
+        support_index[i] = static_cast<std::uint32_t>(std::lower_bound(support.begin(), support.end(), code[i].arg) - support.begin());
+  }
+  thread_local std::vector<std::pair<Word, Word>> v;  // (may be true, may be false) per instruction
+  v.resize(code.size());
+  const std::size_t n = support.size();
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    const Instr& in = code[i];
+    const std::uint32_t* k = kids.data() + (in.arity ? in.arg : 0);
+    Word t = 0, f = 0;
+    switch (in.op) {
+      case Op::False: f = ~Word{0}; break;
+      case Op::True: t = ~Word{0}; break;
+      case Op::Var: {
+        // Unassigned: either value; assigned: its value.
+        const Word a = lanes(n + support_index[i]), x = lanes(support_index[i]);
+        t = ~a | x;
+        f = ~a | ~x;
+        break;
+      }
+      case Op::Not: t = v[k[0]].second; f = v[k[0]].first; break;
+      case Op::And:
+        t = ~Word{0};
+        for (std::uint32_t j = 0; j < in.arity; ++j) t &= v[k[j]].first, f |= v[k[j]].second;
+        break;
+      case Op::Or:
+        f = ~Word{0};
+        for (std::uint32_t j = 0; j < in.arity; ++j) t |= v[k[j]].first, f &= v[k[j]].second;
+        break;
+      case Op::Xor:
+        f = ~Word{0};
+        for (std::uint32_t j = 0; j < in.arity; ++j) {
+          const auto [tb, fb] = v[k[j]];
+          const Word nt = (t & fb) | (f & tb);
+          f = (t & tb) | (f & fb);
+          t = nt;
+        }
+        break;
+    }
+    v[i] = {t, f};
+  }
+  // Per lane 1 (true), 0 (false) or 2 (unknown), four lanes a byte.
+  const auto [t, f] = v.back();
+  const Word is_true = t & ~f, unknown = t & f;
+  auto spread = [](Word x) {  // bit i of the low half to bit 2i
+    x &= 0xFFFFFFFFull;
+    x = (x | x << 16) & 0x0000FFFF0000FFFFull;
+    x = (x | x << 8) & 0x00FF00FF00FF00FFull;
+    x = (x | x << 4) & 0x0F0F0F0F0F0F0F0Full;
+    x = (x | x << 2) & 0x3333333333333333ull;
+    return (x | x << 1) & 0x5555555555555555ull;
+  };
+  std::uint8_t* out = memo3.data() + block * 16;
+  for (unsigned half = 0; half < 2; ++half) {
+    const Word cells = spread(is_true >> (32 * half)) | spread(unknown >> (32 * half)) << 1;
+    for (unsigned b = 0; b < 8; ++b) out[half * 8 + b] = static_cast<std::uint8_t>(cells >> (8 * b));
+  }
 }
 
 std::uint8_t Program::evaluate3_uncached(const Word* assigned, const Word* value) const {
@@ -505,6 +590,8 @@ void PieceCompiler::insert_clause(Pieces& p, std::span<const std::uint32_t> lits
 void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned) {
   if (!normalise_clause(clause)) return;
   insert_clause(p, clause_scratch_);
+  if (words_ == 1 && clause_scratch_.size() >= 2)
+    (clause_scratch_.size() == 2 ? binary_masks_ : long_masks_).push_back(clause_mask(clause_scratch_));
   for (std::uint32_t lit : clause_scratch_) set_bit(mentioned, lit / 2);
 }
 
@@ -551,8 +638,10 @@ void PieceCompiler::file_clauses(ConjunctPieces& e) {
       e.units.push_back(lits[0]);
     } else if (length == 2) {
       e.binary.emplace_back(lits[0], lits[1]);
+      if (words_ == 1) e.binary_masks.push_back(clause_mask({lits, 2}));
     } else {
       e.long_clauses.insert(e.long_clauses.end(), lits - 1, lits + length);
+      if (words_ == 1) e.long_masks.push_back(clause_mask({lits, length}));
     }
   }
   for (std::size_t i = 0; i < e.dnf.size(); i += words_)
@@ -567,6 +656,8 @@ void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* menti
   for (std::uint32_t lit : e.units) insert_clause(p, {&lit, 1});
   p.binary.insert(p.binary.end(), e.binary.begin(), e.binary.end());
   p.clauses.insert(p.clauses.end(), e.long_clauses.begin(), e.long_clauses.end());
+  binary_masks_.insert(binary_masks_.end(), e.binary_masks.begin(), e.binary_masks.end());
+  long_masks_.insert(long_masks_.end(), e.long_masks.begin(), e.long_masks.end());
   for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
   if (e.has_dnf) p.dnfs.push_back(e.dnf);
   if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
@@ -646,6 +737,8 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   mentioned_scratch_.resize(words_);
   std::fill(mentioned_scratch_.begin(), mentioned_scratch_.end(), 0);
   Word* mentioned = mentioned_scratch_.data();
+  binary_masks_.clear();
+  long_masks_.clear();
   std::vector<FormulaId> todo{residual};
   while (!todo.empty() && !p.unsatisfiable) {
     FormulaId f = todo.back();
@@ -690,6 +783,13 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
     add_conjunct(p, conjunct(f), mentioned);
   }
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
+  if (words_ == 1) {
+    // The order make_clause_masks() gives: binary clauses, then the longer ones.
+    p.clause_masks.reserve(binary_masks_.size() + long_masks_.size());
+    p.clause_masks.assign(binary_masks_.begin(), binary_masks_.end());
+    p.clause_masks.insert(p.clause_masks.end(), long_masks_.begin(), long_masks_.end());
+    p.has_masks = p.masks_ordered = true;
+  }
   keep_slots(p, mentioned);
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
   reusable_.push_back(!store_touched_ && p.generals.empty());

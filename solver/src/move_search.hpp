@@ -52,6 +52,8 @@ struct Program {
   mutable std::uint32_t calls3 = 0;
   mutable std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing (with the table)
   mutable std::vector<std::uint8_t> memo3;
+  mutable std::vector<std::uint32_t> support_index;  // per Var instruction, its slot's place in `support` (fill_block())
+  void fill_block(std::size_t block) const;
 };
 Program compile_program(const FormulaStore& store, FormulaId f);
 
@@ -72,11 +74,11 @@ struct Pieces {
   // MoveSearch's clause masks.
   bool normalised = false;
   // With one-word valuations, the binary and then the longer clauses as
-  // MoveSearch's clause masks, and whether each clause's literals increase:
-  // kept by the second load of these pieces into a search (has_masks), a
-  // cache for the searches of the same thread (error_resilience loads the
-  // same pieces many times, each time for a few propagations; most of
-  // water_reservoir's are loaded once, and keeping theirs cost 80 page faults).
+  // MoveSearch's clause masks, and whether each clause's literals increase
+  // (has_masks: they are there). PieceCompiler::pieces() gives them, copied
+  // from its conjuncts' masks (water_reservoir's adder CNF, 900 literals a
+  // residual, was read literal by literal at each first load); pieces from
+  // elsewhere get them at their second load into a search.
   mutable std::vector<std::pair<Word, Word>> clause_masks;
   mutable bool loaded = false, has_masks = false, masks_ordered = false;
 };
@@ -163,6 +165,8 @@ class PieceCompiler {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;
     std::vector<std::uint32_t> long_clauses;  // [length, literals…]*, length >= 3
     std::vector<Word> slots;                  // W words
+    // With one-word valuations, the clauses' masks (Pieces::clause_masks).
+    std::vector<std::pair<Word, Word>> binary_masks, long_masks;
     std::vector<Word> dnf;
     bool has_dnf = false;
     std::int32_t general = -1;
@@ -172,6 +176,8 @@ class PieceCompiler {
   void compile_conjunct(FormulaId f, ConjunctPieces& e);
   void file_clauses(ConjunctPieces& e);
   std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
+  // pieces()' clause masks as it files them (one-word valuations), binary and longer apart.
+  std::vector<std::pair<Word, Word>> binary_masks_, long_masks_;
   void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);
 
   FormulaStore& store_;
