@@ -1113,6 +1113,10 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
       }
     }
     if (forced) continue;
+    // search()'s literal for an open disjunction of cubes, found on the way
+    // as the branching clause is: a literal of the first open one's first
+    // live cube, positive first.
+    dnf_branch_ = UINT32_MAX;
     for (int which = 0; which < 2 && !forced; ++which) {
       const auto& list = which ? static_dnfs_ : dnfs_;
       const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
@@ -1120,6 +1124,15 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
         std::size_t cube = 0;
         const DnfStatus st = dnf_status(d, words, assigned, value, cube);
         if (st == DnfStatus::Conflict) { queue.clear(); return false; }
+        if (st == DnfStatus::Open && dnf_branch_ == UINT32_MAX) {
+          const Word* pos = words + d.offset + cube * 2 * W;
+          for (int sign = 0; sign < 2 && dnf_branch_ == UINT32_MAX; ++sign)
+            for (std::size_t w = 0; w < W; ++w)
+              if (const Word m = (sign ? pos + W : pos)[w] & ~assigned[w]) {
+                dnf_branch_ = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + sign);
+                break;
+              }
+        }
         if (st != DnfStatus::Forced) continue;
         const Word* pos = words + d.offset + cube * 2 * W;
         for (int sign = 0; sign < 2; ++sign)
@@ -1131,9 +1144,13 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
       }
     }
     if (forced) continue;
+    open_general_ = false;
     for (const std::vector<std::uint32_t>* list : {&static_generals_, &generals_})
-      for (std::uint32_t g : *list)
-        if (compiler_.general(g).evaluate3(assigned, value) == 0) return false;
+      for (std::uint32_t g : *list) {
+        const std::uint8_t r = compiler_.general(g).evaluate3(assigned, value);
+        if (r == 0) return false;
+        open_general_ = open_general_ || r == 2;
+      }
     return true;
   }
 }
@@ -1177,39 +1194,16 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   // Branch on the shortest open clause (propagate() found it): propagation
   // then settles the rest.
   std::uint32_t branch = branch_literal_;
-  const int best = branch_open_;
-  if (best > 2) {
-    // An open disjunction of cubes: branch on a literal of its first live cube
-    // (a positive one kills the other one-hot cubes at once). Per-bundle ones
-    // (adjacency) are smaller than the static ones, so look at them first.
-    for (int which = 0; which < 2; ++which) {
-      const auto& list = which ? static_dnfs_ : dnfs_;
-      const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
-      bool chosen = false;
-      for (const Dnf& d : list) {
-        std::size_t cube = 0;
-        if (dnf_status(d, words, assigned, value, cube) != DnfStatus::Open) continue;
-        const Word* pos = words + d.offset + cube * 2 * W;
-        for (int sign = 0; sign < 2 && !chosen; ++sign)
-          for (std::size_t w = 0; w < W && !chosen; ++w)
-            if (const Word m = (sign ? pos + W : pos)[w] & ~assigned[w]) {
-              branch = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + sign);
-              chosen = true;
-            }
-        if (chosen) break;
-      }
-      if (chosen) break;
-    }
-  }
+  // An open disjunction of cubes: branch on a literal of its first live cube
+  // (a positive one kills the other one-hot cubes at once). Per-bundle ones
+  // (adjacency) are smaller than the static ones, so propagate() looks at
+  // them first.
+  if (branch_open_ > 2 && dnf_branch_ != UINT32_MAX) branch = dnf_branch_;
   if (branch == UINT32_MAX) {
     // Open general constraints next, then slots bound by implications.
-    bool open_general = false;
-    for (const std::vector<std::uint32_t>* list : {&static_generals_, &generals_})
-      for (std::uint32_t g : *list)
-        if (!open_general && compiler_.general(g).evaluate3(assigned, value) == 2) open_general = true;
     for (std::size_t w = 0; w < W && branch == UINT32_MAX; ++w) {
       Word m = imp_vars_[w] & ~assigned[w];
-      if (open_general) m |= general_support_[w] & ~assigned[w];
+      if (open_general_) m |= general_support_[w] & ~assigned[w];
       if (m) branch = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2);
     }
   }

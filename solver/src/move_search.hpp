@@ -293,6 +293,11 @@ class MoveSearch {
   // literal and its number of unassigned literals (UINT32_MAX / INT32_MAX: none).
   mutable std::uint32_t branch_literal_ = UINT32_MAX;
   mutable int branch_open_ = INT32_MAX;
+  // Its last pass over the cube lists and the general programs: the first
+  // open list's branching literal (UINT32_MAX: none), and whether a program
+  // is unknown.
+  mutable std::uint32_t dnf_branch_ = UINT32_MAX;
+  mutable bool open_general_ = false;
   const std::function<bool(const Word*)>* on_solution_ = nullptr;
   std::vector<Word> scratch_, free_;  // emit()'s solution and free decision slots
   std::uint64_t nodes_ = 0;
