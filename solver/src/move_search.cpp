@@ -999,6 +999,19 @@ bool MoveSearch::assign(Word* assigned, Word* value, std::uint32_t lit,
   return true;
 }
 
+// assign() of each literal of sign `sign` (1: negative) whose slot is in
+// `m` (of word w), all unassigned: in the order assign() would see them,
+// without its test per literal.
+inline void MoveSearch::assign_unassigned(Word* assigned, Word* value, std::size_t w, Word m, int sign,
+                                          std::vector<std::uint32_t>& queue) const {
+  assigned[w] |= m;
+  if (!sign) value[w] |= m;
+  for (; m; m &= m - 1) {
+    const auto l = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + static_cast<unsigned>(sign));
+    if (bit(has_imp_.data(), l)) queue.push_back(l);
+  }
+}
+
 // A cube's state: 0 dead, 1 satisfied, 2 alive but open. kOneWord: W = 1,
 // the loop unrolled (most specs have at most 64 variables).
 template <bool kOneWord>
@@ -1085,7 +1098,7 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
           const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
           const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
           if ((open & (open - 1)) == 0) {
-            assign(assigned, value, lit, queue);
+            assign_unassigned(assigned, value, 0, open, static_cast<int>(lit & 1u), queue);
             forced = true;
           } else if (branch_open_ > 2) {  // otherwise no open clause can be shorter
             const int unassigned = std::popcount(open);
@@ -1117,7 +1130,7 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     // as the branching clause is: a literal of the first open one's first
     // live cube, positive first.
     dnf_branch_ = UINT32_MAX;
-    for (int which = 0; which < 2 && !forced; ++which) {
+    for (int which = static_dnfs_.empty() && dnfs_.empty() ? 2 : 0; which < 2 && !forced; ++which) {
       const auto& list = which ? static_dnfs_ : dnfs_;
       const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
       for (const Dnf& d : list) {
@@ -1137,14 +1150,14 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
         const Word* pos = words + d.offset + cube * 2 * W;
         for (int sign = 0; sign < 2; ++sign)
           for (std::size_t w = 0; w < W; ++w)
-            for (Word m = (sign ? pos + W : pos)[w] & ~assigned[w]; m; m &= m - 1)
-              assign(assigned, value, static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + sign), queue);
+            assign_unassigned(assigned, value, w, (sign ? pos + W : pos)[w] & ~assigned[w], sign, queue);
         d.watch = cube;
         forced = true;
       }
     }
     if (forced) continue;
     open_general_ = false;
+    if (static_generals_.empty() && generals_.empty()) return true;
     for (const std::vector<std::uint32_t>* list : {&static_generals_, &generals_})
       for (std::uint32_t g : *list) {
         const std::uint8_t r = compiler_.general(g).evaluate3(assigned, value);

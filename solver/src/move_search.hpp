@@ -251,6 +251,8 @@ class MoveSearch {
                           std::size_t& alive_cube) const;
   bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const;
   bool assign(Word* assigned, Word* value, std::uint32_t lit, std::vector<std::uint32_t>& queue) const;
+  void assign_unassigned(Word* assigned, Word* value, std::size_t w, Word m, int sign,
+                         std::vector<std::uint32_t>& queue) const;
   bool search(Word* assigned, Word* value, std::size_t depth);
   bool emit(const Word* assigned, const Word* value);
 
