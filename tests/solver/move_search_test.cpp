@@ -8,9 +8,12 @@
 // over 12 slots searched with one word and with two give the same
 // solutions in the same order; also for clauses whose literals do not
 // increase (a PieceSource's renumbering), which the masks cannot order.
+// The compiler's own masks are its clause lists', and cube lists branch as
+// a plain reference search of the documented rule does.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <random>
 #include <vector>
 
@@ -122,6 +125,164 @@ TEST(MoveSearchClauses, OneWordMasksSearchAsTheLiteralLoop) {
     }
   }
   EXPECT_GT(total, 2000u);  // enough solutions that the order says something
+}
+
+// Pieces::clause_masks as PieceCompiler::pieces() gives them (one-word
+// valuations, copied from each conjunct's masks) must be what the clause
+// lists say, binary clauses first, in the lists' order: masks of a
+// conjunct filed out of order, or missing, fail here.
+TEST(MoveSearchClauses, CompiledMasksAreTheClauseLists) {
+  std::mt19937 rng(12);
+  FormulaStore store;
+  PieceCompiler compiler(store, 12);
+  auto literal = [&] {
+    const FormulaId v = store.var(static_cast<VarId>(rng() % 12));
+    return rng() % 2 ? store.negate(v) : v;
+  };
+  std::size_t clauses = 0;
+  for (int round = 0; round < 200; ++round) {
+    // Flat clauses, and conjuncts that the CNF walk or a truth table
+    // compiles (memoised: most are shared between residuals).
+    std::vector<FormulaId> conjuncts;
+    for (int i = 0; i < 4; ++i) {
+      switch (rng() % 4) {
+        case 0: conjuncts.push_back(store.disj(std::vector<FormulaId>{literal(), literal(), literal()})); break;
+        case 1: conjuncts.push_back(store.exclusive_or(literal(), literal())); break;
+        case 2: conjuncts.push_back(store.disj(store.conj(literal(), literal()), store.conj(literal(), literal()))); break;
+        default: conjuncts.push_back(store.disj(literal(), store.exclusive_or(literal(), store.exclusive_or(literal(), literal()))));
+      }
+    }
+    const detail::Pieces& p = compiler.pieces(store.conj(conjuncts));
+    if (p.unsatisfiable) continue;
+    ASSERT_TRUE(p.has_masks);
+    ASSERT_TRUE(p.masks_ordered);
+    std::vector<std::pair<Word, Word>> want;
+    auto add = [&](const std::uint32_t* lits, std::uint32_t n) {
+      Word pos = 0, neg = 0;
+      for (std::uint32_t j = 0; j < n; ++j) ((lits[j] & 1u) ? neg : pos) |= Word{1} << (lits[j] / 2);
+      want.emplace_back(pos, neg);
+    };
+    for (const auto& [a, b] : p.binary) {
+      const std::uint32_t lits[2] = {a, b};
+      add(lits, 2);
+    }
+    for (std::size_t i = 0; i < p.clauses.size(); i += 1 + p.clauses[i]) add(p.clauses.data() + i + 1, p.clauses[i]);
+    ASSERT_EQ(p.clause_masks, want) << "round " << round;
+    clauses += want.size();
+  }
+  EXPECT_GT(clauses, 1000u);
+}
+
+// Cube lists over groups of three slots whose cubes each assign the whole
+// group (so a list is satisfied exactly when one cube is), searched as the
+// documented rule says: propagate (a list with one live cube forces it),
+// then branch on the first open list, per-bundle lists before static ones,
+// on the first unassigned literal of its first live cube (positive slots
+// first, the literal first, then its negation), and emit the free decision
+// slots in counter order. propagate() notes that literal for search(): a
+// stale or reordered one changes the order of the solutions.
+void reference_search(const std::vector<std::vector<std::pair<Word, Word>>>& lists, Word decision, Word a, Word v,
+                      std::vector<Word>& out) {
+  for (bool forced = true; forced;) {
+    forced = false;
+    for (const auto& cubes : lists) {
+      int alive = 0;
+      const std::pair<Word, Word>* live = nullptr;
+      bool satisfied = false;
+      for (const auto& c : cubes) {
+        if ((c.first & a & ~v) | (c.second & a & v)) continue;
+        if (!((c.first | c.second) & ~a)) { satisfied = true; break; }
+        if (alive++ == 0) live = &c;
+      }
+      if (satisfied) continue;
+      if (alive == 0) return;
+      if (alive == 1) {
+        a |= (live->first | live->second);
+        v |= live->first;
+        forced = true;
+      }
+    }
+  }
+  for (const auto& cubes : lists) {
+    bool satisfied = false;
+    const std::pair<Word, Word>* live = nullptr;
+    for (const auto& c : cubes) {
+      if ((c.first & a & ~v) | (c.second & a & v)) continue;
+      if (!((c.first | c.second) & ~a)) { satisfied = true; break; }
+      if (!live) live = &c;
+    }
+    if (satisfied) continue;
+    const Word pos = live->first & ~a, neg = live->second & ~a;
+    const Word slot = Word{1} << std::countr_zero(pos ? pos : neg);
+    for (bool value : {pos != 0, pos == 0}) reference_search(lists, decision, a | slot, value ? v | slot : v, out);
+    return;
+  }
+  const Word free = decision & ~a;
+  Word sub = 0;
+  do {
+    out.push_back(v | sub);
+    sub = (sub - free) & free;
+  } while (sub);
+}
+
+TEST(MoveSearchCubes, BranchesOnTheFirstOpenListsFirstLiveCube) {
+  std::size_t total = 0;
+  for (std::uint32_t seed = 1; seed <= 30; ++seed) {
+    std::mt19937 rng(seed);
+    FormulaStore store;
+    PieceCompiler compiler(store, 12);
+    MoveSearch search(compiler, 12);
+    // Groups of slots 0–2, 3–5, 6–8 (slots 9–11 stay free); each list is 3
+    // to 5 of the group's 8 assignments, too many for a CNF. The reference
+    // reads the cubes from the pieces, in the order the store keeps them.
+    auto cube_list = [&](std::uint32_t group) {
+      std::vector<std::uint32_t> rows = {0, 1, 2, 3, 4, 5, 6, 7};
+      std::shuffle(rows.begin(), rows.end(), rng);
+      rows.resize(3 + rng() % 3);
+      std::vector<FormulaId> disjuncts;
+      for (std::uint32_t row : rows) {
+        std::vector<FormulaId> lits;
+        for (std::uint32_t i = 0; i < 3; ++i) {
+          const FormulaId x = store.var(static_cast<VarId>(3 * group + i));
+          lits.push_back((row >> i) & 1u ? x : store.negate(x));
+        }
+        disjuncts.push_back(store.conj(lits));
+      }
+      return store.disj(disjuncts);
+    };
+    auto cubes_of = [](const detail::Pieces& p) {
+      EXPECT_EQ(p.dnfs.size(), 1u);
+      std::vector<std::pair<Word, Word>> cubes;
+      for (std::size_t i = 0; i + 1 < p.dnfs[0].size(); i += 2) cubes.emplace_back(p.dnfs[0][i], p.dnfs[0][i + 1]);
+      return cubes;
+    };
+    std::vector<std::uint32_t> groups = {0, 1, 2};
+    std::shuffle(groups.begin(), groups.end(), rng);
+    const detail::Pieces& fixed = compiler.pieces(cube_list(groups[0]));
+    search.add_static(fixed);
+    const auto static_cubes = cubes_of(fixed);
+    search.set_decision_slots(std::vector<std::uint32_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+    for (int round = 0; round < 4; ++round) {
+      std::vector<FormulaId> parts = {cube_list(groups[1]), cube_list(groups[2])};
+      if (round % 2) std::swap(parts[0], parts[1]);
+      search.reset_dynamic();
+      std::vector<std::vector<std::pair<Word, Word>>> lists;
+      for (FormulaId f : parts) {
+        search.add_dynamic(compiler.pieces(f));
+        lists.push_back(cubes_of(compiler.pieces(f)));
+      }
+      lists.push_back(static_cubes);
+      std::vector<Word> got, want;
+      search.enumerate(nullptr, nullptr, [&](const Word* v) {
+        got.push_back(v[0]);
+        return true;
+      });
+      reference_search(lists, 0xFFF, 0, 0, want);
+      ASSERT_EQ(got, want) << "seed " << seed << " round " << round;
+      total += got.size();
+    }
+  }
+  EXPECT_GT(total, 5000u);
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 // number of times, the table answers what the Kleene evaluation answers,
 // and so does the program's own evaluation, both against a plain recursive
 // Kleene evaluation of the formula. A key that loses the value bits
-// (assigned slots only) breaks the comparison below.
+// (assigned slots only) breaks the comparison below, and so does a wrong
+// lane of Program::fill_block(), which fills the table 64 keys at a time.
 #include <gtest/gtest.h>
 
 #include <algorithm>
