@@ -739,13 +739,24 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   Word* mentioned = mentioned_scratch_.data();
   binary_masks_.clear();
   long_masks_.clear();
-  std::vector<FormulaId> todo{residual};
-  while (!todo.empty() && !p.unsatisfiable) {
+  // Filed into scratch that keeps its buffers, then copied at their sizes:
+  // a residual of a few dozen conjuncts grew its lists a dozen times.
+  Pieces& b = build_;
+  b.unsatisfiable = false;
+  b.unit_pos.swap(p.unit_pos);
+  b.unit_neg.swap(p.unit_neg);
+  b.binary.clear();
+  b.clauses.clear();
+  b.dnfs.clear();
+  b.generals.clear();
+  std::vector<FormulaId>& todo = todo_;
+  todo.assign(1, residual);
+  while (!todo.empty() && !b.unsatisfiable) {
     FormulaId f = todo.back();
     todo.pop_back();
     const FormulaNode n = store_.node(f);  // a copy: compiling may grow the store
     if (n.op == Op::True) continue;
-    if (n.op == Op::False) { p.unsatisfiable = true; break; }
+    if (n.op == Op::False) { b.unsatisfiable = true; break; }
     if (n.op == Op::And) {  // conjuncts compile independently
       for (FormulaId k : store_.children(f)) todo.push_back(k);
       continue;
@@ -776,12 +787,19 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
         }
       }
       if (flat) {
-        add_clause(p, lits, mentioned);
+        add_clause(b, lits, mentioned);
         continue;
       }
     }
-    add_conjunct(p, conjunct(f), mentioned);
+    add_conjunct(b, conjunct(f), mentioned);
   }
+  p.unsatisfiable = b.unsatisfiable;
+  p.unit_pos.swap(b.unit_pos);
+  p.unit_neg.swap(b.unit_neg);
+  p.binary.assign(b.binary.begin(), b.binary.end());
+  p.clauses.assign(b.clauses.begin(), b.clauses.end());
+  p.dnfs = std::move(b.dnfs);
+  p.generals.assign(b.generals.begin(), b.generals.end());
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   if (words_ == 1) {
     // The order make_clause_masks() gives: binary clauses, then the longer ones.

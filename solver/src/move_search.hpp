@@ -178,6 +178,8 @@ class PieceCompiler {
   std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
   // pieces()' clause masks as it files them (one-word valuations), binary and longer apart.
   std::vector<std::pair<Word, Word>> binary_masks_, long_masks_;
+  Pieces build_;  // pieces()' lists as it files them
+  std::vector<FormulaId> todo_;  // pieces()' conjuncts to file
   void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);
 
   FormulaStore& store_;
