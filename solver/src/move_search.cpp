@@ -858,6 +858,7 @@ MoveSearch::MoveSearch(PieceCompiler& compiler, std::size_t num_slots)
   static_unit_pos_.assign(words_, 0);
   static_unit_neg_.assign(words_, 0);
   static_slots_.assign(words_, 0);
+  static_general_support_.assign(words_, 0);
   decision_.assign(words_, 0);
   reset_dynamic();
 }
@@ -885,10 +886,7 @@ void PieceCompiler::mention(const Pieces& p, Word* out) const {
 }
 
 void MoveSearch::static_slots(Word* out) const {
-  for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w];
-  for (std::uint32_t g : static_generals_)
-    for (const auto& in : compiler_.general(g).code)
-      if (in.op == Op::Var) set_bit(out, in.arg);
+  for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | static_general_support_[w];
 }
 
 void MoveSearch::set_decision_mask(const Word* mask) { std::copy(mask, mask + words_, decision_.begin()); }
@@ -920,6 +918,9 @@ void MoveSearch::add_static(const Pieces& p) {
     static_masks_ordered_ = append_clause_masks(p.clauses, static_clause_masks_, !p.normalised) && static_masks_ordered_;
   compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
+  for (std::uint32_t g : p.generals)
+    for (const auto& in : compiler_.general(g).code)
+      if (in.op == Op::Var) set_bit(static_general_support_.data(), in.arg);
   for (const auto& d : p.dnfs) {
     static_dnfs_.push_back({static_dnf_words_.size(), d.size() / (2 * words_)});
     static_dnf_words_.insert(static_dnf_words_.end(), d.begin(), d.end());
@@ -936,10 +937,7 @@ void MoveSearch::reset_dynamic() {
   dnfs_.clear();
   dnf_words_.clear();
   dynamic_slots_.assign(words_, 0);
-  general_support_.assign(words_, 0);
-  for (std::uint32_t g : static_generals_)
-    for (const auto& in : compiler_.general(g).code)
-      if (in.op == Op::Var) set_bit(general_support_.data(), in.arg);
+  general_support_ = static_general_support_;
   dynamic_unsat_ = false;
 }
 

@@ -287,6 +287,7 @@ class MoveSearch {
   std::vector<Dnf> dnfs_;
   std::vector<Word> dnf_words_;
   std::vector<Word> general_support_;  // union of slots the generals read
+  std::vector<Word> static_general_support_;  // the same for the static ones
   std::vector<Word> static_slots_, dynamic_slots_;  // slots the pieces mention
   bool dynamic_unsat_ = false;
 
