@@ -590,8 +590,10 @@ void PieceCompiler::insert_clause(Pieces& p, std::span<const std::uint32_t> lits
 void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned) {
   if (!normalise_clause(clause)) return;
   insert_clause(p, clause_scratch_);
-  if (words_ == 1 && clause_scratch_.size() >= 2)
-    (clause_scratch_.size() == 2 ? binary_masks_ : long_masks_).push_back(clause_mask(clause_scratch_));
+  if (words_ == 1 && clause_scratch_.size() >= 2) {
+    mask_parts_.push_back(static_cast<std::uint32_t>(flat_masks_.size() << 2) | (clause_scratch_.size() == 2 ? 1u : 2u));
+    flat_masks_.push_back(clause_mask(clause_scratch_));
+  }
   for (std::uint32_t lit : clause_scratch_) set_bit(mentioned, lit / 2);
 }
 
@@ -656,8 +658,8 @@ void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* menti
   for (std::uint32_t lit : e.units) insert_clause(p, {&lit, 1});
   p.binary.insert(p.binary.end(), e.binary.begin(), e.binary.end());
   p.clauses.insert(p.clauses.end(), e.long_clauses.begin(), e.long_clauses.end());
-  binary_masks_.insert(binary_masks_.end(), e.binary_masks.begin(), e.binary_masks.end());
-  long_masks_.insert(long_masks_.end(), e.long_masks.begin(), e.long_masks.end());
+  if (words_ == 1 && (!e.binary_masks.empty() || !e.long_masks.empty()))
+    mask_parts_.push_back(static_cast<std::uint32_t>(&e - conjuncts_.data()) << 2);
   for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
   if (e.has_dnf) p.dnfs.push_back(e.dnf);
   if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
@@ -737,8 +739,8 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   mentioned_scratch_.resize(words_);
   std::fill(mentioned_scratch_.begin(), mentioned_scratch_.end(), 0);
   Word* mentioned = mentioned_scratch_.data();
-  binary_masks_.clear();
-  long_masks_.clear();
+  mask_parts_.clear();
+  flat_masks_.clear();
   // Filed into scratch that keeps its buffers, then copied at their sizes:
   // a residual of a few dozen conjuncts grew its lists a dozen times.
   Pieces& b = build_;
@@ -802,17 +804,32 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   p.generals.assign(b.generals.begin(), b.generals.end());
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   if (words_ == 1) {
-    // The order make_clause_masks() gives: binary clauses, then the longer ones.
-    p.clause_masks.reserve(binary_masks_.size() + long_masks_.size());
-    p.clause_masks.assign(binary_masks_.begin(), binary_masks_.end());
-    p.clause_masks.insert(p.clause_masks.end(), long_masks_.begin(), long_masks_.end());
-    p.has_masks = p.masks_ordered = true;
+    p.mask_parts.assign(mask_parts_.begin(), mask_parts_.end());
+    p.flat_masks.assign(flat_masks_.begin(), flat_masks_.end());
+    p.masks_by_parts = true;
   }
   keep_slots(p, mentioned);
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
   reusable_.push_back(!store_touched_ && p.generals.empty());
   pieces_.push_back(std::move(p));
   return pieces_.back();
+}
+
+// The order make_clause_masks() gives: the binary clauses, then the longer
+// ones, each in the order pieces() filed them.
+void PieceCompiler::append_clause_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) const {
+  for (std::uint32_t part : p.mask_parts) {
+    if ((part & 3u) == 1) out.push_back(p.flat_masks[part >> 2]);
+    if ((part & 3u) != 0) continue;
+    const auto& m = conjuncts_[part >> 2].binary_masks;
+    out.insert(out.end(), m.begin(), m.end());
+  }
+  for (std::uint32_t part : p.mask_parts) {
+    if ((part & 3u) == 2) out.push_back(p.flat_masks[part >> 2]);
+    if ((part & 3u) != 0) continue;
+    const auto& m = conjuncts_[part >> 2].long_masks;
+    out.insert(out.end(), m.begin(), m.end());
+  }
 }
 
 void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces,
@@ -952,8 +969,18 @@ void MoveSearch::add_dynamic(const Pieces& p) {
   for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
   clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
   if (words_ == 1) {
-    if (!p.has_masks && p.loaded) make_clause_masks(p);
-    if (p.has_masks) {
+    if (!p.has_masks && p.loaded) {
+      if (p.masks_by_parts) {
+        compiler_.append_clause_masks(p, p.clause_masks);
+        p.has_masks = p.masks_ordered = true;
+      } else {
+        make_clause_masks(p);
+      }
+    }
+    if (p.masks_by_parts && !p.loaded) {
+      p.loaded = true;
+      compiler_.append_clause_masks(p, clause_masks_);  // their literals increase
+    } else if (p.has_masks) {
       clause_masks_.insert(clause_masks_.end(), p.clause_masks.begin(), p.clause_masks.end());
       masks_ordered_ = masks_ordered_ && p.masks_ordered;
     } else {

@@ -74,13 +74,23 @@ struct Pieces {
   // MoveSearch's clause masks.
   bool normalised = false;
   // With one-word valuations, the binary and then the longer clauses as
-  // MoveSearch's clause masks, and whether each clause's literals increase
-  // (has_masks: they are there). PieceCompiler::pieces() gives them, copied
-  // from its conjuncts' masks (water_reservoir's adder CNF, 900 literals a
-  // residual, was read literal by literal at each first load); pieces from
-  // elsewhere get them at their second load into a search.
+  // MoveSearch's clause masks, and whether each clause's literals increase:
+  // kept by the second load of these pieces into a search (has_masks), a
+  // cache for the searches of the same thread (error_resilience loads the
+  // same pieces many times, each time for a few propagations).
   mutable std::vector<std::pair<Word, Word>> clause_masks;
   mutable bool loaded = false, has_masks = false, masks_ordered = false;
+  // What PieceCompiler::pieces() compiled gives its masks at its first
+  // load from these (masks_by_parts; PieceCompiler::append_clause_masks): per conjunct
+  // filed, in order, its entry in the compiler's conjunct memo (code
+  // entry·4), which holds that conjunct's masks, or a clause of literals
+  // filed as it is (code i·4 + 1 binary, i·4 + 2 longer), its mask
+  // flat_masks[i]. water_reservoir's adder CNF, 900 literals a residual,
+  // was read literal by literal at each first load, and keeping the masks
+  // with each residual's pieces cost 56 page faults of 560.
+  std::vector<std::uint32_t> mask_parts;
+  std::vector<std::pair<Word, Word>> flat_masks;
+  bool masks_by_parts = false;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -127,6 +137,8 @@ class PieceCompiler {
   // The compiler is empty afterwards.
   void take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces, std::vector<bool>& reusable);
   const Program& general(std::uint32_t i) const { return generals_[i]; }
+  // Appends the clause masks of pieces `p` that pieces() compiled (masks_by_parts).
+  void append_clause_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) const;
   // Sets in `out` the slots that `p` mentions.
   void mention(const Pieces& p, Word* out) const;
   // The same, generals aside: for pieces() of this compiler read from what
@@ -176,8 +188,9 @@ class PieceCompiler {
   void compile_conjunct(FormulaId f, ConjunctPieces& e);
   void file_clauses(ConjunctPieces& e);
   std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
-  // pieces()' clause masks as it files them (one-word valuations), binary and longer apart.
-  std::vector<std::pair<Word, Word>> binary_masks_, long_masks_;
+  // pieces()' mask parts as it files them (one-word valuations, see Pieces::mask_parts).
+  std::vector<std::uint32_t> mask_parts_;
+  std::vector<std::pair<Word, Word>> flat_masks_;
   Pieces build_;  // pieces()' lists as it files them
   std::vector<FormulaId> todo_;  // pieces()' conjuncts to file
   void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);

@@ -127,10 +127,10 @@ TEST(MoveSearchClauses, OneWordMasksSearchAsTheLiteralLoop) {
   EXPECT_GT(total, 2000u);  // enough solutions that the order says something
 }
 
-// Pieces::clause_masks as PieceCompiler::pieces() gives them (one-word
-// valuations, copied from each conjunct's masks) must be what the clause
-// lists say, binary clauses first, in the lists' order: masks of a
-// conjunct filed out of order, or missing, fail here.
+// The clause masks of what PieceCompiler::pieces() compiles (one-word
+// valuations, its conjuncts' masks and its flat clauses' by reference)
+// must be what the clause lists say, binary clauses first, in the lists'
+// order: masks of a conjunct filed out of order, or missing, fail here.
 TEST(MoveSearchClauses, CompiledMasksAreTheClauseLists) {
   std::mt19937 rng(12);
   FormulaStore store;
@@ -154,8 +154,7 @@ TEST(MoveSearchClauses, CompiledMasksAreTheClauseLists) {
     }
     const detail::Pieces& p = compiler.pieces(store.conj(conjuncts));
     if (p.unsatisfiable) continue;
-    ASSERT_TRUE(p.has_masks);
-    ASSERT_TRUE(p.masks_ordered);
+    ASSERT_TRUE(p.masks_by_parts);
     std::vector<std::pair<Word, Word>> want;
     auto add = [&](const std::uint32_t* lits, std::uint32_t n) {
       Word pos = 0, neg = 0;
@@ -167,7 +166,9 @@ TEST(MoveSearchClauses, CompiledMasksAreTheClauseLists) {
       add(lits, 2);
     }
     for (std::size_t i = 0; i < p.clauses.size(); i += 1 + p.clauses[i]) add(p.clauses.data() + i + 1, p.clauses[i]);
-    ASSERT_EQ(p.clause_masks, want) << "round " << round;
+    std::vector<std::pair<Word, Word>> got;
+    compiler.append_clause_masks(p, got);
+    ASSERT_EQ(got, want) << "round " << round;
     clauses += want.size();
   }
   EXPECT_GT(clauses, 1000u);
