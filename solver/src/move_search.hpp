@@ -43,12 +43,15 @@ struct Program {
   // from a table over those (2 bits an entry, 3 until computed): a static
   // conjunct of the system's core is evaluated at every node of every core
   // search (water_reservoir: 2 programs, 3,500 calls of 1,350 instructions).
+  // Past 8 calls rather than 32 since a miss fills a block of 64 keys
+  // (water_reservoir's 23 level programs made 320 calls before their
+  // tables, 14 each; the 1,000-region mailbot's memory is the same).
   // The table is a cache in a const object: a Program belongs to one
   // PieceCompiler, used by one thread at a time.
   std::uint8_t evaluate3(const Word* assigned, const Word* value) const;
   std::uint8_t evaluate3_uncached(const Word* assigned, const Word* value) const;
   static constexpr std::size_t kMemoSlots = 8;
-  static constexpr std::uint32_t kMemoAfterCalls = 32;
+  static constexpr std::uint32_t kMemoAfterCalls = 8;
   mutable std::uint32_t calls3 = 0;
   mutable std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing (with the table)
   mutable std::vector<std::uint8_t> memo3;
