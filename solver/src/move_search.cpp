@@ -42,6 +42,13 @@ bool append_clause_masks(std::span<const std::uint32_t> clauses, std::vector<std
   return ordered;
 }
 
+// The (positive, negative) slot masks of a clause of one-word valuations.
+std::pair<Word, Word> clause_mask(std::span<const std::uint32_t> lits) {
+  Word masks[2] = {0, 0};
+  for (std::uint32_t lit : lits) masks[lit & 1u] |= Word{1} << (lit / 2);
+  return {masks[0], masks[1]};
+}
+
 // p's clause masks (see Pieces::clause_masks).
 void make_clause_masks(const Pieces& p) {
   p.clause_masks.clear();
@@ -178,15 +185,93 @@ std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
   std::size_t key = 0;
   for (std::size_t i = 0; i < support.size(); ++i) {
     const std::uint32_t s = support[i];
-    if (bit(assigned, s)) key |= (std::size_t{1} | std::size_t{bit(value, s)} << support.size()) << i;
+    if (bit(assigned, s)) key |= (std::size_t{bit(value, s)} | std::size_t{1} << support.size()) << i;
   }
   std::uint8_t& cell = memo3[key / 4];
   const unsigned shift = 2 * (key % 4);
   const std::uint8_t known = (cell >> shift) & 3u;
   if (known != 3) return known;
-  const std::uint8_t r = evaluate3_uncached(assigned, value);
-  cell = static_cast<std::uint8_t>((cell & ~(3u << shift)) | unsigned{r} << shift);
-  return r;
+  if (support.size() < 3) {
+    const std::uint8_t r = evaluate3_uncached(assigned, value);
+    cell = static_cast<std::uint8_t>((cell & ~(3u << shift)) | unsigned{r} << shift);
+    return r;
+  }
+  fill_block(key / 64);
+  return (cell >> shift) & 3u;
+}
+
+// Keys block·64 … block·64 + 63 of the table, one bit lane each, each value
+// as the lanes where it may be true and those where it may be false
+// (Kleene's And is the And of the first and the Or of the second, and so
+// on): a block costs about what one evaluation does, and a search's
+// successive keys mostly differ in which slots are assigned, not in their
+// values, so they share blocks (water_reservoir's level checks: 690 misses
+// in 23 programs).
+void Program::fill_block(std::size_t block) const {
+  static constexpr Word kLane[6] = {0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull, 0xF0F0F0F0F0F0F0F0ull,
+                                    0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
+  // The lanes where key bit b is set.
+  auto lanes = [&](std::size_t b) -> Word { return b < 6 ? kLane[b] : ((block >> (b - 6)) & 1u) ? ~Word{0} : 0; };
+  if (support_index.empty()) {
+    support_index.resize(code.size());
+    for (std::size_t i = 0; i < code.size(); ++i)
+      if (code[i].op == Op::Var)
+        support_index[i] = static_cast<std::uint32_t>(std::lower_bound(support.begin(), support.end(), code[i].arg) - support.begin());
+  }
+  thread_local std::vector<std::pair<Word, Word>> v;  // (may be true, may be false) per instruction
+  v.resize(code.size());
+  const std::size_t n = support.size();
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    const Instr& in = code[i];
+    const std::uint32_t* k = kids.data() + (in.arity ? in.arg : 0);
+    Word t = 0, f = 0;
+    switch (in.op) {
+      case Op::False: f = ~Word{0}; break;
+      case Op::True: t = ~Word{0}; break;
+      case Op::Var: {
+        // Unassigned: either value; assigned: its value.
+        const Word a = lanes(n + support_index[i]), x = lanes(support_index[i]);
+        t = ~a | x;
+        f = ~a | ~x;
+        break;
+      }
+      case Op::Not: t = v[k[0]].second; f = v[k[0]].first; break;
+      case Op::And:
+        t = ~Word{0};
+        for (std::uint32_t j = 0; j < in.arity; ++j) t &= v[k[j]].first, f |= v[k[j]].second;
+        break;
+      case Op::Or:
+        f = ~Word{0};
+        for (std::uint32_t j = 0; j < in.arity; ++j) t |= v[k[j]].first, f &= v[k[j]].second;
+        break;
+      case Op::Xor:
+        f = ~Word{0};
+        for (std::uint32_t j = 0; j < in.arity; ++j) {
+          const auto [tb, fb] = v[k[j]];
+          const Word nt = (t & fb) | (f & tb);
+          f = (t & tb) | (f & fb);
+          t = nt;
+        }
+        break;
+    }
+    v[i] = {t, f};
+  }
+  // Per lane 1 (true), 0 (false) or 2 (unknown), four lanes a byte.
+  const auto [t, f] = v.back();
+  const Word is_true = t & ~f, unknown = t & f;
+  auto spread = [](Word x) {  // bit i of the low half to bit 2i
+    x &= 0xFFFFFFFFull;
+    x = (x | x << 16) & 0x0000FFFF0000FFFFull;
+    x = (x | x << 8) & 0x00FF00FF00FF00FFull;
+    x = (x | x << 4) & 0x0F0F0F0F0F0F0F0Full;
+    x = (x | x << 2) & 0x3333333333333333ull;
+    return (x | x << 1) & 0x5555555555555555ull;
+  };
+  std::uint8_t* out = memo3.data() + block * 16;
+  for (unsigned half = 0; half < 2; ++half) {
+    const Word cells = spread(is_true >> (32 * half)) | spread(unknown >> (32 * half)) << 1;
+    for (unsigned b = 0; b < 8; ++b) out[half * 8 + b] = static_cast<std::uint8_t>(cells >> (8 * b));
+  }
 }
 
 std::uint8_t Program::evaluate3_uncached(const Word* assigned, const Word* value) const {
@@ -505,6 +590,10 @@ void PieceCompiler::insert_clause(Pieces& p, std::span<const std::uint32_t> lits
 void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned) {
   if (!normalise_clause(clause)) return;
   insert_clause(p, clause_scratch_);
+  if (words_ == 1 && clause_scratch_.size() >= 2) {
+    mask_parts_.push_back(static_cast<std::uint32_t>(flat_masks_.size() << 2) | (clause_scratch_.size() == 2 ? 1u : 2u));
+    flat_masks_.push_back(clause_mask(clause_scratch_));
+  }
   for (std::uint32_t lit : clause_scratch_) set_bit(mentioned, lit / 2);
 }
 
@@ -551,8 +640,10 @@ void PieceCompiler::file_clauses(ConjunctPieces& e) {
       e.units.push_back(lits[0]);
     } else if (length == 2) {
       e.binary.emplace_back(lits[0], lits[1]);
+      if (words_ == 1) e.binary_masks.push_back(clause_mask({lits, 2}));
     } else {
       e.long_clauses.insert(e.long_clauses.end(), lits - 1, lits + length);
+      if (words_ == 1) e.long_masks.push_back(clause_mask({lits, length}));
     }
   }
   for (std::size_t i = 0; i < e.dnf.size(); i += words_)
@@ -567,6 +658,8 @@ void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* menti
   for (std::uint32_t lit : e.units) insert_clause(p, {&lit, 1});
   p.binary.insert(p.binary.end(), e.binary.begin(), e.binary.end());
   p.clauses.insert(p.clauses.end(), e.long_clauses.begin(), e.long_clauses.end());
+  if (words_ == 1 && (!e.binary_masks.empty() || !e.long_masks.empty()))
+    mask_parts_.push_back(static_cast<std::uint32_t>(&e - conjuncts_.data()) << 2);
   for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
   if (e.has_dnf) p.dnfs.push_back(e.dnf);
   if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
@@ -646,13 +739,26 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
   mentioned_scratch_.resize(words_);
   std::fill(mentioned_scratch_.begin(), mentioned_scratch_.end(), 0);
   Word* mentioned = mentioned_scratch_.data();
-  std::vector<FormulaId> todo{residual};
-  while (!todo.empty() && !p.unsatisfiable) {
+  mask_parts_.clear();
+  flat_masks_.clear();
+  // Filed into scratch that keeps its buffers, then copied at their sizes:
+  // a residual of a few dozen conjuncts grew its lists a dozen times.
+  Pieces& b = build_;
+  b.unsatisfiable = false;
+  b.unit_pos.swap(p.unit_pos);
+  b.unit_neg.swap(p.unit_neg);
+  b.binary.clear();
+  b.clauses.clear();
+  b.dnfs.clear();
+  b.generals.clear();
+  std::vector<FormulaId>& todo = todo_;
+  todo.assign(1, residual);
+  while (!todo.empty() && !b.unsatisfiable) {
     FormulaId f = todo.back();
     todo.pop_back();
     const FormulaNode n = store_.node(f);  // a copy: compiling may grow the store
     if (n.op == Op::True) continue;
-    if (n.op == Op::False) { p.unsatisfiable = true; break; }
+    if (n.op == Op::False) { b.unsatisfiable = true; break; }
     if (n.op == Op::And) {  // conjuncts compile independently
       for (FormulaId k : store_.children(f)) todo.push_back(k);
       continue;
@@ -683,18 +789,47 @@ const Pieces& PieceCompiler::pieces(FormulaId residual) {
         }
       }
       if (flat) {
-        add_clause(p, lits, mentioned);
+        add_clause(b, lits, mentioned);
         continue;
       }
     }
-    add_conjunct(p, conjunct(f), mentioned);
+    add_conjunct(b, conjunct(f), mentioned);
   }
+  p.unsatisfiable = b.unsatisfiable;
+  p.unit_pos.swap(b.unit_pos);
+  p.unit_neg.swap(b.unit_neg);
+  p.binary.assign(b.binary.begin(), b.binary.end());
+  p.clauses.assign(b.clauses.begin(), b.clauses.end());
+  p.dnfs = std::move(b.dnfs);
+  p.generals.assign(b.generals.begin(), b.generals.end());
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
+  if (words_ == 1) {
+    p.mask_parts.assign(mask_parts_.begin(), mask_parts_.end());
+    p.flat_masks.assign(flat_masks_.begin(), flat_masks_.end());
+    p.masks_by_parts = true;
+  }
   keep_slots(p, mentioned);
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
   reusable_.push_back(!store_touched_ && p.generals.empty());
   pieces_.push_back(std::move(p));
   return pieces_.back();
+}
+
+// The order make_clause_masks() gives: the binary clauses, then the longer
+// ones, each in the order pieces() filed them.
+void PieceCompiler::append_clause_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) const {
+  for (std::uint32_t part : p.mask_parts) {
+    if ((part & 3u) == 1) out.push_back(p.flat_masks[part >> 2]);
+    if ((part & 3u) != 0) continue;
+    const auto& m = conjuncts_[part >> 2].binary_masks;
+    out.insert(out.end(), m.begin(), m.end());
+  }
+  for (std::uint32_t part : p.mask_parts) {
+    if ((part & 3u) == 2) out.push_back(p.flat_masks[part >> 2]);
+    if ((part & 3u) != 0) continue;
+    const auto& m = conjuncts_[part >> 2].long_masks;
+    out.insert(out.end(), m.begin(), m.end());
+  }
 }
 
 void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces,
@@ -740,6 +875,7 @@ MoveSearch::MoveSearch(PieceCompiler& compiler, std::size_t num_slots)
   static_unit_pos_.assign(words_, 0);
   static_unit_neg_.assign(words_, 0);
   static_slots_.assign(words_, 0);
+  static_general_support_.assign(words_, 0);
   decision_.assign(words_, 0);
   reset_dynamic();
 }
@@ -767,10 +903,7 @@ void PieceCompiler::mention(const Pieces& p, Word* out) const {
 }
 
 void MoveSearch::static_slots(Word* out) const {
-  for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w];
-  for (std::uint32_t g : static_generals_)
-    for (const auto& in : compiler_.general(g).code)
-      if (in.op == Op::Var) set_bit(out, in.arg);
+  for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | static_general_support_[w];
 }
 
 void MoveSearch::set_decision_mask(const Word* mask) { std::copy(mask, mask + words_, decision_.begin()); }
@@ -802,6 +935,9 @@ void MoveSearch::add_static(const Pieces& p) {
     static_masks_ordered_ = append_clause_masks(p.clauses, static_clause_masks_, !p.normalised) && static_masks_ordered_;
   compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
+  for (std::uint32_t g : p.generals)
+    for (const auto& in : compiler_.general(g).code)
+      if (in.op == Op::Var) set_bit(static_general_support_.data(), in.arg);
   for (const auto& d : p.dnfs) {
     static_dnfs_.push_back({static_dnf_words_.size(), d.size() / (2 * words_)});
     static_dnf_words_.insert(static_dnf_words_.end(), d.begin(), d.end());
@@ -818,10 +954,7 @@ void MoveSearch::reset_dynamic() {
   dnfs_.clear();
   dnf_words_.clear();
   dynamic_slots_.assign(words_, 0);
-  general_support_.assign(words_, 0);
-  for (std::uint32_t g : static_generals_)
-    for (const auto& in : compiler_.general(g).code)
-      if (in.op == Op::Var) set_bit(general_support_.data(), in.arg);
+  general_support_ = static_general_support_;
   dynamic_unsat_ = false;
 }
 
@@ -836,8 +969,18 @@ void MoveSearch::add_dynamic(const Pieces& p) {
   for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
   clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
   if (words_ == 1) {
-    if (!p.has_masks && p.loaded) make_clause_masks(p);
-    if (p.has_masks) {
+    if (!p.has_masks && p.loaded) {
+      if (p.masks_by_parts) {
+        compiler_.append_clause_masks(p, p.clause_masks);
+        p.has_masks = p.masks_ordered = true;
+      } else {
+        make_clause_masks(p);
+      }
+    }
+    if (p.masks_by_parts && !p.loaded) {
+      p.loaded = true;
+      compiler_.append_clause_masks(p, clause_masks_);  // their literals increase
+    } else if (p.has_masks) {
       clause_masks_.insert(clause_masks_.end(), p.clause_masks.begin(), p.clause_masks.end());
       masks_ordered_ = masks_ordered_ && p.masks_ordered;
     } else {
@@ -897,6 +1040,19 @@ bool MoveSearch::assign(Word* assigned, Word* value, std::uint32_t lit,
   if (v) set_bit(value, slot);
   if (bit(has_imp_.data(), lit)) queue.push_back(lit);
   return true;
+}
+
+// assign() of each literal of sign `sign` (1: negative) whose slot is in
+// `m` (of word w), all unassigned: in the order assign() would see them,
+// without its test per literal.
+inline void MoveSearch::assign_unassigned(Word* assigned, Word* value, std::size_t w, Word m, int sign,
+                                          std::vector<std::uint32_t>& queue) const {
+  assigned[w] |= m;
+  if (!sign) value[w] |= m;
+  for (; m; m &= m - 1) {
+    const auto l = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + static_cast<unsigned>(sign));
+    if (bit(has_imp_.data(), l)) queue.push_back(l);
+  }
 }
 
 // A cube's state: 0 dead, 1 satisfied, 2 alive but open. kOneWord: W = 1,
@@ -985,7 +1141,7 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
           const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
           const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
           if ((open & (open - 1)) == 0) {
-            assign(assigned, value, lit, queue);
+            assign_unassigned(assigned, value, 0, open, static_cast<int>(lit & 1u), queue);
             forced = true;
           } else if (branch_open_ > 2) {  // otherwise no open clause can be shorter
             const int unassigned = std::popcount(open);
@@ -1013,27 +1169,44 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
       }
     }
     if (forced) continue;
-    for (int which = 0; which < 2 && !forced; ++which) {
+    // search()'s literal for an open disjunction of cubes, found on the way
+    // as the branching clause is: a literal of the first open one's first
+    // live cube, positive first.
+    dnf_branch_ = UINT32_MAX;
+    for (int which = static_dnfs_.empty() && dnfs_.empty() ? 2 : 0; which < 2 && !forced; ++which) {
       const auto& list = which ? static_dnfs_ : dnfs_;
       const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
       for (const Dnf& d : list) {
         std::size_t cube = 0;
         const DnfStatus st = dnf_status(d, words, assigned, value, cube);
         if (st == DnfStatus::Conflict) { queue.clear(); return false; }
+        if (st == DnfStatus::Open && dnf_branch_ == UINT32_MAX) {
+          const Word* pos = words + d.offset + cube * 2 * W;
+          for (int sign = 0; sign < 2 && dnf_branch_ == UINT32_MAX; ++sign)
+            for (std::size_t w = 0; w < W; ++w)
+              if (const Word m = (sign ? pos + W : pos)[w] & ~assigned[w]) {
+                dnf_branch_ = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + sign);
+                break;
+              }
+        }
         if (st != DnfStatus::Forced) continue;
         const Word* pos = words + d.offset + cube * 2 * W;
         for (int sign = 0; sign < 2; ++sign)
           for (std::size_t w = 0; w < W; ++w)
-            for (Word m = (sign ? pos + W : pos)[w] & ~assigned[w]; m; m &= m - 1)
-              assign(assigned, value, static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + sign), queue);
+            assign_unassigned(assigned, value, w, (sign ? pos + W : pos)[w] & ~assigned[w], sign, queue);
         d.watch = cube;
         forced = true;
       }
     }
     if (forced) continue;
+    open_general_ = false;
+    if (static_generals_.empty() && generals_.empty()) return true;
     for (const std::vector<std::uint32_t>* list : {&static_generals_, &generals_})
-      for (std::uint32_t g : *list)
-        if (compiler_.general(g).evaluate3(assigned, value) == 0) return false;
+      for (std::uint32_t g : *list) {
+        const std::uint8_t r = compiler_.general(g).evaluate3(assigned, value);
+        if (r == 0) return false;
+        open_general_ = open_general_ || r == 2;
+      }
     return true;
   }
 }
@@ -1077,39 +1250,16 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   // Branch on the shortest open clause (propagate() found it): propagation
   // then settles the rest.
   std::uint32_t branch = branch_literal_;
-  const int best = branch_open_;
-  if (best > 2) {
-    // An open disjunction of cubes: branch on a literal of its first live cube
-    // (a positive one kills the other one-hot cubes at once). Per-bundle ones
-    // (adjacency) are smaller than the static ones, so look at them first.
-    for (int which = 0; which < 2; ++which) {
-      const auto& list = which ? static_dnfs_ : dnfs_;
-      const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
-      bool chosen = false;
-      for (const Dnf& d : list) {
-        std::size_t cube = 0;
-        if (dnf_status(d, words, assigned, value, cube) != DnfStatus::Open) continue;
-        const Word* pos = words + d.offset + cube * 2 * W;
-        for (int sign = 0; sign < 2 && !chosen; ++sign)
-          for (std::size_t w = 0; w < W && !chosen; ++w)
-            if (const Word m = (sign ? pos + W : pos)[w] & ~assigned[w]) {
-              branch = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + sign);
-              chosen = true;
-            }
-        if (chosen) break;
-      }
-      if (chosen) break;
-    }
-  }
+  // An open disjunction of cubes: branch on a literal of its first live cube
+  // (a positive one kills the other one-hot cubes at once). Per-bundle ones
+  // (adjacency) are smaller than the static ones, so propagate() looks at
+  // them first.
+  if (branch_open_ > 2 && dnf_branch_ != UINT32_MAX) branch = dnf_branch_;
   if (branch == UINT32_MAX) {
     // Open general constraints next, then slots bound by implications.
-    bool open_general = false;
-    for (const std::vector<std::uint32_t>* list : {&static_generals_, &generals_})
-      for (std::uint32_t g : *list)
-        if (!open_general && compiler_.general(g).evaluate3(assigned, value) == 2) open_general = true;
     for (std::size_t w = 0; w < W && branch == UINT32_MAX; ++w) {
       Word m = imp_vars_[w] & ~assigned[w];
-      if (open_general) m |= general_support_[w] & ~assigned[w];
+      if (open_general_) m |= general_support_[w] & ~assigned[w];
       if (m) branch = static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2);
     }
   }

@@ -43,15 +43,20 @@ struct Program {
   // from a table over those (2 bits an entry, 3 until computed): a static
   // conjunct of the system's core is evaluated at every node of every core
   // search (water_reservoir: 2 programs, 3,500 calls of 1,350 instructions).
+  // Past 8 calls rather than 32 since a miss fills a block of 64 keys
+  // (water_reservoir's 23 level programs made 320 calls before their
+  // tables, 14 each; the 1,000-region mailbot's memory is the same).
   // The table is a cache in a const object: a Program belongs to one
   // PieceCompiler, used by one thread at a time.
   std::uint8_t evaluate3(const Word* assigned, const Word* value) const;
   std::uint8_t evaluate3_uncached(const Word* assigned, const Word* value) const;
   static constexpr std::size_t kMemoSlots = 8;
-  static constexpr std::uint32_t kMemoAfterCalls = 32;
+  static constexpr std::uint32_t kMemoAfterCalls = 8;
   mutable std::uint32_t calls3 = 0;
   mutable std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing (with the table)
   mutable std::vector<std::uint8_t> memo3;
+  mutable std::vector<std::uint32_t> support_index;  // per Var instruction, its slot's place in `support` (fill_block())
+  void fill_block(std::size_t block) const;
 };
 Program compile_program(const FormulaStore& store, FormulaId f);
 
@@ -75,10 +80,20 @@ struct Pieces {
   // MoveSearch's clause masks, and whether each clause's literals increase:
   // kept by the second load of these pieces into a search (has_masks), a
   // cache for the searches of the same thread (error_resilience loads the
-  // same pieces many times, each time for a few propagations; most of
-  // water_reservoir's are loaded once, and keeping theirs cost 80 page faults).
+  // same pieces many times, each time for a few propagations).
   mutable std::vector<std::pair<Word, Word>> clause_masks;
   mutable bool loaded = false, has_masks = false, masks_ordered = false;
+  // What PieceCompiler::pieces() compiled gives its masks at its first
+  // load from these (masks_by_parts; PieceCompiler::append_clause_masks): per conjunct
+  // filed, in order, its entry in the compiler's conjunct memo (code
+  // entry·4), which holds that conjunct's masks, or a clause of literals
+  // filed as it is (code i·4 + 1 binary, i·4 + 2 longer), its mask
+  // flat_masks[i]. water_reservoir's adder CNF, 900 literals a residual,
+  // was read literal by literal at each first load, and keeping the masks
+  // with each residual's pieces cost 56 page faults of 560.
+  std::vector<std::uint32_t> mask_parts;
+  std::vector<std::pair<Word, Word>> flat_masks;
+  bool masks_by_parts = false;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -125,6 +140,8 @@ class PieceCompiler {
   // The compiler is empty afterwards.
   void take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces, std::vector<bool>& reusable);
   const Program& general(std::uint32_t i) const { return generals_[i]; }
+  // Appends the clause masks of pieces `p` that pieces() compiled (masks_by_parts).
+  void append_clause_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) const;
   // Sets in `out` the slots that `p` mentions.
   void mention(const Pieces& p, Word* out) const;
   // The same, generals aside: for pieces() of this compiler read from what
@@ -163,6 +180,8 @@ class PieceCompiler {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;
     std::vector<std::uint32_t> long_clauses;  // [length, literals…]*, length >= 3
     std::vector<Word> slots;                  // W words
+    // With one-word valuations, the clauses' masks (Pieces::clause_masks).
+    std::vector<std::pair<Word, Word>> binary_masks, long_masks;
     std::vector<Word> dnf;
     bool has_dnf = false;
     std::int32_t general = -1;
@@ -172,6 +191,11 @@ class PieceCompiler {
   void compile_conjunct(FormulaId f, ConjunctPieces& e);
   void file_clauses(ConjunctPieces& e);
   std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
+  // pieces()' mask parts as it files them (one-word valuations, see Pieces::mask_parts).
+  std::vector<std::uint32_t> mask_parts_;
+  std::vector<std::pair<Word, Word>> flat_masks_;
+  Pieces build_;  // pieces()' lists as it files them
+  std::vector<FormulaId> todo_;  // pieces()' conjuncts to file
   void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);
 
   FormulaStore& store_;
@@ -245,6 +269,8 @@ class MoveSearch {
                           std::size_t& alive_cube) const;
   bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const;
   bool assign(Word* assigned, Word* value, std::uint32_t lit, std::vector<std::uint32_t>& queue) const;
+  void assign_unassigned(Word* assigned, Word* value, std::size_t w, Word m, int sign,
+                         std::vector<std::uint32_t>& queue) const;
   bool search(Word* assigned, Word* value, std::size_t depth);
   bool emit(const Word* assigned, const Word* value);
 
@@ -277,6 +303,7 @@ class MoveSearch {
   std::vector<Dnf> dnfs_;
   std::vector<Word> dnf_words_;
   std::vector<Word> general_support_;  // union of slots the generals read
+  std::vector<Word> static_general_support_;  // the same for the static ones
   std::vector<Word> static_slots_, dynamic_slots_;  // slots the pieces mention
   bool dynamic_unsat_ = false;
 
@@ -287,6 +314,11 @@ class MoveSearch {
   // literal and its number of unassigned literals (UINT32_MAX / INT32_MAX: none).
   mutable std::uint32_t branch_literal_ = UINT32_MAX;
   mutable int branch_open_ = INT32_MAX;
+  // Its last pass over the cube lists and the general programs: the first
+  // open list's branching literal (UINT32_MAX: none), and whether a program
+  // is unknown.
+  mutable std::uint32_t dnf_branch_ = UINT32_MAX;
+  mutable bool open_general_ = false;
   const std::function<bool(const Word*)>* on_solution_ = nullptr;
   std::vector<Word> scratch_, free_;  // emit()'s solution and free decision slots
   std::uint64_t nodes_ = 0;
