@@ -432,6 +432,10 @@ class Executor {
   // Solves the mission as declared (its groups, its initial condition).
   // Throws gr1x::Error: Input for a mission the front end refuses, Usage for
   // an unknown engine, Resource past the memory budget.
+  // Both constructors raise the process's pool of released big buffers
+  // (keep_released_buffers, gr1x/large_array.hpp) to a quarter of the memory
+  // budget: a re-solve's game two re-solves back then stays mapped for the
+  // next game instead of being faulted fresh, at the cost of staying resident.
   explicit Executor(Mission mission, ExecutorOptions options = {}, ExecutorCallbacks callbacks = {});
   // A fixed GR(1) spec (slugsin): no groups, no open world.
   explicit Executor(Spec spec, ExecutorOptions options = {}, ExecutorCallbacks callbacks = {});
