@@ -3,6 +3,7 @@
 #include "enumerate_memos.hpp"
 
 #include <algorithm>
+#include <atomic>
 #if defined(__BMI2__)
 #include <immintrin.h>
 #endif
@@ -29,7 +30,11 @@ constexpr std::size_t kMemoBytes = std::size_t{64} << 20;
 constexpr std::size_t kProbeBundles = 2048;
 // The move memo is judged after this many lookups.
 constexpr std::size_t kProbeMoves = std::size_t{1} << 12;
+
+std::atomic<MoveReplayMutation> g_replay_mutation{MoveReplayMutation::None};
 }  // namespace
+
+void set_move_replay_mutation(MoveReplayMutation mutation) { g_replay_mutation.store(mutation); }
 
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx),
@@ -267,8 +272,8 @@ std::uint32_t TransitionMemos::completion_entry(const Word* start, SharedLists* 
   return entry;
 }
 
-MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
-                                                 std::size_t num_patterns, SharedLists* lists) {
+MoveCompletions TransitionMemos::look_up_move(const Word* xv, const Word* core, const std::size_t* pattern_core,
+                                             std::size_t num_patterns, SharedLists* lists) {
   const DepContext& c = contexts_[context_];
   std::vector<Word>& start = move_start_;
   start.resize(W_);
@@ -331,6 +336,7 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
   const bool memoise =
       move_memo_on_ && shared_memos_ && group_ != kNoTable && dep_ext_.size() < (std::size_t{1} << 31);
   if (!memoise) {
+    recording_ = false;  // a run names every move's entry
     unmemoised_ranges_.resize(num_patterns);
     fill(unmemoised_ranges_.data());
     return {unmemoised_ranges_.data(), nullptr};
@@ -340,6 +346,13 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
     move_key_[w] = xv[w] & ctx_.input_mask[w] & (c.reads[w] | (lists ? ctx_.state_mask[w] : 0));
   const auto [entry, fresh] = g.index.find_or_add(move_key_.data(), g.keys);
   ++move_lookups_;
+  if (recording_) {
+    run_entries_.push_back(entry);
+    if (--moves_left_ == 0) {
+      g.run_end = static_cast<std::uint32_t>(run_entries_.size());
+      recording_ = false;
+    }
+  }
   if (!fresh) {
     ++move_hits_;
     return {g.ranges.data() + g.first[entry], &g.list[entry]};
@@ -360,9 +373,11 @@ void TransitionMemos::forget_completion_values() {
   clear_move_memo();
 }
 
-void TransitionMemos::begin_moves(std::size_t num_moves) {
+void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_patterns) {
   pattern_rows_known_ = false;
   group_ = kNoTable;
+  recording_ = false;
+  replay_ = nullptr;
   if (!move_memo_on_ || !shared_memos_) return;
   const Word key = Word{context_} | Word{core_id_} << 32;
   const auto [group, fresh] = move_groups_index_.find_or_add(&key, move_group_keys_);
@@ -374,10 +389,40 @@ void TransitionMemos::begin_moves(std::size_t num_moves) {
   std::uint32_t& table = move_group_table_[group];
   if (table == kNoTable) {
     table = static_cast<std::uint32_t>(move_groups_.size());
-    move_groups_.emplace_back(W_);
+    MoveGroup& g = move_groups_.emplace_back(W_);
+    // Room for this bundle's moves: most groups hold one bundle's, and
+    // growing four vectors move by move was an allocation per move.
+    g.keys.reserve(num_moves * W_);
+    g.first.reserve(num_moves);
+    g.list.reserve(num_moves);
+    g.ranges.reserve(num_moves * num_patterns);
     move_bytes_ += 64 * sizeof(Word) + sizeof(MoveGroup);
   }
   group_ = table;
+  MoveGroup& g = move_groups_[table];
+  const MoveReplayMutation mutation = g_replay_mutation.load(std::memory_order_relaxed);
+  if (mutation == MoveReplayMutation::Off) return;
+  if (g.run_env == env_id_ && g.run_end != kUnfinishedRun) {
+    // Counted as the lookups they stand for: trim() judges the memo by them.
+    move_lookups_ += num_moves;
+    move_hits_ += num_moves;
+    replay_ = run_entries_.data() + g.run_begin;
+    if (mutation == MoveReplayMutation::Rotated) {
+      rotated_run_.assign(replay_ + 1, replay_ + num_moves);
+      rotated_run_.push_back(*replay_);
+      replay_ = rotated_run_.data();
+    }
+    return;
+  }
+  // Recorded afresh when the bundle before did not finish it (an error, or moves not memoised).
+  if ((g.run_env != kNoRun && g.run_env != env_id_) || num_moves == 0 ||
+      run_entries_.size() + num_moves >= kUnfinishedRun)
+    return;
+  g.run_env = env_id_;
+  g.run_begin = static_cast<std::uint32_t>(run_entries_.size());
+  recording_ = true;
+  moves_left_ = num_moves;
+  move_bytes_ += num_moves * sizeof(std::uint32_t);
 }
 
 void TransitionMemos::clear_move_memo() {
@@ -385,6 +430,9 @@ void TransitionMemos::clear_move_memo() {
   move_group_keys_.clear();
   move_group_table_.clear();
   move_groups_.clear();
+  run_entries_.clear();
+  recording_ = false;
+  replay_ = nullptr;
   move_bytes_ = 0;
 }
 

@@ -24,6 +24,12 @@ namespace gr1x::enumeration {
 
 class SharedLists;
 
+// Mutation checks (tests only, set before a build): Off builds without
+// replaying moves (the reference), Rotated replays a run's entries one move
+// late (the last move takes the first's), which the tests must catch.
+enum class MoveReplayMutation { None, Off, Rotated };
+void set_move_replay_mutation(MoveReplayMutation mutation);
+
 // What the system's second phase needs for a pair (core pieces, x'-reading pieces).
 struct DepContext {
   std::vector<Word> core_mask;  // output slots the core decides
@@ -84,10 +90,17 @@ class TransitionMemos {
   // the context and the core list, and a move's list of successors of
   // those and of x' as a state keeps it. One lookup per move instead of one
   // per pattern, and one per list. Call begin_moves() first in each bundle,
-  // with the number of its moves.
-  void begin_moves(std::size_t num_moves);
+  // with the number of its moves and patterns.
+  void begin_moves(std::size_t num_moves, std::size_t num_patterns);
   MoveCompletions move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
-                                   std::size_t num_patterns, SharedLists* lists);
+                                   std::size_t num_patterns, SharedLists* lists) {
+    if (replay_) {
+      MoveGroup& g = move_groups_[group_];
+      const std::uint32_t entry = *replay_++;
+      return {g.ranges.data() + g.first[entry], &g.list[entry]};
+    }
+    return look_up_move(xv, core, pattern_core, num_patterns, lists);
+  }
   // When lists stop being shared: completions memoised so far name no value
   // and moves no list.
   void forget_completion_values();
@@ -219,7 +232,13 @@ class TransitionMemos {
     std::vector<Word> keys;
     std::vector<std::uint32_t> first, list;  // per entry: its ranges' offset, its list
     std::vector<MoveCompletions::Range> ranges;
+    // Its run (see replay_): the env list id whose moves it names, and its
+    // entries at run_entries_[run_begin, run_end) once recorded.
+    FormulaId run_env = kNoRun;
+    std::uint32_t run_begin = 0, run_end = kUnfinishedRun;
   };
+  static constexpr FormulaId kNoRun = FormulaId(-1);
+  static constexpr std::uint32_t kUnfinishedRun = ~std::uint32_t{0};
   KeyIndex move_groups_index_;  // [context | core list id << 32] → group
   std::vector<Word> move_group_keys_, move_key_, move_start_;
   static constexpr std::uint32_t kNoTable = ~std::uint32_t{0};
@@ -227,6 +246,20 @@ class TransitionMemos {
   std::vector<std::uint32_t> move_group_table_;  // per group: its index in move_groups_, or kNoTable
   std::vector<MoveGroup> move_groups_;
   std::uint32_t group_ = kNoTable;  // the bundle's group's table, or kNoTable: not memoised
+  // A group's bundles with the same environment moves (the same env_id_)
+  // look up the same keys in the same order. The first bundle of a group's
+  // table records its moves' entries as the group's run; a later bundle
+  // with the same moves reads them in order (replay_), with no key made or
+  // hashed per move: CleanRooms' bundles mostly repeat their group's first.
+  // One run per group, checked by a compare: a table of runs, looked up
+  // per bundle, cost networks' 13 k bundles more than their replays saved.
+  MoveCompletions look_up_move(const Word* xv, const Word* core, const std::size_t* pattern_core,
+                               std::size_t num_patterns, SharedLists* lists);
+  std::vector<std::uint32_t> run_entries_;  // the groups' runs, one after another
+  bool recording_ = false;                  // the bundle records its group's run
+  std::size_t moves_left_ = 0;              // of the bundle, before its run is recorded
+  const std::uint32_t* replay_ = nullptr;
+  std::vector<std::uint32_t> rotated_run_;  // MoveReplayMutation::Rotated's
   std::size_t move_bytes_ = 0;
   std::vector<MoveCompletions::Range> unmemoised_ranges_;
   bool move_memo_on_ = true;

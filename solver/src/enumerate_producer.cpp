@@ -83,7 +83,7 @@ void Producer::successors(BundleMoves& out) {
   const std::uint32_t shape = lists ? lists->shape_id(core_.data(), pattern_of_.data(), num_core) : 0;
   values_of_pattern_.resize(patterns_.size());
   const std::size_t num_moves = moves_.size() / W_;
-  memos_.begin_moves(num_moves);
+  memos_.begin_moves(num_moves, patterns_.size());
   for (std::size_t m = 0; m < num_moves; ++m) {
     const Word* xv = moves_.data() + m * W_;
     const MoveCompletions done =

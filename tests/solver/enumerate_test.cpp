@@ -4,9 +4,12 @@
 #include <set>
 #include <string>
 
+#include "../../solver/src/enumerate_memos.hpp"
 #include "brute_force_game.hpp"
 #include "gr1x/game.hpp"
+#include "gr1x/ltlmop.hpp"
 #include "gr1x/solver.hpp"
+#include "test_support.hpp"
 
 namespace gr1x {
 namespace {
@@ -364,6 +367,29 @@ TEST(BuildGame, DeepestAcceptedFormulaIsSolvedAndDeeperIsRefused) {
     EXPECT_NE(std::string(e.what()).find("nested 2001 levels deep; gr1x accepts at most 2000"), std::string::npos)
         << e.what();
   }
+}
+
+// Move replay (enumerate_memos.hpp): a bundle whose group met its
+// environment moves before reads their memo entries in order, without a
+// lookup. CleanRooms' bundles mostly do, 16 moves each: the game must be the
+// one built without replaying, id for id, and replaying the entries one move
+// late must change it.
+TEST(BuildGame, ReplayedMovesGiveTheSameGame) {
+  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  BuildOptions opt;
+  opt.threads = 1;
+  opt.merge_unread_variables = opt.reduce_choices = true;
+  auto build = [&](enumeration::MoveReplayMutation m) {
+    enumeration::set_move_replay_mutation(m);
+    GameGraph g = build_game(s, opt);
+    enumeration::set_move_replay_mutation(enumeration::MoveReplayMutation::None);
+    return g;
+  };
+  const GameGraph replayed = build(enumeration::MoveReplayMutation::None);
+  const GameGraph reference = build(enumeration::MoveReplayMutation::Off);
+  EXPECT_EQ(replayed.num_states(), 586u);
+  EXPECT_EQ(test::graph_difference(replayed, reference), "");
+  EXPECT_NE(test::graph_difference(build(enumeration::MoveReplayMutation::Rotated), reference), "");
 }
 
 }  // namespace
