@@ -272,8 +272,8 @@ std::uint32_t TransitionMemos::completion_entry(const Word* start, SharedLists* 
   return entry;
 }
 
-MoveCompletions TransitionMemos::look_up_move(const Word* xv, const Word* core, const std::size_t* pattern_core,
-                                             std::size_t num_patterns, SharedLists* lists) {
+MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
+                                                 std::size_t num_patterns, SharedLists* lists) {
   const DepContext& c = contexts_[context_];
   std::vector<Word>& start = move_start_;
   start.resize(W_);

@@ -93,13 +93,14 @@ class TransitionMemos {
   // with the number of its moves and patterns.
   void begin_moves(std::size_t num_moves, std::size_t num_patterns);
   MoveCompletions move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
-                                   std::size_t num_patterns, SharedLists* lists) {
-    if (replay_) {
-      MoveGroup& g = move_groups_[group_];
-      const std::uint32_t entry = *replay_++;
-      return {g.ranges.data() + g.first[entry], &g.list[entry]};
-    }
-    return look_up_move(xv, core, pattern_core, num_patterns, lists);
+                                   std::size_t num_patterns, SharedLists* lists);
+  // Whether this bundle repeats its group's run (see replay_): then its
+  // moves, in order, are replayed_move()'s instead of move_completions()'s.
+  bool replaying() const { return replay_ != nullptr; }
+  MoveCompletions replayed_move() {
+    MoveGroup& g = move_groups_[group_];
+    const std::uint32_t entry = *replay_++;
+    return {g.ranges.data() + g.first[entry], &g.list[entry]};
   }
   // When lists stop being shared: completions memoised so far name no value
   // and moves no list.
@@ -253,8 +254,6 @@ class TransitionMemos {
   // hashed per move: CleanRooms' bundles mostly repeat their group's first.
   // One run per group, checked by a compare: a table of runs, looked up
   // per bundle, cost networks' 13 k bundles more than their replays saved.
-  MoveCompletions look_up_move(const Word* xv, const Word* core, const std::size_t* pattern_core,
-                               std::size_t num_patterns, SharedLists* lists);
   std::vector<std::uint32_t> run_entries_;  // the groups' runs, one after another
   bool recording_ = false;                  // the bundle records its group's run
   std::size_t moves_left_ = 0;              // of the bundle, before its run is recorded

@@ -10,6 +10,7 @@ namespace gr1x::enumeration {
 Producer::Producer(const EnumerationContext& ctx, const PieceCache* reuse)
     : ctx_(ctx), W_(ctx.words), eval_(ctx, reuse), memos_(ctx, eval_), lists_(ctx), reducer_(ctx, eval_) {
   start_.assign(W_, 0);
+  x_in_.assign(W_, 0);
 }
 
 void Producer::produce(const Word* key, BundleMoves& out) {
@@ -84,48 +85,64 @@ void Producer::successors(BundleMoves& out) {
   values_of_pattern_.resize(patterns_.size());
   const std::size_t num_moves = moves_.size() / W_;
   memos_.begin_moves(num_moves, patterns_.size());
-  for (std::size_t m = 0; m < num_moves; ++m) {
-    const Word* xv = moves_.data() + m * W_;
-    const MoveCompletions done =
-        memos_.move_completions(xv, core_.data(), patterns_.data(), patterns_.size(), lists);
-    ranges_ = done.patterns;
-    if (lists) {
-      if (done.list && *done.list != kNoList) {
-        lists->count_known_list();
-        out.lists.push_back(*done.list);
-        out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
-        continue;
+  // batch.size() / W_, kept as it changes: a division per move was a tenth of a replayed move.
+  std::uint32_t end = 0;
+  // One loop per way of finding a move's completions, each compiled on its
+  // own: a choice per move between the two cost the other specs' loops more
+  // than it took (registers reloaded around the call).
+  auto expand = [&](auto completions_of) {
+    for (std::size_t m = 0; m < num_moves; ++m) {
+      const Word* xv = moves_.data() + m * W_;
+      const MoveCompletions done = completions_of(xv);
+      ranges_ = done.patterns;
+      if (lists) {
+        if (done.list && *done.list != kNoList) {
+          lists->count_known_list();
+          out.lists.push_back(*done.list);
+          out.ends.push_back(end);
+          continue;
+        }
+        for (std::size_t p = 0; p < patterns_.size(); ++p) values_of_pattern_[p] = ranges_[p].value;
+        const auto [list, fresh] = lists->list_for(shape, xv, values_of_pattern_.data(), patterns_.size());
+        if (done.list) *done.list = list;  // kNoList when no more ids were left: asked again next time
+        if (!fresh) {
+          out.lists.push_back(list);
+          out.ends.push_back(end);
+          continue;
+        }
+        out.lists.push_back(list | kFreshList);
       }
-      for (std::size_t p = 0; p < patterns_.size(); ++p) values_of_pattern_[p] = ranges_[p].value;
-      const auto [list, fresh] = lists->list_for(shape, xv, values_of_pattern_.data(), patterns_.size());
-      if (done.list) *done.list = list;  // kNoList when no more ids were left: asked again next time
-      if (!fresh) {
-        out.lists.push_back(list);
-        out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
-        continue;
+      std::size_t words = 0;
+      for (std::size_t k = 0; k < num_core; ++k) {
+        const MoveCompletions::Range& r = ranges_[pattern_of_[k]];
+        words += r.end - r.begin;
       }
-      out.lists.push_back(list | kFreshList);
+      const std::size_t at = batch.size();
+      if ((at + words) * sizeof(Word) > ctx_.budget / 4)
+        throw_resource_error("one state has more than " + std::to_string((at + words) / W_) +
+                             " successors, past the memory budget of " + format_bytes(ctx_.budget) +
+                             " (--max-memory)");
+      batch.resize(at + words);
+      Word* dst = batch.data() + at;
+      const Word* ext = memos_.completion_words();
+      for (std::size_t w = 0; w < W_; ++w) x_in_[w] = xv[w] & input[w];
+      const Word* x_in = x_in_.data();
+      for (std::size_t k = 0; k < num_core; ++k) {
+        const Word* core = core_.data() + k * W_;
+        const MoveCompletions::Range& r = ranges_[pattern_of_[k]];
+        for (std::size_t e = r.begin; e < r.end; e += W_, dst += W_)
+          for (std::size_t w = 0; w < W_; ++w) dst[w] = x_in[w] | core[w] | ext[e + w];
+      }
+      end = static_cast<std::uint32_t>(batch.size() / W_);
+      out.ends.push_back(end);
     }
-    std::size_t count = 0;
-    for (std::size_t k = 0; k < num_core; ++k) {
-      const MoveCompletions::Range& r = ranges_[pattern_of_[k]];
-      count += (r.end - r.begin) / W_;
-    }
-    const std::size_t at = batch.size();
-    if ((at + count * W_) * sizeof(Word) > ctx_.budget / 4)
-      throw_resource_error("one state has more than " + std::to_string((at / W_) + count) +
-                           " successors, past the memory budget of " + format_bytes(ctx_.budget) +
-                           " (--max-memory)");
-    batch.resize(at + count * W_);
-    Word* dst = batch.data() + at;
-    const Word* ext = memos_.completion_words();
-    for (std::size_t k = 0; k < num_core; ++k) {
-      const Word* core = core_.data() + k * W_;
-      const MoveCompletions::Range& r = ranges_[pattern_of_[k]];
-      for (std::size_t e = r.begin; e < r.end; e += W_, dst += W_)
-        for (std::size_t w = 0; w < W_; ++w) dst[w] = (xv[w] & input[w]) | core[w] | ext[e + w];
-    }
-    out.ends.push_back(static_cast<std::uint32_t>(batch.size() / W_));
+  };
+  if (memos_.replaying()) {
+    expand([&](const Word*) { return memos_.replayed_move(); });
+  } else {
+    expand([&](const Word* xv) {
+      return memos_.move_completions(xv, core_.data(), patterns_.data(), patterns_.size(), lists);
+    });
   }
 }
 

@@ -68,6 +68,7 @@ class Producer {
   std::vector<std::uint32_t> values_of_pattern_;  // per pattern: its completions' value id
   const MoveCompletions::Range* ranges_ = nullptr;  // per pattern: its completions (in the memos)
   std::vector<Word> start_;
+  std::vector<Word> x_in_;  // successors(): the move's x' masked to the inputs
   std::unordered_set<std::uint64_t> seen_;  // drop_repeated_successors()'s scratch
 };
 
