@@ -102,6 +102,21 @@ class TransitionMemos {
     const std::uint32_t entry = *replay_++;
     return {g.ranges.data() + g.first[entry], &g.list[entry]};
   }
+  // The replayed moves from the next one on whose lists are known, up to
+  // `max`: their list ids into `out`, and the moves skipped. A move's list
+  // is all a replayed move with a known list needs: one load for it.
+  template <class Out>
+  std::size_t take_known_lists(std::size_t max, Out& out) {
+    const std::uint32_t* lists = move_groups_[group_].list.data();
+    std::size_t m = 0;
+    for (; m < max; ++m) {
+      const std::uint32_t list = lists[replay_[m]];
+      if (list == kNoList) break;
+      out.push_back(list);
+    }
+    replay_ += m;
+    return m;
+  }
   // When lists stop being shared: completions memoised so far name no value
   // and moves no list.
   void forget_completion_values();

@@ -90,8 +90,8 @@ void Producer::successors(BundleMoves& out) {
   // One loop per way of finding a move's completions, each compiled on its
   // own: a choice per move between the two cost the other specs' loops more
   // than it took (registers reloaded around the call).
-  auto expand = [&](auto completions_of) {
-    for (std::size_t m = 0; m < num_moves; ++m) {
+  auto expand = [&](std::size_t first, auto completions_of) {
+    for (std::size_t m = first; m < num_moves; ++m) {
       const Word* xv = moves_.data() + m * W_;
       const MoveCompletions done = completions_of(xv);
       ranges_ = done.patterns;
@@ -138,9 +138,15 @@ void Producer::successors(BundleMoves& out) {
     }
   };
   if (memos_.replaying()) {
-    expand([&](const Word*) { return memos_.replayed_move(); });
+    // Most replayed bundles' lists are all known: before any successor, so each ends at 0.
+    const std::size_t known = lists ? memos_.take_known_lists(num_moves, out.lists) : 0;
+    if (known) {
+      lists->count_known_list(known);
+      out.ends.assign(known, 0);
+    }
+    expand(known, [&](const Word*) { return memos_.replayed_move(); });
   } else {
-    expand([&](const Word* xv) {
+    expand(0, [&](const Word* xv) {
       return memos_.move_completions(xv, core_.data(), patterns_.data(), patterns_.size(), lists);
     });
   }

@@ -44,9 +44,9 @@ class SharedLists {
                                           std::size_t num_values);
   // A choice whose list the caller knows already (the move memo remembers
   // what list_for() said): counted as list_for() would count it.
-  void count_known_list() {
-    ++choices_produced_;
-    ++list_hits_;
+  void count_known_list(std::size_t count = 1) {
+    choices_produced_ += count;
+    list_hits_ += count;
   }
   // After a bundle: whether sharing stopped paying, or its tables grew past
   // their share of the budget (the producer's tables count against no
