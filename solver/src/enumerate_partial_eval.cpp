@@ -41,6 +41,7 @@ PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCac
   memo_value_.assign(ctx.store.size(), 0);
   next_only_residual_.assign(ctx.store.size(), kNotCached);
   reads_current_.assign(ctx.store.size(), 0);
+  reads_next_.assign(ctx.store.size(), 0);
   supports_.assign(ctx.store.size(), NodeSupport{});
   for (auto [index, always] : {std::pair{&ctx.env_index, &env_always_}, std::pair{&ctx.sys_index, &sys_always_}}) {
     always->bits.assign((std::max(ctx.env_conjuncts.size(), ctx.sys_conjuncts.size()) + 63) / 64, 0);
@@ -51,6 +52,9 @@ PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCac
   }
   active_.assign(env_always_.bits.size(), 0);
   conjunct_tables_.resize(ctx.env_conjuncts.size() + ctx.sys_conjuncts.size());
+  const std::size_t key_vars = ctx.bundle_support();
+  for (const auto* list : {&ctx.env_conjuncts, &ctx.sys_conjuncts})
+    for (const Conjunct& c : *list) reads_whole_key_.push_back(c.current.size() == key_vars);
 }
 
 bool PartialEvaluator::reads_current(FormulaId f) {
@@ -126,6 +130,7 @@ std::size_t PartialEvaluator::support_slot_rest(FormulaId f, const Word* current
     if (support_memo_.size() + entries > kSupportMemoEntries) return kNoSlot;
     s.table = static_cast<std::uint32_t>(support_memo_.size());
     support_memo_.resize(support_memo_.size() + entries, kNotCached);
+    if (!reads_next(f)) fill_constant_table(f);
   }
   if (s.table == kNeverTable) return kNoSlot;
   if (s.word != kManyWords) return s.table + gather(current[s.word], s.mask);
@@ -133,6 +138,78 @@ std::size_t PartialEvaluator::support_slot_rest(FormulaId f, const Word* current
   const VarId* vars = support_vars_.data() + s.first;
   for (std::size_t i = 0; i < s.size; ++i) bits |= std::size_t((current[vars[i] / 64] >> (vars[i] % 64)) & 1u) << i;
   return s.table + bits;
+}
+
+bool PartialEvaluator::reads_next(FormulaId f) {
+  if (reads_next_[f] == 0) {
+    const auto& n = ctx_.store.node(f);
+    bool reads = n.op == Op::Var && n.primed;
+    if (n.op != Op::Var)
+      for (FormulaId k : ctx_.store.children(f)) reads = reads_next(k) || reads;
+    reads_next_[f] = reads ? 2 : 1;
+  }
+  return reads_next_[f] == 2;
+}
+
+// A node that reads no next value has a constant residual: its value. Its
+// table is filled whole, the node evaluated on all its support's values at
+// once (entry j's bit i is the value of its i-th variable, so variable i is
+// the word pattern of bit i of the entry index): otherwise each new value
+// of a wide adder bit (water_reservoir's level) is a miss that walks down
+// its carry chain, node by node, through the store.
+void PartialEvaluator::fill_constant_table(FormulaId f) {
+  if (fill_stamp_.empty()) {
+    fill_stamp_.assign(ctx_.store.size(), 0);
+    fill_value_.resize(ctx_.store.size());
+  }
+  if (++fill_epoch_ == 0) {
+    std::fill(fill_stamp_.begin(), fill_stamp_.end(), 0);
+    fill_epoch_ = 1;
+  }
+  ++tables_filled_;
+  const NodeSupport& s = supports_[f];
+  const TableBits bits = fill_rec(f, support_vars_.data() + s.first, s.size);
+  const std::size_t entries = std::size_t{1} << s.size;
+  for (std::size_t j = 0; j < entries; ++j)
+    support_memo_[s.table + j] = residuals_.constant((bits[j / 64] >> (j % 64)) & 1u);
+}
+
+PartialEvaluator::TableBits PartialEvaluator::fill_rec(FormulaId f, const VarId* vars, std::size_t size) {
+  if (fill_stamp_[f] == fill_epoch_) return fill_value_[f];
+  static constexpr Word kLow[6] = {0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull, 0xF0F0F0F0F0F0F0F0ull,
+                                   0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
+  const FormulaStore& store = ctx_.store;
+  const auto& n = store.node(f);
+  TableBits r{};
+  switch (n.op) {
+    case Op::False: break;
+    case Op::True: r.fill(~Word{0}); break;
+    case Op::Var: {
+      const std::size_t i = static_cast<std::size_t>(std::find(vars, vars + size, n.var) - vars);
+      const std::size_t bit = fill_mutation_ && i < 2 ? 1 - i : i;
+      for (std::size_t w = 0; w < r.size(); ++w)
+        r[w] = bit < 6 ? kLow[bit] : ((w >> (bit - 6)) & 1u) ? ~Word{0} : 0;
+      break;
+    }
+    case Op::Not:
+      r = fill_rec(store.children(f)[0], vars, size);
+      for (Word& w : r) w = ~w;
+      break;
+    case Op::And:
+    case Op::Or:
+    case Op::Xor: {
+      if (n.op == Op::And) r.fill(~Word{0});
+      for (FormulaId k : store.children(f)) {
+        const TableBits b = fill_rec(k, vars, size);
+        for (std::size_t w = 0; w < r.size(); ++w)
+          r[w] = n.op == Op::And ? r[w] & b[w] : n.op == Op::Or ? r[w] | b[w] : r[w] ^ b[w];
+      }
+      break;
+    }
+  }
+  fill_stamp_[f] = fill_epoch_;
+  fill_value_[f] = r;
+  return r;
 }
 
 FormulaId PartialEvaluator::residual(FormulaId f, const Word* current) {
@@ -475,7 +552,10 @@ FormulaId PartialEvaluator::conjunct_residual(std::size_t index, const Conjunct&
     }
     return residual(c.formula, key);
   }
-  if (c.current.size() > kMemoSupport) return residual(c.formula, key);
+  // A conjunct reading the whole key (water_reservoir's level adders, over
+  // level, inflows and outflow) meets each of its values once, one bundle
+  // per key: its memo would only miss and grow.
+  if (c.current.size() > kMemoSupport || reads_whole_key_[index]) return residual(c.formula, key);
   std::uint64_t bits = 0;
   for (std::size_t i = 0; i < c.current.size(); ++i)
     bits |= std::uint64_t((key[c.current[i] / 64] >> (c.current[i] % 64)) & 1u) << i;

@@ -61,6 +61,10 @@ class PartialEvaluator {
   // Mutation check (tests only): a support memo hit answers with the entry
   // of the node's support values with the first one flipped, when known.
   void set_support_memo_mutation(bool on) { support_memo_mutation_ = on; }
+  // Tables filled whole (fill_constant_table()); mutation check (tests
+  // only): filled with the first two support variables swapped.
+  std::uint64_t tables_filled() const { return tables_filled_; }
+  void set_fill_mutation(bool on) { fill_mutation_ = on; }
   std::size_t pieces_reused() const { return reuse_ ? reuse_->hits() : 0; }
 
  private:
@@ -127,6 +131,19 @@ class PartialEvaluator {
   };
   std::vector<ConjunctTable> conjunct_tables_;
   static constexpr std::size_t kNoSlot = ~std::size_t{0};
+  // reads_next_: per node, 0 unknown, 1 reads no x' or y', 2 reads one.
+  std::vector<std::uint8_t> reads_next_;
+  bool reads_next(FormulaId f);
+  // A table of a node that reads no next value, every entry computed at
+  // once: the node's value on all 2^size values of its support, a bit each.
+  using TableBits = std::array<Word, (std::size_t{1} << kSupportMemoVars) / 64>;
+  void fill_constant_table(FormulaId f);
+  TableBits fill_rec(FormulaId f, const VarId* vars, std::size_t size);
+  std::vector<std::uint32_t> fill_stamp_;  // fill_rec()'s memo, by fill_epoch_
+  std::vector<TableBits> fill_value_;
+  std::uint32_t fill_epoch_ = 0;
+  std::uint64_t tables_filled_ = 0;
+  bool fill_mutation_ = false;
   std::vector<NodeSupport> supports_;
   std::vector<VarId> support_vars_, support_scratch_;
   std::vector<FormulaId> support_memo_;
@@ -191,6 +208,7 @@ class PartialEvaluator {
     FormulaId residual = kNotCached;  // kNotCached: an empty slot
   };
   std::vector<MemoEntry> residual_memo_;  // a power of two of slots, or none
+  std::vector<bool> reads_whole_key_;     // per conjunct (memo index): its support is the bundle key
   std::size_t residual_memo_count_ = 0;
   MemoEntry& memo_slot(std::uint64_t hash, std::size_t index, std::uint64_t bits);
   std::vector<std::int8_t> reads_input_;  // residual id → 1 if it mentions an x' slot, -1 unknown

@@ -8,7 +8,8 @@
 // variables made of guarded cubes over three or four each
 // (example_outermost's moves: the root has no table, its kids do), and
 // random formulas. The mutation (a hit answering with the entry of the
-// node's support values with the first one flipped) must be caught.
+// node's support values with the first one flipped) must be caught, and
+// so must a table filled whole with two of its variables swapped.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -90,16 +91,20 @@ Spec memo_spec() {
 struct Outcome {
   std::size_t mismatches = 0;
   std::uint64_t hits = 0;
+  std::uint64_t filled = 0;
 };
+
+enum class Mutation { None, SupportMemo, Fill };
 
 // Residuals of every ρs conjunct for 200 random bundles, each compared with
 // the formula on all 2^10 next valuations.
-Outcome check(bool mutation) {
+Outcome check(Mutation mutation) {
   const Spec spec = memo_spec();
   BuildOptions options;
   const enumeration::EnumerationContext ctx(spec, options);
   enumeration::PartialEvaluator eval(ctx);
-  eval.set_support_memo_mutation(mutation);
+  eval.set_support_memo_mutation(mutation == Mutation::SupportMemo);
+  eval.set_fill_mutation(mutation == Mutation::Fill);
   std::mt19937 rng(7);
   Outcome out;
   for (int b = 0; b < 200; ++b) {
@@ -115,16 +120,23 @@ Outcome check(bool mutation) {
     }
   }
   out.hits = eval.support_memo_hits();
+  out.filled = eval.tables_filled();
   return out;
 }
 
 TEST(ResidualSupportMemo, ResidualsAreTheFormulaOnTheCurrentValues) {
-  const Outcome o = check(false);
+  const Outcome o = check(Mutation::None);
   EXPECT_EQ(o.mismatches, 0u);
   EXPECT_GT(o.hits, 1000u);  // the tables answered
+  EXPECT_GT(o.filled, 10u);  // the adders' sums and carries were filled whole
 }
 
-TEST(ResidualSupportMemo, MutationIsCaught) { EXPECT_GT(check(true).mismatches, 0u); }
+TEST(ResidualSupportMemo, MutationIsCaught) { EXPECT_GT(check(Mutation::SupportMemo).mismatches, 0u); }
+
+// A table of a node that reads no next value is filled at once, from the
+// node's value on every value of its support (fill_constant_table()): the
+// mutation (its first two support variables swapped) must be caught.
+TEST(ResidualSupportMemo, FillMutationIsCaught) { EXPECT_GT(check(Mutation::Fill).mismatches, 0u); }
 
 // collect(): a conjunct whose table lies in one word is looked up there
 // directly (conjunct_residual). The bundle's dynamic ρs residuals, together,
