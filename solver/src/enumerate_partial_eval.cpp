@@ -212,6 +212,15 @@ PartialEvaluator::TableBits PartialEvaluator::fill_rec(FormulaId f, const VarId*
   return r;
 }
 
+FormulaId PartialEvaluator::negation(FormulaId r) {
+  if (r >= negation_.size()) negation_.resize(residuals_.size() + 1024, kNotCached);
+  if (negation_[r] == kNotCached) {
+    const FormulaId n = residuals_.negate(r);
+    negation_[r] = n;
+  }
+  return negation_[r];
+}
+
 FormulaId PartialEvaluator::residual(FormulaId f, const Word* current) {
   ++epoch_;
   if (epoch_ == 0) {
@@ -244,7 +253,7 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
       if (n.primed || !current) r = residuals_.var(n.var);
       else r = residuals_.constant((current[n.var / 64] >> (n.var % 64)) & 1u);
       break;
-    case Op::Not: r = residuals_.negate(residual_rec(store.children(f)[0], current)); break;
+    case Op::Not: r = negation(residual_rec(store.children(f)[0], current)); break;
     case Op::And:
     case Op::Or: {
       // Kids on a shared stack: no allocation per node.

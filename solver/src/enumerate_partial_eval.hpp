@@ -144,6 +144,12 @@ class PartialEvaluator {
   std::uint32_t fill_epoch_ = 0;
   std::uint64_t tables_filled_ = 0;
   bool fill_mutation_ = false;
+  // residual(): per residual node, residuals_.negate() of it, kNotCached
+  // until asked. negate() is a function of its argument in a hash-consed
+  // store, but a store lookup each time: water_reservoir's equalities
+  // negate the same next-level nodes in every bundle.
+  std::vector<FormulaId> negation_;
+  FormulaId negation(FormulaId r);
   std::vector<NodeSupport> supports_;
   std::vector<VarId> support_vars_, support_scratch_;
   std::vector<FormulaId> support_memo_;
