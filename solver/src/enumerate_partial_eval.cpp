@@ -52,9 +52,6 @@ PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCac
   }
   active_.assign(env_always_.bits.size(), 0);
   conjunct_tables_.resize(ctx.env_conjuncts.size() + ctx.sys_conjuncts.size());
-  const std::size_t key_vars = ctx.bundle_support();
-  for (const auto* list : {&ctx.env_conjuncts, &ctx.sys_conjuncts})
-    for (const Conjunct& c : *list) reads_whole_key_.push_back(c.current.size() == key_vars);
 }
 
 bool PartialEvaluator::reads_current(FormulaId f) {
@@ -561,10 +558,7 @@ FormulaId PartialEvaluator::conjunct_residual(std::size_t index, const Conjunct&
     }
     return residual(c.formula, key);
   }
-  // A conjunct reading the whole key (water_reservoir's level adders, over
-  // level, inflows and outflow) meets each of its values once, one bundle
-  // per key: its memo would only miss and grow.
-  if (c.current.size() > kMemoSupport || reads_whole_key_[index]) return residual(c.formula, key);
+  if (c.current.size() > kMemoSupport) return residual(c.formula, key);
   std::uint64_t bits = 0;
   for (std::size_t i = 0; i < c.current.size(); ++i)
     bits |= std::uint64_t((key[c.current[i] / 64] >> (c.current[i] % 64)) & 1u) << i;

@@ -214,7 +214,6 @@ class PartialEvaluator {
     FormulaId residual = kNotCached;  // kNotCached: an empty slot
   };
   std::vector<MemoEntry> residual_memo_;  // a power of two of slots, or none
-  std::vector<bool> reads_whole_key_;     // per conjunct (memo index): its support is the bundle key
   std::size_t residual_memo_count_ = 0;
   MemoEntry& memo_slot(std::uint64_t hash, std::size_t index, std::uint64_t bits);
   std::vector<std::int8_t> reads_input_;  // residual id → 1 if it mentions an x' slot, -1 unknown
