@@ -130,6 +130,7 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
           list_states_.insert(list_states_.end(), interned_.begin() + std::ptrdiff_t(at),
                               interned_.begin() + std::ptrdiff_t(end));
           list_begin_.push_back(static_cast<std::uint32_t>(list_states_.size()));
+          list_uses_.push_back(0);
         }
         at = end;
       } else {
@@ -137,6 +138,7 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
         if (g_.successors.size() + (list_begin_[list + 1] - list_begin_[list]) + n >= UINT32_MAX) too_many_edges();
         g_.successors.insert(g_.successors.end(), list_states_.begin() + list_begin_[list],
                              list_states_.begin() + list_begin_[list + 1]);
+        ++list_uses_[list];
       }
       g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
       g_.choice_bundle.push_back(b);
@@ -145,13 +147,14 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   // Each new edge's target counted at pred_begin[t + 1], for
   // build_indexes(): here the edges are in cache, and in the pipeline this
   // thread waits on the producer, where a pass after the last bundle would
-  // be on the critical path.
+  // be on the critical path. The batch's edges, that is: an earlier list's
+  // are counted once per list, times its uses, by finish() (the dense
+  // example_outermost_fixed_point_unrealizability takes 800.5 k of its
+  // 804.2 k edges from earlier lists, the grid 200 8 5.86 M of 6.10 M).
   {
-    const StateId* targets = g_.successors.data();
     std::uint32_t* in_degree = g_.pred_begin.data() + 1;
-    const std::size_t end = g_.successors.size();
 #pragma GCC unroll 4
-    for (std::size_t e = base; e < end; ++e) ++in_degree[targets[e]];
+    for (std::size_t i = 0; i < n; ++i) ++in_degree[ids[i]];
   }
   // The bundle's label bits, a word at a time, shifted to the edges' place.
   const std::size_t label_words = (n + 63) / 64, shift = base % 64;
@@ -205,7 +208,7 @@ std::size_t GraphBuilder::estimated_bytes(bool with_growth) const {
       states * (4 /*state_bundle*/ + 4 /*pred_begin*/ + 4 /*bundle_state_ids*/) + states * goals / 8 +
       edges * (4 + 4 /*pred_choices*/) + (choices + 1) * 4 /*choice_edges*/ + choices * 4 /*choice_bundle*/ +
       g_.bundle_choices.capacity() * 8 + labels +
-      (list_states_.capacity() + list_begin_.capacity() + interned_.capacity()) * 4;
+      (list_states_.capacity() + list_begin_.capacity() + list_uses_.capacity() + interned_.capacity()) * 4;
   const std::size_t producer = ctx_.budget / 8;
   const bool env_edge_goal =
       std::any_of(ctx_.edge_goals.begin(), ctx_.edge_goals.end(), [](const EdgeGoal& e) { return e.env; });
@@ -229,6 +232,10 @@ void GraphBuilder::check_budget(bool finished) {
 }
 
 BuiltGraph GraphBuilder::finish() && {
+  std::uint32_t* in_degree = g_.pred_begin.data() + 1;
+  for (std::size_t l = 0; l < list_uses_.size(); ++l)
+    if (const std::uint32_t uses = list_uses_[l])
+      for (std::uint32_t i = list_begin_[l]; i < list_begin_[l + 1]; ++i) in_degree[list_states_[i]] += uses;
   return {std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release()};
 }
 

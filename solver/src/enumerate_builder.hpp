@@ -81,6 +81,7 @@ class GraphBuilder {
   // The consumer's copy of the shared lists: list id → its states.
   std::vector<std::uint32_t> list_begin_{0};
   std::vector<StateId> list_states_;
+  std::vector<std::uint32_t> list_uses_;  // per list, the choices that took it again (their edges' in-degrees: finish())
   std::vector<StateId> interned_;  // a bundle's batch, as states
   std::vector<std::uint64_t> hashes_;  // a bundle's batch, hashed
   std::vector<std::vector<Word>> edge_labels_;
