@@ -1282,8 +1282,7 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   return true;
 }
 
-bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value,
-                           const std::function<bool(const Word*)>& on_solution) {
+bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, SolutionSink on_solution) {
   if (static_unsat_ || dynamic_unsat_) return true;
   const std::size_t W = words_;
   on_solution_ = &on_solution;

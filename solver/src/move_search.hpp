@@ -14,8 +14,9 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
+#include <memory>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "gr1x/spec.hpp"
@@ -227,6 +228,23 @@ class PieceCompiler {
   std::vector<std::uint32_t> truth_clause_;
 };
 
+// enumerate()'s callback: a callable's address and a function that calls
+// it. std::function copied its callers' lambdas (three references and up:
+// a heap allocation per search) and called them through two indirections.
+// The callable must outlive the call it is passed to.
+class SolutionSink {
+ public:
+  template <class F, class = std::enable_if_t<!std::is_same_v<std::remove_cvref_t<F>, SolutionSink>>>
+  SolutionSink(F&& f)  // implicit: a lambda passes as it is
+      : callable_(const_cast<void*>(static_cast<const void*>(std::addressof(f)))),
+        call_([](void* c, const Word* v) -> bool { return (*static_cast<std::remove_reference_t<F>*>(c))(v); }) {}
+  bool operator()(const Word* v) const { return call_(callable_, v); }
+
+ private:
+  void* callable_;
+  bool (*call_)(void*, const Word*);
+};
+
 // A conjunction of pieces to enumerate the solutions of. Static pieces (those
 // that do not depend on the current state) are added once with
 // add_static(); per-bundle pieces with add_dynamic() after reset_dynamic().
@@ -250,8 +268,7 @@ class MoveSearch {
   // search), satisfies every piece. Calls on_solution(values) with all slots
   // (undecided non-decision slots are 0). Returns false if a callback asked to
   // stop by returning false.
-  bool enumerate(const Word* fixed_mask, const Word* fixed_value,
-                 const std::function<bool(const Word*)>& on_solution);
+  bool enumerate(const Word* fixed_mask, const Word* fixed_value, SolutionSink on_solution);
 
   std::uint64_t search_nodes() const { return nodes_; }
 
@@ -319,7 +336,7 @@ class MoveSearch {
   // is unknown.
   mutable std::uint32_t dnf_branch_ = UINT32_MAX;
   mutable bool open_general_ = false;
-  const std::function<bool(const Word*)>* on_solution_ = nullptr;
+  const SolutionSink* on_solution_ = nullptr;
   std::vector<Word> scratch_, free_;  // emit()'s solution and free decision slots
   std::uint64_t nodes_ = 0;
 };
