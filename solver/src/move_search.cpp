@@ -877,6 +877,12 @@ MoveSearch::MoveSearch(PieceCompiler& compiler, std::size_t num_slots)
   static_slots_.assign(words_, 0);
   static_general_support_.assign(words_, 0);
   decision_.assign(words_, 0);
+  unit_pos_.assign(words_, 0);
+  unit_neg_.assign(words_, 0);
+  dynamic_slots_.assign(words_, 0);
+  general_support_.assign(words_, 0);
+  free_.assign(words_, 0);
+  scratch_.assign(words_, 0);
   reset_dynamic();
 }
 
@@ -944,17 +950,19 @@ void MoveSearch::add_static(const Pieces& p) {
   }
 }
 
+// Word by word: the sets are sized in the constructor, and assign() and a
+// vector copy were a memset or memmove call each, per bundle.
 void MoveSearch::reset_dynamic() {
-  unit_pos_.assign(words_, 0);
-  unit_neg_.assign(words_, 0);
+  for (std::size_t w = 0; w < words_; ++w) {
+    unit_pos_[w] = unit_neg_[w] = dynamic_slots_[w] = 0;
+    general_support_[w] = static_general_support_[w];
+  }
   clauses_.clear();
   clause_masks_.clear();
   masks_ordered_ = true;
   generals_.clear();
   dnfs_.clear();
   dnf_words_.clear();
-  dynamic_slots_.assign(words_, 0);
-  general_support_ = static_general_support_;
   dynamic_unsat_ = false;
 }
 
@@ -1096,6 +1104,56 @@ inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* wo
                      : dnf_status_in<false>(d, words, assigned, value, alive_cube);
 }
 
+// propagate()'s pass over the cube lists with one-word valuations: the
+// general pass below with dnf_status_in<true>() inlined, the slots assigned
+// true and false held in locals (read again after a list forces its cube).
+bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std::uint32_t>& queue,
+                                   bool& forced) const {
+  Word unassigned = ~assigned[0], is_true = assigned[0] & value[0], is_false = assigned[0] & ~value[0];
+  for (int which = 0; which < 2 && !forced; ++which) {
+    const std::vector<Dnf>& list = which ? static_dnfs_ : dnfs_;
+    const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
+    for (const Dnf& d : list) {
+      const Word* cubes = words + d.offset;  // per cube: pos, neg
+      auto dead = [&](const Word* c) { return ((c[0] & is_false) | (c[1] & is_true)) != 0; };
+      auto open = [&](const Word* c) { return ((c[0] | c[1]) & unassigned) != 0; };
+      if (const Word* c = cubes + 2 * d.watch; !dead(c) && !open(c)) continue;
+      std::size_t alive = 0, first = 0;
+      bool satisfied = false;
+      for (std::size_t k = 0; k < d.cubes; ++k) {
+        const Word* c = cubes + 2 * k;
+        if (dead(c)) continue;
+        if (!open(c)) {
+          d.watch = k;
+          satisfied = true;
+          break;
+        }
+        if (alive++ == 0) first = k;
+        else break;  // two open cubes: nothing to propagate
+      }
+      if (satisfied) continue;
+      if (alive == 0) { queue.clear(); return false; }
+      const Word* c = cubes + 2 * first;
+      if (alive >= 2) {
+        if (dnf_branch_ == UINT32_MAX) {
+          const Word pos = c[0] & unassigned;
+          dnf_branch_ = pos ? static_cast<std::uint32_t>(std::countr_zero(pos)) * 2
+                            : static_cast<std::uint32_t>(std::countr_zero(c[1] & unassigned)) * 2 + 1;
+        }
+        continue;
+      }
+      assign_unassigned(assigned, value, 0, c[0] & unassigned, 0, queue);
+      assign_unassigned(assigned, value, 0, c[1] & ~assigned[0], 1, queue);
+      d.watch = first;
+      forced = true;
+      unassigned = ~assigned[0];
+      is_true = assigned[0] & value[0];
+      is_false = assigned[0] & ~value[0];
+    }
+  }
+  return true;
+}
+
 bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const {
   const std::size_t W = words_;
   for (;;) {
@@ -1131,26 +1189,40 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     branch_open_ = INT32_MAX;
     for (int which = 0; which < 2; ++which) {
       const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
+      // Most searches have one list or none (an environment's cube lists
+      // alone): an empty one costs a test.
+      if (list.empty()) continue;
       if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
-        // The same pass on masks: no loop over literals.
-        for (const auto& [pos, neg] : which ? clause_masks_ : static_clause_masks_) {
-          const Word a = assigned[0], v = value[0];
-          if ((pos & a & v) | (neg & a & ~v)) continue;
-          const Word open = (pos | neg) & ~a;
+        // The same pass on masks: no loop over literals. The slots assigned
+        // true and false are held in locals, read again after a forced
+        // literal (stores through `assigned` might alias the masks).
+        const std::vector<std::pair<Word, Word>>& masks = which ? clause_masks_ : static_clause_masks_;
+        Word unassigned = ~assigned[0], is_true = assigned[0] & value[0], is_false = assigned[0] & ~value[0];
+        int open_count = branch_open_;
+        std::uint32_t open_literal = branch_literal_;
+        for (const auto *m = masks.data(), *end = m + masks.size(); m != end; ++m) {
+          const Word pos = m->first, neg = m->second;
+          if ((pos & is_true) | (neg & is_false)) continue;
+          const Word open = (pos | neg) & unassigned;
           if (!open) { queue.clear(); return false; }
           const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
           const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
           if ((open & (open - 1)) == 0) {
             assign_unassigned(assigned, value, 0, open, static_cast<int>(lit & 1u), queue);
             forced = true;
-          } else if (branch_open_ > 2) {  // otherwise no open clause can be shorter
-            const int unassigned = std::popcount(open);
-            if (unassigned < branch_open_) {
-              branch_open_ = unassigned;
-              branch_literal_ = lit;
+            unassigned = ~assigned[0];
+            is_true = assigned[0] & value[0];
+            is_false = assigned[0] & ~value[0];
+          } else if (open_count > 2) {  // otherwise no open clause can be shorter
+            const int count = std::popcount(open);
+            if (count < open_count) {
+              open_count = count;
+              open_literal = lit;
             }
           }
         }
+        branch_open_ = open_count;
+        branch_literal_ = open_literal;
         continue;
       }
       const std::uint32_t* c = list.data();
@@ -1173,7 +1245,10 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     // as the branching clause is: a literal of the first open one's first
     // live cube, positive first.
     dnf_branch_ = UINT32_MAX;
-    for (int which = static_dnfs_.empty() && dnfs_.empty() ? 2 : 0; which < 2 && !forced; ++which) {
+    if (W == 1 && !(static_dnfs_.empty() && dnfs_.empty())) {
+      if (!dnf_pass_one_word(assigned, value, queue, forced)) return false;
+    }
+    for (int which = W == 1 || (static_dnfs_.empty() && dnfs_.empty()) ? 2 : 0; which < 2 && !forced; ++which) {
       const auto& list = which ? static_dnfs_ : dnfs_;
       const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
       for (const Dnf& d : list) {
@@ -1218,7 +1293,6 @@ bool MoveSearch::emit(const Word* assigned, const Word* value) {
   // Counted bit by bit: few are free, and without a popcount instruction
   // (x86-64 baseline builds) std::popcount is a library call.
   std::size_t free_count = 0;
-  free_.resize(words_);
   for (std::size_t w = 0; w < words_; ++w) {
     free_[w] = decision_[w] & ~assigned[w];
     for (Word m = free_[w]; m && free_count <= 40; m &= m - 1) ++free_count;
@@ -1230,7 +1304,7 @@ bool MoveSearch::emit(const Word* assigned, const Word* value) {
                          " variables unconstrained: more than 2^40 successors from one state");
   }
   // Unassigned slots are 0 in `value`, so value | subset is the solution.
-  scratch_.assign(value, value + words_);
+  for (std::size_t w = 0; w < words_; ++w) scratch_[w] = value[w];
   for (;;) {
     if (!(*on_solution_)(scratch_.data())) return false;
     std::size_t w = 0;
@@ -1276,7 +1350,9 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
       std::copy(assigned, assigned + W, a);
       std::copy(value, value + W, v);
     }
-    assign(a, v, lit, queue_);
+    // The branching literal is unassigned (propagate() found it open):
+    // assign() without its test.
+    assign_unassigned(a, v, lit / 128, Word{1} << (lit / 2 % 64), static_cast<int>(lit & 1u), queue_);
     if (!search(a, v, depth + 1)) return false;
   }
   return true;

@@ -285,6 +285,7 @@ class MoveSearch {
   DnfStatus dnf_status_in(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
                           std::size_t& alive_cube) const;
   bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const;
+  bool dnf_pass_one_word(Word* assigned, Word* value, std::vector<std::uint32_t>& queue, bool& forced) const;
   bool assign(Word* assigned, Word* value, std::uint32_t lit, std::vector<std::uint32_t>& queue) const;
   void assign_unassigned(Word* assigned, Word* value, std::size_t w, Word m, int sign,
                          std::vector<std::uint32_t>& queue) const;
