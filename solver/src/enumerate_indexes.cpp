@@ -32,8 +32,14 @@ void fill_predecessors(GameGraph& g, std::size_t first, std::size_t last, std::u
   ChoiceId* pred = g.pred_choices.data();
   for (std::size_t c = first; c < last; ++c) {
     const EdgeId end = choice_edges[c + 1];
+    // The cursor read, then incremented in place (one instruction where
+    // cursor[t]++ kept the address and stored the sum: 4 per edge, not 6).
 #pragma GCC unroll 4
-    for (EdgeId e = choice_edges[c]; e < end; ++e) pred[cursor[successors[e]]++] = static_cast<ChoiceId>(c);
+    for (EdgeId e = choice_edges[c]; e < end; ++e) {
+      const StateId t = successors[e];
+      pred[cursor[t]] = static_cast<ChoiceId>(c);
+      ++cursor[t];
+    }
   }
 }
 // The same from the lists' ends: pred[--cursor[t]] = c, choices from last
@@ -44,8 +50,13 @@ void fill_predecessors_backwards(GameGraph& g, std::size_t first, std::size_t la
   ChoiceId* pred = g.pred_choices.data();
   for (std::size_t c = last; c-- > first;) {
     const EdgeId begin = choice_edges[c];
+    // Decremented in place, then read (see fill_predecessors()).
 #pragma GCC unroll 4
-    for (EdgeId e = choice_edges[c + 1]; e-- > begin;) pred[--cursor[successors[e]]] = static_cast<ChoiceId>(c);
+    for (EdgeId e = choice_edges[c + 1]; e-- > begin;) {
+      const StateId t = successors[e];
+      --cursor[t];
+      pred[cursor[t]] = static_cast<ChoiceId>(c);
+    }
   }
 }
 }  // namespace
