@@ -1110,13 +1110,13 @@ inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* wo
 bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std::uint32_t>& queue,
                                    bool& forced) const {
   Word unassigned = ~assigned[0], is_true = assigned[0] & value[0], is_false = assigned[0] & ~value[0];
-  for (int which = 0; which < 2 && !forced; ++which) {
-    const std::vector<Dnf>& list = which ? static_dnfs_ : dnfs_;
-    const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
+  bool forced_here = false;
+  auto dead = [&](const Word* c) { return ((c[0] & is_false) | (c[1] & is_true)) != 0; };
+  auto open = [&](const Word* c) { return ((c[0] | c[1]) & unassigned) != 0; };
+  // False on a conflict.
+  auto pass = [&](const std::vector<Dnf>& list, const Word* words) {
     for (const Dnf& d : list) {
       const Word* cubes = words + d.offset;  // per cube: pos, neg
-      auto dead = [&](const Word* c) { return ((c[0] & is_false) | (c[1] & is_true)) != 0; };
-      auto open = [&](const Word* c) { return ((c[0] | c[1]) & unassigned) != 0; };
       if (const Word* c = cubes + 2 * d.watch; !dead(c) && !open(c)) continue;
       std::size_t alive = 0, first = 0;
       bool satisfied = false;
@@ -1132,7 +1132,7 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
         else break;  // two open cubes: nothing to propagate
       }
       if (satisfied) continue;
-      if (alive == 0) { queue.clear(); return false; }
+      if (alive == 0) return false;
       const Word* c = cubes + 2 * first;
       if (alive >= 2) {
         if (dnf_branch_ == UINT32_MAX) {
@@ -1145,12 +1145,19 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
       assign_unassigned(assigned, value, 0, c[0] & unassigned, 0, queue);
       assign_unassigned(assigned, value, 0, c[1] & ~assigned[0], 1, queue);
       d.watch = first;
-      forced = true;
+      forced_here = true;
       unassigned = ~assigned[0];
       is_true = assigned[0] & value[0];
       is_false = assigned[0] & ~value[0];
     }
+    return true;
+  };
+  // The static lists only when the per-bundle ones forced nothing.
+  if (!pass(dnfs_, dnf_words_.data()) || (!forced_here && !pass(static_dnfs_, static_dnf_words_.data()))) {
+    queue.clear();
+    return false;
   }
+  forced = forced_here;
   return true;
 }
 
@@ -1304,6 +1311,16 @@ bool MoveSearch::emit(const Word* assigned, const Word* value) {
                          " variables unconstrained: more than 2^40 successors from one state");
   }
   // Unassigned slots are 0 in `value`, so value | subset is the solution.
+  if (words_ == 1) {  // in a register
+    const Word free = free_[0];
+    Word solution = value[0];
+    for (;;) {
+      if (!(*on_solution_)(&solution)) return false;
+      const Word subset = ((solution & free) - free) & free;
+      solution = (solution & ~free) | subset;
+      if (!subset) return true;
+    }
+  }
   for (std::size_t w = 0; w < words_; ++w) scratch_[w] = value[w];
   for (;;) {
     if (!(*on_solution_)(scratch_.data())) return false;
@@ -1378,16 +1395,19 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
     for (Word m = assigned[w] & ~value[w] & imp_from_neg_[w]; m; m &= m - 1)
       queue_.push_back(static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + 1));
   }
-  for (const auto* pair : {&static_unit_pos_, &unit_pos_})
-    for (std::size_t w = 0; w < W; ++w)
-      for (Word m = (*pair)[w]; m; m &= m - 1)
-        if (!assign(assigned, value, static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2), queue_))
-          return true;
-  for (const auto* pair : {&static_unit_neg_, &unit_neg_})
-    for (std::size_t w = 0; w < W; ++w)
-      for (Word m = (*pair)[w]; m; m &= m - 1)
-        if (!assign(assigned, value, static_cast<std::uint32_t>((w * 64 + std::countr_zero(m)) * 2 + 1), queue_))
-          return true;
+  // The unit literals, static and per bundle, word by word: none may
+  // contradict another or a fixed value. (The order in which the queue
+  // then holds their implications changes nothing propagate() finds.)
+  for (std::size_t w = 0; w < W; ++w) {
+    const Word pos = static_unit_pos_[w] | unit_pos_[w], neg = static_unit_neg_[w] | unit_neg_[w];
+    if ((pos & neg) | (pos & assigned[w] & ~value[w]) | (neg & assigned[w] & value[w])) return true;
+  }
+  for (std::size_t w = 0; w < W; ++w) {
+    const Word pos = static_unit_pos_[w] | unit_pos_[w], neg = static_unit_neg_[w] | unit_neg_[w];
+    const Word open = ~assigned[w];
+    assign_unassigned(assigned, value, w, pos & open, 0, queue_);
+    assign_unassigned(assigned, value, w, neg & open, 1, queue_);
+  }
   return search(assigned, value, 0);
 }
 
