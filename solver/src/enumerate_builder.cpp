@@ -117,13 +117,15 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
       g_.choice_bundle.push_back(b);
     }
   } else {
-    std::size_t at = 0;
+    // Two passes: the lists first (new ones kept, uses counted), which
+    // sizes the bundle's edges, then the edges, written through a pointer
+    // (an insert per choice checked the capacity each time: the dense
+    // example_outermost takes an earlier list at 18.7 k of its 18.9 k choices).
+    std::size_t at = 0, added = 0;
     for (std::size_t m = 0; m < moves.ends.size(); ++m) {
       const std::uint32_t list = moves.lists[m];
       const std::size_t end = moves.ends[m];
       if (list == kNoList || (list & kFreshList)) {
-        g_.successors.insert(g_.successors.end(), interned_.begin() + std::ptrdiff_t(at),
-                             interned_.begin() + std::ptrdiff_t(end));
         if (list & kFreshList) {
           if ((list & ~kFreshList) + 1 != list_begin_.size())
             throw Error(ErrorKind::Internal, "enumerator: shared successor lists out of order");
@@ -132,15 +134,29 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
           list_begin_.push_back(static_cast<std::uint32_t>(list_states_.size()));
           list_uses_.push_back(0);
         }
+        added += end - at;
         at = end;
       } else {
         // A list seen earlier, maybe earlier in this bundle.
-        if (g_.successors.size() + (list_begin_[list + 1] - list_begin_[list]) + n >= UINT32_MAX) too_many_edges();
-        g_.successors.insert(g_.successors.end(), list_states_.begin() + list_begin_[list],
-                             list_states_.begin() + list_begin_[list + 1]);
+        added += list_begin_[list + 1] - list_begin_[list];
         ++list_uses_[list];
       }
-      g_.choice_edges.push_back(static_cast<EdgeId>(g_.successors.size()));
+    }
+    if (base + added >= UINT32_MAX) too_many_edges();
+    g_.successors.resize_for_overwrite(base + added);  // every new entry is written below
+    StateId* const first = g_.successors.data();
+    StateId* out = first + base;
+    at = 0;
+    for (std::size_t m = 0; m < moves.ends.size(); ++m) {
+      const std::uint32_t list = moves.lists[m];
+      const std::size_t end = moves.ends[m];
+      if (list == kNoList || (list & kFreshList)) {
+        out = std::copy(ids + at, ids + end, out);
+        at = end;
+      } else {
+        out = std::copy(list_states_.data() + list_begin_[list], list_states_.data() + list_begin_[list + 1], out);
+      }
+      g_.choice_edges.push_back(static_cast<EdgeId>(out - first));
       g_.choice_bundle.push_back(b);
     }
   }
