@@ -137,14 +137,18 @@ std::span<const Word> TransitionMemos::solutions(detail::MoveSearch& moves, Form
 // The grid's letter i while letter i is pending: `--free` has 2^8 moves
 // per bundle, of which 2^(8 - pending) differ.
 std::span<const Word> TransitionMemos::env_moves() {
-  if (!ctx_.reduce) return solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  if (!ctx_.reduce) {
+    moves_id_ = env_id_;
+    return solutions(env_moves_, loaded_env_, moves_id_, lists_->env, env_memo_);
+  }
   if (shared_memos_) {
     if (env_decisions_index_.size() <= env_id_) env_decisions_index_.resize(list_ids_.size(), kNotKnown);
     if (const std::size_t found = env_decisions_index_[env_id_]; found != kNotKnown) {
       const Word* known = env_decisions_.data() + found;
       env_moves_.set_decision_mask(known);
       const std::size_t undecided = known[W_];
-      const std::span<const Word> moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+      moves_id_ = static_cast<FormulaId>(known[W_ + 1]);
+      const std::span<const Word> moves = solutions(env_moves_, loaded_env_, moves_id_, lists_->env, env_memo_);
       if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
       return moves;
     }
@@ -164,12 +168,22 @@ std::span<const Word> TransitionMemos::env_moves() {
         std::popcount(ctx_.input_mask[w] & ~ctx_.label_only_mask[w] & ~env_decision_[w]));
   }
   env_moves_.set_decision_mask(env_decision_.data());
+  moves_id_ = kUnshared;
   if (shared_memos_) {
+    // The search's id: its residuals and the decision mask, in 32-bit halves.
+    env_key_list_.assign(lists_->env.begin(), lists_->env.end());
+    env_key_list_.push_back(FormulaId(-4));  // separates the mask
+    for (std::size_t w = 0; w < W_; ++w) {
+      env_key_list_.push_back(static_cast<FormulaId>(env_decision_[w]));
+      env_key_list_.push_back(static_cast<FormulaId>(env_decision_[w] >> 32));
+    }
+    moves_id_ = list_id(env_key_list_);
     env_decisions_index_[env_id_] = env_decisions_.size();
     env_decisions_.insert(env_decisions_.end(), env_decision_.begin(), env_decision_.end());
     env_decisions_.push_back(undecided);
+    env_decisions_.push_back(moves_id_);
   }
-  const std::span<const Word> moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  const std::span<const Word> moves = solutions(env_moves_, loaded_env_, moves_id_, lists_->env, env_memo_);
   if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
   return moves;
 }
@@ -402,7 +416,7 @@ void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_pattern
   MoveGroup& g = move_groups_[table];
   const MoveReplayMutation mutation = g_replay_mutation.load(std::memory_order_relaxed);
   if (mutation == MoveReplayMutation::Off) return;
-  if (g.run_env == env_id_ && g.run_end != kUnfinishedRun) {
+  if (g.run_env == moves_id_ && g.run_end != kUnfinishedRun) {
     // Counted as the lookups they stand for: trim() judges the memo by them.
     move_lookups_ += num_moves;
     move_hits_ += num_moves;
@@ -415,10 +429,10 @@ void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_pattern
     return;
   }
   // Recorded afresh when the bundle before did not finish it (an error, or moves not memoised).
-  if ((g.run_env != kNoRun && g.run_env != env_id_) || num_moves == 0 ||
+  if ((g.run_env != kNoRun && g.run_env != moves_id_) || num_moves == 0 ||
       run_entries_.size() + num_moves >= kUnfinishedRun)
     return;
-  g.run_env = env_id_;
+  g.run_env = moves_id_;
   g.run_begin = static_cast<std::uint32_t>(run_entries_.size());
   recording_ = true;
   moves_left_ = num_moves;

@@ -159,13 +159,19 @@ class TransitionMemos {
   // The bundle being expanded.
   const BundleResiduals* lists_ = nullptr;
   FormulaId env_id_ = 0, core_id_ = 0, dep_id_ = 0;
-  // reduce_choices: the environment's search is keyed by its residuals and
-  // the x'-reading ones of ρs, which decide the inputs it must decide.
+  // reduce_choices: env_id_ names the environment's residuals and the
+  // x'-reading ones of ρs, which decide the inputs it must decide.
   std::vector<FormulaId> env_key_list_;
   std::vector<Word> env_decision_, dep_decision_;
-  // The decision mask and undecided inputs per env_id_ (shared memos only):
-  // W words and the count, from env_decisions_index_[id] (kNotKnown: not
-  // yet). Finding them visited every piece of the bundle's residuals.
+  // The id the environment's moves are memoised by: its residuals and, with
+  // reduce_choices, the decision mask, which is all its solutions depend
+  // on. Bundles whose x'-reading residuals differ but mention the same
+  // inputs share one search (example_outermost: 1,338 searches for 1,873
+  // env_id_s; the evasion family 52 for 972).
+  FormulaId moves_id_ = 0;
+  // The decision mask, undecided inputs and moves_id_ per env_id_ (shared
+  // memos only): W words, the count and the id, from env_decisions_index_[id]
+  // (kNotKnown: not yet). Finding them visited every piece of the bundle's residuals.
   std::vector<std::size_t> env_decisions_index_;
   std::vector<Word> env_decisions_;
   std::uint64_t moves_skipped_ = 0;
@@ -248,7 +254,7 @@ class TransitionMemos {
     std::vector<Word> keys;
     std::vector<std::uint32_t> first, list;  // per entry: its ranges' offset, its list
     std::vector<MoveCompletions::Range> ranges;
-    // Its run (see replay_): the env list id whose moves it names, and its
+    // Its run (see replay_): the moves_id_ whose moves it names, and its
     // entries at run_entries_[run_begin, run_end) once recorded.
     FormulaId run_env = kNoRun;
     std::uint32_t run_begin = 0, run_end = kUnfinishedRun;
@@ -262,7 +268,7 @@ class TransitionMemos {
   std::vector<std::uint32_t> move_group_table_;  // per group: its index in move_groups_, or kNoTable
   std::vector<MoveGroup> move_groups_;
   std::uint32_t group_ = kNoTable;  // the bundle's group's table, or kNoTable: not memoised
-  // A group's bundles with the same environment moves (the same env_id_)
+  // A group's bundles with the same environment moves (the same moves_id_)
   // look up the same keys in the same order. The first bundle of a group's
   // table records its moves' entries as the group's run; a later bundle
   // with the same moves reads them in order (replay_), with no key made or
