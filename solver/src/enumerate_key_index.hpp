@@ -151,28 +151,30 @@ class KeyIndex {
 template <class T>
 class SpanIndex {
  public:
-  // Returns the id of `key` (`len` elements), adding it when new.
-  std::pair<std::uint32_t, bool> find_or_add(const T* key, std::size_t len) {
+  static constexpr std::uint32_t kAbsent = ~std::uint32_t{0};
+  // `first_slots`: the first table's, a power of two (a table known to
+  // grow large starts large: each doubling rehashes every key).
+  explicit SpanIndex(std::size_t first_slots = 64) : first_slots_(first_slots) {}
+  // Returns the id of `key` (`len` elements), adding it when new. Inline
+  // in every caller, the append out of line: the shared lists look up a
+  // key per choice, most of them found, and a call per lookup cost them
+  // a fifth of it.
+  [[gnu::always_inline]] std::pair<std::uint32_t, bool> find_or_add(const T* key, std::size_t len) {
     if ((size() + 1) * 2 > slots_.size()) grow();
     const std::uint64_t h = hash(key, len);
-    const Word tag = (h >> 32) << 32;
-    const std::size_t mask = slots_.size() - 1;
-    std::size_t i = h & mask;
-    for (;; i = (i + 1) & mask) {
-      const Word slot = slots_[i];
-      if (slot == kEmpty) break;
-      if ((slot & ~Word{0xffffffff}) != tag) continue;
-      const auto id = static_cast<std::uint32_t>(slot);
-      if (begin_[id + 1] - begin_[id] == len && std::equal(key, key + len, keys_.data() + begin_[id]))
-        return {id, false};
-    }
+    const auto [i, found] = probe(key, len, h);
+    if (found != kAbsent) return {found, false};
     const auto id = static_cast<std::uint32_t>(size());
-    slots_[i] = tag | id;
+    slots_[i] = ((h >> 32) << 32) | id;
     keys_.insert(keys_.end(), key, key + len);
     begin_.push_back(keys_.size());
     return {id, true};
   }
   std::pair<std::uint32_t, bool> find_or_add(std::span<const T> key) { return find_or_add(key.data(), key.size()); }
+  // The id of `key`, or kAbsent.
+  std::uint32_t find(const T* key, std::size_t len) const {
+    return slots_.empty() ? kAbsent : probe(key, len, hash(key, len)).second;
+  }
   std::size_t size() const { return begin_.size() - 1; }
   std::span<const T> key(std::uint32_t id) const { return {keys_.data() + begin_[id], begin_[id + 1] - begin_[id]}; }
   void clear() {
@@ -186,6 +188,27 @@ class SpanIndex {
 
  private:
   static constexpr Word kEmpty = ~Word{0};
+  // The slot where `key` is, or the empty one where it would go, and its id
+  // (kAbsent: not there). The key decides, not the tag: a loop, not
+  // std::equal, whose memcmp call cost more than the compare of keys of a
+  // few words.
+  [[gnu::always_inline]] std::pair<std::size_t, std::uint32_t> probe(const T* key, std::size_t len,
+                                                                      std::uint64_t h) const {
+    const Word tag = (h >> 32) << 32;
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      const Word slot = slots_[i];
+      if (slot == kEmpty) return {i, kAbsent};
+      if ((slot & ~Word{0xffffffff}) != tag) continue;
+      const auto id = static_cast<std::uint32_t>(slot);
+      const std::size_t b = begin_[id];
+      if (begin_[id + 1] - b != len) continue;
+      const T* known = keys_.data() + b;
+      std::size_t k = 0;
+      while (k < len && known[k] == key[k]) ++k;
+      if (k == len) return {i, id};
+    }
+  }
   // A multiply per element and one mix at the end (lists of residuals are
   // hashed three times per bundle); only the slots depend on it, not the ids.
   static std::uint64_t hash(const T* key, std::size_t len) {
@@ -195,7 +218,7 @@ class SpanIndex {
   }
   // Rehashes from the keys, in id order.
   void grow() {
-    std::vector<Word> bigger(std::max<std::size_t>(64, slots_.size() * 2), kEmpty);
+    std::vector<Word> bigger(std::max(first_slots_, slots_.size() * 2), kEmpty);
     const std::size_t mask = bigger.size() - 1;
     for (std::uint32_t id = 0; id < size(); ++id) {
       const std::uint64_t h = hash(keys_.data() + begin_[id], begin_[id + 1] - begin_[id]);
@@ -205,6 +228,7 @@ class SpanIndex {
     }
     slots_ = std::move(bigger);
   }
+  std::size_t first_slots_;
   std::vector<Word> slots_;
   std::vector<T> keys_;
   std::vector<std::size_t> begin_{0};

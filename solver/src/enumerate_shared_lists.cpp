@@ -8,10 +8,15 @@ namespace gr1x::enumeration {
 
 namespace {
 constexpr std::size_t kProbeChoices = std::size_t{1} << 16;
+// Most builds that share lists make thousands.
+constexpr std::size_t kFirstListSlots = 1024;
 }  // namespace
 
 SharedLists::SharedLists(const EnumerationContext& ctx)
-    : ctx_(ctx), W_(ctx.words), active_(ctx.edge_goals.empty() && ctx.label_only.empty() && ctx.label_only_outputs.empty()) {
+    : ctx_(ctx),
+      W_(ctx.words),
+      active_(ctx.edge_goals.empty() && ctx.label_only.empty() && ctx.label_only_outputs.empty()),
+      lists_(kFirstListSlots) {
   kept_inputs_.resize(W_);
   small_x_always_ = true;
   for (std::size_t w = 0; w < W_; ++w) {
@@ -39,10 +44,6 @@ std::uint32_t SharedLists::shape_id(const Word* core, const std::uint32_t* patte
   return shapes_.find_or_add(key.data(), key.size()).first;
 }
 
-namespace {
-constexpr Word kEmptySlot = ~Word{0};
-}  // namespace
-
 std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const Word* xv, const std::uint32_t* values,
                                                      std::size_t num_values) {
   const Word* kept = kept_inputs_.data();
@@ -68,56 +69,22 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
   key[1] = x_part;
   for (std::size_t p = 0; p < num_values; p += 2)
     key[2 + p / 2] = Word{values[p]} | (p + 1 < num_values ? Word{values[p + 1]} << 32 : 0);
-  const std::uint64_t h = hash_key(key, len);
-  if (list_slots_.empty()) list_slots_.assign(1024, kEmptySlot);
-  const std::size_t lists = list_key_begin_.size() - 1;
-  if ((lists + 1) * 2 > list_slots_.size()) grow_lists();
-  const std::size_t mask = list_slots_.size() - 1;
-  const Word tag = (h >> 32) << 32;
-  std::size_t i = h & mask;
-  for (;; i = (i + 1) & mask) {
-    const Word slot = list_slots_[i];
-    if (slot == kEmptySlot) break;
-    if ((slot & ~Word{0xffffffff}) != tag) continue;
-    const auto id = static_cast<std::uint32_t>(slot);
-    const std::size_t b = list_key_begin_[id];
-    if (list_key_begin_[id + 1] - b != len) continue;
-    const Word* known = list_keys_.data() + b;
-    std::size_t w = 0;
-    while (w < len && known[w] == key[w]) ++w;
-    if (w == len) {
-      ++list_hits_;
-      return {id, false};
-    }
+  // Ids leave bit 31 to kFreshList: past that, new lists are not shared
+  // (kNoList | kFreshList == kNoList).
+  if (lists_.size() >= kFreshList - 1) {
+    const std::uint32_t id = lists_.find(key, len);
+    if (id == SpanIndex<Word>::kAbsent) return {kNoList, true};
+    ++list_hits_;
+    return {id, false};
   }
-  // Ids leave bit 31 to kFreshList; past that, new lists are not shared (kNoList | kFreshList == kNoList).
-  if (lists >= kFreshList - 1) return {kNoList, true};
-  const auto id = static_cast<std::uint32_t>(lists);
-  list_slots_[i] = tag | id;
-  list_keys_.insert(list_keys_.end(), key, key + len);
-  list_key_begin_.push_back(list_keys_.size());
-  return {id, true};
-}
-
-// Rehashes from the keys, in id order.
-void SharedLists::grow_lists() {
-  std::vector<Word> bigger(list_slots_.size() * 2, kEmptySlot);
-  const std::size_t mask = bigger.size() - 1;
-  for (std::size_t id = 0; id + 1 < list_key_begin_.size(); ++id) {
-    const std::size_t b = list_key_begin_[id];
-    const std::uint64_t h = hash_key(list_keys_.data() + b, list_key_begin_[id + 1] - b);
-    std::size_t i = h & mask;
-    while (bigger[i] != kEmptySlot) i = (i + 1) & mask;
-    bigger[i] = ((h >> 32) << 32) | id;
-  }
-  list_slots_ = std::move(bigger);
+  const auto [id, fresh] = lists_.find_or_add(key, len);
+  list_hits_ += !fresh;
+  return {id, fresh};
 }
 
 bool SharedLists::should_stop() const {
   return active_ && ((choices_produced_ >= kProbeChoices && list_hits_ * 4 < choices_produced_) ||
-                     value_bytes_ + (list_slots_.capacity() + list_keys_.capacity()) * sizeof(Word) +
-                             list_key_begin_.capacity() * sizeof(std::size_t) >
-                         ctx_.budget / 16);
+                     value_bytes_ + lists_.bytes() > ctx_.budget / 16);
 }
 
 void SharedLists::stop() {
@@ -125,9 +92,7 @@ void SharedLists::stop() {
   value_bytes_ = 0;
   values_ = SpanIndex<Word>();
   shapes_ = SpanIndex<Word>();
-  list_slots_ = {};
-  list_keys_ = {};
-  list_key_begin_ = {0};
+  lists_ = SpanIndex<Word>(kFirstListSlots);
 }
 
 }  // namespace gr1x::enumeration

@@ -56,8 +56,6 @@ class SharedLists {
   void stop();
 
  private:
-  void grow_lists();
-
   const EnumerationContext& ctx_;
   const std::size_t W_;
   bool active_;
@@ -70,14 +68,10 @@ class SharedLists {
   std::vector<Word> scratch_;  // shape_id()'s key, list_for()'s x' masked
   std::size_t value_bytes_ = 0;
   // The lists by their whole key, one lookup per choice: [shape and the
-  // number of values, x' part, the values two to a word]. Open addressing
-  // over list ids (a 32-bit hash tag and the id per slot); the keys, of
-  // varying length, stay in list_keys_ from list_key_begin_[id]. A chain of
+  // number of values, x' part, the values two to a word]. A chain of
   // fixed-width parts, one per pattern, cost a cache miss per pattern: on
   // the evasion family, with a pattern per robot move, most of the build.
-  std::vector<Word> list_slots_;
-  std::vector<Word> list_keys_;
-  std::vector<std::size_t> list_key_begin_{0};
+  SpanIndex<Word> lists_;
   std::vector<Word> list_key_;  // list_for()'s scratch
 };
 
