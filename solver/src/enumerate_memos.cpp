@@ -32,9 +32,11 @@ constexpr std::size_t kProbeBundles = 2048;
 constexpr std::size_t kProbeMoves = std::size_t{1} << 12;
 
 std::atomic<MoveReplayMutation> g_replay_mutation{MoveReplayMutation::None};
+std::atomic<MoveGroupMutation> g_group_mutation{MoveGroupMutation::None};
 }  // namespace
 
 void set_move_replay_mutation(MoveReplayMutation mutation) { g_replay_mutation.store(mutation); }
+void set_move_group_mutation(MoveGroupMutation mutation) { g_group_mutation.store(mutation); }
 
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx),
@@ -44,7 +46,7 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
       sys_core_(eval.compiler(), ctx.num_vars),
       sys_dep_(eval.compiler(), ctx.num_vars),
       contexts_index_(ctx.words + 1),
-      move_groups_index_(1) {
+      move_pairs_index_(1) {
   dep_key_.assign(W_, 0);
   move_key_.assign(W_, 0);
   context_key_.assign(W_ + 1, 0);
@@ -387,19 +389,42 @@ void TransitionMemos::forget_completion_values() {
   clear_move_memo();
 }
 
-void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_patterns) {
+void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core,
+                                  std::size_t num_patterns, std::uint32_t shape) {
   pattern_rows_known_ = false;
   group_ = kNoTable;
   recording_ = false;
   replay_ = nullptr;
-  if (!move_memo_on_ || !shared_memos_) return;
-  const Word key = Word{context_} | Word{core_id_} << 32;
-  const auto [group, fresh] = move_groups_index_.find_or_add(&key, move_group_keys_);
-  if (fresh) {
-    move_group_table_.push_back(kNoTable);
-    move_bytes_ += 2 * sizeof(Word);
-    if (num_moves < kEagerGroupMoves) return;
+  // A bundle without moves has no core solutions (Producer::search), so no
+  // patterns: nothing to look up, and its pair must not name the group of
+  // no patterns for the pair's bundles with moves.
+  if (!move_memo_on_ || !shared_memos_ || num_moves == 0) return;
+  // The group's key is a function of the context and the core list (the
+  // core solutions, hence the patterns and the shape): made once per pair.
+  const Word pair = Word{context_} | Word{core_id_} << 32;
+  const auto [pair_id, new_pair] = move_pairs_index_.find_or_add(&pair, move_pair_keys_);
+  if (new_pair) {
+    const DepContext& c = contexts_[context_];
+    const MoveGroupMutation mutation = g_group_mutation.load(std::memory_order_relaxed);
+    std::vector<Word>& key = move_group_key_;
+    key.resize(2 + (mutation == MoveGroupMutation::PerCoreList ? 0 : num_patterns * W_));
+    key[0] = context_;
+    key[1] = mutation == MoveGroupMutation::PerCoreList    ? core_id_
+             : mutation == MoveGroupMutation::WithoutShape ? 0
+                                                           : shape;
+    Word* at = key.data() + 2;
+    for (std::size_t p = 0; p < num_patterns && mutation != MoveGroupMutation::PerCoreList; ++p)
+      for (std::size_t w = 0; w < W_; ++w) *at++ = core[pattern_core[p] * W_ + w] & c.reads[w];
+    const auto [group, fresh] = move_groups_index_.find_or_add(key.data(), key.size());
+    pair_groups_.push_back(group);
+    move_bytes_ += 3 * sizeof(Word);
+    if (fresh) {
+      move_group_table_.push_back(kNoTable);
+      move_bytes_ += (key.size() + 3) * sizeof(Word);
+      if (num_moves < kEagerGroupMoves) return;
+    }
   }
+  const std::uint32_t group = pair_groups_[pair_id];
   std::uint32_t& table = move_group_table_[group];
   if (table == kNoTable) {
     table = static_cast<std::uint32_t>(move_groups_.size());
@@ -429,8 +454,7 @@ void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_pattern
     return;
   }
   // Recorded afresh when the bundle before did not finish it (an error, or moves not memoised).
-  if ((g.run_env != kNoRun && g.run_env != moves_id_) || num_moves == 0 ||
-      run_entries_.size() + num_moves >= kUnfinishedRun)
+  if ((g.run_env != kNoRun && g.run_env != moves_id_) || run_entries_.size() + num_moves >= kUnfinishedRun)
     return;
   g.run_env = moves_id_;
   g.run_begin = static_cast<std::uint32_t>(run_entries_.size());
@@ -440,8 +464,10 @@ void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_pattern
 }
 
 void TransitionMemos::clear_move_memo() {
+  move_pairs_index_.clear();
+  move_pair_keys_.clear();
+  pair_groups_.clear();
   move_groups_index_.clear();
-  move_group_keys_.clear();
   move_group_table_.clear();
   move_groups_.clear();
   run_entries_.clear();

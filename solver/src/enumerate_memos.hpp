@@ -29,6 +29,11 @@ class SharedLists;
 // late (the last move takes the first's), which the tests must catch.
 enum class MoveReplayMutation { None, Off, Rotated };
 void set_move_replay_mutation(MoveReplayMutation mutation);
+// Likewise for the move groups' key: PerCoreList keys a group by its
+// context and core list (the reference), WithoutShape leaves the shape out
+// (a move's list is then named by another shape's), which the tests must catch.
+enum class MoveGroupMutation { None, PerCoreList, WithoutShape };
+void set_move_group_mutation(MoveGroupMutation mutation);
 
 // What the system's second phase needs for a pair (core pieces, x'-reading pieces).
 struct DepContext {
@@ -84,14 +89,16 @@ class TransitionMemos {
   const Word* completion_words() const { return dep_ext_.data(); }
   // Phase 2 of environment move `xv` for each of the bundle's `num_patterns`
   // patterns (pattern p's core solution at `core` + W·pattern_core[p]),
-  // memoised on (context, core list, the inputs the context reads and, with
+  // memoised on (context, the bundle's shape, what the context reads of
+  // each pattern's core solution, the inputs the context reads and, with
   // `lists`, those a state keeps): every pattern's completions are a
-  // function of the context and the fixed slots it reads, the patterns of
-  // the context and the core list, and a move's list of successors of
-  // those and of x' as a state keeps it. One lookup per move instead of one
-  // per pattern, and one per list. Call begin_moves() first in each bundle,
-  // with the number of its moves and patterns.
-  void begin_moves(std::size_t num_moves, std::size_t num_patterns);
+  // function of the context and the fixed slots it reads, and a move's
+  // list of successors of those, of the shape and of x' as a state keeps
+  // it. One lookup per move instead of one per pattern, and one per list.
+  // Call begin_moves() first in each bundle, with the number of its moves,
+  // its patterns as for move_completions() and its shape (0 without lists).
+  void begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core, std::size_t num_patterns,
+                   std::uint32_t shape);
   MoveCompletions move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
                                    std::size_t num_patterns, SharedLists* lists);
   // Whether this bundle repeats its group's run (see replay_): then its
@@ -235,8 +242,11 @@ class TransitionMemos {
   std::vector<Word> dep_key_, dep_ext_, masked_values_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry
   std::vector<std::uint32_t> dep_values_;                        // per completion memo entry
-  // move_completions()'s memo, in two levels: a group per (context, core
-  // list), found once per bundle, and in it the moves by x' masked. A
+  // move_completions()'s memo, in two levels: a group per (context, shape,
+  // patterns as the context reads them), found once per bundle, and in it
+  // the moves by x' masked. Bundles of different core lists whose patterns
+  // read alike share a group, and its run (CleanRooms: 58 groups, not the
+  // 154 of (context, core list); networks 382, not 3,840). A
   // bundle's moves then look in a table of their own group (for the
   // evasion family a few thousand moves, not a few hundred thousand): in
   // cache. Dropped with the phase-2 memos, and for good when it hits too rarely.
@@ -261,8 +271,13 @@ class TransitionMemos {
   };
   static constexpr FormulaId kNoRun = FormulaId(-1);
   static constexpr std::uint32_t kUnfinishedRun = ~std::uint32_t{0};
-  KeyIndex move_groups_index_;  // [context | core list id << 32] → group
-  std::vector<Word> move_group_keys_, move_key_, move_start_;
+  // [context, shape, each pattern's core solution masked to what the
+  // context reads] → group; and [context | core list id << 32] → its group
+  // at pair_groups_[id], one lookup per bundle.
+  SpanIndex<Word> move_groups_index_;
+  KeyIndex move_pairs_index_;
+  std::vector<std::uint32_t> pair_groups_;
+  std::vector<Word> move_pair_keys_, move_group_key_, move_key_, move_start_;
   static constexpr std::uint32_t kNoTable = ~std::uint32_t{0};
   static constexpr std::size_t kEagerGroupMoves = 8;
   std::vector<std::uint32_t> move_group_table_;  // per group: its index in move_groups_, or kNoTable

@@ -84,7 +84,7 @@ void Producer::successors(BundleMoves& out) {
   const std::uint32_t shape = lists ? lists->shape_id(core_.data(), pattern_of_.data(), num_core) : 0;
   values_of_pattern_.resize(patterns_.size());
   const std::size_t num_moves = moves_.size() / W_;
-  memos_.begin_moves(num_moves, patterns_.size());
+  memos_.begin_moves(num_moves, core_.data(), patterns_.data(), patterns_.size(), shape);
   // batch.size() / W_, kept as it changes: a division per move was a tenth of a replayed move.
   std::uint32_t end = 0;
   // One loop per way of finding a move's completions, each compiled on its

@@ -8,6 +8,7 @@
 #include "brute_force_game.hpp"
 #include "gr1x/game.hpp"
 #include "gr1x/ltlmop.hpp"
+#include "gr1x/slugsin.hpp"
 #include "gr1x/solver.hpp"
 #include "test_support.hpp"
 
@@ -390,6 +391,42 @@ TEST(BuildGame, ReplayedMovesGiveTheSameGame) {
   EXPECT_EQ(replayed.num_states(), 586u);
   EXPECT_EQ(test::graph_difference(replayed, reference), "");
   EXPECT_NE(test::graph_difference(build(enumeration::MoveReplayMutation::Rotated), reference), "");
+}
+
+// Move groups (enumerate_memos.hpp) are keyed by what their moves'
+// completions and lists depend on (context, shape, what the context reads
+// of each pattern's core solution), not by the core list: CleanRooms' 154
+// (context, core list) pairs share 58 groups and their runs. The game must
+// be the one built with a group per pair, with one thread and two; a key
+// without the shape must change it. error_resilience has bundles without
+// moves whose (context, core list) recurs in bundles with moves: a group
+// keyed by the former (no patterns) handed the latter ranges past its
+// entries (one choice fewer with one thread, a garbage size with two).
+TEST(BuildGame, MoveGroupsSharedAcrossCoreListsGiveTheSameGame) {
+  using enumeration::MoveGroupMutation;
+  auto build = [](const Spec& s, unsigned threads, MoveGroupMutation m) {
+    BuildOptions opt;
+    opt.threads = threads;
+    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+    enumeration::set_move_group_mutation(m);
+    GameGraph g = build_game(s, opt);
+    enumeration::set_move_group_mutation(MoveGroupMutation::None);
+    return g;
+  };
+  const Spec clean = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  const Spec resilience = read_slugsin_file(test::data_path("slugs/error_resilience_exampleA.slugsin"));
+  // The shared builds first: a read past a group's entries would find a
+  // reference build's freed entries, the same ranges, in its place.
+  for (const Spec* s : {&resilience, &clean}) {
+    const GameGraph one = build(*s, 1, MoveGroupMutation::None), two = build(*s, 2, MoveGroupMutation::None);
+    const GameGraph reference = build(*s, 1, MoveGroupMutation::PerCoreList);
+    SCOPED_TRACE(s == &clean ? "CleanRooms" : "error_resilience");
+    EXPECT_EQ(test::graph_difference(one, reference), "");
+    EXPECT_EQ(test::graph_difference(two, reference), "");
+  }
+  EXPECT_NE(test::graph_difference(build(clean, 1, MoveGroupMutation::WithoutShape),
+                                   build(clean, 1, MoveGroupMutation::PerCoreList)),
+            "");
 }
 
 }  // namespace
