@@ -390,8 +390,10 @@ void TransitionMemos::forget_completion_values() {
 }
 
 void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core,
-                                  std::size_t num_patterns, std::uint32_t shape) {
+                                  std::size_t num_patterns, const std::uint32_t* pattern_of, std::size_t num_core,
+                                  SharedLists* lists) {
   pattern_rows_known_ = false;
+  shape_ = kNoShape;
   group_ = kNoTable;
   recording_ = false;
   replay_ = nullptr;
@@ -404,6 +406,9 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
   const Word pair = Word{context_} | Word{core_id_} << 32;
   const auto [pair_id, new_pair] = move_pairs_index_.find_or_add(&pair, move_pair_keys_);
   if (new_pair) {
+    const std::uint32_t shape = lists ? lists->shape_id(core, pattern_of, num_core) : 0;
+    pair_shapes_.push_back(shape);
+    shape_ = shape;
     const DepContext& c = contexts_[context_];
     const MoveGroupMutation mutation = g_group_mutation.load(std::memory_order_relaxed);
     std::vector<Word>& key = move_group_key_;
@@ -417,13 +422,14 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
       for (std::size_t w = 0; w < W_; ++w) *at++ = core[pattern_core[p] * W_ + w] & c.reads[w];
     const auto [group, fresh] = move_groups_index_.find_or_add(key.data(), key.size());
     pair_groups_.push_back(group);
-    move_bytes_ += 3 * sizeof(Word);
+    move_bytes_ += 4 * sizeof(Word);
     if (fresh) {
       move_group_table_.push_back(kNoTable);
       move_bytes_ += (key.size() + 3) * sizeof(Word);
       if (num_moves < kEagerGroupMoves) return;
     }
   }
+  if (!new_pair) shape_ = pair_shapes_[pair_id];
   const std::uint32_t group = pair_groups_[pair_id];
   std::uint32_t& table = move_group_table_[group];
   if (table == kNoTable) {
@@ -467,6 +473,7 @@ void TransitionMemos::clear_move_memo() {
   move_pairs_index_.clear();
   move_pair_keys_.clear();
   pair_groups_.clear();
+  pair_shapes_.clear();
   move_groups_index_.clear();
   move_group_table_.clear();
   move_groups_.clear();

@@ -18,11 +18,10 @@
 #include "enumerate_key_index.hpp"
 #include "enumerate_moves.hpp"
 #include "enumerate_partial_eval.hpp"
+#include "enumerate_shared_lists.hpp"
 #include "move_search.hpp"
 
 namespace gr1x::enumeration {
-
-class SharedLists;
 
 // Mutation checks (tests only, set before a build): Off builds without
 // replaying moves (the reference), Rotated replays a run's entries one move
@@ -97,8 +96,13 @@ class TransitionMemos {
   // it. One lookup per move instead of one per pattern, and one per list.
   // Call begin_moves() first in each bundle, with the number of its moves,
   // its patterns as for move_completions() and its shape (0 without lists).
+  // With `lists`, a group's key names the bundle's shape, from its core
+  // solutions and the pattern of each (`pattern_of`, `num_core` of them),
+  // once per (context, core list): bundle_shape() gives it, or kNoShape
+  // when begin_moves() did not need it.
   void begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core, std::size_t num_patterns,
-                   std::uint32_t shape);
+                   const std::uint32_t* pattern_of, std::size_t num_core, SharedLists* lists);
+  std::uint32_t bundle_shape() const { return shape_; }
   MoveCompletions move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
                                    std::size_t num_patterns, SharedLists* lists);
   // Whether this bundle repeats its group's run (see replay_): then its
@@ -276,7 +280,8 @@ class TransitionMemos {
   // at pair_groups_[id], one lookup per bundle.
   SpanIndex<Word> move_groups_index_;
   KeyIndex move_pairs_index_;
-  std::vector<std::uint32_t> pair_groups_;
+  std::vector<std::uint32_t> pair_groups_, pair_shapes_;
+  std::uint32_t shape_ = kNoShape;  // the bundle's, when its pair's group named it
   std::vector<Word> move_pair_keys_, move_group_key_, move_key_, move_start_;
   static constexpr std::uint32_t kNoTable = ~std::uint32_t{0};
   static constexpr std::size_t kEagerGroupMoves = 8;

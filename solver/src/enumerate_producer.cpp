@@ -81,10 +81,11 @@ void Producer::successors(BundleMoves& out) {
   out.lists.clear();
   const std::size_t num_core = core_.size() / W_;
   SharedLists* lists = lists_.active() ? &lists_ : nullptr;
-  const std::uint32_t shape = lists ? lists->shape_id(core_.data(), pattern_of_.data(), num_core) : 0;
   values_of_pattern_.resize(patterns_.size());
   const std::size_t num_moves = moves_.size() / W_;
-  memos_.begin_moves(num_moves, core_.data(), patterns_.data(), patterns_.size(), shape);
+  memos_.begin_moves(num_moves, core_.data(), patterns_.data(), patterns_.size(), pattern_of_.data(), num_core, lists);
+  // Named when a list must be looked up: most replayed bundles' lists are all known.
+  std::uint32_t shape = memos_.bundle_shape();
   // batch.size() / W_, kept as it changes: a division per move was a tenth of a replayed move.
   std::uint32_t end = 0;
   // One loop per way of finding a move's completions, each compiled on its
@@ -102,6 +103,7 @@ void Producer::successors(BundleMoves& out) {
           out.ends.push_back(end);
           continue;
         }
+        if (shape == kNoShape) shape = lists->shape_id(core_.data(), pattern_of_.data(), num_core);
         for (std::size_t p = 0; p < patterns_.size(); ++p) values_of_pattern_[p] = ranges_[p].value;
         const auto [list, fresh] = lists->list_for(shape, xv, values_of_pattern_.data(), patterns_.size());
         if (done.list) *done.list = list;  // kNoList when no more ids were left: asked again next time

@@ -24,6 +24,9 @@
 
 namespace gr1x::enumeration {
 
+// No shape id (ids are dense from 0).
+constexpr std::uint32_t kNoShape = ~std::uint32_t{0};
+
 class SharedLists {
  public:
   explicit SharedLists(const EnumerationContext& ctx);
