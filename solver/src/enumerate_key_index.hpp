@@ -151,7 +151,6 @@ class KeyIndex {
 template <class T>
 class SpanIndex {
  public:
-  static constexpr std::uint32_t kAbsent = ~std::uint32_t{0};
   // `first_slots`: the first table's, a power of two (a table known to
   // grow large starts large: each doubling rehashes every key).
   explicit SpanIndex(std::size_t first_slots = 64) : first_slots_(first_slots) {}
@@ -171,10 +170,6 @@ class SpanIndex {
     return {id, true};
   }
   std::pair<std::uint32_t, bool> find_or_add(std::span<const T> key) { return find_or_add(key.data(), key.size()); }
-  // The id of `key`, or kAbsent.
-  std::uint32_t find(const T* key, std::size_t len) const {
-    return slots_.empty() ? kAbsent : probe(key, len, hash(key, len)).second;
-  }
   std::size_t size() const { return begin_.size() - 1; }
   std::span<const T> key(std::uint32_t id) const { return {keys_.data() + begin_[id], begin_[id + 1] - begin_[id]}; }
   void clear() {
@@ -188,6 +183,7 @@ class SpanIndex {
 
  private:
   static constexpr Word kEmpty = ~Word{0};
+  static constexpr std::uint32_t kAbsent = ~std::uint32_t{0};
   // The slot where `key` is, or the empty one where it would go, and its id
   // (kAbsent: not there). The key decides, not the tag: a loop, not
   // std::equal, whose memcmp call cost more than the compare of keys of a

@@ -69,15 +69,10 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
   key[1] = x_part;
   for (std::size_t p = 0; p < num_values; p += 2)
     key[2 + p / 2] = Word{values[p]} | (p + 1 < num_values ? Word{values[p + 1]} << 32 : 0);
-  // Ids leave bit 31 to kFreshList: past that, new lists are not shared
-  // (kNoList | kFreshList == kNoList).
-  if (lists_.size() >= kFreshList - 1) {
-    const std::uint32_t id = lists_.find(key, len);
-    if (id == SpanIndex<Word>::kAbsent) return {kNoList, true};
-    ++list_hits_;
-    return {id, false};
-  }
   const auto [id, fresh] = lists_.find_or_add(key, len);
+  // Ids leave bit 31 to kFreshList: a list past that is not shared
+  // (kNoList | kFreshList == kNoList).
+  if (id >= kFreshList - 1) return {kNoList, true};
   list_hits_ += !fresh;
   return {id, fresh};
 }
