@@ -32,9 +32,11 @@ constexpr std::size_t kProbeBundles = 2048;
 constexpr std::size_t kProbeMoves = std::size_t{1} << 12;
 
 std::atomic<MoveReplayMutation> g_replay_mutation{MoveReplayMutation::None};
+std::atomic<MoveGroupMutation> g_group_mutation{MoveGroupMutation::None};
 }  // namespace
 
 void set_move_replay_mutation(MoveReplayMutation mutation) { g_replay_mutation.store(mutation); }
+void set_move_group_mutation(MoveGroupMutation mutation) { g_group_mutation.store(mutation); }
 
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx),
@@ -44,7 +46,7 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
       sys_core_(eval.compiler(), ctx.num_vars),
       sys_dep_(eval.compiler(), ctx.num_vars),
       contexts_index_(ctx.words + 1),
-      move_groups_index_(1) {
+      move_pairs_index_(1) {
   dep_key_.assign(W_, 0);
   move_key_.assign(W_, 0);
   context_key_.assign(W_ + 1, 0);
@@ -137,14 +139,18 @@ std::span<const Word> TransitionMemos::solutions(detail::MoveSearch& moves, Form
 // The grid's letter i while letter i is pending: `--free` has 2^8 moves
 // per bundle, of which 2^(8 - pending) differ.
 std::span<const Word> TransitionMemos::env_moves() {
-  if (!ctx_.reduce) return solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  if (!ctx_.reduce) {
+    moves_id_ = env_id_;
+    return solutions(env_moves_, loaded_env_, moves_id_, lists_->env, env_memo_);
+  }
   if (shared_memos_) {
     if (env_decisions_index_.size() <= env_id_) env_decisions_index_.resize(list_ids_.size(), kNotKnown);
     if (const std::size_t found = env_decisions_index_[env_id_]; found != kNotKnown) {
       const Word* known = env_decisions_.data() + found;
       env_moves_.set_decision_mask(known);
       const std::size_t undecided = known[W_];
-      const std::span<const Word> moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+      moves_id_ = static_cast<FormulaId>(known[W_ + 1]);
+      const std::span<const Word> moves = solutions(env_moves_, loaded_env_, moves_id_, lists_->env, env_memo_);
       if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
       return moves;
     }
@@ -164,12 +170,22 @@ std::span<const Word> TransitionMemos::env_moves() {
         std::popcount(ctx_.input_mask[w] & ~ctx_.label_only_mask[w] & ~env_decision_[w]));
   }
   env_moves_.set_decision_mask(env_decision_.data());
+  moves_id_ = kUnshared;
   if (shared_memos_) {
+    // The search's id: its residuals and the decision mask, in 32-bit halves.
+    env_key_list_.assign(lists_->env.begin(), lists_->env.end());
+    env_key_list_.push_back(FormulaId(-4));  // separates the mask
+    for (std::size_t w = 0; w < W_; ++w) {
+      env_key_list_.push_back(static_cast<FormulaId>(env_decision_[w]));
+      env_key_list_.push_back(static_cast<FormulaId>(env_decision_[w] >> 32));
+    }
+    moves_id_ = list_id(env_key_list_);
     env_decisions_index_[env_id_] = env_decisions_.size();
     env_decisions_.insert(env_decisions_.end(), env_decision_.begin(), env_decision_.end());
     env_decisions_.push_back(undecided);
+    env_decisions_.push_back(moves_id_);
   }
-  const std::span<const Word> moves = solutions(env_moves_, loaded_env_, env_id_, lists_->env, env_memo_);
+  const std::span<const Word> moves = solutions(env_moves_, loaded_env_, moves_id_, lists_->env, env_memo_);
   if (undecided) moves_skipped_ += (moves.size() / W_) * ((undecided < 63 ? std::uint64_t{1} << undecided : ~std::uint64_t{0} >> 1) - 1);
   return moves;
 }
@@ -373,19 +389,48 @@ void TransitionMemos::forget_completion_values() {
   clear_move_memo();
 }
 
-void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_patterns) {
+void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core,
+                                  std::size_t num_patterns, const std::uint32_t* pattern_of, std::size_t num_core,
+                                  SharedLists* lists) {
   pattern_rows_known_ = false;
+  shape_ = kNoShape;
   group_ = kNoTable;
   recording_ = false;
   replay_ = nullptr;
-  if (!move_memo_on_ || !shared_memos_) return;
-  const Word key = Word{context_} | Word{core_id_} << 32;
-  const auto [group, fresh] = move_groups_index_.find_or_add(&key, move_group_keys_);
-  if (fresh) {
-    move_group_table_.push_back(kNoTable);
-    move_bytes_ += 2 * sizeof(Word);
-    if (num_moves < kEagerGroupMoves) return;
+  // A bundle without moves has no core solutions (Producer::search), so no
+  // patterns: nothing to look up, and its pair must not name the group of
+  // no patterns for the pair's bundles with moves.
+  if (!move_memo_on_ || !shared_memos_ || num_moves == 0) return;
+  // The group's key is a function of the context and the core list (the
+  // core solutions, hence the patterns and the shape): made once per pair.
+  const Word pair = Word{context_} | Word{core_id_} << 32;
+  const auto [pair_id, new_pair] = move_pairs_index_.find_or_add(&pair, move_pair_keys_);
+  if (new_pair) {
+    const std::uint32_t shape = lists ? lists->shape_id(core, pattern_of, num_core) : 0;
+    pair_shapes_.push_back(shape);
+    shape_ = shape;
+    const DepContext& c = contexts_[context_];
+    const MoveGroupMutation mutation = g_group_mutation.load(std::memory_order_relaxed);
+    std::vector<Word>& key = move_group_key_;
+    key.resize(2 + (mutation == MoveGroupMutation::PerCoreList ? 0 : num_patterns * W_));
+    key[0] = context_;
+    key[1] = mutation == MoveGroupMutation::PerCoreList    ? core_id_
+             : mutation == MoveGroupMutation::WithoutShape ? 0
+                                                           : shape;
+    Word* at = key.data() + 2;
+    for (std::size_t p = 0; p < num_patterns && mutation != MoveGroupMutation::PerCoreList; ++p)
+      for (std::size_t w = 0; w < W_; ++w) *at++ = core[pattern_core[p] * W_ + w] & c.reads[w];
+    const auto [group, fresh] = move_groups_index_.find_or_add(key.data(), key.size());
+    pair_groups_.push_back(group);
+    move_bytes_ += 4 * sizeof(Word);
+    if (fresh) {
+      move_group_table_.push_back(kNoTable);
+      move_bytes_ += (key.size() + 3) * sizeof(Word);
+      if (num_moves < kEagerGroupMoves) return;
+    }
   }
+  if (!new_pair) shape_ = pair_shapes_[pair_id];
+  const std::uint32_t group = pair_groups_[pair_id];
   std::uint32_t& table = move_group_table_[group];
   if (table == kNoTable) {
     table = static_cast<std::uint32_t>(move_groups_.size());
@@ -402,7 +447,7 @@ void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_pattern
   MoveGroup& g = move_groups_[table];
   const MoveReplayMutation mutation = g_replay_mutation.load(std::memory_order_relaxed);
   if (mutation == MoveReplayMutation::Off) return;
-  if (g.run_env == env_id_ && g.run_end != kUnfinishedRun) {
+  if (g.run_env == moves_id_ && g.run_end != kUnfinishedRun) {
     // Counted as the lookups they stand for: trim() judges the memo by them.
     move_lookups_ += num_moves;
     move_hits_ += num_moves;
@@ -415,10 +460,9 @@ void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_pattern
     return;
   }
   // Recorded afresh when the bundle before did not finish it (an error, or moves not memoised).
-  if ((g.run_env != kNoRun && g.run_env != env_id_) || num_moves == 0 ||
-      run_entries_.size() + num_moves >= kUnfinishedRun)
+  if ((g.run_env != kNoRun && g.run_env != moves_id_) || run_entries_.size() + num_moves >= kUnfinishedRun)
     return;
-  g.run_env = env_id_;
+  g.run_env = moves_id_;
   g.run_begin = static_cast<std::uint32_t>(run_entries_.size());
   recording_ = true;
   moves_left_ = num_moves;
@@ -426,8 +470,11 @@ void TransitionMemos::begin_moves(std::size_t num_moves, std::size_t num_pattern
 }
 
 void TransitionMemos::clear_move_memo() {
+  move_pairs_index_.clear();
+  move_pair_keys_.clear();
+  pair_groups_.clear();
+  pair_shapes_.clear();
   move_groups_index_.clear();
-  move_group_keys_.clear();
   move_group_table_.clear();
   move_groups_.clear();
   run_entries_.clear();

@@ -18,17 +18,21 @@
 #include "enumerate_key_index.hpp"
 #include "enumerate_moves.hpp"
 #include "enumerate_partial_eval.hpp"
+#include "enumerate_shared_lists.hpp"
 #include "move_search.hpp"
 
 namespace gr1x::enumeration {
-
-class SharedLists;
 
 // Mutation checks (tests only, set before a build): Off builds without
 // replaying moves (the reference), Rotated replays a run's entries one move
 // late (the last move takes the first's), which the tests must catch.
 enum class MoveReplayMutation { None, Off, Rotated };
 void set_move_replay_mutation(MoveReplayMutation mutation);
+// Likewise for the move groups' key: PerCoreList keys a group by its
+// context and core list (the reference), WithoutShape leaves the shape out
+// (a move's list is then named by another shape's), which the tests must catch.
+enum class MoveGroupMutation { None, PerCoreList, WithoutShape };
+void set_move_group_mutation(MoveGroupMutation mutation);
 
 // What the system's second phase needs for a pair (core pieces, x'-reading pieces).
 struct DepContext {
@@ -84,14 +88,21 @@ class TransitionMemos {
   const Word* completion_words() const { return dep_ext_.data(); }
   // Phase 2 of environment move `xv` for each of the bundle's `num_patterns`
   // patterns (pattern p's core solution at `core` + W·pattern_core[p]),
-  // memoised on (context, core list, the inputs the context reads and, with
+  // memoised on (context, the bundle's shape, what the context reads of
+  // each pattern's core solution, the inputs the context reads and, with
   // `lists`, those a state keeps): every pattern's completions are a
-  // function of the context and the fixed slots it reads, the patterns of
-  // the context and the core list, and a move's list of successors of
-  // those and of x' as a state keeps it. One lookup per move instead of one
-  // per pattern, and one per list. Call begin_moves() first in each bundle,
-  // with the number of its moves and patterns.
-  void begin_moves(std::size_t num_moves, std::size_t num_patterns);
+  // function of the context and the fixed slots it reads, and a move's
+  // list of successors of those, of the shape and of x' as a state keeps
+  // it. One lookup per move instead of one per pattern, and one per list.
+  // Call begin_moves() first in each bundle, with the number of its moves,
+  // its patterns as for move_completions() and its shape (0 without lists).
+  // With `lists`, a group's key names the bundle's shape, from its core
+  // solutions and the pattern of each (`pattern_of`, `num_core` of them),
+  // once per (context, core list): bundle_shape() gives it, or kNoShape
+  // when begin_moves() did not need it.
+  void begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core, std::size_t num_patterns,
+                   const std::uint32_t* pattern_of, std::size_t num_core, SharedLists* lists);
+  std::uint32_t bundle_shape() const { return shape_; }
   MoveCompletions move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
                                    std::size_t num_patterns, SharedLists* lists);
   // Whether this bundle repeats its group's run (see replay_): then its
@@ -159,13 +170,19 @@ class TransitionMemos {
   // The bundle being expanded.
   const BundleResiduals* lists_ = nullptr;
   FormulaId env_id_ = 0, core_id_ = 0, dep_id_ = 0;
-  // reduce_choices: the environment's search is keyed by its residuals and
-  // the x'-reading ones of ρs, which decide the inputs it must decide.
+  // reduce_choices: env_id_ names the environment's residuals and the
+  // x'-reading ones of ρs, which decide the inputs it must decide.
   std::vector<FormulaId> env_key_list_;
   std::vector<Word> env_decision_, dep_decision_;
-  // The decision mask and undecided inputs per env_id_ (shared memos only):
-  // W words and the count, from env_decisions_index_[id] (kNotKnown: not
-  // yet). Finding them visited every piece of the bundle's residuals.
+  // The id the environment's moves are memoised by: its residuals and, with
+  // reduce_choices, the decision mask, which is all its solutions depend
+  // on. Bundles whose x'-reading residuals differ but mention the same
+  // inputs share one search (example_outermost: 1,338 searches for 1,873
+  // env_id_s; the evasion family 52 for 972).
+  FormulaId moves_id_ = 0;
+  // The decision mask, undecided inputs and moves_id_ per env_id_ (shared
+  // memos only): W words, the count and the id, from env_decisions_index_[id]
+  // (kNotKnown: not yet). Finding them visited every piece of the bundle's residuals.
   std::vector<std::size_t> env_decisions_index_;
   std::vector<Word> env_decisions_;
   std::uint64_t moves_skipped_ = 0;
@@ -229,8 +246,11 @@ class TransitionMemos {
   std::vector<Word> dep_key_, dep_ext_, masked_values_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry
   std::vector<std::uint32_t> dep_values_;                        // per completion memo entry
-  // move_completions()'s memo, in two levels: a group per (context, core
-  // list), found once per bundle, and in it the moves by x' masked. A
+  // move_completions()'s memo, in two levels: a group per (context, shape,
+  // patterns as the context reads them), found once per bundle, and in it
+  // the moves by x' masked. Bundles of different core lists whose patterns
+  // read alike share a group, and its run (CleanRooms: 58 groups, not the
+  // 154 of (context, core list); networks 382, not 3,840). A
   // bundle's moves then look in a table of their own group (for the
   // evasion family a few thousand moves, not a few hundred thousand): in
   // cache. Dropped with the phase-2 memos, and for good when it hits too rarely.
@@ -248,21 +268,27 @@ class TransitionMemos {
     std::vector<Word> keys;
     std::vector<std::uint32_t> first, list;  // per entry: its ranges' offset, its list
     std::vector<MoveCompletions::Range> ranges;
-    // Its run (see replay_): the env list id whose moves it names, and its
+    // Its run (see replay_): the moves_id_ whose moves it names, and its
     // entries at run_entries_[run_begin, run_end) once recorded.
     FormulaId run_env = kNoRun;
     std::uint32_t run_begin = 0, run_end = kUnfinishedRun;
   };
   static constexpr FormulaId kNoRun = FormulaId(-1);
   static constexpr std::uint32_t kUnfinishedRun = ~std::uint32_t{0};
-  KeyIndex move_groups_index_;  // [context | core list id << 32] → group
-  std::vector<Word> move_group_keys_, move_key_, move_start_;
+  // [context, shape, each pattern's core solution masked to what the
+  // context reads] → group; and [context | core list id << 32] → its group
+  // at pair_groups_[id], one lookup per bundle.
+  SpanIndex<Word> move_groups_index_;
+  KeyIndex move_pairs_index_;
+  std::vector<std::uint32_t> pair_groups_, pair_shapes_;
+  std::uint32_t shape_ = kNoShape;  // the bundle's, when its pair's group named it
+  std::vector<Word> move_pair_keys_, move_group_key_, move_key_, move_start_;
   static constexpr std::uint32_t kNoTable = ~std::uint32_t{0};
   static constexpr std::size_t kEagerGroupMoves = 8;
   std::vector<std::uint32_t> move_group_table_;  // per group: its index in move_groups_, or kNoTable
   std::vector<MoveGroup> move_groups_;
   std::uint32_t group_ = kNoTable;  // the bundle's group's table, or kNoTable: not memoised
-  // A group's bundles with the same environment moves (the same env_id_)
+  // A group's bundles with the same environment moves (the same moves_id_)
   // look up the same keys in the same order. The first bundle of a group's
   // table records its moves' entries as the group's run; a later bundle
   // with the same moves reads them in order (replay_), with no key made or
