@@ -107,24 +107,35 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   const FormulaId zero = is_and ? kFalse : kTrue;
   std::vector<FormulaId>& flat = nary_scratch_;  // never aliases fs (private)
   flat.clear();
+  // Operands often come sorted and unique (a residual's kids, in its
+  // formula's order), and often without a negation: then neither the sort
+  // nor the search for complements has anything to do.
+  bool increasing = true, negations = false;
   for (FormulaId f : fs) {
     if (f == unit) continue;
     if (f == zero) return zero;
-    if (nodes_[f].op == op) {
+    const Op kind = nodes_[f].op;
+    if (kind == op) {
       auto kids = children(f);
+      increasing = increasing && (flat.empty() || flat.back() < kids.front());
+      negations = true;  // not looked at
       flat.insert(flat.end(), kids.begin(), kids.end());
     } else {
+      increasing = increasing && (flat.empty() || flat.back() < f);
+      negations = negations || kind == Op::Not;
       flat.push_back(f);
     }
   }
-  std::sort(flat.begin(), flat.end());
-  flat.erase(std::unique(flat.begin(), flat.end()), flat.end());
-  // a & !a = false, a | !a = true
-  for (FormulaId f : flat) {
-    const auto& n = nodes_[f];
-    if (n.op == Op::Not && std::binary_search(flat.begin(), flat.end(), children_[n.first]))
-      return zero;
+  if (!increasing) {
+    std::sort(flat.begin(), flat.end());
+    flat.erase(std::unique(flat.begin(), flat.end()), flat.end());
   }
+  // a & !a = false, a | !a = true; !a was made after a, so a comes first.
+  if (negations)
+    for (auto it = flat.begin(); it != flat.end(); ++it) {
+      const auto& n = nodes_[*it];
+      if (n.op == Op::Not && std::binary_search(flat.begin(), it, children_[n.first])) return zero;
+    }
   if (flat.empty()) return unit;
   if (flat.size() == 1) return flat[0];
   return make(op, flat);

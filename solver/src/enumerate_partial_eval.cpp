@@ -70,6 +70,7 @@ const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f)
   const auto& n = ctx_.store.node(f);
   NodeSupport s;
   s.known = true;
+  s.split = supports_[f].split;
   std::array<VarId, kSupportMemoVars> vars{};
   std::size_t count = 0;
   auto add = [&](VarId v) {
@@ -209,6 +210,185 @@ PartialEvaluator::TableBits PartialEvaluator::fill_rec(FormulaId f, const VarId*
   return r;
 }
 
+std::uint32_t PartialEvaluator::find_split(FormulaId f) {
+  const FormulaStore& store = ctx_.store;
+  const auto& n = store.node(f);
+  ResidualSplit s;
+  if (n.op == Op::Not) {
+    const FormulaId g = store.children(f)[0];
+    if (supports_[g].split < kFirstSplit) supports_[g].split = find_split(g);
+    if (supports_[g].split < kFirstSplit || supports_[g].split == kNotSplit) return supports_[g].split;
+    const ResidualSplit& gs = splits_[supports_[g].split - kFirstSplit];
+    s.word = gs.word;
+    s.mask = gs.mask;
+    s.vars = gs.vars;
+    s.size = gs.size;
+    s.bits = gs.bits;
+  } else if ((n.op == Op::And || n.op == Op::Or || n.op == Op::Xor) && reads_next(f)) {
+    std::vector<FormulaId> constants;
+    bool after_next = false, constant_after_next = false;
+    for (FormulaId k : store.children(f)) {
+      if (!reads_current(k)) {
+        after_next = true;
+      } else {
+        if (reads_next(k)) return kNotSplit;
+        constants.push_back(k);
+        constant_after_next = constant_after_next || after_next;
+      }
+    }
+    if (constants.empty() || (n.op == Op::Xor && constants.size() > 1 && constant_after_next)) return kNotSplit;
+    // One constant kid with a table (filled whole, its support the same
+    // variables in the same order): the selector is read off the table.
+    // Until the kid's table is made or refused (its second visit), asked
+    // again at the next miss.
+    const NodeSupport* single = nullptr;
+    if (constants.size() == 1) {
+      if (supports_[constants[0]].table == kNoTable || supports_[constants[0]].table == kSeenOnce) return kSplitSeenOnce;
+      const NodeSupport& ks = node_support(constants[0]);
+      if (!ks.wide && ks.table < kNeverTable) single = &ks;
+    }
+    // The kids' own supports, when none is wide (no walk of their formulas).
+    std::vector<VarId> vars;
+    bool wide = false;
+    for (FormulaId k : constants) {
+      const NodeSupport& ks = node_support(k);
+      wide = wide || ks.wide;
+      if (!wide) vars.insert(vars.end(), support_vars_.begin() + ks.first, support_vars_.begin() + ks.first + ks.size);
+    }
+    if (wide) {
+      vars = support(store, constants).current;
+    } else {
+      std::sort(vars.begin(), vars.end());
+      vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+    }
+    const std::size_t words = std::max<std::size_t>(1, (std::size_t{1} << std::min(vars.size(), kSplitVars)) / 64);
+    if (vars.size() > kSplitVars || split_bits_.size() + words > kSplitWords) return kNotSplit;
+    s.bits = static_cast<std::uint32_t>(split_bits_.size());
+    split_bits_.resize(split_bits_.size() + words, n.op == Op::And ? ~Word{0} : 0);
+    if (single) {
+      for (std::size_t j = 0; j < (std::size_t{1} << vars.size()); ++j)
+        if (support_memo_[single->table + j] == FormulaStore::kTrue) split_bits_[s.bits + j / 64] |= Word{1} << (j % 64);
+        else split_bits_[s.bits + j / 64] &= ~(Word{1} << (j % 64));
+    } else {
+      if (split_stamp_.empty()) {
+        split_stamp_.assign(store.size(), 0);
+        split_offset_.assign(store.size(), 0);
+      }
+      if (++split_epoch_ == 0) {
+        std::fill(split_stamp_.begin(), split_stamp_.end(), 0);
+        split_epoch_ = 1;
+      }
+      split_arena_.clear();
+      for (FormulaId k : constants) {
+        const std::size_t at = selector_rec(k, vars, words);
+        for (std::size_t w = 0; w < words; ++w) {
+          Word& acc = split_bits_[s.bits + w];
+          const Word b = split_arena_[at + w];
+          acc = n.op == Op::And ? acc & b : n.op == Op::Or ? acc | b : acc ^ b;
+        }
+      }
+    }
+    s.vars = static_cast<std::uint32_t>(split_vars_.size());
+    s.size = static_cast<std::uint32_t>(vars.size());
+    split_vars_.insert(split_vars_.end(), vars.begin(), vars.end());
+    if (vars.front() / 64 == vars.back() / 64) {
+      s.word = vars.front() / 64;
+      for (VarId v : vars) s.mask |= Word{1} << (v % 64);
+    }
+  } else {
+    return kNotSplit;
+  }
+  splits_.push_back(s);
+  return static_cast<std::uint32_t>(splits_.size() - 1) + kFirstSplit;
+}
+
+std::size_t PartialEvaluator::selector_rec(FormulaId f, const std::vector<VarId>& vars, std::size_t words) {
+  if (split_stamp_[f] == split_epoch_) return split_offset_[f];
+  static constexpr Word kLow[6] = {0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull, 0xF0F0F0F0F0F0F0F0ull,
+                                   0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
+  const FormulaStore& store = ctx_.store;
+  const auto& n = store.node(f);
+  // Kids first: each appends its block, which moves the arena.
+  std::size_t first_kid = 0;
+  for (FormulaId k : store.children(f)) {
+    const std::size_t at = selector_rec(k, vars, words);
+    if (k == store.children(f)[0]) first_kid = at;
+  }
+  const std::size_t at = split_arena_.size();
+  split_arena_.resize(at + words, 0);
+  Word* r = split_arena_.data() + at;
+  // One loop per operator, without a test per word (13 variables: 128 words).
+  switch (n.op) {
+    case Op::False: break;
+    case Op::True: std::fill(r, r + words, ~Word{0}); break;
+    case Op::Var: {
+      const std::size_t i = static_cast<std::size_t>(std::lower_bound(vars.begin(), vars.end(), n.var) - vars.begin());
+      if (i < 6) std::fill(r, r + words, kLow[i]);
+      else
+        for (std::size_t w = 0; w < words; ++w) r[w] = Word{0} - ((w >> (i - 6)) & 1u);
+      break;
+    }
+    case Op::Not: {
+      const Word* b = split_arena_.data() + first_kid;
+      for (std::size_t w = 0; w < words; ++w) r[w] = ~b[w];
+      break;
+    }
+    case Op::And:
+      std::copy_n(split_arena_.data() + first_kid, words, r);
+      for (FormulaId k : store.children(f).subspan(1)) {
+        const Word* b = split_arena_.data() + split_offset_[k];
+        for (std::size_t w = 0; w < words; ++w) r[w] &= b[w];
+      }
+      break;
+    case Op::Or:
+      for (FormulaId k : store.children(f)) {
+        const Word* b = split_arena_.data() + split_offset_[k];
+        for (std::size_t w = 0; w < words; ++w) r[w] |= b[w];
+      }
+      break;
+    case Op::Xor:
+      for (FormulaId k : store.children(f)) {
+        const Word* b = split_arena_.data() + split_offset_[k];
+        for (std::size_t w = 0; w < words; ++w) r[w] ^= b[w];
+      }
+      break;
+  }
+  split_stamp_[f] = split_epoch_;
+  split_offset_[f] = at;
+  return at;
+}
+
+bool PartialEvaluator::split_ready(FormulaId f) {
+  const std::uint32_t index = supports_[f].split - kFirstSplit;
+  if (splits_[index].ready) return true;
+  const FormulaStore& store = ctx_.store;
+  bool ready = true;
+  if (store.node(f).op == Op::Not) {
+    ready = split_ready(store.children(f)[0]);
+  } else {
+    for (FormulaId k : store.children(f))
+      if (!reads_current(k) && next_only_residual_[k] == kNotCached) ready = false;
+  }
+  splits_[index].ready = ready;
+  return ready;
+}
+
+inline unsigned PartialEvaluator::split_selector(const ResidualSplit& s, const Word* current) const {
+  std::size_t index = 0;
+  if (s.word != kManyWords) {
+    index = gather(current[s.word], s.mask);
+  } else {
+    const VarId* vars = split_vars_.data() + s.vars;
+    for (std::size_t i = 0; i < s.size; ++i) index |= std::size_t((current[vars[i] / 64] >> (vars[i] % 64)) & 1u) << i;
+  }
+  return static_cast<unsigned>((split_bits_[s.bits + index / 64] >> (index % 64)) & 1u);
+}
+
+inline FormulaId PartialEvaluator::split_value(const ResidualSplit& s, unsigned selector) const {
+  if (split_mutation_ && s.value[selector ^ 1u] != kNotCached) return s.value[selector ^ 1u];
+  return s.value[selector];
+}
+
 FormulaId PartialEvaluator::negation(FormulaId r) {
   if (r >= negation_.size()) negation_.resize(residuals_.size() + 1024, kNotCached);
   if (negation_[r] == kNotCached) {
@@ -242,6 +422,25 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   }
   const FormulaStore& store = ctx_.store;
   const auto& n = store.node(f);
+  std::uint32_t split = kNotSplit;
+  unsigned selector = 0;
+  if (current && n.op >= Op::Not && splits_on_) {
+    std::uint32_t& state = supports_[f].split;
+    if (state == kSplitSeenOnce) state = find_split(f);
+    else if (state == kSplitUnseen) state = kSplitSeenOnce;
+    if (state >= kFirstSplit && state != kNotSplit) {
+      split = state - kFirstSplit;
+      const ResidualSplit& s = splits_[split];
+      selector = split_selector(s, current);
+      if (const FormulaId known = split_value(s, selector); known != kNotCached) {
+        ++split_hits_;
+        memo_stamp_[f] = epoch_;
+        memo_value_[f] = known;
+        if (slot != kNoSlot) support_memo_[slot] = known;
+        return known;
+      }
+    }
+  }
   FormulaId r = 0;
   switch (n.op) {
     case Op::False: r = FormulaStore::kFalse; break;
@@ -253,9 +452,12 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
     case Op::Not: r = negation(residual_rec(store.children(f)[0], current)); break;
     case Op::And:
     case Op::Or: {
-      // Kids on a shared stack: no allocation per node.
+      // Kids on a shared stack (no allocation per node); the unit dropped
+      // and a single kid returned as nary() would (a guarded conjunct whose
+      // guard holds: water_reservoir's, in every bundle).
       const bool is_and = n.op == Op::And;
       const FormulaId absorbing = is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
+      const FormulaId unit = is_and ? FormulaStore::kTrue : FormulaStore::kFalse;
       const std::size_t base = residual_kids_.size();
       r = FormulaId(-1);
       for (FormulaId k : store.children(f)) {
@@ -264,11 +466,13 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
           r = absorbing;
           break;
         }
-        residual_kids_.push_back(rk);
+        if (rk != unit) residual_kids_.push_back(rk);
       }
       if (r == FormulaId(-1)) {
         const std::span<const FormulaId> kids(residual_kids_.data() + base, residual_kids_.size() - base);
-        r = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
+        if (kids.empty()) r = unit;
+        else if (kids.size() == 1) r = kids[0];
+        else r = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
       }
       residual_kids_.resize(base);
       break;
@@ -286,6 +490,7 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   if (const std::uint8_t known = reads_current_[f]; known == 1 || (known == 0 && !reads_current(f)))
     next_only_residual_[f] = r;
   if (slot != kNoSlot) support_memo_[slot] = r;
+  if (split != kNotSplit && split_ready(f)) splits_[split].value[selector] = r;
   return r;
 }
 
@@ -557,6 +762,15 @@ FormulaId PartialEvaluator::conjunct_residual(std::size_t index, const Conjunct&
       }
     }
     return residual(c.formula, key);
+  }
+  // A split conjunct answers before the memo's key is even made.
+  if (const std::uint32_t state = supports_[c.formula].split;
+      state >= kFirstSplit && state != kNotSplit && splits_on_) {
+    const ResidualSplit& s = splits_[state - kFirstSplit];
+    if (const FormulaId r = split_value(s, split_selector(s, key)); r != kNotCached) {
+      ++split_hits_;
+      return r;
+    }
   }
   if (c.current.size() > kMemoSupport) return residual(c.formula, key);
   std::uint64_t bits = 0;

@@ -65,6 +65,13 @@ class PartialEvaluator {
   // only): filled with the first two support variables swapped.
   std::uint64_t tables_filled() const { return tables_filled_; }
   void set_fill_mutation(bool on) { fill_mutation_ = on; }
+  // residual(): how often a split node (below) answered without its walk;
+  // tests only: without splits (the walk alone, to compare ids with), and
+  // a mutation check, a split answering with its other selector value's
+  // residual when known.
+  std::uint64_t split_hits() const { return split_hits_; }
+  void set_splits(bool on) { splits_on_ = on; }
+  void set_split_mutation(bool on) { split_mutation_ = on; }
   std::size_t pieces_reused() const { return reuse_ ? reuse_->hits() : 0; }
 
  private:
@@ -112,9 +119,54 @@ class PartialEvaluator {
     bool wide = false;         // more than kSupportMemoVars variables
     std::uint32_t table = kNoTable;  // kNoTable, kSeenOnce until looked at twice, kNeverTable when it has none
     std::uint32_t word = kManyWords;
+    std::uint32_t split = kSplitUnseen;  // kSplitUnseen, kSplitSeenOnce, kNotSplit, or index + kFirstSplit into splits_
     Word mask = 0;
   };
   const NodeSupport& node_support(FormulaId f);
+  // residual(): a split node is an And/Or/Xor that reads next values, its
+  // kids each only next values (their residuals cached in
+  // next_only_residual_) or only current ones (constant residuals), or a
+  // Not of a split node. Its walk,
+  // the residual it returns and the nodes it adds to the store, depends on
+  // the current values through one bit, the selector: the And (Or, Xor) of
+  // its constant kids (an Xor's constant kids all first, or just one, so
+  // that its chain of exclusive_or() depends on their parity alone). So
+  // once the walk has run for a selector value, with every next-only kid
+  // cached (`ready`: later walks add nothing), its residual answers every
+  // bundle with that value: the guarded moves `next(m) | !(a & b & …)` of
+  // CleanRooms' modes over 10–13 current variables, too wide for a table,
+  // and water_reservoir's `!(level'_i ^ sum_i)`, whose tables see each
+  // level once. The selector is kept as a bit per value of the constant
+  // kids' support (at most kSplitVars variables, in increasing order, so
+  // that in one word its index is a pext like a table's).
+  static constexpr std::size_t kSplitVars = 14;
+  static constexpr std::size_t kSplitWords = std::size_t{1} << 20;  // all selectors: 8 MiB at most
+  static constexpr std::uint32_t kSplitUnseen = 0, kSplitSeenOnce = 1, kFirstSplit = 2, kNotSplit = ~std::uint32_t{0};
+  struct ResidualSplit {
+    std::uint32_t word = kManyWords;  // the variables' word, when they share one
+    Word mask = 0;
+    std::uint32_t vars = 0;  // into split_vars_
+    std::uint32_t size = 0;
+    std::uint32_t bits = 0;  // into split_bits_: the selector, 2^size bits
+    bool ready = false;
+    FormulaId value[2] = {kNotCached, kNotCached};  // by selector
+  };
+  std::uint32_t find_split(FormulaId f);
+  bool split_ready(FormulaId f);
+  unsigned split_selector(const ResidualSplit& s, const Word* current) const;
+  // s's residual for `selector`, or kNotCached (the mutation: the other one's).
+  FormulaId split_value(const ResidualSplit& s, unsigned selector) const;
+  // The constant node f's value on every valuation of vars (increasing), a
+  // bit per valuation, as an offset of `words` words into split_arena_.
+  std::size_t selector_rec(FormulaId f, const std::vector<VarId>& vars, std::size_t words);
+  std::vector<ResidualSplit> splits_;
+  std::vector<VarId> split_vars_;
+  std::vector<Word> split_bits_, split_arena_;
+  std::vector<std::uint32_t> split_stamp_;  // selector_rec()'s memo, by split_epoch_
+  std::vector<std::size_t> split_offset_;
+  std::uint32_t split_epoch_ = 0;
+  std::uint64_t split_hits_ = 0;
+  bool splits_on_ = true, split_mutation_ = false;
   // The index into support_memo_ of f's entry for `current`, or kNoSlot:
   // inline for a table in one word (most calls), else support_slot_rest().
   std::size_t support_slot(FormulaId f, const Word* current);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "gr1x/spec.hpp"
 
 namespace gr1x {
@@ -15,6 +17,34 @@ TEST(FormulaStore, HashConsesAndSimplifies) {
   EXPECT_EQ(s.exclusive_or(a, a), FormulaStore::kFalse);
   EXPECT_EQ(s.exclusive_or(s.negate(a), b), s.negate(s.exclusive_or(a, b)));
   EXPECT_NE(s.var(1, false), b);
+}
+
+// nary() skips the sort when its operands come increasing and the search
+// for complements when none is a negation (a flattened operand's kids
+// count as unknown). Each shortcut must leave the result as it was: the
+// same node for the operands in any order, with duplicates or nested, and
+// the absorbing constant for a complement pair wherever it sits.
+TEST(FormulaStore, NaryShortcutsKeepTheSimplifications) {
+  FormulaStore s;
+  const FormulaId a = s.var(0), b = s.var(1), c = s.var(2);
+  const FormulaId abc = s.conj(std::vector<FormulaId>{a, b, c});
+  EXPECT_EQ(s.children(abc).size(), 3u);
+  EXPECT_EQ(s.conj(std::vector<FormulaId>{c, b, a}), abc);     // unsorted
+  EXPECT_EQ(s.conj(std::vector<FormulaId>{a, b, b, c}), abc);  // a duplicate, in order
+  EXPECT_EQ(s.conj(std::vector<FormulaId>{b, a, c, a}), abc);
+  EXPECT_EQ(s.conj(a, s.conj(b, c)), abc);  // flattened, increasing
+  EXPECT_EQ(s.conj(s.conj(b, c), a), abc);  // flattened, not
+  const FormulaId not_a = s.negate(a);
+  EXPECT_EQ(s.conj(a, not_a), FormulaStore::kFalse);
+  EXPECT_EQ(s.conj(not_a, a), FormulaStore::kFalse);
+  EXPECT_EQ(s.disj(std::vector<FormulaId>{a, b, not_a}), FormulaStore::kTrue);
+  // The negation comes from a flattened operand.
+  EXPECT_EQ(s.conj(a, s.conj(b, not_a)), FormulaStore::kFalse);
+  EXPECT_EQ(s.disj(s.disj(b, not_a), a), FormulaStore::kTrue);
+  // A negation without its complement stays.
+  const FormulaId a_not_b = s.conj(a, s.negate(b));
+  EXPECT_EQ(s.children(a_not_b).size(), 2u);
+  EXPECT_EQ(s.conj(s.negate(b), a), a_not_b);
 }
 
 TEST(Evaluate, ReadsCurrentAndNext) {
