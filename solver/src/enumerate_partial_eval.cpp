@@ -225,7 +225,8 @@ std::uint32_t PartialEvaluator::find_split(FormulaId f) {
     s.size = gs.size;
     s.bits = gs.bits;
   } else if ((n.op == Op::And || n.op == Op::Or || n.op == Op::Xor) && reads_next(f)) {
-    std::vector<FormulaId> constants;
+    std::vector<FormulaId>& constants = split_constants_;
+    constants.clear();
     bool after_next = false, constant_after_next = false;
     for (FormulaId k : store.children(f)) {
       if (!reads_current(k)) {

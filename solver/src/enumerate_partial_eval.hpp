@@ -161,6 +161,7 @@ class PartialEvaluator {
   std::size_t selector_rec(FormulaId f, const std::vector<VarId>& vars, std::size_t words);
   std::vector<ResidualSplit> splits_;
   std::vector<VarId> split_vars_;
+  std::vector<FormulaId> split_constants_;  // find_split()'s scratch: it is asked again until a kid's table is settled
   std::vector<Word> split_bits_, split_arena_;
   std::vector<std::uint32_t> split_stamp_;  // selector_rec()'s memo, by split_epoch_
   std::vector<std::size_t> split_offset_;
