@@ -121,17 +121,14 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   // A product state is q = (old state << mb) | memory until it is
   // numbered. Reached ones are marked in a bitset (an eighth of a byte per
   // pair: it stays in cache where a table of ids would not); the initial
-  // ones are queued, the others lead only to their bundle (below).
+  // ones lead to their bundles from g.init_states, the others from the
+  // edge that reaches them (below).
   Bitset& reached = out.pairs;
   reached = Bitset(std::size_t(n0) << mb);
   out.memory_bits = mb;
-  LargeArray<std::uint32_t> queue;
   auto state_of = [&](StateId s, std::uint32_t m) {
     const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(s) << mb) | m);
-    if (!reached.test(q)) {
-      reached.set(q);
-      queue.push_back(q);
-    }
+    reached.set(q);
     return q;
   };
   const std::uint32_t init_flip = mutation == ProductMutation::WrongInitialMemory ? 1u : 0u;
@@ -282,8 +279,10 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
     bundles.push_back(pb);
   };
-  for (std::uint32_t q : queue) meet(q);
-  queue = LargeArray<std::uint32_t>();
+  // Every initial pair is in g.init_states (a pair again: its bundle is
+  // met already), in the order first reached: no queue of the initial
+  // pairs, which were 8 MiB of fresh memory at 4.18 M states.
+  for (std::uint32_t q : g.init_states) meet(q);
   // The bundles are the queue: each scanned once, its moves' targets met.
   for (std::size_t head = 0; head < bundles.size(); ++head) {
     const ProductBundle pb = bundles[head];  // a copy: meet() may grow `bundles`
@@ -380,11 +379,49 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       }
     }
   });
+  // bundle → states, each list in state order as build_indexes()
+  // (enumerate_indexes.cpp) makes it. A product bundle over one previous
+  // bundle holds the reached pairs of that bundle's states, which
+  // previous's bundle_state_ids lists in state order, and a state's pairs
+  // have consecutive ids: so each previous bundle's lists are filled by
+  // one task, a few sequential streams, where the counting sort of
+  // index_bundle_states() writes every bundle's list at once on one thread
+  // (at 4.18 M states, 1,572 streams into 16 MiB of fresh memory). A
+  // product bundle that merges previous bundles (split by a variable that
+  // keys no bundle now) takes the counting sort.
+  bool one_origin = true;
+  for (std::size_t key = 0; key < bundle_of.size(); ++key)
+    if (bundle_of[key] != kNone && bundles[bundle_of[key]].old_bundle != key >> split.size()) one_origin = false;
   bundle_of = {};
   bundle_by_key = {};
-  // bundle → states by counting sort, as build_indexes()
-  // (enumerate_indexes.cpp) makes them.
-  index_bundle_states(g);
+  // The product ids of t's pairs: consecutive, from the rank of (t, 0).
+  auto memory_bits = [&](StateId t) {
+    const std::uint32_t q = static_cast<std::uint32_t>(std::size_t(t) << mb);
+    const std::uint32_t pairs = 1u << mb;  // t's pairs: 2^mb bits, within one word (2^mb divides 64)
+    return static_cast<std::uint32_t>((reached.word(q / 64) >> (q % 64)) & ((std::uint64_t{1} << pairs) - 1));
+  };
+  if (!one_origin) {
+    index_bundle_states(g);
+  } else {
+    g.bundle_states.assign(nb + 1, 0);
+    for (BundleId b : g.state_bundle) ++g.bundle_states[b + 1];
+    for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
+    g.bundle_state_ids.resize_for_overwrite(n);  // every entry is written below
+    std::vector<std::uint32_t> fill(g.bundle_states.begin(), g.bundle_states.end() - 1);  // a bundle's: one task's
+    const bool reversed = mutation == ProductMutation::BundleStatesReversed;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb0, 1), [&](const auto& r) {
+      for (std::size_t ob = r.begin(); ob != r.end(); ++ob) {
+        const std::uint32_t k0 = previous.bundle_states[ob], k1 = previous.bundle_states[ob + 1];
+        for (std::uint32_t i = 0; i < k1 - k0; ++i) {
+          const StateId s = previous.bundle_state_ids[reversed ? k1 - 1 - i : k0 + i];
+          std::uint32_t bits = memory_bits(s);
+          if (!bits) continue;
+          StateId id = id_of(static_cast<std::uint32_t>(std::size_t(s) << mb));
+          for (; bits; bits &= bits - 1, ++id) g.bundle_state_ids[fill[g.state_bundle[id]]++] = id;
+        }
+      }
+    });
+  }
   // state → predecessor choices, from previous's: the edges into (t, m')
   // are the edges c → t of previous, once for each product bundle over c's
   // bundle whose update sends them to m'. So t's lists are read off t's
@@ -442,12 +479,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   const bool wrong_predecessors = mutation == ProductMutation::WrongPredecessors;
   auto over_end = [&](std::uint32_t ob) {
     return wrong_predecessors ? std::min(over_begin[ob] + 1, over_begin[ob + 1]) : over_begin[ob + 1];
-  };
-  // The product ids of t's pairs: consecutive, from the rank of (t, 0).
-  auto memory_bits = [&](StateId t) {
-    const std::uint32_t q = static_cast<std::uint32_t>(std::size_t(t) << mb);
-    const std::uint32_t pairs = 1u << mb;  // t's pairs: 2^mb bits, within one word (2^mb divides 64)
-    return static_cast<std::uint32_t>((reached.word(q / 64) >> (q % 64)) & ((std::uint64_t{1} << pairs) - 1));
   };
   // Pass 1: how many product edges enter t's pairs (each old entry, once
   // per product bundle over its bundle), at the first of t's pairs in
