@@ -490,6 +490,32 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   auto over_end = [&](std::uint32_t ob) {
     return wrong_predecessors ? std::min(over_begin[ob] + 1, over_begin[ob + 1]) : over_begin[ob + 1];
   };
+  // The previous bundle of an old entry's choice, which previous's
+  // choice_bundle holds, read at random once per old entry (3.2 MB at
+  // 2.18 M previous states, out of cache): a bundle's choices are
+  // consecutive, so a table of the bundle at every 2^shift-th choice, with
+  // about one entry per bundle (50 KB there), and a search of the offsets
+  // between a block's first bundle and the next block's (most often the
+  // same bundle) give it from memory that stays in cache (the predecessor
+  // passes 10–15 % faster, warm, one thread, 4.18 M states).
+  unsigned block_shift = 0;
+  while (block_shift < 20 && (previous.num_choices() >> (block_shift + 1)) >= nb0) ++block_shift;
+  std::vector<std::uint32_t> bundle_at_block((previous.num_choices() >> block_shift) + 2, 0);
+  for (std::size_t ob = 0, block = 0; block < bundle_at_block.size(); ++block) {
+    while (ob + 1 < nb0 && previous.bundle_choices[ob + 1] <= (block << block_shift)) ++ob;
+    bundle_at_block[block] = static_cast<std::uint32_t>(ob);
+  }
+  auto bundle_of_choice = [&](ChoiceId oc) {
+    const std::size_t block = oc >> block_shift;
+    std::uint32_t ob = bundle_at_block[block];
+    const std::uint32_t last = bundle_at_block[block + 1];
+    if (last - ob > 8) {
+      const ChoiceId* offsets = previous.bundle_choices.data();
+      return static_cast<std::uint32_t>(std::upper_bound(offsets + ob + 1, offsets + last + 1, oc) - offsets - 1);
+    }
+    while (oc >= previous.bundle_choices[ob + 1]) ++ob;
+    return ob;
+  };
   // Pass 1: how many product edges enter t's pairs (each old entry, once
   // per product bundle over its bundle), at the first of t's pairs in
   // pred_begin (0 at the others); a scan then makes that slot the start of
@@ -504,7 +530,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       if (!bits) continue;
       std::uint32_t total = 0;
       for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
-        const std::uint32_t ob = previous.choice_bundle[previous.pred_choices[k]];
+        const std::uint32_t ob = bundle_of_choice(previous.pred_choices[k]);
         total += over_end(ob) - over_begin[ob];
       }
       const StateId first = id_of(static_cast<std::uint32_t>(t << mb));
@@ -533,7 +559,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       entries.clear();
       for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
         const ChoiceId oc = previous.pred_choices[k];
-        const std::uint32_t ob = previous.choice_bundle[oc];
+        const std::uint32_t ob = bundle_of_choice(oc);
         // The mutated edge (the first of its bundle): the edges pass flips it.
         const bool first_edge = mutated_bundle != kNone && oc == previous.bundle_choices[ob] &&
                                 previous.successors[previous.choice_edges[oc]] == t;
