@@ -379,59 +379,11 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       }
     }
   });
-  // bundle → states, each list in state order as build_indexes()
-  // (enumerate_indexes.cpp) makes it. When only memory bits split the
-  // previous bundles, pair (s, m) is in the product bundle of (s's
-  // previous bundle, m), and a product bundle over one previous bundle
-  // holds the reached pairs of that bundle's states, which previous's
-  // bundle_state_ids lists in state order (a state's pairs have
-  // consecutive ids): so each previous bundle's lists are filled by one
-  // task, a few sequential streams, and no state's bundle is read, where
-  // the counting sort of index_bundle_states() writes every bundle's list
-  // at once on one thread (at 4.18 M states, 1,572 streams into 16 MiB of
-  // fresh memory). Otherwise (an old variable splits, or a product bundle
-  // merges previous bundles split by a variable that keys no bundle now)
-  // the counting sort.
-  bool one_origin = !split_reads_old;
-  for (std::size_t key = 0; key < bundle_of.size(); ++key)
-    if (bundle_of[key] != kNone && bundles[bundle_of[key]].old_bundle != key >> split.size()) one_origin = false;
-  bundle_by_key = {};
-  // The product ids of t's pairs: consecutive, from the rank of (t, 0).
-  auto memory_bits = [&](StateId t) {
-    const std::uint32_t q = static_cast<std::uint32_t>(std::size_t(t) << mb);
-    const std::uint32_t pairs = 1u << mb;  // t's pairs: 2^mb bits, within one word (2^mb divides 64)
-    return static_cast<std::uint32_t>((reached.word(q / 64) >> (q % 64)) & ((std::uint64_t{1} << pairs) - 1));
-  };
-  if (!one_origin) {
-    index_bundle_states(g);
-  } else {
-    g.bundle_states.assign(nb + 1, 0);
-    for (BundleId b : g.state_bundle) ++g.bundle_states[b + 1];
-    for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
-    g.bundle_state_ids.resize_for_overwrite(n);  // every entry is written below
-    std::vector<std::uint32_t> fill(g.bundle_states.begin(), g.bundle_states.end() - 1);  // a bundle's: one task's
-    const bool reversed = mutation == ProductMutation::BundleStatesReversed;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb0, 1), [&](const auto& r) {
-      for (std::size_t ob = r.begin(); ob != r.end(); ++ob) {
-        std::array<std::uint32_t, 16> bundle_of_memory{};  // pair (s, m) of this bundle's s: its bundle
-        for (std::uint32_t m = 0; m <= memory_mask; ++m) {
-          std::size_t key = ob;
-          for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((m >> bit) & 1u);
-          bundle_of_memory[m] = bundle_of[key];
-        }
-        const std::uint32_t k0 = previous.bundle_states[ob], k1 = previous.bundle_states[ob + 1];
-        for (std::uint32_t i = 0; i < k1 - k0; ++i) {
-          const StateId s = previous.bundle_state_ids[reversed ? k1 - 1 - i : k0 + i];
-          std::uint32_t bits = memory_bits(s);
-          if (!bits) continue;
-          StateId id = id_of(static_cast<std::uint32_t>(std::size_t(s) << mb));
-          for (; bits; bits &= bits - 1, ++id)
-            g.bundle_state_ids[fill[bundle_of_memory[static_cast<std::size_t>(std::countr_zero(bits))]]++] = id;
-        }
-      }
-    });
-  }
   bundle_of = {};
+  bundle_by_key = {};
+  // bundle → states by counting sort, as build_indexes()
+  // (enumerate_indexes.cpp) makes them.
+  index_bundle_states(g);
   // state → predecessor choices, from previous's: the edges into (t, m')
   // are the edges c → t of previous, once for each product bundle over c's
   // bundle whose update sends them to m'. So t's lists are read off t's
@@ -515,6 +467,12 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
     while (oc >= previous.bundle_choices[ob + 1]) ++ob;
     return ob;
+  };
+  // The product ids of t's pairs: consecutive, from the rank of (t, 0).
+  auto memory_bits = [&](StateId t) {
+    const std::uint32_t q = static_cast<std::uint32_t>(std::size_t(t) << mb);
+    const std::uint32_t pairs = 1u << mb;  // t's pairs: 2^mb bits, within one word (2^mb divides 64)
+    return static_cast<std::uint32_t>((reached.word(q / 64) >> (q % 64)) & ((std::uint64_t{1} << pairs) - 1));
   };
   // Pass 1: how many product edges enter t's pairs (each old entry, once
   // per product bundle over its bundle), at the first of t's pairs in

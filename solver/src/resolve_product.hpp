@@ -63,7 +63,6 @@ enum class ProductMutation : std::uint8_t {
   WrongUpdateOnOneEdge,  // m' flipped on the first edge whose update is not constant
   WrongInitialMemory,    // the initial states' memory bits flipped
   WrongPredecessors,     // the predecessor lists read only the first product bundle over each previous bundle
-  BundleStatesReversed,  // the bundle → states lists filled from each previous bundle's last state back
 };
 
 // Builds the product of `previous` (a game whose first `previous_vars`

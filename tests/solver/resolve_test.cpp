@@ -472,13 +472,6 @@ TEST(Resolve, MutationProductWrongPredecessorsIsCaught) {
   EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductWrongPredecessors, {Change::Goals, Change::Memory}), 0u);
 }
 
-// The product's bundle → states lists are read off the previous game's,
-// one previous bundle at a time; a list out of state order must show in
-// the index comparison.
-TEST(Resolve, MutationProductBundleStatesReversedIsCaught) {
-  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductBundleStatesReversed, {Change::Goals, Change::Memory}), 0u);
-}
-
 // The product's lifted previous goals are moved into their new slots after
 // labelling; each goal in another's slot must show in the goal comparison.
 TEST(Resolve, MutationProductLiftedGoalInAnotherSlotIsCaught) {

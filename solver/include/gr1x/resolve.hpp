@@ -131,7 +131,6 @@ enum class ResolveMutation {
   BundleColumnAnyVariable,   // a column read off one state per bundle also for a variable that keys no bundle
   StaleVerdict,              // the previous verdict kept whenever the initial states are the same (W changed or not)
   ProductLiftedGoalInAnotherSlot,  // the memory product: the lifted previous goals rotated among their new slots
-  ProductBundleStatesReversed,     // the memory product: each bundle's state list from the previous bundle's last state
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
