@@ -121,17 +121,14 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   // A product state is q = (old state << mb) | memory until it is
   // numbered. Reached ones are marked in a bitset (an eighth of a byte per
   // pair: it stays in cache where a table of ids would not); the initial
-  // ones are queued, the others lead only to their bundle (below).
+  // ones lead to their bundles from g.init_states, the others from the
+  // edge that reaches them (below).
   Bitset& reached = out.pairs;
   reached = Bitset(std::size_t(n0) << mb);
   out.memory_bits = mb;
-  LargeArray<std::uint32_t> queue;
   auto state_of = [&](StateId s, std::uint32_t m) {
     const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(s) << mb) | m);
-    if (!reached.test(q)) {
-      reached.set(q);
-      queue.push_back(q);
-    }
+    reached.set(q);
     return q;
   };
   const std::uint32_t init_flip = mutation == ProductMutation::WrongInitialMemory ? 1u : 0u;
@@ -282,8 +279,10 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
     bundles.push_back(pb);
   };
-  for (std::uint32_t q : queue) meet(q);
-  queue = LargeArray<std::uint32_t>();
+  // Every initial pair is in g.init_states (a pair again: its bundle is
+  // met already), in the order first reached: no queue of the initial
+  // pairs, which were 8 MiB of fresh memory at 4.18 M states.
+  for (std::uint32_t q : g.init_states) meet(q);
   // The bundles are the queue: each scanned once, its moves' targets met.
   for (std::size_t head = 0; head < bundles.size(); ++head) {
     const ProductBundle pb = bundles[head];  // a copy: meet() may grow `bundles`
@@ -443,6 +442,32 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   auto over_end = [&](std::uint32_t ob) {
     return wrong_predecessors ? std::min(over_begin[ob] + 1, over_begin[ob + 1]) : over_begin[ob + 1];
   };
+  // The previous bundle of an old entry's choice, which previous's
+  // choice_bundle holds, read at random once per old entry (3.2 MB at
+  // 2.18 M previous states, out of cache): a bundle's choices are
+  // consecutive, so a table of the bundle at every 2^shift-th choice, with
+  // about one entry per bundle (50 KB there), and a search of the offsets
+  // between a block's first bundle and the next block's (most often the
+  // same bundle) give it from memory that stays in cache (the predecessor
+  // passes 10–15 % faster, warm, one thread, 4.18 M states).
+  unsigned block_shift = 0;
+  while (block_shift < 20 && (previous.num_choices() >> (block_shift + 1)) >= nb0) ++block_shift;
+  std::vector<std::uint32_t> bundle_at_block((previous.num_choices() >> block_shift) + 2, 0);
+  for (std::size_t ob = 0, block = 0; block < bundle_at_block.size(); ++block) {
+    while (ob + 1 < nb0 && previous.bundle_choices[ob + 1] <= (block << block_shift)) ++ob;
+    bundle_at_block[block] = static_cast<std::uint32_t>(ob);
+  }
+  auto bundle_of_choice = [&](ChoiceId oc) {
+    const std::size_t block = oc >> block_shift;
+    std::uint32_t ob = bundle_at_block[block];
+    const std::uint32_t last = bundle_at_block[block + 1];
+    if (last - ob > 8) {
+      const ChoiceId* offsets = previous.bundle_choices.data();
+      return static_cast<std::uint32_t>(std::upper_bound(offsets + ob + 1, offsets + last + 1, oc) - offsets - 1);
+    }
+    while (oc >= previous.bundle_choices[ob + 1]) ++ob;
+    return ob;
+  };
   // The product ids of t's pairs: consecutive, from the rank of (t, 0).
   auto memory_bits = [&](StateId t) {
     const std::uint32_t q = static_cast<std::uint32_t>(std::size_t(t) << mb);
@@ -463,7 +488,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       if (!bits) continue;
       std::uint32_t total = 0;
       for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
-        const std::uint32_t ob = previous.choice_bundle[previous.pred_choices[k]];
+        const std::uint32_t ob = bundle_of_choice(previous.pred_choices[k]);
         total += over_end(ob) - over_begin[ob];
       }
       const StateId first = id_of(static_cast<std::uint32_t>(t << mb));
@@ -492,7 +517,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       entries.clear();
       for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
         const ChoiceId oc = previous.pred_choices[k];
-        const std::uint32_t ob = previous.choice_bundle[oc];
+        const std::uint32_t ob = bundle_of_choice(oc);
         // The mutated edge (the first of its bundle): the edges pass flips it.
         const bool first_edge = mutated_bundle != kNone && oc == previous.bundle_choices[ob] &&
                                 previous.successors[previous.choice_edges[oc]] == t;
