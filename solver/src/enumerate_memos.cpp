@@ -33,10 +33,12 @@ constexpr std::size_t kProbeMoves = std::size_t{1} << 12;
 
 std::atomic<MoveReplayMutation> g_replay_mutation{MoveReplayMutation::None};
 std::atomic<MoveGroupMutation> g_group_mutation{MoveGroupMutation::None};
+std::atomic<PairPatternsMutation> g_patterns_mutation{PairPatternsMutation::None};
 }  // namespace
 
 void set_move_replay_mutation(MoveReplayMutation mutation) { g_replay_mutation.store(mutation); }
 void set_move_group_mutation(MoveGroupMutation mutation) { g_group_mutation.store(mutation); }
+void set_pair_patterns_mutation(PairPatternsMutation mutation) { g_patterns_mutation.store(mutation); }
 
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx),
@@ -65,6 +67,7 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
 void TransitionMemos::start_bundle(const BundleResiduals& r) {
   trim();
   lists_ = &r;
+  pair_ = kNoPair;
   if (ctx_.reduce) {
     // The environment's search, keyed by what decides which inputs matter.
     env_key_list_.assign(r.env.begin(), r.env.end());
@@ -389,6 +392,48 @@ void TransitionMemos::forget_completion_values() {
   clear_move_memo();
 }
 
+// The bundle's (context, core list) pair, numbered when new.
+[[gnu::always_inline]] inline void TransitionMemos::look_up_pair() {
+  if (pair_ != kNoPair) return;
+  const Word pair = Word{context_} | Word{core_id_} << 32;
+  const auto [id, fresh] = move_pairs_index_.find_or_add(&pair, move_pair_keys_);
+  pair_ = id;
+  pair_fresh_ = fresh;
+}
+
+bool TransitionMemos::find_patterns(BundlePatterns& out) {
+  look_up_pair();
+  const PairPatternsMutation mutation = g_patterns_mutation.load(std::memory_order_relaxed);
+  if (mutation == PairPatternsMutation::Off) return false;
+  const std::size_t pair = mutation == PairPatternsMutation::FirstPair && !pair_patterns_.empty() ? 0 : pair_;
+  if (pair >= pair_patterns_.size() || pair_patterns_[pair].core == kNoPatterns) return false;
+  const PairPatterns& known = pair_patterns_[pair];
+  // The core memo's hit that core_solutions() would have counted (trim() judges by it).
+  ++memo_lookups_;
+  ++memo_hits_;
+  out.core = {pair_core_.data() + known.core, known.num_core * W_};
+  out.patterns = {pair_pattern_cores_.data() + known.patterns, known.num_patterns};
+  out.pattern_of = {pair_pattern_of_.data() + known.core / W_, known.num_core};
+  return true;
+}
+
+void TransitionMemos::store_patterns(const BundlePatterns& found) {
+  const std::size_t num_core = found.core.size() / W_;
+  if (pair_patterns_.capacity() == 0) {
+    // Growing four arrays pair by pair was most of what the small specs paid here.
+    pair_patterns_.reserve(kFirstPairs);
+    pair_core_.reserve(kFirstPairs * 2 * W_);
+    pair_pattern_cores_.reserve(kFirstPairs);
+    pair_pattern_of_.reserve(kFirstPairs * 2);
+  }
+  if (pair_ >= pair_patterns_.size()) pair_patterns_.resize(std::size_t{pair_} + 1);
+  pair_patterns_[pair_] = {pair_core_.size(), num_core, pair_pattern_cores_.size(), found.patterns.size()};
+  pair_core_.insert(pair_core_.end(), found.core.begin(), found.core.end());
+  pair_pattern_of_.insert(pair_pattern_of_.end(), found.pattern_of.begin(), found.pattern_of.end());
+  pair_pattern_cores_.insert(pair_pattern_cores_.end(), found.patterns.begin(), found.patterns.end());
+  move_bytes_ += (found.core.size() + found.patterns.size()) * sizeof(Word) + num_core * sizeof(std::uint32_t);
+}
+
 void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core,
                                   std::size_t num_patterns, const std::uint32_t* pattern_of, std::size_t num_core,
                                   SharedLists* lists) {
@@ -403,9 +448,9 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
   if (!move_memo_on_ || !shared_memos_ || num_moves == 0) return;
   // The group's key is a function of the context and the core list (the
   // core solutions, hence the patterns and the shape): made once per pair.
-  const Word pair = Word{context_} | Word{core_id_} << 32;
-  const auto [pair_id, new_pair] = move_pairs_index_.find_or_add(&pair, move_pair_keys_);
-  if (new_pair) {
+  look_up_pair();
+  const std::uint32_t pair_id = pair_;
+  if (pair_fresh_) {
     const std::uint32_t shape = lists ? lists->shape_id(core, pattern_of, num_core) : 0;
     pair_shapes_.push_back(shape);
     shape_ = shape;
@@ -429,7 +474,7 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
       if (num_moves < kEagerGroupMoves) return;
     }
   }
-  if (!new_pair) shape_ = pair_shapes_[pair_id];
+  if (!pair_fresh_) shape_ = pair_shapes_[pair_id];
   const std::uint32_t group = pair_groups_[pair_id];
   std::uint32_t& table = move_group_table_[group];
   if (table == kNoTable) {
@@ -474,6 +519,11 @@ void TransitionMemos::clear_move_memo() {
   move_pair_keys_.clear();
   pair_groups_.clear();
   pair_shapes_.clear();
+  pair_patterns_.clear();
+  pair_core_.clear();
+  pair_pattern_cores_.clear();
+  pair_pattern_of_.clear();
+  pair_ = kNoPair;
   move_groups_index_.clear();
   move_group_table_.clear();
   move_groups_.clear();

@@ -34,6 +34,12 @@ void set_move_replay_mutation(MoveReplayMutation mutation);
 enum class MoveGroupMutation { None, PerCoreList, WithoutShape };
 void set_move_group_mutation(MoveGroupMutation mutation);
 
+// Likewise for the patterns a (context, core list) pair's bundles share
+// (known_patterns()): Off finds them per bundle (the reference), FirstPair
+// hands every pair the first pair's, which the tests must catch.
+enum class PairPatternsMutation { None, Off, FirstPair };
+void set_pair_patterns_mutation(PairPatternsMutation mutation);
+
 // What the system's second phase needs for a pair (core pieces, x'-reading pieces).
 struct DepContext {
   std::vector<Word> core_mask;  // output slots the core decides
@@ -61,6 +67,14 @@ struct MoveCompletions {
   };
   const Range* patterns = nullptr;
   std::uint32_t* list = nullptr;  // kNoList until set (by the caller); null when the move is not memoised
+};
+
+// A bundle's core solutions, masked to the core's slots (W words each), and
+// the patterns by which phase 2 tells them apart (see Producer::search).
+struct BundlePatterns {
+  std::span<const Word> core;
+  std::span<const std::size_t> patterns;      // per distinct pattern: a core solution that has it
+  std::span<const std::uint32_t> pattern_of;  // core solution → its pattern
 };
 
 class TransitionMemos {
@@ -100,6 +114,16 @@ class TransitionMemos {
   // solutions and the pattern of each (`pattern_of`, `num_core` of them),
   // once per (context, core list): bundle_shape() gives it, or kNoShape
   // when begin_moves() did not need it.
+  // The bundle's masked core solutions and patterns, a function of its
+  // (context, core list) like its shape: when an earlier bundle of the pair
+  // left them (remember_patterns()), into `out` (valid until the next
+  // bundle), and true; then core_solutions() need not be called. Call after
+  // dep_context(), for a bundle with environment moves.
+  bool known_patterns(BundlePatterns& out) { return move_memo_on_ && shared_memos_ && find_patterns(out); }
+  // After known_patterns() said false: what the bundle found, for the pair's next bundles.
+  void remember_patterns(const BundlePatterns& found) {
+    if (pair_ != kNoPair) store_patterns(found);
+  }
   void begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core, std::size_t num_patterns,
                    const std::uint32_t* pattern_of, std::size_t num_core, SharedLists* lists);
   std::uint32_t bundle_shape() const { return shape_; }
@@ -160,6 +184,11 @@ class TransitionMemos {
   void clear_phase2_memos();
   void clear_memos();
   void clear_move_memo();
+  void look_up_pair();
+  // known_patterns() and remember_patterns() when the move memo is on: the
+  // grid's bundles (whose move memo stops) paid a call for each.
+  bool find_patterns(BundlePatterns& out);
+  void store_patterns(const BundlePatterns& found);
   void trim();
 
   const EnumerationContext& ctx_;
@@ -281,6 +310,23 @@ class TransitionMemos {
   SpanIndex<Word> move_groups_index_;
   KeyIndex move_pairs_index_;
   std::vector<std::uint32_t> pair_groups_, pair_shapes_;
+  // Per pair: its BundlePatterns, as offsets into the three arrays below
+  // (core = kNoPatterns, or a pair past the end: not known; pattern_of's
+  // offset is core's / W). Finding them copied and masked the core
+  // solutions and compared each with every pattern, per bundle.
+  static constexpr std::size_t kNoPatterns = ~std::size_t{0};
+  struct PairPatterns {
+    std::size_t core = kNoPatterns, num_core = 0, patterns = 0, num_patterns = 0;
+  };
+  static constexpr std::size_t kFirstPairs = 256;
+  std::vector<PairPatterns> pair_patterns_;
+  std::vector<Word> pair_core_;
+  std::vector<std::size_t> pair_pattern_cores_;
+  std::vector<std::uint32_t> pair_pattern_of_;
+  // The bundle's pair, when known_patterns() looked it up (kNoPair: not yet).
+  static constexpr std::uint32_t kNoPair = ~std::uint32_t{0};
+  std::uint32_t pair_ = kNoPair;
+  bool pair_fresh_ = false;
   std::uint32_t shape_ = kNoShape;  // the bundle's, when its pair's group named it
   std::vector<Word> move_pair_keys_, move_group_key_, move_key_, move_start_;
   static constexpr std::uint32_t kNoTable = ~std::uint32_t{0};

@@ -43,12 +43,14 @@ void Producer::search(const Word* key) {
   // reallocate the memo's values.
   const std::span<const Word> moves = memos_.env_moves();
   moves_.assign(moves.begin(), moves.end());
-  core_.clear();
-  if (!moves_.empty()) {
-    const std::span<const Word> core = memos_.core_solutions();
-    core_.assign(core.begin(), core.end());
-  }
   const DepContext& c = memos_.dep_context();
+  bundle_ = {};
+  if (moves_.empty()) return;
+  // A pair's bundles share their masked core solutions and patterns
+  // (TransitionMemos::known_patterns): found once per pair.
+  if (memos_.known_patterns(bundle_)) return;
+  const std::span<const Word> core = memos_.core_solutions();
+  core_.assign(core.begin(), core.end());
   const std::size_t num_core = core_.size() / W_;
   for (std::size_t k = 0; k < num_core; ++k)
     for (std::size_t w = 0; w < W_; ++w) core_[k * W_ + w] &= c.core_mask[w];
@@ -69,6 +71,8 @@ void Producer::search(const Word* key) {
     if (p == patterns_.size()) patterns_.push_back(k);
     pattern_of_[k] = static_cast<std::uint32_t>(p);
   }
+  bundle_ = {core_, patterns_, pattern_of_};
+  memos_.remember_patterns(bundle_);
 }
 
 // Per environment move, its successors: a shared list's id when one is
@@ -79,11 +83,12 @@ void Producer::successors(BundleMoves& out) {
   batch.clear();
   out.ends.clear();
   out.lists.clear();
-  const std::size_t num_core = core_.size() / W_;
+  const std::size_t num_core = bundle_.core.size() / W_;
   SharedLists* lists = lists_.active() ? &lists_ : nullptr;
-  values_of_pattern_.resize(patterns_.size());
+  values_of_pattern_.resize(bundle_.patterns.size());
   const std::size_t num_moves = moves_.size() / W_;
-  memos_.begin_moves(num_moves, core_.data(), patterns_.data(), patterns_.size(), pattern_of_.data(), num_core, lists);
+  memos_.begin_moves(num_moves, bundle_.core.data(), bundle_.patterns.data(), bundle_.patterns.size(),
+                     bundle_.pattern_of.data(), num_core, lists);
   // Named when a list must be looked up: most replayed bundles' lists are all known.
   std::uint32_t shape = memos_.bundle_shape();
   // batch.size() / W_, kept as it changes: a division per move was a tenth of a replayed move.
@@ -103,9 +108,9 @@ void Producer::successors(BundleMoves& out) {
           out.ends.push_back(end);
           continue;
         }
-        if (shape == kNoShape) shape = lists->shape_id(core_.data(), pattern_of_.data(), num_core);
-        for (std::size_t p = 0; p < patterns_.size(); ++p) values_of_pattern_[p] = ranges_[p].value;
-        const auto [list, fresh] = lists->list_for(shape, xv, values_of_pattern_.data(), patterns_.size());
+        if (shape == kNoShape) shape = lists->shape_id(bundle_.core.data(), bundle_.pattern_of.data(), num_core);
+        for (std::size_t p = 0; p < bundle_.patterns.size(); ++p) values_of_pattern_[p] = ranges_[p].value;
+        const auto [list, fresh] = lists->list_for(shape, xv, values_of_pattern_.data(), bundle_.patterns.size());
         if (done.list) *done.list = list;  // kNoList when no more ids were left: asked again next time
         if (!fresh) {
           out.lists.push_back(list);
@@ -116,7 +121,7 @@ void Producer::successors(BundleMoves& out) {
       }
       std::size_t words = 0;
       for (std::size_t k = 0; k < num_core; ++k) {
-        const MoveCompletions::Range& r = ranges_[pattern_of_[k]];
+        const MoveCompletions::Range& r = ranges_[bundle_.pattern_of[k]];
         words += r.end - r.begin;
       }
       const std::size_t at = batch.size();
@@ -130,8 +135,8 @@ void Producer::successors(BundleMoves& out) {
       for (std::size_t w = 0; w < W_; ++w) x_in_[w] = xv[w] & input[w];
       const Word* x_in = x_in_.data();
       for (std::size_t k = 0; k < num_core; ++k) {
-        const Word* core = core_.data() + k * W_;
-        const MoveCompletions::Range& r = ranges_[pattern_of_[k]];
+        const Word* core = bundle_.core.data() + k * W_;
+        const MoveCompletions::Range& r = ranges_[bundle_.pattern_of[k]];
         for (std::size_t e = r.begin; e < r.end; e += W_, dst += W_)
           for (std::size_t w = 0; w < W_; ++w) dst[w] = x_in[w] | core[w] | ext[e + w];
       }
@@ -149,7 +154,7 @@ void Producer::successors(BundleMoves& out) {
     expand(known, [&](const Word*) { return memos_.replayed_move(); });
   } else {
     expand(0, [&](const Word* xv) {
-      return memos_.move_completions(xv, core_.data(), patterns_.data(), patterns_.size(), lists);
+      return memos_.move_completions(xv, bundle_.core.data(), bundle_.patterns.data(), bundle_.patterns.size(), lists);
     });
   }
 }

@@ -62,9 +62,11 @@ class Producer {
   // The bundle being expanded (search() fills these for successors()).
   BundleResiduals residuals_;
   std::vector<const detail::Program*> edge_programs_;  // per edge goal, on this bundle's current values
-  std::vector<Word> moves_, core_;                     // x' solutions; core solutions masked to the core's slots
-  std::vector<std::size_t> patterns_;             // per distinct pattern: a core solution that has it
-  std::vector<std::uint32_t> pattern_of_;         // core solution → its pattern
+  std::vector<Word> moves_;  // x' solutions
+  BundlePatterns bundle_;    // the memos' (when its pair's are known), or the three below
+  std::vector<Word> core_;   // core solutions masked to the core's slots
+  std::vector<std::size_t> patterns_;
+  std::vector<std::uint32_t> pattern_of_;
   std::vector<std::uint32_t> values_of_pattern_;  // per pattern: its completions' value id
   const MoveCompletions::Range* ranges_ = nullptr;  // per pattern: its completions (in the memos)
   std::vector<Word> start_;

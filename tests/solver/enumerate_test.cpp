@@ -430,4 +430,25 @@ TEST(BuildGame, MoveGroupsSharedAcrossCoreListsGiveTheSameGame) {
 }
 
 }  // namespace
+// A (context, core list) pair's bundles share their masked core solutions
+// and patterns (TransitionMemos::known_patterns): CleanRooms' 586 bundles
+// have 154 pairs. The game must be the one built finding them per bundle,
+// and handing every pair the first pair's must change it.
+TEST(BuildGame, PatternsSharedPerPairGiveTheSameGame) {
+  using enumeration::PairPatternsMutation;
+  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  auto build = [&](PairPatternsMutation m) {
+    BuildOptions opt;
+    opt.threads = 1;
+    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+    enumeration::set_pair_patterns_mutation(m);
+    GameGraph g = build_game(s, opt);
+    enumeration::set_pair_patterns_mutation(PairPatternsMutation::None);
+    return g;
+  };
+  const GameGraph reference = build(PairPatternsMutation::Off);
+  EXPECT_EQ(test::graph_difference(build(PairPatternsMutation::None), reference), "");
+  EXPECT_NE(test::graph_difference(build(PairPatternsMutation::FirstPair), reference), "");
+}
+
 }  // namespace gr1x
