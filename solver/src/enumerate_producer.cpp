@@ -44,8 +44,10 @@ void Producer::search(const Word* key) {
   const std::span<const Word> moves = memos_.env_moves();
   moves_.assign(moves.begin(), moves.end());
   const DepContext& c = memos_.dep_context();
-  bundle_ = {};
-  if (moves_.empty()) return;
+  if (moves_.empty()) {
+    bundle_ = {};
+    return;
+  }
   // A pair's bundles share their masked core solutions and patterns
   // (TransitionMemos::known_patterns): found once per pair.
   if (memos_.known_patterns(bundle_)) return;
