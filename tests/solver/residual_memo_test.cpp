@@ -19,6 +19,7 @@
 #include "../../solver/src/enumerate_context.hpp"
 #include "../../solver/src/enumerate_partial_eval.hpp"
 #include "gr1x/spec.hpp"
+#include "residual_check.hpp"
 
 namespace gr1x {
 namespace {
@@ -157,12 +158,7 @@ Outcome check_collect(bool mutation) {
     bool same = true;
     for (std::uint64_t n = 0; n < (1u << kVars) && same; ++n) {
       const std::uint64_t next[1] = {n};
-      bool expected = true, got = true;
-      for (const enumeration::Conjunct& c : ctx.sys_conjuncts)
-        if (!c.current.empty()) expected = expected && evaluate(ctx.store, c.formula, key, next);
-      for (const auto* list : {&lists.core, &lists.dep})
-        for (FormulaId r : *list) got = got && evaluate(eval.residuals(), r, next, next);
-      same = expected == got;
+      same = residual_check::lists_are_conjuncts_on(ctx, eval.residuals(), lists, key, next);
     }
     out.mismatches += !same;
   }

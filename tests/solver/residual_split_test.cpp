@@ -21,6 +21,7 @@
 #include "../../solver/src/enumerate_context.hpp"
 #include "../../solver/src/enumerate_partial_eval.hpp"
 #include "gr1x/spec.hpp"
+#include "residual_check.hpp"
 
 namespace gr1x {
 namespace {
@@ -92,13 +93,22 @@ struct Outcome {
 
 // residual() of every ρs conjunct over 300 random bundles (repeating, so
 // that splits answer), against the formula and against the walk alone.
-Outcome check(bool mutation) {
-  const Spec spec = split_spec();
+// split_spec()'s evaluator under test and the walk alone beside it.
+struct Evaluators {
+  Spec spec = split_spec();
   BuildOptions options;
-  const enumeration::EnumerationContext ctx(spec, options);
-  enumeration::PartialEvaluator eval(ctx), walk(ctx);
-  eval.set_split_mutation(mutation);
-  walk.set_splits(false);
+  enumeration::EnumerationContext ctx{spec, options};
+  enumeration::PartialEvaluator eval{ctx}, walk{ctx};
+  explicit Evaluators(bool mutation) {
+    eval.set_split_mutation(mutation);
+    walk.set_splits(false);
+  }
+};
+
+Outcome check(bool mutation) {
+  Evaluators e(mutation);
+  const Spec& spec = e.spec;
+  enumeration::PartialEvaluator &eval = e.eval, &walk = e.walk;
   std::mt19937 rng(3), samples(5);
   Outcome out;
   for (int b = 0; b < 300; ++b) {
@@ -161,12 +171,9 @@ TEST(ResidualSplit, AnswersOnlyOnceEveryNextOnlyKidWasWalked) {
 // their conjunction the conjuncts on the bundle), and the mutation must be
 // caught there too.
 Outcome check_collect(bool mutation) {
-  const Spec spec = split_spec();
-  BuildOptions options;
-  const enumeration::EnumerationContext ctx(spec, options);
-  enumeration::PartialEvaluator eval(ctx), walk(ctx);
-  eval.set_split_mutation(mutation);
-  walk.set_splits(false);
+  Evaluators e(mutation);
+  const enumeration::EnumerationContext& ctx = e.ctx;
+  enumeration::PartialEvaluator &eval = e.eval, &walk = e.walk;
   std::mt19937 rng(9), samples(13);
   Outcome out;
   enumeration::BundleResiduals lists, walked;
@@ -178,12 +185,7 @@ Outcome check_collect(bool mutation) {
     bool same = true;
     for (int k = 0; k < 256 && same; ++k) {
       const std::uint64_t next[1] = {samples() % (1u << kVars)};
-      bool expected = true, got = true;
-      for (const enumeration::Conjunct& c : ctx.sys_conjuncts)
-        if (!c.current.empty()) expected = expected && evaluate(ctx.store, c.formula, key, next);
-      for (const auto* list : {&lists.core, &lists.dep})
-        for (FormulaId r : *list) got = got && evaluate(eval.residuals(), r, next, next);
-      same = expected == got;
+      same = residual_check::lists_are_conjuncts_on(ctx, eval.residuals(), lists, key, next);
     }
     out.mismatches += !same;
   }
