@@ -66,26 +66,15 @@ FormulaId moves(FormulaStore& s, std::mt19937& rng) {
   return s.conj(kids);
 }
 
-FormulaId random_formula(FormulaStore& s, std::mt19937& rng, int depth) {
-  if (depth == 0 || rng() % 5 == 0) return literal(s, VarId(rng() % kVars), rng() % 2, rng() % 2);
-  const FormulaId a = random_formula(s, rng, depth - 1), b = random_formula(s, rng, depth - 1);
-  switch (rng() % 3) {
-    case 0: return s.conj(a, b);
-    case 1: return s.disj(a, b);
-    default: return s.exclusive_or(a, b);
-  }
-}
-
 Spec memo_spec() {
   Spec spec;
-  for (VarId v = 0; v < kInputs; ++v) spec.add_input("x" + std::to_string(v));
-  for (VarId v = kInputs; v < kVars; ++v) spec.add_output("y" + std::to_string(v - kInputs));
+  residual_check::add_variables(spec, kInputs, kVars);
   std::mt19937 rng(14);
   FormulaStore& s = spec.formulas;
   auto& rho = spec.part(SpecPart::SysSafety);
   for (unsigned k = 0; k < 4; ++k) rho.push_back(adder(s, k));
   rho.push_back(moves(s, rng));
-  for (int i = 0; i < 6; ++i) rho.push_back(random_formula(s, rng, 5));
+  for (int i = 0; i < 6; ++i) rho.push_back(residual_check::random_formula(s, rng, 5, kVars));
   return spec;
 }
 

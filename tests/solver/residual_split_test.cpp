@@ -31,23 +31,9 @@ constexpr VarId kInputs = 4, kVars = 14;  // x0..x3, y0..y9
 FormulaId y(FormulaStore& s, VarId i, bool primed = false) { return s.var(kInputs + i, primed); }
 FormulaId x(FormulaStore& s, VarId i) { return s.var(i); }
 
-FormulaId random_formula(FormulaStore& s, std::mt19937& rng, int depth) {
-  if (depth == 0 || rng() % 5 == 0) {
-    const FormulaId v = s.var(VarId(rng() % kVars), rng() % 2);
-    return rng() % 2 ? v : s.negate(v);
-  }
-  const FormulaId a = random_formula(s, rng, depth - 1), b = random_formula(s, rng, depth - 1);
-  switch (rng() % 3) {
-    case 0: return s.conj(a, b);
-    case 1: return s.disj(a, b);
-    default: return s.exclusive_or(a, b);
-  }
-}
-
 Spec split_spec() {
   Spec spec;
-  for (VarId v = 0; v < kInputs; ++v) spec.add_input("x" + std::to_string(v));
-  for (VarId v = kInputs; v < kVars; ++v) spec.add_output("y" + std::to_string(v - kInputs));
+  residual_check::add_variables(spec, kInputs, kVars);
   FormulaStore& s = spec.formulas;
   auto& rho = spec.part(SpecPart::SysSafety);
   // Guarded moves: next(y0) | !(guard over 11 and 13 current variables).
@@ -72,7 +58,7 @@ Spec split_spec() {
   rho.push_back(s.exclusive_or(n1, c1));
   rho.push_back(s.exclusive_or(c2, n2));
   std::mt19937 rng(24);
-  for (int i = 0; i < 8; ++i) rho.push_back(random_formula(s, rng, 5));
+  for (int i = 0; i < 8; ++i) rho.push_back(residual_check::random_formula(s, rng, 5, kVars));
   return spec;
 }
 
@@ -143,8 +129,7 @@ TEST(ResidualSplit, MutationIsCaught) { EXPECT_GT(check(true).mismatches, 0u); }
 // next-only kid has been walked (`ready`).
 TEST(ResidualSplit, AnswersOnlyOnceEveryNextOnlyKidWasWalked) {
   Spec spec;
-  for (VarId v = 0; v < kInputs; ++v) spec.add_input("x" + std::to_string(v));
-  for (VarId v = kInputs; v < kVars; ++v) spec.add_output("y" + std::to_string(v - kInputs));
+  residual_check::add_variables(spec, kInputs, kVars);
   FormulaStore& s = spec.formulas;
   const FormulaId first = s.disj(x(s, 0), x(s, 1));
   const FormulaId between = s.exclusive_or(y(s, 2, true), y(s, 4, true));
