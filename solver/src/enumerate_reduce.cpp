@@ -4,10 +4,17 @@
 #include "enumerate_reduce.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <string>
 
 namespace gr1x::enumeration {
+
+namespace {
+std::atomic<ListDropMutation> g_list_drop_mutation{ListDropMutation::None};
+}  // namespace
+
+void set_list_drop_mutation(ListDropMutation mutation) { g_list_drop_mutation.store(mutation); }
 
 namespace {
 // The survivor memo is a cache: dropped past this many bytes.
@@ -649,6 +656,10 @@ bool ChoiceReducer::dominates(std::size_t c, std::size_t d, const Word* /*key*/,
 void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   const std::size_t num = out.ends.size();
   if (num < 2) return;
+  if (!out.lists.empty()) {
+    drop_repeated_lists(out);
+    return;
+  }
   std::vector<char>& keep = keep_scratch_;
   keep.assign(num, 1);
   auto range = [&](std::size_t c) {
@@ -656,30 +667,6 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
   };
   const std::size_t n = out.batch.size() / W_, label_words = (n + 63) / 64;
   const std::size_t num_edge_goals = ctx_.edge_goals.size();
-  if (!out.lists.empty()) {
-    // Shared lists: the same list id is the same successor states, and with
-    // lists there are no edge goals, so the same labels. Ids are dense: a
-    // stamp per id says whether this bundle has it already (a hash map of
-    // the ids, a node per choice, was an eighth of the `--free` grid's build).
-    if (++list_epoch_ == 0) {
-      std::fill(list_stamp_.begin(), list_stamp_.end(), 0);
-      list_epoch_ = 1;
-    }
-    bool repeated = false;
-    for (std::size_t c = 0; c < num; ++c) {
-      if (out.lists[c] == kNoList) continue;
-      const std::uint32_t id = out.lists[c] & ~kFreshList;
-      if (id >= list_stamp_.size()) list_stamp_.resize(std::max<std::size_t>(2 * list_stamp_.size(), id + 1024), 0);
-      if (list_stamp_[id] == list_epoch_) {
-        keep[c] = 0;
-        ++counts_.identical;
-        repeated = true;
-      }
-      list_stamp_[id] = list_epoch_;
-    }
-    if (repeated) compact(out, keep);
-    return;
-  }
   // Identical choices: the same successors in the same order, the same
   // edge labels. Choices are sorted by a signature of their successors (a
   // hash of their words, which lie in one run: equal choices have equal
@@ -857,6 +844,83 @@ void ChoiceReducer::drop_choices(const Word* key, BundleMoves& out) {
     }
   }
   compact(out, keep);
+}
+
+// Shared lists: the same list id is the same successor states, and with
+// lists there are no edge goals, so the same labels. Ids are dense: a stamp
+// per id says whether this bundle has it already (a hash map of the ids, a
+// node per choice, was an eighth of the `--free` grid's build).
+//
+// A repeated list is never in `batch`: a list is fresh (its successors in
+// `batch`) only the first time the build meets it, and the bundle met it
+// before. So dropping it leaves the successors, and every other choice's
+// end, where they are: ends and lists are compacted in place as they are
+// read (compact(), for the general case, was a third of CleanRooms'
+// drop_choices). A repeated choice with successors (none is) would be kept:
+// an identical choice may stay.
+void ChoiceReducer::drop_repeated_lists(BundleMoves& out) {
+  const std::size_t num = out.ends.size();
+  if (++list_epoch_ == 0) {
+    std::fill(list_stamp_.begin(), list_stamp_.end(), 0);
+    list_epoch_ = 1;
+  }
+  // Whether the bundle had list `list` (not kNoList) already; from now on it has.
+  auto seen = [&](std::uint32_t list) {
+    const std::uint32_t id = list & ~kFreshList;
+    if (id >= list_stamp_.size()) list_stamp_.resize(std::max<std::size_t>(2 * list_stamp_.size(), id + 1024), 0);
+    const bool before = list_stamp_[id] == list_epoch_;
+    list_stamp_[id] = list_epoch_;
+    return before;
+  };
+  const ListDropMutation mutation = g_list_drop_mutation.load(std::memory_order_relaxed);
+  if (mutation == ListDropMutation::ViaCompact) {
+    std::vector<char>& keep = keep_scratch_;
+    keep.assign(num, 1);
+    bool repeated = false;
+    for (std::size_t c = 0; c < num; ++c)
+      if (out.lists[c] != kNoList && seen(out.lists[c])) {
+        keep[c] = 0;
+        ++counts_.identical;
+        repeated = true;
+      }
+    if (repeated) compact(out, keep);
+    return;
+  }
+  // Locals: a store to a stamp could change the lists or ends for all the
+  // compiler knows (the same type), and reloading them per choice cost more
+  // than compact() saved.
+  std::uint32_t* const lists = out.lists.data();
+  std::uint32_t* const ends = out.ends.data();
+  std::uint32_t* stamp = list_stamp_.data();
+  std::size_t stamps = list_stamp_.size();
+  const std::uint32_t epoch = list_epoch_;
+  std::size_t kept = 0, identical = 0;
+  std::uint32_t end_before = 0;  // the end of choice c - 1
+  for (std::size_t c = 0; c < num; ++c) {
+    const std::uint32_t list = lists[c], end = ends[c];
+    if (list != kNoList) {
+      const std::uint32_t id = list & ~kFreshList;
+      if (id >= stamps) {
+        list_stamp_.resize(std::max<std::size_t>(2 * stamps, id + 1024), 0);
+        stamp = list_stamp_.data();
+        stamps = list_stamp_.size();
+      }
+      if (stamp[id] == epoch && end == end_before && mutation != ListDropMutation::KeepRepeated) {
+        ++identical;
+        continue;
+      }
+      stamp[id] = epoch;
+    }
+    end_before = end;
+    if (kept != c) {
+      lists[kept] = list;
+      ends[kept] = end;
+    }
+    ++kept;
+  }
+  counts_.identical += identical;
+  out.lists.resize(kept);
+  out.ends.resize(kept);
 }
 
 // Keeps the choices with keep[c], rewriting every per-choice and

@@ -128,6 +128,12 @@
 
 namespace gr1x::enumeration {
 
+// Mutation checks (tests only, set before a build): ViaCompact drops a
+// bundle's repeated shared lists through compact() (the reference),
+// KeepRepeated keeps them, which the tests must catch.
+enum class ListDropMutation { None, ViaCompact, KeepRepeated };
+void set_list_drop_mutation(ListDropMutation mutation);
+
 struct ReductionCounts {
   std::uint64_t leaves = 0, inputs_fixed = 0, assignments_dropped = 0, identical = 0, dominated = 0;
   std::uint64_t output_leaves = 0, outputs_fixed = 0, output_assignments_dropped = 0;
@@ -196,6 +202,7 @@ class ChoiceReducer {
   bool dominates(std::size_t c, std::size_t d, const Word* key, const BundleMoves& out,
                  const std::uint64_t* key_hashes, const std::uint8_t* labels,
                  const std::vector<std::uint32_t>& row);
+  void drop_repeated_lists(BundleMoves& out);
   void compact(BundleMoves& out, const std::vector<char>& keep);
 
   const EnumerationContext& ctx_;

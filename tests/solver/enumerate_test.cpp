@@ -5,6 +5,7 @@
 #include <string>
 
 #include "../../solver/src/enumerate_memos.hpp"
+#include "../../solver/src/enumerate_reduce.hpp"
 #include "brute_force_game.hpp"
 #include "gr1x/game.hpp"
 #include "gr1x/ltlmop.hpp"
@@ -449,6 +450,29 @@ TEST(BuildGame, PatternsSharedPerPairGiveTheSameGame) {
   const GameGraph reference = build(PairPatternsMutation::Off);
   EXPECT_EQ(test::graph_difference(build(PairPatternsMutation::None), reference), "");
   EXPECT_NE(test::graph_difference(build(PairPatternsMutation::FirstPair), reference), "");
+}
+
+// A bundle's repeated shared lists (ChoiceReducer::drop_choices) are
+// dropped in place, ends and lists alone, since a repeated list has no
+// successors in the batch. CleanRooms has such bundles, some with a fresh
+// list (successors in the batch) after a dropped one, whose end moves: the
+// game must be the one built dropping them through compact(), and keeping
+// them must change it.
+TEST(BuildGame, RepeatedListsDroppedInPlaceGiveTheSameGame) {
+  using enumeration::ListDropMutation;
+  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  auto build = [&](ListDropMutation m) {
+    BuildOptions opt;
+    opt.threads = 1;
+    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+    enumeration::set_list_drop_mutation(m);
+    GameGraph g = build_game(s, opt);
+    enumeration::set_list_drop_mutation(ListDropMutation::None);
+    return g;
+  };
+  const GameGraph reference = build(ListDropMutation::ViaCompact);
+  EXPECT_EQ(test::graph_difference(build(ListDropMutation::None), reference), "");
+  EXPECT_NE(test::graph_difference(build(ListDropMutation::KeepRepeated), reference), "");
 }
 
 }  // namespace gr1x
