@@ -159,15 +159,13 @@ class SpanIndex {
   // key per choice, most of them found, and a call per lookup cost them
   // a fifth of it.
   [[gnu::always_inline]] std::pair<std::uint32_t, bool> find_or_add(const T* key, std::size_t len) {
-    if ((size() + 1) * 2 > slots_.size()) grow();
-    const std::uint64_t h = hash(key, len);
-    const auto [i, found] = probe(key, len, h);
-    if (found != kAbsent) return {found, false};
-    const auto id = static_cast<std::uint32_t>(size());
-    slots_[i] = ((h >> 32) << 32) | id;
-    keys_.insert(keys_.end(), key, key + len);
-    begin_.push_back(keys_.size());
-    return {id, true};
+    return find_or_add_probed<true>(key, len);
+  }
+  // The same for keys whose first element (len ≥ 1) determines their
+  // length: keys that agree on it are compared element by element, with no
+  // length check (the shared lists' keys, one lookup per choice).
+  [[gnu::always_inline]] std::pair<std::uint32_t, bool> find_or_add_headed(const T* key, std::size_t len) {
+    return find_or_add_probed<false>(key, len);
   }
   std::pair<std::uint32_t, bool> find_or_add(std::span<const T> key) { return find_or_add(key.data(), key.size()); }
   std::size_t size() const { return begin_.size() - 1; }
@@ -180,14 +178,35 @@ class SpanIndex {
   std::size_t bytes() const {
     return slots_.capacity() * sizeof(Word) + keys_.capacity() * sizeof(T) + begin_.capacity() * sizeof(std::size_t);
   }
+  // A multiply per element and one mix at the end (lists of residuals are
+  // hashed three times per bundle); only the slots depend on it, not the ids.
+  // The low bits pick the slot, the high 32 are the tag.
+  static std::uint64_t hash(const T* key, std::size_t len) {
+    std::uint64_t h = len;
+    for (std::size_t i = 0; i < len; ++i) h = (h ^ std::uint64_t(key[i])) * 0x9e3779b97f4a7c15ull + (h >> 29);
+    return mix(h);
+  }
 
  private:
   static constexpr Word kEmpty = ~Word{0};
   static constexpr std::uint32_t kAbsent = ~std::uint32_t{0};
+  template <bool kCheckLength>
+  [[gnu::always_inline]] std::pair<std::uint32_t, bool> find_or_add_probed(const T* key, std::size_t len) {
+    if ((size() + 1) * 2 > slots_.size()) grow();
+    const std::uint64_t h = hash(key, len);
+    const auto [i, found] = probe<kCheckLength>(key, len, h);
+    if (found != kAbsent) return {found, false};
+    const auto id = static_cast<std::uint32_t>(size());
+    slots_[i] = ((h >> 32) << 32) | id;
+    keys_.insert(keys_.end(), key, key + len);
+    begin_.push_back(keys_.size());
+    return {id, true};
+  }
   // The slot where `key` is, or the empty one where it would go, and its id
   // (kAbsent: not there). The key decides, not the tag: a loop, not
   // std::equal, whose memcmp call cost more than the compare of keys of a
   // few words.
+  template <bool kCheckLength>
   [[gnu::always_inline]] std::pair<std::size_t, std::uint32_t> probe(const T* key, std::size_t len,
                                                                       std::uint64_t h) const {
     const Word tag = (h >> 32) << 32;
@@ -198,19 +217,17 @@ class SpanIndex {
       if ((slot & ~Word{0xffffffff}) != tag) continue;
       const auto id = static_cast<std::uint32_t>(slot);
       const std::size_t b = begin_[id];
-      if (begin_[id + 1] - b != len) continue;
       const T* known = keys_.data() + b;
       std::size_t k = 0;
+      if constexpr (kCheckLength) {
+        if (begin_[id + 1] - b != len) continue;
+      } else {
+        if (known[0] != key[0]) continue;  // a key of another length, or another key
+        k = 1;
+      }
       while (k < len && known[k] == key[k]) ++k;
       if (k == len) return {i, id};
     }
-  }
-  // A multiply per element and one mix at the end (lists of residuals are
-  // hashed three times per bundle); only the slots depend on it, not the ids.
-  static std::uint64_t hash(const T* key, std::size_t len) {
-    std::uint64_t h = len;
-    for (std::size_t i = 0; i < len; ++i) h = (h ^ std::uint64_t(key[i])) * 0x9e3779b97f4a7c15ull + (h >> 29);
-    return mix(h);
   }
   // Rehashes from the keys, in id order.
   void grow() {

@@ -87,7 +87,6 @@ void Producer::successors(BundleMoves& out) {
   out.lists.clear();
   const std::size_t num_core = bundle_.core.size() / W_;
   SharedLists* lists = lists_.active() ? &lists_ : nullptr;
-  values_of_pattern_.resize(bundle_.patterns.size());
   const std::size_t num_moves = moves_.size() / W_;
   memos_.begin_moves(num_moves, bundle_.core.data(), bundle_.patterns.data(), bundle_.patterns.size(),
                      bundle_.pattern_of.data(), num_core, lists);
@@ -111,8 +110,8 @@ void Producer::successors(BundleMoves& out) {
           continue;
         }
         if (shape == kNoShape) shape = lists->shape_id(bundle_.core.data(), bundle_.pattern_of.data(), num_core);
-        for (std::size_t p = 0; p < bundle_.patterns.size(); ++p) values_of_pattern_[p] = ranges_[p].value;
-        const auto [list, fresh] = lists->list_for(shape, xv, values_of_pattern_.data(), bundle_.patterns.size());
+        static_assert(sizeof(MoveCompletions::Range) == 3 * sizeof(std::uint32_t));
+        const auto [list, fresh] = lists->list_for(shape, xv, &ranges_[0].value, 3, bundle_.patterns.size());
         if (done.list) *done.list = list;  // kNoList when no more ids were left: asked again next time
         if (!fresh) {
           out.lists.push_back(list);

@@ -67,7 +67,6 @@ class Producer {
   std::vector<Word> core_;   // core solutions masked to the core's slots
   std::vector<std::size_t> patterns_;
   std::vector<std::uint32_t> pattern_of_;
-  std::vector<std::uint32_t> values_of_pattern_;  // per pattern: its completions' value id
   const MoveCompletions::Range* ranges_ = nullptr;  // per pattern: its completions (in the memos)
   std::vector<Word> start_;
   std::vector<Word> x_in_;  // successors(): the move's x' masked to the inputs

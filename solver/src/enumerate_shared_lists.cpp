@@ -45,7 +45,7 @@ std::uint32_t SharedLists::shape_id(const Word* core, const std::uint32_t* patte
 }
 
 std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const Word* xv, const std::uint32_t* values,
-                                                     std::size_t num_values) {
+                                                     std::size_t stride, std::size_t num_values) {
   const Word* kept = kept_inputs_.data();
   ++choices_produced_;
   Word x_part = 0;  // the masked x' itself when it fits one word, else a value id
@@ -68,8 +68,9 @@ std::pair<std::uint32_t, bool> SharedLists::list_for(std::uint32_t shape, const 
   key[0] = Word{shape} << 32 | Word(num_values);
   key[1] = x_part;
   for (std::size_t p = 0; p < num_values; p += 2)
-    key[2 + p / 2] = Word{values[p]} | (p + 1 < num_values ? Word{values[p + 1]} << 32 : 0);
-  const auto [id, fresh] = lists_.find_or_add(key, len);
+    key[2 + p / 2] = Word{values[p * stride]} | (p + 1 < num_values ? Word{values[(p + 1) * stride]} << 32 : 0);
+  // The first word names the number of values, hence the key's length.
+  const auto [id, fresh] = lists_.find_or_add_headed(key, len);
   // Ids leave bit 31 to kFreshList: a list past that is not shared
   // (kNoList | kFreshList == kNoList).
   if (id >= kFreshList - 1) return {kNoList, true};

@@ -40,11 +40,13 @@ class SharedLists {
   // The id of a bundle's shape: its core solutions (W words each, masked to
   // the core's slots) with the pattern of each.
   std::uint32_t shape_id(const Word* core, const std::uint32_t* pattern_of, std::size_t num_core);
-  // The list id of (shape, masked x', a completion value per pattern), and
-  // whether it is new (kNoList when no more ids are left). Counts the
-  // choices and the repeats for should_stop().
+  // The list id of (shape, masked x', a completion value per pattern:
+  // values[p · stride] for pattern p), and whether it is new (kNoList when
+  // no more ids are left). Counts the choices and the repeats for
+  // should_stop(). The values are read where the memos keep them (with the
+  // stride of their ranges), not copied out first.
   std::pair<std::uint32_t, bool> list_for(std::uint32_t shape, const Word* xv, const std::uint32_t* values,
-                                          std::size_t num_values);
+                                          std::size_t stride, std::size_t num_values);
   // A choice whose list the caller knows already (the move memo remembers
   // what list_for() said): counted as list_for() would count it.
   void count_known_list(std::size_t count = 1) {

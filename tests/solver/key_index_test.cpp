@@ -68,5 +68,38 @@ TEST(SpanIndex, NumbersKeysInFirstSeenOrderAsAMapWould) {
   }
 }
 
+// find_or_add_headed(): keys whose first element determines their length
+// (the shared lists') are told apart by their elements alone, with no
+// length check. The pair below (found by search over SpanIndex::hash)
+// shares its slot in the first, 64-slot table and its tag, so a probe that
+// trusted the tag would hand the second key the first one's id. Random keys
+// of that kind (first element = length) are numbered as a map would,
+// across growth.
+TEST(SpanIndex, HeadedKeysDifferingInTheirFirstElementStayDistinct) {
+  const std::vector<Word> a{7, 3689240}, b{9, 53899};
+  const std::uint64_t ha = SpanIndex<Word>::hash(a.data(), 2), hb = SpanIndex<Word>::hash(b.data(), 2);
+  ASSERT_EQ(ha >> 32, hb >> 32);
+  ASSERT_EQ(ha & 63, hb & 63);
+  using Found = std::pair<std::uint32_t, bool>;
+  SpanIndex<Word> pair;
+  EXPECT_EQ(pair.find_or_add_headed(a.data(), 2), (Found{0, true}));
+  EXPECT_EQ(pair.find_or_add_headed(b.data(), 2), (Found{1, true}));
+  EXPECT_EQ(pair.find_or_add_headed(a.data(), 2), (Found{0, false}));
+  EXPECT_EQ(pair.find_or_add_headed(b.data(), 2), (Found{1, false}));
+
+  std::mt19937_64 rng(14);
+  SpanIndex<Word> index;
+  std::map<std::vector<Word>, std::uint32_t> reference;
+  for (int i = 0; i < 20000; ++i) {
+    std::vector<Word> key(1 + rng() % 4);
+    key[0] = key.size();
+    for (std::size_t k = 1; k < key.size(); ++k) key[k] = rng() % 5;
+    const auto [it, fresh] = reference.try_emplace(key, static_cast<std::uint32_t>(reference.size()));
+    const auto [id, added] = index.find_or_add_headed(key.data(), key.size());
+    ASSERT_EQ(id, it->second) << "key " << i;
+    ASSERT_EQ(added, fresh) << "key " << i;
+  }
+}
+
 }  // namespace
 }  // namespace gr1x::enumeration
