@@ -51,6 +51,7 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
       move_pairs_index_(1) {
   dep_key_.assign(W_, 0);
   move_key_.assign(W_, 0);
+  move_start_.assign(W_, 0);
   context_key_.assign(W_ + 1, 0);
   detail::PieceCompiler& compiler = eval.compiler();
   // A static conjunct reads no current value: any key gives its residual.
@@ -291,76 +292,81 @@ std::uint32_t TransitionMemos::completion_entry(const Word* start, SharedLists* 
   return entry;
 }
 
-MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
-                                                 std::size_t num_patterns, SharedLists* lists) {
+// The ranges of move `xv`'s completions per pattern, into `out`: what
+// move_completions() memoises. Out of line, with its own frame: a memoised
+// move that hits (most of them) builds none of it.
+void TransitionMemos::fill_ranges(MoveCompletions::Range* out, const Word* xv, const Word* core,
+                                  const std::size_t* pattern_core, std::size_t num_patterns, SharedLists* lists) {
   const DepContext& c = contexts_[context_];
   std::vector<Word>& start = move_start_;
-  start.resize(W_);
-  auto fill = [&](MoveCompletions::Range* out) {
-    ContextMemo& m = context_memos_[context_];
-    if (m.dense_rows) {
-      if (!pattern_rows_known_) {
-        // The rows of the bundle's patterns: what the context reads of their core solutions.
-        pattern_rows_.resize(num_patterns);
-        for (std::size_t p = 0; p < num_patterns; ++p) {
-          const Word* pc = core + pattern_core[p] * W_;
-          for (std::size_t w = 0; w < W_; ++w) dep_key_[w] = pc[w] & c.reads[w] & ~ctx_.input_mask[w];
-          const auto [row, fresh] = m.rows.find_or_add(dep_key_.data(), m.row_keys);
-          if (fresh) {
-            m.dense.resize((std::size_t{row} + 1) << m.input_bits, ContextMemo::DenseSlot{0, 0, 0, 0});
-            dep_memo_words_ += W_ + (std::size_t{1} << m.input_bits) * 2;
-          }
-          pattern_rows_[p] = row;
-        }
-        pattern_rows_known_ = true;
-      }
-      std::size_t inputs = 0;
-      unsigned shift = 0;
-      for (const auto& [w, r] : m.input_words) {
-#if defined(__BMI2__)
-        inputs |= static_cast<std::size_t>(_pext_u64(xv[w], r)) << shift;
-        shift += static_cast<unsigned>(std::popcount(r));
-#else
-        for (Word b = r; b; b &= b - 1, ++shift)
-          inputs |= static_cast<std::size_t>((xv[w] >> std::countr_zero(b)) & 1u) << shift;
-#endif
-      }
+  ContextMemo& m = context_memos_[context_];
+  if (m.dense_rows) {
+    if (!pattern_rows_known_) {
+      // The rows of the bundle's patterns: what the context reads of their core solutions.
+      pattern_rows_.resize(num_patterns);
       for (std::size_t p = 0; p < num_patterns; ++p) {
-        ContextMemo::DenseSlot& slot = m.dense[(std::size_t{pattern_rows_[p]} << m.input_bits) | inputs];
-        if (!slot.known) {
-          const Word* pc = core + pattern_core[p] * W_;
-          for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
-          const std::uint32_t entry = completion_entry(start.data(), lists);
-          if (dep_ranges_[entry].second > UINT32_MAX)
-            throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
-                                 format_bytes(ctx_.budget) + " (--max-memory)");
-          slot = {static_cast<std::uint32_t>(dep_ranges_[entry].first), static_cast<std::uint32_t>(dep_ranges_[entry].second),
-                  dep_values_[entry], 1};
+        const Word* pc = core + pattern_core[p] * W_;
+        for (std::size_t w = 0; w < W_; ++w) dep_key_[w] = pc[w] & c.reads[w] & ~ctx_.input_mask[w];
+        const auto [row, fresh] = m.rows.find_or_add(dep_key_.data(), m.row_keys);
+        if (fresh) {
+          m.dense.resize((std::size_t{row} + 1) << m.input_bits, ContextMemo::DenseSlot{0, 0, 0, 0});
+          dep_memo_words_ += W_ + (std::size_t{1} << m.input_bits) * 2;
         }
-        out[p] = {slot.begin, slot.end, slot.value};
+        pattern_rows_[p] = row;
       }
-      return;
+      pattern_rows_known_ = true;
+    }
+    std::size_t inputs = 0;
+    unsigned shift = 0;
+    for (const auto& [w, r] : m.input_words) {
+#if defined(__BMI2__)
+      inputs |= static_cast<std::size_t>(_pext_u64(xv[w], r)) << shift;
+      shift += static_cast<unsigned>(std::popcount(r));
+#else
+      for (Word b = r; b; b &= b - 1, ++shift)
+        inputs |= static_cast<std::size_t>((xv[w] >> std::countr_zero(b)) & 1u) << shift;
+#endif
     }
     for (std::size_t p = 0; p < num_patterns; ++p) {
-      const Word* pc = core + pattern_core[p] * W_;
-      for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
-      const Completions done = completions(start.data(), lists);
-      if (done.end > UINT32_MAX)
-        throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
-                             format_bytes(ctx_.budget) + " (--max-memory)");
-      out[p] = {static_cast<std::uint32_t>(done.begin), static_cast<std::uint32_t>(done.end), done.value};
+      ContextMemo::DenseSlot& slot = m.dense[(std::size_t{pattern_rows_[p]} << m.input_bits) | inputs];
+      if (!slot.known) {
+        const Word* pc = core + pattern_core[p] * W_;
+        for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
+        const std::uint32_t entry = completion_entry(start.data(), lists);
+        if (dep_ranges_[entry].second > UINT32_MAX)
+          throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
+                               format_bytes(ctx_.budget) + " (--max-memory)");
+        slot = {static_cast<std::uint32_t>(dep_ranges_[entry].first), static_cast<std::uint32_t>(dep_ranges_[entry].second),
+                dep_values_[entry], 1};
+      }
+      out[p] = {slot.begin, slot.end, slot.value};
     }
-  };
+    return;
+  }
+  for (std::size_t p = 0; p < num_patterns; ++p) {
+    const Word* pc = core + pattern_core[p] * W_;
+    for (std::size_t w = 0; w < W_; ++w) start[w] = (xv[w] & ctx_.input_mask[w]) | pc[w];
+    const Completions done = completions(start.data(), lists);
+    if (done.end > UINT32_MAX)
+      throw_resource_error("the system's answers to one state's moves take more than 2^32 words, past the memory budget of " +
+                           format_bytes(ctx_.budget) + " (--max-memory)");
+    out[p] = {static_cast<std::uint32_t>(done.begin), static_cast<std::uint32_t>(done.end), done.value};
+  }
+}
+
+MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
+                                                 std::size_t num_patterns, SharedLists* lists) {
   // Ranges are kept in 32 bits: past that, and when the memo does not pay, moves are not memoised.
   const bool memoise =
       move_memo_on_ && shared_memos_ && group_ != kNoTable && dep_ext_.size() < (std::size_t{1} << 31);
   if (!memoise) {
     recording_ = false;  // a run names every move's entry
     unmemoised_ranges_.resize(num_patterns);
-    fill(unmemoised_ranges_.data());
+    fill_ranges(unmemoised_ranges_.data(), xv, core, pattern_core, num_patterns, lists);
     return {unmemoised_ranges_.data(), nullptr};
   }
   MoveGroup& g = move_groups_[group_];
+  const DepContext& c = contexts_[context_];
   for (std::size_t w = 0; w < W_; ++w)
     move_key_[w] = xv[w] & ctx_.input_mask[w] & (c.reads[w] | (lists ? ctx_.state_mask[w] : 0));
   const auto [entry, fresh] = g.index.find_or_add(move_key_.data(), g.keys);
@@ -380,7 +386,7 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
   g.first.push_back(static_cast<std::uint32_t>(first));
   g.list.push_back(kNoList);
   g.ranges.resize(first + num_patterns);
-  fill(g.ranges.data() + first);
+  fill_ranges(g.ranges.data() + first, xv, core, pattern_core, num_patterns, lists);
   // Keys and entries, and the table's slots at its worst load.
   move_bytes_ += (2 * W_ + 2) * sizeof(Word) + num_patterns * sizeof(MoveCompletions::Range);
   return {g.ranges.data() + first, &g.list[entry]};

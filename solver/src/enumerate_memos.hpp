@@ -268,6 +268,8 @@ class TransitionMemos {
   };
   static constexpr unsigned kDenseInputBits = 12;
   std::uint32_t completion_entry(const Word* start, SharedLists* lists);
+  [[gnu::noinline]] void fill_ranges(MoveCompletions::Range* out, const Word* xv, const Word* core,
+                                     const std::size_t* pattern_core, std::size_t num_patterns, SharedLists* lists);
   std::vector<ContextMemo> context_memos_;
   std::vector<std::uint32_t> pattern_rows_;  // the bundle's row per pattern (dense contexts)
   bool pattern_rows_known_ = false;          // pattern_rows_ is this bundle's
