@@ -34,11 +34,13 @@ constexpr std::size_t kProbeMoves = std::size_t{1} << 12;
 std::atomic<MoveReplayMutation> g_replay_mutation{MoveReplayMutation::None};
 std::atomic<MoveGroupMutation> g_group_mutation{MoveGroupMutation::None};
 std::atomic<PairPatternsMutation> g_patterns_mutation{PairPatternsMutation::None};
+std::atomic<LastListsMutation> g_last_lists_mutation{LastListsMutation::None};
 }  // namespace
 
 void set_move_replay_mutation(MoveReplayMutation mutation) { g_replay_mutation.store(mutation); }
 void set_move_group_mutation(MoveGroupMutation mutation) { g_group_mutation.store(mutation); }
 void set_pair_patterns_mutation(PairPatternsMutation mutation) { g_patterns_mutation.store(mutation); }
+void set_last_lists_mutation(LastListsMutation mutation) { g_last_lists_mutation.store(mutation); }
 
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx),
@@ -65,11 +67,34 @@ TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator
   env_moves_.set_decision_slots(ctx.env_decision_slots);
 }
 
+namespace {
+// A loop, not vector's operator==: its memcmp call cost more than the
+// compare of lists of a few residuals.
+bool same_list(const std::vector<FormulaId>& a, const std::vector<FormulaId>& b, LastListsMutation mutation) {
+  if (a.size() != b.size()) return false;
+  if (mutation == LastListsMutation::SizeOnly) return true;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+}  // namespace
+
 void TransitionMemos::start_bundle(const BundleResiduals& r) {
   trim();
+  // A list the bundle before had too keeps its id (clear_memos() forgets
+  // that bundle): consecutive bundles often share lists, and a compare of
+  // a few residuals costs less than a lookup (example_outermost's core list
+  // is always empty, 70 % of its x'-reading lists repeat; CleanRooms'
+  // environment list is always empty).
+  const LastListsMutation mutation = g_last_lists_mutation.load(std::memory_order_relaxed);
+  const BundleResiduals* before = last_lists_ != &r && mutation != LastListsMutation::Off ? last_lists_ : nullptr;
+  const bool same_env = before && same_list(r.env, before->env, mutation);
+  const bool same_dep = before && same_list(r.dep, before->dep, mutation);
   lists_ = &r;
   pair_ = kNoPair;
-  if (ctx_.reduce) {
+  if (same_env && (same_dep || !ctx_.reduce)) {
+    // env_id_ stays.
+  } else if (ctx_.reduce) {
     // The environment's search, keyed by what decides which inputs matter.
     env_key_list_.assign(r.env.begin(), r.env.end());
     env_key_list_.push_back(FormulaId(-3));  // separates the two lists
@@ -78,8 +103,10 @@ void TransitionMemos::start_bundle(const BundleResiduals& r) {
   } else {
     env_id_ = list_id(r.env);
   }
-  core_id_ = list_id(r.core);
-  dep_id_ = list_id(r.dep);
+  if (!before || !same_list(r.core, before->core, mutation)) core_id_ = list_id(r.core);
+  if (!same_dep) dep_id_ = list_id(r.dep);
+  // Only ids of shared memos name a list across bundles.
+  last_lists_ = shared_memos_ ? &r : nullptr;
 }
 
 FormulaId TransitionMemos::list_id(const std::vector<FormulaId>& list) {
@@ -558,6 +585,7 @@ void TransitionMemos::clear_phase2_memos() {
 }
 
 void TransitionMemos::clear_memos() {
+  last_lists_ = nullptr;
   list_ids_.clear();
   list_bytes_ = 0;
   env_memo_ = {};

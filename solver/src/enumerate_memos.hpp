@@ -40,6 +40,12 @@ void set_move_group_mutation(MoveGroupMutation mutation);
 enum class PairPatternsMutation { None, Off, FirstPair };
 void set_pair_patterns_mutation(PairPatternsMutation mutation);
 
+// Likewise for the list ids a bundle keeps from the bundle before
+// (start_bundle()): Off looks every list up (the reference), SizeOnly
+// takes lists of the same length for the same, which the tests must catch.
+enum class LastListsMutation { None, Off, SizeOnly };
+void set_last_lists_mutation(LastListsMutation mutation);
+
 // What the system's second phase needs for a pair (core pieces, x'-reading pieces).
 struct DepContext {
   std::vector<Word> core_mask;  // output slots the core decides
@@ -86,7 +92,9 @@ class TransitionMemos {
 
   // Starts a bundle whose dynamic residuals are `r` (which must stay put
   // until the next call): drops memos that grew too large or do not pay,
-  // then names the three lists.
+  // then names the three lists. The bundle before's residuals, when they
+  // were another object, must also stay put until then: lists equal to
+  // theirs keep their ids (Producer alternates two objects).
   void start_bundle(const BundleResiduals& r);
   // The bundle's environment moves, W words each (valid until the next call).
   std::span<const Word> env_moves();
@@ -196,8 +204,9 @@ class TransitionMemos {
   PartialEvaluator& eval_;
   detail::MoveSearch env_moves_, sys_core_, sys_dep_;
 
-  // The bundle being expanded.
+  // The bundle being expanded, and the one before while its ids hold.
   const BundleResiduals* lists_ = nullptr;
+  const BundleResiduals* last_lists_ = nullptr;
   FormulaId env_id_ = 0, core_id_ = 0, dep_id_ = 0;
   // reduce_choices: env_id_ names the environment's residuals and the
   // x'-reading ones of ρs, which decide the inputs it must decide.

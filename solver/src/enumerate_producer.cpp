@@ -33,8 +33,11 @@ void Producer::produce(const Word* key, BundleMoves& out) {
 // The bundle's searches: the environment's moves, the system's core
 // solutions, and the patterns by which phase 2 tells those apart.
 void Producer::search(const Word* key) {
-  eval_.collect(key, residuals_);
-  memos_.start_bundle(residuals_);
+  // The bundle before's lists stay in the other object for the memos to compare.
+  residuals_in_use_ ^= 1;
+  BundleResiduals& residuals = residuals_[residuals_in_use_];
+  eval_.collect(key, residuals);
+  memos_.start_bundle(residuals);
   // Edge goals read the bundle's current values: compile their residuals once per bundle.
   edge_programs_.clear();
   for (const EdgeGoal& eg : ctx_.edge_goals) edge_programs_.push_back(&eval_.program(eval_.residual(eg.formula, key)));

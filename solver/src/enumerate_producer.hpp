@@ -60,7 +60,8 @@ class Producer {
   ChoiceReducer reducer_;  // holds a reference to eval_
 
   // The bundle being expanded (search() fills these for successors()).
-  BundleResiduals residuals_;
+  BundleResiduals residuals_[2];  // this bundle's, and the bundle before's
+  unsigned residuals_in_use_ = 0;
   std::vector<const detail::Program*> edge_programs_;  // per edge goal, on this bundle's current values
   std::vector<Word> moves_;  // x' solutions
   BundlePatterns bundle_;    // the memos' (when its pair's are known), or the three below

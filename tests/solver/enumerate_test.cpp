@@ -475,4 +475,26 @@ TEST(BuildGame, RepeatedListsDroppedInPlaceGiveTheSameGame) {
   EXPECT_NE(test::graph_difference(build(ListDropMutation::KeepRepeated), reference), "");
 }
 
+// A bundle whose residual lists equal the bundle before's keeps that
+// bundle's list ids (TransitionMemos::start_bundle) instead of looking them
+// up. CleanRooms' environment lists all repeat, its core lists rarely, with
+// lengths that often do: the game must be the one built looking every list
+// up, and taking lists of the same length for the same must change it.
+TEST(BuildGame, ListIdsKeptFromTheBundleBeforeGiveTheSameGame) {
+  using enumeration::LastListsMutation;
+  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  auto build = [&](LastListsMutation m) {
+    BuildOptions opt;
+    opt.threads = 1;
+    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+    enumeration::set_last_lists_mutation(m);
+    GameGraph g = build_game(s, opt);
+    enumeration::set_last_lists_mutation(LastListsMutation::None);
+    return g;
+  };
+  const GameGraph reference = build(LastListsMutation::Off);
+  EXPECT_EQ(test::graph_difference(build(LastListsMutation::None), reference), "");
+  EXPECT_NE(test::graph_difference(build(LastListsMutation::SizeOnly), reference), "");
+}
+
 }  // namespace gr1x
