@@ -407,16 +407,15 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
   }
   if (!fresh) {
     ++move_hits_;
-    return {g.ranges.data() + g.first[entry], &g.list[entry]};
+    return {g.ranges.data() + g.entries[entry].first, &g.entries[entry].list};
   }
   const std::size_t first = g.ranges.size();
-  g.first.push_back(static_cast<std::uint32_t>(first));
-  g.list.push_back(kNoList);
+  g.entries.push_back({static_cast<std::uint32_t>(first), kNoList});
   g.ranges.resize(first + num_patterns);
   fill_ranges(g.ranges.data() + first, xv, core, pattern_core, num_patterns, lists);
   // Keys and entries, and the table's slots at its worst load.
   move_bytes_ += (2 * W_ + 2) * sizeof(Word) + num_patterns * sizeof(MoveCompletions::Range);
-  return {g.ranges.data() + first, &g.list[entry]};
+  return {g.ranges.data() + first, &g.entries[entry].list};
 }
 
 void TransitionMemos::forget_completion_values() {
@@ -516,8 +515,7 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
     // Room for this bundle's moves: most groups hold one bundle's, and
     // growing four vectors move by move was an allocation per move.
     g.keys.reserve(num_moves * W_);
-    g.first.reserve(num_moves);
-    g.list.reserve(num_moves);
+    g.entries.reserve(num_moves);
     g.ranges.reserve(num_moves * num_patterns);
     move_bytes_ += 64 * sizeof(Word) + sizeof(MoveGroup);
   }

@@ -143,17 +143,17 @@ class TransitionMemos {
   MoveCompletions replayed_move() {
     MoveGroup& g = move_groups_[group_];
     const std::uint32_t entry = *replay_++;
-    return {g.ranges.data() + g.first[entry], &g.list[entry]};
+    return {g.ranges.data() + g.entries[entry].first, &g.entries[entry].list};
   }
   // The replayed moves from the next one on whose lists are known, up to
   // `max`: their list ids into `out`, and the moves skipped. A move's list
   // is all a replayed move with a known list needs: one load for it.
   template <class Out>
   std::size_t take_known_lists(std::size_t max, Out& out) {
-    const std::uint32_t* lists = move_groups_[group_].list.data();
+    const MoveGroup::Entry* entries = move_groups_[group_].entries.data();
     std::size_t m = 0;
     for (; m < max; ++m) {
-      const std::uint32_t list = lists[replay_[m]];
+      const std::uint32_t list = entries[replay_[m]].list;
       if (list == kNoList) break;
       out.push_back(list);
     }
@@ -306,7 +306,12 @@ class TransitionMemos {
     explicit MoveGroup(std::size_t words) : index(words, 64) {}
     KeyIndex index;  // [x' masked] → entry
     std::vector<Word> keys;
-    std::vector<std::uint32_t> first, list;  // per entry: its ranges' offset, its list
+    // Per entry: its ranges' offset and its list (one vector: a group's
+    // table is made per group, and each vector was an allocation).
+    struct Entry {
+      std::uint32_t first, list;
+    };
+    std::vector<Entry> entries;
     std::vector<MoveCompletions::Range> ranges;
     // Its run (see replay_): the moves_id_ whose moves it names, and its
     // entries at run_entries_[run_begin, run_end) once recorded.
