@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -15,6 +16,33 @@ namespace gr1x::detail {
 namespace {
 constexpr std::size_t kHuge = LargeBuffer::kHugePage;
 std::size_t round_up(std::size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
+
+std::size_t round_up_page(std::size_t bytes) {
+  constexpr std::size_t page = LargeBuffer::kPage;
+  return (bytes + page - 1) / page * page;
+}
+
+// Moves the pages of mapping [p, p + capacity_bytes) to a new 2 MiB-aligned
+// place of `bytes` (a multiple of kHuge) advised huge: it reserves the
+// place, then mremaps over it. No copy, and nothing of the old range is
+// touched again. nullptr when mremap fails (the range is not one mapping).
+void* move_aligned(void* p, std::size_t capacity_bytes, std::size_t bytes) {
+  void* target = mmap(nullptr, bytes + kHuge, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (target == MAP_FAILED) throw std::bad_alloc();
+  const auto at = reinterpret_cast<std::uintptr_t>(target);
+  const std::uintptr_t aligned = (at + kHuge - 1) / kHuge * kHuge;
+  void* q = mremap(p, capacity_bytes, bytes, MREMAP_MAYMOVE | MREMAP_FIXED, reinterpret_cast<void*>(aligned));
+  if (q == MAP_FAILED) {
+    munmap(target, bytes + kHuge);
+    return nullptr;
+  }
+  // What mremap did not cover of the reservation goes back.
+  if (aligned > at) munmap(target, aligned - at);
+  const std::uintptr_t tail = at + bytes + kHuge - (aligned + bytes);
+  if (tail) munmap(reinterpret_cast<void*>(aligned + bytes), tail);
+  madvise(q, bytes, MADV_HUGEPAGE);
+  return q;
+}
 
 // A 2 MiB-aligned anonymous mapping of `bytes` (a multiple of kHuge).
 void* map_aligned(std::size_t bytes) {
@@ -144,10 +172,11 @@ void* from_pool(std::size_t bytes) {
   void* p = pool().take(bytes, true, size);
   if (!p || size == bytes) return p;
   std::size_t grown = 0;  // a smaller one: grown by mremap, its pages kept
+  bool paged = false;
   try {
-    return LargeBuffer::reallocate(p, size, 0, bytes, grown);
+    return LargeBuffer::reallocate(p, size, paged, 0, bytes, grown);
   } catch (const std::bad_alloc&) {
-    LargeBuffer::release(p, size);
+    LargeBuffer::release(p, size, false);
     throw;
   }
 }
@@ -168,17 +197,46 @@ void* LargeBuffer::allocate(std::size_t bytes, std::size_t& capacity_bytes) {
   return map_aligned(capacity_bytes);
 }
 
-void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, std::size_t used, std::size_t bytes,
-                              std::size_t& new_capacity_bytes) {
-  if (!p) return allocate(bytes, new_capacity_bytes);
-  if (capacity_bytes < kHuge) {
+void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, bool& paged, std::size_t used,
+                              std::size_t bytes, std::size_t& new_capacity_bytes) {
+  if (!p) {
+    paged = false;
+    return allocate(bytes, new_capacity_bytes);
+  }
+  if (paged) {
     if (bytes < kHuge) {
+      const std::size_t rounded = std::max(round_up_page(bytes), kPage);
+      void* q = rounded == capacity_bytes ? p : mremap(p, capacity_bytes, rounded, MREMAP_MAYMOVE);
+      if (q == MAP_FAILED) throw std::bad_alloc();
+      new_capacity_bytes = rounded;
+      return q;
+    }
+    // Its pages moved to an aligned huge mapping: one mapping, so mremap
+    // can move it whole.
+    const std::size_t rounded = round_up(bytes);
+    void* q = move_aligned(p, capacity_bytes, rounded);
+    if (!q) throw std::bad_alloc();
+    paged = false;
+    new_capacity_bytes = rounded;
+    return q;
+  }
+  if (capacity_bytes < kHuge) {
+    if (bytes < kPagedFrom || (bytes < kHuge && bytes <= capacity_bytes)) {
       void* q = std::realloc(p, bytes ? bytes : 1);
       if (!q) throw std::bad_alloc();
       new_capacity_bytes = bytes;
       return q;
     }
-    void* q = allocate(bytes, new_capacity_bytes);
+    // The last copy of a growing buffer: from here it grows by mremap.
+    void* q = nullptr;
+    if (bytes < kHuge) {
+      new_capacity_bytes = round_up_page(bytes);
+      q = mmap(nullptr, new_capacity_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+      if (q == MAP_FAILED) throw std::bad_alloc();
+      paged = true;
+    } else {
+      q = allocate(bytes, new_capacity_bytes);
+    }
     std::memcpy(q, p, used);
     std::free(p);
     return q;
@@ -199,38 +257,25 @@ void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, std::size_t u
     new_capacity_bytes = rounded;
     return q;
   }
-  // Else move the written pages to a new aligned place: reserve it, then mremap
-  // over it. No copy, and nothing of the old range is touched again.
-  void* target = mmap(nullptr, rounded + kHuge, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-  if (target == MAP_FAILED) throw std::bad_alloc();
-  const auto at = reinterpret_cast<std::uintptr_t>(target);
-  const std::uintptr_t aligned = (at + kHuge - 1) / kHuge * kHuge;
-  q = mremap(p, capacity_bytes, rounded, MREMAP_MAYMOVE | MREMAP_FIXED, reinterpret_cast<void*>(aligned));
-  if (q == MAP_FAILED) {
+  q = move_aligned(p, capacity_bytes, rounded);
+  if (!q) {
     // mremap moves one mapping only, and a buffer from the pool may span two
     // that were coalesced there: copy it, into a pooled range that holds it
     // when there is one (a copy costs less than fresh pages).
-    munmap(target, rounded + kHuge);
     std::size_t size = 0;
     q = pool().take(rounded, false, size);
     if (!q) q = map_aligned(rounded);
     std::memcpy(q, p, used);
-    release(p, capacity_bytes);
-    new_capacity_bytes = rounded;
-    return q;
+    release(p, capacity_bytes, false);
   }
-  // What mremap did not cover of the reservation goes back.
-  if (aligned > at) munmap(target, aligned - at);
-  const std::uintptr_t tail = at + rounded + kHuge - (aligned + rounded);
-  if (tail) munmap(reinterpret_cast<void*>(aligned + rounded), tail);
-  madvise(q, rounded, MADV_HUGEPAGE);
   new_capacity_bytes = rounded;
   return q;
 }
 
-void LargeBuffer::release(void* p, std::size_t capacity_bytes) noexcept {
+void LargeBuffer::release(void* p, std::size_t capacity_bytes, bool paged) noexcept {
   if (!p) return;
-  if (capacity_bytes < kHuge) std::free(p);
+  if (paged) munmap(p, capacity_bytes);
+  else if (capacity_bytes < kHuge) std::free(p);
   else if (!pool().give(p, capacity_bytes)) munmap(p, capacity_bytes);
 }
 

@@ -11,7 +11,14 @@
 //   * keeps big buffers 2 MiB-aligned and advised as huge pages (transparent
 //     huge pages in `madvise` mode, Debian's default): 512× fewer faults, and
 //     1.7–2.4× faster random access, fewer TLB misses (docs/design.md §10);
-//   * keeps small ones in malloc.
+//   * keeps small ones in malloc, until one grows to kPagedFrom: it then
+//     moves to a mapping of its own, of 4 KiB pages ("paged", not advised
+//     huge: a 2 MiB page would be zeroed whole for a 100 KiB array), which
+//     grows by mremap as well, and past kHugePage moves to an aligned huge
+//     mapping by mremap too. Growing in malloc copied the edge array at
+//     every doubling (glibc's realloc of a heap chunk) and once more into
+//     the first huge mapping: 1.8 M of example_outermost's 51.5 M
+//     instructions of enumeration (callgrind).
 // The interface is the subset of std::vector that the graph needs, for
 // trivially copyable element types.
 //
@@ -39,15 +46,20 @@
 namespace gr1x {
 
 namespace detail {
-// Byte buffers: malloc below kHugePage, page-aligned huge-page mappings above.
+// Byte buffers: malloc below kHugePage, page-aligned huge-page mappings
+// above, and "paged" mappings below kHugePage for buffers grown there from
+// malloc (a flag the owner keeps: `paged`).
 struct LargeBuffer {
   static constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  static constexpr std::size_t kPage = std::size_t{4} << 10;
+  static constexpr std::size_t kPagedFrom = std::size_t{64} << 10;
+  // Never paged.
   static void* allocate(std::size_t bytes, std::size_t& capacity_bytes);
   // Grows (or shrinks) p from `used` valid bytes to room for `bytes`;
-  // the first `used` bytes are kept.
-  static void* reallocate(void* p, std::size_t capacity_bytes, std::size_t used, std::size_t bytes,
+  // the first `used` bytes are kept. Updates `paged`.
+  static void* reallocate(void* p, std::size_t capacity_bytes, bool& paged, std::size_t used, std::size_t bytes,
                           std::size_t& new_capacity_bytes);
-  static void release(void* p, std::size_t capacity_bytes) noexcept;
+  static void release(void* p, std::size_t capacity_bytes, bool paged) noexcept;
   // What the pool of released buffers holds now (keep_released_buffers).
   static std::size_t pooled_bytes();
   static std::size_t pooled_ranges();
@@ -89,7 +101,8 @@ class LargeArray {
       : data_(std::exchange(o.data_, nullptr)),
         size_(std::exchange(o.size_, 0)),
         cap_(std::exchange(o.cap_, 0)),
-        borrowed_(std::exchange(o.borrowed_, false)) {}
+        borrowed_(std::exchange(o.borrowed_, false)),
+        paged_(std::exchange(o.paged_, false)) {}
   // A view of o's elements (see the top of this file).
   static LargeArray borrow(const LargeArray& o) noexcept {
     LargeArray view;
@@ -108,16 +121,17 @@ class LargeArray {
   }
   LargeArray& operator=(LargeArray&& o) noexcept {
     if (this != &o) {
-      if (!borrowed_) detail::LargeBuffer::release(data_, cap_ * sizeof(T));
+      if (!borrowed_) detail::LargeBuffer::release(data_, cap_ * sizeof(T), paged_);
       data_ = std::exchange(o.data_, nullptr);
       size_ = std::exchange(o.size_, 0);
       cap_ = std::exchange(o.cap_, 0);
       borrowed_ = std::exchange(o.borrowed_, false);
+      paged_ = std::exchange(o.paged_, false);
     }
     return *this;
   }
   ~LargeArray() {
-    if (!borrowed_) detail::LargeBuffer::release(data_, cap_ * sizeof(T));
+    if (!borrowed_) detail::LargeBuffer::release(data_, cap_ * sizeof(T), paged_);
   }
 
   T* data() noexcept { return data_; }
@@ -199,6 +213,7 @@ class LargeArray {
     }
     out.data_ = reinterpret_cast<U*>(data_);
     out.cap_ = cap_ * sizeof(T) / sizeof(U);
+    out.paged_ = std::exchange(paged_, false);
     data_ = nullptr;
     size_ = cap_ = 0;
     return out;
@@ -209,6 +224,7 @@ class LargeArray {
     std::swap(size_, o.size_);
     std::swap(cap_, o.cap_);
     std::swap(borrowed_, o.borrowed_);
+    std::swap(paged_, o.paged_);
   }
 
   friend bool operator==(const LargeArray& a, const LargeArray& b) {
@@ -228,7 +244,7 @@ class LargeArray {
       borrowed_ = false;
       return;
     }
-    data_ = static_cast<T*>(detail::LargeBuffer::reallocate(data_, cap_ * sizeof(T), size_ * sizeof(T),
+    data_ = static_cast<T*>(detail::LargeBuffer::reallocate(data_, cap_ * sizeof(T), paged_, size_ * sizeof(T),
                                                             n * sizeof(T), bytes));
     cap_ = bytes / sizeof(T);
   }
@@ -239,6 +255,7 @@ class LargeArray {
   T* data_ = nullptr;
   std::size_t size_ = 0, cap_ = 0;
   bool borrowed_ = false;  // a view of another array's buffer (borrow())
+  bool paged_ = false;     // see LargeBuffer
 };
 
 }  // namespace gr1x

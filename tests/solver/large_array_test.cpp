@@ -1,0 +1,71 @@
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <utility>
+
+#include "gr1x/large_array.hpp"
+
+namespace gr1x {
+namespace {
+
+using detail::LargeBuffer;
+
+bool aligned(const void* p, std::size_t to) { return reinterpret_cast<std::uintptr_t>(p) % to == 0; }
+
+// An array grown element by element leaves malloc at kPagedFrom for a page
+// mapping of its own (page-aligned, where malloc's chunks are not), which
+// grows by mremap, and past kHugePage lands on a 2 MiB-aligned mapping:
+// every growth from there keeps the elements written.
+TEST(LargeArray, GrowingPastMallocSizesMovesToMappingsAndKeepsItsElements) {
+  const std::size_t previous = keep_released_buffers(0);
+  LargeArray<std::uint32_t> a;
+  const std::uint32_t* last = nullptr;
+  std::size_t paged_growths = 0, huge_growths = 0;
+  const std::size_t n = 3 * LargeBuffer::kHugePage / sizeof(std::uint32_t);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    a.push_back(i * 7);
+    if (a.data() == last) continue;
+    last = a.data();
+    const std::size_t bytes = a.capacity() * sizeof(std::uint32_t);
+    if (bytes >= LargeBuffer::kHugePage) {
+      EXPECT_TRUE(aligned(a.data(), LargeBuffer::kHugePage)) << bytes;
+      ++huge_growths;
+    } else if (bytes >= LargeBuffer::kPagedFrom) {
+      EXPECT_TRUE(aligned(a.data(), LargeBuffer::kPage)) << bytes;
+      ++paged_growths;
+    }
+    for (std::uint32_t j = 0; j <= i; ++j) ASSERT_EQ(a[j], j * 7) << "after growing to " << bytes << " bytes";
+  }
+  EXPECT_GE(paged_growths, 3u);
+  EXPECT_GE(huge_growths, 1u);
+  keep_released_buffers(previous);
+}
+
+// A paged buffer released as a mapping, whichever array ends up holding it
+// (a free() of it would abort), and shrunk and grown again in place.
+TEST(LargeArray, PagedBufferFollowsItsOwner) {
+  const std::size_t elements = LargeBuffer::kPagedFrom / sizeof(std::uint64_t);
+  LargeArray<std::uint64_t> paged;
+  for (std::uint64_t i = 0; i < 2 * elements; ++i) paged.push_back(i);
+  ASSERT_TRUE(aligned(paged.data(), LargeBuffer::kPage));
+  LargeArray<std::uint64_t> small = {1, 2, 3};
+  paged.swap(small);
+  EXPECT_EQ(small.size(), 2 * elements);
+  EXPECT_EQ(paged.size(), 3u);
+  LargeArray<std::uint64_t> moved = std::move(small);
+  EXPECT_EQ(moved[2 * elements - 1], 2 * elements - 1);
+  moved.resize(5);
+  moved.resize(elements, 9);
+  EXPECT_EQ(moved[4], 4u);
+  EXPECT_EQ(moved[elements - 1], 9u);
+  LargeArray<std::uint32_t> recycled = std::move(moved).recycle_as<std::uint32_t>();
+  recycled.resize(3 * elements, 5);
+  EXPECT_EQ(recycled[3 * elements - 1], 5u);
+  LargeArray<std::uint32_t> taker = {1};
+  taker = std::move(recycled);
+  EXPECT_EQ(taker.size(), 3 * elements);
+  EXPECT_EQ(recycled.size(), 0u);
+}
+
+}  // namespace
+}  // namespace gr1x
