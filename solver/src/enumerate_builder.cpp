@@ -76,7 +76,11 @@ void GraphBuilder::on_new_state(StateId id) {
 void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   const std::size_t n = moves.batch.size() / W_;
   const std::size_t base = g_.successors.size(), choices_before = g_.choice_bundle.size();
-  auto too_many_edges = [&] { throw_resource_error("the game has more than 2^32 edges: " + counts()); };
+  auto too_many_edges = [&] {
+    g_.choice_edges.resize(choices_before + 1);  // the counts without this bundle's choices
+    g_.choice_bundle.resize(choices_before);
+    throw_resource_error("the game has more than 2^32 edges: " + counts());
+  };
   if (base + n >= UINT32_MAX) too_many_edges();
   states_.reserve(n, g_.valuations);
   // The successors hashed here, not by the producer, which hashed every
@@ -110,7 +114,9 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   } else {
     for (std::size_t i = 0; i < n; ++i) ids[i] = intern(moves.batch.data() + i * W_, hashes[i]);
   }
+  const std::size_t num_moves = moves.ends.size();
   if (moves.lists.empty()) {
+    if (every_choice_listed_ && num_moves) drop_choice_lists();
     g_.successors.insert(g_.successors.end(), ids, ids + n);
     for (std::uint32_t end : moves.ends) {
       g_.choice_edges.push_back(static_cast<EdgeId>(base + end));
@@ -118,13 +124,34 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
     }
   } else {
     // Two passes: the lists first (new ones kept, uses counted), which
-    // sizes the bundle's edges, then the edges, written through a pointer
-    // (an insert per choice checked the capacity each time: the dense
-    // example_outermost takes an earlier list at 18.7 k of its 18.9 k choices).
-    std::size_t at = 0, added = 0;
-    for (std::size_t m = 0; m < moves.ends.size(); ++m) {
-      const std::uint32_t list = moves.lists[m];
-      const std::size_t end = moves.ends[m];
+    // sizes the bundle's edges and ends its choices, then the edges. Both
+    // written through pointers, the choices sized once: a push_back or an
+    // insert per choice checked the capacity each time (the dense
+    // example_outermost has 18.9 k choices in 2,928 bundles, and takes an
+    // earlier list at 18.7 k of them).
+    g_.choice_edges.resize_for_overwrite(choices_before + 1 + num_moves);  // every new entry is written below
+    g_.choice_bundle.resize_for_overwrite(choices_before + num_moves);
+    EdgeId* const choice_ends = g_.choice_edges.data() + choices_before + 1;
+    BundleId* const choice_bundles = g_.choice_bundle.data() + choices_before;
+    const std::uint32_t* const lists = moves.lists.data();
+    const std::uint32_t* const ends = moves.ends.data();
+    std::uint32_t* choice_lists = nullptr;
+    if (every_choice_listed_) {
+      choice_lists_.resize_for_overwrite(choices_before + num_moves);  // written below, or dropped
+      choice_lists = choice_lists_.data() + choices_before;
+    }
+    std::size_t at = 0, added = base;
+    for (std::size_t m = 0; m < num_moves; ++m) {
+      const std::uint32_t list = lists[m];
+      const std::size_t end = ends[m];
+      if (choice_lists) {
+        if (list != kNoList) {
+          choice_lists[m] = list & ~kFreshList;
+        } else {
+          drop_choice_lists();
+          choice_lists = nullptr;
+        }
+      }
       if (list == kNoList || (list & kFreshList)) {
         if (list & kFreshList) {
           if ((list & ~kFreshList) + 1 != list_begin_.size())
@@ -141,23 +168,25 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
         added += list_begin_[list + 1] - list_begin_[list];
         ++list_uses_[list];
       }
+      // Checked before the cast: the next choices add to it.
+      if (added >= UINT32_MAX) too_many_edges();
+      choice_ends[m] = static_cast<EdgeId>(added);
+      choice_bundles[m] = b;
     }
-    if (base + added >= UINT32_MAX) too_many_edges();
-    g_.successors.resize_for_overwrite(base + added);  // every new entry is written below
-    StateId* const first = g_.successors.data();
-    StateId* out = first + base;
+    g_.successors.resize_for_overwrite(added);  // every new entry is written below
+    StateId* out = g_.successors.data() + base;
+    const StateId* const list_states = list_states_.data();
+    const std::uint32_t* const list_begin = list_begin_.data();
     at = 0;
-    for (std::size_t m = 0; m < moves.ends.size(); ++m) {
-      const std::uint32_t list = moves.lists[m];
-      const std::size_t end = moves.ends[m];
+    for (std::size_t m = 0; m < num_moves; ++m) {
+      const std::uint32_t list = lists[m];
       if (list == kNoList || (list & kFreshList)) {
+        const std::size_t end = ends[m];
         out = std::copy(ids + at, ids + end, out);
         at = end;
       } else {
-        out = std::copy(list_states_.data() + list_begin_[list], list_states_.data() + list_begin_[list + 1], out);
+        out = std::copy(list_states + list_begin[list], list_states + list_begin[list + 1], out);
       }
-      g_.choice_edges.push_back(static_cast<EdgeId>(out - first));
-      g_.choice_bundle.push_back(b);
     }
   }
   // Each new edge's target counted at pred_begin[t + 1], for
@@ -224,7 +253,9 @@ std::size_t GraphBuilder::estimated_bytes(bool with_growth) const {
       states * (4 /*state_bundle*/ + 4 /*pred_begin*/ + 4 /*bundle_state_ids*/) + states * goals / 8 +
       edges * (4 + 4 /*pred_choices*/) + (choices + 1) * 4 /*choice_edges*/ + choices * 4 /*choice_bundle*/ +
       g_.bundle_choices.capacity() * 8 + labels +
-      (list_states_.capacity() + list_begin_.capacity() + list_uses_.capacity() + interned_.capacity()) * 4;
+      (list_states_.capacity() + list_begin_.capacity() + list_uses_.capacity() + interned_.capacity() +
+       choice_lists_.capacity()) *
+          4;
   const std::size_t producer = ctx_.budget / 8;
   const bool env_edge_goal =
       std::any_of(ctx_.edge_goals.begin(), ctx_.edge_goals.end(), [](const EdgeGoal& e) { return e.env; });
@@ -252,7 +283,18 @@ BuiltGraph GraphBuilder::finish() && {
   for (std::size_t l = 0; l < list_uses_.size(); ++l)
     if (const std::uint32_t uses = list_uses_[l])
       for (std::uint32_t i = list_begin_[l]; i < list_begin_[l + 1]; ++i) in_degree[list_states_[i]] += uses;
-  return {std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release()};
+  BuiltGraph built{std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release(), {}, {}, {}};
+  if (every_choice_listed_) {
+    built.choice_lists = std::move(choice_lists_);
+    built.list_begin = std::move(list_begin_);
+    built.list_states = std::move(list_states_);
+  }
+  return built;
+}
+
+void GraphBuilder::drop_choice_lists() {
+  every_choice_listed_ = false;
+  choice_lists_ = {};
 }
 
 }  // namespace gr1x::enumeration

@@ -31,6 +31,12 @@ struct BuiltGraph {
   std::vector<Word> bundle_keys;               // W words per bundle, in bundle order
   std::vector<std::vector<Word>> edge_labels;  // per edge goal, a bit per edge
   LargeArray<Word> state_table;                // the state table's memory, free for reuse
+  // When every choice took a shared successor list: per choice its list's
+  // id, and the lists (list l's states from list_states[list_begin[l]]), for
+  // build_indexes(); else all empty.
+  LargeArray<std::uint32_t> choice_lists;
+  std::vector<std::uint32_t> list_begin;
+  std::vector<StateId> list_states;
 };
 
 class GraphBuilder {
@@ -66,6 +72,7 @@ class GraphBuilder {
  private:
   StateId intern(const Word* val, std::uint64_t h);
   void on_new_state(StateId id);
+  void drop_choice_lists();  // a choice without a shared list: BuiltGraph gets none
   std::size_t estimated_bytes(bool with_growth) const;
   std::string counts() const;
 
@@ -82,6 +89,8 @@ class GraphBuilder {
   std::vector<std::uint32_t> list_begin_{0};
   std::vector<StateId> list_states_;
   std::vector<std::uint32_t> list_uses_;  // per list, the choices that took it again (their edges' in-degrees: finish())
+  LargeArray<std::uint32_t> choice_lists_;  // per choice its list, while every choice has one (BuiltGraph)
+  bool every_choice_listed_ = true;
   std::vector<StateId> interned_;  // a bundle's batch, as states
   std::vector<std::uint64_t> hashes_;  // a bundle's batch, hashed
   std::vector<std::vector<Word>> edge_labels_;

@@ -18,10 +18,12 @@ void add_goals(const EnumerationContext& ctx, PartialEvaluator& eval, BuiltGraph
 // (pred_begin / pred_choices), by counting sort, the latter on up to
 // `threads` threads of the current TBB arena (the index is the same for
 // any number; more than one only with two edges per state); the
-// predecessor lists take the memory of the state table.
+// predecessor lists take the memory of the state table. When every choice
+// took a shared successor list, most states' predecessor lists may be
+// copied from the lists' uses instead (true then; the index is the same).
+bool build_indexes(BuiltGraph& built, unsigned threads);
 // bundle → states (bundle_states, bundle_state_ids) from state_bundle, by
 // counting sort.
 void index_bundle_states(GameGraph& g);
-void build_indexes(BuiltGraph& built, unsigned threads);
 
 }  // namespace gr1x::enumeration

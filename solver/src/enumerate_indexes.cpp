@@ -59,9 +59,72 @@ void fill_predecessors_backwards(GameGraph& g, std::size_t first, std::size_t la
     }
   }
 }
+// The predecessors from the shared successor lists, when every choice took
+// one (BuiltGraph::choice_lists): a state in one list, once, has the
+// choices that took that list as its predecessors, in choice order, so
+// they are copied, a list's uses at a time; the others are counted as in
+// fill_predecessors(), over their entries in the lists only.
+// example_outermost: 2,196 of 2,928 states, 588 k of 804 k edges, are in
+// one list; its counting sort took 5 instructions per edge. False, with
+// nothing written, when the lists are taken under 8 times each on average
+// (a copy per state then costs more than counting its few edges: water_reservoir,
+// robotWaiter) or under a quarter of the edges go to states of one list
+// (the grid 200 8: none), where the counting sort over the edges is done.
+bool fill_predecessors_from_lists(BuiltGraph& built) {
+  GameGraph& g = built.graph;
+  const std::size_t n = g.state_bundle.size(), choices = g.num_choices();
+  const LargeArray<std::uint32_t>& choice_lists = built.choice_lists;
+  if (choices == 0 || choice_lists.size() != choices || built.list_states.size() * 8 > g.successors.size())
+    return false;
+  const std::size_t num_lists = built.list_begin.size() - 1;
+  const std::uint32_t* const list_begin = built.list_begin.data();
+  const StateId* const list_states = built.list_states.data();
+  std::vector<std::uint32_t> use_begin(num_lists + 1, 0);
+  for (std::uint32_t l : choice_lists) ++use_begin[l + 1];
+  std::vector<std::uint32_t> entries(n, 0);  // per state, its entries in the lists; later its cursor
+  for (std::size_t i = 0; i < built.list_states.size(); ++i) ++entries[list_states[i]];
+  std::size_t copied = 0;
+  for (std::size_t l = 0; l < num_lists; ++l)
+    for (std::uint32_t i = list_begin[l]; i < list_begin[l + 1]; ++i)
+      if (entries[list_states[i]] == 1) copied += use_begin[l + 1];
+  if (copied * 4 < g.successors.size()) return false;
+  for (std::size_t l = 0; l < num_lists; ++l) use_begin[l + 1] += use_begin[l];
+  std::vector<ChoiceId> uses(choices);  // list l's choices from use_begin[l], in choice order
+  {
+    std::vector<std::uint32_t> at(use_begin.begin(), use_begin.end() - 1);
+    for (std::size_t c = 0; c < choices; ++c) uses[at[choice_lists[c]]++] = static_cast<ChoiceId>(c);
+  }
+  const std::uint32_t* const pred_begin = g.pred_begin.data();
+  ChoiceId* const pred = g.pred_choices.data();
+  std::vector<std::uint32_t> shared_begin(num_lists + 1, 0);  // list l's other states from shared_begin[l]
+  std::vector<StateId> shared;
+  for (std::size_t l = 0; l < num_lists; ++l) {
+    shared_begin[l] = static_cast<std::uint32_t>(shared.size());
+    for (std::uint32_t i = list_begin[l]; i < list_begin[l + 1]; ++i) {
+      const StateId t = list_states[i];
+      if (entries[t] == 1) std::copy(uses.data() + use_begin[l], uses.data() + use_begin[l + 1], pred + pred_begin[t]);
+      else shared.push_back(t);
+    }
+  }
+  shared_begin[num_lists] = static_cast<std::uint32_t>(shared.size());
+  std::uint32_t* const cursor = entries.data();
+  std::copy(pred_begin, pred_begin + n, cursor);
+  const StateId* const shared_states = shared.data();
+  for (std::size_t c = 0; c < choices; ++c) {
+    const std::uint32_t l = choice_lists[c], end = shared_begin[l + 1];
+    // Read, then incremented in place (see fill_predecessors()).
+#pragma GCC unroll 4
+    for (std::uint32_t i = shared_begin[l]; i < end; ++i) {
+      const StateId t = shared_states[i];
+      pred[cursor[t]] = static_cast<ChoiceId>(c);
+      ++cursor[t];
+    }
+  }
+  return true;
+}
 }  // namespace
 
-void build_indexes(BuiltGraph& built, unsigned threads) {
+bool build_indexes(BuiltGraph& built, unsigned threads) {
   GameGraph& g = built.graph;
   const std::size_t n = g.state_bundle.size(), edges = g.successors.size(), choices = g.num_choices();
   index_bundle_states(g);
@@ -72,6 +135,11 @@ void build_indexes(BuiltGraph& built, unsigned threads) {
   // pred_begin[t + 1] holds t's in-degree (GraphBuilder::add_bundle).
   if (g.pred_begin.size() != n + 1) throw Error(ErrorKind::Internal, "enumerator: in-degrees not counted");
   for (std::size_t s = 0; s < n; ++s) g.pred_begin[s + 1] += g.pred_begin[s];
+  const bool from_lists = fill_predecessors_from_lists(built);
+  built.choice_lists = {};
+  built.list_begin = {};
+  built.list_states = {};
+  if (from_lists) return true;
   // Sorted in one range of choices, or in two consecutive ones at once,
   // each with a cursor per state: t's list holds part 0's choices into t,
   // then part 1's, in choice order as one pass makes it. Two only with two
@@ -84,7 +152,7 @@ void build_indexes(BuiltGraph& built, unsigned threads) {
     fill_predecessors(g, 0, choices, g.pred_begin.data());
     for (std::size_t s = n; s > 0; --s) g.pred_begin[s] = g.pred_begin[s - 1];
     g.pred_begin[0] = 0;
-    return;
+    return false;
   }
   // Part 0: choices [0, middle), about half the edges; part 1 the rest.
   const auto middle = static_cast<std::size_t>(
@@ -97,6 +165,7 @@ void build_indexes(BuiltGraph& built, unsigned threads) {
   std::vector<std::uint32_t> ends(g.pred_begin.begin() + 1, g.pred_begin.end());
   tbb::parallel_invoke([&] { fill_predecessors(g, 0, middle, cursor.data()); },
                        [&] { fill_predecessors_backwards(g, middle, choices, ends.data()); });
+  return false;
 }
 
 }  // namespace gr1x::enumeration
