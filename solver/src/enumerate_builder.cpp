@@ -77,7 +77,8 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   const std::size_t n = moves.batch.size() / W_;
   const std::size_t base = g_.successors.size(), choices_before = g_.choice_bundle.size();
   auto too_many_edges = [&] {
-    g_.choice_edges.resize(choices_before + 1);  // the counts without this bundle's choices
+    g_.successors.resize(base);  // the counts without this bundle's choices and edges
+    g_.choice_edges.resize(choices_before + 1);
     g_.choice_bundle.resize(choices_before);
     throw_resource_error("the game has more than 2^32 edges: " + counts());
   };
@@ -123,12 +124,13 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
       g_.choice_bundle.push_back(b);
     }
   } else {
-    // Two passes: the lists first (new ones kept, uses counted), which
-    // sizes the bundle's edges and ends its choices, then the edges. Both
-    // written through pointers, the choices sized once: a push_back or an
-    // insert per choice checked the capacity each time (the dense
-    // example_outermost has 18.9 k choices in 2,928 bundles, and takes an
-    // earlier list at 18.7 k of them).
+    // One pass: the lists (new ones kept, uses counted) and the edges,
+    // each choice's copied at once. The choices sized once and written
+    // through pointers, the edges' room checked per choice: a push_back or
+    // an insert per choice checked the capacity each time, and a second
+    // pass over the choices for the edges cost 20 instructions a choice
+    // (the dense example_outermost has 18.9 k choices in 2,928 bundles,
+    // and takes an earlier list at 18.7 k of them).
     g_.choice_edges.resize_for_overwrite(choices_before + 1 + num_moves);  // every new entry is written below
     g_.choice_bundle.resize_for_overwrite(choices_before + num_moves);
     EdgeId* const choice_ends = g_.choice_edges.data() + choices_before + 1;
@@ -143,7 +145,6 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
     std::size_t at = 0, added = base;
     for (std::size_t m = 0; m < num_moves; ++m) {
       const std::uint32_t list = lists[m];
-      const std::size_t end = ends[m];
       if (choice_lists) {
         if (list != kNoList) {
           choice_lists[m] = list & ~kFreshList;
@@ -152,7 +153,10 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
           choice_lists = nullptr;
         }
       }
+      const StateId* from = nullptr;
+      std::size_t count = 0;
       if (list == kNoList || (list & kFreshList)) {
+        const std::size_t end = ends[m];
         if (list & kFreshList) {
           if ((list & ~kFreshList) + 1 != list_begin_.size())
             throw Error(ErrorKind::Internal, "enumerator: shared successor lists out of order");
@@ -161,33 +165,28 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
           list_begin_.push_back(static_cast<std::uint32_t>(list_states_.size()));
           list_uses_.push_back(0);
         }
-        added += end - at;
+        from = ids + at;
+        count = end - at;
         at = end;
       } else {
         // A list seen earlier, maybe earlier in this bundle.
-        added += list_begin_[list + 1] - list_begin_[list];
+        from = list_states_.data() + list_begin_[list];
+        count = list_begin_[list + 1] - list_begin_[list];
         ++list_uses_[list];
       }
-      // Checked before the cast: the next choices add to it.
-      if (added >= UINT32_MAX) too_many_edges();
+      if (added + count >= UINT32_MAX) too_many_edges();
+      if (added + count > g_.successors.capacity()) {
+        // Grown by doubling, as resize() would; the edges written so far
+        // are the ones it keeps.
+        g_.successors.resize_for_overwrite(added);
+        g_.successors.reserve(std::max(added + count, 2 * g_.successors.capacity()));
+      }
+      std::copy(from, from + count, g_.successors.data() + added);
+      added += count;
       choice_ends[m] = static_cast<EdgeId>(added);
       choice_bundles[m] = b;
     }
-    g_.successors.resize_for_overwrite(added);  // every new entry is written below
-    StateId* out = g_.successors.data() + base;
-    const StateId* const list_states = list_states_.data();
-    const std::uint32_t* const list_begin = list_begin_.data();
-    at = 0;
-    for (std::size_t m = 0; m < num_moves; ++m) {
-      const std::uint32_t list = lists[m];
-      if (list == kNoList || (list & kFreshList)) {
-        const std::size_t end = ends[m];
-        out = std::copy(ids + at, ids + end, out);
-        at = end;
-      } else {
-        out = std::copy(list_states + list_begin[list], list_states + list_begin[list + 1], out);
-      }
-    }
+    g_.successors.resize_for_overwrite(added);  // its new entries are written above
   }
   // Each new edge's target counted at pred_begin[t + 1], for
   // build_indexes(): here the edges are in cache, and in the pipeline this
@@ -203,11 +202,12 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
   }
   // The bundle's label bits, a word at a time, shifted to the edges' place.
   const std::size_t label_words = (n + 63) / 64, shift = base % 64;
+  const std::size_t first_word = base / 64, words = (base + n + 63) / 64;
   for (std::size_t gi = 0; gi < edge_labels_.size(); ++gi) {
     auto& bits = edge_labels_[gi];
-    bits.resize((base + n + 63) / 64, 0);
+    bits.resize(words, 0);
     const Word* src = moves.edge_labels.data() + gi * label_words;
-    Word* dst = bits.data() + base / 64;
+    Word* dst = bits.data() + first_word;
     for (std::size_t k = 0; k < label_words; ++k) {
       Word v = src[k];
       if (k + 1 == label_words && n % 64) v &= (Word{1} << (n % 64)) - 1;
