@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -16,6 +17,12 @@ namespace {
 constexpr std::size_t kHuge = LargeBuffer::kHugePage;
 std::size_t round_up(std::size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
 
+std::atomic<bool> huge_pages_on{true};
+
+void advise_huge(void* p, std::size_t bytes) {
+  if (huge_pages_on.load(std::memory_order_relaxed)) madvise(p, bytes, MADV_HUGEPAGE);
+}
+
 // A 2 MiB-aligned anonymous mapping of `bytes` (a multiple of kHuge).
 void* map_aligned(std::size_t bytes) {
   void* raw = mmap(nullptr, bytes + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
@@ -26,7 +33,7 @@ void* map_aligned(std::size_t bytes) {
   const std::uintptr_t tail = at + bytes + kHuge - (aligned + bytes);
   if (tail) munmap(reinterpret_cast<void*>(aligned + bytes), tail);
   void* p = reinterpret_cast<void*>(aligned);
-  madvise(p, bytes, MADV_HUGEPAGE);
+  advise_huge(p, bytes);
   return p;
 }
 
@@ -195,7 +202,7 @@ void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, std::size_t u
   // In place when the address space after the mapping is free (or to shrink).
   void* q = mremap(p, capacity_bytes, rounded, 0);
   if (q != MAP_FAILED) {
-    madvise(q, rounded, MADV_HUGEPAGE);
+    advise_huge(q, rounded);
     new_capacity_bytes = rounded;
     return q;
   }
@@ -223,7 +230,7 @@ void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, std::size_t u
   if (aligned > at) munmap(target, aligned - at);
   const std::uintptr_t tail = at + rounded + kHuge - (aligned + rounded);
   if (tail) munmap(reinterpret_cast<void*>(aligned + rounded), tail);
-  madvise(q, rounded, MADV_HUGEPAGE);
+  advise_huge(q, rounded);
   new_capacity_bytes = rounded;
   return q;
 }
@@ -238,5 +245,7 @@ void LargeBuffer::release(void* p, std::size_t capacity_bytes) noexcept {
 
 namespace gr1x {
 std::size_t keep_released_buffers(std::size_t max_bytes) { return detail::pool().set_limit(max_bytes); }
+
+bool advise_huge_pages(bool on) { return detail::huge_pages_on.exchange(on); }
 
 }  // namespace gr1x

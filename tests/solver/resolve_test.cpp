@@ -10,11 +10,14 @@
 #include <gtest/gtest.h>
 #include <sys/mman.h>
 
+#include <cstdint>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
 #include <set>
+#include <string>
 
 #include "gr1x/error.hpp"
 #include "gr1x/large_array.hpp"
@@ -832,6 +835,35 @@ TEST(LargeArray, GrowingABufferThatSpansTwoMappingsKeepsItsContents) {
       EXPECT_EQ(z.data(), target);
     }
   }
+}
+
+// The VmFlags of the mapping that holds p (/proc/self/smaps): "hg" marks
+// memory advised as huge pages.
+std::string mapping_flags(const void* p) {
+  std::ifstream smaps("/proc/self/smaps");
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  bool inside = false;
+  for (std::string line; std::getline(smaps, line);) {
+    std::uintptr_t lo = 0, hi = 0;
+    if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2 && line.find(':') > line.find(' ')) inside = lo <= at && at < hi;
+    else if (inside && line.rfind("VmFlags:", 0) == 0) return line.substr(8) + " ";
+  }
+  return "";
+}
+
+TEST(LargeArray, HugePagesAreAdvisedOnlyWhenOn) {
+  const std::size_t n = 4 * kWordsPerMiB;
+  const bool before = advise_huge_pages(false);
+  {
+    const LargeArray<std::uint64_t> small_pages(n, 1);
+    EXPECT_EQ(mapping_flags(small_pages.data()).find(" hg "), std::string::npos) << mapping_flags(small_pages.data());
+  }
+  advise_huge_pages(true);
+  {
+    const LargeArray<std::uint64_t> huge_pages(n, 1);
+    EXPECT_NE(mapping_flags(huge_pages.data()).find(" hg "), std::string::npos) << mapping_flags(huge_pages.data());
+  }
+  advise_huge_pages(before);
 }
 
 }  // namespace

@@ -66,6 +66,17 @@ struct LargeBuffer {
 // adds, and resize_for_overwrite() callers write every element.
 std::size_t keep_released_buffers(std::size_t max_bytes);
 
+// Whether new big buffers are advised as huge pages (on by default).
+// Returns the previous setting. Process-wide; buffers mapped before keep
+// their pages. Huge pages mean fewer faults and TLB misses once the memory
+// is backed, but on a VM whose guest reports free memory to the host
+// (virtio-balloon free page reporting, as on the development machines) the
+// first touch of a huge page costs several times that of 4 KiB pages
+// (docs/design.md §10), so a process that mostly builds games and
+// solves them once may be faster without them; the resolve bench measures
+// both (`--small-pages`).
+bool advise_huge_pages(bool on);
+
 template <class T>
 class LargeArray {
   static_assert(std::is_trivially_copyable_v<T>, "LargeArray holds trivially copyable values");
