@@ -23,10 +23,7 @@ inline std::size_t gather(Word v, Word mask) {
 #if defined(__BMI2__)
   return static_cast<std::size_t>(_pext_u64(v, mask));
 #else
-  std::size_t bits = 0;
-  unsigned i = 0;
-  for (Word m = mask; m; m &= m - 1, ++i) bits |= static_cast<std::size_t>((v >> std::countr_zero(m)) & 1u) << i;
-  return bits;
+  return gather_portable(v, mask);
 #endif
 }
 }  // namespace

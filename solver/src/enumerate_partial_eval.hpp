@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <memory>
 #include <unordered_map>
@@ -19,6 +20,20 @@
 #include "move_search.hpp"
 
 namespace gr1x::enumeration {
+
+// The bits of v under mask, packed in mask's order, without pext (the
+// partial evaluator's tables and selectors index by them; builds without
+// BMI2). A mask of one run of bits (adjacent variables: a level's or a
+// region's bits) is a shift, not a step per bit.
+inline std::size_t gather_portable(Word v, Word mask) {
+  if (mask == 0) return 0;
+  const unsigned low = static_cast<unsigned>(std::countr_zero(mask));
+  if (const Word run = mask >> low; (run & (run + 1)) == 0) return static_cast<std::size_t>((v >> low) & run);
+  std::size_t bits = 0;
+  unsigned i = 0;
+  for (Word m = mask; m; m &= m - 1, ++i) bits |= static_cast<std::size_t>((v >> std::countr_zero(m)) & 1u) << i;
+  return bits;
+}
 
 // A bundle's residuals of the dynamic conjuncts, in conjunct order (they key
 // the memos): all of ρe's, and ρs's split by whether the conjunct reads x'.
