@@ -10,6 +10,8 @@ namespace gr1x {
 
 namespace {
 constexpr FormulaId kNoNode = ~FormulaId{0};
+// nary(): operands sorted by insertion up to this many.
+constexpr std::size_t kInsertionSortOperands = 16;
 }  // namespace
 
 FormulaStore::FormulaStore() {
@@ -126,7 +128,24 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
       flat.push_back(f);
     }
   }
-  if (!increasing) {
+  if (!increasing && flat.size() <= kInsertionSortOperands) {
+    // Sorted and made unique in place by insertion: few operands (a
+    // residual's kids, ~10 in a water_reservoir level equality) cost less so
+    // than through std::sort and std::unique.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < flat.size(); ++i) {
+      const FormulaId f = flat[i];
+      std::size_t j = kept;
+      for (; j > 0 && flat[j - 1] > f; --j) flat[j] = flat[j - 1];
+      if (j > 0 && flat[j - 1] == f) {  // a duplicate: the shifted ones back
+        for (; j < kept; ++j) flat[j] = flat[j + 1];
+        continue;
+      }
+      flat[j] = f;
+      ++kept;
+    }
+    flat.resize(kept);
+  } else if (!increasing) {
     std::sort(flat.begin(), flat.end());
     flat.erase(std::unique(flat.begin(), flat.end()), flat.end());
   }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <vector>
 
 #include "gr1x/spec.hpp"
@@ -45,6 +47,32 @@ TEST(FormulaStore, NaryShortcutsKeepTheSimplifications) {
   const FormulaId a_not_b = s.conj(a, s.negate(b));
   EXPECT_EQ(s.children(a_not_b).size(), 2u);
   EXPECT_EQ(s.conj(s.negate(b), a), a_not_b);
+}
+
+// nary() sorts few operands (up to 16) by insertion, dropping duplicates
+// as it goes, and more through std::sort: either way the node's kids are
+// its operands sorted and unique, the same node for any order.
+TEST(FormulaStore, NaryKidsAreSortedAndUniqueAtEverySize) {
+  FormulaStore s;
+  std::vector<FormulaId> vars;
+  for (VarId v = 0; v < 48; ++v) vars.push_back(s.var(v));
+  std::mt19937 rng(5);
+  for (int k = 0; k < 4000; ++k) {
+    std::vector<FormulaId> operands;
+    for (std::size_t n = 2 + rng() % 30; operands.size() < n;) operands.push_back(vars[rng() % (k % 2 ? 48 : 12)]);
+    std::vector<FormulaId> expected = operands;
+    std::sort(expected.begin(), expected.end());
+    expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+    const FormulaId f = k % 3 ? s.conj(operands) : s.disj(operands);
+    if (expected.size() == 1) {
+      EXPECT_EQ(f, expected[0]);
+      continue;
+    }
+    const auto kids = s.children(f);
+    ASSERT_EQ(std::vector<FormulaId>(kids.begin(), kids.end()), expected) << "operands " << operands.size();
+    std::shuffle(operands.begin(), operands.end(), rng);
+    EXPECT_EQ(k % 3 ? s.conj(operands) : s.disj(operands), f);
+  }
 }
 
 TEST(Evaluate, ReadsCurrentAndNext) {
