@@ -948,6 +948,7 @@ void MoveSearch::add_static(const Pieces& p) {
     static_dnfs_.push_back({static_dnf_words_.size(), d.size() / (2 * words_)});
     static_dnf_words_.insert(static_dnf_words_.end(), d.begin(), d.end());
   }
+  product_applies_ = -1;
 }
 
 // Word by word: the sets are sized in the constructor, and assign() and a
@@ -963,11 +964,13 @@ void MoveSearch::reset_dynamic() {
   generals_.clear();
   dnfs_.clear();
   dnf_words_.clear();
+  product_applies_ = -1;
   dynamic_unsat_ = false;
 }
 
 void MoveSearch::add_dynamic(const Pieces& p) {
   if (p.unsatisfiable) dynamic_unsat_ = true;
+  product_applies_ = -1;
   for (std::size_t w = 0; w < words_; ++w) {
     unit_pos_[w] |= p.unit_pos[w];
     unit_neg_[w] |= p.unit_neg[w];
@@ -1103,6 +1106,43 @@ inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* wo
   return words_ == 1 ? dnf_status_in<true>(d, words, assigned, value, alive_cube)
                      : dnf_status_in<false>(d, words, assigned, value, alive_cube);
 }
+
+namespace {
+enum class CubeListState { Satisfied, Conflict, Open, Forced };
+// dnf_pass_one_word()'s rule for one cube list of one-word valuations (per
+// cube: pos, neg) against the slots unassigned, true and false: satisfied
+// (its watched cube first, then the first satisfied one, which it watches
+// from then on), in conflict, open (two live cubes before any satisfied
+// one; `first` the first) or forcing its one live cube `first`. For
+// list_search() alone: the pass written with it was 0.2 % slower on
+// example_outermost (tests/solver/move_search_test.cpp compares the two).
+inline CubeListState cube_list_state(const Word* cubes, std::size_t count, std::size_t& watch, Word unassigned,
+                                     Word is_true, Word is_false, std::size_t& first) {
+  auto dead = [&](const Word* c) { return ((c[0] & is_false) | (c[1] & is_true)) != 0; };
+  auto open = [&](const Word* c) { return ((c[0] | c[1]) & unassigned) != 0; };
+  if (const Word* c = cubes + 2 * watch; !dead(c) && !open(c)) return CubeListState::Satisfied;
+  std::size_t alive = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const Word* c = cubes + 2 * k;
+    if (dead(c)) continue;
+    if (!open(c)) {
+      watch = k;
+      return CubeListState::Satisfied;
+    }
+    if (alive++ == 0) first = k;
+    else return CubeListState::Open;  // two open cubes: nothing to propagate
+  }
+  return alive == 0 ? CubeListState::Conflict : CubeListState::Forced;
+}
+
+// An open list's branching literal: of its first live cube `c`, the lowest
+// unassigned positive slot, else the lowest negative one.
+inline std::uint32_t cube_branch(const Word* c, Word unassigned) {
+  const Word pos = c[0] & unassigned;
+  return pos ? static_cast<std::uint32_t>(std::countr_zero(pos)) * 2
+             : static_cast<std::uint32_t>(std::countr_zero(c[1] & unassigned)) * 2 + 1;
+}
+}  // namespace
 
 // propagate()'s pass over the cube lists with one-word valuations: the
 // general pass below with dnf_status_in<true>() inlined, the slots assigned
@@ -1408,7 +1448,114 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
     assign_unassigned(assigned, value, w, pos & open, 0, queue_);
     assign_unassigned(assigned, value, w, neg & open, 1, queue_);
   }
+  if (product_applies_ < 0) product_applies_ = product_applies();
+  if (product_applies_ && product_mode_ != ProductMode::Joint) return enumerate_product(assigned, value);
   return search(assigned, value, 0);
+}
+
+// Found once per load: evasion's searches of the system's x'-reading
+// part are 18,000 searches of few loads, and networks loads its adjacency
+// lists for a search or two (measuring them at each load was 0.5 % of it).
+bool MoveSearch::product_applies() const {
+  if (dnfs_.size() + static_dnfs_.size() < 2 || words_ != 1 || !static_clauses_.empty() || !clauses_.empty() ||
+      !static_generals_.empty() || !generals_.empty() || imp_vars_[0])
+    return false;
+  Word seen = 0;
+  for (int which = 0; which < 2; ++which) {
+    const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
+    for (const Dnf& d : which ? static_dnfs_ : dnfs_) {
+      Word slots = 0;
+      for (const Word *c = words + d.offset, *end = c + 2 * d.cubes; c != end; c += 2) slots |= c[0] | c[1];
+      if (d.cubes == 0 || (slots & seen)) return false;
+      seen |= slots;
+    }
+  }
+  return true;
+}
+
+// The root as search() takes it; then the first list's search from the
+// root's state, and below each of its leaves the next list's, and so on.
+bool MoveSearch::enumerate_product(Word* assigned, Word* value) {
+  if (!propagate(assigned, value, queue_)) {
+    ++nodes_;
+    return true;
+  }
+  if (dnf_branch_ == UINT32_MAX) {
+    ++nodes_;
+    return emit(assigned, value);
+  }
+  product_lists_.clear();
+  for (const Dnf& d : dnfs_) product_lists_.emplace_back(&d, dnf_words_.data());
+  for (const Dnf& d : static_dnfs_) product_lists_.emplace_back(&d, static_dnf_words_.data());
+  if (product_mode_ == ProductMode::ReversedMutation) std::reverse(product_lists_.begin(), product_lists_.end());
+  product_leaves_.clear();
+  product_runs_.clear();
+  product_root_assigned_ = assigned[0];
+  product_root_value_ = value[0];
+  return product(0, assigned[0], value[0]);
+}
+
+// The combined leaves below a leaf of lists 0..j-1 (`assigned`, `value`):
+// each of list j's, in order, with those of the lists after it. search()
+// counts a leaf of list j as the root of list j+1's search, and leaves
+// each list watching what it watched at the leaf it stopped at.
+bool MoveSearch::product(std::size_t j, Word assigned, Word value) {
+  const Dnf& d = *product_lists_[j].first;
+  std::size_t r = 0;
+  while (r < product_runs_.size() && !(product_runs_[r].list == j && product_runs_[r].start_watch == d.watch)) ++r;
+  if (r == product_runs_.size()) {
+    ProductRun run{j, d.watch, 0, static_cast<std::uint32_t>(product_leaves_.size()), 0, 0};
+    list_search(d, product_lists_[j].second + d.offset, product_root_assigned_, product_root_value_, run.nodes);
+    run.final_watch = d.watch;
+    run.end = static_cast<std::uint32_t>(product_leaves_.size());
+    product_runs_.push_back(run);
+  }
+  const ProductRun run = product_runs_[r];
+  d.watch = run.final_watch;
+  const bool last = j + 1 == product_lists_.size();
+  std::uint64_t counted = 0;
+  for (std::uint32_t i = run.first; i < run.end; ++i) {
+    const ProductLeaf leaf = product_leaves_[i];
+    nodes_ += leaf.nodes - counted - (last ? 0 : 1);
+    counted = leaf.nodes;
+    const Word a = assigned | leaf.assigned, v = value | leaf.value;
+    if (!(last ? emit(&a, &v) : product(j + 1, a, v))) {
+      d.watch = leaf.watch;
+      return false;
+    }
+  }
+  nodes_ += run.nodes - counted;
+  return true;
+}
+
+// search() with list `d` alone (at cube words `cubes`): its leaves, in
+// order, appended to product_leaves_.
+void MoveSearch::list_search(const Dnf& d, const Word* cubes, Word assigned, Word value, std::uint64_t& nodes) {
+  ++nodes;
+  for (;;) {
+    const Word unassigned = ~assigned;
+    std::size_t first = 0;
+    const CubeListState st =
+        cube_list_state(cubes, d.cubes, d.watch, unassigned, assigned & value, assigned & ~value, first);
+    if (st == CubeListState::Conflict) return;
+    if (st == CubeListState::Satisfied) {
+      product_leaves_.push_back({assigned, value, d.watch, nodes});
+      return;
+    }
+    const Word* c = cubes + 2 * first;
+    if (st == CubeListState::Open) {
+      const std::uint32_t lit = cube_branch(c, unassigned);
+      const Word slot = Word{1} << (lit / 2);
+      list_search(d, cubes, assigned | slot, (lit & 1u) ? value : value | slot, nodes);
+      list_search(d, cubes, assigned | slot, (lit & 1u) ? value | slot : value, nodes);
+      return;
+    }
+    // Forced, as dnf_pass_one_word() assigns it.
+    value |= c[0] & unassigned;
+    assigned |= c[0] & unassigned;
+    assigned |= c[1] & ~assigned;
+    d.watch = first;
+  }
 }
 
 }  // namespace gr1x::detail

@@ -272,6 +272,13 @@ class MoveSearch {
 
   std::uint64_t search_nodes() const { return nodes_; }
 
+  // Tests only: Joint searches cube lists together even where the product
+  // applies (enumerate_product()); ReversedMutation nests the product's
+  // lists last first (tests/solver/move_search_test.cpp must then see
+  // another order).
+  enum class ProductMode { Product, Joint, ReversedMutation };
+  void set_product_mode(ProductMode mode) { product_mode_ = mode; }
+
  private:
   struct Dnf {
     std::size_t offset;  // into static_dnf_words_ or dnf_words_
@@ -291,6 +298,35 @@ class MoveSearch {
                          std::vector<std::uint32_t>& queue) const;
   bool search(Word* assigned, Word* value, std::size_t depth);
   bool emit(const Word* assigned, const Word* value);
+
+  // Cube lists alone over disjoint slots, one-word valuations: search()
+  // branches on the first open list until it is satisfied, then on the
+  // next, so below each leaf of the first list's search it repeats the
+  // rest's. enumerate_product() searches each list once per watched cube
+  // it starts from (the only state a repeat carries over) and emits the
+  // product of the leaves: the same solutions in the same order, the same
+  // node count and watches (example_outermost's environment: an x' list and
+  // a y' list, the y' search repeated under each x' cube).
+  bool product_applies() const;
+  int product_applies_ = -1;  // product_applies() of the pieces loaded, -1: not yet asked
+  bool enumerate_product(Word* assigned, Word* value);
+  bool product(std::size_t j, Word assigned, Word value);
+  void list_search(const Dnf& d, const Word* cubes, Word assigned, Word value, std::uint64_t& nodes);
+  struct ProductLeaf {
+    Word assigned, value;
+    std::size_t watch;    // the list's watched cube there
+    std::uint64_t nodes;  // the run's nodes up to this leaf, itself included
+  };
+  struct ProductRun {
+    std::size_t list, start_watch, final_watch;
+    std::uint32_t first, end;  // its leaves in product_leaves_
+    std::uint64_t nodes;
+  };
+  std::vector<std::pair<const Dnf*, const Word*>> product_lists_;  // search() order, with their cube words
+  std::vector<ProductLeaf> product_leaves_;
+  std::vector<ProductRun> product_runs_;
+  Word product_root_assigned_ = 0, product_root_value_ = 0;
+  ProductMode product_mode_ = ProductMode::Product;
 
   PieceCompiler& compiler_;
   std::size_t slots_, words_;

@@ -9,7 +9,10 @@
 // solutions in the same order; also for clauses whose literals do not
 // increase (a PieceSource's renumbering), which the masks cannot order.
 // The compiler's own masks are its clause lists', and cube lists branch as
-// a plain reference search of the documented rule does.
+// a plain reference search of the documented rule does. Cube lists alone
+// over disjoint slots are searched one list at a time and emitted as the
+// product of their leaves: that must give what the joint search gives,
+// down to the node count and the cubes each list watches afterwards.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -284,6 +287,82 @@ TEST(MoveSearchCubes, BranchesOnTheFirstOpenListsFirstLiveCube) {
     }
   }
   EXPECT_GT(total, 5000u);
+}
+
+// Lists of 2 to 4 cubes of 1 to 3 literals each over groups of slots (0–2,
+// 3–5, 6–8; 9–11 stay free): cubes overlap, so which one a list watches
+// changes what the next search branches on. One static list, whose watch
+// carries over from round to round, and two or three per bundle, some with
+// a unit on one of their slots; the product and the joint search are
+// loaded alike and compared round after round, each round searched twice.
+// Searching the lists in the wrong nesting must show.
+std::vector<std::uint64_t> product_rounds(MoveSearch::ProductMode mode, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  FormulaStore store;
+  PieceCompiler compiler(store, 12);
+  MoveSearch search(compiler, 12);
+  search.set_product_mode(mode);
+  auto cube_list = [&](std::uint32_t group) {
+    detail::Pieces p;
+    p.unit_pos.assign(1, 0);
+    p.unit_neg.assign(1, 0);
+    p.dnfs.emplace_back();
+    for (std::uint32_t k = 0, cubes = 2 + static_cast<std::uint32_t>(rng() % 3); k < cubes; ++k) {
+      Word pos = 0, neg = 0;
+      for (const auto lits = static_cast<int>(1 + rng() % 3); std::popcount(pos | neg) < lits;) {
+        const Word slot = Word{1} << (3 * group + rng() % 3);
+        if (!((pos | neg) & slot)) (rng() % 2 ? neg : pos) |= slot;
+      }
+      p.dnfs.back().push_back(pos);
+      p.dnfs.back().push_back(neg);
+    }
+    if (rng() % 4 == 0) (rng() % 2 ? p.unit_neg : p.unit_pos)[0] |= Word{1} << (3 * group + rng() % 3);
+    return p;
+  };
+  std::vector<std::uint32_t> groups = {0, 1, 2};
+  std::shuffle(groups.begin(), groups.end(), rng);
+  const detail::Pieces fixed = cube_list(groups[0]);
+  search.add_static(fixed);
+  search.set_decision_slots(std::vector<std::uint32_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+  std::vector<std::uint64_t> out;
+  std::vector<detail::Pieces> dynamic;
+  for (int round = 0; round < 6; ++round) {
+    dynamic.clear();
+    dynamic.push_back(cube_list(groups[1]));
+    if (round % 3) dynamic.push_back(cube_list(groups[2]));
+    if (round % 3 == 2) {  // two lists over one group, each with its own slot
+      dynamic.push_back(cube_list(groups[1]));
+      for (std::size_t i = dynamic.size() - 2; i < dynamic.size(); ++i) {
+        const Word keep = Word{7} << (3 * groups[1]) & (i + 2 == dynamic.size() ? ~(Word{1} << (3 * groups[1])) : Word{1} << (3 * groups[1]));
+        for (Word& w : dynamic[i].dnfs[0]) w &= keep;
+        dynamic[i].unit_pos[0] &= keep;
+        dynamic[i].unit_neg[0] &= keep;
+      }
+    }
+    search.reset_dynamic();
+    for (const detail::Pieces& p : dynamic) search.add_dynamic(p);
+    for (int again = 0; again < 2; ++again) {
+      search.enumerate(nullptr, nullptr, [&](const Word* v) {
+        out.push_back(v[0]);
+        return true;
+      });
+      out.push_back(~Word{0} - search.search_nodes());  // the search's end
+    }
+  }
+  return out;
+}
+
+TEST(MoveSearchProduct, DisjointListsSearchAsTheJointSearch) {
+  bool mutation_seen = false;
+  std::size_t total = 0;
+  for (std::uint32_t seed = 1; seed <= 200; ++seed) {
+    const auto joint = product_rounds(MoveSearch::ProductMode::Joint, seed);
+    ASSERT_EQ(product_rounds(MoveSearch::ProductMode::Product, seed), joint) << "seed " << seed;
+    mutation_seen = mutation_seen || product_rounds(MoveSearch::ProductMode::ReversedMutation, seed) != joint;
+    total += joint.size();
+  }
+  EXPECT_TRUE(mutation_seen);
+  EXPECT_GT(total, 20000u);
 }
 
 }  // namespace
