@@ -400,6 +400,14 @@ std::size_t PieceCompiler::cnf_size_node(FormulaId f, bool negated, std::size_t 
   return c;
 }
 
+// to_cnf()'s clause sets of one call, taken from the compiler's pool for
+// the call's duration: a set per call and level was a malloc and free for
+// each (example_outermost's 155 conjunct CNFs made 470 sets).
+PieceCompiler::ScratchCnfs::ScratchCnfs(PieceCompiler& c, std::size_t count) : compiler_(c), first_(c.cnf_pool_used_) {
+  c.cnf_pool_used_ += count;
+  while (c.cnf_pool_.size() < c.cnf_pool_used_) c.cnf_pool_.emplace_back();
+}
+
 bool PieceCompiler::to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limit) {
   // Copied, and children re-read by position: the Xor case adds nodes, which
   // may move the store's arrays.
@@ -425,9 +433,12 @@ bool PieceCompiler::to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limi
       const FormulaId a = kid(0);
       store_touched_ = store_touched_ || arity != 2;
       const FormulaId b = arity == 2 ? kid(1) : store_.exclusive_or(kid(1), kid(2));
+      const ScratchCnfs scratch(*this, 2);
+      Cnf &ca = scratch[0], &cb = scratch[1];
       for (bool na : {false, true}) {
         const bool nb = na != negated;  // xor: (a,b) then (¬a,¬b); xnor: (a,¬b) then (¬a,b)
-        Cnf ca, cb;
+        ca.clear();
+        cb.clear();
         if (!to_cnf(a, na, ca, limit) || !to_cnf(b, nb, cb, limit)) return false;
         if (out.size() + ca.size() * cb.size() > limit) return false;
         Cnf::cross(ca, cb, out);
@@ -446,7 +457,9 @@ bool PieceCompiler::to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limi
     return true;
   }
   // Disjunction: the cross product of the children's clause sets.
-  Cnf acc, child, next;
+  const ScratchCnfs scratch(*this, 3);
+  Cnf &acc = scratch[0], &child = scratch[1], &next = scratch[2];
+  acc.clear();
   acc.end_clause();
   for (std::size_t i = 0; i < arity; ++i) {
     child.clear();

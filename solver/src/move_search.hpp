@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <span>
 #include <type_traits>
@@ -215,6 +216,20 @@ class PieceCompiler {
   std::vector<ConjunctPieces> conjuncts_;
   bool memo_mutation_ = false;
   Cnf cnf_scratch_;                          // pieces()' CNF of one conjunct
+  std::deque<Cnf> cnf_pool_;  // to_cnf()'s clause sets (a deque: a set stays put while deeper calls add more)
+  std::size_t cnf_pool_used_ = 0;
+  class ScratchCnfs {
+   public:
+    ScratchCnfs(PieceCompiler& c, std::size_t count);
+    ~ScratchCnfs() { compiler_.cnf_pool_used_ = first_; }
+    ScratchCnfs(const ScratchCnfs&) = delete;
+    ScratchCnfs& operator=(const ScratchCnfs&) = delete;
+    Cnf& operator[](std::size_t i) const { return compiler_.cnf_pool_[first_ + i]; }
+
+   private:
+    PieceCompiler& compiler_;
+    std::size_t first_;
+  };
   std::vector<std::uint32_t> clause_scratch_;  // add_clause()'s sorted copy
   // cnf_size()'s memo: per (node, polarity), the call (epoch) it was counted in and its count.
   mutable std::vector<std::uint32_t> cnf_size_stamp_;
