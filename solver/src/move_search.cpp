@@ -531,7 +531,8 @@ Word PieceCompiler::truth_table(FormulaId root, const std::vector<VarId>& suppor
 
 std::size_t PieceCompiler::literal_count(FormulaId f) const {
   std::size_t n = 0;
-  std::vector<FormulaId> todo{f};
+  std::vector<FormulaId>& todo = literal_todo_;
+  todo.assign(1, f);
   while (!todo.empty() && n < kCnfClauseLimit) {
     FormulaId g = todo.back();
     todo.pop_back();
@@ -1461,8 +1462,8 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
     assign_unassigned(assigned, value, w, pos & open, 0, queue_);
     assign_unassigned(assigned, value, w, neg & open, 1, queue_);
   }
-  if (product_applies_ < 0) product_applies_ = product_applies();
-  if (product_applies_ && product_mode_ != ProductMode::Joint) return enumerate_product(assigned, value);
+  if (product_applies_ < 0) product_applies_ = product_mode_ != ProductMode::Joint && product_applies();
+  if (product_applies_) return enumerate_product(assigned, value);
   return search(assigned, value, 0);
 }
 

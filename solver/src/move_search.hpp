@@ -164,6 +164,7 @@ class PieceCompiler {
   std::size_t cnf_size_node(FormulaId f, bool negated, std::size_t limit) const;
   bool to_dnf(FormulaId f, Pieces& p);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
+  mutable std::vector<FormulaId> literal_todo_;   // its walk, kept: a vector per call was a malloc and free each
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
   void add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned);
   bool normalise_clause(std::span<const std::uint32_t> clause);
@@ -292,7 +293,10 @@ class MoveSearch {
   // lists last first (tests/solver/move_search_test.cpp must then see
   // another order).
   enum class ProductMode { Product, Joint, ReversedMutation };
-  void set_product_mode(ProductMode mode) { product_mode_ = mode; }
+  void set_product_mode(ProductMode mode) {
+    product_mode_ = mode;
+    product_applies_ = -1;
+  }
 
  private:
   struct Dnf {
