@@ -721,6 +721,10 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
   }
   e.general = static_cast<std::int32_t>(generals_.size());
   generals_.push_back(compile_program(store_, f));
+  general_slots_.resize(generals_.size() * words_, 0);
+  Word* slots = general_slots_.data() + (generals_.size() - 1) * words_;
+  for (const auto& in : generals_.back().code)
+    if (in.op == Op::Var) set_bit(slots, in.arg);
 }
 
 const Pieces& PieceCompiler::pieces(FormulaId residual) {
@@ -918,8 +922,7 @@ void mark_slots(const Pieces& p, Word* out) {
 void PieceCompiler::mention(const Pieces& p, Word* out) const {
   mentioned_slots(p, out);
   for (std::uint32_t g : p.generals)
-    for (const auto& in : generals_[g].code)
-      if (in.op == Op::Var) set_bit(out, in.arg);
+    for (std::size_t w = 0; w < words_; ++w) out[w] |= general_slots(g)[w];
 }
 
 void MoveSearch::static_slots(Word* out) const {
@@ -956,8 +959,7 @@ void MoveSearch::add_static(const Pieces& p) {
   compiler_.mentioned_slots(p, static_slots_.data());
   static_generals_.insert(static_generals_.end(), p.generals.begin(), p.generals.end());
   for (std::uint32_t g : p.generals)
-    for (const auto& in : compiler_.general(g).code)
-      if (in.op == Op::Var) set_bit(static_general_support_.data(), in.arg);
+    for (std::size_t w = 0; w < words_; ++w) static_general_support_[w] |= compiler_.general_slots(g)[w];
   for (const auto& d : p.dnfs) {
     static_dnfs_.push_back({static_dnf_words_.size(), d.size() / (2 * words_)});
     static_dnf_words_.insert(static_dnf_words_.end(), d.begin(), d.end());
@@ -1021,8 +1023,7 @@ void MoveSearch::add_dynamic(const Pieces& p) {
   }
   for (std::uint32_t g : p.generals) {
     generals_.push_back(g);
-    for (const auto& in : compiler_.general(g).code)
-      if (in.op == Op::Var) set_bit(general_support_.data(), in.arg);
+    for (std::size_t w = 0; w < words_; ++w) general_support_[w] |= compiler_.general_slots(g)[w];
   }
 }
 

@@ -142,6 +142,10 @@ class PieceCompiler {
   // The compiler is empty afterwards.
   void take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces, std::vector<bool>& reusable);
   const Program& general(std::uint32_t i) const { return generals_[i]; }
+  // The slots general(i) reads, W words: a search's loads and its bundle's
+  // decision masks took them from the program's code each time
+  // (water_reservoir's level programs are hundreds of instructions).
+  const Word* general_slots(std::uint32_t i) const { return general_slots_.data() + std::size_t{i} * words_; }
   // Appends the clause masks of pieces `p` that pieces() compiled (masks_by_parts).
   void append_clause_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) const;
   // Sets in `out` the slots that `p` mentions.
@@ -213,6 +217,7 @@ class PieceCompiler {
   std::vector<bool> reusable_;  // per entry, see take_pieces()
   bool store_touched_ = false;  // a store method that may add a node was called during this compile
   std::vector<Program> generals_;
+  std::vector<Word> general_slots_;  // per general program, W words
   std::vector<std::int32_t> conjunct_index_;  // conjunct id → entry in conjuncts_, -1 = not compiled
   std::vector<ConjunctPieces> conjuncts_;
   bool memo_mutation_ = false;
