@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <span>
 #include <type_traits>
@@ -141,6 +142,10 @@ class PieceCompiler {
   // The compiler is empty afterwards.
   void take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces, std::vector<bool>& reusable);
   const Program& general(std::uint32_t i) const { return generals_[i]; }
+  // The slots general(i) reads, W words: a search's loads and its bundle's
+  // decision masks took them from the program's code each time
+  // (water_reservoir's level programs are hundreds of instructions).
+  const Word* general_slots(std::uint32_t i) const { return general_slots_.data() + std::size_t{i} * words_; }
   // Appends the clause masks of pieces `p` that pieces() compiled (masks_by_parts).
   void append_clause_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) const;
   // Sets in `out` the slots that `p` mentions.
@@ -163,6 +168,7 @@ class PieceCompiler {
   std::size_t cnf_size_node(FormulaId f, bool negated, std::size_t limit) const;
   bool to_dnf(FormulaId f, Pieces& p);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
+  mutable std::vector<FormulaId> literal_todo_;   // its walk, kept: a vector per call was a malloc and free each
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
   void add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned);
   bool normalise_clause(std::span<const std::uint32_t> clause);
@@ -211,10 +217,25 @@ class PieceCompiler {
   std::vector<bool> reusable_;  // per entry, see take_pieces()
   bool store_touched_ = false;  // a store method that may add a node was called during this compile
   std::vector<Program> generals_;
+  std::vector<Word> general_slots_;  // per general program, W words
   std::vector<std::int32_t> conjunct_index_;  // conjunct id → entry in conjuncts_, -1 = not compiled
   std::vector<ConjunctPieces> conjuncts_;
   bool memo_mutation_ = false;
   Cnf cnf_scratch_;                          // pieces()' CNF of one conjunct
+  std::deque<Cnf> cnf_pool_;  // to_cnf()'s clause sets (a deque: a set stays put while deeper calls add more)
+  std::size_t cnf_pool_used_ = 0;
+  class ScratchCnfs {
+   public:
+    ScratchCnfs(PieceCompiler& c, std::size_t count);
+    ~ScratchCnfs() { compiler_.cnf_pool_used_ = first_; }
+    ScratchCnfs(const ScratchCnfs&) = delete;
+    ScratchCnfs& operator=(const ScratchCnfs&) = delete;
+    Cnf& operator[](std::size_t i) const { return compiler_.cnf_pool_[first_ + i]; }
+
+   private:
+    PieceCompiler& compiler_;
+    std::size_t first_;
+  };
   std::vector<std::uint32_t> clause_scratch_;  // add_clause()'s sorted copy
   // cnf_size()'s memo: per (node, polarity), the call (epoch) it was counted in and its count.
   mutable std::vector<std::uint32_t> cnf_size_stamp_;
@@ -272,6 +293,16 @@ class MoveSearch {
 
   std::uint64_t search_nodes() const { return nodes_; }
 
+  // Tests only: Joint searches cube lists together even where the product
+  // applies (enumerate_product()); ReversedMutation nests the product's
+  // lists last first (tests/solver/move_search_test.cpp must then see
+  // another order).
+  enum class ProductMode { Product, Joint, ReversedMutation };
+  void set_product_mode(ProductMode mode) {
+    product_mode_ = mode;
+    product_applies_ = -1;
+  }
+
  private:
   struct Dnf {
     std::size_t offset;  // into static_dnf_words_ or dnf_words_
@@ -291,6 +322,35 @@ class MoveSearch {
                          std::vector<std::uint32_t>& queue) const;
   bool search(Word* assigned, Word* value, std::size_t depth);
   bool emit(const Word* assigned, const Word* value);
+
+  // Cube lists alone over disjoint slots, one-word valuations: search()
+  // branches on the first open list until it is satisfied, then on the
+  // next, so below each leaf of the first list's search it repeats the
+  // rest's. enumerate_product() searches each list once per watched cube
+  // it starts from (the only state a repeat carries over) and emits the
+  // product of the leaves: the same solutions in the same order, the same
+  // node count and watches (example_outermost's environment: an x' list and
+  // a y' list, the y' search repeated under each x' cube).
+  bool product_applies() const;
+  int product_applies_ = -1;  // product_applies() of the pieces loaded, -1: not yet asked
+  bool enumerate_product(Word* assigned, Word* value);
+  bool product(std::size_t j, Word assigned, Word value);
+  void list_search(const Dnf& d, const Word* cubes, Word assigned, Word value, std::uint64_t& nodes);
+  struct ProductLeaf {
+    Word assigned, value;
+    std::size_t watch;    // the list's watched cube there
+    std::uint64_t nodes;  // the run's nodes up to this leaf, itself included
+  };
+  struct ProductRun {
+    std::size_t list, start_watch, final_watch;
+    std::uint32_t first, end;  // its leaves in product_leaves_
+    std::uint64_t nodes;
+  };
+  std::vector<std::pair<const Dnf*, const Word*>> product_lists_;  // search() order, with their cube words
+  std::vector<ProductLeaf> product_leaves_;
+  std::vector<ProductRun> product_runs_;
+  Word product_root_assigned_ = 0, product_root_value_ = 0;
+  ProductMode product_mode_ = ProductMode::Product;
 
   PieceCompiler& compiler_;
   std::size_t slots_, words_;
