@@ -142,6 +142,17 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
       choice_lists_.resize_for_overwrite(choices_before + num_moves);  // written below, or dropped
       choice_lists = choice_lists_.data() + choices_before;
     }
+    // The lists and the edges through locals, reloaded only when a fresh
+    // list or the edges' growth moves them: a store through any of them
+    // could change the others for all the compiler knows, and reloading
+    // them from the members, with the capacity and overflow checks apart,
+    // was most of the 55 instructions a choice of example_outermost took.
+    const std::uint32_t* list_begin = list_begin_.data();
+    const StateId* list_states = list_states_.data();
+    std::uint32_t* list_uses = list_uses_.data();
+    StateId* edges = g_.successors.data();
+    // Past `room` an edge needs the array grown, or is the 2^32nd.
+    std::size_t room = std::min<std::size_t>(g_.successors.capacity(), UINT32_MAX - 1);
     std::size_t at = 0, added = base;
     for (std::size_t m = 0; m < num_moves; ++m) {
       const std::uint32_t list = lists[m];
@@ -164,24 +175,29 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
                               interned_.begin() + std::ptrdiff_t(end));
           list_begin_.push_back(static_cast<std::uint32_t>(list_states_.size()));
           list_uses_.push_back(0);
+          list_begin = list_begin_.data();
+          list_states = list_states_.data();
+          list_uses = list_uses_.data();
         }
         from = ids + at;
         count = end - at;
         at = end;
       } else {
         // A list seen earlier, maybe earlier in this bundle.
-        from = list_states_.data() + list_begin_[list];
-        count = list_begin_[list + 1] - list_begin_[list];
-        ++list_uses_[list];
+        from = list_states + list_begin[list];
+        count = list_begin[list + 1] - list_begin[list];
+        ++list_uses[list];
       }
-      if (added + count >= UINT32_MAX) too_many_edges();
-      if (added + count > g_.successors.capacity()) {
+      if (added + count > room) {
+        if (added + count >= UINT32_MAX) too_many_edges();
         // Grown by doubling, as resize() would; the edges written so far
         // are the ones it keeps.
         g_.successors.resize_for_overwrite(added);
         g_.successors.reserve(std::max(added + count, 2 * g_.successors.capacity()));
+        edges = g_.successors.data();
+        room = std::min<std::size_t>(g_.successors.capacity(), UINT32_MAX - 1);
       }
-      std::copy(from, from + count, g_.successors.data() + added);
+      std::copy(from, from + count, edges + added);
       added += count;
       choice_ends[m] = static_cast<EdgeId>(added);
       choice_bundles[m] = b;

@@ -98,7 +98,10 @@ class KeyIndex {
   [[gnu::noinline]] std::uint32_t add_at(std::size_t i, Word tag, const Word* key, Keys& keys) {
     const auto fresh = static_cast<std::uint32_t>(count_++);
     table_[i] = tag | fresh;
-    keys.insert(keys.end(), key, key + words_);
+    // One word without insert()'s memmove call, which was half an append
+    // (example_outermost: 2.9 k states, 2.9 k bundles, 5 k memo keys).
+    if (words_ == 1) keys.push_back(key[0]);
+    else keys.insert(keys.end(), key, key + words_);
     return fresh;
   }
   std::size_t bytes() const { return table_.capacity() * sizeof(Word); }

@@ -304,10 +304,21 @@ std::uint32_t TransitionMemos::completion_entry(const Word* start, SharedLists* 
   load(sys_dep_, loaded_dep_, dep_id_, lists_->dep);
   sys_dep_.set_decision_mask(c.dep_mask.data());
   const std::size_t begin = dep_ext_.size();
-  sys_dep_.enumerate(c.fixed.data(), start, [&](const Word* xy) {
-    for (std::size_t w = 0; w < W_; ++w) dep_ext_.push_back(xy[w] & c.dep_mask[w]);
-    return true;
-  });
+  if (W_ == 1) {
+    // The mask by value: the general loop reloaded it and the width from
+    // the captured context per answer (example_outermost: 19 k answers at
+    // 37 instructions each).
+    const Word mask = c.dep_mask[0];
+    sys_dep_.enumerate(c.fixed.data(), start, [this, mask](const Word* xy) {
+      dep_ext_.push_back(xy[0] & mask);
+      return true;
+    });
+  } else {
+    sys_dep_.enumerate(c.fixed.data(), start, [&](const Word* xy) {
+      for (std::size_t w = 0; w < W_; ++w) dep_ext_.push_back(xy[w] & c.dep_mask[w]);
+      return true;
+    });
+  }
   dep_ranges_.push_back({begin, dep_ext_.size()});
   std::uint32_t value = 0;
   if (lists) {

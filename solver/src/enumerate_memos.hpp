@@ -283,7 +283,10 @@ class TransitionMemos {
   std::vector<std::uint32_t> pattern_rows_;  // the bundle's row per pattern (dense contexts)
   bool pattern_rows_known_ = false;          // pattern_rows_ is this bundle's
   std::size_t dep_memo_words_ = 0;  // the keys' words, over every context
-  std::vector<Word> dep_key_, dep_ext_, masked_values_;
+  std::vector<Word> dep_key_, masked_values_;
+  // A LargeArray: it grows by realloc and then mremap, where a vector's
+  // doublings copied it 15 times (0.25 M of example_outermost's memcpy).
+  LargeArray<Word> dep_ext_;
   std::vector<std::pair<std::size_t, std::size_t>> dep_ranges_;  // per completion memo entry
   std::vector<std::uint32_t> dep_values_;                        // per completion memo entry
   // move_completions()'s memo, in two levels: a group per (context, shape,
