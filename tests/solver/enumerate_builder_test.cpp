@@ -1,11 +1,105 @@
-// The enumerator's one-word paths (TransitionMemos::completion_entry's
-// answers, KeyIndex::add_at's keys) against the brute-force oracle.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
+#include "../../solver/src/enumerate_finish.hpp"
 #include "brute_force_game.hpp"
 #include "gr1x/game.hpp"
+#include "gr1x/ltlmop.hpp"
+#include "gr1x/slugsin.hpp"
+#include "gr1x/solver.hpp"
+#include "test_support.hpp"
 
 namespace gr1x {
+namespace {
+
+// The predecessor index (pred_begin, pred_choices) read back against the
+// edges: per state, the choices with an edge into it, one entry per edge,
+// in choice order.
+std::string predecessor_difference(const GameGraph& g) {
+  std::vector<std::vector<ChoiceId>> expected(g.num_states());
+  for (ChoiceId c = 0; c < g.num_choices(); ++c)
+    for (EdgeId e = g.choice_edges[c]; e < g.choice_edges[c + 1]; ++e) expected[g.successors[e]].push_back(c);
+  if (g.pred_begin.size() != g.num_states() + 1) return "pred_begin has " + std::to_string(g.pred_begin.size());
+  for (StateId t = 0; t < g.num_states(); ++t) {
+    const std::vector<ChoiceId> got(g.pred_choices.begin() + g.pred_begin[t], g.pred_choices.begin() + g.pred_begin[t + 1]);
+    if (got != expected[t])
+      return "state " + std::to_string(t) + ": " + std::to_string(got.size()) + " predecessors, expected " +
+             std::to_string(expected[t].size());
+  }
+  return "";
+}
+
+// Most of this game's edges come from successor lists that earlier choices
+// made (GraphBuilder counts their in-degrees per list use, at finish()):
+// an in-degree left out or counted twice misplaces every list after it.
+TEST(GraphBuilder, PredecessorsOfSharedListsAreCounted) {
+  const Spec s =
+      read_slugsin_file(test::data_path("slugs/example_outermost_fixed_point_unrealizability.slugsin"));
+  for (unsigned threads : {1u, 2u}) {
+    BuildOptions opt;
+    opt.threads = threads;
+    const GameGraph g = build_game(s, opt);
+    EXPECT_EQ(g.num_edges(), 804192u);
+    EXPECT_EQ(predecessor_difference(g), "") << threads << " threads";
+  }
+}
+
+// Every choice of these games takes a shared successor list. CleanRooms'
+// states are all in one list but the two initial ones, and its lists are
+// taken 60 times each on average: build_indexes() copies their
+// predecessors from the lists' uses instead of sorting the edges
+// (example_outermost, above, has both kinds of states). water_reservoir's
+// lists are taken a few times each: sorted.
+TEST(GraphBuilder, PredecessorsCopiedFromSharedListsMatchTheEdges) {
+  for (const char* file : {"ltlmop/CleanRooms/iRobotCreatewithpickup.spec", "slugs/water_reservoir.slugsin"}) {
+    const std::string path = test::data_path(file);
+    const Spec s = path.ends_with(".spec") ? load_ltlmop_spec(path) : read_slugsin_file(path);
+    for (unsigned threads : {1u, 2u}) {
+      BuildOptions opt;
+      opt.threads = threads;
+      opt.parallel_from_edges = 0;
+      const GameGraph g = build_game(s, opt);
+      EXPECT_GT(g.num_edges(), 3000u) << file;
+      EXPECT_EQ(predecessor_difference(g), "") << file << ", " << threads << " threads";
+    }
+  }
+}
+
+// build_indexes() on a graph built by hand: 30 choices take lists {1, 2},
+// {2, 3} and {3}, the first 18 times. State 1 is in one list (its
+// predecessors are copied from that list's uses), 2 and 3 in two (counted
+// edge by edge), 0 in none. Without the lists the edges are sorted.
+TEST(GraphBuilder, PredecessorsFromSharedListsOfAHandBuiltGraph) {
+  const std::vector<std::vector<StateId>> lists = {{1, 2}, {2, 3}, {3}};
+  for (const bool with_lists : {true, false}) {
+    enumeration::BuiltGraph built;
+    GameGraph& g = built.graph;
+    g.state_bundle = {0, 0, 1, 1};
+    g.bundle_choices = {0, 15, 30};
+    g.choice_edges.push_back(0);
+    g.pred_begin.resize(5, 0);  // in-degrees at t + 1
+    for (std::uint32_t c = 0; c < 30; ++c) {
+      const std::uint32_t l = c % 5 == 1 ? 1 : c % 5 == 3 ? 2 : 0;
+      for (StateId t : lists[l]) {
+        g.successors.push_back(t);
+        ++g.pred_begin[t + 1];
+      }
+      g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
+      g.choice_bundle.push_back(c < 15 ? 0 : 1);
+      if (with_lists) built.choice_lists.push_back(l);
+    }
+    if (with_lists) {
+      built.list_begin = {0, 2, 4, 5};
+      built.list_states = {1, 2, 2, 3, 3};
+    }
+    EXPECT_EQ(enumeration::build_indexes(built, 1), with_lists);
+    EXPECT_EQ(predecessor_difference(g), "") << with_lists;
+    EXPECT_EQ(g.pred_begin[4], 54u);
+    EXPECT_TRUE(built.choice_lists.empty());
+  }
+}
 
 // ρs's part that reads x' (y3' ↔ a') is searched once per pattern of core
 // solutions (y1' ⊕ y2'), and both core solutions make one pattern, as that
@@ -33,4 +127,5 @@ TEST(BuildGame, OneWordAnswersKeepOnlyTheSlotsTheyDecide) {
   }
 }
 
+}  // namespace
 }  // namespace gr1x
