@@ -49,6 +49,95 @@ PartialEvaluator::PartialEvaluator(const EnumerationContext& ctx, const PieceCac
   }
   active_.assign(env_always_.bits.size(), 0);
   conjunct_tables_.resize(ctx.env_conjuncts.size() + ctx.sys_conjuncts.size());
+  make_runs(ctx.env_conjuncts, ctx.env_index, env_always_, env_runs_);
+  make_runs(ctx.sys_conjuncts, ctx.sys_index, sys_always_, sys_runs_);
+}
+
+void PartialEvaluator::make_runs(const std::vector<Conjunct>& list, const DynamicIndex& index,
+                                 const AlwaysBits& always, ListRuns& out) {
+  auto next_dynamic = [&](std::size_t i) {
+    while (i < list.size() && list[i].current.empty()) ++i;
+    return i;
+  };
+  for (std::size_t i = next_dynamic(0); i < list.size();) {
+    const std::uint32_t word = list[i].current.front() / 64;
+    Word mask = 0;
+    std::size_t end = i, size = 0;
+    for (; end < list.size(); end = next_dynamic(end + 1), ++size) {
+      Word grown = mask;
+      bool one_word = true;
+      for (VarId v : list[end].current) {
+        one_word = one_word && v / 64 == word;
+        grown |= Word{1} << (v % 64);
+      }
+      if (!one_word || std::size_t(std::popcount(grown)) > kRunVars) break;
+      mask = grown;
+    }
+    if (size < 2) {
+      i = size == 0 ? next_dynamic(i + 1) : end;
+      continue;
+    }
+    if (run_entries_.size() + (std::size_t{1} << std::popcount(mask)) > kRunEntries) break;
+    if (out.runs.empty()) {
+      out.runs.reserve((list.size() - i) / 2 + 1);
+      out.run_at.assign(list.size(), kNoRun);
+      out.always.bits = always.bits;
+    }
+    ConjunctRun run;
+    run.by_trigger = true;
+    for (std::size_t k = i; k < end; k = next_dynamic(k + 1))
+      run.by_trigger = run.by_trigger && list[k].has_trigger && list[k].trigger_value;
+    run.word = word;
+    run.mask = mask;
+    run.first = static_cast<std::uint32_t>(i);
+    run.end = static_cast<std::uint32_t>(end);
+    run.entries = static_cast<std::uint32_t>(run_entries_.size());
+    run_entries_.resize(run_entries_.size() + (std::size_t{1} << std::popcount(mask)));
+    for (std::size_t k = i; k < end; k = next_dynamic(k + 1)) {
+      out.run_at[k] = static_cast<std::uint32_t>(out.runs.size());
+      out.always.bits[k / 64] &= ~(Word{1} << (k % 64));
+    }
+    if (!run.by_trigger) out.always.bits[i / 64] |= Word{1} << (i % 64);
+    out.runs.push_back(run);
+    i = end;
+  }
+  if (out.runs.empty()) return;
+  // The conjuncts outside runs, and with `heads` the heads of the runs
+  // activated by triggers for their members in `conjuncts` (a run's
+  // members are consecutive in the increasing list).
+  auto rest = [&](const std::vector<std::size_t>& conjuncts, bool heads) {
+    constexpr std::size_t kNone = ~std::size_t{0};
+    auto entry = [&](std::size_t i) {
+      if (out.run_at[i] == kNoRun) return i;
+      const ConjunctRun& run = out.runs[out.run_at[i]];
+      return heads && run.by_trigger ? std::size_t{run.first} : kNone;
+    };
+    std::vector<std::size_t> kept;
+    std::size_t n = 0;
+    for (std::size_t i : conjuncts) n += entry(i) != kNone;
+    if (n == 0) return kept;
+    kept.reserve(n);
+    for (std::size_t i : conjuncts)
+      if (const std::size_t e = entry(i); e != kNone && (kept.empty() || kept.back() != e)) kept.push_back(e);
+    return kept;
+  };
+  out.rest.one_mask.assign(index.one_mask.size(), 0);
+  out.rest.on_one.resize(index.on_one.size());
+  for (std::size_t v = 0; v < index.on_one.size(); ++v) {
+    out.rest.on_one[v] = rest(index.on_one[v], true);
+    if (!out.rest.on_one[v].empty()) out.rest.one_mask[v / 64] |= Word{1} << (v % 64);
+  }
+  out.rest.cube_groups.reserve(index.cube_groups.size());
+  for (const auto& group : index.cube_groups) {
+    DynamicIndex::CubeGroup kept{group.mask, {}};
+    kept.on_value.reserve(group.on_value.size());
+    for (const auto& [hash, conjuncts] : group.on_value)
+      if (auto left = rest(conjuncts, false); !left.empty()) kept.on_value.emplace(hash, std::move(left));
+    if (!kept.on_value.empty()) out.rest.cube_groups.push_back(std::move(kept));
+  }
+  out.always.words.reserve(out.always.bits.size());
+  for (std::size_t w = 0; w < out.always.bits.size(); ++w)
+    if (out.always.bits[w]) out.always.words.push_back(w);
 }
 
 bool PartialEvaluator::reads_current(FormulaId f) {
@@ -813,7 +902,10 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
   // The active conjuncts as a bitmap over `list`, read in conjunct order
   // (the lists key the memos): only its nonzero words are sorted, few even
   // where the conjuncts are many (a grid's region rules), and cleared.
-  const AlwaysBits& always = env ? env_always_ : sys_always_;
+  const ListRuns& runs = env ? env_runs_ : sys_runs_;
+  const bool use_runs = runs_on_ && !runs.runs.empty();
+  const AlwaysBits& always = use_runs ? runs.always : env ? env_always_ : sys_always_;
+  const DynamicIndex& active_index = use_runs ? runs.rest : index;
   active_words_ = always.words;
   for (std::size_t aw : always.words) active_[aw] = always.bits[aw];
   auto mark = [&](const std::vector<std::size_t>& conjuncts) {
@@ -823,9 +915,9 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
     }
   };
   for (std::size_t w = 0; w < ctx_.words; ++w)
-    for (Word bits = key[w] & index.one_mask[w]; bits; bits &= bits - 1)
-      mark(index.on_one[w * 64 + static_cast<std::size_t>(std::countr_zero(bits))]);
-  for (const auto& group : index.cube_groups) {
+    for (Word bits = key[w] & active_index.one_mask[w]; bits; bits &= bits - 1)
+      mark(active_index.on_one[w * 64 + static_cast<std::size_t>(std::countr_zero(bits))]);
+  for (const auto& group : active_index.cube_groups) {
     cube_key_.resize(ctx_.words);
     for (std::size_t w = 0; w < ctx_.words; ++w) cube_key_[w] = key[w] & group.mask[w];
     auto it = group.on_value.find(hash_key(cube_key_.data(), ctx_.words));
@@ -839,20 +931,54 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
     const std::size_t aw = active_words_[k];
     for (Word bits = active_taken_[k]; bits; bits &= bits - 1) {
       const std::size_t i = aw * 64 + static_cast<std::size_t>(std::countr_zero(bits));
+      if (use_runs && runs.run_at[i] != kNoRun) {  // a head: the others are never marked
+        collect_run(runs.runs[runs.run_at[i]], list, env, key, out);
+        continue;
+      }
       const Conjunct& c = list[i];
       if (!ctx_.triggered(c, key)) continue;  // also a cube whose hash collided
       // Memo keys number ρe's conjuncts first, then ρs's.
-      const std::size_t memo_index = i + (env ? 0 : ctx_.env_conjuncts.size());
-      // A hit in the conjunct's own table without the call (most lookups).
-      const ConjunctTable& t = conjunct_tables_[memo_index];
-      FormulaId r = kNotCached;
-      if (t.table != kNoTable && !support_memo_mutation_) r = support_memo_[t.table + gather(key[t.word], t.mask)];
-      if (r != kNotCached) ++support_memo_hits_;
-      else r = conjunct_residual(memo_index, c, key);
+      const FormulaId r = active_residual(i + (env ? 0 : ctx_.env_conjuncts.size()), c, key);
       if (r == FormulaStore::kTrue) continue;
       (env ? out.env : c.reads_next_input ? out.dep : out.core).push_back(r);
     }
   }
+}
+
+// A hit in the conjunct's own table without the call (most lookups).
+inline FormulaId PartialEvaluator::active_residual(std::size_t memo_index, const Conjunct& c, const Word* key) {
+  const ConjunctTable& t = conjunct_tables_[memo_index];
+  FormulaId r = kNotCached;
+  if (t.table != kNoTable && !support_memo_mutation_) r = support_memo_[t.table + gather(key[t.word], t.mask)];
+  if (r != kNotCached) ++support_memo_hits_;
+  else r = conjunct_residual(memo_index, c, key);
+  return r;
+}
+
+// The run's triggered conjuncts' residuals but the true ones, in conjunct
+// order: computed once per value of the run's variables, as the conjuncts
+// one by one would (the same residuals, the store unchanged on a repeat).
+void PartialEvaluator::collect_run(const ConjunctRun& run, const std::vector<Conjunct>& list, bool env,
+                                   const Word* key, BundleResiduals& out) {
+  const std::size_t bits = gather(key[run.word], run.mask);
+  std::size_t at = run.entries + bits;
+  if (run_mutation_ && run_entries_[run.entries + (bits ^ 1u)].first != kNoRun) at = run.entries + (bits ^ 1u);
+  if (run_entries_[at].first == kNoRun) {
+    const std::size_t first = run_residuals_.size();
+    for (std::size_t i = run.first; i < run.end; ++i) {
+      const Conjunct& c = list[i];
+      if (c.current.empty() || !ctx_.triggered(c, key)) continue;
+      const FormulaId r = active_residual(i + (env ? 0 : ctx_.env_conjuncts.size()), c, key);
+      if (r == FormulaStore::kTrue) continue;
+      run_residuals_.push_back({r, std::uint8_t(env ? 0 : c.reads_next_input ? 2 : 1)});
+    }
+    run_entries_[at] = {static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(run_residuals_.size() - first)};
+  } else {
+    ++run_hits_;
+  }
+  std::vector<FormulaId>* const lists[3] = {&out.env, &out.core, &out.dep};
+  const RunEntry& e = run_entries_[at];
+  for (std::size_t j = e.first; j < e.first + e.size; ++j) lists[run_residuals_[j].list]->push_back(run_residuals_[j].residual);
 }
 
 // Whether some slot of r (an unprimed variable of the residual store) is an

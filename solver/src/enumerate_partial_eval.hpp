@@ -88,6 +88,13 @@ class PartialEvaluator {
   void set_splits(bool on) { splits_on_ = on; }
   void set_split_mutation(bool on) { split_mutation_ = on; }
   std::size_t pieces_reused() const { return reuse_ ? reuse_->hits() : 0; }
+  // collect(): how often a run (below) answered from its memo; tests only:
+  // without runs (each conjunct looked up alone), and a mutation check, a
+  // hit answering with the entry of the run's values with the first one
+  // flipped, when known.
+  std::uint64_t run_hits() const { return run_hits_; }
+  void set_runs(bool on) { runs_on_ = on; }
+  void set_run_mutation(bool on) { run_mutation_ = on; }
 
  private:
   struct KeepMemo;  // residual_keeping()'s memos, below
@@ -96,6 +103,8 @@ class PartialEvaluator {
   FormulaId conjunct_residual(std::size_t index, const Conjunct& c, const Word* key);
   void collect(const std::vector<Conjunct>& list, const DynamicIndex& index, bool env, const Word* key,
                BundleResiduals& out);
+  // An active conjunct's residual: its own table when it has one, else conjunct_residual().
+  FormulaId active_residual(std::size_t memo_index, const Conjunct& c, const Word* key);
 
   const EnumerationContext& ctx_;
   FormulaStore residuals_;
@@ -296,6 +305,50 @@ class PartialEvaluator {
     std::vector<std::size_t> words;
   };
   AlwaysBits env_always_, sys_always_;
+  // collect(): a run is a stretch of consecutive dynamic conjuncts of one
+  // list whose current supports together have at most kRunVars variables,
+  // all in one word. Which of them a bundle activates and triggers, and
+  // their residuals, depend on those values alone, so the run's part of
+  // the bundle's lists is memoised per value (`entries` + the values
+  // gathered as bits): one lookup where each conjunct cost a trigger test
+  // and a table lookup (example_outermost's guarded moves: 48 conjuncts
+  // per list in runs over five variables, about 15 active per bundle).
+  // A run stands at its first conjunct, its head, and the list's index
+  // is read without the runs' conjuncts but the heads.
+  static constexpr std::size_t kRunVars = 8;
+  static constexpr std::size_t kRunEntries = std::size_t{1} << 20;  // all runs: 8 MiB at most
+  static constexpr std::uint32_t kNoRun = ~std::uint32_t{0};
+  struct ConjunctRun {
+    std::uint32_t word = 0;
+    Word mask = 0;
+    std::uint32_t first = 0, end = 0;  // its conjuncts, the static ones among them skipped
+    std::uint32_t entries = 0;          // into run_entries_, 2^popcount(mask)
+    // Every conjunct is triggered by a variable at 1: the run is active
+    // when one of them is (a grid's region rules), else always.
+    bool by_trigger = false;
+  };
+  struct RunEntry {
+    std::uint32_t first = kNoRun, size = 0;  // into run_residuals_; kNoRun until computed
+  };
+  struct RunResidual {
+    FormulaId residual;
+    std::uint8_t list;  // 0 env, 1 core, 2 dep
+  };
+  struct ListRuns {
+    std::vector<ConjunctRun> runs;
+    std::vector<std::uint32_t> run_at;  // per conjunct: its run, or kNoRun
+    AlwaysBits always;                  // the index's but the runs' conjuncts, and the heads
+    DynamicIndex rest;                  // the index but the runs' conjuncts (always unused)
+  };
+  void make_runs(const std::vector<Conjunct>& list, const DynamicIndex& index, const AlwaysBits& always,
+                 ListRuns& out);
+  void collect_run(const ConjunctRun& run, const std::vector<Conjunct>& list, bool env, const Word* key,
+                   BundleResiduals& out);
+  ListRuns env_runs_, sys_runs_;
+  std::vector<RunEntry> run_entries_;
+  std::vector<RunResidual> run_residuals_;
+  std::uint64_t run_hits_ = 0;
+  bool runs_on_ = true, run_mutation_ = false;
   std::vector<Word> cube_key_;
 };
 

@@ -132,12 +132,16 @@ TEST(ResidualSupportMemo, FillMutationIsCaught) { EXPECT_GT(check(Mutation::Fill
 // directly (conjunct_residual). The bundle's dynamic ρs residuals, together,
 // must be its dynamic conjuncts on the bundle's values, on every next
 // valuation; the same mutation must be caught on this path too.
-Outcome check_collect(bool mutation) {
+enum class Path { Conjuncts, Runs };
+
+Outcome check_collect(bool mutation, Path path = Path::Conjuncts) {
   const Spec spec = memo_spec();
   BuildOptions options;
   const enumeration::EnumerationContext ctx(spec, options);
   enumeration::PartialEvaluator eval(ctx);
-  eval.set_support_memo_mutation(mutation);
+  eval.set_runs(path == Path::Runs);
+  if (path == Path::Conjuncts) eval.set_support_memo_mutation(mutation);
+  else eval.set_run_mutation(mutation);
   std::mt19937 rng(11);
   Outcome out;
   enumeration::BundleResiduals lists;
@@ -151,7 +155,7 @@ Outcome check_collect(bool mutation) {
     }
     out.mismatches += !same;
   }
-  out.hits = eval.support_memo_hits();
+  out.hits = path == Path::Conjuncts ? eval.support_memo_hits() : eval.run_hits();
   return out;
 }
 
@@ -162,6 +166,19 @@ TEST(ResidualSupportMemo, CollectedResidualsAreTheConjunctsOnTheBundle) {
 }
 
 TEST(ResidualSupportMemo, CollectMutationIsCaught) { EXPECT_GT(check_collect(true).mismatches, 0u); }
+
+// collect(): consecutive conjuncts over few current variables (the four
+// adders, over x0 x1 y0 y1 y2) form a run, whose part of the lists is
+// memoised per value of those variables; the lists must still be the
+// conjuncts on the bundle's values, and a hit answering with the entry of
+// the values with the first one flipped must be caught.
+TEST(ResidualSupportMemo, RunResidualsAreTheConjunctsOnTheBundle) {
+  const Outcome o = check_collect(false, Path::Runs);
+  EXPECT_EQ(o.mismatches, 0u);
+  EXPECT_GT(o.hits, 100u);  // the adders' run answered
+}
+
+TEST(ResidualSupportMemo, RunMutationIsCaught) { EXPECT_GT(check_collect(true, Path::Runs).mismatches, 0u); }
 
 }  // namespace
 }  // namespace gr1x
