@@ -431,22 +431,27 @@ TEST(BuildGame, MoveGroupsSharedAcrossCoreListsGiveTheSameGame) {
 }
 
 }  // namespace
+// CleanRooms, reduced, built on one thread with one of the enumerator's
+// mutation switches set for the build (and cleared after it).
+template <class Mutation>
+GameGraph build_clean_rooms_with(void (*set_mutation)(Mutation), Mutation m) {
+  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  BuildOptions opt;
+  opt.threads = 1;
+  opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+  set_mutation(m);
+  GameGraph g = build_game(s, opt);
+  set_mutation(Mutation::None);
+  return g;
+}
+
 // A (context, core list) pair's bundles share their masked core solutions
 // and patterns (TransitionMemos::known_patterns): CleanRooms' 586 bundles
 // have 154 pairs. The game must be the one built finding them per bundle,
 // and handing every pair the first pair's must change it.
 TEST(BuildGame, PatternsSharedPerPairGiveTheSameGame) {
   using enumeration::PairPatternsMutation;
-  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
-  auto build = [&](PairPatternsMutation m) {
-    BuildOptions opt;
-    opt.threads = 1;
-    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
-    enumeration::set_pair_patterns_mutation(m);
-    GameGraph g = build_game(s, opt);
-    enumeration::set_pair_patterns_mutation(PairPatternsMutation::None);
-    return g;
-  };
+  auto build = [](PairPatternsMutation m) { return build_clean_rooms_with(enumeration::set_pair_patterns_mutation, m); };
   const GameGraph reference = build(PairPatternsMutation::Off);
   EXPECT_EQ(test::graph_difference(build(PairPatternsMutation::None), reference), "");
   EXPECT_NE(test::graph_difference(build(PairPatternsMutation::FirstPair), reference), "");
@@ -460,16 +465,7 @@ TEST(BuildGame, PatternsSharedPerPairGiveTheSameGame) {
 // them must change it.
 TEST(BuildGame, RepeatedListsDroppedInPlaceGiveTheSameGame) {
   using enumeration::ListDropMutation;
-  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
-  auto build = [&](ListDropMutation m) {
-    BuildOptions opt;
-    opt.threads = 1;
-    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
-    enumeration::set_list_drop_mutation(m);
-    GameGraph g = build_game(s, opt);
-    enumeration::set_list_drop_mutation(ListDropMutation::None);
-    return g;
-  };
+  auto build = [](ListDropMutation m) { return build_clean_rooms_with(enumeration::set_list_drop_mutation, m); };
   const GameGraph reference = build(ListDropMutation::ViaCompact);
   EXPECT_EQ(test::graph_difference(build(ListDropMutation::None), reference), "");
   EXPECT_NE(test::graph_difference(build(ListDropMutation::KeepRepeated), reference), "");
@@ -482,16 +478,7 @@ TEST(BuildGame, RepeatedListsDroppedInPlaceGiveTheSameGame) {
 // up, and taking lists of the same length for the same must change it.
 TEST(BuildGame, ListIdsKeptFromTheBundleBeforeGiveTheSameGame) {
   using enumeration::LastListsMutation;
-  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
-  auto build = [&](LastListsMutation m) {
-    BuildOptions opt;
-    opt.threads = 1;
-    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
-    enumeration::set_last_lists_mutation(m);
-    GameGraph g = build_game(s, opt);
-    enumeration::set_last_lists_mutation(LastListsMutation::None);
-    return g;
-  };
+  auto build = [](LastListsMutation m) { return build_clean_rooms_with(enumeration::set_last_lists_mutation, m); };
   const GameGraph reference = build(LastListsMutation::Off);
   EXPECT_EQ(test::graph_difference(build(LastListsMutation::None), reference), "");
   EXPECT_NE(test::graph_difference(build(LastListsMutation::SizeOnly), reference), "");
