@@ -2,7 +2,7 @@
 //
 //   build/gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R]
 //                            [--family NAME]… [--budget SECONDS] [--local-first]
-//                            [--lifetime fresh|executor] [--pool] [--huge-pages]
+//                            [--lifetime fresh|executor] [--pool] [--small-pages]
 //
 // For each growth sequence (bench/growth.hpp: mailbot, mailbot_memory and
 // patrol and mailbot_pickups on generated buildings, grid delivery), step i's mission is
@@ -67,10 +67,10 @@
 // the executor does): the released game's pages then serve the new one.
 // Without --pool the released game is unmapped just before the run, which
 // is kinder to that case than the executor is, whose re-solves are seconds
-// apart (the host has taken the pages back by then). --huge-pages advises
-// the big arrays as huge pages (advise_huge_pages, large_array.hpp; off by
-// default): on this VM a huge page touched for the first time costs
-// several times what 4 KiB pages cost (docs/design.md §10).
+// apart (the host has taken the pages back by then). --small-pages maps
+// the big arrays on 4 KiB pages instead of huge pages (advise_huge_pages,
+// large_array.hpp): on this VM a huge page the host must back again costs
+// several times what its 4 KiB pages cost (docs/design.md §10).
 #include <unistd.h>
 
 #include <algorithm>
@@ -443,15 +443,15 @@ constexpr const char* kFamilies[] = {"mailbot", "mailbot_memory", "patrol", "mai
 void print_usage(std::FILE* to) {
   std::fprintf(to,
                "usage: gr1x_resolve_bench [--quick] [--out DIR] [--threads T] [--repeat R] [--family NAME]... "
-               "[--budget SECONDS] [--local-first] [--lifetime fresh|executor] [--pool] [--huge-pages]\n"
+               "[--budget SECONDS] [--local-first] [--lifetime fresh|executor] [--pool] [--small-pages]\n"
                "       gr1x_resolve_bench --fits CSV...   (the fits of rows written before, e.g. of several runs)\n"
                "  every run's result is kept until its family ends, so each run faults its game's memory\n"
                "  fresh, as in use; --local-first runs local before global in each step (the order\n"
                "  should not matter: a check of that)\n"
                "  --lifetime executor: each run's chain releases its game two re-solves back just before\n"
                "  the run, as the executor does (default: fresh, nothing released); --pool keeps released\n"
-               "  big buffers mapped for the next allocations, as the executor does; --huge-pages advises\n"
-               "  the big arrays as huge pages (default: 4 KiB pages)\n"
+               "  big buffers mapped for the next allocations, as the executor does; --small-pages maps\n"
+               "  the big arrays on 4 KiB pages instead of huge pages\n"
                "  families (default: all):");
   for (const char* f : kFamilies) std::fprintf(to, " %s", f);
   std::fprintf(to, "\n");
@@ -492,7 +492,7 @@ int main(int argc, char** argv) {
     if (a == "--quick") o.quick = true;
     else if (a == "--local-first") o.local_first = true;
     else if (a == "--pool") o.pool = true;
-    else if (a == "--huge-pages") gr1x::advise_huge_pages(true);
+    else if (a == "--small-pages") gr1x::advise_huge_pages(false);
     else if (a == "--out" || a == "--threads" || a == "--repeat" || a == "--family" || a == "--budget" ||
              a == "--lifetime") {
       const auto v = value();

@@ -18,7 +18,7 @@ namespace {
 constexpr std::size_t kHuge = LargeBuffer::kHugePage;
 std::size_t round_up(std::size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
 
-std::atomic<bool> huge_pages_on{false};
+std::atomic<bool> huge_pages_on{true};
 
 void advise_huge(void* p, std::size_t bytes) {
   if (huge_pages_on.load(std::memory_order_relaxed)) madvise(p, bytes, MADV_HUGEPAGE);

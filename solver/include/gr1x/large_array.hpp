@@ -8,13 +8,10 @@
 //   * grows big buffers with mremap, which moves the pages already written
 //     instead of copying them into fresh memory: the memory touched is the
 //     final size;
-//   * keeps big buffers 2 MiB-aligned, and advises them as huge pages
-//     (transparent huge pages in `madvise` mode, Debian's default) when the
-//     process asks for it (advise_huge_pages): 512× fewer faults and
-//     1.7–2.4× faster random access once backed, but on these VMs a huge
-//     page touched for the first time costs 4–6× what 4 KiB pages cost, and
-//     end to end the default of 4 KiB pages measured faster (docs/design.md
-//     §10);
+//   * keeps big buffers 2 MiB-aligned and advised as huge pages (transparent
+//     huge pages in `madvise` mode, Debian's default): 512× fewer faults, and
+//     1.7–2.4× faster random access, fewer TLB misses (docs/design.md §10),
+//     unless the process turns that off (advise_huge_pages);
 //   * keeps small ones in malloc, until one grows to kPagedFrom: it then
 //     moves to a mapping of its own, of 4 KiB pages ("paged", not advised
 //     huge: a 2 MiB page would be zeroed whole for a 100 KiB array), which
@@ -82,16 +79,16 @@ struct LargeBuffer {
 // adds, and resize_for_overwrite() callers write every element.
 std::size_t keep_released_buffers(std::size_t max_bytes);
 
-// Whether new big buffers are advised as huge pages; off by default.
+// Whether new big buffers are advised as huge pages; on by default.
 // Returns the previous setting. Process-wide; buffers mapped before keep
-// their pages. Huge pages mean fewer faults and TLB misses once the memory
-// is backed, but on a VM whose guest reports free memory to the host
-// (virtio-balloon free page reporting, as on the development machines) the
-// first touch of a huge page costs several times that of 4 KiB pages, and
-// building and re-solving games touches mostly fresh memory: there 4 KiB
-// pages measured faster end to end (docs/design.md §10). A process that
-// solves big games many times on backed memory may prefer them on; the
-// resolve bench measures both (`--huge-pages`).
+// their pages. Huge pages mean fewer faults and TLB misses, and are cheap
+// to fault where the host still backs the memory (a process started right
+// after another that freed as much); but on a VM whose guest reports free
+// memory to the host (virtio-balloon free page reporting, as on the
+// development machines) a huge page the host must back again costs
+// several times its 4 KiB pages, so a process that builds games of
+// hundreds of MiB fresh may be faster with them off (docs/design.md §10;
+// the resolve bench's `--small-pages`).
 bool advise_huge_pages(bool on);
 
 template <class T>
