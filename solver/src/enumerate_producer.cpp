@@ -114,7 +114,10 @@ void Producer::successors(BundleMoves& out) {
         }
         if (shape == kNoShape) shape = lists->shape_id(bundle_.core.data(), bundle_.pattern_of.data(), num_core);
         static_assert(sizeof(MoveCompletions::Range) == 3 * sizeof(std::uint32_t));
-        const auto [list, fresh] = lists->list_for(shape, xv, &ranges_[0].value, 3, bundle_.patterns.size());
+        // The values at stride 3 from the first range's; a bundle without
+        // patterns has no ranges (null), and reads none.
+        const std::uint32_t* values = ranges_ ? &ranges_[0].value : nullptr;
+        const auto [list, fresh] = lists->list_for(shape, xv, values, 3, bundle_.patterns.size());
         if (done.list) *done.list = list;  // kNoList when no more ids were left: asked again next time
         if (!fresh) {
           out.lists.push_back(list);
