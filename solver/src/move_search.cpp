@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <bit>
+#if defined(__SSE4_1__)
+#include <immintrin.h>
+#endif
 
 #include "gr1x/error.hpp"
 
@@ -13,6 +16,29 @@ inline bool bit(const Word* w, std::uint32_t i) { return (w[i / 64] >> (i % 64))
 inline void set_bit(Word* w, std::uint32_t i) { w[i / 64] |= Word{1} << (i % 64); }
 
 void mark_slots(const Pieces& p, Word* out);
+
+// Whether a (first, second) word pair meets (a, b): (first & a) | (second &
+// b) nonzero. The one-word passes over clause masks and cubes are mostly
+// this test (9 in 10 clauses are satisfied); with SSE4.1 it is one PTEST
+// of the pair as it lies in memory.
+class PairTest {
+ public:
+#if defined(__SSE4_1__)
+  PairTest(Word a, Word b) : ab_(_mm_set_epi64x(static_cast<long long>(b), static_cast<long long>(a))) {}
+  bool meets(const Word* pair) const {
+    return !_mm_testz_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(pair)), ab_);
+  }
+
+ private:
+  __m128i ab_;
+#else
+  PairTest(Word a, Word b) : a_(a), b_(b) {}
+  bool meets(const Word* pair) const { return ((pair[0] & a_) | (pair[1] & b_)) != 0; }
+
+ private:
+  Word a_, b_;
+#endif
+};
 
 // Clauses [length, literals…]* of one-word valuations as (positive,
 // negative) slot masks, appended to `out`; whether each one's literals
@@ -1133,8 +1159,9 @@ enum class CubeListState { Satisfied, Conflict, Open, Forced };
 // example_outermost (tests/solver/move_search_test.cpp compares the two).
 inline CubeListState cube_list_state(const Word* cubes, std::size_t count, std::size_t& watch, Word unassigned,
                                      Word is_true, Word is_false, std::size_t& first) {
-  auto dead = [&](const Word* c) { return ((c[0] & is_false) | (c[1] & is_true)) != 0; };
-  auto open = [&](const Word* c) { return ((c[0] | c[1]) & unassigned) != 0; };
+  const PairTest killed(is_false, is_true), opened(unassigned, unassigned);
+  auto dead = [&](const Word* c) { return killed.meets(c); };
+  auto open = [&](const Word* c) { return opened.meets(c); };
   if (const Word* c = cubes + 2 * watch; !dead(c) && !open(c)) return CubeListState::Satisfied;
   std::size_t alive = 0;
   for (std::size_t k = 0; k < count; ++k) {
@@ -1164,10 +1191,11 @@ inline std::uint32_t cube_branch(const Word* c, Word unassigned) {
 // true and false held in locals (read again after a list forces its cube).
 bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std::uint32_t>& queue,
                                    bool& forced) const {
-  Word unassigned = ~assigned[0], is_true = assigned[0] & value[0], is_false = assigned[0] & ~value[0];
+  Word unassigned = ~assigned[0];
+  PairTest killed(assigned[0] & ~value[0], assigned[0] & value[0]), opened(unassigned, unassigned);
   bool forced_here = false;
-  auto dead = [&](const Word* c) { return ((c[0] & is_false) | (c[1] & is_true)) != 0; };
-  auto open = [&](const Word* c) { return ((c[0] | c[1]) & unassigned) != 0; };
+  auto dead = [&](const Word* c) { return killed.meets(c); };
+  auto open = [&](const Word* c) { return opened.meets(c); };
   // False on a conflict.
   auto pass = [&](const std::vector<Dnf>& list, const Word* words) {
     for (const Dnf& d : list) {
@@ -1202,8 +1230,8 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
       d.watch = first;
       forced_here = true;
       unassigned = ~assigned[0];
-      is_true = assigned[0] & value[0];
-      is_false = assigned[0] & ~value[0];
+      killed = PairTest(assigned[0] & ~value[0], assigned[0] & value[0]);
+      opened = PairTest(unassigned, unassigned);
     }
     return true;
   };
@@ -1219,6 +1247,28 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
 bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const {
   const std::size_t W = words_;
   for (;;) {
+    // One word: its slots in locals, no loop over words.
+    while (W == 1 && !queue.empty()) {
+      const std::uint32_t lit = queue.back();
+      queue.pop_back();
+      const Word ft = imp_pos_[lit], ff = imp_neg_[lit], a = assigned[0], v = value[0];
+      if ((ft & a & ~v) | (ff & a & v)) {
+        queue.clear();
+        return false;
+      }
+      const Word nt = ft & ~a, nf = ff & ~a;
+      if (!(nt | nf)) continue;
+      assigned[0] = a | nt | nf;
+      value[0] = v | nt;
+      for (Word m = nt; m; m &= m - 1) {
+        const auto l = static_cast<std::uint32_t>(std::countr_zero(m) * 2);
+        if (bit(has_imp_.data(), l)) queue.push_back(l);
+      }
+      for (Word m = nf; m; m &= m - 1) {
+        const auto l = static_cast<std::uint32_t>(std::countr_zero(m) * 2 + 1);
+        if (bit(has_imp_.data(), l)) queue.push_back(l);
+      }
+    }
     while (!queue.empty()) {
       const std::uint32_t lit = queue.back();
       queue.pop_back();
@@ -1259,12 +1309,14 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
         // true and false are held in locals, read again after a forced
         // literal (stores through `assigned` might alias the masks).
         const std::vector<std::pair<Word, Word>>& masks = which ? clause_masks_ : static_clause_masks_;
-        Word unassigned = ~assigned[0], is_true = assigned[0] & value[0], is_false = assigned[0] & ~value[0];
+        static_assert(sizeof(std::pair<Word, Word>) == 2 * sizeof(Word));
+        Word unassigned = ~assigned[0];
+        PairTest satisfied(assigned[0] & value[0], assigned[0] & ~value[0]);
         int open_count = branch_open_;
         std::uint32_t open_literal = branch_literal_;
         for (const auto *m = masks.data(), *end = m + masks.size(); m != end; ++m) {
+          if (satisfied.meets(&m->first)) continue;
           const Word pos = m->first, neg = m->second;
-          if ((pos & is_true) | (neg & is_false)) continue;
           const Word open = (pos | neg) & unassigned;
           if (!open) { queue.clear(); return false; }
           const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
@@ -1273,8 +1325,7 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
             assign_unassigned(assigned, value, 0, open, static_cast<int>(lit & 1u), queue);
             forced = true;
             unassigned = ~assigned[0];
-            is_true = assigned[0] & value[0];
-            is_false = assigned[0] & ~value[0];
+            satisfied = PairTest(assigned[0] & value[0], assigned[0] & ~value[0]);
           } else if (open_count > 2) {  // otherwise no open clause can be shorter
             const int count = std::popcount(open);
             if (count < open_count) {

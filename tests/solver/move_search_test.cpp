@@ -365,5 +365,74 @@ TEST(MoveSearchProduct, DisjointListsSearchAsTheJointSearch) {
   EXPECT_GT(total, 20000u);
 }
 
+
+// Static binary clauses are implications, propagated with one-word
+// valuations by a loop of their own (no loop over words); the one-word
+// clause and cube passes test a pair of masks at once (PairTest). Chains
+// of implications from fixed values, units and branches, with clauses and
+// cube lists per bundle, must search with one word as with two: the same
+// solutions in the same order and the same node count, round by round.
+std::vector<std::uint64_t> implication_rounds(std::size_t slots, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  FormulaStore store;
+  PieceCompiler compiler(store, slots);
+  MoveSearch search(compiler, slots);
+  auto literal = [&] {
+    const FormulaId v = store.var(static_cast<VarId>(rng() % 12));
+    return rng() % 2 ? store.negate(v) : v;
+  };
+  auto cube_list = [&] {
+    const auto group = static_cast<VarId>(3 * (rng() % 4));
+    std::vector<FormulaId> disjuncts;
+    for (std::uint32_t k = 0, cubes = 3 + static_cast<std::uint32_t>(rng() % 3); k < cubes; ++k) {
+      std::vector<FormulaId> lits;
+      for (VarId i = 0; i < 3; ++i) {
+        const FormulaId x = store.var(group + i);
+        lits.push_back(rng() % 2 ? x : store.negate(x));
+      }
+      disjuncts.push_back(store.conj(lits));
+    }
+    return store.disj(disjuncts);
+  };
+  std::vector<FormulaId> fixed;
+  for (int i = 0; i < 10; ++i) fixed.push_back(store.disj(std::vector<FormulaId>{literal(), literal()}));
+  if (seed % 2) fixed.push_back(cube_list());
+  search.add_static(compiler.pieces(store.conj(fixed)));
+  std::vector<std::uint32_t> decision;
+  for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
+  search.set_decision_slots(decision);
+  const std::size_t W = (slots + 63) / 64;
+  std::vector<std::uint64_t> out;
+  for (int round = 0; round < 8; ++round) {
+    std::vector<FormulaId> dynamic = {store.disj(std::vector<FormulaId>{literal(), literal(), literal()})};
+    if (round % 2) dynamic.push_back(cube_list());
+    if (round % 3 == 0) dynamic.push_back(literal());
+    search.reset_dynamic();
+    search.add_dynamic(compiler.pieces(store.conj(dynamic)));
+    std::vector<Word> mask(W, 0), value(W, 0);
+    for (int i = 0; i < round % 3; ++i) {
+      const auto s = static_cast<std::uint32_t>(rng() % 12);
+      mask[0] |= Word{1} << s;
+      if (rng() % 2) value[0] |= Word{1} << s;
+    }
+    search.enumerate(mask.data(), value.data(), [&](const Word* v) {
+      out.push_back(v[0]);
+      return true;
+    });
+    out.push_back(~Word{0} - search.search_nodes());  // the round's end
+  }
+  return out;
+}
+
+TEST(MoveSearchImplications, OneWordSearchesAsTwoWords) {
+  std::size_t total = 0;
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    const auto one_word = implication_rounds(12, seed);
+    ASSERT_EQ(one_word, implication_rounds(100, seed)) << "seed " << seed;
+    total += one_word.size();
+  }
+  EXPECT_GT(total, 20000u);
+}
+
 }  // namespace
 }  // namespace gr1x
