@@ -1247,31 +1247,29 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
 bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const {
   const std::size_t W = words_;
   for (;;) {
-    // One word: its slots in locals, no loop over words.
-    while (W == 1 && !queue.empty()) {
-      const std::uint32_t lit = queue.back();
-      queue.pop_back();
-      const Word ft = imp_pos_[lit], ff = imp_neg_[lit], a = assigned[0], v = value[0];
-      if ((ft & a & ~v) | (ff & a & v)) {
-        queue.clear();
-        return false;
-      }
-      const Word nt = ft & ~a, nf = ff & ~a;
-      if (!(nt | nf)) continue;
-      assigned[0] = a | nt | nf;
-      value[0] = v | nt;
-      for (Word m = nt; m; m &= m - 1) {
-        const auto l = static_cast<std::uint32_t>(std::countr_zero(m) * 2);
-        if (bit(has_imp_.data(), l)) queue.push_back(l);
-      }
-      for (Word m = nf; m; m &= m - 1) {
-        const auto l = static_cast<std::uint32_t>(std::countr_zero(m) * 2 + 1);
-        if (bit(has_imp_.data(), l)) queue.push_back(l);
-      }
-    }
     while (!queue.empty()) {
       const std::uint32_t lit = queue.back();
       queue.pop_back();
+      if (W == 1) {  // the slots in locals, no loop over words
+        const Word ft = imp_pos_[lit], ff = imp_neg_[lit], a = assigned[0], v = value[0];
+        if ((ft & a & ~v) | (ff & a & v)) {
+          queue.clear();
+          return false;
+        }
+        const Word nt = ft & ~a, nf = ff & ~a;
+        if (!(nt | nf)) continue;
+        assigned[0] = a | nt | nf;
+        value[0] = v | nt;
+        for (Word m = nt; m; m &= m - 1) {
+          const auto l = static_cast<std::uint32_t>(std::countr_zero(m) * 2);
+          if (bit(has_imp_.data(), l)) queue.push_back(l);
+        }
+        for (Word m = nf; m; m &= m - 1) {
+          const auto l = static_cast<std::uint32_t>(std::countr_zero(m) * 2 + 1);
+          if (bit(has_imp_.data(), l)) queue.push_back(l);
+        }
+        continue;
+      }
       const Word* ft = imp_pos_.data() + lit * W;
       const Word* ff = imp_neg_.data() + lit * W;
       for (std::size_t w = 0; w < W; ++w) {
