@@ -1196,8 +1196,10 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
   bool forced_here = false;
   auto dead = [&](const Word* c) { return killed.meets(c); };
   auto open = [&](const Word* c) { return opened.meets(c); };
-  // False on a conflict.
-  auto pass = [&](const std::vector<Dnf>& list, const Word* words) {
+  // False on a conflict. Inlined by force: GCC's choice flips with the
+  // size of the rest of the file (outlined, example_outermost took 1 M
+  // instructions more).
+  auto pass = [&](const std::vector<Dnf>& list, const Word* words) __attribute__((always_inline)) {
     for (const Dnf& d : list) {
       const Word* cubes = words + d.offset;  // per cube: pos, neg
       if (const Word* c = cubes + 2 * d.watch; !dead(c) && !open(c)) continue;
@@ -1297,57 +1299,83 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     // the first of its length.
     branch_literal_ = UINT32_MAX;
     branch_open_ = INT32_MAX;
-    for (int which = 0; which < 2; ++which) {
-      const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
-      // Most searches have one list or none (an environment's cube lists
-      // alone): an empty one costs a test.
-      if (list.empty()) continue;
-      if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
-        // The same pass on masks: no loop over literals. The slots assigned
-        // true and false are held in locals, read again after a forced
-        // literal (stores through `assigned` might alias the masks).
-        const std::vector<std::pair<Word, Word>>& masks = which ? clause_masks_ : static_clause_masks_;
-        static_assert(sizeof(std::pair<Word, Word>) == 2 * sizeof(Word));
-        Word unassigned = ~assigned[0];
-        PairTest satisfied(assigned[0] & value[0], assigned[0] & ~value[0]);
-        int open_count = branch_open_;
-        std::uint32_t open_literal = branch_literal_;
-        for (const auto *m = masks.data(), *end = m + masks.size(); m != end; ++m) {
-          if (satisfied.meets(&m->first)) continue;
-          const Word pos = m->first, neg = m->second;
-          const Word open = (pos | neg) & unassigned;
-          if (!open) { queue.clear(); return false; }
-          const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
-          const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
-          if ((open & (open - 1)) == 0) {
-            assign_unassigned(assigned, value, 0, open, static_cast<int>(lit & 1u), queue);
-            forced = true;
-            unassigned = ~assigned[0];
-            satisfied = PairTest(assigned[0] & value[0], assigned[0] & ~value[0]);
-          } else if (open_count > 2) {  // otherwise no open clause can be shorter
-            const int count = std::popcount(open);
-            if (count < open_count) {
-              open_count = count;
-              open_literal = lit;
-            }
+    // The pass on one-word masks: no loop over literals. The slots
+    // unassigned and satisfying a literal are held in locals (set by
+    // start_masks()), read again after a forced literal (stores through
+    // `assigned` might alias the masks). False on a conflict.
+    static_assert(sizeof(std::pair<Word, Word>) == 2 * sizeof(Word));
+    Word unassigned = 0;
+    PairTest satisfied(0, 0);
+    int open_count = INT32_MAX;
+    std::uint32_t open_literal = UINT32_MAX;
+    auto start_masks = [&] {
+      unassigned = ~assigned[0];
+      satisfied = PairTest(assigned[0] & value[0], assigned[0] & ~value[0]);
+      open_count = branch_open_;
+      open_literal = branch_literal_;
+    };
+    auto mask_pass = [&](const std::vector<std::pair<Word, Word>>& masks) __attribute__((always_inline)) {
+      for (const auto *m = masks.data(), *end = m + masks.size(); m != end; ++m) {
+        if (satisfied.meets(&m->first)) continue;
+        const Word pos = m->first, neg = m->second;
+        const Word open = (pos | neg) & unassigned;
+        if (!open) return false;
+        const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
+        const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
+        if ((open & (open - 1)) == 0) {
+          assign_unassigned(assigned, value, 0, open, static_cast<int>(lit & 1u), queue);
+          forced = true;
+          unassigned = ~assigned[0];
+          satisfied = PairTest(assigned[0] & value[0], assigned[0] & ~value[0]);
+        } else if (open_count > 2) {  // otherwise no open clause can be shorter
+          const int count = std::popcount(open);
+          if (count < open_count) {
+            open_count = count;
+            open_literal = lit;
           }
         }
-        branch_open_ = open_count;
-        branch_literal_ = open_literal;
-        continue;
       }
-      const std::uint32_t* c = list.data();
-      const std::uint32_t* end = c + list.size();
-      for (; c < end; c += 1 + c[0]) {
-        const ClauseStatus st = clause_status(c, assigned, value);
-        if (st.satisfied) continue;
-        if (st.unassigned == 0) { queue.clear(); return false; }
-        if (st.unassigned == 1) {
-          assign(assigned, value, st.open_literal, queue);
-          forced = true;
-        } else if (st.unassigned < branch_open_) {
-          branch_open_ = st.unassigned;
-          branch_literal_ = st.open_literal;
+      return true;
+    };
+    if (W == 1 && static_masks_ordered_ && masks_ordered_) {
+      // Both lists in one pass, its locals set up once (CleanRooms: 2.3
+      // list passes per propagate(), 5.6 clauses per pass).
+      start_masks();
+      if (!mask_pass(static_clause_masks_) || !mask_pass(clause_masks_)) {
+        queue.clear();
+        return false;
+      }
+      branch_open_ = open_count;
+      branch_literal_ = open_literal;
+    } else {
+      for (int which = 0; which < 2; ++which) {
+        const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
+        // Most searches have one list or none (an environment's cube lists
+        // alone): an empty one costs a test.
+        if (list.empty()) continue;
+        if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
+          start_masks();
+          if (!mask_pass(which ? clause_masks_ : static_clause_masks_)) {
+            queue.clear();
+            return false;
+          }
+          branch_open_ = open_count;
+          branch_literal_ = open_literal;
+          continue;
+        }
+        const std::uint32_t* c = list.data();
+        const std::uint32_t* end = c + list.size();
+        for (; c < end; c += 1 + c[0]) {
+          const ClauseStatus st = clause_status(c, assigned, value);
+          if (st.satisfied) continue;
+          if (st.unassigned == 0) { queue.clear(); return false; }
+          if (st.unassigned == 1) {
+            assign(assigned, value, st.open_literal, queue);
+            forced = true;
+          } else if (st.unassigned < branch_open_) {
+            branch_open_ = st.unassigned;
+            branch_literal_ = st.open_literal;
+          }
         }
       }
     }
