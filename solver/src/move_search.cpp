@@ -753,9 +753,8 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
     if (in.op == Op::Var) set_bit(slots, in.arg);
 }
 
-const Pieces& PieceCompiler::pieces(FormulaId residual) {
+const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
-  if (index_[residual] >= 0) return pieces_[index_[residual]];
   Pieces p;
   if (source_ && source_->find(residual, p)) {
     keep_slots(p);
@@ -900,11 +899,7 @@ void PieceCompiler::keep_slots(Pieces& p, const Word* mentioned) {
   slots_.insert(slots_.end(), mentioned, mentioned + words_);
 }
 
-void PieceCompiler::mentioned_slots(const Pieces& p, Word* out) const {
-  if (p.slots_at == Pieces::kNoSlots) return mark_slots(p, out);
-  const Word* kept = slots_.data() + p.slots_at;
-  for (std::size_t w = 0; w < words_; ++w) out[w] |= kept[w];
-}
+void PieceCompiler::walk_slots(const Pieces& p, Word* out) const { mark_slots(p, out); }
 
 // ------------------------------------------------------------- MoveSearch
 

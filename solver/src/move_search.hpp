@@ -132,7 +132,13 @@ class PieceSource {
 class PieceCompiler {
  public:
   PieceCompiler(FormulaStore& store, std::size_t num_slots);
-  const Pieces& pieces(FormulaId residual);
+  // The memo's hit inline: most calls are one (example_outermost: 22,880
+  // calls, 213 compiles), and the compiling function's entry saved and
+  // restored registers for each.
+  const Pieces& pieces(FormulaId residual) {
+    if (residual < index_.size() && index_[residual] >= 0) return pieces_[static_cast<std::size_t>(index_[residual])];
+    return compile_pieces(residual);
+  }
   // pieces() asks `source` first (null: compiles everything).
   void set_source(PieceSource* source) { source_ = source; }
   // For the next build's PieceSource: per residual id, the entry of its
@@ -154,13 +160,19 @@ class PieceCompiler {
   // it kept, once per pieces (a bundle's searches and masks take them per
   // list of residuals, and water_reservoir's adder CNF, 600 literals, was
   // walked for them each time), for others walked.
-  void mentioned_slots(const Pieces& p, Word* out) const;
+  void mentioned_slots(const Pieces& p, Word* out) const {
+    if (p.slots_at == Pieces::kNoSlots) return walk_slots(p, out);
+    const Word* kept = slots_.data() + p.slots_at;
+    for (std::size_t w = 0; w < words_; ++w) out[w] |= kept[w];
+  }
   std::size_t words() const { return words_; }
   // Tests only: the conjunct memo answers with the entry after the right
   // one (tests/solver/conjunct_memo_test.cpp must then see other pieces).
   void set_memo_mutation(bool on) { memo_mutation_ = on; }
 
  private:
+  const Pieces& compile_pieces(FormulaId residual);  // pieces() past its memo
+  void walk_slots(const Pieces& p, Word* out) const;  // mentioned_slots() of pieces it did not keep
   bool to_cnf(FormulaId f, bool negated, Cnf& out, std::size_t limit);
   // The number of clauses to_cnf(f, negated) makes, or limit + 1 if more.
   std::size_t cnf_size(FormulaId f, bool negated, std::size_t limit) const;
