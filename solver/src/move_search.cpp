@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <bit>
+#if defined(__SSE4_1__)
+#include <immintrin.h>
+#endif
 
 #include "gr1x/error.hpp"
 
@@ -13,6 +16,29 @@ inline bool bit(const Word* w, std::uint32_t i) { return (w[i / 64] >> (i % 64))
 inline void set_bit(Word* w, std::uint32_t i) { w[i / 64] |= Word{1} << (i % 64); }
 
 void mark_slots(const Pieces& p, Word* out);
+
+// Whether a (first, second) word pair meets (a, b): (first & a) | (second &
+// b) nonzero. The one-word passes over clause masks and cubes are mostly
+// this test (9 in 10 clauses are satisfied); with SSE4.1 it is one PTEST
+// of the pair as it lies in memory.
+class PairTest {
+ public:
+#if defined(__SSE4_1__)
+  PairTest(Word a, Word b) : ab_(_mm_set_epi64x(static_cast<long long>(b), static_cast<long long>(a))) {}
+  bool meets(const Word* pair) const {
+    return !_mm_testz_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(pair)), ab_);
+  }
+
+ private:
+  __m128i ab_;
+#else
+  PairTest(Word a, Word b) : a_(a), b_(b) {}
+  bool meets(const Word* pair) const { return ((pair[0] & a_) | (pair[1] & b_)) != 0; }
+
+ private:
+  Word a_, b_;
+#endif
+};
 
 // Clauses [length, literals…]* of one-word valuations as (positive,
 // negative) slot masks, appended to `out`; whether each one's literals
@@ -727,9 +753,8 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
     if (in.op == Op::Var) set_bit(slots, in.arg);
 }
 
-const Pieces& PieceCompiler::pieces(FormulaId residual) {
+const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
-  if (index_[residual] >= 0) return pieces_[index_[residual]];
   Pieces p;
   if (source_ && source_->find(residual, p)) {
     keep_slots(p);
@@ -874,11 +899,7 @@ void PieceCompiler::keep_slots(Pieces& p, const Word* mentioned) {
   slots_.insert(slots_.end(), mentioned, mentioned + words_);
 }
 
-void PieceCompiler::mentioned_slots(const Pieces& p, Word* out) const {
-  if (p.slots_at == Pieces::kNoSlots) return mark_slots(p, out);
-  const Word* kept = slots_.data() + p.slots_at;
-  for (std::size_t w = 0; w < words_; ++w) out[w] |= kept[w];
-}
+void PieceCompiler::walk_slots(const Pieces& p, Word* out) const { mark_slots(p, out); }
 
 // ------------------------------------------------------------- MoveSearch
 
@@ -1133,8 +1154,9 @@ enum class CubeListState { Satisfied, Conflict, Open, Forced };
 // example_outermost (tests/solver/move_search_test.cpp compares the two).
 inline CubeListState cube_list_state(const Word* cubes, std::size_t count, std::size_t& watch, Word unassigned,
                                      Word is_true, Word is_false, std::size_t& first) {
-  auto dead = [&](const Word* c) { return ((c[0] & is_false) | (c[1] & is_true)) != 0; };
-  auto open = [&](const Word* c) { return ((c[0] | c[1]) & unassigned) != 0; };
+  const PairTest killed(is_false, is_true), opened(unassigned, unassigned);
+  auto dead = [&](const Word* c) { return killed.meets(c); };
+  auto open = [&](const Word* c) { return opened.meets(c); };
   if (const Word* c = cubes + 2 * watch; !dead(c) && !open(c)) return CubeListState::Satisfied;
   std::size_t alive = 0;
   for (std::size_t k = 0; k < count; ++k) {
@@ -1164,12 +1186,15 @@ inline std::uint32_t cube_branch(const Word* c, Word unassigned) {
 // true and false held in locals (read again after a list forces its cube).
 bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std::uint32_t>& queue,
                                    bool& forced) const {
-  Word unassigned = ~assigned[0], is_true = assigned[0] & value[0], is_false = assigned[0] & ~value[0];
+  Word unassigned = ~assigned[0];
+  PairTest killed(assigned[0] & ~value[0], assigned[0] & value[0]), opened(unassigned, unassigned);
   bool forced_here = false;
-  auto dead = [&](const Word* c) { return ((c[0] & is_false) | (c[1] & is_true)) != 0; };
-  auto open = [&](const Word* c) { return ((c[0] | c[1]) & unassigned) != 0; };
-  // False on a conflict.
-  auto pass = [&](const std::vector<Dnf>& list, const Word* words) {
+  auto dead = [&](const Word* c) { return killed.meets(c); };
+  auto open = [&](const Word* c) { return opened.meets(c); };
+  // False on a conflict. Inlined by force: GCC's choice flips with the
+  // size of the rest of the file (outlined, example_outermost took 1 M
+  // instructions more).
+  auto pass = [&](const std::vector<Dnf>& list, const Word* words) __attribute__((always_inline)) {
     for (const Dnf& d : list) {
       const Word* cubes = words + d.offset;  // per cube: pos, neg
       if (const Word* c = cubes + 2 * d.watch; !dead(c) && !open(c)) continue;
@@ -1202,8 +1227,8 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
       d.watch = first;
       forced_here = true;
       unassigned = ~assigned[0];
-      is_true = assigned[0] & value[0];
-      is_false = assigned[0] & ~value[0];
+      killed = PairTest(assigned[0] & ~value[0], assigned[0] & value[0]);
+      opened = PairTest(unassigned, unassigned);
     }
     return true;
   };
@@ -1222,6 +1247,26 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     while (!queue.empty()) {
       const std::uint32_t lit = queue.back();
       queue.pop_back();
+      if (W == 1) {  // the slots in locals, no loop over words
+        const Word ft = imp_pos_[lit], ff = imp_neg_[lit], a = assigned[0], v = value[0];
+        if ((ft & a & ~v) | (ff & a & v)) {
+          queue.clear();
+          return false;
+        }
+        const Word nt = ft & ~a, nf = ff & ~a;
+        if (!(nt | nf)) continue;
+        assigned[0] = a | nt | nf;
+        value[0] = v | nt;
+        for (Word m = nt; m; m &= m - 1) {
+          const auto l = static_cast<std::uint32_t>(std::countr_zero(m) * 2);
+          if (bit(has_imp_.data(), l)) queue.push_back(l);
+        }
+        for (Word m = nf; m; m &= m - 1) {
+          const auto l = static_cast<std::uint32_t>(std::countr_zero(m) * 2 + 1);
+          if (bit(has_imp_.data(), l)) queue.push_back(l);
+        }
+        continue;
+      }
       const Word* ft = imp_pos_.data() + lit * W;
       const Word* ff = imp_neg_.data() + lit * W;
       for (std::size_t w = 0; w < W; ++w) {
@@ -1249,56 +1294,83 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     // the first of its length.
     branch_literal_ = UINT32_MAX;
     branch_open_ = INT32_MAX;
-    for (int which = 0; which < 2; ++which) {
-      const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
-      // Most searches have one list or none (an environment's cube lists
-      // alone): an empty one costs a test.
-      if (list.empty()) continue;
-      if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
-        // The same pass on masks: no loop over literals. The slots assigned
-        // true and false are held in locals, read again after a forced
-        // literal (stores through `assigned` might alias the masks).
-        const std::vector<std::pair<Word, Word>>& masks = which ? clause_masks_ : static_clause_masks_;
-        Word unassigned = ~assigned[0], is_true = assigned[0] & value[0], is_false = assigned[0] & ~value[0];
-        int open_count = branch_open_;
-        std::uint32_t open_literal = branch_literal_;
-        for (const auto *m = masks.data(), *end = m + masks.size(); m != end; ++m) {
-          const Word pos = m->first, neg = m->second;
-          if ((pos & is_true) | (neg & is_false)) continue;
-          const Word open = (pos | neg) & unassigned;
-          if (!open) { queue.clear(); return false; }
-          const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
-          const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
-          if ((open & (open - 1)) == 0) {
-            assign_unassigned(assigned, value, 0, open, static_cast<int>(lit & 1u), queue);
-            forced = true;
-            unassigned = ~assigned[0];
-            is_true = assigned[0] & value[0];
-            is_false = assigned[0] & ~value[0];
-          } else if (open_count > 2) {  // otherwise no open clause can be shorter
-            const int count = std::popcount(open);
-            if (count < open_count) {
-              open_count = count;
-              open_literal = lit;
-            }
+    // The pass on one-word masks: no loop over literals. The slots
+    // unassigned and satisfying a literal are held in locals (set by
+    // start_masks()), read again after a forced literal (stores through
+    // `assigned` might alias the masks). False on a conflict.
+    static_assert(sizeof(std::pair<Word, Word>) == 2 * sizeof(Word));
+    Word unassigned = 0;
+    PairTest satisfied(0, 0);
+    int open_count = INT32_MAX;
+    std::uint32_t open_literal = UINT32_MAX;
+    auto start_masks = [&] {
+      unassigned = ~assigned[0];
+      satisfied = PairTest(assigned[0] & value[0], assigned[0] & ~value[0]);
+      open_count = branch_open_;
+      open_literal = branch_literal_;
+    };
+    auto mask_pass = [&](const std::vector<std::pair<Word, Word>>& masks) __attribute__((always_inline)) {
+      for (const auto *m = masks.data(), *end = m + masks.size(); m != end; ++m) {
+        if (satisfied.meets(&m->first)) continue;
+        const Word pos = m->first, neg = m->second;
+        const Word open = (pos | neg) & unassigned;
+        if (!open) return false;
+        const auto slot = static_cast<std::uint32_t>(63 - std::countl_zero(open));
+        const std::uint32_t lit = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u);
+        if ((open & (open - 1)) == 0) {
+          assign_unassigned(assigned, value, 0, open, static_cast<int>(lit & 1u), queue);
+          forced = true;
+          unassigned = ~assigned[0];
+          satisfied = PairTest(assigned[0] & value[0], assigned[0] & ~value[0]);
+        } else if (open_count > 2) {  // otherwise no open clause can be shorter
+          const int count = std::popcount(open);
+          if (count < open_count) {
+            open_count = count;
+            open_literal = lit;
           }
         }
-        branch_open_ = open_count;
-        branch_literal_ = open_literal;
-        continue;
       }
-      const std::uint32_t* c = list.data();
-      const std::uint32_t* end = c + list.size();
-      for (; c < end; c += 1 + c[0]) {
-        const ClauseStatus st = clause_status(c, assigned, value);
-        if (st.satisfied) continue;
-        if (st.unassigned == 0) { queue.clear(); return false; }
-        if (st.unassigned == 1) {
-          assign(assigned, value, st.open_literal, queue);
-          forced = true;
-        } else if (st.unassigned < branch_open_) {
-          branch_open_ = st.unassigned;
-          branch_literal_ = st.open_literal;
+      return true;
+    };
+    if (W == 1 && static_masks_ordered_ && masks_ordered_) {
+      // Both lists in one pass, its locals set up once (CleanRooms: 2.3
+      // list passes per propagate(), 5.6 clauses per pass).
+      start_masks();
+      if (!mask_pass(static_clause_masks_) || !mask_pass(clause_masks_)) {
+        queue.clear();
+        return false;
+      }
+      branch_open_ = open_count;
+      branch_literal_ = open_literal;
+    } else {
+      for (int which = 0; which < 2; ++which) {
+        const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
+        // Most searches have one list or none (an environment's cube lists
+        // alone): an empty one costs a test.
+        if (list.empty()) continue;
+        if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
+          start_masks();
+          if (!mask_pass(which ? clause_masks_ : static_clause_masks_)) {
+            queue.clear();
+            return false;
+          }
+          branch_open_ = open_count;
+          branch_literal_ = open_literal;
+          continue;
+        }
+        const std::uint32_t* c = list.data();
+        const std::uint32_t* end = c + list.size();
+        for (; c < end; c += 1 + c[0]) {
+          const ClauseStatus st = clause_status(c, assigned, value);
+          if (st.satisfied) continue;
+          if (st.unassigned == 0) { queue.clear(); return false; }
+          if (st.unassigned == 1) {
+            assign(assigned, value, st.open_literal, queue);
+            forced = true;
+          } else if (st.unassigned < branch_open_) {
+            branch_open_ = st.unassigned;
+            branch_literal_ = st.open_literal;
+          }
         }
       }
     }
