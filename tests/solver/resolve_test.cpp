@@ -9,6 +9,7 @@
 // (detail::ResolveMutation) must be caught by the same checks.
 #include <gtest/gtest.h>
 #include <sys/mman.h>
+#include <tbb/task_arena.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -480,6 +481,57 @@ TEST(Resolve, MutationProductWrongPredecessorsIsCaught) {
 TEST(Resolve, MutationProductLiftedGoalInAnotherSlotIsCaught) {
   EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductLiftedGoalInAnotherSlot, {Change::Goals, Change::Memory}),
             0u);
+}
+
+// Whether g's bundles are numbered as a queue of bundles meets them: the
+// initial states' bundles first, in order, then each bundle's edges in
+// order, a bundle numbered when an edge first enters it (the memory
+// product's reachability, docs/design.md §11).
+bool bundles_in_queue_order(const GameGraph& g) {
+  constexpr std::uint32_t kNo = 0xffffffffu;
+  std::vector<std::uint32_t> number(g.num_bundles(), kNo);
+  std::vector<BundleId> queue;
+  auto meet = [&](StateId s) {
+    const BundleId b = g.state_bundle[s];
+    if (number[b] != kNo) return;
+    number[b] = static_cast<std::uint32_t>(queue.size());
+    queue.push_back(b);
+  };
+  for (StateId s : g.init_states) meet(s);
+  for (std::size_t head = 0; head < queue.size(); ++head)
+    for (EdgeId e = g.choice_edges[g.bundle_choices[queue[head]]]; e < g.choice_edges[g.bundle_choices[queue[head] + 1]];
+         ++e)
+      meet(g.successors[e]);
+  for (std::size_t b = 0; b < number.size(); ++b)
+    if (number[b] != b) return false;
+  return true;
+}
+
+// The memory product, id for id, the same on one thread and on every core
+// (its levels, bundle → states and predecessor passes run in parallel),
+// its bundles in queue order.
+TEST(Resolve, ProductIsTheSameOnAnyThreadsAndNumbersBundlesAsAQueue) {
+  std::size_t products = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Spec base = test::random_spec(seed);
+    SolveRequest request;
+    std::shared_ptr<const SolveResult> first = resolve(nullptr, base, request, ResolveMode::Local).result;
+    Grower grow(seed);
+    const Spec next = grow.add_memory(base);
+    // The product's loops run in the caller's arena.
+    tbb::task_arena one(1), all;
+    Resynthesis a, b;
+    one.execute([&] { a = resolve(first, next, request, ResolveMode::Local); });
+    if (a.stats.path != ResolvePath::LocalProduct) continue;
+    ++products;
+    all.execute([&] { b = resolve(first, next, request, ResolveMode::Local); });
+    ASSERT_EQ(b.stats.path, ResolvePath::LocalProduct);
+    EXPECT_EQ(content_hash(a.result->game), content_hash(b.result->game)) << "seed " << seed;
+    EXPECT_EQ(content_hash(a.result->solution.winning), content_hash(b.result->solution.winning)) << "seed " << seed;
+    EXPECT_TRUE(bundles_in_queue_order(a.result->game)) << "seed " << seed;
+    EXPECT_TRUE(bundles_in_queue_order(b.result->game)) << "seed " << seed;
+  }
+  EXPECT_GT(products, 20u);
 }
 
 TEST(Resolve, MutationStaleAttractorIsCaught) {
