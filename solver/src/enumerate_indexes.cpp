@@ -1,6 +1,8 @@
 // build_indexes(): bundle → states and state → predecessor choices, by
 // counting sort (see enumerate_finish.hpp).
 #include <algorithm>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <tbb/parallel_invoke.h>
@@ -96,14 +98,49 @@ bool fill_predecessors_from_lists(BuiltGraph& built) {
   }
   const std::uint32_t* const pred_begin = g.pred_begin.data();
   ChoiceId* const pred = g.pred_choices.data();
-  std::vector<std::uint32_t> shared_begin(num_lists + 1, 0);  // list l's other states from shared_begin[l]
+  // A state in several lists has the merge of their uses as predecessors,
+  // so states in the same lists (the same sequence, with repeats) have the
+  // same predecessor list: it is counted for the first of them and copied
+  // to the others. example_outermost: 732 states in several lists, with
+  // 216 k edges, have 61 sequences; counting their edges one by one was
+  // three quarters of build_indexes().
+  std::vector<StateId> counted(n);  // per state in several lists, the state whose list it copies
+  std::vector<std::pair<StateId, StateId>> copies;  // (state, the state it copies)
+  {
+    std::vector<std::uint32_t> member_end(n);  // per state in several lists, the end of its sequence
+    std::uint32_t members = 0;
+    for (StateId t = 0; t < n; ++t)
+      if (entries[t] > 1) member_end[t] = members += entries[t];
+    std::vector<std::uint32_t> member_lists(members);
+    for (StateId t = 0; t < n; ++t) member_end[t] -= entries[t] > 1 ? entries[t] : 0;
+    for (std::uint32_t l = 0; l < num_lists; ++l)
+      for (std::uint32_t i = list_begin[l]; i < list_begin[l + 1]; ++i)
+        if (entries[list_states[i]] > 1) member_lists[member_end[list_states[i]]++] = l;
+    std::unordered_map<std::uint64_t, StateId> first_of;  // a sequence's hash → its first state
+    for (StateId t = 0; t < n; ++t) {
+      counted[t] = t;
+      if (entries[t] < 2) continue;
+      const std::uint32_t* seq = member_lists.data() + member_end[t] - entries[t];
+      std::uint64_t h = entries[t];
+      for (std::uint32_t k = 0; k < entries[t]; ++k) h = (h ^ seq[k]) * 0x9e3779b97f4a7c15ull + (h >> 29);
+      const auto [it, fresh] = first_of.try_emplace(h, t);
+      if (fresh) continue;
+      const StateId r = it->second;  // a hash shared by two sequences leaves t counted
+      if (entries[r] == entries[t] &&
+          std::equal(seq, seq + entries[t], member_lists.data() + member_end[r] - entries[r])) {
+        counted[t] = r;
+        copies.emplace_back(t, r);
+      }
+    }
+  }
+  std::vector<std::uint32_t> shared_begin(num_lists + 1, 0);  // list l's counted states from shared_begin[l]
   std::vector<StateId> shared;
   for (std::size_t l = 0; l < num_lists; ++l) {
     shared_begin[l] = static_cast<std::uint32_t>(shared.size());
     for (std::uint32_t i = list_begin[l]; i < list_begin[l + 1]; ++i) {
       const StateId t = list_states[i];
       if (entries[t] == 1) std::copy(uses.data() + use_begin[l], uses.data() + use_begin[l + 1], pred + pred_begin[t]);
-      else shared.push_back(t);
+      else if (counted[t] == t) shared.push_back(t);
     }
   }
   shared_begin[num_lists] = static_cast<std::uint32_t>(shared.size());
@@ -113,13 +150,13 @@ bool fill_predecessors_from_lists(BuiltGraph& built) {
   for (std::size_t c = 0; c < choices; ++c) {
     const std::uint32_t l = choice_lists[c], end = shared_begin[l + 1];
     // Read, then incremented in place (see fill_predecessors()).
-#pragma GCC unroll 4
     for (std::uint32_t i = shared_begin[l]; i < end; ++i) {
       const StateId t = shared_states[i];
       pred[cursor[t]] = static_cast<ChoiceId>(c);
       ++cursor[t];
     }
   }
+  for (const auto& [t, r] : copies) std::copy(pred + pred_begin[r], pred + pred_begin[r + 1], pred + pred_begin[t]);
   return true;
 }
 }  // namespace
