@@ -106,19 +106,21 @@ bool fill_predecessors_from_lists(BuiltGraph& built) {
   // three quarters of build_indexes().
   std::vector<StateId> counted(n);  // per state in several lists, the state whose list it copies
   std::vector<std::pair<StateId, StateId>> copies;  // (state, the state it copies)
-  {
-    std::vector<std::uint32_t> member_end(n);  // per state in several lists, the end of its sequence
-    std::uint32_t members = 0;
-    for (StateId t = 0; t < n; ++t)
-      if (entries[t] > 1) member_end[t] = members += entries[t];
+  std::vector<std::uint32_t> member_end(n);  // per state in several lists, where its sequence ends
+  std::uint32_t members = 0;
+  for (StateId t = 0; t < n; ++t)
+    if (entries[t] > 1) {
+      counted[t] = t;
+      member_end[t] = members;  // its start, until the lists are filed
+      members += entries[t];
+    }
+  if (members) {
     std::vector<std::uint32_t> member_lists(members);
-    for (StateId t = 0; t < n; ++t) member_end[t] -= entries[t] > 1 ? entries[t] : 0;
     for (std::uint32_t l = 0; l < num_lists; ++l)
       for (std::uint32_t i = list_begin[l]; i < list_begin[l + 1]; ++i)
         if (entries[list_states[i]] > 1) member_lists[member_end[list_states[i]]++] = l;
     std::unordered_map<std::uint64_t, StateId> first_of;  // a sequence's hash → its first state
     for (StateId t = 0; t < n; ++t) {
-      counted[t] = t;
       if (entries[t] < 2) continue;
       const std::uint32_t* seq = member_lists.data() + member_end[t] - entries[t];
       std::uint64_t h = entries[t];
@@ -144,6 +146,7 @@ bool fill_predecessors_from_lists(BuiltGraph& built) {
     }
   }
   shared_begin[num_lists] = static_cast<std::uint32_t>(shared.size());
+  if (shared.empty()) return true;  // every state in at most one list (CleanRooms)
   std::uint32_t* const cursor = entries.data();
   std::copy(pred_begin, pred_begin + n, cursor);
   const StateId* const shared_states = shared.data();
