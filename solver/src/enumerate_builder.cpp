@@ -194,6 +194,12 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
         // are the ones it keeps.
         g_.successors.resize_for_overwrite(added);
         g_.successors.reserve(std::max(added + count, 2 * g_.successors.capacity()));
+        // Faulted in at once while its pages are 4 KiB, under 2 MiB: first
+        // written one page at a time, they were 500 of example_outermost's
+        // 1,260 faults. Not past that: huge pages fault 2 MiB at a time,
+        // and the unused half of a doubling would be made resident.
+        if (g_.successors.capacity() * sizeof(StateId) < detail::LargeBuffer::kHugePage)
+          g_.successors.populate_capacity();
         edges = g_.successors.data();
         room = std::min<std::size_t>(g_.successors.capacity(), UINT32_MAX - 1);
       }

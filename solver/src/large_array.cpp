@@ -189,6 +189,12 @@ void* from_pool(std::size_t bytes) {
 }
 }  // namespace
 
+void LargeBuffer::populate(void* p, std::size_t bytes) noexcept {
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t first = (at + kPage - 1) / kPage * kPage, last = (at + bytes) / kPage * kPage;
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
+}
+
 std::size_t LargeBuffer::pooled_bytes() { return pool().held(); }
 std::size_t LargeBuffer::pooled_ranges() { return pool().ranges(); }
 

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/mman.h>
 
 #include <cstdint>
 #include <utility>
@@ -65,6 +66,36 @@ TEST(LargeArray, PagedBufferFollowsItsOwner) {
   taker = std::move(recycled);
   EXPECT_EQ(taker.size(), 3 * elements);
   EXPECT_EQ(recycled.size(), 0u);
+}
+
+
+// populate_capacity() faults in the pages past size() (the graph builder's
+// edges, while under 2 MiB), and leaves the elements as they were.
+TEST(LargeArray, PopulatedCapacityIsResidentAndKeepsTheElements) {
+  void* probe = mmap(nullptr, LargeBuffer::kPage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(probe, MAP_FAILED);
+  const bool supported = madvise(probe, LargeBuffer::kPage, MADV_POPULATE_WRITE) == 0;
+  munmap(probe, LargeBuffer::kPage);
+  if (!supported) GTEST_SKIP() << "no MADV_POPULATE_WRITE";
+  LargeArray<std::uint32_t> a;
+  for (std::uint32_t i = 0; i < 100000; ++i) a.push_back(i);  // past kPagedFrom: a page mapping
+  a.reserve(300000);  // 1.2 MB, still 4 KiB pages
+  ASSERT_TRUE(aligned(a.data(), LargeBuffer::kPage));
+  const auto last_page = [&] {
+    const auto end = reinterpret_cast<std::uintptr_t>(a.data() + a.capacity());
+    return reinterpret_cast<void*>((end - 1) / LargeBuffer::kPage * LargeBuffer::kPage);
+  };
+  unsigned char resident = 1;
+  ASSERT_EQ(mincore(last_page(), LargeBuffer::kPage, &resident), 0);
+  EXPECT_EQ(resident & 1, 0) << "untouched capacity already resident";
+  a.populate_capacity();
+  ASSERT_EQ(mincore(last_page(), LargeBuffer::kPage, &resident), 0);
+  EXPECT_EQ(resident & 1, 1);
+  ASSERT_EQ(a.size(), 100000u);
+  for (std::uint32_t i = 0; i < 100000; ++i) ASSERT_EQ(a[i], i);
+  a.resize_for_overwrite(300000);
+  a[299999] = 7;
+  EXPECT_EQ(a[299999], 7u);
 }
 
 }  // namespace

@@ -61,6 +61,10 @@ struct LargeBuffer {
   static void* reallocate(void* p, std::size_t capacity_bytes, bool& paged, std::size_t used, std::size_t bytes,
                           std::size_t& new_capacity_bytes);
   static void release(void* p, std::size_t capacity_bytes, bool paged) noexcept;
+  // Faults in the whole pages of [p, p + bytes) at once (one system call,
+  // not a fault per page as they are first written); nothing when the
+  // kernel cannot.
+  static void populate(void* p, std::size_t bytes) noexcept;
   // What the pool of released buffers holds now (keep_released_buffers).
   static std::size_t pooled_bytes();
   static std::size_t pooled_ranges();
@@ -166,6 +170,11 @@ class LargeArray {
 
   void reserve(std::size_t n) {
     if (n > cap_) reallocate(n);
+  }
+  // The capacity past size() faulted in now, for an array about to be
+  // written there (see LargeBuffer::populate); a view's is not.
+  void populate_capacity() noexcept {
+    if (!borrowed_ && cap_ > size_) detail::LargeBuffer::populate(data_ + size_, (cap_ - size_) * sizeof(T));
   }
   void clear() noexcept {
     if (borrowed_) {  // a view that is cleared lets go of the owner's buffer
