@@ -33,6 +33,7 @@ GraphBuilder::GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgr
   g_.init_groups.push_back(0);
   key_.assign(W_, 0);
   state_.assign(W_, 0);
+  for (std::size_t w = 0; w < W_; ++w) bundle_per_state_ = bundle_per_state_ && !(ctx.state_mask[w] & ~ctx.key_mask[w]);
   edge_labels_.resize(ctx.edge_goals.size());
 }
 
@@ -65,11 +66,23 @@ void GraphBuilder::on_new_state(StateId id) {
   if (id >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
   const Word* val = g_.valuations.data() + std::size_t(id) * W_;
   for (std::size_t w = 0; w < W_; ++w) key_[w] = val[w] & ctx_.key_mask[w];
-  bundles_.reserve(1, bundle_keys_);
-  const auto [b, fresh] = bundles_.find_or_add(key_.data(), bundle_keys_);
-  g_.state_bundle.push_back(b);
+  if (bundle_per_state_) {
+    // The key is the whole valuation, so a new state's is new too: no
+    // lookup (example_outermost, water_reservoir, CleanRooms, networks: as
+    // many bundles as states, and the bundle table cost a third of what
+    // the states' did).
+    for (std::size_t w = 0; w < W_; ++w)
+      if (val[w] != key_[w]) throw Error(ErrorKind::Internal, "enumerator: a state variable outside the bundle key");
+    g_.state_bundle.push_back(id);  // bundle id = state id: both numbered in the order met
+    bundle_keys_.insert(bundle_keys_.end(), key_.begin(), key_.end());
+    if (new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
+  } else {
+    bundles_.reserve(1, bundle_keys_);
+    const auto [b, fresh] = bundles_.find_or_add(key_.data(), bundle_keys_);
+    g_.state_bundle.push_back(b);
+    if (fresh && new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
+  }
   g_.pred_begin.push_back(0);
-  if (fresh && new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
   if ((id & 4095) == 0) check_budget();
 }
 
@@ -194,12 +207,6 @@ void GraphBuilder::add_bundle(BundleId b, const BundleMoves& moves) {
         // are the ones it keeps.
         g_.successors.resize_for_overwrite(added);
         g_.successors.reserve(std::max(added + count, 2 * g_.successors.capacity()));
-        // Faulted in at once while its pages are 4 KiB, under 2 MiB: first
-        // written one page at a time, they were 500 of example_outermost's
-        // 1,260 faults. Not past that: huge pages fault 2 MiB at a time,
-        // and the unused half of a doubling would be made resident.
-        if (g_.successors.capacity() * sizeof(StateId) < detail::LargeBuffer::kHugePage)
-          g_.successors.populate_capacity();
         edges = g_.successors.data();
         room = std::min<std::size_t>(g_.successors.capacity(), UINT32_MAX - 1);
       }
@@ -294,6 +301,14 @@ std::string GraphBuilder::counts() const {
 }
 
 void GraphBuilder::check_budget(bool finished) {
+  // The edges' room faulted in at once while its pages are 4 KiB, under
+  // 2 MiB: written one page at a time, they were 500 of example_outermost's
+  // 1,260 faults. Here, every 2^16 edges, not where add_bundle() grows
+  // them: a call there cost its loop over choices registers (evasion:
+  // 0.2 % more instructions). Not past 2 MiB: huge pages fault 2 MiB at a
+  // time, and the unused half of a doubling would be made resident.
+  if (!finished && g_.successors.capacity() * sizeof(StateId) < detail::LargeBuffer::kHugePage)
+    g_.successors.populate_capacity();
   if (estimated_bytes(!finished) > ctx_.budget)
     throw_resource_error("the game graph would pass the memory budget of " + format_bytes(ctx_.budget) +
                          " (--max-memory): " + counts());

@@ -81,6 +81,9 @@ class GraphBuilder {
   detail::ThrottledProgress progress_;
   GameGraph g_;
   KeyIndex states_, bundles_;  // over g_.valuations and bundle_keys_
+  // Every state variable in the bundle key: a bundle per state, and
+  // bundles_ not used.
+  bool bundle_per_state_ = true;
   std::vector<Word> bundle_keys_;
   std::vector<Word>* new_bundles_ = nullptr;
   std::vector<Word> key_, state_;  // scratch

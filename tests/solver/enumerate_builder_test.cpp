@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -132,6 +134,38 @@ TEST(GraphBuilder, PredecessorsOfStatesInTheSameListsAreCopied) {
   EXPECT_EQ(g.pred_begin[5], 114u);
   EXPECT_EQ(g.pred_begin[5] - g.pred_begin[4], 30u);  // 4: every choice
   EXPECT_EQ(g.pred_begin[4] - g.pred_begin[3], 24u);  // 3: lists 0 and 1
+}
+
+// A bundle is the states of one key (the valuation masked to
+// bundle_variables): same bundle exactly when same key. When every state
+// variable is in the key (example_outermost, water_reservoir) the builder
+// gives each new state a new bundle without looking its key up; robotWaiter
+// merges states into bundles (448 of 784) through the bundle table.
+TEST(GraphBuilder, BundlesAreTheStatesOfOneKey) {
+  for (const char* file : {"slugs/example_outermost_fixed_point_unrealizability.slugsin",
+                           "slugs/water_reservoir.slugsin", "ltlmop/robotWaiter/robotWaiter.spec"}) {
+    const std::string path = test::data_path(file);
+    const Spec s = path.ends_with(".spec") ? load_ltlmop_spec(path) : read_slugsin_file(path);
+    const GameGraph g = build_game(s);
+    const std::size_t W = g.words_per_state;
+    std::map<std::vector<std::uint64_t>, BundleId> bundle_of_key;
+    std::set<BundleId> bundles;
+    for (StateId t = 0; t < g.num_states(); ++t) {
+      std::vector<std::uint64_t> key(W);
+      for (std::size_t w = 0; w < W; ++w) key[w] = g.valuations[t * W + w] & g.bundle_variables[w];
+      const auto [it, fresh] = bundle_of_key.emplace(key, g.state_bundle[t]);
+      EXPECT_EQ(it->second, g.state_bundle[t]) << file << ": state " << t << " has its key's bundle";
+      if (fresh) {
+        EXPECT_TRUE(bundles.insert(g.state_bundle[t]).second) << file << ": bundle of two keys";
+      }
+    }
+    EXPECT_EQ(bundle_of_key.size(), g.num_bundles()) << file;
+    if (path.ends_with(".spec")) {
+      EXPECT_LT(g.num_bundles(), g.num_states()) << file;
+    } else {
+      EXPECT_EQ(g.num_bundles(), g.num_states()) << file;
+    }
+  }
 }
 
 // ρs's part that reads x' (y3' ↔ a') is searched once per pattern of core
