@@ -320,11 +320,12 @@ BuiltGraph GraphBuilder::finish() && {
   for (std::size_t l = 0; l < list_uses_.size(); ++l)
     if (const std::uint32_t uses = list_uses_[l])
       for (std::uint32_t i = list_begin_[l]; i < list_begin_[l + 1]; ++i) in_degree[list_states_[i]] += uses;
-  BuiltGraph built{std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release(), {}, {}, {}};
+  BuiltGraph built{std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release(), {}, {}, {}, {}};
   if (every_choice_listed_) {
     built.choice_lists = std::move(choice_lists_);
     built.list_begin = std::move(list_begin_);
     built.list_states = std::move(list_states_);
+    built.list_reuses = std::move(list_uses_);
   }
   return built;
 }

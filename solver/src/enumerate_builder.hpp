@@ -37,6 +37,9 @@ struct BuiltGraph {
   LargeArray<std::uint32_t> choice_lists;
   std::vector<std::uint32_t> list_begin;
   std::vector<StateId> list_states;
+  // Per list, the choices that took it after the one that made it; may be
+  // empty (build_indexes() then counts them from choice_lists).
+  std::vector<std::uint32_t> list_reuses;
 };
 
 class GraphBuilder {

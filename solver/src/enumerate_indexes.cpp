@@ -82,7 +82,13 @@ bool fill_predecessors_from_lists(BuiltGraph& built) {
   const std::uint32_t* const list_begin = built.list_begin.data();
   const StateId* const list_states = built.list_states.data();
   std::vector<std::uint32_t> use_begin(num_lists + 1, 0);
-  for (std::uint32_t l : choice_lists) ++use_begin[l + 1];
+  // Each list's uses: the choice that made it and the builder's count of
+  // the others, when it passes them (a pass over the choices otherwise).
+  if (built.list_reuses.size() == num_lists) {
+    for (std::size_t l = 0; l < num_lists; ++l) use_begin[l + 1] = built.list_reuses[l] + 1;
+  } else {
+    for (std::uint32_t l : choice_lists) ++use_begin[l + 1];
+  }
   std::vector<std::uint32_t> entries(n, 0);  // per state, its entries in the lists; later its cursor
   for (std::size_t i = 0; i < built.list_states.size(); ++i) ++entries[list_states[i]];
   std::size_t copied = 0;
@@ -179,6 +185,7 @@ bool build_indexes(BuiltGraph& built, unsigned threads) {
   built.choice_lists = {};
   built.list_begin = {};
   built.list_states = {};
+  built.list_reuses = {};
   if (from_lists) return true;
   // Sorted in one range of choices, or in two consecutive ones at once,
   // each with a cursor per state: t's list holds part 0's choices into t,

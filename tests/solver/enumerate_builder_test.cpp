@@ -111,29 +111,35 @@ TEST(GraphBuilder, PredecessorsFromSharedListsOfAHandBuiltGraph) {
 // first two lists).
 TEST(GraphBuilder, PredecessorsOfStatesInTheSameListsAreCopied) {
   const std::vector<std::vector<StateId>> lists = {{0, 1, 2, 3, 4}, {2, 3, 4}, {4}};
-  enumeration::BuiltGraph built;
-  GameGraph& g = built.graph;
-  g.state_bundle = {0, 0, 1, 1, 1};
-  g.bundle_choices = {0, 15, 30};
-  g.choice_edges.push_back(0);
-  g.pred_begin.resize(6, 0);  // in-degrees at t + 1
-  for (std::uint32_t c = 0; c < 30; ++c) {
-    const std::uint32_t l = c % 5 == 1 ? 1 : c % 5 == 3 ? 2 : 0;
-    for (StateId t : lists[l]) {
-      g.successors.push_back(t);
-      ++g.pred_begin[t + 1];
+  // With the lists' reuses as the builder passes them (18, 6 and 6 uses),
+  // and without (counted from the choices).
+  for (const bool with_reuses : {true, false}) {
+    enumeration::BuiltGraph built;
+    GameGraph& g = built.graph;
+    g.state_bundle = {0, 0, 1, 1, 1};
+    g.bundle_choices = {0, 15, 30};
+    g.choice_edges.push_back(0);
+    g.pred_begin.resize(6, 0);  // in-degrees at t + 1
+    for (std::uint32_t c = 0; c < 30; ++c) {
+      const std::uint32_t l = c % 5 == 1 ? 1 : c % 5 == 3 ? 2 : 0;
+      for (StateId t : lists[l]) {
+        g.successors.push_back(t);
+        ++g.pred_begin[t + 1];
+      }
+      g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
+      g.choice_bundle.push_back(c < 15 ? 0 : 1);
+      built.choice_lists.push_back(l);
     }
-    g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
-    g.choice_bundle.push_back(c < 15 ? 0 : 1);
-    built.choice_lists.push_back(l);
+    built.list_begin = {0, 5, 8, 9};
+    built.list_states = {0, 1, 2, 3, 4, 2, 3, 4, 4};
+    if (with_reuses) built.list_reuses = {17, 5, 5};
+    EXPECT_TRUE(enumeration::build_indexes(built, 1));
+    EXPECT_EQ(predecessor_difference(g), "") << with_reuses;
+    EXPECT_EQ(g.pred_begin[5], 114u);
+    EXPECT_EQ(g.pred_begin[5] - g.pred_begin[4], 30u);  // 4: every choice
+    EXPECT_EQ(g.pred_begin[4] - g.pred_begin[3], 24u);  // 3: lists 0 and 1
+    EXPECT_TRUE(built.list_reuses.empty());
   }
-  built.list_begin = {0, 5, 8, 9};
-  built.list_states = {0, 1, 2, 3, 4, 2, 3, 4, 4};
-  EXPECT_TRUE(enumeration::build_indexes(built, 1));
-  EXPECT_EQ(predecessor_difference(g), "");
-  EXPECT_EQ(g.pred_begin[5], 114u);
-  EXPECT_EQ(g.pred_begin[5] - g.pred_begin[4], 30u);  // 4: every choice
-  EXPECT_EQ(g.pred_begin[4] - g.pred_begin[3], 24u);  // 3: lists 0 and 1
 }
 
 // A bundle is the states of one key (the valuation masked to
