@@ -33,6 +33,7 @@ GraphBuilder::GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgr
   g_.init_groups.push_back(0);
   key_.assign(W_, 0);
   state_.assign(W_, 0);
+  for (std::size_t w = 0; w < W_; ++w) bundle_per_state_ = bundle_per_state_ && !(ctx.state_mask[w] & ~ctx.key_mask[w]);
   edge_labels_.resize(ctx.edge_goals.size());
 }
 
@@ -65,11 +66,23 @@ void GraphBuilder::on_new_state(StateId id) {
   if (id >= UINT32_MAX - 1) throw_resource_error("the game has more than 2^32 states: " + counts());
   const Word* val = g_.valuations.data() + std::size_t(id) * W_;
   for (std::size_t w = 0; w < W_; ++w) key_[w] = val[w] & ctx_.key_mask[w];
-  bundles_.reserve(1, bundle_keys_);
-  const auto [b, fresh] = bundles_.find_or_add(key_.data(), bundle_keys_);
-  g_.state_bundle.push_back(b);
+  if (bundle_per_state_) {
+    // The key is the whole valuation, so a new state's is new too: no
+    // lookup (example_outermost, water_reservoir, CleanRooms, networks: as
+    // many bundles as states, and the bundle table cost a third of what
+    // the states' did).
+    for (std::size_t w = 0; w < W_; ++w)
+      if (val[w] != key_[w]) throw Error(ErrorKind::Internal, "enumerator: a state variable outside the bundle key");
+    g_.state_bundle.push_back(id);  // bundle id = state id: both numbered in the order met
+    bundle_keys_.insert(bundle_keys_.end(), key_.begin(), key_.end());
+    if (new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
+  } else {
+    bundles_.reserve(1, bundle_keys_);
+    const auto [b, fresh] = bundles_.find_or_add(key_.data(), bundle_keys_);
+    g_.state_bundle.push_back(b);
+    if (fresh && new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
+  }
   g_.pred_begin.push_back(0);
-  if (fresh && new_bundles_) new_bundles_->insert(new_bundles_->end(), key_.begin(), key_.end());
   if ((id & 4095) == 0) check_budget();
 }
 
@@ -288,6 +301,14 @@ std::string GraphBuilder::counts() const {
 }
 
 void GraphBuilder::check_budget(bool finished) {
+  // The edges' room faulted in at once while its pages are 4 KiB, under
+  // 2 MiB: written one page at a time, they were 500 of example_outermost's
+  // 1,260 faults. Here, every 2^16 edges, not where add_bundle() grows
+  // them: a call there cost its loop over choices registers (evasion:
+  // 0.2 % more instructions). Not past 2 MiB: huge pages fault 2 MiB at a
+  // time, and the unused half of a doubling would be made resident.
+  if (!finished && g_.successors.capacity() * sizeof(StateId) < detail::LargeBuffer::kHugePage)
+    g_.successors.populate_capacity();
   if (estimated_bytes(!finished) > ctx_.budget)
     throw_resource_error("the game graph would pass the memory budget of " + format_bytes(ctx_.budget) +
                          " (--max-memory): " + counts());
@@ -299,11 +320,12 @@ BuiltGraph GraphBuilder::finish() && {
   for (std::size_t l = 0; l < list_uses_.size(); ++l)
     if (const std::uint32_t uses = list_uses_[l])
       for (std::uint32_t i = list_begin_[l]; i < list_begin_[l + 1]; ++i) in_degree[list_states_[i]] += uses;
-  BuiltGraph built{std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release(), {}, {}, {}};
+  BuiltGraph built{std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release(), {}, {}, {}, {}};
   if (every_choice_listed_) {
     built.choice_lists = std::move(choice_lists_);
     built.list_begin = std::move(list_begin_);
     built.list_states = std::move(list_states_);
+    built.list_reuses = std::move(list_uses_);
   }
   return built;
 }

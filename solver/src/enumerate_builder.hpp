@@ -37,6 +37,9 @@ struct BuiltGraph {
   LargeArray<std::uint32_t> choice_lists;
   std::vector<std::uint32_t> list_begin;
   std::vector<StateId> list_states;
+  // Per list, the choices that took it after the one that made it; may be
+  // empty (build_indexes() then counts them from choice_lists).
+  std::vector<std::uint32_t> list_reuses;
 };
 
 class GraphBuilder {
@@ -81,6 +84,9 @@ class GraphBuilder {
   detail::ThrottledProgress progress_;
   GameGraph g_;
   KeyIndex states_, bundles_;  // over g_.valuations and bundle_keys_
+  // Every state variable in the bundle key: a bundle per state, and
+  // bundles_ not used.
+  bool bundle_per_state_ = true;
   std::vector<Word> bundle_keys_;
   std::vector<Word>* new_bundles_ = nullptr;
   std::vector<Word> key_, state_;  // scratch

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -98,6 +100,77 @@ TEST(GraphBuilder, PredecessorsFromSharedListsOfAHandBuiltGraph) {
     EXPECT_EQ(predecessor_difference(g), "") << with_lists;
     EXPECT_EQ(g.pred_begin[4], 54u);
     EXPECT_TRUE(built.choice_lists.empty());
+  }
+}
+
+// States in the same lists have the same predecessors: build_indexes()
+// counts them for the first such state and copies them to the others.
+// Lists {0, 1, 2, 3, 4}, {2, 3, 4} and {4}, interleaved over 30 choices:
+// 0 and 1 are in one list (copied from its uses), 2 and 3 in the same two
+// (3 takes 2's), 4 in all three (counted; not 2's, though it shares their
+// first two lists).
+TEST(GraphBuilder, PredecessorsOfStatesInTheSameListsAreCopied) {
+  const std::vector<std::vector<StateId>> lists = {{0, 1, 2, 3, 4}, {2, 3, 4}, {4}};
+  // With the lists' reuses as the builder passes them (18, 6 and 6 uses),
+  // and without (counted from the choices).
+  for (const bool with_reuses : {true, false}) {
+    enumeration::BuiltGraph built;
+    GameGraph& g = built.graph;
+    g.state_bundle = {0, 0, 1, 1, 1};
+    g.bundle_choices = {0, 15, 30};
+    g.choice_edges.push_back(0);
+    g.pred_begin.resize(6, 0);  // in-degrees at t + 1
+    for (std::uint32_t c = 0; c < 30; ++c) {
+      const std::uint32_t l = c % 5 == 1 ? 1 : c % 5 == 3 ? 2 : 0;
+      for (StateId t : lists[l]) {
+        g.successors.push_back(t);
+        ++g.pred_begin[t + 1];
+      }
+      g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
+      g.choice_bundle.push_back(c < 15 ? 0 : 1);
+      built.choice_lists.push_back(l);
+    }
+    built.list_begin = {0, 5, 8, 9};
+    built.list_states = {0, 1, 2, 3, 4, 2, 3, 4, 4};
+    if (with_reuses) built.list_reuses = {17, 5, 5};
+    EXPECT_TRUE(enumeration::build_indexes(built, 1));
+    EXPECT_EQ(predecessor_difference(g), "") << with_reuses;
+    EXPECT_EQ(g.pred_begin[5], 114u);
+    EXPECT_EQ(g.pred_begin[5] - g.pred_begin[4], 30u);  // 4: every choice
+    EXPECT_EQ(g.pred_begin[4] - g.pred_begin[3], 24u);  // 3: lists 0 and 1
+    EXPECT_TRUE(built.list_reuses.empty());
+  }
+}
+
+// A bundle is the states of one key (the valuation masked to
+// bundle_variables): same bundle exactly when same key. When every state
+// variable is in the key (example_outermost, water_reservoir) the builder
+// gives each new state a new bundle without looking its key up; robotWaiter
+// merges states into bundles (448 of 784) through the bundle table.
+TEST(GraphBuilder, BundlesAreTheStatesOfOneKey) {
+  for (const char* file : {"slugs/example_outermost_fixed_point_unrealizability.slugsin",
+                           "slugs/water_reservoir.slugsin", "ltlmop/robotWaiter/robotWaiter.spec"}) {
+    const std::string path = test::data_path(file);
+    const Spec s = path.ends_with(".spec") ? load_ltlmop_spec(path) : read_slugsin_file(path);
+    const GameGraph g = build_game(s);
+    const std::size_t W = g.words_per_state;
+    std::map<std::vector<std::uint64_t>, BundleId> bundle_of_key;
+    std::set<BundleId> bundles;
+    for (StateId t = 0; t < g.num_states(); ++t) {
+      std::vector<std::uint64_t> key(W);
+      for (std::size_t w = 0; w < W; ++w) key[w] = g.valuations[t * W + w] & g.bundle_variables[w];
+      const auto [it, fresh] = bundle_of_key.emplace(key, g.state_bundle[t]);
+      EXPECT_EQ(it->second, g.state_bundle[t]) << file << ": state " << t << " has its key's bundle";
+      if (fresh) {
+        EXPECT_TRUE(bundles.insert(g.state_bundle[t]).second) << file << ": bundle of two keys";
+      }
+    }
+    EXPECT_EQ(bundle_of_key.size(), g.num_bundles()) << file;
+    if (path.ends_with(".spec")) {
+      EXPECT_LT(g.num_bundles(), g.num_states()) << file;
+    } else {
+      EXPECT_EQ(g.num_bundles(), g.num_states()) << file;
+    }
   }
 }
 
