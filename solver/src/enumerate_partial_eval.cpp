@@ -854,18 +854,29 @@ FormulaId PartialEvaluator::conjunct_residual(std::size_t index, const Conjunct&
   if (const std::uint32_t state = supports_[c.formula].split;
       state >= kFirstSplit && state != kNotSplit && splits_on_) {
     const ResidualSplit& s = splits_[state - kFirstSplit];
+    if (s.word != kManyWords) conjunct_tables_[index] = {kSplitTag + (state - kFirstSplit), s.word, s.mask};
     if (const FormulaId r = split_value(s, split_selector(s, key)); r != kNotCached) {
       ++split_hits_;
       return r;
     }
   }
   if (c.current.size() > kMemoSupport) return residual(c.formula, key);
+  // A conjunct whose memo has only missed, kMemoTrials times, sees a new
+  // key in (nearly) every bundle: its key, hash and probes are then spared
+  // (example_outermost's 12-bit guarded moves, water_reservoir's levels).
+  if (memo_misses_.empty()) memo_misses_.assign(conjunct_tables_.size(), 0);
+  std::uint16_t& misses = memo_misses_[index];
+  if (misses == kMemoTrials && memo_give_up_) return residual(c.formula, key);
   std::uint64_t bits = 0;
   for (std::size_t i = 0; i < c.current.size(); ++i)
     bits |= std::uint64_t((key[c.current[i] / 64] >> (c.current[i] % 64)) & 1u) << i;
   const std::uint64_t memo_key = mix(bits ^ mix(index + 1));
   if (!residual_memo_.empty())
-    if (const MemoEntry& e = memo_slot(memo_key, index, bits); e.residual != kNotCached) return e.residual;
+    if (const MemoEntry& e = memo_slot(memo_key, index, bits); e.residual != kNotCached) {
+      misses = kMemoKept;
+      return e.residual;
+    }
+  if (misses < kMemoTrials) ++misses;
   const FormulaId r = residual(c.formula, key);
   // Grown (keys at most 3/4 of the slots) before the slot is taken.
   if ((residual_memo_count_ + 1) * 4 > residual_memo_.size() * 3) {
@@ -945,13 +956,21 @@ void PartialEvaluator::collect(const std::vector<Conjunct>& list, const DynamicI
   }
 }
 
-// A hit in the conjunct's own table without the call (most lookups).
+// A hit in the conjunct's own table, or its split's value, without the
+// call (most lookups).
 inline FormulaId PartialEvaluator::active_residual(std::size_t memo_index, const Conjunct& c, const Word* key) {
   const ConjunctTable& t = conjunct_tables_[memo_index];
   FormulaId r = kNotCached;
-  if (t.table != kNoTable && !support_memo_mutation_) r = support_memo_[t.table + gather(key[t.word], t.mask)];
-  if (r != kNotCached) ++support_memo_hits_;
-  else r = conjunct_residual(memo_index, c, key);
+  if (t.table != kNoTable) {
+    const std::size_t bits = gather(key[t.word], t.mask);
+    if (t.table < kSplitTag) {
+      if (!support_memo_mutation_ && (r = support_memo_[t.table + bits]) != kNotCached) ++support_memo_hits_;
+    } else if (splits_on_ && !split_mutation_) {
+      const ResidualSplit& s = splits_[t.table - kSplitTag];
+      if ((r = s.value[(split_bits_[s.bits + bits / 64] >> (bits % 64)) & 1u]) != kNotCached) ++split_hits_;
+    }
+  }
+  if (r == kNotCached) r = conjunct_residual(memo_index, c, key);
   return r;
 }
 

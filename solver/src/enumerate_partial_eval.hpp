@@ -88,6 +88,9 @@ class PartialEvaluator {
   void set_splits(bool on) { splits_on_ = on; }
   void set_split_mutation(bool on) { split_mutation_ = on; }
   std::size_t pieces_reused() const { return reuse_ ? reuse_->hits() : 0; }
+  // conjunct_residual(): tests only, a wide conjunct's memo kept however
+  // often it misses.
+  void set_memo_give_up(bool on) { memo_give_up_ = on; }
   // collect(): how often a run (below) answered from its memo; tests only:
   // without runs (each conjunct looked up alone), and a mutation check, a
   // hit answering with the entry of the run's values with the first one
@@ -201,6 +204,11 @@ class PartialEvaluator {
   // lookup is a gather and a load (support_slot() first reads the node's
   // NodeSupport, scattered over the store, and steps its states);
   // kNoTable until then.
+  // A conjunct that is a split node with its selector in one word (the
+  // wide guarded moves of CleanRooms' modes, no table) keeps kSplitTag +
+  // its index into splits_ instead, and the selector's word and mask, for
+  // the same inline lookup.
+  static constexpr std::uint32_t kSplitTag = std::uint32_t{1} << 31;  // above every table (kSupportMemoEntries)
   struct ConjunctTable {
     std::uint32_t table = kNoTable;
     std::uint32_t word = 0;
@@ -291,6 +299,12 @@ class PartialEvaluator {
     FormulaId residual = kNotCached;  // kNotCached: an empty slot
   };
   std::vector<MemoEntry> residual_memo_;  // a power of two of slots, or none
+  // Per conjunct (memo index): its misses before its first hit, kMemoKept
+  // after it. The give-up can be turned off (tests only: the memo's ids
+  // are the walk's either way).
+  static constexpr std::uint16_t kMemoTrials = 32, kMemoKept = 0xffff;
+  std::vector<std::uint16_t> memo_misses_;
+  bool memo_give_up_ = true;
   std::size_t residual_memo_count_ = 0;
   MemoEntry& memo_slot(std::uint64_t hash, std::size_t index, std::uint64_t bits);
   std::vector<std::int8_t> reads_input_;  // residual id → 1 if it mentions an x' slot, -1 unknown

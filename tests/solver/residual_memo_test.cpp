@@ -180,5 +180,36 @@ TEST(ResidualSupportMemo, RunResidualsAreTheConjunctsOnTheBundle) {
 
 TEST(ResidualSupportMemo, RunMutationIsCaught) { EXPECT_GT(check_collect(true, Path::Runs).mismatches, 0u); }
 
+// conjunct_residual(): a conjunct over more than eight current variables
+// (moves()) is memoised by its values in a hash memo, given up for a
+// conjunct after its first misses without a hit. The bundle's lists must
+// be the ids an evaluator that keeps the memo gives, and the conjuncts on
+// the bundle's values.
+TEST(ResidualSupportMemo, MemoGivenUpGivesTheSameLists) {
+  const Spec spec = memo_spec();
+  BuildOptions options;
+  const enumeration::EnumerationContext ctx(spec, options);
+  enumeration::PartialEvaluator eval(ctx), kept(ctx);
+  kept.set_memo_give_up(false);
+  std::size_t other_ids = 0, mismatches = 0;
+  enumeration::BundleResiduals lists, kept_lists;
+  // 300 distinct values, twice: the first pass only misses (eval gives
+  // up), the second hits in `kept`'s memo.
+  for (unsigned b = 0; b < 600; ++b) {
+    const std::uint64_t key[1] = {(b % 300) * 389u % (1u << kVars) & ctx.key_mask[0]};
+    eval.collect(key, lists);
+    kept.collect(key, kept_lists);
+    other_ids += lists.core != kept_lists.core || lists.dep != kept_lists.dep;
+    bool same = true;
+    for (std::uint64_t n = 0; n < (1u << kVars) && same; ++n) {
+      const std::uint64_t next[1] = {n};
+      same = residual_check::lists_are_conjuncts_on(ctx, eval.residuals(), lists, key, next);
+    }
+    mismatches += !same;
+  }
+  EXPECT_EQ(other_ids, 0u);
+  EXPECT_EQ(mismatches, 0u);
+}
+
 }  // namespace
 }  // namespace gr1x
