@@ -157,6 +157,7 @@ const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f)
   NodeSupport s;
   s.known = true;
   s.split = supports_[f].split;
+  s.plan = supports_[f].plan;
   std::array<VarId, kSupportMemoVars> vars{};
   std::size_t count = 0;
   auto add = [&](VarId v) {
@@ -529,7 +530,10 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
     }
   }
   FormulaId r = 0;
-  switch (n.op) {
+  const bool planned = split == kNotSplit && current && (n.op == Op::And || n.op == Op::Or) &&
+                       supports_[f].plan != kNoPlan && plans_on_ && !support_memo_mutation_ &&
+                       planned_residual(f, current, r);
+  if (!planned) switch (n.op) {
     case Op::False: r = FormulaStore::kFalse; break;
     case Op::True: r = FormulaStore::kTrue; break;
     case Op::Var:
@@ -579,6 +583,121 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   if (slot != kNoSlot) support_memo_[slot] = r;
   if (split != kNotSplit && split_ready(f)) splits_[split].value[selector] = r;
   return r;
+}
+
+// The And/Or f's plan (see KidPlan), at its kPlanWalks-th walk or later:
+// kPlanWait while some kid's cache is not settled yet (its table or split
+// is made at its second visit), kNoPlan when some kid will never have one.
+std::uint32_t PartialEvaluator::make_plan(FormulaId f) {
+  const FormulaStore& store = ctx_.store;
+  Plan plan{static_cast<std::uint32_t>(plan_kids_.size()), 0};
+  bool wait = false;
+  for (FormulaId k : store.children(f)) {
+    KidPlan e;
+    const auto& kn = store.node(k);
+    if (!reads_current(k)) {
+      e.kind = KidPlan::kFixed;
+      e.value = next_only_residual_[k];
+      wait = wait || e.value == kNotCached;
+    } else if (kn.op == Op::Var) {
+      e.kind = KidPlan::kCurrentVar;
+      e.word = kn.var / 64;
+      e.mask = Word{1} << (kn.var % 64);
+    } else {
+      const NodeSupport& ks = supports_[k];
+      if (ks.table < kNeverTable && ks.word != kManyWords) {
+        e.kind = KidPlan::kTable;
+        e.table = ks.table;
+        e.word = ks.word;
+        e.mask = ks.mask;
+      }
+      if (ks.split >= kFirstSplit && ks.split != kNotSplit) {
+        e.kind = e.kind == KidPlan::kTable ? KidPlan::kTableSplit : KidPlan::kSplit;
+        e.value = ks.split - kFirstSplit;
+      }
+      if (e.kind == KidPlan::kNone) {
+        const bool unsettled = ks.table == kNoTable || ks.table == kSeenOnce || ks.split < kFirstSplit;
+        if (!unsettled) {
+          plan_kids_.resize(plan.first);
+          return kNoPlan;
+        }
+        wait = true;
+      }
+    }
+    plan_kids_.push_back(e);
+  }
+  if (wait) {
+    plan_kids_.resize(plan.first);
+    return kPlanWait;
+  }
+  plan.size = static_cast<std::uint32_t>(plan_kids_.size()) - plan.first;
+  plans_.push_back(plan);
+  return static_cast<std::uint32_t>(plans_.size() - 1) + kFirstPlan;
+}
+
+// The walk of the And/Or f over its kids' caches alone, when f has a plan
+// and each kid's cache answers: r is then what the walk gives (the same
+// kids in the same order, so the same conj()/disj() call), and the store
+// grows as the walk would make it grow. False (r untouched) otherwise.
+bool PartialEvaluator::planned_residual(FormulaId f, const Word* current, FormulaId& r) {
+  std::uint32_t& state = supports_[f].plan;  // walks so far until a plan is made
+  if (state == kNoPlan) return false;
+  if (state < kFirstPlan) {
+    if (++state < kPlanWalks) return false;
+    const std::uint32_t made = make_plan(f);
+    if (made == kPlanWait) {
+      if (state == kFirstPlan) state = kNoPlan;
+      return false;
+    }
+    state = made;
+    if (state == kNoPlan) return false;
+  }
+  Plan& plan = plans_[state - kFirstPlan];
+  const bool is_and = ctx_.store.node(f).op == Op::And;
+  const FormulaId absorbing = is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
+  const FormulaId unit = is_and ? FormulaStore::kTrue : FormulaStore::kFalse;
+  const std::size_t base = residual_kids_.size();
+  const KidPlan* kid = plan_kids_.data() + plan.first;
+  FormulaId result = kNotCached;
+  for (std::size_t i = 0; i < plan.size; ++i, ++kid) {
+    FormulaId rk = kNotCached;
+    switch (kid->kind) {
+      case KidPlan::kFixed: rk = kid->value; break;
+      case KidPlan::kCurrentVar: rk = residuals_.constant((current[kid->word] & kid->mask) != 0); break;
+      case KidPlan::kTable:
+      case KidPlan::kTableSplit:
+        rk = support_memo_[kid->table + gather(current[kid->word], kid->mask)];
+        if (rk != kNotCached || kid->kind == KidPlan::kTable) break;
+        [[fallthrough]];
+      case KidPlan::kSplit: {
+        const ResidualSplit& s = splits_[kid->value];
+        rk = split_value(s, split_selector(s, current));
+        break;
+      }
+      case KidPlan::kNone: break;
+    }
+    if (rk == kNotCached) {
+      residual_kids_.resize(base);
+      if (++plan.misses > 16 && plan.misses > plan.hits) state = kNoPlan;
+      return false;
+    }
+    if (rk == absorbing) {
+      result = absorbing;
+      break;
+    }
+    if (rk != unit && !(plan_mutation_ && i + 1 == plan.size)) residual_kids_.push_back(rk);
+  }
+  if (result == kNotCached) {
+    const std::span<const FormulaId> kids(residual_kids_.data() + base, residual_kids_.size() - base);
+    if (kids.empty()) result = unit;
+    else if (kids.size() == 1) result = kids[0];
+    else result = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
+  }
+  residual_kids_.resize(base);
+  ++plan.hits;
+  ++plan_hits_;
+  r = result;
+  return true;
 }
 
 FormulaId PartialEvaluator::residual_keeping(FormulaId f, const Word* current, const Word* next, const Word* keep) {

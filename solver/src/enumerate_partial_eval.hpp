@@ -91,6 +91,12 @@ class PartialEvaluator {
   // conjunct_residual(): tests only, a wide conjunct's memo kept however
   // often it misses.
   void set_memo_give_up(bool on) { memo_give_up_ = on; }
+  // residual(): how often an And/Or was walked by its plan (below); tests
+  // only: without plans, and a mutation check, a plan leaving out its last
+  // kid's residual.
+  std::uint64_t plan_hits() const { return plan_hits_; }
+  void set_plans(bool on) { plans_on_ = on; }
+  void set_plan_mutation(bool on) { plan_mutation_ = on; }
   // collect(): how often a run (below) answered from its memo; tests only:
   // without runs (each conjunct looked up alone), and a mutation check, a
   // hit answering with the entry of the run's values with the first one
@@ -147,6 +153,7 @@ class PartialEvaluator {
     std::uint32_t table = kNoTable;  // kNoTable, kSeenOnce until looked at twice, kNeverTable when it has none
     std::uint32_t word = kManyWords;
     std::uint32_t split = kSplitUnseen;  // kSplitUnseen, kSplitSeenOnce, kNotSplit, or index + kFirstSplit into splits_
+    std::uint32_t plan = 0;  // walks below kFirstPlan, kNoPlan, or index + kFirstPlan into plans_
     Word mask = 0;
   };
   const NodeSupport& node_support(FormulaId f);
@@ -215,6 +222,35 @@ class PartialEvaluator {
     Word mask = 0;
   };
   std::vector<ConjunctTable> conjunct_tables_;
+  // residual(): an And/Or without a table entry for the bundle (wider than
+  // a table: example_outermost's guarded moves `!g | A_x | A_y` over 12
+  // variables, A_x and A_y over 5 each; or missing it: water_reservoir's
+  // level equalities, over a level seen once per conjunct), whose kids each
+  // answer from a cache, is walked by its plan: per kid, where its residual
+  // is kept (next-only, a current variable, a one-word table, a split),
+  // read in a loop, no call and no lookup of the kid's own state per kid.
+  // A kid's cache that misses sends the bundle to the walk.
+  // ids and store growth are the walk's: the same kids in the same order
+  // reach the same conj()/disj() call.
+  struct KidPlan {
+    enum Kind : std::uint8_t { kNone, kFixed, kCurrentVar, kTable, kSplit, kTableSplit };
+    Kind kind = kNone;
+    std::uint32_t word = 0;
+    std::uint32_t table = 0;
+    FormulaId value = kNotCached;  // kFixed: the residual; kSplit, kTableSplit: index into splits_
+    Word mask = 0;
+  };
+  struct Plan {
+    std::uint32_t first = 0, size = 0;  // into plan_kids_
+    std::uint32_t hits = 0, misses = 0;  // a plan missing more than it answers is dropped
+  };
+  static constexpr std::uint32_t kPlanWalks = 2, kFirstPlan = 8, kNoPlan = ~std::uint32_t{0}, kPlanWait = kNoPlan - 1;
+  std::uint32_t make_plan(FormulaId f);
+  bool planned_residual(FormulaId f, const Word* current, FormulaId& r);
+  std::vector<Plan> plans_;
+  std::vector<KidPlan> plan_kids_;
+  std::uint64_t plan_hits_ = 0;
+  bool plans_on_ = true, plan_mutation_ = false;
   static constexpr std::size_t kNoSlot = ~std::size_t{0};
   // reads_next_: per node, 0 unknown, 1 reads no x' or y', 2 reads one.
   std::vector<std::uint8_t> reads_next_;

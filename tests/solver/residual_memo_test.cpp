@@ -180,6 +180,57 @@ TEST(ResidualSupportMemo, RunResidualsAreTheConjunctsOnTheBundle) {
 
 TEST(ResidualSupportMemo, RunMutationIsCaught) { EXPECT_GT(check_collect(true, Path::Runs).mismatches, 0u); }
 
+// residual(): an And/Or without a table entry for the bundle whose kids all
+// answer from their caches (next-only, a one-word table, a split) is
+// walked by its plan, a loop over where each kid's residual is kept:
+// moves()'s root, over ten variables, its kids guarded moves over four;
+// the adders' guarded sums, over a level seen once. The residuals must be
+// the very ids an evaluator without plans returns, called the same way,
+// with its store grown the same, and a plan leaving out its last kid's
+// residual must be caught.
+struct PlanOutcome {
+  std::size_t mismatches = 0, other_ids = 0;
+  std::uint64_t hits = 0;
+  bool same_store = false;
+};
+
+PlanOutcome check_plans(bool mutation) {
+  const Spec spec = memo_spec();
+  BuildOptions options;
+  const enumeration::EnumerationContext ctx(spec, options);
+  enumeration::PartialEvaluator eval(ctx), walk(ctx);
+  walk.set_plans(false);
+  eval.set_plan_mutation(mutation);
+  std::mt19937 rng(5);
+  PlanOutcome out;
+  for (int b = 0; b < 300; ++b) {
+    const std::uint64_t current[1] = {rng() % (1u << kVars)};
+    for (FormulaId f : spec.part(SpecPart::SysSafety)) {
+      const FormulaId r = eval.residual(f, current);
+      out.other_ids += r != walk.residual(f, current);
+      bool same = true;
+      for (std::uint64_t n = 0; n < (1u << kVars) && same; ++n) {
+        const std::uint64_t next[1] = {n};
+        same = evaluate(spec.formulas, f, current, next) == evaluate(eval.residuals(), r, next, next);
+      }
+      out.mismatches += !same;
+    }
+  }
+  out.hits = eval.plan_hits();
+  out.same_store = eval.residuals().size() == walk.residuals().size();
+  return out;
+}
+
+TEST(ResidualPlan, ResidualsAreTheWalksOwn) {
+  const PlanOutcome o = check_plans(false);
+  EXPECT_EQ(o.mismatches, 0u);
+  EXPECT_EQ(o.other_ids, 0u);
+  EXPECT_TRUE(o.same_store);
+  EXPECT_GT(o.hits, 100u);  // the plans answered
+}
+
+TEST(ResidualPlan, MutationIsCaught) { EXPECT_GT(check_plans(true).mismatches, 0u); }
+
 // conjunct_residual(): a conjunct over more than eight current variables
 // (moves()) is memoised by its values in a hash memo, given up for a
 // conjunct after its first misses without a hit. The bundle's lists must
