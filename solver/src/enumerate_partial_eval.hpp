@@ -244,7 +244,9 @@ class PartialEvaluator {
     std::uint32_t first = 0, size = 0;  // into plan_kids_
     std::uint32_t hits = 0, misses = 0;  // a plan missing more than it answers is dropped
   };
-  static constexpr std::uint32_t kPlanWalks = 2, kFirstPlan = 8, kNoPlan = ~std::uint32_t{0}, kPlanWait = kNoPlan - 1;
+  // Made at the third walk: by then the kids were visited twice, which
+  // settles their tables and splits, so few attempts wait.
+  static constexpr std::uint32_t kPlanWalks = 3, kFirstPlan = 5, kNoPlan = ~std::uint32_t{0}, kPlanWait = kNoPlan - 1;
   std::uint32_t make_plan(FormulaId f);
   bool planned_residual(FormulaId f, const Word* current, FormulaId& r);
   std::vector<Plan> plans_;
