@@ -69,6 +69,39 @@ TEST(GraphBuilder, PredecessorsCopiedFromSharedListsMatchTheEdges) {
   }
 }
 
+// A graph built by hand for build_indexes(): 30 choices of bundles 0 (the
+// first 15) and 1 take lists[0], except every fifth from the second, which
+// takes lists[1], and every fifth from the fourth, lists[2]. With
+// `with_lists`, the builder's lists are handed over as well.
+enumeration::BuiltGraph hand_built_graph(const std::vector<std::vector<StateId>>& lists,
+                                          std::initializer_list<BundleId> state_bundle, bool with_lists) {
+  enumeration::BuiltGraph built;
+  GameGraph& g = built.graph;
+  const std::size_t n = state_bundle.size();
+  g.state_bundle = state_bundle;
+  g.bundle_choices = {0, 15, 30};
+  g.choice_edges.push_back(0);
+  g.pred_begin.resize(n + 1, 0);  // in-degrees at t + 1
+  for (std::uint32_t c = 0; c < 30; ++c) {
+    const std::uint32_t l = c % 5 == 1 ? 1 : c % 5 == 3 ? 2 : 0;
+    for (StateId t : lists[l]) {
+      g.successors.push_back(t);
+      ++g.pred_begin[t + 1];
+    }
+    g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
+    g.choice_bundle.push_back(c < 15 ? 0 : 1);
+    if (with_lists) built.choice_lists.push_back(l);
+  }
+  if (with_lists) {
+    built.list_begin.push_back(0);
+    for (const auto& list : lists) {
+      built.list_states.insert(built.list_states.end(), list.begin(), list.end());
+      built.list_begin.push_back(static_cast<std::uint32_t>(built.list_states.size()));
+    }
+  }
+  return built;
+}
+
 // build_indexes() on a graph built by hand: 30 choices take lists {1, 2},
 // {2, 3} and {3}, the first 18 times. State 1 is in one list (its
 // predecessors are copied from that list's uses), 2 and 3 in two (counted
@@ -76,26 +109,8 @@ TEST(GraphBuilder, PredecessorsCopiedFromSharedListsMatchTheEdges) {
 TEST(GraphBuilder, PredecessorsFromSharedListsOfAHandBuiltGraph) {
   const std::vector<std::vector<StateId>> lists = {{1, 2}, {2, 3}, {3}};
   for (const bool with_lists : {true, false}) {
-    enumeration::BuiltGraph built;
+    enumeration::BuiltGraph built = hand_built_graph(lists, {0, 0, 1, 1}, with_lists);
     GameGraph& g = built.graph;
-    g.state_bundle = {0, 0, 1, 1};
-    g.bundle_choices = {0, 15, 30};
-    g.choice_edges.push_back(0);
-    g.pred_begin.resize(5, 0);  // in-degrees at t + 1
-    for (std::uint32_t c = 0; c < 30; ++c) {
-      const std::uint32_t l = c % 5 == 1 ? 1 : c % 5 == 3 ? 2 : 0;
-      for (StateId t : lists[l]) {
-        g.successors.push_back(t);
-        ++g.pred_begin[t + 1];
-      }
-      g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
-      g.choice_bundle.push_back(c < 15 ? 0 : 1);
-      if (with_lists) built.choice_lists.push_back(l);
-    }
-    if (with_lists) {
-      built.list_begin = {0, 2, 4, 5};
-      built.list_states = {1, 2, 2, 3, 3};
-    }
     EXPECT_EQ(enumeration::build_indexes(built, 1), with_lists);
     EXPECT_EQ(predecessor_difference(g), "") << with_lists;
     EXPECT_EQ(g.pred_begin[4], 54u);
@@ -114,24 +129,8 @@ TEST(GraphBuilder, PredecessorsOfStatesInTheSameListsAreCopied) {
   // With the lists' reuses as the builder passes them (18, 6 and 6 uses),
   // and without (counted from the choices).
   for (const bool with_reuses : {true, false}) {
-    enumeration::BuiltGraph built;
+    enumeration::BuiltGraph built = hand_built_graph(lists, {0, 0, 1, 1, 1}, true);
     GameGraph& g = built.graph;
-    g.state_bundle = {0, 0, 1, 1, 1};
-    g.bundle_choices = {0, 15, 30};
-    g.choice_edges.push_back(0);
-    g.pred_begin.resize(6, 0);  // in-degrees at t + 1
-    for (std::uint32_t c = 0; c < 30; ++c) {
-      const std::uint32_t l = c % 5 == 1 ? 1 : c % 5 == 3 ? 2 : 0;
-      for (StateId t : lists[l]) {
-        g.successors.push_back(t);
-        ++g.pred_begin[t + 1];
-      }
-      g.choice_edges.push_back(static_cast<EdgeId>(g.successors.size()));
-      g.choice_bundle.push_back(c < 15 ? 0 : 1);
-      built.choice_lists.push_back(l);
-    }
-    built.list_begin = {0, 5, 8, 9};
-    built.list_states = {0, 1, 2, 3, 4, 2, 3, 4, 4};
     if (with_reuses) built.list_reuses = {17, 5, 5};
     EXPECT_TRUE(enumeration::build_indexes(built, 1));
     EXPECT_EQ(predecessor_difference(g), "") << with_reuses;
