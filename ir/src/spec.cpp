@@ -108,32 +108,44 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   const FormulaId unit = is_and ? kTrue : kFalse;
   const FormulaId zero = is_and ? kFalse : kTrue;
   std::vector<FormulaId>& flat = nary_scratch_;  // never aliases fs (private)
-  flat.clear();
+  // Written through a pointer into room for every operand (a nested node's
+  // kids make more room): no capacity check per operand.
+  if (flat.size() < fs.size()) flat.resize(fs.size());
+  FormulaId* out = flat.data();
   // Operands often come sorted and unique (a residual's kids, in its
   // formula's order), and often without a negation: then neither the sort
   // nor the search for complements has anything to do.
   bool increasing = true, negations = false;
-  for (FormulaId f : fs) {
+  FormulaId last = 0;  // flat's last operand so far (ids 0 and 1 are never kept)
+  for (std::size_t j = 0; j < fs.size(); ++j) {
+    const FormulaId f = fs[j];
     if (f == unit) continue;
     if (f == zero) return zero;
     const Op kind = nodes_[f].op;
     if (kind == op) {
       auto kids = children(f);
-      increasing = increasing && (flat.empty() || flat.back() < kids.front());
+      const auto kept = static_cast<std::size_t>(out - flat.data());
+      const std::size_t room = kept + kids.size() + (fs.size() - j - 1);
+      if (flat.size() < room) flat.resize(room);
+      out = std::copy(kids.begin(), kids.end(), flat.data() + kept);
+      increasing = increasing && last < kids.front();
       negations = true;  // not looked at
-      flat.insert(flat.end(), kids.begin(), kids.end());
+      last = kids.back();
     } else {
-      increasing = increasing && (flat.empty() || flat.back() < f);
+      increasing = increasing && last < f;
       negations = negations || kind == Op::Not;
-      flat.push_back(f);
+      *out++ = f;
+      last = f;
     }
   }
-  if (!increasing && flat.size() <= kInsertionSortOperands) {
+  // flat keeps its size between calls (growing it again would write it).
+  auto size = static_cast<std::size_t>(out - flat.data());
+  if (!increasing && size <= kInsertionSortOperands) {
     // Sorted and made unique in place by insertion: few operands (a
     // residual's kids, ~10 in a water_reservoir level equality) cost less so
     // than through std::sort and std::unique.
     std::size_t kept = 0;
-    for (std::size_t i = 0; i < flat.size(); ++i) {
+    for (std::size_t i = 0; i < size; ++i) {
       const FormulaId f = flat[i];
       std::size_t j = kept;
       for (; j > 0 && flat[j - 1] > f; --j) flat[j] = flat[j - 1];
@@ -144,20 +156,22 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
       flat[j] = f;
       ++kept;
     }
-    flat.resize(kept);
+    size = kept;
   } else if (!increasing) {
-    std::sort(flat.begin(), flat.end());
-    flat.erase(std::unique(flat.begin(), flat.end()), flat.end());
+    std::sort(flat.begin(), flat.begin() + static_cast<std::ptrdiff_t>(size));
+    size = static_cast<std::size_t>(std::unique(flat.begin(), flat.begin() + static_cast<std::ptrdiff_t>(size)) -
+                                    flat.begin());
   }
+  const auto end = flat.begin() + static_cast<std::ptrdiff_t>(size);
   // a & !a = false, a | !a = true; !a was made after a, so a comes first.
   if (negations)
-    for (auto it = flat.begin(); it != flat.end(); ++it) {
+    for (auto it = flat.begin(); it != end; ++it) {
       const auto& n = nodes_[*it];
       if (n.op == Op::Not && std::binary_search(flat.begin(), it, children_[n.first])) return zero;
     }
-  if (flat.empty()) return unit;
-  if (flat.size() == 1) return flat[0];
-  return make(op, flat);
+  if (size == 0) return unit;
+  if (size == 1) return flat[0];
+  return make(op, {flat.data(), size});
 }
 
 FormulaId FormulaStore::conj(std::span<const FormulaId> fs) { return nary(Op::And, fs); }

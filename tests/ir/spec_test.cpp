@@ -87,5 +87,43 @@ TEST(Evaluate, ReadsCurrentAndNext) {
   EXPECT_TRUE(evaluate(s, x, {&cur, 1}, {&cur, 1}));
 }
 
+// nary() writes its operands into a buffer sized for them and kept between
+// calls, making more room when a nested operand brings its kids: a call
+// after a longer one, and nested nodes with more kids than operands around
+// them, still give the operands' flattened set, sorted and unique.
+TEST(FormulaStore, NaryFlattensIntoItsBufferAtEverySize) {
+  FormulaStore s;
+  std::vector<FormulaId> vars;
+  for (VarId v = 0; v < 40; ++v) vars.push_back(s.var(v));
+  std::mt19937 rng(11);
+  for (int k = 0; k < 3000; ++k) {
+    const bool is_and = k % 2 == 0;
+    std::vector<FormulaId> operands, expected;
+    for (std::size_t n = 1 + rng() % 6; operands.size() < n;) {
+      if (rng() % 3 == 0) {
+        operands.push_back(is_and ? FormulaStore::kTrue : FormulaStore::kFalse);  // the unit, dropped
+        continue;
+      }
+      std::vector<FormulaId> kids;
+      for (std::size_t m = rng() % 3 == 0 ? 2 + rng() % 24 : 1; kids.size() < m;) kids.push_back(vars[rng() % 40]);
+      const FormulaId f = kids.size() == 1 ? kids[0] : is_and ? s.conj(kids) : s.disj(kids);
+      operands.push_back(f);
+      if (s.node(f).op == Op::Var) expected.push_back(f);
+      else for (FormulaId c : s.children(f)) expected.push_back(c);
+    }
+    std::sort(expected.begin(), expected.end());
+    expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+    const FormulaId f = is_and ? s.conj(operands) : s.disj(operands);
+    if (expected.empty()) {
+      EXPECT_EQ(f, is_and ? FormulaStore::kTrue : FormulaStore::kFalse);
+    } else if (expected.size() == 1) {
+      EXPECT_EQ(f, expected[0]);
+    } else {
+      const auto kids = s.children(f);
+      ASSERT_EQ(std::vector<FormulaId>(kids.begin(), kids.end()), expected) << "call " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gr1x
