@@ -9,6 +9,7 @@
 #endif
 #include <bit>
 #include <string>
+#include <tuple>
 
 #include "enumerate_shared_lists.hpp"
 
@@ -35,12 +36,14 @@ std::atomic<MoveReplayMutation> g_replay_mutation{MoveReplayMutation::None};
 std::atomic<MoveGroupMutation> g_group_mutation{MoveGroupMutation::None};
 std::atomic<PairPatternsMutation> g_patterns_mutation{PairPatternsMutation::None};
 std::atomic<LastListsMutation> g_last_lists_mutation{LastListsMutation::None};
+std::atomic<DenseMovesMutation> g_dense_moves_mutation{DenseMovesMutation::None};
 }  // namespace
 
 void set_move_replay_mutation(MoveReplayMutation mutation) { g_replay_mutation.store(mutation); }
 void set_move_group_mutation(MoveGroupMutation mutation) { g_group_mutation.store(mutation); }
 void set_pair_patterns_mutation(PairPatternsMutation mutation) { g_patterns_mutation.store(mutation); }
 void set_last_lists_mutation(LastListsMutation mutation) { g_last_lists_mutation.store(mutation); }
+void set_dense_moves_mutation(DenseMovesMutation mutation) { g_dense_moves_mutation.store(mutation); }
 
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx),
@@ -404,10 +407,24 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
     return {unmemoised_ranges_.data(), nullptr};
   }
   MoveGroup& g = move_groups_[group_];
-  const DepContext& c = contexts_[context_];
-  for (std::size_t w = 0; w < W_; ++w)
-    move_key_[w] = xv[w] & ctx_.input_mask[w] & (c.reads[w] | (lists ? ctx_.state_mask[w] : 0));
-  const auto [entry, fresh] = g.index.find_or_add(move_key_.data(), g.keys);
+  std::uint32_t entry;
+  bool fresh;
+#if defined(__BMI2__)
+  if (g.dense_at != kNotDense) {
+    std::size_t bits = 0;
+    for (const MoveGroup::KeyWord& k : g.key_words)
+      bits |= static_cast<std::size_t>(_pext_u64(xv[k.word], k.mask)) << k.shift;
+    std::uint32_t& slot = dense_entries_[g.dense_at + bits];
+    fresh = slot == kNoEntry;
+    if (fresh) slot = static_cast<std::uint32_t>(g.entries.size());
+    entry = slot;
+  } else
+#endif
+  {
+    const Word* key_mask = move_key_masks_.data() + g.key_mask_at;
+    for (std::size_t w = 0; w < W_; ++w) move_key_[w] = xv[w] & key_mask[w];
+    std::tie(entry, fresh) = g.index.find_or_add(move_key_.data(), g.keys);
+  }
   ++move_lookups_;
   if (recording_) {
     run_entries_.push_back(entry);
@@ -529,6 +546,7 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
     g.entries.reserve(num_moves);
     g.ranges.reserve(num_moves * num_patterns);
     move_bytes_ += 64 * sizeof(Word) + sizeof(MoveGroup);
+    set_move_keys(g, num_moves, lists);
   }
   group_ = table;
   MoveGroup& g = move_groups_[table];
@@ -556,6 +574,44 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
   move_bytes_ += num_moves * sizeof(std::uint32_t);
 }
 
+// A move's key: the inputs its group's context reads and, with lists, those
+// a state keeps. The group's context and whether lists are shared stay for
+// the table's life (a change of either drops the move memo).
+void TransitionMemos::set_move_keys(MoveGroup& g, std::size_t num_moves, SharedLists* lists) {
+  const DepContext& c = contexts_[context_];
+  g.key_mask_at = move_key_masks_.size();
+  for (std::size_t w = 0; w < W_; ++w)
+    move_key_masks_.push_back(ctx_.input_mask[w] & (c.reads[w] | (lists ? ctx_.state_mask[w] : 0)));
+#if defined(__BMI2__)
+  const DenseMovesMutation mutation = g_dense_moves_mutation.load(std::memory_order_relaxed);
+  if (mutation == DenseMovesMutation::Off) return;
+  unsigned bits = 0;
+  for (std::size_t w = 0; w < W_; ++w) {
+    const Word mask = move_key_masks_[g.key_mask_at + w];
+    if (mask == 0) continue;
+    g.key_words.push_back({w, mask, bits});
+    bits += static_cast<unsigned>(std::popcount(mask));
+    if (bits > kDenseMoveBits) break;
+  }
+  if (bits > kDenseMoveBits || (std::size_t{1} << bits) > num_moves * kDenseSlotsPerMove) {
+    g.key_words.clear();
+    return;
+  }
+  if (mutation == DenseMovesMutation::DropBit && bits > 0) {
+    MoveGroup::KeyWord& top = g.key_words.back();
+    top.mask &= ~(Word{1} << (std::bit_width(top.mask) - 1));
+  }
+  // Reserved at once: each large allocation made malloc consolidate its
+  // free lists, and the doublings from a few slots cost water_reservoir 0.1 M.
+  if (dense_entries_.capacity() == 0) dense_entries_.reserve(kFirstDenseSlots);
+  g.dense_at = dense_entries_.size();
+  dense_entries_.resize(g.dense_at + (std::size_t{1} << bits), kNoEntry);
+  move_bytes_ += (std::size_t{1} << bits) * sizeof(std::uint32_t);
+#else
+  (void)num_moves;
+#endif
+}
+
 void TransitionMemos::clear_move_memo() {
   move_pairs_index_.clear();
   move_pair_keys_.clear();
@@ -569,6 +625,8 @@ void TransitionMemos::clear_move_memo() {
   move_groups_index_.clear();
   move_group_table_.clear();
   move_groups_.clear();
+  dense_entries_.clear();
+  move_key_masks_.clear();
   run_entries_.clear();
   recording_ = false;
   replay_ = nullptr;

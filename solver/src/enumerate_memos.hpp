@@ -46,6 +46,13 @@ void set_pair_patterns_mutation(PairPatternsMutation mutation);
 enum class LastListsMutation { None, Off, SizeOnly };
 void set_last_lists_mutation(LastListsMutation mutation);
 
+// Likewise for a move group's index by its moves' gathered key bits
+// (MoveGroup::dense_at): Off looks every move up by hashing (the reference),
+// DropBit gathers all but the key's top bit (two moves then share an
+// entry), which the tests must catch.
+enum class DenseMovesMutation { None, Off, DropBit };
+void set_dense_moves_mutation(DenseMovesMutation mutation);
+
 // What the system's second phase needs for a pair (core pieces, x'-reading pieces).
 struct DepContext {
   std::vector<Word> core_mask;  // output slots the core decides
@@ -135,8 +142,11 @@ class TransitionMemos {
   void begin_moves(std::size_t num_moves, const Word* core, const std::size_t* pattern_core, std::size_t num_patterns,
                    const std::uint32_t* pattern_of, std::size_t num_core, SharedLists* lists);
   std::uint32_t bundle_shape() const { return shape_; }
-  MoveCompletions move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
-                                   std::size_t num_patterns, SharedLists* lists);
+  // Flattened: the dense path made GCC call the table's lookup out of line
+  // for the groups that hash (the evasion family: +2 % instructions).
+  [[gnu::flatten]] MoveCompletions move_completions(const Word* xv, const Word* core,
+                                                    const std::size_t* pattern_core, std::size_t num_patterns,
+                                                    SharedLists* lists);
   // Whether this bundle repeats its group's run (see replay_): then its
   // moves, in order, are replayed_move()'s instead of move_completions()'s.
   bool replaying() const { return replay_ != nullptr; }
@@ -320,7 +330,33 @@ class TransitionMemos {
     // entries at run_entries_[run_begin, run_end) once recorded.
     FormulaId run_env = kNoRun;
     std::uint32_t run_begin = 0, run_end = kUnfinishedRun;
+    // When its moves' keys have few bits (BMI2 only): per key word with
+    // any, (word, mask, shift), and at dense_entries_[dense_at + the key
+    // gathered into an integer] its entry (kNoEntry: none yet). A move then
+    // costs a pext and a load, not a hash and a probe (example_outermost:
+    // 18.6 k lookups, 92 % hits).
+    struct KeyWord {
+      std::size_t word;
+      Word mask;
+      unsigned shift;
+    };
+    std::vector<KeyWord> key_words;
+    std::size_t dense_at = kNotDense;
+    std::size_t key_mask_at = 0;  // W words of move_key_masks_: what a move's key keeps of x'
   };
+  static constexpr std::size_t kNotDense = ~std::size_t{0};
+  static constexpr std::uint32_t kNoEntry = ~std::uint32_t{0};
+  // The dense groups' slots, one group's after another: a vector per group
+  // of a kilobyte or more made malloc consolidate its free lists at each.
+  std::vector<std::uint32_t> dense_entries_;
+  static constexpr std::size_t kFirstDenseSlots = std::size_t{1} << 14;
+  std::vector<Word> move_key_masks_;  // likewise, for an allocation per group
+  // Dense when the key has at most this many bits and the group's first
+  // bundle has at least 2^bits / kDenseSlotsPerMove moves: filling the
+  // slots must not cost more than the hashing it saves.
+  static constexpr unsigned kDenseMoveBits = 12;
+  static constexpr std::size_t kDenseSlotsPerMove = 16;
+  void set_move_keys(MoveGroup& g, std::size_t num_moves, SharedLists* lists);
   static constexpr FormulaId kNoRun = FormulaId(-1);
   static constexpr std::uint32_t kUnfinishedRun = ~std::uint32_t{0};
   // [context, shape, each pattern's core solution masked to what the

@@ -484,4 +484,36 @@ TEST(BuildGame, ListIdsKeptFromTheBundleBeforeGiveTheSameGame) {
   EXPECT_NE(test::graph_difference(build(LastListsMutation::SizeOnly), reference), "");
 }
 
+// A move group whose moves' keys have few bits finds a move's memo entry
+// by the bits gathered into an index (MoveGroup::dense_at), not by a hash
+// lookup. example_outermost's and CleanRooms' groups do: the game must be
+// the one built hashing every move, with one thread and two, and gathering
+// one bit fewer (moves that differ in it share an entry) must change it.
+TEST(BuildGame, DenselyIndexedMovesGiveTheSameGame) {
+#if !defined(__BMI2__)
+  GTEST_SKIP() << "the dense move index needs BMI2";
+#else
+  using enumeration::DenseMovesMutation;
+  auto build = [](const Spec& s, unsigned threads, DenseMovesMutation m) {
+    BuildOptions opt;
+    opt.threads = threads;
+    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+    enumeration::set_dense_moves_mutation(m);
+    GameGraph g = build_game(s, opt);
+    enumeration::set_dense_moves_mutation(DenseMovesMutation::None);
+    return g;
+  };
+  const Spec clean = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  const Spec outermost =
+      read_slugsin_file(test::data_path("slugs/example_outermost_fixed_point_unrealizability.slugsin"));
+  for (const Spec* s : {&clean, &outermost}) {
+    SCOPED_TRACE(s == &clean ? "CleanRooms" : "example_outermost");
+    const GameGraph reference = build(*s, 1, DenseMovesMutation::Off);
+    EXPECT_EQ(test::graph_difference(build(*s, 1, DenseMovesMutation::None), reference), "");
+    EXPECT_EQ(test::graph_difference(build(*s, 2, DenseMovesMutation::None), reference), "");
+    EXPECT_NE(test::graph_difference(build(*s, 1, DenseMovesMutation::DropBit), reference), "");
+  }
+#endif
+}
+
 }  // namespace gr1x
