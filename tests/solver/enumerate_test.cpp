@@ -394,6 +394,26 @@ TEST(BuildGame, ReplayedMovesGiveTheSameGame) {
   EXPECT_NE(test::graph_difference(build(enumeration::MoveReplayMutation::Rotated), reference), "");
 }
 
+// `s`, reduced, built on `threads` with one of the enumerator's mutation
+// switches set for the build (and cleared after it).
+template <class Mutation>
+GameGraph build_reduced_with(const Spec& s, unsigned threads, void (*set_mutation)(Mutation), Mutation m) {
+  BuildOptions opt;
+  opt.threads = threads;
+  opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+  set_mutation(m);
+  GameGraph g = build_game(s, opt);
+  set_mutation(Mutation::None);
+  return g;
+}
+
+// The same for CleanRooms on one thread.
+template <class Mutation>
+GameGraph build_clean_rooms_with(void (*set_mutation)(Mutation), Mutation m) {
+  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  return build_reduced_with(s, 1, set_mutation, m);
+}
+
 // Move groups (enumerate_memos.hpp) are keyed by what their moves'
 // completions and lists depend on (context, shape, what the context reads
 // of each pattern's core solution), not by the core list: CleanRooms' 154
@@ -406,13 +426,7 @@ TEST(BuildGame, ReplayedMovesGiveTheSameGame) {
 TEST(BuildGame, MoveGroupsSharedAcrossCoreListsGiveTheSameGame) {
   using enumeration::MoveGroupMutation;
   auto build = [](const Spec& s, unsigned threads, MoveGroupMutation m) {
-    BuildOptions opt;
-    opt.threads = threads;
-    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
-    enumeration::set_move_group_mutation(m);
-    GameGraph g = build_game(s, opt);
-    enumeration::set_move_group_mutation(MoveGroupMutation::None);
-    return g;
+    return build_reduced_with(s, threads, enumeration::set_move_group_mutation, m);
   };
   const Spec clean = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
   const Spec resilience = read_slugsin_file(test::data_path("slugs/error_resilience_exampleA.slugsin"));
@@ -431,19 +445,6 @@ TEST(BuildGame, MoveGroupsSharedAcrossCoreListsGiveTheSameGame) {
 }
 
 }  // namespace
-// CleanRooms, reduced, built on one thread with one of the enumerator's
-// mutation switches set for the build (and cleared after it).
-template <class Mutation>
-GameGraph build_clean_rooms_with(void (*set_mutation)(Mutation), Mutation m) {
-  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
-  BuildOptions opt;
-  opt.threads = 1;
-  opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
-  set_mutation(m);
-  GameGraph g = build_game(s, opt);
-  set_mutation(Mutation::None);
-  return g;
-}
 
 // A (context, core list) pair's bundles share their masked core solutions
 // and patterns (TransitionMemos::known_patterns): CleanRooms' 586 bundles
@@ -495,13 +496,7 @@ TEST(BuildGame, DenselyIndexedMovesGiveTheSameGame) {
 #else
   using enumeration::DenseMovesMutation;
   auto build = [](const Spec& s, unsigned threads, DenseMovesMutation m) {
-    BuildOptions opt;
-    opt.threads = threads;
-    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
-    enumeration::set_dense_moves_mutation(m);
-    GameGraph g = build_game(s, opt);
-    enumeration::set_dense_moves_mutation(DenseMovesMutation::None);
-    return g;
+    return build_reduced_with(s, threads, enumeration::set_dense_moves_mutation, m);
   };
   const Spec clean = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
   const Spec outermost =
