@@ -48,4 +48,16 @@ inline bool lists_are_conjuncts_on(const enumeration::EnumerationContext& ctx,
   return expected == got;
 }
 
+// A residual of `f` under the one-word current values `current` agrees
+// with `f` on every next valuation of the first `vars` variables.
+inline bool residual_agrees_on_every_next(const FormulaStore& formulas, FormulaId f,
+                                          const FormulaStore& residuals, FormulaId r,
+                                          const std::uint64_t (&current)[1], VarId vars) {
+  for (std::uint64_t n = 0; n < (std::uint64_t{1} << vars); ++n) {
+    const std::uint64_t next[1] = {n};
+    if (evaluate(formulas, f, current, next) != evaluate(residuals, r, next, next)) return false;
+  }
+  return true;
+}
+
 }  // namespace gr1x::residual_check

@@ -101,12 +101,8 @@ Outcome check(Mutation mutation) {
     const std::uint64_t current[1] = {rng() % (1u << kVars)};
     for (FormulaId f : spec.part(SpecPart::SysSafety)) {
       const FormulaId r = eval.residual(f, current);
-      bool same = true;
-      for (std::uint64_t n = 0; n < (1u << kVars) && same; ++n) {
-        const std::uint64_t next[1] = {n};
-        same = evaluate(spec.formulas, f, current, next) == evaluate(eval.residuals(), r, next, next);
-      }
-      out.mismatches += !same;
+      out.mismatches +=
+          !residual_check::residual_agrees_on_every_next(spec.formulas, f, eval.residuals(), r, current, kVars);
     }
   }
   out.hits = eval.support_memo_hits();
@@ -208,12 +204,8 @@ PlanOutcome check_plans(bool mutation) {
     for (FormulaId f : spec.part(SpecPart::SysSafety)) {
       const FormulaId r = eval.residual(f, current);
       out.other_ids += r != walk.residual(f, current);
-      bool same = true;
-      for (std::uint64_t n = 0; n < (1u << kVars) && same; ++n) {
-        const std::uint64_t next[1] = {n};
-        same = evaluate(spec.formulas, f, current, next) == evaluate(eval.residuals(), r, next, next);
-      }
-      out.mismatches += !same;
+      out.mismatches +=
+          !residual_check::residual_agrees_on_every_next(spec.formulas, f, eval.residuals(), r, current, kVars);
     }
   }
   out.hits = eval.plan_hits();
