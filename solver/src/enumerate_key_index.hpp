@@ -39,12 +39,37 @@ inline std::uint64_t hash_key(const Word* key, std::size_t words) {
   return mix(h);
 }
 
+// The tables' slots: a hash's high 32 bits (the tag) over a 32-bit id, and
+// a key's home slot, from the tag (of a hash or of a slot).
+constexpr Word kTagMask = ~Word{0xffffffff};
+inline Word slot_tag(std::uint64_t h) { return h & kTagMask; }
+inline std::size_t home(Word tagged, std::size_t mask) { return static_cast<std::size_t>(tagged >> 32) & mask; }
+
+// Moves the used slots of `from` to `to` (all empty, a power of two in
+// size, `empty` marks an empty slot), each at the first free slot from its home.
+template <class From, class To>
+inline void rehome(const From& from, To& to, Word empty) {
+  const std::size_t m = to.size() - 1;
+  for (const Word slot : from) {
+    if (slot == empty) continue;
+    std::size_t i = home(slot, m);
+    while (to[i] != empty) i = (i + 1) & m;
+    to[i] = slot;
+  }
+}
+
 // Open addressing over ids: a slot holds a 32-bit hash tag and the id, and
 // the keys themselves stay in the caller's array (`keys`, W words per id,
 // appended to as ids are handed out). Eight bytes a slot keep the table at a
 // fifth of the size of one that holds the keys inline (the grid's 4-word
 // states): less to zero, to fault in and to miss in cache; the tag makes a
 // key compare almost always a hit. Big tables sit on huge pages.
+//
+// A key's probe starts at its home slot, the tag's low bits (home()), not
+// at other bits of its hash: the tags are in the table, so a table that
+// grows places its ids from the old table alone, where placing them by
+// their keys read every key and hashed it again. Keys of one home slot
+// still differ in the tag's bits above it.
 class KeyIndex {
  public:
   // `capacity`: the first table's slots, a power of two.
@@ -61,25 +86,25 @@ class KeyIndex {
   // their slots and then their keys a few lookups ahead, then look them up:
   // the misses overlap.
   template <class Keys>
-  void reserve(std::size_t extra, const Keys& keys) {
-    while ((count_ + extra) * 4 > table_.size() * 3) grow(keys.data());
+  void reserve(std::size_t extra, const Keys&) {
+    while ((count_ + extra) * 4 > table_.size() * 3) grow();
   }
   std::uint64_t hash(const Word* key) const { return hash_key(key, words_); }
-  void prefetch_slot(std::uint64_t h) const { __builtin_prefetch(table_.data() + (h & mask_)); }
+  void prefetch_slot(std::uint64_t h) const { __builtin_prefetch(table_.data() + home(h, mask_)); }
   // Once the slot is cached: the key its id names, when the tag matches.
   void prefetch_key(std::uint64_t h, const Word* keys) const {
-    const Word slot = table_[h & mask_];
-    if (slot != kEmpty && (slot >> 32) == (h >> 32))
+    const Word slot = table_[home(h, mask_)];
+    if (slot != kEmpty && (slot & kTagMask) == slot_tag(h))
       __builtin_prefetch(keys + (slot & 0xffffffffu) * words_);
   }
   // Requires room (reserve) for one more key.
   template <class Keys>
   std::pair<std::uint32_t, bool> find_or_add_hashed(const Word* key, std::uint64_t h, Keys& keys) {
-    const Word tag = (h >> 32) << 32;
-    for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
+    const Word tag = slot_tag(h);
+    for (std::size_t i = home(h, mask_);; i = (i + 1) & mask_) {
       const Word slot = table_[i];
       if (slot == kEmpty) return {add_at(i, tag, key, keys), true};
-      if ((slot & ~Word{0xffffffff}) != tag) continue;
+      if ((slot & kTagMask) != tag) continue;
       const auto id = static_cast<std::uint32_t>(slot);
       const Word* k = keys.data() + std::size_t(id) * words_;
       if (words_ == 1) {  // most specs' states: one compare, no loop
@@ -127,18 +152,12 @@ class KeyIndex {
     table_.assign(capacity, kEmpty);
     mask_ = capacity - 1;
   }
-  // Rehashes from the keys, in id order: a sequential read.
-  void grow(const Word* keys) {
+  // From the old table's slots (see home()).
+  void grow() {
     LargeArray<Word> bigger(table_.size() * 2, kEmpty);
-    const std::size_t m = bigger.size() - 1;
-    for (std::size_t id = 0; id < count_; ++id) {
-      const std::uint64_t h = hash(keys + id * words_);
-      std::size_t i = h & m;
-      while (bigger[i] != kEmpty) i = (i + 1) & m;
-      bigger[i] = ((h >> 32) << 32) | id;
-    }
+    rehome(table_, bigger, kEmpty);
     table_ = std::move(bigger);
-    mask_ = m;
+    mask_ = table_.size() - 1;
   }
   std::size_t words_;
   std::size_t count_ = 0, mask_ = 0;
@@ -183,7 +202,7 @@ class SpanIndex {
   }
   // A multiply per element and one mix at the end (lists of residuals are
   // hashed three times per bundle); only the slots depend on it, not the ids.
-  // The low bits pick the slot, the high 32 are the tag.
+  // The high 32 bits are the tag, and its low bits pick the slot.
   static std::uint64_t hash(const T* key, std::size_t len) {
     std::uint64_t h = len;
     for (std::size_t i = 0; i < len; ++i) h = (h ^ std::uint64_t(key[i])) * 0x9e3779b97f4a7c15ull + (h >> 29);
@@ -200,7 +219,7 @@ class SpanIndex {
     const auto [i, found] = probe<kCheckLength>(key, len, h);
     if (found != kAbsent) return {found, false};
     const auto id = static_cast<std::uint32_t>(size());
-    slots_[i] = ((h >> 32) << 32) | id;
+    slots_[i] = slot_tag(h) | id;
     keys_.insert(keys_.end(), key, key + len);
     begin_.push_back(keys_.size());
     return {id, true};
@@ -212,12 +231,12 @@ class SpanIndex {
   template <bool kCheckLength>
   [[gnu::always_inline]] std::pair<std::size_t, std::uint32_t> probe(const T* key, std::size_t len,
                                                                       std::uint64_t h) const {
-    const Word tag = (h >> 32) << 32;
+    const Word tag = slot_tag(h);
     const std::size_t mask = slots_.size() - 1;
-    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+    for (std::size_t i = home(h, mask);; i = (i + 1) & mask) {
       const Word slot = slots_[i];
       if (slot == kEmpty) return {i, kAbsent};
-      if ((slot & ~Word{0xffffffff}) != tag) continue;
+      if ((slot & kTagMask) != tag) continue;
       const auto id = static_cast<std::uint32_t>(slot);
       const std::size_t b = begin_[id];
       const T* known = keys_.data() + b;
@@ -232,16 +251,12 @@ class SpanIndex {
       if (k == len) return {i, id};
     }
   }
-  // Rehashes from the keys, in id order.
+  // From the old table's slots (see home() above KeyIndex): the keys of
+  // example_outermost's residual lists were hashed again at each doubling,
+  // a seventh of what its list lookups cost.
   void grow() {
     std::vector<Word> bigger(std::max(first_slots_, slots_.size() * 2), kEmpty);
-    const std::size_t mask = bigger.size() - 1;
-    for (std::uint32_t id = 0; id < size(); ++id) {
-      const std::uint64_t h = hash(keys_.data() + begin_[id], begin_[id + 1] - begin_[id]);
-      std::size_t i = h & mask;
-      while (bigger[i] != kEmpty) i = (i + 1) & mask;
-      bigger[i] = ((h >> 32) << 32) | id;
-    }
+    rehome(slots_, bigger, kEmpty);
     slots_ = std::move(bigger);
   }
   std::size_t first_slots_;
