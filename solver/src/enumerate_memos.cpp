@@ -397,9 +397,8 @@ void TransitionMemos::fill_ranges(MoveCompletions::Range* out, const Word* xv, c
 
 MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
                                                  std::size_t num_patterns, SharedLists* lists) {
-  // Ranges are kept in 32 bits: past that, and when the memo does not pay, moves are not memoised.
-  const bool memoise =
-      move_memo_on_ && shared_memos_ && group_ != kNoTable && dep_ext_.size() < (std::size_t{1} << 31);
+  // Not memoised past kMemoisedWords, and when the memo does not pay.
+  const bool memoise = move_memo_on_ && shared_memos_ && group_ != kNoTable && dep_ext_.size() < kMemoisedWords;
   if (!memoise) {
     recording_ = false;  // a run names every move's entry
     unmemoised_ranges_.resize(num_patterns);
@@ -500,6 +499,7 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
   pattern_rows_known_ = false;
   shape_ = kNoShape;
   group_ = kNoTable;
+  dense_hits_ = false;
   recording_ = false;
   replay_ = nullptr;
   // A bundle without moves has no core solutions (Producer::search), so no
@@ -551,8 +551,23 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
   group_ = table;
   MoveGroup& g = move_groups_[table];
   const MoveReplayMutation mutation = g_replay_mutation.load(std::memory_order_relaxed);
+  const bool replays = mutation != MoveReplayMutation::Off && g.run_env == moves_id_ && g.run_end != kUnfinishedRun;
+#if defined(__BMI2__)
+  // A group whose first bundle had too few moves for its key's slots turns
+  // dense once the bundles that look their moves up (a replay looks up
+  // none) have met as many moves as a first bundle would have needed
+  // (example_outermost: 11.5 k moves of 2,012 bundles in a group with a
+  // 6-bit key whose first bundle had fewer than 4).
+  if (!replays && g.dense_at == kNotDense && !g.key_words.empty()) {
+    g.moves_met += num_moves;
+    if ((std::size_t{1} << g.key_bits) <= g.moves_met * kDenseSlotsPerMove &&
+        g_dense_moves_mutation.load(std::memory_order_relaxed) != DenseMovesMutation::NotLate)
+      make_dense(g);
+  }
+#endif
+  dense_hits_ = g.dense_at != kNotDense;
   if (mutation == MoveReplayMutation::Off) return;
-  if (g.run_env == moves_id_ && g.run_end != kUnfinishedRun) {
+  if (replays) {
     // Counted as the lookups they stand for: trim() judges the memo by them.
     move_lookups_ += num_moves;
     move_hits_ += num_moves;
@@ -570,6 +585,7 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
   g.run_env = moves_id_;
   g.run_begin = static_cast<std::uint32_t>(run_entries_.size());
   recording_ = true;
+  dense_hits_ = false;
   moves_left_ = num_moves;
   move_bytes_ += num_moves * sizeof(std::uint32_t);
 }
@@ -593,7 +609,7 @@ void TransitionMemos::set_move_keys(MoveGroup& g, std::size_t num_moves, SharedL
     bits += static_cast<unsigned>(std::popcount(mask));
     if (bits > kDenseMoveBits) break;
   }
-  if (bits > kDenseMoveBits || (std::size_t{1} << bits) > num_moves * kDenseSlotsPerMove) {
+  if (bits > kDenseMoveBits) {
     g.key_words.clear();
     return;
   }
@@ -601,16 +617,35 @@ void TransitionMemos::set_move_keys(MoveGroup& g, std::size_t num_moves, SharedL
     MoveGroup::KeyWord& top = g.key_words.back();
     top.mask &= ~(Word{1} << (std::bit_width(top.mask) - 1));
   }
-  // Reserved at once: each large allocation made malloc consolidate its
-  // free lists, and the doublings from a few slots cost water_reservoir 0.1 M.
-  if (dense_entries_.capacity() == 0) dense_entries_.reserve(kFirstDenseSlots);
-  g.dense_at = dense_entries_.size();
-  dense_entries_.resize(g.dense_at + (std::size_t{1} << bits), kNoEntry);
-  move_bytes_ += (std::size_t{1} << bits) * sizeof(std::uint32_t);
+  g.key_bits = bits;
+  // Else it hashes until its bundles have met enough moves (begin_moves()).
+  if ((std::size_t{1} << bits) <= num_moves * kDenseSlotsPerMove) make_dense(g);
 #else
   (void)num_moves;
 #endif
 }
+
+#if defined(__BMI2__)
+// The group's slots, with the entries its table holds so far: a move's key
+// gathered names the same entry the table gave it.
+void TransitionMemos::make_dense(MoveGroup& g) {
+  // Reserved at once: each large allocation made malloc consolidate its
+  // free lists, and the doublings from a few slots cost water_reservoir 0.1 M.
+  if (dense_entries_.capacity() == 0) dense_entries_.reserve(kFirstDenseSlots);
+  g.dense_at = dense_entries_.size();
+  dense_entries_.resize(g.dense_at + (std::size_t{1} << g.key_bits), kNoEntry);
+  move_bytes_ += (std::size_t{1} << g.key_bits) * sizeof(std::uint32_t);
+  const std::size_t n = g.entries.size();
+  const bool misplace = g_dense_moves_mutation.load(std::memory_order_relaxed) == DenseMovesMutation::LateMisplaced;
+  for (std::size_t e = 0; e < n; ++e) {
+    const Word* key = g.keys.data() + e * W_;
+    std::size_t bits = 0;
+    for (const MoveGroup::KeyWord& k : g.key_words)
+      bits |= static_cast<std::size_t>(_pext_u64(key[k.word], k.mask)) << k.shift;
+    dense_entries_[g.dense_at + bits] = static_cast<std::uint32_t>(misplace ? (e + 1) % n : e);
+  }
+}
+#endif
 
 void TransitionMemos::clear_move_memo() {
   move_pairs_index_.clear();

@@ -9,6 +9,10 @@
 // Owned by the Producer: one thread at a time.
 #pragma once
 
+#if defined(__BMI2__)
+#include <immintrin.h>
+#endif
+
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -49,8 +53,11 @@ void set_last_lists_mutation(LastListsMutation mutation);
 // Likewise for a move group's index by its moves' gathered key bits
 // (MoveGroup::dense_at): Off looks every move up by hashing (the reference),
 // DropBit gathers all but the key's top bit (two moves then share an
-// entry), which the tests must catch.
-enum class DenseMovesMutation { None, Off, DropBit };
+// entry), which the tests must catch. For a group made dense after its
+// first bundle (make_dense()): NotLate keeps it hashing (a reference),
+// LateMisplaced hands each entry the slot of the one before it, which the
+// tests must catch.
+enum class DenseMovesMutation { None, Off, DropBit, NotLate, LateMisplaced };
 void set_dense_moves_mutation(DenseMovesMutation mutation);
 
 // What the system's second phase needs for a pair (core pieces, x'-reading pieces).
@@ -147,6 +154,32 @@ class TransitionMemos {
   [[gnu::flatten]] MoveCompletions move_completions(const Word* xv, const Word* core,
                                                     const std::size_t* pattern_core, std::size_t num_patterns,
                                                     SharedLists* lists);
+  // Whether the bundle's group is dense and the bundle does not record its
+  // run (set by begin_moves()): then dense_move_completions() may stand for
+  // move_completions().
+  bool dense_hits() const { return dense_hits_; }
+  // The same as move_completions(), with a hit found inline, in the
+  // caller's loop over moves: the call, with the frame of the lookup, was a
+  // third of a hit's instructions (example_outermost: 18.6 k moves, 92 % of
+  // them hits in dense groups). A loop of its own: the check in every
+  // move's path cost the grid's moves, which are not memoised, 0.3 %.
+  MoveCompletions dense_move_completions(const Word* xv, const Word* core, const std::size_t* pattern_core,
+                                         std::size_t num_patterns, SharedLists* lists) {
+#if defined(__BMI2__)
+    if (dep_ext_.size() < kMemoisedWords) {
+      MoveGroup& g = move_groups_[group_];
+      std::size_t bits = 0;
+      for (const MoveGroup::KeyWord& k : g.key_words)
+        bits |= static_cast<std::size_t>(_pext_u64(xv[k.word], k.mask)) << k.shift;
+      if (const std::uint32_t entry = dense_entries_[g.dense_at + bits]; entry != kNoEntry) {
+        ++move_lookups_;
+        ++move_hits_;
+        return {g.ranges.data() + g.entries[entry].first, &g.entries[entry].list};
+      }
+    }
+#endif
+    return move_completions(xv, core, pattern_core, num_patterns, lists);
+  }
   // Whether this bundle repeats its group's run (see replay_): then its
   // moves, in order, are replayed_move()'s instead of move_completions()'s.
   bool replaying() const { return replay_ != nullptr; }
@@ -287,6 +320,8 @@ class TransitionMemos {
   };
   static constexpr unsigned kDenseInputBits = 12;
   std::uint32_t completion_entry(const Word* start, SharedLists* lists);
+  // Ranges are kept in 32 bits: past that, moves are not memoised.
+  static constexpr std::size_t kMemoisedWords = std::size_t{1} << 31;
   [[gnu::noinline]] void fill_ranges(MoveCompletions::Range* out, const Word* xv, const Word* core,
                                      const std::size_t* pattern_core, std::size_t num_patterns, SharedLists* lists);
   std::vector<ContextMemo> context_memos_;
@@ -340,8 +375,10 @@ class TransitionMemos {
       Word mask;
       unsigned shift;
     };
-    std::vector<KeyWord> key_words;
+    std::vector<KeyWord> key_words;  // kept while the group hashes, when it may turn dense
+    unsigned key_bits = 0;
     std::size_t dense_at = kNotDense;
+    std::size_t moves_met = 0;  // by its bundles while it hashes
     std::size_t key_mask_at = 0;  // W words of move_key_masks_: what a move's key keeps of x'
   };
   static constexpr std::size_t kNotDense = ~std::size_t{0};
@@ -352,11 +389,12 @@ class TransitionMemos {
   static constexpr std::size_t kFirstDenseSlots = std::size_t{1} << 14;
   std::vector<Word> move_key_masks_;  // likewise, for an allocation per group
   // Dense when the key has at most this many bits and the group's first
-  // bundle has at least 2^bits / kDenseSlotsPerMove moves: filling the
-  // slots must not cost more than the hashing it saves.
+  // bundle, or its bundles so far, have at least 2^bits / kDenseSlotsPerMove
+  // moves: filling the slots must not cost more than the hashing it saves.
   static constexpr unsigned kDenseMoveBits = 12;
   static constexpr std::size_t kDenseSlotsPerMove = 16;
   void set_move_keys(MoveGroup& g, std::size_t num_moves, SharedLists* lists);
+  void make_dense(MoveGroup& g);
   static constexpr FormulaId kNoRun = FormulaId(-1);
   static constexpr std::uint32_t kUnfinishedRun = ~std::uint32_t{0};
   // [context, shape, each pattern's core solution masked to what the
@@ -389,6 +427,7 @@ class TransitionMemos {
   std::vector<std::uint32_t> move_group_table_;  // per group: its index in move_groups_, or kNoTable
   std::vector<MoveGroup> move_groups_;
   std::uint32_t group_ = kNoTable;  // the bundle's group's table, or kNoTable: not memoised
+  bool dense_hits_ = false;         // see dense_hits()
   // A group's bundles with the same environment moves (the same moves_id_)
   // look up the same keys in the same order. The first bundle of a group's
   // table records its moves' entries as the group's run; a later bundle

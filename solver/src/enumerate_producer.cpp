@@ -100,7 +100,7 @@ void Producer::successors(BundleMoves& out) {
   // One loop per way of finding a move's completions, each compiled on its
   // own: a choice per move between the two cost the other specs' loops more
   // than it took (registers reloaded around the call).
-  auto expand = [&](std::size_t first, auto completions_of) {
+  auto expand = [&](std::size_t first, auto completions_of) __attribute__((always_inline)) {
     for (std::size_t m = first; m < num_moves; ++m) {
       const Word* xv = moves_.data() + m * W_;
       const MoveCompletions done = completions_of(xv);
@@ -159,6 +159,11 @@ void Producer::successors(BundleMoves& out) {
       out.ends.assign(known, 0);
     }
     expand(known, [&](const Word*) { return memos_.replayed_move(); });
+  } else if (memos_.dense_hits()) {
+    expand(0, [&](const Word* xv) {
+      return memos_.dense_move_completions(xv, bundle_.core.data(), bundle_.patterns.data(), bundle_.patterns.size(),
+                                           lists);
+    });
   } else {
     expand(0, [&](const Word* xv) {
       return memos_.move_completions(xv, bundle_.core.data(), bundle_.patterns.data(), bundle_.patterns.size(), lists);

@@ -511,4 +511,29 @@ TEST(BuildGame, DenselyIndexedMovesGiveTheSameGame) {
 #endif
 }
 
+// A move group whose first bundle had too few moves for its key's dense
+// slots hashes until its bundles have met enough, then turns dense
+// (TransitionMemos::make_dense), its slots filled from the entries its table
+// holds. example_outermost's largest group (2,012 bundles) does: the game
+// must be the one built with such groups kept hashing, with one thread and
+// two, and filling each slot with the entry before the one its key names
+// must change it.
+TEST(BuildGame, MoveGroupsMadeDenseLateGiveTheSameGame) {
+#if !defined(__BMI2__)
+  GTEST_SKIP() << "the dense move index needs BMI2";
+#else
+  using enumeration::DenseMovesMutation;
+  auto build = [](const Spec& s, unsigned threads, DenseMovesMutation m) {
+    return build_reduced_with(s, threads, enumeration::set_dense_moves_mutation, m);
+  };
+  const Spec outermost =
+      read_slugsin_file(test::data_path("slugs/example_outermost_fixed_point_unrealizability.slugsin"));
+  const GameGraph reference = build(outermost, 1, DenseMovesMutation::NotLate);
+  EXPECT_EQ(test::graph_difference(build(outermost, 1, DenseMovesMutation::None), reference), "");
+  EXPECT_EQ(test::graph_difference(build(outermost, 2, DenseMovesMutation::None), reference), "");
+  EXPECT_NE(test::graph_difference(build(outermost, 1, DenseMovesMutation::LateMisplaced), reference), "");
+#endif
+}
+
+
 }  // namespace gr1x
