@@ -72,8 +72,10 @@ inline void rehome(const From& from, To& to, Word empty) {
 // still differ in the tag's bits above it.
 class KeyIndex {
  public:
-  // `capacity`: the first table's slots, a power of two.
+  // `capacity`: the first table's slots, a power of two, or 0: no table
+  // until the first key comes (then kFirstSlots).
   explicit KeyIndex(std::size_t words, std::size_t capacity = 1024) : words_(words) { allocate(capacity); }
+  static constexpr std::size_t kFirstSlots = 64;
 
   // Returns the id of `key`, adding it (appending to `keys`) when new.
   template <class Keys>
@@ -154,7 +156,7 @@ class KeyIndex {
   }
   // From the old table's slots (see home()).
   void grow() {
-    LargeArray<Word> bigger(table_.size() * 2, kEmpty);
+    LargeArray<Word> bigger(std::max(table_.size() * 2, kFirstSlots), kEmpty);
     rehome(table_, bigger, kEmpty);
     table_ = std::move(bigger);
     mask_ = table_.size() - 1;

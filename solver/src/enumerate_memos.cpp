@@ -540,13 +540,15 @@ void TransitionMemos::begin_moves(std::size_t num_moves, const Word* core, const
   if (table == kNoTable) {
     table = static_cast<std::uint32_t>(move_groups_.size());
     MoveGroup& g = move_groups_.emplace_back(W_);
+    set_move_keys(g, num_moves, lists);
     // Room for this bundle's moves: most groups hold one bundle's, and
-    // growing four vectors move by move was an allocation per move.
-    g.keys.reserve(num_moves * W_);
+    // growing four vectors move by move was an allocation per move. A dense
+    // group keeps no keys (nor a table: water_reservoir's and CleanRooms'
+    // groups are dense, and the two allocations and frees were 0.3 % of them).
+    if (g.dense_at == kNotDense) g.keys.reserve(num_moves * W_);
     g.entries.reserve(num_moves);
     g.ranges.reserve(num_moves * num_patterns);
     move_bytes_ += 64 * sizeof(Word) + sizeof(MoveGroup);
-    set_move_keys(g, num_moves, lists);
   }
   group_ = table;
   MoveGroup& g = move_groups_[table];

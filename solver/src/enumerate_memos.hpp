@@ -190,9 +190,12 @@ class TransitionMemos {
   }
   // The replayed moves from the next one on whose lists are known, up to
   // `max`: their list ids into `out`, and the moves skipped. A move's list
-  // is all a replayed move with a known list needs: one load for it.
+  // is all a replayed move with a known list needs: one load for it. Out
+  // of line: inlined in Producer::successors, the loop kept its count on
+  // the stack (19 instructions a move, 15 here; CleanRooms replays 8.4 k
+  // moves with known lists).
   template <class Out>
-  std::size_t take_known_lists(std::size_t max, Out& out) {
+  [[gnu::noinline]] std::size_t take_known_lists(std::size_t max, Out& out) {
     const MoveGroup::Entry* entries = move_groups_[group_].entries.data();
     std::size_t m = 0;
     for (; m < max; ++m) {
@@ -351,7 +354,8 @@ class TransitionMemos {
   // for every group's first bundle, emptied for each; CleanRooms' second
   // bundles then missed, +7 % instructions.)
   struct MoveGroup {
-    explicit MoveGroup(std::size_t words) : index(words, 64) {}
+    // No table until a move is hashed: a dense group never hashes one.
+    explicit MoveGroup(std::size_t words) : index(words, 0) {}
     KeyIndex index;  // [x' masked] → entry
     std::vector<Word> keys;
     // Per entry: its ranges' offset and its list (one vector: a group's

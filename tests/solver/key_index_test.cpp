@@ -104,29 +104,33 @@ TEST(SpanIndex, HeadedKeysDifferingInTheirFirstElementStayDistinct) {
 // A growing table places its ids from the old table's tags alone (home()),
 // reading no key: ids stay in first-seen order and every key is found again
 // after each doubling, for one-word keys (the states of most specs) and
-// longer ones, in a KeyIndex from 16 slots and a SpanIndex from its default.
-// A grow that put a slot anywhere but on its key's probe path would make a
-// later lookup of that key miss and hand it a fresh id.
+// longer ones, in a KeyIndex from 16 slots or from none (a table made at
+// the first key) and a SpanIndex from its default. A grow that put a slot
+// anywhere but on its key's probe path would make a later lookup of that
+// key miss and hand it a fresh id.
 TEST(KeyIndex, GrowthKeepsEveryKeyFindable) {
   std::mt19937_64 rng(12);
-  for (const std::size_t words : {std::size_t{1}, std::size_t{3}}) {
-    SCOPED_TRACE(std::to_string(words) + " words");
-    KeyIndex index(words, 16);
-    std::vector<Word> keys;
-    std::map<std::vector<Word>, std::uint32_t> reference;
-    std::vector<Word> key(words);
-    for (int i = 0; i < 30000; ++i) {
-      for (Word& w : key) w = rng() % 20000;
-      const auto [it, fresh] = reference.try_emplace(key, static_cast<std::uint32_t>(reference.size()));
-      const auto [id, added] = index.find_or_add(key.data(), keys);
-      ASSERT_EQ(id, it->second) << "key " << i;
-      ASSERT_EQ(added, fresh) << "key " << i;
-    }
-    ASSERT_GT(index.bytes(), std::size_t{16} * sizeof(Word) * 1024);  // it grew, many times
-    for (const auto& [k, id] : reference) {
-      const auto [found, added] = index.find_or_add(k.data(), keys);
-      ASSERT_EQ(found, id);
-      ASSERT_FALSE(added);
+  for (const std::size_t slots : {std::size_t{16}, std::size_t{0}}) {
+    for (const std::size_t words : {std::size_t{1}, std::size_t{3}}) {
+      SCOPED_TRACE(std::to_string(words) + " words, " + std::to_string(slots) + " slots");
+      KeyIndex index(words, slots);
+      EXPECT_EQ(index.bytes(), slots * sizeof(Word));
+      std::vector<Word> keys;
+      std::map<std::vector<Word>, std::uint32_t> reference;
+      std::vector<Word> key(words);
+      for (int i = 0; i < 30000; ++i) {
+        for (Word& w : key) w = rng() % 20000;
+        const auto [it, fresh] = reference.try_emplace(key, static_cast<std::uint32_t>(reference.size()));
+        const auto [id, added] = index.find_or_add(key.data(), keys);
+        ASSERT_EQ(id, it->second) << "key " << i;
+        ASSERT_EQ(added, fresh) << "key " << i;
+      }
+      ASSERT_GT(index.bytes(), std::size_t{16} * sizeof(Word) * 1024);  // it grew, many times
+      for (const auto& [k, id] : reference) {
+        const auto [found, added] = index.find_or_add(k.data(), keys);
+        ASSERT_EQ(found, id);
+        ASSERT_FALSE(added);
+      }
     }
   }
 }
