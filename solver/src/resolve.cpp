@@ -340,6 +340,10 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
                                     ? enumeration::ProductMutation::WrongInitialMemory
                                 : mutation == detail::ResolveMutation::ProductWrongPredecessors
                                     ? enumeration::ProductMutation::WrongPredecessors
+                                : mutation == detail::ResolveMutation::ProductWrongMemoryTable
+                                    ? enumeration::ProductMutation::WrongMemoryTable
+                                : mutation == detail::ResolveMutation::ProductPrescanMiscount
+                                    ? enumeration::ProductMutation::PrescanMiscount
                                     : enumeration::ProductMutation::None;
   // θe unchanged and θs the previous one plus conjuncts over the memory
   // alone: the initial states are the previous ones with their memory.

@@ -4,6 +4,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_scan.h>
 
 #if defined(__BMI2__)
 #include <immintrin.h>
@@ -13,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <bit>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -200,6 +202,11 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     BundleId old_bundle;
     std::uint32_t m_constant = 0;        // the memory bits whose update is constant here
     std::array<const Bitset*, 4> sets{};  // else: the old successors where update j holds
+    // m' = m_start ^ (each read j's set bit at t) << j: m_constant with
+    // each non-constant j's negation, so an edge tests only the sets.
+    std::uint32_t m_start = 0;
+    std::uint32_t num_read = 0;
+    std::array<std::uint8_t, 4> read{};
   };
   std::vector<ProductBundle> bundles;
   std::vector<std::uint32_t> bundle_of(std::size_t(nb0) << split.size(), kNone);  // (old bundle, split bits) → bundle
@@ -226,13 +233,9 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   std::uint32_t mutated_bundle = kNone;
   std::size_t mutated_update = 0;
   auto next_memory = [&](const ProductBundle& pb, StateId t, bool first_edge, std::uint32_t b) {
-    std::uint32_t m = pb.m_constant;
-    for (std::size_t j = 0; j < mb; ++j)
-      if (pb.sets[j]) {
-        bool value = pb.sets[j]->test(t);
-        if (first_edge && b == mutated_bundle && j == mutated_update) value = !value;
-        m |= std::uint32_t(value != updates[j].negated) << j;
-      }
+    std::uint32_t m = pb.m_start;
+    for (std::uint32_t k = 0; k < pb.num_read; ++k) m ^= std::uint32_t{pb.sets[pb.read[k]]->test(t)} << pb.read[k];
+    if (first_edge && b == mutated_bundle) m ^= 1u << mutated_update;
     return m;
   };
   // The dense key reads the valuation only for old variables that split.
@@ -274,9 +277,12 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       if (it == update_sets.end())
         it = update_sets.emplace(r, states_satisfying(eval.residuals(), r, previous, previous_columns)).first;
       pb.sets[j] = &it->second;
+      pb.m_start |= std::uint32_t{updates[j].negated} << j;
+      pb.read[pb.num_read++] = static_cast<std::uint8_t>(j);
       if (mutation == ProductMutation::WrongUpdateOnOneEdge && mutated_bundle == kNone)
         mutated_bundle = slot, mutated_update = j;
     }
+    pb.m_start |= pb.m_constant;
     bundles.push_back(pb);
   };
   // Every initial pair is in g.init_states (a pair again: its bundle is
@@ -474,85 +480,107 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     const std::uint32_t pairs = 1u << mb;  // t's pairs: 2^mb bits, within one word (2^mb divides 64)
     return static_cast<std::uint32_t>((reached.word(q / 64) >> (q % 64)) & ((std::uint64_t{1} << pairs) - 1));
   };
-  // Pass 1: how many product edges enter t's pairs (each old entry, once
-  // per product bundle over its bundle), at the first of t's pairs in
-  // pred_begin (0 at the others); a scan then makes that slot the start of
-  // t's block, after those of the states before it. (Every pair's slot is
-  // written here: no array of the old states' size is touched for the
-  // first time, which on a fresh mapping costs more than the longer scan.)
+  // The memory an edge into t gets from over entry i, given update_list's
+  // bits at t (at_t, when the sets fit in a word).
+  auto next_memory_at = [&](std::uint32_t i, std::uint64_t at_t, StateId t) {
+    const std::uint32_t code = over[i].code;
+    std::uint32_t m = code & 15u;
+    for (std::size_t j = 0; j < mb; ++j)
+      if (const std::uint32_t set = (code >> (4 + 7 * j)) & 127u) {
+        const bool value = sets_fit ? (at_t >> (set - 1)) & 1u : update_list[over_sets[i][j]]->test(t);
+        m |= std::uint32_t(value != updates[j].negated) << j;
+      }
+    return m;
+  };
+  // With few sets (one in the mailbot's), that memory for every over entry
+  // and every value of at_t, made once: decoding the update per entry was
+  // the hottest part of the loop (perf, 4.18 M states).
+  const bool tabled = sets_fit && (std::uint64_t(nb) << update_list.size()) <= (std::uint64_t{1} << 22);
+  const std::uint64_t rows = std::uint64_t{1} << (tabled ? update_list.size() : 0);
+  std::vector<std::uint8_t> memory_table(tabled ? nb * rows : 0);
+  for (std::size_t row = 0, at = 0; at < memory_table.size(); ++row)
+    for (std::uint32_t i = 0; i < nb; ++i, ++at)
+      memory_table[at] = static_cast<std::uint8_t>(next_memory_at(i, row, 0));
+  // t's entries written in t's block, per pair in choice order. One scan:
+  // where a block starts is the count of the entries before it (each old
+  // entry, once per product bundle over its bundle), which parallel_scan's
+  // pre-scan counts only for the ranges it splits off to another thread,
+  // where two passes (count, then fill) read every old entry twice. The
+  // product has one entry per edge (fewer under WrongPredecessors: the
+  // array is cut to the count).
   g.pred_begin.resize_for_overwrite(n + 1);
-  const std::size_t pred_grain = 4096;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n0, pred_grain), [&](const auto& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      const std::uint32_t bits = memory_bits(static_cast<StateId>(t));
-      if (!bits) continue;
-      std::uint32_t total = 0;
-      for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
-        const std::uint32_t ob = bundle_of_choice(previous.pred_choices[k]);
-        total += over_end(ob) - over_begin[ob];
-      }
-      const StateId first = id_of(static_cast<std::uint32_t>(t << mb));
-      g.pred_begin[first] = total;
-      for (int j = 1; j < std::popcount(bits); ++j) g.pred_begin[first + static_cast<StateId>(j)] = 0;
-    }
-  });
-  std::uint32_t edges_before = 0;
-  for (std::size_t p = 0; p < n; ++p) {
-    const std::uint32_t count = g.pred_begin[p];
-    g.pred_begin[p] = edges_before;
-    edges_before += count;
-  }
-  g.pred_begin[n] = edges_before;
-  // Pass 2: t's entries as (m', choice), sorted, written in t's block; the
-  // pairs' list starts from the counts.
-  g.pred_choices.resize_for_overwrite(edges_before);  // the number of product edges
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n0, pred_grain), [&](const auto& r) {
-    std::vector<std::uint64_t> entries;
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      const std::uint32_t bits = memory_bits(static_cast<StateId>(t));
-      if (!bits) continue;
-      std::uint64_t at_t = 0;  // update_list's bits at t
-      if (sets_fit)
-        for (std::size_t i = 0; i < update_list.size(); ++i) at_t |= std::uint64_t{update_list[i]->test(t)} << i;
-      entries.clear();
-      for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
-        const ChoiceId oc = previous.pred_choices[k];
-        const std::uint32_t ob = bundle_of_choice(oc);
-        // The mutated edge (the first of its bundle): the edges pass flips it.
-        const bool first_edge = mutated_bundle != kNone && oc == previous.bundle_choices[ob] &&
-                                previous.successors[previous.choice_edges[oc]] == t;
-        for (std::uint32_t i = over_begin[ob], end = over_end(ob); i < end; ++i) {
-          const Over o = over[i];
-          std::uint32_t m = o.code & 15u;
-          for (std::size_t j = 0; j < mb; ++j)
-            if (const std::uint32_t set = (o.code >> (4 + 7 * j)) & 127u) {
-              bool value = sets_fit ? (at_t >> (set - 1)) & 1u : update_list[over_sets[i][j]]->test(t);
-              if (first_edge && over_bundle[i] == mutated_bundle && j == mutated_update) value = !value;
-              m |= std::uint32_t(value != updates[j].negated) << j;
+  g.pred_choices.resize_for_overwrite(bundle_edges[nb]);
+  // Small games in ranges of a few states, so that their tests see the
+  // pre-scan run when another thread takes a range.
+  const std::size_t pred_grain = std::clamp<std::size_t>(n0 / 64, 1, 4096);
+  const std::uint32_t num_entries = tbb::parallel_scan(
+      tbb::blocked_range<std::size_t>(0, n0, pred_grain), std::uint32_t{0},
+      [&](const tbb::blocked_range<std::size_t>& r, std::uint32_t at, bool final_scan) {
+        if (!final_scan) {
+          for (std::size_t t = r.begin(); t != r.end(); ++t) {
+            if (!memory_bits(static_cast<StateId>(t))) continue;
+            for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
+              const std::uint32_t ob = bundle_of_choice(previous.pred_choices[k]);
+              at += over_end(ob) - over_begin[ob];
             }
-          entries.push_back((std::uint64_t{m} << 32) | (o.base + oc));
+          }
+          // The mutation's count stays within the array: the blocks after it start early.
+          return mutation == ProductMutation::PrescanMiscount && at > 0 ? at - 1 : at;
         }
-      }
-      if (entries.size() > 24) {
-        std::sort(entries.begin(), entries.end());
-      } else {  // a few: insertion sort
-        for (std::size_t i = 1; i < entries.size(); ++i) {
-          const std::uint64_t x = entries[i];
-          std::size_t j = i;
-          for (; j > 0 && entries[j - 1] > x; --j) entries[j] = entries[j - 1];
-          entries[j] = x;
+        // t's entries by their memory value m' (their pair), each list then
+        // sorted into choice order: one sort of all (m', choice) keys moved
+        // the entries of one m' past the other's (its shifts 69 → 23 M
+        // instructions over the mailbot_pickups products to 2.18 M states).
+        std::array<std::vector<ChoiceId>, 16> by_memory;
+        for (std::size_t t = r.begin(); t != r.end(); ++t) {
+          const std::uint32_t bits = memory_bits(static_cast<StateId>(t));
+          if (!bits) continue;
+          std::uint64_t at_t = 0;  // update_list's bits at t
+          if (sets_fit)
+            for (std::size_t i = 0; i < update_list.size(); ++i) at_t |= std::uint64_t{update_list[i]->test(t)} << i;
+          const std::uint64_t row = mutation == ProductMutation::WrongMemoryTable ? ~at_t & (rows - 1) : at_t;
+          const std::uint8_t* memory_row = tabled ? memory_table.data() + row * nb : nullptr;
+          std::uint32_t met = 0;  // the memory values of t's entries
+          for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
+            const ChoiceId oc = previous.pred_choices[k];
+            const std::uint32_t ob = bundle_of_choice(oc);
+            // The mutated edge (the first of its bundle): the edges pass flips it.
+            const bool first_edge = mutated_bundle != kNone && oc == previous.bundle_choices[ob] &&
+                                    previous.successors[previous.choice_edges[oc]] == t;
+            for (std::uint32_t i = over_begin[ob], end = over_end(ob); i < end; ++i) {
+              std::uint32_t m = tabled ? memory_row[i] : next_memory_at(i, at_t, static_cast<StateId>(t));
+              if (first_edge && over_bundle[i] == mutated_bundle) m ^= 1u << mutated_update;
+              met |= 1u << m;
+              by_memory[m].push_back(over[i].base + oc);
+            }
+          }
+          // An entry whose pair is not reached (none, but under
+          // WrongMemoryTable) is dropped.
+          StateId id = id_of(static_cast<std::uint32_t>(t << mb));
+          for (std::uint32_t pairs = bits; pairs; pairs &= pairs - 1) {
+            g.pred_begin[id++] = at;
+            const std::vector<ChoiceId>& list = by_memory[static_cast<std::size_t>(std::countr_zero(pairs))];
+            ChoiceId* const first = g.pred_choices.data() + at;
+            at += static_cast<std::uint32_t>(list.size());
+            if (list.size() > 24) {
+              std::copy(list.begin(), list.end(), first);
+              std::sort(first, first + list.size());
+            } else {  // a few: each inserted in place as it is copied
+              for (std::size_t i = 0; i < list.size(); ++i) {
+                const ChoiceId x = list[i];
+                std::size_t j = i;
+                for (; j > 0 && first[j - 1] > x; --j) first[j] = first[j - 1];
+                first[j] = x;
+              }
+            }
+          }
+          for (; met; met &= met - 1) by_memory[static_cast<std::size_t>(std::countr_zero(met))].clear();
         }
-      }
-      StateId id = id_of(static_cast<std::uint32_t>(t << mb));
-      std::uint32_t at = g.pred_begin[id];
-      std::size_t e = 0;
-      for (std::uint32_t m = 0; m <= memory_mask; ++m) {
-        if (!((bits >> m) & 1u)) continue;
-        g.pred_begin[id++] = at;
-        for (; e < entries.size() && (entries[e] >> 32) == m; ++e) g.pred_choices[at++] = static_cast<ChoiceId>(entries[e]);
-      }
-    }
-  });
+        return at;
+      },
+      std::plus<std::uint32_t>());
+  g.pred_begin[n] = num_entries;
+  g.pred_choices.resize_for_overwrite(num_entries);
   return true;
 }
 

@@ -63,6 +63,8 @@ enum class ProductMutation : std::uint8_t {
   WrongUpdateOnOneEdge,  // m' flipped on the first edge whose update is not constant
   WrongInitialMemory,    // the initial states' memory bits flipped
   WrongPredecessors,     // the predecessor lists read only the first product bundle over each previous bundle
+  WrongMemoryTable,      // the predecessor scan's memory table read at the complement of the sets' bits at t
+  PrescanMiscount,       // the predecessor scan's pre-scan (of a range another thread took) one entry short
 };
 
 // Builds the product of `previous` (a game whose first `previous_vars`

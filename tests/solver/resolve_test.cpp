@@ -918,5 +918,20 @@ TEST(LargeArray, HugePagesAreAdvisedOnlyWhenOn) {
   advise_huge_pages(before);
 }
 
+// The product's predecessor scan reads t's next memories from a table (per
+// product bundle over an old one and value of the update sets' bits at t):
+// the table read at another value must show in the predecessor check.
+TEST(Resolve, MutationProductWrongMemoryTableIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductWrongMemoryTable, {Change::Goals, Change::Memory}), 0u);
+}
+
+// Where a range of the scan starts is counted by a pre-scan only when
+// another thread takes the range (tbb::parallel_scan): a count one short
+// there must show, which needs a second core.
+TEST(Resolve, MutationProductPrescanMiscountIsCaught) {
+  if (tbb::this_task_arena::max_concurrency() < 2) GTEST_SKIP() << "the pre-scan runs only beside a second thread";
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductPrescanMiscount, {Change::Goals, Change::Memory}), 0u);
+}
+
 }  // namespace
 }  // namespace gr1x

@@ -131,6 +131,8 @@ enum class ResolveMutation {
   BundleColumnAnyVariable,   // a column read off one state per bundle also for a variable that keys no bundle
   StaleVerdict,              // the previous verdict kept whenever the initial states are the same (W changed or not)
   ProductLiftedGoalInAnotherSlot,  // the memory product: the lifted previous goals rotated among their new slots
+  ProductWrongMemoryTable,   // the memory product: the predecessor scan's next memories read for the other values of the sets at t
+  ProductPrescanMiscount,    // the memory product: a predecessor range pre-scanned for another thread counted one entry short
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
