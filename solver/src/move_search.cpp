@@ -925,6 +925,8 @@ MoveSearch::MoveSearch(PieceCompiler& compiler, std::size_t num_slots)
   reset_dynamic();
 }
 
+MoveSearch::~MoveSearch() = default;
+
 namespace {
 void mark_slots(const Pieces& p, Word* out) {
   const std::size_t W = p.unit_pos.size();
@@ -1241,8 +1243,10 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
   return true;
 }
 
-bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const {
+bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue, std::size_t depth) const {
   const std::size_t W = words_;
+  bool first_pass = true;
+  const bool mask_runs = mask_runs_;
   for (;;) {
     while (!queue.empty()) {
       const std::uint32_t lit = queue.back();
@@ -1309,8 +1313,10 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
       open_count = branch_open_;
       open_literal = branch_literal_;
     };
-    auto mask_pass = [&](const std::vector<std::pair<Word, Word>>& masks) __attribute__((always_inline)) {
-      for (const auto *m = masks.data(), *end = m + masks.size(); m != end; ++m) {
+    // With `keep`, the clauses left open (not forcing) are written at `out`,
+    // at most where they are read from.
+    auto mask_pass = [&](const Mask* m, const Mask* end, Mask*& out, bool keep) __attribute__((always_inline)) {
+      for (; m != end; ++m) {
         if (satisfied.meets(&m->first)) continue;
         const Word pos = m->first, neg = m->second;
         const Word open = (pos | neg) & unassigned;
@@ -1322,21 +1328,43 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
           forced = true;
           unassigned = ~assigned[0];
           satisfied = PairTest(assigned[0] & value[0], assigned[0] & ~value[0]);
-        } else if (open_count > 2) {  // otherwise no open clause can be shorter
-          const int count = std::popcount(open);
-          if (count < open_count) {
-            open_count = count;
-            open_literal = lit;
+        } else {
+          if (keep) *out++ = {pos, neg};
+          if (open_count > 2) {  // otherwise no open clause can be shorter
+            const int count = std::popcount(open);
+            if (count < open_count) {
+              open_count = count;
+              open_literal = lit;
+            }
           }
         }
       }
       return true;
     };
-    if (W == 1 && static_masks_ordered_ && masks_ordered_) {
+    if (mask_runs) {
+      // Below the root and on a second pass, the open clauses alone (open_runs_).
+      start_masks();
+      Mask** const runs = open_runs_.get() + depth;
+      Mask* out = runs[0];
+      const bool ok = !first_pass ? mask_pass(runs[0], runs[1], out, true)
+                      : depth     ? mask_pass(runs[-1], runs[0], out, true)
+                                  : mask_pass(static_clause_masks_.data(), static_clause_masks_.data() + static_clause_masks_.size(), out, true) &&
+                                        mask_pass(clause_masks_.data(), clause_masks_.data() + clause_masks_.size(), out, true);
+      if (!ok) {
+        queue.clear();
+        return false;
+      }
+      first_pass = false;
+      runs[1] = out;
+      branch_open_ = open_count;
+      branch_literal_ = open_literal;
+    } else if (W == 1 && static_masks_ordered_ && masks_ordered_) {
       // Both lists in one pass, its locals set up once (CleanRooms: 2.3
       // list passes per propagate(), 5.6 clauses per pass).
       start_masks();
-      if (!mask_pass(static_clause_masks_) || !mask_pass(clause_masks_)) {
+      Mask* unused = nullptr;
+      if (!mask_pass(static_clause_masks_.data(), static_clause_masks_.data() + static_clause_masks_.size(), unused, false) ||
+          !mask_pass(clause_masks_.data(), clause_masks_.data() + clause_masks_.size(), unused, false)) {
         queue.clear();
         return false;
       }
@@ -1350,7 +1378,9 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
         if (list.empty()) continue;
         if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
           start_masks();
-          if (!mask_pass(which ? clause_masks_ : static_clause_masks_)) {
+          const std::vector<Mask>& masks = which ? clause_masks_ : static_clause_masks_;
+          Mask* unused = nullptr;
+          if (!mask_pass(masks.data(), masks.data() + masks.size(), unused, false)) {
             queue.clear();
             return false;
           }
@@ -1463,7 +1493,7 @@ bool MoveSearch::emit(const Word* assigned, const Word* value) {
 
 bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   ++nodes_;
-  if (!propagate(assigned, value, queue_)) return true;
+  if (!propagate(assigned, value, queue_, depth)) return true;
   const std::size_t W = words_;
   // Branch on the shortest open clause (propagate() found it): propagation
   // then settles the rest.
@@ -1483,6 +1513,7 @@ bool MoveSearch::search(Word* assigned, Word* value, std::size_t depth) {
   }
   if (branch == UINT32_MAX) return emit(assigned, value);
 
+  if (open_masks_mutation_ && mask_runs_ && open_runs_[depth + 1] != open_runs_[depth]) --open_runs_[depth + 1];
   // Frames never move: enumerate() sized the stack for the deepest branch.
   Word* a = stack_.data() + (depth + 1) * 2 * W;
   Word* v = a + W;
@@ -1535,7 +1566,19 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
     assign_unassigned(assigned, value, w, pos & open, 0, queue_);
     assign_unassigned(assigned, value, w, neg & open, 1, queue_);
   }
-  if (product_applies_ < 0) product_applies_ = product_mode_ != ProductMode::Joint && product_applies();
+  if (product_applies_ < 0) {  // once per load
+    product_applies_ = product_mode_ != ProductMode::Joint && product_applies();
+    const std::size_t masks = static_clause_masks_.size() + clause_masks_.size();
+    mask_runs_ = W == 1 && static_masks_ordered_ && masks_ordered_ && masks >= kMaskRunsFrom;
+    // Room for the deepest run: each branch assigns a new slot, so a search
+    // is at most slots_ + 2 nodes deep, and a run is at most the root's.
+    if (const std::size_t room = (slots_ + 2) * masks; mask_runs_ && open_masks_room_ < room) {
+      open_masks_room_ = std::max(room, 2 * open_masks_room_);
+      open_masks_.reset(new Mask[open_masks_room_]);
+      if (!open_runs_) open_runs_.reset(new Mask*[slots_ + 3]);
+      open_runs_[0] = open_masks_.get();
+    }
+  }
   if (product_applies_) return enumerate_product(assigned, value);
   return search(assigned, value, 0);
 }
@@ -1563,7 +1606,7 @@ bool MoveSearch::product_applies() const {
 // The root as search() takes it; then the first list's search from the
 // root's state, and below each of its leaves the next list's, and so on.
 bool MoveSearch::enumerate_product(Word* assigned, Word* value) {
-  if (!propagate(assigned, value, queue_)) {
+  if (!propagate(assigned, value, queue_, 0)) {
     ++nodes_;
     return true;
   }

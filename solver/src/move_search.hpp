@@ -284,6 +284,7 @@ class SolutionSink {
 class MoveSearch {
  public:
   MoveSearch(PieceCompiler& compiler, std::size_t num_slots);
+  ~MoveSearch();
 
   void add_static(const Pieces& p);
   void reset_dynamic();
@@ -314,6 +315,10 @@ class MoveSearch {
     product_mode_ = mode;
     product_applies_ = -1;
   }
+  // Tests only: a node hands its children its open clause masks but the
+  // last one (tests/solver/move_search_test.cpp must then see other
+  // solutions).
+  void set_open_masks_mutation(bool on) { open_masks_mutation_ = on; }
 
  private:
   struct Dnf {
@@ -327,7 +332,17 @@ class MoveSearch {
   template <bool kOneWord>
   DnfStatus dnf_status_in(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
                           std::size_t& alive_cube) const;
-  bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue) const;
+  // With mask_runs_, the one-word clause masks a search node at `depth`
+  // may still find open: open_runs_[depth - 1] up to open_runs_[depth],
+  // its parent's open ones (at the root, the static and the dynamic
+  // lists). A clause satisfied at a node is satisfied below it, so
+  // propagate() passes over these alone, in the lists' order, and leaves
+  // the ones its last pass found open from open_runs_[depth] up to
+  // open_runs_[depth + 1] (in place on a second pass): its children's
+  // (example_outermost passed 6.6 clauses a pass, 9 in 10 of them
+  // satisfied; water_reservoir's adder CNF 63).
+  using Mask = std::pair<Word, Word>;
+  bool propagate(Word* assigned, Word* value, std::vector<std::uint32_t>& queue, std::size_t depth) const;
   bool dnf_pass_one_word(Word* assigned, Word* value, std::vector<std::uint32_t>& queue, bool& forced) const;
   bool assign(Word* assigned, Word* value, std::uint32_t lit, std::vector<std::uint32_t>& queue) const;
   void assign_unassigned(Word* assigned, Word* value, std::size_t w, Word m, int sign,
@@ -389,6 +404,19 @@ class MoveSearch {
   // increase is passed literal by literal.
   std::vector<std::pair<Word, Word>> static_clause_masks_, clause_masks_;
   bool static_masks_ordered_ = true, masks_ordered_ = true;
+  // Whether propagate() keeps runs of open clauses (set with
+  // product_applies_, once per load): with a few clauses, a pass over them
+  // all costs less than keeping the open ones (evasion's 25,000 searches
+  // are one node each).
+  bool mask_runs_ = false;
+  static constexpr std::size_t kMaskRunsFrom = 4;
+  // The runs, one per depth on the way down (open_runs_[d] is where depth
+  // d's begins), with room for the deepest (made once per load), so they
+  // never move during a search.
+  std::unique_ptr<Mask[]> open_masks_;
+  std::size_t open_masks_room_ = 0;
+  std::unique_ptr<Mask*[]> open_runs_;
+  bool open_masks_mutation_ = false;
   std::vector<std::uint32_t> generals_;
   std::vector<Dnf> dnfs_;
   std::vector<Word> dnf_words_;

@@ -436,3 +436,70 @@ TEST(MoveSearchImplications, OneWordSearchesAsTwoWords) {
 
 }  // namespace
 }  // namespace gr1x
+
+namespace gr1x {
+namespace {
+
+// Below its root a one-word search passes over the clauses its parent
+// left open alone (MoveSearch's runs of open clause masks): random static
+// and per-round clauses, long enough for the runs, searched from random
+// fixed values with one word and with two (no runs) must give the same
+// solutions in the same order and the same node count; a node handing its
+// children its open clauses but the last (the mutation) must not.
+std::vector<std::uint64_t> clause_run_rounds(std::size_t slots, std::uint32_t seed, bool mutation) {
+  std::mt19937 rng(seed);
+  FormulaStore store;
+  PieceCompiler compiler(store, slots);
+  MoveSearch search(compiler, slots);
+  search.set_open_masks_mutation(mutation);
+  auto clause = [&](std::size_t length) {
+    std::vector<FormulaId> lits;
+    for (std::size_t i = 0; i < length; ++i) {
+      const FormulaId v = store.var(static_cast<VarId>(rng() % 12));
+      lits.push_back(rng() % 2 ? store.negate(v) : v);
+    }
+    return store.disj(lits);
+  };
+  std::vector<FormulaId> fixed;
+  for (int i = 0; i < 4; ++i) fixed.push_back(clause(3 + rng() % 2));
+  search.add_static(compiler.pieces(store.conj(fixed)));
+  std::vector<std::uint32_t> decision;
+  for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
+  search.set_decision_slots(decision);
+  const std::size_t W = (slots + 63) / 64;
+  std::vector<std::uint64_t> out;
+  for (int round = 0; round < 10; ++round) {
+    std::vector<FormulaId> dynamic;
+    for (int i = 0, n = 4 + static_cast<int>(rng() % 6); i < n; ++i) dynamic.push_back(clause(2 + rng() % 3));
+    search.reset_dynamic();
+    search.add_dynamic(compiler.pieces(store.conj(dynamic)));
+    std::vector<Word> mask(W, 0), value(W, 0);
+    for (int i = 0; i < round % 3; ++i) {
+      const auto s = static_cast<std::uint32_t>(rng() % 12);
+      mask[0] |= Word{1} << s;
+      if (rng() % 2) value[0] |= Word{1} << s;
+    }
+    search.enumerate(mask.data(), value.data(), [&](const Word* v) {
+      out.push_back(v[0]);
+      return true;
+    });
+    out.push_back(~Word{0} - search.search_nodes());  // the round's end
+  }
+  return out;
+}
+
+TEST(MoveSearchClauses, OpenClauseRunsSearchAsFullPasses) {
+  bool mutation_seen = false;
+  std::size_t total = 0;
+  for (std::uint32_t seed = 1; seed <= 200; ++seed) {
+    const auto two_words = clause_run_rounds(100, seed, false);
+    ASSERT_EQ(clause_run_rounds(12, seed, false), two_words) << "seed " << seed;
+    mutation_seen = mutation_seen || clause_run_rounds(12, seed, true) != two_words;
+    total += two_words.size();
+  }
+  EXPECT_TRUE(mutation_seen);
+  EXPECT_GT(total, 20000u);
+}
+
+}  // namespace
+}  // namespace gr1x
