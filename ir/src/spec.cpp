@@ -117,6 +117,9 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   // nor the search for complements has anything to do.
   bool increasing = true, negations = false;
   FormulaId last = 0;  // flat's last operand so far (ids 0 and 1 are never kept)
+  // A bit per operand id modulo 64: a negation whose operand's bit is clear
+  // has no complement among them (no search).
+  std::uint64_t present = 0;
   for (std::size_t j = 0; j < fs.size(); ++j) {
     const FormulaId f = fs[j];
     if (f == unit) continue;
@@ -130,10 +133,12 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
       out = std::copy(kids.begin(), kids.end(), flat.data() + kept);
       increasing = increasing && last < kids.front();
       negations = true;  // not looked at
+      for (FormulaId k : kids) present |= std::uint64_t{1} << (k % 64);
       last = kids.back();
     } else {
       increasing = increasing && last < f;
       negations = negations || kind == Op::Not;
+      present |= std::uint64_t{1} << (f % 64);
       *out++ = f;
       last = f;
     }
@@ -167,7 +172,9 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   if (negations)
     for (auto it = flat.begin(); it != end; ++it) {
       const auto& n = nodes_[*it];
-      if (n.op == Op::Not && std::binary_search(flat.begin(), it, children_[n.first])) return zero;
+      if (n.op != Op::Not) continue;
+      const FormulaId a = children_[n.first];
+      if (((present >> (a % 64)) & 1u) && std::binary_search(flat.begin(), it, a)) return zero;
     }
   if (size == 0) return unit;
   if (size == 1) return flat[0];

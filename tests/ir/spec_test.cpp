@@ -125,5 +125,52 @@ TEST(FormulaStore, NaryFlattensIntoItsBufferAtEverySize) {
   }
 }
 
+// nary() searches for a negation's operand only when some operand has the
+// same id modulo 64 (a bit per operand, set for a flattened operand's kids
+// too). Over 150 variables and their negations, ids collide modulo 64 and
+// complements come from operands and from flattened kids alike: a
+// complement pair gives the absorbing constant, and no pair leaves the
+// flattened set, sorted and unique.
+TEST(FormulaStore, NaryFindsEveryComplementPair) {
+  FormulaStore s;
+  std::vector<FormulaId> literals;
+  for (VarId v = 0; v < 150; ++v) {
+    literals.push_back(s.var(v));
+    literals.push_back(s.negate(literals.back()));
+  }
+  std::mt19937 rng(17);
+  std::size_t pairs = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const bool is_and = k % 2 == 0;
+    std::vector<FormulaId> operands, flat;
+    const std::size_t span = k % 3 == 0 ? 20 : literals.size();  // few variables: pairs are frequent
+    for (std::size_t n = 2 + rng() % 8; operands.size() < n;) {
+      std::vector<FormulaId> kids;
+      for (std::size_t m = rng() % 4 == 0 ? 2 + rng() % 5 : 1; kids.size() < m;) kids.push_back(literals[rng() % span]);
+      const FormulaId f = kids.size() == 1 ? kids[0] : is_and ? s.conj(kids) : s.disj(kids);
+      if (f == FormulaStore::kTrue || f == FormulaStore::kFalse) continue;
+      operands.push_back(f);
+      if (s.node(f).op == (is_and ? Op::And : Op::Or)) flat.insert(flat.end(), s.children(f).begin(), s.children(f).end());
+      else flat.push_back(f);
+    }
+    std::sort(flat.begin(), flat.end());
+    flat.erase(std::unique(flat.begin(), flat.end()), flat.end());
+    bool pair = false;
+    for (FormulaId f : flat)
+      pair = pair || (s.node(f).op == Op::Not && std::binary_search(flat.begin(), flat.end(), s.children(f)[0]));
+    pairs += pair;
+    const FormulaId f = is_and ? s.conj(operands) : s.disj(operands);
+    if (pair) {
+      EXPECT_EQ(f, is_and ? FormulaStore::kFalse : FormulaStore::kTrue) << "call " << k;
+    } else if (flat.size() == 1) {
+      EXPECT_EQ(f, flat[0]);
+    } else {
+      const auto kids = s.children(f);
+      ASSERT_EQ(std::vector<FormulaId>(kids.begin(), kids.end()), flat) << "call " << k;
+    }
+  }
+  EXPECT_GT(pairs, 500u);
+}
+
 }  // namespace
 }  // namespace gr1x
