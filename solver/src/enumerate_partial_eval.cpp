@@ -158,6 +158,33 @@ const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f)
   s.known = true;
   s.split = supports_[f].split;
   s.plan = supports_[f].plan;
+  // One word of variables: the support is the Or of the kids' masks, its
+  // variables the mask's bits in order, not a search per variable and a
+  // sort per node (water_reservoir's adders: 69 k instructions).
+  if (ctx_.words == 1) {
+    Word mask = 0;
+    if (n.op == Op::Var) {
+      if (!n.primed) mask = Word{1} << n.var;
+    } else {
+      for (FormulaId k : ctx_.store.children(f)) {
+        const NodeSupport& ks = node_support(k);
+        if ((s.wide = ks.wide)) break;
+        mask |= ks.mask;
+      }
+    }
+    s.wide = s.wide || std::size_t(std::popcount(mask)) > kSupportMemoVars;
+    if (!s.wide) {
+      s.first = static_cast<std::uint32_t>(support_vars_.size());
+      s.size = static_cast<std::uint8_t>(std::popcount(mask));
+      for (Word m = mask; m; m &= m - 1) support_vars_.push_back(static_cast<VarId>(std::countr_zero(m)));
+      if (mask) {
+        s.word = 0;
+        s.mask = mask;
+      }
+    }
+    supports_[f] = s;
+    return supports_[f];
+  }
   std::array<VarId, kSupportMemoVars> vars{};
   std::size_t count = 0;
   auto add = [&](VarId v) {
@@ -396,6 +423,17 @@ std::size_t PartialEvaluator::selector_rec(FormulaId f, const std::vector<VarId>
                                    0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
   const FormulaStore& store = ctx_.store;
   const auto& n = store.node(f);
+  if (cube_selectors_on_ && (n.op == Op::And || n.op == Op::Or || n.op == Op::Not)) {
+    const bool negated = n.op == Op::Not;
+    const FormulaId body = negated ? store.children(f)[0] : f;
+    const Op body_op = store.node(body).op;
+    const std::size_t at = body_op == Op::And || body_op == Op::Or ? cube_selector(body, negated, vars, words) : kNoSlot;
+    if (at != kNoSlot) {
+      split_stamp_[f] = split_epoch_;
+      split_offset_[f] = at;
+      return at;
+    }
+  }
   // Kids first: each appends its block, which moves the arena.
   std::size_t first_kid = 0;
   for (FormulaId k : store.children(f)) {
@@ -443,6 +481,53 @@ std::size_t PartialEvaluator::selector_rec(FormulaId f, const std::vector<VarId>
   }
   split_stamp_[f] = split_epoch_;
   split_offset_[f] = at;
+  return at;
+}
+
+// selector_rec() of an And (Or) of literals, a cube (clause), or with
+// `negated` of its Not: a guard over 13 current variables (CleanRooms'
+// modes) is then one pass over its 128 words, not a block per literal, per
+// negation and per And. Word w holds the valuations whose variables from
+// the seventh on are w's bits, so the cube's literals on those pick the
+// words it can be true in, and the ones on the first six are one mask
+// within them. kNoSlot when a kid is no literal.
+std::size_t PartialEvaluator::cube_selector(FormulaId f, bool negated, const std::vector<VarId>& vars,
+                                            std::size_t words) {
+  static constexpr Word kLow[6] = {0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull, 0xF0F0F0F0F0F0F0F0ull,
+                                   0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
+  const FormulaStore& store = ctx_.store;
+  const bool is_or = store.node(f).op == Op::Or;  // the complement of the cube of the negated literals
+  Word low = ~Word{0};
+  std::size_t high_mask = 0, high_value = 0;
+  bool empty = false;
+  const auto kids = store.children(f);
+  for (FormulaId k : kids.first(kids.size() - (cube_selector_mutation_ ? 1 : 0))) {
+    bool positive = true;
+    if (store.node(k).op == Op::Not) {
+      k = store.children(k)[0];
+      positive = false;
+    }
+    const auto& kn = store.node(k);
+    if (kn.op != Op::Var) return kNoSlot;
+    positive = positive != is_or;
+    const std::size_t i = static_cast<std::size_t>(std::lower_bound(vars.begin(), vars.end(), kn.var) - vars.begin());
+    if (i < 6) {
+      low &= positive ? kLow[i] : ~kLow[i];
+    } else {
+      const std::size_t bit = std::size_t{1} << (i - 6);
+      if ((high_mask & bit) && ((high_value & bit) != 0) != positive) empty = true;
+      high_mask |= bit;
+      if (positive) high_value |= bit;
+    }
+  }
+  if (empty) low = 0;
+  const bool complement = is_or != negated;
+  const Word in = complement ? ~low : low, out = complement ? ~Word{0} : 0;
+  const std::size_t at = split_arena_.size();
+  split_arena_.resize(at + words, 0);
+  Word* r = split_arena_.data() + at;
+  for (std::size_t w = 0; w < words; ++w) r[w] = (w & high_mask) == high_value ? in : out;
+  ++cube_selectors_;
   return at;
 }
 
@@ -635,10 +720,10 @@ std::uint32_t PartialEvaluator::make_plan(FormulaId f) {
   return static_cast<std::uint32_t>(plans_.size() - 1) + kFirstPlan;
 }
 
-// The walk of the And/Or f over its kids' caches alone, when f has a plan
-// and each kid's cache answers: r is then what the walk gives (the same
-// kids in the same order, so the same conj()/disj() call), and the store
-// grows as the walk would make it grow. False (r untouched) otherwise.
+// The walk of the And/Or f over its kids' caches, when f has a plan: r is
+// then what the walk gives (the same kids in the same order, so the same
+// conj()/disj() call), and the store grows as the walk would make it grow.
+// False (r untouched) when f has no plan.
 bool PartialEvaluator::planned_residual(FormulaId f, const Word* current, FormulaId& r) {
   std::uint32_t& state = supports_[f].plan;  // walks so far until a plan is made
   if (state == kNoPlan) return false;
@@ -652,34 +737,40 @@ bool PartialEvaluator::planned_residual(FormulaId f, const Word* current, Formul
     state = made;
     if (state == kNoPlan) return false;
   }
-  Plan& plan = plans_[state - kFirstPlan];
+  // By value: a kid's walk below may make plans of its own (plans_ and
+  // plan_kids_ grow).
+  const Plan plan = plans_[state - kFirstPlan];
   const bool is_and = ctx_.store.node(f).op == Op::And;
   const FormulaId absorbing = is_and ? FormulaStore::kFalse : FormulaStore::kTrue;
   const FormulaId unit = is_and ? FormulaStore::kTrue : FormulaStore::kFalse;
   const std::size_t base = residual_kids_.size();
-  const KidPlan* kid = plan_kids_.data() + plan.first;
   FormulaId result = kNotCached;
-  for (std::size_t i = 0; i < plan.size; ++i, ++kid) {
+  for (std::size_t i = 0; i < plan.size; ++i) {
+    const KidPlan& kid = plan_kids_[plan.first + i];
     FormulaId rk = kNotCached;
-    switch (kid->kind) {
-      case KidPlan::kFixed: rk = kid->value; break;
-      case KidPlan::kCurrentVar: rk = residuals_.constant((current[kid->word] & kid->mask) != 0); break;
+    switch (kid.kind) {
+      case KidPlan::kFixed: rk = kid.value; break;
+      case KidPlan::kCurrentVar: rk = residuals_.constant((current[kid.word] & kid.mask) != 0); break;
       case KidPlan::kTable:
       case KidPlan::kTableSplit:
-        rk = support_memo_[kid->table + gather(current[kid->word], kid->mask)];
-        if (rk != kNotCached || kid->kind == KidPlan::kTable) break;
+        rk = support_memo_[kid.table + gather(current[kid.word], kid.mask)];
+        if (rk != kNotCached || kid.kind == KidPlan::kTable) break;
         [[fallthrough]];
       case KidPlan::kSplit: {
-        const ResidualSplit& s = splits_[kid->value];
+        const ResidualSplit& s = splits_[kid.value];
         rk = split_value(s, split_selector(s, current));
         break;
       }
       case KidPlan::kNone: break;
     }
+    // A kid whose cache misses is walked where the walk of f would walk
+    // it, after the same kids: the store grows as it would, and the other
+    // kids still answer from their caches (water_reservoir's level sums,
+    // each kid's table missing at a level it has not seen).
     if (rk == kNotCached) {
-      residual_kids_.resize(base);
-      if (++plan.misses > 16 && plan.misses > plan.hits) state = kNoPlan;
-      return false;
+      ++plan_kid_walks_;
+      rk = residual_rec(ctx_.store.children(f)[i], current);
+      if (plan_walk_mutation_) rk = unit;
     }
     if (rk == absorbing) {
       result = absorbing;
@@ -694,7 +785,6 @@ bool PartialEvaluator::planned_residual(FormulaId f, const Word* current, Formul
     else result = is_and ? residuals_.conj(kids) : residuals_.disj(kids);
   }
   residual_kids_.resize(base);
-  ++plan.hits;
   ++plan_hits_;
   r = result;
   return true;

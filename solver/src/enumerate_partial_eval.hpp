@@ -87,6 +87,12 @@ class PartialEvaluator {
   std::uint64_t split_hits() const { return split_hits_; }
   void set_splits(bool on) { splits_on_ = on; }
   void set_split_mutation(bool on) { split_mutation_ = on; }
+  // Selectors' cubes and clauses of literals made in one pass
+  // (cube_selector()); tests only: without it (the walk alone), and a
+  // mutation check, the last literal left out.
+  std::uint64_t cube_selectors() const { return cube_selectors_; }
+  void set_cube_selectors(bool on) { cube_selectors_on_ = on; }
+  void set_cube_selector_mutation(bool on) { cube_selector_mutation_ = on; }
   std::size_t pieces_reused() const { return reuse_ ? reuse_->hits() : 0; }
   // conjunct_residual(): tests only, a wide conjunct's memo kept however
   // often it misses.
@@ -97,6 +103,11 @@ class PartialEvaluator {
   std::uint64_t plan_hits() const { return plan_hits_; }
   void set_plans(bool on) { plans_on_ = on; }
   void set_plan_mutation(bool on) { plan_mutation_ = on; }
+  // Kids of a plan walked because their cache missed (the plan goes on
+  // with the others); mutation check (tests only): such a kid taken as
+  // the And's (Or's) unit.
+  std::uint64_t plan_kid_walks() const { return plan_kid_walks_; }
+  void set_plan_walk_mutation(bool on) { plan_walk_mutation_ = on; }
   // collect(): how often a run (below) answered from its memo; tests only:
   // without runs (each conjunct looked up alone), and a mutation check, a
   // hit answering with the entry of the run's values with the first one
@@ -193,6 +204,7 @@ class PartialEvaluator {
   // The constant node f's value on every valuation of vars (increasing), a
   // bit per valuation, as an offset of `words` words into split_arena_.
   std::size_t selector_rec(FormulaId f, const std::vector<VarId>& vars, std::size_t words);
+  std::size_t cube_selector(FormulaId f, bool negated, const std::vector<VarId>& vars, std::size_t words);
   std::vector<ResidualSplit> splits_;
   std::vector<VarId> split_vars_;
   std::vector<FormulaId> split_constants_;  // find_split()'s scratch: it is asked again until a kid's table is settled
@@ -200,6 +212,8 @@ class PartialEvaluator {
   std::vector<std::uint32_t> split_stamp_;  // selector_rec()'s memo, by split_epoch_
   std::vector<std::size_t> split_offset_;
   std::uint32_t split_epoch_ = 0;
+  std::uint64_t cube_selectors_ = 0;
+  bool cube_selectors_on_ = true, cube_selector_mutation_ = false;
   std::uint64_t split_hits_ = 0;
   bool splits_on_ = true, split_mutation_ = false;
   // The index into support_memo_ of f's entry for `current`, or kNoSlot:
@@ -229,7 +243,7 @@ class PartialEvaluator {
   // answer from a cache, is walked by its plan: per kid, where its residual
   // is kept (next-only, a current variable, a one-word table, a split),
   // read in a loop, no call and no lookup of the kid's own state per kid.
-  // A kid's cache that misses sends the bundle to the walk.
+  // A kid whose cache misses is walked alone, in its place.
   // ids and store growth are the walk's: the same kids in the same order
   // reach the same conj()/disj() call.
   struct KidPlan {
@@ -242,7 +256,6 @@ class PartialEvaluator {
   };
   struct Plan {
     std::uint32_t first = 0, size = 0;  // into plan_kids_
-    std::uint32_t hits = 0, misses = 0;  // a plan missing more than it answers is dropped
   };
   // Made at the third walk: by then the kids were visited twice, which
   // settles their tables and splits, so few attempts wait.
@@ -251,8 +264,8 @@ class PartialEvaluator {
   bool planned_residual(FormulaId f, const Word* current, FormulaId& r);
   std::vector<Plan> plans_;
   std::vector<KidPlan> plan_kids_;
-  std::uint64_t plan_hits_ = 0;
-  bool plans_on_ = true, plan_mutation_ = false;
+  std::uint64_t plan_hits_ = 0, plan_kid_walks_ = 0;
+  bool plans_on_ = true, plan_mutation_ = false, plan_walk_mutation_ = false;
   static constexpr std::size_t kNoSlot = ~std::size_t{0};
   // reads_next_: per node, 0 unknown, 1 reads no x' or y', 2 reads one.
   std::vector<std::uint8_t> reads_next_;

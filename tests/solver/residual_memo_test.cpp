@@ -262,5 +262,52 @@ TEST(ResidualSupportMemo, MemoGivenUpGivesTheSameLists) {
   EXPECT_EQ(mismatches, 0u);
 }
 
+// planned_residual(): a kid whose cache misses (an adder's sum at a level
+// its table has not seen) is walked alone, in its place, and the plan goes
+// on with the other kids' caches. The residuals must still be the walk's
+// ids with the store grown the same (check_plans()), such kids must have
+// been walked, and a walked kid taken as the unit must be caught.
+PlanOutcome check_plan_walks(bool mutation, std::uint64_t& walks) {
+  const Spec spec = memo_spec();
+  BuildOptions options;
+  const enumeration::EnumerationContext ctx(spec, options);
+  enumeration::PartialEvaluator eval(ctx), walk(ctx);
+  walk.set_plans(false);
+  eval.set_plan_walk_mutation(mutation);
+  std::mt19937 rng(8);
+  PlanOutcome out;
+  for (int b = 0; b < 300; ++b) {
+    const std::uint64_t current[1] = {rng() % (1u << kVars)};
+    for (FormulaId f : spec.part(SpecPart::SysSafety)) {
+      const FormulaId r = eval.residual(f, current);
+      out.other_ids += r != walk.residual(f, current);
+      out.other_ids += eval.residuals().size() != walk.residuals().size();
+      bool same = true;
+      for (std::uint64_t n = 0; n < (1u << kVars) && same; ++n) {
+        const std::uint64_t next[1] = {n};
+        same = evaluate(spec.formulas, f, current, next) == evaluate(eval.residuals(), r, next, next);
+      }
+      out.mismatches += !same;
+    }
+  }
+  out.hits = eval.plan_hits();
+  walks = eval.plan_kid_walks();
+  return out;
+}
+
+TEST(ResidualPlan, KidsMissingTheirCachesAreWalkedInPlace) {
+  std::uint64_t walks = 0;
+  const PlanOutcome o = check_plan_walks(false, walks);
+  EXPECT_EQ(o.mismatches, 0u);
+  EXPECT_EQ(o.other_ids, 0u);
+  EXPECT_GT(o.hits, 100u);
+  EXPECT_GT(walks, 10u);
+}
+
+TEST(ResidualPlan, WalkedKidMutationIsCaught) {
+  std::uint64_t walks = 0;
+  EXPECT_GT(check_plan_walks(true, walks).mismatches, 0u);
+}
+
 }  // namespace
 }  // namespace gr1x

@@ -193,5 +193,85 @@ TEST(ResidualSplit, CollectMutationIsCaught) {
   EXPECT_GT(o.other_ids, 0u);
 }
 
+// find_split(): a constant kid that is a cube or a clause of literals (or
+// the Not of one) has its selector made in one pass over its words
+// (cube_selector()), not by the general walk: guards over 10 to 13 current
+// variables, so that the literals on the seventh variable and on pick
+// words. The residuals must be the walk's ids and the formulas on the
+// bundle, with the selectors made so or the general way alike, and a
+// selector leaving out its cube's last literal must be caught.
+struct CubeOutcome {
+  std::size_t mismatches = 0, other_ids = 0;
+  std::uint64_t cube_selectors = 0, general_cubes = 0, hits = 0;
+};
+
+CubeOutcome check_cube_selectors(bool mutation) {
+  Spec spec;
+  residual_check::add_variables(spec, kInputs, kVars);
+  FormulaStore& s = spec.formulas;
+  auto& rho = spec.part(SpecPart::SysSafety);
+  std::mt19937 rng(31);
+  std::vector<FormulaId> guards;  // each conjunct's cube or clause
+  for (int i = 0; i < 12; ++i) {
+    std::vector<FormulaId> literals;
+    for (VarId v = 0; v < kVars; ++v)
+      if (rng() % 8 != 0 && literals.size() < 10u + VarId(i % 4)) literals.push_back(rng() % 2 ? s.var(v) : s.negate(s.var(v)));
+    const FormulaId move = s.disj(s.var(VarId(i % kVars), true), s.negate(s.var(VarId((i + 3) % kVars), true)));
+    const FormulaId guard = i % 3 == 2 ? s.disj(literals) : s.conj(literals);
+    guards.push_back(guard);
+    switch (i % 3) {
+      case 0: rho.push_back(s.implies(guard, move)); break;  // the Not of a cube beside next-only kids
+      case 1: rho.push_back(s.disj(guard, move)); break;     // a cube
+      default: rho.push_back(s.conj(guard, s.conj(move, s.var(1, true))));  // a clause
+    }
+  }
+  BuildOptions options;
+  const enumeration::EnumerationContext ctx(spec, options);
+  enumeration::PartialEvaluator eval(ctx), general(ctx), walk(ctx);
+  eval.set_cube_selector_mutation(mutation);
+  general.set_cube_selectors(false);
+  walk.set_splits(false);
+  std::mt19937 samples(7);
+  CubeOutcome out;
+  for (int b = 0; b < 600; ++b) {
+    // Random values, but a guard's literals all at the value that leaves
+    // its last one deciding (true in a cube, false in a clause), that one
+    // at random: where a selector without it would be wrong.
+    std::uint64_t value = rng() % (1u << kVars);
+    const FormulaId g = guards[rng() % guards.size()];
+    const bool cube = s.node(g).op == Op::And;
+    for (FormulaId l : s.children(g)) {
+      const bool negated = s.node(l).op == Op::Not;
+      const VarId v = s.node(negated ? s.children(l)[0] : l).var;
+      const bool literal_value = l == s.children(g).back() ? rng() % 2 == 0 : cube;
+      if (literal_value != negated) value |= std::uint64_t{1} << v;
+      else value &= ~(std::uint64_t{1} << v);
+    }
+    const std::uint64_t current[1] = {value};
+    for (FormulaId f : rho) {
+      const FormulaId r = eval.residual(f, current);
+      out.other_ids += r != walk.residual(f, current);
+      out.other_ids += r != general.residual(f, current);
+      out.other_ids += eval.residuals().size() != walk.residuals().size();
+      out.mismatches += !same_on_samples(spec.formulas, f, current, eval.residuals(), r, samples);
+    }
+  }
+  out.cube_selectors = eval.cube_selectors();
+  out.general_cubes = general.cube_selectors();
+  out.hits = eval.split_hits();
+  return out;
+}
+
+TEST(ResidualSplit, CubeSelectorsAreTheWalksOwn) {
+  const CubeOutcome o = check_cube_selectors(false);
+  EXPECT_EQ(o.mismatches, 0u);
+  EXPECT_EQ(o.other_ids, 0u);
+  EXPECT_GE(o.cube_selectors, 12u);  // every guard's selector made in one pass
+  EXPECT_EQ(o.general_cubes, 0u);
+  EXPECT_GT(o.hits, 1000u);
+}
+
+TEST(ResidualSplit, CubeSelectorMutationIsCaught) { EXPECT_GT(check_cube_selectors(true).mismatches, 0u); }
+
 }  // namespace
 }  // namespace gr1x
