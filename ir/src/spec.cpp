@@ -107,6 +107,17 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   const bool is_and = op == Op::And;
   const FormulaId unit = is_and ? kTrue : kFalse;
   const FormulaId zero = is_and ? kFalse : kTrue;
+  // Two operands, neither a constant nor of this operator (a guarded move's
+  // residual, `A_x | A_y`: example_outermost's 1,300 calls a build): what
+  // the general path below would do, without its loops.
+  if (fs.size() == 2 && fs[0] > kTrue && fs[1] > kTrue && nodes_[fs[0]].op != op && nodes_[fs[1]].op != op) {
+    FormulaId k[2] = {std::min(fs[0], fs[1]), std::max(fs[0], fs[1])};
+    if (k[0] == k[1]) return k[0];
+    // a & !a = false, a | !a = true; !a was made after a.
+    const FormulaNode& high = nodes_[k[1]];
+    if (high.op == Op::Not && children_[high.first] == k[0]) return zero;
+    return make(op, k);
+  }
   std::vector<FormulaId>& flat = nary_scratch_;  // never aliases fs (private)
   // Written through a pointer into room for every operand (a nested node's
   // kids make more room): no capacity check per operand.
