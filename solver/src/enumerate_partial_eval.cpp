@@ -220,6 +220,8 @@ const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f)
 inline std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
   const NodeSupport& s = supports_[f];
   if (s.table < kNeverTable && s.word != kManyWords) return s.table + gather(current[s.word], s.mask);
+  // Without the call: a wide conjunct's root, once refused, in every bundle.
+  if (s.table == kNeverTable) return kNoSlot;
   return support_slot_rest(f, current);
 }
 
@@ -745,8 +747,9 @@ bool PartialEvaluator::planned_residual(FormulaId f, const Word* current, Formul
   const FormulaId unit = is_and ? FormulaStore::kTrue : FormulaStore::kFalse;
   const std::size_t base = residual_kids_.size();
   FormulaId result = kNotCached;
+  const KidPlan* planned = plan_kids_.data() + plan.first;  // again after a kid's walk
   for (std::size_t i = 0; i < plan.size; ++i) {
-    const KidPlan& kid = plan_kids_[plan.first + i];
+    const KidPlan& kid = planned[i];
     FormulaId rk = kNotCached;
     switch (kid.kind) {
       case KidPlan::kFixed: rk = kid.value; break;
@@ -770,6 +773,7 @@ bool PartialEvaluator::planned_residual(FormulaId f, const Word* current, Formul
     if (rk == kNotCached) {
       ++plan_kid_walks_;
       rk = residual_rec(ctx_.store.children(f)[i], current);
+      planned = plan_kids_.data() + plan.first;
       if (plan_walk_mutation_) rk = unit;
     }
     if (rk == absorbing) {
