@@ -220,8 +220,6 @@ const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f)
 inline std::size_t PartialEvaluator::support_slot(FormulaId f, const Word* current) {
   const NodeSupport& s = supports_[f];
   if (s.table < kNeverTable && s.word != kManyWords) return s.table + gather(current[s.word], s.mask);
-  // Without the call: a wide conjunct's root, once refused, in every bundle.
-  if (s.table == kNeverTable) return kNoSlot;
   return support_slot_rest(f, current);
 }
 
