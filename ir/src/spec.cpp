@@ -107,6 +107,17 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   const bool is_and = op == Op::And;
   const FormulaId unit = is_and ? kTrue : kFalse;
   const FormulaId zero = is_and ? kFalse : kTrue;
+  // Two operands, neither a constant nor of this operator (a guarded move's
+  // residual, `A_x | A_y`: example_outermost's 1,300 calls a build): what
+  // the general path below would do, without its loops.
+  if (fs.size() == 2 && fs[0] > kTrue && fs[1] > kTrue && nodes_[fs[0]].op != op && nodes_[fs[1]].op != op) {
+    FormulaId k[2] = {std::min(fs[0], fs[1]), std::max(fs[0], fs[1])};
+    if (k[0] == k[1]) return k[0];
+    // a & !a = false, a | !a = true; !a was made after a.
+    const FormulaNode& high = nodes_[k[1]];
+    if (high.op == Op::Not && children_[high.first] == k[0]) return zero;
+    return make(op, k);
+  }
   std::vector<FormulaId>& flat = nary_scratch_;  // never aliases fs (private)
   // Written through a pointer into room for every operand (a nested node's
   // kids make more room): no capacity check per operand.
@@ -117,6 +128,9 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   // nor the search for complements has anything to do.
   bool increasing = true, negations = false;
   FormulaId last = 0;  // flat's last operand so far (ids 0 and 1 are never kept)
+  // A bit per operand id modulo 64: a negation whose operand's bit is clear
+  // has no complement among them (no search).
+  std::uint64_t present = 0;
   for (std::size_t j = 0; j < fs.size(); ++j) {
     const FormulaId f = fs[j];
     if (f == unit) continue;
@@ -130,10 +144,12 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
       out = std::copy(kids.begin(), kids.end(), flat.data() + kept);
       increasing = increasing && last < kids.front();
       negations = true;  // not looked at
+      for (FormulaId k : kids) present |= std::uint64_t{1} << (k % 64);
       last = kids.back();
     } else {
       increasing = increasing && last < f;
       negations = negations || kind == Op::Not;
+      present |= std::uint64_t{1} << (f % 64);
       *out++ = f;
       last = f;
     }
@@ -167,7 +183,9 @@ FormulaId FormulaStore::nary(Op op, std::span<const FormulaId> fs) {
   if (negations)
     for (auto it = flat.begin(); it != end; ++it) {
       const auto& n = nodes_[*it];
-      if (n.op == Op::Not && std::binary_search(flat.begin(), it, children_[n.first])) return zero;
+      if (n.op != Op::Not) continue;
+      const FormulaId a = children_[n.first];
+      if (((present >> (a % 64)) & 1u) && std::binary_search(flat.begin(), it, a)) return zero;
     }
   if (size == 0) return unit;
   if (size == 1) return flat[0];
