@@ -11,6 +11,7 @@
 #include <sys/mman.h>
 #include <tbb/task_arena.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -436,10 +437,18 @@ TEST(Resolve, RandomGrowthWithMergedStates) {
 }
 
 // The mutation checks: each unsound variant must be caught by the checks above.
-std::size_t mismatches_under(detail::ResolveMutation mutation, const std::vector<Change>& changes) {
+// `max_seeds`: sequences tried before giving up (0: no bound, then only
+// `max_seconds` bounds the search).
+std::size_t mismatches_under(detail::ResolveMutation mutation, const std::vector<Change>& changes,
+                             std::uint64_t max_seeds = 3000, double max_seconds = 0) {
   detail::set_resolve_mutation(mutation);
+  const auto start = std::chrono::steady_clock::now();
+  const auto in_time = [&] {
+    return max_seconds <= 0 ||
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < max_seconds;
+  };
   std::size_t caught = 0;
-  for (std::uint64_t seed = 1; seed <= 3000 && caught == 0; ++seed)
+  for (std::uint64_t seed = 1; (max_seeds == 0 || seed <= max_seeds) && in_time() && caught == 0; ++seed)
     caught += run_sequence(seed, 8, false, false, changes).mismatches;
   detail::set_resolve_mutation(detail::ResolveMutation::None);
   return caught;
@@ -927,10 +936,14 @@ TEST(Resolve, MutationProductWrongMemoryTableIsCaught) {
 
 // Where a range of the scan starts is counted by a pre-scan only when
 // another thread takes the range (tbb::parallel_scan): a count one short
-// there must show, which needs a second core.
+// there must show, which needs a second core. Whether a thread takes a
+// range within these small games' short scans depends on the scheduler
+// (unloaded: a few ms of sequences; both cores busy: up to 4 s in
+// Release): sequences are tried for up to a minute, not a fixed number.
 TEST(Resolve, MutationProductPrescanMiscountIsCaught) {
   if (tbb::this_task_arena::max_concurrency() < 2) GTEST_SKIP() << "the pre-scan runs only beside a second thread";
-  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductPrescanMiscount, {Change::Goals, Change::Memory}), 0u);
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductPrescanMiscount, {Change::Goals, Change::Memory}, 0, 60),
+            0u);
 }
 
 }  // namespace
