@@ -19,18 +19,17 @@ constexpr VarId kNoVar = ~VarId{0};
 
 void set(Word* w, std::size_t i) { w[i / 64] |= Word{1} << (i % 64); }
 
-// `from` (W_old words per set, `sets` of them) with slot s moved to to_new[s].
-std::vector<Word> remap_sets(const std::vector<Word>& from, std::size_t old_words, std::size_t new_words,
-                             const std::vector<VarId>& to_new) {
+// `from` (W_old words per set, `sets` of them) with slot s moved to to_new[s], into `out`.
+void remap_sets(std::span<const Word> from, std::size_t old_words, std::size_t new_words,
+                const std::vector<VarId>& to_new, std::pmr::vector<Word>& out) {
   const std::size_t sets = from.size() / old_words;
-  std::vector<Word> out(sets * new_words, 0);
+  out.assign(sets * new_words, 0);
   for (std::size_t k = 0; k < sets; ++k)
     for (std::size_t w = 0; w < old_words; ++w)
       for (Word bits = from[k * old_words + w]; bits; bits &= bits - 1) {
         const std::size_t slot = w * 64 + static_cast<std::size_t>(std::countr_zero(bits));
         set(out.data() + k * new_words, to_new[slot]);
       }
-  return out;
 }
 std::uint32_t remap_literal(std::uint32_t lit, const std::vector<VarId>& to_new) {
   return to_new[lit / 2] * 2 + (lit & 1u);
@@ -90,8 +89,8 @@ bool PieceReuse::find(FormulaId residual, detail::Pieces& out) {
   const detail::Pieces& p = prev_.pieces[entry];
   const std::size_t W = prev_.words;
   out.unsatisfiable = p.unsatisfiable;
-  out.unit_pos = remap_sets(p.unit_pos, W, words_, to_new_);
-  out.unit_neg = remap_sets(p.unit_neg, W, words_, to_new_);
+  remap_sets(p.unit_pos, W, words_, to_new_, out.unit_pos);
+  remap_sets(p.unit_neg, W, words_, to_new_, out.unit_neg);
   out.binary.resize(p.binary.size());
   for (std::size_t i = 0; i < p.binary.size(); ++i)
     out.binary[i] = {remap_literal(p.binary[i].first, to_new_), remap_literal(p.binary[i].second, to_new_)};
@@ -102,7 +101,7 @@ bool PieceReuse::find(FormulaId residual, detail::Pieces& out) {
     i += 1 + length;
   }
   out.dnfs.resize(p.dnfs.size());
-  for (std::size_t i = 0; i < p.dnfs.size(); ++i) out.dnfs[i] = remap_sets(p.dnfs[i], W, words_, to_new_);
+  for (std::size_t i = 0; i < p.dnfs.size(); ++i) remap_sets(p.dnfs[i], W, words_, to_new_, out.dnfs[i]);
   ++hits_;
   return true;
 }

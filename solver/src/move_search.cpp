@@ -569,7 +569,7 @@ std::size_t PieceCompiler::literal_count(FormulaId f) const {
 }
 
 // A disjunction whose children are literals or conjunctions of literals.
-bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
+bool PieceCompiler::to_dnf(FormulaId f, std::vector<Word>& cubes) {
   if (store_.node(f).op != Op::Or) return false;
   auto literal = [&](FormulaId g, std::uint32_t& lit) {
     const auto& n = store_.node(g);
@@ -580,7 +580,7 @@ bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
     }
     return false;
   };
-  std::vector<Word> cubes;
+  cubes.clear();
   bool has_cube = false;
   for (FormulaId k : store_.children(f)) {
     const std::size_t at = cubes.size();
@@ -595,9 +595,7 @@ bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
     }
     has_cube = true;
   }
-  if (!has_cube) return false;  // a plain clause: to_cnf handles it
-  p.dnfs.push_back(std::move(cubes));
-  return true;
+  return has_cube;  // without: a plain clause, to_cnf handles it
 }
 
 // Sorted, without duplicates, into clause_scratch_; false for a tautology (l ∨ ¬l).
@@ -701,7 +699,7 @@ void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* menti
   if (words_ == 1 && (!e.binary_masks.empty() || !e.long_masks.empty()))
     mask_parts_.push_back(static_cast<std::uint32_t>(&e - conjuncts_.data()) << 2);
   for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
-  if (e.has_dnf) p.dnfs.push_back(e.dnf);
+  if (e.has_dnf) dnf_parts_.push_back(static_cast<std::uint32_t>(&e - conjuncts_.data()));
   if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
 }
 
@@ -723,12 +721,11 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
     for (std::size_t i = 0; i < cnf_scratch_.size(); ++i) keep(cnf_scratch_.clause(i));
     return;
   }
-  Pieces cubes;
-  if (to_dnf(f, cubes)) {
+  if (to_dnf(f, e.dnf)) {
     e.has_dnf = true;
-    e.dnf = std::move(cubes.dnfs.back());
     return;
   }
+  e.dnf.clear();
   const Support sup = support(store_, f);
   if (sup.current.size() <= kTruthTableSlots) {
     // One blocking clause per falsifying assignment of the support, in
@@ -755,7 +752,7 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
 
 const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
-  Pieces p;
+  Pieces p(&arena_);
   if (source_ && source_->find(residual, p)) {
     keep_slots(p);
     index_[residual] = static_cast<std::int32_t>(pieces_.size());
@@ -765,13 +762,13 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   }
   store_touched_ = false;
   p.normalised = true;
-  p.unit_pos.assign(words_, 0);
-  p.unit_neg.assign(words_, 0);
   // A literal (θ of a resynthesis is one per variable) is its unit: what
   // the CNF path below gives it, without the walk.
   const FormulaNode& top = store_.node(residual);
   const bool negated = top.op == Op::Not && store_.node(store_.children(residual)[0]).op == Op::Var;
   if (top.op == Op::Var || negated) {
+    p.unit_pos.assign(words_, 0);
+    p.unit_neg.assign(words_, 0);
     set_bit((negated ? p.unit_neg : p.unit_pos).data(), negated ? store_.node(store_.children(residual)[0]).var : top.var);
     keep_slots(p);
     index_[residual] = static_cast<std::int32_t>(pieces_.size());
@@ -788,11 +785,11 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   // a residual of a few dozen conjuncts grew its lists a dozen times.
   Pieces& b = build_;
   b.unsatisfiable = false;
-  b.unit_pos.swap(p.unit_pos);
-  b.unit_neg.swap(p.unit_neg);
+  b.unit_pos.assign(words_, 0);
+  b.unit_neg.assign(words_, 0);
   b.binary.clear();
   b.clauses.clear();
-  b.dnfs.clear();
+  dnf_parts_.clear();
   b.generals.clear();
   std::vector<FormulaId>& todo = todo_;
   todo.assign(1, residual);
@@ -839,11 +836,12 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
     add_conjunct(b, conjunct(f), mentioned);
   }
   p.unsatisfiable = b.unsatisfiable;
-  p.unit_pos.swap(b.unit_pos);
-  p.unit_neg.swap(b.unit_neg);
+  p.unit_pos.assign(b.unit_pos.begin(), b.unit_pos.end());
+  p.unit_neg.assign(b.unit_neg.begin(), b.unit_neg.end());
   p.binary.assign(b.binary.begin(), b.binary.end());
   p.clauses.assign(b.clauses.begin(), b.clauses.end());
-  p.dnfs = std::move(b.dnfs);
+  p.dnfs.reserve(dnf_parts_.size());
+  for (std::uint32_t e : dnf_parts_) p.dnfs.emplace_back(conjuncts_[e].dnf.begin(), conjuncts_[e].dnf.end());
   p.generals.assign(b.generals.begin(), b.generals.end());
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   if (words_ == 1) {
@@ -878,7 +876,7 @@ void PieceCompiler::append_clause_masks(const Pieces& p, std::vector<std::pair<W
 void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces,
                                 std::vector<bool>& reusable) {
   index = std::move(index_);
-  pieces = std::move(pieces_);
+  pieces.assign(pieces_.begin(), pieces_.end());
   reusable = std::move(reusable_);
   index_.clear();
   pieces_.clear();

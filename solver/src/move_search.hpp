@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <memory_resource>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -62,14 +63,22 @@ struct Program {
 };
 Program compile_program(const FormulaStore& store, FormulaId f);
 
-// The compiled form of one residual formula.
+// The compiled form of one residual formula. Its lists allocate from a
+// memory resource: PieceCompiler gives its pieces its arena (a compile made
+// 6-8 allocations, the adder CNF's a few KiB each, at ~200 instructions a
+// malloc: water_reservoir's 281 compiles made 1,300); a copy allocates
+// from the default resource.
 struct Pieces {
+  Pieces() = default;
+  explicit Pieces(std::pmr::memory_resource* arena)
+      : unit_pos(arena), unit_neg(arena), binary(arena), clauses(arena), dnfs(arena), generals(arena),
+        mask_parts(arena), flat_masks(arena) {}
   bool unsatisfiable = false;
-  std::vector<Word> unit_pos, unit_neg;           // W words each
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;  // literal codes (slot*2 + negated)
-  std::vector<std::uint32_t> clauses;             // per clause: length, then its literal codes
-  std::vector<std::vector<Word>> dnfs;            // per DNF: per cube pos[W], neg[W]
-  std::vector<std::uint32_t> generals;            // indices into the compiler's programs
+  std::pmr::vector<Word> unit_pos, unit_neg;           // W words each
+  std::pmr::vector<std::pair<std::uint32_t, std::uint32_t>> binary;  // literal codes (slot*2 + negated)
+  std::pmr::vector<std::uint32_t> clauses;             // per clause: length, then its literal codes
+  std::pmr::vector<std::pmr::vector<Word>> dnfs;       // per DNF: per cube pos[W], neg[W]
+  std::pmr::vector<std::uint32_t> generals;            // indices into the compiler's programs
   // Where PieceCompiler::pieces() keeps the slots the above mention,
   // generals aside (see PieceCompiler::mentioned_slots).
   static constexpr std::size_t kNoSlots = ~std::size_t{0};
@@ -93,8 +102,8 @@ struct Pieces {
   // flat_masks[i]. water_reservoir's adder CNF, 900 literals a residual,
   // was read literal by literal at each first load, and keeping the masks
   // with each residual's pieces cost 56 page faults of 560.
-  std::vector<std::uint32_t> mask_parts;
-  std::vector<std::pair<Word, Word>> flat_masks;
+  std::pmr::vector<std::uint32_t> mask_parts;
+  std::pmr::vector<std::pair<Word, Word>> flat_masks;
   bool masks_by_parts = false;
 };
 
@@ -142,7 +151,8 @@ class PieceCompiler {
   // pieces() asks `source` first (null: compiles everything).
   void set_source(PieceSource* source) { source_ = source; }
   // For the next build's PieceSource: per residual id, the entry of its
-  // pieces (-1: none), and the pieces, moved out; `reusable[e]` says
+  // pieces (-1: none), and the pieces, copied out of the compiler's arena
+  // (the compiler goes before the next build); `reusable[e]` says
   // whether compiling entry e left the store as it was and needed no
   // general program (only such pieces can stand for a compile elsewhere).
   // The compiler is empty afterwards.
@@ -178,7 +188,7 @@ class PieceCompiler {
   std::size_t cnf_size(FormulaId f, bool negated, std::size_t limit) const;
   std::size_t cnf_size_rec(FormulaId f, bool negated, std::size_t limit) const;
   std::size_t cnf_size_node(FormulaId f, bool negated, std::size_t limit) const;
-  bool to_dnf(FormulaId f, Pieces& p);
+  bool to_dnf(FormulaId f, std::vector<Word>& cubes);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
   mutable std::vector<FormulaId> literal_todo_;   // its walk, kept: a vector per call was a malloc and free each
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
@@ -213,13 +223,15 @@ class PieceCompiler {
   // pieces()' mask parts as it files them (one-word valuations, see Pieces::mask_parts).
   std::vector<std::uint32_t> mask_parts_;
   std::vector<std::pair<Word, Word>> flat_masks_;
-  Pieces build_;  // pieces()' lists as it files them
+  Pieces build_;  // pieces()' lists as it files them (their cube lists aside)
+  std::vector<std::uint32_t> dnf_parts_;  // pieces()' cube lists as it files them: their conjuncts' entries
   std::vector<FormulaId> todo_;  // pieces()' conjuncts to file
   void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);
 
   FormulaStore& store_;
   std::size_t words_;  // words per slot bit set
   std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
+  std::pmr::monotonic_buffer_resource arena_{std::size_t{16} << 10};  // pieces_' lists; outlives them
   std::vector<Pieces> pieces_;
   std::vector<Word> slots_;  // each entry's mentioned slots, W words at its slots_at
   void keep_slots(Pieces& p);
