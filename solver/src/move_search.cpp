@@ -569,7 +569,7 @@ std::size_t PieceCompiler::literal_count(FormulaId f) const {
 }
 
 // A disjunction whose children are literals or conjunctions of literals.
-bool PieceCompiler::to_dnf(FormulaId f, std::vector<Word>& cubes) {
+bool PieceCompiler::to_dnf(FormulaId f, std::pmr::vector<Word>& cubes) {
   if (store_.node(f).op != Op::Or) return false;
   auto literal = [&](FormulaId g, std::uint32_t& lit) {
     const auto& n = store_.node(g);
@@ -602,7 +602,18 @@ bool PieceCompiler::to_dnf(FormulaId f, std::vector<Word>& cubes) {
 bool PieceCompiler::normalise_clause(std::span<const std::uint32_t> clause) {
   std::vector<std::uint32_t>& lits = clause_scratch_;
   lits.assign(clause.begin(), clause.end());
-  std::sort(lits.begin(), lits.end());
+  // Most clauses are short (example_outermost: 1,027 of them, 180
+  // instructions each through std::sort's call): sorted by insertion there.
+  if (lits.size() <= 16) {
+    for (std::size_t i = 1; i < lits.size(); ++i) {
+      const std::uint32_t l = lits[i];
+      std::size_t j = i;
+      for (; j > 0 && lits[j - 1] > l; --j) lits[j] = lits[j - 1];
+      lits[j] = l;
+    }
+  } else {
+    std::sort(lits.begin(), lits.end());
+  }
   lits.erase(std::unique(lits.begin(), lits.end()), lits.end());
   for (std::size_t i = 0; i + 1 < lits.size(); ++i)
     if ((lits[i] ^ 1u) == lits[i + 1]) return false;
@@ -650,7 +661,7 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
     if (memo_mutation_ && at + 1 < conjuncts_.size()) at += 1;
     return conjuncts_[at];
   }
-  ConjunctPieces e;
+  ConjunctPieces e(&arena_);
   const bool touched_before = store_touched_;
   store_touched_ = false;
   compile_conjunct(f, e);
@@ -668,6 +679,21 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
 void PieceCompiler::file_clauses(ConjunctPieces& e) {
   e.slots.assign(words_, 0);
   const std::vector<std::uint32_t>& clauses = conjunct_clauses_;
+  std::size_t units = 0, binary = 0, longer = 0, long_words = 0;
+  for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+    const std::uint32_t length = clauses[i];
+    units += length == 1;
+    binary += length == 2;
+    longer += length >= 3;
+    long_words += length >= 3 ? 1 + length : 0;
+  }
+  e.units.reserve(units);
+  e.binary.reserve(binary);
+  e.long_clauses.reserve(long_words);
+  if (words_ == 1) {
+    e.binary_masks.reserve(binary);
+    e.long_masks.reserve(longer);
+  }
   for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
     const std::uint32_t length = clauses[i];
     const std::uint32_t* lits = clauses.data() + i + 1;
@@ -755,10 +781,7 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   Pieces p(&arena_);
   if (source_ && source_->find(residual, p)) {
     keep_slots(p);
-    index_[residual] = static_cast<std::int32_t>(pieces_.size());
-    pieces_.push_back(std::move(p));
-    reusable_.push_back(true);
-    return pieces_.back();
+    return file(residual, p, true);
   }
   store_touched_ = false;
   p.normalised = true;
@@ -771,10 +794,7 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
     p.unit_neg.assign(words_, 0);
     set_bit((negated ? p.unit_neg : p.unit_pos).data(), negated ? store_.node(store_.children(residual)[0]).var : top.var);
     keep_slots(p);
-    index_[residual] = static_cast<std::int32_t>(pieces_.size());
-    reusable_.push_back(true);
-    pieces_.push_back(std::move(p));
-    return pieces_.back();
+    return file(residual, p, true);
   }
   mentioned_scratch_.resize(words_);
   std::fill(mentioned_scratch_.begin(), mentioned_scratch_.end(), 0);
@@ -850,10 +870,18 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
     p.masks_by_parts = true;
   }
   keep_slots(p, mentioned);
+  return file(residual, p, !store_touched_ && p.generals.empty());
+}
+
+const Pieces& PieceCompiler::file(FormulaId residual, Pieces& p, bool reusable) {
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
-  reusable_.push_back(!store_touched_ && p.generals.empty());
-  pieces_.push_back(std::move(p));
-  return pieces_.back();
+  reusable_.push_back(reusable);
+  pieces_.push_back(new (arena_.allocate(sizeof(Pieces), alignof(Pieces))) Pieces(std::move(p)));
+  return *pieces_.back();
+}
+
+PieceCompiler::~PieceCompiler() {
+  for (Pieces* p : pieces_) p->~Pieces();
 }
 
 // The order make_clause_masks() gives: the binary clauses, then the longer
@@ -876,7 +904,12 @@ void PieceCompiler::append_clause_masks(const Pieces& p, std::vector<std::pair<W
 void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces,
                                 std::vector<bool>& reusable) {
   index = std::move(index_);
-  pieces.assign(pieces_.begin(), pieces_.end());
+  pieces.clear();
+  pieces.reserve(pieces_.size());
+  for (Pieces* p : pieces_) {
+    pieces.push_back(*p);
+    p->~Pieces();
+  }
   reusable = std::move(reusable_);
   index_.clear();
   pieces_.clear();

@@ -141,11 +141,14 @@ class PieceSource {
 class PieceCompiler {
  public:
   PieceCompiler(FormulaStore& store, std::size_t num_slots);
+  ~PieceCompiler();
+  PieceCompiler(const PieceCompiler&) = delete;
+  PieceCompiler& operator=(const PieceCompiler&) = delete;
   // The memo's hit inline: most calls are one (example_outermost: 22,880
   // calls, 213 compiles), and the compiling function's entry saved and
   // restored registers for each.
   const Pieces& pieces(FormulaId residual) {
-    if (residual < index_.size() && index_[residual] >= 0) return pieces_[static_cast<std::size_t>(index_[residual])];
+    if (residual < index_.size() && index_[residual] >= 0) return *pieces_[static_cast<std::size_t>(index_[residual])];
     return compile_pieces(residual);
   }
   // pieces() asks `source` first (null: compiles everything).
@@ -188,7 +191,7 @@ class PieceCompiler {
   std::size_t cnf_size(FormulaId f, bool negated, std::size_t limit) const;
   std::size_t cnf_size_rec(FormulaId f, bool negated, std::size_t limit) const;
   std::size_t cnf_size_node(FormulaId f, bool negated, std::size_t limit) const;
-  bool to_dnf(FormulaId f, std::vector<Word>& cubes);
+  bool to_dnf(FormulaId f, std::pmr::vector<Word>& cubes);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
   mutable std::vector<FormulaId> literal_todo_;   // its walk, kept: a vector per call was a malloc and free each
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
@@ -203,15 +206,21 @@ class PieceCompiler {
   // they and the cubes mention: a residual is assembled from its
   // conjuncts' entries by ors and appends (water_reservoir: 2,402 replays,
   // each clause inserted and each slot marked again, were 15 % of its build).
+  // Its lists in the compiler's arena, at their sizes (file_clauses()
+  // counts first: example_outermost's 177 conjuncts grew them one clause at
+  // a time, 1,242 mallocs and 940 frees).
   struct ConjunctPieces {
+    explicit ConjunctPieces(std::pmr::memory_resource* arena)
+        : units(arena), binary(arena), long_clauses(arena), slots(arena), binary_masks(arena), long_masks(arena),
+          dnf(arena) {}
     bool empty_clause = false;
-    std::vector<std::uint32_t> units;  // literal codes
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;
-    std::vector<std::uint32_t> long_clauses;  // [length, literals…]*, length >= 3
-    std::vector<Word> slots;                  // W words
+    std::pmr::vector<std::uint32_t> units;  // literal codes
+    std::pmr::vector<std::pair<std::uint32_t, std::uint32_t>> binary;
+    std::pmr::vector<std::uint32_t> long_clauses;  // [length, literals…]*, length >= 3
+    std::pmr::vector<Word> slots;                  // W words
     // With one-word valuations, the clauses' masks (Pieces::clause_masks).
-    std::vector<std::pair<Word, Word>> binary_masks, long_masks;
-    std::vector<Word> dnf;
+    std::pmr::vector<std::pair<Word, Word>> binary_masks, long_masks;
+    std::pmr::vector<Word> dnf;
     bool has_dnf = false;
     std::int32_t general = -1;
     bool touched = false;
@@ -232,7 +241,11 @@ class PieceCompiler {
   std::size_t words_;  // words per slot bit set
   std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
   std::pmr::monotonic_buffer_resource arena_{std::size_t{16} << 10};  // pieces_' lists; outlives them
-  std::vector<Pieces> pieces_;
+  // The pieces themselves in the arena too: they never move (a vector of
+  // them moved them all as it grew), and the memo's hit is one load
+  // (a Pieces is not a power of two bytes: its index was multiplied).
+  std::vector<Pieces*> pieces_;
+  const Pieces& file(FormulaId residual, Pieces& p, bool reusable);  // compile_pieces()' last step
   std::vector<Word> slots_;  // each entry's mentioned slots, W words at its slots_at
   void keep_slots(Pieces& p);
   void keep_slots(Pieces& p, const Word* mentioned);

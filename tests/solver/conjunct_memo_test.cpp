@@ -7,6 +7,7 @@
 // be caught by the same comparison.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -126,6 +127,42 @@ TEST(ConjunctMemo, SameWhatAFreshCompileGives) {
 }
 
 TEST(ConjunctMemo, AWrongEntryIsCaught) { EXPECT_GT(mismatches(true), 0u); }
+
+// Pieces live in their compiler's arena; take_pieces() hands the next
+// build copies that must outlive the compiler (PieceCache keeps them across
+// builds). Pieces moved out instead would point into the freed arena, which
+// the allocations after it overwrite.
+TEST(ConjunctMemo, TakenPiecesOutliveTheirCompiler) {
+  std::mt19937 rng(15);
+  FormulaStore store;
+  const std::vector<FormulaId> pool = conjunct_pool(store, rng);
+  std::vector<FormulaId> residuals;
+  for (int r = 0; r < 200; ++r) {
+    std::vector<FormulaId> kids;
+    const std::size_t n = 1 + rng() % 6;
+    for (std::size_t i = 0; i < n; ++i) kids.push_back(pool[rng() % pool.size()]);
+    residuals.push_back(store.conj(kids));
+  }
+  std::vector<std::int32_t> index;
+  std::vector<Pieces> taken;
+  std::vector<bool> reusable;
+  {
+    auto compiler = std::make_unique<PieceCompiler>(store, kSlots);
+    for (FormulaId r : residuals) compiler->pieces(r);
+    compiler->take_pieces(index, taken, reusable);
+  }
+  std::vector<std::vector<unsigned char>> overwrite;
+  for (std::size_t bytes = 1024; bytes <= (std::size_t{1} << 20); bytes += bytes / 2)
+    for (int k = 0; k < 4; ++k) overwrite.emplace_back(bytes, static_cast<unsigned char>(0xA5));
+  PieceCompiler again(store, kSlots);  // the same compiles in the same order: the same program ids
+  std::size_t bad = 0;
+  for (FormulaId r : residuals) {
+    ASSERT_LT(r, index.size());
+    ASSERT_GE(index[r], 0);
+    if (!same_pieces(again, taken[static_cast<std::size_t>(index[r])], again, again.pieces(r))) ++bad;
+  }
+  EXPECT_EQ(bad, 0u);
+}
 
 }  // namespace
 }  // namespace gr1x
