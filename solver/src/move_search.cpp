@@ -653,7 +653,7 @@ void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause,
 // replayed. A function of the conjunct alone: the CNF walk, the cube test,
 // the support and truth table read only its subformula, and a node the CNF
 // walk adds (a ⊕ chain) is there the next time, so the store ends the same.
-const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
+const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct_entry(FormulaId f) {
   if (f >= conjunct_index_.size()) conjunct_index_.resize(store_.size() + 1024, -1);
   if (conjunct_index_[f] >= 0) {
     std::size_t at = static_cast<std::size_t>(conjunct_index_[f]);

@@ -225,7 +225,13 @@ class PieceCompiler {
     std::int32_t general = -1;
     bool touched = false;
   };
-  const ConjunctPieces& conjunct(FormulaId f);
+  // The memo's hit inline (water_reservoir: 2,402 calls, 44 compiles).
+  const ConjunctPieces& conjunct(FormulaId f) {
+    if (f < conjunct_index_.size() && conjunct_index_[f] >= 0 && !memo_mutation_)
+      return conjuncts_[static_cast<std::size_t>(conjunct_index_[f])];
+    return conjunct_entry(f);
+  }
+  const ConjunctPieces& conjunct_entry(FormulaId f);  // conjunct() past its memo, or with the test's mutation
   void compile_conjunct(FormulaId f, ConjunctPieces& e);
   void file_clauses(ConjunctPieces& e);
   std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
