@@ -569,7 +569,7 @@ std::size_t PieceCompiler::literal_count(FormulaId f) const {
 }
 
 // A disjunction whose children are literals or conjunctions of literals.
-bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
+bool PieceCompiler::to_dnf(FormulaId f, std::pmr::vector<Word>& cubes) {
   if (store_.node(f).op != Op::Or) return false;
   auto literal = [&](FormulaId g, std::uint32_t& lit) {
     const auto& n = store_.node(g);
@@ -580,7 +580,7 @@ bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
     }
     return false;
   };
-  std::vector<Word> cubes;
+  cubes.clear();
   bool has_cube = false;
   for (FormulaId k : store_.children(f)) {
     const std::size_t at = cubes.size();
@@ -595,16 +595,25 @@ bool PieceCompiler::to_dnf(FormulaId f, Pieces& p) {
     }
     has_cube = true;
   }
-  if (!has_cube) return false;  // a plain clause: to_cnf handles it
-  p.dnfs.push_back(std::move(cubes));
-  return true;
+  return has_cube;  // without: a plain clause, to_cnf handles it
 }
 
 // Sorted, without duplicates, into clause_scratch_; false for a tautology (l ∨ ¬l).
 bool PieceCompiler::normalise_clause(std::span<const std::uint32_t> clause) {
   std::vector<std::uint32_t>& lits = clause_scratch_;
   lits.assign(clause.begin(), clause.end());
-  std::sort(lits.begin(), lits.end());
+  // Most clauses are short (example_outermost: 1,027 of them, 180
+  // instructions each through std::sort's call): sorted by insertion there.
+  if (lits.size() <= 16) {
+    for (std::size_t i = 1; i < lits.size(); ++i) {
+      const std::uint32_t l = lits[i];
+      std::size_t j = i;
+      for (; j > 0 && lits[j - 1] > l; --j) lits[j] = lits[j - 1];
+      lits[j] = l;
+    }
+  } else {
+    std::sort(lits.begin(), lits.end());
+  }
   lits.erase(std::unique(lits.begin(), lits.end()), lits.end());
   for (std::size_t i = 0; i + 1 < lits.size(); ++i)
     if ((lits[i] ^ 1u) == lits[i + 1]) return false;
@@ -644,7 +653,7 @@ void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause,
 // replayed. A function of the conjunct alone: the CNF walk, the cube test,
 // the support and truth table read only its subformula, and a node the CNF
 // walk adds (a ⊕ chain) is there the next time, so the store ends the same.
-const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
+const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct_entry(FormulaId f) {
   if (f >= conjunct_index_.size()) conjunct_index_.resize(store_.size() + 1024, -1);
   if (conjunct_index_[f] >= 0) {
     std::size_t at = static_cast<std::size_t>(conjunct_index_[f]);
@@ -652,7 +661,7 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
     if (memo_mutation_ && at + 1 < conjuncts_.size()) at += 1;
     return conjuncts_[at];
   }
-  ConjunctPieces e;
+  ConjunctPieces e(&arena_);
   const bool touched_before = store_touched_;
   store_touched_ = false;
   compile_conjunct(f, e);
@@ -670,6 +679,21 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct(FormulaId f) {
 void PieceCompiler::file_clauses(ConjunctPieces& e) {
   e.slots.assign(words_, 0);
   const std::vector<std::uint32_t>& clauses = conjunct_clauses_;
+  std::size_t units = 0, binary = 0, longer = 0, long_words = 0;
+  for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
+    const std::uint32_t length = clauses[i];
+    units += length == 1;
+    binary += length == 2;
+    longer += length >= 3;
+    long_words += length >= 3 ? 1 + length : 0;
+  }
+  e.units.reserve(units);
+  e.binary.reserve(binary);
+  e.long_clauses.reserve(long_words);
+  if (words_ == 1) {
+    e.binary_masks.reserve(binary);
+    e.long_masks.reserve(longer);
+  }
   for (std::size_t i = 0; i < clauses.size(); i += 1 + clauses[i]) {
     const std::uint32_t length = clauses[i];
     const std::uint32_t* lits = clauses.data() + i + 1;
@@ -701,7 +725,7 @@ void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* menti
   if (words_ == 1 && (!e.binary_masks.empty() || !e.long_masks.empty()))
     mask_parts_.push_back(static_cast<std::uint32_t>(&e - conjuncts_.data()) << 2);
   for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
-  if (e.has_dnf) p.dnfs.push_back(e.dnf);
+  if (e.has_dnf) dnf_parts_.push_back(static_cast<std::uint32_t>(&e - conjuncts_.data()));
   if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
 }
 
@@ -723,12 +747,11 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
     for (std::size_t i = 0; i < cnf_scratch_.size(); ++i) keep(cnf_scratch_.clause(i));
     return;
   }
-  Pieces cubes;
-  if (to_dnf(f, cubes)) {
+  if (to_dnf(f, e.dnf)) {
     e.has_dnf = true;
-    e.dnf = std::move(cubes.dnfs.back());
     return;
   }
+  e.dnf.clear();
   const Support sup = support(store_, f);
   if (sup.current.size() <= kTruthTableSlots) {
     // One blocking clause per falsifying assignment of the support, in
@@ -755,29 +778,23 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
 
 const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
-  Pieces p;
+  Pieces p(&arena_);
   if (source_ && source_->find(residual, p)) {
     keep_slots(p);
-    index_[residual] = static_cast<std::int32_t>(pieces_.size());
-    pieces_.push_back(std::move(p));
-    reusable_.push_back(true);
-    return pieces_.back();
+    return file(residual, p, true);
   }
   store_touched_ = false;
   p.normalised = true;
-  p.unit_pos.assign(words_, 0);
-  p.unit_neg.assign(words_, 0);
   // A literal (θ of a resynthesis is one per variable) is its unit: what
   // the CNF path below gives it, without the walk.
   const FormulaNode& top = store_.node(residual);
   const bool negated = top.op == Op::Not && store_.node(store_.children(residual)[0]).op == Op::Var;
   if (top.op == Op::Var || negated) {
+    p.unit_pos.assign(words_, 0);
+    p.unit_neg.assign(words_, 0);
     set_bit((negated ? p.unit_neg : p.unit_pos).data(), negated ? store_.node(store_.children(residual)[0]).var : top.var);
     keep_slots(p);
-    index_[residual] = static_cast<std::int32_t>(pieces_.size());
-    reusable_.push_back(true);
-    pieces_.push_back(std::move(p));
-    return pieces_.back();
+    return file(residual, p, true);
   }
   mentioned_scratch_.resize(words_);
   std::fill(mentioned_scratch_.begin(), mentioned_scratch_.end(), 0);
@@ -788,11 +805,11 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   // a residual of a few dozen conjuncts grew its lists a dozen times.
   Pieces& b = build_;
   b.unsatisfiable = false;
-  b.unit_pos.swap(p.unit_pos);
-  b.unit_neg.swap(p.unit_neg);
+  b.unit_pos.assign(words_, 0);
+  b.unit_neg.assign(words_, 0);
   b.binary.clear();
   b.clauses.clear();
-  b.dnfs.clear();
+  dnf_parts_.clear();
   b.generals.clear();
   std::vector<FormulaId>& todo = todo_;
   todo.assign(1, residual);
@@ -839,11 +856,12 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
     add_conjunct(b, conjunct(f), mentioned);
   }
   p.unsatisfiable = b.unsatisfiable;
-  p.unit_pos.swap(b.unit_pos);
-  p.unit_neg.swap(b.unit_neg);
+  p.unit_pos.assign(b.unit_pos.begin(), b.unit_pos.end());
+  p.unit_neg.assign(b.unit_neg.begin(), b.unit_neg.end());
   p.binary.assign(b.binary.begin(), b.binary.end());
   p.clauses.assign(b.clauses.begin(), b.clauses.end());
-  p.dnfs = std::move(b.dnfs);
+  p.dnfs.reserve(dnf_parts_.size());
+  for (std::uint32_t e : dnf_parts_) p.dnfs.emplace_back(conjuncts_[e].dnf.begin(), conjuncts_[e].dnf.end());
   p.generals.assign(b.generals.begin(), b.generals.end());
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   if (words_ == 1) {
@@ -852,10 +870,18 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
     p.masks_by_parts = true;
   }
   keep_slots(p, mentioned);
+  return file(residual, p, !store_touched_ && p.generals.empty());
+}
+
+const Pieces& PieceCompiler::file(FormulaId residual, Pieces& p, bool reusable) {
   index_[residual] = static_cast<std::int32_t>(pieces_.size());
-  reusable_.push_back(!store_touched_ && p.generals.empty());
-  pieces_.push_back(std::move(p));
-  return pieces_.back();
+  reusable_.push_back(reusable);
+  pieces_.push_back(new (arena_.allocate(sizeof(Pieces), alignof(Pieces))) Pieces(std::move(p)));
+  return *pieces_.back();
+}
+
+PieceCompiler::~PieceCompiler() {
+  for (Pieces* p : pieces_) p->~Pieces();
 }
 
 // The order make_clause_masks() gives: the binary clauses, then the longer
@@ -878,7 +904,12 @@ void PieceCompiler::append_clause_masks(const Pieces& p, std::vector<std::pair<W
 void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces,
                                 std::vector<bool>& reusable) {
   index = std::move(index_);
-  pieces = std::move(pieces_);
+  pieces.clear();
+  pieces.reserve(pieces_.size());
+  for (Pieces* p : pieces_) {
+    pieces.push_back(*p);
+    p->~Pieces();
+  }
   reusable = std::move(reusable_);
   index_.clear();
   pieces_.clear();

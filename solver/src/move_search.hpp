@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <memory_resource>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -62,14 +63,22 @@ struct Program {
 };
 Program compile_program(const FormulaStore& store, FormulaId f);
 
-// The compiled form of one residual formula.
+// The compiled form of one residual formula. Its lists allocate from a
+// memory resource: PieceCompiler gives its pieces its arena (a compile made
+// 6-8 allocations, the adder CNF's a few KiB each, at ~200 instructions a
+// malloc: water_reservoir's 281 compiles made 1,300); a copy allocates
+// from the default resource.
 struct Pieces {
+  Pieces() = default;
+  explicit Pieces(std::pmr::memory_resource* arena)
+      : unit_pos(arena), unit_neg(arena), binary(arena), clauses(arena), dnfs(arena), generals(arena),
+        mask_parts(arena), flat_masks(arena) {}
   bool unsatisfiable = false;
-  std::vector<Word> unit_pos, unit_neg;           // W words each
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;  // literal codes (slot*2 + negated)
-  std::vector<std::uint32_t> clauses;             // per clause: length, then its literal codes
-  std::vector<std::vector<Word>> dnfs;            // per DNF: per cube pos[W], neg[W]
-  std::vector<std::uint32_t> generals;            // indices into the compiler's programs
+  std::pmr::vector<Word> unit_pos, unit_neg;           // W words each
+  std::pmr::vector<std::pair<std::uint32_t, std::uint32_t>> binary;  // literal codes (slot*2 + negated)
+  std::pmr::vector<std::uint32_t> clauses;             // per clause: length, then its literal codes
+  std::pmr::vector<std::pmr::vector<Word>> dnfs;       // per DNF: per cube pos[W], neg[W]
+  std::pmr::vector<std::uint32_t> generals;            // indices into the compiler's programs
   // Where PieceCompiler::pieces() keeps the slots the above mention,
   // generals aside (see PieceCompiler::mentioned_slots).
   static constexpr std::size_t kNoSlots = ~std::size_t{0};
@@ -93,8 +102,8 @@ struct Pieces {
   // flat_masks[i]. water_reservoir's adder CNF, 900 literals a residual,
   // was read literal by literal at each first load, and keeping the masks
   // with each residual's pieces cost 56 page faults of 560.
-  std::vector<std::uint32_t> mask_parts;
-  std::vector<std::pair<Word, Word>> flat_masks;
+  std::pmr::vector<std::uint32_t> mask_parts;
+  std::pmr::vector<std::pair<Word, Word>> flat_masks;
   bool masks_by_parts = false;
 };
 
@@ -132,17 +141,21 @@ class PieceSource {
 class PieceCompiler {
  public:
   PieceCompiler(FormulaStore& store, std::size_t num_slots);
+  ~PieceCompiler();
+  PieceCompiler(const PieceCompiler&) = delete;
+  PieceCompiler& operator=(const PieceCompiler&) = delete;
   // The memo's hit inline: most calls are one (example_outermost: 22,880
   // calls, 213 compiles), and the compiling function's entry saved and
   // restored registers for each.
   const Pieces& pieces(FormulaId residual) {
-    if (residual < index_.size() && index_[residual] >= 0) return pieces_[static_cast<std::size_t>(index_[residual])];
+    if (residual < index_.size() && index_[residual] >= 0) return *pieces_[static_cast<std::size_t>(index_[residual])];
     return compile_pieces(residual);
   }
   // pieces() asks `source` first (null: compiles everything).
   void set_source(PieceSource* source) { source_ = source; }
   // For the next build's PieceSource: per residual id, the entry of its
-  // pieces (-1: none), and the pieces, moved out; `reusable[e]` says
+  // pieces (-1: none), and the pieces, copied out of the compiler's arena
+  // (the compiler goes before the next build); `reusable[e]` says
   // whether compiling entry e left the store as it was and needed no
   // general program (only such pieces can stand for a compile elsewhere).
   // The compiler is empty afterwards.
@@ -178,7 +191,7 @@ class PieceCompiler {
   std::size_t cnf_size(FormulaId f, bool negated, std::size_t limit) const;
   std::size_t cnf_size_rec(FormulaId f, bool negated, std::size_t limit) const;
   std::size_t cnf_size_node(FormulaId f, bool negated, std::size_t limit) const;
-  bool to_dnf(FormulaId f, Pieces& p);
+  bool to_dnf(FormulaId f, std::pmr::vector<Word>& cubes);
   std::size_t literal_count(FormulaId f) const;  // occurrences, capped
   mutable std::vector<FormulaId> literal_todo_;   // its walk, kept: a vector per call was a malloc and free each
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
@@ -193,34 +206,52 @@ class PieceCompiler {
   // they and the cubes mention: a residual is assembled from its
   // conjuncts' entries by ors and appends (water_reservoir: 2,402 replays,
   // each clause inserted and each slot marked again, were 15 % of its build).
+  // Its lists in the compiler's arena, at their sizes (file_clauses()
+  // counts first: example_outermost's 177 conjuncts grew them one clause at
+  // a time, 1,242 mallocs and 940 frees).
   struct ConjunctPieces {
+    explicit ConjunctPieces(std::pmr::memory_resource* arena)
+        : units(arena), binary(arena), long_clauses(arena), slots(arena), binary_masks(arena), long_masks(arena),
+          dnf(arena) {}
     bool empty_clause = false;
-    std::vector<std::uint32_t> units;  // literal codes
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> binary;
-    std::vector<std::uint32_t> long_clauses;  // [length, literals…]*, length >= 3
-    std::vector<Word> slots;                  // W words
+    std::pmr::vector<std::uint32_t> units;  // literal codes
+    std::pmr::vector<std::pair<std::uint32_t, std::uint32_t>> binary;
+    std::pmr::vector<std::uint32_t> long_clauses;  // [length, literals…]*, length >= 3
+    std::pmr::vector<Word> slots;                  // W words
     // With one-word valuations, the clauses' masks (Pieces::clause_masks).
-    std::vector<std::pair<Word, Word>> binary_masks, long_masks;
-    std::vector<Word> dnf;
+    std::pmr::vector<std::pair<Word, Word>> binary_masks, long_masks;
+    std::pmr::vector<Word> dnf;
     bool has_dnf = false;
     std::int32_t general = -1;
     bool touched = false;
   };
-  const ConjunctPieces& conjunct(FormulaId f);
+  // The memo's hit inline (water_reservoir: 2,402 calls, 44 compiles).
+  const ConjunctPieces& conjunct(FormulaId f) {
+    if (f < conjunct_index_.size() && conjunct_index_[f] >= 0 && !memo_mutation_)
+      return conjuncts_[static_cast<std::size_t>(conjunct_index_[f])];
+    return conjunct_entry(f);
+  }
+  const ConjunctPieces& conjunct_entry(FormulaId f);  // conjunct() past its memo, or with the test's mutation
   void compile_conjunct(FormulaId f, ConjunctPieces& e);
   void file_clauses(ConjunctPieces& e);
   std::vector<std::uint32_t> conjunct_clauses_;  // compile_conjunct()'s clauses, [length, literals…]*, for file_clauses()
   // pieces()' mask parts as it files them (one-word valuations, see Pieces::mask_parts).
   std::vector<std::uint32_t> mask_parts_;
   std::vector<std::pair<Word, Word>> flat_masks_;
-  Pieces build_;  // pieces()' lists as it files them
+  Pieces build_;  // pieces()' lists as it files them (their cube lists aside)
+  std::vector<std::uint32_t> dnf_parts_;  // pieces()' cube lists as it files them: their conjuncts' entries
   std::vector<FormulaId> todo_;  // pieces()' conjuncts to file
   void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);
 
   FormulaStore& store_;
   std::size_t words_;  // words per slot bit set
   std::vector<std::int32_t> index_;  // residual id → entry in pieces_, -1 = not compiled
-  std::vector<Pieces> pieces_;
+  std::pmr::monotonic_buffer_resource arena_{std::size_t{16} << 10};  // pieces_' lists; outlives them
+  // The pieces themselves in the arena too: they never move (a vector of
+  // them moved them all as it grew), and the memo's hit is one load
+  // (a Pieces is not a power of two bytes: its index was multiplied).
+  std::vector<Pieces*> pieces_;
+  const Pieces& file(FormulaId residual, Pieces& p, bool reusable);  // compile_pieces()' last step
   std::vector<Word> slots_;  // each entry's mentioned slots, W words at its slots_at
   void keep_slots(Pieces& p);
   void keep_slots(Pieces& p, const Word* mentioned);
