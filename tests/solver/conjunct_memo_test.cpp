@@ -84,13 +84,9 @@ bool same_pieces(const PieceCompiler& ca, const Pieces& a, const PieceCompiler& 
   return true;
 }
 
-// Residuals: random conjunctions over the pool, many sharing conjuncts.
-// Returns how many of them the memoised compiler got differently from a
-// fresh compile.
-std::size_t mismatches(bool mutation, std::size_t* compared_kinds = nullptr) {
-  std::mt19937 rng(14);
-  FormulaStore store;
-  const std::vector<FormulaId> pool = conjunct_pool(store, rng);
+// 200 random conjunctions of 1 to 6 conjuncts of the pool, many sharing
+// conjuncts.
+std::vector<FormulaId> conjunctions_of(FormulaStore& store, const std::vector<FormulaId>& pool, std::mt19937& rng) {
   std::vector<FormulaId> residuals;
   for (int r = 0; r < 200; ++r) {
     std::vector<FormulaId> kids;
@@ -98,6 +94,17 @@ std::size_t mismatches(bool mutation, std::size_t* compared_kinds = nullptr) {
     for (std::size_t i = 0; i < n; ++i) kids.push_back(pool[rng() % pool.size()]);
     residuals.push_back(store.conj(kids));
   }
+  return residuals;
+}
+
+// Residuals: random conjunctions over the pool, many sharing conjuncts.
+// Returns how many of them the memoised compiler got differently from a
+// fresh compile.
+std::size_t mismatches(bool mutation, std::size_t* compared_kinds = nullptr) {
+  std::mt19937 rng(14);
+  FormulaStore store;
+  const std::vector<FormulaId> pool = conjunct_pool(store, rng);
+  const std::vector<FormulaId> residuals = conjunctions_of(store, pool, rng);
   PieceCompiler memoised(store, kSlots);
   memoised.set_memo_mutation(mutation);
   std::size_t bad = 0, dnfs = 0, generals = 0, clauses = 0;
@@ -136,13 +143,7 @@ TEST(ConjunctMemo, TakenPiecesOutliveTheirCompiler) {
   std::mt19937 rng(15);
   FormulaStore store;
   const std::vector<FormulaId> pool = conjunct_pool(store, rng);
-  std::vector<FormulaId> residuals;
-  for (int r = 0; r < 200; ++r) {
-    std::vector<FormulaId> kids;
-    const std::size_t n = 1 + rng() % 6;
-    for (std::size_t i = 0; i < n; ++i) kids.push_back(pool[rng() % pool.size()]);
-    residuals.push_back(store.conj(kids));
-  }
+  const std::vector<FormulaId> residuals = conjunctions_of(store, pool, rng);
   std::vector<std::int32_t> index;
   std::vector<Pieces> taken;
   std::vector<bool> reusable;

@@ -366,6 +366,28 @@ TEST(MoveSearchProduct, DisjointListsSearchAsTheJointSearch) {
 }
 
 
+// One round of the rounds tests below, over slots 0..11: the round's
+// clauses `dynamic`, `fixed` random slots fixed to random values, then
+// the round's solutions and its node count appended to `out`.
+void search_round(MoveSearch& search, PieceCompiler& compiler, FormulaStore& store, std::mt19937& rng,
+                  std::size_t slots, const std::vector<FormulaId>& dynamic, int fixed,
+                  std::vector<std::uint64_t>& out) {
+  search.reset_dynamic();
+  search.add_dynamic(compiler.pieces(store.conj(dynamic)));
+  const std::size_t W = (slots + 63) / 64;
+  std::vector<Word> mask(W, 0), value(W, 0);
+  for (int i = 0; i < fixed; ++i) {
+    const auto s = static_cast<std::uint32_t>(rng() % 12);
+    mask[0] |= Word{1} << s;
+    if (rng() % 2) value[0] |= Word{1} << s;
+  }
+  search.enumerate(mask.data(), value.data(), [&](const Word* v) {
+    out.push_back(v[0]);
+    return true;
+  });
+  out.push_back(~Word{0} - search.search_nodes());  // the round's end
+}
+
 // Static binary clauses are implications, propagated with one-word
 // valuations by a loop of their own (no loop over words); the one-word
 // clause and cube passes test a pair of masks at once (PairTest). Chains
@@ -401,25 +423,12 @@ std::vector<std::uint64_t> implication_rounds(std::size_t slots, std::uint32_t s
   std::vector<std::uint32_t> decision;
   for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
   search.set_decision_slots(decision);
-  const std::size_t W = (slots + 63) / 64;
   std::vector<std::uint64_t> out;
   for (int round = 0; round < 8; ++round) {
     std::vector<FormulaId> dynamic = {store.disj(std::vector<FormulaId>{literal(), literal(), literal()})};
     if (round % 2) dynamic.push_back(cube_list());
     if (round % 3 == 0) dynamic.push_back(literal());
-    search.reset_dynamic();
-    search.add_dynamic(compiler.pieces(store.conj(dynamic)));
-    std::vector<Word> mask(W, 0), value(W, 0);
-    for (int i = 0; i < round % 3; ++i) {
-      const auto s = static_cast<std::uint32_t>(rng() % 12);
-      mask[0] |= Word{1} << s;
-      if (rng() % 2) value[0] |= Word{1} << s;
-    }
-    search.enumerate(mask.data(), value.data(), [&](const Word* v) {
-      out.push_back(v[0]);
-      return true;
-    });
-    out.push_back(~Word{0} - search.search_nodes());  // the round's end
+    search_round(search, compiler, store, rng, slots, dynamic, round % 3, out);
   }
   return out;
 }
@@ -466,24 +475,11 @@ std::vector<std::uint64_t> clause_run_rounds(std::size_t slots, std::uint32_t se
   std::vector<std::uint32_t> decision;
   for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
   search.set_decision_slots(decision);
-  const std::size_t W = (slots + 63) / 64;
   std::vector<std::uint64_t> out;
   for (int round = 0; round < 10; ++round) {
     std::vector<FormulaId> dynamic;
     for (int i = 0, n = 4 + static_cast<int>(rng() % 6); i < n; ++i) dynamic.push_back(clause(2 + rng() % 3));
-    search.reset_dynamic();
-    search.add_dynamic(compiler.pieces(store.conj(dynamic)));
-    std::vector<Word> mask(W, 0), value(W, 0);
-    for (int i = 0; i < round % 3; ++i) {
-      const auto s = static_cast<std::uint32_t>(rng() % 12);
-      mask[0] |= Word{1} << s;
-      if (rng() % 2) value[0] |= Word{1} << s;
-    }
-    search.enumerate(mask.data(), value.data(), [&](const Word* v) {
-      out.push_back(v[0]);
-      return true;
-    });
-    out.push_back(~Word{0} - search.search_nodes());  // the round's end
+    search_round(search, compiler, store, rng, slots, dynamic, round % 3, out);
   }
   return out;
 }

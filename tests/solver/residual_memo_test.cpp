@@ -186,31 +186,41 @@ TEST(ResidualSupportMemo, RunMutationIsCaught) { EXPECT_GT(check_collect(true, P
 // residual must be caught.
 struct PlanOutcome {
   std::size_t mismatches = 0, other_ids = 0;
-  std::uint64_t hits = 0;
+  std::uint64_t hits = 0, kid_walks = 0;
   bool same_store = false;
 };
 
-PlanOutcome check_plans(bool mutation) {
+// 300 bundles of memo_spec() drawn from `seed`, each ρs residual made by
+// an evaluator with plans (`mutate` sets its mutation) and by one
+// without, the stores compared after every residual.
+template <class Mutate>
+PlanOutcome plans_against_walk(std::uint32_t seed, Mutate mutate) {
   const Spec spec = memo_spec();
   BuildOptions options;
   const enumeration::EnumerationContext ctx(spec, options);
   enumeration::PartialEvaluator eval(ctx), walk(ctx);
   walk.set_plans(false);
-  eval.set_plan_mutation(mutation);
-  std::mt19937 rng(5);
+  mutate(eval);
+  std::mt19937 rng(seed);
   PlanOutcome out;
   for (int b = 0; b < 300; ++b) {
     const std::uint64_t current[1] = {rng() % (1u << kVars)};
     for (FormulaId f : spec.part(SpecPart::SysSafety)) {
       const FormulaId r = eval.residual(f, current);
       out.other_ids += r != walk.residual(f, current);
+      out.other_ids += eval.residuals().size() != walk.residuals().size();
       out.mismatches +=
           !residual_check::residual_agrees_on_every_next(spec.formulas, f, eval.residuals(), r, current, kVars);
     }
   }
   out.hits = eval.plan_hits();
+  out.kid_walks = eval.plan_kid_walks();
   out.same_store = eval.residuals().size() == walk.residuals().size();
   return out;
+}
+
+PlanOutcome check_plans(bool mutation) {
+  return plans_against_walk(5, [&](enumeration::PartialEvaluator& e) { e.set_plan_mutation(mutation); });
 }
 
 TEST(ResidualPlan, ResidualsAreTheWalksOwn) {
@@ -259,47 +269,19 @@ TEST(ResidualSupportMemo, MemoGivenUpGivesTheSameLists) {
 // on with the other kids' caches. The residuals must still be the walk's
 // ids with the store grown the same (check_plans()), such kids must have
 // been walked, and a walked kid taken as the unit must be caught.
-PlanOutcome check_plan_walks(bool mutation, std::uint64_t& walks) {
-  const Spec spec = memo_spec();
-  BuildOptions options;
-  const enumeration::EnumerationContext ctx(spec, options);
-  enumeration::PartialEvaluator eval(ctx), walk(ctx);
-  walk.set_plans(false);
-  eval.set_plan_walk_mutation(mutation);
-  std::mt19937 rng(8);
-  PlanOutcome out;
-  for (int b = 0; b < 300; ++b) {
-    const std::uint64_t current[1] = {rng() % (1u << kVars)};
-    for (FormulaId f : spec.part(SpecPart::SysSafety)) {
-      const FormulaId r = eval.residual(f, current);
-      out.other_ids += r != walk.residual(f, current);
-      out.other_ids += eval.residuals().size() != walk.residuals().size();
-      bool same = true;
-      for (std::uint64_t n = 0; n < (1u << kVars) && same; ++n) {
-        const std::uint64_t next[1] = {n};
-        same = evaluate(spec.formulas, f, current, next) == evaluate(eval.residuals(), r, next, next);
-      }
-      out.mismatches += !same;
-    }
-  }
-  out.hits = eval.plan_hits();
-  walks = eval.plan_kid_walks();
-  return out;
+PlanOutcome check_plan_walks(bool mutation) {
+  return plans_against_walk(8, [&](enumeration::PartialEvaluator& e) { e.set_plan_walk_mutation(mutation); });
 }
 
 TEST(ResidualPlan, KidsMissingTheirCachesAreWalkedInPlace) {
-  std::uint64_t walks = 0;
-  const PlanOutcome o = check_plan_walks(false, walks);
+  const PlanOutcome o = check_plan_walks(false);
   EXPECT_EQ(o.mismatches, 0u);
   EXPECT_EQ(o.other_ids, 0u);
   EXPECT_GT(o.hits, 100u);
-  EXPECT_GT(walks, 10u);
+  EXPECT_GT(o.kid_walks, 10u);
 }
 
-TEST(ResidualPlan, WalkedKidMutationIsCaught) {
-  std::uint64_t walks = 0;
-  EXPECT_GT(check_plan_walks(true, walks).mismatches, 0u);
-}
+TEST(ResidualPlan, WalkedKidMutationIsCaught) { EXPECT_GT(check_plan_walks(true).mismatches, 0u); }
 
 }  // namespace
 }  // namespace gr1x
