@@ -485,6 +485,13 @@ TEST(BuildGame, ListIdsKeptFromTheBundleBeforeGiveTheSameGame) {
   EXPECT_NE(test::graph_difference(build(LastListsMutation::SizeOnly), reference), "");
 }
 
+#if defined(__BMI2__)
+// The reduced build with the dense move index under `mutation`.
+GameGraph build_with_dense_moves(const Spec& s, unsigned threads, enumeration::DenseMovesMutation mutation) {
+  return build_reduced_with(s, threads, enumeration::set_dense_moves_mutation, mutation);
+}
+#endif
+
 // A move group whose moves' keys have few bits finds a move's memo entry
 // by the bits gathered into an index (MoveGroup::dense_at), not by a hash
 // lookup. example_outermost's and CleanRooms' groups do: the game must be
@@ -495,9 +502,7 @@ TEST(BuildGame, DenselyIndexedMovesGiveTheSameGame) {
   GTEST_SKIP() << "the dense move index needs BMI2";
 #else
   using enumeration::DenseMovesMutation;
-  auto build = [](const Spec& s, unsigned threads, DenseMovesMutation m) {
-    return build_reduced_with(s, threads, enumeration::set_dense_moves_mutation, m);
-  };
+  const auto build = build_with_dense_moves;
   const Spec clean = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
   const Spec outermost =
       read_slugsin_file(test::data_path("slugs/example_outermost_fixed_point_unrealizability.slugsin"));
@@ -523,9 +528,7 @@ TEST(BuildGame, MoveGroupsMadeDenseLateGiveTheSameGame) {
   GTEST_SKIP() << "the dense move index needs BMI2";
 #else
   using enumeration::DenseMovesMutation;
-  auto build = [](const Spec& s, unsigned threads, DenseMovesMutation m) {
-    return build_reduced_with(s, threads, enumeration::set_dense_moves_mutation, m);
-  };
+  const auto build = build_with_dense_moves;
   const Spec outermost =
       read_slugsin_file(test::data_path("slugs/example_outermost_fixed_point_unrealizability.slugsin"));
   const GameGraph reference = build(outermost, 1, DenseMovesMutation::NotLate);

@@ -56,6 +56,23 @@ TEST(MoveSearchEmit, FreeSlotsCountAcrossWordsInSlotOrder) {
   }
 }
 
+// A clause of `length` random literals over variables 0..11.
+FormulaId random_clause(FormulaStore& store, std::mt19937& rng, std::size_t length) {
+  std::vector<FormulaId> lits;
+  for (std::size_t i = 0; i < length; ++i) {
+    const FormulaId v = store.var(static_cast<VarId>(rng() % 12));
+    lits.push_back(rng() % 2 ? store.negate(v) : v);
+  }
+  return store.disj(lits);
+}
+
+// The search branches on slots 0..11, in order.
+void decide_on_first_twelve(MoveSearch& search) {
+  std::vector<std::uint32_t> decision;
+  for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
+  search.set_decision_slots(decision);
+}
+
 // Every solution of random clauses over slots 0..11, in order, with
 // valuations of `slots` slots: static clauses, and dynamic ones loaded per round.
 // With `unordered`, the dynamic clauses are pieces made by hand, each with
@@ -67,20 +84,11 @@ std::vector<std::vector<Word>> solutions(std::size_t slots, std::uint32_t seed, 
   FormulaStore store;
   PieceCompiler compiler(store, slots);
   MoveSearch search(compiler, slots);
-  auto clause = [&](std::size_t length) {
-    std::vector<FormulaId> lits;
-    for (std::size_t i = 0; i < length; ++i) {
-      const FormulaId v = store.var(static_cast<VarId>(rng() % 12));
-      lits.push_back(rng() % 2 ? store.negate(v) : v);
-    }
-    return store.disj(lits);
-  };
+  auto clause = [&](std::size_t length) { return random_clause(store, rng, length); };
   std::vector<FormulaId> fixed;
   for (int i = 0; i < 6; ++i) fixed.push_back(clause(2 + rng() % 3));
   search.add_static(compiler.pieces(store.conj(fixed)));
-  std::vector<std::uint32_t> decision;
-  for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
-  search.set_decision_slots(decision);
+  decide_on_first_twelve(search);
   std::vector<std::vector<Word>> out;
   constexpr std::size_t kPieces = 20;
   std::vector<FormulaId> residuals;
@@ -420,9 +428,7 @@ std::vector<std::uint64_t> implication_rounds(std::size_t slots, std::uint32_t s
   for (int i = 0; i < 10; ++i) fixed.push_back(store.disj(std::vector<FormulaId>{literal(), literal()}));
   if (seed % 2) fixed.push_back(cube_list());
   search.add_static(compiler.pieces(store.conj(fixed)));
-  std::vector<std::uint32_t> decision;
-  for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
-  search.set_decision_slots(decision);
+  decide_on_first_twelve(search);
   std::vector<std::uint64_t> out;
   for (int round = 0; round < 8; ++round) {
     std::vector<FormulaId> dynamic = {store.disj(std::vector<FormulaId>{literal(), literal(), literal()})};
@@ -461,20 +467,11 @@ std::vector<std::uint64_t> clause_run_rounds(std::size_t slots, std::uint32_t se
   PieceCompiler compiler(store, slots);
   MoveSearch search(compiler, slots);
   search.set_open_masks_mutation(mutation);
-  auto clause = [&](std::size_t length) {
-    std::vector<FormulaId> lits;
-    for (std::size_t i = 0; i < length; ++i) {
-      const FormulaId v = store.var(static_cast<VarId>(rng() % 12));
-      lits.push_back(rng() % 2 ? store.negate(v) : v);
-    }
-    return store.disj(lits);
-  };
+  auto clause = [&](std::size_t length) { return random_clause(store, rng, length); };
   std::vector<FormulaId> fixed;
   for (int i = 0; i < 4; ++i) fixed.push_back(clause(3 + rng() % 2));
   search.add_static(compiler.pieces(store.conj(fixed)));
-  std::vector<std::uint32_t> decision;
-  for (std::uint32_t s = 0; s < 12; ++s) decision.push_back(s);
-  search.set_decision_slots(decision);
+  decide_on_first_twelve(search);
   std::vector<std::uint64_t> out;
   for (int round = 0; round < 10; ++round) {
     std::vector<FormulaId> dynamic;
