@@ -620,30 +620,33 @@ bool PieceCompiler::normalise_clause(std::span<const std::uint32_t> clause) {
   return true;
 }
 
-// A normalised clause.
-void PieceCompiler::insert_clause(Pieces& p, std::span<const std::uint32_t> lits) {
-  if (lits.empty()) { p.unsatisfiable = true; return; }
-  if (lits.size() == 1) {
-    const std::uint32_t slot = lits[0] / 2;
-    const bool neg = lits[0] & 1u;
-    if (bit(neg ? p.unit_pos.data() : p.unit_neg.data(), slot)) p.unsatisfiable = true;
-    set_bit(neg ? p.unit_neg.data() : p.unit_pos.data(), slot);
-    return;
-  }
-  if (lits.size() == 2) { p.binary.emplace_back(lits[0], lits[1]); return; }
-  p.clauses.push_back(static_cast<std::uint32_t>(lits.size()));
-  p.clauses.insert(p.clauses.end(), lits.begin(), lits.end());
+// A unit clause's literal.
+void PieceCompiler::insert_unit(Pieces& p, std::uint32_t lit) {
+  const std::uint32_t slot = lit / 2;
+  const bool neg = lit & 1u;
+  if (bit(neg ? p.unit_pos.data() : p.unit_neg.data(), slot)) p.unsatisfiable = true;
+  set_bit(neg ? p.unit_neg.data() : p.unit_pos.data(), slot);
 }
 
-// Files a normalised copy of `clause` in `p` and marks its slots in `mentioned`.
+// Files a normalised copy of `clause`: its unit in `p`, or a part for
+// compile_pieces()' second pass; marks its slots in `mentioned`.
 void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned) {
   if (!normalise_clause(clause)) return;
-  insert_clause(p, clause_scratch_);
-  if (words_ == 1 && clause_scratch_.size() >= 2) {
-    mask_parts_.push_back(static_cast<std::uint32_t>(flat_masks_.size() << 2) | (clause_scratch_.size() == 2 ? 1u : 2u));
-    flat_masks_.push_back(clause_mask(clause_scratch_));
+  const std::vector<std::uint32_t>& lits = clause_scratch_;
+  if (lits.empty()) { p.unsatisfiable = true; return; }
+  if (lits.size() == 1) {
+    insert_unit(p, lits[0]);
+  } else {
+    parts_.push_back(static_cast<std::uint32_t>(flat_clauses_.size() << 1) | 1u);
+    flat_clauses_.push_back(static_cast<std::uint32_t>(lits.size()));
+    flat_clauses_.insert(flat_clauses_.end(), lits.begin(), lits.end());
+    if (lits.size() == 2) ++binary_count_; else long_words_ += 1 + lits.size();
+    if (words_ == 1) {
+      mask_parts_.push_back(static_cast<std::uint32_t>(flat_masks_.size() << 2) | (lits.size() == 2 ? 1u : 2u));
+      flat_masks_.push_back(clause_mask(lits));
+    }
   }
-  for (std::uint32_t lit : clause_scratch_) set_bit(mentioned, lit / 2);
+  for (std::uint32_t lit : lits) set_bit(mentioned, lit / 2);
 }
 
 // The pieces of one conjunct that is not a literal clause, memoised by id:
@@ -674,8 +677,8 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct_entry(FormulaId f) 
   return conjuncts_.back();
 }
 
-// compile_conjunct()'s clauses as insert_clause() would file them one after another into a
-// Pieces, and the slots they and the cubes mention (see ConjunctPieces).
+// compile_conjunct()'s clauses as a Pieces holds them (units, binary pairs,
+// longer clauses), and the slots they and the cubes mention (see ConjunctPieces).
 void PieceCompiler::file_clauses(ConjunctPieces& e) {
   e.slots.assign(words_, 0);
   const std::vector<std::uint32_t>& clauses = conjunct_clauses_;
@@ -714,19 +717,21 @@ void PieceCompiler::file_clauses(ConjunctPieces& e) {
     for (std::size_t w = 0; w < words_; ++w) e.slots[w] |= e.dnf[i + w];
 }
 
-// What inserting e's clauses one by one, then its cubes and program, gives
-// `p`; e's slots marked in `mentioned`.
+// What inserting e's clauses one by one gives `p`'s units, and e as a part
+// for compile_pieces()' second pass, which appends its lists; e's slots
+// marked in `mentioned`.
 void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned) {
   store_touched_ = store_touched_ || e.touched;
   if (e.empty_clause) p.unsatisfiable = true;
-  for (std::uint32_t lit : e.units) insert_clause(p, {&lit, 1});
-  p.binary.insert(p.binary.end(), e.binary.begin(), e.binary.end());
-  p.clauses.insert(p.clauses.end(), e.long_clauses.begin(), e.long_clauses.end());
-  if (words_ == 1 && (!e.binary_masks.empty() || !e.long_masks.empty()))
-    mask_parts_.push_back(static_cast<std::uint32_t>(&e - conjuncts_.data()) << 2);
+  for (std::uint32_t lit : e.units) insert_unit(p, lit);
+  const auto at = static_cast<std::uint32_t>(&e - conjuncts_.data());
+  parts_.push_back(at << 1);
+  binary_count_ += e.binary.size();
+  long_words_ += e.long_clauses.size();
+  if (words_ == 1 && (!e.binary_masks.empty() || !e.long_masks.empty())) mask_parts_.push_back(at << 2);
   for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
-  if (e.has_dnf) dnf_parts_.push_back(static_cast<std::uint32_t>(&e - conjuncts_.data()));
-  if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
+  dnf_count_ += e.has_dnf;
+  general_count_ += e.general >= 0;
 }
 
 void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
@@ -776,6 +781,32 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
     if (in.op == Op::Var) set_bit(slots, in.arg);
 }
 
+// compile_pieces()' second pass: parts_' lists appended in their order.
+void PieceCompiler::append_parts(Pieces& p) {
+  p.binary.resize(binary_count_);
+  p.clauses.resize(long_words_);
+  p.dnfs.reserve(dnf_count_);
+  p.generals.reserve(general_count_);
+  auto* binary = p.binary.data();
+  std::uint32_t* clauses = p.clauses.data();
+  for (std::uint32_t part : parts_) {
+    if (part & 1u) {
+      const std::uint32_t* c = flat_clauses_.data() + (part >> 1);
+      if (c[0] == 2) {
+        *binary++ = {c[1], c[2]};
+      } else {
+        clauses = std::copy(c, c + 1 + c[0], clauses);
+      }
+      continue;
+    }
+    const ConjunctPieces& e = conjuncts_[part >> 1];
+    binary = std::copy(e.binary.begin(), e.binary.end(), binary);
+    clauses = std::copy(e.long_clauses.begin(), e.long_clauses.end(), clauses);
+    if (e.has_dnf) p.dnfs.emplace_back(e.dnf.begin(), e.dnf.end());
+    if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
+  }
+}
+
 const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   Pieces p(&arena_);
@@ -801,24 +832,30 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
   Word* mentioned = mentioned_scratch_.data();
   mask_parts_.clear();
   flat_masks_.clear();
-  // Filed into scratch that keeps its buffers, then copied at their sizes:
-  // a residual of a few dozen conjuncts grew its lists a dozen times.
-  Pieces& b = build_;
-  b.unsatisfiable = false;
-  b.unit_pos.assign(words_, 0);
-  b.unit_neg.assign(words_, 0);
-  b.binary.clear();
-  b.clauses.clear();
-  dnf_parts_.clear();
-  b.generals.clear();
+  // Two passes: the walk files units and counts what each part adds, then
+  // the lists are made at their sizes and filled in the walk's order (a
+  // residual of a few dozen conjuncts grew its lists a dozen times; filed
+  // into scratch and copied, a pmr vector copies element by element).
+  p.unsatisfiable = false;
+  p.unit_pos.assign(words_, 0);
+  p.unit_neg.assign(words_, 0);
+  parts_.clear();
+  flat_clauses_.clear();
+  binary_count_ = long_words_ = dnf_count_ = general_count_ = 0;
   std::vector<FormulaId>& todo = todo_;
   todo.assign(1, residual);
-  while (!todo.empty() && !b.unsatisfiable) {
+  while (!todo.empty() && !p.unsatisfiable) {
     FormulaId f = todo.back();
     todo.pop_back();
+    // A conjunct met before: only the last case below files it, and which
+    // case a formula takes depends on its node alone.
+    if (f < conjunct_index_.size() && conjunct_index_[f] >= 0) {
+      add_conjunct(p, conjunct(f), mentioned);
+      continue;
+    }
     const FormulaNode n = store_.node(f);  // a copy: compiling may grow the store
     if (n.op == Op::True) continue;
-    if (n.op == Op::False) { b.unsatisfiable = true; break; }
+    if (n.op == Op::False) { p.unsatisfiable = true; break; }
     if (n.op == Op::And) {  // conjuncts compile independently
       for (FormulaId k : store_.children(f)) todo.push_back(k);
       continue;
@@ -849,20 +886,13 @@ const Pieces& PieceCompiler::compile_pieces(FormulaId residual) {
         }
       }
       if (flat) {
-        add_clause(b, lits, mentioned);
+        add_clause(p, lits, mentioned);
         continue;
       }
     }
-    add_conjunct(b, conjunct(f), mentioned);
+    add_conjunct(p, conjunct(f), mentioned);
   }
-  p.unsatisfiable = b.unsatisfiable;
-  p.unit_pos.assign(b.unit_pos.begin(), b.unit_pos.end());
-  p.unit_neg.assign(b.unit_neg.begin(), b.unit_neg.end());
-  p.binary.assign(b.binary.begin(), b.binary.end());
-  p.clauses.assign(b.clauses.begin(), b.clauses.end());
-  p.dnfs.reserve(dnf_parts_.size());
-  for (std::uint32_t e : dnf_parts_) p.dnfs.emplace_back(conjuncts_[e].dnf.begin(), conjuncts_[e].dnf.end());
-  p.generals.assign(b.generals.begin(), b.generals.end());
+  append_parts(p);
   if (residual >= index_.size()) index_.resize(store_.size() + 1024, -1);
   if (words_ == 1) {
     p.mask_parts.assign(mask_parts_.begin(), mask_parts_.end());

@@ -197,11 +197,11 @@ class PieceCompiler {
   Word truth_table(FormulaId f, const std::vector<VarId>& support);
   void add_clause(Pieces& p, std::span<const std::uint32_t> clause, Word* mentioned);
   bool normalise_clause(std::span<const std::uint32_t> clause);
-  void insert_clause(Pieces& p, std::span<const std::uint32_t> lits);
+  void insert_unit(Pieces& p, std::uint32_t lit);
   // What one conjunct (past the literal and literal-clause cases) adds to
   // its residual's pieces: normalised clauses, or one cube list, or one
   // general program; `touched`: compiling it called a store method that may
-  // add a node. The clauses are kept as insert_clause() files them (unit
+  // add a node. The clauses are kept as Pieces hold them (unit
   // literals, binary pairs, longer clauses in their order), with the slots
   // they and the cubes mention: a residual is assembled from its
   // conjuncts' entries by ors and appends (water_reservoir: 2,402 replays,
@@ -238,8 +238,14 @@ class PieceCompiler {
   // pieces()' mask parts as it files them (one-word valuations, see Pieces::mask_parts).
   std::vector<std::uint32_t> mask_parts_;
   std::vector<std::pair<Word, Word>> flat_masks_;
-  Pieces build_;  // pieces()' lists as it files them (their cube lists aside)
-  std::vector<std::uint32_t> dnf_parts_;  // pieces()' cube lists as it files them: their conjuncts' entries
+  // pieces()' clauses of two or more literals, cube lists and programs as it
+  // files them: per part, a conjunct's entry (code entry·2) or a clause of
+  // literals (code i·2 + 1: flat_clauses_[i] its length, its literals after),
+  // and what they add to each list.
+  std::vector<std::uint32_t> parts_;
+  std::vector<std::uint32_t> flat_clauses_;
+  std::size_t binary_count_ = 0, long_words_ = 0, dnf_count_ = 0, general_count_ = 0;
+  void append_parts(Pieces& p);
   std::vector<FormulaId> todo_;  // pieces()' conjuncts to file
   void add_conjunct(Pieces& p, const ConjunctPieces& e, Word* mentioned);
 

@@ -164,5 +164,60 @@ TEST(ConjunctMemo, TakenPiecesOutliveTheirCompiler) {
   EXPECT_EQ(bad, 0u);
 }
 
+
+// compile_pieces() files a residual in two passes (units and counts, then
+// each list made at its size and filled): its lists must be its conjuncts'
+// own, concatenated in the walk's order (the last child first), with
+// clauses of literals (filed as they are) between memoised conjuncts.
+// Checked against each child compiled alone by a fresh compiler. Breaking
+// the fill (flat clauses after the conjuncts, or a conjunct's lists
+// appended twice) fails it.
+TEST(ConjunctMemo, ResidualListsAreItsChildrensInWalkOrder) {
+  std::mt19937 rng(16);
+  FormulaStore store;
+  std::vector<FormulaId> pool = conjunct_pool(store, rng);
+  for (int n = 0; n < 24; ++n) {  // clauses of literals, two to four of them
+    std::vector<FormulaId> lits;
+    for (std::size_t i = 0, k = 2 + rng() % 3; i < k; ++i) lits.push_back(literal(store, rng));
+    pool.push_back(store.disj(lits));
+  }
+  PieceCompiler memoised(store, kSlots);
+  std::size_t bad = 0, compared = 0, mixed = 0;
+  for (int r = 0; r < 300; ++r) {
+    std::vector<FormulaId> kids;
+    for (std::size_t i = 0, n = 2 + rng() % 6; i < n; ++i) kids.push_back(pool[rng() % pool.size()]);
+    const FormulaId residual = store.conj(kids);
+    if (store.node(residual).op != Op::And) continue;
+    const Pieces got = memoised.pieces(residual);
+    if (got.unsatisfiable) continue;
+    Pieces want;
+    want.unit_pos.assign(1, 0);
+    want.unit_neg.assign(1, 0);
+    bool flat = false, other = false;
+    const auto span = store.children(residual);
+    const std::vector<FormulaId> children(span.begin(), span.end());
+    for (auto k = children.rbegin(); k != children.rend(); ++k) {
+      PieceCompiler alone(store, kSlots);
+      const Pieces& c = alone.pieces(*k);
+      want.unit_pos[0] |= c.unit_pos[0];
+      want.unit_neg[0] |= c.unit_neg[0];
+      want.binary.insert(want.binary.end(), c.binary.begin(), c.binary.end());
+      want.clauses.insert(want.clauses.end(), c.clauses.begin(), c.clauses.end());
+      for (const auto& d : c.dnfs) want.dnfs.emplace_back(d.begin(), d.end());
+      const bool is_flat = store.node(*k).op == Op::Or && c.dnfs.empty() && c.generals.empty();
+      flat = flat || (is_flat && (!c.binary.empty() || !c.clauses.empty()));
+      other = other || !is_flat;
+    }
+    ++compared;
+    mixed += flat && other;
+    if (got.unit_pos != want.unit_pos || got.unit_neg != want.unit_neg || got.binary != want.binary ||
+        got.clauses != want.clauses || got.dnfs != want.dnfs)
+      ++bad;
+  }
+  EXPECT_EQ(bad, 0u);
+  EXPECT_GT(compared, 100u);
+  EXPECT_GT(mixed, 20u);  // flat clauses and memoised conjuncts in one residual
+}
+
 }  // namespace
 }  // namespace gr1x
