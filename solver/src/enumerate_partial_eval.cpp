@@ -151,40 +151,51 @@ bool PartialEvaluator::reads_current(FormulaId f) {
   return reads_current_[f] == 2;
 }
 
-const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f) {
+// The one-word case of node_support(), recursing into itself alone: a
+// small frame, so that formulas kMaxDepth deep fit the stack also in the
+// sanitizer builds, where node_support()'s frame is several KiB.
+const PartialEvaluator::NodeSupport& PartialEvaluator::one_word_support(FormulaId f) {
   if (supports_[f].known) return supports_[f];
   const auto& n = ctx_.store.node(f);
   NodeSupport s;
   s.known = true;
   s.split = supports_[f].split;
   s.plan = supports_[f].plan;
-  // One word of variables: the support is the Or of the kids' masks, its
-  // variables the mask's bits in order, not a search per variable and a
-  // sort per node (water_reservoir's adders: 69 k instructions).
-  if (ctx_.words == 1) {
-    Word mask = 0;
-    if (n.op == Op::Var) {
-      if (!n.primed) mask = Word{1} << n.var;
-    } else {
-      for (FormulaId k : ctx_.store.children(f)) {
-        const NodeSupport& ks = node_support(k);
-        if ((s.wide = ks.wide)) break;
-        mask |= ks.mask;
-      }
+  // The support is the Or of the kids' masks, its variables the mask's
+  // bits in order, not a search per variable and a sort per node
+  // (water_reservoir's adders: 69 k instructions).
+  Word mask = 0;
+  if (n.op == Op::Var) {
+    if (!n.primed) mask = Word{1} << n.var;
+  } else {
+    for (FormulaId k : ctx_.store.children(f)) {
+      const NodeSupport& ks = one_word_support(k);
+      if ((s.wide = ks.wide)) break;
+      mask |= ks.mask;
     }
-    s.wide = s.wide || std::size_t(std::popcount(mask)) > kSupportMemoVars;
-    if (!s.wide) {
-      s.first = static_cast<std::uint32_t>(support_vars_.size());
-      s.size = static_cast<std::uint8_t>(std::popcount(mask));
-      for (Word m = mask; m; m &= m - 1) support_vars_.push_back(static_cast<VarId>(std::countr_zero(m)));
-      if (mask) {
-        s.word = 0;
-        s.mask = mask;
-      }
-    }
-    supports_[f] = s;
-    return supports_[f];
   }
+  s.wide = s.wide || std::size_t(std::popcount(mask)) > kSupportMemoVars;
+  if (!s.wide) {
+    s.first = static_cast<std::uint32_t>(support_vars_.size());
+    s.size = static_cast<std::uint8_t>(std::popcount(mask));
+    for (Word m = mask; m; m &= m - 1) support_vars_.push_back(static_cast<VarId>(std::countr_zero(m)));
+    if (mask) {
+      s.word = 0;
+      s.mask = mask;
+    }
+  }
+  supports_[f] = s;
+  return supports_[f];
+}
+
+const PartialEvaluator::NodeSupport& PartialEvaluator::node_support(FormulaId f) {
+  if (supports_[f].known) return supports_[f];
+  if (ctx_.words == 1) return one_word_support(f);
+  const auto& n = ctx_.store.node(f);
+  NodeSupport s;
+  s.known = true;
+  s.split = supports_[f].split;
+  s.plan = supports_[f].plan;
   std::array<VarId, kSupportMemoVars> vars{};
   std::size_t count = 0;
   auto add = [&](VarId v) {

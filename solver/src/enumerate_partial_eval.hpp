@@ -168,6 +168,7 @@ class PartialEvaluator {
     Word mask = 0;
   };
   const NodeSupport& node_support(FormulaId f);
+  const NodeSupport& one_word_support(FormulaId f);
   // residual(): a split node is an And/Or/Xor that reads next values, its
   // kids each only next values (their residuals cached in
   // next_only_residual_) or only current ones (constant residuals), or a

@@ -345,6 +345,9 @@ SequenceSummary run_sequence(std::uint64_t seed, std::size_t steps, bool merge, 
       if (out.first_mismatch.empty())
         out.first_mismatch = "seed " + std::to_string(seed) + " step " + std::to_string(step) + " (" +
                              to_string(l.stats.path) + (l.stats.warm_start ? ", warm" : "") + "): " + c.mismatch;
+      // A wrong game (the mutations') is not built on: its arrays need not
+      // even be well formed (a block counted short ends before it starts).
+      break;
     }
     // Reused ranks (W unchanged) must be the ranks a fresh computation gives.
     if (!merge && !l.ranks_from.empty() && previous_ranks && c.mismatch.empty()) {
