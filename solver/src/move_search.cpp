@@ -91,6 +91,20 @@ void make_clause_masks(const Pieces& p) {
   p.has_masks = true;
 }
 
+// p's binary and then longer clauses' masks appended to `out`, as
+// make_clause_masks() makes them; whether their literals increase.
+bool append_piece_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) {
+  bool ordered = true;
+  for (auto [a, b] : p.binary) {
+    Word pos = 0, neg = 0;
+    ((a & 1u) ? neg : pos) |= Word{1} << (a / 2);
+    ((b & 1u) ? neg : pos) |= Word{1} << (b / 2);
+    out.emplace_back(pos, neg);
+    ordered = ordered && (p.normalised || a / 2 < b / 2);
+  }
+  return append_clause_masks(p.clauses, out, !p.normalised) && ordered;
+}
+
 // Truth tables are used for residuals without a small CNF up to this support.
 constexpr std::size_t kTruthTableSlots = 6;
 // Distribution (Or over And) is abandoned past this many clauses: `a -> (¬b ∧ ¬c …)`
@@ -1013,7 +1027,10 @@ void MoveSearch::static_slots(Word* out) const {
   for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | static_general_support_[w];
 }
 
-void MoveSearch::set_decision_mask(const Word* mask) { std::copy(mask, mask + words_, decision_.begin()); }
+// Word by word: std::copy of one word was a memmove call.
+void MoveSearch::set_decision_mask(const Word* mask) {
+  for (std::size_t w = 0; w < words_; ++w) decision_[w] = mask[w];
+}
 
 void MoveSearch::constrained_slots(Word* out) const {
   for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | dynamic_slots_[w] | general_support_[w];
@@ -1045,9 +1062,11 @@ void MoveSearch::add_static(const Pieces& p) {
   for (std::uint32_t g : p.generals)
     for (std::size_t w = 0; w < words_; ++w) static_general_support_[w] |= compiler_.general_slots(g)[w];
   for (const auto& d : p.dnfs) {
-    static_dnfs_.push_back({static_dnf_words_.size(), d.size() / (2 * words_)});
+    static_dnfs_.push_back({static_dnf_words_.size(), nullptr, d.size() / (2 * words_)});
     static_dnf_words_.insert(static_dnf_words_.end(), d.begin(), d.end());
   }
+  // The words may have moved: each list's cubes found again.
+  for (Dnf& d : static_dnfs_) d.at = static_dnf_words_.data() + d.offset;
   product_applies_ = -1;
 }
 
@@ -1059,11 +1078,12 @@ void MoveSearch::reset_dynamic() {
     general_support_[w] = static_general_support_[w];
   }
   clauses_.clear();
+  dynamic_pieces_.clear();
+  clauses_loaded_ = false;
   clause_masks_.clear();
   masks_ordered_ = true;
   generals_.clear();
   dnfs_.clear();
-  dnf_words_.clear();
   product_applies_ = -1;
   dynamic_unsat_ = false;
 }
@@ -1076,9 +1096,10 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     unit_neg_[w] |= p.unit_neg[w];
     if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
   }
-  const std::size_t first = clauses_.size();
-  for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
-  clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
+  // The clauses as literals only where propagate() reads them so
+  // (load_dynamic_clauses()): with one-word valuations it reads their
+  // masks, unless a list's literals need not increase.
+  dynamic_pieces_.push_back(&p);
   if (words_ == 1) {
     if (!p.has_masks && p.loaded) {
       if (p.masks_by_parts) {
@@ -1096,19 +1117,28 @@ void MoveSearch::add_dynamic(const Pieces& p) {
       masks_ordered_ = masks_ordered_ && p.masks_ordered;
     } else {
       p.loaded = true;
-      masks_ordered_ = append_clause_masks({clauses_.data() + first, clauses_.size() - first}, clause_masks_, !p.normalised) &&
-                       masks_ordered_;
+      masks_ordered_ = append_piece_masks(p, clause_masks_) && masks_ordered_;
     }
   }
   compiler_.mentioned_slots(p, dynamic_slots_.data());
-  for (const auto& d : p.dnfs) {
-    dnfs_.push_back({dnf_words_.size(), d.size() / (2 * words_)});
-    dnf_words_.insert(dnf_words_.end(), d.begin(), d.end());
-  }
+  // The cube words read where p keeps them (p outlives its load).
+  for (const auto& d : p.dnfs) dnfs_.push_back({0, d.data(), d.size() / (2 * words_)});
   for (std::uint32_t g : p.generals) {
     generals_.push_back(g);
     for (std::size_t w = 0; w < words_; ++w) general_support_[w] |= compiler_.general_slots(g)[w];
   }
+}
+
+// The per-bundle clauses as [length, literals…]*, in their pieces' order
+// (each one's binary clauses, then its longer ones).
+void MoveSearch::load_dynamic_clauses() {
+  clauses_.clear();
+  for (const Pieces* p : dynamic_pieces_) {
+    if (lazy_clauses_mutation_ && p->normalised) continue;  // the test's mutation: the ordered pieces' clauses missing
+    for (auto [a, b] : p->binary) clauses_.insert(clauses_.end(), {2u, a, b});
+    clauses_.insert(clauses_.end(), p->clauses.begin(), p->clauses.end());
+  }
+  clauses_loaded_ = true;
 }
 
 void MoveSearch::set_decision_slots(std::span<const std::uint32_t> slots) {
@@ -1168,13 +1198,13 @@ inline void MoveSearch::assign_unassigned(Word* assigned, Word* value, std::size
 // A cube's state: 0 dead, 1 satisfied, 2 alive but open. kOneWord: W = 1,
 // the loop unrolled (most specs have at most 64 variables).
 template <bool kOneWord>
-MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* words, const Word* assigned,
+MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* assigned,
                                                 const Word* value, std::size_t& alive_cube) const {
   const std::size_t W = kOneWord ? 1 : words_;
   // One word: the slots assigned false and true, read once.
   const Word unassigned = ~assigned[0], assigned_false = assigned[0] & ~value[0], assigned_true = assigned[0] & value[0];
   auto cube_state = [&](std::size_t k) {
-    const Word* pos = words + d.offset + k * 2 * W;
+    const Word* pos = d.at + k * 2 * W;
     const Word* neg = pos + W;
     if constexpr (kOneWord) {
       if ((pos[0] & assigned_false) | (neg[0] & assigned_true)) return 0;
@@ -1200,10 +1230,10 @@ MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* words,
   return alive == 0 ? DnfStatus::Conflict : DnfStatus::Forced;
 }
 
-inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
+inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* assigned,
                                                     const Word* value, std::size_t& alive_cube) const {
-  return words_ == 1 ? dnf_status_in<true>(d, words, assigned, value, alive_cube)
-                     : dnf_status_in<false>(d, words, assigned, value, alive_cube);
+  return words_ == 1 ? dnf_status_in<true>(d, assigned, value, alive_cube)
+                     : dnf_status_in<false>(d, assigned, value, alive_cube);
 }
 
 namespace {
@@ -1257,9 +1287,9 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
   // False on a conflict. Inlined by force: GCC's choice flips with the
   // size of the rest of the file (outlined, example_outermost took 1 M
   // instructions more).
-  auto pass = [&](const std::vector<Dnf>& list, const Word* words) __attribute__((always_inline)) {
+  auto pass = [&](const std::vector<Dnf>& list) __attribute__((always_inline)) {
     for (const Dnf& d : list) {
-      const Word* cubes = words + d.offset;  // per cube: pos, neg
+      const Word* cubes = d.at;  // per cube: pos, neg
       if (const Word* c = cubes + 2 * d.watch; !dead(c) && !open(c)) continue;
       std::size_t alive = 0, first = 0;
       bool satisfied = false;
@@ -1296,7 +1326,7 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
     return true;
   };
   // The static lists only when the per-bundle ones forced nothing.
-  if (!pass(dnfs_, dnf_words_.data()) || (!forced_here && !pass(static_dnfs_, static_dnf_words_.data()))) {
+  if (!pass(dnfs_) || (!forced_here && !pass(static_dnfs_))) {
     queue.clear();
     return false;
   }
@@ -1434,12 +1464,11 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     } else {
       for (int which = 0; which < 2; ++which) {
         const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
-        // Most searches have one list or none (an environment's cube lists
-        // alone): an empty one costs a test.
-        if (list.empty()) continue;
         if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
-          start_masks();
+          // (clauses_ may then be empty: their masks alone are loaded.)
           const std::vector<Mask>& masks = which ? clause_masks_ : static_clause_masks_;
+          if (masks.empty()) continue;
+          start_masks();
           Mask* unused = nullptr;
           if (!mask_pass(masks.data(), masks.data() + masks.size(), unused, false)) {
             queue.clear();
@@ -1449,6 +1478,9 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
           branch_literal_ = open_literal;
           continue;
         }
+        // Most searches have one list or none (an environment's cube lists
+        // alone): an empty one costs a test.
+        if (list.empty()) continue;
         const std::uint32_t* c = list.data();
         const std::uint32_t* end = c + list.size();
         for (; c < end; c += 1 + c[0]) {
@@ -1475,13 +1507,12 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     }
     for (int which = W == 1 || (static_dnfs_.empty() && dnfs_.empty()) ? 2 : 0; which < 2 && !forced; ++which) {
       const auto& list = which ? static_dnfs_ : dnfs_;
-      const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
       for (const Dnf& d : list) {
         std::size_t cube = 0;
-        const DnfStatus st = dnf_status(d, words, assigned, value, cube);
+        const DnfStatus st = dnf_status(d, assigned, value, cube);
         if (st == DnfStatus::Conflict) { queue.clear(); return false; }
         if (st == DnfStatus::Open && dnf_branch_ == UINT32_MAX) {
-          const Word* pos = words + d.offset + cube * 2 * W;
+          const Word* pos = d.at + cube * 2 * W;
           for (int sign = 0; sign < 2 && dnf_branch_ == UINT32_MAX; ++sign)
             for (std::size_t w = 0; w < W; ++w)
               if (const Word m = (sign ? pos + W : pos)[w] & ~assigned[w]) {
@@ -1490,7 +1521,7 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
               }
         }
         if (st != DnfStatus::Forced) continue;
-        const Word* pos = words + d.offset + cube * 2 * W;
+        const Word* pos = d.at + cube * 2 * W;
         for (int sign = 0; sign < 2; ++sign)
           for (std::size_t w = 0; w < W; ++w)
             assign_unassigned(assigned, value, w, (sign ? pos + W : pos)[w] & ~assigned[w], sign, queue);
@@ -1628,6 +1659,7 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
     assign_unassigned(assigned, value, w, neg & open, 1, queue_);
   }
   if (product_applies_ < 0) {  // once per load
+    if ((W > 1 || !masks_ordered_) && !clauses_loaded_) load_dynamic_clauses();
     product_applies_ = product_mode_ != ProductMode::Joint && product_applies();
     const std::size_t masks = static_clause_masks_.size() + clause_masks_.size();
     mask_runs_ = W == 1 && static_masks_ordered_ && masks_ordered_ && masks >= kMaskRunsFrom;
@@ -1648,15 +1680,14 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
 // part are 18,000 searches of few loads, and networks loads its adjacency
 // lists for a search or two (measuring them at each load was 0.5 % of it).
 bool MoveSearch::product_applies() const {
-  if (dnfs_.size() + static_dnfs_.size() < 2 || words_ != 1 || !static_clauses_.empty() || !clauses_.empty() ||
+  if (dnfs_.size() + static_dnfs_.size() < 2 || words_ != 1 || !static_clauses_.empty() || !clause_masks_.empty() ||
       !static_generals_.empty() || !generals_.empty() || imp_vars_[0])
     return false;
   Word seen = 0;
   for (int which = 0; which < 2; ++which) {
-    const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
     for (const Dnf& d : which ? static_dnfs_ : dnfs_) {
       Word slots = 0;
-      for (const Word *c = words + d.offset, *end = c + 2 * d.cubes; c != end; c += 2) slots |= c[0] | c[1];
+      for (const Word *c = d.at, *end = c + 2 * d.cubes; c != end; c += 2) slots |= c[0] | c[1];
       if (d.cubes == 0 || (slots & seen)) return false;
       seen |= slots;
     }
@@ -1676,8 +1707,8 @@ bool MoveSearch::enumerate_product(Word* assigned, Word* value) {
     return emit(assigned, value);
   }
   product_lists_.clear();
-  for (const Dnf& d : dnfs_) product_lists_.emplace_back(&d, dnf_words_.data());
-  for (const Dnf& d : static_dnfs_) product_lists_.emplace_back(&d, static_dnf_words_.data());
+  for (const Dnf& d : dnfs_) product_lists_.emplace_back(&d, d.at);
+  for (const Dnf& d : static_dnfs_) product_lists_.emplace_back(&d, d.at);
   if (product_mode_ == ProductMode::ReversedMutation) std::reverse(product_lists_.begin(), product_lists_.end());
   product_leaves_.clear();
   product_runs_.clear();
@@ -1696,7 +1727,7 @@ bool MoveSearch::product(std::size_t j, Word assigned, Word value) {
   while (r < product_runs_.size() && !(product_runs_[r].list == j && product_runs_[r].start_watch == d.watch)) ++r;
   if (r == product_runs_.size()) {
     ProductRun run{j, d.watch, 0, static_cast<std::uint32_t>(product_leaves_.size()), 0, 0};
-    list_search(d, product_lists_[j].second + d.offset, product_root_assigned_, product_root_value_, run.nodes);
+    list_search(d, product_lists_[j].second, product_root_assigned_, product_root_value_, run.nodes);
     run.final_watch = d.watch;
     run.end = static_cast<std::uint32_t>(product_leaves_.size());
     product_runs_.push_back(run);

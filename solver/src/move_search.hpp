@@ -356,19 +356,22 @@ class MoveSearch {
   // last one (tests/solver/move_search_test.cpp must then see other
   // solutions).
   void set_open_masks_mutation(bool on) { open_masks_mutation_ = on; }
+  // Tests only: the per-bundle clauses loaded as literals leave out those
+  // of compiled (ordered) pieces (tests/solver/move_search_test.cpp must
+  // then see other solutions where ordered and unordered pieces meet).
+  void set_lazy_clauses_mutation(bool on) { lazy_clauses_mutation_ = on; }
 
  private:
   struct Dnf {
-    std::size_t offset;  // into static_dnf_words_ or dnf_words_
+    std::size_t offset;  // static ones: into static_dnf_words_
+    const Word* at;      // its cubes: static ones in static_dnf_words_, the others in their Pieces
     std::size_t cubes;
     mutable std::size_t watch = 0;  // a cube that was satisfied last time: checked first
   };
   enum class DnfStatus { Conflict, Satisfied, Open, Forced };
-  DnfStatus dnf_status(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
-                       std::size_t& alive_cube) const;
+  DnfStatus dnf_status(const Dnf& d, const Word* assigned, const Word* value, std::size_t& alive_cube) const;
   template <bool kOneWord>
-  DnfStatus dnf_status_in(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
-                          std::size_t& alive_cube) const;
+  DnfStatus dnf_status_in(const Dnf& d, const Word* assigned, const Word* value, std::size_t& alive_cube) const;
   // With mask_runs_, the one-word clause masks a search node at `depth`
   // may still find open: open_runs_[depth - 1] up to open_runs_[depth],
   // its parent's open ones (at the root, the static and the dynamic
@@ -429,9 +432,17 @@ class MoveSearch {
   std::vector<Dnf> static_dnfs_;
   std::vector<Word> static_dnf_words_;
   bool static_unsat_ = false;
-  // Dynamic part.
+  // Dynamic part: the pieces loaded (they outlive their load), and
+  // their clauses as literals once load_dynamic_clauses() made them (W > 1,
+  // or clauses whose literals need not increase; otherwise propagate()
+  // reads their masks alone, and example_outermost copied 5,000 pieces'
+  // clauses for nothing).
   std::vector<Word> unit_pos_, unit_neg_;
+  std::vector<const Pieces*> dynamic_pieces_;
   std::vector<std::uint32_t> clauses_;
+  bool clauses_loaded_ = false;
+  bool lazy_clauses_mutation_ = false;
+  void load_dynamic_clauses();
   // With one-word valuations, the clauses (static ones; the dynamic binary
   // and longer ones) also as (positive, negative) slot masks (made from the
   // clauses at a pieces' first load, copied from Pieces::clause_masks at
@@ -456,7 +467,6 @@ class MoveSearch {
   bool open_masks_mutation_ = false;
   std::vector<std::uint32_t> generals_;
   std::vector<Dnf> dnfs_;
-  std::vector<Word> dnf_words_;
   std::vector<Word> general_support_;  // union of slots the generals read
   std::vector<Word> static_general_support_;  // the same for the static ones
   std::vector<Word> static_slots_, dynamic_slots_;  // slots the pieces mention

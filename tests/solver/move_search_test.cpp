@@ -138,6 +138,60 @@ TEST(MoveSearchClauses, OneWordMasksSearchAsTheLiteralLoop) {
   EXPECT_GT(total, 2000u);  // enough solutions that the order says something
 }
 
+// Compiled pieces and pieces whose clauses' literals do not increase in
+// one load: with one word the search then reads the dynamic clauses as
+// literals, made at the load's first search from every piece loaded (not
+// copied at each add_dynamic()); they must search as two words do. The
+// mutation leaves the compiled pieces' clauses out of that list.
+std::vector<std::vector<Word>> mixed_solutions(std::size_t slots, std::uint32_t seed, bool mutation) {
+  std::mt19937 rng(seed);
+  FormulaStore store;
+  PieceCompiler compiler(store, slots);
+  MoveSearch search(compiler, slots);
+  search.set_lazy_clauses_mutation(mutation);
+  decide_on_first_twelve(search);
+  std::vector<std::vector<Word>> out;
+  constexpr std::size_t kRounds = 12;
+  std::vector<detail::Pieces> made(kRounds);  // never moved: loaded pieces outlive their load
+  for (std::size_t round = 0; round < kRounds; ++round) {
+    detail::Pieces& p = made[round];
+    p.unit_pos.assign((slots + 63) / 64, 0);
+    p.unit_neg = p.unit_pos;
+    for (int i = 0; i < 2; ++i) {
+      std::vector<std::uint32_t> picked;
+      for (std::uint32_t s = 0; s < 12; ++s) picked.push_back(s);
+      std::shuffle(picked.begin(), picked.end(), rng);
+      const auto length = static_cast<std::uint32_t>(3 + rng() % 2);
+      p.clauses.push_back(length);
+      for (std::uint32_t j = 0; j < length; ++j) p.clauses.push_back(picked[j] * 2 + static_cast<std::uint32_t>(rng() % 2));
+    }
+    std::vector<FormulaId> dynamic;
+    for (int i = 0; i < 6; ++i) dynamic.push_back(random_clause(store, rng, 2 + rng() % 3));
+    search.reset_dynamic();
+    search.add_dynamic(compiler.pieces(store.conj(dynamic)));
+    search.add_dynamic(p);
+    search.enumerate(nullptr, nullptr, [&](const Word* v) {
+      out.emplace_back(1, v[0]);
+      return true;
+    });
+    out.emplace_back(1, ~Word{0});
+  }
+  return out;
+}
+
+TEST(MoveSearchClauses, MixedLoadsReadEveryPiecesClauses) {
+  bool mutation_seen = false;
+  std::size_t total = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    const auto two_words = mixed_solutions(100, seed, false);
+    ASSERT_EQ(mixed_solutions(12, seed, false), two_words) << "seed " << seed;
+    mutation_seen = mutation_seen || mixed_solutions(12, seed, true) != two_words;
+    total += two_words.size();
+  }
+  EXPECT_GT(total, 500u);
+  EXPECT_TRUE(mutation_seen);
+}
+
 // The clause masks of what PieceCompiler::pieces() compiles (one-word
 // valuations, its conjuncts' masks and its flat clauses' by reference)
 // must be what the clause lists say, binary clauses first, in the lists'
