@@ -651,13 +651,14 @@ void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause,
   if (lits.size() == 1) {
     insert_unit(p, lits[0]);
   } else {
-    parts_.push_back(static_cast<std::uint32_t>(flat_clauses_.size() << 1) | 1u);
-    flat_clauses_.push_back(static_cast<std::uint32_t>(lits.size()));
-    flat_clauses_.insert(flat_clauses_.end(), lits.begin(), lits.end());
-    if (lits.size() == 2) ++binary_count_; else long_words_ += 1 + lits.size();
-    if (words_ == 1) {
+    if (words_ == 1) {  // its mask alone (fill_lists())
       mask_parts_.push_back(static_cast<std::uint32_t>(flat_masks_.size() << 2) | (lits.size() == 2 ? 1u : 2u));
       flat_masks_.push_back(clause_mask(lits));
+    } else {
+      parts_.push_back(static_cast<std::uint32_t>(flat_clauses_.size() << 1) | 1u);
+      flat_clauses_.push_back(static_cast<std::uint32_t>(lits.size()));
+      flat_clauses_.insert(flat_clauses_.end(), lits.begin(), lits.end());
+      if (lits.size() == 2) ++binary_count_; else long_words_ += 1 + lits.size();
     }
   }
   for (std::uint32_t lit : lits) set_bit(mentioned, lit / 2);
@@ -797,6 +798,22 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
 
 // compile_pieces()' second pass: parts_' lists appended in their order.
 void PieceCompiler::append_parts(Pieces& p) {
+  if (words_ == 1) {
+    // The clause lists by their mask parts, made when read (fill_lists()):
+    // a search with one-word valuations reads masks (water_reservoir's
+    // residuals copied about 900 literals each that no search read).
+    p.lists_by_parts = true;
+    p.dnfs.reserve(dnf_count_);
+    p.generals.reserve(general_count_);
+    if (dnf_count_ + general_count_ == 0) return;
+    for (std::uint32_t part : parts_) {
+      if (part & 1u) continue;
+      const ConjunctPieces& e = conjuncts_[part >> 1];
+      if (e.has_dnf) p.dnfs.emplace_back(e.dnf.begin(), e.dnf.end());
+      if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
+    }
+    return;
+  }
   p.binary.resize(binary_count_);
   p.clauses.resize(long_words_);
   p.dnfs.reserve(dnf_count_);
@@ -945,12 +962,61 @@ void PieceCompiler::append_clause_masks(const Pieces& p, std::vector<std::pair<W
   }
 }
 
+// The binary and longer clause lists of pieces filed by parts, as
+// append_parts() makes them with wider valuations: the parts in order, a
+// flat clause from its mask (normalised: its literals are its slots
+// increasing, each negative where the mask's second word says), a
+// conjunct's from its entry.
+void PieceCompiler::fill_lists(const Pieces& kept) const {
+  if (!kept.lists_by_parts) return;
+  Pieces& p = const_cast<Pieces&>(kept);  // one of pieces_, made non-const
+  std::size_t binary = 0, long_words = 0;
+  for (std::uint32_t part : p.mask_parts) {
+    if ((part & 3u) == 1) {
+      ++binary;
+    } else if ((part & 3u) == 2) {
+      const auto [pos, neg] = p.flat_masks[part >> 2];
+      long_words += 1 + static_cast<std::size_t>(std::popcount(pos | neg));
+    } else {
+      binary += conjuncts_[part >> 2].binary.size();
+      long_words += conjuncts_[part >> 2].long_clauses.size();
+    }
+  }
+  p.binary.resize(binary);
+  p.clauses.resize(long_words);
+  auto* b = p.binary.data();
+  std::uint32_t* c = p.clauses.data();
+  for (std::uint32_t part : p.mask_parts) {
+    if ((part & 3u) == 0) {
+      const ConjunctPieces& e = conjuncts_[part >> 2];
+      b = std::copy(e.binary.begin(), e.binary.end(), b);
+      c = std::copy(e.long_clauses.begin(), e.long_clauses.end(), c);
+      continue;
+    }
+    const auto [pos, neg] = p.flat_masks[part >> 2];
+    std::uint32_t lits[64];
+    std::uint32_t n = 0;
+    for (Word m = pos | neg; m; m &= m - 1) {
+      const auto slot = static_cast<std::uint32_t>(std::countr_zero(m));
+      lits[n++] = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u & !lists_mutation_);
+    }
+    if ((part & 3u) == 1) {
+      *b++ = {lits[0], lits[1]};
+    } else {
+      *c++ = n;
+      c = std::copy(lits, lits + n, c);
+    }
+  }
+  p.lists_by_parts = false;
+}
+
 void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces,
                                 std::vector<bool>& reusable) {
   index = std::move(index_);
   pieces.clear();
   pieces.reserve(pieces_.size());
   for (Pieces* p : pieces_) {
+    fill_lists(*p);
     pieces.push_back(*p);
     p->~Pieces();
   }
@@ -1037,6 +1103,7 @@ void MoveSearch::constrained_slots(Word* out) const {
 }
 
 void MoveSearch::add_static(const Pieces& p) {
+  compiler_.fill_lists(p);
   if (p.unsatisfiable) static_unsat_ = true;
   for (std::size_t w = 0; w < words_; ++w) {
     static_unit_pos_[w] |= p.unit_pos[w];
@@ -1135,6 +1202,7 @@ void MoveSearch::load_dynamic_clauses() {
   clauses_.clear();
   for (const Pieces* p : dynamic_pieces_) {
     if (lazy_clauses_mutation_ && p->normalised) continue;  // the test's mutation: the ordered pieces' clauses missing
+    compiler_.fill_lists(*p);
     for (auto [a, b] : p->binary) clauses_.insert(clauses_.end(), {2u, a, b});
     clauses_.insert(clauses_.end(), p->clauses.begin(), p->clauses.end());
   }

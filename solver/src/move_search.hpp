@@ -105,6 +105,11 @@ struct Pieces {
   std::pmr::vector<std::uint32_t> mask_parts;
   std::pmr::vector<std::pair<Word, Word>> flat_masks;
   bool masks_by_parts = false;
+  // What PieceCompiler::pieces() compiles with one-word valuations: binary
+  // and clauses are empty until PieceCompiler::fill_lists() makes them
+  // from the mask parts (a search reads the masks; add_static(),
+  // take_pieces() and a load whose masks cannot be ordered read the lists).
+  bool lists_by_parts = false;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -167,6 +172,9 @@ class PieceCompiler {
   const Word* general_slots(std::uint32_t i) const { return general_slots_.data() + std::size_t{i} * words_; }
   // Appends the clause masks of pieces `p` that pieces() compiled (masks_by_parts).
   void append_clause_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) const;
+  // Makes p's binary and clauses lists if pieces() left them to its mask
+  // parts (Pieces::lists_by_parts): `p` must be pieces() of this compiler.
+  void fill_lists(const Pieces& p) const;
   // Sets in `out` the slots that `p` mentions.
   void mention(const Pieces& p, Word* out) const;
   // The same, generals aside: for pieces() of this compiler read from what
@@ -182,6 +190,9 @@ class PieceCompiler {
   // Tests only: the conjunct memo answers with the entry after the right
   // one (tests/solver/conjunct_memo_test.cpp must then see other pieces).
   void set_memo_mutation(bool on) { memo_mutation_ = on; }
+  // Tests only: fill_lists() makes a flat clause's literals all positive
+  // (tests/solver/move_search_test.cpp must then see other lists).
+  void set_lists_mutation(bool on) { lists_mutation_ = on; }
 
  private:
   const Pieces& compile_pieces(FormulaId residual);  // pieces() past its memo
@@ -270,6 +281,7 @@ class PieceCompiler {
   std::vector<std::int32_t> conjunct_index_;  // conjunct id → entry in conjuncts_, -1 = not compiled
   std::vector<ConjunctPieces> conjuncts_;
   bool memo_mutation_ = false;
+  bool lists_mutation_ = false;
   Cnf cnf_scratch_;                          // pieces()' CNF of one conjunct
   std::deque<Cnf> cnf_pool_;  // to_cnf()'s clause sets (a deque: a set stays put while deeper calls add more)
   std::size_t cnf_pool_used_ = 0;

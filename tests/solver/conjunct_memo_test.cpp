@@ -75,6 +75,14 @@ bool same_program(const Program& a, const Program& b) {
   return true;
 }
 
+// pieces() with its clause lists made (one-word valuations leave them to
+// the mask parts until read: PieceCompiler::fill_lists()).
+const Pieces& filled(PieceCompiler& c, FormulaId r) {
+  const Pieces& p = c.pieces(r);
+  c.fill_lists(p);
+  return p;
+}
+
 bool same_pieces(const PieceCompiler& ca, const Pieces& a, const PieceCompiler& cb, const Pieces& b) {
   if (a.unsatisfiable != b.unsatisfiable || a.unit_pos != b.unit_pos || a.unit_neg != b.unit_neg ||
       a.binary != b.binary || a.clauses != b.clauses || a.dnfs != b.dnfs || a.generals.size() != b.generals.size())
@@ -109,9 +117,9 @@ std::size_t mismatches(bool mutation, std::size_t* compared_kinds = nullptr) {
   memoised.set_memo_mutation(mutation);
   std::size_t bad = 0, dnfs = 0, generals = 0, clauses = 0;
   for (FormulaId r : residuals) {
-    const Pieces got = memoised.pieces(r);  // a copy: later compiles may move the memo
+    const Pieces got = filled(memoised, r);  // a copy: later compiles may move the memo
     PieceCompiler fresh(store, kSlots);
-    const Pieces& want = fresh.pieces(r);
+    const Pieces& want = filled(fresh, r);
     // The slots gathered while assembling are the ones the pieces mention.
     Pieces walked_copy = got;
     walked_copy.slots_at = Pieces::kNoSlots;
@@ -160,7 +168,7 @@ TEST(ConjunctMemo, TakenPiecesOutliveTheirCompiler) {
   for (FormulaId r : residuals) {
     ASSERT_LT(r, index.size());
     ASSERT_GE(index[r], 0);
-    if (!same_pieces(again, taken[static_cast<std::size_t>(index[r])], again, again.pieces(r))) ++bad;
+    if (!same_pieces(again, taken[static_cast<std::size_t>(index[r])], again, filled(again, r))) ++bad;
   }
   EXPECT_EQ(bad, 0u);
 }
@@ -189,7 +197,7 @@ TEST(ConjunctMemo, ResidualListsAreItsChildrensInWalkOrder) {
     for (std::size_t i = 0, n = 2 + rng() % 6; i < n; ++i) kids.push_back(pool[rng() % pool.size()]);
     const FormulaId residual = store.conj(kids);
     if (store.node(residual).op != Op::And) continue;
-    const Pieces got = memoised.pieces(residual);
+    const Pieces got = filled(memoised, residual);
     if (got.unsatisfiable) continue;
     Pieces want;
     want.unit_pos.assign(1, 0);
@@ -199,7 +207,7 @@ TEST(ConjunctMemo, ResidualListsAreItsChildrensInWalkOrder) {
     const std::vector<FormulaId> children(span.begin(), span.end());
     for (auto k = children.rbegin(); k != children.rend(); ++k) {
       PieceCompiler alone(store, kSlots);
-      const Pieces& c = alone.pieces(*k);
+      const Pieces& c = filled(alone, *k);
       want.unit_pos[0] |= c.unit_pos[0];
       want.unit_neg[0] |= c.unit_neg[0];
       want.binary.insert(want.binary.end(), c.binary.begin(), c.binary.end());

@@ -192,6 +192,50 @@ TEST(MoveSearchClauses, MixedLoadsReadEveryPiecesClauses) {
   EXPECT_TRUE(mutation_seen);
 }
 
+// With one-word valuations pieces() leaves a residual's clause lists to
+// its mask parts until they are read (PieceCompiler::fill_lists()); made
+// then, they must be what wider valuations file at once (literal codes do
+// not depend on the width). The mutation makes a flat clause's literals
+// from the mask's positive word alone.
+std::size_t lists_mismatches(bool mutation, std::size_t& compared) {
+  std::mt19937 rng(21);
+  FormulaStore store;
+  PieceCompiler narrow(store, 12), wide(store, 100);
+  narrow.set_lists_mutation(mutation);
+  auto literal = [&] {
+    const FormulaId v = store.var(static_cast<VarId>(rng() % 12));
+    return rng() % 2 ? store.negate(v) : v;
+  };
+  std::size_t bad = 0;
+  for (int round = 0; round < 200; ++round) {
+    std::vector<FormulaId> conjuncts;
+    for (int i = 0; i < 4; ++i) {
+      switch (rng() % 4) {
+        case 0: conjuncts.push_back(store.disj(std::vector<FormulaId>{literal(), literal(), literal()})); break;
+        case 1: conjuncts.push_back(store.disj(literal(), literal())); break;
+        case 2: conjuncts.push_back(store.exclusive_or(literal(), literal())); break;
+        default: conjuncts.push_back(store.disj(literal(), store.exclusive_or(literal(), literal())));
+      }
+    }
+    const FormulaId r = store.conj(conjuncts);
+    const detail::Pieces& a = narrow.pieces(r);
+    const detail::Pieces& b = wide.pieces(r);
+    if (a.unsatisfiable || b.unsatisfiable) continue;
+    narrow.fill_lists(a);
+    EXPECT_FALSE(a.lists_by_parts);
+    ++compared;
+    if (a.binary != b.binary || a.clauses != b.clauses) ++bad;
+  }
+  return bad;
+}
+
+TEST(MoveSearchClauses, ListsByPartsAreTheWideLists) {
+  std::size_t compared = 0, mutated = 0;
+  EXPECT_EQ(lists_mismatches(false, compared), 0u);
+  EXPECT_GT(compared, 100u);
+  EXPECT_GT(lists_mismatches(true, mutated), 0u);
+}
+
 // The clause masks of what PieceCompiler::pieces() compiles (one-word
 // valuations, its conjuncts' masks and its flat clauses' by reference)
 // must be what the clause lists say, binary clauses first, in the lists'
@@ -220,6 +264,7 @@ TEST(MoveSearchClauses, CompiledMasksAreTheClauseLists) {
     const detail::Pieces& p = compiler.pieces(store.conj(conjuncts));
     if (p.unsatisfiable) continue;
     ASSERT_TRUE(p.masks_by_parts);
+    compiler.fill_lists(p);
     std::vector<std::pair<Word, Word>> want;
     auto add = [&](const std::uint32_t* lits, std::uint32_t n) {
       Word pos = 0, neg = 0;
