@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <bit>
-#if defined(__SSE4_1__)
+#if defined(__SSE4_1__) || defined(__BMI2__)
 #include <immintrin.h>
 #endif
 
@@ -221,11 +221,28 @@ std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
     }
     if (support.size() > kMemoSlots) return evaluate3_uncached(assigned, value);
     memo3.assign(((std::size_t{1} << (2 * support.size())) + 3) / 4, 0xFF);
+    support_word = support.front() / 64;
+    support_bits = 0;
+    if (support.back() / 64 == support_word)
+      for (std::uint32_t s : support) support_bits |= Word{1} << (s % 64);
   }
   std::size_t key = 0;
-  for (std::size_t i = 0; i < support.size(); ++i) {
-    const std::uint32_t s = support[i];
-    if (bit(assigned, s)) key |= (std::size_t{bit(value, s)} | std::size_t{1} << support.size()) << i;
+#if defined(__BMI2__)
+  // The support in one word: the key's halves are the support's bits of
+  // value and assigned, gathered in slot order (support increases), one
+  // PEXT each (water_reservoir's level checks: 2,000 calls, a loop of 77
+  // instructions each).
+  if (support_bits) {
+    const Word a = assigned[support_word], v = value[support_word] & a;
+    const Word lo = key_mutation ? a : v, hi = key_mutation ? v : a;
+    key = static_cast<std::size_t>(_pext_u64(lo, support_bits) | _pext_u64(hi, support_bits) << support.size());
+  } else
+#endif
+  {
+    for (std::size_t i = 0; i < support.size(); ++i) {
+      const std::uint32_t s = support[i];
+      if (bit(assigned, s)) key |= (std::size_t{bit(value, s)} | std::size_t{1} << support.size()) << i;
+    }
   }
   std::uint8_t& cell = memo3[key / 4];
   const unsigned shift = 2 * (key % 4);

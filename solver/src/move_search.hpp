@@ -59,6 +59,13 @@ struct Program {
   mutable std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing (with the table)
   mutable std::vector<std::uint8_t> memo3;
   mutable std::vector<std::uint32_t> support_index;  // per Var instruction, its slot's place in `support` (fill_block())
+  // With the table, the support's word and bits there when it lies in one
+  // word (0: it does not), for the key's PEXT.
+  mutable std::size_t support_word = 0;
+  mutable Word support_bits = 0;
+  // Tests only: the PEXT key's halves swapped (tests/solver/program_memo_test.cpp
+  // must then see wrong answers).
+  bool key_mutation = false;
   void fill_block(std::size_t block) const;
 };
 Program compile_program(const FormulaStore& store, FormulaId f);

@@ -105,6 +105,33 @@ std::vector<std::pair<Word, Word>> partial_assignments(const std::vector<std::ui
   return out;
 }
 
+// The key's PEXT (BMI2 builds, a support within one word at an offset)
+// must gather the values below and the assigned bits above, as the slot
+// loop does: with the mutation (halves swapped) some answer is wrong.
+TEST(ProgramMemo, GatheredKeyIsTheSlotLoopsKey) {
+#if defined(__BMI2__)
+  FormulaStore s;
+  std::mt19937 rng(15);
+  const FormulaId f = sum_bit(s, 43, 7, 4);
+  std::size_t wrong = 0;
+  for (bool mutation : {false, true}) {
+    Program p = detail::compile_program(s, f);
+    p.key_mutation = mutation;
+    const std::vector<std::uint32_t> slots = slots_read(p);
+    for (const auto& [assigned, value] : partial_assignments(slots, rng))
+      if (p.evaluate3(&assigned, &value) != kleene(s, f, assigned, value)) {
+        ASSERT_TRUE(mutation) << "assigned " << assigned << ", value " << value;
+        ++wrong;
+      }
+    EXPECT_FALSE(p.memo3.empty());
+    EXPECT_NE(p.support_bits, Word{0});
+  }
+  EXPECT_GT(wrong, 0u);
+#else
+  GTEST_SKIP() << "no BMI2: the key is gathered slot by slot";
+#endif
+}
+
 TEST(ProgramMemo, TableAnswersAsKleeneEvaluationOnEveryPartialAssignment) {
   FormulaStore s;
   std::mt19937 rng(14);
