@@ -705,6 +705,8 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct_entry(FormulaId f) 
   store_touched_ = touched_before;
   if (f >= conjunct_index_.size()) conjunct_index_.resize(store_.size() + 1024, -1);
   conjunct_index_[f] = static_cast<std::int32_t>(conjuncts_.size());
+  e.entry = static_cast<std::uint32_t>(conjuncts_.size());
+  e.has_clause_masks = !e.binary_masks.empty() || !e.long_masks.empty();
   conjuncts_.push_back(std::move(e));
   return conjuncts_.back();
 }
@@ -756,11 +758,22 @@ void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* menti
   store_touched_ = store_touched_ || e.touched;
   if (e.empty_clause) p.unsatisfiable = true;
   for (std::uint32_t lit : e.units) insert_unit(p, lit);
-  const auto at = static_cast<std::uint32_t>(&e - conjuncts_.data());
+  const std::uint32_t at = e.entry;
+  if (words_ == 1) {
+    // Its clauses by their masks (fill_lists()); a part for append_parts()
+    // only with a cube list or a program.
+    if (e.has_clause_masks) mask_parts_.push_back(at << 2);
+    mentioned[0] |= e.slots[0];
+    if (e.has_dnf || e.general >= 0) {
+      parts_.push_back(at << 1);
+      dnf_count_ += e.has_dnf;
+      general_count_ += e.general >= 0;
+    }
+    return;
+  }
   parts_.push_back(at << 1);
   binary_count_ += e.binary.size();
   long_words_ += e.long_clauses.size();
-  if (words_ == 1 && (!e.binary_masks.empty() || !e.long_masks.empty())) mask_parts_.push_back(at << 2);
   for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
   dnf_count_ += e.has_dnf;
   general_count_ += e.general >= 0;

@@ -242,6 +242,8 @@ class PieceCompiler {
     bool has_dnf = false;
     std::int32_t general = -1;
     bool touched = false;
+    std::uint32_t entry = 0;        // its place in conjuncts_
+    bool has_clause_masks = false;  // binary_masks or long_masks not empty
   };
   // The memo's hit inline (water_reservoir: 2,402 calls, 44 compiles).
   const ConjunctPieces& conjunct(FormulaId f) {
