@@ -668,14 +668,18 @@ void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause,
   if (lits.size() == 1) {
     insert_unit(p, lits[0]);
   } else {
-    if (words_ == 1) {  // its mask alone (fill_lists())
-      mask_parts_.push_back(static_cast<std::uint32_t>(flat_masks_.size() << 2) | (lits.size() == 2 ? 1u : 2u));
-      flat_masks_.push_back(clause_mask(lits));
-    } else {
-      parts_.push_back(static_cast<std::uint32_t>(flat_clauses_.size() << 1) | 1u);
-      flat_clauses_.push_back(static_cast<std::uint32_t>(lits.size()));
+    if (words_ != 1) {
+      // Pushed as lvalues: GCC outlined the rvalue emplace_back here (the
+      // grid's 40,000 clauses, 23 instructions a call).
+      const std::uint32_t part = static_cast<std::uint32_t>(flat_clauses_.size() << 1) | 1u;
+      const auto length = static_cast<std::uint32_t>(lits.size());
+      parts_.push_back(part);
+      flat_clauses_.push_back(length);
       flat_clauses_.insert(flat_clauses_.end(), lits.begin(), lits.end());
       if (lits.size() == 2) ++binary_count_; else long_words_ += 1 + lits.size();
+    } else {  // its mask alone (fill_lists())
+      mask_parts_.push_back(static_cast<std::uint32_t>(flat_masks_.size() << 2) | (lits.size() == 2 ? 1u : 2u));
+      flat_masks_.push_back(clause_mask(lits));
     }
   }
   for (std::uint32_t lit : lits) set_bit(mentioned, lit / 2);
@@ -828,24 +832,19 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
 
 // compile_pieces()' second pass: parts_' lists appended in their order.
 void PieceCompiler::append_parts(Pieces& p) {
-  if (words_ == 1) {
-    // The clause lists by their mask parts, made when read (fill_lists()):
-    // a search with one-word valuations reads masks (water_reservoir's
-    // residuals copied about 900 literals each that no search read).
+  // With one-word valuations the clause lists are left to their mask
+  // parts, made when read (fill_lists()): a search reads masks
+  // (water_reservoir's residuals copied about 900 literals each that no
+  // search read); parts_ then holds only the conjuncts with a cube list or
+  // a program. (One loop for both: a second copy of the cube lists'
+  // emplace_back was outlined, the grid's pieces 0.4 M dearer.)
+  const bool one_word = words_ == 1;
+  if (one_word) {
     p.lists_by_parts = true;
-    p.dnfs.reserve(dnf_count_);
-    p.generals.reserve(general_count_);
-    if (dnf_count_ + general_count_ == 0) return;
-    for (std::uint32_t part : parts_) {
-      if (part & 1u) continue;
-      const ConjunctPieces& e = conjuncts_[part >> 1];
-      if (e.has_dnf) p.dnfs.emplace_back(e.dnf.begin(), e.dnf.end());
-      if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
-    }
-    return;
+  } else {
+    p.binary.resize(binary_count_);
+    p.clauses.resize(long_words_);
   }
-  p.binary.resize(binary_count_);
-  p.clauses.resize(long_words_);
   p.dnfs.reserve(dnf_count_);
   p.generals.reserve(general_count_);
   auto* binary = p.binary.data();
@@ -861,8 +860,10 @@ void PieceCompiler::append_parts(Pieces& p) {
       continue;
     }
     const ConjunctPieces& e = conjuncts_[part >> 1];
-    binary = std::copy(e.binary.begin(), e.binary.end(), binary);
-    clauses = std::copy(e.long_clauses.begin(), e.long_clauses.end(), clauses);
+    if (!one_word) {
+      binary = std::copy(e.binary.begin(), e.binary.end(), binary);
+      clauses = std::copy(e.long_clauses.begin(), e.long_clauses.end(), clauses);
+    }
     if (e.has_dnf) p.dnfs.emplace_back(e.dnf.begin(), e.dnf.end());
     if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
   }
@@ -1123,17 +1124,13 @@ void MoveSearch::static_slots(Word* out) const {
   for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | static_general_support_[w];
 }
 
-// Word by word: std::copy of one word was a memmove call.
-void MoveSearch::set_decision_mask(const Word* mask) {
-  for (std::size_t w = 0; w < words_; ++w) decision_[w] = mask[w];
-}
 
 void MoveSearch::constrained_slots(Word* out) const {
   for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | dynamic_slots_[w] | general_support_[w];
 }
 
 void MoveSearch::add_static(const Pieces& p) {
-  compiler_.fill_lists(p);
+  if (p.lists_by_parts) compiler_.fill_lists(p);
   if (p.unsatisfiable) static_unsat_ = true;
   for (std::size_t w = 0; w < words_; ++w) {
     static_unit_pos_[w] |= p.unit_pos[w];
@@ -1163,7 +1160,8 @@ void MoveSearch::add_static(const Pieces& p) {
     static_dnf_words_.insert(static_dnf_words_.end(), d.begin(), d.end());
   }
   // The words may have moved: each list's cubes found again.
-  for (Dnf& d : static_dnfs_) d.at = static_dnf_words_.data() + d.offset;
+  if (!p.dnfs.empty())
+    for (Dnf& d : static_dnfs_) d.at = static_dnf_words_.data() + d.offset;
   product_applies_ = -1;
 }
 
@@ -1193,11 +1191,16 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     unit_neg_[w] |= p.unit_neg[w];
     if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
   }
-  // The clauses as literals only where propagate() reads them so
-  // (load_dynamic_clauses()): with one-word valuations it reads their
-  // masks, unless a list's literals need not increase.
-  dynamic_pieces_.push_back(&p);
-  if (words_ == 1) {
+  // With one-word valuations the clauses as literals only where
+  // propagate() reads them so (load_dynamic_clauses()): it reads their
+  // masks, unless a list's literals need not increase. Wider ones are
+  // read as literals: appended at once (a list of the pieces to append
+  // them from later made the grid dearer).
+  if (words_ > 1) {
+    for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
+    clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
+  } else {
+    dynamic_pieces_.push_back(&p);
     if (!p.has_masks && p.loaded) {
       if (p.masks_by_parts) {
         compiler_.append_clause_masks(p, p.clause_masks);
@@ -1232,7 +1235,7 @@ void MoveSearch::load_dynamic_clauses() {
   clauses_.clear();
   for (const Pieces* p : dynamic_pieces_) {
     if (lazy_clauses_mutation_ && p->normalised) continue;  // the test's mutation: the ordered pieces' clauses missing
-    compiler_.fill_lists(*p);
+    if (p->lists_by_parts) compiler_.fill_lists(*p);
     for (auto [a, b] : p->binary) clauses_.insert(clauses_.end(), {2u, a, b});
     clauses_.insert(clauses_.end(), p->clauses.begin(), p->clauses.end());
   }
@@ -1757,7 +1760,7 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
     assign_unassigned(assigned, value, w, neg & open, 1, queue_);
   }
   if (product_applies_ < 0) {  // once per load
-    if ((W > 1 || !masks_ordered_) && !clauses_loaded_) load_dynamic_clauses();
+    if (W == 1 && !masks_ordered_ && !clauses_loaded_) load_dynamic_clauses();
     product_applies_ = product_mode_ != ProductMode::Joint && product_applies();
     const std::size_t masks = static_clause_masks_.size() + clause_masks_.size();
     mask_runs_ = W == 1 && static_masks_ordered_ && masks_ordered_ && masks >= kMaskRunsFrom;

@@ -13,6 +13,7 @@
 // the solutions: a one-hot group costs one propagation per real successor.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -348,7 +349,11 @@ class MoveSearch {
   void reset_dynamic();
   void add_dynamic(const Pieces& p);
   void set_decision_slots(std::span<const std::uint32_t> slots);
-  void set_decision_mask(const Word* mask);
+  // Inline, and one word without std::copy's memmove call.
+  void set_decision_mask(const Word* mask) {
+    if (words_ == 1) decision_[0] = mask[0];
+    else std::copy(mask, mask + words_, decision_.begin());
+  }
   // Slots that some static or dynamic piece mentions.
   void constrained_slots(Word* out) const;
   // Slots that some static piece mentions: constrained_slots() after
@@ -453,11 +458,12 @@ class MoveSearch {
   std::vector<Dnf> static_dnfs_;
   std::vector<Word> static_dnf_words_;
   bool static_unsat_ = false;
-  // Dynamic part: the pieces loaded (they outlive their load), and
-  // their clauses as literals once load_dynamic_clauses() made them (W > 1,
-  // or clauses whose literals need not increase; otherwise propagate()
-  // reads their masks alone, and example_outermost copied 5,000 pieces'
-  // clauses for nothing).
+  // Dynamic part: with one-word valuations the pieces loaded (they
+  // outlive their load), and their clauses as literals once
+  // load_dynamic_clauses() made them (clauses whose literals need not
+  // increase; otherwise propagate() reads their masks alone, and
+  // example_outermost copied 5,000 pieces' clauses for nothing); wider
+  // valuations append the clauses at each add_dynamic().
   std::vector<Word> unit_pos_, unit_neg_;
   std::vector<const Pieces*> dynamic_pieces_;
   std::vector<std::uint32_t> clauses_;
