@@ -1125,6 +1125,8 @@ void MoveSearch::static_slots(Word* out) const {
 }
 
 
+void MoveSearch::set_decision_mask(const Word* mask) { std::copy(mask, mask + words_, decision_.begin()); }
+
 void MoveSearch::constrained_slots(Word* out) const {
   for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | dynamic_slots_[w] | general_support_[w];
 }

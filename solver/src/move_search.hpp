@@ -13,7 +13,6 @@
 // the solutions: a one-hot group costs one propagation per real successor.
 #pragma once
 
-#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -349,11 +348,7 @@ class MoveSearch {
   void reset_dynamic();
   void add_dynamic(const Pieces& p);
   void set_decision_slots(std::span<const std::uint32_t> slots);
-  // Inline, and one word without std::copy's memmove call.
-  void set_decision_mask(const Word* mask) {
-    if (words_ == 1) decision_[0] = mask[0];
-    else std::copy(mask, mask + words_, decision_.begin());
-  }
+  void set_decision_mask(const Word* mask);
   // Slots that some static or dynamic piece mentions.
   void constrained_slots(Word* out) const;
   // Slots that some static piece mentions: constrained_slots() after
