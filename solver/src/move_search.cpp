@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <bit>
-#if defined(__SSE4_1__)
+#if defined(__SSE4_1__) || defined(__BMI2__)
 #include <immintrin.h>
 #endif
 
@@ -89,6 +89,20 @@ void make_clause_masks(const Pieces& p) {
   }
   p.masks_ordered = append_clause_masks(p.clauses, p.clause_masks, !p.normalised) && ordered;
   p.has_masks = true;
+}
+
+// p's binary and then longer clauses' masks appended to `out`, as
+// make_clause_masks() makes them; whether their literals increase.
+bool append_piece_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) {
+  bool ordered = true;
+  for (auto [a, b] : p.binary) {
+    Word pos = 0, neg = 0;
+    ((a & 1u) ? neg : pos) |= Word{1} << (a / 2);
+    ((b & 1u) ? neg : pos) |= Word{1} << (b / 2);
+    out.emplace_back(pos, neg);
+    ordered = ordered && (p.normalised || a / 2 < b / 2);
+  }
+  return append_clause_masks(p.clauses, out, !p.normalised) && ordered;
 }
 
 // Truth tables are used for residuals without a small CNF up to this support.
@@ -207,11 +221,28 @@ std::uint8_t Program::evaluate3(const Word* assigned, const Word* value) const {
     }
     if (support.size() > kMemoSlots) return evaluate3_uncached(assigned, value);
     memo3.assign(((std::size_t{1} << (2 * support.size())) + 3) / 4, 0xFF);
+    support_word = support.front() / 64;
+    support_bits = 0;
+    if (support.back() / 64 == support_word)
+      for (std::uint32_t s : support) support_bits |= Word{1} << (s % 64);
   }
   std::size_t key = 0;
-  for (std::size_t i = 0; i < support.size(); ++i) {
-    const std::uint32_t s = support[i];
-    if (bit(assigned, s)) key |= (std::size_t{bit(value, s)} | std::size_t{1} << support.size()) << i;
+#if defined(__BMI2__)
+  // The support in one word: the key's halves are the support's bits of
+  // value and assigned, gathered in slot order (support increases), one
+  // PEXT each (water_reservoir's level checks: 2,000 calls, a loop of 77
+  // instructions each).
+  if (support_bits) {
+    const Word a = assigned[support_word], v = value[support_word] & a;
+    const Word lo = key_mutation ? a : v, hi = key_mutation ? v : a;
+    key = static_cast<std::size_t>(_pext_u64(lo, support_bits) | _pext_u64(hi, support_bits) << support.size());
+  } else
+#endif
+  {
+    for (std::size_t i = 0; i < support.size(); ++i) {
+      const std::uint32_t s = support[i];
+      if (bit(assigned, s)) key |= (std::size_t{bit(value, s)} | std::size_t{1} << support.size()) << i;
+    }
   }
   std::uint8_t& cell = memo3[key / 4];
   const unsigned shift = 2 * (key % 4);
@@ -637,11 +668,16 @@ void PieceCompiler::add_clause(Pieces& p, std::span<const std::uint32_t> clause,
   if (lits.size() == 1) {
     insert_unit(p, lits[0]);
   } else {
-    parts_.push_back(static_cast<std::uint32_t>(flat_clauses_.size() << 1) | 1u);
-    flat_clauses_.push_back(static_cast<std::uint32_t>(lits.size()));
-    flat_clauses_.insert(flat_clauses_.end(), lits.begin(), lits.end());
-    if (lits.size() == 2) ++binary_count_; else long_words_ += 1 + lits.size();
-    if (words_ == 1) {
+    if (words_ != 1) {
+      // Pushed as lvalues: GCC outlined the rvalue emplace_back here (the
+      // grid's 40,000 clauses, 23 instructions a call).
+      const std::uint32_t part = static_cast<std::uint32_t>(flat_clauses_.size() << 1) | 1u;
+      const auto length = static_cast<std::uint32_t>(lits.size());
+      parts_.push_back(part);
+      flat_clauses_.push_back(length);
+      flat_clauses_.insert(flat_clauses_.end(), lits.begin(), lits.end());
+      if (lits.size() == 2) ++binary_count_; else long_words_ += 1 + lits.size();
+    } else {  // its mask alone (fill_lists())
       mask_parts_.push_back(static_cast<std::uint32_t>(flat_masks_.size() << 2) | (lits.size() == 2 ? 1u : 2u));
       flat_masks_.push_back(clause_mask(lits));
     }
@@ -673,6 +709,8 @@ const PieceCompiler::ConjunctPieces& PieceCompiler::conjunct_entry(FormulaId f) 
   store_touched_ = touched_before;
   if (f >= conjunct_index_.size()) conjunct_index_.resize(store_.size() + 1024, -1);
   conjunct_index_[f] = static_cast<std::int32_t>(conjuncts_.size());
+  e.entry = static_cast<std::uint32_t>(conjuncts_.size());
+  e.has_clause_masks = !e.binary_masks.empty() || !e.long_masks.empty();
   conjuncts_.push_back(std::move(e));
   return conjuncts_.back();
 }
@@ -724,11 +762,22 @@ void PieceCompiler::add_conjunct(Pieces& p, const ConjunctPieces& e, Word* menti
   store_touched_ = store_touched_ || e.touched;
   if (e.empty_clause) p.unsatisfiable = true;
   for (std::uint32_t lit : e.units) insert_unit(p, lit);
-  const auto at = static_cast<std::uint32_t>(&e - conjuncts_.data());
+  const std::uint32_t at = e.entry;
+  if (words_ == 1) {
+    // Its clauses by their masks (fill_lists()); a part for append_parts()
+    // only with a cube list or a program.
+    if (e.has_clause_masks) mask_parts_.push_back(at << 2);
+    mentioned[0] |= e.slots[0];
+    if (e.has_dnf || e.general >= 0) {
+      parts_.push_back(at << 1);
+      dnf_count_ += e.has_dnf;
+      general_count_ += e.general >= 0;
+    }
+    return;
+  }
   parts_.push_back(at << 1);
   binary_count_ += e.binary.size();
   long_words_ += e.long_clauses.size();
-  if (words_ == 1 && (!e.binary_masks.empty() || !e.long_masks.empty())) mask_parts_.push_back(at << 2);
   for (std::size_t w = 0; w < words_; ++w) mentioned[w] |= e.slots[w];
   dnf_count_ += e.has_dnf;
   general_count_ += e.general >= 0;
@@ -783,8 +832,19 @@ void PieceCompiler::compile_conjunct(FormulaId f, ConjunctPieces& e) {
 
 // compile_pieces()' second pass: parts_' lists appended in their order.
 void PieceCompiler::append_parts(Pieces& p) {
-  p.binary.resize(binary_count_);
-  p.clauses.resize(long_words_);
+  // With one-word valuations the clause lists are left to their mask
+  // parts, made when read (fill_lists()): a search reads masks
+  // (water_reservoir's residuals copied about 900 literals each that no
+  // search read); parts_ then holds only the conjuncts with a cube list or
+  // a program. (One loop for both: a second copy of the cube lists'
+  // emplace_back was outlined, the grid's pieces 0.4 M dearer.)
+  const bool one_word = words_ == 1;
+  if (one_word) {
+    p.lists_by_parts = true;
+  } else {
+    p.binary.resize(binary_count_);
+    p.clauses.resize(long_words_);
+  }
   p.dnfs.reserve(dnf_count_);
   p.generals.reserve(general_count_);
   auto* binary = p.binary.data();
@@ -800,8 +860,10 @@ void PieceCompiler::append_parts(Pieces& p) {
       continue;
     }
     const ConjunctPieces& e = conjuncts_[part >> 1];
-    binary = std::copy(e.binary.begin(), e.binary.end(), binary);
-    clauses = std::copy(e.long_clauses.begin(), e.long_clauses.end(), clauses);
+    if (!one_word) {
+      binary = std::copy(e.binary.begin(), e.binary.end(), binary);
+      clauses = std::copy(e.long_clauses.begin(), e.long_clauses.end(), clauses);
+    }
     if (e.has_dnf) p.dnfs.emplace_back(e.dnf.begin(), e.dnf.end());
     if (e.general >= 0) p.generals.push_back(static_cast<std::uint32_t>(e.general));
   }
@@ -931,12 +993,61 @@ void PieceCompiler::append_clause_masks(const Pieces& p, std::vector<std::pair<W
   }
 }
 
+// The binary and longer clause lists of pieces filed by parts, as
+// append_parts() makes them with wider valuations: the parts in order, a
+// flat clause from its mask (normalised: its literals are its slots
+// increasing, each negative where the mask's second word says), a
+// conjunct's from its entry.
+void PieceCompiler::fill_lists(const Pieces& kept) const {
+  if (!kept.lists_by_parts) return;
+  Pieces& p = const_cast<Pieces&>(kept);  // one of pieces_, made non-const
+  std::size_t binary = 0, long_words = 0;
+  for (std::uint32_t part : p.mask_parts) {
+    if ((part & 3u) == 1) {
+      ++binary;
+    } else if ((part & 3u) == 2) {
+      const auto [pos, neg] = p.flat_masks[part >> 2];
+      long_words += 1 + static_cast<std::size_t>(std::popcount(pos | neg));
+    } else {
+      binary += conjuncts_[part >> 2].binary.size();
+      long_words += conjuncts_[part >> 2].long_clauses.size();
+    }
+  }
+  p.binary.resize(binary);
+  p.clauses.resize(long_words);
+  auto* b = p.binary.data();
+  std::uint32_t* c = p.clauses.data();
+  for (std::uint32_t part : p.mask_parts) {
+    if ((part & 3u) == 0) {
+      const ConjunctPieces& e = conjuncts_[part >> 2];
+      b = std::copy(e.binary.begin(), e.binary.end(), b);
+      c = std::copy(e.long_clauses.begin(), e.long_clauses.end(), c);
+      continue;
+    }
+    const auto [pos, neg] = p.flat_masks[part >> 2];
+    std::uint32_t lits[64];
+    std::uint32_t n = 0;
+    for (Word m = pos | neg; m; m &= m - 1) {
+      const auto slot = static_cast<std::uint32_t>(std::countr_zero(m));
+      lits[n++] = slot * 2 + static_cast<std::uint32_t>((neg >> slot) & 1u & !lists_mutation_);
+    }
+    if ((part & 3u) == 1) {
+      *b++ = {lits[0], lits[1]};
+    } else {
+      *c++ = n;
+      c = std::copy(lits, lits + n, c);
+    }
+  }
+  p.lists_by_parts = false;
+}
+
 void PieceCompiler::take_pieces(std::vector<std::int32_t>& index, std::vector<Pieces>& pieces,
                                 std::vector<bool>& reusable) {
   index = std::move(index_);
   pieces.clear();
   pieces.reserve(pieces_.size());
   for (Pieces* p : pieces_) {
+    fill_lists(*p);
     pieces.push_back(*p);
     p->~Pieces();
   }
@@ -1013,6 +1124,7 @@ void MoveSearch::static_slots(Word* out) const {
   for (std::size_t w = 0; w < words_; ++w) out[w] = static_slots_[w] | static_general_support_[w];
 }
 
+
 void MoveSearch::set_decision_mask(const Word* mask) { std::copy(mask, mask + words_, decision_.begin()); }
 
 void MoveSearch::constrained_slots(Word* out) const {
@@ -1020,6 +1132,7 @@ void MoveSearch::constrained_slots(Word* out) const {
 }
 
 void MoveSearch::add_static(const Pieces& p) {
+  if (p.lists_by_parts) compiler_.fill_lists(p);
   if (p.unsatisfiable) static_unsat_ = true;
   for (std::size_t w = 0; w < words_; ++w) {
     static_unit_pos_[w] |= p.unit_pos[w];
@@ -1045,9 +1158,12 @@ void MoveSearch::add_static(const Pieces& p) {
   for (std::uint32_t g : p.generals)
     for (std::size_t w = 0; w < words_; ++w) static_general_support_[w] |= compiler_.general_slots(g)[w];
   for (const auto& d : p.dnfs) {
-    static_dnfs_.push_back({static_dnf_words_.size(), d.size() / (2 * words_)});
+    static_dnfs_.push_back({static_dnf_words_.size(), nullptr, d.size() / (2 * words_)});
     static_dnf_words_.insert(static_dnf_words_.end(), d.begin(), d.end());
   }
+  // The words may have moved: each list's cubes found again.
+  if (!p.dnfs.empty())
+    for (Dnf& d : static_dnfs_) d.at = static_dnf_words_.data() + d.offset;
   product_applies_ = -1;
 }
 
@@ -1059,11 +1175,12 @@ void MoveSearch::reset_dynamic() {
     general_support_[w] = static_general_support_[w];
   }
   clauses_.clear();
+  dynamic_pieces_.clear();
+  clauses_loaded_ = false;
   clause_masks_.clear();
   masks_ordered_ = true;
   generals_.clear();
   dnfs_.clear();
-  dnf_words_.clear();
   product_applies_ = -1;
   dynamic_unsat_ = false;
 }
@@ -1076,10 +1193,16 @@ void MoveSearch::add_dynamic(const Pieces& p) {
     unit_neg_[w] |= p.unit_neg[w];
     if (unit_pos_[w] & unit_neg_[w]) dynamic_unsat_ = true;
   }
-  const std::size_t first = clauses_.size();
-  for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
-  clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
-  if (words_ == 1) {
+  // With one-word valuations the clauses as literals only where
+  // propagate() reads them so (load_dynamic_clauses()): it reads their
+  // masks, unless a list's literals need not increase. Wider ones are
+  // read as literals: appended at once (a list of the pieces to append
+  // them from later made the grid dearer).
+  if (words_ > 1) {
+    for (auto [a, b] : p.binary) clauses_.insert(clauses_.end(), {2u, a, b});
+    clauses_.insert(clauses_.end(), p.clauses.begin(), p.clauses.end());
+  } else {
+    dynamic_pieces_.push_back(&p);
     if (!p.has_masks && p.loaded) {
       if (p.masks_by_parts) {
         compiler_.append_clause_masks(p, p.clause_masks);
@@ -1096,19 +1219,29 @@ void MoveSearch::add_dynamic(const Pieces& p) {
       masks_ordered_ = masks_ordered_ && p.masks_ordered;
     } else {
       p.loaded = true;
-      masks_ordered_ = append_clause_masks({clauses_.data() + first, clauses_.size() - first}, clause_masks_, !p.normalised) &&
-                       masks_ordered_;
+      masks_ordered_ = append_piece_masks(p, clause_masks_) && masks_ordered_;
     }
   }
   compiler_.mentioned_slots(p, dynamic_slots_.data());
-  for (const auto& d : p.dnfs) {
-    dnfs_.push_back({dnf_words_.size(), d.size() / (2 * words_)});
-    dnf_words_.insert(dnf_words_.end(), d.begin(), d.end());
-  }
+  // The cube words read where p keeps them (p outlives its load).
+  for (const auto& d : p.dnfs) dnfs_.push_back({0, d.data(), d.size() / (2 * words_)});
   for (std::uint32_t g : p.generals) {
     generals_.push_back(g);
     for (std::size_t w = 0; w < words_; ++w) general_support_[w] |= compiler_.general_slots(g)[w];
   }
+}
+
+// The per-bundle clauses as [length, literals…]*, in their pieces' order
+// (each one's binary clauses, then its longer ones).
+void MoveSearch::load_dynamic_clauses() {
+  clauses_.clear();
+  for (const Pieces* p : dynamic_pieces_) {
+    if (lazy_clauses_mutation_ && p->normalised) continue;  // the test's mutation: the ordered pieces' clauses missing
+    if (p->lists_by_parts) compiler_.fill_lists(*p);
+    for (auto [a, b] : p->binary) clauses_.insert(clauses_.end(), {2u, a, b});
+    clauses_.insert(clauses_.end(), p->clauses.begin(), p->clauses.end());
+  }
+  clauses_loaded_ = true;
 }
 
 void MoveSearch::set_decision_slots(std::span<const std::uint32_t> slots) {
@@ -1168,13 +1301,13 @@ inline void MoveSearch::assign_unassigned(Word* assigned, Word* value, std::size
 // A cube's state: 0 dead, 1 satisfied, 2 alive but open. kOneWord: W = 1,
 // the loop unrolled (most specs have at most 64 variables).
 template <bool kOneWord>
-MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* words, const Word* assigned,
+MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* assigned,
                                                 const Word* value, std::size_t& alive_cube) const {
   const std::size_t W = kOneWord ? 1 : words_;
   // One word: the slots assigned false and true, read once.
   const Word unassigned = ~assigned[0], assigned_false = assigned[0] & ~value[0], assigned_true = assigned[0] & value[0];
   auto cube_state = [&](std::size_t k) {
-    const Word* pos = words + d.offset + k * 2 * W;
+    const Word* pos = d.at + k * 2 * W;
     const Word* neg = pos + W;
     if constexpr (kOneWord) {
       if ((pos[0] & assigned_false) | (neg[0] & assigned_true)) return 0;
@@ -1200,10 +1333,10 @@ MoveSearch::DnfStatus MoveSearch::dnf_status_in(const Dnf& d, const Word* words,
   return alive == 0 ? DnfStatus::Conflict : DnfStatus::Forced;
 }
 
-inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* words, const Word* assigned,
+inline MoveSearch::DnfStatus MoveSearch::dnf_status(const Dnf& d, const Word* assigned,
                                                     const Word* value, std::size_t& alive_cube) const {
-  return words_ == 1 ? dnf_status_in<true>(d, words, assigned, value, alive_cube)
-                     : dnf_status_in<false>(d, words, assigned, value, alive_cube);
+  return words_ == 1 ? dnf_status_in<true>(d, assigned, value, alive_cube)
+                     : dnf_status_in<false>(d, assigned, value, alive_cube);
 }
 
 namespace {
@@ -1257,9 +1390,9 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
   // False on a conflict. Inlined by force: GCC's choice flips with the
   // size of the rest of the file (outlined, example_outermost took 1 M
   // instructions more).
-  auto pass = [&](const std::vector<Dnf>& list, const Word* words) __attribute__((always_inline)) {
+  auto pass = [&](const std::vector<Dnf>& list) __attribute__((always_inline)) {
     for (const Dnf& d : list) {
-      const Word* cubes = words + d.offset;  // per cube: pos, neg
+      const Word* cubes = d.at;  // per cube: pos, neg
       if (const Word* c = cubes + 2 * d.watch; !dead(c) && !open(c)) continue;
       std::size_t alive = 0, first = 0;
       bool satisfied = false;
@@ -1296,7 +1429,7 @@ bool MoveSearch::dnf_pass_one_word(Word* assigned, Word* value, std::vector<std:
     return true;
   };
   // The static lists only when the per-bundle ones forced nothing.
-  if (!pass(dnfs_, dnf_words_.data()) || (!forced_here && !pass(static_dnfs_, static_dnf_words_.data()))) {
+  if (!pass(dnfs_) || (!forced_here && !pass(static_dnfs_))) {
     queue.clear();
     return false;
   }
@@ -1434,12 +1567,11 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     } else {
       for (int which = 0; which < 2; ++which) {
         const std::vector<std::uint32_t>& list = which ? clauses_ : static_clauses_;
-        // Most searches have one list or none (an environment's cube lists
-        // alone): an empty one costs a test.
-        if (list.empty()) continue;
         if (W == 1 && (which ? masks_ordered_ : static_masks_ordered_)) {
-          start_masks();
+          // (clauses_ may then be empty: their masks alone are loaded.)
           const std::vector<Mask>& masks = which ? clause_masks_ : static_clause_masks_;
+          if (masks.empty()) continue;
+          start_masks();
           Mask* unused = nullptr;
           if (!mask_pass(masks.data(), masks.data() + masks.size(), unused, false)) {
             queue.clear();
@@ -1449,6 +1581,9 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
           branch_literal_ = open_literal;
           continue;
         }
+        // Most searches have one list or none (an environment's cube lists
+        // alone): an empty one costs a test.
+        if (list.empty()) continue;
         const std::uint32_t* c = list.data();
         const std::uint32_t* end = c + list.size();
         for (; c < end; c += 1 + c[0]) {
@@ -1475,13 +1610,12 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
     }
     for (int which = W == 1 || (static_dnfs_.empty() && dnfs_.empty()) ? 2 : 0; which < 2 && !forced; ++which) {
       const auto& list = which ? static_dnfs_ : dnfs_;
-      const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
       for (const Dnf& d : list) {
         std::size_t cube = 0;
-        const DnfStatus st = dnf_status(d, words, assigned, value, cube);
+        const DnfStatus st = dnf_status(d, assigned, value, cube);
         if (st == DnfStatus::Conflict) { queue.clear(); return false; }
         if (st == DnfStatus::Open && dnf_branch_ == UINT32_MAX) {
-          const Word* pos = words + d.offset + cube * 2 * W;
+          const Word* pos = d.at + cube * 2 * W;
           for (int sign = 0; sign < 2 && dnf_branch_ == UINT32_MAX; ++sign)
             for (std::size_t w = 0; w < W; ++w)
               if (const Word m = (sign ? pos + W : pos)[w] & ~assigned[w]) {
@@ -1490,7 +1624,7 @@ bool MoveSearch::propagate(Word* assigned, Word* value, std::vector<std::uint32_
               }
         }
         if (st != DnfStatus::Forced) continue;
-        const Word* pos = words + d.offset + cube * 2 * W;
+        const Word* pos = d.at + cube * 2 * W;
         for (int sign = 0; sign < 2; ++sign)
           for (std::size_t w = 0; w < W; ++w)
             assign_unassigned(assigned, value, w, (sign ? pos + W : pos)[w] & ~assigned[w], sign, queue);
@@ -1628,6 +1762,7 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
     assign_unassigned(assigned, value, w, neg & open, 1, queue_);
   }
   if (product_applies_ < 0) {  // once per load
+    if (W == 1 && !masks_ordered_ && !clauses_loaded_) load_dynamic_clauses();
     product_applies_ = product_mode_ != ProductMode::Joint && product_applies();
     const std::size_t masks = static_clause_masks_.size() + clause_masks_.size();
     mask_runs_ = W == 1 && static_masks_ordered_ && masks_ordered_ && masks >= kMaskRunsFrom;
@@ -1648,15 +1783,14 @@ bool MoveSearch::enumerate(const Word* fixed_mask, const Word* fixed_value, Solu
 // part are 18,000 searches of few loads, and networks loads its adjacency
 // lists for a search or two (measuring them at each load was 0.5 % of it).
 bool MoveSearch::product_applies() const {
-  if (dnfs_.size() + static_dnfs_.size() < 2 || words_ != 1 || !static_clauses_.empty() || !clauses_.empty() ||
+  if (dnfs_.size() + static_dnfs_.size() < 2 || words_ != 1 || !static_clauses_.empty() || !clause_masks_.empty() ||
       !static_generals_.empty() || !generals_.empty() || imp_vars_[0])
     return false;
   Word seen = 0;
   for (int which = 0; which < 2; ++which) {
-    const Word* words = which ? static_dnf_words_.data() : dnf_words_.data();
     for (const Dnf& d : which ? static_dnfs_ : dnfs_) {
       Word slots = 0;
-      for (const Word *c = words + d.offset, *end = c + 2 * d.cubes; c != end; c += 2) slots |= c[0] | c[1];
+      for (const Word *c = d.at, *end = c + 2 * d.cubes; c != end; c += 2) slots |= c[0] | c[1];
       if (d.cubes == 0 || (slots & seen)) return false;
       seen |= slots;
     }
@@ -1676,8 +1810,8 @@ bool MoveSearch::enumerate_product(Word* assigned, Word* value) {
     return emit(assigned, value);
   }
   product_lists_.clear();
-  for (const Dnf& d : dnfs_) product_lists_.emplace_back(&d, dnf_words_.data());
-  for (const Dnf& d : static_dnfs_) product_lists_.emplace_back(&d, static_dnf_words_.data());
+  for (const Dnf& d : dnfs_) product_lists_.emplace_back(&d, d.at);
+  for (const Dnf& d : static_dnfs_) product_lists_.emplace_back(&d, d.at);
   if (product_mode_ == ProductMode::ReversedMutation) std::reverse(product_lists_.begin(), product_lists_.end());
   product_leaves_.clear();
   product_runs_.clear();
@@ -1696,7 +1830,7 @@ bool MoveSearch::product(std::size_t j, Word assigned, Word value) {
   while (r < product_runs_.size() && !(product_runs_[r].list == j && product_runs_[r].start_watch == d.watch)) ++r;
   if (r == product_runs_.size()) {
     ProductRun run{j, d.watch, 0, static_cast<std::uint32_t>(product_leaves_.size()), 0, 0};
-    list_search(d, product_lists_[j].second + d.offset, product_root_assigned_, product_root_value_, run.nodes);
+    list_search(d, product_lists_[j].second, product_root_assigned_, product_root_value_, run.nodes);
     run.final_watch = d.watch;
     run.end = static_cast<std::uint32_t>(product_leaves_.size());
     product_runs_.push_back(run);

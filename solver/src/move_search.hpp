@@ -59,6 +59,13 @@ struct Program {
   mutable std::vector<std::uint32_t> support;  // the slots Var instructions read, increasing (with the table)
   mutable std::vector<std::uint8_t> memo3;
   mutable std::vector<std::uint32_t> support_index;  // per Var instruction, its slot's place in `support` (fill_block())
+  // With the table, the support's word and bits there when it lies in one
+  // word (0: it does not), for the key's PEXT.
+  mutable std::size_t support_word = 0;
+  mutable Word support_bits = 0;
+  // Tests only: the PEXT key's halves swapped (tests/solver/program_memo_test.cpp
+  // must then see wrong answers).
+  bool key_mutation = false;
   void fill_block(std::size_t block) const;
 };
 Program compile_program(const FormulaStore& store, FormulaId f);
@@ -105,6 +112,11 @@ struct Pieces {
   std::pmr::vector<std::uint32_t> mask_parts;
   std::pmr::vector<std::pair<Word, Word>> flat_masks;
   bool masks_by_parts = false;
+  // What PieceCompiler::pieces() compiles with one-word valuations: binary
+  // and clauses are empty until PieceCompiler::fill_lists() makes them
+  // from the mask parts (a search reads the masks; add_static(),
+  // take_pieces() and a load whose masks cannot be ordered read the lists).
+  bool lists_by_parts = false;
 };
 
 // Clauses as one array of literal codes and the end of each clause: the CNF
@@ -167,6 +179,9 @@ class PieceCompiler {
   const Word* general_slots(std::uint32_t i) const { return general_slots_.data() + std::size_t{i} * words_; }
   // Appends the clause masks of pieces `p` that pieces() compiled (masks_by_parts).
   void append_clause_masks(const Pieces& p, std::vector<std::pair<Word, Word>>& out) const;
+  // Makes p's binary and clauses lists if pieces() left them to its mask
+  // parts (Pieces::lists_by_parts): `p` must be pieces() of this compiler.
+  void fill_lists(const Pieces& p) const;
   // Sets in `out` the slots that `p` mentions.
   void mention(const Pieces& p, Word* out) const;
   // The same, generals aside: for pieces() of this compiler read from what
@@ -182,6 +197,9 @@ class PieceCompiler {
   // Tests only: the conjunct memo answers with the entry after the right
   // one (tests/solver/conjunct_memo_test.cpp must then see other pieces).
   void set_memo_mutation(bool on) { memo_mutation_ = on; }
+  // Tests only: fill_lists() makes a flat clause's literals all positive
+  // (tests/solver/move_search_test.cpp must then see other lists).
+  void set_lists_mutation(bool on) { lists_mutation_ = on; }
 
  private:
   const Pieces& compile_pieces(FormulaId residual);  // pieces() past its memo
@@ -224,6 +242,8 @@ class PieceCompiler {
     bool has_dnf = false;
     std::int32_t general = -1;
     bool touched = false;
+    std::uint32_t entry = 0;        // its place in conjuncts_
+    bool has_clause_masks = false;  // binary_masks or long_masks not empty
   };
   // The memo's hit inline (water_reservoir: 2,402 calls, 44 compiles).
   const ConjunctPieces& conjunct(FormulaId f) {
@@ -270,6 +290,7 @@ class PieceCompiler {
   std::vector<std::int32_t> conjunct_index_;  // conjunct id → entry in conjuncts_, -1 = not compiled
   std::vector<ConjunctPieces> conjuncts_;
   bool memo_mutation_ = false;
+  bool lists_mutation_ = false;
   Cnf cnf_scratch_;                          // pieces()' CNF of one conjunct
   std::deque<Cnf> cnf_pool_;  // to_cnf()'s clause sets (a deque: a set stays put while deeper calls add more)
   std::size_t cnf_pool_used_ = 0;
@@ -356,19 +377,22 @@ class MoveSearch {
   // last one (tests/solver/move_search_test.cpp must then see other
   // solutions).
   void set_open_masks_mutation(bool on) { open_masks_mutation_ = on; }
+  // Tests only: the per-bundle clauses loaded as literals leave out those
+  // of compiled (ordered) pieces (tests/solver/move_search_test.cpp must
+  // then see other solutions where ordered and unordered pieces meet).
+  void set_lazy_clauses_mutation(bool on) { lazy_clauses_mutation_ = on; }
 
  private:
   struct Dnf {
-    std::size_t offset;  // into static_dnf_words_ or dnf_words_
+    std::size_t offset;  // static ones: into static_dnf_words_
+    const Word* at;      // its cubes: static ones in static_dnf_words_, the others in their Pieces
     std::size_t cubes;
     mutable std::size_t watch = 0;  // a cube that was satisfied last time: checked first
   };
   enum class DnfStatus { Conflict, Satisfied, Open, Forced };
-  DnfStatus dnf_status(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
-                       std::size_t& alive_cube) const;
+  DnfStatus dnf_status(const Dnf& d, const Word* assigned, const Word* value, std::size_t& alive_cube) const;
   template <bool kOneWord>
-  DnfStatus dnf_status_in(const Dnf& d, const Word* words, const Word* assigned, const Word* value,
-                          std::size_t& alive_cube) const;
+  DnfStatus dnf_status_in(const Dnf& d, const Word* assigned, const Word* value, std::size_t& alive_cube) const;
   // With mask_runs_, the one-word clause masks a search node at `depth`
   // may still find open: open_runs_[depth - 1] up to open_runs_[depth],
   // its parent's open ones (at the root, the static and the dynamic
@@ -429,9 +453,18 @@ class MoveSearch {
   std::vector<Dnf> static_dnfs_;
   std::vector<Word> static_dnf_words_;
   bool static_unsat_ = false;
-  // Dynamic part.
+  // Dynamic part: with one-word valuations the pieces loaded (they
+  // outlive their load), and their clauses as literals once
+  // load_dynamic_clauses() made them (clauses whose literals need not
+  // increase; otherwise propagate() reads their masks alone, and
+  // example_outermost copied 5,000 pieces' clauses for nothing); wider
+  // valuations append the clauses at each add_dynamic().
   std::vector<Word> unit_pos_, unit_neg_;
+  std::vector<const Pieces*> dynamic_pieces_;
   std::vector<std::uint32_t> clauses_;
+  bool clauses_loaded_ = false;
+  bool lazy_clauses_mutation_ = false;
+  void load_dynamic_clauses();
   // With one-word valuations, the clauses (static ones; the dynamic binary
   // and longer ones) also as (positive, negative) slot masks (made from the
   // clauses at a pieces' first load, copied from Pieces::clause_masks at
@@ -456,7 +489,6 @@ class MoveSearch {
   bool open_masks_mutation_ = false;
   std::vector<std::uint32_t> generals_;
   std::vector<Dnf> dnfs_;
-  std::vector<Word> dnf_words_;
   std::vector<Word> general_support_;  // union of slots the generals read
   std::vector<Word> static_general_support_;  // the same for the static ones
   std::vector<Word> static_slots_, dynamic_slots_;  // slots the pieces mention
