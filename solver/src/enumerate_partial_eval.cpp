@@ -610,8 +610,12 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   unsigned selector = 0;
   if (current && n.op >= Op::Not && splits_on_) {
     std::uint32_t& state = supports_[f].split;
-    if (state == kSplitSeenOnce) state = find_split(f);
-    else if (state == kSplitUnseen) state = kSplitSeenOnce;
+    if (state == kSplitSeenOnce) {
+      state = find_split(f);
+      if (state != kSplitSeenOnce && !pending_plan_kids_.empty()) settle_plan_kids(f);
+    } else if (state == kSplitUnseen) {
+      state = kSplitSeenOnce;
+    }
     if (state >= kFirstSplit && state != kNotSplit) {
       split = state - kFirstSplit;
       const ResidualSplit& s = splits_[split];
@@ -681,6 +685,28 @@ FormulaId PartialEvaluator::residual_rec(FormulaId f, const Word* current) {
   return r;
 }
 
+// f's split state was just settled (find_split()): the plan kids that
+// wait on it (make_plan()) answer from the split from now on when their
+// table misses, or stop waiting (the mutation makes such a kid the
+// constant false instead).
+void PartialEvaluator::settle_plan_kids(FormulaId f) {
+  const std::uint32_t state = supports_[f].split;
+  for (std::size_t j = 0; j < pending_plan_kids_.size();) {
+    if (pending_plan_kids_[j].first != f) {
+      ++j;
+      continue;
+    }
+    KidPlan& e = plan_kids_[pending_plan_kids_[j].second];
+    if (state >= kFirstSplit && state != kNotSplit && e.kind == KidPlan::kTable) {
+      e.kind = plan_upgrade_mutation_ ? KidPlan::kFixed : KidPlan::kTableSplit;
+      e.value = plan_upgrade_mutation_ ? FormulaStore::kFalse : state - kFirstSplit;
+      ++plan_upgrades_done_;
+    }
+    pending_plan_kids_[j] = pending_plan_kids_.back();
+    pending_plan_kids_.pop_back();
+  }
+}
+
 // The And/Or f's plan (see KidPlan), at its kPlanWalks-th walk or later:
 // kPlanWait while some kid's cache is not settled yet (its table or split
 // is made at its second visit), kNoPlan when some kid will never have one.
@@ -688,8 +714,10 @@ std::uint32_t PartialEvaluator::make_plan(FormulaId f) {
   const FormulaStore& store = ctx_.store;
   Plan plan{static_cast<std::uint32_t>(plan_kids_.size()), 0};
   bool wait = false;
+  const std::size_t pending_before = pending_plan_kids_.size();
   for (FormulaId k : store.children(f)) {
     KidPlan e;
+    bool pending = false;
     const auto& kn = store.node(k);
     if (!reads_current(k)) {
       e.kind = KidPlan::kFixed;
@@ -706,6 +734,12 @@ std::uint32_t PartialEvaluator::make_plan(FormulaId f) {
         e.table = ks.table;
         e.word = ks.word;
         e.mask = ks.mask;
+        // Its split not settled yet (it waits on its constant kid's table,
+        // settled at that kid's second visit, and the plan's own walks were
+        // its first two: water_reservoir's level bits): noted, so that the
+        // split is taken once found (residual_rec()); as a table kid alone
+        // it would be walked at every miss (a new level, in every bundle).
+        if (ks.split == kSplitSeenOnce && splits_on_ && plan_upgrades_ && reads_next(k)) pending = true;
       }
       if (ks.split >= kFirstSplit && ks.split != kNotSplit) {
         e.kind = e.kind == KidPlan::kTable ? KidPlan::kTableSplit : KidPlan::kSplit;
@@ -715,15 +749,18 @@ std::uint32_t PartialEvaluator::make_plan(FormulaId f) {
         const bool unsettled = ks.table == kNoTable || ks.table == kSeenOnce || ks.split < kFirstSplit;
         if (!unsettled) {
           plan_kids_.resize(plan.first);
+          pending_plan_kids_.resize(pending_before);
           return kNoPlan;
         }
         wait = true;
       }
     }
     plan_kids_.push_back(e);
+    if (pending) pending_plan_kids_.emplace_back(k, static_cast<std::uint32_t>(plan_kids_.size() - 1));
   }
   if (wait) {
     plan_kids_.resize(plan.first);
+    pending_plan_kids_.resize(pending_before);
     return kPlanWait;
   }
   plan.size = static_cast<std::uint32_t>(plan_kids_.size()) - plan.first;

@@ -108,6 +108,13 @@ class PartialEvaluator {
   // the And's (Or's) unit.
   std::uint64_t plan_kid_walks() const { return plan_kid_walks_; }
   void set_plan_walk_mutation(bool on) { plan_walk_mutation_ = on; }
+  // Table kids of a plan turned into table-and-split kids once their split
+  // was found (after the plan was made: a split waits for its constant
+  // kid's table, settled at that kid's second visit); tests only: without
+  // it, and a mutation check, the kid made the constant false instead.
+  std::uint64_t plan_upgrades() const { return plan_upgrades_done_; }
+  void set_plan_upgrades(bool on) { plan_upgrades_ = on; }
+  void set_plan_upgrade_mutation(bool on) { plan_upgrade_mutation_ = on; }
   // collect(): how often a run (below) answered from its memo; tests only:
   // without runs (each conjunct looked up alone), and a mutation check, a
   // hit answering with the entry of the run's values with the first one
@@ -265,8 +272,13 @@ class PartialEvaluator {
   bool planned_residual(FormulaId f, const Word* current, FormulaId& r);
   std::vector<Plan> plans_;
   std::vector<KidPlan> plan_kids_;
-  std::uint64_t plan_hits_ = 0, plan_kid_walks_ = 0;
-  bool plans_on_ = true, plan_mutation_ = false, plan_walk_mutation_ = false;
+  std::uint64_t plan_hits_ = 0, plan_kid_walks_ = 0, plan_upgrades_done_ = 0;
+  bool plans_on_ = true, plan_mutation_ = false, plan_walk_mutation_ = false, plan_upgrades_ = true,
+       plan_upgrade_mutation_ = false;
+  // Plan kids made as table kids while their node's split was unsettled:
+  // (node, index into plan_kids_), until residual_rec() settles it.
+  std::vector<std::pair<FormulaId, std::uint32_t>> pending_plan_kids_;
+  void settle_plan_kids(FormulaId f);
   static constexpr std::size_t kNoSlot = ~std::size_t{0};
   // reads_next_: per node, 0 unknown, 1 reads no x' or y', 2 reads one.
   std::vector<std::uint8_t> reads_next_;

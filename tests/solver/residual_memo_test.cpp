@@ -283,5 +283,42 @@ TEST(ResidualPlan, KidsMissingTheirCachesAreWalkedInPlace) {
 
 TEST(ResidualPlan, WalkedKidMutationIsCaught) { EXPECT_GT(check_plan_walks(true).mismatches, 0u); }
 
+// make_plan(): a plan is made at its node's third walk, when a kid's split
+// may still wait on its constant kid's table (the adders' !(y'_i ^ sum_i),
+// their sums' tables settled at their second visit), so the kid goes into
+// the plan as a table kid; once residual_rec() settles the split, the plan
+// reads it where the table misses. The residuals must still be the walk's
+// ids, with the store grown the same, such kids must have been turned, and
+// a turned kid made the constant false must be caught.
+TEST(ResidualPlan, TableKidsTurnToTheirSplits) {
+  const Spec spec = memo_spec();
+  BuildOptions options;
+  const enumeration::EnumerationContext ctx(spec, options);
+  for (bool mutation : {false, true}) {
+    enumeration::PartialEvaluator eval(ctx), walk(ctx);
+    walk.set_plans(false);
+    eval.set_plan_upgrade_mutation(mutation);
+    std::mt19937 rng(8);
+    std::size_t mismatches = 0, other_ids = 0;
+    for (int b = 0; b < 300; ++b) {
+      const std::uint64_t current[1] = {rng() % (1u << kVars)};
+      for (FormulaId f : spec.part(SpecPart::SysSafety)) {
+        const FormulaId r = eval.residual(f, current);
+        other_ids += r != walk.residual(f, current);
+        mismatches +=
+            !residual_check::residual_agrees_on_every_next(spec.formulas, f, eval.residuals(), r, current, kVars);
+      }
+    }
+    EXPECT_GT(eval.plan_upgrades(), 0u);
+    if (mutation) {
+      EXPECT_GT(mismatches, 0u);
+    } else {
+      EXPECT_EQ(mismatches, 0u);
+      EXPECT_EQ(other_ids, 0u);
+      EXPECT_EQ(eval.residuals().size(), walk.residuals().size());
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gr1x
