@@ -37,6 +37,7 @@ std::atomic<MoveGroupMutation> g_group_mutation{MoveGroupMutation::None};
 std::atomic<PairPatternsMutation> g_patterns_mutation{PairPatternsMutation::None};
 std::atomic<LastListsMutation> g_last_lists_mutation{LastListsMutation::None};
 std::atomic<DenseMovesMutation> g_dense_moves_mutation{DenseMovesMutation::None};
+std::atomic<KeptListsMutation> g_kept_lists_mutation{KeptListsMutation::None};
 }  // namespace
 
 void set_move_replay_mutation(MoveReplayMutation mutation) { g_replay_mutation.store(mutation); }
@@ -44,6 +45,7 @@ void set_move_group_mutation(MoveGroupMutation mutation) { g_group_mutation.stor
 void set_pair_patterns_mutation(PairPatternsMutation mutation) { g_patterns_mutation.store(mutation); }
 void set_last_lists_mutation(LastListsMutation mutation) { g_last_lists_mutation.store(mutation); }
 void set_dense_moves_mutation(DenseMovesMutation mutation) { g_dense_moves_mutation.store(mutation); }
+void set_kept_lists_mutation(KeptListsMutation mutation) { g_kept_lists_mutation.store(mutation); }
 
 TransitionMemos::TransitionMemos(const EnumerationContext& ctx, PartialEvaluator& eval)
     : ctx_(ctx),
@@ -445,6 +447,24 @@ MoveCompletions TransitionMemos::move_completions(const Word* xv, const Word* co
   return {g.ranges.data() + first, &g.entries[entry].list};
 }
 
+void TransitionMemos::remember_kept_lists(const std::uint32_t* lists, std::size_t count, std::size_t dropped) {
+  // clear_move_memo() (the lists stopped, or trim()) forgets the group.
+  if (group_ == kNoTable) return;
+  const KeptListsMutation mutation = g_kept_lists_mutation.load(std::memory_order_relaxed);
+  if (mutation == KeptListsMutation::Off) return;
+  if (mutation == KeptListsMutation::DropLast && count > 0) {
+    --count;
+    ++dropped;
+  }
+  MoveGroup& g = move_groups_[group_];
+  if (g.kept_begin != kNoKept || kept_lists_.size() + count >= kNoKept) return;
+  g.kept_begin = static_cast<std::uint32_t>(kept_lists_.size());
+  g.kept_count = static_cast<std::uint32_t>(count);
+  g.kept_dropped = static_cast<std::uint32_t>(dropped);
+  kept_lists_.insert(kept_lists_.end(), lists, lists + count);
+  move_bytes_ += count * sizeof(std::uint32_t);
+}
+
 void TransitionMemos::forget_completion_values() {
   dep_values_.assign(dep_values_.size(), 0);
   for (ContextMemo& m : context_memos_) m.dense.assign(m.dense.size(), ContextMemo::DenseSlot{0, 0, 0, 0});
@@ -665,8 +685,10 @@ void TransitionMemos::clear_move_memo() {
   dense_entries_.clear();
   move_key_masks_.clear();
   run_entries_.clear();
+  kept_lists_.clear();
   recording_ = false;
   replay_ = nullptr;
+  group_ = kNoTable;
   move_bytes_ = 0;
 }
 

@@ -60,6 +60,13 @@ void set_last_lists_mutation(LastListsMutation mutation);
 enum class DenseMovesMutation { None, Off, DropBit, NotLate, LateMisplaced };
 void set_dense_moves_mutation(DenseMovesMutation mutation);
 
+// Likewise for the lists a replayed bundle keeps after drop_choices()
+// (kept_lists()): Off drops every replayed bundle's repeats afresh (the
+// reference), DropLast keeps the group's lists without their last, which
+// the tests must catch.
+enum class KeptListsMutation { None, Off, DropLast };
+void set_kept_lists_mutation(KeptListsMutation mutation);
+
 // What the system's second phase needs for a pair (core pieces, x'-reading pieces).
 struct DepContext {
   std::vector<Word> core_mask;  // output slots the core decides
@@ -206,6 +213,25 @@ class TransitionMemos {
     replay_ += m;
     return m;
   }
+  // A replayed bundle whose moves' lists are all known has the lists of its
+  // group's run, in the run's order, so the choices drop_choices() keeps of
+  // them, and how many it drops, are the same for every such bundle of the
+  // group: when an earlier one left them (remember_kept_lists()), the kept
+  // lists (valid until the next bundle) and their count, and the dropped
+  // count in `dropped`; else nullptr. CleanRooms replays 9.4 k moves of
+  // which drop_choices() drops 3.5 k, the same ones at each replay of a run.
+  // Call while replaying(), before replayed_move() or take_known_lists().
+  const std::uint32_t* kept_lists(std::size_t& count, std::size_t& dropped) const {
+    const MoveGroup& g = move_groups_[group_];
+    if (g.kept_begin == kNoKept) return nullptr;
+    count = g.kept_count;
+    dropped = g.kept_dropped;
+    return kept_lists_.data() + g.kept_begin;
+  }
+  // For such a bundle without them: what drop_choices() kept and dropped,
+  // for the group's next replays. Nothing once the move memo was dropped
+  // (its lists may name values no longer shared).
+  void remember_kept_lists(const std::uint32_t* lists, std::size_t count, std::size_t dropped);
   // When lists stop being shared: completions memoised so far name no value
   // and moves no list.
   void forget_completion_values();
@@ -384,7 +410,12 @@ class TransitionMemos {
     std::size_t dense_at = kNotDense;
     std::size_t moves_met = 0;  // by its bundles while it hashes
     std::size_t key_mask_at = 0;  // W words of move_key_masks_: what a move's key keeps of x'
+    // What drop_choices() kept of its run's lists, at kept_lists_[kept_begin,
+    // + kept_count), and dropped (kNoKept: not known yet; see kept_lists()).
+    std::uint32_t kept_begin = kNoKept, kept_count = 0, kept_dropped = 0;
   };
+  static constexpr std::uint32_t kNoKept = ~std::uint32_t{0};
+  std::vector<std::uint32_t> kept_lists_;  // the groups' kept lists, one after another
   static constexpr std::size_t kNotDense = ~std::size_t{0};
   static constexpr std::uint32_t kNoEntry = ~std::uint32_t{0};
   // The dense groups' slots, one group's after another: a vector per group

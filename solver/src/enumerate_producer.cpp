@@ -27,7 +27,23 @@ void Producer::produce(const Word* key, BundleMoves& out) {
   }
   label_edges(out);
   finish(out);
-  if (ctx_.reduce) reducer_.drop_choices(key, out);
+  if (!ctx_.reduce) return;
+  if (kept_ == Kept::None) reducer_.drop_choices(key, out);
+  else drop_replayed_choices(key, out);
+}
+
+// drop_choices() for a replayed bundle whose lists were all known: what it
+// keeps is remembered for the group's next replays, which take it instead.
+// Out of line: the other bundles pay one test of kept_.
+[[gnu::noinline]] void Producer::drop_replayed_choices(const Word* key, BundleMoves& out) {
+  if (kept_ == Kept::Taken) {
+    reducer_.count_identical(kept_dropped_);
+  } else {
+    const std::size_t before = out.ends.size();
+    reducer_.drop_choices(key, out);
+    memos_.remember_kept_lists(out.lists.data(), out.lists.size(), before - out.ends.size());
+  }
+  kept_ = Kept::None;
 }
 
 // The bundle's searches: the environment's moves, the system's core
@@ -152,12 +168,25 @@ void Producer::successors(BundleMoves& out) {
     }
   };
   if (memos_.replaying()) {
+    if (lists && ctx_.reduce) {
+      // The lists drop_choices() kept at an earlier replay of the run: all
+      // the bundle's choices, with no list looked at.
+      std::size_t count = 0;
+      if (const std::uint32_t* kept = memos_.kept_lists(count, kept_dropped_)) {
+        lists->count_known_list(num_moves);
+        out.lists.assign(kept, kept + count);
+        out.ends.assign(count, 0);
+        kept_ = Kept::Taken;
+        return;
+      }
+    }
     // Most replayed bundles' lists are all known: before any successor, so each ends at 0.
     const std::size_t known = lists ? memos_.take_known_lists(num_moves, out.lists) : 0;
     if (known) {
       lists->count_known_list(known);
       out.ends.assign(known, 0);
     }
+    if (lists && known == num_moves && ctx_.reduce) kept_ = Kept::AllKnown;
     expand(known, [&](const Word*) { return memos_.replayed_move(); });
   } else if (memos_.dense_hits()) {
     expand(0, [&](const Word* xv) {

@@ -69,6 +69,14 @@ class Producer {
   std::vector<std::size_t> patterns_;
   std::vector<std::uint32_t> pattern_of_;
   const MoveCompletions::Range* ranges_ = nullptr;  // per pattern: its completions (in the memos)
+  // successors() of a replayed bundle (None otherwise, and after produce()):
+  // its group's run replayed with every list known (what drop_choices()
+  // keeps may then be remembered), or the kept lists themselves taken
+  // (kept_dropped_: what drop_choices() dropped then).
+  enum class Kept : std::uint8_t { None, AllKnown, Taken };
+  Kept kept_ = Kept::None;
+  std::size_t kept_dropped_ = 0;
+  void drop_replayed_choices(const Word* key, BundleMoves& out);
   std::vector<Word> start_;
   std::vector<Word> x_in_;  // successors(): the move's x' masked to the inputs
   std::unordered_set<std::uint64_t> seen_;  // drop_repeated_successors()'s scratch

@@ -156,6 +156,9 @@ class ChoiceReducer {
   // After finish() (valuations masked and hashed): drops identical choices,
   // and dominated ones when the bundle's successors are in `batch`.
   void drop_choices(const Word* key, BundleMoves& out);
+  // Identical choices the producer dropped as drop_choices() did before
+  // (TransitionMemos::kept_lists()), counted as dropped here.
+  void count_identical(std::size_t n) { counts_.identical += n; }
 
   const ReductionCounts& counts() const { return counts_; }
 

@@ -472,6 +472,32 @@ TEST(BuildGame, RepeatedListsDroppedInPlaceGiveTheSameGame) {
   EXPECT_NE(test::graph_difference(build(ListDropMutation::KeepRepeated), reference), "");
 }
 
+// A replayed bundle whose moves' lists are all known takes the lists
+// drop_choices() kept at an earlier replay of its group's run
+// (TransitionMemos::kept_lists): CleanRooms replays most of its bundles and
+// drops 3.5 k repeated lists. The game, and the count of identical choices
+// removed, must be the ones of dropping them afresh at every replay, and
+// taking the kept lists without their last must change the game.
+TEST(BuildGame, KeptListsOfReplayedBundlesGiveTheSameGame) {
+  using enumeration::KeptListsMutation;
+  const Spec s = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  auto build = [&](KeptListsMutation m, BuildStats* stats) {
+    BuildOptions opt;
+    opt.threads = 1;
+    opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+    enumeration::set_kept_lists_mutation(m);
+    GameGraph g = build_game(s, opt, stats);
+    enumeration::set_kept_lists_mutation(KeptListsMutation::None);
+    return g;
+  };
+  BuildStats kept, fresh;
+  const GameGraph reference = build(KeptListsMutation::Off, &fresh);
+  EXPECT_EQ(test::graph_difference(build(KeptListsMutation::None, &kept), reference), "");
+  EXPECT_EQ(kept.identical_choices_removed, fresh.identical_choices_removed);
+  EXPECT_GT(kept.identical_choices_removed, 0u);
+  EXPECT_NE(test::graph_difference(build(KeptListsMutation::DropLast, nullptr), reference), "");
+}
+
 // A bundle whose residual lists equal the bundle before's keeps that
 // bundle's list ids (TransitionMemos::start_bundle) instead of looking them
 // up. CleanRooms' environment lists all repeat, its core lists rarely, with
