@@ -7,6 +7,11 @@
 
 namespace gr1x::enumeration {
 
+namespace {
+// Under LargeBuffer::kPagedFrom each: in malloc, grown from there by mremap.
+constexpr std::size_t kFirstEdges = 16384, kFirstChoices = 4096;
+}  // namespace
+
 GraphBuilder::GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgress progress)
     : ctx_(ctx), W_(ctx.words), progress_(std::move(progress)), states_(ctx.words), bundles_(ctx.words) {
   g_.num_vars = ctx.num_vars;
@@ -27,6 +32,13 @@ GraphBuilder::GraphBuilder(const EnumerationContext& ctx, detail::ThrottledProgr
     g_.initial_free_outputs = ctx.label_only_output_mask;
     for (VarId v : ctx.init_output_slots) g_.initial_free_outputs[v / 64] &= ~(Word{1} << (v % 64));
   }
+  // The edge and choice arrays' first room: growing them from 16 entries
+  // copied them at every doubling (CleanRooms: 43 k edges, 5.8 k choices,
+  // 43 reallocations, 0.2 M instructions). finish() gives up what is unused.
+  g_.successors.reserve(kFirstEdges);
+  g_.choice_edges.reserve(kFirstChoices + 1);
+  g_.choice_bundle.reserve(kFirstChoices);
+  choice_lists_.reserve(kFirstChoices);
   g_.bundle_choices.push_back(0);
   g_.choice_edges.push_back(0);
   g_.pred_begin.push_back(0);
@@ -320,6 +332,12 @@ BuiltGraph GraphBuilder::finish() && {
   for (std::size_t l = 0; l < list_uses_.size(); ++l)
     if (const std::uint32_t uses = list_uses_[l])
       for (std::uint32_t i = list_begin_[l]; i < list_begin_[l + 1]; ++i) in_degree[list_states_[i]] += uses;
+  // The room reserved and grown past what the game needs (see the
+  // constructor): GameGraph::memory_bytes() counts capacities, and the
+  // solver's budget with it.
+  g_.successors.shrink_to_fit();
+  g_.choice_edges.shrink_to_fit();
+  g_.choice_bundle.shrink_to_fit();
   BuiltGraph built{std::move(g_), std::move(bundle_keys_), std::move(edge_labels_), states_.release(), {}, {}, {}, {}};
   if (every_choice_listed_) {
     built.choice_lists = std::move(choice_lists_);

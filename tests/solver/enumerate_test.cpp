@@ -472,6 +472,26 @@ TEST(BuildGame, RepeatedListsDroppedInPlaceGiveTheSameGame) {
   EXPECT_NE(test::graph_difference(build(ListDropMutation::KeepRepeated), reference), "");
 }
 
+// The builder reserves room for the edges and choices up front
+// (GraphBuilder's constructor) and gives up what the game leaves unused when
+// it finishes: GameGraph::memory_bytes() counts capacities. CleanRooms'
+// arrays end within a page of their sizes, and a one-state game's too.
+TEST(BuildGame, EdgeAndChoiceArraysEndAtTheirSizes) {
+  auto within_a_page = [](const auto& a) {
+    const std::size_t bytes = a.size() * sizeof(a[0]), page = 4096;
+    return a.capacity() * sizeof(a[0]) <= (bytes + page - 1) / page * page;
+  };
+  const Spec clean = load_ltlmop_spec(test::data_path("ltlmop/CleanRooms/iRobotCreatewithpickup.spec"));
+  BuildOptions opt;
+  opt.threads = 1;
+  opt.merge_unread_variables = opt.reduce_choices = opt.reduce_outputs = true;
+  for (const GameGraph& g : {build_game(clean, opt), build_game(parse_slugsin("[INPUT]\n[OUTPUT]\ny\n"), opt)}) {
+    EXPECT_TRUE(within_a_page(g.successors)) << g.successors.size() << " of " << g.successors.capacity();
+    EXPECT_TRUE(within_a_page(g.choice_edges)) << g.choice_edges.size() << " of " << g.choice_edges.capacity();
+    EXPECT_TRUE(within_a_page(g.choice_bundle)) << g.choice_bundle.size() << " of " << g.choice_bundle.capacity();
+  }
+}
+
 // A replayed bundle whose moves' lists are all known takes the lists
 // drop_choices() kept at an earlier replay of its group's run
 // (TransitionMemos::kept_lists): CleanRooms replays most of its bundles and

@@ -42,6 +42,33 @@ TEST(LargeArray, GrowingPastMallocSizesMovesToMappingsAndKeepsItsElements) {
   keep_released_buffers(previous);
 }
 
+// shrink_to_fit() gives up the room past size() and keeps the elements, in
+// malloc, in a page mapping (to the next page) and in a huge one (to the
+// next 2 MiB); the array grows again from there.
+TEST(LargeArray, ShrinkToFitKeepsTheElements) {
+  const std::size_t previous = keep_released_buffers(0);
+  for (const std::size_t n : {std::size_t{1000}, LargeBuffer::kPagedFrom / 2, 3 * LargeBuffer::kHugePage / 8}) {
+    LargeArray<std::uint32_t> a;
+    a.reserve(4 * n);
+    for (std::uint32_t i = 0; i < n; ++i) a.push_back(i * 3);
+    a.shrink_to_fit();
+    const std::size_t bytes = n * sizeof(std::uint32_t);
+    const std::size_t unit = bytes >= LargeBuffer::kHugePage   ? LargeBuffer::kHugePage
+                             : 4 * bytes >= LargeBuffer::kPagedFrom ? LargeBuffer::kPage
+                                                                     : 1;
+    EXPECT_GE(a.capacity(), n);
+    EXPECT_LE(a.capacity() * sizeof(std::uint32_t), (bytes + unit - 1) / unit * unit) << n;
+    for (std::uint32_t i = 0; i < n; ++i) ASSERT_EQ(a[i], i * 3) << n;
+    for (std::uint32_t i = 0; i < n; ++i) a.push_back(i);
+    EXPECT_EQ(a[2 * n - 1], n - 1);
+    EXPECT_EQ(a[n - 1], (n - 1) * 3);
+  }
+  LargeArray<std::uint32_t> empty;
+  empty.shrink_to_fit();
+  EXPECT_EQ(empty.capacity(), 0u);
+  keep_released_buffers(previous);
+}
+
 // A paged buffer released as a mapping, whichever array ends up holding it
 // (a free() of it would abort), and shrunk and grown again in place.
 TEST(LargeArray, PagedBufferFollowsItsOwner) {

@@ -171,6 +171,11 @@ class LargeArray {
   void reserve(std::size_t n) {
     if (n > cap_) reallocate(n);
   }
+  // Gives up the capacity past size() (below kHugePage in place, by realloc
+  // or mremap; above, to the next 2 MiB); a view holds none.
+  void shrink_to_fit() {
+    if (!borrowed_ && data_ && cap_ > size_) reallocate(size_ ? size_ : 1);
+  }
   // The capacity past size() faulted in now, for an array about to be
   // written there (see LargeBuffer::populate); a view's is not.
   void populate_capacity() noexcept {
