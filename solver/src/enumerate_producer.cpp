@@ -18,14 +18,17 @@ void Producer::produce(const Word* key, BundleMoves& out) {
   successors(out);
   // Outputs first: their survivors do not depend on the label-only inputs
   // (no goal reads both), so expanding the inputs afterwards sees them fixed.
-  if (ctx_.reduce_outputs) reducer_.expand_label_only_outputs(key, out);
-  if (ctx_.reduce) reducer_.expand_label_only(key, out);
+  // Each called only with label-only variables to expand: a call that
+  // returns at once was 20 instructions a bundle (networks: 13 k bundles).
+  if (ctx_.reduce_outputs && !ctx_.label_only_outputs.empty()) reducer_.expand_label_only_outputs(key, out);
+  if (ctx_.reduce && !ctx_.label_only.empty()) reducer_.expand_label_only(key, out);
   // The tables of the shared lists are judged once the bundle is done.
   if (lists_.should_stop()) {
     lists_.stop();
     memos_.forget_completion_values();
   }
-  label_edges(out);
+  if (edge_programs_.empty()) out.edge_labels.clear();  // what label_edges() leaves then
+  else label_edges(out);
   finish(out);
   if (!ctx_.reduce) return;
   if (kept_ == Kept::None) reducer_.drop_choices(key, out);
