@@ -4,7 +4,9 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_for_each.h>
 #include <tbb/parallel_scan.h>
+#include <tbb/enumerable_thread_specific.h>
 
 #if defined(__BMI2__)
 #include <immintrin.h>
@@ -16,6 +18,7 @@
 #include <bit>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include "enumerate_context.hpp"
@@ -192,12 +195,8 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
   }
 
-  // Which states are reached: a product bundle's moves are its old
-  // bundle's, so each is scanned once, after the first of its states is
-  // met. A bundle is a value of next's key; previous bundles split by a
-  // variable next's key no longer holds (an edge goal gone) are one bundle
-  // here, with the choices of the first of them met: they have the same
-  // moves.
+  // A product bundle: a value of next's key, an old bundle split by the
+  // split variables; its choices are the old bundle's.
   struct ProductBundle {
     BundleId old_bundle;
     std::uint32_t m_constant = 0;        // the memory bits whose update is constant here
@@ -208,9 +207,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     std::uint32_t num_read = 0;
     std::array<std::uint8_t, 4> read{};
   };
-  std::vector<ProductBundle> bundles;
-  std::vector<std::uint32_t> bundle_of(std::size_t(nb0) << split.size(), kNone);  // (old bundle, split bits) → bundle
-  std::map<ValuationKey, std::uint32_t> bundle_by_key;
   // A residual of an update, over next values only, as the set of previous
   // states t where it holds: word-wise on previous's columns, once per
   // residual; then an edge costs one bit test.
@@ -223,13 +219,29 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     for (std::size_t w = W0; w < W1; ++w) current[w] = 0;
     set_memory(current.data(), q & memory_mask);
   };
-  auto dense_key = [&](std::uint32_t q) {
-    std::size_t key = previous.state_bundle[q >> mb];
-    for (VarId v : split) key = (key << 1) | ((current[v / 64] >> (v % 64)) & 1u);
+  // The dense key of pair q: its old bundle, then its values of the split
+  // variables (a memory bit from q, an old variable from s's valuation).
+  std::vector<std::uint32_t> split_memory_bit(split.size(), kNone);
+  bool split_reads_old = false;
+  for (std::size_t i = 0; i < split.size(); ++i) {
+    if (split[i] >= previous_vars) split_memory_bit[i] = static_cast<std::uint32_t>(split[i] - previous_vars);
+    else split_reads_old = true;
+  }
+  auto key_of = [&](std::uint32_t q) {
+    const StateId s = q >> mb;
+    std::size_t key = previous.state_bundle[s];
+    for (std::size_t i = 0; i < split.size(); ++i) {
+      const VarId v = split[i];
+      const Word bit = split_memory_bit[i] != kNone ? (q >> split_memory_bit[i]) & 1u
+                                                     : (previous.valuations[std::size_t(s) * W0 + v / 64] >> (v % 64)) & 1u;
+      key = (key << 1) | bit;
+    }
     return key;
   };
   // The mutation: m' of update j flipped on one edge, the first of the
-  // first bundle whose update j is not constant.
+  // first bundle made whose update j is not constant (mutated_key during
+  // the sweep, mutated_bundle after the numbering).
+  std::atomic<std::size_t> mutated_key{~std::size_t{0}};
   std::uint32_t mutated_bundle = kNone;
   std::size_t mutated_update = 0;
   auto next_memory = [&](const ProductBundle& pb, StateId t, bool first_edge, std::uint32_t b) {
@@ -238,32 +250,40 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     if (first_edge && b == mutated_bundle) m ^= 1u << mutated_update;
     return m;
   };
-  // The dense key reads the valuation only for old variables that split.
-  bool split_reads_old = false;
-  std::vector<std::uint32_t> split_memory_bit(split.size(), kNone);
-  for (std::size_t i = 0; i < split.size(); ++i) {
-    if (split[i] >= previous_vars) split_memory_bit[i] = static_cast<std::uint32_t>(split[i] - previous_vars);
-    else split_reads_old = true;
-  }
-  // A pair just reached: its bundle, made (and queued for its scan) when
-  // it is the first pair met of it.
-  auto meet = [&](std::uint32_t q) {
+
+  // Which pairs and which bundles are reached: a sweep over the bundles,
+  // in parallel (tbb::parallel_for_each; a bundle's moves are its old
+  // bundle's, so each is scanned once, fed when the first of its pairs is
+  // met). A pair is marked in a bitset (an eighth of a byte per pair: it
+  // stays in cache where a table of ids would not); a key is claimed in
+  // bundle_of by a compare-and-swap, and the claimer makes the bundle (the
+  // update's residual, under a lock: the evaluator is one) and feeds its
+  // scan. Both sets are the same in any order, so the product is the same
+  // on any number of threads: states are numbered by (old state, memory),
+  // the bundles by key after the sweep (below). (The serial queue of
+  // bundles it replaces numbered them as met: at 4.18 M states its 1,572
+  // bundles have about 8,000 edges each, work enough per task.)
+  constexpr std::uint32_t kClaimed = kNone - 1;
+  std::vector<std::uint32_t> bundle_of(std::size_t(nb0) << split.size(), kNone);  // (old bundle, split bits) → bundle
+  struct Made {
     std::size_t key;
-    if (split_reads_old) {
-      load(q);
-      key = dense_key(q);
-    } else {
-      key = previous.state_bundle[q >> mb];
-      for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((q >> bit) & 1u);
-    }
-    std::uint32_t& slot = bundle_of[key];
-    if (slot != kNone) return;
-    if (!split_reads_old) load(q);
-    ValuationKey masked(current);
-    for (std::size_t w = 0; w < W1; ++w) masked[w] &= ctx.key_mask[w];
-    const auto [at, fresh] = bundle_by_key.emplace(std::move(masked), static_cast<std::uint32_t>(bundles.size()));
-    slot = at->second;
-    if (!fresh) return;
+    std::uint32_t pair;  // a pair of the key (its valuation gives the key's values)
+    ProductBundle pb;
+  };
+  std::vector<Made> made;
+  std::mutex make_mutex;
+  // make(q, key, out): q's bundle when this call claims its key (a copy in
+  // out, the caller's to feed); false when another claimed it first.
+  auto made_already = [&](std::size_t key) {
+    return std::atomic_ref<std::uint32_t>(bundle_of[key]).load(std::memory_order_relaxed) != kNone;
+  };
+  auto make = [&](std::uint32_t q, std::size_t key, Made& out_made) {
+    std::uint32_t expected = kNone;
+    if (!std::atomic_ref<std::uint32_t>(bundle_of[key])
+             .compare_exchange_strong(expected, kClaimed, std::memory_order_relaxed))
+      return false;
+    const std::lock_guard<std::mutex> lock(make_mutex);
+    load(q);
     ProductBundle pb;
     pb.old_bundle = previous.state_bundle[q >> mb];
     for (std::size_t j = 0; j < mb; ++j) {
@@ -279,40 +299,99 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       pb.sets[j] = &it->second;
       pb.m_start |= std::uint32_t{updates[j].negated} << j;
       pb.read[pb.num_read++] = static_cast<std::uint8_t>(j);
-      if (mutation == ProductMutation::WrongUpdateOnOneEdge && mutated_bundle == kNone)
-        mutated_bundle = slot, mutated_update = j;
+      if (mutation == ProductMutation::WrongUpdateOnOneEdge && mutated_key.load() == ~std::size_t{0})
+        mutated_update = j, mutated_key.store(key, std::memory_order_release);
     }
     pb.m_start |= pb.m_constant;
-    bundles.push_back(pb);
+    made.push_back({key, q, pb});
+    out_made = made.back();
+    return true;
   };
-  // Every initial pair is in g.init_states (a pair again: its bundle is
-  // met already), in the order first reached: no queue of the initial
-  // pairs, which were 8 MiB of fresh memory at 4.18 M states.
-  for (std::uint32_t q : g.init_states) meet(q);
-  // The bundles are the queue: each scanned once, its moves' targets met.
-  for (std::size_t head = 0; head < bundles.size(); ++head) {
-    const ProductBundle pb = bundles[head];  // a copy: meet() may grow `bundles`
+  // Every initial pair is in g.init_states, marked already: no queue of
+  // them (8 MiB of fresh memory at 4.18 M states). Their bundles, made in
+  // parallel, are the sweep's first items.
+  std::vector<Made> first_items;
+  {
+    std::mutex first_mutex;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.init_states.size(), 4096), [&](const auto& r) {
+      std::vector<Made> mine;
+      Made m;
+      for (std::size_t i = r.begin(); i != r.end(); ++i)
+        if (const std::size_t key = key_of(g.init_states[i]); !made_already(key) && make(g.init_states[i], key, m))
+          mine.push_back(m);
+      if (mine.empty()) return;
+      const std::lock_guard<std::mutex> lock(first_mutex);
+      first_items.insert(first_items.end(), mine.begin(), mine.end());
+    });
+  }
+  // Each thread marks the pairs in a bitset of its own, first the initial
+  // ones: an atomic or per pair (4.2 M at 4.18 M states), its cache lines
+  // moving between the cores, made the sweep twice as slow as the serial
+  // queue. A pair two threads meet is looked up twice (one claim wins);
+  // the bitsets are joined after the sweep.
+  tbb::enumerable_thread_specific<Bitset> marked(reached);
+  tbb::parallel_for_each(first_items.begin(), first_items.end(), [&](const Made& item, tbb::feeder<Made>& feeder) {
+    Bitset& mine = marked.local();
+    const ProductBundle& pb = item.pb;
     const ChoiceId c_begin = previous.bundle_choices[pb.old_bundle], c_end = previous.bundle_choices[pb.old_bundle + 1];
-    if (c_begin == c_end) continue;
+    if (c_begin == c_end) return;
+    const bool mutated = item.key == mutated_key.load(std::memory_order_acquire);
     const EdgeId e_begin = previous.choice_edges[c_begin], e_end = previous.choice_edges[c_end];
+    Made m;
     for (EdgeId e = e_begin; e < e_end; ++e) {
       const StateId t = previous.successors[e];
       // The bundle of a pair met is a random read: fetched ahead.
       if (e + 8 < e_end) __builtin_prefetch(previous.state_bundle.data() + previous.successors[e + 8]);
-      const std::uint32_t q = static_cast<std::uint32_t>(
-          (std::size_t(t) << mb) | next_memory(pb, t, e == e_begin, static_cast<std::uint32_t>(head)));
-      if (reached.test(q)) continue;
-      reached.set(q);
+      std::uint32_t nm = pb.m_start;
+      for (std::uint32_t k = 0; k < pb.num_read; ++k) nm ^= std::uint32_t{pb.sets[pb.read[k]]->test(t)} << pb.read[k];
+      if (mutated && e == e_begin) nm ^= 1u << mutated_update;
+      const std::uint32_t q = static_cast<std::uint32_t>((std::size_t(t) << mb) | nm);
+      Word& word = mine.word(q / 64);
+      const Word bit = Word{1} << (q % 64);
+      if (word & bit) continue;
+      word |= bit;
       // Most pairs land in a bundle already made: tested here, inline.
-      if (!split_reads_old) {
-        std::size_t key = previous.state_bundle[t];
-        for (std::uint32_t bit : split_memory_bit) key = (key << 1) | ((q >> bit) & 1u);
-        if (bundle_of[key] != kNone) continue;
+      std::size_t key;
+      if (split_reads_old) {
+        key = key_of(q);
+      } else {
+        key = previous.state_bundle[t];
+        for (std::uint32_t b : split_memory_bit) key = (key << 1) | ((q >> b) & 1u);
       }
-      meet(q);
+      if (!made_already(key) && make(q, key, m)) feeder.add(m);
     }
-  }
+  });
+  first_items = {};
+  for (const Bitset& one : marked)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, reached.num_words(), 4096), [&](const auto& r) {
+      for (std::size_t w = r.begin(); w != r.end(); ++w) reached.word(w) |= one.word(w);
+    });
 
+  // The bundles numbered by key: the same numbering whatever order the
+  // sweep took. Previous bundles split by a variable next's key no longer
+  // holds (an edge goal gone) are one bundle here, with the choices of the
+  // first of them by key: they have the same moves (the sweep scanned each,
+  // meeting the same pairs).
+  std::sort(made.begin(), made.end(), [](const Made& a, const Made& b) { return a.key < b.key; });
+  std::vector<ProductBundle> bundles;
+  bundles.reserve(made.size());
+  {
+    std::map<ValuationKey, std::uint32_t> bundle_by_key;
+    for (const Made& m : made) {
+      load(m.pair);
+      ValuationKey masked(current);
+      for (std::size_t w = 0; w < W1; ++w) masked[w] &= ctx.key_mask[w];
+      const auto [at, fresh] = bundle_by_key.emplace(std::move(masked), static_cast<std::uint32_t>(bundles.size()));
+      bundle_of[m.key] = at->second;
+      if (!fresh) continue;
+      if (m.key == mutated_key.load()) mutated_bundle = at->second;
+      bundles.push_back(m.pb);
+    }
+    // The mutation: state → bundle (below) reads the numbering reversed.
+    if (mutation == ProductMutation::BundleNumbersReversed)
+      for (const Made& m : made) bundle_of[m.key] = static_cast<std::uint32_t>(bundles.size() - 1) - bundle_of[m.key];
+  }
+  made = {};
   // Numbering: by (old state, memory), so the product keeps the previous
   // game's BFS order; the id of q is its rank among the reached pairs.
   std::vector<std::uint32_t>& rank = out.rank;
@@ -386,7 +465,6 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
   });
   bundle_of = {};
-  bundle_by_key = {};
   // bundle → states by counting sort, as build_indexes()
   // (enumerate_indexes.cpp) makes them.
   index_bundle_states(g);

@@ -65,6 +65,7 @@ enum class ProductMutation : std::uint8_t {
   WrongPredecessors,     // the predecessor lists read only the first product bundle over each previous bundle
   WrongMemoryTable,      // the predecessor scan's memory table read at the complement of the sets' bits at t
   PrescanMiscount,       // the predecessor scan's pre-scan (of a range another thread took) one entry short
+  BundleNumbersReversed, // state → bundle reads the bundles' numbering (by key, after the sweep) reversed
 };
 
 // Builds the product of `previous` (a game whose first `previous_vars`

@@ -495,34 +495,47 @@ TEST(Resolve, MutationProductLiftedGoalInAnotherSlotIsCaught) {
             0u);
 }
 
-// Whether g's bundles are numbered as a queue of bundles meets them: the
-// initial states' bundles first, in order, then each bundle's edges in
-// order, a bundle numbered when an edge first enters it (the memory
-// product's reachability, docs/design.md §11).
-bool bundles_in_queue_order(const GameGraph& g) {
-  constexpr std::uint32_t kNo = 0xffffffffu;
-  std::vector<std::uint32_t> number(g.num_bundles(), kNo);
-  std::vector<BundleId> queue;
-  auto meet = [&](StateId s) {
-    const BundleId b = g.state_bundle[s];
-    if (number[b] != kNo) return;
-    number[b] = static_cast<std::uint32_t>(queue.size());
-    queue.push_back(b);
+// Whether product g's bundles are numbered by key, as the memory product
+// numbers them after its reachability sweep (docs/design.md §11): a
+// bundle's key is its previous bundle, then its values of the variables
+// that key g's bundles and not previous's (the memory, in variable order);
+// a bundle that merges previous bundles has its least key. A state's
+// previous bundle is that of the previous state with its old values.
+bool bundles_in_key_order(const GameGraph& previous, const GameGraph& g) {
+  if (previous.bundle_variables.empty() || g.bundle_variables.empty()) return false;
+  auto has = [](const std::vector<std::uint64_t>& mask, VarId v) {
+    return v / 64 < mask.size() && ((mask[v / 64] >> (v % 64)) & 1u);
   };
-  for (StateId s : g.init_states) meet(s);
-  for (std::size_t head = 0; head < queue.size(); ++head)
-    for (EdgeId e = g.choice_edges[g.bundle_choices[queue[head]]]; e < g.choice_edges[g.bundle_choices[queue[head] + 1]];
-         ++e)
-      meet(g.successors[e]);
-  for (std::size_t b = 0; b < number.size(); ++b)
-    if (number[b] != b) return false;
+  std::vector<VarId> split;
+  for (VarId v = 0; v < g.num_vars; ++v)
+    if (has(g.bundle_variables, v) && (v >= previous.num_vars || !has(previous.bundle_variables, v))) split.push_back(v);
+  const std::size_t w0 = previous.words_per_state, w1 = g.words_per_state;
+  std::map<std::vector<std::uint64_t>, StateId> by_valuation;
+  for (StateId s = 0; s < previous.num_states(); ++s)
+    by_valuation.emplace(std::vector<std::uint64_t>(previous.valuations.data() + std::size_t(s) * w0,
+                                           previous.valuations.data() + std::size_t(s + 1) * w0),
+                         s);
+  std::vector<std::uint64_t> least(g.num_bundles(), ~std::uint64_t{0});
+  for (StateId p = 0; p < g.num_states(); ++p) {
+    const std::uint64_t* v = g.valuations.data() + std::size_t(p) * w1;
+    std::vector<std::uint64_t> old(v, v + w0);
+    for (std::size_t x = previous.num_vars; x < w0 * 64; ++x) old[x / 64] &= ~(std::uint64_t{1} << (x % 64));
+    const auto it = by_valuation.find(old);
+    if (it == by_valuation.end()) return false;
+    std::uint64_t key = previous.state_bundle[it->second];
+    for (VarId x : split) key = (key << 1) | ((v[x / 64] >> (x % 64)) & 1u);
+    std::uint64_t& k = least[g.state_bundle[p]];
+    k = std::min(k, key);
+  }
+  for (std::size_t b = 1; b < least.size(); ++b)
+    if (least[b - 1] >= least[b]) return false;
   return true;
 }
 
 // The memory product, id for id, the same on one thread and on every core
-// (its levels, bundle → states and predecessor passes run in parallel),
-// its bundles in queue order.
-TEST(Resolve, ProductIsTheSameOnAnyThreadsAndNumbersBundlesAsAQueue) {
+// (its reachability sweep, levels, bundle → states and predecessor passes
+// run in parallel), its bundles numbered by key.
+TEST(Resolve, ProductIsTheSameOnAnyThreadsAndNumbersBundlesByKey) {
   std::size_t products = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const Spec base = test::random_spec(seed);
@@ -540,10 +553,30 @@ TEST(Resolve, ProductIsTheSameOnAnyThreadsAndNumbersBundlesAsAQueue) {
     ASSERT_EQ(b.stats.path, ResolvePath::LocalProduct);
     EXPECT_EQ(content_hash(a.result->game), content_hash(b.result->game)) << "seed " << seed;
     EXPECT_EQ(content_hash(a.result->solution.winning), content_hash(b.result->solution.winning)) << "seed " << seed;
-    EXPECT_TRUE(bundles_in_queue_order(a.result->game)) << "seed " << seed;
-    EXPECT_TRUE(bundles_in_queue_order(b.result->game)) << "seed " << seed;
+    EXPECT_TRUE(bundles_in_key_order(first->game, a.result->game)) << "seed " << seed;
+    EXPECT_TRUE(bundles_in_key_order(first->game, b.result->game)) << "seed " << seed;
   }
   EXPECT_GT(products, 20u);
+}
+
+// The product numbers its bundles by key after the sweep; state → bundle
+// reading that numbering reversed must show in the random growth
+// sequences, and fail the key order.
+TEST(Resolve, MutationProductBundleNumbersReversedIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductBundleNumbersReversed, {Change::Goals, Change::Memory}),
+            0u);
+  std::size_t out_of_order = 0;
+  detail::set_resolve_mutation(detail::ResolveMutation::ProductBundleNumbersReversed);
+  for (std::uint64_t seed = 1; seed <= 40 && out_of_order == 0; ++seed) {
+    const Spec base = test::random_spec(seed);
+    SolveRequest request;
+    std::shared_ptr<const SolveResult> first = resolve(nullptr, base, request, ResolveMode::Local).result;
+    Grower grow(seed);
+    const Resynthesis a = resolve(first, grow.add_memory(base), request, ResolveMode::Local);
+    if (a.stats.path == ResolvePath::LocalProduct && !bundles_in_key_order(first->game, a.result->game)) ++out_of_order;
+  }
+  detail::set_resolve_mutation(detail::ResolveMutation::None);
+  EXPECT_GT(out_of_order, 0u);
 }
 
 TEST(Resolve, MutationStaleAttractorIsCaught) {

@@ -133,6 +133,7 @@ enum class ResolveMutation {
   ProductLiftedGoalInAnotherSlot,  // the memory product: the lifted previous goals rotated among their new slots
   ProductWrongMemoryTable,   // the memory product: the predecessor scan's next memories read for the other values of the sets at t
   ProductPrescanMiscount,    // the memory product: a predecessor range pre-scanned for another thread counted one entry short
+  ProductBundleNumbersReversed,  // the memory product: state → bundle reads the bundles' numbering (by key) reversed
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
