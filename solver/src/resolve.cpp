@@ -346,6 +346,8 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
                                     ? enumeration::ProductMutation::PrescanMiscount
                                 : mutation == detail::ResolveMutation::ProductBundleNumbersReversed
                                     ? enumeration::ProductMutation::BundleNumbersReversed
+                                : mutation == detail::ResolveMutation::ProductBundleListsAnyMemory
+                                    ? enumeration::ProductMutation::BundleListsAnyMemory
                                     : enumeration::ProductMutation::None;
   // θe unchanged and θs the previous one plus conjuncts over the memory
   // alone: the initial states are the previous ones with their memory.

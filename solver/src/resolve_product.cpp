@@ -374,7 +374,9 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   // meeting the same pairs).
   std::sort(made.begin(), made.end(), [](const Made& a, const Made& b) { return a.key < b.key; });
   std::vector<ProductBundle> bundles;
+  std::vector<std::size_t> bundle_key;  // the key of each bundle (its least, when it merges several)
   bundles.reserve(made.size());
+  bundle_key.reserve(made.size());
   {
     std::map<ValuationKey, std::uint32_t> bundle_by_key;
     for (const Made& m : made) {
@@ -386,11 +388,17 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
       if (!fresh) continue;
       if (m.key == mutated_key.load()) mutated_bundle = at->second;
       bundles.push_back(m.pb);
+      bundle_key.push_back(m.key);
     }
     // The mutation: state → bundle (below) reads the numbering reversed.
     if (mutation == ProductMutation::BundleNumbersReversed)
       for (const Made& m : made) bundle_of[m.key] = static_cast<std::uint32_t>(bundles.size() - 1) - bundle_of[m.key];
   }
+  // bundle → states read off previous's lists (below) when each bundle is
+  // one key over one old bundle, told apart by memory bits only.
+  const bool lists_from_previous = bundles.size() == made.size() && !split_reads_old &&
+                                   mutation != ProductMutation::BundleNumbersReversed &&
+                                   previous.bundle_states.size() == nb0 + 1 && previous.bundle_state_ids.size() == n0;
   made = {};
   // Numbering: by (old state, memory), so the product keeps the previous
   // game's BFS order; the id of q is its rank among the reached pairs.
@@ -407,8 +415,11 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   // The big arrays are each filled completely by a parallel loop below.
   g.state_bundle.resize_for_overwrite(n);
   g.valuations.resize_for_overwrite(n * W1);
+  // The bundles' sizes, counted per thread, for bundle → states.
+  tbb::enumerable_thread_specific<std::vector<std::uint32_t>> bundle_sizes(
+      std::vector<std::uint32_t>(lists_from_previous ? bundles.size() : 0, 0));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, reached.num_words(), 1024), [&](const auto& r) {
-    std::vector<Word> v(W1);
+    std::vector<std::uint32_t>& sizes = bundle_sizes.local();
     for (std::size_t w = r.begin(); w != r.end(); ++w) {
       std::size_t id = rank[w];
       for (Word bits = reached.word(w); bits; bits &= bits - 1, ++id) {
@@ -422,6 +433,7 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
         std::size_t key = previous.state_bundle[s];
         for (VarId x : split) key = (key << 1) | ((val[x / 64] >> (x % 64)) & 1u);
         g.state_bundle[id] = bundle_of[key];
+        if (lists_from_previous) ++sizes[bundle_of[key]];
       }
     }
   });
@@ -465,9 +477,44 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
     }
   });
   bundle_of = {};
-  // bundle → states by counting sort, as build_indexes()
-  // (enumerate_indexes.cpp) makes them.
-  index_bundle_states(g);
+  // bundle → states, in state order as build_indexes()
+  // (enumerate_indexes.cpp) makes them by a counting sort. When bundle b
+  // is the pairs of one old bundle with given memory bits, its list is the
+  // old bundle's (in state order) with those bits, where reached: written
+  // in parallel over the bundles, where the counting sort runs on one
+  // thread.
+  if (lists_from_previous) {
+    g.bundle_states.assign(nb + 1, 0);
+    for (const std::vector<std::uint32_t>& sizes : bundle_sizes)
+      for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += sizes[b];
+    for (std::size_t b = 0; b < nb; ++b) g.bundle_states[b + 1] += g.bundle_states[b];
+    g.bundle_state_ids.resize_for_overwrite(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), [&](const auto& r) {
+      for (std::size_t b = r.begin(); b != r.end(); ++b) {
+        // The memory bits the key fixes: split[i]'s is bit split.size() - 1 - i of the key.
+        std::uint32_t fixed = 0, value = 0;
+        for (std::size_t i = 0; i < split.size(); ++i) {
+          fixed |= 1u << split_memory_bit[i];
+          value |= std::uint32_t((bundle_key[b] >> (split.size() - 1 - i)) & 1u) << split_memory_bit[i];
+        }
+        if (mutation == ProductMutation::BundleListsAnyMemory) fixed = value = 0;
+        const BundleId ob = bundles[b].old_bundle;
+        StateId* out_id = g.bundle_state_ids.data() + g.bundle_states[b];
+        StateId* const end = g.bundle_state_ids.data() + g.bundle_states[b + 1];
+        for (std::uint32_t k = previous.bundle_states[ob]; k < previous.bundle_states[ob + 1]; ++k) {
+          const std::uint32_t q = previous.bundle_state_ids[k] << mb;
+          const Word pairs = (reached.word(q / 64) >> (q % 64)) & ((Word{1} << (std::size_t{1} << mb)) - 1);
+          if (!pairs) continue;
+          StateId id = id_of(q);
+          // (The bound holds but under the mutation, whose lists take too many.)
+          for (Word p = pairs; p; p &= p - 1, ++id)
+            if ((static_cast<std::uint32_t>(std::countr_zero(p)) & fixed) == value && out_id != end) *out_id++ = id;
+        }
+      }
+    });
+  } else {
+    index_bundle_states(g);
+  }
   // state → predecessor choices, from previous's: the edges into (t, m')
   // are the edges c → t of previous, once for each product bundle over c's
   // bundle whose update sends them to m'. So t's lists are read off t's

@@ -532,6 +532,21 @@ bool bundles_in_key_order(const GameGraph& previous, const GameGraph& g) {
   return true;
 }
 
+// Whether g's bundle → states lists are the counting sort of state →
+// bundle (each bundle's states in state order), as build_indexes() makes
+// them; the memory product reads them off the previous game's lists.
+bool bundle_lists_are_the_counting_sort(const GameGraph& g) {
+  std::vector<std::vector<StateId>> lists(g.num_bundles());
+  for (StateId s = 0; s < g.num_states(); ++s) lists[g.state_bundle[s]].push_back(s);
+  if (g.bundle_states.size() != lists.size() + 1 || g.bundle_state_ids.size() != g.num_states()) return false;
+  for (std::size_t b = 0; b < lists.size(); ++b) {
+    if (g.bundle_states[b + 1] - g.bundle_states[b] != lists[b].size()) return false;
+    for (std::size_t i = 0; i < lists[b].size(); ++i)
+      if (g.bundle_state_ids[g.bundle_states[b] + i] != lists[b][i]) return false;
+  }
+  return true;
+}
+
 // The memory product, id for id, the same on one thread and on every core
 // (its reachability sweep, levels, bundle → states and predecessor passes
 // run in parallel), its bundles numbered by key.
@@ -555,8 +570,27 @@ TEST(Resolve, ProductIsTheSameOnAnyThreadsAndNumbersBundlesByKey) {
     EXPECT_EQ(content_hash(a.result->solution.winning), content_hash(b.result->solution.winning)) << "seed " << seed;
     EXPECT_TRUE(bundles_in_key_order(first->game, a.result->game)) << "seed " << seed;
     EXPECT_TRUE(bundles_in_key_order(first->game, b.result->game)) << "seed " << seed;
+    EXPECT_TRUE(bundle_lists_are_the_counting_sort(a.result->game)) << "seed " << seed;
   }
   EXPECT_GT(products, 20u);
+}
+
+// The product reads bundle → states off the previous game's lists, the
+// pairs of the key's memory bits: every memory value taken must fail the
+// counting-sort check (and may show in the growth sequences).
+TEST(Resolve, MutationProductBundleListsAnyMemoryIsCaught) {
+  std::size_t wrong = 0;
+  detail::set_resolve_mutation(detail::ResolveMutation::ProductBundleListsAnyMemory);
+  for (std::uint64_t seed = 1; seed <= 40 && wrong == 0; ++seed) {
+    const Spec base = test::random_spec(seed);
+    SolveRequest request;
+    std::shared_ptr<const SolveResult> first = resolve(nullptr, base, request, ResolveMode::Local).result;
+    Grower grow(seed);
+    const Resynthesis a = resolve(first, grow.add_memory(base), request, ResolveMode::Local);
+    if (a.stats.path == ResolvePath::LocalProduct && !bundle_lists_are_the_counting_sort(a.result->game)) ++wrong;
+  }
+  detail::set_resolve_mutation(detail::ResolveMutation::None);
+  EXPECT_GT(wrong, 0u);
 }
 
 // The product numbers its bundles by key after the sweep; state → bundle

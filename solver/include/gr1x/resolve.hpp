@@ -134,6 +134,7 @@ enum class ResolveMutation {
   ProductWrongMemoryTable,   // the memory product: the predecessor scan's next memories read for the other values of the sets at t
   ProductPrescanMiscount,    // the memory product: a predecessor range pre-scanned for another thread counted one entry short
   ProductBundleNumbersReversed,  // the memory product: state → bundle reads the bundles' numbering (by key) reversed
+  ProductBundleListsAnyMemory,   // the memory product: bundle → states off the previous lists, every memory value taken
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
