@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_for_each.h>
 #include <tbb/parallel_scan.h>
+#include <tbb/task_arena.h>
 #include <tbb/enumerable_thread_specific.h>
 
 #if defined(__BMI2__)
@@ -294,8 +295,13 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
         continue;
       }
       auto it = update_sets.find(r);
+      // A set's columns may be computed by a parallel loop: isolated, so
+      // that this thread, holding the lock, takes no other sweep task
+      // (which could wait for the lock) while it waits for the loop.
       if (it == update_sets.end())
-        it = update_sets.emplace(r, states_satisfying(eval.residuals(), r, previous, previous_columns)).first;
+        tbb::this_task_arena::isolate([&] {
+          it = update_sets.emplace(r, states_satisfying(eval.residuals(), r, previous, previous_columns)).first;
+        });
       pb.sets[j] = &it->second;
       pb.m_start |= std::uint32_t{updates[j].negated} << j;
       pb.read[pb.num_read++] = static_cast<std::uint8_t>(j);
