@@ -22,6 +22,7 @@ fi
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
 # The enumerator on one and two threads (std::thread and the pipeline's
 # queues) and on several (the predecessor index in parts), everything that runs the parallel engine (its own tests and the
-# CLI's), and the executor's background resynthesis, which solves with it.
-threaded='OneAndTwoThreads|OnSeveralThreads|^Engines\.|^Differential\.|^SolveSpec\.|^ExecutorOpenWorld\.|BackgroundResynthesis|^ExecutorMailbot\.'
+# CLI's), the memory product's parallel reachability sweep (its claims and
+# lock), and the executor's background resynthesis, which solves with it.
+threaded='OneAndTwoThreads|OnSeveralThreads|^Resolve\.ProductIsTheSameOnAnyThreads|^Engines\.|^Differential\.|^SolveSpec\.|^ExecutorOpenWorld\.|BackgroundResynthesis|^ExecutorMailbot\.'
 (cd build-tsan && ctest --output-on-failure -j"$(nproc)" -R "$threaded")
