@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <random>
@@ -578,19 +579,29 @@ TEST(Resolve, ProductIsTheSameOnAnyThreadsAndNumbersBundlesByKey) {
 // The product reads bundle → states off the previous game's lists, the
 // pairs of the key's memory bits: every memory value taken must fail the
 // counting-sort check (and may show in the growth sequences).
-TEST(Resolve, MutationProductBundleListsAnyMemoryIsCaught) {
-  std::size_t wrong = 0;
-  detail::set_resolve_mutation(detail::ResolveMutation::ProductBundleListsAnyMemory);
-  for (std::uint64_t seed = 1; seed <= 40 && wrong == 0; ++seed) {
+// How many of the first 40 random memory growths, under `mutation`, give
+// a product that fails `check` (previous game, product game); stops at
+// the first.
+std::size_t products_failing(detail::ResolveMutation mutation,
+                             const std::function<bool(const GameGraph&, const GameGraph&)>& check) {
+  std::size_t failing = 0;
+  detail::set_resolve_mutation(mutation);
+  for (std::uint64_t seed = 1; seed <= 40 && failing == 0; ++seed) {
     const Spec base = test::random_spec(seed);
     SolveRequest request;
     std::shared_ptr<const SolveResult> first = resolve(nullptr, base, request, ResolveMode::Local).result;
     Grower grow(seed);
     const Resynthesis a = resolve(first, grow.add_memory(base), request, ResolveMode::Local);
-    if (a.stats.path == ResolvePath::LocalProduct && !bundle_lists_are_the_counting_sort(a.result->game)) ++wrong;
+    if (a.stats.path == ResolvePath::LocalProduct && !check(first->game, a.result->game)) ++failing;
   }
   detail::set_resolve_mutation(detail::ResolveMutation::None);
-  EXPECT_GT(wrong, 0u);
+  return failing;
+}
+
+TEST(Resolve, MutationProductBundleListsAnyMemoryIsCaught) {
+  EXPECT_GT(products_failing(detail::ResolveMutation::ProductBundleListsAnyMemory,
+                             [](const GameGraph&, const GameGraph& g) { return bundle_lists_are_the_counting_sort(g); }),
+            0u);
 }
 
 // The product numbers its bundles by key after the sweep; state → bundle
@@ -599,18 +610,7 @@ TEST(Resolve, MutationProductBundleListsAnyMemoryIsCaught) {
 TEST(Resolve, MutationProductBundleNumbersReversedIsCaught) {
   EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductBundleNumbersReversed, {Change::Goals, Change::Memory}),
             0u);
-  std::size_t out_of_order = 0;
-  detail::set_resolve_mutation(detail::ResolveMutation::ProductBundleNumbersReversed);
-  for (std::uint64_t seed = 1; seed <= 40 && out_of_order == 0; ++seed) {
-    const Spec base = test::random_spec(seed);
-    SolveRequest request;
-    std::shared_ptr<const SolveResult> first = resolve(nullptr, base, request, ResolveMode::Local).result;
-    Grower grow(seed);
-    const Resynthesis a = resolve(first, grow.add_memory(base), request, ResolveMode::Local);
-    if (a.stats.path == ResolvePath::LocalProduct && !bundles_in_key_order(first->game, a.result->game)) ++out_of_order;
-  }
-  detail::set_resolve_mutation(detail::ResolveMutation::None);
-  EXPECT_GT(out_of_order, 0u);
+  EXPECT_GT(products_failing(detail::ResolveMutation::ProductBundleNumbersReversed, bundles_in_key_order), 0u);
 }
 
 TEST(Resolve, MutationStaleAttractorIsCaught) {
