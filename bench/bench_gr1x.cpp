@@ -35,6 +35,7 @@
 
 #include "gr1x/error.hpp"
 #include "gr1x/game.hpp"
+#include "gr1x/large_array.hpp"
 #include "gr1x/pipeline.hpp"
 #include "gr1x/solver.hpp"
 #include "grid_spec.hpp"
@@ -349,6 +350,7 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gr1x::place_heap_on_huge_pages();  // as the CLI does (GR1X_HUGE_PAGES=0 turns it off)
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("hardware_threads", std::to_string(std::thread::hardware_concurrency()));

@@ -25,6 +25,7 @@
 #include "gr1x/executor.hpp"
 #include "gr1x/frontend.hpp"
 #include "gr1x/game.hpp"
+#include "gr1x/large_array.hpp"
 
 namespace {
 
@@ -98,6 +99,7 @@ int usage(std::FILE* to, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gr1x::place_heap_on_huge_pages();  // as the CLI does: the games must not depend on it
   if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) return usage(stdout, 0);
   if (argc == 3 && (!std::strcmp(argv[1], "--executor-mailbot") || !std::strcmp(argv[1], "--executor-mailbot-chain"))) {
     try {

@@ -516,6 +516,8 @@ int main(int argc, char** argv) {
       return usage("unknown argument " + a);
     }
   }
+  // As the CLI does, unless --small-pages turned huge pages off before.
+  gr1x::place_heap_on_huge_pages();
   if (o.pool) gr1x::keep_released_buffers(pool_limit());
   const std::optional<gr1x::ResolveMode> local = gr1x::resolve_mode_from_name("local");
   if (!local) std::printf("local: not built (resolve_mode_from_name(\"local\") has no mode); local column left empty\n");

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "gr1x/error.hpp"
+#include "gr1x/large_array.hpp"
 
 namespace {
 
@@ -22,7 +23,13 @@ const char* const kMainHelp =
     "  run FILE          run the mission on the executor (events, open world, map)\n"
     "  help [COMMAND]    show help\n"
     "\n"
-    "Run 'gr1x COMMAND --help' for the options of a command.\n";
+    "Run 'gr1x COMMAND --help' for the options of a command.\n"
+    "\n"
+    "environment:\n"
+    "  GR1X_HUGE_PAGES=0  keep all memory on 4 KiB pages; by default the heap and\n"
+    "                     the game's big arrays are on transparent huge pages,\n"
+    "                     which take far fewer page faults to fill\n"
+    "  GR1X_PLUGIN_DIR    where to look for the graphblas engine's plugin\n";
 
 struct Command {
   const char* name;
@@ -47,6 +54,7 @@ const Command* find(const char* name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gr1x::place_heap_on_huge_pages();  // before any other thread starts; GR1X_HUGE_PAGES=0 turns it off
   if (argc < 2) {
     std::fputs(kMainHelp, stderr);
     return 2;

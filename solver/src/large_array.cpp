@@ -1,16 +1,22 @@
 #include "gr1x/large_array.hpp"
 
 #include <sys/mman.h>
+#include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iterator>
 #include <map>
 #include <mutex>
 #include <new>
+#include <string>
 
 namespace gr1x::detail {
 
@@ -19,6 +25,8 @@ constexpr std::size_t kHuge = LargeBuffer::kHugePage;
 std::size_t round_up(std::size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
 
 std::atomic<bool> huge_pages_on{true};
+// Set by place_heap_on_huge_pages(): buffers below kHuge then stay in malloc.
+std::atomic<bool> heap_on_huge_pages{false};
 
 void advise_huge(void* p, std::size_t bytes) {
   if (huge_pages_on.load(std::memory_order_relaxed)) madvise(p, bytes, MADV_HUGEPAGE);
@@ -234,7 +242,7 @@ void* LargeBuffer::reallocate(void* p, std::size_t capacity_bytes, bool& paged, 
     return q;
   }
   if (capacity_bytes < kHuge) {
-    if (bytes < kPagedFrom || (bytes < kHuge && bytes <= capacity_bytes)) {
+    if (bytes < kPagedFrom || (bytes < kHuge && (bytes <= capacity_bytes || heap_on_huge_pages.load(std::memory_order_relaxed)))) {
       void* q = std::realloc(p, bytes ? bytes : 1);
       if (!q) throw std::bad_alloc();
       new_capacity_bytes = bytes;
@@ -298,5 +306,57 @@ namespace gr1x {
 std::size_t keep_released_buffers(std::size_t max_bytes) { return detail::pool().set_limit(max_bytes); }
 
 bool advise_huge_pages(bool on) { return detail::huge_pages_on.exchange(on); }
+
+// A sanitizer's allocator replaces glibc's: mallopt and the heap's break
+// mean nothing to it.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define GR1X_FOREIGN_MALLOC 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define GR1X_FOREIGN_MALLOC 1
+#endif
+#endif
+
+bool place_heap_on_huge_pages() {
+#if defined(__GLIBC__) && !defined(GR1X_FOREIGN_MALLOC)
+  using detail::LargeBuffer;
+  static std::atomic<bool> tried{false};
+  if (tried.exchange(true)) return false;
+  if (const char* pages = std::getenv("GR1X_HUGE_PAGES"); pages && std::strcmp(pages, "0") == 0) {
+    advise_huge_pages(false);
+    return false;
+  }
+  if (!detail::huge_pages_on.load()) return false;
+  {
+    std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+    std::string text;
+    if (!std::getline(mode, text) || text.find("[never]") != std::string::npos) return false;
+  }
+  constexpr std::size_t kHuge = LargeBuffer::kHugePage;
+  constexpr int kStep = 256 << 20;
+  if (!mallopt(M_MMAP_THRESHOLD, 32 << 20) || !mallopt(M_TRIM_THRESHOLD, 1 << 30) || !mallopt(M_TOP_PAD, kStep) ||
+      !mallopt(M_ARENA_MAX, 1))
+    return false;
+  // The heap's top chunk runs to the break. A filler block from its start to
+  // just below the next 2 MiB boundary past 2 MiB makes the heap grow by
+  // kStep now, and leaves the top, where the next blocks come from, on that
+  // boundary. The filler is never touched past its header (no memory), and
+  // the header of the top after it lies below the boundary: a page touched
+  // before the advice would keep its 2 MiB range on 4 KiB pages.
+  const auto top_start = reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
+  const std::uintptr_t boundary = (top_start + 2 * kHuge - 1) / kHuge * kHuge;
+  static void* filler = nullptr;  // kept reachable: not a leak
+  filler = std::malloc(boundary - top_start - 64);
+  if (!filler) return false;
+  const auto brk_end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  const std::uintptr_t last = brk_end / kHuge * kHuge;
+  if (reinterpret_cast<std::uintptr_t>(filler) > top_start + 64 || last < boundary + 2 * kHuge) return false;
+  if (madvise(reinterpret_cast<void*>(boundary), last - boundary, MADV_HUGEPAGE) != 0) return false;
+  detail::heap_on_huge_pages.store(true);
+  return true;
+#else
+  return false;
+#endif
+}
 
 }  // namespace gr1x

@@ -1,8 +1,16 @@
 #include <gtest/gtest.h>
 #include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "gr1x/large_array.hpp"
 
@@ -123,6 +131,76 @@ TEST(LargeArray, PopulatedCapacityIsResidentAndKeepsTheElements) {
   a.resize_for_overwrite(300000);
   a[299999] = 7;
   EXPECT_EQ(a[299999], 7u);
+}
+
+// The [heap] ranges of /proc/self/maps (the break's mapping, split where
+// advice differs).
+std::vector<std::pair<std::uintptr_t, std::uintptr_t>> heap_ranges() {
+  std::vector<std::pair<std::uintptr_t, std::uintptr_t>> ranges;
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    if (line.find("[heap]") == std::string::npos) continue;
+    std::uintptr_t from = 0, to = 0;
+    char dash = 0;
+    std::istringstream(line) >> std::hex >> from >> dash >> to;
+    ranges.emplace_back(from, to);
+  }
+  return ranges;
+}
+
+bool in_heap(const void* p) {
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  for (const auto& [from, to] : heap_ranges())
+    if (at >= from && at < to) return true;
+  return false;
+}
+
+// What place_heap_on_huge_pages() changes is process-wide, so it runs in a
+// child: exit 0 when every check holds, 3 when it does not apply here.
+int huge_heap_checks() {
+  if (!place_heap_on_huge_pages()) return 3;
+  if (place_heap_on_huge_pages()) return std::fputs("applied twice\n", stderr), 1;
+  // Below kHugePage an array stays in the (huge) heap as it grows, where it
+  // would otherwise move to a 4 KiB mapping of its own at kPagedFrom; past
+  // it, on an aligned huge mapping as before. The elements survive each move.
+  LargeArray<std::uint32_t> a;
+  std::size_t last = 0, heap_growths = 0;
+  const std::size_t n = 3 * LargeBuffer::kHugePage / sizeof(std::uint32_t);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    a.push_back(i * 5);
+    if (a.capacity() == last) continue;
+    last = a.capacity();
+    const std::size_t bytes = a.capacity() * sizeof(std::uint32_t);
+    if (bytes < LargeBuffer::kHugePage) {
+      if (!in_heap(a.data())) return std::fprintf(stderr, "%zu bytes outside the heap\n", bytes), 1;
+      heap_growths += bytes >= LargeBuffer::kPagedFrom;
+    } else if (!aligned(a.data(), LargeBuffer::kHugePage)) {
+      return std::fprintf(stderr, "%zu bytes not on a huge mapping\n", bytes), 1;
+    }
+    for (std::uint32_t j = 0; j <= i; ++j)
+      if (a[j] != j * 5) return std::fprintf(stderr, "element %u lost at %zu bytes\n", j, bytes), 1;
+  }
+  if (heap_growths < 3) return std::fprintf(stderr, "%zu growths in the heap past kPagedFrom\n", heap_growths), 1;
+  // Blocks up to 32 MiB come from the heap, not from mappings of their own.
+  void* volatile block = std::malloc(std::size_t{8} << 20);
+  if (!in_heap(block)) return std::fputs("an 8 MiB block outside the heap\n", stderr), 1;
+  std::free(block);
+  a.shrink_to_fit();
+  LargeArray<std::uint32_t> b(a.begin(), a.begin() + 1000);
+  b.shrink_to_fit();
+  if (!in_heap(b.data()) || b[999] != 999 * 5) return std::fputs("a shrunk copy lost\n", stderr), 1;
+  return 0;
+}
+
+TEST(LargeArray, OnAHugeHeapSmallArraysStayInTheHeap) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) std::_Exit(huge_heap_checks());
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 3) GTEST_SKIP() << "the heap cannot be put on huge pages here";
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "see the child's message above";
 }
 
 }  // namespace

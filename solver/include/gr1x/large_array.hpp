@@ -12,7 +12,8 @@
 //     huge pages in `madvise` mode, Debian's default): 512× fewer faults, and
 //     1.7–2.4× faster random access, fewer TLB misses (docs/design.md §10),
 //     unless the process turns that off (advise_huge_pages);
-//   * keeps small ones in malloc, until one grows to kPagedFrom: it then
+//   * keeps small ones in malloc, until one grows to kPagedFrom (unless the
+//     heap is on huge pages, place_heap_on_huge_pages below): it then
 //     moves to a mapping of its own, of 4 KiB pages ("paged", not advised
 //     huge: a 2 MiB page would be zeroed whole for a 100 KiB array), which
 //     grows by mremap as well, and past kHugePage moves to an aligned huge
@@ -94,6 +95,26 @@ std::size_t keep_released_buffers(std::size_t max_bytes);
 // hundreds of MiB fresh may be faster with them off (docs/design.md §10;
 // the resolve bench's `--small-pages`).
 bool advise_huge_pages(bool on);
+
+// Puts the rest of the process's malloc heap on transparent huge pages, for
+// an executable that builds games: call it first thing in main(), before
+// other threads start. Measured on the development VMs (docs/design.md §10):
+// the first touch of a 4 KiB page costs about 8 µs there, of a 2 MiB huge
+// page 90–150 µs, so a spec that touches 1 MiB of heap while it enumerates
+// pays 2 ms in faults on 4 KiB pages and 0.1–0.3 ms on huge ones. What it
+// sets, with glibc's mallopt: the heap grows in steps of 256 MiB of address
+// space from a 2 MiB boundary, advised huge (untouched address space costs
+// nothing); blocks up to 32 MiB come from the heap instead of mappings of
+// their own; freed memory stays mapped (no trim), for the next game; all
+// threads share the main arena (a thread's own arena would be on 4 KiB
+// pages); and LargeArrays below kHugePage stay in malloc as they grow,
+// instead of moving to 4 KiB mappings of their own. The cost: memory is
+// resident in 2 MiB steps, and freed memory is not given back to the
+// system before the process ends. Returns false, the heap left on 4 KiB
+// pages, where it cannot apply (not glibc, a sanitizer's allocator,
+// transparent huge pages off, advise_huge_pages(false) called before, or the
+// heap's break cannot grow); calling it again changes nothing.
+bool place_heap_on_huge_pages();
 
 template <class T>
 class LargeArray {
