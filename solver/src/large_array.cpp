@@ -347,13 +347,18 @@ bool place_heap_on_huge_pages() {
   const std::uintptr_t boundary = (top_start + 2 * kHuge - 1) / kHuge * kHuge;
   static void* filler = nullptr;  // kept reachable: not a leak
   filler = std::malloc(boundary - top_start - 64);
-  if (!filler) return false;
   const auto brk_end = reinterpret_cast<std::uintptr_t>(sbrk(0));
   const std::uintptr_t last = brk_end / kHuge * kHuge;
-  if (reinterpret_cast<std::uintptr_t>(filler) > top_start + 64 || last < boundary + 2 * kHuge) return false;
-  if (madvise(reinterpret_cast<void*>(boundary), last - boundary, MADV_HUGEPAGE) != 0) return false;
-  detail::heap_on_huge_pages.store(true);
-  return true;
+  if (filler && reinterpret_cast<std::uintptr_t>(filler) <= top_start + 64 && last >= boundary + 2 * kHuge &&
+      madvise(reinterpret_cast<void*>(boundary), last - boundary, MADV_HUGEPAGE) == 0) {
+    detail::heap_on_huge_pages.store(true);
+    return true;
+  }
+  // The break could not grow (a strict overcommit limit, say): glibc then
+  // maps each growth instead, and asking kStep more every time would only
+  // fail again.
+  mallopt(M_TOP_PAD, 128 << 10);
+  return false;
 #else
   return false;
 #endif
