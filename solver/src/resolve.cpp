@@ -348,6 +348,8 @@ std::optional<Resynthesis> resolve_product(const SolveResult* prev, const Spec& 
                                     ? enumeration::ProductMutation::BundleNumbersReversed
                                 : mutation == detail::ResolveMutation::ProductBundleListsAnyMemory
                                     ? enumeration::ProductMutation::BundleListsAnyMemory
+                                : mutation == detail::ResolveMutation::ProductGatherOneMemory
+                                    ? enumeration::ProductMutation::GatherOneMemory
                                     : enumeration::ProductMutation::None;
   // θe unchanged and θs the previous one plus conjuncts over the memory
   // alone: the initial states are the previous ones with their memory.

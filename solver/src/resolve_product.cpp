@@ -579,6 +579,10 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
   auto over_end = [&](std::uint32_t ob) {
     return wrong_predecessors ? std::min(over_begin[ob] + 1, over_begin[ob + 1]) : over_begin[ob + 1];
   };
+  // The most product bundles over one previous bundle: t's entries are at
+  // most this many per old entry.
+  std::size_t max_over = 0;
+  for (std::size_t ob = 0; ob < nb0; ++ob) max_over = std::max<std::size_t>(max_over, over_end(static_cast<std::uint32_t>(ob)) - over_begin[ob]);
   // The previous bundle of an old entry's choice, which previous's
   // choice_bundle holds, read at random once per old entry (3.2 MB at
   // 2.18 M previous states, out of cache): a bundle's choices are
@@ -658,11 +662,16 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
           // The mutation's count stays within the array: the blocks after it start early.
           return mutation == ProductMutation::PrescanMiscount && at > 0 ? at - 1 : at;
         }
-        // t's entries by their memory value m' (their pair), each list then
-        // sorted into choice order: one sort of all (m', choice) keys moved
-        // the entries of one m' past the other's (its shifts 69 → 23 M
-        // instructions over the mailbot_pickups products to 2.18 M states).
-        std::array<std::vector<ChoiceId>, 16> by_memory;
+        // t's entries, each with its memory value m' (its pair), gathered
+        // in one flat run (a list per m' cost a push_back's load and store
+        // of that list's end per entry: the loop's hottest instructions,
+        // perf, 4.18 M states); then per pair its entries, copied out and
+        // sorted into choice order. (One sort of all (m', choice) keys moved
+        // the entries of one m' past the other's: sorting per m' took its
+        // shifts 69 → 23 M instructions over the products to 2.18 M states.)
+        std::vector<ChoiceId> gathered;
+        std::vector<std::uint8_t> gathered_memory;
+        const bool gather_one_memory = mutation == ProductMutation::GatherOneMemory;
         for (std::size_t t = r.begin(); t != r.end(); ++t) {
           const std::uint32_t bits = memory_bits(static_cast<StateId>(t));
           if (!bits) continue;
@@ -671,18 +680,23 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
             for (std::size_t i = 0; i < update_list.size(); ++i) at_t |= std::uint64_t{update_list[i]->test(t)} << i;
           const std::uint64_t row = mutation == ProductMutation::WrongMemoryTable ? ~at_t & (rows - 1) : at_t;
           const std::uint8_t* memory_row = tabled ? memory_table.data() + row * nb : nullptr;
-          std::uint32_t met = 0;  // the memory values of t's entries
+          const std::size_t bound = std::size_t(previous.pred_begin[t + 1] - previous.pred_begin[t]) * max_over;
+          if (gathered.size() < bound) gathered.resize(bound), gathered_memory.resize(bound);
+          ChoiceId* const list = gathered.data();
+          std::uint8_t* const list_memory = gathered_memory.data();
+          std::size_t count = 0;
           for (std::uint32_t k = previous.pred_begin[t]; k < previous.pred_begin[t + 1]; ++k) {
             const ChoiceId oc = previous.pred_choices[k];
             const std::uint32_t ob = bundle_of_choice(oc);
             // The mutated edge (the first of its bundle): the edges pass flips it.
             const bool first_edge = mutated_bundle != kNone && oc == previous.bundle_choices[ob] &&
                                     previous.successors[previous.choice_edges[oc]] == t;
-            for (std::uint32_t i = over_begin[ob], end = over_end(ob); i < end; ++i) {
+            for (std::uint32_t i = over_begin[ob], end = over_end(ob); i < end; ++i, ++count) {
               std::uint32_t m = tabled ? memory_row[i] : next_memory_at(i, at_t, static_cast<StateId>(t));
               if (first_edge && over_bundle[i] == mutated_bundle) m ^= 1u << mutated_update;
-              met |= 1u << m;
-              by_memory[m].push_back(over[i].base + oc);
+              if (gather_one_memory) m = 0;
+              list[count] = over[i].base + oc;
+              list_memory[count] = static_cast<std::uint8_t>(m);
             }
           }
           // An entry whose pair is not reached (none, but under
@@ -690,22 +704,23 @@ bool build_memory_product(const Spec& next, const BuildOptions& options, const G
           StateId id = id_of(static_cast<std::uint32_t>(t << mb));
           for (std::uint32_t pairs = bits; pairs; pairs &= pairs - 1) {
             g.pred_begin[id++] = at;
-            const std::vector<ChoiceId>& list = by_memory[static_cast<std::size_t>(std::countr_zero(pairs))];
+            const std::uint8_t m = static_cast<std::uint8_t>(std::countr_zero(pairs));
             ChoiceId* const first = g.pred_choices.data() + at;
-            at += static_cast<std::uint32_t>(list.size());
-            if (list.size() > 24) {
-              std::copy(list.begin(), list.end(), first);
-              std::sort(first, first + list.size());
-            } else {  // a few: each inserted in place as it is copied
-              for (std::size_t i = 0; i < list.size(); ++i) {
-                const ChoiceId x = list[i];
+            std::size_t size = 0;
+            for (std::size_t i = 0; i < count; ++i)
+              if (list_memory[i] == m) first[size++] = list[i];
+            at += static_cast<std::uint32_t>(size);
+            if (size > 24) {
+              std::sort(first, first + size);
+            } else {  // a few: an insertion sort
+              for (std::size_t i = 1; i < size; ++i) {
+                const ChoiceId x = first[i];
                 std::size_t j = i;
                 for (; j > 0 && first[j - 1] > x; --j) first[j] = first[j - 1];
                 first[j] = x;
               }
             }
           }
-          for (; met; met &= met - 1) by_memory[static_cast<std::size_t>(std::countr_zero(met))].clear();
         }
         return at;
       },

@@ -67,6 +67,7 @@ enum class ProductMutation : std::uint8_t {
   PrescanMiscount,       // the predecessor scan's pre-scan (of a range another thread took) one entry short
   BundleNumbersReversed, // state → bundle reads the bundles' numbering (by key, after the sweep) reversed
   BundleListsAnyMemory,  // bundle → states read off the previous lists with every memory value, not the key's
+  GatherOneMemory,       // the predecessor scan gathers every entry of t as memory value 0
 };
 
 // Builds the product of `previous` (a game whose first `previous_vars`

@@ -1010,6 +1010,13 @@ TEST(Resolve, MutationProductWrongMemoryTableIsCaught) {
 // range within these small games' short scans depends on the scheduler
 // (unloaded: a few ms of sequences; both cores busy: up to 4 s in
 // Release): sequences are tried for up to a minute, not a fixed number.
+// The predecessor scan gathers t's entries in one run with their memory
+// values, then files each pair's: every entry filed under memory 0 must
+// show in the random growth sequences.
+TEST(Resolve, MutationProductGatherOneMemoryIsCaught) {
+  EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductGatherOneMemory, {Change::Goals, Change::Memory}), 0u);
+}
+
 TEST(Resolve, MutationProductPrescanMiscountIsCaught) {
   if (tbb::this_task_arena::max_concurrency() < 2) GTEST_SKIP() << "the pre-scan runs only beside a second thread";
   EXPECT_GT(mismatches_under(detail::ResolveMutation::ProductPrescanMiscount, {Change::Goals, Change::Memory}, 0, 60),

@@ -135,6 +135,7 @@ enum class ResolveMutation {
   ProductPrescanMiscount,    // the memory product: a predecessor range pre-scanned for another thread counted one entry short
   ProductBundleNumbersReversed,  // the memory product: state → bundle reads the bundles' numbering (by key) reversed
   ProductBundleListsAnyMemory,   // the memory product: bundle → states off the previous lists, every memory value taken
+  ProductGatherOneMemory,        // the memory product: the predecessor scan files every entry of t under memory 0
 };
 void set_resolve_mutation(ResolveMutation mutation);
 }  // namespace detail
