@@ -765,31 +765,50 @@ Word extract_bits(Word x, Word mask) {
 
 // The product's states as a bitset whose bits, over word w of the pairs,
 // are the bits of pair_bits(w) (over the same 64 pairs) at the reached
-// pairs, packed: the next popcount bits from the word's rank. Two words of
-// pairs may share a word of the result: written by atomic or.
+// pairs, packed: the next popcount bits from the word's rank. A range of
+// words of pairs writes the words of the result its bits fill alone by
+// plain stores, each once, gathered in a register; the two at its ends,
+// which a neighbouring range may share, by atomic or (an atomic or per
+// word was most of a lift: perf, 4.18 M states).
 template <class PairBits>
-Bitset pack_reached(const ProductGame& product, const PairBits& pair_bits) {
+Bitset pack_reached(const ProductGame& product, const PairBits& pair_bits, bool plain_ends = false) {
   const Bitset& pairs = product.pairs;
   Bitset out(product.rank.empty() ? 0 : product.rank.back());
+  constexpr std::size_t kBits = Bitset::kBits;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.num_words(), 1024), [&](const auto& r) {
+    const std::size_t lo = product.rank[r.begin()], hi = product.rank[r.end()];
+    std::size_t at_word = lo / kBits;
+    Word gathered = 0;
+    auto flush = [&] {
+      if (!gathered) return;
+      if (plain_ends || (at_word * kBits >= lo && (at_word + 1) * kBits <= hi))
+        out.word(at_word) = gathered;  // this range's alone (under the mutation, every word)
+      else
+        std::atomic_ref<Word>(out.word(at_word)).fetch_or(gathered, std::memory_order_relaxed);
+      gathered = 0;
+    };
     for (std::size_t w = r.begin(); w != r.end(); ++w) {
       const Word reached = pairs.word(w);
       if (!reached) continue;
       const Word bits = extract_bits(pair_bits(w), reached);
       if (!bits) continue;
-      const std::size_t at = product.rank[w], shift = at % Bitset::kBits;
-      std::atomic_ref<Word>(out.word(at / Bitset::kBits)).fetch_or(bits << shift, std::memory_order_relaxed);
-      if (shift && (bits >> (Bitset::kBits - shift)))
-        std::atomic_ref<Word>(out.word(at / Bitset::kBits + 1))
-            .fetch_or(bits >> (Bitset::kBits - shift), std::memory_order_relaxed);
+      const std::size_t at = product.rank[w], word = at / kBits, shift = at % kBits;
+      if (word != at_word) flush(), at_word = word;
+      gathered |= bits << shift;
+      if (shift && (bits >> (kBits - shift))) {
+        flush();
+        at_word = word + 1;
+        gathered = bits >> (kBits - shift);
+      }
     }
+    flush();
   });
   return out;
 }
 
 }  // namespace
 
-Bitset lift_states(const Bitset& states, const ProductGame& product) {
+Bitset lift_states(const Bitset& states, const ProductGame& product, bool mutation_plain_ends) {
   // A word of pairs holds the pairs of 64 >> mb consecutive old states:
   // their bits of `states`, each copied to its 2^mb pairs.
   const std::size_t mb = product.memory_bits;
@@ -799,7 +818,7 @@ Bitset lift_states(const Bitset& states, const ProductGame& product) {
                                   : (states.word(first_state / Bitset::kBits) >> (first_state % Bitset::kBits)) &
                                         ((Word{1} << per_word) - 1);
     return spread_to_pairs(old_bits, mb);
-  });
+  }, mutation_plain_ends);
 }
 
 Bitset memory_column(const ProductGame& product, std::size_t j) {

@@ -52,7 +52,10 @@ struct ProductGame {
 // on the edge it extends).
 Goal lift_goal(const Goal& goal, const GameGraph& previous, const ProductGame& product);
 // A set of previous's states on the product: (s, m) is in when s is.
-Bitset lift_states(const Bitset& states, const ProductGame& product);
+// (The mutation, for a test: the words a range of pairs shares with its
+// neighbours written by plain stores, so that one range's bits replace the
+// other's.)
+Bitset lift_states(const Bitset& states, const ProductGame& product, bool mutation_plain_ends = false);
 // The product's states whose memory bit j (memory member j) is true.
 Bitset memory_column(const ProductGame& product, std::size_t j);
 

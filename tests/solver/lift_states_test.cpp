@@ -13,7 +13,9 @@
 namespace gr1x::enumeration {
 namespace {
 
-TEST(LiftStates, EqualsTheLiftPairByPair) {
+// How many (memory bits, size) cases lift_states gets wrong.
+std::size_t wrong_lifts(bool mutation_plain_ends) {
+  std::size_t wrong = 0;
   std::mt19937_64 rng(12);
   for (std::size_t mb = 1; mb <= 4; ++mb)
     for (const std::size_t n0 : {std::size_t{1}, std::size_t{37}, std::size_t{5000}, std::size_t{200000}}) {
@@ -39,12 +41,21 @@ TEST(LiftStates, EqualsTheLiftPairByPair) {
           if (states.test(q >> mb)) expected.set(id);
           ++id;
         }
-      const Bitset lifted = lift_states(states, product);
-      ASSERT_EQ(lifted.size(), expected.size()) << "mb " << mb << ", n0 " << n0;
-      for (std::size_t p = 0; p < expected.size(); ++p)
-        ASSERT_EQ(lifted.test(p), expected.test(p)) << "product state " << p << ", mb " << mb << ", n0 " << n0;
+      const Bitset lifted = lift_states(states, product, mutation_plain_ends);
+      EXPECT_EQ(lifted.size(), expected.size()) << "mb " << mb << ", n0 " << n0;
+      bool same = lifted.size() == expected.size();
+      for (std::size_t p = 0; same && p < expected.size(); ++p) same = lifted.test(p) == expected.test(p);
+      wrong += same ? 0 : 1;
     }
+  return wrong;
 }
+
+TEST(LiftStates, EqualsTheLiftPairByPair) { EXPECT_EQ(wrong_lifts(false), 0u); }
+
+// A range of words of pairs writes the words of the lifted set it fills
+// alone by plain stores and the two at its ends by atomic or: plain stores
+// there too lose a neighbour's bits, on one thread as on several.
+TEST(LiftStates, MutationPlainStoresAtTheEndsOfARangeAreCaught) { EXPECT_GT(wrong_lifts(true), 0u); }
 
 }  // namespace
 }  // namespace gr1x::enumeration
