@@ -61,6 +61,15 @@ using namespace fixpoint;
 class RecyclingEngine final : public Engine {
  public:
   Solution compute(const GameGraph& game, const SolveOptions& options) override {
+    return run(game, options, Loops::OnTbb);
+  }
+  // As the parallel engine's: its kernel with the loops inline, no TBB.
+  Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options) override {
+    return run(game, options, Loops::Inline);
+  }
+
+ private:
+  Solution run(const GameGraph& game, const SolveOptions& options, Loops loops) {
     const std::size_t budget = resolve_memory_budget(options.max_memory);
     const std::size_t game_bytes = game.memory_bytes();
     NuXRecords records(game.sys_goals.size(), game.num_states(), budget > game_bytes ? (budget - game_bytes) / 4 : 0);
@@ -70,7 +79,7 @@ class RecyclingEngine final : public Engine {
       for (const Goal& goal : game.env_goals) running += !holds_on_every_edge(game, goal);
       records.unsound_stage_distance = running ? running : 1;
     }
-    Solution out = solve_with_kernel<DirectionOptimizingKernel>(game, options, &records);
+    Solution out = solve_with_kernel<DirectionOptimizingKernel>(game, options, &records, loops);
     out.stats.recycled_bytes = records.bytes();
     return out;
   }

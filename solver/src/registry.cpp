@@ -49,7 +49,11 @@ Solution Engine::solve(const GameGraph& game, const SolveOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Solution out;
   const unsigned threads = resolve_threads(options.threads);
-  if (game.num_edges() < options.one_thread_below_edges) {
+  // One thread, asked for or for a small game: no TBB at all. Its first
+  // arena costs about 1.4 ms (loading tbbmalloc, its market, the arena),
+  // more than the whole solve of most of the corpus, and an arena of one
+  // thread buys nothing for it.
+  if (threads == 1 || game.num_edges() < options.one_thread_below_edges) {
     SolveOptions one = options;
     one.threads = 1;
     out = solve_on_one_thread(game, one);

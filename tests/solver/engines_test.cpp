@@ -292,11 +292,23 @@ TEST(Engines, TwoStageGameCatchesAWrongRecyclingStart) {
   g.env_goals = {state_goal(g, {0, 2})};
   expect_winning(g, {0, 1, 2, 3});
   const auto recycling = make_engine("recycling");
-  detail::set_recycling_mutation(true);
-  const Bitset mutated = recycling->solve(g, {}).winning;
-  detail::set_recycling_mutation(false);
-  EXPECT_EQ(mutated.to_vector(), (States{0, 1, 2})) << "the unsound start went unnoticed";
-  EXPECT_EQ(recycling->solve(g, {}).winning.to_vector(), (States{0, 1, 2, 3}));
+  // On TBB (two threads), and with its loops inline (one thread, and a small
+  // game on two): each path must see the wrong start.
+  SolveOptions on_tbb, one_thread, small;
+  on_tbb.threads = 2;
+  one_thread.threads = 1;
+  small.threads = 2;
+  small.one_thread_below_edges = g.num_edges() + 1;
+  for (const SolveOptions* options : {&on_tbb, &one_thread, &small}) {
+    detail::set_recycling_mutation(true);
+    const Bitset mutated = recycling->solve(g, *options).winning;
+    detail::set_recycling_mutation(false);
+    EXPECT_EQ(mutated.to_vector(), (States{0, 1, 2})) << "the unsound start went unnoticed, "
+                                                      << options->threads << " threads";
+    const Solution sound = recycling->solve(g, *options);
+    EXPECT_EQ(sound.winning.to_vector(), (States{0, 1, 2, 3}));
+    EXPECT_EQ(sound.stats.threads, options == &on_tbb ? 2u : 1u);
+  }
 }
 
 // The records of the recycling engine stay within the memory budget: with

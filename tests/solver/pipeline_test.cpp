@@ -66,9 +66,9 @@ TEST(SolveSpec, SolvesSmallGamesOnOneThread) {
   bench::MailbotSpecOptions mailbot;
   mailbot.letters = 8;
   mailbot.regions = 300;
-  bench::EvasionSpecOptions evasion;  // 160 k edges
-  evasion.width = 6;
-  evasion.doors = 6;
+  bench::EvasionSpecOptions evasion;  // 1.17 M edges
+  evasion.width = 8;
+  evasion.doors = 10;
   const std::vector<std::pair<Spec, bool>> specs = {{bench::make_mailbot_spec(mailbot), true},
                                                     {bench::make_evasion_spec(evasion), false}};
   for (const auto& [spec, expect_small] : specs) {

@@ -50,19 +50,23 @@ struct SolveOptions {
   std::size_t max_memory = 0;
   // Games with fewer edges than this are solved on the calling thread
   // without TBB (0 = never; the pipeline sets kOneThreadBelowEdges): for a
-  // game this small, starting TBB (about 0.5 ms: its allocator, its arena)
-  // costs more than the solve. See Engine::solve_on_one_thread.
+  // game this small, starting TBB (about 1.4 ms: its allocator, its arena)
+  // costs more than the solve, and two threads gain less than their
+  // fork/joins cost. threads == 1 never starts TBB, whatever the size. See
+  // Engine::solve_on_one_thread.
   std::size_t one_thread_below_edges = 0;
 };
 
-// What solve_spec() sets SolveOptions::one_thread_below_edges to. TBB's first
-// arena costs about 0.5 ms, and below this size `parallel`'s kernel with its
-// loops inline beats its sweeps on two threads (2026-12-24, 2 cores, solve
-// phase: water_reservoir, 3,218 edges, 0.61 → 0.07 ms; CleanRooms, 43 k,
-// 0.77 → 0.30 ms; evasion 5 6, 48 k, 0.84 → 0.24 ms). The crossover depends on
-// the game and on the load, somewhere around 1.5–3·10^5 edges on a quiet
-// machine.
-inline constexpr std::size_t kOneThreadBelowEdges = std::size_t{1} << 16;
+// What solve_spec() sets SolveOptions::one_thread_below_edges to. A game
+// whose enumeration did not start TBB pays about 1.4 ms for its first arena
+// (tbbmalloc, the market, the workers); below this size `parallel`'s kernel
+// with its loops inline beats its sweeps on two threads even when TBB is
+// already up (2026-12-25, 2 cores shared, heap on huge pages, solve phase,
+// arena of 2 → inline: networks, 161 k edges, 4.6 → 3.2 ms; evasion 6 8,
+// 206 k, 2.4 → 0.68; grid 20 8, 466 k, 4.8 → 2.8; example_outermost, 804 k,
+// 3.3 → 1.4; evasion 8 8, 958 k, 5.5 → 2.9; at grid 40 8, 1.07 M, and
+// grid 60 8, 1.68 M, the two tie; grid 200 8, 6.1 M, 37 ms either way).
+inline constexpr std::size_t kOneThreadBelowEdges = std::size_t{1} << 20;
 
 struct SolveStats {
   double seconds = 0;
@@ -93,11 +97,11 @@ class Engine {
  protected:
   // The engine's own method; stats.seconds is filled in by solve().
   virtual Solution compute(const GameGraph& game, const SolveOptions& options) = 0;
-  // The same W on the calling thread alone (options.threads is 1). By
-  // default compute() in a TBB arena of one thread; the engines that can do
-  // without TBB override it (sequential, reference: compute() itself;
-  // parallel: the sequential engine's worklists, which its own kernel uses
-  // for small frontiers anyway).
+  // The same W on the calling thread alone (options.threads is 1): what
+  // solve() runs for one thread, asked for or for a small game. By default
+  // compute() in a TBB arena of one thread; the engines that can do without
+  // TBB override it (sequential, reference: compute() itself; parallel,
+  // recycling: their kernel with its loops inline, Loops::Inline).
   virtual Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options);
 };
 
