@@ -1,9 +1,18 @@
 #include "fixpoint.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 
-namespace gr1x::fixpoint {
+namespace gr1x {
+namespace detail {
+namespace {
+std::atomic<bool> predecessor_edges_mutation{false};
+}  // namespace
+void set_predecessor_edges_mutation(bool on) { predecessor_edges_mutation.store(on); }
+}  // namespace detail
+
+namespace fixpoint {
 
 bool holds_on_every_edge(const GameGraph& game, const Goal& goal) {
   // Word by word: O(states / 64) for `true`, the usual case.
@@ -34,6 +43,27 @@ std::vector<EdgeId> predecessor_edges(const GameGraph& game) {
   // each state's list comes out sorted by choice (choice_edges is monotone).
   const std::size_t num_states = game.num_states();
   std::vector<std::uint32_t> cursor(game.pred_begin.begin(), game.pred_begin.end() - (num_states ? 1 : 0));
+  std::vector<EdgeId> out(game.num_edges());
+  // game.pred_choices lists the same (choice, state) pairs, one edge each,
+  // and the enumerator lists them in that order: then the sort writes its
+  // answer straight into `out`, checked entry by entry, and needs no other
+  // array (each fresh page costs a fault: networks, 161 k edges, spent a
+  // quarter of its solve clearing the pages of two more).
+  const bool trust = detail::predecessor_edges_mutation.load();
+  bool in_order = true;
+  for (ChoiceId c = 0; c < game.num_choices() && in_order; ++c)
+    for (EdgeId e = game.choice_edges[c]; e < game.choice_edges[c + 1]; ++e) {
+      const std::uint32_t slot = cursor[game.successors[e]]++;
+      if (game.pred_choices[slot] != c && !trust) {
+        in_order = false;
+        break;
+      }
+      out[slot] = e;
+    }
+  if (in_order) return out;
+  // Some state's list is in another order: sort into by_choice and by_edge,
+  // and find each entry of such a list by binary search.
+  std::copy(game.pred_begin.begin(), game.pred_begin.end() - (num_states ? 1 : 0), cursor.begin());
   std::vector<ChoiceId> by_choice(game.num_edges());
   std::vector<EdgeId> by_edge(game.num_edges());
   for (ChoiceId c = 0; c < game.num_choices(); ++c)
@@ -42,9 +72,6 @@ std::vector<EdgeId> predecessor_edges(const GameGraph& game) {
       by_choice[slot] = c;
       by_edge[slot] = e;
     }
-  // game.pred_choices lists the same (choice, state) pairs, one edge each;
-  // if a state's list is in another order, find each entry by binary search.
-  std::vector<EdgeId> out(game.num_edges());
   for (StateId t = 0; t < num_states; ++t) {
     const std::uint32_t begin = game.pred_begin[t], end = game.pred_begin[t + 1];
     if (std::equal(game.pred_choices.begin() + begin, game.pred_choices.begin() + end, by_choice.begin() + begin)) {
@@ -68,4 +95,5 @@ std::size_t max_degree(const GameGraph& game) {
   return d;
 }
 
-}  // namespace gr1x::fixpoint
+}  // namespace fixpoint
+}  // namespace gr1x

@@ -11,6 +11,7 @@
 #include "gr1x/solver.hpp"
 #include "gr1x/strategy.hpp"
 #include "random_spec.hpp"
+#include "../../solver/src/fixpoint.hpp"
 
 namespace gr1x {
 namespace {
@@ -278,6 +279,55 @@ TEST(Differential, BuildGameMatchesBruteForce) {
       ASSERT_EQ(decide(actual, w_actual, sem).realizable, decide(expected, w_expected, sem).realizable)
           << to_string(sem) << " verdict in\n" << describe(spec);
   }
+}
+
+// fixpoint::predecessor_edges gives entry k of state t's predecessor list
+// the edge of choice pred_choices[k] into t: in one checked pass when every
+// list is in choice order (as the enumerator and random_game build them),
+// else by sorting. With the lists reversed the sort must answer, and the
+// engines' W stays the reference's; the mutation (the one pass unchecked)
+// must get the reversed lists wrong.
+TEST(Differential, PredecessorEdgesFollowTheirLists) {
+  auto wrong_entries = [](const GameGraph& g) {
+    const std::vector<EdgeId> edges = fixpoint::predecessor_edges(g);
+    std::size_t wrong = edges.size() == g.num_edges() ? 0 : 1;
+    for (StateId t = 0; t < g.num_states() && !wrong; ++t)
+      for (std::uint32_t k = g.pred_begin[t]; k < g.pred_begin[t + 1]; ++k) {
+        const EdgeId e = edges[k];
+        const ChoiceId c = g.pred_choices[k];
+        wrong += e < g.choice_edges[c] || e >= g.choice_edges[c + 1] || g.successors[e] != t;
+      }
+    return wrong;
+  };
+  const auto reference = make_engine("reference");
+  std::size_t reordered = 0, edge_goal_games = 0, mutation_caught = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    test::RandomGameOptions options;
+    options.states = 500;
+    options.window = seed % 2 ? 0 : 50;
+    const GameGraph g = test::random_game(900 + seed, options);
+    EXPECT_EQ(wrong_entries(g), 0u) << "seed " << seed;
+    GameGraph reversed = g;
+    for (StateId t = 0; t < g.num_states(); ++t) {
+      const auto begin = reversed.pred_choices.begin() + g.pred_begin[t];
+      const auto end = reversed.pred_choices.begin() + g.pred_begin[t + 1];
+      reordered += end - begin > 1 && *begin != *(end - 1);
+      std::reverse(begin, end);
+    }
+    ASSERT_EQ(test::game_invariant_violation(reversed), "");
+    EXPECT_EQ(wrong_entries(reversed), 0u) << "seed " << seed;
+    const bool edge_goals = std::any_of(g.env_goals.begin(), g.env_goals.end(),
+                                        [](const Goal& goal) { return goal.kind == Goal::Kind::Edge; });
+    edge_goal_games += edge_goals;
+    if (edge_goals) expect_engines_agree(reversed, reference->solve(reversed, {}).winning, Spec{});
+    detail::set_predecessor_edges_mutation(true);
+    mutation_caught += wrong_entries(reversed) > 0;
+    detail::set_predecessor_edges_mutation(false);
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(reordered, 100u);
+  EXPECT_GT(edge_goal_games, 3u);
+  EXPECT_EQ(mutation_caught, 20u) << "the unchecked order went unnoticed";
 }
 
 }  // namespace

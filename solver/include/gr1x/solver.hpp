@@ -143,6 +143,11 @@ void set_recycling_mutation(bool on);
 // default, parallel_kernel.hpp's kFlaggedBundleStates), so that small
 // random games take the flagged path too.
 void set_flagged_bundle_states(std::size_t min_states);
+// Mutation checks only (tests/solver/differential_test.cpp): while on,
+// fixpoint::predecessor_edges trusts that every state's predecessor list is
+// in choice order without checking it. Unsound for a game whose lists are
+// in another order; the test must see wrong edges there.
+void set_predecessor_edges_mutation(bool on);
 }  // namespace detail
 
 }  // namespace gr1x
