@@ -525,6 +525,11 @@ class GraphBlasEngine final : public Engine {
                                  detail::ThrottledProgress(options.progress, options.progress_interval));
     return out;
   }
+  // One thread (or a small game): GraphBLAS on one OpenMP thread, and no TBB
+  // arena, which this engine never uses (its first costs about 1.4 ms).
+  Solution solve_on_one_thread(const GameGraph& game, const SolveOptions& options) override {
+    return compute(game, options);
+  }
 };
 
 }  // namespace
