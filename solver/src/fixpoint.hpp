@@ -410,9 +410,12 @@ class Hits {
 
 // Tests the choices of open bundle b from the first one not known good, in
 // order, up to the first bad one; true when none is left (the bundle is
-// good). The caller owns b.
+// good). The caller owns b. Aligned to a cache line: its loop is the bundle
+// sweeps' hot spot, and where the linker happened to put it moved evasion
+// 8 10's solve by 13% (3.1 -> 3.5 ms, bundle_pull at 48 mod 64 instead of 0
+// or 16) after an unrelated change elsewhere.
 template <class Counter, class Hit>
-bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& shared_hit, Visits& v) {
+[[gnu::aligned(64)]] bool bundle_pull(Workspace<Counter>& ws, BundleId b, const Hit& shared_hit, Visits& v) {
   // A local copy: `shared_hit` lives in memory that the byte marks may
   // alias, so its members were loaded again after every mark.
   const Hit hit = shared_hit;
