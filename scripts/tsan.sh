@@ -23,6 +23,8 @@ export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/t
 # The enumerator on one and two threads (std::thread and the pipeline's
 # queues) and on several (the predecessor index in parts), everything that runs the parallel engine (its own tests and the
 # CLI's), the memory product's parallel reachability sweep (its claims and
-# lock), and the executor's background resynthesis, which solves with it.
-threaded='OneAndTwoThreads|OnSeveralThreads|^Resolve\.ProductIsTheSameOnAnyThreads|^LiftStates\.|^Engines\.|^Differential\.|^SolveSpec\.|^ExecutorOpenWorld\.|BackgroundResynthesis|^ExecutorMailbot\.'
+# lock) and its lifted sets (not their mutation test, whose plain stores at
+# a range's ends race by design), and the executor's background
+# resynthesis, which solves with it.
+threaded='OneAndTwoThreads|OnSeveralThreads|^Resolve\.ProductIsTheSameOnAnyThreads|^LiftStates\.EqualsTheLiftPairByPair|^Engines\.|^Differential\.|^SolveSpec\.|^ExecutorOpenWorld\.|BackgroundResynthesis|^ExecutorMailbot\.'
 (cd build-tsan && ctest --output-on-failure -j"$(nproc)" -R "$threaded")
